@@ -1,0 +1,64 @@
+//! Robot descriptions: TOML text → validated [`Robot`].
+//!
+//! The pipeline is parse (TOML syntax, via `toml`'s spanned tree) → read (each value's type and
+//! range, [`schema`]) → validate (rules relating values, [`validate`]). Every problem found is
+//! kept, so one run reports them all, each with its file:line:col.
+
+mod diagnostic;
+mod exact;
+mod model;
+mod reader;
+mod schema;
+mod summary;
+mod validate;
+
+pub use diagnostic::{Diagnostic, Diagnostics};
+pub use exact::{Exact, ExprError, parse_expression};
+pub use model::*;
+
+use toml::de::DeTable;
+
+impl Robot {
+    /// Parses and validates a description. `file` names the source in messages.
+    ///
+    /// # Errors
+    /// Every syntax, type, range and consistency problem found, rendered by
+    /// [`Diagnostics`]'s `Display`.
+    pub fn from_toml(file: &str, source: &str) -> Result<Robot, Diagnostics> {
+        let fail = |items: Vec<Diagnostic>| {
+            let mut items = items;
+            items.sort_by_key(|d| (d.span.start, d.span.end));
+            items.dedup();
+            Diagnostics {
+                file: file.to_owned(),
+                source: source.to_owned(),
+                items,
+            }
+        };
+        let doc = match DeTable::parse(source) {
+            Ok(doc) => doc,
+            Err(e) => {
+                let span = e.span().unwrap_or(0..0);
+                let message = e.message().trim_end_matches('.').trim().to_owned();
+                return Err(fail(vec![Diagnostic::new(
+                    span,
+                    format!(
+                        "TOML syntax: {}",
+                        message.lines().next().unwrap_or("invalid TOML")
+                    ),
+                )]));
+            }
+        };
+        let mut reader = reader::Reader {
+            source,
+            errors: Vec::new(),
+        };
+        let draft = schema::read(&mut reader, doc.get_ref(), doc.span());
+        validate::cross(&mut reader, &draft);
+        if reader.errors.is_empty() {
+            Ok(draft.robot)
+        } else {
+            Err(fail(reader.errors))
+        }
+    }
+}

@@ -1,0 +1,363 @@
+//! A walker over the spanned TOML tree that reads typed values and collects every problem it
+//! meets instead of stopping at the first.
+//!
+//! serde's derive stops at the first unknown key or wrong type and forgets a float's literal
+//! text; both matter here (validation must report everything, and decimals stay exact), so the
+//! description is read from `toml`'s spanned `DeTable` instead.
+
+use core::ops::Range;
+
+use toml::Spanned;
+use toml::de::{DeTable, DeValue};
+
+use super::diagnostic::Diagnostic;
+use super::exact::{Exact, parse_expression};
+use crate::sym::{DecimalError, Rational};
+
+/// A spanned TOML value.
+pub(crate) type Value<'i> = Spanned<DeValue<'i>>;
+
+/// Accumulates diagnostics while reading.
+pub(crate) struct Reader<'s> {
+    pub source: &'s str,
+    pub errors: Vec<Diagnostic>,
+}
+
+/// The TOML type name of a value, as used in messages.
+fn type_name(value: &DeValue<'_>) -> &'static str {
+    match value {
+        DeValue::String(_) => "a string",
+        DeValue::Integer(_) => "an integer",
+        DeValue::Float(_) => "a float",
+        DeValue::Boolean(_) => "a boolean",
+        DeValue::Datetime(_) => "a datetime",
+        DeValue::Array(_) => "an array",
+        DeValue::Table(_) => "a table",
+    }
+}
+
+/// Levenshtein distance, for "did you mean" hints.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}
+
+/// The closest of `candidates` to `word`, if it is plausibly a typo of it.
+pub(crate) fn suggest<'a>(word: &str, candidates: &[&'a str]) -> Option<&'a str> {
+    candidates
+        .iter()
+        .map(|c| (edit_distance(word, c), *c))
+        .filter(|&(d, c)| d <= 2.max(c.len() / 3))
+        .min_by_key(|&(d, _)| d)
+        .map(|(_, c)| c)
+}
+
+/// A table being read: its keys, where it is, and what it is called in messages.
+pub(crate) struct Table<'t, 'i> {
+    pub table: &'t DeTable<'i>,
+    pub span: Range<usize>,
+    pub what: String,
+}
+
+impl<'t, 'i> Table<'t, 'i> {
+    /// The value of `key`, if present.
+    pub fn get(&self, key: &str) -> Option<&'t Value<'i>> {
+        self.table.get(key)
+    }
+
+    /// The value of `key`, or a "missing key" diagnostic.
+    pub fn require(&self, r: &mut Reader<'_>, key: &str) -> Option<&'t Value<'i>> {
+        let value = self.table.get(key);
+        if value.is_none() {
+            r.errors.push(Diagnostic::new(
+                self.header_span(r.source),
+                format!("missing key `{key}` in {}", self.what),
+            ));
+        }
+        value
+    }
+
+    /// Where to point for a problem with the table as a whole: its `[header]` line when it
+    /// has one, otherwise its first character.
+    pub fn header_span(&self, source: &str) -> Range<usize> {
+        let start = self.span.start.min(source.len());
+        let end = source[start..]
+            .find('\n')
+            .map_or(source.len(), |i| start + i);
+        start..end.max(start)
+    }
+}
+
+impl<'s> Reader<'s> {
+    pub fn error(&mut self, span: Range<usize>, message: impl Into<String>) {
+        self.errors.push(Diagnostic::new(span, message));
+    }
+
+    /// Opens `value` as a table that may only hold `keys`; every other key is reported.
+    pub fn table<'t, 'i>(
+        &mut self,
+        value: &'t Value<'i>,
+        what: impl Into<String>,
+        keys: &[&str],
+    ) -> Option<Table<'t, 'i>> {
+        let what = what.into();
+        let DeValue::Table(table) = value.get_ref() else {
+            self.error(
+                value.span(),
+                format!(
+                    "{what} must be a table, found {}",
+                    type_name(value.get_ref())
+                ),
+            );
+            return None;
+        };
+        self.check_keys(table, &what, keys);
+        Some(Table {
+            table,
+            span: value.span(),
+            what,
+        })
+    }
+
+    /// Reports every key of `table` that is not in `keys`, with a suggestion where one fits.
+    pub fn check_keys(&mut self, table: &DeTable<'_>, what: &str, keys: &[&str]) {
+        for (key, _) in table.iter() {
+            let name: &str = key.get_ref();
+            if keys.contains(&name) {
+                continue;
+            }
+            let mut d = Diagnostic::new(key.span(), format!("unknown key `{name}` in {what}"));
+            d = match suggest(name, keys) {
+                Some(s) => d.with_help(format!("did you mean `{s}`?")),
+                None => d.with_help(format!("expected one of: {}", keys.join(", "))),
+            };
+            self.errors.push(d);
+        }
+    }
+
+    pub fn wrong_type(&mut self, value: &Value<'_>, what: &str, expected: &str) {
+        self.error(
+            value.span(),
+            format!(
+                "{what} must be {expected}, found {}",
+                type_name(value.get_ref())
+            ),
+        );
+    }
+
+    pub fn string<'v>(&mut self, value: &'v Value<'_>, what: &str) -> Option<&'v str> {
+        match value.get_ref() {
+            DeValue::String(s) => Some(s.as_ref()),
+            _ => {
+                self.wrong_type(value, what, "a string");
+                None
+            }
+        }
+    }
+
+    /// One of a fixed set of strings.
+    pub fn choice<T: Copy>(
+        &mut self,
+        value: &Value<'_>,
+        what: &str,
+        options: &[(&str, T)],
+    ) -> Option<T> {
+        let text = self.string(value, what)?;
+        if let Some(&(_, v)) = options.iter().find(|(name, _)| *name == text) {
+            return Some(v);
+        }
+        let names: Vec<&str> = options.iter().map(|(n, _)| *n).collect();
+        let quoted: Vec<String> = names.iter().map(|n| format!("\"{n}\"")).collect();
+        let mut d = Diagnostic::new(
+            value.span(),
+            format!(
+                "unknown {what} \"{text}\", expected {}",
+                quoted.join(" or ")
+            ),
+        );
+        if let Some(s) = suggest(text, &names) {
+            d = d.with_help(format!("did you mean \"{s}\"?"));
+        }
+        self.errors.push(d);
+        None
+    }
+
+    pub fn integer(&mut self, value: &Value<'_>, what: &str) -> Option<i64> {
+        match value.get_ref() {
+            DeValue::Integer(i) => match i64::from_str_radix(i.as_str(), i.radix()) {
+                Ok(v) => Some(v),
+                Err(_) => {
+                    self.error(value.span(), format!("{what} is out of range"));
+                    None
+                }
+            },
+            _ => {
+                self.wrong_type(value, what, "an integer");
+                None
+            }
+        }
+    }
+
+    pub fn array<'t, 'i>(&mut self, value: &'t Value<'i>, what: &str) -> Option<&'t [Value<'i>]> {
+        match value.get_ref() {
+            DeValue::Array(items) => Some(items),
+            _ => {
+                self.wrong_type(value, what, "an array");
+                None
+            }
+        }
+    }
+
+    /// An exact number: a TOML integer or float read from its literal text, or an expression
+    /// string (see [`super::exact`]).
+    pub fn exact(&mut self, value: &Value<'_>, what: &str) -> Option<Exact> {
+        let span = value.span();
+        match value.get_ref() {
+            DeValue::Integer(i) => match i128::from_str_radix(i.as_str(), i.radix()) {
+                Ok(v) => Some(Exact::rational(Rational::integer(v))),
+                Err(_) => {
+                    self.error(span, format!("{what} is out of range"));
+                    None
+                }
+            },
+            DeValue::Float(f) => {
+                let text = f.as_str();
+                if text.contains("inf") || text.contains("nan") {
+                    self.error(span, format!("{what} must be finite, got {text}"));
+                    return None;
+                }
+                match Rational::parse_decimal(text) {
+                    Ok(v) => Some(Exact::rational(v)),
+                    Err(DecimalError::TooPrecise(_)) => {
+                        self.error(
+                            span,
+                            format!("{what} {text} has too many digits or too large an exponent to be kept exact"),
+                        );
+                        None
+                    }
+                    Err(DecimalError::Syntax(_)) => {
+                        self.error(span, format!("{what} {text} is not a decimal number"));
+                        None
+                    }
+                }
+            }
+            DeValue::String(text) => {
+                let offset = self.string_content_offset(span.clone());
+                match parse_expression(text) {
+                    Ok(v) => Some(v),
+                    Err(e) => {
+                        let start = (offset + e.span.start).min(span.end);
+                        let end = (offset + e.span.end).clamp(start, span.end);
+                        self.errors.push(
+                            Diagnostic::new(start..end, format!("in {what}: {}", e.message))
+                                .with_help("a number is a TOML number or a string such as \"-pi/2\" or \"0.5 * 0.184^2 / 12\""),
+                        );
+                        None
+                    }
+                }
+            }
+            _ => {
+                self.wrong_type(value, what, "a number");
+                None
+            }
+        }
+    }
+
+    /// Byte offset of a string value's first content character (after its opening quotes).
+    fn string_content_offset(&self, span: Range<usize>) -> usize {
+        let text = self.source.get(span.clone()).unwrap_or("");
+        let quotes = if text.starts_with("\"\"\"") || text.starts_with("'''") {
+            3
+        } else {
+            1
+        };
+        span.start + quotes.min(text.len())
+    }
+
+    /// A plain rational: an exact number without π.
+    pub fn rational(&mut self, value: &Value<'_>, what: &str) -> Option<Rational> {
+        let exact = self.exact(value, what)?;
+        if exact.pi_power != 0 {
+            self.error(value.span(), format!("{what} cannot contain π"));
+            return None;
+        }
+        Some(exact.value)
+    }
+
+    /// A rational that must satisfy `ok`; `rule` completes "… must be {rule}".
+    pub fn rational_where(
+        &mut self,
+        value: &Value<'_>,
+        what: &str,
+        rule: &str,
+        ok: impl Fn(Rational) -> bool,
+    ) -> Option<Rational> {
+        let v = self.rational(value, what)?;
+        if ok(v) {
+            Some(v)
+        } else {
+            let literal = self.source.get(value.span()).unwrap_or("").trim();
+            self.error(
+                value.span(),
+                format!("{what} must be {rule}, got {literal}"),
+            );
+            None
+        }
+    }
+
+    /// A fixed-length list of items read by `item`; the list is `None` if any item failed.
+    pub fn list<T>(
+        &mut self,
+        value: &Value<'_>,
+        what: &str,
+        len: usize,
+        mut item: impl FnMut(&mut Self, &Value<'_>, &str) -> Option<T>,
+    ) -> Option<Vec<T>> {
+        let items = self.array(value, what)?;
+        if items.len() != len {
+            self.error(
+                value.span(),
+                format!("{what} must have {len} entries, found {}", items.len()),
+            );
+            return None;
+        }
+        let mut out = Vec::with_capacity(len);
+        let mut ok = true;
+        for (i, v) in items.iter().enumerate() {
+            match item(self, v, &format!("{what}[{i}]")) {
+                Some(x) => out.push(x),
+                None => ok = false,
+            }
+        }
+        ok.then_some(out)
+    }
+
+    /// A 3-vector of rationals.
+    pub fn vec3(&mut self, value: &Value<'_>, what: &str) -> Option<[Rational; 3]> {
+        let v = self.list(value, what, 3, |r, v, w| r.rational(v, w))?;
+        Some([v[0], v[1], v[2]])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggestions_catch_typos_only() {
+        let keys = ["mass", "com", "inertia", "limits"];
+        assert_eq!(suggest("mas", &keys), Some("mass"));
+        assert_eq!(suggest("inertai", &keys), Some("inertia"));
+        assert_eq!(suggest("colour", &keys), None);
+    }
+}

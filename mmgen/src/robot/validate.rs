@@ -1,0 +1,261 @@
+//! The rules a description must satisfy beyond each value's own type and range: physical
+//! consistency of inertias and rotations, and the rules that relate several values.
+
+use core::ops::Range;
+
+use super::diagnostic::Diagnostic;
+use super::model::*;
+use super::reader::Reader;
+use super::schema::Draft;
+use crate::sym::Rational;
+
+fn add(a: Rational, b: Rational) -> Option<Rational> {
+    a.checked_add(b)
+}
+fn mul(a: Rational, b: Rational) -> Option<Rational> {
+    a.checked_mul(b)
+}
+fn sub(a: Rational, b: Rational) -> Option<Rational> {
+    a.checked_sub(b)
+}
+
+/// The 2×2 principal minors and the determinant of a symmetric 3×3 matrix.
+fn minors(m: &[[Rational; 3]; 3]) -> Option<[Rational; 4]> {
+    let minor = |i: usize, j: usize| sub(mul(m[i][i], m[j][j])?, mul(m[i][j], m[i][j])?);
+    let det = add(
+        sub(
+            mul(
+                m[0][0],
+                sub(mul(m[1][1], m[2][2])?, mul(m[1][2], m[2][1])?)?,
+            )?,
+            mul(
+                m[0][1],
+                sub(mul(m[1][0], m[2][2])?, mul(m[1][2], m[2][0])?)?,
+            )?,
+        )?,
+        mul(
+            m[0][2],
+            sub(mul(m[1][0], m[2][1])?, mul(m[1][1], m[2][0])?)?,
+        )?,
+    )?;
+    Some([minor(0, 1)?, minor(0, 2)?, minor(1, 2)?, det])
+}
+
+/// Exact positive semi-definiteness of a symmetric 3×3 matrix: every principal minor ≥ 0.
+/// `None` when the exact minors overflow.
+fn is_psd(m: &[[Rational; 3]; 3]) -> Option<bool> {
+    let diagonal = (0..3).all(|i| m[i][i].signum() >= 0);
+    Some(diagonal && minors(m)?.iter().all(|x| x.signum() >= 0))
+}
+
+/// Checks that an inertia tensor is physically realisable: positive semi-definite, and its
+/// principal moments satisfy the triangle inequality `I1 + I2 ≥ I3`. The second holds iff
+/// `Σ = ½ tr(I)·1 − I` (the mass distribution's second moment) is positive semi-definite,
+/// which is checked exactly without computing eigenvalues.
+pub(crate) fn inertia(
+    r: &mut Reader<'_>,
+    inertia: &Inertia,
+    span: Range<usize>,
+    what: &str,
+) -> bool {
+    let m = inertia.matrix();
+    let second_moment = (|| {
+        let half_trace = add(add(m[0][0], m[1][1])?, m[2][2])?.checked_mul(Rational::new(1, 2)?)?;
+        let mut s = [[Rational::ZERO; 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                let diag = if i == j { half_trace } else { Rational::ZERO };
+                s[i][j] = sub(diag, m[i][j])?;
+            }
+        }
+        Some(s)
+    })();
+    match (is_psd(&m), second_moment.and_then(|s| is_psd(&s))) {
+        (Some(false), _) => {
+            r.errors.push(
+                Diagnostic::new(span, format!("the inertia tensor of {what} is not positive semi-definite"))
+                    .with_help("give the inertia about the centre of mass in kg·m²; products of inertia (xy, xz, yz) enter with their sign as matrix entries"),
+            );
+            false
+        }
+        (Some(true), Some(false)) => {
+            r.errors.push(
+                Diagnostic::new(
+                    span,
+                    format!("the inertia tensor of {what} violates the triangle inequality"),
+                )
+                .with_help("no rigid body has principal moments with I1 + I2 < I3"),
+            );
+            false
+        }
+        (Some(true), Some(true)) => true,
+        _ => {
+            r.error(
+                span,
+                format!("the inertia tensor of {what} has too many digits to be checked exactly"),
+            );
+            false
+        }
+    }
+}
+
+/// Checks that the base rotation is exactly orthonormal with determinant +1.
+pub(crate) fn rotation(r: &mut Reader<'_>, m: &[[Rational; 3]; 3], span: Range<usize>) -> bool {
+    let check = || -> Option<(bool, Rational)> {
+        let mut orthonormal = true;
+        for i in 0..3 {
+            for j in 0..3 {
+                let mut dot = Rational::ZERO;
+                for k in 0..3 {
+                    dot = add(dot, mul(m[i][k], m[j][k])?)?;
+                }
+                let expected = if i == j {
+                    Rational::ONE
+                } else {
+                    Rational::ZERO
+                };
+                orthonormal &= dot == expected;
+            }
+        }
+        Some((orthonormal, minors(m)?[3]))
+    };
+    let message = match check() {
+        Some((true, det)) if det == Rational::ONE => return true,
+        Some((true, _)) => "the base rotation is a reflection (determinant −1), not a rotation",
+        Some((false, _)) => "the base rotation is not orthonormal (R Rᵀ ≠ I exactly)",
+        None => "the base rotation has too many digits to be checked exactly",
+    };
+    r.errors.push(
+        Diagnostic::new(span, message)
+            .with_help("rows of exact numbers, e.g. [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]; columns are frame 0's axes in the world"),
+    );
+    false
+}
+
+/// The rules that relate several values. Rules whose inputs failed to read are skipped, so a
+/// single mistake is not reported twice.
+pub(crate) fn cross(r: &mut Reader<'_>, draft: &Draft) {
+    let robot = &draft.robot;
+    let spans = &draft.spans;
+    let n = robot.n();
+
+    // Duplicate joint names.
+    for (i, joint) in robot.joints.iter().enumerate() {
+        if !draft.joints_ok[i] {
+            continue;
+        }
+        if let Some(first) = robot.joints[..i].iter().position(|j| j.name == joint.name) {
+            let span = spans.joints[i]
+                .name
+                .clone()
+                .unwrap_or_else(|| spans.joints[i].table.clone());
+            r.errors.push(
+                Diagnostic::new(span, format!("duplicate joint name \"{}\"", joint.name))
+                    .with_help(format!(
+                        "joint {} already has this name; names must be unique",
+                        first + 1
+                    )),
+            );
+        }
+    }
+
+    if n == 0 || !draft.dof_ok {
+        return;
+    }
+    let p = robot.p();
+    let dof_span = spans.dof.clone().unwrap_or(0..0);
+    if p > n {
+        r.errors.push(
+            Diagnostic::new(
+                dof_span,
+                format!("the platform has {p} DoF but the chain has only {n} joints"),
+            )
+            .with_help("the platform is the first `dof` joints of the chain"),
+        );
+        return;
+    }
+    if p == n {
+        r.errors.push(
+            Diagnostic::new(
+                dof_span,
+                format!("the platform takes all {n} joints, leaving the arm with none (m = 0)"),
+            )
+            .with_help(
+                "a mobile manipulator needs at least one arm joint after the platform joints",
+            ),
+        );
+        return;
+    }
+
+    // Absolute arm angles: revolute joints about parallel axes only.
+    if robot.convention == AngleConvention::Absolute {
+        let conv_span = spans.convention.clone().unwrap_or(0..0);
+        for i in p..n {
+            let joint = &robot.joints[i];
+            if !draft.joints_ok[i] {
+                continue;
+            }
+            if joint.kind == JointKind::Prismatic {
+                let span = spans.joints[i]
+                    .kind
+                    .clone()
+                    .unwrap_or_else(|| spans.joints[i].table.clone());
+                r.errors.push(
+                    Diagnostic::new(span, format!("arm joint `{}` is prismatic, but the arm convention is \"absolute\"", joint.name))
+                        .with_help("absolute angles (thesis 2.5.1) are defined for revolute arm joints only; use convention = \"relative\""),
+                );
+            }
+            // Standard DH: α_i twists joint i+1's axis relative to joint i's; modified DH: α_i
+            // twists joint i's axis relative to joint i−1's.
+            let twist_between = match robot.dh {
+                DhConvention::Standard => i + 1 < n,
+                DhConvention::Modified => i > p,
+            };
+            if twist_between && joint.alpha.count() != 0 {
+                let span = spans.joints[i].alpha.clone().unwrap_or(conv_span.clone());
+                r.errors.push(
+                    Diagnostic::new(span, format!("the arm convention is \"absolute\", but alpha of arm joint `{}` makes its neighbouring axes non-parallel", joint.name))
+                        .with_help("absolute angles are sums of relative ones only for parallel axes (alpha = 0 within the arm)"),
+                );
+            }
+        }
+    }
+
+    // The task point must ride on the arm and move with it.
+    if draft.task_ok {
+        let link = robot.task.link;
+        let span = spans
+            .task_link
+            .clone()
+            .or(spans.task_section.clone())
+            .unwrap_or(0..0);
+        if link < p {
+            r.errors.push(
+                Diagnostic::new(
+                    span,
+                    format!(
+                        "the tool is on platform link `{}`: zero-length task chain",
+                        robot.joints[link].name
+                    ),
+                )
+                .with_help("the task point must be on an arm link, so that the arm moves it"),
+            );
+        } else if (p..=link).all(|i| draft.joints_ok[i]) {
+            let all_revolute = (p..=link).all(|i| robot.joints[i].kind == JointKind::Revolute);
+            let lengths_zero = (p..=link).all(|i| {
+                let j = &robot.joints[i];
+                // The first arm joint's own offset along (standard d) or towards (modified a)
+                // its axis does not make the tool move when it turns.
+                let a_counts = !(robot.dh == DhConvention::Modified && i == p);
+                let d_counts = !(robot.dh == DhConvention::Standard && i == p);
+                (!a_counts || j.a.is_zero()) && (!d_counts || j.d.is_zero())
+            });
+            if all_revolute && lengths_zero && robot.task.offset.iter().all(|x| x.is_zero()) {
+                r.errors.push(
+                    Diagnostic::new(span, "zero-length task chain: the task point lies on the first arm axis, so the arm cannot move it")
+                        .with_help("give the arm links their lengths (a, d) or the tool an `offset`"),
+                );
+            }
+        }
+    }
+}
