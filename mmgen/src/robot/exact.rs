@@ -115,7 +115,11 @@ struct Parser<'a> {
     tokens: Vec<(Token<'a>, Range<usize>)>,
     pos: usize,
     len: usize,
+    depth: usize,
 }
+
+/// Deepest nesting of parentheses and unary operators accepted; bounds the recursion.
+const MAX_DEPTH: usize = 64;
 
 type Value = (Exact, Range<usize>);
 
@@ -208,6 +212,23 @@ impl<'a> Parser<'a> {
     }
 
     fn unary(&mut self) -> Result<Value, ExprError> {
+        self.depth += 1;
+        let result = self.unary_inner();
+        self.depth -= 1;
+        result
+    }
+
+    fn unary_inner(&mut self) -> Result<Value, ExprError> {
+        if self.depth > MAX_DEPTH {
+            let span = self
+                .tokens
+                .get(self.pos)
+                .map_or(self.end_span(), |t| t.1.clone());
+            return Self::error(
+                span,
+                format!("expression nested deeper than {MAX_DEPTH} levels"),
+            );
+        }
         match self.peek_op() {
             Some(op @ (b'+' | b'-')) => {
                 let start = self.tokens[self.pos].1.start;
@@ -313,6 +334,7 @@ pub fn parse_expression(text: &str) -> Result<Exact, ExprError> {
         tokens,
         pos: 0,
         len: text.len(),
+        depth: 0,
     };
     let (value, _) = parser.expr()?;
     if let Some((_, span)) = parser.tokens.get(parser.pos) {
@@ -358,6 +380,23 @@ mod tests {
     }
 
     #[test]
+    fn deep_nesting_is_an_error_not_a_stack_overflow() {
+        let deep = format!("{}1{}", "(".repeat(100_000), ")".repeat(100_000));
+        assert!(
+            parse_expression(&deep)
+                .unwrap_err()
+                .message
+                .contains("nested deeper")
+        );
+        let minus = format!("{}1", "-".repeat(100_000));
+        assert!(parse_expression(&minus).is_err());
+        assert_eq!(
+            parse_expression("1^999999999").unwrap().value,
+            Rational::ONE
+        );
+    }
+
+    #[test]
     fn malformed_expressions_point_at_the_problem() {
         let cases: &[(&str, Range<usize>)] = &[
             ("1 + pi", 0..6),
@@ -369,6 +408,7 @@ mod tests {
             ("2^0.5", 2..5),
             ("1.2.3", 0..5),
             ("3 *", 3..3),
+            ("2^99999", 0..7),
         ];
         for (text, span) in cases {
             let err = parse_expression(text).unwrap_err();

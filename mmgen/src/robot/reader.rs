@@ -241,12 +241,12 @@ impl<'s> Reader<'s> {
                     Err(DecimalError::TooPrecise(_)) => {
                         self.error(
                             span,
-                            format!("{what} {text} has too many digits or too large an exponent to be kept exact"),
+                            format!("{what} ({text}) has too many digits or too large an exponent to be kept exact"),
                         );
                         None
                     }
                     Err(DecimalError::Syntax(_)) => {
-                        self.error(span, format!("{what} {text} is not a decimal number"));
+                        self.error(span, format!("{what} ({text}) is not a decimal number"));
                         None
                     }
                 }

@@ -107,13 +107,12 @@ impl Reader<'_> {
         if v.is_zero() {
             return Some(QuarterTurns::default());
         }
-        if pi_power == 1 {
-            if let Some(twice) = v
+        if pi_power == 1
+            && let Some(twice) = v
                 .checked_mul(Rational::integer(2))
                 .filter(|t| t.is_integer())
-            {
-                return Some(QuarterTurns::new(twice.numer() as i64));
-            }
+        {
+            return Some(QuarterTurns::new(twice.numer() as i64));
         }
         let literal = self
             .source
@@ -153,10 +152,21 @@ impl Reader<'_> {
         value: &Value<'_>,
         what: &str,
         len: usize,
+        per: &str,
         rule: &str,
         ok: fn(Rational) -> bool,
     ) -> Option<Vec<Rational>> {
-        if matches!(value.get_ref(), DeValue::Array(_)) {
+        if let DeValue::Array(items) = value.get_ref() {
+            if items.len() != len {
+                self.errors.push(
+                    super::diagnostic::Diagnostic::new(
+                        value.span(),
+                        format!("{what} must have {len} entries, found {}", items.len()),
+                    )
+                    .with_help(format!("{what} is one number for all {len} entries, or a list with one entry each ({per})")),
+                );
+                return None;
+            }
             self.list(value, what, len, |r, v, w| r.rational_where(v, w, rule, ok))
         } else {
             let v = self.rational_where(value, what, rule, ok)?;
@@ -459,13 +469,22 @@ fn read_controller(
         None => ok = false,
     };
     if let Some(v) = t.get("kp") {
-        set(&mut c.kp, r.gains(v, "kp", task_dim, "> 0", positive));
+        set(
+            &mut c.kp,
+            r.gains(v, "kp", task_dim, "one per task dimension", "> 0", positive),
+        );
     }
     if let Some(v) = t.get("kd") {
-        set(&mut c.kd, r.gains(v, "kd", task_dim, "> 0", positive));
+        set(
+            &mut c.kd,
+            r.gains(v, "kd", task_dim, "one per task dimension", "> 0", positive),
+        );
     }
     if let Some(v) = t.get("kn") {
-        set(&mut c.kn, r.gains(v, "kn", n, "≥ 0", nonneg));
+        set(
+            &mut c.kn,
+            r.gains(v, "kn", n, "one per joint", "≥ 0", nonneg),
+        );
     }
     if let Some(v) = t.get("rate") {
         match r.rational_where(v, "controller rate", "> 0", positive) {
@@ -563,27 +582,27 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
     } else {
         r.error(0..0, "missing key `name` in the description");
     }
-    if let Some(v) = top.get("dh") {
-        if let Some(dh) = r.choice(
+    if let Some(v) = top.get("dh")
+        && let Some(dh) = r.choice(
             v,
             "DH convention",
             &[
                 ("standard", DhConvention::Standard),
                 ("modified", DhConvention::Modified),
             ],
-        ) {
-            robot.dh = dh;
-        }
+        )
+    {
+        robot.dh = dh;
     }
-    if let Some(v) = top.get("gravity") {
-        if let Some(g) = r.vec3(v, "gravity") {
-            robot.gravity = g;
-        }
+    if let Some(v) = top.get("gravity")
+        && let Some(g) = r.vec3(v, "gravity")
+    {
+        robot.gravity = g;
     }
-    if let Some(v) = top.get("base") {
-        if let Some(b) = read_base(r, v) {
-            robot.base = b;
-        }
+    if let Some(v) = top.get("base")
+        && let Some(b) = read_base(r, v)
+    {
+        robot.base = b;
     }
 
     // The chain.
@@ -626,41 +645,40 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
     let n = robot.joints.len();
 
     let mut dof_ok = false;
-    if let Some(v) = top.require(r, "platform") {
-        if let Some(t) = r.table(v, "[platform]", &["dof", "delay"]) {
-            if let Some(dv) = t.require(r, "dof") {
-                spans.dof = Some(dv.span());
-                match r.integer(dv, "platform dof") {
-                    Some(p) if p >= 0 => {
-                        robot.platform.dof = p as usize;
-                        dof_ok = true;
-                    }
-                    Some(p) => r.error(dv.span(), format!("platform dof must be ≥ 0, got {p}")),
-                    None => {}
+    if let Some(v) = top.require(r, "platform")
+        && let Some(t) = r.table(v, "[platform]", &["dof", "delay"])
+    {
+        if let Some(dv) = t.require(r, "dof") {
+            spans.dof = Some(dv.span());
+            match r.integer(dv, "platform dof") {
+                Some(p) if p >= 0 => {
+                    robot.platform.dof = p as usize;
+                    dof_ok = true;
                 }
-            }
-            if let Some(dv) = t.get("delay") {
-                if let Some(x) = r.rational_where(dv, "platform delay", "≥ 0", nonneg) {
-                    robot.platform.delay = x;
-                }
+                Some(p) => r.error(dv.span(), format!("platform dof must be ≥ 0, got {p}")),
+                None => {}
             }
         }
+        if let Some(dv) = t.get("delay")
+            && let Some(x) = r.rational_where(dv, "platform delay", "≥ 0", nonneg)
+        {
+            robot.platform.delay = x;
+        }
     }
-    if let Some(v) = top.get("arm") {
-        if let Some(t) = r.table(v, "[arm]", &["convention"]) {
-            if let Some(cv) = t.require(r, "convention") {
-                spans.convention = Some(cv.span());
-                if let Some(c) = r.choice(
-                    cv,
-                    "arm convention",
-                    &[
-                        ("relative", AngleConvention::Relative),
-                        ("absolute", AngleConvention::Absolute),
-                    ],
-                ) {
-                    robot.convention = c;
-                }
-            }
+    if let Some(v) = top.get("arm")
+        && let Some(t) = r.table(v, "[arm]", &["convention"])
+        && let Some(cv) = t.require(r, "convention")
+    {
+        spans.convention = Some(cv.span());
+        if let Some(c) = r.choice(
+            cv,
+            "arm convention",
+            &[
+                ("relative", AngleConvention::Relative),
+                ("absolute", AngleConvention::Absolute),
+            ],
+        ) {
+            robot.convention = c;
         }
     }
 

@@ -106,8 +106,8 @@ pub(crate) fn rotation(r: &mut Reader<'_>, m: &[[Rational; 3]; 3], span: Range<u
         for i in 0..3 {
             for j in 0..3 {
                 let mut dot = Rational::ZERO;
-                for k in 0..3 {
-                    dot = add(dot, mul(m[i][k], m[j][k])?)?;
+                for (a, b) in m[i].iter().zip(&m[j]) {
+                    dot = add(dot, mul(*a, *b)?)?;
                 }
                 let expected = if i == j {
                     Rational::ONE

@@ -169,10 +169,18 @@ impl Rational {
 
     /// `self^exp` for any integer exponent, or `None` on overflow or `0^negative`.
     pub fn checked_pow(self, exp: i32) -> Option<Self> {
-        let base = if exp < 0 { self.checked_recip()? } else { self };
+        let mut base = if exp < 0 { self.checked_recip()? } else { self };
+        let mut e = exp.unsigned_abs();
         let mut result = Self::ONE;
-        for _ in 0..exp.unsigned_abs() {
-            result = result.checked_mul(base)?;
+        // Square-and-multiply: O(log e) steps, so a huge exponent of ±1 is cheap.
+        while e > 0 {
+            if e & 1 == 1 {
+                result = result.checked_mul(base)?;
+            }
+            e >>= 1;
+            if e > 0 {
+                base = base.checked_mul(base)?;
+            }
         }
         Some(result)
     }
@@ -417,6 +425,9 @@ mod tests {
         assert_eq!(q(-2, 3).checked_mul(q(9, 4)), Some(q(-3, 2)));
         assert_eq!(q(1, 2).checked_div(q(-1, 4)), Some(q(-2, 1)));
         assert_eq!(q(2, 3).checked_pow(-2), Some(q(9, 4)));
+        assert_eq!(q(-1, 1).checked_pow(i32::MAX), Some(q(-1, 1)));
+        assert_eq!(q(3, 2).checked_pow(5), Some(q(243, 32)));
+        assert_eq!(q(2, 1).checked_pow(200), None);
         assert_eq!(Rational::ZERO.checked_recip(), None);
         assert_eq!(
             Rational::integer(i128::MAX).checked_add(Rational::ONE),
@@ -447,7 +458,7 @@ mod tests {
         // Parts beyond 2^53 take the long-division path; compare with the decimal parse of
         // the exact value's digits (both are correctly rounded).
         let r = Rational::parse_decimal("0.1234567890123456789012345").unwrap();
-        assert_eq!(r.to_f64(), 0.1234567890123456789012345_f64);
+        assert_eq!(r.to_f64(), 0.123_456_789_012_345_68_f64);
         // 10^30 / (3·10^30 + 3) lies 3.7e-31 below 1/3, far closer than half an ulp, so it
         // rounds to the double nearest 1/3 (while the f64 expression 1e30 / 3e30 does not).
         let third = q(10i128.pow(30), 3 * 10i128.pow(30) + 3);

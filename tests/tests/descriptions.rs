@@ -1,0 +1,185 @@
+//! Robot descriptions through the CLI: every validation rule has a malformed file whose
+//! rendered message is snapshotted; valid files pass; the thesis robot's P is (2.32).
+
+use std::path::{Path, PathBuf};
+
+use mmgen::Robot;
+use mmgen::sym::Rational;
+
+fn run(args: &[&str]) -> (u8, String, String) {
+    let (mut out, mut err) = (Vec::new(), Vec::new());
+    let code = mmgen::cli::run(args.iter().copied(), &mut out, &mut err);
+    (
+        code,
+        String::from_utf8(out).unwrap(),
+        String::from_utf8(err).unwrap(),
+    )
+}
+
+/// Files of `dir` (relative to this crate) ending in `.toml`, sorted, as relative paths.
+fn descriptions(dir: &str) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    files
+}
+
+fn workspace(path: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join(path)
+        .display()
+        .to_string()
+}
+
+#[test]
+fn every_invalid_description_exits_2_with_a_located_message() {
+    let files = descriptions("descriptions/invalid");
+    assert!(files.len() >= 20, "only {} malformed cases", files.len());
+    for file in files {
+        let path = file.to_str().unwrap();
+        let (code, out, err) = run(&["mmgen", "check", path]);
+        assert_eq!(code, 2, "{path}: exit code");
+        assert!(
+            out.is_empty(),
+            "{path}: printed a summary for an invalid file"
+        );
+        // rustc style: `file:line:col: error: …`, then the quoted line.
+        let first = err.lines().next().unwrap_or("");
+        let rest = first
+            .strip_prefix(&format!("{path}:"))
+            .unwrap_or_else(|| panic!("{path}: {first}"));
+        let mut parts = rest.splitn(3, ':');
+        let line: usize = parts.next().unwrap().parse().unwrap();
+        let col: usize = parts.next().unwrap().parse().unwrap();
+        assert!(line >= 1 && col >= 1);
+        assert!(parts.next().unwrap().starts_with(" error: "), "{first}");
+        let stem = file.file_stem().unwrap().to_str().unwrap();
+        insta::assert_snapshot!(stem, err);
+    }
+}
+
+#[test]
+fn all_problems_in_a_file_are_reported_together() {
+    let (code, _, err) = run(&[
+        "mmgen",
+        "check",
+        "descriptions/invalid/several_errors_reported_together.toml",
+    ]);
+    assert_eq!(code, 2);
+    assert_eq!(err.matches(": error: ").count(), 3, "{err}");
+    assert!(err.contains("3 errors"));
+}
+
+#[test]
+fn valid_descriptions_pass() {
+    let mut files = descriptions("descriptions/valid");
+    files.extend(descriptions("../robots"));
+    assert!(files.len() >= 2);
+    for file in files {
+        let path = file.to_str().unwrap();
+        let (code, out, err) = run(&["mmgen", "check", path]);
+        assert_eq!((code, err.as_str()), (0, ""), "{path}");
+        assert!(out.ends_with(": ok\n"), "{out}");
+    }
+}
+
+/// P of (2.32), written out from the thesis: identity, with q_r5 = q_nr5 − q_nr4,
+/// q_r6 = q_nr6 − q_nr5, q_r7 = q_nr7 − q_nr6.
+const P_2_32: [[i8; 7]; 7] = [
+    [1, 0, 0, 0, 0, 0, 0],
+    [0, 1, 0, 0, 0, 0, 0],
+    [0, 0, 1, 0, 0, 0, 0],
+    [0, 0, 0, 1, 0, 0, 0],
+    [0, 0, 0, -1, 1, 0, 0],
+    [0, 0, 0, 0, -1, 1, 0],
+    [0, 0, 0, 0, 0, -1, 1],
+];
+
+#[test]
+fn xr4000_check_prints_the_p_matrix_of_2_32() {
+    let path = workspace("robots/xr4000_arm4.toml");
+    let (code, out, err) = run(&["mmgen", "check", &path]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    assert!(out.contains("n = 7 (p = 3 platform, m = 4 arm)"), "{out}");
+    let rows: Vec<Vec<i8>> = out
+        .lines()
+        .skip_while(|l| !l.starts_with("P "))
+        .skip(1)
+        .take(7)
+        .map(|l| {
+            l.trim()
+                .trim_start_matches('[')
+                .trim_end_matches(']')
+                .split_whitespace()
+                .map(|x| x.parse().unwrap())
+                .collect()
+        })
+        .collect();
+    let expected: Vec<Vec<i8>> = P_2_32.iter().map(|r| r.to_vec()).collect();
+    assert_eq!(rows, expected, "{out}");
+    let robot = mmgen::cli::load(Path::new(&path)).unwrap();
+    assert_eq!(robot.p_matrix(), expected);
+}
+
+#[test]
+fn xr4000_numbers_are_kept_exact() {
+    let robot = mmgen::cli::load(Path::new(&workspace("robots/xr4000_arm4.toml"))).unwrap();
+    let dec = |s: &str| Rational::parse_decimal(s).unwrap();
+    let q4 = &robot.joints[3];
+    assert_eq!(q4.a, dec("0.184"));
+    // m L² / 12 and m r² / 2 for link 4, multiplied out by hand: 0.9 · 0.033856 / 12 and
+    // 0.9 · 0.000225 / 2.
+    assert_eq!(q4.link.inertia.yy, dec("0.0025392"));
+    assert_eq!(q4.link.inertia.xx, dec("0.00010125"));
+    assert_eq!(robot.joints[2].link.com[2], dec("-0.405"));
+    assert_eq!(robot.gravity[2], dec("-9.81"));
+    assert_eq!(robot.joints[0].alpha.count(), 3); // −π/2
+    assert_eq!(robot.joints[2].theta.count(), 2); // π offset on joint 3
+    // 0.05 · 0.203² / 12 = 0.00206045 / 12, which has no finite decimal expansion.
+    assert_eq!(
+        robot.joints[6].link.inertia.zz,
+        Rational::new(206_045, 1_200_000_000).unwrap()
+    );
+}
+
+#[test]
+fn unreadable_files_and_bad_usage_exit_2() {
+    let (code, _, err) = run(&["mmgen", "check", "descriptions/no_such_file.toml"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("cannot read descriptions/no_such_file.toml"),
+        "{err}"
+    );
+    let (code, _, err) = run(&["mmgen", "check"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("<file>"), "{err}");
+    let (code, _, _) = run(&["mmgen", "frobnicate"]);
+    assert_eq!(code, 2);
+    let (code, out, _) = run(&["mmgen", "--help"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("check"));
+}
+
+#[test]
+fn from_toml_reports_the_given_file_name() {
+    let err = Robot::from_toml("inline.toml", "name = 1").unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("inline.toml:1:8: error: robot name must be a string, found an integer"),
+        "{err}"
+    );
+}
+
+#[test]
+fn the_readme_example_is_a_valid_description() {
+    let readme = std::fs::read_to_string(workspace("README.md")).unwrap();
+    let start = readme.find("```toml\n").expect("README has a toml example") + "```toml\n".len();
+    let len = readme[start..].find("```").unwrap();
+    let robot = Robot::from_toml("README.md", &readme[start..start + len])
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((robot.n(), robot.p(), robot.m()), (3, 1, 2));
+}

@@ -1,0 +1,177 @@
+//! Randomised robustness: mutations of the thesis robot's description never make the reader
+//! panic, and every rejection is a located, renderable message.
+
+use proptest::prelude::*;
+
+use mmgen::Robot;
+
+const SOURCE: &str = include_str!("../../robots/xr4000_arm4.toml");
+
+/// Values that stress the number reader and validation.
+const VALUES: &[&str] = &[
+    "-1",
+    "0",
+    "1",
+    "-0.0",
+    "1e308",
+    "1e-400",
+    "inf",
+    "-inf",
+    "nan",
+    "\"pi\"",
+    "\"-pi/2\"",
+    "\"1/0\"",
+    "\"((\"",
+    "170141183460469231731687303715884105727",
+    "99999999999999999999999999999999999999999",
+    "0x7f",
+    "true",
+    "[]",
+    "[1, 2]",
+    "{}",
+    "\"\"",
+    "\"2^99999\"",
+    "\"0.1^-99\"",
+    "1.5708",
+    "90",
+    "\"absolute\"",
+    "\"prismatic\"",
+    "\"q9\"",
+    "-9.81",
+    "[[0, 0, 1], [-1, 0, 0], [0, -1, 0]]",
+];
+
+/// Keys that exist somewhere in the schema, plus near-misses.
+const KEYS: &[&str] = &[
+    "name",
+    "type",
+    "alpha",
+    "a",
+    "theta",
+    "d",
+    "mass",
+    "com",
+    "inertia",
+    "limits",
+    "friction",
+    "dof",
+    "delay",
+    "convention",
+    "kind",
+    "link",
+    "offset",
+    "kp",
+    "kd",
+    "kn",
+    "rate",
+    "xx",
+    "mas",
+    "joint",
+    "[[joint]]",
+    "[task]",
+    "[platform]",
+    "[arm]",
+    "[base]",
+    "rotation",
+    "velocity",
+];
+
+#[derive(Clone, Debug)]
+enum Mutation {
+    DeleteLine(usize),
+    DuplicateLine(usize),
+    SwapLines(usize, usize),
+    ReplaceValue(usize, usize),
+    ReplaceKey(usize, usize),
+    InsertByte(usize, u8),
+    Truncate(usize),
+}
+
+fn mutation() -> impl Strategy<Value = Mutation> {
+    prop_oneof![
+        any::<usize>().prop_map(Mutation::DeleteLine),
+        any::<usize>().prop_map(Mutation::DuplicateLine),
+        (any::<usize>(), any::<usize>()).prop_map(|(a, b)| Mutation::SwapLines(a, b)),
+        (any::<usize>(), 0..VALUES.len()).prop_map(|(l, v)| Mutation::ReplaceValue(l, v)),
+        (any::<usize>(), 0..KEYS.len()).prop_map(|(l, k)| Mutation::ReplaceKey(l, k)),
+        (any::<usize>(), any::<u8>()).prop_map(|(p, b)| Mutation::InsertByte(p, b)),
+        any::<usize>().prop_map(Mutation::Truncate),
+    ]
+}
+
+fn apply(text: &str, m: &Mutation) -> String {
+    let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+    let n = lines.len();
+    if n == 0 {
+        return text.to_owned();
+    }
+    match *m {
+        Mutation::DeleteLine(i) => {
+            lines.remove(i % n);
+        }
+        Mutation::DuplicateLine(i) => {
+            let line = lines[i % n].clone();
+            lines.insert(i % n, line);
+        }
+        Mutation::SwapLines(a, b) => lines.swap(a % n, b % n),
+        Mutation::ReplaceValue(i, v) => {
+            let line = &mut lines[i % n];
+            if let Some(eq) = line.find('=') {
+                *line = format!("{}= {}", &line[..eq], VALUES[v]);
+            }
+        }
+        Mutation::ReplaceKey(i, k) => {
+            let line = &mut lines[i % n];
+            if let Some(eq) = line.find('=') {
+                *line = format!("{} {}", KEYS[k], &line[eq..]);
+            } else {
+                *line = KEYS[k].to_owned();
+            }
+        }
+        Mutation::InsertByte(p, b) => {
+            let mut bytes = lines.join("\n").into_bytes();
+            let at = p % (bytes.len() + 1);
+            bytes.insert(at, b);
+            return String::from_utf8_lossy(&bytes).into_owned();
+        }
+        Mutation::Truncate(p) => {
+            let joined = lines.join("\n");
+            let mut at = p % (joined.len() + 1);
+            while !joined.is_char_boundary(at) {
+                at -= 1;
+            }
+            return joined[..at].to_owned();
+        }
+    }
+    lines.join("\n")
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 10_000, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn mutated_descriptions_never_panic(mutations in prop::collection::vec(mutation(), 1..4)) {
+        let mut text = SOURCE.to_owned();
+        for m in &mutations {
+            text = apply(&text, m);
+        }
+        match Robot::from_toml("mutated.toml", &text) {
+            Ok(robot) => {
+                // A description that still reads must be internally consistent.
+                prop_assert!(robot.m() >= 1 && robot.p() + robot.m() == robot.n());
+                prop_assert!(robot.task.link >= robot.p() && robot.task.link < robot.n());
+                let _ = robot.to_string();
+            }
+            Err(diagnostics) => {
+                prop_assert!(!diagnostics.items.is_empty());
+                let rendered = diagnostics.to_string();
+                let lines = text.lines().count().max(1);
+                for item in &diagnostics.items {
+                    let (line, col) = diagnostics.line_col(item);
+                    prop_assert!(line >= 1 && line <= lines + 1 && col >= 1, "{rendered}");
+                }
+                prop_assert!(rendered.starts_with("mutated.toml:"), "{rendered}");
+            }
+        }
+    }
+}
