@@ -1,10 +1,46 @@
-//! The symbolic engine.
+//! The symbolic engine: exact, canonical algebra for the expressions robot dynamics produce,
+//! and its lowering to straight-line code.
 //!
-//! Every number that enters a derivation is exact: a description's decimal `0.184` becomes the
-//! [`Rational`] `23/125`, never an `f64`. The polynomial-in-trigonometric-functions algebra built
-//! on these coefficients is the subject of the "Symbolic engine" issue; this module currently
-//! holds its coefficient field.
+//! # Design
+//!
+//! An [`Expr`] is a sparse sum of terms `c · m · t` with an exact [`Rational`] coefficient `c`,
+//! a monomial `m` in the polynomial variables ([`Var`]: prismatic coordinates, velocities,
+//! accelerations) and one trigonometric *Fourier basis function* `t` — `1`, `cos(k·q)` or
+//! `sin(k·q)` for an integer vector `k` in normal form (see [`Expr`] for the invariants). Terms
+//! are kept sorted by key in a `Vec`, so:
+//!
+//! - equality of functions is equality of representations; the zero test is `is_empty`;
+//! - sums are linear merges, products are a pairwise product-to-sum expansion followed by one
+//!   sort-and-merge, derivatives act term by term without changing the key order's shape;
+//! - output is deterministic: no hash-map iteration order reaches a result.
+//!
+//! Keys are fixed-size arrays (angle coefficients `[i8; 16]`, exponents `[u8; 48]`), compared
+//! as bytes: no interning table, no allocation per key, and no lifetime tying an expression to
+//! a context. The price is a limit of [`MAX_JOINTS`] = 16 joints.
+//!
+//! **Rejected alternatives.** (1) Products of single-angle `sin q_i`, `cos q_i` reduced by
+//! `s² = 1 − c²`: also canonical, but `cos(q3+q4+q5)` becomes four products of three factors,
+//! and the dynamics of a chain balloon accordingly; the thesis itself writes `c_43`. (2) A
+//! general expression DAG with rewriting (egg-style e-graphs): equality becomes a search, not
+//! a comparison, and derivations of this size do not need it. (3) `f64` coefficients: the
+//! reduced-versus-full comparison must be exact.
+//!
+//! [`lower`] turns a set of expressions into one SSA program with shared subexpressions,
+//! one `sin_cos` per joint angle, angle sums by the addition formulas, and a greedy Horner
+//! pass that factors common factors out of sums; it reports operation counts.
 
+mod calculus;
+mod display;
+mod eval;
+mod expr;
+pub mod lower;
 mod rational;
+mod subst;
+mod term;
+mod var;
 
+pub use calculus::TimeDerivativeError;
+pub use eval::Point;
+pub use expr::Expr;
 pub use rational::{DecimalError, Rational};
+pub use var::{Angle, MAX_JOINTS, Var};

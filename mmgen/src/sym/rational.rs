@@ -146,7 +146,8 @@ impl Rational {
         let g2 = gcd(rhs.num.unsigned_abs(), self.den.unsigned_abs()).max(1) as i128;
         let num = (self.num / g1).checked_mul(rhs.num / g2)?;
         let den = (self.den / g2).checked_mul(rhs.den / g1)?;
-        Some(Self { num, den })
+        // Keep |num| ≤ i128::MAX so that negation never overflows.
+        (num != i128::MIN).then_some(Self { num, den })
     }
 
     /// `self / rhs`, or `None` when `rhs` is zero or on overflow.
@@ -321,6 +322,50 @@ fn long_division_to_f64(n: u128, d: u128) -> f64 {
         mantissa += 1;
     }
     (mantissa as f64) * 2f64.powi(exp + shift as i32)
+}
+
+/// Panicking operators for the symbolic engine's internal use. Overflow past 128-bit parts is
+/// a limit of this coefficient field, reported loudly rather than as a wrong number.
+macro_rules! checked_operator {
+    ($trait:ident, $method:ident, $checked:ident) => {
+        impl core::ops::$trait for Rational {
+            type Output = Rational;
+            fn $method(self, rhs: Rational) -> Rational {
+                match self.$checked(rhs) {
+                    Some(v) => v,
+                    None => overflow(stringify!($method), self, rhs),
+                }
+            }
+        }
+    };
+}
+
+#[cold]
+fn overflow(op: &str, a: Rational, b: Rational) -> ! {
+    panic!(
+        "rational overflow in {op}({a}, {b}): coefficients exceed 128-bit numerators or denominators"
+    )
+}
+
+checked_operator!(Add, add, checked_add);
+checked_operator!(Sub, sub, checked_sub);
+checked_operator!(Mul, mul, checked_mul);
+checked_operator!(Div, div, checked_div);
+
+impl core::ops::Neg for Rational {
+    type Output = Rational;
+    fn neg(self) -> Rational {
+        match self.checked_neg() {
+            Some(v) => v,
+            None => overflow("neg", self, Rational::ZERO),
+        }
+    }
+}
+
+impl From<i64> for Rational {
+    fn from(n: i64) -> Self {
+        Self::integer(i128::from(n))
+    }
 }
 
 impl Ord for Rational {

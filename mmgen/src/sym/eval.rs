@@ -1,0 +1,55 @@
+//! Floating-point evaluation, for tests and cross-checks (never used during derivation).
+
+use super::expr::Expr;
+use super::var::{MAX_JOINTS, Var};
+
+/// A state at which to evaluate: joint coordinates, velocities and accelerations
+/// (radians or metres, per second, per second squared). Missing entries count as zero.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Point<'a> {
+    /// q.
+    pub q: &'a [f64],
+    /// q̇.
+    pub qd: &'a [f64],
+    /// q̈.
+    pub qdd: &'a [f64],
+}
+
+impl Point<'_> {
+    /// The value of a variable at this point.
+    pub fn value(&self, v: Var) -> f64 {
+        let (values, i) = match v {
+            Var::Q(i) => (self.q, i),
+            Var::Qd(i) => (self.qd, i),
+            Var::Qdd(i) => (self.qdd, i),
+        };
+        values.get(i).copied().unwrap_or(0.0)
+    }
+}
+
+impl Expr {
+    /// The value at `point`, term by term (straightforward, not fast).
+    pub fn eval(&self, point: &Point<'_>) -> f64 {
+        self.terms
+            .iter()
+            .map(|(key, c)| {
+                let mut x = c.to_f64();
+                for (v, e) in key.mono.factors() {
+                    x *= point.value(v).powi(i32::from(e));
+                }
+                if !key.trig.is_one() {
+                    let angle: f64 = (0..MAX_JOINTS)
+                        .filter(|&i| key.trig.k[i] != 0)
+                        .map(|i| f64::from(key.trig.k[i]) * point.value(Var::Q(i)))
+                        .sum();
+                    x *= if key.trig.sin {
+                        angle.sin()
+                    } else {
+                        angle.cos()
+                    };
+                }
+                x
+            })
+            .sum()
+    }
+}

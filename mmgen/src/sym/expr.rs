@@ -1,0 +1,323 @@
+//! [`Expr`]: exact polynomials in joint variables and trigonometric functions of joint angles.
+
+use core::ops::{Add, Mul, Neg, Sub};
+
+use super::Rational;
+use super::term::{Key, Mono, Trig};
+use super::var::{Angle, Var};
+
+/// An exact expression in canonical form.
+///
+/// **Representation.** A sum of terms `c · m · t`, where `c` is a non-zero [`Rational`], `m` a
+/// monomial in the polynomial [`Var`]s (q of prismatic joints, q̇, q̈), and `t` a trigonometric
+/// basis function: the constant 1, or `cos(k·q)` / `sin(k·q)` for a non-zero integer vector
+/// `k` whose first non-zero entry is positive. Products of trigonometric functions are reduced
+/// by the product-to-sum formulas, so `t` is always a *single* cosine or sine of an
+/// integer-linear combination of angles (a Fourier basis function).
+///
+/// **Invariants.** Terms are sorted strictly by key (basis function, then monomial), and no
+/// coefficient is zero. The functions `m · t` for distinct keys are linearly independent, so
+/// two expressions are equal as functions iff their term lists are identical: equality and
+/// the zero test are comparisons, and `sin²q + cos²q − 1` is the empty sum by construction.
+///
+/// **Example.** `cos(q3 + q4)` of (2.3) (0-based joints 2 and 3) is the single term
+/// `1 · 1 · cos((0,0,1,1,0,…)·q)`. The product `cos q3 · cos q4` is the two terms
+/// `½ cos(q3 − q4) + ½ cos(q3 + q4)`; and `s3² + c3²` is the single term `1`:
+///
+/// ```
+/// use mmgen::sym::{Angle, Expr};
+/// let (q3, q4) = (Angle::joint(2), Angle::joint(3));
+/// let c34 = Expr::cos(q3.plus(q4));
+/// let expanded = &Expr::cos(q3) * &Expr::cos(q4) - &(&Expr::sin(q3) * &Expr::sin(q4));
+/// assert_eq!(c34, expanded);
+/// assert_eq!(c34.len(), 1);
+/// let one = &Expr::sin(q3).pow(2) + &Expr::cos(q3).pow(2);
+/// assert_eq!(one, Expr::one());
+/// ```
+///
+/// Why a Fourier basis rather than products of single-angle sines and cosines: the dynamics of
+/// serial chains are naturally sums of cosines of angle *combinations* (`c_43` in (2.3)), so
+/// the canonical form stays as short as the thesis's own notation, and the emitter rebuilds
+/// each combination from the single-angle `sin_cos` values by the addition formulas.
+#[derive(Clone, PartialEq, Eq, Hash, Debug, Default)]
+pub struct Expr {
+    pub(crate) terms: Vec<(Key, Rational)>,
+}
+
+impl Expr {
+    /// The zero expression (no terms).
+    pub fn zero() -> Self {
+        Self::default()
+    }
+
+    /// The constant 1.
+    pub fn one() -> Self {
+        Self::constant(Rational::ONE)
+    }
+
+    /// A rational constant.
+    pub fn constant(c: Rational) -> Self {
+        Self::from_term(
+            Key {
+                trig: Trig::ONE,
+                mono: Mono::ONE,
+            },
+            c,
+        )
+    }
+
+    /// A polynomial variable.
+    pub fn var(v: Var) -> Self {
+        Self::from_term(
+            Key {
+                trig: Trig::ONE,
+                mono: Mono::var(v),
+            },
+            Rational::ONE,
+        )
+    }
+
+    /// `cos(angle)`, exact for the angle's quarter-turn offset.
+    pub fn cos(angle: Angle) -> Self {
+        // cos(x + jπ/2) = cos x, −sin x, −cos x, sin x for j = 0, 1, 2, 3.
+        let (sin, sign) = [(false, 1), (true, -1), (false, -1), (true, 1)][angle.quarter as usize];
+        Self::basis(angle, sin, sign)
+    }
+
+    /// `sin(angle)`, exact for the angle's quarter-turn offset.
+    pub fn sin(angle: Angle) -> Self {
+        // sin(x + jπ/2) = sin x, cos x, −sin x, −cos x for j = 0, 1, 2, 3.
+        let (sin, sign) = [(true, 1), (false, 1), (true, -1), (false, -1)][angle.quarter as usize];
+        Self::basis(angle, sin, sign)
+    }
+
+    fn basis(angle: Angle, sin: bool, sign: i8) -> Self {
+        let (n, trig) = Trig::normalize(angle.k, sin);
+        Self::from_term(
+            Key {
+                trig,
+                mono: Mono::ONE,
+            },
+            Rational::integer(i128::from(sign * n)),
+        )
+    }
+
+    fn from_term(key: Key, c: Rational) -> Self {
+        if c.is_zero() {
+            Self::zero()
+        } else {
+            Self {
+                terms: vec![(key, c)],
+            }
+        }
+    }
+
+    /// Builds the canonical form of an arbitrary list of terms: sorts, merges equal keys,
+    /// drops zeros.
+    pub(crate) fn from_terms(mut terms: Vec<(Key, Rational)>) -> Self {
+        terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        let mut out: Vec<(Key, Rational)> = Vec::with_capacity(terms.len());
+        for (key, c) in terms {
+            match out.last_mut() {
+                Some((last, acc)) if *last == key => *acc = *acc + c,
+                _ => out.push((key, c)),
+            }
+        }
+        out.retain(|(_, c)| !c.is_zero());
+        Self { terms: out }
+    }
+
+    /// The number of terms.
+    pub fn len(&self) -> usize {
+        self.terms.len()
+    }
+
+    /// `true` for the zero expression: the exact zero test.
+    pub fn is_zero(&self) -> bool {
+        self.terms.is_empty()
+    }
+
+    /// The value if the expression is a constant.
+    pub fn as_constant(&self) -> Option<Rational> {
+        match self.terms.as_slice() {
+            [] => Some(Rational::ZERO),
+            [(key, c)] if key.trig.is_one() && key.mono.is_one() => Some(*c),
+            _ => None,
+        }
+    }
+
+    /// `c · self`.
+    pub fn scale(&self, c: Rational) -> Self {
+        if c.is_zero() {
+            return Self::zero();
+        }
+        Self {
+            terms: self.terms.iter().map(|&(k, x)| (k, x * c)).collect(),
+        }
+    }
+
+    /// `self · v` for a polynomial variable: shifts exponents, no re-sorting of coefficients
+    /// beyond what the new keys need.
+    pub fn mul_var(&self, v: Var) -> Self {
+        let m = Mono::var(v);
+        Self::from_terms(
+            self.terms
+                .iter()
+                .map(|&(k, c)| {
+                    (
+                        Key {
+                            trig: k.trig,
+                            mono: k.mono.times(&m),
+                        },
+                        c,
+                    )
+                })
+                .collect(),
+        )
+    }
+
+    /// `self^n`, by repeated squaring.
+    pub fn pow(&self, mut n: u32) -> Self {
+        let mut result = Self::one();
+        let mut base = self.clone();
+        while n > 0 {
+            if n & 1 == 1 {
+                result = &result * &base;
+            }
+            n >>= 1;
+            if n > 0 {
+                base = &base * &base;
+            }
+        }
+        result
+    }
+
+    fn merge(&self, other: &Self, sign: Rational) -> Self {
+        let (a, b) = (&self.terms, &other.terms);
+        let mut out = Vec::with_capacity(a.len() + b.len());
+        let (mut i, mut j) = (0, 0);
+        while i < a.len() && j < b.len() {
+            match a[i].0.cmp(&b[j].0) {
+                core::cmp::Ordering::Less => {
+                    out.push(a[i]);
+                    i += 1;
+                }
+                core::cmp::Ordering::Greater => {
+                    out.push((b[j].0, b[j].1 * sign));
+                    j += 1;
+                }
+                core::cmp::Ordering::Equal => {
+                    let c = a[i].1 + b[j].1 * sign;
+                    if !c.is_zero() {
+                        out.push((a[i].0, c));
+                    }
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        out.extend_from_slice(&a[i..]);
+        out.extend(b[j..].iter().map(|&(k, c)| (k, c * sign)));
+        Self { terms: out }
+    }
+
+    fn product(&self, other: &Self) -> Self {
+        if self.is_zero() || other.is_zero() {
+            return Self::zero();
+        }
+        if let Some(c) = self.as_constant() {
+            return other.scale(c);
+        }
+        if let Some(c) = other.as_constant() {
+            return self.scale(c);
+        }
+        let mut terms = Vec::with_capacity(2 * self.len() * other.len());
+        for (ka, ca) in &self.terms {
+            for (kb, cb) in &other.terms {
+                let mono = ka.mono.times(&kb.mono);
+                let c = *ca * *cb;
+                let (parts, count) = ka.trig.product(&kb.trig);
+                for &(f, trig) in &parts[..count] {
+                    if !f.is_zero() {
+                        terms.push((Key { trig, mono }, c * f));
+                    }
+                }
+            }
+        }
+        Self::from_terms(terms)
+    }
+}
+
+impl Add<&Expr> for &Expr {
+    type Output = Expr;
+    fn add(self, rhs: &Expr) -> Expr {
+        self.merge(rhs, Rational::ONE)
+    }
+}
+
+impl Sub<&Expr> for &Expr {
+    type Output = Expr;
+    fn sub(self, rhs: &Expr) -> Expr {
+        self.merge(rhs, -Rational::ONE)
+    }
+}
+
+impl Mul<&Expr> for &Expr {
+    type Output = Expr;
+    fn mul(self, rhs: &Expr) -> Expr {
+        self.product(rhs)
+    }
+}
+
+impl Neg for &Expr {
+    type Output = Expr;
+    fn neg(self) -> Expr {
+        self.scale(-Rational::ONE)
+    }
+}
+
+macro_rules! by_value {
+    ($trait:ident, $method:ident) => {
+        impl $trait<Expr> for Expr {
+            type Output = Expr;
+            fn $method(self, rhs: Expr) -> Expr {
+                (&self).$method(&rhs)
+            }
+        }
+        impl $trait<&Expr> for Expr {
+            type Output = Expr;
+            fn $method(self, rhs: &Expr) -> Expr {
+                (&self).$method(rhs)
+            }
+        }
+        impl $trait<Expr> for &Expr {
+            type Output = Expr;
+            fn $method(self, rhs: Expr) -> Expr {
+                self.$method(&rhs)
+            }
+        }
+    };
+}
+
+by_value!(Add, add);
+by_value!(Sub, sub);
+by_value!(Mul, mul);
+
+impl Neg for Expr {
+    type Output = Expr;
+    fn neg(self) -> Expr {
+        -&self
+    }
+}
+
+impl core::iter::Sum for Expr {
+    fn sum<I: Iterator<Item = Expr>>(iter: I) -> Expr {
+        iter.fold(Expr::zero(), |acc, x| acc + x)
+    }
+}
+
+impl From<Rational> for Expr {
+    fn from(c: Rational) -> Self {
+        Self::constant(c)
+    }
+}

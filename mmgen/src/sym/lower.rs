@@ -1,0 +1,422 @@
+//! Lowering expressions to one straight-line SSA program.
+//!
+//! - **Hash-consing:** every instruction is interned, so a subexpression used by several
+//!   outputs (or twice in one) is computed once.
+//! - **Trigonometry:** each joint angle's sine and cosine are [`Instr::Sin`]/[`Instr::Cos`] of
+//!   that joint, which the emitter fuses into one `sin_cos` call; every other basis function
+//!   `cos(k·q)`, `sin(k·q)` is built from them by the addition formulas, peeling one unit of
+//!   the last joint at a time so that the cumulative angles of a chain (`q3+q4`, `q3+q4+q5`)
+//!   are shared prefixes.
+//! - **Factoring:** sums are lowered by a greedy multivariate Horner scheme — the factor
+//!   occurring in most terms is pulled out, `a·(…) + (…)`, recursively — and terms that share
+//!   no factor are grouped by coefficient magnitude so that each distinct constant is
+//!   multiplied once.
+//!
+//! Everything is deterministic: maps are only used for look-ups, and instruction order is the
+//! order of a fixed traversal.
+
+use std::collections::{BTreeMap, HashMap};
+
+use super::Rational;
+use super::eval::Point;
+use super::expr::Expr;
+use super::term::Trig;
+use super::var::{MAX_JOINTS, Var};
+
+/// An SSA value: the index of the instruction that computes it.
+pub type Id = u32;
+
+/// One instruction of a [`Program`].
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+pub enum Instr {
+    /// An input variable.
+    Input(Var),
+    /// An exact constant (emitted as the nearest `f64`).
+    Const(Rational),
+    /// `cos q_i` of a joint angle.
+    Cos(usize),
+    /// `sin q_i` of a joint angle.
+    Sin(usize),
+    /// `a + b`.
+    Add(Id, Id),
+    /// `a − b`.
+    Sub(Id, Id),
+    /// `a · b`.
+    Mul(Id, Id),
+    /// `−a`.
+    Neg(Id),
+}
+
+/// Operation counts of (part of) a program.
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Default)]
+pub struct OpCount {
+    /// Multiplications.
+    pub mul: usize,
+    /// Additions and subtractions.
+    pub add: usize,
+    /// Negations.
+    pub neg: usize,
+    /// Divisions (none are produced today; kept so the table's columns are stable).
+    pub div: usize,
+    /// Square roots (likewise).
+    pub sqrt: usize,
+    /// `sin_cos` evaluations: joints whose sine or cosine is used.
+    pub trig: usize,
+}
+
+impl core::fmt::Display for OpCount {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(
+            f,
+            "{} mul, {} add, {} neg, {} div, {} sqrt, {} sin_cos",
+            self.mul, self.add, self.neg, self.div, self.sqrt, self.trig
+        )
+    }
+}
+
+/// A straight-line program computing several outputs.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Program {
+    /// Instructions in evaluation order; operands always refer to earlier instructions.
+    pub instrs: Vec<Instr>,
+    /// One value per output; `None` where the output is identically zero.
+    pub outputs: Vec<Option<Id>>,
+}
+
+/// A factor of a term, as the lowering sees it.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Debug)]
+enum Atom {
+    Var(Var),
+    Trig(Trig),
+}
+
+/// A lowered value up to sign: `value` if `!negated`, else `−value`.
+#[derive(Clone, Copy, Debug)]
+struct Signed {
+    id: Id,
+    negated: bool,
+}
+
+/// A term prepared for factoring: coefficient and sorted factors (powers repeated).
+type Product = (Rational, Vec<Atom>);
+
+struct Builder {
+    instrs: Vec<Instr>,
+    interned: HashMap<Instr, Id>,
+    angle_pairs: HashMap<[i8; MAX_JOINTS], (Id, Id)>,
+}
+
+impl Builder {
+    fn push(&mut self, instr: Instr) -> Id {
+        // Commutative operations get a canonical operand order so `a·b` and `b·a` share.
+        let instr = match instr {
+            Instr::Add(a, b) if b < a => Instr::Add(b, a),
+            Instr::Mul(a, b) if b < a => Instr::Mul(b, a),
+            other => other,
+        };
+        if let Some(&id) = self.interned.get(&instr) {
+            return id;
+        }
+        let id = Id::try_from(self.instrs.len()).expect("program too large");
+        self.instrs.push(instr);
+        self.interned.insert(instr, id);
+        id
+    }
+
+    /// `(cos(k·q), sin(k·q))` for any integer vector k (not necessarily normalised).
+    fn angle_pair(&mut self, k: [i8; MAX_JOINTS]) -> (Id, Id) {
+        if let Some(&pair) = self.angle_pairs.get(&k) {
+            return pair;
+        }
+        let last = k
+            .iter()
+            .rposition(|&x| x != 0)
+            .expect("angle_pair of the zero angle");
+        let sign = k[last].signum();
+        let mut rest = k;
+        rest[last] -= sign;
+        let (cb, sb) = (self.push(Instr::Cos(last)), self.push(Instr::Sin(last)));
+        let pair = if rest.iter().all(|&x| x == 0) {
+            if sign > 0 {
+                (cb, sb)
+            } else {
+                (cb, self.push(Instr::Neg(sb)))
+            }
+        } else {
+            let (ca, sa) = self.angle_pair(rest);
+            let (cacb, sasb) = (self.push(Instr::Mul(ca, cb)), self.push(Instr::Mul(sa, sb)));
+            let (sacb, casb) = (self.push(Instr::Mul(sa, cb)), self.push(Instr::Mul(ca, sb)));
+            if sign > 0 {
+                // cos(A + q) = cA c − sA s, sin(A + q) = sA c + cA s.
+                (
+                    self.push(Instr::Sub(cacb, sasb)),
+                    self.push(Instr::Add(sacb, casb)),
+                )
+            } else {
+                // cos(A − q) = cA c + sA s, sin(A − q) = sA c − cA s.
+                (
+                    self.push(Instr::Add(cacb, sasb)),
+                    self.push(Instr::Sub(sacb, casb)),
+                )
+            }
+        };
+        self.angle_pairs.insert(k, pair);
+        pair
+    }
+
+    fn atom(&mut self, atom: Atom) -> Id {
+        match atom {
+            Atom::Var(v) => self.push(Instr::Input(v)),
+            Atom::Trig(t) => {
+                let (c, s) = self.angle_pair(t.k);
+                if t.sin { s } else { c }
+            }
+        }
+    }
+
+    fn combine(&mut self, a: Signed, b: Option<Signed>) -> Signed {
+        let Some(b) = b else { return a };
+        match (a.negated, b.negated) {
+            (false, false) => Signed {
+                id: self.push(Instr::Add(a.id, b.id)),
+                negated: false,
+            },
+            (false, true) => Signed {
+                id: self.push(Instr::Sub(a.id, b.id)),
+                negated: false,
+            },
+            (true, false) => Signed {
+                id: self.push(Instr::Sub(b.id, a.id)),
+                negated: false,
+            },
+            (true, true) => Signed {
+                id: self.push(Instr::Add(a.id, b.id)),
+                negated: true,
+            },
+        }
+    }
+
+    /// `±c · Π atoms`, multiplying left to right so equal prefixes are shared.
+    fn product(&mut self, c: Rational, atoms: &[Atom]) -> Signed {
+        let negated = c.signum() < 0;
+        let magnitude = c.abs();
+        let mut acc: Option<Id> = None;
+        for &atom in atoms {
+            let x = self.atom(atom);
+            acc = Some(match acc {
+                None => x,
+                Some(a) => self.push(Instr::Mul(a, x)),
+            });
+        }
+        let id = match acc {
+            None => self.push(Instr::Const(magnitude)),
+            Some(a) if magnitude == Rational::ONE => a,
+            Some(a) => {
+                let k = self.push(Instr::Const(magnitude));
+                self.push(Instr::Mul(k, a))
+            }
+        };
+        Signed { id, negated }
+    }
+
+    /// Lowers a sum of products by greedy Horner factoring.
+    fn sum(&mut self, terms: Vec<Product>) -> Option<Signed> {
+        match terms.len() {
+            0 => return None,
+            1 => return Some(self.product(terms[0].0, &terms[0].1)),
+            _ => {}
+        }
+        // The factor present in the most terms (ties: the smallest, for determinism).
+        let mut counts: BTreeMap<Atom, usize> = BTreeMap::new();
+        for (_, atoms) in &terms {
+            let mut previous = None;
+            for &a in atoms {
+                if previous != Some(a) {
+                    *counts.entry(a).or_default() += 1;
+                }
+                previous = Some(a);
+            }
+        }
+        let best = counts
+            .iter()
+            .fold(None, |best: Option<(Atom, usize)>, (&a, &n)| match best {
+                Some((_, m)) if m >= n => best,
+                _ => Some((a, n)),
+            });
+        if let Some((atom, count)) = best.filter(|&(_, n)| n >= 2) {
+            let (mut with, mut without) = (Vec::with_capacity(count), Vec::new());
+            for (c, mut atoms) in terms {
+                match atoms.iter().position(|&a| a == atom) {
+                    Some(i) => {
+                        atoms.remove(i);
+                        with.push((c, atoms));
+                    }
+                    None => without.push((c, atoms)),
+                }
+            }
+            let inner = self.sum(with).expect("at least two terms share the factor");
+            let factor = self.atom(atom);
+            let factored = Signed {
+                id: self.push(Instr::Mul(factor, inner.id)),
+                negated: inner.negated,
+            };
+            let rest = self.sum(without);
+            return Some(self.combine(factored, rest));
+        }
+        // No shared factor: one multiplication per distinct coefficient magnitude.
+        let mut groups: BTreeMap<Rational, Vec<Product>> = BTreeMap::new();
+        for (c, atoms) in terms {
+            let unit = if c.signum() < 0 {
+                -Rational::ONE
+            } else {
+                Rational::ONE
+            };
+            groups.entry(c.abs()).or_default().push((unit, atoms));
+        }
+        let mut total: Option<Signed> = None;
+        for (magnitude, members) in groups {
+            let mut group: Option<Signed> = None;
+            for (unit, atoms) in &members {
+                let p = self.product(*unit, atoms);
+                group = Some(match group {
+                    None => p,
+                    Some(g) => self.combine(g, Some(p)),
+                });
+            }
+            let mut g = group.expect("groups are non-empty");
+            if magnitude != Rational::ONE && !members.iter().all(|(_, atoms)| atoms.is_empty()) {
+                let k = self.push(Instr::Const(magnitude));
+                g = Signed {
+                    id: self.push(Instr::Mul(k, g.id)),
+                    negated: g.negated,
+                };
+            } else if magnitude != Rational::ONE {
+                // A lone constant: its magnitude is the constant itself.
+                g = Signed {
+                    id: self.push(Instr::Const(magnitude)),
+                    negated: g.negated,
+                };
+            }
+            total = Some(match total {
+                None => g,
+                Some(t) => self.combine(t, Some(g)),
+            });
+        }
+        total
+    }
+
+    fn lower(&mut self, e: &Expr) -> Option<Id> {
+        let terms: Vec<Product> = e
+            .terms
+            .iter()
+            .map(|(key, c)| {
+                let mut atoms: Vec<Atom> = Vec::new();
+                for (v, n) in key.mono.factors() {
+                    atoms.extend(core::iter::repeat_n(Atom::Var(v), usize::from(n)));
+                }
+                if !key.trig.is_one() {
+                    atoms.push(Atom::Trig(key.trig));
+                }
+                (*c, atoms)
+            })
+            .collect();
+        let s = self.sum(terms)?;
+        Some(if s.negated {
+            self.push(Instr::Neg(s.id))
+        } else {
+            s.id
+        })
+    }
+}
+
+/// Lowers `outputs` into one program sharing all common subexpressions.
+pub fn lower(outputs: &[&Expr]) -> Program {
+    let mut b = Builder {
+        instrs: Vec::new(),
+        interned: HashMap::new(),
+        angle_pairs: HashMap::new(),
+    };
+    let outputs = outputs.iter().map(|e| b.lower(e)).collect();
+    Program {
+        instrs: b.instrs,
+        outputs,
+    }
+}
+
+impl Instr {
+    /// The operands of this instruction.
+    pub fn operands(&self) -> impl Iterator<Item = Id> {
+        let (a, b) = match *self {
+            Instr::Add(a, b) | Instr::Sub(a, b) | Instr::Mul(a, b) => (Some(a), Some(b)),
+            Instr::Neg(a) => (Some(a), None),
+            _ => (None, None),
+        };
+        a.into_iter().chain(b)
+    }
+}
+
+impl Program {
+    /// Which instructions the given outputs need.
+    pub fn reachable(&self, outputs: impl IntoIterator<Item = usize>) -> Vec<bool> {
+        let mut live = vec![false; self.instrs.len()];
+        let mut stack: Vec<Id> = outputs
+            .into_iter()
+            .filter_map(|o| self.outputs[o])
+            .collect();
+        while let Some(id) = stack.pop() {
+            if !core::mem::replace(&mut live[id as usize], true) {
+                stack.extend(self.instrs[id as usize].operands());
+            }
+        }
+        live
+    }
+
+    fn count(&self, live: &[bool]) -> OpCount {
+        let mut count = OpCount::default();
+        let mut trig_joints = [false; MAX_JOINTS];
+        for (instr, _) in self.instrs.iter().zip(live).filter(|(_, l)| **l) {
+            match instr {
+                Instr::Add(..) | Instr::Sub(..) => count.add += 1,
+                Instr::Mul(..) => count.mul += 1,
+                Instr::Neg(_) => count.neg += 1,
+                Instr::Cos(i) | Instr::Sin(i) => trig_joints[*i] = true,
+                Instr::Input(_) | Instr::Const(_) => {}
+            }
+        }
+        count.trig = trig_joints.iter().filter(|&&t| t).count();
+        count
+    }
+
+    /// Operations needed for output `index` alone (shared work counted in full).
+    pub fn op_count(&self, index: usize) -> OpCount {
+        self.count(&self.reachable([index]))
+    }
+
+    /// Operations needed for all outputs together (shared work counted once).
+    pub fn total_op_count(&self) -> OpCount {
+        self.count(&self.reachable(0..self.outputs.len()))
+    }
+
+    /// Evaluates every output at `point` (for tests).
+    pub fn eval(&self, point: &Point<'_>) -> Vec<f64> {
+        let mut values = Vec::with_capacity(self.instrs.len());
+        for instr in &self.instrs {
+            let v = |id: &Id| -> f64 { values[*id as usize] };
+            let x = match instr {
+                Instr::Input(var) => point.value(*var),
+                Instr::Const(c) => c.to_f64(),
+                Instr::Cos(i) => point.value(Var::Q(*i)).cos(),
+                Instr::Sin(i) => point.value(Var::Q(*i)).sin(),
+                Instr::Add(a, b) => v(a) + v(b),
+                Instr::Sub(a, b) => v(a) - v(b),
+                Instr::Mul(a, b) => v(a) * v(b),
+                Instr::Neg(a) => -v(a),
+            };
+            values.push(x);
+        }
+        self.outputs
+            .iter()
+            .map(|o| o.map_or(0.0, |id| values[id as usize]))
+            .collect()
+    }
+}

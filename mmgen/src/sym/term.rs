@@ -1,0 +1,120 @@
+//! The keys of an expression's terms: a trigonometric basis function times a monomial.
+
+use super::Rational;
+use super::var::{MAX_JOINTS, SLOTS, Var};
+
+/// `cos(k·q)` or `sin(k·q)` in normal form: `k` is zero only for the constant function 1
+/// (`sin` false), and otherwise its first non-zero entry is positive.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
+pub(crate) struct Trig {
+    pub k: [i8; MAX_JOINTS],
+    pub sin: bool,
+}
+
+impl Trig {
+    /// The constant 1 = cos(0).
+    pub const ONE: Self = Self {
+        k: [0; MAX_JOINTS],
+        sin: false,
+    };
+
+    pub fn is_one(&self) -> bool {
+        *self == Self::ONE
+    }
+
+    /// Brings `cos(k·q)` or `sin(k·q)` to normal form, returning the sign it picks up
+    /// (`0` for `sin 0 = 0`).
+    pub fn normalize(mut k: [i8; MAX_JOINTS], sin: bool) -> (i8, Self) {
+        match k.iter().find(|&&x| x != 0) {
+            None if sin => (0, Self::ONE),
+            None => (1, Self::ONE),
+            Some(&first) if first < 0 => {
+                for x in &mut k {
+                    *x = x.checked_neg().expect("angle coefficient overflow");
+                }
+                // cos(−x) = cos x, sin(−x) = −sin x.
+                (if sin { -1 } else { 1 }, Self { k, sin })
+            }
+            Some(_) => (1, Self { k, sin }),
+        }
+    }
+
+    /// `self · other` as at most two signed basis functions with coefficient ±½ (or one with
+    /// coefficient 1 when a factor is the constant 1), by the product-to-sum formulas.
+    pub fn product(&self, other: &Self) -> ([(Rational, Trig); 2], usize) {
+        let zero = (Rational::ZERO, Self::ONE);
+        if self.is_one() {
+            return ([(Rational::ONE, *other), zero], 1);
+        }
+        if other.is_one() {
+            return ([(Rational::ONE, *self), zero], 1);
+        }
+        let mut plus = self.k;
+        let mut minus = self.k;
+        for i in 0..MAX_JOINTS {
+            plus[i] = plus[i]
+                .checked_add(other.k[i])
+                .expect("angle coefficient overflow");
+            minus[i] = minus[i]
+                .checked_sub(other.k[i])
+                .expect("angle coefficient overflow");
+        }
+        let half = Rational::new(1, 2).expect("constant");
+        // (sign of the cos/sin(A−B) part, sign of the (A+B) part, result is sin)
+        let (s_minus, s_plus, sin) = match (self.sin, other.sin) {
+            (false, false) => (1, 1, false), // cos A cos B = ½cos(A−B) + ½cos(A+B)
+            (true, true) => (1, -1, false),  // sin A sin B = ½cos(A−B) − ½cos(A+B)
+            (true, false) => (1, 1, true),   // sin A cos B = ½sin(A−B) + ½sin(A+B)
+            (false, true) => (-1, 1, true),  // cos A sin B = −½sin(A−B) + ½sin(A+B)
+        };
+        let (n_minus, t_minus) = Self::normalize(minus, sin);
+        let (n_plus, t_plus) = Self::normalize(plus, sin);
+        let c_minus = half * Rational::integer(i128::from(s_minus * n_minus));
+        let c_plus = half * Rational::integer(i128::from(s_plus * n_plus));
+        ([(c_minus, t_minus), (c_plus, t_plus)], 2)
+    }
+}
+
+/// A monomial: the exponent of every polynomial variable.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
+pub(crate) struct Mono {
+    pub e: [u8; SLOTS],
+}
+
+impl Mono {
+    pub const ONE: Self = Self { e: [0; SLOTS] };
+
+    pub fn var(v: Var) -> Self {
+        let mut m = Self::ONE;
+        m.e[v.slot()] = 1;
+        m
+    }
+
+    pub fn times(&self, other: &Self) -> Self {
+        let mut e = self.e;
+        for (a, b) in e.iter_mut().zip(other.e) {
+            *a = a.checked_add(b).expect("monomial degree overflow (> 255)");
+        }
+        Self { e }
+    }
+
+    pub fn is_one(&self) -> bool {
+        self.e.iter().all(|&x| x == 0)
+    }
+
+    /// The variables with non-zero exponents, in slot order.
+    pub fn factors(&self) -> impl Iterator<Item = (Var, u8)> + '_ {
+        self.e
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| **e > 0)
+            .map(|(slot, e)| (Var::from_slot(slot), *e))
+    }
+}
+
+/// A term's key: which monomial times which trigonometric basis function.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
+pub(crate) struct Key {
+    pub trig: Trig,
+    pub mono: Mono,
+}

@@ -1,0 +1,135 @@
+//! The atoms expressions are built from: joint variables and integer-linear joint angles.
+
+/// The largest number of joints (generalised coordinates) an expression can refer to.
+pub const MAX_JOINTS: usize = 16;
+
+/// A polynomial variable: a joint coordinate, velocity or acceleration (0-based joint index;
+/// displayed 1-based, as in the thesis).
+///
+/// A revolute joint's coordinate enters expressions through [`Angle`]s (inside sin and cos);
+/// `Q(i)` as a polynomial variable is the coordinate of a prismatic joint. Both forms of the
+/// same coordinate are differentiated together by [`super::Expr::diff`].
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
+pub enum Var {
+    /// q_i.
+    Q(usize),
+    /// q̇_i.
+    Qd(usize),
+    /// q̈_i.
+    Qdd(usize),
+}
+
+/// Number of monomial exponent slots: q, q̇ and q̈ of every joint.
+pub(crate) const SLOTS: usize = 3 * MAX_JOINTS;
+
+impl Var {
+    /// The exponent slot of this variable in a monomial.
+    pub(crate) fn slot(self) -> usize {
+        let (base, i) = match self {
+            Var::Q(i) => (0, i),
+            Var::Qd(i) => (MAX_JOINTS, i),
+            Var::Qdd(i) => (2 * MAX_JOINTS, i),
+        };
+        assert!(
+            i < MAX_JOINTS,
+            "joint index {i} ≥ MAX_JOINTS ({MAX_JOINTS})"
+        );
+        base + i
+    }
+
+    /// The variable of a monomial exponent slot.
+    pub(crate) fn from_slot(slot: usize) -> Self {
+        match slot / MAX_JOINTS {
+            0 => Var::Q(slot),
+            1 => Var::Qd(slot - MAX_JOINTS),
+            _ => Var::Qdd(slot - 2 * MAX_JOINTS),
+        }
+    }
+
+    /// The joint this variable belongs to.
+    pub fn joint(self) -> usize {
+        match self {
+            Var::Q(i) | Var::Qd(i) | Var::Qdd(i) => i,
+        }
+    }
+}
+
+/// An angle `Σ k_i q_i + j·π/2` with integer `k_i` and a constant quarter-turn offset `j`.
+///
+/// ```
+/// use mmgen::sym::Angle;
+/// // q3 + q4 of (2.3), 0-based joints 2 and 3:
+/// let a = Angle::joint(2).plus(Angle::joint(3));
+/// assert_eq!(a.coefficient(2), 1);
+/// ```
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug, Default)]
+pub struct Angle {
+    pub(crate) k: [i8; MAX_JOINTS],
+    pub(crate) quarter: u8,
+}
+
+fn checked(x: Option<i8>) -> i8 {
+    x.expect("angle coefficient overflow: |k_i| > 127")
+}
+
+impl Angle {
+    /// The zero angle.
+    pub const ZERO: Self = Self {
+        k: [0; MAX_JOINTS],
+        quarter: 0,
+    };
+
+    /// The joint angle q_i (0-based).
+    pub fn joint(i: usize) -> Self {
+        assert!(
+            i < MAX_JOINTS,
+            "joint index {i} ≥ MAX_JOINTS ({MAX_JOINTS})"
+        );
+        let mut a = Self::ZERO;
+        a.k[i] = 1;
+        a
+    }
+
+    /// The constant angle `j · π/2`.
+    pub fn quarter_turns(j: i64) -> Self {
+        Self {
+            k: [0; MAX_JOINTS],
+            quarter: j.rem_euclid(4) as u8,
+        }
+    }
+
+    /// `self + other`.
+    pub fn plus(self, other: Self) -> Self {
+        let mut k = self.k;
+        for (a, b) in k.iter_mut().zip(other.k) {
+            *a = checked(a.checked_add(b));
+        }
+        Self {
+            k,
+            quarter: (self.quarter + other.quarter) % 4,
+        }
+    }
+
+    /// `−self`.
+    pub fn negated(self) -> Self {
+        Self {
+            k: self.k.map(|x| checked(x.checked_neg())),
+            quarter: (4 - self.quarter) % 4,
+        }
+    }
+
+    /// `self − other`.
+    pub fn minus(self, other: Self) -> Self {
+        self.plus(other.negated())
+    }
+
+    /// The integer coefficient of q_i.
+    pub fn coefficient(self, i: usize) -> i8 {
+        self.k[i]
+    }
+
+    /// The constant offset, in quarter turns (0..4).
+    pub fn offset_quarter_turns(self) -> u8 {
+        self.quarter
+    }
+}
