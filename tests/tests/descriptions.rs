@@ -183,3 +183,24 @@ fn the_readme_example_is_a_valid_description() {
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!((robot.n(), robot.p(), robot.m()), (3, 1, 2));
 }
+
+#[test]
+fn a_joint_that_fails_to_read_keeps_its_name_for_later_rules() {
+    // One mistake (a misspelt joint type) must give one error: the task link and the duplicate
+    // check still see the joint's real name.
+    let source = std::fs::read_to_string("descriptions/valid/planar_1p2r.toml").unwrap();
+    let broken = source.replacen(
+        "type = \"revolute\"\nalpha = 0\na = 0.4",
+        "type = \"revolut\"\nalpha = 0\na = 0.4",
+        1,
+    );
+    assert_ne!(broken, source);
+    let err = Robot::from_toml("broken.toml", &broken).unwrap_err();
+    assert_eq!(err.items.len(), 1, "{err}");
+    assert!(
+        err.items[0]
+            .message
+            .contains("unknown joint type \"revolut\""),
+        "{err}"
+    );
+}

@@ -13,6 +13,9 @@ pub struct Diagnostic {
     pub message: String,
     /// An optional hint on how to fix it, rendered as `= help: …`.
     pub help: Option<String>,
+    /// `false` for a problem of the file as a whole (a missing table), which is reported at
+    /// 1:1 without quoting a line that has nothing to do with it.
+    pub quote: bool,
 }
 
 impl Diagnostic {
@@ -22,6 +25,15 @@ impl Diagnostic {
             span,
             message: message.into(),
             help: None,
+            quote: true,
+        }
+    }
+
+    /// A problem of the whole file, such as a missing table.
+    pub fn file_level(message: impl Into<String>) -> Self {
+        Self {
+            quote: false,
+            ..Self::new(0..0, message)
         }
     }
 
@@ -84,6 +96,12 @@ impl Diagnostics {
         let gutter = line.to_string().len();
         let pad = " ".repeat(gutter);
         writeln!(f, "{}:{line}:{col}: error: {}", self.file, item.message)?;
+        if !item.quote {
+            if let Some(help) = &item.help {
+                writeln!(f, "  = help: {help}")?;
+            }
+            return Ok(());
+        }
         writeln!(f, "{pad} |")?;
         writeln!(f, "{line} | {text}")?;
         // Underline the span's part on this line (at least one caret).

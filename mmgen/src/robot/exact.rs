@@ -43,7 +43,8 @@ impl Exact {
 }
 
 /// A problem in an expression, with the byte range inside the expression text.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{message}")]
 pub struct ExprError {
     /// Byte range relative to the start of the expression text.
     pub span: Range<usize>,
@@ -118,6 +119,10 @@ struct Parser<'a> {
     depth: usize,
 }
 
+/// Largest power of π an expression may reach; far beyond any physical constant, and small
+/// enough that π-power arithmetic can never overflow.
+const MAX_PI_POWER: i32 = 64;
+
 /// Deepest nesting of parentheses and unary operators accepted; bounds the recursion.
 const MAX_DEPTH: usize = 64;
 
@@ -191,7 +196,7 @@ impl<'a> Parser<'a> {
             let (value, pi_power) = if op == b'*' {
                 (
                     lhs.0.value.checked_mul(rhs.0.value),
-                    lhs.0.pi_power + rhs.0.pi_power,
+                    lhs.0.pi_power.checked_add(rhs.0.pi_power),
                 )
             } else {
                 if rhs.0.value.is_zero() {
@@ -199,10 +204,12 @@ impl<'a> Parser<'a> {
                 }
                 (
                     lhs.0.value.checked_div(rhs.0.value),
-                    lhs.0.pi_power - rhs.0.pi_power,
+                    lhs.0.pi_power.checked_sub(rhs.0.pi_power),
                 )
             };
-            let Some(value) = value else {
+            let (Some(value), Some(pi_power)) =
+                (value, pi_power.filter(|k| k.abs() <= MAX_PI_POWER))
+            else {
                 return Self::overflow(span);
             };
             let pi_power = if value.is_zero() { 0 } else { pi_power };
@@ -269,7 +276,11 @@ impl<'a> Parser<'a> {
         let Some(value) = base.value.checked_pow(e) else {
             return Self::overflow(full);
         };
-        let Some(pi_power) = base.pi_power.checked_mul(e) else {
+        let Some(pi_power) = base
+            .pi_power
+            .checked_mul(e)
+            .filter(|k| k.abs() <= MAX_PI_POWER)
+        else {
             return Self::overflow(full);
         };
         Ok((Exact { value, pi_power }, full))
@@ -409,6 +420,9 @@ mod tests {
             ("1.2.3", 0..5),
             ("3 *", 3..3),
             ("2^99999", 0..7),
+            ("pi^2147483647 * pi", 0..13),
+            ("pi^-2147483647 / pi^2", 0..14),
+            ("pi^65", 0..5),
         ];
         for (text, span) in cases {
             let err = parse_expression(text).unwrap_err();

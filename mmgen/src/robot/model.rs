@@ -180,12 +180,12 @@ impl Default for Base {
 }
 
 /// The platform part of the chain and its velocity loop (2.1).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Platform {
     /// p: the number of leading joints that form the platform.
     pub dof: usize,
-    /// Pure delay of the platform's velocity loop, s.
-    pub delay: Rational,
+    /// Pure delay of the platform's velocity loop per DoF, s (the thesis: 0.35 s on each).
+    pub delay: Vec<Rational>,
 }
 
 /// The task point and task space.

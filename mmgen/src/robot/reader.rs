@@ -36,6 +36,11 @@ fn type_name(value: &DeValue<'_>) -> &'static str {
     }
 }
 
+/// "entry" or "entries".
+pub(crate) fn entries(n: usize) -> &'static str {
+    if n == 1 { "entry" } else { "entries" }
+}
+
 /// Levenshtein distance, for "did you mean" hints.
 fn edit_distance(a: &str, b: &str) -> usize {
     let b: Vec<char> = b.chars().collect();
@@ -67,6 +72,8 @@ pub(crate) struct Table<'t, 'i> {
     pub table: &'t DeTable<'i>,
     pub span: Range<usize>,
     pub what: String,
+    /// The document's root table, whose problems are reported as file-level.
+    pub is_document: bool,
 }
 
 impl<'t, 'i> Table<'t, 'i> {
@@ -79,16 +86,19 @@ impl<'t, 'i> Table<'t, 'i> {
     pub fn require(&self, r: &mut Reader<'_>, key: &str) -> Option<&'t Value<'i>> {
         let value = self.table.get(key);
         if value.is_none() {
-            r.errors.push(Diagnostic::new(
-                self.header_span(r.source),
-                format!("missing key `{key}` in {}", self.what),
-            ));
+            let message = format!("missing key `{key}` in {}", self.what);
+            r.errors.push(if self.is_document {
+                Diagnostic::file_level(message)
+                    .with_help(format!("add `{key}` (see the README's format reference)"))
+            } else {
+                Diagnostic::new(self.header_span(r.source), message)
+            });
         }
         value
     }
 
-    /// Where to point for a problem with the table as a whole: its `[header]` line when it
-    /// has one, otherwise its first character.
+    /// Where to point for a problem with the table as a whole: its `[header]` line, or the
+    /// first line of an inline table.
     pub fn header_span(&self, source: &str) -> Range<usize> {
         let start = self.span.start.min(source.len());
         let end = source[start..]
@@ -126,6 +136,7 @@ impl<'s> Reader<'s> {
             table,
             span: value.span(),
             what,
+            is_document: false,
         })
     }
 
@@ -252,12 +263,20 @@ impl<'s> Reader<'s> {
                 }
             }
             DeValue::String(text) => {
-                let offset = self.string_content_offset(span.clone());
+                let located = self
+                    .string_content(span.clone())
+                    .filter(|(_, raw)| *raw == text.as_ref());
                 match parse_expression(text) {
                     Ok(v) => Some(v),
                     Err(e) => {
-                        let start = (offset + e.span.start).min(span.end);
-                        let end = (offset + e.span.end).clamp(start, span.end);
+                        // Point inside the string when its source text is the decoded text;
+                        // with escapes or a trimmed newline, positions differ: point at all of it.
+                        let (start, end) = match located {
+                            Some((offset, _)) => (offset + e.span.start, offset + e.span.end),
+                            None => (span.start, span.end),
+                        };
+                        let start = start.min(span.end);
+                        let end = end.clamp(start, span.end);
                         self.errors.push(
                             Diagnostic::new(start..end, format!("in {what}: {}", e.message))
                                 .with_help("a number is a TOML number or a string such as \"-pi/2\" or \"0.5 * 0.184^2 / 12\""),
@@ -273,15 +292,14 @@ impl<'s> Reader<'s> {
         }
     }
 
-    /// Byte offset of a string value's first content character (after its opening quotes).
-    fn string_content_offset(&self, span: Range<usize>) -> usize {
-        let text = self.source.get(span.clone()).unwrap_or("");
-        let quotes = if text.starts_with("\"\"\"") || text.starts_with("'''") {
-            3
-        } else {
-            1
-        };
-        span.start + quotes.min(text.len())
+    /// A string value's raw source text between its quotes, with the byte offset where it
+    /// starts; `None` for anything but a one-line string.
+    fn string_content(&self, span: Range<usize>) -> Option<(usize, &'s str)> {
+        let text = self.source.get(span.clone())?;
+        if text.len() < 2 || text.starts_with("\"\"\"") || text.starts_with("'''") {
+            return None;
+        }
+        Some((span.start + 1, &text[1..text.len() - 1]))
     }
 
     /// A plain rational: an exact number without π.
@@ -327,7 +345,11 @@ impl<'s> Reader<'s> {
         if items.len() != len {
             self.error(
                 value.span(),
-                format!("{what} must have {len} entries, found {}", items.len()),
+                format!(
+                    "{what} must have {len} {}, found {}",
+                    entries(len),
+                    items.len()
+                ),
             );
             return None;
         }

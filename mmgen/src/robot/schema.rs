@@ -8,7 +8,7 @@ use toml::de::{DeTable, DeValue};
 
 use super::exact::Exact;
 use super::model::*;
-use super::reader::{Reader, Table, Value};
+use super::reader::{Reader, Table, Value, entries};
 use super::validate;
 use crate::sym::Rational;
 
@@ -56,6 +56,8 @@ pub(crate) struct Draft {
     pub dof_ok: bool,
     pub task_ok: bool,
     pub joints_ok: Vec<bool>,
+    /// Per joint: its name read (it may still be a stand-in's name if the joint did not).
+    pub names_ok: Vec<bool>,
 }
 
 fn nonneg(v: Rational) -> bool {
@@ -161,9 +163,9 @@ impl Reader<'_> {
                 self.errors.push(
                     super::diagnostic::Diagnostic::new(
                         value.span(),
-                        format!("{what} must have {len} entries, found {}", items.len()),
+                        format!("{what} must have {len} {}, found {}", entries(len), items.len()),
                     )
-                    .with_help(format!("{what} is one number for all {len} entries, or a list with one entry each ({per})")),
+                    .with_help(format!("{what} is one number for all {len} {}, or a list with one entry each ({per})", entries(len))),
                 );
                 return None;
             }
@@ -238,6 +240,16 @@ fn read_link(r: &mut Reader<'_>, t: &Table<'_, '_>, what: &str) -> Option<Link> 
         None => Some(Inertia::default()),
     };
     let mass = mass?;
+    if mass.is_zero()
+        && let (Some(v), Some(i)) = (t.get("inertia"), inertia)
+        && i != Inertia::default()
+    {
+        r.errors.push(
+            super::diagnostic::Diagnostic::new(v.span(), format!("{what} has zero mass but a non-zero inertia"))
+                .with_help("a rigid body without mass has no rotational inertia; give the link its mass or drop `inertia`"),
+        );
+        return None;
+    }
     if positive(mass) {
         for key in ["com", "inertia"] {
             if t.get(key).is_none() {
@@ -352,14 +364,19 @@ fn read_friction(r: &mut Reader<'_>, value: &Value<'_>, what: &str) -> Option<Fr
     })
 }
 
-fn read_joint(r: &mut Reader<'_>, value: &Value<'_>, index: usize) -> (Option<Joint>, JointSpans) {
+/// Reads one joint; also returns its name when that read, even if the joint as a whole did not.
+fn read_joint(
+    r: &mut Reader<'_>,
+    value: &Value<'_>,
+    index: usize,
+) -> (Option<Joint>, JointSpans, Option<String>) {
     let mut spans = JointSpans {
         table: value.span(),
         ..Default::default()
     };
     let fallback = format!("joint {}", index + 1);
     let Some(t) = r.table(value, format!("[[joint]] {}", index + 1), JOINT_KEYS) else {
-        return (None, spans);
+        return (None, spans, None);
     };
     spans.table = t.header_span(r.source);
     let name = match t.get("name") {
@@ -381,6 +398,7 @@ fn read_joint(r: &mut Reader<'_>, value: &Value<'_>, index: usize) -> (Option<Jo
         }
         None => Some(format!("q{}", index + 1)),
     };
+    let name_read = name.clone();
     let what = match &name {
         Some(n) => format!("joint `{n}`"),
         None => fallback,
@@ -431,7 +449,7 @@ fn read_joint(r: &mut Reader<'_>, value: &Value<'_>, index: usize) -> (Option<Jo
             friction: friction?,
         })
     })();
-    (joint, spans)
+    (joint, spans, name_read)
 }
 
 fn read_controller(
@@ -529,6 +547,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
         table: doc,
         span: doc_span,
         what: "the description".into(),
+        is_document: true,
     };
     let mut spans = Spans::default();
     let mut robot = Robot {
@@ -543,7 +562,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
         joints: Vec::new(),
         platform: Platform {
             dof: 0,
-            delay: Rational::ZERO,
+            delay: Vec::new(),
         },
         convention: AngleConvention::Relative,
         task: Task {
@@ -580,7 +599,10 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
             }
         }
     } else {
-        r.error(0..0, "missing key `name` in the description");
+        r.errors.push(
+            super::diagnostic::Diagnostic::file_level("missing key `name` in the description")
+                .with_help("add `name = \"my_robot\"` at the top: it names the generated crate"),
+        );
     }
     if let Some(v) = top.get("dh")
         && let Some(dh) = r.choice(
@@ -607,10 +629,10 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
 
     // The chain.
     let mut joints_ok = Vec::new();
+    let mut names_ok = Vec::new();
     match top.get("joint") {
         None => r.errors.push(
-            super::diagnostic::Diagnostic::new(
-                0..0,
+            super::diagnostic::Diagnostic::file_level(
                 "empty chain: the description has no [[joint]] tables",
             )
             .with_help(
@@ -624,10 +646,14 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
                     r.error(v.span(), "empty chain: `joint` holds no joints");
                 }
                 for (i, item) in items.iter().enumerate() {
-                    let (joint, js) = read_joint(r, item, i);
+                    let (joint, js, name) = read_joint(r, item, i);
                     joints_ok.push(joint.is_some());
+                    names_ok.push(name.is_some());
+                    // A stand-in for a joint that failed to read keeps the name that did
+                    // read, so that later rules do not report phantom problems.
+                    let name = name.unwrap_or_else(|| format!("q{}", i + 1));
                     robot.joints.push(joint.unwrap_or_else(|| Joint {
-                        name: format!("q{}", i + 1),
+                        name,
                         kind: JointKind::Revolute,
                         alpha: QuarterTurns::default(),
                         a: Rational::ZERO,
@@ -659,8 +685,17 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
                 None => {}
             }
         }
+        robot.platform.delay = vec![Rational::ZERO; robot.platform.dof];
         if let Some(dv) = t.get("delay")
-            && let Some(x) = r.rational_where(dv, "platform delay", "≥ 0", nonneg)
+            && dof_ok
+            && let Some(x) = r.gains(
+                dv,
+                "platform delay",
+                robot.platform.dof,
+                "one per platform DoF",
+                "≥ 0",
+                nonneg,
+            )
         {
             robot.platform.delay = x;
         }
@@ -702,7 +737,11 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
                     spans.task_link = Some(lv.span());
                     r.string(lv, "task link").and_then(|name| {
                         let found = robot.joints.iter().position(|j| j.name == name);
-                        if found.is_none() && !robot.joints.is_empty() {
+                        // Only sure it is missing when every joint's name was read.
+                        if found.is_none()
+                            && !robot.joints.is_empty()
+                            && names_ok.iter().all(|&ok| ok)
+                        {
                             let names: Vec<&str> =
                                 robot.joints.iter().map(|j| j.name.as_str()).collect();
                             let mut d = super::diagnostic::Diagnostic::new(
@@ -743,5 +782,6 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
         dof_ok,
         task_ok,
         joints_ok,
+        names_ok,
     }
 }

@@ -141,10 +141,14 @@ pub(crate) fn cross(r: &mut Reader<'_>, draft: &Draft) {
 
     // Duplicate joint names.
     for (i, joint) in robot.joints.iter().enumerate() {
-        if !draft.joints_ok[i] {
+        if !draft.names_ok[i] {
             continue;
         }
-        if let Some(first) = robot.joints[..i].iter().position(|j| j.name == joint.name) {
+        let earlier = robot.joints[..i].iter().zip(&draft.names_ok);
+        if let Some(first) = earlier
+            .clone()
+            .position(|(j, &ok)| ok && j.name == joint.name)
+        {
             let span = spans.joints[i]
                 .name
                 .clone()
@@ -244,10 +248,10 @@ pub(crate) fn cross(r: &mut Reader<'_>, draft: &Draft) {
             let all_revolute = (p..=link).all(|i| robot.joints[i].kind == JointKind::Revolute);
             let lengths_zero = (p..=link).all(|i| {
                 let j = &robot.joints[i];
-                // The first arm joint's own offset along (standard d) or towards (modified a)
-                // its axis does not make the tool move when it turns.
+                // The first arm joint's d runs along its own axis (both conventions), and in
+                // modified DH its a places that axis; neither moves the tool when it turns.
                 let a_counts = !(robot.dh == DhConvention::Modified && i == p);
-                let d_counts = !(robot.dh == DhConvention::Standard && i == p);
+                let d_counts = i != p;
                 (!a_counts || j.a.is_zero()) && (!d_counts || j.d.is_zero())
             });
             if all_revolute && lengths_zero && robot.task.offset.iter().all(|x| x.is_zero()) {

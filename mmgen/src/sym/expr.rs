@@ -30,7 +30,7 @@ use super::var::{Angle, Var};
 /// let c34 = Expr::cos(q3.plus(q4));
 /// let expanded = &Expr::cos(q3) * &Expr::cos(q4) - &(&Expr::sin(q3) * &Expr::sin(q4));
 /// assert_eq!(c34, expanded);
-/// assert_eq!(c34.len(), 1);
+/// assert_eq!(c34.term_count(), 1);
 /// let one = &Expr::sin(q3).pow(2) + &Expr::cos(q3).pow(2);
 /// assert_eq!(one, Expr::one());
 /// ```
@@ -115,7 +115,7 @@ impl Expr {
     /// Builds the canonical form of an arbitrary list of terms: sorts, merges equal keys,
     /// drops zeros.
     pub(crate) fn from_terms(mut terms: Vec<(Key, Rational)>) -> Self {
-        terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        terms.sort_unstable_by_key(|t| t.0);
         let mut out: Vec<(Key, Rational)> = Vec::with_capacity(terms.len());
         for (key, c) in terms {
             match out.last_mut() {
@@ -128,7 +128,7 @@ impl Expr {
     }
 
     /// The number of terms.
-    pub fn len(&self) -> usize {
+    pub fn term_count(&self) -> usize {
         self.terms.len()
     }
 
@@ -231,7 +231,7 @@ impl Expr {
         if let Some(c) = other.as_constant() {
             return self.scale(c);
         }
-        let mut terms = Vec::with_capacity(2 * self.len() * other.len());
+        let mut terms = Vec::with_capacity(2 * self.term_count() * other.term_count());
         for (ka, ca) in &self.terms {
             for (kb, cb) in &other.terms {
                 let mono = ka.mono.times(&kb.mono);

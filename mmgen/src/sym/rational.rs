@@ -230,7 +230,18 @@ impl Rational {
         };
         let (mantissa, exponent) = match rest.find(['e', 'E']) {
             Some(i) => {
-                let e: i32 = rest[i + 1..].parse().map_err(|_| syntax())?;
+                let digits = &rest[i + 1..];
+                let unsigned = digits.strip_prefix(['+', '-']).unwrap_or(digits);
+                if unsigned.is_empty() || !unsigned.bytes().all(|b| b.is_ascii_digit()) {
+                    return Err(syntax());
+                }
+                // An exponent too large for i64 is kept as "huge": fine for a zero mantissa,
+                // too precise otherwise.
+                let e: i64 = digits.parse().unwrap_or(if digits.starts_with('-') {
+                    i64::MIN / 2
+                } else {
+                    i64::MAX / 2
+                });
                 (&rest[..i], e)
             }
             None => (rest, 0),
@@ -246,37 +257,28 @@ impl Rational {
         {
             return Err(syntax());
         }
-        let digits = format!("{int_part}{frac_part}");
-        let digits = digits.trim_start_matches('0');
-        let mut num: i128 = if digits.is_empty() {
-            0
-        } else {
-            digits.parse().map_err(|_| too_precise())?
-        };
+        // Digits without leading zeros and without trailing zeros; the stripped trailing zeros
+        // move into the decimal exponent.
+        let all = format!("{int_part}{frac_part}");
+        let significant = all.trim_start_matches('0');
+        let trimmed = significant.trim_end_matches('0');
+        if trimmed.is_empty() {
+            return Ok(Self::ZERO);
+        }
+        let scale = exponent
+            .saturating_sub(frac_part.len() as i64)
+            .saturating_add((significant.len() - trimmed.len()) as i64);
+        let mut num: i128 = trimmed.parse().map_err(|_| too_precise())?;
         if negative {
             num = -num;
         }
-        let scale = i64::from(exponent) - frac_part.len() as i64;
-        if num == 0 {
-            return Ok(Self::ZERO);
-        }
-        let ten_pow = |k: u64| -> Option<i128> {
-            let k = u32::try_from(k).ok()?;
-            10i128.checked_pow(k)
-        };
+        let ten_pow = |k: i64| -> Option<i128> { 10i128.checked_pow(u32::try_from(k).ok()?) };
         let value = if scale >= 0 {
-            Self::integer(num).checked_mul(Self::integer(
-                ten_pow(scale as u64).ok_or_else(too_precise)?,
-            ))
+            ten_pow(scale)
+                .and_then(|p| num.checked_mul(p))
+                .map(Self::integer)
         } else {
-            // Strip the factors of ten that cancel before forming the denominator.
-            let mut n = num;
-            let mut k = (-scale) as u64;
-            while k > 0 && n % 10 == 0 {
-                n /= 10;
-                k -= 1;
-            }
-            ten_pow(k).and_then(|d| Self::new(n, d))
+            ten_pow(-scale).and_then(|d| Self::new(num, d))
         };
         value.ok_or_else(too_precise)
     }
@@ -433,6 +435,16 @@ mod tests {
             ("+0.0", Rational::ZERO),
             ("-0", Rational::ZERO),
             (".5", q(1, 2)),
+            (
+                "0.9000000000000000000000000000000000000000000000000",
+                q(9, 10),
+            ),
+            (
+                "1234500000000000000000000000000000000000e-30",
+                q(1_234_500_000, 1),
+            ),
+            ("0e99999999999", Rational::ZERO),
+            ("0.0e-99999999999999999999", Rational::ZERO),
             ("7.", q(7, 1)),
         ] {
             assert_eq!(Rational::parse_decimal(text), Ok(expected), "{text}");
