@@ -420,3 +420,67 @@ impl Program {
             .collect()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sym::Angle;
+
+    fn ops(mul: usize, add: usize, neg: usize, trig: usize) -> OpCount {
+        OpCount {
+            mul,
+            add,
+            neg,
+            div: 0,
+            sqrt: 0,
+            trig,
+        }
+    }
+
+    fn count(e: &Expr) -> OpCount {
+        lower(&[e]).op_count(0)
+    }
+
+    #[test]
+    fn operation_counts_of_small_cases_are_as_hand_derived() {
+        let (c, s) = (Expr::cos, Expr::sin);
+        let (q1, q2, q3, q4) = (
+            Angle::joint(0),
+            Angle::joint(1),
+            Angle::joint(2),
+            Angle::joint(3),
+        );
+        let half = Expr::constant(Rational::new(1, 2).unwrap());
+        let v = Expr::var;
+        // cos(q3 + q4) = c3 c4 − s3 s4.
+        assert_eq!(count(&c(q3.plus(q4))), ops(2, 1, 0, 2));
+        // s3² + c3² is the constant 1.
+        assert_eq!(count(&(s(q3).pow(2) + c(q3).pow(2))), ops(0, 0, 0, 0));
+        // q̇1 s1 + q̇2 s1 = s1 (q̇1 + q̇2).
+        assert_eq!(
+            count(&(v(Var::Qd(0)) * s(q1) + v(Var::Qd(1)) * s(q1))),
+            ops(1, 1, 0, 1)
+        );
+        // ½ q̇1 + ½ q̇2 = ½ (q̇1 + q̇2).
+        assert_eq!(
+            count(&(&half * &v(Var::Qd(0)) + &half * &v(Var::Qd(1)))),
+            ops(1, 1, 0, 0)
+        );
+        // −q̇1 − q̇2 = −(q̇1 + q̇2).
+        assert_eq!(count(&(-v(Var::Qd(0)) - v(Var::Qd(1)))), ops(0, 1, 1, 0));
+        // cos(q2 − q1) = c1 c2 + s1 s2.
+        assert_eq!(count(&c(q2.minus(q1))), ops(2, 1, 0, 2));
+    }
+
+    #[test]
+    fn zero_outputs_are_none_and_shared_work_is_counted_once() {
+        let c34 = Expr::cos(Angle::joint(2).plus(Angle::joint(3)));
+        let a = &c34 * &Expr::var(Var::Qd(0));
+        let b = &c34 * &Expr::var(Var::Qd(1));
+        let program = lower(&[&a, &Expr::zero(), &b]);
+        assert_eq!(program.outputs[1], None);
+        assert_eq!(program.op_count(0), ops(3, 1, 0, 2));
+        assert_eq!(program.op_count(2), ops(3, 1, 0, 2));
+        assert_eq!(program.total_op_count(), ops(4, 1, 0, 2));
+    }
+}

@@ -42,7 +42,22 @@ pub enum DecimalError {
     TooPrecise(String),
 }
 
-const fn gcd(mut a: u128, mut b: u128) -> u128 {
+fn gcd64(mut a: u64, mut b: u64) -> u64 {
+    while b != 0 {
+        let t = a % b;
+        a = b;
+        b = t;
+    }
+    a
+}
+
+fn gcd(a: u128, b: u128) -> u128 {
+    // Coefficients are almost always small: 64-bit division is a single instruction, while
+    // 128-bit division is a library call.
+    if let (Ok(a), Ok(b)) = (u64::try_from(a), u64::try_from(b)) {
+        return u128::from(gcd64(a, b));
+    }
+    let (mut a, mut b) = (a, b);
     while b != 0 {
         let t = a % b;
         a = b;
