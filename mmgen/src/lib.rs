@@ -8,6 +8,8 @@
 #![warn(missing_docs)]
 
 pub mod cli;
+pub mod dynamics;
+pub mod kinematics;
 pub mod robot;
 pub mod sym;
 

@@ -1,0 +1,192 @@
+//! Forward kinematics of the chain and the link Jacobians of (2.12), symbolically.
+
+use super::dh::joint_transform;
+use super::linalg::{Mat3, Vec3, constant_mat, constant_vec, mat_mul, mat_vec, transpose, vec_add};
+use crate::robot::{Robot, TaskKind};
+use crate::sym::{Expr, Var};
+
+/// Which joint coordinates expressions are written in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Coordinates {
+    /// Relative (standard DH) angles q_r.
+    Relative,
+    /// The description's own convention q_nr, related by `q_r = P q_nr` (2.25); for a relative
+    /// description the same as [`Coordinates::Relative`].
+    Robot,
+}
+
+/// Which part of the chain, and in which base frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Span {
+    /// All joints, with the description's base transform: positions in the world frame.
+    Whole,
+    /// The arm joints only, on a fixed base at frame p: the fixed-base arm model of (2.9).
+    ArmOnFixedPlatform,
+}
+
+/// Symbolic kinematics of a chain: per link its frame, centre of mass and Jacobians.
+///
+/// Links are indexed by their joint's global 0-based index; `links` holds those of the chain
+/// in order (all joints, or the arm joints only).
+#[derive(Clone, Debug)]
+pub struct Kinematics {
+    /// n, the number of generalised coordinates of the robot (columns of every Jacobian).
+    pub n: usize,
+    /// Global index of the first joint in the chain (0, or p for the arm alone).
+    pub first: usize,
+    /// The coordinates every expression is written in.
+    pub coordinates: Coordinates,
+    /// Per link: the rotation of its frame in the base frame.
+    pub rotation: Vec<Mat3>,
+    /// Per link: its frame's origin in the base frame, m.
+    pub origin: Vec<Vec3>,
+    /// Per link: its centre of mass in the base frame, m.
+    pub com: Vec<Vec3>,
+    /// Per link, per column j < n: `∂com/∂q_j`, the linear Jacobian J_L of (2.12), m.
+    pub j_lin: Vec<Vec<Vec3>>,
+    /// Per link, per column j < n: the angular Jacobian J_A of (2.12) (ω = J_A q̇), in the
+    /// base frame, obtained from `S(ω) = Ṙ Rᵀ` so it holds in any coordinates.
+    pub j_ang: Vec<Vec<Vec3>>,
+}
+
+/// `vee` of a skew-symmetric matrix: `S = [ω]×` ⇒ ω.
+fn vee(s: &Mat3) -> Vec3 {
+    [s[2][1].clone(), s[0][2].clone(), s[1][0].clone()]
+}
+
+fn map_vec(v: &Vec3, f: &impl Fn(&Expr) -> Expr) -> Vec3 {
+    core::array::from_fn(|i| f(&v[i]))
+}
+
+fn map_mat(m: &Mat3, f: &impl Fn(&Expr) -> Expr) -> Mat3 {
+    core::array::from_fn(|i| map_vec(&m[i], f))
+}
+
+impl Kinematics {
+    /// Derives the kinematics of `span` of `robot` in `coordinates`.
+    pub fn new(robot: &Robot, span: Span, coordinates: Coordinates) -> Self {
+        let n = robot.n();
+        let first = match span {
+            Span::Whole => 0,
+            Span::ArmOnFixedPlatform => robot.p(),
+        };
+        let (mut r, mut o) = match span {
+            Span::Whole => (
+                constant_mat(&robot.base.rotation),
+                constant_vec(&robot.base.translation),
+            ),
+            Span::ArmOnFixedPlatform => {
+                let identity = crate::robot::Base::default();
+                (
+                    constant_mat(&identity.rotation),
+                    constant_vec(&identity.translation),
+                )
+            }
+        };
+        let p: Vec<Vec<i64>> = robot
+            .p_matrix()
+            .iter()
+            .map(|row| row.iter().map(|&x| i64::from(x)).collect())
+            .collect();
+        let to_coordinates = |e: &Expr| match coordinates {
+            Coordinates::Relative => e.clone(),
+            Coordinates::Robot => e.substitute_linear(&p),
+        };
+        let mut k = Kinematics {
+            n,
+            first,
+            coordinates,
+            rotation: Vec::new(),
+            origin: Vec::new(),
+            com: Vec::new(),
+            j_lin: Vec::new(),
+            j_ang: Vec::new(),
+        };
+        for (i, joint) in robot.joints.iter().enumerate().skip(first) {
+            // T_world,i = T_world,i−1 · T_i, in relative coordinates.
+            let (ri, oi) = joint_transform(joint, i, robot.dh);
+            o = vec_add(&o, &mat_vec(&r, &oi));
+            r = mat_mul(&r, &ri);
+            let com_r = vec_add(&o, &mat_vec(&r, &constant_vec(&joint.link.com)));
+            let (rotation, origin, com) = (
+                map_mat(&r, &to_coordinates),
+                map_vec(&o, &to_coordinates),
+                map_vec(&com_r, &to_coordinates),
+            );
+            let rt = transpose(&rotation);
+            let j_lin = (0..n)
+                .map(|j| map_vec(&com, &|e| e.diff(Var::Q(j))))
+                .collect();
+            let j_ang = (0..n)
+                .map(|j| vee(&mat_mul(&map_mat(&rotation, &|e| e.diff(Var::Q(j))), &rt)))
+                .collect();
+            k.rotation.push(rotation);
+            k.origin.push(origin);
+            k.com.push(com);
+            k.j_lin.push(j_lin);
+            k.j_ang.push(j_ang);
+        }
+        k
+    }
+
+    /// The chain's links, as global joint indices.
+    pub fn links(&self) -> core::ops::Range<usize> {
+        self.first..self.first + self.rotation.len()
+    }
+
+    /// The position in the base frame of a point given in link `link`'s frame.
+    pub fn point(&self, link: usize, local: &Vec3) -> Vec3 {
+        let l = link - self.first;
+        vec_add(&self.origin[l], &mat_vec(&self.rotation[l], local))
+    }
+}
+
+/// The task point: forward kinematics, Jacobian and J̇ q̇ (for (3.2)), in world coordinates.
+#[derive(Clone, Debug)]
+pub struct Task {
+    /// The task coordinates x(q): world x, y (planar) or x, y, z (position), m.
+    pub position: Vec<Expr>,
+    /// `J = ∂x/∂q`, row-major TASK × n.
+    pub jacobian: Vec<Vec<Expr>>,
+    /// `J̇ q̇ = Σ_k ∂(J q̇)/∂q_k q̇_k`, the velocity-product term of ẍ = J q̈ + J̇ q̇.
+    pub jacobian_dot_qd: Vec<Expr>,
+}
+
+impl Task {
+    /// Derives the task quantities from whole-chain kinematics.
+    ///
+    /// # Panics
+    /// If `kinematics` does not span the whole chain.
+    pub fn new(robot: &Robot, kinematics: &Kinematics) -> Self {
+        assert_eq!(kinematics.first, 0, "the task needs the whole chain");
+        let n = kinematics.n;
+        let point = kinematics.point(robot.task.link, &constant_vec(&robot.task.offset));
+        let dims = match robot.task.kind {
+            TaskKind::Planar => 2,
+            TaskKind::Position => 3,
+        };
+        let position: Vec<Expr> = point[..dims].to_vec();
+        let jacobian: Vec<Vec<Expr>> = position
+            .iter()
+            .map(|x| (0..n).map(|j| x.diff(Var::Q(j))).collect())
+            .collect();
+        let jacobian_dot_qd = jacobian
+            .iter()
+            .map(|row| {
+                let velocity: Expr = row
+                    .iter()
+                    .enumerate()
+                    .map(|(j, e)| e.mul_var(Var::Qd(j)))
+                    .sum();
+                (0..n)
+                    .map(|k| velocity.diff(Var::Q(k)).mul_var(Var::Qd(k)))
+                    .sum()
+            })
+            .collect();
+        Task {
+            position,
+            jacobian,
+            jacobian_dot_qd,
+        }
+    }
+}

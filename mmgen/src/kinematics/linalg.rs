@@ -1,0 +1,43 @@
+//! 3-vectors and 3×3 matrices of expressions, row-major.
+
+use crate::sym::{Expr, Rational};
+
+/// A 3-vector of expressions.
+pub type Vec3 = [Expr; 3];
+/// A 3×3 matrix of expressions, row-major.
+pub type Mat3 = [[Expr; 3]; 3];
+
+/// The constant matrix with rational entries.
+pub fn constant_mat(m: &[[Rational; 3]; 3]) -> Mat3 {
+    core::array::from_fn(|i| core::array::from_fn(|j| Expr::constant(m[i][j])))
+}
+
+/// The constant vector with rational entries.
+pub fn constant_vec(v: &[Rational; 3]) -> Vec3 {
+    core::array::from_fn(|i| Expr::constant(v[i]))
+}
+
+/// `a · b`.
+pub fn mat_mul(a: &Mat3, b: &Mat3) -> Mat3 {
+    core::array::from_fn(|i| core::array::from_fn(|j| (0..3).map(|k| &a[i][k] * &b[k][j]).sum()))
+}
+
+/// `a · v`.
+pub fn mat_vec(a: &Mat3, v: &Vec3) -> Vec3 {
+    core::array::from_fn(|i| (0..3).map(|k| &a[i][k] * &v[k]).sum())
+}
+
+/// `aᵀ`.
+pub fn transpose(a: &Mat3) -> Mat3 {
+    core::array::from_fn(|i| core::array::from_fn(|j| a[j][i].clone()))
+}
+
+/// `a + b`.
+pub fn vec_add(a: &Vec3, b: &Vec3) -> Vec3 {
+    core::array::from_fn(|i| &a[i] + &b[i])
+}
+
+/// `a · b` (dot product).
+pub fn dot(a: &Vec3, b: &Vec3) -> Expr {
+    (0..3).map(|i| &a[i] * &b[i]).sum()
+}

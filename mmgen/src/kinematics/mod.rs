@@ -1,0 +1,9 @@
+//! Kinematics: DH parameters → symbolic frames, centres of mass, link Jacobians (2.12), and
+//! the task point's forward kinematics, Jacobian and J̇ q̇.
+
+mod chain;
+mod dh;
+pub mod linalg;
+
+pub use chain::{Coordinates, Kinematics, Span, Task};
+pub use dh::joint_transform;
