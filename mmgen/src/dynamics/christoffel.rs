@@ -1,5 +1,7 @@
 //! Coriolis and centrifugal terms from the inertia matrix, (2.17)–(2.18).
 
+use std::cell::OnceCell;
+
 use super::inertia::Matrix;
 use crate::sym::{Expr, Rational, Var};
 
@@ -16,30 +18,28 @@ pub enum Symbol {
     AsadaSlotine,
 }
 
-/// The partial derivatives `∂H_ij/∂q_k` of a symmetric matrix, computed once each.
-pub struct InertiaDerivatives {
-    d: Vec<Vec<Vec<Expr>>>,
+/// The partial derivatives `∂H_ij/∂q_k` of a symmetric matrix, each computed on first use
+/// and kept: the full model needs all of them, the reduced model only those its arm rows touch.
+pub struct InertiaDerivatives<'a> {
+    h: &'a Matrix,
+    d: Vec<OnceCell<Expr>>,
 }
 
-impl InertiaDerivatives {
-    /// Differentiates every entry of the symmetric n×n `h` by every coordinate.
-    pub fn new(h: &Matrix) -> Self {
+impl<'a> InertiaDerivatives<'a> {
+    /// Derivatives of the symmetric n×n `h`, none computed yet.
+    pub fn new(h: &'a Matrix) -> Self {
         let n = h.len();
-        let mut d: Vec<Vec<Vec<Expr>>> = vec![vec![Vec::new(); n]; n];
-        for i in 0..n {
-            for j in i..n {
-                d[i][j] = (0..n).map(|k| h[i][j].diff(Var::Q(k))).collect();
-                if j != i {
-                    d[j][i] = d[i][j].clone();
-                }
-            }
+        Self {
+            h,
+            d: (0..n * n * n).map(|_| OnceCell::new()).collect(),
         }
-        Self { d }
     }
 
     /// `∂H_ij/∂q_k`.
     pub fn get(&self, i: usize, j: usize, k: usize) -> &Expr {
-        &self.d[i][j][k]
+        let n = self.h.len();
+        let (i, j) = if i <= j { (i, j) } else { (j, i) };
+        self.d[(i * n + j) * n + k].get_or_init(|| self.h[i][j].diff(Var::Q(k)))
     }
 
     /// The symbol `h_ijk` of the chosen kind.

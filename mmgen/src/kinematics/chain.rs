@@ -1,7 +1,7 @@
 //! Forward kinematics of the chain and the link Jacobians of (2.12), symbolically.
 
 use super::dh::joint_transform;
-use super::linalg::{Mat3, Vec3, constant_mat, constant_vec, mat_mul, mat_vec, transpose, vec_add};
+use super::linalg::{Mat3, Vec3, constant_mat, constant_vec, mat_mul, mat_vec, vec_add};
 use crate::robot::{Robot, TaskKind};
 use crate::sym::{Expr, Var};
 
@@ -45,13 +45,9 @@ pub struct Kinematics {
     /// Per link, per column j < n: `∂com/∂q_j`, the linear Jacobian J_L of (2.12), m.
     pub j_lin: Vec<Vec<Vec3>>,
     /// Per link, per column j < n: the angular Jacobian J_A of (2.12) (ω = J_A q̇), in the
-    /// base frame, obtained from `S(ω) = Ṙ Rᵀ` so it holds in any coordinates.
+    /// base frame: the axes of the revolute joints up to the link (relative coordinates),
+    /// times P in the robot's coordinates (`ω = J_A,r q̇_r = J_A,r P q̇_nr`).
     pub j_ang: Vec<Vec<Vec3>>,
-}
-
-/// `vee` of a skew-symmetric matrix: `S = [ω]×` ⇒ ω.
-fn vee(s: &Mat3) -> Vec3 {
-    [s[2][1].clone(), s[0][2].clone(), s[1][0].clone()]
 }
 
 fn map_vec(v: &Vec3, f: &impl Fn(&Expr) -> Expr) -> Vec3 {
@@ -102,23 +98,49 @@ impl Kinematics {
             j_lin: Vec::new(),
             j_ang: Vec::new(),
         };
+        let zero = || [Expr::zero(), Expr::zero(), Expr::zero()];
+        // Joint axes in relative coordinates (zero for prismatic joints and those off the chain).
+        let mut axes: Vec<Vec3> = (0..n).map(|_| zero()).collect();
         for (i, joint) in robot.joints.iter().enumerate().skip(first) {
+            let revolute = joint.kind == crate::robot::JointKind::Revolute;
+            // Standard DH: joint i turns about z of frame i−1; modified: about z of frame i.
+            if revolute && robot.dh == crate::robot::DhConvention::Standard {
+                axes[i] = [r[0][2].clone(), r[1][2].clone(), r[2][2].clone()];
+            }
             // T_world,i = T_world,i−1 · T_i, in relative coordinates.
             let (ri, oi) = joint_transform(joint, i, robot.dh);
             o = vec_add(&o, &mat_vec(&r, &oi));
             r = mat_mul(&r, &ri);
+            if revolute && robot.dh == crate::robot::DhConvention::Modified {
+                axes[i] = [r[0][2].clone(), r[1][2].clone(), r[2][2].clone()];
+            }
             let com_r = vec_add(&o, &mat_vec(&r, &constant_vec(&joint.link.com)));
             let (rotation, origin, com) = (
                 map_mat(&r, &to_coordinates),
                 map_vec(&o, &to_coordinates),
                 map_vec(&com_r, &to_coordinates),
             );
-            let rt = transpose(&rotation);
             let j_lin = (0..n)
                 .map(|j| map_vec(&com, &|e| e.diff(Var::Q(j))))
                 .collect();
+            // ω = Σ_{j ≤ i} axis_j q̇_r,j; in the robot's coordinates column k is Σ_j axis_j P_jk.
             let j_ang = (0..n)
-                .map(|j| vee(&mat_mul(&map_mat(&rotation, &|e| e.diff(Var::Q(j))), &rt)))
+                .map(|k| {
+                    let mut column = zero();
+                    for j in first..=i {
+                        let weight = match coordinates {
+                            Coordinates::Relative => i64::from(j == k),
+                            Coordinates::Robot => p[j][k],
+                        };
+                        if weight != 0 {
+                            let w = crate::sym::Rational::from(weight);
+                            for (c, a) in column.iter_mut().zip(&axes[j]) {
+                                *c = &*c + &to_coordinates(a).scale(w);
+                            }
+                        }
+                    }
+                    column
+                })
                 .collect();
             k.rotation.push(rotation);
             k.origin.push(origin);
