@@ -11,9 +11,7 @@ fn vee_of_rdot_rt(r: &Mat3, j: usize) -> [Expr; 3] {
     let dr: Mat3 = core::array::from_fn(|a| core::array::from_fn(|b| r[a][b].diff(Var::Q(j))));
     let s = mat_mul(&dr, &transpose(r));
     // S = ∂R/∂q_j Rᵀ is skew-symmetric; its axial vector is column j of J_A.
-    for a in 0..3 {
-        assert!((&s[a][a]).is_zero());
-    }
+    assert!((0..3).all(|a| s[a][a].is_zero()));
     [s[2][1].clone(), s[0][2].clone(), s[1][0].clone()]
 }
 
