@@ -1,7 +1,8 @@
 //! The `mmgen` command line. The binary is a thin wrapper around [`run`], so tests can drive
 //! the exact code path users run, in process.
 //!
-//! Exit codes: 0 success; 2 invalid input (unreadable or invalid description, bad usage).
+//! Exit codes: 0 success; 1 `--check` found generated files out of date; 2 invalid input
+//! (unreadable or invalid description, bad usage) or an I/O failure.
 
 use std::ffi::OsString;
 use std::io::Write;
@@ -12,22 +13,165 @@ use crate::robot::Robot;
 
 /// Exit code for invalid input: an unreadable or invalid description, or bad usage.
 pub const EXIT_INVALID: u8 = 2;
+/// Exit code of `--check` when generated files are out of date.
+pub const EXIT_DRIFT: u8 = 1;
+
+fn file_arg() -> Arg {
+    Arg::new("file")
+        .help("robot description, e.g. robots/xr4000_arm4.toml")
+        .required(true)
+        .value_parser(value_parser!(std::path::PathBuf))
+}
 
 fn command() -> Command {
     Command::new("mmgen")
         .about("Derives exact mobile-manipulator models and emits no_std controller crates")
+        .long_about(
+            "Derives exact mobile-manipulator models and emits no_std controller crates.\n\n\
+             mmgen FILE writes the crate to generated/<robot name>/ (see --out); with --check it \
+             writes nothing and exits 1 if any generated file is out of date.",
+        )
         .version(env!("CARGO_PKG_VERSION"))
-        .subcommand_required(true)
+        .args_conflicts_with_subcommands(true)
+        .arg(
+            Arg::new("file")
+                .help("robot description to generate the crate for, e.g. robots/xr4000_arm4.toml")
+                .value_parser(value_parser!(std::path::PathBuf)),
+        )
+        .arg(
+            Arg::new("out")
+                .long("out")
+                .value_name("DIR")
+                .help("directory that holds the generated crates")
+                .default_value("generated")
+                .value_parser(value_parser!(std::path::PathBuf)),
+        )
+        .arg(
+            Arg::new("check")
+                .long("check")
+                .help("write nothing; exit 1 if the generated crate is out of date")
+                .action(clap::ArgAction::SetTrue),
+        )
+        .subcommand(
+            Command::new("stats")
+                .about("Print the operation count of every emitted function")
+                .arg(file_arg()),
+        )
         .subcommand(
             Command::new("check")
                 .about("Validate a robot description and print its summary (n, p, m, joints, P)")
-                .arg(
-                    Arg::new("file")
-                        .help("robot description, e.g. robots/xr4000_arm4.toml")
-                        .required(true)
-                        .value_parser(value_parser!(std::path::PathBuf)),
-                ),
+                .arg(file_arg()),
         )
+}
+
+/// The description's path as generated headers show it: relative paths as given (with `/`),
+/// absolute ones relative to the current directory when inside it, else the file name.
+pub fn display_source(path: &std::path::Path) -> String {
+    let relative = if path.is_absolute() {
+        std::env::current_dir()
+            .ok()
+            .and_then(|cwd| {
+                path.strip_prefix(cwd)
+                    .ok()
+                    .map(std::path::Path::to_path_buf)
+            })
+            .unwrap_or_else(|| path.file_name().map(Into::into).unwrap_or_default())
+    } else {
+        path.to_path_buf()
+    };
+    relative
+        .components()
+        .map(|c| c.as_os_str().to_string_lossy())
+        .collect::<Vec<_>>()
+        .join("/")
+}
+
+/// `mmgen FILE [--out DIR] [--check]`.
+fn generate(
+    path: &std::path::Path,
+    out_dir: &std::path::Path,
+    check: bool,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> u8 {
+    let start = std::time::Instant::now();
+    let robot = match load(path) {
+        Ok(robot) => robot,
+        Err(e) => {
+            let _ = writeln!(err, "{e}");
+            return EXIT_INVALID;
+        }
+    };
+    let source = display_source(path);
+    let generated = crate::codegen::generate(&robot, &source);
+    let outcome = match crate::codegen::write::ensure_crate(&generated, out_dir, check) {
+        Ok(outcome) => outcome,
+        Err(e) => {
+            let _ = writeln!(
+                err,
+                "error: cannot write {}: {e}",
+                out_dir.join(&robot.name).display()
+            );
+            return EXIT_INVALID;
+        }
+    };
+    let elapsed = start.elapsed();
+    let arm = generated
+        .stats
+        .iter()
+        .find(|s| s.name == "arm_torque")
+        .map(|s| s.standalone);
+    let ops = arm.map_or(String::new(), |o| {
+        format!(
+            "; arm_torque {} mul, {} add, {} sin_cos",
+            o.mul, o.add, o.trig
+        )
+    });
+    let dir = out_dir.join(&robot.name);
+    if check {
+        if outcome.stale.is_empty() && outcome.extra.is_empty() {
+            let _ = writeln!(
+                out,
+                "{}: {} is up to date ({} files) in {:.1?}{ops}",
+                robot.name,
+                dir.display(),
+                generated.files.len(),
+                elapsed
+            );
+            return 0;
+        }
+        for path in &outcome.stale {
+            let _ = writeln!(err, "error: {} is out of date", path.display());
+        }
+        for path in &outcome.extra {
+            let _ = writeln!(
+                err,
+                "error: {} is not produced by the generator",
+                path.display()
+            );
+        }
+        let out_flag = if out_dir == std::path::Path::new("generated") {
+            String::new()
+        } else {
+            format!(" --out {}", out_dir.display())
+        };
+        let _ = writeln!(
+            err,
+            "help: run `mmgen {source}{out_flag}` (cargo run --release -p mmgen -- {source}{out_flag}) to regenerate"
+        );
+        return EXIT_DRIFT;
+    }
+    let _ = writeln!(
+        out,
+        "{}: {} ({} files, {} written, {} removed) in {:.1?}{ops}",
+        robot.name,
+        dir.display(),
+        generated.files.len(),
+        outcome.written.len(),
+        outcome.extra.len(),
+        elapsed
+    );
+    0
 }
 
 /// Reads and validates a description file. On failure the rendered errors are the `Err`.
@@ -59,6 +203,22 @@ where
         }
     };
     match matches.subcommand() {
+        Some(("stats", sub)) => {
+            let path = sub
+                .get_one::<std::path::PathBuf>("file")
+                .expect("required by clap");
+            match load(path) {
+                Ok(robot) => {
+                    let generated = crate::codegen::generate(&robot, &display_source(path));
+                    let _ = write!(out, "{}", generated.stats_table());
+                    0
+                }
+                Err(rendered) => {
+                    let _ = writeln!(err, "{rendered}");
+                    EXIT_INVALID
+                }
+            }
+        }
         Some(("check", sub)) => {
             let path = sub
                 .get_one::<std::path::PathBuf>("file")
@@ -75,6 +235,21 @@ where
                 }
             }
         }
-        _ => unreachable!("clap requires a subcommand"),
+        _ => match matches.get_one::<std::path::PathBuf>("file") {
+            Some(path) => {
+                let out_dir = matches
+                    .get_one::<std::path::PathBuf>("out")
+                    .expect("has a default");
+                generate(path, out_dir, matches.get_flag("check"), out, err)
+            }
+            None => {
+                let _ = write!(err, "{}", command().render_usage());
+                let _ = writeln!(
+                    err,
+                    "\nerror: give a robot description, e.g. `mmgen robots/xr4000_arm4.toml`, or a subcommand (check, stats)"
+                );
+                EXIT_INVALID
+            }
+        },
     }
 }

@@ -8,6 +8,7 @@
 #![warn(missing_docs)]
 
 pub mod cli;
+pub mod codegen;
 pub mod dynamics;
 pub mod kinematics;
 pub mod robot;

@@ -127,6 +127,20 @@ impl Expr {
         Self { terms: out }
     }
 
+    /// The trigonometric basis functions this expression uses (the constant 1 excluded), in
+    /// canonical order, without repeats.
+    pub fn bases(&self) -> Vec<super::lower::Basis> {
+        let mut out: Vec<Trig> = self
+            .terms
+            .iter()
+            .map(|(k, _)| k.trig)
+            .filter(|t| !t.is_one())
+            .collect();
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
     /// The number of terms.
     pub fn term_count(&self) -> usize {
         self.terms.len()

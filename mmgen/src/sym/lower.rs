@@ -21,6 +21,9 @@ use super::Rational;
 use super::eval::Point;
 use super::expr::Expr;
 use super::term::Trig;
+
+/// A trigonometric basis function `cos(k·q)` or `sin(k·q)` (see [`Expr`]).
+pub type Basis = Trig;
 use super::var::{MAX_JOINTS, Var};
 
 /// An SSA value: the index of the instruction that computes it.
@@ -37,6 +40,9 @@ pub enum Instr {
     Cos(usize),
     /// `sin q_i` of a joint angle.
     Sin(usize),
+    /// A trigonometric basis function `cos(k·q)` / `sin(k·q)` loaded from precomputed
+    /// state ([`TrigMode::Loaded`]).
+    Basis(Basis),
     /// `a + b`.
     Add(Id, Id),
     /// `a − b`.
@@ -74,6 +80,16 @@ impl core::fmt::Display for OpCount {
     }
 }
 
+/// How trigonometric basis functions enter a program.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TrigMode {
+    /// Computed in the program: one `sin_cos` per joint angle, combinations by the addition
+    /// formulas.
+    Inline,
+    /// Loaded ready-made ([`Instr::Basis`]) from a state that computed them once.
+    Loaded,
+}
+
 /// A straight-line program computing several outputs.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Program {
@@ -101,6 +117,8 @@ struct Signed {
 type Product = (Rational, Vec<Atom>);
 
 struct Builder {
+    mode: TrigMode,
+    strategy: Strategy,
     instrs: Vec<Instr>,
     interned: HashMap<Instr, Id>,
     angle_pairs: HashMap<[i8; MAX_JOINTS], (Id, Id)>,
@@ -167,6 +185,7 @@ impl Builder {
     fn atom(&mut self, atom: Atom) -> Id {
         match atom {
             Atom::Var(v) => self.push(Instr::Input(v)),
+            Atom::Trig(t) if self.mode == TrigMode::Loaded => self.push(Instr::Basis(t)),
             Atom::Trig(t) => {
                 let (c, s) = self.angle_pair(t.k);
                 if t.sin { s } else { c }
@@ -219,12 +238,39 @@ impl Builder {
         Signed { id, negated }
     }
 
-    /// Lowers a sum of products by greedy Horner factoring.
+    /// Lowers a sum of products: content extraction, then greedy Horner factoring.
     fn sum(&mut self, terms: Vec<Product>) -> Option<Signed> {
         match terms.len() {
             0 => return None,
             1 => return Some(self.product(terms[0].0, &terms[0].1)),
             _ => {}
+        }
+        // Content: `g · Σ (c/g) m`, with g the most frequent coefficient magnitude and the
+        // sign of the first term, so that sums equal up to a constant factor share their code.
+        let g = content(&terms);
+        if g != Rational::ONE {
+            let normalized: Vec<Product> =
+                terms.into_iter().map(|(c, atoms)| (c / g, atoms)).collect();
+            let inner = self.sum(normalized).expect("non-empty");
+            let id = if g.abs() == Rational::ONE {
+                inner.id
+            } else {
+                let k = self.push(Instr::Const(g.abs()));
+                self.push(Instr::Mul(k, inner.id))
+            };
+            return Some(Signed {
+                id,
+                negated: inner.negated != (g.signum() < 0),
+            });
+        }
+        // A perfect square of a linear form, `(a + b)²` — the centrifugal terms of links whose
+        // angular velocity is a sum of joint rates — costs one multiplication.
+        if let Some(linear) = square_root(&terms) {
+            let root = self.sum(linear).expect("non-empty");
+            return Some(Signed {
+                id: self.push(Instr::Mul(root.id, root.id)),
+                negated: false,
+            });
         }
         // The factor present in the most terms (ties: the smallest, for determinism).
         let mut counts: BTreeMap<Atom, usize> = BTreeMap::new();
@@ -305,7 +351,72 @@ impl Builder {
         total
     }
 
+    /// Trigonometry first: each basis function's group of terms is `(|c₀| · t) · p(vars)`,
+    /// so the constant-times-basis products are shared between outputs.
+    fn lower_by_basis(&mut self, e: &Expr) -> Option<Signed> {
+        let mut groups: Vec<(Trig, Vec<Product>)> = Vec::new();
+        for (key, c) in &e.terms {
+            let mut atoms: Vec<Atom> = Vec::new();
+            for (v, n) in key.mono.factors() {
+                atoms.extend(core::iter::repeat_n(Atom::Var(v), usize::from(n)));
+            }
+            match groups.last_mut() {
+                Some((t, members)) if *t == key.trig => members.push((*c, atoms)),
+                _ => groups.push((key.trig, vec![(*c, atoms)])),
+            }
+        }
+        let mut total: Option<Signed> = None;
+        for (trig, members) in groups {
+            let value = if trig.is_one() {
+                self.sum(members).expect("non-empty")
+            } else {
+                let g = content(&members);
+                let normalized: Vec<Product> = members
+                    .into_iter()
+                    .map(|(c, atoms)| (c / g, atoms))
+                    .collect();
+                let t = self.atom(Atom::Trig(trig));
+                let scaled = if g.abs() == Rational::ONE {
+                    t
+                } else {
+                    let k = self.push(Instr::Const(g.abs()));
+                    self.push(Instr::Mul(k, t))
+                };
+                let negative = g.signum() < 0;
+                if normalized.len() == 1 && normalized[0].1.is_empty() {
+                    Signed {
+                        id: scaled,
+                        negated: negative,
+                    }
+                } else {
+                    let poly = self.sum(normalized).expect("non-empty");
+                    Signed {
+                        id: self.push(Instr::Mul(scaled, poly.id)),
+                        negated: negative != poly.negated,
+                    }
+                }
+            };
+            total = Some(match total {
+                None => value,
+                Some(t) => self.combine(t, Some(value)),
+            });
+        }
+        total
+    }
+
     fn lower(&mut self, e: &Expr) -> Option<Id> {
+        let s = match self.strategy {
+            Strategy::ByBasis => self.lower_by_basis(e)?,
+            Strategy::Greedy => self.lower_greedy(e)?,
+        };
+        Some(if s.negated {
+            self.push(Instr::Neg(s.id))
+        } else {
+            s.id
+        })
+    }
+
+    fn lower_greedy(&mut self, e: &Expr) -> Option<Signed> {
         let terms: Vec<Product> = e
             .terms
             .iter()
@@ -320,18 +431,138 @@ impl Builder {
                 (*c, atoms)
             })
             .collect();
-        let s = self.sum(terms)?;
-        Some(if s.negated {
-            self.push(Instr::Neg(s.id))
-        } else {
-            s.id
-        })
+        self.sum(terms)
     }
 }
 
-/// Lowers `outputs` into one program sharing all common subexpressions.
+/// The exact square root of a non-negative rational, if it is rational.
+fn rational_sqrt(x: Rational) -> Option<Rational> {
+    fn isqrt(n: i128) -> Option<i128> {
+        if n < 0 {
+            return None;
+        }
+        let mut r = (n as f64).sqrt() as i128;
+        while r * r > n {
+            r -= 1;
+        }
+        while (r + 1) * (r + 1) <= n {
+            r += 1;
+        }
+        (r * r == n).then_some(r)
+    }
+    Rational::new(isqrt(x.numer())?, isqrt(x.denom())?)
+}
+
+/// If `terms` (content-normalised) are exactly `(Σ l_v v)²` for variables v, the linear form's
+/// terms `(l_v, [v])`.
+fn square_root(terms: &[Product]) -> Option<Vec<Product>> {
+    let mut vars: Vec<Atom> = Vec::new();
+    for (_, atoms) in terms {
+        if atoms.len() != 2 || !atoms.iter().all(|a| matches!(a, Atom::Var(_))) {
+            return None;
+        }
+        for a in atoms {
+            if !vars.contains(a) {
+                vars.push(*a);
+            }
+        }
+    }
+    vars.sort_unstable();
+    let k = vars.len();
+    if k < 2 || terms.len() != k * (k + 1) / 2 {
+        return None;
+    }
+    let coefficient = |a: Atom, b: Atom| {
+        let (a, b) = if a <= b { (a, b) } else { (b, a) };
+        terms
+            .iter()
+            .find(|(_, atoms)| atoms[0] == a && atoms[1] == b)
+            .map(|(c, _)| *c)
+    };
+    // l_v = ±√d_v (d_v the coefficient of v²), signed by the cross terms with the first
+    // variable; then every coefficient must match (Σ l_v v)².
+    let mut l = vec![Rational::ONE; k];
+    for i in 0..k {
+        let magnitude = rational_sqrt(coefficient(vars[i], vars[i])?)?;
+        let negative = i > 0 && coefficient(vars[0], vars[i])?.signum() < 0;
+        l[i] = if negative { -magnitude } else { magnitude };
+    }
+    for i in 0..k {
+        for j in i..k {
+            let expected = if i == j {
+                l[i] * l[i]
+            } else {
+                Rational::integer(2) * l[i] * l[j]
+            };
+            if coefficient(vars[i], vars[j])? != expected {
+                return None;
+            }
+        }
+    }
+    Some(vars.iter().zip(l).map(|(v, c)| (c, vec![*v])).collect())
+}
+
+/// The factor `sum` pulls out of a sum: the most frequent coefficient magnitude (ties: the
+/// earliest), signed like the first term; 1 when nothing is gained.
+fn content(terms: &[Product]) -> Rational {
+    let mut counts: Vec<(Rational, usize)> = Vec::new();
+    for (c, _) in terms {
+        match counts.iter_mut().find(|(m, _)| *m == c.abs()) {
+            Some((_, n)) => *n += 1,
+            None => counts.push((c.abs(), 1)),
+        }
+    }
+    // Most frequent magnitude; on a tie 1 wins (pulling it out costs nothing), then the earliest.
+    let (magnitude, _) = counts
+        .iter()
+        .fold(
+            None,
+            |best: Option<(Rational, usize)>, &(m, n)| match best {
+                Some((b, k)) if k > n || (k == n && (b == Rational::ONE || m != Rational::ONE)) => {
+                    best
+                }
+                _ => Some((m, n)),
+            },
+        )
+        .unwrap_or((Rational::ONE, 0));
+    if terms.first().is_some_and(|(c, _)| c.signum() < 0) {
+        -magnitude
+    } else {
+        magnitude
+    }
+}
+
+/// How top-level sums are factored; [`lower_with`] tries both and keeps the cheaper program.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Strategy {
+    /// Group by trigonometric basis function first.
+    ByBasis,
+    /// Greedy Horner over all factors alike.
+    Greedy,
+}
+
+/// Lowers `outputs` into one program sharing all common subexpressions, trigonometry inline.
 pub fn lower(outputs: &[&Expr]) -> Program {
+    lower_with(outputs, TrigMode::Inline)
+}
+
+/// Lowers `outputs` into one program, with trigonometric basis functions as `mode` says.
+/// Both factoring strategies are tried; the program with fewer multiplications (then
+/// additions) is kept.
+pub fn lower_with(outputs: &[&Expr], mode: TrigMode) -> Program {
+    let a = lower_strategy(outputs, mode, Strategy::ByBasis);
+    let b = lower_strategy(outputs, mode, Strategy::Greedy);
+    let cost = |p: &Program| {
+        let c = p.total_op_count();
+        (c.mul, c.add + c.neg)
+    };
+    if cost(&b) < cost(&a) { b } else { a }
+}
+
+fn lower_strategy(outputs: &[&Expr], mode: TrigMode, strategy: Strategy) -> Program {
     let mut b = Builder {
+        mode,
+        strategy,
         instrs: Vec::new(),
         interned: HashMap::new(),
         angle_pairs: HashMap::new(),
@@ -380,7 +611,7 @@ impl Program {
                 Instr::Mul(..) => count.mul += 1,
                 Instr::Neg(_) => count.neg += 1,
                 Instr::Cos(i) | Instr::Sin(i) => trig_joints[*i] = true,
-                Instr::Input(_) | Instr::Const(_) => {}
+                Instr::Input(_) | Instr::Const(_) | Instr::Basis(_) => {}
             }
         }
         count.trig = trig_joints.iter().filter(|&&t| t).count();
@@ -407,6 +638,7 @@ impl Program {
                 Instr::Const(c) => c.to_f64(),
                 Instr::Cos(i) => point.value(Var::Q(*i)).cos(),
                 Instr::Sin(i) => point.value(Var::Q(*i)).sin(),
+                Instr::Basis(t) => t.eval(point),
                 Instr::Add(a, b) => v(a) + v(b),
                 Instr::Sub(a, b) => v(a) - v(b),
                 Instr::Mul(a, b) => v(a) * v(b),
@@ -425,6 +657,7 @@ impl Program {
 mod tests {
     use super::*;
     use crate::sym::Angle;
+    use crate::sym::Point;
 
     fn ops(mul: usize, add: usize, neg: usize, trig: usize) -> OpCount {
         OpCount {
@@ -470,6 +703,31 @@ mod tests {
         assert_eq!(count(&(-v(Var::Qd(0)) - v(Var::Qd(1)))), ops(0, 1, 1, 0));
         // cos(q2 − q1) = c1 c2 + s1 s2.
         assert_eq!(count(&c(q2.minus(q1))), ops(2, 1, 0, 2));
+    }
+
+    #[test]
+    fn perfect_squares_of_linear_forms_cost_one_multiplication() {
+        let (a, b) = (Expr::var(Var::Qd(2)), Expr::var(Var::Qd(4)));
+        let two = Expr::constant(Rational::integer(2));
+        // (a + b)² = a² + 2ab + b²: one add, one mul.
+        let square = (&a + &b).pow(2);
+        assert_eq!(count(&square), ops(1, 1, 0, 0));
+        // (a − 2b)² = a² − 4ab + 4b²: content 4 (the most frequent magnitude) leaves
+        // 0.25a² − ab + b² = (0.5a − b)²: 0.5·a, the difference, the square, the factor 4.
+        let square = (&a - &(&two * &b)).pow(2);
+        assert_eq!(count(&square), ops(3, 1, 0, 0));
+        // a² + 3ab + b² is no square; it must still evaluate right.
+        let three = Expr::constant(Rational::integer(3));
+        let not_square = &(&a * &a + &three * &(&a * &b)) + &(&b * &b);
+        let program = lower(&[&not_square]);
+        let (qd, q) = ([0.0, 0.0, 1.5, 0.0, -0.25], [0.0; 5]);
+        let value = program.eval(&Point {
+            q: &q,
+            qd: &qd,
+            qdd: &[],
+        })[0];
+        assert!((value - (1.5 * 1.5 + 3.0 * 1.5 * -0.25 + 0.0625)).abs() < 1e-15);
+        assert!(program.op_count(0).mul >= 3);
     }
 
     #[test]

@@ -5,13 +5,65 @@ use super::var::{MAX_JOINTS, SLOTS, Var};
 
 /// `cos(k·q)` or `sin(k·q)` in normal form: `k` is zero only for the constant function 1
 /// (`sin` false), and otherwise its first non-zero entry is positive.
+/// A trigonometric basis function of an [`super::Expr`].
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
-pub(crate) struct Trig {
-    pub k: [i8; MAX_JOINTS],
-    pub sin: bool,
+pub struct Trig {
+    pub(crate) k: [i8; MAX_JOINTS],
+    pub(crate) sin: bool,
 }
 
 impl Trig {
+    /// The angle's integer coefficients `k` (0-based joints).
+    pub fn coefficients(&self) -> &[i8; MAX_JOINTS] {
+        &self.k
+    }
+
+    /// `true` for `sin(k·q)`, `false` for `cos(k·q)`.
+    pub fn is_sin(&self) -> bool {
+        self.sin
+    }
+
+    /// This basis function as an expression.
+    pub fn to_expr(self) -> super::Expr {
+        let angle = super::Angle {
+            k: self.k,
+            quarter: 0,
+        };
+        if self.sin {
+            super::Expr::sin(angle)
+        } else {
+            super::Expr::cos(angle)
+        }
+    }
+
+    /// Its value at a point.
+    pub fn eval(&self, point: &super::Point<'_>) -> f64 {
+        let angle: f64 = (0..MAX_JOINTS)
+            .filter(|&i| self.k[i] != 0)
+            .map(|i| f64::from(self.k[i]) * point.value(Var::Q(i)))
+            .sum();
+        if self.sin { angle.sin() } else { angle.cos() }
+    }
+
+    /// An identifier for generated code, joints 1-based: `c3` = cos q3, `s3_4` = sin(q3 + q4),
+    /// `c4_m5` = cos(q4 − q5), `c2x3` = cos 2q3.
+    pub fn ident(&self) -> String {
+        let parts: Vec<String> = (0..MAX_JOINTS)
+            .filter(|&i| self.k[i] != 0)
+            .map(|i| {
+                let k = self.k[i];
+                let sign = if k < 0 { "m" } else { "" };
+                let times = if k.unsigned_abs() > 1 {
+                    format!("{}x", k.unsigned_abs())
+                } else {
+                    String::new()
+                };
+                format!("{sign}{times}{}", i + 1)
+            })
+            .collect();
+        format!("{}{}", if self.sin { "s" } else { "c" }, parts.join("_"))
+    }
+
     /// The constant 1 = cos(0).
     pub const ONE: Self = Self {
         k: [0; MAX_JOINTS],

@@ -1,0 +1,231 @@
+//! SSA programs → Rust tokens: straight-line `let` bindings, one `sin_cos` per joint angle,
+//! constants folded to `f64` literals that round-trip.
+
+use proc_macro2::{Ident, Literal, Span, TokenStream};
+use quote::{format_ident, quote};
+
+use super::functions::{Args, Function};
+use crate::sym::lower::{Instr, Program, TrigMode};
+use crate::sym::{MAX_JOINTS, Var};
+
+/// Where a function body reads its inputs from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Receiver {
+    /// A free function: `q` is a parameter and trigonometry is computed inline.
+    Free,
+    /// A `State` method: `q` is `self.q`, basis functions are `self` fields.
+    State,
+}
+
+fn ident(name: &str) -> Ident {
+    Ident::new(name, Span::call_site())
+}
+
+/// `cos q_i` / `sin q_i` names for joint i (0-based in, 1-based out).
+fn trig_name(sin: bool, i: usize) -> String {
+    format!("{}{}", if sin { "s" } else { "c" }, i + 1)
+}
+
+fn var_name(v: Var) -> String {
+    match v {
+        Var::Q(i) => format!("q{}", i + 1),
+        Var::Qd(i) => format!("qd{}", i + 1),
+        Var::Qdd(i) => format!("qdd{}", i + 1),
+    }
+}
+
+/// The nearest `f64` of an exact constant as a literal that parses back to the same value.
+pub fn literal(x: f64) -> TokenStream {
+    let lit = Literal::f64_unsuffixed(x);
+    quote!(#lit)
+}
+
+/// `let [q1, _, q3] = <source>;` binding only the entries `used` marks; `source` is an array
+/// value (`*q`, `self.q`).
+fn destructure(prefix: &str, source: TokenStream, used: &[bool]) -> TokenStream {
+    let names = used.iter().enumerate().map(|(i, &u)| {
+        if u {
+            let id = format_ident!("{}{}", prefix, i + 1);
+            quote!(#id)
+        } else {
+            quote!(_)
+        }
+    });
+    quote!(let [#(#names),*] = #source;)
+}
+
+/// The statements computing `program`, and a token per output (a name, a literal, or `0.0`).
+/// Parameters the program does not read are discarded with `let _ = …;` so that no warning
+/// fires; `args` names the parameters besides `q`.
+pub fn lowered(
+    program: &Program,
+    n: usize,
+    receiver: Receiver,
+    args: Args,
+) -> (TokenStream, Vec<TokenStream>) {
+    let live = program.reachable(0..program.outputs.len());
+    let mut used = [[false; MAX_JOINTS]; 3];
+    let mut trig = [[false; 2]; MAX_JOINTS];
+    for (instr, _) in program.instrs.iter().zip(&live).filter(|(_, l)| **l) {
+        match *instr {
+            Instr::Input(Var::Q(i)) => used[0][i] = true,
+            Instr::Input(Var::Qd(i)) => used[1][i] = true,
+            Instr::Input(Var::Qdd(i)) => used[2][i] = true,
+            Instr::Cos(i) => {
+                trig[i][1] = true;
+                used[0][i] = true;
+            }
+            Instr::Sin(i) => {
+                trig[i][0] = true;
+                used[0][i] = true;
+            }
+            _ => {}
+        }
+    }
+    let mut stmts = TokenStream::new();
+    let q_source = match receiver {
+        Receiver::Free => quote!(*q),
+        Receiver::State => quote!(self.q),
+    };
+    let takes = [true, args != Args::Q, args == Args::QQdQdd];
+    for (k, (prefix, source)) in [("q", q_source), ("qd", quote!(*qd)), ("qdd", quote!(*qdd))]
+        .into_iter()
+        .enumerate()
+    {
+        if used[k][..n].iter().any(|&u| u) {
+            stmts.extend(destructure(prefix, source, &used[k][..n]));
+        } else if takes[k] && (k > 0 || receiver == Receiver::Free) {
+            let name = format_ident!("{}", prefix);
+            stmts.extend(quote!(let _ = #name;));
+        }
+    }
+    for (i, [s, c]) in trig.iter().enumerate().take(n) {
+        if *s || *c {
+            let q = format_ident!("q{}", i + 1);
+            let sn = if *s {
+                ident(&trig_name(true, i))
+            } else {
+                format_ident!("_{}", trig_name(true, i))
+            };
+            let cn = if *c {
+                ident(&trig_name(false, i))
+            } else {
+                format_ident!("_{}", trig_name(false, i))
+            };
+            stmts.extend(quote!(let (#sn, #cn) = crate::math::sin_cos(#q);));
+        }
+    }
+    // Operands: inputs, trigonometry and constants by name or literal; the rest as temporaries.
+    let mut operand: Vec<TokenStream> = Vec::with_capacity(program.instrs.len());
+    let mut temps = 0usize;
+    for (id, instr) in program.instrs.iter().enumerate() {
+        let tokens = match *instr {
+            Instr::Input(v) => {
+                let name = ident(&var_name(v));
+                quote!(#name)
+            }
+            Instr::Const(c) => literal(c.to_f64()),
+            Instr::Cos(i) => {
+                let name = ident(&trig_name(false, i));
+                quote!(#name)
+            }
+            Instr::Sin(i) => {
+                let name = ident(&trig_name(true, i));
+                quote!(#name)
+            }
+            Instr::Basis(b) => {
+                let name = ident(&b.ident());
+                quote!(self.#name)
+            }
+            Instr::Add(a, b) | Instr::Sub(a, b) | Instr::Mul(a, b) if live[id] => {
+                let (x, y) = (&operand[a as usize], &operand[b as usize]);
+                let value = match instr {
+                    Instr::Add(..) => quote!(#x + #y),
+                    Instr::Sub(..) => quote!(#x - #y),
+                    _ => quote!(#x * #y),
+                };
+                bind(&mut stmts, &mut temps, value)
+            }
+            Instr::Neg(a) if live[id] => {
+                let x = &operand[a as usize];
+                bind(&mut stmts, &mut temps, quote!(-#x))
+            }
+            _ => TokenStream::new(),
+        };
+        operand.push(tokens);
+    }
+    let outputs = program
+        .outputs
+        .iter()
+        .map(|o| match o {
+            Some(id) => operand[*id as usize].clone(),
+            None => literal(0.0),
+        })
+        .collect();
+    (stmts, outputs)
+}
+
+/// The outputs as an array of the function's shape (row-major outputs).
+pub fn array(f: &Function, outputs: &[TokenStream]) -> TokenStream {
+    match f.cols {
+        None => quote!([#(#outputs),*]),
+        Some((cols, _)) => {
+            let rows = outputs
+                .chunks(cols.max(1))
+                .take(f.rows.0)
+                .map(|row| quote!([#(#row),*]));
+            if cols == 0 {
+                let empty = (0..f.rows.0).map(|_| quote!([]));
+                quote!([#(#empty),*])
+            } else {
+                quote!([#(#rows),*])
+            }
+        }
+    }
+}
+
+/// `let tK = value;` with the next temporary name; returns that name.
+fn bind(stmts: &mut TokenStream, temps: &mut usize, value: TokenStream) -> TokenStream {
+    let name = format_ident!("t{}", *temps);
+    *temps += 1;
+    stmts.extend(quote!(let #name = #value;));
+    quote!(#name)
+}
+
+/// The return type `[f64; ROWS]` or `[[f64; COLS]; ROWS]`.
+pub fn return_type(f: &Function) -> TokenStream {
+    let rows = ident(f.rows.1);
+    match f.cols {
+        None => quote!([f64; #rows]),
+        Some((_, cols)) => {
+            let cols = ident(cols);
+            quote!([[f64; #cols]; #rows])
+        }
+    }
+}
+
+/// The parameters after `q` (or `&self`).
+pub fn extra_params(args: Args) -> TokenStream {
+    match args {
+        Args::Q => quote!(),
+        Args::QQd => quote!(, qd: &[f64; N]),
+        Args::QQdQdd => quote!(, qd: &[f64; N], qdd: &[f64; N]),
+    }
+}
+
+/// The arguments after `q` in a call.
+pub fn extra_args(args: Args) -> TokenStream {
+    match args {
+        Args::Q => quote!(),
+        Args::QQd => quote!(, qd),
+        Args::QQdQdd => quote!(, qd, qdd),
+    }
+}
+
+/// The mode each receiver lowers with.
+pub fn mode(receiver: Receiver) -> TrigMode {
+    match receiver {
+        Receiver::Free => TrigMode::Inline,
+        Receiver::State => TrigMode::Loaded,
+    }
+}
