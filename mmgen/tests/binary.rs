@@ -37,3 +37,151 @@ fn check_rejects_invalid_files_with_exit_2_and_no_backtrace() {
         );
     }
 }
+
+/// A scratch copy of the thesis robot's description and generated crate, laid out like the
+/// repository, in a fresh temporary directory.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let root = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
+    let dir = std::env::temp_dir().join(format!("mmgen-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("robots")).unwrap();
+    std::fs::create_dir_all(dir.join("generated/xr4000_arm4/src")).unwrap();
+    std::fs::copy(
+        root.join("robots/xr4000_arm4.toml"),
+        dir.join("robots/xr4000_arm4.toml"),
+    )
+    .unwrap();
+    for file in [
+        "Cargo.toml",
+        "src/lib.rs",
+        "src/math.rs",
+        "src/state.rs",
+        "src/kinematics.rs",
+        "src/model.rs",
+        "src/full.rs",
+    ] {
+        std::fs::copy(
+            root.join("generated/xr4000_arm4").join(file),
+            dir.join("generated/xr4000_arm4").join(file),
+        )
+        .unwrap();
+    }
+    dir
+}
+
+fn mmgen_in(dir: &std::path::Path, args: &[&str]) -> (Option<i32>, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_mmgen"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn snapshot_dir(dir: &std::path::Path) -> Vec<(std::path::PathBuf, Vec<u8>)> {
+    let mut files = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                files.push((p.clone(), std::fs::read(&p).unwrap()));
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
+#[test]
+fn check_detects_an_edited_mass_and_regeneration_fixes_it() {
+    let dir = scratch("drift");
+    let (code, out, err) = mmgen_in(&dir, &["robots/xr4000_arm4.toml", "--check"]);
+    assert_eq!(code, Some(0), "{out}{err}");
+    assert!(out.contains("up to date"), "{out}");
+    // Edit link 4's mass.
+    let path = dir.join("robots/xr4000_arm4.toml");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("mass = 0.900", "mass = 0.950");
+    std::fs::write(&path, text).unwrap();
+    let before = snapshot_dir(&dir.join("generated"));
+    let (code, _, err) = mmgen_in(&dir, &["robots/xr4000_arm4.toml", "--check"]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("generated/xr4000_arm4/src/model.rs is out of date"),
+        "{err}"
+    );
+    assert!(
+        err.contains("cargo run --release -p mmgen -- robots/xr4000_arm4.toml"),
+        "{err}"
+    );
+    assert_eq!(
+        snapshot_dir(&dir.join("generated")),
+        before,
+        "--check must not write"
+    );
+    // Regenerate: then it is up to date again, and no temporary files are left behind.
+    let (code, out, err) = mmgen_in(&dir, &["robots/xr4000_arm4.toml"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        out.contains("written") && out.contains("arm_torque"),
+        "{out}"
+    );
+    let (code, _, _) = mmgen_in(&dir, &["robots/xr4000_arm4.toml", "--check"]);
+    assert_eq!(code, Some(0));
+    assert!(
+        snapshot_dir(&dir)
+            .iter()
+            .all(|(p, _)| !p.to_string_lossy().contains("mmgen-tmp"))
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn invalid_input_exits_2_and_touches_nothing() {
+    let dir = scratch("invalid");
+    let path = dir.join("robots/xr4000_arm4.toml");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("mass = 0.900", "mass = -0.900");
+    std::fs::write(&path, text).unwrap();
+    let before = snapshot_dir(&dir.join("generated"));
+    for args in [
+        &["robots/xr4000_arm4.toml"][..],
+        &["robots/xr4000_arm4.toml", "--check"],
+        &["stats", "robots/xr4000_arm4.toml"],
+    ] {
+        let (code, _, err) = mmgen_in(&dir, args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("robots/xr4000_arm4.toml:") && err.contains("must be ≥ 0"),
+            "{err}"
+        );
+        assert!(!err.contains("panicked"));
+    }
+    assert_eq!(snapshot_dir(&dir.join("generated")), before);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn stale_files_in_a_generated_crate_are_reported_and_removed() {
+    let dir = scratch("stale");
+    std::fs::write(dir.join("generated/xr4000_arm4/src/old.rs"), "// leftover").unwrap();
+    let (code, _, err) = mmgen_in(&dir, &["robots/xr4000_arm4.toml", "--check"]);
+    assert_eq!(code, Some(1));
+    assert!(
+        err.contains("old.rs is not produced by the generator"),
+        "{err}"
+    );
+    let (code, _, _) = mmgen_in(&dir, &["robots/xr4000_arm4.toml"]);
+    assert_eq!(code, Some(0));
+    assert!(!dir.join("generated/xr4000_arm4/src/old.rs").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

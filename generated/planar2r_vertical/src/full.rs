@@ -25,59 +25,59 @@ pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
     let t11 = t7 + t8;
     let t12 = t9 - t10;
     let t13 = t12 * 0.09375;
-    let t14 = t6 + t13;
-    let t15 = s3 * 0.7245;
-    let t16 = t14 + t15;
-    let t17 = t7 - t8;
-    let t18 = t9 + t10;
-    let t19 = 0.09375 * t18;
-    let t20 = t16 + t19;
-    let t21 = t0 - t1;
-    let t22 = t2 + t3;
-    let t23 = 0.375 * t22;
+    let t14 = s3 * 0.7245;
+    let t15 = t7 - t8;
+    let t16 = t9 + t10;
+    let t17 = 0.09375 * t16;
+    let t18 = t0 - t1;
+    let t19 = t2 + t3;
+    let t20 = 0.375 * t19;
+    let t21 = t6 + t13;
+    let t22 = t14 + t17;
+    let t23 = t21 + t22;
     let t24 = t20 + t23;
     let t25 = -t24;
-    let t26 = t6 - t23;
-    let t27 = t13 - t19;
+    let t26 = t6 - t20;
+    let t27 = t13 - t17;
     let t28 = t4 * 0.375;
     let t29 = t11 * 0.09375;
-    let t30 = t28 + t29;
-    let t31 = c3 * 0.7245;
-    let t32 = t30 + t31;
-    let t33 = 0.09375 * t17;
-    let t34 = t32 + t33;
-    let t35 = 0.375 * t21;
-    let t36 = t34 + t35;
-    let t37 = t35 - t28;
-    let t38 = t33 - t29;
+    let t30 = c3 * 0.7245;
+    let t31 = 0.09375 * t15;
+    let t32 = 0.375 * t18;
+    let t33 = t28 + t29;
+    let t34 = t30 + t31;
+    let t35 = t33 + t34;
+    let t36 = t32 + t35;
+    let t37 = t32 - t28;
+    let t38 = t31 - t29;
     let t39 = c5 * 0.077625;
-    let t40 = 9.479293375 + t39;
-    let t41 = c5 * c5;
-    let t42 = s5 * s5;
-    let t43 = t41 - t42;
-    let t44 = t43 * 0.015540625;
-    let t45 = t40 + t44;
-    let t46 = c4 * c5;
-    let t47 = s4 * s5;
-    let t48 = t46 + t47;
-    let t49 = t48 * 0.05625;
-    let t50 = t45 + t49;
-    let t51 = c4 * 0.3105;
-    let t52 = t50 + t51;
-    let t53 = t46 - t47;
-    let t54 = 0.05625 * t53;
-    let t55 = t52 + t54;
-    let t56 = c4 * c4;
-    let t57 = s4 * s4;
-    let t58 = t56 - t57;
-    let t59 = t58 * 0.0973875;
-    let t60 = t55 + t59;
+    let t40 = c5 * c5;
+    let t41 = s5 * s5;
+    let t42 = t40 - t41;
+    let t43 = t42 * 0.015540625;
+    let t44 = c4 * c5;
+    let t45 = s4 * s5;
+    let t46 = t44 + t45;
+    let t47 = t46 * 0.05625;
+    let t48 = c4 * 0.3105;
+    let t49 = t44 - t45;
+    let t50 = 0.05625 * t49;
+    let t51 = c4 * c4;
+    let t52 = s4 * s4;
+    let t53 = t51 - t52;
+    let t54 = t53 * 0.0973875;
+    let t55 = 9.479293375 + t39;
+    let t56 = t43 + t47;
+    let t57 = t48 + t50;
+    let t58 = t55 + t56;
+    let t59 = t54 + t57;
+    let t60 = t58 + t59;
     [
         [183.5, 0.0, t25, t26, t27],
         [0.0, 183.5, t36, t37, t38],
         [t25, t36, t60, 0.0, 0.0],
-        [t26, t37, 0.0, 0.195, t49],
-        [t27, t38, 0.0, t49, 0.03125],
+        [t26, t37, 0.0, 0.195, t47],
+        [t27, t38, 0.0, t47, 0.03125],
     ]
 }
 /// The full model's `C q̇` (2.6), N entries.
@@ -112,8 +112,8 @@ pub fn coriolis_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let t16 = t10 - t11;
     let t17 = t12 + t13;
     let t18 = t14 + t16;
-    let t19 = t9 + t18;
-    let t20 = c3 * 1.932;
+    let t19 = c3 * 1.932;
+    let t20 = t9 + t18;
     let t21 = t19 + t20;
     let t22 = t21 * qd3;
     let t23 = t14 - t16;
@@ -130,15 +130,15 @@ pub fn coriolis_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let t34 = t8 * qd5;
     let t35 = qd5 * t34;
     let t36 = 0.25 * t35;
-    let t37 = t33 + t36;
-    let t38 = t37 - t31;
+    let t37 = t33 - t31;
+    let t38 = t36 + t37;
     let t39 = t38 * 0.375;
     let t40 = -t39;
     let t41 = t5 + t7;
     let t42 = 0.25 * t41;
     let t43 = t15 + t17;
-    let t44 = t42 + t43;
-    let t45 = s3 * 1.932;
+    let t44 = s3 * 1.932;
+    let t45 = t42 + t43;
     let t46 = t44 + t45;
     let t47 = qd3 * t46;
     let t48 = t15 - t17;
@@ -155,8 +155,8 @@ pub fn coriolis_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let t59 = qd5 * t41;
     let t60 = qd5 * t59;
     let t61 = 0.25 * t60;
-    let t62 = t58 + t61;
-    let t63 = t62 - t56;
+    let t62 = t58 - t56;
+    let t63 = t61 + t62;
     let t64 = 0.375 * t63;
     let t65 = -t64;
     let t66 = c5 * s4;
@@ -167,16 +167,16 @@ pub fn coriolis_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let t71 = c4 * s4;
     let t72 = t71 + t71;
     let t73 = t72 * 3.462666666666667;
-    let t74 = t70 + t73;
-    let t75 = s4 * 5.52;
+    let t74 = s4 * 5.52;
+    let t75 = t70 + t73;
     let t76 = t74 + t75;
     let t77 = qd4 * t76;
     let t78 = c5 * s5;
     let t79 = t78 + t78;
     let t80 = t79 * 0.5525555555555556;
     let t81 = t69 - t68;
-    let t82 = t80 + t81;
-    let t83 = s5 * 1.38;
+    let t82 = s5 * 1.38;
+    let t83 = t80 + t81;
     let t84 = t82 + t83;
     let t85 = qd5 * t84;
     let t86 = t77 + t85;
@@ -221,45 +221,45 @@ impl State {
     pub fn mass_matrix(&self) -> [[f64; N]; N] {
         let t0 = self.s3_m4 * 0.375;
         let t1 = self.s3_m5 * 0.09375;
-        let t2 = t0 + t1;
-        let t3 = self.s3 * 0.7245;
-        let t4 = t2 + t3;
-        let t5 = 0.09375 * self.s3_5;
-        let t6 = t4 + t5;
-        let t7 = 0.375 * self.s3_4;
-        let t8 = t6 + t7;
+        let t2 = self.s3 * 0.7245;
+        let t3 = 0.09375 * self.s3_5;
+        let t4 = 0.375 * self.s3_4;
+        let t5 = t0 + t1;
+        let t6 = t2 + t3;
+        let t7 = t5 + t6;
+        let t8 = t4 + t7;
         let t9 = -t8;
-        let t10 = t0 - t7;
-        let t11 = t1 - t5;
+        let t10 = t0 - t4;
+        let t11 = t1 - t3;
         let t12 = 0.375 * self.c3_m4;
         let t13 = 0.09375 * self.c3_m5;
-        let t14 = t12 + t13;
-        let t15 = 0.7245 * self.c3;
-        let t16 = t14 + t15;
-        let t17 = 0.09375 * self.c3_5;
-        let t18 = t16 + t17;
-        let t19 = 0.375 * self.c3_4;
-        let t20 = t18 + t19;
-        let t21 = t19 - t12;
-        let t22 = t17 - t13;
+        let t14 = 0.7245 * self.c3;
+        let t15 = 0.09375 * self.c3_5;
+        let t16 = 0.375 * self.c3_4;
+        let t17 = t12 + t13;
+        let t18 = t14 + t15;
+        let t19 = t17 + t18;
+        let t20 = t16 + t19;
+        let t21 = t16 - t12;
+        let t22 = t15 - t13;
         let t23 = self.c5 * 0.077625;
-        let t24 = 9.479293375 + t23;
-        let t25 = self.c2x5 * 0.015540625;
-        let t26 = t24 + t25;
-        let t27 = self.c4_m5 * 0.05625;
-        let t28 = t26 + t27;
-        let t29 = self.c4 * 0.3105;
-        let t30 = t28 + t29;
-        let t31 = 0.05625 * self.c4_5;
-        let t32 = t30 + t31;
-        let t33 = self.c2x4 * 0.0973875;
+        let t24 = self.c2x5 * 0.015540625;
+        let t25 = self.c4_m5 * 0.05625;
+        let t26 = self.c4 * 0.3105;
+        let t27 = 0.05625 * self.c4_5;
+        let t28 = self.c2x4 * 0.0973875;
+        let t29 = 9.479293375 + t23;
+        let t30 = t24 + t25;
+        let t31 = t26 + t27;
+        let t32 = t29 + t30;
+        let t33 = t28 + t31;
         let t34 = t32 + t33;
         [
             [183.5, 0.0, t9, t10, t11],
             [0.0, 183.5, t20, t21, t22],
             [t9, t20, t34, 0.0, 0.0],
-            [t10, t21, 0.0, 0.195, t27],
-            [t11, t22, 0.0, t27, 0.03125],
+            [t10, t21, 0.0, 0.195, t25],
+            [t11, t22, 0.0, t25, 0.03125],
         ]
     }
     /// The full model's `C q̇` (2.6), N entries.
@@ -272,8 +272,8 @@ impl State {
         let t0 = self.c3_m5 + self.c3_5;
         let t1 = t0 * 0.25;
         let t2 = self.c3_m4 + self.c3_4;
-        let t3 = t1 + t2;
-        let t4 = self.c3 * 1.932;
+        let t3 = self.c3 * 1.932;
+        let t4 = t1 + t2;
         let t5 = t3 + t4;
         let t6 = t5 * qd3;
         let t7 = self.c3_m4 - self.c3_4;
@@ -290,15 +290,15 @@ impl State {
         let t18 = t0 * qd5;
         let t19 = qd5 * t18;
         let t20 = 0.25 * t19;
-        let t21 = t17 + t20;
-        let t22 = t21 - t15;
+        let t21 = t17 - t15;
+        let t22 = t20 + t21;
         let t23 = t22 * 0.375;
         let t24 = -t23;
         let t25 = self.s3_m5 + self.s3_5;
         let t26 = 0.25 * t25;
         let t27 = self.s3_m4 + self.s3_4;
-        let t28 = t26 + t27;
-        let t29 = 1.932 * self.s3;
+        let t28 = 1.932 * self.s3;
+        let t29 = t26 + t27;
         let t30 = t28 + t29;
         let t31 = qd3 * t30;
         let t32 = self.s3_m4 - self.s3_4;
@@ -315,20 +315,20 @@ impl State {
         let t43 = qd5 * t25;
         let t44 = qd5 * t43;
         let t45 = 0.25 * t44;
-        let t46 = t42 + t45;
-        let t47 = t46 - t40;
+        let t46 = t42 - t40;
+        let t47 = t45 + t46;
         let t48 = 0.375 * t47;
         let t49 = -t48;
         let t50 = self.s4_m5 + self.s4_5;
         let t51 = self.s2x4 * 3.462666666666667;
-        let t52 = t50 + t51;
-        let t53 = self.s4 * 5.52;
+        let t52 = self.s4 * 5.52;
+        let t53 = t50 + t51;
         let t54 = t52 + t53;
         let t55 = qd4 * t54;
         let t56 = self.s2x5 * 0.5525555555555556;
         let t57 = self.s4_5 - self.s4_m5;
-        let t58 = t56 + t57;
-        let t59 = self.s5 * 1.38;
+        let t58 = self.s5 * 1.38;
+        let t59 = t56 + t57;
         let t60 = t58 + t59;
         let t61 = qd5 * t60;
         let t62 = t55 + t61;

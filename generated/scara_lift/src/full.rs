@@ -19,49 +19,49 @@ pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
     let t5 = t1 - t2;
     let t6 = t3 + t4;
     let t7 = t6 * 0.9625;
-    let t8 = t0 + t7;
-    let t9 = t5 * c6;
-    let t10 = t6 * s6;
-    let t11 = t6 * c6;
-    let t12 = t5 * s6;
-    let t13 = t9 - t10;
-    let t14 = t11 + t12;
-    let t15 = t14 * 0.225;
-    let t16 = t8 + t15;
+    let t8 = t5 * c6;
+    let t9 = t6 * s6;
+    let t10 = t6 * c6;
+    let t11 = t5 * s6;
+    let t12 = t8 - t9;
+    let t13 = t10 + t11;
+    let t14 = t13 * 0.225;
+    let t15 = t0 + t7;
+    let t16 = t14 + t15;
     let t17 = -t16;
-    let t18 = t7 + t15;
+    let t18 = t7 + t14;
     let t19 = -t18;
-    let t20 = -t15;
+    let t20 = -t14;
     let t21 = c3 * 1.449;
     let t22 = t5 * 0.9625;
-    let t23 = t21 + t22;
-    let t24 = t13 * 0.225;
+    let t23 = t12 * 0.225;
+    let t24 = t21 + t22;
     let t25 = t23 + t24;
-    let t26 = t22 + t24;
+    let t26 = t22 + t23;
     let t27 = c6 * 0.1575;
-    let t28 = 9.854776333333334 + t27;
-    let t29 = c5 * 0.398475;
-    let t30 = t28 + t29;
-    let t31 = c5 * c6;
-    let t32 = s5 * s6;
-    let t33 = t31 - t32;
-    let t34 = t33 * 0.09315;
-    let t35 = t30 + t34;
-    let t36 = t27 + 0.3308333333333333;
-    let t37 = c5 * 0.1992375;
-    let t38 = t36 + t37;
-    let t39 = t33 * 0.046575;
+    let t28 = c5 * 0.398475;
+    let t29 = c5 * c6;
+    let t30 = s5 * s6;
+    let t31 = t29 - t30;
+    let t32 = t31 * 0.09315;
+    let t33 = 9.854776333333334 + t27;
+    let t34 = t28 + t32;
+    let t35 = t33 + t34;
+    let t36 = c5 * 0.1992375;
+    let t37 = t31 * 0.046575;
+    let t38 = t27 + 0.3308333333333333;
+    let t39 = t36 + t37;
     let t40 = t38 + t39;
     let t41 = c6 * 0.07875;
     let t42 = 0.045 + t41;
-    let t43 = t39 + t42;
+    let t43 = t37 + t42;
     [
         [187.0, 0.0, t17, 0.0, t19, t20],
-        [0.0, 187.0, t25, 0.0, t26, t24],
+        [0.0, 187.0, t25, 0.0, t26, t23],
         [t17, t25, t35, 0.0, t40, t43],
         [0.0, 0.0, 0.0, 7.0, 0.0, 0.0],
-        [t19, t26, t40, 0.0, t36, t42],
-        [t20, t24, t43, 0.0, t42, 0.045],
+        [t19, t26, t40, 0.0, t38, t42],
+        [t20, t23, t43, 0.0, t42, 0.045],
     ]
 }
 /// The full model's `C q̇` (2.6), N entries.
@@ -90,27 +90,27 @@ pub fn coriolis_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let t10 = qd3 + qd5;
     let t11 = t10 * t10;
     let t12 = t9 * t11;
-    let t13 = t2 + t12;
-    let t14 = t7 * c6;
-    let t15 = t8 * s6;
-    let t16 = t8 * c6;
-    let t17 = t7 * s6;
-    let t18 = t14 - t15;
-    let t19 = t16 + t17;
-    let t20 = t18 * 0.225;
-    let t21 = t10 + qd6;
-    let t22 = t21 * t21;
-    let t23 = t20 * t22;
-    let t24 = t13 + t23;
+    let t13 = t7 * c6;
+    let t14 = t8 * s6;
+    let t15 = t8 * c6;
+    let t16 = t7 * s6;
+    let t17 = t13 - t14;
+    let t18 = t15 + t16;
+    let t19 = t17 * 0.225;
+    let t20 = t10 + qd6;
+    let t21 = t20 * t20;
+    let t22 = t19 * t21;
+    let t23 = t2 + t12;
+    let t24 = t22 + t23;
     let t25 = -t24;
     let t26 = s3 * 1.449;
     let t27 = t1 * t26;
     let t28 = t8 * 0.9625;
     let t29 = t11 * t28;
-    let t30 = t27 + t29;
-    let t31 = t19 * 0.225;
-    let t32 = t22 * t31;
-    let t33 = t30 + t32;
+    let t30 = t18 * 0.225;
+    let t31 = t21 * t30;
+    let t32 = t27 + t29;
+    let t33 = t31 + t32;
     let t34 = -t33;
     let t35 = s6 * 0.1575;
     let t36 = qd6 * 0.5;
@@ -122,29 +122,29 @@ pub fn coriolis_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let t42 = qd5 + t41;
     let t43 = qd5 * t42;
     let t44 = t40 * t43;
-    let t45 = t39 + t44;
-    let t46 = s5 * c6;
-    let t47 = c5 * s6;
-    let t48 = t46 + t47;
-    let t49 = t48 * 0.09315;
-    let t50 = qd5 * 0.5;
-    let t51 = qd3 + qd6;
-    let t52 = t50 + t51;
-    let t53 = qd5 * t52;
-    let t54 = qd3 + t36;
-    let t55 = qd6 * t54;
-    let t56 = t53 + t55;
-    let t57 = t49 * t56;
-    let t58 = t45 + t57;
+    let t45 = s5 * c6;
+    let t46 = c5 * s6;
+    let t47 = t45 + t46;
+    let t48 = t47 * 0.09315;
+    let t49 = qd5 * 0.5;
+    let t50 = qd3 + qd6;
+    let t51 = t49 + t50;
+    let t52 = qd5 * t51;
+    let t53 = qd3 + t36;
+    let t54 = qd6 * t53;
+    let t55 = t52 + t54;
+    let t56 = t48 * t55;
+    let t57 = t39 + t44;
+    let t58 = t56 + t57;
     let t59 = -t58;
     let t60 = t1 * t40;
-    let t61 = t60 - t39;
-    let t62 = t48 * 0.046575;
-    let t63 = t1 * t62;
-    let t64 = t61 + t63;
+    let t61 = t47 * 0.046575;
+    let t62 = t1 * t61;
+    let t63 = t60 - t39;
+    let t64 = t62 + t63;
     let t65 = s6 * 0.07875;
     let t66 = t11 * t65;
-    let t67 = t63 + t66;
+    let t67 = t62 + t66;
     [t25, t34, t59, 0.0, t64, t67]
 }
 /// The full model's gravity terms `g` (2.6), from the potential energy, N entries.
@@ -165,40 +165,40 @@ impl State {
     pub fn mass_matrix(&self) -> [[f64; N]; N] {
         let t0 = self.s3 * 1.449;
         let t1 = self.s3_5 * 0.9625;
-        let t2 = t0 + t1;
-        let t3 = self.s3_5_6 * 0.225;
+        let t2 = self.s3_5_6 * 0.225;
+        let t3 = t0 + t1;
         let t4 = t2 + t3;
         let t5 = -t4;
-        let t6 = t1 + t3;
+        let t6 = t1 + t2;
         let t7 = -t6;
-        let t8 = -t3;
+        let t8 = -t2;
         let t9 = 1.449 * self.c3;
         let t10 = 0.9625 * self.c3_5;
-        let t11 = t9 + t10;
-        let t12 = 0.225 * self.c3_5_6;
+        let t11 = 0.225 * self.c3_5_6;
+        let t12 = t9 + t10;
         let t13 = t11 + t12;
-        let t14 = t10 + t12;
+        let t14 = t10 + t11;
         let t15 = self.c6 * 0.1575;
-        let t16 = 9.854776333333334 + t15;
-        let t17 = self.c5 * 0.398475;
-        let t18 = t16 + t17;
-        let t19 = self.c5_6 * 0.09315;
+        let t16 = self.c5 * 0.398475;
+        let t17 = self.c5_6 * 0.09315;
+        let t18 = 9.854776333333334 + t15;
+        let t19 = t16 + t17;
         let t20 = t18 + t19;
-        let t21 = t15 + 0.3308333333333333;
-        let t22 = self.c5 * 0.1992375;
-        let t23 = t21 + t22;
-        let t24 = self.c5_6 * 0.046575;
+        let t21 = self.c5 * 0.1992375;
+        let t22 = self.c5_6 * 0.046575;
+        let t23 = t15 + 0.3308333333333333;
+        let t24 = t21 + t22;
         let t25 = t23 + t24;
         let t26 = self.c6 * 0.07875;
         let t27 = 0.045 + t26;
-        let t28 = t24 + t27;
+        let t28 = t22 + t27;
         [
             [187.0, 0.0, t5, 0.0, t7, t8],
-            [0.0, 187.0, t13, 0.0, t14, t12],
+            [0.0, 187.0, t13, 0.0, t14, t11],
             [t5, t13, t20, 0.0, t25, t28],
             [0.0, 0.0, 0.0, 7.0, 0.0, 0.0],
-            [t7, t14, t25, 0.0, t21, t27],
-            [t8, t12, t28, 0.0, t27, 0.045],
+            [t7, t14, t25, 0.0, t23, t27],
+            [t8, t11, t28, 0.0, t27, 0.045],
         ]
     }
     /// The full model's `C q̇` (2.6), N entries.
@@ -215,21 +215,21 @@ impl State {
         let t4 = qd3 + qd5;
         let t5 = t4 * t4;
         let t6 = t3 * t5;
-        let t7 = t2 + t6;
-        let t8 = self.c3_5_6 * 0.225;
-        let t9 = t4 + qd6;
-        let t10 = t9 * t9;
-        let t11 = t8 * t10;
-        let t12 = t7 + t11;
+        let t7 = self.c3_5_6 * 0.225;
+        let t8 = t4 + qd6;
+        let t9 = t8 * t8;
+        let t10 = t7 * t9;
+        let t11 = t2 + t6;
+        let t12 = t10 + t11;
         let t13 = -t12;
         let t14 = 1.449 * self.s3;
         let t15 = t1 * t14;
         let t16 = 0.9625 * self.s3_5;
         let t17 = t5 * t16;
-        let t18 = t15 + t17;
-        let t19 = 0.225 * self.s3_5_6;
-        let t20 = t10 * t19;
-        let t21 = t18 + t20;
+        let t18 = 0.225 * self.s3_5_6;
+        let t19 = t9 * t18;
+        let t20 = t15 + t17;
+        let t21 = t19 + t20;
         let t22 = -t21;
         let t23 = self.s6 * 0.1575;
         let t24 = qd6 * 0.5;
@@ -241,26 +241,26 @@ impl State {
         let t30 = qd5 + t29;
         let t31 = qd5 * t30;
         let t32 = t28 * t31;
-        let t33 = t27 + t32;
-        let t34 = self.s5_6 * 0.09315;
-        let t35 = qd5 * 0.5;
-        let t36 = qd3 + qd6;
-        let t37 = t35 + t36;
-        let t38 = qd5 * t37;
-        let t39 = qd3 + t24;
-        let t40 = qd6 * t39;
-        let t41 = t38 + t40;
-        let t42 = t34 * t41;
-        let t43 = t33 + t42;
+        let t33 = self.s5_6 * 0.09315;
+        let t34 = qd5 * 0.5;
+        let t35 = qd3 + qd6;
+        let t36 = t34 + t35;
+        let t37 = qd5 * t36;
+        let t38 = qd3 + t24;
+        let t39 = qd6 * t38;
+        let t40 = t37 + t39;
+        let t41 = t33 * t40;
+        let t42 = t27 + t32;
+        let t43 = t41 + t42;
         let t44 = -t43;
         let t45 = t1 * t28;
-        let t46 = t45 - t27;
-        let t47 = self.s5_6 * 0.046575;
-        let t48 = t1 * t47;
-        let t49 = t46 + t48;
+        let t46 = self.s5_6 * 0.046575;
+        let t47 = t1 * t46;
+        let t48 = t45 - t27;
+        let t49 = t47 + t48;
         let t50 = self.s6 * 0.07875;
         let t51 = t5 * t50;
-        let t52 = t48 + t51;
+        let t52 = t47 + t51;
         [t13, t22, t44, 0.0, t49, t52]
     }
     /// The full model's gravity terms `g` (2.6), from the potential energy, N entries.

@@ -14,28 +14,28 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; TASK] {
     let (s5, c5) = crate::math::sin_cos(q5);
     let (s6, c6) = crate::math::sin_cos(q6);
     let t0 = c3 * 0.207;
-    let t1 = q1 + t0;
-    let t2 = c3 * c5;
-    let t3 = s3 * s5;
-    let t4 = s3 * c5;
-    let t5 = c3 * s5;
-    let t6 = t2 - t3;
-    let t7 = t4 + t5;
-    let t8 = t6 * 0.35;
-    let t9 = t1 + t8;
+    let t1 = c3 * c5;
+    let t2 = s3 * s5;
+    let t3 = s3 * c5;
+    let t4 = c3 * s5;
+    let t5 = t1 - t2;
+    let t6 = t3 + t4;
+    let t7 = t5 * 0.35;
+    let t8 = t5 * c6;
+    let t9 = t6 * s6;
     let t10 = t6 * c6;
-    let t11 = t7 * s6;
-    let t12 = t7 * c6;
-    let t13 = t6 * s6;
-    let t14 = t10 - t11;
-    let t15 = t12 + t13;
-    let t16 = t14 * 0.3;
-    let t17 = t9 + t16;
+    let t11 = t5 * s6;
+    let t12 = t8 - t9;
+    let t13 = t10 + t11;
+    let t14 = t12 * 0.3;
+    let t15 = q1 + t0;
+    let t16 = t7 + t14;
+    let t17 = t15 + t16;
     let t18 = s3 * 0.207;
-    let t19 = q2 + t18;
-    let t20 = t7 * 0.35;
-    let t21 = t19 + t20;
-    let t22 = t15 * 0.3;
+    let t19 = t6 * 0.35;
+    let t20 = t13 * 0.3;
+    let t21 = q2 + t18;
+    let t22 = t19 + t20;
     let t23 = t21 + t22;
     let t24 = 0.88 + q4;
     [t17, t23, t24]
@@ -60,28 +60,28 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t5 = t1 - t2;
     let t6 = t3 + t4;
     let t7 = t6 * 0.35;
-    let t8 = t0 + t7;
-    let t9 = t5 * c6;
-    let t10 = t6 * s6;
-    let t11 = t6 * c6;
-    let t12 = t5 * s6;
-    let t13 = t9 - t10;
-    let t14 = t11 + t12;
-    let t15 = t14 * 0.3;
-    let t16 = t8 + t15;
+    let t8 = t5 * c6;
+    let t9 = t6 * s6;
+    let t10 = t6 * c6;
+    let t11 = t5 * s6;
+    let t12 = t8 - t9;
+    let t13 = t10 + t11;
+    let t14 = t13 * 0.3;
+    let t15 = t0 + t7;
+    let t16 = t14 + t15;
     let t17 = -t16;
-    let t18 = t7 + t15;
+    let t18 = t7 + t14;
     let t19 = -t18;
-    let t20 = -t15;
+    let t20 = -t14;
     let t21 = c3 * 0.207;
     let t22 = t5 * 0.35;
-    let t23 = t21 + t22;
-    let t24 = t13 * 0.3;
+    let t23 = t12 * 0.3;
+    let t24 = t21 + t22;
     let t25 = t23 + t24;
-    let t26 = t22 + t24;
+    let t26 = t22 + t23;
     [
         [1.0, 0.0, t17, 0.0, t19, t20],
-        [0.0, 1.0, t25, 0.0, t26, t24],
+        [0.0, 1.0, t25, 0.0, t26, t23],
         [0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
     ]
 }
@@ -109,27 +109,27 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t10 = qd3 + qd5;
     let t11 = t10 * t10;
     let t12 = t9 * t11;
-    let t13 = t2 + t12;
-    let t14 = t7 * c6;
-    let t15 = t8 * s6;
-    let t16 = t8 * c6;
-    let t17 = t7 * s6;
-    let t18 = t14 - t15;
-    let t19 = t16 + t17;
-    let t20 = t18 * 0.3;
-    let t21 = t10 + qd6;
-    let t22 = t21 * t21;
-    let t23 = t20 * t22;
-    let t24 = t13 + t23;
+    let t13 = t7 * c6;
+    let t14 = t8 * s6;
+    let t15 = t8 * c6;
+    let t16 = t7 * s6;
+    let t17 = t13 - t14;
+    let t18 = t15 + t16;
+    let t19 = t17 * 0.3;
+    let t20 = t10 + qd6;
+    let t21 = t20 * t20;
+    let t22 = t19 * t21;
+    let t23 = t2 + t12;
+    let t24 = t22 + t23;
     let t25 = -t24;
     let t26 = s3 * 0.207;
     let t27 = t1 * t26;
     let t28 = t8 * 0.35;
     let t29 = t11 * t28;
-    let t30 = t27 + t29;
-    let t31 = t19 * 0.3;
-    let t32 = t22 * t31;
-    let t33 = t30 + t32;
+    let t30 = t18 * 0.3;
+    let t31 = t21 * t30;
+    let t32 = t27 + t29;
+    let t33 = t31 + t32;
     let t34 = -t33;
     [t25, t34, 0.0]
 }
@@ -142,16 +142,16 @@ impl State {
     pub fn forward_kinematics(&self) -> [f64; TASK] {
         let [q1, q2, _, q4, _, _] = self.q;
         let t0 = self.c3 * 0.207;
-        let t1 = q1 + t0;
-        let t2 = self.c3_5 * 0.35;
-        let t3 = t1 + t2;
-        let t4 = self.c3_5_6 * 0.3;
+        let t1 = self.c3_5 * 0.35;
+        let t2 = self.c3_5_6 * 0.3;
+        let t3 = q1 + t0;
+        let t4 = t1 + t2;
         let t5 = t3 + t4;
         let t6 = 0.207 * self.s3;
-        let t7 = q2 + t6;
-        let t8 = 0.35 * self.s3_5;
-        let t9 = t7 + t8;
-        let t10 = 0.3 * self.s3_5_6;
+        let t7 = 0.35 * self.s3_5;
+        let t8 = 0.3 * self.s3_5_6;
+        let t9 = q2 + t6;
+        let t10 = t7 + t8;
         let t11 = t9 + t10;
         let t12 = 0.88 + q4;
         [t5, t11, t12]
@@ -164,22 +164,22 @@ impl State {
     pub fn jacobian(&self) -> [[f64; N]; TASK] {
         let t0 = self.s3 * 0.207;
         let t1 = self.s3_5 * 0.35;
-        let t2 = t0 + t1;
-        let t3 = self.s3_5_6 * 0.3;
+        let t2 = self.s3_5_6 * 0.3;
+        let t3 = t0 + t1;
         let t4 = t2 + t3;
         let t5 = -t4;
-        let t6 = t1 + t3;
+        let t6 = t1 + t2;
         let t7 = -t6;
-        let t8 = -t3;
+        let t8 = -t2;
         let t9 = 0.207 * self.c3;
         let t10 = 0.35 * self.c3_5;
-        let t11 = t9 + t10;
-        let t12 = 0.3 * self.c3_5_6;
+        let t11 = 0.3 * self.c3_5_6;
+        let t12 = t9 + t10;
         let t13 = t11 + t12;
-        let t14 = t10 + t12;
+        let t14 = t10 + t11;
         [
             [1.0, 0.0, t5, 0.0, t7, t8],
-            [0.0, 1.0, t13, 0.0, t14, t12],
+            [0.0, 1.0, t13, 0.0, t14, t11],
             [0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
         ]
     }
@@ -195,21 +195,21 @@ impl State {
         let t4 = qd3 + qd5;
         let t5 = t4 * t4;
         let t6 = t3 * t5;
-        let t7 = t2 + t6;
-        let t8 = self.c3_5_6 * 0.3;
-        let t9 = t4 + qd6;
-        let t10 = t9 * t9;
-        let t11 = t8 * t10;
-        let t12 = t7 + t11;
+        let t7 = self.c3_5_6 * 0.3;
+        let t8 = t4 + qd6;
+        let t9 = t8 * t8;
+        let t10 = t7 * t9;
+        let t11 = t2 + t6;
+        let t12 = t10 + t11;
         let t13 = -t12;
         let t14 = 0.207 * self.s3;
         let t15 = t1 * t14;
         let t16 = 0.35 * self.s3_5;
         let t17 = t5 * t16;
-        let t18 = t15 + t17;
-        let t19 = 0.3 * self.s3_5_6;
-        let t20 = t10 * t19;
-        let t21 = t18 + t20;
+        let t18 = 0.3 * self.s3_5_6;
+        let t19 = t9 * t18;
+        let t20 = t15 + t17;
+        let t21 = t19 + t20;
         let t22 = -t21;
         [t13, t22, 0.0]
     }

@@ -62,7 +62,7 @@ impl Generated {
             "function", "mul", "add", "neg", "sin_cos", "mul", "add", "neg"
         );
         out.push_str(&format!(
-            "{:<20} {:^29} | {:^17}\n",
+            "{:<20}{:^26} | {:^17}\n",
             "", "standalone (free fn)", "on a State"
         ));
         for s in &self.stats {

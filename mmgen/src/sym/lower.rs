@@ -238,11 +238,49 @@ impl Builder {
         Signed { id, negated }
     }
 
-    /// Lowers a sum of products: content extraction, then greedy Horner factoring.
+    /// Lowers a sum of products: content extraction, perfect squares, greedy Horner factoring;
+    /// the resulting parts are added as a balanced tree.
     fn sum(&mut self, terms: Vec<Product>) -> Option<Signed> {
+        let parts = self.parts(terms);
+        self.tree(parts)
+    }
+
+    /// Adds parts as a balanced tree, so that the additions' dependency chains stay short
+    /// (logarithmic depth) and the processor can overlap them.
+    fn tree(&mut self, mut parts: Vec<Signed>) -> Option<Signed> {
+        while parts.len() > 1 {
+            let mut next = Vec::with_capacity(parts.len().div_ceil(2));
+            let mut it = parts.into_iter();
+            while let Some(a) = it.next() {
+                next.push(match it.next() {
+                    Some(b) => self.combine(a, Some(b)),
+                    None => a,
+                });
+            }
+            parts = next;
+        }
+        parts.pop()
+    }
+
+    /// `±c · x` for a lowered `x`, without multiplying by 1.
+    fn scaled(&mut self, c: Rational, x: Signed) -> Signed {
+        let id = if c.abs() == Rational::ONE {
+            x.id
+        } else {
+            let k = self.push(Instr::Const(c.abs()));
+            self.push(Instr::Mul(k, x.id))
+        };
+        Signed {
+            id,
+            negated: x.negated != (c.signum() < 0),
+        }
+    }
+
+    /// A sum of products as parts still to be added.
+    fn parts(&mut self, terms: Vec<Product>) -> Vec<Signed> {
         match terms.len() {
-            0 => return None,
-            1 => return Some(self.product(terms[0].0, &terms[0].1)),
+            0 => return Vec::new(),
+            1 => return vec![self.product(terms[0].0, &terms[0].1)],
             _ => {}
         }
         // Content: `g · Σ (c/g) m`, with g the most frequent coefficient magnitude and the
@@ -252,25 +290,16 @@ impl Builder {
             let normalized: Vec<Product> =
                 terms.into_iter().map(|(c, atoms)| (c / g, atoms)).collect();
             let inner = self.sum(normalized).expect("non-empty");
-            let id = if g.abs() == Rational::ONE {
-                inner.id
-            } else {
-                let k = self.push(Instr::Const(g.abs()));
-                self.push(Instr::Mul(k, inner.id))
-            };
-            return Some(Signed {
-                id,
-                negated: inner.negated != (g.signum() < 0),
-            });
+            return vec![self.scaled(g, inner)];
         }
         // A perfect square of a linear form, `(a + b)²` — the centrifugal terms of links whose
         // angular velocity is a sum of joint rates — costs one multiplication.
         if let Some(linear) = square_root(&terms) {
             let root = self.sum(linear).expect("non-empty");
-            return Some(Signed {
+            return vec![Signed {
                 id: self.push(Instr::Mul(root.id, root.id)),
                 negated: false,
-            });
+            }];
         }
         // The factor present in the most terms (ties: the smallest, for determinism).
         let mut counts: BTreeMap<Atom, usize> = BTreeMap::new();
@@ -302,12 +331,12 @@ impl Builder {
             }
             let inner = self.sum(with).expect("at least two terms share the factor");
             let factor = self.atom(atom);
-            let factored = Signed {
+            let mut parts = vec![Signed {
                 id: self.push(Instr::Mul(factor, inner.id)),
                 negated: inner.negated,
-            };
-            let rest = self.sum(without);
-            return Some(self.combine(factored, rest));
+            }];
+            parts.extend(self.parts(without));
+            return parts;
         }
         // No shared factor: one multiplication per distinct coefficient magnitude.
         let mut groups: BTreeMap<Rational, Vec<Product>> = BTreeMap::new();
@@ -319,36 +348,37 @@ impl Builder {
             };
             groups.entry(c.abs()).or_default().push((unit, atoms));
         }
-        let mut total: Option<Signed> = None;
+        let mut parts = Vec::with_capacity(groups.len());
         for (magnitude, members) in groups {
-            let mut group: Option<Signed> = None;
-            for (unit, atoms) in &members {
-                let p = self.product(*unit, atoms);
-                group = Some(match group {
-                    None => p,
-                    Some(g) => self.combine(g, Some(p)),
-                });
-            }
-            let mut g = group.expect("groups are non-empty");
-            if magnitude != Rational::ONE && !members.iter().all(|(_, atoms)| atoms.is_empty()) {
-                let k = self.push(Instr::Const(magnitude));
-                g = Signed {
-                    id: self.push(Instr::Mul(k, g.id)),
-                    negated: g.negated,
-                };
-            } else if magnitude != Rational::ONE {
+            if members.len() == 1 && members[0].1.is_empty() {
                 // A lone constant: its magnitude is the constant itself.
-                g = Signed {
-                    id: self.push(Instr::Const(magnitude)),
-                    negated: g.negated,
-                };
+                let id = self.push(Instr::Const(magnitude));
+                parts.push(Signed {
+                    id,
+                    negated: members[0].0.signum() < 0,
+                });
+                continue;
             }
-            total = Some(match total {
-                None => g,
-                Some(t) => self.combine(t, Some(g)),
-            });
+            let products: Vec<Signed> = members
+                .iter()
+                .map(|(unit, atoms)| self.product(*unit, atoms))
+                .collect();
+            let group = self.tree(products).expect("groups are non-empty");
+            parts.push(self.scaled(magnitude, group));
         }
-        total
+        parts
+    }
+
+    /// `x · p` for a normalised polynomial `p` (just `x` when `p` is 1).
+    fn times_poly(&mut self, x: Signed, poly: Vec<Product>) -> Signed {
+        if poly.len() == 1 && poly[0].1.is_empty() && poly[0].0 == Rational::ONE {
+            return x;
+        }
+        let p = self.sum(poly).expect("non-empty");
+        Signed {
+            id: self.push(Instr::Mul(x.id, p.id)),
+            negated: x.negated != p.negated,
+        }
     }
 
     /// Trigonometry first: each basis function's group of terms is `(|c₀| · t) · p(vars)`,
@@ -365,43 +395,28 @@ impl Builder {
                 _ => groups.push((key.trig, vec![(*c, atoms)])),
             }
         }
-        let mut total: Option<Signed> = None;
+        let mut values = Vec::with_capacity(groups.len());
         for (trig, members) in groups {
-            let value = if trig.is_one() {
-                self.sum(members).expect("non-empty")
-            } else {
-                let g = content(&members);
-                let normalized: Vec<Product> = members
-                    .into_iter()
-                    .map(|(c, atoms)| (c / g, atoms))
-                    .collect();
-                let t = self.atom(Atom::Trig(trig));
-                let scaled = if g.abs() == Rational::ONE {
-                    t
-                } else {
-                    let k = self.push(Instr::Const(g.abs()));
-                    self.push(Instr::Mul(k, t))
-                };
-                let negative = g.signum() < 0;
-                if normalized.len() == 1 && normalized[0].1.is_empty() {
-                    Signed {
-                        id: scaled,
-                        negated: negative,
-                    }
-                } else {
-                    let poly = self.sum(normalized).expect("non-empty");
-                    Signed {
-                        id: self.push(Instr::Mul(scaled, poly.id)),
-                        negated: negative != poly.negated,
-                    }
-                }
-            };
-            total = Some(match total {
-                None => value,
-                Some(t) => self.combine(t, Some(value)),
-            });
+            if trig.is_one() {
+                values.extend(self.parts(members));
+                continue;
+            }
+            let g = content(&members);
+            let normalized: Vec<Product> = members
+                .into_iter()
+                .map(|(c, atoms)| (c / g, atoms))
+                .collect();
+            let t = self.atom(Atom::Trig(trig));
+            let scaled = self.scaled(
+                g,
+                Signed {
+                    id: t,
+                    negated: false,
+                },
+            );
+            values.push(self.times_poly(scaled, normalized));
         }
-        total
+        self.tree(values)
     }
 
     fn lower(&mut self, e: &Expr) -> Option<Id> {
@@ -532,7 +547,7 @@ fn content(terms: &[Product]) -> Rational {
     }
 }
 
-/// How top-level sums are factored; [`lower_with`] tries both and keeps the cheaper program.
+/// How top-level sums are factored; [`lower_with`] tries each and keeps the cheapest program.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Strategy {
     /// Group by trigonometric basis function first.
@@ -547,16 +562,18 @@ pub fn lower(outputs: &[&Expr]) -> Program {
 }
 
 /// Lowers `outputs` into one program, with trigonometric basis functions as `mode` says.
-/// Both factoring strategies are tried; the program with fewer multiplications (then
-/// additions) is kept.
+/// Every factoring strategy is tried; the program with the fewest multiplications (then
+/// additions) is kept, the first on a tie.
 pub fn lower_with(outputs: &[&Expr], mode: TrigMode) -> Program {
-    let a = lower_strategy(outputs, mode, Strategy::ByBasis);
-    let b = lower_strategy(outputs, mode, Strategy::Greedy);
     let cost = |p: &Program| {
         let c = p.total_op_count();
         (c.mul, c.add + c.neg)
     };
-    if cost(&b) < cost(&a) { b } else { a }
+    [Strategy::ByBasis, Strategy::Greedy]
+        .into_iter()
+        .map(|s| lower_strategy(outputs, mode, s))
+        .min_by_key(cost)
+        .expect("two strategies")
 }
 
 fn lower_strategy(outputs: &[&Expr], mode: TrigMode, strategy: Strategy) -> Program {

@@ -5,6 +5,9 @@
 //! Joint torques for relative coordinates come from the recursion; for a description with
 //! absolute arm angles, the relative angles are their differences and the generalised forces
 //! follow by virtual work, τ_nr = Pᵀ τ_r.
+//!
+//! The parameters are converted to f64 once ([`Params`]) and the recursion works on fixed-size
+//! arrays, so that benchmarks against it measure arithmetic, not conversions or allocation.
 
 #![allow(clippy::needless_range_loop)]
 
@@ -13,6 +16,9 @@ use mmgen::robot::{AngleConvention, DhConvention, JointKind};
 
 type V3 = [f64; 3];
 type M3 = [[f64; 3]; 3];
+
+/// The most joints the baseline handles.
+const MAX: usize = 16;
 
 fn add(a: V3, b: V3) -> V3 {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
@@ -57,7 +63,6 @@ fn tr(a: &M3) -> M3 {
 fn col(m: &M3, j: usize) -> V3 {
     [m[0][j], m[1][j], m[2][j]]
 }
-
 fn rot_z(t: f64) -> M3 {
     let (s, c) = t.sin_cos();
     [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
@@ -67,156 +72,229 @@ fn rot_x(t: f64) -> M3 {
     [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]
 }
 
-/// Frames of every link in the world: rotation, origin; plus each joint's axis and a point on it.
-struct Frames {
-    rot: Vec<M3>,
-    origin: Vec<V3>,
-    axis: Vec<V3>,
-    axis_point: Vec<V3>,
+/// One joint and its link, in f64.
+struct Joint {
+    revolute: bool,
+    alpha: f64,
+    a: f64,
+    theta: f64,
+    d: f64,
+    mass: f64,
+    com: V3,
+    inertia: M3,
 }
 
-fn frames(robot: &Robot, q: &[f64]) -> Frames {
-    let mut r: M3 = robot.base.rotation.map(|row| row.map(|x| x.to_f64()));
-    let mut o: V3 = robot.base.translation.map(|x| x.to_f64());
-    let mut f = Frames {
-        rot: vec![],
-        origin: vec![],
-        axis: vec![],
-        axis_point: vec![],
-    };
-    for (i, j) in robot.joints.iter().enumerate() {
-        let (theta, d) = match j.kind {
-            JointKind::Revolute => (q[i] + j.theta.radians(), j.d.to_f64()),
-            JointKind::Prismatic => (j.theta.radians(), q[i] + j.d.to_f64()),
-        };
-        let (alpha, a) = (j.alpha.radians(), j.a.to_f64());
-        match robot.dh {
-            DhConvention::Standard => {
-                // Joint i moves about/along z of frame i−1, through its origin.
-                f.axis.push(col(&r, 2));
-                f.axis_point.push(o);
-                o = add(o, mv(&r, [a * theta.cos(), a * theta.sin(), d]));
-                r = mm(&mm(&r, &rot_z(theta)), &rot_x(alpha));
-            }
-            DhConvention::Modified => {
-                o = add(o, mv(&r, [a, 0.0, 0.0]));
-                r = mm(&r, &rot_x(alpha));
-                o = add(o, mv(&r, [0.0, 0.0, d]));
-                r = mm(&r, &rot_z(theta));
-                f.axis.push(col(&r, 2));
-                f.axis_point.push(o);
-            }
+/// A description's parameters in f64.
+pub struct Params {
+    n: usize,
+    p: usize,
+    absolute: bool,
+    standard: bool,
+    base_rot: M3,
+    base_origin: V3,
+    gravity: V3,
+    joints: Vec<Joint>,
+    tool_link: usize,
+    tool_offset: V3,
+    task_dim: usize,
+}
+
+impl Params {
+    pub fn new(robot: &Robot) -> Self {
+        let v = |x: &[mmgen::sym::Rational; 3]| x.map(|c| c.to_f64());
+        Self {
+            n: robot.n(),
+            p: robot.p(),
+            absolute: robot.convention == AngleConvention::Absolute,
+            standard: robot.dh == DhConvention::Standard,
+            base_rot: robot.base.rotation.map(|row| v(&row)),
+            base_origin: v(&robot.base.translation),
+            gravity: v(&robot.gravity),
+            joints: robot
+                .joints
+                .iter()
+                .map(|j| Joint {
+                    revolute: j.kind == JointKind::Revolute,
+                    alpha: j.alpha.radians(),
+                    a: j.a.to_f64(),
+                    theta: j.theta.radians(),
+                    d: j.d.to_f64(),
+                    mass: j.link.mass.to_f64(),
+                    com: v(&j.link.com),
+                    inertia: j.link.inertia.matrix().map(|row| v(&row)),
+                })
+                .collect(),
+            tool_link: robot.task.link,
+            tool_offset: v(&robot.task.offset),
+            task_dim: robot.task.kind.dim(),
         }
-        f.rot.push(r);
-        f.origin.push(o);
     }
-    f
-}
 
-/// Relative coordinates from the description's own (absolute arm angles are differences).
-fn to_relative(robot: &Robot, x: &[f64]) -> Vec<f64> {
-    let p = robot.p();
-    (0..x.len())
-        .map(|i| {
-            if robot.convention == AngleConvention::Absolute && i > p {
+    /// Relative coordinates from the description's own (absolute arm angles are differences).
+    fn to_relative(&self, x: &[f64]) -> [f64; MAX] {
+        let mut r = [0.0; MAX];
+        for i in 0..self.n {
+            r[i] = if self.absolute && i > self.p {
                 x[i] - x[i - 1]
             } else {
                 x[i]
-            }
-        })
-        .collect()
-}
+            };
+        }
+        r
+    }
 
-/// Generalised forces in the description's coordinates from relative ones: τ_nr = Pᵀ τ_r.
-fn from_relative_forces(robot: &Robot, tau: &[f64]) -> Vec<f64> {
-    let p = robot.p();
-    let n = tau.len();
-    (0..n)
-        .map(|i| {
-            if robot.convention == AngleConvention::Absolute && i >= p && i + 1 < n {
-                tau[i] - tau[i + 1]
+    /// τ_nr = Pᵀ τ_r for row i.
+    fn force(&self, tau: &[f64; MAX], i: usize) -> f64 {
+        if self.absolute && i >= self.p && i + 1 < self.n {
+            tau[i] - tau[i + 1]
+        } else {
+            tau[i]
+        }
+    }
+
+    /// World frames of every link, each joint's axis and a point on it (relative q).
+    fn frames(&self, q: &[f64; MAX]) -> ([M3; MAX], [V3; MAX], [V3; MAX], [V3; MAX]) {
+        let (mut r, mut o) = (self.base_rot, self.base_origin);
+        let (mut rot, mut origin, mut axis, mut axis_point) = (
+            [[[0.0; 3]; 3]; MAX],
+            [[0.0; 3]; MAX],
+            [[0.0; 3]; MAX],
+            [[0.0; 3]; MAX],
+        );
+        for (i, j) in self.joints.iter().enumerate() {
+            let (theta, d) = if j.revolute {
+                (q[i] + j.theta, j.d)
             } else {
-                tau[i]
+                (j.theta, q[i] + j.d)
+            };
+            if self.standard {
+                // Joint i moves about/along z of frame i−1, through its origin.
+                axis[i] = col(&r, 2);
+                axis_point[i] = o;
+                o = add(o, mv(&r, [j.a * theta.cos(), j.a * theta.sin(), d]));
+                r = mm(&mm(&r, &rot_z(theta)), &rot_x(j.alpha));
+            } else {
+                o = add(o, mv(&r, [j.a, 0.0, 0.0]));
+                r = mm(&r, &rot_x(j.alpha));
+                o = add(o, mv(&r, [0.0, 0.0, d]));
+                r = mm(&r, &rot_z(theta));
+                axis[i] = col(&r, 2);
+                axis_point[i] = o;
             }
-        })
-        .collect()
-}
+            rot[i] = r;
+            origin[i] = o;
+        }
+        (rot, origin, axis, axis_point)
+    }
 
-/// Inverse dynamics in relative coordinates, with gravity scaled by `gravity` (0 or 1).
-fn rnea_relative(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], gravity: f64) -> Vec<f64> {
-    let n = robot.n();
-    let f = frames(robot, q);
-    let g: V3 = robot.gravity.map(|x| x.to_f64() * gravity);
-    // Forward: ω, ω̇ of each link and the acceleration of the point on its joint axis.
-    let (mut w, mut wd) = ([0.0; 3], [0.0; 3]);
-    let mut a_ref = scale(-1.0, g); // the base accelerates upwards: gravity as a fictitious force
-    let mut ref_point = f.axis_point[0];
-    let mut ws = Vec::new();
-    let mut wds = Vec::new();
-    let mut a_refs = Vec::new();
-    for i in 0..n {
-        let z = f.axis[i];
-        let p_i = f.axis_point[i];
-        // The previous link's acceleration carried to this joint's axis point.
-        let r = sub(p_i, ref_point);
-        let mut a = add(a_ref, add(cross(wd, r), cross(w, cross(w, r))));
-        match robot.joints[i].kind {
-            JointKind::Revolute => {
+    /// Inverse dynamics in relative coordinates, with gravity scaled by `gravity` (0 or 1).
+    fn rnea_relative(
+        &self,
+        q: &[f64; MAX],
+        qd: &[f64; MAX],
+        qdd: &[f64; MAX],
+        gravity: f64,
+    ) -> [f64; MAX] {
+        let n = self.n;
+        let (rot, origin, axis, axis_point) = self.frames(q);
+        // Forward: ω, ω̇ of each link and the acceleration of the point on its joint axis.
+        let (mut w, mut wd) = ([0.0; 3], [0.0; 3]);
+        // The base accelerates upwards: gravity as a fictitious force.
+        let mut a_ref = scale(-gravity, self.gravity);
+        let mut ref_point = axis_point[0];
+        let (mut ws, mut wds, mut a_refs) = ([[0.0; 3]; MAX], [[0.0; 3]; MAX], [[0.0; 3]; MAX]);
+        for i in 0..n {
+            let (z, p_i) = (axis[i], axis_point[i]);
+            // The previous link's acceleration carried to this joint's axis point.
+            let r = sub(p_i, ref_point);
+            let mut a = add(a_ref, add(cross(wd, r), cross(w, cross(w, r))));
+            if self.joints[i].revolute {
                 let w_prev = w;
                 w = add(w, scale(qd[i], z));
                 wd = add(add(wd, scale(qdd[i], z)), scale(qd[i], cross(w_prev, z)));
-            }
-            JointKind::Prismatic => {
+            } else {
                 a = add(a, add(scale(qdd[i], z), scale(2.0 * qd[i], cross(w, z))));
             }
+            (ws[i], wds[i], a_refs[i]) = (w, wd, a);
+            a_ref = a;
+            ref_point = p_i;
         }
-        ws.push(w);
-        wds.push(wd);
-        a_refs.push(a);
-        a_ref = a;
-        ref_point = p_i;
+        // Backward: forces and moments about each joint's axis point.
+        let mut tau = [0.0; MAX];
+        let (mut f_next, mut n_next, mut p_next) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+        for i in (0..n).rev() {
+            let j = &self.joints[i];
+            let c = add(origin[i], mv(&rot[i], j.com));
+            let i_world = mm(&mm(&rot[i], &j.inertia), &tr(&rot[i]));
+            let p_i = axis_point[i];
+            let rc = sub(c, p_i);
+            let a_c = add(
+                a_refs[i],
+                add(cross(wds[i], rc), cross(ws[i], cross(ws[i], rc))),
+            );
+            let force = scale(j.mass, a_c);
+            let moment = add(mv(&i_world, wds[i]), cross(ws[i], mv(&i_world, ws[i])));
+            let f_i = add(force, f_next);
+            let mut n_i = add(moment, cross(rc, force));
+            if i + 1 < n {
+                n_i = add(n_i, add(n_next, cross(sub(p_next, p_i), f_next)));
+            }
+            tau[i] = if j.revolute {
+                dot(n_i, axis[i])
+            } else {
+                dot(f_i, axis[i])
+            };
+            (f_next, n_next, p_next) = (f_i, n_i, p_i);
+        }
+        tau
     }
-    // Backward: forces and moments about each joint's axis point.
-    let mut tau = vec![0.0; n];
-    let (mut f_next, mut n_next, mut p_next) = ([0.0; 3], [0.0; 3], [0.0; 3]);
-    for i in (0..n).rev() {
-        let link = &robot.joints[i].link;
-        let m = link.mass.to_f64();
-        let c = add(f.origin[i], mv(&f.rot[i], link.com.map(|x| x.to_f64())));
-        let i_local: M3 = link.inertia.matrix().map(|row| row.map(|x| x.to_f64()));
-        let i_world = mm(&mm(&f.rot[i], &i_local), &tr(&f.rot[i]));
-        let p_i = f.axis_point[i];
-        let rc = sub(c, p_i);
-        let a_c = add(
-            a_refs[i],
-            add(cross(wds[i], rc), cross(ws[i], cross(ws[i], rc))),
-        );
-        let force = scale(m, a_c);
-        let moment = add(mv(&i_world, wds[i]), cross(ws[i], mv(&i_world, ws[i])));
-        let f_i = add(force, f_next);
-        let n_i = if i + 1 < n {
-            add(
-                add(moment, cross(rc, force)),
-                add(n_next, cross(sub(p_next, p_i), f_next)),
-            )
-        } else {
-            add(moment, cross(rc, force))
-        };
-        tau[i] = match robot.joints[i].kind {
-            JointKind::Revolute => dot(n_i, f.axis[i]),
-            JointKind::Prismatic => dot(f_i, f.axis[i]),
-        };
-        f_next = f_i;
-        n_next = n_i;
-        p_next = p_i;
-    }
-    tau
-}
 
-/// Velocity of the relative coordinates for a velocity in the description's coordinates
-/// (P is constant, so the same map as for positions).
-fn rel(robot: &Robot, x: &[f64]) -> Vec<f64> {
-    to_relative(robot, x)
+    /// Inverse dynamics τ(q, q̇, q̈) in the description's own coordinates. Velocities and
+    /// accelerations map like positions (P is constant).
+    pub fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64], gravity: f64) -> Vec<f64> {
+        let tau = self.rnea_relative(
+            &self.to_relative(q),
+            &self.to_relative(qd),
+            &self.to_relative(qdd),
+            gravity,
+        );
+        (0..self.n).map(|i| self.force(&tau, i)).collect()
+    }
+
+    /// The arm torques τ_m written into `out` without allocating (the benchmark baseline).
+    pub fn arm_torque_into(&self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) {
+        let tau = self.rnea_relative(
+            &self.to_relative(q),
+            &self.to_relative(qd),
+            &self.to_relative(qdd),
+            1.0,
+        );
+        for (k, i) in (self.p..self.n).enumerate() {
+            out[k] = self.force(&tau, i);
+        }
+    }
+
+    /// H by n recursions with unit accelerations (the CRBA's result by the RNEA's route),
+    /// written into `out` row-major without allocating.
+    pub fn mass_matrix_into(&self, q: &[f64], out: &mut [f64]) {
+        let (q, zero) = (self.to_relative(q), [0.0; MAX]);
+        for j in 0..self.n {
+            // A unit acceleration of coordinate j in the description's coordinates.
+            let mut e = [0.0; MAX];
+            e[j] = 1.0;
+            let tau = self.rnea_relative(&q, &zero, &self.to_relative(&e), 0.0);
+            for i in 0..self.n {
+                out[i * self.n + j] = self.force(&tau, i);
+            }
+        }
+    }
+
+    /// The task point's world position (forward kinematics only).
+    pub fn task_position(&self, q: &[f64]) -> Vec<f64> {
+        let (rot, origin, _, _) = self.frames(&self.to_relative(q));
+        let l = self.tool_link;
+        add(origin[l], mv(&rot[l], self.tool_offset))[..self.task_dim].to_vec()
+    }
 }
 
 /// Inverse dynamics τ(q, q̇, q̈) in the description's own coordinates.
@@ -227,41 +305,23 @@ pub fn inverse_dynamics(
     qdd: &[f64],
     gravity: f64,
 ) -> Vec<f64> {
-    let tau = rnea_relative(
-        robot,
-        &rel(robot, q),
-        &rel(robot, qd),
-        &rel(robot, qdd),
-        gravity,
-    );
-    from_relative_forces(robot, &tau)
+    Params::new(robot).inverse_dynamics(q, qd, qdd, gravity)
 }
 
 /// H (row-major n × n), C q̇ and g from the recursion, in the description's coordinates.
 pub fn model(robot: &Robot, q: &[f64], qd: &[f64]) -> (Vec<Vec<f64>>, Vec<f64>, Vec<f64>) {
+    let params = Params::new(robot);
     let n = robot.n();
     let zero = vec![0.0; n];
-    let mut h = vec![vec![0.0; n]; n];
-    for j in 0..n {
-        let mut e = zero.clone();
-        e[j] = 1.0;
-        let column = inverse_dynamics(robot, q, &zero, &e, 0.0);
-        for i in 0..n {
-            h[i][j] = column[i];
-        }
-    }
-    let c_qd = inverse_dynamics(robot, q, qd, &zero, 0.0);
-    let g = inverse_dynamics(robot, q, &zero, &zero, 1.0);
+    let mut flat = vec![0.0; n * n];
+    params.mass_matrix_into(q, &mut flat);
+    let h = flat.chunks(n).map(<[f64]>::to_vec).collect();
+    let c_qd = params.inverse_dynamics(q, qd, &zero, 0.0);
+    let g = params.inverse_dynamics(q, &zero, &zero, 1.0);
     (h, c_qd, g)
 }
 
 /// The task point's world position, numerically (forward kinematics only).
 pub fn task_position(robot: &Robot, q: &[f64]) -> Vec<f64> {
-    let f = frames(robot, &to_relative(robot, q));
-    let l = robot.task.link;
-    let p = add(
-        f.origin[l],
-        mv(&f.rot[l], robot.task.offset.map(|x| x.to_f64())),
-    );
-    p[..robot.task.kind.dim()].to_vec()
+    Params::new(robot).task_position(q)
 }
