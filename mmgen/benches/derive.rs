@@ -73,3 +73,24 @@ fn puma_full(b: Bencher) {
     let robot = puma();
     b.bench(|| full(black_box(&robot)));
 }
+
+/// What `mobile_manipulator!(path = "robots/xr4000_arm4.toml")` does at compile time: parse,
+/// derive, emit the tokens.
+#[divan::bench(sample_count = 20)]
+fn xr4000_macro_expansion(b: Bencher) {
+    let text = include_str!("../../robots/xr4000_arm4.toml");
+    b.bench(|| {
+        let robot = Robot::from_toml("robots/xr4000_arm4.toml", black_box(text)).expect("valid");
+        mmgen::codegen::crate_files::macro_expansion(&robot, "robots/xr4000_arm4.toml", None, None)
+    });
+}
+
+/// The CLI's whole job in memory: parse, derive, emit and format every file.
+#[divan::bench(sample_count = 20)]
+fn xr4000_generate_crate(b: Bencher) {
+    let text = include_str!("../../robots/xr4000_arm4.toml");
+    b.bench(|| {
+        let robot = Robot::from_toml("robots/xr4000_arm4.toml", black_box(text)).expect("valid");
+        mmgen::codegen::generate(&robot, "robots/xr4000_arm4.toml")
+    });
+}

@@ -151,7 +151,7 @@ fn state_module(robot: &Robot, bases: &[Basis]) -> TokenStream {
     quote! {
         //! The precomputed state every function can share.
 
-        use crate::N;
+        use super::N;
 
         /// The joint coordinates with the sine and cosine of every angle combination the
         /// model uses, computed once: one `sin_cos` per joint angle, the combinations by the
@@ -159,10 +159,10 @@ fn state_module(robot: &Robot, bases: &[Basis]) -> TokenStream {
         /// sine is evaluated twice.
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub struct State {
-            pub(crate) q: [f64; N],
+            pub(super) q: [f64; N],
             #(
                 #[doc = #field_docs]
-                pub(crate) #names: f64,
+                pub(super) #names: f64,
             )*
         }
 
@@ -208,24 +208,36 @@ fn describe(b: &Basis) -> String {
     format!("{}({angle})", if b.is_sin() { "sin" } else { "cos" })
 }
 
-fn math_module() -> TokenStream {
-    quote! {
-        //! The one math shim every sine and cosine goes through: `libm` by default, so
-        //! results are the same on host and target; `std`'s with the `std` feature.
+fn math_module(shim: MathShim) -> TokenStream {
+    match shim {
+        MathShim::Features => quote! {
+            //! The one math shim every sine and cosine goes through: `libm` by default, so
+            //! results are the same on host and target; `std`'s with the `std` feature.
 
-        /// `(sin x, cos x)`.
-        #[cfg(not(feature = "std"))]
-        #[inline]
-        pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
-            libm::sincos(x)
-        }
+            /// `(sin x, cos x)`.
+            #[cfg(not(feature = "std"))]
+            #[inline]
+            pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+                libm::sincos(x)
+            }
 
-        /// `(sin x, cos x)`.
-        #[cfg(feature = "std")]
-        #[inline]
-        pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
-            x.sin_cos()
-        }
+            /// `(sin x, cos x)`.
+            #[cfg(feature = "std")]
+            #[inline]
+            pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+                x.sin_cos()
+            }
+        },
+        MathShim::Libm => quote! {
+            //! The one math shim every sine and cosine goes through: `libm`, so results are
+            //! the same on host and target.
+
+            /// `(sin x, cos x)`.
+            #[inline]
+            pub(super) fn sin_cos(x: f64) -> (f64, f64) {
+                ::libm::sincos(x)
+            }
+        },
     }
 }
 
@@ -293,9 +305,31 @@ fn cargo_toml(robot: &Robot, source: &str) -> String {
     )
 }
 
-/// Builds every file of the crate for `robot`; `source` is the description path shown in the
-/// generated headers.
-pub fn generate_crate(robot: &Robot, derived: &Derived, source: &str) -> Generated {
+/// Which sine shim the emitted `math` module uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MathShim {
+    /// `libm` by default, `std` behind the crate's `std` feature (the emitted crate).
+    Features,
+    /// `libm` only: the `mobile_manipulator!` expansion lives in a user crate, whose features
+    /// are not ours to name.
+    Libm,
+}
+
+/// The emitted items as tokens, before they are laid out as files or as a macro expansion.
+pub struct CrateTokens {
+    /// The crate documentation (Markdown).
+    pub doc: String,
+    /// The dimension constants `N`, `P`, `M`, `TASK`.
+    pub consts: TokenStream,
+    /// The modules in alphabetical order, each as the tokens of its body.
+    pub modules: Vec<(&'static str, TokenStream)>,
+    /// Per-function operation counts.
+    pub stats: Vec<FunctionStats>,
+}
+
+/// Emits every item for `robot`. Module bodies refer to each other through `super::`, so they
+/// work at a crate root and inside any module alike.
+pub fn crate_tokens(robot: &Robot, derived: &Derived, source: &str, shim: MathShim) -> CrateTokens {
     let n = robot.n();
     let fns = functions(robot, derived);
     let emitted: Vec<(&Function, Emitted)> = fns.iter().map(|f| (f, emit_function(f, n))).collect();
@@ -307,61 +341,23 @@ pub fn generate_crate(robot: &Robot, derived: &Derived, source: &str) -> Generat
     bases.dedup();
     let stats: Vec<FunctionStats> = emitted.iter().map(|(_, e)| e.stats.clone()).collect();
 
-    let mut files = vec![GeneratedFile {
-        path: "Cargo.toml".into(),
-        contents: cargo_toml(robot, source),
-    }];
-    let rs = |path: &str, tokens: TokenStream| GeneratedFile {
-        path: path.into(),
-        contents: format!("{}{}", header(source, "//"), format_file(tokens)),
-    };
-
     let (task, p, m) = (robot.task.kind.dim(), robot.p(), robot.m());
     let int = |x: usize| proc_macro2::Literal::usize_unsuffixed(x);
-    let (n, p, m, task) = (int(n), int(p), int(m), int(task));
-    let doc = crate_doc(robot, source, &stats);
-    let doc_lines = doc.lines().map(|l| {
-        if l.is_empty() {
-            String::new()
-        } else {
-            format!(" {l}")
-        }
-    });
-    // Alphabetical, as rustfmt orders `mod` and `use` items.
-    let mut sorted: Vec<&str> = MODULES.iter().map(|(m, _)| *m).collect();
-    sorted.sort_unstable();
-    let module_idents: Vec<Ident> = sorted.iter().map(|m| format_ident!("{}", m)).collect();
-    let mut all = sorted.clone();
-    all.extend(["math", "state"]);
-    all.sort_unstable();
-    let mods: Vec<Ident> = all.iter().map(|m| format_ident!("{}", m)).collect();
-    // The modules are formatted by prettyplease, not rustfmt: `rustfmt::skip` keeps `cargo fmt`
-    // (the generated crates are workspace members) from rewriting them behind the drift check.
-    files.push(rs(
-        "src/lib.rs",
-        quote! {
-            #(#![doc = #doc_lines])*
-            #![cfg_attr(not(feature = "std"), no_std)]
-            #![forbid(unsafe_code)]
-            #![warn(missing_docs)]
-
-            #(#[rustfmt::skip] mod #mods;)*
-
-            #(pub use #module_idents::*;)*
-            pub use state::State;
-
-            /// N = P + M, the number of joint coordinates.
-            pub const N: usize = #n;
-            /// P, the platform's degrees of freedom.
-            pub const P: usize = #p;
-            /// M, the arm's degrees of freedom.
-            pub const M: usize = #m;
-            /// The task-space dimension.
-            pub const TASK: usize = #task;
-        },
-    ));
-    files.push(rs("src/math.rs", math_module()));
-    files.push(rs("src/state.rs", state_module(robot, &bases)));
+    let (n_lit, p, m, task) = (int(n), int(p), int(m), int(task));
+    let consts = quote! {
+        /// N = P + M, the number of joint coordinates.
+        pub const N: usize = #n_lit;
+        /// P, the platform's degrees of freedom.
+        pub const P: usize = #p;
+        /// M, the arm's degrees of freedom.
+        pub const M: usize = #m;
+        /// The task-space dimension.
+        pub const TASK: usize = #task;
+    };
+    let mut modules: Vec<(&'static str, TokenStream)> = vec![
+        ("math", math_module(shim)),
+        ("state", state_module(robot, &bases)),
+    ];
     for (module, module_doc) in MODULES {
         let members: Vec<&Emitted> = emitted
             .iter()
@@ -380,12 +376,12 @@ pub fn generate_crate(robot: &Robot, derived: &Derived, source: &str) -> Generat
         consts.sort_unstable();
         consts.dedup();
         let consts = consts.iter().map(|c| format_ident!("{}", c));
-        files.push(rs(
-            &format!("src/{module}.rs"),
+        modules.push((
+            module,
             quote! {
                 #![doc = #module_doc]
 
-                use crate::{State, #(#consts),*};
+                use super::{State, #(#consts),*};
 
                 #(#free)*
 
@@ -395,9 +391,126 @@ pub fn generate_crate(robot: &Robot, derived: &Derived, source: &str) -> Generat
             },
         ));
     }
+    // Alphabetical, as rustfmt orders `mod` and `use` items.
+    modules.sort_by_key(|(name, _)| *name);
+    CrateTokens {
+        doc: crate_doc(robot, source, &stats),
+        consts,
+        modules,
+        stats,
+    }
+}
+
+fn doc_lines(doc: &str) -> Vec<String> {
+    doc.lines()
+        .map(|l| {
+            if l.is_empty() {
+                String::new()
+            } else {
+                format!(" {l}")
+            }
+        })
+        .collect()
+}
+
+/// `pub use` of the function modules and `State`, in rustfmt's order.
+fn reexports(tokens: &CrateTokens) -> TokenStream {
+    let functions = tokens
+        .modules
+        .iter()
+        .map(|(name, _)| *name)
+        .filter(|name| !matches!(*name, "math" | "state"))
+        .map(|name| format_ident!("{}", name));
+    quote! {
+        #(pub use #functions::*;)*
+        pub use state::State;
+    }
+}
+
+/// Builds every file of the crate for `robot`; `source` is the description path shown in the
+/// generated headers.
+pub fn generate_crate(robot: &Robot, derived: &Derived, source: &str) -> Generated {
+    let tokens = crate_tokens(robot, derived, source, MathShim::Features);
+    let mut files = vec![GeneratedFile {
+        path: "Cargo.toml".into(),
+        contents: cargo_toml(robot, source),
+    }];
+    let rs = |path: &str, tokens: TokenStream| GeneratedFile {
+        path: path.into(),
+        contents: format!("{}{}", header(source, "//"), format_file(tokens)),
+    };
+    let doc = doc_lines(&tokens.doc);
+    let mods = tokens
+        .modules
+        .iter()
+        .map(|(name, _)| format_ident!("{}", name));
+    let reexports = reexports(&tokens);
+    let consts = &tokens.consts;
+    // The modules are formatted by prettyplease, not rustfmt: `rustfmt::skip` keeps `cargo fmt`
+    // (the generated crates are workspace members) from rewriting them behind the drift check.
+    files.push(rs(
+        "src/lib.rs",
+        quote! {
+            #(#![doc = #doc])*
+            #![cfg_attr(not(feature = "std"), no_std)]
+            #![forbid(unsafe_code)]
+            #![warn(missing_docs)]
+
+            #(#[rustfmt::skip] mod #mods;)*
+
+            #reexports
+
+            #consts
+        },
+    ));
+    // Files in a fixed order: the library root first, then the modules.
+    for (name, body) in &tokens.modules {
+        files.push(rs(&format!("src/{name}.rs"), body.clone()));
+    }
     Generated {
         crate_name: robot.name.clone(),
         files,
-        stats,
+        stats: tokens.stats,
+    }
+}
+
+/// The `mobile_manipulator!` expansion: the same items as the emitted crate (with a `libm`-only
+/// math shim), wrapped in `pub mod <module>` when one is named, and tracking `tracked` (the
+/// description file) with `include_bytes!` so that editing it rebuilds the user's crate.
+pub fn macro_expansion(
+    robot: &Robot,
+    source: &str,
+    module: Option<&Ident>,
+    tracked: Option<&str>,
+) -> TokenStream {
+    let tokens = crate_tokens(robot, &Derived::new(robot), source, MathShim::Libm);
+    let mods = tokens.modules.iter().map(|(name, body)| {
+        let name = format_ident!("{}", name);
+        quote!(mod #name { #body })
+    });
+    let reexports = reexports(&tokens);
+    let consts = &tokens.consts;
+    let track = tracked.map(|path| {
+        quote!(
+            const _: &[u8] = include_bytes!(#path);
+        )
+    });
+    let items = quote! {
+        #(#mods)*
+        #reexports
+        #consts
+        #track
+    };
+    match module {
+        Some(module) => {
+            let doc = doc_lines(&tokens.doc);
+            quote! {
+                #(#[doc = #doc])*
+                pub mod #module {
+                    #items
+                }
+            }
+        }
+        None => items,
     }
 }

@@ -112,7 +112,7 @@ pub fn lowered(
             } else {
                 format_ident!("_{}", trig_name(false, i))
             };
-            stmts.extend(quote!(let (#sn, #cn) = crate::math::sin_cos(#q);));
+            stmts.extend(quote!(let (#sn, #cn) = super::math::sin_cos(#q);));
         }
     }
     // Operands: inputs, trigonometry and constants by name or literal; the rest as temporaries.

@@ -1,0 +1,3 @@
+mmgen_macros::mobile_manipulator!(toml = "", toml = "");
+
+fn main() {}

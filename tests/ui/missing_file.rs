@@ -1,0 +1,3 @@
+mmgen_macros::mobile_manipulator!(path = "robots/no_such_robot.toml");
+
+fn main() {}

@@ -1,0 +1,3 @@
+mmgen_macros::mobile_manipulator!(toml = "", mod = "robot");
+
+fn main() {}

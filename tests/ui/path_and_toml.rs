@@ -1,0 +1,3 @@
+mmgen_macros::mobile_manipulator!(path = "robots/xr4000_arm4.toml", toml = "name = \"x\"");
+
+fn main() {}

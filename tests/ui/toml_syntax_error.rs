@@ -1,0 +1,3 @@
+mmgen_macros::mobile_manipulator!(toml = "name = \n[platform]\ndof = 1\n");
+
+fn main() {}

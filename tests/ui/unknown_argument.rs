@@ -1,0 +1,3 @@
+mmgen_macros::mobile_manipulator!(paht = "robots/xr4000_arm4.toml");
+
+fn main() {}

@@ -1,0 +1,3 @@
+mmgen_macros::mobile_manipulator!(path = 42);
+
+fn main() {}
