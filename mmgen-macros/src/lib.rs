@@ -142,12 +142,30 @@ fn expand(args: Args) -> syn::Result<proc_macro2::TokenStream> {
     };
     let robot = mmgen::Robot::from_toml(&shown, &text)
         .map_err(|d| syn::Error::new(span, format!("invalid robot description:\n{d}")))?;
-    Ok(mmgen::codegen::crate_files::macro_expansion(
-        &robot,
-        &shown,
-        args.module.as_ref(),
-        tracked.as_deref(),
-    ))
+    check_libm(span)?;
+    mmgen::codegen::try_derive(&shown, false, || {
+        mmgen::codegen::crate_files::macro_expansion(
+            &robot,
+            &shown,
+            args.module.as_ref(),
+            tracked.as_deref(),
+        )
+    })
+    .map_err(|e| syn::Error::new(span, e.to_string()))
+}
+
+/// The expansion calls `libm`; say so plainly when the calling crate does not depend on it.
+fn check_libm(span: Span) -> syn::Result<()> {
+    let Ok(dir) = std::env::var("CARGO_MANIFEST_DIR") else {
+        return Ok(());
+    };
+    match std::fs::read_to_string(std::path::Path::new(&dir).join("Cargo.toml")) {
+        Ok(manifest) if !manifest.contains("libm") => Err(syn::Error::new(
+            span,
+            "the expanded model computes its sines with `libm`: add `libm = \"0.2\"` to this crate's [dependencies]",
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// Expands to the model and controller items for a robot description (see the crate docs).

@@ -64,26 +64,37 @@ fn command() -> Command {
         )
 }
 
-/// The description's path as generated headers show it: relative paths as given (with `/`),
-/// absolute ones relative to the current directory when inside it, else the file name.
-pub fn display_source(path: &std::path::Path) -> String {
-    let relative = if path.is_absolute() {
-        std::env::current_dir()
-            .ok()
-            .and_then(|cwd| {
-                path.strip_prefix(cwd)
-                    .ok()
-                    .map(std::path::Path::to_path_buf)
-            })
-            .unwrap_or_else(|| path.file_name().map(Into::into).unwrap_or_default())
-    } else {
-        path.to_path_buf()
+/// The description's path as generated headers show it: relative to `root` (the directory
+/// that holds the output directory, normally the workspace root), so that `robots/x.toml`,
+/// `./robots/x.toml` and `../robots/x.toml` from a subdirectory all give `robots/x.toml`;
+/// failing that, the path as given without `.` components.
+pub fn display_source(path: &std::path::Path, root: &std::path::Path) -> String {
+    let join = |p: &std::path::Path| {
+        p.components()
+            .filter(|c| !matches!(c, std::path::Component::CurDir))
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect::<Vec<_>>()
+            .join("/")
     };
-    relative
-        .components()
-        .map(|c| c.as_os_str().to_string_lossy())
-        .collect::<Vec<_>>()
-        .join("/")
+    let root = if root.as_os_str().is_empty() {
+        std::path::Path::new(".")
+    } else {
+        root
+    };
+    if let (Ok(file), Ok(root)) = (path.canonicalize(), root.canonicalize())
+        && let Ok(relative) = file.strip_prefix(&root)
+    {
+        return join(relative);
+    }
+    join(path)
+}
+
+/// The directory holding `out_dir` (the root generated headers are relative to).
+fn root_of(out_dir: &std::path::Path) -> std::path::PathBuf {
+    out_dir.parent().map_or_else(
+        || std::path::PathBuf::from("."),
+        std::path::Path::to_path_buf,
+    )
 }
 
 /// `mmgen FILE [--out DIR] [--check]`.
@@ -102,8 +113,16 @@ fn generate(
             return EXIT_INVALID;
         }
     };
-    let source = display_source(path);
-    let generated = crate::codegen::generate(&robot, &source);
+    let source = display_source(path, &root_of(out_dir));
+    let generated = match crate::codegen::try_derive(&source, true, || {
+        crate::codegen::generate(&robot, &source)
+    }) {
+        Ok(generated) => generated,
+        Err(e) => {
+            let _ = writeln!(err, "{e}");
+            return EXIT_INVALID;
+        }
+    };
     let outcome = match crate::codegen::write::ensure_crate(&generated, out_dir, check) {
         Ok(outcome) => outcome,
         Err(e) => {
@@ -209,9 +228,19 @@ where
                 .expect("required by clap");
             match load(path) {
                 Ok(robot) => {
-                    let generated = crate::codegen::generate(&robot, &display_source(path));
-                    let _ = write!(out, "{}", generated.stats_table());
-                    0
+                    let source = display_source(path, std::path::Path::new("."));
+                    match crate::codegen::try_derive(&source, true, || {
+                        crate::codegen::generate(&robot, &source)
+                    }) {
+                        Ok(generated) => {
+                            let _ = write!(out, "{}", generated.stats_table());
+                            0
+                        }
+                        Err(e) => {
+                            let _ = writeln!(err, "{e}");
+                            EXIT_INVALID
+                        }
+                    }
                 }
                 Err(rendered) => {
                     let _ = writeln!(err, "{rendered}");
@@ -226,8 +255,47 @@ where
             match load(path) {
                 Ok(robot) => {
                     let _ = write!(out, "{robot}");
-                    let _ = writeln!(out, "{}: ok", path.display());
-                    0
+                    let shown = path.display().to_string();
+                    let derived = crate::codegen::try_derive(&shown, true, || {
+                        crate::dynamics::ReducedModel::derive(
+                            &robot,
+                            crate::dynamics::Symbol::Christoffel,
+                        )
+                        .claims
+                    });
+                    match derived {
+                        Ok(claims) => {
+                            let mark = |ok: bool| {
+                                if ok {
+                                    "holds"
+                                } else {
+                                    "does not hold: extra terms derived"
+                                }
+                            };
+                            let _ = writeln!(out, "thesis claims, checked exactly:");
+                            let _ = writeln!(
+                                out,
+                                "  H22 = H_m, the fixed-base arm's (2.11): {}",
+                                mark(claims.h22_is_fixed_base)
+                            );
+                            let _ = writeln!(
+                                out,
+                                "  h_ijk = 0 for translational platform DoF (2.19): {}",
+                                mark(claims.translational_symbols_nonzero.is_empty())
+                            );
+                            let _ = writeln!(
+                                out,
+                                "  g2 = g_m(q_m), horizontal platform (2.10): {}",
+                                mark(claims.gravity_platform_independent)
+                            );
+                            let _ = writeln!(out, "{shown}: ok");
+                            0
+                        }
+                        Err(e) => {
+                            let _ = writeln!(err, "{e}");
+                            EXIT_INVALID
+                        }
+                    }
                 }
                 Err(rendered) => {
                     let _ = writeln!(err, "{rendered}");

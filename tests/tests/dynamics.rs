@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{Rng, assert_close, rnea, robot, robots};
+use common::{Rng, assert_close_floor, rnea, robot, robots, total_mass};
 use mmgen::Robot;
 use mmgen::dynamics::{FullModel, Left, Matrix, PTransform, ReducedModel, Symbol};
 use mmgen::kinematics::{Coordinates, Kinematics, Span, Task};
@@ -293,6 +293,7 @@ fn symbolic_full_model_agrees_with_numeric_newton_euler() {
             &Kinematics::new(&robot, Span::Whole, Coordinates::Robot),
         );
         let n = robot.n();
+        let mass = total_mass(&robot);
         for _ in 0..100 {
             let (q, qd) = (rng.vector(n, -3.0, 3.0), rng.vector(n, -2.0, 2.0));
             let point = Point {
@@ -303,17 +304,30 @@ fn symbolic_full_model_agrees_with_numeric_newton_euler() {
             let (h, c_qd, g) = rnea::model(&robot, &q, &qd);
             for i in 0..n {
                 let row: Vec<f64> = f.h[i].iter().map(|e| e.eval(&point)).collect();
-                assert_close(&row, &h[i], 1e-10, &format!("{name}: H row {i}"));
+                assert_close_floor(
+                    &row,
+                    &h[i],
+                    1e-10,
+                    1e-3 * mass,
+                    &format!("{name}: H row {i}"),
+                );
             }
             let sym_c: Vec<f64> = f.c_qd.iter().map(|e| e.eval(&point)).collect();
-            assert_close(&sym_c, &c_qd, 1e-10, &format!("{name}: C q̇"));
+            assert_close_floor(
+                &sym_c,
+                &c_qd,
+                1e-10,
+                1e-3 * mass * 4.0,
+                &format!("{name}: C q̇"),
+            );
             let sym_g: Vec<f64> = f.g.iter().map(|e| e.eval(&point)).collect();
-            assert_close(&sym_g, &g, 1e-10, &format!("{name}: g"));
+            assert_close_floor(&sym_g, &g, 1e-10, 1e-3 * mass * 9.81, &format!("{name}: g"));
             let x: Vec<f64> = task.position.iter().map(|e| e.eval(&point)).collect();
-            assert_close(
+            assert_close_floor(
                 &x,
                 &rnea::task_position(&robot, &q),
                 1e-12,
+                1.0,
                 &format!("{name}: forward kinematics"),
             );
         }

@@ -48,12 +48,23 @@ fn expansion_modules_are_the_emitted_crates_files() {
     let tokens =
         mmgen::codegen::crate_files::macro_expansion(&robot, "robots/xr4000_arm4.toml", None, None);
     let file: syn::File = syn::parse2(tokens).unwrap();
+    // Without `mod = …` the items sit in a private `__mmgen_<name>` module, re-exported by name.
+    let wrapper = file
+        .items
+        .into_iter()
+        .find_map(|item| match item {
+            syn::Item::Mod(m) if m.ident == "__mmgen_xr4000_arm4" => {
+                m.content.map(|(_, items)| items)
+            }
+            _ => None,
+        })
+        .expect("the private wrapper module");
     let generated = Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../generated/xr4000_arm4/src"
     ));
     let mut compared = 0;
-    for item in file.items {
+    for item in wrapper {
         let syn::Item::Mod(module) = item else {
             continue;
         };
@@ -68,12 +79,13 @@ fn expansion_modules_are_the_emitted_crates_files() {
         let inner = module.attrs;
         let as_file: syn::File = syn::parse2(quote::quote!(#(#inner)* #(#items)*)).unwrap();
         let text = prettyplease::unparse(&as_file);
-        let committed = std::fs::read_to_string(generated.join(format!("{name}.rs"))).unwrap();
+        let committed = std::fs::read_to_string(generated.join(format!("{name}.rs")))
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
         let committed = committed.split_once('\n').unwrap().1; // the @generated header
         assert_eq!(text, committed, "module {name}");
         compared += 1;
     }
-    assert_eq!(compared, 4, "state, kinematics, model, full");
+    assert_eq!(compared, 5, "controller, full, kinematics, model, state");
 }
 
 #[test]

@@ -24,6 +24,10 @@
 //! | [`forward_kinematics`] | 19 | 20 | 3 | 11 | 12 |
 //! | [`jacobian`] | 20 | 20 | 3 | 12 | 12 |
 //! | [`jacobian_dot_qd`] | 39 | 21 | 3 | 31 | 13 |
+//! | [`jacobian_dot`] | 32 | 24 | 3 | 24 | 16 |
+//! | [`arm_base`] | 2 | 2 | 1 | 2 | 2 |
+//! | [`arm_base_jacobian`] | 2 | 0 | 1 | 2 | 0 |
+//! | [`arm_base_dot_qd`] | 5 | 0 | 1 | 5 | 0 |
 //! | [`h_pm`] | 12 | 12 | 3 | 4 | 4 |
 //! | [`h_m`] | 3 | 1 | 2 | 1 | 0 |
 //! | [`c_pmm`] | 16 | 10 | 2 | 12 | 6 |
@@ -31,11 +35,14 @@
 //! | [`g_m`] | 2 | 0 | 2 | 2 | 0 |
 //! | [`arm_torque`] | 42 | 35 | 3 | 28 | 22 |
 //! | [`mass_matrix`] | 30 | 30 | 3 | 16 | 18 |
+//! | [`mass_matrix_dot`] | 44 | 35 | 3 | 32 | 23 |
 //! | [`coriolis_qd`] | 60 | 41 | 3 | 48 | 29 |
 //! | [`gravity`] | 2 | 0 | 2 | 2 | 0 |
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+#[rustfmt::skip]
+mod controller;
 #[rustfmt::skip]
 mod full;
 #[rustfmt::skip]
@@ -46,6 +53,12 @@ mod math;
 mod model;
 #[rustfmt::skip]
 mod state;
+pub use controller::{
+    Combined, Command, Config, Friction, Impedance, InverseTerms, NullReference,
+    Reference, Saturation, Status, WeightLaw, Weighting, acceleration_limits,
+    braking_deceleration, friction_compensation, inverse_terms, mobility_kappa,
+    obstacle_velocity, saturate, torque_control, velocity_control,
+};
 pub use full::*;
 pub use kinematics::*;
 pub use model::*;

@@ -28,6 +28,10 @@
 //! | [`forward_kinematics`] | 32 | 31 | 4 | 12 | 19 |
 //! | [`jacobian`] | 39 | 50 | 4 | 19 | 38 |
 //! | [`jacobian_dot_qd`] | 71 | 42 | 4 | 51 | 30 |
+//! | [`jacobian_dot`] | 58 | 58 | 4 | 38 | 46 |
+//! | [`arm_base`] | 2 | 2 | 1 | 2 | 2 |
+//! | [`arm_base_jacobian`] | 2 | 0 | 1 | 2 | 0 |
+//! | [`arm_base_dot_qd`] | 5 | 0 | 1 | 5 | 0 |
 //! | [`h_pm`] | 370 | 531 | 6 | 106 | 316 |
 //! | [`h_m`] | 253 | 293 | 4 | 85 | 166 |
 //! | [`c_pmm`] | 556 | 683 | 5 | 349 | 520 |
@@ -35,11 +39,14 @@
 //! | [`g_m`] | 24 | 31 | 4 | 10 | 19 |
 //! | [`arm_torque`] | 931 | 1219 | 6 | 582 | 945 |
 //! | [`mass_matrix`] | 455 | 646 | 6 | 187 | 429 |
+//! | [`mass_matrix_dot`] | 701 | 1067 | 6 | 434 | 850 |
 //! | [`coriolis_qd`] | 793 | 1067 | 6 | 526 | 850 |
 //! | [`gravity`] | 24 | 31 | 4 | 10 | 19 |
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+#[rustfmt::skip]
+mod controller;
 #[rustfmt::skip]
 mod full;
 #[rustfmt::skip]
@@ -50,6 +57,12 @@ mod math;
 mod model;
 #[rustfmt::skip]
 mod state;
+pub use controller::{
+    Combined, Command, Config, Friction, Impedance, InverseTerms, NullReference,
+    Reference, Saturation, Status, WeightLaw, Weighting, acceleration_limits,
+    braking_deceleration, friction_compensation, inverse_terms, mobility_kappa,
+    obstacle_velocity, saturate, torque_control, velocity_control,
+};
 pub use full::*;
 pub use kinematics::*;
 pub use model::*;

@@ -25,6 +25,10 @@
 //! | [`forward_kinematics`] | 14 | 11 | 3 | 6 | 7 |
 //! | [`jacobian`] | 14 | 10 | 3 | 6 | 6 |
 //! | [`jacobian_dot_qd`] | 23 | 10 | 3 | 15 | 6 |
+//! | [`jacobian_dot`] | 20 | 13 | 3 | 12 | 9 |
+//! | [`arm_base`] | 2 | 2 | 1 | 2 | 2 |
+//! | [`arm_base_jacobian`] | 2 | 0 | 1 | 2 | 0 |
+//! | [`arm_base_dot_qd`] | 5 | 0 | 1 | 5 | 0 |
 //! | [`h_pm`] | 18 | 12 | 3 | 8 | 7 |
 //! | [`h_m`] | 2 | 2 | 1 | 2 | 2 |
 //! | [`c_pmm`] | 10 | 7 | 2 | 8 | 6 |
@@ -32,11 +36,14 @@
 //! | [`g_m`] | 0 | 0 | 0 | 0 | 0 |
 //! | [`arm_torque`] | 46 | 30 | 3 | 34 | 24 |
 //! | [`mass_matrix`] | 22 | 19 | 3 | 12 | 14 |
+//! | [`mass_matrix_dot`] | 34 | 19 | 3 | 24 | 14 |
 //! | [`coriolis_qd`] | 43 | 22 | 3 | 33 | 17 |
 //! | [`gravity`] | 0 | 0 | 0 | 0 | 0 |
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+#[rustfmt::skip]
+mod controller;
 #[rustfmt::skip]
 mod full;
 #[rustfmt::skip]
@@ -47,6 +54,12 @@ mod math;
 mod model;
 #[rustfmt::skip]
 mod state;
+pub use controller::{
+    Combined, Command, Config, Friction, Impedance, InverseTerms, NullReference,
+    Reference, Saturation, Status, WeightLaw, Weighting, acceleration_limits,
+    braking_deceleration, friction_compensation, inverse_terms, mobility_kappa,
+    obstacle_velocity, saturate, torque_control, velocity_control,
+};
 pub use full::*;
 pub use kinematics::*;
 pub use model::*;

@@ -13,3 +13,27 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     x.sin_cos()
 }
+/// `arctan x`.
+#[cfg(not(feature = "std"))]
+#[inline]
+pub(crate) fn atan(x: f64) -> f64 {
+    libm::atan(x)
+}
+/// `arctan x`.
+#[cfg(feature = "std")]
+#[inline]
+pub(crate) fn atan(x: f64) -> f64 {
+    x.atan()
+}
+/// `√x`.
+#[cfg(not(feature = "std"))]
+#[inline]
+pub(crate) fn sqrt(x: f64) -> f64 {
+    libm::sqrt(x)
+}
+/// `√x`.
+#[cfg(feature = "std")]
+#[inline]
+pub(crate) fn sqrt(x: f64) -> f64 {
+    x.sqrt()
+}

@@ -26,6 +26,10 @@
 //! | [`forward_kinematics`] | 24 | 18 | 5 | 8 | 10 |
 //! | [`jacobian`] | 26 | 16 | 5 | 10 | 8 |
 //! | [`jacobian_dot_qd`] | 41 | 20 | 5 | 25 | 12 |
+//! | [`jacobian_dot`] | 36 | 20 | 5 | 20 | 12 |
+//! | [`arm_base`] | 2 | 2 | 1 | 2 | 2 |
+//! | [`arm_base_jacobian`] | 2 | 0 | 1 | 2 | 0 |
+//! | [`arm_base_dot_qd`] | 5 | 0 | 1 | 5 | 0 |
 //! | [`h_pm`] | 46 | 30 | 5 | 18 | 16 |
 //! | [`h_m`] | 18 | 6 | 4 | 6 | 0 |
 //! | [`c_pmm`] | 38 | 22 | 4 | 26 | 16 |
@@ -33,11 +37,14 @@
 //! | [`g_m`] | 0 | 0 | 0 | 0 | 0 |
 //! | [`arm_torque`] | 117 | 68 | 5 | 77 | 48 |
 //! | [`mass_matrix`] | 58 | 48 | 5 | 30 | 34 |
+//! | [`mass_matrix_dot`] | 88 | 53 | 5 | 60 | 39 |
 //! | [`coriolis_qd`] | 110 | 69 | 5 | 82 | 55 |
 //! | [`gravity`] | 0 | 0 | 0 | 0 | 0 |
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+#[rustfmt::skip]
+mod controller;
 #[rustfmt::skip]
 mod full;
 #[rustfmt::skip]
@@ -48,6 +55,12 @@ mod math;
 mod model;
 #[rustfmt::skip]
 mod state;
+pub use controller::{
+    Combined, Command, Config, Friction, Impedance, InverseTerms, NullReference,
+    Reference, Saturation, Status, WeightLaw, Weighting, acceleration_limits,
+    braking_deceleration, friction_compensation, inverse_terms, mobility_kappa,
+    obstacle_velocity, saturate, torque_control, velocity_control,
+};
 pub use full::*;
 pub use kinematics::*;
 pub use model::*;

@@ -26,6 +26,10 @@
 //! | [`forward_kinematics`] | 24 | 18 | 5 | 8 | 10 |
 //! | [`jacobian`] | 26 | 24 | 5 | 10 | 16 |
 //! | [`jacobian_dot_qd`] | 51 | 34 | 5 | 35 | 26 |
+//! | [`jacobian_dot`] | 36 | 32 | 5 | 20 | 24 |
+//! | [`arm_base`] | 2 | 2 | 1 | 2 | 2 |
+//! | [`arm_base_jacobian`] | 2 | 0 | 1 | 2 | 0 |
+//! | [`arm_base_dot_qd`] | 5 | 0 | 1 | 5 | 0 |
 //! | [`h_pm`] | 58 | 55 | 5 | 24 | 38 |
 //! | [`h_m`] | 20 | 24 | 3 | 12 | 20 |
 //! | [`c_pmm`] | 50 | 60 | 4 | 32 | 51 |
@@ -33,11 +37,14 @@
 //! | [`g_m`] | 0 | 0 | 0 | 0 | 0 |
 //! | [`arm_torque`] | 154 | 144 | 5 | 114 | 124 |
 //! | [`mass_matrix`] | 64 | 75 | 5 | 30 | 58 |
+//! | [`mass_matrix_dot`] | 94 | 79 | 5 | 60 | 62 |
 //! | [`coriolis_qd`] | 130 | 118 | 5 | 96 | 101 |
 //! | [`gravity`] | 0 | 0 | 0 | 0 | 0 |
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+#[rustfmt::skip]
+mod controller;
 #[rustfmt::skip]
 mod full;
 #[rustfmt::skip]
@@ -48,6 +55,12 @@ mod math;
 mod model;
 #[rustfmt::skip]
 mod state;
+pub use controller::{
+    Combined, Command, Config, Friction, Impedance, InverseTerms, NullReference,
+    Reference, Saturation, Status, WeightLaw, Weighting, acceleration_limits,
+    braking_deceleration, friction_compensation, inverse_terms, mobility_kappa,
+    obstacle_velocity, saturate, torque_control, velocity_control,
+};
 pub use full::*;
 pub use kinematics::*;
 pub use model::*;

@@ -139,7 +139,10 @@ fn state_module(robot: &Robot, bases: &[Basis]) -> TokenStream {
         .iter()
         .map(|b| Ident::new(&b.ident(), Span::call_site()))
         .collect();
-    let field_docs: Vec<String> = bases.iter().map(|b| format!("`{}`", describe(b))).collect();
+    let field_docs: Vec<String> = bases
+        .iter()
+        .map(|b| format!(" `{}`", describe(b)))
+        .collect();
     // Field init shorthand where the value already has the field's name.
     let fields = names.iter().zip(&outputs).map(|(name, value)| {
         if *name == value.to_string() {
@@ -150,6 +153,8 @@ fn state_module(robot: &Robot, bases: &[Basis]) -> TokenStream {
     });
     quote! {
         //! The precomputed state every function can share.
+        // Folded physical constants can coincide with the digits of π or e.
+        #![allow(clippy::approx_constant)]
 
         use super::N;
 
@@ -227,6 +232,34 @@ fn math_module(shim: MathShim) -> TokenStream {
             pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
                 x.sin_cos()
             }
+
+            /// `arctan x`.
+            #[cfg(not(feature = "std"))]
+            #[inline]
+            pub(crate) fn atan(x: f64) -> f64 {
+                libm::atan(x)
+            }
+
+            /// `arctan x`.
+            #[cfg(feature = "std")]
+            #[inline]
+            pub(crate) fn atan(x: f64) -> f64 {
+                x.atan()
+            }
+
+            /// `√x`.
+            #[cfg(not(feature = "std"))]
+            #[inline]
+            pub(crate) fn sqrt(x: f64) -> f64 {
+                libm::sqrt(x)
+            }
+
+            /// `√x`.
+            #[cfg(feature = "std")]
+            #[inline]
+            pub(crate) fn sqrt(x: f64) -> f64 {
+                x.sqrt()
+            }
         },
         MathShim::Libm => quote! {
             //! The one math shim every sine and cosine goes through: `libm`, so results are
@@ -237,8 +270,54 @@ fn math_module(shim: MathShim) -> TokenStream {
             pub(super) fn sin_cos(x: f64) -> (f64, f64) {
                 ::libm::sincos(x)
             }
+
+            /// `arctan x`.
+            #[inline]
+            pub(super) fn atan(x: f64) -> f64 {
+                ::libm::atan(x)
+            }
+
+            /// `√x`.
+            #[inline]
+            pub(super) fn sqrt(x: f64) -> f64 {
+                ::libm::sqrt(x)
+            }
         },
     }
+}
+
+/// The controller of chapters 3–4: a fixed template, written as ordinary Rust in
+/// `mmgen/templates/controller.rs`, plus the description's defaults.
+fn controller_module(robot: &Robot) -> TokenStream {
+    use quote::ToTokens;
+    let template: syn::File = syn::parse_file(include_str!("../../templates/controller.rs"))
+        .expect("the controller template is valid Rust");
+    let f = |x: crate::sym::Rational| super::emit::literal(x.to_f64());
+    let c = &robot.controller;
+    let (kp, kd, kn) = (
+        c.kp.iter().map(|x| f(*x)),
+        c.kd.iter().map(|x| f(*x)),
+        c.kn.iter().map(|x| f(*x)),
+    );
+    let (a, b, cc) = (f(c.weight.a), f(c.weight.b), f(c.weight.c));
+    let mut tokens = template.into_token_stream();
+    tokens.extend(quote! {
+        impl Default for Config {
+            /// The description's controller defaults.
+            fn default() -> Self {
+                Self {
+                    kp: [#(#kp),*],
+                    kd: [#(#kd),*],
+                    kn: [#(#kn),*],
+                    weight: WeightLaw { a: #a, b: #b, c: #cc },
+                    weighting: Weighting::Thesis,
+                    singular_threshold: 1e-9,
+                    impedance: None,
+                }
+            }
+        }
+    });
+    tokens
 }
 
 fn crate_doc(robot: &Robot, source: &str, stats: &[FunctionStats]) -> String {
@@ -325,7 +404,34 @@ pub struct CrateTokens {
     pub modules: Vec<(&'static str, TokenStream)>,
     /// Per-function operation counts.
     pub stats: Vec<FunctionStats>,
+    /// Every public item's name, for explicit re-exports.
+    pub exports: Vec<String>,
 }
+
+/// The controller's public items (kept in step with `templates/controller.rs`).
+const CONTROLLER_EXPORTS: [&str; 21] = [
+    "Combined",
+    "Command",
+    "Config",
+    "Friction",
+    "Impedance",
+    "InverseTerms",
+    "NullReference",
+    "Reference",
+    "Saturation",
+    "Status",
+    "WeightLaw",
+    "Weighting",
+    "acceleration_limits",
+    "braking_deceleration",
+    "friction_compensation",
+    "inverse_terms",
+    "mobility_kappa",
+    "obstacle_velocity",
+    "saturate",
+    "torque_control",
+    "velocity_control",
+];
 
 /// Emits every item for `robot`. Module bodies refer to each other through `super::`, so they
 /// work at a crate root and inside any module alike.
@@ -357,6 +463,7 @@ pub fn crate_tokens(robot: &Robot, derived: &Derived, source: &str, shim: MathSh
     let mut modules: Vec<(&'static str, TokenStream)> = vec![
         ("math", math_module(shim)),
         ("state", state_module(robot, &bases)),
+        ("controller", controller_module(robot)),
     ];
     for (module, module_doc) in MODULES {
         let members: Vec<&Emitted> = emitted
@@ -380,6 +487,8 @@ pub fn crate_tokens(robot: &Robot, derived: &Derived, source: &str, shim: MathSh
             module,
             quote! {
                 #![doc = #module_doc]
+                // Folded physical constants can coincide with the digits of π or e.
+                #![allow(clippy::approx_constant)]
 
                 use super::{State, #(#consts),*};
 
@@ -393,11 +502,18 @@ pub fn crate_tokens(robot: &Robot, derived: &Derived, source: &str, shim: MathSh
     }
     // Alphabetical, as rustfmt orders `mod` and `use` items.
     modules.sort_by_key(|(name, _)| *name);
+    let mut exports: Vec<String> = ["N", "P", "M", "TASK", "State"]
+        .iter()
+        .map(|s| (*s).to_owned())
+        .collect();
+    exports.extend(CONTROLLER_EXPORTS.iter().map(|s| (*s).to_owned()));
+    exports.extend(fns.iter().map(|f| f.name.to_owned()));
     CrateTokens {
         doc: crate_doc(robot, source, &stats),
         consts,
         modules,
         stats,
+        exports,
     }
 }
 
@@ -419,9 +535,11 @@ fn reexports(tokens: &CrateTokens) -> TokenStream {
         .modules
         .iter()
         .map(|(name, _)| *name)
-        .filter(|name| !matches!(*name, "math" | "state"))
+        .filter(|name| !matches!(*name, "math" | "state" | "controller"))
         .map(|name| format_ident!("{}", name));
+    let controller = CONTROLLER_EXPORTS.iter().map(|e| format_ident!("{}", e));
     quote! {
+        pub use controller::{#(#controller),*};
         #(pub use #functions::*;)*
         pub use state::State;
     }
@@ -495,6 +613,9 @@ pub fn macro_expansion(
             const _: &[u8] = include_bytes!(#path);
         )
     });
+    // Spans of macro output all point at the call: clippy's layout heuristics misfire on it,
+    // and folded constants may look like π.
+    let allow = quote!(#[allow(clippy::possible_missing_comma, clippy::approx_constant)]);
     let items = quote! {
         #(#mods)*
         #reexports
@@ -506,11 +627,25 @@ pub fn macro_expansion(
             let doc = doc_lines(&tokens.doc);
             quote! {
                 #(#[doc = #doc])*
+                #allow
                 pub mod #module {
                     #items
                 }
             }
         }
-        None => items,
+        None => {
+            // The helper modules live in a private module of their own, so that nothing but
+            // the public items, named one by one, enters the caller's namespace.
+            let inner = format_ident!("__mmgen_{}", robot.name);
+            let exports = tokens.exports.iter().map(|e| format_ident!("{}", e));
+            quote! {
+                #[doc(hidden)]
+                #allow
+                mod #inner {
+                    #items
+                }
+                pub use #inner::{#(#exports),*};
+            }
+        }
     }
 }

@@ -50,6 +50,9 @@ pub struct Derived {
     pub reduced: ReducedModel,
     /// The full model.
     pub full: FullModel,
+    /// The arm base (origin of frame p) in task coordinates, for the weight law's distance
+    /// `l` of (4.3).
+    pub arm_base: Vec<Expr>,
 }
 
 impl Derived {
@@ -62,16 +65,59 @@ impl Derived {
         let reduced =
             PTransform::new(robot).reduced(&ReducedModel::derive(robot, Symbol::Christoffel));
         let full = FullModel::derive(robot, &kinematics, Symbol::Christoffel);
+        let dims = task.position.len();
+        let arm_base = if robot.p() == 0 {
+            robot.base.translation[..dims]
+                .iter()
+                .map(|x| Expr::constant(*x))
+                .collect()
+        } else {
+            kinematics.origin[robot.p() - 1][..dims].to_vec()
+        };
         Self {
             task,
             reduced,
             full,
+            arm_base,
         }
     }
 }
 
 fn flat(m: &[Vec<Expr>]) -> Vec<Expr> {
     m.iter().flatten().cloned().collect()
+}
+
+/// `Ẋ = Σ_k ∂X/∂q_k q̇_k` of a matrix that depends on q only.
+fn time_derivative(m: &[Vec<Expr>]) -> Vec<Expr> {
+    m.iter()
+        .flatten()
+        .map(|e| {
+            e.time_derivative()
+                .expect("kinematic and inertia terms hold no accelerations")
+        })
+        .collect()
+}
+
+/// `J̇ q̇ = Σ_k ∂(J q̇)/∂q_k q̇_k` for a Jacobian J(q).
+fn velocity_product(j: &[Vec<Expr>]) -> Vec<Expr> {
+    j.iter()
+        .map(|row| {
+            let v: Expr = row
+                .iter()
+                .enumerate()
+                .map(|(c, e)| e.mul_var(Var::Qd(c)))
+                .sum();
+            (0..row.len())
+                .map(|k| v.diff(Var::Q(k)).mul_var(Var::Qd(k)))
+                .sum()
+        })
+        .collect()
+}
+
+fn jacobian_of(x: &[Expr], n: usize) -> Vec<Vec<Expr>> {
+    x.iter()
+        .map(|e| (0..n).map(|j| e.diff(Var::Q(j))).collect())
+        .collect()
 }
 
 /// `[H_pm H_m] q̈ + C_pmm q̇ + g_m` (3.8), one expression per arm row.
@@ -147,6 +193,38 @@ pub fn functions(robot: &Robot, d: &Derived) -> Vec<Function> {
             outputs: d.task.jacobian_dot_qd.clone(),
         },
         Function {
+            name: "jacobian_dot",
+            doc: "`J̇ = Σ_k ∂J/∂q_k q̇_k`, TASK × N: the exact time derivative the null-space term `Ṅ q̇` of (3.2) needs.".into(),
+            args: Args::QQd,
+            rows: (task, "TASK"),
+            cols: Some((n, "N")),
+            outputs: time_derivative(&d.task.jacobian),
+        },
+        Function {
+            name: "arm_base",
+            doc: "The arm base (origin of frame P, on the platform) in task coordinates, m: the weight law (4.3) measures `l` from it to the tip.".into(),
+            args: Args::Q,
+            rows: (task, "TASK"),
+            cols: None,
+            outputs: d.arm_base.clone(),
+        },
+        Function {
+            name: "arm_base_jacobian",
+            doc: "`∂(arm base)/∂q`, TASK × N, for `l̇` in (4.3).".into(),
+            args: Args::Q,
+            rows: (task, "TASK"),
+            cols: Some((n, "N")),
+            outputs: flat(&jacobian_of(&d.arm_base, n)),
+        },
+        Function {
+            name: "arm_base_dot_qd",
+            doc: "`J̇_base q̇`, the velocity-product term of the arm base's acceleration, for `l̈` in `Ẇ` (4.3).".into(),
+            args: Args::QQd,
+            rows: (task, "TASK"),
+            cols: None,
+            outputs: velocity_product(&jacobian_of(&d.arm_base, n)),
+        },
+        Function {
             name: "h_pm",
             doc: "Arm–platform inertia coupling `H_pm = H21` (2.16), M × P, summed over the arm links only.".into(),
             args: Args::Q,
@@ -194,6 +272,14 @@ pub fn functions(robot: &Robot, d: &Derived) -> Vec<Function> {
             rows: (n, "N"),
             cols: Some((n, "N")),
             outputs: flat(&d.full.h),
+        },
+        Function {
+            name: "mass_matrix_dot",
+            doc: "`Ḣ = Σ_k ∂H/∂q_k q̇_k`, N × N: the exact time derivative of the full inertia matrix, for `Ẇ` of the weight (4.2).".into(),
+            args: Args::QQd,
+            rows: (n, "N"),
+            cols: Some((n, "N")),
+            outputs: time_derivative(&d.full.h),
         },
         Function {
             name: "coriolis_qd",

@@ -163,6 +163,23 @@ pub(crate) fn cross(r: &mut Reader<'_>, draft: &Draft) {
         }
     }
 
+    if n > crate::sym::MAX_JOINTS {
+        let span = spans
+            .joints
+            .get(crate::sym::MAX_JOINTS)
+            .map_or(0..0, |j| j.table.clone());
+        r.errors.push(
+            Diagnostic::new(
+                span,
+                format!(
+                    "the chain has {n} joints; mmgen supports at most {}",
+                    crate::sym::MAX_JOINTS
+                ),
+            )
+            .with_help("the symbolic engine's keys are sized for 16 joints"),
+        );
+        return;
+    }
     if n == 0 || !draft.dof_ok {
         return;
     }

@@ -456,14 +456,15 @@ fn rational_sqrt(x: Rational) -> Option<Rational> {
         if n < 0 {
             return None;
         }
+        let square = |r: i128| r.checked_mul(r);
         let mut r = (n as f64).sqrt() as i128;
-        while r * r > n {
+        while square(r).is_none_or(|s| s > n) {
             r -= 1;
         }
-        while (r + 1) * (r + 1) <= n {
+        while square(r + 1).is_some_and(|s| s <= n) {
             r += 1;
         }
-        (r * r == n).then_some(r)
+        (square(r) == Some(n)).then_some(r)
     }
     Rational::new(isqrt(x.numer())?, isqrt(x.denom())?)
 }

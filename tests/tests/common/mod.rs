@@ -67,14 +67,36 @@ impl Rng {
     }
 }
 
-/// `|a − b| ≤ rel · max(1, ‖reference‖∞)` entrywise, with a message on failure.
+/// Entrywise `|a_i − b_i| ≤ rel · max(|a_i|, |b_i|, floor)`, with `floor` 10⁻³ of the largest
+/// entry: entries that are zero up to rounding compare sensibly (the recursion's rounding
+/// scales with its largest intermediate values), yet a 180 kg platform mass no longer sets the
+/// tolerance of a 10⁻³ kg·m² arm inertia.
 pub fn assert_close(a: &[f64], b: &[f64], rel: f64, what: &str) {
     assert_eq!(a.len(), b.len(), "{what}: lengths");
-    let scale = b.iter().chain(a).fold(1.0f64, |m, x| m.max(x.abs()));
+    let largest = b.iter().chain(a).fold(0.0f64, |m, x| m.max(x.abs()));
+    let floor = (1e-3 * largest).max(1e-9);
     for (i, (x, y)) in a.iter().zip(b).enumerate() {
+        let scale = x.abs().max(y.abs()).max(floor);
         assert!(
             (x - y).abs() <= rel * scale,
             "{what}[{i}]: {x} vs {y} (scale {scale})"
         );
     }
+}
+
+/// Entrywise `|a_i − b_i| ≤ rel · max(|a_i|, |b_i|, floor)` with an explicit physical floor.
+pub fn assert_close_floor(a: &[f64], b: &[f64], rel: f64, floor: f64, what: &str) {
+    assert_eq!(a.len(), b.len(), "{what}: lengths");
+    for (i, (x, y)) in a.iter().zip(b).enumerate() {
+        let scale = x.abs().max(y.abs()).max(floor);
+        assert!(
+            (x - y).abs() <= rel * scale,
+            "{what}[{i}]: {x} vs {y} (scale {scale})"
+        );
+    }
+}
+
+/// The robot's total mass, kg: the scale of the recursion's intermediate forces.
+pub fn total_mass(robot: &Robot) -> f64 {
+    robot.joints.iter().map(|j| j.link.mass.to_f64()).sum()
 }
