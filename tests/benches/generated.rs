@@ -169,3 +169,29 @@ fn five_sin_cos_std(b: Bencher) {
         ]
     });
 }
+
+/// One full combined-controller step (3.2)–(3.8): trigonometry, kinematics, the weighted
+/// inverse with exact Ṅ, the platform velocity reference and the arm torques.
+#[divan::bench]
+fn combined_step(b: Bencher) {
+    let s = states();
+    let mut controller = g::Combined::new(g::Config::default(), [0.0; g::P]);
+    let mut i = 0;
+    b.bench_local(|| {
+        i = (i + 1) & (STATES - 1);
+        let q = &s[i].0;
+        let x = g::forward_kinematics(q);
+        let reference = g::Reference {
+            r: [x[0] + 0.01, x[1] - 0.01],
+            rd: [0.1, 0.0],
+            rdd: [0.0; 2],
+        };
+        controller.step(
+            black_box(q),
+            black_box(&s[i].1),
+            black_box(&reference),
+            None,
+            0.002,
+        )
+    });
+}

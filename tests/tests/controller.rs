@@ -4,6 +4,8 @@
 
 #![allow(clippy::needless_range_loop)]
 
+mod common;
+
 use xr4000_arm4 as g;
 use xr4000_arm4::{Combined, Config, Reference, State, Weighting};
 
@@ -255,5 +257,296 @@ fn the_step_integrates_the_platform_velocity_reference_3_7() {
                 .abs()
                 < 1e-14
         );
+    }
+}
+
+mod chapter4 {
+    //! The chapter-4 algorithms: saturation compensation (4.4)–(4.10) on the thesis's 4R arm
+    //! (its demo of section 4.3.2), the mobility region (4.11)–(4.13), obstacle repulsion
+    //! (4.1), friction compensation (5.2.1) and the configuration-independent impedance (3.2.2).
+
+    use arm4_fixed as a;
+
+    use super::common;
+
+    const LIMIT: f64 = 0.3;
+
+    fn task_velocity(q: &[f64; 4], qd: &[f64; 4]) -> [f64; 2] {
+        let j = a::jacobian(q);
+        [
+            (0..4).map(|k| j[0][k] * qd[k]).sum(),
+            (0..4).map(|k| j[1][k] * qd[k]).sum(),
+        ]
+    }
+
+    /// `q̇_c = J# ẋ + N q̇_n` with a null-space motion that breaks the 0.3 rad/s limits.
+    fn demo(q: &[f64; 4], xd: [f64; 2], qn: [f64; 4]) -> ([f64; 4], a::InverseTerms) {
+        let terms = a::inverse_terms(&a::Config::default(), &a::State::new(q), &[0.0; 4]);
+        let mut qd = [0.0; 4];
+        for r in 0..4 {
+            qd[r] = (0..2).map(|c| terms.pinv[r][c] * xd[c]).sum::<f64>()
+                + (0..4).map(|c| terms.null[r][c] * qn[c]).sum::<f64>();
+        }
+        (qd, terms)
+    }
+
+    #[test]
+    fn velocity_saturation_compensation_keeps_the_task_exactly_4_3_2() {
+        let mut rng = common::Rng::new(432);
+        let mut exceeded = 0;
+        for _ in 0..200 {
+            let q: [f64; 4] =
+                core::array::from_fn(|i| 0.3 + 0.5 * i as f64 + rng.uniform(-0.3, 0.3));
+            let xd = [rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)];
+            let qn: [f64; 4] = core::array::from_fn(|_| rng.uniform(-1.0, 1.0));
+            let (qd, terms) = demo(&q, xd, qn);
+            if qd.iter().all(|v| v.abs() <= LIMIT) {
+                continue;
+            }
+            exceeded += 1;
+            let (saturated, info) = a::saturate(&qd, &terms.null, &[-LIMIT; 4], &[LIMIT; 4]);
+            if info.scaled {
+                continue;
+            }
+            assert!(
+                saturated.iter().all(|v| v.abs() <= LIMIT + 1e-12),
+                "{saturated:?}"
+            );
+            let (want, got) = (task_velocity(&q, &qd), task_velocity(&q, &saturated));
+            assert!(
+                (want[0] - got[0]).abs() <= 1e-12 && (want[1] - got[1]).abs() <= 1e-12,
+                "task error {want:?} vs {got:?}"
+            );
+            // Clipping the same velocities instead changes the task velocity.
+            let clipped: [f64; 4] = core::array::from_fn(|i| qd[i].clamp(-LIMIT, LIMIT));
+            let clip = task_velocity(&q, &clipped);
+            assert!((want[0] - clip[0]).abs() + (want[1] - clip[1]).abs() > 1e-6);
+        }
+        assert!(
+            exceeded > 50,
+            "the demo must exceed the limits often: {exceeded}"
+        );
+    }
+
+    #[test]
+    fn a_jammed_joint_is_held_still_and_the_task_kept() {
+        let q = [0.3, 0.9, 1.6, 2.2];
+        let (qd, terms) = demo(&q, [0.04, -0.02], [0.2, -0.3, 0.4, 0.1]);
+        // Joint 2 jammed: both its limits are 0.
+        let (lower, upper) = ([-1.0, 0.0, -1.0, -1.0], [1.0, 0.0, 1.0, 1.0]);
+        let (held, info) = a::saturate(&qd, &terms.null, &lower, &upper);
+        assert!(!info.scaled && info.compensated == 1);
+        assert!(held[1].abs() < 1e-12);
+        let (want, got) = (task_velocity(&q, &qd), task_velocity(&q, &held));
+        assert!((want[0] - got[0]).abs() < 1e-12 && (want[1] - got[1]).abs() < 1e-12);
+        // Three joints jammed leave no null space (two redundant DoF): uniform scaling.
+        let (lower, upper) = ([0.0, 0.0, 0.0, -1.0], [0.0, 0.0, 0.0, 1.0]);
+        let (_, info) = a::saturate(&qd, &terms.null, &lower, &upper);
+        assert!(info.scaled);
+    }
+
+    #[test]
+    fn acceleration_limits_vanish_where_the_velocity_limit_is_reached_4_9_4_10() {
+        let (lower, upper) = a::acceleration_limits(
+            &[0.3, -0.3, 0.1, 0.0],
+            &[-0.3; 4],
+            &[0.3; 4],
+            &[-5.0; 4],
+            &[5.0; 4],
+        );
+        assert_eq!(upper, [0.0, 5.0, 5.0, 5.0]);
+        assert_eq!(lower, [-5.0, 0.0, -5.0, -5.0]);
+    }
+
+    /// g(t) = |δ + w t + ½ a t²|² − L² and its derivative.
+    fn g(offset: [f64; 2], w: [f64; 2], acc: [f64; 2], l: f64, t: f64) -> f64 {
+        let p = [
+            offset[0] + w[0] * t + 0.5 * acc[0] * t * t,
+            offset[1] + w[1] * t + 0.5 * acc[1] * t * t,
+        ];
+        p[0] * p[0] + p[1] * p[1] - l * l
+    }
+
+    /// Brute force: the path (the whole parabola of the thesis's model) crosses the circle at
+    /// four points iff g has a local maximum above zero between two minima below it. Critical
+    /// points are found by dense sampling of g′ and refined by bisection.
+    fn crosses(
+        offset: [f64; 2],
+        vp: [f64; 2],
+        vt: [f64; 2],
+        acc: [f64; 2],
+        l: f64,
+        kappa: f64,
+    ) -> bool {
+        let w = [kappa * vp[0] - vt[0], kappa * vp[1] - vt[1]];
+        let dg = |t: f64| (g(offset, w, acc, l, t + 1e-7) - g(offset, w, acc, l, t - 1e-7)) / 2e-7;
+        let (lo, hi, samples) = (-20.0, 20.0, 8_000);
+        let mut critical = Vec::new();
+        let mut prev = (lo, dg(lo));
+        for i in 1..=samples {
+            let t = lo + (hi - lo) * i as f64 / samples as f64;
+            let d = dg(t);
+            if (d > 0.0) != (prev.1 > 0.0) {
+                let (mut a, mut b) = (prev.0, t);
+                for _ in 0..80 {
+                    let m = 0.5 * (a + b);
+                    if (dg(m) > 0.0) == (dg(a) > 0.0) {
+                        a = m
+                    } else {
+                        b = m
+                    }
+                }
+                critical.push(0.5 * (a + b));
+            }
+            prev = (t, d);
+        }
+        critical.len() == 3
+            && g(offset, w, acc, l, critical[1]) > 0.0
+            && g(offset, w, acc, l, critical[0]) < 0.0
+            && g(offset, w, acc, l, critical[2]) < 0.0
+    }
+
+    #[test]
+    fn mobility_kappa_agrees_with_brute_force_4_11_4_13() {
+        let mut rng = common::Rng::new(411);
+        let l_max = 0.755;
+        let (mut limited, mut cases) = (0, 0);
+        while cases < 1000 {
+            let r = l_max
+                * if cases % 2 == 0 {
+                    rng.uniform(0.5, 0.95)
+                } else {
+                    rng.uniform(0.0, 0.9)
+                };
+            let angle = rng.uniform(-3.2, 3.2);
+            let offset = [r * angle.cos(), r * angle.sin()];
+            // Half the cases drive the platform away from the tip, where limiting is likely.
+            let vp = if cases % 2 == 0 {
+                let speed = rng.uniform(0.8, 1.5);
+                let heading = angle + rng.uniform(-0.8, 0.8);
+                [speed * heading.cos(), speed * heading.sin()]
+            } else {
+                [rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5)]
+            };
+            let vt = [rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)];
+            let acc = a::braking_deceleration(&vp, &[3.15, 3.15]);
+            let kappa = a::mobility_kappa(&offset, &vp, &vt, &acc, l_max);
+            assert!(kappa > 0.0 && kappa <= 1.0);
+            cases += 1;
+            if !crosses(offset, vp, vt, acc, l_max, 1.0) {
+                assert_eq!(kappa, 1.0, "no crossing at κ = 1 ⇒ κ = 1");
+                continue;
+            }
+            limited += 1;
+            // Bisect the brute-force predicate below 1.
+            let (mut lo, mut hi) = (0.0, 1.0);
+            for _ in 0..60 {
+                let m = 0.5 * (lo + hi);
+                if crosses(offset, vp, vt, acc, l_max, m) {
+                    hi = m
+                } else {
+                    lo = m
+                }
+            }
+            assert!((kappa - lo).abs() < 1e-9, "κ = {kappa}, brute force {lo}");
+        }
+        assert!(limited > 150, "too few limited cases: {limited}");
+    }
+
+    #[test]
+    fn braking_deceleration_is_the_largest_in_the_box_along_v_4_13() {
+        // Along a diagonal both axes bind equally; along x only x does.
+        let d = a::braking_deceleration(&[1.0, 1.0], &[3.15, 3.53]);
+        assert!((d[0] + 3.15).abs() < 1e-12 && (d[1] + 3.15).abs() < 1e-12);
+        let d = a::braking_deceleration(&[0.0, -2.0], &[3.15, 3.53]);
+        assert!(d[0].abs() < 1e-15 && (d[1] - 3.53).abs() < 1e-12);
+    }
+
+    #[test]
+    fn obstacle_repulsion_4_1() {
+        let (d_soi, k_s) = (0.4, 0.1);
+        let one = a::obstacle_velocity(&[[0.2, 0.0]], d_soi, k_s);
+        // By hand: w = 1, K_s (0.4/0.2 − 1) = 0.1, away from the obstacle.
+        assert!((one[0] + 0.1).abs() < 1e-15 && one[1] == 0.0);
+        // The same point seen twice (two sonars) gives the same velocity as once.
+        let twice = a::obstacle_velocity(&[[0.2, 0.0], [0.2, 0.0]], d_soi, k_s);
+        assert!((twice[0] - one[0]).abs() < 1e-15 && (twice[1] - one[1]).abs() < 1e-15);
+        // Nothing beyond d_soi contributes.
+        let far = a::obstacle_velocity(&[[0.2, 0.0], [0.0, 0.5], [-0.41, 0.0]], d_soi, k_s);
+        assert_eq!(far, one);
+        assert_eq!(
+            a::obstacle_velocity(&[[1.0, 1.0]; 24], d_soi, k_s),
+            [0.0, 0.0]
+        );
+    }
+
+    #[test]
+    fn friction_compensation_5_2_1() {
+        let f = a::Friction {
+            kv: 0.5,
+            ks: 0.2,
+            kl: 0.3,
+        };
+        let out = a::friction_compensation(
+            &[1.0, -1.0, 2.0, -2.0],
+            &[2.0, -1.0, 0.0, 0.0],
+            &[f; 4],
+            1e-3,
+        );
+        // Moving: τ + k_v q̇ + k_s sign q̇; at rest: τ + k_l sign τ.
+        assert_eq!(
+            out,
+            [1.0 + 1.0 + 0.2, -1.0 - 0.5 - 0.2, 2.0 + 0.3, -2.0 - 0.3]
+        );
+    }
+
+    #[test]
+    fn configuration_independent_impedance_3_2_2() {
+        // ẍ_c − r̈ = M_m⁻¹ (D ė + K e), M_m⁻¹ = J_m H_m⁻¹ J_mᵀ, computed here independently.
+        let z = a::Impedance {
+            stiffness: [300.0, 500.0],
+            damping: [20.0, 30.0],
+        };
+        let config = a::Config {
+            impedance: Some(z),
+            ..a::Config::default()
+        };
+        let controller = a::Combined::new(config, [0.0; 0]);
+        let (q, qd) = ([0.3, 0.9, 1.6, 2.2], [0.1, -0.2, 0.3, 0.05]);
+        let st = a::State::new(&q);
+        let x = a::forward_kinematics(&q);
+        let reference = a::Reference {
+            r: [x[0] + 0.01, x[1] - 0.02],
+            rd: [0.05, 0.0],
+            rdd: [0.1, -0.1],
+        };
+        let (qdd, _) = controller.acceleration(&st, &qd, &reference, None);
+        let (j, jdq) = (a::jacobian(&q), a::jacobian_dot_qd(&q, &qd));
+        let xdd: [f64; 2] =
+            core::array::from_fn(|r| (0..4).map(|k| j[r][k] * qdd[k]).sum::<f64>() + jdq[r]);
+        let xd = task_velocity(&q, &qd);
+        let e = [reference.r[0] - x[0], reference.r[1] - x[1]];
+        let ed = [reference.rd[0] - xd[0], reference.rd[1] - xd[1]];
+        let f = [
+            z.damping[0] * ed[0] + z.stiffness[0] * e[0],
+            z.damping[1] * ed[1] + z.stiffness[1] * e[1],
+        ];
+        // H_m⁻¹ J_mᵀ by solving H_m y = J_mᵀ column by column (Gauss, test-side).
+        let h = a::h_m(&q);
+        let mut lambda = [[0.0; 2]; 2];
+        for c in 0..2 {
+            let y = super::solve(h, core::array::from_fn(|k| j[c][k]));
+            for r in 0..2 {
+                lambda[r][c] = (0..4).map(|k| j[r][k] * y[k]).sum();
+            }
+        }
+        for r in 0..2 {
+            let expected = reference.rdd[r] + lambda[r][0] * f[0] + lambda[r][1] * f[1];
+            assert!(
+                (xdd[r] - expected).abs() < 1e-9,
+                "ẍ[{r}] = {} vs {expected}",
+                xdd[r]
+            );
+        }
     }
 }

@@ -253,3 +253,4 @@ numeric_agreement!(xr4000_arm4_relative);
 numeric_agreement!(planar2r_vertical);
 numeric_agreement!(scara_lift);
 numeric_agreement!(puma560_xr4000);
+numeric_agreement!(arm4_fixed);

@@ -58,10 +58,10 @@ mod model;
 #[rustfmt::skip]
 mod state;
 pub use controller::{
-    Combined, Command, Config, Friction, Impedance, InverseTerms, NullReference,
-    Reference, Saturation, Status, WeightLaw, Weighting, acceleration_limits,
-    braking_deceleration, friction_compensation, inverse_terms, mobility_kappa,
-    obstacle_velocity, saturate, torque_control, velocity_control,
+    Combined, Command, Config, Friction, Impedance, InverseTerms, NullReference, Reference,
+    Saturation, Status, WeightLaw, Weighting, acceleration_limits, braking_deceleration,
+    friction_compensation, inverse_terms, mobility_kappa, obstacle_velocity, saturate,
+    torque_control, velocity_control,
 };
 pub use full::*;
 pub use kinematics::*;

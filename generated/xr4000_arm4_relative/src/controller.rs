@@ -212,9 +212,39 @@ fn damped_inverse<const K: usize>(
     }
 }
 /// The weighted generalised inverse and its ingredients at one state.
+/// `W⁻¹` as a Cholesky factor, applied by two triangular solves (as cheap as a product with
+/// an explicit inverse, without forming it).
+#[allow(clippy::large_enum_variant)]
+enum WeightInverse {
+    /// `W = L Lᵀ` (4.2).
+    Full([[f64; N]; N]),
+    /// `W⁻¹ = [0 0; 0 H_m⁻¹]` with `H_m = L Lᵀ` (3.19).
+    Arm([[f64; M]; M]),
+    /// The factorisation failed (a non-finite state): `W⁻¹` taken as zero.
+    Zero,
+}
+impl WeightInverse {
+    fn apply(&self, v: &[f64; N]) -> [f64; N] {
+        match self {
+            WeightInverse::Full(l) => cholesky_solve(l, v),
+            WeightInverse::Arm(l) => {
+                let mut arm = [0.0; M];
+                arm.copy_from_slice(&v[P..]);
+                let mut out = [0.0; N];
+                out[P..].copy_from_slice(&cholesky_solve(l, &arm));
+                out
+            }
+            WeightInverse::Zero => [0.0; N],
+        }
+    }
+}
 struct Inverse {
-    w_inv: [[f64; N]; N],
-    w_inv_dot: [[f64; N]; N],
+    w_inv: WeightInverse,
+    /// `W⁻¹ Jᵀ`, N × TASK, used by every product below.
+    w_inv_jt: [[f64; TASK]; N],
+    /// The `Y` of `d/dt W⁻¹ = −W⁻¹ Y W⁻¹`: `Ẇ` (or `Ḣ_m`'s block for (3.19)), applied on
+    /// demand rather than formed as a product.
+    w_dot: [[f64; N]; N],
     a_inv: [[f64; TASK]; TASK],
     j: [[f64; N]; TASK],
     j_dot: [[f64; N]; TASK],
@@ -250,7 +280,7 @@ impl Inverse {
         };
         let (k, dk_dl, dk_dl_dot) = config.weight.k(l, l_dot);
         let k_dot = dk_dl * l_dot + dk_dl_dot * l_ddot;
-        let (w_inv, w_inv_dot) = match config.weighting {
+        let (w_inv, w_dot) = match config.weighting {
             Weighting::Thesis => {
                 let (mut w, mut w_dot) = (h, h_dot);
                 for i in P..N {
@@ -259,57 +289,60 @@ impl Inverse {
                         w_dot[i][c] = k * h_dot[i][c] + k_dot * h[i][c];
                     }
                 }
-                let w_inv = match cholesky(&w, 0.0) {
-                    Some(l) => cholesky_inverse(&l),
-                    None => [[0.0; N]; N],
-                };
-                let w_inv_dot = neg_sandwich(&w_inv, &w_dot);
-                (w_inv, w_inv_dot)
+                let w_inv = cholesky(&w, 0.0)
+                    .map_or(WeightInverse::Zero, WeightInverse::Full);
+                (w_inv, w_dot)
             }
             Weighting::DynamicallyConsistent => {
-                let mut hm = [[0.0; M]; M];
-                let mut hm_dot = [[0.0; M]; M];
+                let (mut hm, mut w_dot) = ([[0.0; M]; M], [[0.0; N]; N]);
                 for i in 0..M {
                     for c in 0..M {
                         hm[i][c] = h[P + i][P + c];
-                        hm_dot[i][c] = h_dot[P + i][P + c];
+                        w_dot[P + i][P + c] = h_dot[P + i][P + c];
                     }
                 }
-                let hm_inv = match cholesky(&hm, 0.0) {
-                    Some(l) => cholesky_inverse(&l),
-                    None => [[0.0; M]; M],
-                };
-                let hm_inv_dot = neg_sandwich(&hm_inv, &hm_dot);
-                let (mut w_inv, mut w_inv_dot) = ([[0.0; N]; N], [[0.0; N]; N]);
-                for i in 0..M {
-                    for c in 0..M {
-                        w_inv[P + i][P + c] = hm_inv[i][c];
-                        w_inv_dot[P + i][P + c] = hm_inv_dot[i][c];
-                    }
-                }
-                (w_inv, w_inv_dot)
+                (
+                    cholesky(&hm, 0.0).map_or(WeightInverse::Zero, WeightInverse::Arm),
+                    w_dot,
+                )
             }
         };
+        let mut w_inv_jt = [[0.0; TASK]; N];
+        for r in 0..TASK {
+            let column = w_inv.apply(&j[r]);
+            for i in 0..N {
+                w_inv_jt[i][r] = column[i];
+            }
+        }
         let mut a = [[0.0; TASK]; TASK];
         for r in 0..TASK {
-            let w_jt = mat_vec(&w_inv, &j[r]);
             for c in 0..TASK {
-                a[c][r] = j[c].iter().zip(&w_jt).map(|(x, y)| x * y).sum();
+                a[r][c] = (0..N).map(|i| j[r][i] * w_inv_jt[i][c]).sum();
             }
         }
         let (a_inv, singular) = damped_inverse(&a, config.singular_threshold);
         Inverse {
             w_inv,
-            w_inv_dot,
+            w_inv_jt,
+            w_dot,
             a_inv,
             j,
             j_dot,
             status: Status { singular, k },
         }
     }
+    /// `(d/dt W⁻¹) v = −W⁻¹ (Y (W⁻¹ v))`.
+    fn w_inv_dot(&self, v: &[f64; N]) -> [f64; N] {
+        let y = self.w_inv.apply(&mat_vec(&self.w_dot, &self.w_inv.apply(v)));
+        let mut out = [0.0; N];
+        for (o, x) in out.iter_mut().zip(&y) {
+            *o = -x;
+        }
+        out
+    }
     /// `J# u = W⁻¹ Jᵀ A⁻¹ u` (3.5).
     fn pinv(&self, u: &[f64; TASK]) -> [f64; N] {
-        mat_vec(&self.w_inv, &mat_t_vec(&self.j, &mat_vec(&self.a_inv, u)))
+        mat_vec(&self.w_inv_jt, &mat_vec(&self.a_inv, u))
     }
     /// `N v = v − J# J v` (3.6).
     fn null(&self, v: &[f64; N]) -> [f64; N] {
@@ -319,24 +352,15 @@ impl Inverse {
     /// `d/dt A⁻¹ = −A⁻¹ Ȧ A⁻¹`, `Ȧ = J̇ W⁻¹ Jᵀ + J Ẇ⁻¹ Jᵀ + J W⁻¹ J̇ᵀ`.
     fn pinv_dot(&self, u: &[f64; TASK]) -> [f64; N] {
         let a_inv_u = mat_vec(&self.a_inv, u);
-        let term1 = mat_vec(&self.w_inv_dot, &mat_t_vec(&self.j, &a_inv_u));
-        let term2 = mat_vec(&self.w_inv, &mat_t_vec(&self.j_dot, &a_inv_u));
-        let y1 = mat_vec(
-            &self.j_dot,
-            &mat_vec(&self.w_inv, &mat_t_vec(&self.j, &a_inv_u)),
-        );
-        let y2 = mat_vec(
-            &self.j,
-            &mat_vec(&self.w_inv_dot, &mat_t_vec(&self.j, &a_inv_u)),
-        );
-        let y3 = mat_vec(
-            &self.j,
-            &mat_vec(&self.w_inv, &mat_t_vec(&self.j_dot, &a_inv_u)),
-        );
-        let a_dot_a_inv_u = add(&add(&y1, &y2), &y3);
-        let a_inv_dot_u = mat_vec(&self.a_inv, &a_dot_a_inv_u);
-        let term3 = mat_vec(&self.w_inv, &mat_t_vec(&self.j, &a_inv_dot_u));
-        sub(&add(&term1, &term2), &term3)
+        let jt_a = mat_t_vec(&self.j, &a_inv_u);
+        let w_inv_dot_jt_a = self.w_inv_dot(&jt_a);
+        let w_inv_jdt_a = self.w_inv.apply(&mat_t_vec(&self.j_dot, &a_inv_u));
+        let y1 = mat_vec(&self.j_dot, &mat_vec(&self.w_inv_jt, &a_inv_u));
+        let y2 = mat_vec(&self.j, &w_inv_dot_jt_a);
+        let y3 = mat_vec(&self.j, &w_inv_jdt_a);
+        let a_inv_dot_u = mat_vec(&self.a_inv, &add(&add(&y1, &y2), &y3));
+        let term3 = mat_vec(&self.w_inv_jt, &a_inv_dot_u);
+        sub(&add(&w_inv_dot_jt_a, &w_inv_jdt_a), &term3)
     }
     /// `Ṅ v = −(d/dt J#) J v − J# J̇ v`.
     fn null_dot(&self, v: &[f64; N]) -> [f64; N] {
@@ -361,21 +385,6 @@ fn arm_mobility(state: &State, j: &[[f64; N]; TASK]) -> [[f64; TASK]; TASK] {
         let y = cholesky_solve(&l, &jm);
         for r in 0..TASK {
             out[r][c] = (0..M).map(|i| j[r][P + i] * y[i]).sum();
-        }
-    }
-    out
-}
-/// `−X Y X` for symmetric X (the derivative of an inverse).
-fn neg_sandwich<const K: usize>(x: &[[f64; K]; K], y: &[[f64; K]; K]) -> [[f64; K]; K] {
-    let mut xy = [[0.0; K]; K];
-    for i in 0..K {
-        xy[i] = mat_t_vec(y, &x[i]);
-    }
-    let mut out = [[0.0; K]; K];
-    for i in 0..K {
-        let row = mat_t_vec(x, &xy[i]);
-        for c in 0..K {
-            out[i][c] = -row[c];
         }
     }
     out
@@ -465,12 +474,11 @@ impl Combined {
             xdd_c[i] = reference.rdd[i] + feedback[i];
         }
         let task = inv.pinv(&sub(&xdd_c, &mat_vec(&inv.j_dot, qd)));
-        let (phid, phidd) = match null {
-            Some(n) => (n.phid, n.phidd),
+        let (phid, mut big_phi) = match null {
+            Some(n) => (n.phid, add(&inv.null(&n.phidd), &inv.null_dot(&n.phid))),
             None => ([0.0; N], [0.0; N]),
         };
         let e_n = inv.null(&sub(&phid, qd));
-        let mut big_phi = add(&inv.null(&phidd), &inv.null_dot(&phid));
         for (o, (k, e)) in big_phi.iter_mut().zip(self.config.kn.iter().zip(&e_n)) {
             *o += k * e;
         }
