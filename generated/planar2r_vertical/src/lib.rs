@@ -19,6 +19,8 @@
 //!
 //! Every function exists twice: as a free function taking `q`, which computes its own trigonometry, and as a method of [`State`], which shares it.
 //!
+//! The controller of chapters 3–4: [`Combined`] (the combined velocity/torque controller, (3.2)–(3.8): platform velocity reference and arm torques per step), [`velocity_control`] (5.1) and [`torque_control`] (5.2) as baselines, [`inverse_terms`] (J#, N, Ṅ), [`saturate`] and [`acceleration_limits`] (4.4)–(4.10), [`obstacle_velocity`] (4.1), [`mobility_kappa`] and [`braking_deceleration`] (4.11)–(4.13), [`friction_compensation`] (5.2.1); [`Config::default`] holds the description's gains.
+//!
 //! | function | mul | add | sin_cos | mul on a `State` | add on a `State` |
 //! |---|---|---|---|---|---|
 //! | [`forward_kinematics`] | 19 | 20 | 3 | 11 | 12 |
@@ -53,12 +55,7 @@ mod math;
 mod model;
 #[rustfmt::skip]
 mod state;
-pub use controller::{
-    Combined, Command, Config, Friction, Impedance, InverseTerms, NullReference, Reference,
-    Saturation, Status, WeightLaw, Weighting, acceleration_limits, braking_deceleration,
-    friction_compensation, inverse_terms, mobility_kappa, obstacle_velocity, saturate,
-    torque_control, velocity_control,
-};
+pub use controller::*;
 pub use full::*;
 pub use kinematics::*;
 pub use model::*;

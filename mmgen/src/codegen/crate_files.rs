@@ -351,6 +351,12 @@ fn crate_doc(robot: &Robot, source: &str, stats: &[FunctionStats]) -> String {
          The P matrix of (2.25), `q_r = P q_nr`:\n\n```text\n{prows}\n```\n\n\
          Every function exists twice: as a free function taking `q`, which computes its own \
          trigonometry, and as a method of [`State`], which shares it.\n\n\
+         The controller of chapters 3–4: [`Combined`] (the combined velocity/torque controller, \
+         (3.2)–(3.8): platform velocity reference and arm torques per step), [`velocity_control`] \
+         (5.1) and [`torque_control`] (5.2) as baselines, [`inverse_terms`] (J#, N, Ṅ), \
+         [`saturate`] and [`acceleration_limits`] (4.4)–(4.10), [`obstacle_velocity`] (4.1), \
+         [`mobility_kappa`] and [`braking_deceleration`] (4.11)–(4.13), [`friction_compensation`] \
+         (5.2.1); [`Config::default`] holds the description's gains.\n\n\
          | function | mul | add | sin_cos | mul on a `State` | add on a `State` |\n|---|---|---|---|---|---|\n",
         name = robot.name,
         n = robot.n(),
@@ -408,7 +414,8 @@ pub struct CrateTokens {
     pub exports: Vec<String>,
 }
 
-/// The controller's public items (kept in step with `templates/controller.rs`).
+/// The controller's public items (kept in step with `templates/controller.rs`), re-exported
+/// by name from the macro's private module.
 const CONTROLLER_EXPORTS: [&str; 21] = [
     "Combined",
     "Command",
@@ -535,11 +542,10 @@ fn reexports(tokens: &CrateTokens) -> TokenStream {
         .modules
         .iter()
         .map(|(name, _)| *name)
-        .filter(|name| !matches!(*name, "math" | "state" | "controller"))
+        .filter(|name| !matches!(*name, "math" | "state"))
         .map(|name| format_ident!("{}", name));
-    let controller = CONTROLLER_EXPORTS.iter().map(|e| format_ident!("{}", e));
+    // Globs, in rustfmt's order, so that `cargo fmt` leaves the crate root as emitted.
     quote! {
-        pub use controller::{#(#controller),*};
         #(pub use #functions::*;)*
         pub use state::State;
     }
@@ -647,5 +653,35 @@ pub fn macro_expansion(
                 pub use #inner::{#(#exports),*};
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::CONTROLLER_EXPORTS;
+
+    #[test]
+    fn controller_exports_list_every_public_item_of_the_template() {
+        let file = syn::parse_file(include_str!("../../templates/controller.rs")).unwrap();
+        let mut public: Vec<String> = file
+            .items
+            .iter()
+            .filter_map(|item| match item {
+                syn::Item::Fn(f) if matches!(f.vis, syn::Visibility::Public(_)) => {
+                    Some(f.sig.ident.to_string())
+                }
+                syn::Item::Struct(s) if matches!(s.vis, syn::Visibility::Public(_)) => {
+                    Some(s.ident.to_string())
+                }
+                syn::Item::Enum(e) if matches!(e.vis, syn::Visibility::Public(_)) => {
+                    Some(e.ident.to_string())
+                }
+                _ => None,
+            })
+            .collect();
+        public.sort();
+        let mut listed: Vec<String> = CONTROLLER_EXPORTS.iter().map(|s| (*s).to_owned()).collect();
+        listed.sort();
+        assert_eq!(public, listed);
     }
 }
