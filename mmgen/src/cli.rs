@@ -201,6 +201,12 @@ pub fn load(path: &std::path::Path) -> Result<Robot, String> {
     Robot::from_toml(&shown, &source).map_err(|d| d.to_string())
 }
 
+/// Prints an error and gives the invalid-input exit code.
+fn fail(err: &mut dyn Write, e: impl core::fmt::Display) -> u8 {
+    let _ = writeln!(err, "{e}");
+    EXIT_INVALID
+}
+
 /// Runs the command line with `args` (including the program name), writing to `out` and
 /// `err`; returns the process exit code.
 pub fn run<I, T>(args: I, out: &mut dyn Write, err: &mut dyn Write) -> u8
@@ -236,16 +242,10 @@ where
                             let _ = write!(out, "{}", generated.stats_table());
                             0
                         }
-                        Err(e) => {
-                            let _ = writeln!(err, "{e}");
-                            EXIT_INVALID
-                        }
+                        Err(e) => fail(err, e),
                     }
                 }
-                Err(rendered) => {
-                    let _ = writeln!(err, "{rendered}");
-                    EXIT_INVALID
-                }
+                Err(rendered) => fail(err, rendered),
             }
         }
         Some(("check", sub)) => {
@@ -291,16 +291,10 @@ where
                             let _ = writeln!(out, "{shown}: ok");
                             0
                         }
-                        Err(e) => {
-                            let _ = writeln!(err, "{e}");
-                            EXIT_INVALID
-                        }
+                        Err(e) => fail(err, e),
                     }
                 }
-                Err(rendered) => {
-                    let _ = writeln!(err, "{rendered}");
-                    EXIT_INVALID
-                }
+                Err(rendered) => fail(err, rendered),
             }
         }
         _ => match matches.get_one::<std::path::PathBuf>("file") {

@@ -2,7 +2,7 @@
 //! expressions, all in the description's own joint coordinates.
 
 use crate::dynamics::{FullModel, PTransform, ReducedModel, Symbol};
-use crate::kinematics::{Coordinates, Kinematics, Span, Task};
+use crate::kinematics::{Coordinates, Kinematics, Span, Task, jacobian_of, velocity_product};
 use crate::robot::Robot;
 use crate::sym::{Expr, Var};
 
@@ -95,28 +95,6 @@ fn time_derivative(m: &[Vec<Expr>]) -> Vec<Expr> {
             e.time_derivative()
                 .expect("kinematic and inertia terms hold no accelerations")
         })
-        .collect()
-}
-
-/// `J̇ q̇ = Σ_k ∂(J q̇)/∂q_k q̇_k` for a Jacobian J(q).
-fn velocity_product(j: &[Vec<Expr>]) -> Vec<Expr> {
-    j.iter()
-        .map(|row| {
-            let v: Expr = row
-                .iter()
-                .enumerate()
-                .map(|(c, e)| e.mul_var(Var::Qd(c)))
-                .sum();
-            (0..row.len())
-                .map(|k| v.diff(Var::Q(k)).mul_var(Var::Qd(k)))
-                .sum()
-        })
-        .collect()
-}
-
-fn jacobian_of(x: &[Expr], n: usize) -> Vec<Vec<Expr>> {
-    x.iter()
-        .map(|e| (0..n).map(|j| e.diff(Var::Q(j))).collect())
         .collect()
 }
 

@@ -188,27 +188,36 @@ impl Task {
             TaskKind::Position => 3,
         };
         let position: Vec<Expr> = point[..dims].to_vec();
-        let jacobian: Vec<Vec<Expr>> = position
-            .iter()
-            .map(|x| (0..n).map(|j| x.diff(Var::Q(j))).collect())
-            .collect();
-        let jacobian_dot_qd = jacobian
-            .iter()
-            .map(|row| {
-                let velocity: Expr = row
-                    .iter()
-                    .enumerate()
-                    .map(|(j, e)| e.mul_var(Var::Qd(j)))
-                    .sum();
-                (0..n)
-                    .map(|k| velocity.diff(Var::Q(k)).mul_var(Var::Qd(k)))
-                    .sum()
-            })
-            .collect();
+        let jacobian = jacobian_of(&position, n);
+        let jacobian_dot_qd = velocity_product(&jacobian);
         Task {
             position,
             jacobian,
             jacobian_dot_qd,
         }
     }
+}
+
+/// `∂x/∂q`, one row per entry of `x`, over `n` coordinates.
+pub fn jacobian_of(x: &[Expr], n: usize) -> Vec<Vec<Expr>> {
+    x.iter()
+        .map(|e| (0..n).map(|j| e.diff(Var::Q(j))).collect())
+        .collect()
+}
+
+/// `J̇ q̇ = Σ_k ∂(J q̇)/∂q_k q̇_k` for a Jacobian `J(q)`: the q̈-free part of `d/dt (J q̇)`.
+pub fn velocity_product(jacobian: &[Vec<Expr>]) -> Vec<Expr> {
+    jacobian
+        .iter()
+        .map(|row| {
+            let velocity: Expr = row
+                .iter()
+                .enumerate()
+                .map(|(j, e)| e.mul_var(Var::Qd(j)))
+                .sum();
+            (0..row.len())
+                .map(|k| velocity.diff(Var::Q(k)).mul_var(Var::Qd(k)))
+                .sum()
+        })
+        .collect()
 }
