@@ -550,3 +550,11 @@ mod chapter4 {
         }
     }
 }
+
+#[test]
+fn friction_defaults_come_from_the_description() {
+    // robots/scara_lift.toml gives joint q5 (arm joint 2) `friction = { kv = 0.05, ks = 0.1, kl = 0.15 }`.
+    let f = scara_lift::FRICTION;
+    assert_eq!((f[1].kv, f[1].ks, f[1].kl), (0.05, 0.1, 0.15));
+    assert_eq!((f[0].kv, f[0].ks, f[0].kl), (0.0, 0.0, 0.0));
+}

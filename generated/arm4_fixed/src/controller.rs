@@ -828,6 +828,30 @@ pub fn friction_compensation(
     }
     out
 }
+/// The arm joints' friction parameters from the description (5.2.1), for
+/// [`friction_compensation`]; zero for joints that give none.
+pub const FRICTION: [Friction; M] = [
+    Friction {
+        kv: 0.0,
+        ks: 0.0,
+        kl: 0.0,
+    },
+    Friction {
+        kv: 0.0,
+        ks: 0.0,
+        kl: 0.0,
+    },
+    Friction {
+        kv: 0.0,
+        ks: 0.0,
+        kl: 0.0,
+    },
+    Friction {
+        kv: 0.0,
+        ks: 0.0,
+        kl: 0.0,
+    },
+];
 impl Default for Config {
     /// The description's controller defaults.
     fn default() -> Self {

@@ -301,6 +301,23 @@ fn controller_module(robot: &Robot) -> TokenStream {
     );
     let (a, b, cc) = (f(c.weight.a), f(c.weight.b), f(c.weight.c));
     let mut tokens = template.into_token_stream();
+    // The arm joints' friction from the description (5.2.1); zero where none is given.
+    let friction = robot.joints[robot.p()..].iter().map(|j| {
+        let (kv, ks, kl) = j.friction.map_or(
+            (
+                f(crate::sym::Rational::ZERO),
+                f(crate::sym::Rational::ZERO),
+                f(crate::sym::Rational::ZERO),
+            ),
+            |fr| (f(fr.kv), f(fr.ks), f(fr.kl)),
+        );
+        quote!(Friction { kv: #kv, ks: #ks, kl: #kl })
+    });
+    tokens.extend(quote! {
+        /// The arm joints' friction parameters from the description (5.2.1), for
+        /// [`friction_compensation`]; zero for joints that give none.
+        pub const FRICTION: [Friction; M] = [#(#friction),*];
+    });
     tokens.extend(quote! {
         impl Default for Config {
             /// The description's controller defaults.
@@ -416,10 +433,11 @@ pub struct CrateTokens {
 
 /// The controller's public items (kept in step with `templates/controller.rs`), re-exported
 /// by name from the macro's private module.
-const CONTROLLER_EXPORTS: [&str; 21] = [
+const CONTROLLER_EXPORTS: [&str; 22] = [
     "Combined",
     "Command",
     "Config",
+    "FRICTION",
     "Friction",
     "Impedance",
     "InverseTerms",
@@ -679,6 +697,7 @@ mod tests {
                 _ => None,
             })
             .collect();
+        public.push("FRICTION".to_owned()); // appended per robot by `controller_module`
         public.sort();
         let mut listed: Vec<String> = CONTROLLER_EXPORTS.iter().map(|s| (*s).to_owned()).collect();
         listed.sort();
