@@ -89,9 +89,7 @@ pub struct Reference {
 /// The null-space reference φ, φ̇, φ̈ of (3.4), joint coordinates.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NullReference {
-    /// φ.
-    pub phi: [f64; N],
-    /// φ̇.
+    /// φ̇ (rad/s or m/s per joint); (3.4) needs only the velocity and acceleration.
     pub phid: [f64; N],
     /// φ̈.
     pub phidd: [f64; N],
@@ -100,9 +98,13 @@ pub struct NullReference {
 /// What a controller step found.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Status {
-    /// `J W⁻¹ Jᵀ` was near singular and was damped.
+    /// `J W⁻¹ Jᵀ` was near singular (a lower bound of its smallest eigenvalue fell below
+    /// `singular_threshold` times its trace) and was damped.
     pub singular: bool,
-    /// The arm weight k of (4.3) used.
+    /// The arm weight k of (4.3) made W indefinite (k below the bound set by the
+    /// platform–arm coupling); W = H (k = 1) was used instead.
+    pub weight_clamped: bool,
+    /// The arm weight k used.
     pub k: f64,
 }
 
@@ -208,19 +210,32 @@ fn cholesky_inverse<const K: usize>(l: &[[f64; K]; K]) -> [[f64; K]; K] {
     inv
 }
 
-/// The inverse of `J W⁻¹ Jᵀ`, damped when near singular: `(A + λ I)⁻¹` with λ the threshold
-/// times the trace.
+/// The inverse of `J W⁻¹ Jᵀ`, damped smoothly near singularity. `μ = det / trace^(K−1)` is a
+/// lower bound of the smallest eigenvalue (the others are at most the trace); below
+/// `ε·trace` the matrix is damped by `δ = ε·trace·(1 − μ/(ε·trace))²`, which rises from 0 at
+/// the threshold to `ε·trace` at a singularity, so the command does not jump.
 fn damped_inverse<const K: usize>(a: &[[f64; K]; K], threshold: f64) -> ([[f64; K]; K], bool) {
     let trace: f64 = (0..K).map(|i| a[i][i]).sum();
-    let floor = threshold * trace.abs().max(f64::MIN_POSITIVE);
-    if let Some(l) = cholesky(a, 0.0) {
-        let smallest = (0..K).map(|i| l[i][i] * l[i][i]).fold(f64::INFINITY, f64::min);
-        if smallest > floor {
-            return (cholesky_inverse(&l), false);
+    let scale = threshold * trace.abs().max(f64::MIN_POSITIVE);
+    let lower_bound = match cholesky(a, 0.0) {
+        Some(l) => {
+            let det: f64 = (0..K).map(|i| l[i][i] * l[i][i]).product();
+            let mut others = 1.0;
+            for _ in 1..K {
+                others *= trace;
+            }
+            det / others
         }
-    }
-    match cholesky(a, floor.max(1e-12)) {
-        Some(l) => (cholesky_inverse(&l), true),
+        None => 0.0,
+    };
+    let delta = if lower_bound >= scale {
+        0.0
+    } else {
+        let r = 1.0 - lower_bound / scale;
+        scale * r * r
+    };
+    match cholesky(a, delta) {
+        Some(l) => (cholesky_inverse(&l), delta > 0.0),
         None => ([[0.0; K]; K], true),
     }
 }
@@ -299,7 +314,7 @@ impl Inverse {
         };
         let (k, dk_dl, dk_dl_dot) = config.weight.k(l, l_dot);
         let k_dot = dk_dl * l_dot + dk_dl_dot * l_ddot;
-        let (w_inv, w_dot) = match config.weighting {
+        let (w_inv, w_dot, weight_clamped) = match config.weighting {
             Weighting::Thesis => {
                 // W of (4.2): the arm block scaled by k.
                 let (mut w, mut w_dot) = (h, h_dot);
@@ -309,8 +324,11 @@ impl Inverse {
                         w_dot[i][c] = k * h_dot[i][c] + k_dot * h[i][c];
                     }
                 }
-                let w_inv = cholesky(&w, 0.0).map_or(WeightInverse::Zero, WeightInverse::Full);
-                (w_inv, w_dot)
+                // A small k (the tip moving inwards fast) can make W indefinite; then W = H.
+                match cholesky(&w, 0.0) {
+                    Some(l) => (WeightInverse::Full(l), w_dot, false),
+                    None => (cholesky(&h, 0.0).map_or(WeightInverse::Zero, WeightInverse::Full), h_dot, true),
+                }
             }
             Weighting::DynamicallyConsistent => {
                 // W⁻¹ = [0 0; 0 H_m⁻¹] (3.19). With W⁻¹ zero outside the arm block,
@@ -322,7 +340,7 @@ impl Inverse {
                         w_dot[P + i][P + c] = h_dot[P + i][P + c];
                     }
                 }
-                (cholesky(&hm, 0.0).map_or(WeightInverse::Zero, WeightInverse::Arm), w_dot)
+                (cholesky(&hm, 0.0).map_or(WeightInverse::Zero, WeightInverse::Arm), w_dot, false)
             }
         };
         // W⁻¹ Jᵀ and A = J W⁻¹ Jᵀ.
@@ -340,7 +358,8 @@ impl Inverse {
             }
         }
         let (a_inv, singular) = damped_inverse(&a, config.singular_threshold);
-        Inverse { w_inv, w_inv_jt, w_dot, a_inv, j, j_dot, status: Status { singular, k } }
+        let k = if weight_clamped { 1.0 } else { k };
+        Inverse { w_inv, w_inv_jt, w_dot, a_inv, j, j_dot, status: Status { singular, weight_clamped, k } }
     }
 
     /// `(d/dt W⁻¹) v = −W⁻¹ (Y (W⁻¹ v))`.
@@ -532,26 +551,30 @@ impl Combined {
     }
 }
 
-/// Velocity control (5.1): `q̇_c = J#(ṙ + K_p e) + N φ̇`, every joint velocity-commanded.
+/// Velocity control (5.1): `q̇_c = J#(ṙ + K e) + N φ̇`, every joint velocity-commanded.
+/// `gain` is this law's own position gain in 1/s (not the K_p of (3.3), which is in 1/s²); for
+/// a discrete loop at rate f keep it well below f.
 #[must_use]
 pub fn velocity_control(
     config: &Config,
     state: &State,
     qd: &[f64; N],
     reference: &Reference,
+    gain: &[f64; TASK],
     phid: Option<&[f64; N]>,
 ) -> ([f64; N], Status) {
     let inv = Inverse::new(config, state, qd);
     let x = state.forward_kinematics();
     let mut v = [0.0; TASK];
     for i in 0..TASK {
-        v[i] = reference.rd[i] + config.kp[i] * (reference.r[i] - x[i]);
+        v[i] = reference.rd[i] + gain[i] * (reference.r[i] - x[i]);
     }
     let null = inv.null(phid.unwrap_or(&[0.0; N]));
     (add(&inv.pinv(&v), &null), inv.status)
 }
 
-/// Full torque control (5.2): `τ = H q̈_c + C q̇ + g` for every joint, platform included.
+/// Full torque control (5.2): `τ = H q̈_c + C q̇ + g` for every joint, platform included, with
+/// the thesis's weight for this baseline, W = H (k = 1).
 #[must_use]
 pub fn torque_control(
     config: &Config,
@@ -560,7 +583,8 @@ pub fn torque_control(
     reference: &Reference,
     null: Option<&NullReference>,
 ) -> ([f64; N], Status) {
-    let controller = Combined::new(*config, [0.0; P]);
+    let weight = WeightLaw { a: 0.0, b: 1.0, c: 0.0 };
+    let controller = Combined::new(Config { weight, weighting: Weighting::Thesis, ..*config }, [0.0; P]);
     let (qdd, status) = controller.acceleration(state, qd, reference, null);
     let h = state.mass_matrix();
     let c = state.coriolis_qd(qd);
@@ -588,11 +612,14 @@ pub fn saturate(v: &[f64; N], null: &[[f64; N]; N], lower: &[f64; N], upper: &[f
     let tolerance = 1e-12;
     let mut out = *v;
     let mut selected = [false; N];
+    // The limit each selected joint is held at, decided once when it first saturates.
+    let mut held = [0.0; N];
     for _ in 0..N {
         let mut changed = false;
         for i in 0..N {
             if !selected[i] && (out[i] > upper[i] + tolerance || out[i] < lower[i] - tolerance) {
                 selected[i] = true;
+                held[i] = if out[i] > upper[i] { upper[i] } else { lower[i] };
                 changed = true;
             }
         }
@@ -617,8 +644,7 @@ pub fn saturate(v: &[f64; N], null: &[[f64; N]; N], lower: &[f64; N], upper: &[f
         // joint lands exactly on its limit: S(v + N v_comp) = S v − S v_over = the limits.
         let mut over = [0.0; N];
         for (r, &i) in rows.iter().take(k).enumerate() {
-            let limit = if v[i] > upper[i] || out[i] > upper[i] { upper[i] } else { lower[i] };
-            over[r] = v[i] - limit;
+            over[r] = v[i] - held[i];
         }
         // G = (SN)(SN)ᵀ on the first k rows: G_ab = Σ_c N[i_a][c] N[i_b][c].
         let mut gram = [[0.0; N]; N];
@@ -715,10 +741,12 @@ pub fn obstacle_velocity(obstacles: &[[f64; 2]], d_soi: f64, k_s: f64) -> [f64; 
 /// allows, as a vector opposing `v` (4.13).
 #[must_use]
 pub fn braking_deceleration(v: &[f64; 2], acceleration_box: &[f64; 2]) -> [f64; 2] {
-    let speed = math::sqrt(v[0] * v[0] + v[1] * v[1]);
-    if speed <= 0.0 {
+    // The speed by a scaled norm, so that huge components do not overflow.
+    let m = v[0].abs().max(v[1].abs());
+    if !(m > 0.0 && m.is_finite()) {
         return [0.0; 2];
     }
+    let speed = m * math::sqrt((v[0] / m) * (v[0] / m) + (v[1] / m) * (v[1] / m));
     let (ux, uy) = (v[0] / speed, v[1] / speed);
     let mut s = f64::INFINITY;
     if ux != 0.0 {
@@ -730,36 +758,81 @@ pub fn braking_deceleration(v: &[f64; 2], acceleration_box: &[f64; 2]) -> [f64; 
     [-s * ux, -s * uy]
 }
 
-/// The mobility-region speed factor κ ∈ (0, 1] of (4.11)–(4.12): braking at `deceleration` from
-/// `κ v_p`, the platform (at `offset` from the tip, m) stays within `l_max` of the tip moving at
-/// `tip_velocity`. `|offset + w t + ½ a t²|² = L²` with `w = κ v_p − ẋ` is the quartic (4.11);
-/// its discriminant (a degree-7 polynomial in κ, (4.12)) is positive at κ = 1 when there is no
-/// crossing (κ = 1), else κ is its largest root below 1, where the path just touches the circle.
+/// The mobility-region speed factor κ of (4.11)–(4.12): the largest κ ∈ [0, 1] for which the
+/// platform, braking at `deceleration` from `κ v_p` until it stops, stays within `l_max` of the
+/// tip moving at `tip_velocity` (`offset` = platform − tip, m). Along the braking path
+/// `g(t) = |offset + w t + ½ a t²|² − L²` with `w = κ v_p − ẋ` is the quartic (4.11).
+///
+/// The thesis's test comes first: a positive discriminant at κ = 1 (4.12) means two real roots
+/// t₁ < 0 < t₄, so the path stays inside until t₄ and κ = 1 — provided braking ends before t₄.
+/// **Departure from the thesis:** its criterion looks at the whole parabola and misses a
+/// platform that leaves the region once, during braking, and never re-enters; here κ is then
+/// bisected on the exact maximum of g over the braking interval (its end points and the
+/// roots of g′ inside). 0 means the platform is already outside.
 #[must_use]
 pub fn mobility_kappa(offset: &[f64; 2], platform_velocity: &[f64; 2], tip_velocity: &[f64; 2], deceleration: &[f64; 2], l_max: f64) -> f64 {
-    let disc = |kappa: f64| quartic_discriminant(offset, platform_velocity, tip_velocity, deceleration, l_max, kappa);
-    if disc(1.0) > 0.0 {
+    let dot = |x: &[f64; 2], y: &[f64; 2]| x[0] * y[0] + x[1] * y[1];
+    let a2 = dot(deceleration, deceleration);
+    if !(a2 > 0.0 && a2.is_finite()) {
+        // No braking model (the platform at rest, or no deceleration available): no limit.
         return 1.0;
     }
-    // Scan down from 1 for the first κ where the path no longer crosses, then bisect.
-    let steps = 256;
-    let mut hi = 1.0;
-    for step in 1..=steps {
-        let lo = 1.0 - step as f64 / steps as f64;
-        if disc(lo) > 0.0 {
-            let (mut a, mut b) = (lo, hi);
-            for _ in 0..200 {
-                let mid = 0.5 * (a + b);
-                if disc(mid) > 0.0 { a = mid } else { b = mid }
-                if b - a <= 1e-15 {
-                    break;
-                }
-            }
-            return a;
-        }
-        hi = lo;
+    let t_stop = math::sqrt(dot(platform_velocity, platform_velocity) / a2);
+    let coefficients = |kappa: f64| {
+        let w = [kappa * platform_velocity[0] - tip_velocity[0], kappa * platform_velocity[1] - tip_velocity[1]];
+        [0.25 * a2, dot(&w, deceleration), dot(&w, &w) + dot(offset, deceleration), 2.0 * dot(offset, &w), dot(offset, offset) - l_max * l_max]
+    };
+    let inside = |kappa: f64| braking_maximum(&coefficients(kappa), kappa * t_stop) <= 0.0;
+    let c1 = coefficients(1.0);
+    let at_stop = |c: &[f64; 5], t: f64| (((c[0] * t + c[1]) * t + c[2]) * t + c[3]) * t + c[4];
+    if quartic_discriminant(offset, platform_velocity, tip_velocity, deceleration, l_max, 1.0) > 0.0 && at_stop(&c1, t_stop) <= 0.0 {
+        return 1.0;
     }
-    0.0
+    if inside(1.0) {
+        return 1.0;
+    }
+    if !inside(0.0) {
+        return 0.0;
+    }
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..64 {
+        let mid = 0.5 * (lo + hi);
+        if inside(mid) { lo = mid } else { hi = mid }
+    }
+    lo
+}
+
+/// The maximum of the quartic `c₀t⁴ + c₁t³ + c₂t² + c₃t + c₄` over `[0, t_end]`: at an end
+/// point or a root of its derivative, found by bisection between the roots of the second
+/// derivative (where the derivative is monotonic).
+fn braking_maximum(c: &[f64; 5], t_end: f64) -> f64 {
+    let g = |t: f64| (((c[0] * t + c[1]) * t + c[2]) * t + c[3]) * t + c[4];
+    let dg = |t: f64| ((4.0 * c[0] * t + 3.0 * c[1]) * t + 2.0 * c[2]) * t + c[3];
+    let mut best = g(0.0).max(g(t_end));
+    // Roots of g″ = 12c₀t² + 6c₁t + 2c₂ split [0, t_end] into pieces where g′ is monotonic.
+    let mut cuts = [0.0, t_end, t_end, t_end];
+    let (qa, qb, qc) = (12.0 * c[0], 6.0 * c[1], 2.0 * c[2]);
+    let disc = qb * qb - 4.0 * qa * qc;
+    if qa != 0.0 && disc >= 0.0 {
+        let root = math::sqrt(disc);
+        for (k, r) in [(-qb - root) / (2.0 * qa), (-qb + root) / (2.0 * qa)].into_iter().enumerate() {
+            cuts[k + 1] = r.clamp(0.0, t_end);
+        }
+    }
+    let (x, y) = (cuts[1].min(cuts[2]), cuts[1].max(cuts[2]));
+    cuts = [0.0, x, y, t_end];
+    for piece in cuts.windows(2) {
+        let (mut lo, mut hi) = (piece[0], piece[1]);
+        if hi <= lo || dg(lo) * dg(hi) > 0.0 {
+            continue;
+        }
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if (dg(mid) > 0.0) == (dg(lo) > 0.0) { lo = mid } else { hi = mid }
+        }
+        best = best.max(g(0.5 * (lo + hi)));
+    }
+    best
 }
 
 /// `−Δ` of the quartic `a t⁴ + b t³ + c t² + d t + e` of (4.11) at κ (sign chosen as in the

@@ -185,17 +185,31 @@ fn dynamically_consistent_weight_gives_no_null_space_acceleration_from_a_tip_for
             );
         }
     }
-    // With the thesis's weight it does not vanish: that weight couples platform and arm.
+    // With the thesis's weight the same arm acceleration keeps a null-space part: that weight
+    // couples platform and arm, which is why (3.19) is only for analysis.
     let thesis = g::inverse_terms(&Config::default(), &State::new(&q), &[0.0; N]);
+    let mut h22 = [[0.0; M]; M];
+    let mut jt_f = [0.0; M];
+    for i in 0..M {
+        jt_f[i] = j[0][P + i] * 10.0;
+        for k in 0..M {
+            h22[i][k] = h[P + i][P + k];
+        }
+    }
     let mut qdd = [0.0; N];
-    qdd[P] = 1.0;
-    assert!((0..N).any(|r| {
-        (0..N)
-            .map(|k| thesis.null[r][k] * qdd[k])
-            .sum::<f64>()
-            .abs()
-            > 1e-6
-    }));
+    qdd[P..].copy_from_slice(&solve(h22, jt_f));
+    let leak: f64 = (0..N)
+        .map(|r| {
+            (0..N)
+                .map(|k| thesis.null[r][k] * qdd[k])
+                .sum::<f64>()
+                .abs()
+        })
+        .sum();
+    assert!(
+        leak > 1e-6,
+        "the thesis weight should leave a null-space part: {leak}"
+    );
 }
 
 #[test]
@@ -293,7 +307,7 @@ mod chapter4 {
     #[test]
     fn velocity_saturation_compensation_keeps_the_task_exactly_4_3_2() {
         let mut rng = common::Rng::new(432);
-        let mut exceeded = 0;
+        let (mut exceeded, mut compensated) = (0, 0);
         for _ in 0..200 {
             let q: [f64; 4] =
                 core::array::from_fn(|i| 0.3 + 0.5 * i as f64 + rng.uniform(-0.3, 0.3));
@@ -308,6 +322,7 @@ mod chapter4 {
             if info.scaled {
                 continue;
             }
+            compensated += 1;
             assert!(
                 saturated.iter().all(|v| v.abs() <= LIMIT + 1e-12),
                 "{saturated:?}"
@@ -325,6 +340,10 @@ mod chapter4 {
         assert!(
             exceeded > 50,
             "the demo must exceed the limits often: {exceeded}"
+        );
+        assert!(
+            compensated > 40,
+            "most cases must be compensated, not scaled: {compensated} of {exceeded}"
         );
     }
 
@@ -358,7 +377,7 @@ mod chapter4 {
         assert_eq!(lower, [-5.0, 0.0, -5.0, -5.0]);
     }
 
-    /// g(t) = |δ + w t + ½ a t²|² − L² and its derivative.
+    /// g(t) = |δ + w t + ½ a t²|² − L² along the braking path.
     fn g(offset: [f64; 2], w: [f64; 2], acc: [f64; 2], l: f64, t: f64) -> f64 {
         let p = [
             offset[0] + w[0] * t + 0.5 * acc[0] * t * t,
@@ -367,10 +386,9 @@ mod chapter4 {
         p[0] * p[0] + p[1] * p[1] - l * l
     }
 
-    /// Brute force: the path (the whole parabola of the thesis's model) crosses the circle at
-    /// four points iff g has a local maximum above zero between two minima below it. Critical
-    /// points are found by dense sampling of g′ and refined by bisection.
-    fn crosses(
+    /// Brute force: sample the braking trajectory (until the platform stops) densely, refine
+    /// the largest sample by golden-section search, and say whether it leaves the circle.
+    fn leaves(
         offset: [f64; 2],
         vp: [f64; 2],
         vt: [f64; 2],
@@ -379,31 +397,25 @@ mod chapter4 {
         kappa: f64,
     ) -> bool {
         let w = [kappa * vp[0] - vt[0], kappa * vp[1] - vt[1]];
-        let dg = |t: f64| (g(offset, w, acc, l, t + 1e-7) - g(offset, w, acc, l, t - 1e-7)) / 2e-7;
-        let (lo, hi, samples) = (-20.0, 20.0, 8_000);
-        let mut critical = Vec::new();
-        let mut prev = (lo, dg(lo));
+        let a = (acc[0] * acc[0] + acc[1] * acc[1]).sqrt();
+        let t_stop = kappa * (vp[0] * vp[0] + vp[1] * vp[1]).sqrt() / a;
+        let samples = 4000;
+        let f = |t: f64| g(offset, w, acc, l, t);
+        let (mut best_t, mut best) = (0.0, f(0.0));
         for i in 1..=samples {
-            let t = lo + (hi - lo) * i as f64 / samples as f64;
-            let d = dg(t);
-            if (d > 0.0) != (prev.1 > 0.0) {
-                let (mut a, mut b) = (prev.0, t);
-                for _ in 0..80 {
-                    let m = 0.5 * (a + b);
-                    if (dg(m) > 0.0) == (dg(a) > 0.0) {
-                        a = m
-                    } else {
-                        b = m
-                    }
-                }
-                critical.push(0.5 * (a + b));
+            let t = t_stop * i as f64 / samples as f64;
+            if f(t) > best {
+                (best_t, best) = (t, f(t));
             }
-            prev = (t, d);
         }
-        critical.len() == 3
-            && g(offset, w, acc, l, critical[1]) > 0.0
-            && g(offset, w, acc, l, critical[0]) < 0.0
-            && g(offset, w, acc, l, critical[2]) < 0.0
+        let h = t_stop / samples as f64;
+        let (mut lo, mut hi) = ((best_t - h).max(0.0), (best_t + h).min(t_stop));
+        let phi = 0.618_033_988_749_895;
+        for _ in 0..200 {
+            let (m1, m2) = (hi - phi * (hi - lo), lo + phi * (hi - lo));
+            if f(m1) < f(m2) { lo = m1 } else { hi = m2 }
+        }
+        best.max(f(0.5 * (lo + hi))) > 0.0
     }
 
     #[test]
@@ -431,10 +443,10 @@ mod chapter4 {
             let vt = [rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)];
             let acc = a::braking_deceleration(&vp, &[3.15, 3.15]);
             let kappa = a::mobility_kappa(&offset, &vp, &vt, &acc, l_max);
-            assert!(kappa > 0.0 && kappa <= 1.0);
+            assert!((0.0..=1.0).contains(&kappa));
             cases += 1;
-            if !crosses(offset, vp, vt, acc, l_max, 1.0) {
-                assert_eq!(kappa, 1.0, "no crossing at κ = 1 ⇒ κ = 1");
+            if !leaves(offset, vp, vt, acc, l_max, 1.0) {
+                assert_eq!(kappa, 1.0, "stays inside at κ = 1 ⇒ κ = 1");
                 continue;
             }
             limited += 1;
@@ -442,7 +454,7 @@ mod chapter4 {
             let (mut lo, mut hi) = (0.0, 1.0);
             for _ in 0..60 {
                 let m = 0.5 * (lo + hi);
-                if crosses(offset, vp, vt, acc, l_max, m) {
+                if leaves(offset, vp, vt, acc, l_max, m) {
                     hi = m
                 } else {
                     lo = m
@@ -451,6 +463,35 @@ mod chapter4 {
             assert!((kappa - lo).abs() < 1e-9, "κ = {kappa}, brute force {lo}");
         }
         assert!(limited > 150, "too few limited cases: {limited}");
+    }
+
+    #[test]
+    fn a_platform_at_rest_is_not_limited() {
+        let acc = a::braking_deceleration(&[0.0, 0.0], &[3.15, 3.15]);
+        assert_eq!(acc, [0.0, 0.0]);
+        assert_eq!(
+            a::mobility_kappa(&[0.1, 0.0], &[0.0, 0.0], &[0.2, 0.0], &acc, 0.755),
+            1.0
+        );
+        // Huge velocities do not overflow into NaN.
+        let acc = a::braking_deceleration(&[1e200, 0.0], &[3.15, 3.15]);
+        assert!((acc[0] + 3.15).abs() < 1e-12 && acc[1] == 0.0);
+    }
+
+    #[test]
+    fn acceleration_saturation_keeps_the_task_acceleration_4_7_4_10() {
+        // Joint 2 already at its velocity limit may not accelerate further (4.9); the
+        // compensation (4.8) holds it and keeps J q̈.
+        let q = [0.3, 0.9, 1.6, 2.2];
+        let qd = [0.1, 0.3, -0.1, 0.05];
+        let (qdd, terms) = demo(&q, [0.3, -0.2], [0.0, 2.0, -1.0, 0.5]);
+        assert!(qdd[1] > 0.0, "{qdd:?}");
+        let (lower, upper) =
+            a::acceleration_limits(&qd, &[-LIMIT; 4], &[LIMIT; 4], &[-5.0; 4], &[5.0; 4]);
+        let (held, info) = a::saturate(&qdd, &terms.null, &lower, &upper);
+        assert!(!info.scaled && held[1] <= 1e-12, "{held:?}");
+        let (want, got) = (task_velocity(&q, &qdd), task_velocity(&q, &held));
+        assert!((want[0] - got[0]).abs() < 1e-12 && (want[1] - got[1]).abs() < 1e-12);
     }
 
     #[test]
@@ -557,4 +598,155 @@ fn friction_defaults_come_from_the_description() {
     let f = scara_lift::FRICTION;
     assert_eq!((f[1].kv, f[1].ks, f[1].kl), (0.05, 0.1, 0.15));
     assert_eq!((f[0].kv, f[0].ks, f[0].kl), (0.0, 0.0, 0.0));
+}
+
+#[test]
+fn a_tiny_arm_weight_falls_back_to_w_equals_h() {
+    // k far below the platform–arm coupling bound makes W of (4.2) indefinite.
+    let config = Config {
+        weight: g::WeightLaw {
+            a: 0.0,
+            b: 1e-6,
+            c: 0.0,
+        },
+        ..Config::default()
+    };
+    let q = [0.2, 0.1, 0.4, 0.7, 1.1, 1.9, 2.6];
+    let x = g::forward_kinematics(&q);
+    let reference = Reference {
+        r: [x[0] + 0.02, x[1]],
+        rd: [0.0; 2],
+        rdd: [0.0; 2],
+    };
+    let controller = Combined::new(config, [0.0; P]);
+    let state = State::new(&q);
+    let (qdd, status) = controller.acceleration(&state, &[0.0; N], &reference, None);
+    assert!(status.weight_clamped && status.k == 1.0);
+    // The task is still tracked: J q̈ = ẍ_c = K_p e here (q̇ = 0).
+    let j = g::jacobian(&q);
+    for r in 0..2 {
+        let xdd: f64 = (0..N).map(|k| j[r][k] * qdd[k]).sum();
+        let expected = config.kp[r] * (reference.r[r] - x[r]);
+        assert!(
+            (xdd - expected).abs() < 1e-9 * expected.abs().max(1.0),
+            "{xdd} vs {expected}"
+        );
+    }
+}
+
+#[test]
+fn near_singular_damping_keeps_the_command_bounded() {
+    // 1e-4 rad from straight with the dynamically consistent weight (only the arm moves the
+    // task): flagged, and the command stays bounded.
+    let config = Config {
+        weighting: Weighting::DynamicallyConsistent,
+        ..Config::default()
+    };
+    let q = [0.0, 0.0, 0.0, 0.5, 0.5 + 1e-4, 0.5, 0.5 - 1e-4];
+    let x = g::forward_kinematics(&q);
+    let reference = Reference {
+        r: [x[0] + 0.01, x[1] + 0.01],
+        rd: [0.0; 2],
+        rdd: [0.0; 2],
+    };
+    let command = Combined::new(config, [0.0; P]).step(&q, &[0.0; N], &reference, None, 0.002);
+    assert!(command.status.singular);
+    assert!(
+        command
+            .acceleration
+            .iter()
+            .all(|a| a.is_finite() && a.abs() < 1e4),
+        "{:?}",
+        command.acceleration
+    );
+    assert!(
+        command
+            .arm_torque
+            .iter()
+            .all(|t| t.is_finite() && t.abs() < 1e3),
+        "{:?}",
+        command.arm_torque
+    );
+}
+
+#[test]
+fn null_dot_is_exact_for_the_dynamically_consistent_weight_too() {
+    let config = Config {
+        weighting: Weighting::DynamicallyConsistent,
+        ..Config::default()
+    };
+    let (q, qd) = (
+        [0.2, 0.1, 0.4, 0.7, 1.1, 1.9, 2.6],
+        [0.3, -0.2, 0.5, 0.8, -0.6, 0.4, 1.1],
+    );
+    let terms = g::inverse_terms(&config, &State::new(&q), &qd);
+    let h = 1e-6;
+    let at = |s: f64| {
+        let qs: [f64; N] = core::array::from_fn(|i| q[i] + s * qd[i]);
+        g::inverse_terms(&config, &State::new(&qs), &qd).null
+    };
+    let (plus, minus) = (at(h), at(-h));
+    for r in 0..N {
+        for c in 0..N {
+            let fd = (plus[r][c] - minus[r][c]) / (2.0 * h);
+            assert!((fd - terms.null_dot[r][c]).abs() < 1e-6, "Ṅ[{r}][{c}]");
+        }
+    }
+}
+
+#[test]
+fn impedance_on_the_mobile_robot_3_2_2() {
+    // ẍ_c − r̈ = M_m⁻¹ (D ė + K e) with M_m⁻¹ = J_m H_m⁻¹ J_mᵀ from the arm columns only.
+    let z = g::Impedance {
+        stiffness: [300.0, 500.0],
+        damping: [20.0, 30.0],
+    };
+    let config = Config {
+        impedance: Some(z),
+        ..Config::default()
+    };
+    let (q, qd) = (
+        [0.2, 0.1, 0.4, 0.7, 1.1, 1.9, 2.6],
+        [0.1, 0.0, 0.2, -0.3, 0.1, 0.2, 0.0],
+    );
+    let st = State::new(&q);
+    let x = g::forward_kinematics(&q);
+    let reference = Reference {
+        r: [x[0] + 0.01, x[1] - 0.02],
+        rd: [0.05, 0.0],
+        rdd: [0.1, -0.1],
+    };
+    let (qdd, _) = Combined::new(config, [0.0; P]).acceleration(&st, &qd, &reference, None);
+    let (j, jdq) = (g::jacobian(&q), g::jacobian_dot_qd(&q, &qd));
+    let xd: [f64; 2] = core::array::from_fn(|r| (0..N).map(|k| j[r][k] * qd[k]).sum());
+    let xdd: [f64; 2] =
+        core::array::from_fn(|r| (0..N).map(|k| j[r][k] * qdd[k]).sum::<f64>() + jdq[r]);
+    let f: [f64; 2] = core::array::from_fn(|r| {
+        z.damping[r] * (reference.rd[r] - xd[r]) + z.stiffness[r] * (reference.r[r] - x[r])
+    });
+    let hm = g::h_m(&q);
+    let mut lambda = [[0.0; 2]; 2];
+    for c in 0..2 {
+        let y = solve(hm, core::array::from_fn(|k| j[c][P + k]));
+        for r in 0..2 {
+            lambda[r][c] = (0..M).map(|k| j[r][P + k] * y[k]).sum();
+        }
+    }
+    for r in 0..2 {
+        let expected = reference.rdd[r] + lambda[r][0] * f[0] + lambda[r][1] * f[1];
+        assert!(
+            (xdd[r] - expected).abs() < 1e-9,
+            "ẍ[{r}] = {} vs {expected}",
+            xdd[r]
+        );
+    }
+}
+
+#[test]
+fn limits_and_obstacle_data_come_from_the_description() {
+    // robots/xr4000_arm4.toml: x, y at 1.5 m/s and 3.150 m/s², φ at 3.530 s⁻², no arm limits.
+    assert_eq!(g::VELOCITY_LIMITS[..2], [1.5, 1.5]);
+    assert!(g::VELOCITY_LIMITS[2..].iter().all(|v| v.is_infinite()));
+    assert_eq!(g::ACCELERATION_LIMITS[..3], [3.15, 3.15, 3.53]);
+    assert_eq!((g::RATE, g::D_SOI, g::K_S), (500.0, 0.4, 0.1));
 }

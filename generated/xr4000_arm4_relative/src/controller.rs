@@ -80,9 +80,7 @@ pub struct Reference {
 /// The null-space reference φ, φ̇, φ̈ of (3.4), joint coordinates.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NullReference {
-    /// φ.
-    pub phi: [f64; N],
-    /// φ̇.
+    /// φ̇ (rad/s or m/s per joint); (3.4) needs only the velocity and acceleration.
     pub phid: [f64; N],
     /// φ̈.
     pub phidd: [f64; N],
@@ -90,9 +88,13 @@ pub struct NullReference {
 /// What a controller step found.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Status {
-    /// `J W⁻¹ Jᵀ` was near singular and was damped.
+    /// `J W⁻¹ Jᵀ` was near singular (a lower bound of its smallest eigenvalue fell below
+    /// `singular_threshold` times its trace) and was damped.
     pub singular: bool,
-    /// The arm weight k of (4.3) used.
+    /// The arm weight k of (4.3) made W indefinite (k below the bound set by the
+    /// platform–arm coupling); W = H (k = 1) was used instead.
+    pub weight_clamped: bool,
+    /// The arm weight k used.
     pub k: f64,
 }
 /// One step's commands.
@@ -192,22 +194,35 @@ fn cholesky_inverse<const K: usize>(l: &[[f64; K]; K]) -> [[f64; K]; K] {
     }
     inv
 }
-/// The inverse of `J W⁻¹ Jᵀ`, damped when near singular: `(A + λ I)⁻¹` with λ the threshold
-/// times the trace.
+/// The inverse of `J W⁻¹ Jᵀ`, damped smoothly near singularity. `μ = det / trace^(K−1)` is a
+/// lower bound of the smallest eigenvalue (the others are at most the trace); below
+/// `ε·trace` the matrix is damped by `δ = ε·trace·(1 − μ/(ε·trace))²`, which rises from 0 at
+/// the threshold to `ε·trace` at a singularity, so the command does not jump.
 fn damped_inverse<const K: usize>(
     a: &[[f64; K]; K],
     threshold: f64,
 ) -> ([[f64; K]; K], bool) {
     let trace: f64 = (0..K).map(|i| a[i][i]).sum();
-    let floor = threshold * trace.abs().max(f64::MIN_POSITIVE);
-    if let Some(l) = cholesky(a, 0.0) {
-        let smallest = (0..K).map(|i| l[i][i] * l[i][i]).fold(f64::INFINITY, f64::min);
-        if smallest > floor {
-            return (cholesky_inverse(&l), false);
+    let scale = threshold * trace.abs().max(f64::MIN_POSITIVE);
+    let lower_bound = match cholesky(a, 0.0) {
+        Some(l) => {
+            let det: f64 = (0..K).map(|i| l[i][i] * l[i][i]).product();
+            let mut others = 1.0;
+            for _ in 1..K {
+                others *= trace;
+            }
+            det / others
         }
-    }
-    match cholesky(a, floor.max(1e-12)) {
-        Some(l) => (cholesky_inverse(&l), true),
+        None => 0.0,
+    };
+    let delta = if lower_bound >= scale {
+        0.0
+    } else {
+        let r = 1.0 - lower_bound / scale;
+        scale * r * r
+    };
+    match cholesky(a, delta) {
+        Some(l) => (cholesky_inverse(&l), delta > 0.0),
         None => ([[0.0; K]; K], true),
     }
 }
@@ -280,7 +295,7 @@ impl Inverse {
         };
         let (k, dk_dl, dk_dl_dot) = config.weight.k(l, l_dot);
         let k_dot = dk_dl * l_dot + dk_dl_dot * l_ddot;
-        let (w_inv, w_dot) = match config.weighting {
+        let (w_inv, w_dot, weight_clamped) = match config.weighting {
             Weighting::Thesis => {
                 let (mut w, mut w_dot) = (h, h_dot);
                 for i in P..N {
@@ -289,9 +304,17 @@ impl Inverse {
                         w_dot[i][c] = k * h_dot[i][c] + k_dot * h[i][c];
                     }
                 }
-                let w_inv = cholesky(&w, 0.0)
-                    .map_or(WeightInverse::Zero, WeightInverse::Full);
-                (w_inv, w_dot)
+                match cholesky(&w, 0.0) {
+                    Some(l) => (WeightInverse::Full(l), w_dot, false),
+                    None => {
+                        (
+                            cholesky(&h, 0.0)
+                                .map_or(WeightInverse::Zero, WeightInverse::Full),
+                            h_dot,
+                            true,
+                        )
+                    }
+                }
             }
             Weighting::DynamicallyConsistent => {
                 let (mut hm, mut w_dot) = ([[0.0; M]; M], [[0.0; N]; N]);
@@ -304,6 +327,7 @@ impl Inverse {
                 (
                     cholesky(&hm, 0.0).map_or(WeightInverse::Zero, WeightInverse::Arm),
                     w_dot,
+                    false,
                 )
             }
         };
@@ -321,6 +345,7 @@ impl Inverse {
             }
         }
         let (a_inv, singular) = damped_inverse(&a, config.singular_threshold);
+        let k = if weight_clamped { 1.0 } else { k };
         Inverse {
             w_inv,
             w_inv_jt,
@@ -328,7 +353,11 @@ impl Inverse {
             a_inv,
             j,
             j_dot,
-            status: Status { singular, k },
+            status: Status {
+                singular,
+                weight_clamped,
+                k,
+            },
         }
     }
     /// `(d/dt W⁻¹) v = −W⁻¹ (Y (W⁻¹ v))`.
@@ -507,25 +536,29 @@ impl Combined {
         }
     }
 }
-/// Velocity control (5.1): `q̇_c = J#(ṙ + K_p e) + N φ̇`, every joint velocity-commanded.
+/// Velocity control (5.1): `q̇_c = J#(ṙ + K e) + N φ̇`, every joint velocity-commanded.
+/// `gain` is this law's own position gain in 1/s (not the K_p of (3.3), which is in 1/s²); for
+/// a discrete loop at rate f keep it well below f.
 #[must_use]
 pub fn velocity_control(
     config: &Config,
     state: &State,
     qd: &[f64; N],
     reference: &Reference,
+    gain: &[f64; TASK],
     phid: Option<&[f64; N]>,
 ) -> ([f64; N], Status) {
     let inv = Inverse::new(config, state, qd);
     let x = state.forward_kinematics();
     let mut v = [0.0; TASK];
     for i in 0..TASK {
-        v[i] = reference.rd[i] + config.kp[i] * (reference.r[i] - x[i]);
+        v[i] = reference.rd[i] + gain[i] * (reference.r[i] - x[i]);
     }
     let null = inv.null(phid.unwrap_or(&[0.0; N]));
     (add(&inv.pinv(&v), &null), inv.status)
 }
-/// Full torque control (5.2): `τ = H q̈_c + C q̇ + g` for every joint, platform included.
+/// Full torque control (5.2): `τ = H q̈_c + C q̇ + g` for every joint, platform included, with
+/// the thesis's weight for this baseline, W = H (k = 1).
 #[must_use]
 pub fn torque_control(
     config: &Config,
@@ -534,7 +567,19 @@ pub fn torque_control(
     reference: &Reference,
     null: Option<&NullReference>,
 ) -> ([f64; N], Status) {
-    let controller = Combined::new(*config, [0.0; P]);
+    let weight = WeightLaw {
+        a: 0.0,
+        b: 1.0,
+        c: 0.0,
+    };
+    let controller = Combined::new(
+        Config {
+            weight,
+            weighting: Weighting::Thesis,
+            ..*config
+        },
+        [0.0; P],
+    );
     let (qdd, status) = controller.acceleration(state, qd, reference, null);
     let h = state.mass_matrix();
     let c = state.coriolis_qd(qd);
@@ -565,6 +610,7 @@ pub fn saturate(
     let tolerance = 1e-12;
     let mut out = *v;
     let mut selected = [false; N];
+    let mut held = [0.0; N];
     for _ in 0..N {
         let mut changed = false;
         for i in 0..N {
@@ -572,6 +618,7 @@ pub fn saturate(
                 && (out[i] > upper[i] + tolerance || out[i] < lower[i] - tolerance)
             {
                 selected[i] = true;
+                held[i] = if out[i] > upper[i] { upper[i] } else { lower[i] };
                 changed = true;
             }
         }
@@ -598,12 +645,7 @@ pub fn saturate(
         let k = selected.iter().filter(|s| **s).count();
         let mut over = [0.0; N];
         for (r, &i) in rows.iter().take(k).enumerate() {
-            let limit = if v[i] > upper[i] || out[i] > upper[i] {
-                upper[i]
-            } else {
-                lower[i]
-            };
-            over[r] = v[i] - limit;
+            over[r] = v[i] - held[i];
         }
         let mut gram = [[0.0; N]; N];
         for a in 0..k {
@@ -711,10 +753,11 @@ pub fn obstacle_velocity(obstacles: &[[f64; 2]], d_soi: f64, k_s: f64) -> [f64; 
 /// allows, as a vector opposing `v` (4.13).
 #[must_use]
 pub fn braking_deceleration(v: &[f64; 2], acceleration_box: &[f64; 2]) -> [f64; 2] {
-    let speed = math::sqrt(v[0] * v[0] + v[1] * v[1]);
-    if speed <= 0.0 {
+    let m = v[0].abs().max(v[1].abs());
+    if !(m > 0.0 && m.is_finite()) {
         return [0.0; 2];
     }
+    let speed = m * math::sqrt((v[0] / m) * (v[0] / m) + (v[1] / m) * (v[1] / m));
     let (ux, uy) = (v[0] / speed, v[1] / speed);
     let mut s = f64::INFINITY;
     if ux != 0.0 {
@@ -725,11 +768,17 @@ pub fn braking_deceleration(v: &[f64; 2], acceleration_box: &[f64; 2]) -> [f64; 
     }
     [-s * ux, -s * uy]
 }
-/// The mobility-region speed factor κ ∈ (0, 1] of (4.11)–(4.12): braking at `deceleration` from
-/// `κ v_p`, the platform (at `offset` from the tip, m) stays within `l_max` of the tip moving at
-/// `tip_velocity`. `|offset + w t + ½ a t²|² = L²` with `w = κ v_p − ẋ` is the quartic (4.11);
-/// its discriminant (a degree-7 polynomial in κ, (4.12)) is positive at κ = 1 when there is no
-/// crossing (κ = 1), else κ is its largest root below 1, where the path just touches the circle.
+/// The mobility-region speed factor κ of (4.11)–(4.12): the largest κ ∈ [0, 1] for which the
+/// platform, braking at `deceleration` from `κ v_p` until it stops, stays within `l_max` of the
+/// tip moving at `tip_velocity` (`offset` = platform − tip, m). Along the braking path
+/// `g(t) = |offset + w t + ½ a t²|² − L²` with `w = κ v_p − ẋ` is the quartic (4.11).
+///
+/// The thesis's test comes first: a positive discriminant at κ = 1 (4.12) means two real roots
+/// t₁ < 0 < t₄, so the path stays inside until t₄ and κ = 1 — provided braking ends before t₄.
+/// **Departure from the thesis:** its criterion looks at the whole parabola and misses a
+/// platform that leaves the region once, during braking, and never re-enters; here κ is then
+/// bisected on the exact maximum of g over the braking interval (its end points and the
+/// roots of g′ inside). 0 means the platform is already outside.
 #[must_use]
 pub fn mobility_kappa(
     offset: &[f64; 2],
@@ -738,35 +787,89 @@ pub fn mobility_kappa(
     deceleration: &[f64; 2],
     l_max: f64,
 ) -> f64 {
-    let disc = |kappa: f64| quartic_discriminant(
+    let dot = |x: &[f64; 2], y: &[f64; 2]| x[0] * y[0] + x[1] * y[1];
+    let a2 = dot(deceleration, deceleration);
+    if !(a2 > 0.0 && a2.is_finite()) {
+        return 1.0;
+    }
+    let t_stop = math::sqrt(dot(platform_velocity, platform_velocity) / a2);
+    let coefficients = |kappa: f64| {
+        let w = [
+            kappa * platform_velocity[0] - tip_velocity[0],
+            kappa * platform_velocity[1] - tip_velocity[1],
+        ];
+        [
+            0.25 * a2,
+            dot(&w, deceleration),
+            dot(&w, &w) + dot(offset, deceleration),
+            2.0 * dot(offset, &w),
+            dot(offset, offset) - l_max * l_max,
+        ]
+    };
+    let inside = |kappa: f64| {
+        braking_maximum(&coefficients(kappa), kappa * t_stop) <= 0.0
+    };
+    let c1 = coefficients(1.0);
+    let at_stop = |c: &[f64; 5], t: f64| {
+        (((c[0] * t + c[1]) * t + c[2]) * t + c[3]) * t + c[4]
+    };
+    if quartic_discriminant(
         offset,
         platform_velocity,
         tip_velocity,
         deceleration,
         l_max,
-        kappa,
-    );
-    if disc(1.0) > 0.0 {
+        1.0,
+    ) > 0.0 && at_stop(&c1, t_stop) <= 0.0
+    {
         return 1.0;
     }
-    let steps = 256;
-    let mut hi = 1.0;
-    for step in 1..=steps {
-        let lo = 1.0 - step as f64 / steps as f64;
-        if disc(lo) > 0.0 {
-            let (mut a, mut b) = (lo, hi);
-            for _ in 0..200 {
-                let mid = 0.5 * (a + b);
-                if disc(mid) > 0.0 { a = mid } else { b = mid }
-                if b - a <= 1e-15 {
-                    break;
-                }
-            }
-            return a;
-        }
-        hi = lo;
+    if inside(1.0) {
+        return 1.0;
     }
-    0.0
+    if !inside(0.0) {
+        return 0.0;
+    }
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..64 {
+        let mid = 0.5 * (lo + hi);
+        if inside(mid) { lo = mid } else { hi = mid }
+    }
+    lo
+}
+/// The maximum of the quartic `c₀t⁴ + c₁t³ + c₂t² + c₃t + c₄` over `[0, t_end]`: at an end
+/// point or a root of its derivative, found by bisection between the roots of the second
+/// derivative (where the derivative is monotonic).
+fn braking_maximum(c: &[f64; 5], t_end: f64) -> f64 {
+    let g = |t: f64| (((c[0] * t + c[1]) * t + c[2]) * t + c[3]) * t + c[4];
+    let dg = |t: f64| ((4.0 * c[0] * t + 3.0 * c[1]) * t + 2.0 * c[2]) * t + c[3];
+    let mut best = g(0.0).max(g(t_end));
+    let mut cuts = [0.0, t_end, t_end, t_end];
+    let (qa, qb, qc) = (12.0 * c[0], 6.0 * c[1], 2.0 * c[2]);
+    let disc = qb * qb - 4.0 * qa * qc;
+    if qa != 0.0 && disc >= 0.0 {
+        let root = math::sqrt(disc);
+        for (k, r) in [(-qb - root) / (2.0 * qa), (-qb + root) / (2.0 * qa)]
+            .into_iter()
+            .enumerate()
+        {
+            cuts[k + 1] = r.clamp(0.0, t_end);
+        }
+    }
+    let (x, y) = (cuts[1].min(cuts[2]), cuts[1].max(cuts[2]));
+    cuts = [0.0, x, y, t_end];
+    for piece in cuts.windows(2) {
+        let (mut lo, mut hi) = (piece[0], piece[1]);
+        if hi <= lo || dg(lo) * dg(hi) > 0.0 {
+            continue;
+        }
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if (dg(mid) > 0.0) == (dg(lo) > 0.0) { lo = mid } else { hi = mid }
+        }
+        best = best.max(g(0.5 * (lo + hi)));
+    }
+    best
 }
 /// `−Δ` of the quartic `a t⁴ + b t³ + c t² + d t + e` of (4.11) at κ (sign chosen as in the
 /// thesis: positive when there are two real roots and two complex ones).
@@ -828,6 +931,44 @@ pub fn friction_compensation(
     }
     out
 }
+/// Joint velocity limits from the description (rad/s or m/s; infinite where none),
+/// for [`saturate`]; for the platform, its top speeds of (2.1).
+pub const VELOCITY_LIMITS: [f64; N] = [
+    1.5,
+    1.5,
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+];
+/// Joint acceleration limits (rad/s² or m/s²; infinite where none); for the platform,
+/// the saturation `a_sat` of its velocity loop (2.1), for [`braking_deceleration`].
+pub const ACCELERATION_LIMITS: [f64; N] = [
+    3.15,
+    3.15,
+    3.53,
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+];
+/// Joint torque or force limits (N·m or N; infinite where none).
+pub const TORQUE_LIMITS: [f64; N] = [
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+];
+/// The control loop rate from the description, Hz.
+pub const RATE: f64 = 500.0;
+/// The obstacle sphere of influence d_soi of (4.1), m.
+pub const D_SOI: f64 = 0.4;
+/// The obstacle repulsion gain K_s of (4.1), 1/s.
+pub const K_S: f64 = 0.1;
 /// The arm joints' friction parameters from the description (5.2.1), for
 /// [`friction_compensation`]; zero for joints that give none.
 pub const FRICTION: [Friction; M] = [
@@ -865,7 +1006,7 @@ impl Default for Config {
                 c: 5.0,
             },
             weighting: Weighting::Thesis,
-            singular_threshold: 1e-9,
+            singular_threshold: 1e-4,
             impedance: None,
         }
     }

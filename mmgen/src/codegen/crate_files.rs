@@ -313,6 +313,30 @@ fn controller_module(robot: &Robot) -> TokenStream {
         );
         quote!(Friction { kv: #kv, ks: #ks, kl: #kl })
     });
+    let limit = |x: Option<crate::sym::Rational>| match x {
+        Some(v) => f(v),
+        None => quote!(f64::INFINITY),
+    };
+    let velocity = robot.joints.iter().map(|j| limit(j.limits.velocity));
+    let acceleration = robot.joints.iter().map(|j| limit(j.limits.acceleration));
+    let torque = robot.joints.iter().map(|j| limit(j.limits.torque));
+    let (rate, d_soi, k_s) = (f(c.rate), f(c.obstacles.d_soi), f(c.obstacles.k_s));
+    tokens.extend(quote! {
+        /// Joint velocity limits from the description (rad/s or m/s; infinite where none),
+        /// for [`saturate`]; for the platform, its top speeds of (2.1).
+        pub const VELOCITY_LIMITS: [f64; N] = [#(#velocity),*];
+        /// Joint acceleration limits (rad/s² or m/s²; infinite where none); for the platform,
+        /// the saturation `a_sat` of its velocity loop (2.1), for [`braking_deceleration`].
+        pub const ACCELERATION_LIMITS: [f64; N] = [#(#acceleration),*];
+        /// Joint torque or force limits (N·m or N; infinite where none).
+        pub const TORQUE_LIMITS: [f64; N] = [#(#torque),*];
+        /// The control loop rate from the description, Hz.
+        pub const RATE: f64 = #rate;
+        /// The obstacle sphere of influence d_soi of (4.1), m.
+        pub const D_SOI: f64 = #d_soi;
+        /// The obstacle repulsion gain K_s of (4.1), 1/s.
+        pub const K_S: f64 = #k_s;
+    });
     tokens.extend(quote! {
         /// The arm joints' friction parameters from the description (5.2.1), for
         /// [`friction_compensation`]; zero for joints that give none.
@@ -328,7 +352,7 @@ fn controller_module(robot: &Robot) -> TokenStream {
                     kn: [#(#kn),*],
                     weight: WeightLaw { a: #a, b: #b, c: #cc },
                     weighting: Weighting::Thesis,
-                    singular_threshold: 1e-9,
+                    singular_threshold: 1e-4,
                     impedance: None,
                 }
             }
@@ -433,18 +457,24 @@ pub struct CrateTokens {
 
 /// The controller's public items (kept in step with `templates/controller.rs`), re-exported
 /// by name from the macro's private module.
-const CONTROLLER_EXPORTS: [&str; 22] = [
+const CONTROLLER_EXPORTS: [&str; 28] = [
     "Combined",
     "Command",
+    "ACCELERATION_LIMITS",
     "Config",
+    "D_SOI",
     "FRICTION",
     "Friction",
     "Impedance",
     "InverseTerms",
+    "K_S",
     "NullReference",
+    "RATE",
     "Reference",
     "Saturation",
     "Status",
+    "TORQUE_LIMITS",
+    "VELOCITY_LIMITS",
     "WeightLaw",
     "Weighting",
     "acceleration_limits",
@@ -697,7 +727,18 @@ mod tests {
                 _ => None,
             })
             .collect();
-        public.push("FRICTION".to_owned()); // appended per robot by `controller_module`
+        // Appended per robot by `controller_module`.
+        for name in [
+            "FRICTION",
+            "VELOCITY_LIMITS",
+            "ACCELERATION_LIMITS",
+            "TORQUE_LIMITS",
+            "RATE",
+            "D_SOI",
+            "K_S",
+        ] {
+            public.push(name.to_owned());
+        }
         public.sort();
         let mut listed: Vec<String> = CONTROLLER_EXPORTS.iter().map(|s| (*s).to_owned()).collect();
         listed.sort();
