@@ -195,3 +195,32 @@ fn combined_step(b: Bencher) {
         )
     });
 }
+
+/// The same step with a null-space reference, which adds `N φ̈` and `Ṅ φ̇` (3.4).
+#[divan::bench]
+fn combined_step_with_null_reference(b: Bencher) {
+    let s = states();
+    let mut controller = g::Combined::new(g::Config::default(), [0.0; g::P]);
+    let null = g::NullReference {
+        phid: [0.01; g::N],
+        phidd: [0.0; g::N],
+    };
+    let mut i = 0;
+    b.bench_local(|| {
+        i = (i + 1) & (STATES - 1);
+        let q = &s[i].0;
+        let x = g::forward_kinematics(q);
+        let reference = g::Reference {
+            r: [x[0] + 0.01, x[1] - 0.01],
+            rd: [0.1, 0.0],
+            rdd: [0.0; 2],
+        };
+        controller.step(
+            black_box(q),
+            black_box(&s[i].1),
+            black_box(&reference),
+            Some(&null),
+            0.002,
+        )
+    });
+}
