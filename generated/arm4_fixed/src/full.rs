@@ -44,6 +44,61 @@ pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
         [t11, t19, t23, 0.0006868166666666667],
     ]
 }
+/// `Ḣ = Σ_k ∂H/∂q_k q̇_k`, N × N: the exact time derivative of the full inertia matrix, for `Ẇ` of the weight (4.2).
+///
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::mass_matrix_dot`].
+#[must_use]
+#[inline]
+pub fn mass_matrix_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
+    let [q1, q2, q3, q4] = *q;
+    let [qd1, qd2, qd3, qd4] = *qd;
+    let (s1, c1) = super::math::sin_cos(q1);
+    let (s2, c2) = super::math::sin_cos(q2);
+    let (s3, c3) = super::math::sin_cos(q3);
+    let (s4, c4) = super::math::sin_cos(q4);
+    let t0 = c2 * s1;
+    let t1 = s2 * c1;
+    let t2 = t0 - t1;
+    let t3 = t2 * 0.0186208;
+    let t4 = qd2 - qd1;
+    let t5 = t3 * t4;
+    let t6 = s1 * c3;
+    let t7 = c1 * s3;
+    let t8 = t6 - t7;
+    let t9 = t8 * 0.0059248;
+    let t10 = qd3 - qd1;
+    let t11 = t9 * t10;
+    let t12 = s1 * c4;
+    let t13 = c1 * s4;
+    let t14 = t12 - t13;
+    let t15 = t14 * 0.0009338;
+    let t16 = qd4 - qd1;
+    let t17 = t15 * t16;
+    let t18 = s2 * c3;
+    let t19 = c2 * s3;
+    let t20 = t18 - t19;
+    let t21 = 0.0059248 * t20;
+    let t22 = qd3 - qd2;
+    let t23 = t21 * t22;
+    let t24 = s2 * c4;
+    let t25 = c2 * s4;
+    let t26 = t24 - t25;
+    let t27 = 0.0009338 * t26;
+    let t28 = qd4 - qd2;
+    let t29 = t27 * t28;
+    let t30 = s3 * c4;
+    let t31 = c3 * s4;
+    let t32 = t30 - t31;
+    let t33 = 0.0009338 * t32;
+    let t34 = qd4 - qd3;
+    let t35 = t33 * t34;
+    [
+        [0.0, t5, t11, t17],
+        [t5, 0.0, t23, t29],
+        [t11, t23, 0.0, t35],
+        [t17, t29, t35, 0.0],
+    ]
+}
 /// The full model's `C q̇` (2.6), N entries.
 ///
 /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
@@ -138,6 +193,36 @@ impl State {
             [t0, 0.015799466666666668, t3, t4],
             [t1, t3, 0.004514133333333333, t5],
             [t2, t4, t5, 0.0006868166666666667],
+        ]
+    }
+    /// `Ḣ = Σ_k ∂H/∂q_k q̇_k`, N × N: the exact time derivative of the full inertia matrix, for `Ẇ` of the weight (4.2).
+    #[must_use]
+    #[inline]
+    pub fn mass_matrix_dot(&self, qd: &[f64; N]) -> [[f64; N]; N] {
+        let [qd1, qd2, qd3, qd4] = *qd;
+        let t0 = self.s1_m2 * 0.0186208;
+        let t1 = qd2 - qd1;
+        let t2 = t0 * t1;
+        let t3 = self.s1_m3 * 0.0059248;
+        let t4 = qd3 - qd1;
+        let t5 = t3 * t4;
+        let t6 = self.s1_m4 * 0.0009338;
+        let t7 = qd4 - qd1;
+        let t8 = t6 * t7;
+        let t9 = 0.0059248 * self.s2_m3;
+        let t10 = qd3 - qd2;
+        let t11 = t9 * t10;
+        let t12 = 0.0009338 * self.s2_m4;
+        let t13 = qd4 - qd2;
+        let t14 = t12 * t13;
+        let t15 = 0.0009338 * self.s3_m4;
+        let t16 = qd4 - qd3;
+        let t17 = t15 * t16;
+        [
+            [0.0, t2, t5, t8],
+            [t2, 0.0, t11, t14],
+            [t5, t11, 0.0, t17],
+            [t8, t14, t17, 0.0],
         ]
     }
     /// The full model's `C q̇` (2.6), N entries.

@@ -81,6 +81,108 @@ pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
         [t27, t38, 0.0, t47, 0.03125],
     ]
 }
+/// `Ḣ = Σ_k ∂H/∂q_k q̇_k`, N × N: the exact time derivative of the full inertia matrix, for `Ẇ` of the weight (4.2).
+///
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::mass_matrix_dot`].
+#[must_use]
+#[inline]
+pub fn mass_matrix_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
+    let [_, _, q3, q4, q5] = *q;
+    let [_, _, qd3, qd4, qd5] = *qd;
+    let (s3, c3) = super::math::sin_cos(q3);
+    let (s4, c4) = super::math::sin_cos(q4);
+    let (s5, c5) = super::math::sin_cos(q5);
+    let t0 = c4 * c3;
+    let t1 = s4 * s3;
+    let t2 = c4 * s3;
+    let t3 = s4 * c3;
+    let t4 = t0 + t1;
+    let t5 = t2 - t3;
+    let t6 = t4 * 0.375;
+    let t7 = qd4 - qd3;
+    let t8 = t6 * t7;
+    let t9 = c3 * c5;
+    let t10 = s3 * s5;
+    let t11 = s3 * c5;
+    let t12 = c3 * s5;
+    let t13 = t9 + t10;
+    let t14 = t11 - t12;
+    let t15 = t13 * 0.09375;
+    let t16 = qd5 - qd3;
+    let t17 = t15 * t16;
+    let t18 = c3 * 0.7245;
+    let t19 = qd3 * t18;
+    let t20 = t9 - t10;
+    let t21 = t11 + t12;
+    let t22 = 0.09375 * t20;
+    let t23 = qd3 + qd5;
+    let t24 = t22 * t23;
+    let t25 = t0 - t1;
+    let t26 = t2 + t3;
+    let t27 = 0.375 * t25;
+    let t28 = qd4 + qd3;
+    let t29 = t27 * t28;
+    let t30 = t8 + t17;
+    let t31 = t19 + t24;
+    let t32 = t30 - t31;
+    let t33 = t32 - t29;
+    let t34 = t8 + t29;
+    let t35 = -t34;
+    let t36 = t17 + t24;
+    let t37 = -t36;
+    let t38 = t5 * 0.375;
+    let t39 = t7 * t38;
+    let t40 = t14 * 0.09375;
+    let t41 = t16 * t40;
+    let t42 = s3 * 0.7245;
+    let t43 = qd3 * t42;
+    let t44 = 0.09375 * t21;
+    let t45 = t23 * t44;
+    let t46 = 0.375 * t26;
+    let t47 = t28 * t46;
+    let t48 = t39 + t41;
+    let t49 = t43 + t45;
+    let t50 = t48 - t49;
+    let t51 = t50 - t47;
+    let t52 = t39 + t47;
+    let t53 = -t52;
+    let t54 = t41 + t45;
+    let t55 = -t54;
+    let t56 = s5 * 0.077625;
+    let t57 = qd5 * t56;
+    let t58 = c5 * s5;
+    let t59 = t58 + t58;
+    let t60 = t59 * 0.03108125;
+    let t61 = qd5 * t60;
+    let t62 = s4 * c5;
+    let t63 = c4 * s5;
+    let t64 = t62 - t63;
+    let t65 = t64 * 0.05625;
+    let t66 = qd5 - qd4;
+    let t67 = t65 * t66;
+    let t68 = s4 * 0.3105;
+    let t69 = qd4 * t68;
+    let t70 = t62 + t63;
+    let t71 = 0.05625 * t70;
+    let t72 = qd4 + qd5;
+    let t73 = t71 * t72;
+    let t74 = c4 * s4;
+    let t75 = t74 + t74;
+    let t76 = t75 * 0.194775;
+    let t77 = qd4 * t76;
+    let t78 = t57 + t61;
+    let t79 = t67 - t69;
+    let t80 = t73 + t77;
+    let t81 = t79 - t78;
+    let t82 = t81 - t80;
+    [
+        [0.0, 0.0, t33, t35, t37],
+        [0.0, 0.0, t51, t53, t55],
+        [t33, t51, t82, 0.0, 0.0],
+        [t35, t53, 0.0, 0.0, t67],
+        [t37, t55, 0.0, t67, 0.0],
+    ]
+}
 /// The full model's `C q̇` (2.6), N entries.
 ///
 /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
@@ -261,6 +363,78 @@ impl State {
             [t9, t20, t34, 0.0, 0.0],
             [t10, t21, 0.0, 0.195, t25],
             [t11, t22, 0.0, t25, 0.03125],
+        ]
+    }
+    /// `Ḣ = Σ_k ∂H/∂q_k q̇_k`, N × N: the exact time derivative of the full inertia matrix, for `Ẇ` of the weight (4.2).
+    #[must_use]
+    #[inline]
+    pub fn mass_matrix_dot(&self, qd: &[f64; N]) -> [[f64; N]; N] {
+        let [_, _, qd3, qd4, qd5] = *qd;
+        let t0 = self.c3_m4 * 0.375;
+        let t1 = qd4 - qd3;
+        let t2 = t0 * t1;
+        let t3 = self.c3_m5 * 0.09375;
+        let t4 = qd5 - qd3;
+        let t5 = t3 * t4;
+        let t6 = self.c3 * 0.7245;
+        let t7 = qd3 * t6;
+        let t8 = 0.09375 * self.c3_5;
+        let t9 = qd3 + qd5;
+        let t10 = t8 * t9;
+        let t11 = 0.375 * self.c3_4;
+        let t12 = qd4 + qd3;
+        let t13 = t11 * t12;
+        let t14 = t2 + t5;
+        let t15 = t7 + t10;
+        let t16 = t14 - t15;
+        let t17 = t16 - t13;
+        let t18 = t2 + t13;
+        let t19 = -t18;
+        let t20 = t5 + t10;
+        let t21 = -t20;
+        let t22 = 0.375 * self.s3_m4;
+        let t23 = t1 * t22;
+        let t24 = 0.09375 * self.s3_m5;
+        let t25 = t4 * t24;
+        let t26 = 0.7245 * self.s3;
+        let t27 = qd3 * t26;
+        let t28 = 0.09375 * self.s3_5;
+        let t29 = t9 * t28;
+        let t30 = 0.375 * self.s3_4;
+        let t31 = t12 * t30;
+        let t32 = t23 + t25;
+        let t33 = t27 + t29;
+        let t34 = t32 - t33;
+        let t35 = t34 - t31;
+        let t36 = t23 + t31;
+        let t37 = -t36;
+        let t38 = t25 + t29;
+        let t39 = -t38;
+        let t40 = self.s5 * 0.077625;
+        let t41 = qd5 * t40;
+        let t42 = self.s2x5 * 0.03108125;
+        let t43 = qd5 * t42;
+        let t44 = self.s4_m5 * 0.05625;
+        let t45 = qd5 - qd4;
+        let t46 = t44 * t45;
+        let t47 = self.s4 * 0.3105;
+        let t48 = qd4 * t47;
+        let t49 = 0.05625 * self.s4_5;
+        let t50 = qd4 + qd5;
+        let t51 = t49 * t50;
+        let t52 = self.s2x4 * 0.194775;
+        let t53 = qd4 * t52;
+        let t54 = t41 + t43;
+        let t55 = t46 - t48;
+        let t56 = t51 + t53;
+        let t57 = t55 - t54;
+        let t58 = t57 - t56;
+        [
+            [0.0, 0.0, t17, t19, t21],
+            [0.0, 0.0, t35, t37, t39],
+            [t17, t35, t58, 0.0, 0.0],
+            [t19, t37, 0.0, 0.0, t46],
+            [t21, t39, 0.0, t46, 0.0],
         ]
     }
     /// The full model's `C q̇` (2.6), N entries.

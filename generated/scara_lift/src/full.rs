@@ -65,6 +65,90 @@ pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
         [t20, t23, t43, 0.0, t42, 0.045],
     ]
 }
+/// `Ḣ = Σ_k ∂H/∂q_k q̇_k`, N × N: the exact time derivative of the full inertia matrix, for `Ẇ` of the weight (4.2).
+///
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::mass_matrix_dot`].
+#[must_use]
+#[inline]
+pub fn mass_matrix_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
+    let [_, _, q3, _, q5, q6] = *q;
+    let [_, _, qd3, _, qd5, qd6] = *qd;
+    let (s3, c3) = super::math::sin_cos(q3);
+    let (s5, c5) = super::math::sin_cos(q5);
+    let (s6, c6) = super::math::sin_cos(q6);
+    let t0 = c3 * 1.449;
+    let t1 = t0 * qd3;
+    let t2 = c3 * c5;
+    let t3 = s3 * s5;
+    let t4 = s3 * c5;
+    let t5 = c3 * s5;
+    let t6 = t2 - t3;
+    let t7 = t4 + t5;
+    let t8 = t6 * 0.9625;
+    let t9 = qd3 + qd5;
+    let t10 = t8 * t9;
+    let t11 = t6 * c6;
+    let t12 = t7 * s6;
+    let t13 = t7 * c6;
+    let t14 = t6 * s6;
+    let t15 = t11 - t12;
+    let t16 = t13 + t14;
+    let t17 = t15 * 0.225;
+    let t18 = qd5 + qd6;
+    let t19 = qd3 + t18;
+    let t20 = t17 * t19;
+    let t21 = t1 + t10;
+    let t22 = t20 + t21;
+    let t23 = -t22;
+    let t24 = t10 + t20;
+    let t25 = -t24;
+    let t26 = -t20;
+    let t27 = s3 * 1.449;
+    let t28 = qd3 * t27;
+    let t29 = t7 * 0.9625;
+    let t30 = t9 * t29;
+    let t31 = t16 * 0.225;
+    let t32 = t19 * t31;
+    let t33 = t28 + t30;
+    let t34 = t32 + t33;
+    let t35 = -t34;
+    let t36 = t30 + t32;
+    let t37 = -t36;
+    let t38 = -t32;
+    let t39 = s6 * 0.1575;
+    let t40 = qd6 * t39;
+    let t41 = s5 * 0.398475;
+    let t42 = qd5 * t41;
+    let t43 = s5 * c6;
+    let t44 = c5 * s6;
+    let t45 = t43 + t44;
+    let t46 = t45 * 0.09315;
+    let t47 = t18 * t46;
+    let t48 = t40 + t42;
+    let t49 = t47 + t48;
+    let t50 = -t49;
+    let t51 = s5 * 0.1992375;
+    let t52 = qd5 * t51;
+    let t53 = t45 * 0.046575;
+    let t54 = t18 * t53;
+    let t55 = t40 + t52;
+    let t56 = t54 + t55;
+    let t57 = -t56;
+    let t58 = s6 * 0.07875;
+    let t59 = qd6 * t58;
+    let t60 = t54 + t59;
+    let t61 = -t60;
+    let t62 = -t40;
+    let t63 = -t59;
+    [
+        [0.0, 0.0, t23, 0.0, t25, t26],
+        [0.0, 0.0, t35, 0.0, t37, t38],
+        [t23, t35, t50, 0.0, t57, t61],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [t25, t37, t57, 0.0, t62, t63],
+        [t26, t38, t61, 0.0, t63, 0.0],
+    ]
+}
 /// The full model's `C q̇` (2.6), N entries.
 ///
 /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
@@ -200,6 +284,69 @@ impl State {
             [0.0, 0.0, 0.0, 7.0, 0.0, 0.0],
             [t7, t14, t25, 0.0, t23, t27],
             [t8, t11, t28, 0.0, t27, 0.045],
+        ]
+    }
+    /// `Ḣ = Σ_k ∂H/∂q_k q̇_k`, N × N: the exact time derivative of the full inertia matrix, for `Ẇ` of the weight (4.2).
+    #[must_use]
+    #[inline]
+    pub fn mass_matrix_dot(&self, qd: &[f64; N]) -> [[f64; N]; N] {
+        let [_, _, qd3, _, qd5, qd6] = *qd;
+        let t0 = self.c3 * 1.449;
+        let t1 = t0 * qd3;
+        let t2 = self.c3_5 * 0.9625;
+        let t3 = qd3 + qd5;
+        let t4 = t2 * t3;
+        let t5 = self.c3_5_6 * 0.225;
+        let t6 = qd5 + qd6;
+        let t7 = qd3 + t6;
+        let t8 = t5 * t7;
+        let t9 = t1 + t4;
+        let t10 = t8 + t9;
+        let t11 = -t10;
+        let t12 = t4 + t8;
+        let t13 = -t12;
+        let t14 = -t8;
+        let t15 = 1.449 * self.s3;
+        let t16 = qd3 * t15;
+        let t17 = 0.9625 * self.s3_5;
+        let t18 = t3 * t17;
+        let t19 = 0.225 * self.s3_5_6;
+        let t20 = t7 * t19;
+        let t21 = t16 + t18;
+        let t22 = t20 + t21;
+        let t23 = -t22;
+        let t24 = t18 + t20;
+        let t25 = -t24;
+        let t26 = -t20;
+        let t27 = self.s6 * 0.1575;
+        let t28 = qd6 * t27;
+        let t29 = self.s5 * 0.398475;
+        let t30 = qd5 * t29;
+        let t31 = self.s5_6 * 0.09315;
+        let t32 = t6 * t31;
+        let t33 = t28 + t30;
+        let t34 = t32 + t33;
+        let t35 = -t34;
+        let t36 = self.s5 * 0.1992375;
+        let t37 = qd5 * t36;
+        let t38 = self.s5_6 * 0.046575;
+        let t39 = t6 * t38;
+        let t40 = t28 + t37;
+        let t41 = t39 + t40;
+        let t42 = -t41;
+        let t43 = self.s6 * 0.07875;
+        let t44 = qd6 * t43;
+        let t45 = t39 + t44;
+        let t46 = -t45;
+        let t47 = -t28;
+        let t48 = -t44;
+        [
+            [0.0, 0.0, t11, 0.0, t13, t14],
+            [0.0, 0.0, t23, 0.0, t25, t26],
+            [t11, t23, t35, 0.0, t42, t46],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [t13, t25, t42, 0.0, t47, t48],
+            [t14, t26, t46, 0.0, t48, 0.0],
         ]
     }
     /// The full model's `C q̇` (2.6), N entries.

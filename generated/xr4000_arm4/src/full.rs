@@ -135,6 +135,180 @@ pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
         [t37, t39, t110, t87, t94, t100, 0.0006868166666666667],
     ]
 }
+/// `Ḣ = Σ_k ∂H/∂q_k q̇_k`, N × N: the exact time derivative of the full inertia matrix, for `Ẇ` of the weight (4.2).
+///
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::mass_matrix_dot`].
+#[must_use]
+#[inline]
+pub fn mass_matrix_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
+    let [_, _, q3, q4, q5, q6, q7] = *q;
+    let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
+    let (s3, c3) = super::math::sin_cos(q3);
+    let (s4, c4) = super::math::sin_cos(q4);
+    let (s5, c5) = super::math::sin_cos(q5);
+    let (s6, c6) = super::math::sin_cos(q6);
+    let (s7, c7) = super::math::sin_cos(q7);
+    let t0 = c3 * 0.3519;
+    let t1 = t0 * qd3;
+    let t2 = c3 * c7;
+    let t3 = s3 * s7;
+    let t4 = s3 * c7;
+    let t5 = c3 * s7;
+    let t6 = t2 - t3;
+    let t7 = t4 + t5;
+    let t8 = t6 * 0.005075;
+    let t9 = qd3 + qd7;
+    let t10 = t8 * t9;
+    let t11 = c3 * c6;
+    let t12 = s3 * s6;
+    let t13 = s3 * c6;
+    let t14 = c3 * s6;
+    let t15 = t11 - t12;
+    let t16 = t13 + t14;
+    let t17 = t15 * 0.0322;
+    let t18 = qd3 + qd6;
+    let t19 = t17 * t18;
+    let t20 = c3 * c5;
+    let t21 = s3 * s5;
+    let t22 = s3 * c5;
+    let t23 = c3 * s5;
+    let t24 = t20 - t21;
+    let t25 = t22 + t23;
+    let t26 = t24 * 0.1012;
+    let t27 = qd3 + qd5;
+    let t28 = t26 * t27;
+    let t29 = c3 * c4;
+    let t30 = s3 * s4;
+    let t31 = s3 * c4;
+    let t32 = c3 * s4;
+    let t33 = t29 - t30;
+    let t34 = t31 + t32;
+    let t35 = t33 * 0.23;
+    let t36 = qd3 + qd4;
+    let t37 = t35 * t36;
+    let t38 = t1 + t10;
+    let t39 = t19 + t28;
+    let t40 = t38 + t39;
+    let t41 = t37 + t40;
+    let t42 = -t41;
+    let t43 = -t37;
+    let t44 = -t28;
+    let t45 = -t19;
+    let t46 = -t10;
+    let t47 = s3 * 0.3519;
+    let t48 = qd3 * t47;
+    let t49 = t7 * 0.005075;
+    let t50 = t9 * t49;
+    let t51 = t16 * 0.0322;
+    let t52 = t18 * t51;
+    let t53 = t25 * 0.1012;
+    let t54 = t27 * t53;
+    let t55 = t34 * 0.23;
+    let t56 = t36 * t55;
+    let t57 = t48 + t50;
+    let t58 = t52 + t54;
+    let t59 = t57 + t58;
+    let t60 = t56 + t59;
+    let t61 = -t60;
+    let t62 = -t56;
+    let t63 = -t54;
+    let t64 = -t52;
+    let t65 = -t50;
+    let t66 = s7 * 0.00210105;
+    let t67 = qd7 * t66;
+    let t68 = c7 * s6;
+    let t69 = s7 * c6;
+    let t70 = t68 - t69;
+    let t71 = t70 * 0.0018676;
+    let t72 = qd7 - qd6;
+    let t73 = t71 * t72;
+    let t74 = s6 * 0.0133308;
+    let t75 = qd6 * t74;
+    let t76 = c6 * s5;
+    let t77 = s6 * c5;
+    let t78 = t76 - t77;
+    let t79 = t78 * 0.0118496;
+    let t80 = qd6 - qd5;
+    let t81 = t79 * t80;
+    let t82 = c7 * s5;
+    let t83 = s7 * c5;
+    let t84 = t82 - t83;
+    let t85 = 0.0018676 * t84;
+    let t86 = qd7 - qd5;
+    let t87 = t85 * t86;
+    let t88 = s5 * 0.0418968;
+    let t89 = qd5 * t88;
+    let t90 = c5 * s4;
+    let t91 = s5 * c4;
+    let t92 = t90 - t91;
+    let t93 = t92 * 0.0372416;
+    let t94 = qd5 - qd4;
+    let t95 = t93 * t94;
+    let t96 = c6 * s4;
+    let t97 = s6 * c4;
+    let t98 = t96 - t97;
+    let t99 = 0.0118496 * t98;
+    let t100 = qd6 - qd4;
+    let t101 = t99 * t100;
+    let t102 = c7 * s4;
+    let t103 = s7 * c4;
+    let t104 = t102 - t103;
+    let t105 = 0.0018676 * t104;
+    let t106 = qd7 - qd4;
+    let t107 = t105 * t106;
+    let t108 = s4 * 0.09522;
+    let t109 = qd4 * t108;
+    let t110 = t73 - t67;
+    let t111 = t81 - t75;
+    let t112 = t87 - t89;
+    let t113 = t95 + t101;
+    let t114 = t107 - t109;
+    let t115 = t110 + t111;
+    let t116 = t112 + t113;
+    let t117 = t115 + t116;
+    let t118 = t114 + t117;
+    let t119 = t92 * 0.0186208;
+    let t120 = t94 * t119;
+    let t121 = t98 * 0.0059248;
+    let t122 = t100 * t121;
+    let t123 = t104 * 0.0009338;
+    let t124 = t106 * t123;
+    let t125 = s4 * 0.04761;
+    let t126 = qd4 * t125;
+    let t127 = t120 + t122;
+    let t128 = t124 - t126;
+    let t129 = t127 + t128;
+    let t130 = t78 * 0.0059248;
+    let t131 = t80 * t130;
+    let t132 = t84 * 0.0009338;
+    let t133 = t86 * t132;
+    let t134 = s5 * 0.0209484;
+    let t135 = qd5 * t134;
+    let t136 = t131 + t133;
+    let t137 = t120 - t135;
+    let t138 = t136 + t137;
+    let t139 = t70 * 0.0009338;
+    let t140 = t72 * t139;
+    let t141 = s6 * 0.0066654;
+    let t142 = qd6 * t141;
+    let t143 = t140 - t142;
+    let t144 = t122 + t131;
+    let t145 = t143 + t144;
+    let t146 = s7 * 0.001050525;
+    let t147 = qd7 * t146;
+    let t148 = t140 - t147;
+    let t149 = t124 + t133;
+    let t150 = t148 + t149;
+    [
+        [0.0, 0.0, t42, t43, t44, t45, t46],
+        [0.0, 0.0, t61, t62, t63, t64, t65],
+        [t42, t61, t118, t129, t138, t145, t150],
+        [t43, t62, t129, 0.0, t120, t122, t124],
+        [t44, t63, t138, t120, 0.0, t131, t133],
+        [t45, t64, t145, t122, t131, 0.0, t140],
+        [t46, t65, t150, t124, t133, t140, 0.0],
+    ]
+}
 /// The full model's `C q̇` (2.6), N entries.
 ///
 /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
@@ -428,6 +602,130 @@ impl State {
             [t11, t17, t57, t43, 0.015799466666666668, t51, t52],
             [t12, t16, t63, t44, t51, 0.004514133333333333, t58],
             [t13, t15, t68, t45, t52, t58, 0.0006868166666666667],
+        ]
+    }
+    /// `Ḣ = Σ_k ∂H/∂q_k q̇_k`, N × N: the exact time derivative of the full inertia matrix, for `Ẇ` of the weight (4.2).
+    #[must_use]
+    #[inline]
+    pub fn mass_matrix_dot(&self, qd: &[f64; N]) -> [[f64; N]; N] {
+        let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
+        let t0 = self.c3 * 0.3519;
+        let t1 = t0 * qd3;
+        let t2 = self.c3_7 * 0.005075;
+        let t3 = qd3 + qd7;
+        let t4 = t2 * t3;
+        let t5 = self.c3_6 * 0.0322;
+        let t6 = qd3 + qd6;
+        let t7 = t5 * t6;
+        let t8 = self.c3_5 * 0.1012;
+        let t9 = qd3 + qd5;
+        let t10 = t8 * t9;
+        let t11 = self.c3_4 * 0.23;
+        let t12 = qd3 + qd4;
+        let t13 = t11 * t12;
+        let t14 = t1 + t4;
+        let t15 = t7 + t10;
+        let t16 = t14 + t15;
+        let t17 = t13 + t16;
+        let t18 = -t17;
+        let t19 = -t13;
+        let t20 = -t10;
+        let t21 = -t7;
+        let t22 = -t4;
+        let t23 = 0.3519 * self.s3;
+        let t24 = qd3 * t23;
+        let t25 = 0.005075 * self.s3_7;
+        let t26 = t3 * t25;
+        let t27 = 0.0322 * self.s3_6;
+        let t28 = t6 * t27;
+        let t29 = 0.1012 * self.s3_5;
+        let t30 = t9 * t29;
+        let t31 = 0.23 * self.s3_4;
+        let t32 = t12 * t31;
+        let t33 = t24 + t26;
+        let t34 = t28 + t30;
+        let t35 = t33 + t34;
+        let t36 = t32 + t35;
+        let t37 = -t36;
+        let t38 = -t32;
+        let t39 = -t30;
+        let t40 = -t28;
+        let t41 = -t26;
+        let t42 = self.s7 * 0.00210105;
+        let t43 = qd7 * t42;
+        let t44 = self.s6_m7 * 0.0018676;
+        let t45 = qd7 - qd6;
+        let t46 = t44 * t45;
+        let t47 = self.s6 * 0.0133308;
+        let t48 = qd6 * t47;
+        let t49 = self.s5_m6 * 0.0118496;
+        let t50 = qd6 - qd5;
+        let t51 = t49 * t50;
+        let t52 = 0.0018676 * self.s5_m7;
+        let t53 = qd7 - qd5;
+        let t54 = t52 * t53;
+        let t55 = self.s5 * 0.0418968;
+        let t56 = qd5 * t55;
+        let t57 = self.s4_m5 * 0.0372416;
+        let t58 = qd5 - qd4;
+        let t59 = t57 * t58;
+        let t60 = 0.0118496 * self.s4_m6;
+        let t61 = qd6 - qd4;
+        let t62 = t60 * t61;
+        let t63 = 0.0018676 * self.s4_m7;
+        let t64 = qd7 - qd4;
+        let t65 = t63 * t64;
+        let t66 = self.s4 * 0.09522;
+        let t67 = qd4 * t66;
+        let t68 = t46 - t43;
+        let t69 = t51 - t48;
+        let t70 = t54 - t56;
+        let t71 = t59 + t62;
+        let t72 = t65 - t67;
+        let t73 = t68 + t69;
+        let t74 = t70 + t71;
+        let t75 = t73 + t74;
+        let t76 = t72 + t75;
+        let t77 = self.s4_m5 * 0.0186208;
+        let t78 = t58 * t77;
+        let t79 = self.s4_m6 * 0.0059248;
+        let t80 = t61 * t79;
+        let t81 = self.s4_m7 * 0.0009338;
+        let t82 = t64 * t81;
+        let t83 = self.s4 * 0.04761;
+        let t84 = qd4 * t83;
+        let t85 = t78 + t80;
+        let t86 = t82 - t84;
+        let t87 = t85 + t86;
+        let t88 = self.s5_m6 * 0.0059248;
+        let t89 = t50 * t88;
+        let t90 = self.s5_m7 * 0.0009338;
+        let t91 = t53 * t90;
+        let t92 = self.s5 * 0.0209484;
+        let t93 = qd5 * t92;
+        let t94 = t89 + t91;
+        let t95 = t78 - t93;
+        let t96 = t94 + t95;
+        let t97 = self.s6_m7 * 0.0009338;
+        let t98 = t45 * t97;
+        let t99 = self.s6 * 0.0066654;
+        let t100 = qd6 * t99;
+        let t101 = t98 - t100;
+        let t102 = t80 + t89;
+        let t103 = t101 + t102;
+        let t104 = self.s7 * 0.001050525;
+        let t105 = qd7 * t104;
+        let t106 = t98 - t105;
+        let t107 = t82 + t91;
+        let t108 = t106 + t107;
+        [
+            [0.0, 0.0, t18, t19, t20, t21, t22],
+            [0.0, 0.0, t37, t38, t39, t40, t41],
+            [t18, t37, t76, t87, t96, t103, t108],
+            [t19, t38, t87, 0.0, t78, t80, t82],
+            [t20, t39, t96, t78, 0.0, t89, t91],
+            [t21, t40, t103, t80, t89, 0.0, t98],
+            [t22, t41, t108, t82, t91, t98, 0.0],
         ]
     }
     /// The full model's `C q̇` (2.6), N entries.

@@ -168,6 +168,226 @@ pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
         [t41, t46, t137, t136, t143, t134, 0.0006868166666666667],
     ]
 }
+/// `Ḣ = Σ_k ∂H/∂q_k q̇_k`, N × N: the exact time derivative of the full inertia matrix, for `Ẇ` of the weight (4.2).
+///
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::mass_matrix_dot`].
+#[must_use]
+#[inline]
+pub fn mass_matrix_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
+    let [_, _, q3, q4, q5, q6, q7] = *q;
+    let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
+    let (s3, c3) = super::math::sin_cos(q3);
+    let (s4, c4) = super::math::sin_cos(q4);
+    let (s5, c5) = super::math::sin_cos(q5);
+    let (s6, c6) = super::math::sin_cos(q6);
+    let (s7, c7) = super::math::sin_cos(q7);
+    let t0 = c3 * 0.3519;
+    let t1 = t0 * qd3;
+    let t2 = c3 * c4;
+    let t3 = s3 * s4;
+    let t4 = s3 * c4;
+    let t5 = c3 * s4;
+    let t6 = t2 - t3;
+    let t7 = t4 + t5;
+    let t8 = t6 * 0.23;
+    let t9 = qd3 + qd4;
+    let t10 = t8 * t9;
+    let t11 = t6 * c5;
+    let t12 = t7 * s5;
+    let t13 = t7 * c5;
+    let t14 = t6 * s5;
+    let t15 = t11 - t12;
+    let t16 = t13 + t14;
+    let t17 = t15 * 0.1012;
+    let t18 = qd4 + qd5;
+    let t19 = qd3 + t18;
+    let t20 = t17 * t19;
+    let t21 = t15 * c6;
+    let t22 = t16 * s6;
+    let t23 = t16 * c6;
+    let t24 = t15 * s6;
+    let t25 = t21 - t22;
+    let t26 = t23 + t24;
+    let t27 = t25 * 0.0322;
+    let t28 = qd5 + qd6;
+    let t29 = t9 + t28;
+    let t30 = t27 * t29;
+    let t31 = t25 * c7;
+    let t32 = t26 * s7;
+    let t33 = t26 * c7;
+    let t34 = t25 * s7;
+    let t35 = t31 - t32;
+    let t36 = t33 + t34;
+    let t37 = t35 * 0.005075;
+    let t38 = qd6 + qd7;
+    let t39 = t18 + t38;
+    let t40 = qd3 + t39;
+    let t41 = t37 * t40;
+    let t42 = t1 + t10;
+    let t43 = t20 + t30;
+    let t44 = t42 + t43;
+    let t45 = t41 + t44;
+    let t46 = -t45;
+    let t47 = t10 + t20;
+    let t48 = t30 + t41;
+    let t49 = t47 + t48;
+    let t50 = -t49;
+    let t51 = t41 + t43;
+    let t52 = -t51;
+    let t53 = -t48;
+    let t54 = -t41;
+    let t55 = s3 * 0.3519;
+    let t56 = qd3 * t55;
+    let t57 = t7 * 0.23;
+    let t58 = t9 * t57;
+    let t59 = t16 * 0.1012;
+    let t60 = t19 * t59;
+    let t61 = t26 * 0.0322;
+    let t62 = t29 * t61;
+    let t63 = t36 * 0.005075;
+    let t64 = t40 * t63;
+    let t65 = t56 + t58;
+    let t66 = t60 + t62;
+    let t67 = t65 + t66;
+    let t68 = t64 + t67;
+    let t69 = -t68;
+    let t70 = t58 + t60;
+    let t71 = t62 + t64;
+    let t72 = t70 + t71;
+    let t73 = -t72;
+    let t74 = t64 + t66;
+    let t75 = -t74;
+    let t76 = -t71;
+    let t77 = -t64;
+    let t78 = s7 * 0.0018676;
+    let t79 = qd7 * t78;
+    let t80 = s6 * 0.0118496;
+    let t81 = qd6 * t80;
+    let t82 = s6 * c7;
+    let t83 = c6 * s7;
+    let t84 = t82 + t83;
+    let t85 = 0.0018676 * t84;
+    let t86 = t38 * t85;
+    let t87 = s5 * 0.0372416;
+    let t88 = qd5 * t87;
+    let t89 = c5 * c6;
+    let t90 = s5 * s6;
+    let t91 = s5 * c6;
+    let t92 = c5 * s6;
+    let t93 = t89 - t90;
+    let t94 = t91 + t92;
+    let t95 = 0.0118496 * t94;
+    let t96 = t28 * t95;
+    let t97 = c7 * t94;
+    let t98 = s7 * t93;
+    let t99 = t97 + t98;
+    let t100 = 0.0018676 * t99;
+    let t101 = qd5 + t38;
+    let t102 = t100 * t101;
+    let t103 = s4 * 0.09522;
+    let t104 = qd4 * t103;
+    let t105 = c4 * c5;
+    let t106 = s4 * s5;
+    let t107 = s4 * c5;
+    let t108 = c4 * s5;
+    let t109 = t105 - t106;
+    let t110 = t107 + t108;
+    let t111 = t110 * 0.0418968;
+    let t112 = t18 * t111;
+    let t113 = c6 * t109;
+    let t114 = s6 * t110;
+    let t115 = c6 * t110;
+    let t116 = s6 * t109;
+    let t117 = t113 - t114;
+    let t118 = t115 + t116;
+    let t119 = t118 * 0.0133308;
+    let t120 = qd4 + t28;
+    let t121 = t119 * t120;
+    let t122 = c7 * t118;
+    let t123 = s7 * t117;
+    let t124 = t122 + t123;
+    let t125 = t124 * 0.00210105;
+    let t126 = t39 * t125;
+    let t127 = t79 + t81;
+    let t128 = t86 + t88;
+    let t129 = t96 + t102;
+    let t130 = t104 + t112;
+    let t131 = t121 + t126;
+    let t132 = t127 + t128;
+    let t133 = t129 + t130;
+    let t134 = t132 + t133;
+    let t135 = t131 + t134;
+    let t136 = -t135;
+    let t137 = s4 * 0.04761;
+    let t138 = qd4 * t137;
+    let t139 = t110 * 0.0209484;
+    let t140 = t18 * t139;
+    let t141 = t118 * 0.0066654;
+    let t142 = t120 * t141;
+    let t143 = t124 * 0.001050525;
+    let t144 = t39 * t143;
+    let t145 = t138 + t140;
+    let t146 = t142 + t144;
+    let t147 = t129 + t145;
+    let t148 = t132 + t147;
+    let t149 = t146 + t148;
+    let t150 = -t149;
+    let t151 = s5 * 0.0186208;
+    let t152 = qd5 * t151;
+    let t153 = t94 * 0.0059248;
+    let t154 = t28 * t153;
+    let t155 = t99 * 0.0009338;
+    let t156 = t101 * t155;
+    let t157 = t86 + t152;
+    let t158 = t154 + t156;
+    let t159 = t140 + t142;
+    let t160 = t127 + t157;
+    let t161 = t158 + t159;
+    let t162 = t160 + t161;
+    let t163 = t144 + t162;
+    let t164 = -t163;
+    let t165 = s6 * 0.0059248;
+    let t166 = qd6 * t165;
+    let t167 = t84 * 0.0009338;
+    let t168 = t38 * t167;
+    let t169 = t79 + t166;
+    let t170 = t154 + t168;
+    let t171 = t142 + t156;
+    let t172 = t169 + t170;
+    let t173 = t144 + t171;
+    let t174 = t172 + t173;
+    let t175 = -t174;
+    let t176 = s7 * 0.0009338;
+    let t177 = qd7 * t176;
+    let t178 = t168 + t177;
+    let t179 = t144 + t156;
+    let t180 = t178 + t179;
+    let t181 = -t180;
+    let t182 = t129 + t132;
+    let t183 = -t182;
+    let t184 = t158 + t160;
+    let t185 = -t184;
+    let t186 = t156 + t172;
+    let t187 = -t186;
+    let t188 = t156 + t178;
+    let t189 = -t188;
+    let t190 = t86 + t127;
+    let t191 = -t190;
+    let t192 = t168 + t169;
+    let t193 = -t192;
+    let t194 = -t178;
+    let t195 = -t79;
+    let t196 = -t177;
+    [
+        [0.0, 0.0, t46, t50, t52, t53, t54],
+        [0.0, 0.0, t69, t73, t75, t76, t77],
+        [t46, t69, t136, t150, t164, t175, t181],
+        [t50, t73, t150, t183, t185, t187, t189],
+        [t52, t75, t164, t185, t191, t193, t194],
+        [t53, t76, t175, t187, t193, t195, t196],
+        [t54, t77, t181, t189, t194, t196, 0.0],
+    ]
+}
 /// The full model's `C q̇` (2.6), N entries.
 ///
 /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
@@ -555,6 +775,167 @@ impl State {
             [t15, t30, t73, t90, t70, t79, t92],
             [t16, t28, t81, t91, t79, t76, t83],
             [t17, t22, t86, t85, t92, t83, 0.0006868166666666667],
+        ]
+    }
+    /// `Ḣ = Σ_k ∂H/∂q_k q̇_k`, N × N: the exact time derivative of the full inertia matrix, for `Ẇ` of the weight (4.2).
+    #[must_use]
+    #[inline]
+    pub fn mass_matrix_dot(&self, qd: &[f64; N]) -> [[f64; N]; N] {
+        let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
+        let t0 = self.c3 * 0.3519;
+        let t1 = t0 * qd3;
+        let t2 = self.c3_4 * 0.23;
+        let t3 = qd3 + qd4;
+        let t4 = t2 * t3;
+        let t5 = self.c3_4_5 * 0.1012;
+        let t6 = qd4 + qd5;
+        let t7 = qd3 + t6;
+        let t8 = t5 * t7;
+        let t9 = self.c3_4_5_6 * 0.0322;
+        let t10 = qd5 + qd6;
+        let t11 = t3 + t10;
+        let t12 = t9 * t11;
+        let t13 = self.c3_4_5_6_7 * 0.005075;
+        let t14 = qd6 + qd7;
+        let t15 = t6 + t14;
+        let t16 = qd3 + t15;
+        let t17 = t13 * t16;
+        let t18 = t1 + t4;
+        let t19 = t8 + t12;
+        let t20 = t18 + t19;
+        let t21 = t17 + t20;
+        let t22 = -t21;
+        let t23 = t4 + t8;
+        let t24 = t12 + t17;
+        let t25 = t23 + t24;
+        let t26 = -t25;
+        let t27 = t17 + t19;
+        let t28 = -t27;
+        let t29 = -t24;
+        let t30 = -t17;
+        let t31 = 0.3519 * self.s3;
+        let t32 = qd3 * t31;
+        let t33 = 0.23 * self.s3_4;
+        let t34 = t3 * t33;
+        let t35 = 0.1012 * self.s3_4_5;
+        let t36 = t7 * t35;
+        let t37 = 0.0322 * self.s3_4_5_6;
+        let t38 = t11 * t37;
+        let t39 = 0.005075 * self.s3_4_5_6_7;
+        let t40 = t16 * t39;
+        let t41 = t32 + t34;
+        let t42 = t36 + t38;
+        let t43 = t41 + t42;
+        let t44 = t40 + t43;
+        let t45 = -t44;
+        let t46 = t34 + t36;
+        let t47 = t38 + t40;
+        let t48 = t46 + t47;
+        let t49 = -t48;
+        let t50 = t40 + t42;
+        let t51 = -t50;
+        let t52 = -t47;
+        let t53 = -t40;
+        let t54 = self.s7 * 0.0018676;
+        let t55 = qd7 * t54;
+        let t56 = self.s6 * 0.0118496;
+        let t57 = qd6 * t56;
+        let t58 = 0.0018676 * self.s6_7;
+        let t59 = t14 * t58;
+        let t60 = self.s5 * 0.0372416;
+        let t61 = qd5 * t60;
+        let t62 = 0.0118496 * self.s5_6;
+        let t63 = t10 * t62;
+        let t64 = 0.0018676 * self.s5_6_7;
+        let t65 = qd5 + t14;
+        let t66 = t64 * t65;
+        let t67 = self.s4 * 0.09522;
+        let t68 = qd4 * t67;
+        let t69 = self.s4_5 * 0.0418968;
+        let t70 = t6 * t69;
+        let t71 = self.s4_5_6 * 0.0133308;
+        let t72 = qd4 + t10;
+        let t73 = t71 * t72;
+        let t74 = self.s4_5_6_7 * 0.00210105;
+        let t75 = t15 * t74;
+        let t76 = t55 + t57;
+        let t77 = t59 + t61;
+        let t78 = t63 + t66;
+        let t79 = t68 + t70;
+        let t80 = t73 + t75;
+        let t81 = t76 + t77;
+        let t82 = t78 + t79;
+        let t83 = t81 + t82;
+        let t84 = t80 + t83;
+        let t85 = -t84;
+        let t86 = self.s4 * 0.04761;
+        let t87 = qd4 * t86;
+        let t88 = self.s4_5 * 0.0209484;
+        let t89 = t6 * t88;
+        let t90 = self.s4_5_6 * 0.0066654;
+        let t91 = t72 * t90;
+        let t92 = self.s4_5_6_7 * 0.001050525;
+        let t93 = t15 * t92;
+        let t94 = t87 + t89;
+        let t95 = t91 + t93;
+        let t96 = t78 + t94;
+        let t97 = t81 + t96;
+        let t98 = t95 + t97;
+        let t99 = -t98;
+        let t100 = self.s5 * 0.0186208;
+        let t101 = qd5 * t100;
+        let t102 = self.s5_6 * 0.0059248;
+        let t103 = t10 * t102;
+        let t104 = self.s5_6_7 * 0.0009338;
+        let t105 = t65 * t104;
+        let t106 = t59 + t101;
+        let t107 = t103 + t105;
+        let t108 = t89 + t91;
+        let t109 = t76 + t106;
+        let t110 = t107 + t108;
+        let t111 = t109 + t110;
+        let t112 = t93 + t111;
+        let t113 = -t112;
+        let t114 = self.s6 * 0.0059248;
+        let t115 = qd6 * t114;
+        let t116 = self.s6_7 * 0.0009338;
+        let t117 = t14 * t116;
+        let t118 = t55 + t115;
+        let t119 = t103 + t117;
+        let t120 = t91 + t105;
+        let t121 = t118 + t119;
+        let t122 = t93 + t120;
+        let t123 = t121 + t122;
+        let t124 = -t123;
+        let t125 = self.s7 * 0.0009338;
+        let t126 = qd7 * t125;
+        let t127 = t117 + t126;
+        let t128 = t93 + t105;
+        let t129 = t127 + t128;
+        let t130 = -t129;
+        let t131 = t78 + t81;
+        let t132 = -t131;
+        let t133 = t107 + t109;
+        let t134 = -t133;
+        let t135 = t105 + t121;
+        let t136 = -t135;
+        let t137 = t105 + t127;
+        let t138 = -t137;
+        let t139 = t59 + t76;
+        let t140 = -t139;
+        let t141 = t117 + t118;
+        let t142 = -t141;
+        let t143 = -t127;
+        let t144 = -t55;
+        let t145 = -t126;
+        [
+            [0.0, 0.0, t22, t26, t28, t29, t30],
+            [0.0, 0.0, t45, t49, t51, t52, t53],
+            [t22, t45, t85, t99, t113, t124, t130],
+            [t26, t49, t99, t132, t134, t136, t138],
+            [t28, t51, t113, t134, t140, t142, t143],
+            [t29, t52, t124, t136, t142, t144, t145],
+            [t30, t53, t130, t138, t143, t145, 0.0],
         ]
     }
     /// The full model's `C q̇` (2.6), N entries.

@@ -14,8 +14,9 @@ use crate::sym::{Expr, lower::TrigMode};
 /// Which emitted module each function lives in.
 fn module_of(name: &str) -> &'static str {
     match name {
-        "forward_kinematics" | "jacobian" | "jacobian_dot_qd" => "kinematics",
-        "mass_matrix" | "coriolis_qd" | "gravity" => "full",
+        "forward_kinematics" | "jacobian" | "jacobian_dot_qd" | "jacobian_dot" | "arm_base"
+        | "arm_base_jacobian" | "arm_base_dot_qd" => "kinematics",
+        "mass_matrix" | "mass_matrix_dot" | "coriolis_qd" | "gravity" => "full",
         _ => "model",
     }
 }
@@ -23,7 +24,7 @@ fn module_of(name: &str) -> &'static str {
 const MODULES: [(&str, &str); 3] = [
     (
         "kinematics",
-        "Task-point kinematics: forward kinematics (2.3), Jacobian (2.4), J̇ q̇.",
+        "Task-point kinematics: forward kinematics (2.3), Jacobian (2.4), J̇ and J̇ q̇, and the arm base for the weight law (4.3).",
     ),
     (
         "model",
