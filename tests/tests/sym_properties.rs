@@ -35,7 +35,7 @@ fn var_strategy(accelerations: bool) -> BoxedStrategy<Var> {
 }
 
 fn tree(accelerations: bool) -> impl Strategy<Value = Tree> {
-    let angle = prop::collection::vec((0..ANGLES, -2i8..=2), 1..3);
+    let angle = prop::collection::vec((0..=ANGLES, -2i8..=2), 1..3);
     let leaf = prop_oneof![
         (-9i8..=9, 1u8..=8).prop_map(|(n, d)| Tree::Const(n, d)),
         var_strategy(accelerations).prop_map(Tree::Var),
@@ -52,8 +52,13 @@ fn tree(accelerations: bool) -> impl Strategy<Value = Tree> {
     })
 }
 
+/// An angle from (joint, coefficient) parts; joint index `ANGLES` stands for a constant
+/// quarter-turn offset `k·π/2`.
 fn angle_of(parts: &[(usize, i8)]) -> Angle {
     parts.iter().fold(Angle::ZERO, |acc, &(j, k)| {
+        if j == ANGLES {
+            return acc.plus(Angle::quarter_turns(i64::from(k)));
+        }
         let mut a = Angle::ZERO;
         for _ in 0..k.unsigned_abs() {
             a = a.plus(Angle::joint(j));
@@ -79,7 +84,13 @@ fn build(t: &Tree) -> Expr {
 fn naive(t: &Tree, p: &Point<'_>) -> (f64, f64) {
     let angle = |a: &[(usize, i8)]| {
         a.iter()
-            .map(|&(j, k)| f64::from(k) * p.value(Var::Q(j)))
+            .map(|&(j, k)| {
+                if j == ANGLES {
+                    f64::from(k) * core::f64::consts::FRAC_PI_2
+                } else {
+                    f64::from(k) * p.value(Var::Q(j))
+                }
+            })
             .sum::<f64>()
     };
     match t {
@@ -200,5 +211,25 @@ proptest! {
         // Deterministic: the same construction lowers to the same program.
         let again: Vec<Expr> = ts.iter().map(build).collect();
         prop_assert_eq!(lower(&again.iter().collect::<Vec<_>>()), program);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 1000, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// Canonicity itself: equal functions built different ways have identical representations.
+    #[test]
+    fn equal_functions_have_identical_representations(
+        a in tree(true), b in tree(true), c in tree(true), x in prop::collection::vec((0..ANGLES, -2i8..=2), 1..3),
+    ) {
+        let (ea, eb, ec) = (build(&a), build(&b), build(&c));
+        prop_assert_eq!(&ea * &(&eb + &ec), &(&ea * &eb) + &(&ea * &ec), "distributivity");
+        prop_assert_eq!(&ea * &eb, &eb * &ea, "commutativity");
+        prop_assert_eq!(&(&ea * &eb) * &ec, &ea * &(&eb * &ec), "associativity");
+        prop_assert_eq!(&(&ea + &eb) - &eb, ea.clone(), "cancellation");
+        let angle = angle_of(&x);
+        let one = &Expr::sin(angle).pow(2) + &Expr::cos(angle).pow(2);
+        prop_assert_eq!(&ea * &one, ea.clone(), "sin² + cos² = 1");
+        prop_assert!((&ea - &ea).is_zero());
     }
 }
