@@ -2,7 +2,7 @@
 //!
 //! The data path: [`functions`] lists what the crate computes (in the description's own
 //! coordinates), [`emit`] lowers each function to straight-line Rust tokens, [`crate_files`]
-//! assembles and formats the files, and [`write`] puts them on disk (or checks them).
+//! assembles and formats the files, and [`write`](mod@write) puts them on disk (or checks them).
 
 pub mod crate_files;
 pub mod emit;

@@ -1,7 +1,7 @@
 //! Robot descriptions: TOML text → validated [`Robot`].
 //!
 //! The pipeline is parse (TOML syntax, via `toml`'s spanned tree) → read (each value's type and
-//! range, [`schema`]) → validate (rules relating values, [`validate`]). Every problem found is
+//! range, in `schema`) → validate (rules relating values, in `validate`). Every problem found is
 //! kept, so one run reports them all, each with its file:line:col.
 
 mod diagnostic;
