@@ -41,16 +41,39 @@ fn existing_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
 
 /// Writes `contents` to `path` through a temporary file in the same directory and a rename, so
 /// a reader never sees half a file.
-fn write_atomically(path: &Path, contents: &str) -> std::io::Result<()> {
-    if let Some(parent) = path.parent() {
-        std::fs::create_dir_all(parent)?;
-    }
-    let tmp = path.with_extension(format!(
+fn staged(path: &Path) -> PathBuf {
+    path.with_extension(format!(
         "{}.mmgen-tmp",
         path.extension().and_then(|e| e.to_str()).unwrap_or("")
-    ));
-    std::fs::write(&tmp, contents)?;
-    std::fs::rename(&tmp, path)
+    ))
+}
+
+/// Writes every `(path, contents)` to a temporary file beside it first and renames them into
+/// place only when all are written, so that a failure (a full disk, say) leaves the crate as it
+/// was rather than half old, half new; temporaries of a failed attempt are removed.
+fn write_all_atomically(files: &[(PathBuf, &str)]) -> std::io::Result<()> {
+    let mut written: Vec<PathBuf> = Vec::with_capacity(files.len());
+    let stage = |written: &mut Vec<PathBuf>| -> std::io::Result<()> {
+        for (path, contents) in files {
+            if let Some(parent) = path.parent() {
+                std::fs::create_dir_all(parent)?;
+            }
+            let tmp = staged(path);
+            std::fs::write(&tmp, contents)?;
+            written.push(tmp);
+        }
+        Ok(())
+    };
+    if let Err(e) = stage(&mut written) {
+        for tmp in &written {
+            let _ = std::fs::remove_file(tmp);
+        }
+        return Err(e);
+    }
+    for (path, _) in files {
+        std::fs::rename(staged(path), path)?;
+    }
+    Ok(())
 }
 
 /// Whether a file's text carries mmgen's `@generated` header (and so is mmgen's to replace).
@@ -87,16 +110,18 @@ pub fn ensure_crate(
             ));
         }
     }
+    let mut changed: Vec<(PathBuf, &str)> = Vec::new();
     for file in &generated.files {
         let path = dir.join(&file.path);
         let current = std::fs::read_to_string(&path).ok();
         if current.as_deref() != Some(file.contents.as_str()) {
             outcome.stale.push(path.clone());
-            if !check {
-                write_atomically(&path, &file.contents)?;
-                outcome.written.push(path);
-            }
+            changed.push((path, file.contents.as_str()));
         }
+    }
+    if !check {
+        write_all_atomically(&changed)?;
+        outcome.written = changed.into_iter().map(|(path, _)| path).collect();
     }
     let produced: Vec<PathBuf> = generated
         .files
