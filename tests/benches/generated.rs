@@ -147,7 +147,6 @@ fn baseline_rnea_c_pmm_qd(b: Bencher) {
     let mut i = 0;
     b.bench_local(|| {
         i = (i + 1) & (STATES - 1);
-        let _ = &zero;
         p.arm_torque_into(black_box(&s[i].0), black_box(&s[i].1), &zero, &mut out);
         out
     });

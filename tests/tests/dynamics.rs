@@ -351,7 +351,7 @@ fn print_matrix(out: &mut String, name: &str, m: &Matrix, row0: usize, col0: usi
 #[test]
 fn reduced_model_of_xr4000_arm4_in_thesis_notation() {
     let robot = robot("xr4000_arm4");
-    let (p, n) = (robot.p(), robot.n());
+    let p = robot.p();
     let r = PTransform::new(&robot).reduced(&ReducedModel::derive(&robot, Symbol::Christoffel));
     let mut out = String::from(
         "Reduced model of xr4000_arm4 in its own (absolute) arm angles, (2.24):\n\
@@ -375,6 +375,5 @@ fn reduced_model_of_xr4000_arm4_in_thesis_notation() {
             format!("{:?}", r.g_m)
         }
     ));
-    let _ = n;
     insta::assert_snapshot!(out);
 }

@@ -4,7 +4,7 @@
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::{format_ident, quote};
 
-use super::emit::{Receiver, array, extra_args, extra_params, lowered, mode, return_type};
+use super::emit::{Receiver, array, extra_params, lowered, mode, return_type};
 use super::functions::{Function, functions};
 use super::{Derived, FunctionStats, Generated, GeneratedFile};
 use crate::robot::{AngleConvention, Robot};
@@ -86,7 +86,6 @@ fn emit_function(f: &Function, n: usize) -> Emitted {
     let name = format_ident!("{}", f.name);
     let ret = return_type(f);
     let params = extra_params(f.args);
-    let args = extra_args(f.args);
     let doc = doc_attrs(&f.doc);
     let (free_stmts, free_out) = lowered(&free_program, n, Receiver::Free, f.args);
     let free_result = array(f, &free_out);
@@ -116,7 +115,6 @@ fn emit_function(f: &Function, n: usize) -> Emitted {
             #state_result
         }
     };
-    let _ = args;
     Emitted {
         free,
         method,

@@ -213,15 +213,6 @@ pub fn extra_params(args: Args) -> TokenStream {
     }
 }
 
-/// The arguments after `q` in a call.
-pub fn extra_args(args: Args) -> TokenStream {
-    match args {
-        Args::Q => quote!(),
-        Args::QQd => quote!(, qd),
-        Args::QQdQdd => quote!(, qd, qdd),
-    }
-}
-
 /// The mode each receiver lowers with.
 pub fn mode(receiver: Receiver) -> TrigMode {
     match receiver {

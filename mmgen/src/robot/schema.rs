@@ -34,7 +34,6 @@ pub(crate) struct Spans {
     pub convention: Option<Range<usize>>,
     pub task_link: Option<Range<usize>>,
     pub task_section: Option<Range<usize>>,
-    pub joints_key: Option<Range<usize>>,
     pub joints: Vec<JointSpans>,
 }
 
@@ -640,7 +639,6 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
             ),
         ),
         Some(v) => {
-            spans.joints_key = Some(v.span());
             if let Some(items) = r.array(v, "`joint`") {
                 if items.is_empty() {
                     r.error(v.span(), "empty chain: `joint` holds no joints");
