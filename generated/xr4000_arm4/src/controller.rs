@@ -1001,8 +1001,8 @@ impl Default for Config {
             kd: [160.0, 160.0],
             kn: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0],
             weight: WeightLaw {
-                a: 2.0,
-                b: 0.2,
+                a: 50.0,
+                b: 1.0,
                 c: 5.0,
             },
             weighting: Weighting::Thesis,
