@@ -3,7 +3,9 @@
 
 use crate::linalg::mat_vec;
 use crate::plant::{Drive, Input};
-use xr4000_arm4::{Combined, Config, M, N, NullReference, P, Reference, State, Status, TASK, Weighting};
+use xr4000_arm4::{
+    Combined, Config, M, N, NullReference, P, Reference, State, Status, TASK, Weighting,
+};
 
 /// A control scheme.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -56,7 +58,10 @@ pub struct VelocityGains {
 
 impl Default for VelocityGains {
     fn default() -> Self {
-        Self { task: 40.0, bandwidth: 150.0 }
+        Self {
+            task: 40.0,
+            bandwidth: 150.0,
+        }
     }
 }
 
@@ -78,23 +83,46 @@ impl Controller {
     #[must_use]
     pub fn new(scheme: Scheme, config: Config, velocity: VelocityGains, q: &[f64; N]) -> Self {
         let config = match scheme {
-            Scheme::FixedBase => Config { weighting: Weighting::DynamicallyConsistent, ..config },
+            Scheme::FixedBase => Config {
+                weighting: Weighting::DynamicallyConsistent,
+                ..config
+            },
             _ => config,
         };
         let h = State::new(q).h_m();
         let kv = core::array::from_fn(|i| velocity.bandwidth * h[i][i]);
         let ki = core::array::from_fn(|i| velocity.bandwidth * velocity.bandwidth / 4.0 * h[i][i]);
-        Self { scheme, combined: Combined::new(config, [0.0; P]), velocity, kv, ki, integral: [0.0; M] }
+        Self {
+            scheme,
+            combined: Combined::new(config, [0.0; P]),
+            velocity,
+            kv,
+            ki,
+            integral: [0.0; M],
+        }
     }
 
     /// One control period: the input to hold for `dt`.
-    pub fn step(&mut self, q: &[f64; N], qd: &[f64; N], reference: &Reference, null: Option<&NullReference>, dt: f64) -> (Input, Status) {
+    pub fn step(
+        &mut self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        reference: &Reference,
+        null: Option<&NullReference>,
+        dt: f64,
+    ) -> (Input, Status) {
         match self.scheme {
             Scheme::Combined | Scheme::FixedBase => {
                 let command = self.combined.step(q, qd, reference, null, dt);
                 let mut torque = [0.0; N];
                 torque[P..].copy_from_slice(&command.arm_torque);
-                (Input { platform_velocity: command.platform_velocity, torque }, command.status)
+                (
+                    Input {
+                        platform_velocity: command.platform_velocity,
+                        torque,
+                    },
+                    command.status,
+                )
             }
             Scheme::Torque => {
                 // τ = H q̈_c + C q̇ + g (5.2) with q̈_c of (3.2) under the configured weight (the
@@ -104,20 +132,39 @@ impl Controller {
                 let (h, c, g) = (state.mass_matrix(), state.coriolis_qd(qd), state.gravity());
                 let hq = mat_vec(&h, &qdd);
                 let torque = core::array::from_fn(|i| hq[i] + c[i] + g[i]);
-                (Input { platform_velocity: [0.0; P], torque }, status)
+                (
+                    Input {
+                        platform_velocity: [0.0; P],
+                        torque,
+                    },
+                    status,
+                )
             }
             Scheme::Velocity => {
                 let state = State::new(q);
                 let gain = [self.velocity.task; TASK];
                 let phid = null.map(|n| n.phid);
-                let (qd_c, status) = xr4000_arm4::velocity_control(&self.combined.config, &state, qd, reference, &gain, phid.as_ref());
+                let (qd_c, status) = xr4000_arm4::velocity_control(
+                    &self.combined.config,
+                    &state,
+                    qd,
+                    reference,
+                    &gain,
+                    phid.as_ref(),
+                );
                 let mut torque = [0.0; N];
                 for i in 0..M {
                     let error = qd_c[P + i] - qd[P + i];
                     self.integral[i] += error * dt;
                     torque[P + i] = self.kv[i] * error + self.ki[i] * self.integral[i];
                 }
-                (Input { platform_velocity: core::array::from_fn(|i| qd_c[i]), torque }, status)
+                (
+                    Input {
+                        platform_velocity: core::array::from_fn(|i| qd_c[i]),
+                        torque,
+                    },
+                    status,
+                )
             }
         }
     }

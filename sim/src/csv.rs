@@ -32,7 +32,13 @@ pub fn to_csv(log: &Log) -> String {
             let _ = write!(out, ",{v:.9}");
         }
         let _ = write!(out, ",{:.9}", e[0].hypot(e[1]));
-        for v in s.force.iter().chain(&s.input.platform_velocity).chain(&s.input.torque).chain(&s.repulsion) {
+        for v in s
+            .force
+            .iter()
+            .chain(&s.input.platform_velocity)
+            .chain(&s.input.torque)
+            .chain(&s.repulsion)
+        {
             let _ = write!(out, ",{v:.9}");
         }
         let _ = writeln!(out, ",{:.6},{}", s.k, u8::from(s.singular));

@@ -28,7 +28,10 @@ impl Point {
     /// The far end of arm link `link` (0-based); link 1 is the thesis's "segment 2".
     #[must_use]
     pub fn link_end(link: usize) -> Self {
-        Self::Link { link, along: LINKS[link] }
+        Self::Link {
+            link,
+            along: LINKS[link],
+        }
     }
 
     /// The tool point, the end of the last link.
@@ -47,7 +50,10 @@ fn direction(q: &[f64; N], link: usize) -> [f64; 2] {
 #[must_use]
 pub fn joints(q: &[f64; N]) -> [[f64; 2]; M + 1] {
     let mut out = [[0.0; 2]; M + 1];
-    out[0] = [q[0] + BASE_OFFSET * q[2].cos(), q[1] + BASE_OFFSET * q[2].sin()];
+    out[0] = [
+        q[0] + BASE_OFFSET * q[2].cos(),
+        q[1] + BASE_OFFSET * q[2].sin(),
+    ];
     for i in 0..M {
         let u = direction(q, i);
         out[i + 1] = [out[i][0] + LINKS[i] * u[0], out[i][1] + LINKS[i] * u[1]];
@@ -102,7 +108,8 @@ pub fn generalised_force(q: &[f64; N], point: Point, force: [f64; 2]) -> [f64; N
 pub fn nearest_on_link(q: &[f64; N], link: usize, target: [f64; 2]) -> (Point, [f64; 2]) {
     let start = joints(q)[link];
     let u = direction(q, link);
-    let along = ((target[0] - start[0]) * u[0] + (target[1] - start[1]) * u[1]).clamp(0.0, LINKS[link]);
+    let along =
+        ((target[0] - start[0]) * u[0] + (target[1] - start[1]) * u[1]).clamp(0.0, LINKS[link]);
     let point = Point::Link { link, along };
     (point, position(q, point))
 }

@@ -3,13 +3,13 @@
 //! their CSV, plots and AIAE table (5.3).
 
 pub mod control;
+pub mod csv;
 pub mod geometry;
 pub mod linalg;
 pub mod plant;
-pub mod run;
-pub mod setup;
-pub mod trajectory;
-pub mod scenarios;
-pub mod csv;
 pub mod plot;
 pub mod report;
+pub mod run;
+pub mod scenarios;
+pub mod setup;
+pub mod trajectory;

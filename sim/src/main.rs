@@ -24,15 +24,31 @@ fn main() -> ExitCode {
     let matches = cli().get_matches();
     let (name, sub) = matches.subcommand().expect("a subcommand is required");
     let out = PathBuf::from(sub.get_one::<String>("out").expect("defaulted"));
-    let scenarios: Vec<Scenario> = if name == "all" { Scenario::ALL.to_vec() } else { Scenario::ALL.into_iter().filter(|s| s.name() == name).collect() };
+    let scenarios: Vec<Scenario> = if name == "all" {
+        Scenario::ALL.to_vec()
+    } else {
+        Scenario::ALL
+            .into_iter()
+            .filter(|s| s.name() == name)
+            .collect()
+    };
     if let Err(e) = std::fs::create_dir_all(&out) {
         eprintln!("error: cannot create {}: {e}", out.display());
         return ExitCode::from(2);
     }
-    let setups: Vec<(Scenario, Vec<sim::run::Setup>)> = scenarios.iter().map(|&s| (s, s.setups())).collect();
-    let periods: u64 = setups.iter().flat_map(|(_, v)| v).map(|s| (s.duration * xr4000_arm4::RATE).round() as u64).sum();
+    let setups: Vec<(Scenario, Vec<sim::run::Setup>)> =
+        scenarios.iter().map(|&s| (s, s.setups())).collect();
+    let periods: u64 = setups
+        .iter()
+        .flat_map(|(_, v)| v)
+        .map(|s| (s.duration * xr4000_arm4::RATE).round() as u64)
+        .sum();
     let bar = ProgressBar::new(periods).with_style(
-        ProgressStyle::with_template("{msg:28} [{bar:40}] {percent:>3}% simulated, {elapsed} elapsed, ETA {eta}").expect("valid template").progress_chars("=> "),
+        ProgressStyle::with_template(
+            "{msg:28} [{bar:40}] {percent:>3}% simulated, {elapsed} elapsed, ETA {eta}",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
     );
     let mut finished: Vec<(Scenario, Vec<Log>)> = Vec::new();
     let mut files = 0;
@@ -63,9 +79,21 @@ fn main() -> ExitCode {
         finished.push((scenario, logs));
     }
     bar.finish_and_clear();
-    let find = |s: Scenario| finished.iter().find(|(f, _)| *f == s).map(|(_, l)| l.as_slice());
-    if let (Some(small), Some(large), Some(obstacles)) = (find(Scenario::SmallCircle), find(Scenario::LargeCircle), find(Scenario::Obstacles)) {
-        println!("\n{}", report::aiae_table(&report::table_logs(small, large, obstacles)));
+    let find = |s: Scenario| {
+        finished
+            .iter()
+            .find(|(f, _)| *f == s)
+            .map(|(_, l)| l.as_slice())
+    };
+    if let (Some(small), Some(large), Some(obstacles)) = (
+        find(Scenario::SmallCircle),
+        find(Scenario::LargeCircle),
+        find(Scenario::Obstacles),
+    ) {
+        println!(
+            "\n{}",
+            report::aiae_table(&report::table_logs(small, large, obstacles))
+        );
     }
     println!("{files} files in {}", out.display());
     ExitCode::SUCCESS

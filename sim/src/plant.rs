@@ -48,7 +48,12 @@ impl PlatformLoop {
     /// acceleration over the period, which is the controller's own q̈_pc).
     #[must_use]
     pub fn ideal() -> Self {
-        Self { delay: 0.0, saturation: [f64::INFINITY; P], speed_limit: [f64::INFINITY; P], bandwidth: f64::INFINITY }
+        Self {
+            delay: 0.0,
+            saturation: [f64::INFINITY; P],
+            speed_limit: [f64::INFINITY; P],
+            bandwidth: f64::INFINITY,
+        }
     }
 }
 
@@ -77,14 +82,29 @@ pub struct JointFriction {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Load {
     /// A constant force (N, world frame) at a point of the robot from time `from` on.
-    Force { point: Point, force: [f64; 2], from: f64 },
+    Force {
+        point: Point,
+        force: [f64; 2],
+        from: f64,
+    },
     /// The tool tip against an object filling the half-plane `(x − origin)·normal > 0`:
     /// a spring-damper along `normal`. A `sticky` surface also holds the tip at `origin`
     /// along the surface with the same spring while in contact (an indentation that does not
     /// slip); otherwise the surface is frictionless.
-    Surface { origin: [f64; 2], normal: [f64; 2], stiffness: f64, damping: f64, sticky: bool },
+    Surface {
+        origin: [f64; 2],
+        normal: [f64; 2],
+        stiffness: f64,
+        damping: f64,
+        sticky: bool,
+    },
     /// A round obstacle the arm's links can press against (not sensed by the sonars).
-    Post { centre: [f64; 2], radius: f64, stiffness: f64, damping: f64 },
+    Post {
+        centre: [f64; 2],
+        radius: f64,
+        stiffness: f64,
+        damping: f64,
+    },
 }
 
 impl Load {
@@ -98,7 +118,13 @@ impl Load {
                 }
                 (geometry::generalised_force(q, point, force), force)
             }
-            Load::Surface { origin, normal, stiffness, damping, sticky } => {
+            Load::Surface {
+                origin,
+                normal,
+                stiffness,
+                damping,
+                sticky,
+            } => {
                 let tip = Point::tip();
                 let x = geometry::position(q, tip);
                 let depth = (x[0] - origin[0]) * normal[0] + (x[1] - origin[1]) * normal[1];
@@ -116,7 +142,12 @@ impl Load {
                 }
                 (tau, force)
             }
-            Load::Post { centre, radius, stiffness, damping } => {
+            Load::Post {
+                centre,
+                radius,
+                stiffness,
+                damping,
+            } => {
                 let mut tau = [0.0; N];
                 let mut total = [0.0; 2];
                 for link in 0..M {
@@ -142,7 +173,15 @@ impl Load {
 
 /// A one-sided spring-damper contact: penetration `depth` along `normal` (pointing into the
 /// obstacle) gives the force `−(k·depth + c·rate)⁺ normal` on the robot at `point`.
-fn contact(q: &[f64; N], qd: &[f64; N], point: Point, normal: [f64; 2], depth: f64, k: f64, c: f64) -> ([f64; N], [f64; 2]) {
+fn contact(
+    q: &[f64; N],
+    qd: &[f64; N],
+    point: Point,
+    normal: [f64; 2],
+    depth: f64,
+    k: f64,
+    c: f64,
+) -> ([f64; N], [f64; 2]) {
     if depth <= 0.0 {
         return ([0.0; N], [0.0; 2]);
     }
@@ -202,7 +241,17 @@ impl Plant {
     /// A plant at rest at `q`, controlled every `period` seconds.
     #[must_use]
     pub fn new(q: [f64; N], drive: Drive, period: f64) -> Self {
-        Self { t: 0.0, q, qd: [0.0; N], drive, friction: [JointFriction::default(); M], loads: Vec::new(), period, history: Vec::new(), period_start_velocity: [0.0; P] }
+        Self {
+            t: 0.0,
+            q,
+            qd: [0.0; N],
+            drive,
+            friction: [JointFriction::default(); M],
+            loads: Vec::new(),
+            period,
+            history: Vec::new(),
+            period_start_velocity: [0.0; P],
+        }
     }
 
     /// The total external force now, summed over loads (world, N).
@@ -221,7 +270,9 @@ impl Plant {
         let h = self.period / substeps as f64;
         for _ in 0..substeps {
             let reference = self.delayed_reference(self.t + 0.5 * h);
-            let f = |t: f64, q: &[f64; N], qd: &[f64; N]| self.acceleration(t, q, qd, input, &reference);
+            let f = |t: f64, q: &[f64; N], qd: &[f64; N]| {
+                self.acceleration(t, q, qd, input, &reference)
+            };
             let (t, q0, v0) = (self.t, self.q, self.qd);
             let a1 = f(t, &q0, &v0).ok_or(Diverged { t })?;
             let (q1, v1) = (axpy(&q0, 0.5 * h, &v0), axpy(&v0, 0.5 * h, &a1));
@@ -255,7 +306,14 @@ impl Plant {
     }
 
     /// q̈ at a state, or `None` when the mass matrix is not positive definite.
-    fn acceleration(&self, t: f64, q: &[f64; N], qd: &[f64; N], input: &Input, reference: &[f64; P]) -> Option<[f64; N]> {
+    fn acceleration(
+        &self,
+        t: f64,
+        q: &[f64; N],
+        qd: &[f64; N],
+        input: &Input,
+        reference: &[f64; P],
+    ) -> Option<[f64; N]> {
         let mut tau = input.torque;
         for load in &self.loads {
             let (extra, _) = load.evaluate(t, q, qd);
@@ -279,7 +337,8 @@ impl Plant {
             Drive::Velocity(_) | Drive::Locked => {
                 let qdd_p: [f64; P] = match self.drive {
                     Drive::Velocity(platform) => core::array::from_fn(|i| {
-                        let target = reference[i].clamp(-platform.speed_limit[i], platform.speed_limit[i]);
+                        let target =
+                            reference[i].clamp(-platform.speed_limit[i], platform.speed_limit[i]);
                         let wanted = if platform.bandwidth.is_finite() {
                             platform.bandwidth * (target - qd[i])
                         } else {
@@ -294,9 +353,12 @@ impl Plant {
                 let c = state.c_pmm_qd(qd);
                 let g = state.g_m();
                 let coupling = mat_vec(&h_pm, &qdd_p);
-                let rhs: [f64; M] = core::array::from_fn(|i| tau[P + i] - coupling[i] - c[i] - g[i]);
+                let rhs: [f64; M] =
+                    core::array::from_fn(|i| tau[P + i] - coupling[i] - c[i] - g[i]);
                 let qdd_m = solve_spd(&state.h_m(), &rhs)?;
-                Some(core::array::from_fn(|i| if i < P { qdd_p[i] } else { qdd_m[i - P] }))
+                Some(core::array::from_fn(|i| {
+                    if i < P { qdd_p[i] } else { qdd_m[i - P] }
+                }))
             }
         }
     }

@@ -23,7 +23,12 @@ fn register_font() {
     });
 }
 
-const COLOURS: [RGBColor; 4] = [RGBColor(214, 39, 40), RGBColor(31, 119, 180), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
+const COLOURS: [RGBColor; 4] = [
+    RGBColor(214, 39, 40),
+    RGBColor(31, 119, 180),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+];
 
 fn label(log: &Log) -> String {
     let mut text = log.setup.scheme.name().to_string();
@@ -41,12 +46,22 @@ fn err<E: std::fmt::Debug>(e: E) -> PlotError {
 }
 
 /// A signal of every run against time, one line per run.
-pub fn time_series(path: &Path, title: &str, y_label: &str, logs: &[Log], signal: impl Fn(&crate::run::Sample) -> f64) -> Result<(), PlotError> {
+pub fn time_series(
+    path: &Path,
+    title: &str,
+    y_label: &str,
+    logs: &[Log],
+    signal: impl Fn(&crate::run::Sample) -> f64,
+) -> Result<(), PlotError> {
     register_font();
     let root = BitMapBackend::new(path, (1000, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let t_end = logs.iter().map(|l| l.setup.duration).fold(0.0, f64::max);
-    let y_max = logs.iter().flat_map(|l| l.samples.iter().map(&signal)).filter(|v| v.is_finite()).fold(0.0, f64::max);
+    let y_max = logs
+        .iter()
+        .flat_map(|l| l.samples.iter().map(&signal))
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
     let y_max = if y_max > 0.0 { y_max * 1.08 } else { 1.0 };
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 22))
@@ -55,15 +70,26 @@ pub fn time_series(path: &Path, title: &str, y_label: &str, logs: &[Log], signal
         .y_label_area_size(70)
         .build_cartesian_2d(0.0..t_end, 0.0..y_max)
         .map_err(err)?;
-    chart.configure_mesh().x_desc("t [s]").y_desc(y_label).label_style(("sans-serif", 15)).draw().map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("t [s]")
+        .y_desc(y_label)
+        .label_style(("sans-serif", 15))
+        .draw()
+        .map_err(err)?;
     for (i, log) in logs.iter().enumerate() {
         let colour = COLOURS[i % COLOURS.len()];
         let every = log.samples.len().div_ceil(4000).max(1);
         chart
-            .draw_series(LineSeries::new(log.samples.iter().step_by(every).map(|s| (s.t, signal(s))), colour.stroke_width(2)))
+            .draw_series(LineSeries::new(
+                log.samples.iter().step_by(every).map(|s| (s.t, signal(s))),
+                colour.stroke_width(2),
+            ))
             .map_err(err)?
             .label(label(log))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2))
+            });
     }
     chart
         .configure_series_labels()
@@ -98,6 +124,15 @@ pub fn top_view(path: &Path, title: &str, logs: &[Log], times: &[f64]) -> Result
     for (panel, log) in panels.iter().zip(logs) {
         let mut xs: Vec<f64> = Vec::new();
         let mut ys: Vec<f64> = Vec::new();
+        for i in 0..=200 {
+            let r = log
+                .setup
+                .trajectory
+                .at(log.setup.duration * f64::from(i) / 200.0)
+                .r;
+            xs.push(r[0]);
+            ys.push(r[1]);
+        }
         for s in &log.samples {
             for p in [s.x, s.r, [s.q[0], s.q[1]]] {
                 xs.push(p[0]);
@@ -105,8 +140,14 @@ pub fn top_view(path: &Path, title: &str, logs: &[Log], times: &[f64]) -> Result
             }
         }
         let pad = PLATFORM_RADIUS + 0.15;
-        let (x0, x1) = (xs.iter().copied().fold(f64::INFINITY, f64::min) - pad, xs.iter().copied().fold(f64::NEG_INFINITY, f64::max) + pad);
-        let (y0, y1) = (ys.iter().copied().fold(f64::INFINITY, f64::min) - pad, ys.iter().copied().fold(f64::NEG_INFINITY, f64::max) + pad);
+        let (x0, x1) = (
+            xs.iter().copied().fold(f64::INFINITY, f64::min) - pad,
+            xs.iter().copied().fold(f64::NEG_INFINITY, f64::max) + pad,
+        );
+        let (y0, y1) = (
+            ys.iter().copied().fold(f64::INFINITY, f64::min) - pad,
+            ys.iter().copied().fold(f64::NEG_INFINITY, f64::max) + pad,
+        );
         // Equal scales on both axes.
         let half = 0.5 * (x1 - x0).max(y1 - y0);
         let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
@@ -117,48 +158,135 @@ pub fn top_view(path: &Path, title: &str, logs: &[Log], times: &[f64]) -> Result
             .y_label_area_size(50)
             .build_cartesian_2d(cx - half..cx + half, cy - half..cy + half)
             .map_err(err)?;
-        chart.configure_mesh().x_desc("x [m]").y_desc("y [m]").label_style(("sans-serif", 13)).draw().map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("x [m]")
+            .y_desc("y [m]")
+            .label_style(("sans-serif", 13))
+            .draw()
+            .map_err(err)?;
         let every = log.samples.len().div_ceil(3000).max(1);
         let blue = RGBColor(31, 119, 180);
         let green = RGBColor(44, 160, 44);
-        chart.draw_series(LineSeries::new(log.samples.iter().step_by(every).map(|s| (s.r[0], s.r[1])), blue.stroke_width(2))).map_err(err)?;
-        chart.draw_series(LineSeries::new(log.samples.iter().step_by(every).map(|s| (s.x[0], s.x[1])), green.stroke_width(2))).map_err(err)?;
-        chart.draw_series(LineSeries::new(log.samples.iter().step_by(every).map(|s| (s.q[0], s.q[1])), RGBColor(130, 130, 130).stroke_width(1))).map_err(err)?;
-        chart.draw_series(log.setup.obstacles.iter().map(|o| Circle::new((o[0], o[1]), 3, BLACK.filled()))).map_err(err)?;
+        // The whole reference, also where a run stopped early.
+        let reference = (0..=2000)
+            .map(|i| {
+                log.setup
+                    .trajectory
+                    .at(log.setup.duration * f64::from(i) / 2000.0)
+                    .r
+            })
+            .map(|r| (r[0], r[1]));
+        chart
+            .draw_series(LineSeries::new(reference, blue.stroke_width(2)))
+            .map_err(err)?;
+        chart
+            .draw_series(LineSeries::new(
+                log.samples.iter().step_by(every).map(|s| (s.x[0], s.x[1])),
+                green.stroke_width(2),
+            ))
+            .map_err(err)?;
+        chart
+            .draw_series(LineSeries::new(
+                log.samples.iter().step_by(every).map(|s| (s.q[0], s.q[1])),
+                RGBColor(130, 130, 130).stroke_width(1),
+            ))
+            .map_err(err)?;
+        chart
+            .draw_series(
+                log.setup
+                    .obstacles
+                    .iter()
+                    .map(|o| Circle::new((o[0], o[1]), 3, BLACK.filled())),
+            )
+            .map_err(err)?;
         for load in &log.setup.loads {
             match *load {
                 Load::Post { centre, radius, .. } => {
-                    let ring: Vec<(f64, f64)> = (0..=48).map(|i| f64::from(i) / 48.0 * std::f64::consts::TAU).map(|a| (centre[0] + radius * a.cos(), centre[1] + radius * a.sin())).collect();
-                    chart.draw_series(std::iter::once(Polygon::new(ring, BLACK.mix(0.5).filled()))).map_err(err)?;
+                    let ring: Vec<(f64, f64)> = (0..=48)
+                        .map(|i| f64::from(i) / 48.0 * std::f64::consts::TAU)
+                        .map(|a| (centre[0] + radius * a.cos(), centre[1] + radius * a.sin()))
+                        .collect();
+                    chart
+                        .draw_series(std::iter::once(Polygon::new(ring, BLACK.mix(0.5).filled())))
+                        .map_err(err)?;
                 }
                 Load::Surface { origin, normal, .. } => {
                     let along = [-normal[1], normal[0]];
-                    let ends = [-3.0, 3.0].map(|s| (origin[0] + s * along[0], origin[1] + s * along[1]));
-                    chart.draw_series(std::iter::once(PathElement::new(ends.to_vec(), BLACK.stroke_width(3)))).map_err(err)?;
+                    let ends =
+                        [-3.0, 3.0].map(|s| (origin[0] + s * along[0], origin[1] + s * along[1]));
+                    chart
+                        .draw_series(std::iter::once(PathElement::new(
+                            ends.to_vec(),
+                            BLACK.stroke_width(3),
+                        )))
+                        .map_err(err)?;
                 }
                 Load::Force { .. } => {}
             }
         }
         let t_last = log.samples.last().map_or(0.0, |s| s.t);
         for (k, &t) in times.iter().enumerate() {
-            let Some(s) = log.samples.iter().find(|s| s.t >= t.min(t_last)) else { continue };
-            let shade = if times.len() > 1 { 0.35 + 0.65 * k as f64 / (times.len() - 1) as f64 } else { 1.0 };
-            let ring: Vec<(f64, f64)> = (0..=64).map(|i| f64::from(i) / 64.0 * std::f64::consts::TAU).map(|a| (s.q[0] + PLATFORM_RADIUS * a.cos(), s.q[1] + PLATFORM_RADIUS * a.sin())).collect();
-            chart.draw_series(std::iter::once(PathElement::new(ring, BLACK.mix(shade).stroke_width(1)))).map_err(err)?;
-            let heading = [(s.q[0], s.q[1]), (s.q[0] + PLATFORM_RADIUS * s.q[2].cos(), s.q[1] + PLATFORM_RADIUS * s.q[2].sin())];
-            chart.draw_series(std::iter::once(PathElement::new(heading.to_vec(), BLACK.mix(shade).stroke_width(1)))).map_err(err)?;
+            let Some(s) = log.samples.iter().find(|s| s.t >= t.min(t_last)) else {
+                continue;
+            };
+            let shade = if times.len() > 1 {
+                0.35 + 0.65 * k as f64 / (times.len() - 1) as f64
+            } else {
+                1.0
+            };
+            let ring: Vec<(f64, f64)> = (0..=64)
+                .map(|i| f64::from(i) / 64.0 * std::f64::consts::TAU)
+                .map(|a| {
+                    (
+                        s.q[0] + PLATFORM_RADIUS * a.cos(),
+                        s.q[1] + PLATFORM_RADIUS * a.sin(),
+                    )
+                })
+                .collect();
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    ring,
+                    BLACK.mix(shade).stroke_width(1),
+                )))
+                .map_err(err)?;
+            let heading = [
+                (s.q[0], s.q[1]),
+                (
+                    s.q[0] + PLATFORM_RADIUS * s.q[2].cos(),
+                    s.q[1] + PLATFORM_RADIUS * s.q[2].sin(),
+                ),
+            ];
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    heading.to_vec(),
+                    BLACK.mix(shade).stroke_width(1),
+                )))
+                .map_err(err)?;
             let mut arm = vec![(s.q[0], s.q[1])];
             arm.extend(geometry::joints(&s.q).iter().map(|p| (p[0], p[1])));
             let red = RGBColor(214, 39, 40).mix(shade);
-            chart.draw_series(std::iter::once(PathElement::new(arm.clone(), red.stroke_width(3)))).map_err(err)?;
-            chart.draw_series(arm.iter().skip(1).map(|&p| Circle::new(p, 3, red.filled()))).map_err(err)?;
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    arm.clone(),
+                    red.stroke_width(3),
+                )))
+                .map_err(err)?;
+            chart
+                .draw_series(arm.iter().skip(1).map(|&p| Circle::new(p, 3, red.filled())))
+                .map_err(err)?;
             for load in &log.setup.loads {
-                if let Load::Force { point, force, from } = *load {
-                    if s.t >= from {
-                        let p = geometry::position(&s.q, point);
-                        let tail = (p[0] - 0.02 * force[0], p[1] - 0.02 * force[1]);
-                        chart.draw_series(std::iter::once(PathElement::new(vec![tail, (p[0], p[1])], RGBColor(255, 127, 14).stroke_width(3)))).map_err(err)?;
-                    }
+                if let Load::Force { point, force, from } = *load
+                    && s.t >= from
+                {
+                    let p = geometry::position(&s.q, point);
+                    let tail = (p[0] - 0.02 * force[0], p[1] - 0.02 * force[1]);
+                    chart
+                        .draw_series(std::iter::once(PathElement::new(
+                            vec![tail, (p[0], p[1])],
+                            RGBColor(255, 127, 14).stroke_width(3),
+                        )))
+                        .map_err(err)?;
                 }
             }
         }

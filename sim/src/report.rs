@@ -16,14 +16,30 @@ pub fn write(dir: &Path, scenario: Scenario, logs: &[Log]) -> Result<Vec<PathBuf
     }
     let name = scenario.name();
     let error = dir.join(format!("{name}-error.png"));
-    crate::plot::error(&error, &format!("{name}: task error, {}", scenario.about()), logs)?;
+    crate::plot::error(
+        &error,
+        &format!("{name}: task error, {}", scenario.about()),
+        logs,
+    )?;
     files.push(error);
     let top = dir.join(format!("{name}-top.png"));
-    crate::plot::top_view(&top, &format!("{name}: top view (robot drawn at t = {:?} s)", scenario.snapshots()), logs, &scenario.snapshots())?;
+    crate::plot::top_view(
+        &top,
+        &format!(
+            "{name}: top view (robot drawn at t = {:?} s)",
+            scenario.snapshots()
+        ),
+        logs,
+        &scenario.snapshots(),
+    )?;
     files.push(top);
     if scenario.has_force() {
         let force = dir.join(format!("{name}-force.png"));
-        crate::plot::force(&force, &format!("{name}: external force on the robot"), logs)?;
+        crate::plot::force(
+            &force,
+            &format!("{name}: external force on the robot"),
+            logs,
+        )?;
         files.push(force);
     }
     Ok(files)
@@ -57,7 +73,11 @@ pub fn summary(scenario: Scenario, logs: &[Log]) -> String {
 }
 
 fn format_mm(aiae: f64) -> String {
-    if aiae.is_finite() { format!("{:.2}", aiae * 1e3) } else { "failed".into() }
+    if aiae.is_finite() {
+        format!("{:.2}", aiae * 1e3)
+    } else {
+        "failed".into()
+    }
 }
 
 /// The thesis's AIAE figures (5.2.2–5.2.3), m; `None` where it reports a failure.
@@ -67,19 +87,30 @@ pub const THESIS: [(&str, Option<f64>); 6] = [
     ("fixed-base arm, circle r = 0.50 m, T = 50 s", None),
     ("mobile manipulator, r = 0.50 m, T = 50 s", Some(7.5e-3)),
     ("... with obstacles near the platform", Some(9.0e-3)),
-    ("... with obstacles near the platform and the arm", Some(6.0e-3)),
+    (
+        "... with obstacles near the platform and the arm",
+        Some(6.0e-3),
+    ),
 ];
 
 /// The logs, in [`THESIS`] order, from the small-circle, large-circle and obstacles runs.
 #[must_use]
 pub fn table_logs<'a>(small: &'a [Log], large: &'a [Log], obstacles: &'a [Log]) -> [&'a Log; 6] {
-    [&small[0], &small[1], &large[0], &large[1], &obstacles[0], &obstacles[1]]
+    [
+        &small[0],
+        &small[1],
+        &large[0],
+        &large[1],
+        &obstacles[0],
+        &obstacles[1],
+    ]
 }
 
 /// The AIAE table (5.3), ours beside the thesis's.
 #[must_use]
 pub fn aiae_table(rows: &[&Log; 6]) -> String {
-    let mut out = String::from("AIAE (5.3)                                         thesis      here\n");
+    let mut out =
+        String::from("AIAE (5.3)                                         thesis      here\n");
     for ((what, thesis), log) in THESIS.iter().zip(rows) {
         let theirs = thesis.map_or("fails".to_string(), |v| format!("{:.1} mm", v * 1e3));
         let ours = match &log.stop {

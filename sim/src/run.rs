@@ -2,10 +2,10 @@
 //! every signal recorded at the control rate.
 
 use crate::control::{Controller, Scheme, VelocityGains};
+use crate::geometry::PLATFORM_RADIUS;
 use crate::linalg::norm;
 use crate::plant::{Diverged, Input, JointFriction, Load, Plant, PlatformLoop};
 use crate::trajectory::Trajectory;
-use crate::geometry::PLATFORM_RADIUS;
 use xr4000_arm4::{Config, D_SOI, K_S, M, N, NullReference, RATE};
 
 /// RK4 steps per control period (2 ms / 4 = 0.5 ms).
@@ -128,14 +128,22 @@ impl Log {
             return f64::INFINITY;
         }
         let e: Vec<f64> = self.samples.iter().map(|s| norm(s.error())).collect();
-        let integral: f64 = self.samples.windows(2).zip(e.windows(2)).map(|(s, e)| 0.5 * (e[0] + e[1]) * (s[1].t - s[0].t)).sum();
+        let integral: f64 = self
+            .samples
+            .windows(2)
+            .zip(e.windows(2))
+            .map(|(s, e)| 0.5 * (e[0] + e[1]) * (s[1].t - s[0].t))
+            .sum();
         integral / (self.samples[self.samples.len() - 1].t - self.samples[0].t)
     }
 
     /// The largest task error over the run (until it stopped), m.
     #[must_use]
     pub fn max_error(&self) -> f64 {
-        self.samples.iter().map(|s| norm(s.error())).fold(0.0, f64::max)
+        self.samples
+            .iter()
+            .map(|s| norm(s.error()))
+            .fold(0.0, f64::max)
     }
 
     /// The last sample.
@@ -180,7 +188,10 @@ pub fn simulate(setup: &Setup, mut tick: impl FnMut()) -> Log {
         };
         let mut phid = [0.0; N];
         phid[..2].copy_from_slice(&repulsion);
-        let null = NullReference { phid, phidd: [0.0; N] };
+        let null = NullReference {
+            phid,
+            phidd: [0.0; N],
+        };
         let null = (!setup.obstacles.is_empty()).then_some(&null);
         let (input, status) = controller.step(&plant.q, &plant.qd, &reference, null, dt);
         let x = xr4000_arm4::forward_kinematics(&plant.q);
@@ -210,5 +221,9 @@ pub fn simulate(setup: &Setup, mut tick: impl FnMut()) -> Log {
         }
         tick();
     }
-    Log { setup: setup.clone(), samples, stop }
+    Log {
+        setup: setup.clone(),
+        samples,
+        stop,
+    }
 }

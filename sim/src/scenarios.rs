@@ -66,14 +66,24 @@ impl Scenario {
     #[must_use]
     pub fn about(self) -> &'static str {
         match self {
-            Scenario::CircleSlow => "5.1.1, fig. 5.1: circle r = 1 m, T = 1 s; velocity vs combined vs torque control",
-            Scenario::CircleFast => "5.1.1, fig. 5.2: circle r = 1 m, T = 0.1 s; velocity vs combined vs torque control",
+            Scenario::CircleSlow => {
+                "5.1.1, fig. 5.1: circle r = 1 m, T = 1 s; velocity vs combined vs torque control"
+            }
+            Scenario::CircleFast => {
+                "5.1.1, fig. 5.2: circle r = 1 m, T = 0.1 s; velocity vs combined vs torque control"
+            }
             Scenario::TipForce => "5.1.2, figs. 5.3-5.4: tip pushed 5 cm into a 5000 N/m object",
             Scenario::SegmentForce => "5.1.3, figs. 5.5-5.9: 10 N on the end of arm segment 2",
             Scenario::PlatformForce => "5.1.3, figs. 5.10-5.12: 10 N on the platform",
-            Scenario::SmallCircle => "5.2.2, figs. 5.14-5.15: circle r = 0.15 m, T = 20 s, fixed-base arm vs mobile manipulator",
-            Scenario::LargeCircle => "5.2.2, figs. 5.16-5.17: circle r = 0.5 m, T = 50 s, fixed-base arm vs mobile manipulator",
-            Scenario::Obstacles => "5.2.3, figs. 5.18-5.23: the r = 0.5 m circle among obstacles (d_soi 0.4 m, K_s 0.1)",
+            Scenario::SmallCircle => {
+                "5.2.2, figs. 5.14-5.15: circle r = 0.15 m, T = 20 s, fixed-base arm vs mobile manipulator"
+            }
+            Scenario::LargeCircle => {
+                "5.2.2, figs. 5.16-5.17: circle r = 0.5 m, T = 50 s, fixed-base arm vs mobile manipulator"
+            }
+            Scenario::Obstacles => {
+                "5.2.3, figs. 5.18-5.23: the r = 0.5 m circle among obstacles (d_soi 0.4 m, K_s 0.1)"
+            }
             Scenario::Wall => "5.2.4, figs. 5.24-5.25: a circle partly inside a stiff wall",
         }
     }
@@ -87,14 +97,19 @@ impl Scenario {
             Scenario::TipForce => vec![0.0, 5.0],
             Scenario::SegmentForce | Scenario::PlatformForce => vec![0.0, 2.0, 100.0],
             Scenario::SmallCircle => vec![0.0, 7.0, 14.0, 21.0],
-            Scenario::LargeCircle | Scenario::Obstacles | Scenario::Wall => vec![0.0, 13.0, 26.0, 39.0, 52.5],
+            Scenario::LargeCircle | Scenario::Obstacles | Scenario::Wall => {
+                vec![0.0, 13.0, 26.0, 39.0, 52.5]
+            }
         }
     }
 
     /// Whether the runs carry external loads worth a force plot.
     #[must_use]
     pub fn has_force(self) -> bool {
-        matches!(self, Scenario::TipForce | Scenario::Obstacles | Scenario::Wall)
+        matches!(
+            self,
+            Scenario::TipForce | Scenario::Obstacles | Scenario::Wall
+        )
     }
 
     /// The runs of this scenario.
@@ -106,8 +121,22 @@ impl Scenario {
             Scenario::TipForce => tip_force(),
             Scenario::SegmentForce => held(Point::link_end(1), "segment"),
             Scenario::PlatformForce => held(Point::PlatformCentre, "platform"),
-            Scenario::SmallCircle => real_circle(0.15, 20.0, 0.45, 0.0, &[Scheme::FixedBase, Scheme::Combined], "small-circle"),
-            Scenario::LargeCircle => real_circle(0.5, 50.0, 0.4, -0.5 * PI, &[Scheme::FixedBase, Scheme::Combined], "large-circle"),
+            Scenario::SmallCircle => real_circle(
+                0.15,
+                20.0,
+                0.45,
+                0.0,
+                &[Scheme::FixedBase, Scheme::Combined],
+                "small-circle",
+            ),
+            Scenario::LargeCircle => real_circle(
+                0.5,
+                50.0,
+                0.4,
+                -0.5 * PI,
+                &[Scheme::FixedBase, Scheme::Combined],
+                "large-circle",
+            ),
             Scenario::Obstacles => obstacles(),
             Scenario::Wall => wall(),
         }
@@ -132,22 +161,43 @@ pub const COMPARISON_KN: [f64; N] = [1.0, 1.0, 1.0, 30.0, 30.0, 30.0, 30.0];
 /// The comparison's controller: the description's, with [`COMPARISON_KN`].
 #[must_use]
 pub fn comparison() -> Config {
-    Config { kn: COMPARISON_KN, ..Config::default() }
+    Config {
+        kn: COMPARISON_KN,
+        ..Config::default()
+    }
 }
 
 /// The weight law of the r = 1 m circles: the whole robot must run round the circle, so the
 /// platform (ideal in this comparison, 180 kg) takes most of the task, k ≈ 600 … 1000 — with
 /// the real platform's delay such a share is unstable, see [`crate::scenarios`].
-pub const CIRCLE_WEIGHT: WeightLaw = WeightLaw { a: 2000.0, b: 10.0, c: 5.0 };
+pub const CIRCLE_WEIGHT: WeightLaw = WeightLaw {
+    a: 2000.0,
+    b: 10.0,
+    c: 5.0,
+};
 
 /// The comparison's controller with the weight W = H (k = 1 in (4.2)), which the thesis
 /// uses for the force experiments of 5.1.2–5.1.3 (close to dynamically consistent).
 #[must_use]
 pub fn inertia_weighted() -> Config {
-    Config { weight: WeightLaw { a: 0.0, b: 1.0, c: 0.0 }, ..comparison() }
+    Config {
+        weight: WeightLaw {
+            a: 0.0,
+            b: 1.0,
+            c: 0.0,
+        },
+        ..comparison()
+    }
 }
 
-fn base_setup(name: String, scheme: Scheme, platform: PlatformLoop, q0: [f64; N], trajectory: Trajectory, duration: f64) -> Setup {
+fn base_setup(
+    name: String,
+    scheme: Scheme,
+    platform: PlatformLoop,
+    q0: [f64; N],
+    trajectory: Trajectory,
+    duration: f64,
+) -> Setup {
     Setup {
         name,
         scheme,
@@ -172,12 +222,28 @@ fn start(tip: [f64; 2]) -> [f64; N] {
 fn circle(period: f64, ramp: f64, duration: f64) -> Vec<Setup> {
     let q0 = start([0.75, 0.0]);
     let tip = xr4000_arm4::forward_kinematics(&q0);
-    let trajectory = Trajectory::Circle { centre: [tip[0] - 1.0, tip[1]], radius: 1.0, period, start: 0.0, ramp };
+    let trajectory = Trajectory::Circle {
+        centre: [tip[0] - 1.0, tip[1]],
+        radius: 1.0,
+        period,
+        start: 0.0,
+        ramp,
+    };
     COMPARED
         .iter()
         .map(|&s| {
-            let mut setup = base_setup(format!("circle-T{period}-{}", s.name()), s, PlatformLoop::ideal(), q0, trajectory, duration);
-            setup.config = Config { weight: CIRCLE_WEIGHT, ..comparison() };
+            let mut setup = base_setup(
+                format!("circle-T{period}-{}", s.name()),
+                s,
+                PlatformLoop::ideal(),
+                q0,
+                trajectory,
+                duration,
+            );
+            setup.config = Config {
+                weight: CIRCLE_WEIGHT,
+                ..comparison()
+            };
             // Run to the end whatever the error, to compare the schemes' errors.
             setup.lost_error = f64::INFINITY;
             setup
@@ -188,12 +254,29 @@ fn circle(period: f64, ramp: f64, duration: f64) -> Vec<Setup> {
 fn tip_force() -> Vec<Setup> {
     let q0 = start([0.75, 0.0]);
     let tip = xr4000_arm4::forward_kinematics(&q0);
-    let trajectory = Trajectory::Move { from: tip, to: [tip[0] + 0.05, tip[1]], duration: 0.5 };
-    let object = Load::Surface { origin: tip, normal: [1.0, 0.0], stiffness: 5000.0, damping: 20.0, sticky: true };
+    let trajectory = Trajectory::Move {
+        from: tip,
+        to: [tip[0] + 0.05, tip[1]],
+        duration: 0.5,
+    };
+    let object = Load::Surface {
+        origin: tip,
+        normal: [1.0, 0.0],
+        stiffness: 5000.0,
+        damping: 20.0,
+        sticky: true,
+    };
     COMPARED
         .iter()
         .map(|&s| {
-            let mut setup = base_setup(format!("tip-force-{}", s.name()), s, PlatformLoop::identified(), q0, trajectory, 5.0);
+            let mut setup = base_setup(
+                format!("tip-force-{}", s.name()),
+                s,
+                PlatformLoop::identified(),
+                q0,
+                trajectory,
+                5.0,
+            );
             setup.config = inertia_weighted();
             setup.loads.push(object);
             setup
@@ -206,15 +289,30 @@ fn tip_force() -> Vec<Setup> {
 fn held(point: Point, what: &str) -> Vec<Setup> {
     let q0 = start([0.75, 0.0]);
     let tip = xr4000_arm4::forward_kinematics(&q0);
-    let trajectory = Trajectory::Move { from: tip, to: tip, duration: 1.0 };
+    let trajectory = Trajectory::Move {
+        from: tip,
+        to: tip,
+        duration: 1.0,
+    };
     let angle = q0[2] + q0[4];
     let force = [10.0 * angle.sin(), -10.0 * angle.cos()];
     COMPARED
         .iter()
         .map(|&s| {
-            let mut setup = base_setup(format!("{what}-force-{}", s.name()), s, PlatformLoop::identified(), q0, trajectory, 100.0);
+            let mut setup = base_setup(
+                format!("{what}-force-{}", s.name()),
+                s,
+                PlatformLoop::identified(),
+                q0,
+                trajectory,
+                100.0,
+            );
             setup.config = inertia_weighted();
-            setup.loads.push(Load::Force { point, force, from: 0.5 });
+            setup.loads.push(Load::Force {
+                point,
+                force,
+                from: 0.5,
+            });
             setup
         })
         .collect()
@@ -222,17 +320,40 @@ fn held(point: Point, what: &str) -> Vec<Setup> {
 
 /// A circle of `radius` and `period` about a point `reach` ahead of the arm base, started at
 /// angle `start`; once round after a 10 % ramp.
-fn real_circle(radius: f64, period: f64, reach: f64, start_angle: f64, schemes: &[Scheme], name: &str) -> Vec<Setup> {
+fn real_circle(
+    radius: f64,
+    period: f64,
+    reach: f64,
+    start_angle: f64,
+    schemes: &[Scheme],
+    name: &str,
+) -> Vec<Setup> {
     let base = [geometry::BASE_OFFSET, 0.0];
     let centre = [base[0] + reach, base[1]];
-    let tip = [centre[0] + radius * start_angle.cos(), centre[1] + radius * start_angle.sin()];
+    let tip = [
+        centre[0] + radius * start_angle.cos(),
+        centre[1] + radius * start_angle.sin(),
+    ];
     let q0 = start(tip);
-    let trajectory = Trajectory::Circle { centre, radius, period, start: start_angle, ramp: 0.1 * period };
+    let trajectory = Trajectory::Circle {
+        centre,
+        radius,
+        period,
+        start: start_angle,
+        ramp: 0.1 * period,
+    };
     let duration = trajectory.lap();
     schemes
         .iter()
         .map(|&s| {
-            let mut setup = base_setup(format!("{name}-{}", s.name()), s, PlatformLoop::identified(), q0, trajectory, duration);
+            let mut setup = base_setup(
+                format!("{name}-{}", s.name()),
+                s,
+                PlatformLoop::identified(),
+                q0,
+                trajectory,
+                duration,
+            );
             setup.friction = [ARM_FRICTION; M];
             setup
         })
@@ -245,7 +366,12 @@ fn obstacles() -> Vec<Setup> {
     platform_only.obstacles = obstacle_points();
     let mut with_arm = platform_only.clone();
     with_arm.name = "obstacles-arm-combined".into();
-    with_arm.loads.push(Load::Post { centre: ARM_POST, radius: 0.05, stiffness: 500.0, damping: 10.0 });
+    with_arm.loads.push(Load::Post {
+        centre: ARM_POST,
+        radius: 0.05,
+        stiffness: 500.0,
+        damping: 10.0,
+    });
     platform_only.name = "obstacles-platform-combined".into();
     vec![platform_only, with_arm]
 }
@@ -256,7 +382,9 @@ pub const ARM_POST: [f64; 2] = [0.534, 0.377];
 /// Points the sonars see: a wall to one side of the platform and two posts.
 #[must_use]
 pub fn obstacle_points() -> Vec<[f64; 2]> {
-    let mut points: Vec<[f64; 2]> = (0..25).map(|i| [-0.6 + 0.05 * f64::from(i), -0.55]).collect();
+    let mut points: Vec<[f64; 2]> = (0..25)
+        .map(|i| [-0.6 + 0.05 * f64::from(i), -0.55])
+        .collect();
     points.extend([[0.65, -0.1], [-0.1, 0.5]]);
     points
 }
@@ -264,7 +392,15 @@ pub fn obstacle_points() -> Vec<[f64; 2]> {
 fn wall() -> Vec<Setup> {
     let mut runs = real_circle(0.5, 50.0, 0.4, -0.5 * PI, &[Scheme::Combined], "wall");
     let mut setup = runs.remove(0);
-    let Trajectory::Circle { centre, .. } = setup.trajectory else { unreachable!() };
-    setup.loads.push(Load::Surface { origin: [centre[0], centre[1] + 0.4], normal: [0.0, 1.0], stiffness: 2000.0, damping: 20.0, sticky: false });
+    let Trajectory::Circle { centre, .. } = setup.trajectory else {
+        unreachable!()
+    };
+    setup.loads.push(Load::Surface {
+        origin: [centre[0], centre[1] + 0.4],
+        normal: [0.0, 1.0],
+        stiffness: 2000.0,
+        damping: 20.0,
+        sticky: false,
+    });
     vec![setup]
 }

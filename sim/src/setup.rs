@@ -23,7 +23,8 @@ pub fn place_tip(platform: [f64; P], seed: [f64; N - P], target: [f64; TASK]) ->
         let mut a = [[0.0; TASK]; TASK];
         for r in 0..TASK {
             for c in 0..TASK {
-                a[r][c] = (P..N).map(|k| j[r][k] * j[c][k]).sum::<f64>() + if r == c { 1e-9 } else { 0.0 };
+                a[r][c] = (P..N).map(|k| j[r][k] * j[c][k]).sum::<f64>()
+                    + if r == c { 1e-9 } else { 0.0 };
             }
         }
         let y = solve_spd(&a, &e)?;

@@ -8,9 +8,19 @@ pub enum Trajectory {
     /// A circle of `radius` about `centre`, counter-clockwise with `period`, starting at the
     /// angle `start` (rad); the angular speed rises from 0 over `ramp` seconds along a
     /// smoothstep, so the reference starts at rest and its acceleration stays bounded.
-    Circle { centre: [f64; 2], radius: f64, period: f64, start: f64, ramp: f64 },
+    Circle {
+        centre: [f64; 2],
+        radius: f64,
+        period: f64,
+        start: f64,
+        ramp: f64,
+    },
     /// From `from` to `to` in `duration` seconds along a quintic (rest to rest), then held.
-    Move { from: [f64; 2], to: [f64; 2], duration: f64 },
+    Move {
+        from: [f64; 2],
+        to: [f64; 2],
+        duration: f64,
+    },
 }
 
 impl Trajectory {
@@ -18,12 +28,22 @@ impl Trajectory {
     #[must_use]
     pub fn at(&self, t: f64) -> Reference {
         match *self {
-            Trajectory::Circle { centre, radius, period, start, ramp } => {
+            Trajectory::Circle {
+                centre,
+                radius,
+                period,
+                start,
+                ramp,
+            } => {
                 let omega = 2.0 * core::f64::consts::PI / period;
                 // θ̇ = ω s(t/ramp) with s(u) = 3u² − 2u³, so θ = ω ramp (u³ − u⁴/2) on the ramp.
                 let (theta, theta_d, theta_dd) = if t < ramp {
                     let u = t / ramp;
-                    (omega * ramp * (u.powi(3) - 0.5 * u.powi(4)), omega * (3.0 * u * u - 2.0 * u.powi(3)), omega * (6.0 * u - 6.0 * u * u) / ramp)
+                    (
+                        omega * ramp * (u.powi(3) - 0.5 * u.powi(4)),
+                        omega * (3.0 * u * u - 2.0 * u.powi(3)),
+                        omega * (6.0 * u - 6.0 * u * u) / ramp,
+                    )
                 } else {
                     (omega * (0.5 * ramp + t - ramp), omega, 0.0)
                 };
@@ -42,8 +62,16 @@ impl Trajectory {
                 let held = t >= duration;
                 // s(u) = 10u³ − 15u⁴ + 6u⁵.
                 let s = u.powi(3) * (10.0 - 15.0 * u + 6.0 * u * u);
-                let sd = if held { 0.0 } else { 30.0 * u * u * (1.0 - u) * (1.0 - u) / duration };
-                let sdd = if held { 0.0 } else { 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (duration * duration) };
+                let sd = if held {
+                    0.0
+                } else {
+                    30.0 * u * u * (1.0 - u) * (1.0 - u) / duration
+                };
+                let sdd = if held {
+                    0.0
+                } else {
+                    60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (duration * duration)
+                };
                 let d = [to[0] - from[0], to[1] - from[1]];
                 Reference {
                     r: [from[0] + s * d[0], from[1] + s * d[1]],
