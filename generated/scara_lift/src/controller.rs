@@ -722,7 +722,8 @@ pub fn acceleration_limits(
     (lower, upper)
 }
 /// Platform obstacle repulsion (4.1): `φ̇_p = −Σ w_i K_s (d_soi/‖d_i‖ − 1) d_i/‖d_i‖` over the
-/// obstacles closer than `d_soi` (vectors from the platform centre to each measured point, m),
+/// obstacles closer than `d_soi` (the readings d_i: vectors from the sensor to each measured
+/// point, m; for a ring of sonars on the rim, from the rim),
 /// with `w_i = (d_soi − ‖d_i‖)/Σ_j (d_soi − ‖d_j‖)`: the velocity is independent of how many
 /// readings see the same point.
 #[must_use]
