@@ -219,6 +219,18 @@ fn start(tip: [f64; 2]) -> [f64; N] {
     place_tip([0.0; 3], SEED, tip).expect("the scenarios' start points are within reach")
 }
 
+/// The same experiment under the three compared schemes (5.1), named `<prefix>-<scheme>`.
+fn compared(prefix: &str, template: &Setup) -> Vec<Setup> {
+    COMPARED
+        .iter()
+        .map(|&scheme| Setup {
+            name: format!("{prefix}-{}", scheme.name()),
+            scheme,
+            ..template.clone()
+        })
+        .collect()
+}
+
 fn circle(period: f64, ramp: f64, duration: f64) -> Vec<Setup> {
     let q0 = start([0.75, 0.0]);
     let tip = xr4000_arm4::forward_kinematics(&q0);
@@ -229,26 +241,21 @@ fn circle(period: f64, ramp: f64, duration: f64) -> Vec<Setup> {
         start: 0.0,
         ramp,
     };
-    COMPARED
-        .iter()
-        .map(|&s| {
-            let mut setup = base_setup(
-                format!("circle-T{period}-{}", s.name()),
-                s,
-                PlatformLoop::ideal(),
-                q0,
-                trajectory,
-                duration,
-            );
-            setup.config = Config {
-                weight: CIRCLE_WEIGHT,
-                ..comparison()
-            };
-            // Run to the end whatever the error, to compare the schemes' errors.
-            setup.lost_error = f64::INFINITY;
-            setup
-        })
-        .collect()
+    let mut template = base_setup(
+        String::new(),
+        Scheme::Combined,
+        PlatformLoop::ideal(),
+        q0,
+        trajectory,
+        duration,
+    );
+    template.config = Config {
+        weight: CIRCLE_WEIGHT,
+        ..comparison()
+    };
+    // Run to the end whatever the error, to compare the schemes' errors.
+    template.lost_error = f64::INFINITY;
+    compared(&format!("circle-T{period}"), &template)
 }
 
 fn tip_force() -> Vec<Setup> {
@@ -266,22 +273,17 @@ fn tip_force() -> Vec<Setup> {
         damping: 20.0,
         sticky: true,
     };
-    COMPARED
-        .iter()
-        .map(|&s| {
-            let mut setup = base_setup(
-                format!("tip-force-{}", s.name()),
-                s,
-                PlatformLoop::identified(),
-                q0,
-                trajectory,
-                5.0,
-            );
-            setup.config = inertia_weighted();
-            setup.loads.push(object);
-            setup
-        })
-        .collect()
+    let mut template = base_setup(
+        String::new(),
+        Scheme::Combined,
+        PlatformLoop::identified(),
+        q0,
+        trajectory,
+        5.0,
+    );
+    template.config = inertia_weighted();
+    template.loads.push(object);
+    compared("tip-force", &template)
 }
 
 /// A 10 N force, perpendicular to the arm's second segment, held for 100 s while the tip
@@ -296,26 +298,21 @@ fn held(point: Point, what: &str) -> Vec<Setup> {
     };
     let angle = q0[2] + q0[4];
     let force = [10.0 * angle.sin(), -10.0 * angle.cos()];
-    COMPARED
-        .iter()
-        .map(|&s| {
-            let mut setup = base_setup(
-                format!("{what}-force-{}", s.name()),
-                s,
-                PlatformLoop::identified(),
-                q0,
-                trajectory,
-                100.0,
-            );
-            setup.config = inertia_weighted();
-            setup.loads.push(Load::Force {
-                point,
-                force,
-                from: 0.5,
-            });
-            setup
-        })
-        .collect()
+    let mut template = base_setup(
+        String::new(),
+        Scheme::Combined,
+        PlatformLoop::identified(),
+        q0,
+        trajectory,
+        100.0,
+    );
+    template.config = inertia_weighted();
+    template.loads.push(Load::Force {
+        point,
+        force,
+        from: 0.5,
+    });
+    compared(&format!("{what}-force"), &template)
 }
 
 /// A circle of `radius` and `period` about a point `reach` ahead of the arm base, started at
