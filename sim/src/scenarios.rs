@@ -220,7 +220,27 @@ fn start(tip: [f64; 2]) -> [f64; N] {
 }
 
 /// The same experiment under the three compared schemes (5.1), named `<prefix>-<scheme>`.
-fn compared(prefix: &str, template: &Setup) -> Vec<Setup> {
+fn compared(
+    prefix: &str,
+    platform: PlatformLoop,
+    q0: [f64; N],
+    trajectory: Trajectory,
+    duration: f64,
+    config: Config,
+    loads: Vec<Load>,
+) -> Vec<Setup> {
+    let template = Setup {
+        config,
+        loads,
+        ..base_setup(
+            String::new(),
+            Scheme::Combined,
+            platform,
+            q0,
+            trajectory,
+            duration,
+        )
+    };
     COMPARED
         .iter()
         .map(|&scheme| Setup {
@@ -241,21 +261,24 @@ fn circle(period: f64, ramp: f64, duration: f64) -> Vec<Setup> {
         start: 0.0,
         ramp,
     };
-    let mut template = base_setup(
-        String::new(),
-        Scheme::Combined,
+    let config = Config {
+        weight: CIRCLE_WEIGHT,
+        ..comparison()
+    };
+    let mut runs = compared(
+        &format!("circle-T{period}"),
         PlatformLoop::ideal(),
         q0,
         trajectory,
         duration,
+        config,
+        Vec::new(),
     );
-    template.config = Config {
-        weight: CIRCLE_WEIGHT,
-        ..comparison()
-    };
-    // Run to the end whatever the error, to compare the schemes' errors.
-    template.lost_error = f64::INFINITY;
-    compared(&format!("circle-T{period}"), &template)
+    for run in &mut runs {
+        // Run to the end whatever the error, to compare the schemes' errors.
+        run.lost_error = f64::INFINITY;
+    }
+    runs
 }
 
 fn tip_force() -> Vec<Setup> {
@@ -273,17 +296,15 @@ fn tip_force() -> Vec<Setup> {
         damping: 20.0,
         sticky: true,
     };
-    let mut template = base_setup(
-        String::new(),
-        Scheme::Combined,
+    compared(
+        "tip-force",
         PlatformLoop::identified(),
         q0,
         trajectory,
         5.0,
-    );
-    template.config = inertia_weighted();
-    template.loads.push(object);
-    compared("tip-force", &template)
+        inertia_weighted(),
+        vec![object],
+    )
 }
 
 /// A 10 N force, perpendicular to the arm's second segment, held for 100 s while the tip
@@ -298,21 +319,20 @@ fn held(point: Point, what: &str) -> Vec<Setup> {
     };
     let angle = q0[2] + q0[4];
     let force = [10.0 * angle.sin(), -10.0 * angle.cos()];
-    let mut template = base_setup(
-        String::new(),
-        Scheme::Combined,
+    let load = Load::Force {
+        point,
+        force,
+        from: 0.5,
+    };
+    compared(
+        &format!("{what}-force"),
         PlatformLoop::identified(),
         q0,
         trajectory,
         100.0,
-    );
-    template.config = inertia_weighted();
-    template.loads.push(Load::Force {
-        point,
-        force,
-        from: 0.5,
-    });
-    compared(&format!("{what}-force"), &template)
+        inertia_weighted(),
+        vec![load],
+    )
 }
 
 /// A circle of `radius` and `period` about a point `reach` ahead of the arm base, started at
