@@ -46,20 +46,21 @@ impl Scheme {
 }
 
 /// The velocity scheme's own gains: the task position gain K of (5.1) and the arm joints'
-/// local PI loops, `τ = K_v(q̇_c − q̇) + K_i ∫(q̇_c − q̇)`, tuned on each joint's nominal
-/// inertia for a double pole at `bandwidth / 2`.
+/// local PI loops, `τ = K_v(q̇_c − q̇) + K_i ∫(q̇_c − q̇)` with `K_v = ω H_ii` and
+/// `K_i = ω²/4 · H_ii` on each joint's inertia at the start: on a lone joint a double pole
+/// at ω/2.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct VelocityGains {
     /// K of (5.1), 1/s.
     pub task: f64,
-    /// The local loops' bandwidth, rad/s.
+    /// ω of the local loops, rad/s (closed-loop poles at ω/2).
     pub bandwidth: f64,
 }
 
 impl Default for VelocityGains {
     fn default() -> Self {
         Self {
-            task: 40.0,
+            task: 100.0,
             bandwidth: 150.0,
         }
     }

@@ -27,7 +27,7 @@ pub fn to_csv(log: &Log) -> String {
     let every = log.samples.len().div_ceil(MAX_ROWS).max(1);
     for s in log.samples.iter().step_by(every) {
         let e = s.error();
-        let _ = write!(out, "{}", s.t);
+        let _ = write!(out, "{:.4}", s.t);
         for v in s.q.iter().chain(&s.qd).chain(&s.x).chain(&s.r).chain(&e) {
             let _ = write!(out, ",{v:.9}");
         }

@@ -20,6 +20,13 @@ fn cli() -> Command {
     command
 }
 
+/// Prints to stdout; a closed pipe (`sim all | head`) is not an error worth a panic: the
+/// rest of the text is dropped, the files are still written.
+fn say(text: &str) {
+    use std::io::Write as _;
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+}
+
 fn main() -> ExitCode {
     let matches = cli().get_matches();
     let (name, sub) = matches.subcommand().expect("a subcommand is required");
@@ -67,7 +74,7 @@ fn main() -> ExitCode {
             bar.inc(pending);
             logs.push(log);
         }
-        bar.suspend(|| print!("{}", report::summary(scenario, &logs)));
+        bar.suspend(|| say(&report::summary(scenario, &logs)));
         match report::write(&out, scenario, &logs) {
             Ok(written) => files += written.len(),
             Err(e) => {
@@ -90,11 +97,11 @@ fn main() -> ExitCode {
         find(Scenario::LargeCircle),
         find(Scenario::Obstacles),
     ) {
-        println!(
-            "\n{}",
+        say(&format!(
+            "\n{}\n",
             report::aiae_table(&report::table_logs(small, large, obstacles))
-        );
+        ));
     }
-    println!("{files} files in {}", out.display());
+    say(&format!("{files} files in {}\n", out.display()));
     ExitCode::SUCCESS
 }

@@ -2,7 +2,7 @@
 //! torques through the full model (2.6); the arm integrated with its dynamics on the moving
 //! platform (2.24); external loads; fixed-step RK4 with the input held over a control period.
 
-use crate::geometry::{self, PLATFORM_RADIUS, Point};
+use crate::geometry::{self, Point};
 use crate::linalg::{mat_vec, norm, solve_spd};
 use xr4000_arm4::{ACCELERATION_LIMITS, M, N, P, State, VELOCITY_LIMITS};
 
@@ -69,13 +69,27 @@ pub enum Drive {
 }
 
 /// A joint's friction: viscous `kv q̇` and Coulomb `ks sign(q̇)` (5.2.1), the sign smoothed
-/// over `|q̇| < 1 mrad/s` so the integrator sees a continuous force.
+/// as `tanh(q̇ / FRICTION_BAND)`.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct JointFriction {
     /// N·m·s/rad.
     pub kv: f64,
     /// N·m.
     pub ks: f64,
+}
+
+/// The smoothing band of the Coulomb term, rad/s. Near rest the term acts as a damper of
+/// `ks / FRICTION_BAND`; with the lightest link (q7, `(H_m⁻¹)₇₇` ≈ 1900 per kg·m²) and 0.5 ms
+/// steps a narrower band would put RK4 beyond its stability limit and make joints chatter
+/// instead of sticking. `tests/plant.rs` checks that halving the step leaves the AIAE put.
+pub const FRICTION_BAND: f64 = 0.05;
+
+impl JointFriction {
+    /// The friction torque at joint velocity `v` (opposing it).
+    #[must_use]
+    pub fn torque(&self, v: f64) -> f64 {
+        self.kv * v + self.ks * (v / FRICTION_BAND).tanh()
+    }
 }
 
 /// An external load.
@@ -88,15 +102,16 @@ pub enum Load {
         from: f64,
     },
     /// The tool tip against an object filling the half-plane `(x − origin)·normal > 0`:
-    /// a spring-damper along `normal`. A `sticky` surface also holds the tip at `origin`
-    /// along the surface with the same spring while in contact (an indentation that does not
-    /// slip); otherwise the surface is frictionless.
+    /// a spring-damper along `normal`. With `grip` µ > 0 the surface also pulls the tip back
+    /// towards `origin` along the surface with the same spring, capped at µ times the normal
+    /// force (friction that holds an indentation in place until it would slip; the anchor
+    /// does not move); with µ = 0 the surface is frictionless.
     Surface {
         origin: [f64; 2],
         normal: [f64; 2],
         stiffness: f64,
         damping: f64,
-        sticky: bool,
+        grip: f64,
     },
     /// A round obstacle the arm's links can press against (not sensed by the sonars).
     Post {
@@ -123,17 +138,20 @@ impl Load {
                 normal,
                 stiffness,
                 damping,
-                sticky,
+                grip,
             } => {
                 let tip = Point::tip();
                 let x = geometry::position(q, tip);
                 let depth = (x[0] - origin[0]) * normal[0] + (x[1] - origin[1]) * normal[1];
                 let (mut tau, mut force) = contact(q, qd, tip, normal, depth, stiffness, damping);
-                if sticky && depth > 0.0 {
+                if grip > 0.0 && depth > 0.0 {
                     let along = [-normal[1], normal[0]];
                     let slip = (x[0] - origin[0]) * along[0] + (x[1] - origin[1]) * along[1];
                     let v = mat_vec(&geometry::jacobian(q, tip), qd);
-                    let pull = -(stiffness * slip + damping * (v[0] * along[0] + v[1] * along[1]));
+                    let limit = grip * norm(force);
+                    let pull = (-(stiffness * slip
+                        + damping * (v[0] * along[0] + v[1] * along[1])))
+                        .clamp(-limit, limit);
                     let f = [pull * along[0], pull * along[1]];
                     for (a, b) in tau.iter_mut().zip(geometry::generalised_force(q, tip, f)) {
                         *a += b;
@@ -193,12 +211,6 @@ fn contact(
     (geometry::generalised_force(q, point, force), force)
 }
 
-/// Whether a point (an obstacle) lies inside the platform's outline.
-#[must_use]
-pub fn inside_platform(q: &[f64; N], point: [f64; 2]) -> bool {
-    norm([point[0] - q[0], point[1] - q[1]]) < PLATFORM_RADIUS
-}
-
 /// What the controller sends for one period (zero-order hold).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Input {
@@ -227,6 +239,8 @@ pub struct Plant {
     history: Vec<[f64; P]>,
     /// The platform velocity at the start of the current period (for the ideal loop).
     period_start_velocity: [f64; P],
+    /// The platform loop's integrator, ∫(reference − velocity).
+    loop_integral: [f64; P],
 }
 
 /// The plant could not continue: its mass matrix stopped being positive definite, or a
@@ -251,6 +265,7 @@ impl Plant {
             period,
             history: Vec::new(),
             period_start_velocity: [0.0; P],
+            loop_integral: [0.0; P],
         }
     }
 
@@ -270,21 +285,33 @@ impl Plant {
         let h = self.period / substeps as f64;
         for _ in 0..substeps {
             let reference = self.delayed_reference(self.t + 0.5 * h);
-            let f = |t: f64, q: &[f64; N], qd: &[f64; N]| {
-                self.acceleration(t, q, qd, input, &reference)
+            let t = self.t;
+            let f = |t: f64, x: &Motion| {
+                self.derivative(t, x, input, &reference)
+                    .ok_or(Diverged { t })
             };
-            let (t, q0, v0) = (self.t, self.q, self.qd);
-            let a1 = f(t, &q0, &v0).ok_or(Diverged { t })?;
-            let (q1, v1) = (axpy(&q0, 0.5 * h, &v0), axpy(&v0, 0.5 * h, &a1));
-            let a2 = f(t + 0.5 * h, &q1, &v1).ok_or(Diverged { t })?;
-            let (q2, v2) = (axpy(&q0, 0.5 * h, &v1), axpy(&v0, 0.5 * h, &a2));
-            let a3 = f(t + 0.5 * h, &q2, &v2).ok_or(Diverged { t })?;
-            let (q3, v3) = (axpy(&q0, h, &v2), axpy(&v0, h, &a3));
-            let a4 = f(t + h, &q3, &v3).ok_or(Diverged { t })?;
-            for i in 0..N {
-                self.q[i] += h / 6.0 * (v0[i] + 2.0 * v1[i] + 2.0 * v2[i] + v3[i]);
-                self.qd[i] += h / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i]);
-            }
+            let x0 = Motion {
+                q: self.q,
+                qd: self.qd,
+                z: self.loop_integral,
+            };
+            let k1 = f(t, &x0)?;
+            let k2 = f(t + 0.5 * h, &x0.step(0.5 * h, &k1))?;
+            let k3 = f(t + 0.5 * h, &x0.step(0.5 * h, &k2))?;
+            let k4 = f(t + h, &x0.step(h, &k3))?;
+            let k = Motion {
+                q: core::array::from_fn(|i| {
+                    (k1.q[i] + 2.0 * k2.q[i] + 2.0 * k3.q[i] + k4.q[i]) / 6.0
+                }),
+                qd: core::array::from_fn(|i| {
+                    (k1.qd[i] + 2.0 * k2.qd[i] + 2.0 * k3.qd[i] + k4.qd[i]) / 6.0
+                }),
+                z: core::array::from_fn(|i| {
+                    (k1.z[i] + 2.0 * k2.z[i] + 2.0 * k3.z[i] + k4.z[i]) / 6.0
+                }),
+            };
+            let x = x0.step(h, &k);
+            (self.q, self.qd, self.loop_integral) = (x.q, x.qd, x.z);
             self.t += h;
             if !self.q.iter().chain(&self.qd).all(|x| x.is_finite()) {
                 return Err(Diverged { t: self.t });
@@ -305,65 +332,133 @@ impl Plant {
         self.history[(sent as usize).min(self.history.len() - 1)]
     }
 
-    /// q̈ at a state, or `None` when the mass matrix is not positive definite.
-    fn acceleration(
+    /// The time derivative of the plant's state, or `None` when a mass matrix is not positive
+    /// definite.
+    fn derivative(
         &self,
         t: f64,
-        q: &[f64; N],
-        qd: &[f64; N],
+        x: &Motion,
         input: &Input,
         reference: &[f64; P],
-    ) -> Option<[f64; N]> {
+    ) -> Option<Motion> {
+        let (q, qd) = (&x.q, &x.qd);
         let mut tau = input.torque;
+        let mut external = [0.0; N];
         for load in &self.loads {
             let (extra, _) = load.evaluate(t, q, qd);
-            for (a, b) in tau.iter_mut().zip(extra) {
+            for (a, b) in external.iter_mut().zip(extra) {
                 *a += b;
             }
         }
+        for i in 0..N {
+            tau[i] += external[i];
+        }
         for (i, f) in self.friction.iter().enumerate() {
-            let v = qd[P + i];
-            tau[P + i] -= f.kv * v + f.ks * (v / 1e-3).tanh();
+            tau[P + i] -= f.torque(qd[P + i]);
         }
         let state = State::new(q);
-        match self.drive {
+        let mut z = [0.0; P];
+        let qdd = match self.drive {
             Drive::Torque => {
                 // H q̈ = τ + τ_ext − C q̇ − g (2.6).
                 let c = state.coriolis_qd(qd);
                 let g = state.gravity();
                 let rhs: [f64; N] = core::array::from_fn(|i| tau[i] - c[i] - g[i]);
-                solve_spd(&state.mass_matrix(), &rhs)
+                solve_spd(&state.mass_matrix(), &rhs)?
             }
             Drive::Velocity(_) | Drive::Locked => {
-                let qdd_p: [f64; P] = match self.drive {
-                    Drive::Velocity(platform) => core::array::from_fn(|i| {
-                        let target =
-                            reference[i].clamp(-platform.speed_limit[i], platform.speed_limit[i]);
-                        let wanted = if platform.bandwidth.is_finite() {
-                            platform.bandwidth * (target - qd[i])
-                        } else {
-                            (target - self.period_start_velocity[i]) / self.period
-                        };
-                        wanted.clamp(-platform.saturation[i], platform.saturation[i])
-                    }),
+                let qdd_p = match self.drive {
+                    Drive::Velocity(platform) => {
+                        let (a, dz) =
+                            self.platform_loop(&platform, x, reference, &state, &external)?;
+                        z = dz;
+                        a
+                    }
                     _ => [0.0; P],
                 };
-                // H_m q̈_m = τ_m − H_pm q̈_p − C_pmm q̇ − g_m (2.24).
-                let h_pm = state.h_pm();
-                let c = state.c_pmm_qd(qd);
-                let g = state.g_m();
-                let coupling = mat_vec(&h_pm, &qdd_p);
-                let rhs: [f64; M] =
-                    core::array::from_fn(|i| tau[P + i] - coupling[i] - c[i] - g[i]);
-                let qdd_m = solve_spd(&state.h_m(), &rhs)?;
-                Some(core::array::from_fn(|i| {
-                    if i < P { qdd_p[i] } else { qdd_m[i - P] }
-                }))
+                let arm: [f64; M] = core::array::from_fn(|i| tau[P + i]);
+                let qdd_m = arm_acceleration(&state, qd, &qdd_p, &arm)?;
+                core::array::from_fn(|i| if i < P { qdd_p[i] } else { qdd_m[i - P] })
             }
+        };
+        Some(Motion { q: *qd, qd: qdd, z })
+    }
+
+    /// The platform's acceleration under its velocity loop and the integrator's rate. A
+    /// finite loop is a PI on the velocity error (double pole at `bandwidth / 2`, the
+    /// integrator frozen while saturated); external forces on the platform act through its
+    /// inertia as a disturbance the integrator rejects. The ideal loop reaches each period's
+    /// reference at the period's end and ignores disturbances.
+    fn platform_loop(
+        &self,
+        platform: &PlatformLoop,
+        x: &Motion,
+        reference: &[f64; P],
+        state: &State,
+        external: &[f64; N],
+    ) -> Option<([f64; P], [f64; P])> {
+        let mut acceleration = [0.0; P];
+        let mut dz = [0.0; P];
+        if !platform.bandwidth.is_finite() {
+            for i in 0..P {
+                acceleration[i] = (reference[i] - self.period_start_velocity[i]) / self.period;
+            }
+            return Some((acceleration, dz));
         }
+        let h = state.mass_matrix();
+        let h_pp: [[f64; P]; P] = core::array::from_fn(|r| core::array::from_fn(|c| h[r][c]));
+        let f_p: [f64; P] = core::array::from_fn(|i| external[i]);
+        let disturbance = if f_p.iter().any(|f| *f != 0.0) {
+            solve_spd(&h_pp, &f_p)?
+        } else {
+            [0.0; P]
+        };
+        let w = platform.bandwidth;
+        for i in 0..P {
+            let target = reference[i].clamp(-platform.speed_limit[i], platform.speed_limit[i]);
+            let error = target - x.qd[i];
+            let wanted = w * error + 0.25 * w * w * x.z[i];
+            let limit = platform.saturation[i];
+            acceleration[i] = wanted.clamp(-limit, limit) + disturbance[i];
+            // Anti-windup: no integration while the command pushes further into saturation.
+            let saturated = wanted.abs() > limit && wanted.signum() == error.signum();
+            dz[i] = if saturated { 0.0 } else { error };
+        }
+        Some((acceleration, dz))
     }
 }
 
-fn axpy(x: &[f64; N], a: f64, y: &[f64; N]) -> [f64; N] {
-    core::array::from_fn(|i| x[i] + a * y[i])
+/// The arm's acceleration on a platform that moves with `qdd_p`: the arm rows (2.24),
+/// `H_m q̈_m = τ_m − H_pm q̈_p − C_pmm q̇ − g_m`, solved for `q̈_m`.
+#[must_use]
+pub fn arm_acceleration(
+    state: &State,
+    qd: &[f64; N],
+    qdd_p: &[f64; P],
+    tau_m: &[f64; M],
+) -> Option<[f64; M]> {
+    let coupling = mat_vec(&state.h_pm(), qdd_p);
+    let c = state.c_pmm_qd(qd);
+    let g = state.g_m();
+    let rhs: [f64; M] = core::array::from_fn(|i| tau_m[i] - coupling[i] - c[i] - g[i]);
+    solve_spd(&state.h_m(), &rhs)
+}
+
+/// The plant's integrated state: joints and the platform loop's integrator.
+#[derive(Clone, Copy, Debug)]
+struct Motion {
+    q: [f64; N],
+    qd: [f64; N],
+    z: [f64; P],
+}
+
+impl Motion {
+    /// `self + h · rate`.
+    fn step(&self, h: f64, rate: &Motion) -> Motion {
+        Motion {
+            q: core::array::from_fn(|i| self.q[i] + h * rate.q[i]),
+            qd: core::array::from_fn(|i| self.qd[i] + h * rate.qd[i]),
+            z: core::array::from_fn(|i| self.z[i] + h * rate.z[i]),
+        }
+    }
 }

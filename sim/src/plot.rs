@@ -5,6 +5,8 @@ use crate::geometry::{self, PLATFORM_RADIUS};
 use crate::linalg::norm;
 use crate::plant::Load;
 use crate::run::Log;
+use plotters::coord::ranged1d::{Ranged, ValueFormatter};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -46,6 +48,10 @@ fn err<E: std::fmt::Debug>(e: E) -> PlotError {
 }
 
 /// A signal of every run against time, one line per run.
+///
+/// When the runs' peaks differ by more than 20× the axis is logarithmic (values below a
+/// thousandth of the largest peak are drawn at that floor), so that small errors beside a
+/// large one stay visible.
 pub fn time_series(
     path: &Path,
     title: &str,
@@ -57,19 +63,67 @@ pub fn time_series(
     let root = BitMapBackend::new(path, (1000, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let t_end = logs.iter().map(|l| l.setup.duration).fold(0.0, f64::max);
-    let y_max = logs
+    let peaks: Vec<f64> = logs
         .iter()
-        .flat_map(|l| l.samples.iter().map(&signal))
-        .filter(|v| v.is_finite())
-        .fold(0.0, f64::max);
+        .map(|l| {
+            l.samples
+                .iter()
+                .map(&signal)
+                .filter(|v| v.is_finite())
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    let y_max = peaks.iter().copied().fold(0.0, f64::max);
     let y_max = if y_max > 0.0 { y_max * 1.08 } else { 1.0 };
-    let mut chart = ChartBuilder::on(&root)
+    let smallest = peaks
+        .iter()
+        .copied()
+        .filter(|p| *p > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let mut builder = ChartBuilder::on(&root);
+    builder
         .caption(title, ("sans-serif", 22))
         .margin(12)
         .x_label_area_size(42)
-        .y_label_area_size(70)
-        .build_cartesian_2d(0.0..t_end, 0.0..y_max)
-        .map_err(err)?;
+        .y_label_area_size(70);
+    if smallest.is_finite() && y_max > 20.0 * smallest {
+        let floor = y_max * 1e-3;
+        let mut chart = builder
+            .build_cartesian_2d(0.0..t_end, (floor..y_max).log_scale())
+            .map_err(err)?;
+        lines(
+            &mut chart,
+            &format!("{y_label}, log scale"),
+            logs,
+            &|s| signal(s).max(floor),
+            SeriesLabelPosition::LowerRight,
+        )?;
+    } else {
+        let mut chart = builder
+            .build_cartesian_2d(0.0..t_end, 0.0..y_max)
+            .map_err(err)?;
+        lines(
+            &mut chart,
+            y_label,
+            logs,
+            &signal,
+            SeriesLabelPosition::UpperRight,
+        )?;
+    }
+    root.present().map_err(err)
+}
+
+/// Axes, one line per run and the legend, on a linear or a logarithmic y axis.
+fn lines<'a, Y>(
+    chart: &mut ChartContext<'a, BitMapBackend<'a>, Cartesian2d<RangedCoordf64, Y>>,
+    y_label: &str,
+    logs: &[Log],
+    signal: &dyn Fn(&crate::run::Sample) -> f64,
+    legend: SeriesLabelPosition,
+) -> Result<(), PlotError>
+where
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
     chart
         .configure_mesh()
         .x_desc("t [s]")
@@ -93,13 +147,12 @@ pub fn time_series(
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(legend)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 15))
         .draw()
-        .map_err(err)?;
-    root.present().map_err(err)
+        .map_err(err)
 }
 
 /// The task error |e| in mm against time.
@@ -117,7 +170,7 @@ pub fn force(path: &Path, title: &str, logs: &[Log]) -> Result<(), PlotError> {
 pub fn top_view(path: &Path, title: &str, logs: &[Log], times: &[f64]) -> Result<(), PlotError> {
     register_font();
     let width = 560 * logs.len() as u32;
-    let root = BitMapBackend::new(path, (width.max(560), 600)).into_drawing_area();
+    let root = BitMapBackend::new(path, (width.max(760), 640)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(title, ("sans-serif", 22)).map_err(err)?;
     let panels = root.split_evenly((1, logs.len().max(1)));
@@ -148,15 +201,18 @@ pub fn top_view(path: &Path, title: &str, logs: &[Log], times: &[f64]) -> Result
             ys.iter().copied().fold(f64::INFINITY, f64::min) - pad,
             ys.iter().copied().fold(f64::NEG_INFINITY, f64::max) + pad,
         );
-        // Equal scales on both axes.
-        let half = 0.5 * (x1 - x0).max(y1 - y0);
+        // Equal scales: the plotting area is about (panel width − 80) × (height − 110) pixels.
+        let (w, h) = panel.dim_in_pixel();
+        let aspect = (f64::from(w) - 80.0) / (f64::from(h) - 110.0);
+        let half_y = (0.5 * (y1 - y0)).max(0.5 * (x1 - x0) / aspect);
+        let half = half_y * aspect;
         let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
         let mut chart = ChartBuilder::on(panel)
             .caption(label(log), ("sans-serif", 16))
             .margin(10)
             .x_label_area_size(36)
             .y_label_area_size(50)
-            .build_cartesian_2d(cx - half..cx + half, cy - half..cy + half)
+            .build_cartesian_2d(cx - half..cx + half, cy - half_y..cy + half_y)
             .map_err(err)?;
         chart
             .configure_mesh()

@@ -23,15 +23,13 @@ pub fn write(dir: &Path, scenario: Scenario, logs: &[Log]) -> Result<Vec<PathBuf
     )?;
     files.push(error);
     let top = dir.join(format!("{name}-top.png"));
-    crate::plot::top_view(
-        &top,
-        &format!(
-            "{name}: top view (robot drawn at t = {:?} s)",
-            scenario.snapshots()
-        ),
-        logs,
-        &scenario.snapshots(),
-    )?;
+    let times: Vec<String> = scenario
+        .snapshots()
+        .iter()
+        .map(|t| format!("{t}"))
+        .collect();
+    let title = format!("{name}: top view, robot at t = {} s", times.join(", "));
+    crate::plot::top_view(&top, &title, logs, &scenario.snapshots())?;
     files.push(top);
     if scenario.has_force() {
         let force = dir.join(format!("{name}-force.png"));
@@ -51,14 +49,26 @@ pub fn summary(scenario: Scenario, logs: &[Log]) -> String {
     let mut out = format!("{} — {}\n", scenario.name(), scenario.about());
     for log in logs {
         let (first, last) = (&log.samples[0], log.last());
-        let moved = norm([last.q[0] - first.q[0], last.q[1] - first.q[1]]);
+        let net = norm([last.q[0] - first.q[0], last.q[1] - first.q[1]]);
+        let path: f64 = log
+            .samples
+            .windows(2)
+            .map(|w| norm([w[1].q[0] - w[0].q[0], w[1].q[1] - w[0].q[1]]))
+            .sum();
+        let peak = log
+            .samples
+            .iter()
+            .map(|s| norm(s.force))
+            .fold(0.0, f64::max);
         let _ = write!(
             out,
-            "  {:12} AIAE {:>9} mm   max |e| {:8.2} mm   platform moved {:6.3} m   |F| at end {:7.2} N",
+            "  {:12} AIAE {:>10}   max |e| {:7.2} mm   platform net {:5.3} m, path {:5.3} m   |F| peak {:6.1} N, at end {:6.1} N",
             log.setup.scheme.name(),
             format_mm(log.aiae()),
             log.max_error() * 1e3,
-            moved,
+            net,
+            path,
+            peak,
             norm(last.force),
         );
         if log.setup.name.contains("obstacles-arm") {
@@ -74,7 +84,7 @@ pub fn summary(scenario: Scenario, logs: &[Log]) -> String {
 
 fn format_mm(aiae: f64) -> String {
     if aiae.is_finite() {
-        format!("{:.2}", aiae * 1e3)
+        format!("{:.2} mm", aiae * 1e3)
     } else {
         "failed".into()
     }

@@ -6,9 +6,9 @@ use crate::geometry::PLATFORM_RADIUS;
 use crate::linalg::norm;
 use crate::plant::{Diverged, Input, JointFriction, Load, Plant, PlatformLoop};
 use crate::trajectory::Trajectory;
-use xr4000_arm4::{Config, D_SOI, K_S, M, N, NullReference, RATE};
+use xr4000_arm4::{Config, D_SOI, K_S, M, N, NullReference, P, RATE};
 
-/// RK4 steps per control period (2 ms / 4 = 0.5 ms).
+/// RK4 steps per control period by default (2 ms / 4 = 0.5 ms).
 pub const SUBSTEPS: usize = 4;
 
 /// Everything that defines a run.
@@ -38,6 +38,10 @@ pub struct Setup {
     pub duration: f64,
     /// A task error beyond this ends the run as lost, m.
     pub lost_error: f64,
+    /// RK4 steps per control period.
+    pub substeps: usize,
+    /// A null-space posture task `φ̇ = K (q₀ − q)` on the arm joints with this K (1/s).
+    pub posture: Option<f64>,
 }
 
 /// One recorded control period.
@@ -188,11 +192,17 @@ pub fn simulate(setup: &Setup, mut tick: impl FnMut()) -> Log {
         };
         let mut phid = [0.0; N];
         phid[..2].copy_from_slice(&repulsion);
+        if let Some(gain) = setup.posture {
+            // φ̇ = K (q₀ − q) on the arm joints: hold the starting posture in the null space.
+            for (phi, (q0, q)) in phid.iter_mut().zip(setup.q0.iter().zip(&plant.q)).skip(P) {
+                *phi = gain * (q0 - q);
+            }
+        }
         let null = NullReference {
             phid,
             phidd: [0.0; N],
         };
-        let null = (!setup.obstacles.is_empty()).then_some(&null);
+        let null = (!setup.obstacles.is_empty() || setup.posture.is_some()).then_some(&null);
         let (input, status) = controller.step(&plant.q, &plant.qd, &reference, null, dt);
         let x = xr4000_arm4::forward_kinematics(&plant.q);
         samples.push(Sample {
@@ -215,7 +225,7 @@ pub fn simulate(setup: &Setup, mut tick: impl FnMut()) -> Log {
             stop = Some(Stop::Lost { t });
             break;
         }
-        if let Err(d) = plant.advance(&input, SUBSTEPS) {
+        if let Err(d) = plant.advance(&input, setup.substeps) {
             stop = Some(Stop::Diverged(d));
             break;
         }

@@ -3,7 +3,7 @@
 use crate::control::{Scheme, VelocityGains};
 use crate::geometry::{self, Point};
 use crate::plant::{JointFriction, Load, PlatformLoop};
-use crate::run::{LOST_ERROR, Setup};
+use crate::run::{LOST_ERROR, SUBSTEPS, Setup};
 use crate::setup::place_tip;
 use crate::trajectory::Trajectory;
 use core::f64::consts::PI;
@@ -168,8 +168,9 @@ pub fn comparison() -> Config {
 }
 
 /// The weight law of the r = 1 m circles: the whole robot must run round the circle, so the
-/// platform (ideal in this comparison, 180 kg) takes most of the task, k ≈ 600 … 1000 — with
-/// the real platform's delay such a share is unstable, see [`crate::scenarios`].
+/// platform (ideal in this comparison, 180 kg) takes most of the task, k ≈ 600 … 1000. With
+/// the real platform's 0.35 s delay such a share is unstable: the delayed platform then
+/// carries much of the task loop's correction (the §5.2 runs use the description's a = 50).
 pub const CIRCLE_WEIGHT: WeightLaw = WeightLaw {
     a: 2000.0,
     b: 10.0,
@@ -211,6 +212,8 @@ fn base_setup(
         velocity: VelocityGains::default(),
         duration,
         lost_error: LOST_ERROR,
+        substeps: SUBSTEPS,
+        posture: None,
     }
 }
 
@@ -281,6 +284,15 @@ fn circle(period: f64, ramp: f64, duration: f64) -> Vec<Setup> {
     runs
 }
 
+/// How long the tip pushes, s.
+pub const TIP_FORCE_DURATION: f64 = 5.0;
+
+/// The null-space posture gain of the push (1/s): all three schemes hold the arm's starting
+/// posture, φ̇ = K (q₀ − q) in (3.4)/(5.1). Without it velocity control's joint integrators,
+/// winding up against the object, let the redundant arm buckle (q6, q7 snap through at
+/// tens of rad/s) and the push becomes a stick–slip cycle.
+pub const TIP_FORCE_POSTURE: f64 = 5.0;
+
 fn tip_force() -> Vec<Setup> {
     let q0 = start([0.75, 0.0]);
     let tip = xr4000_arm4::forward_kinematics(&q0);
@@ -294,21 +306,25 @@ fn tip_force() -> Vec<Setup> {
         normal: [1.0, 0.0],
         stiffness: 5000.0,
         damping: 20.0,
-        sticky: true,
+        grip: 0.5,
     };
-    compared(
+    let mut runs = compared(
         "tip-force",
         PlatformLoop::identified(),
         q0,
         trajectory,
-        5.0,
+        TIP_FORCE_DURATION,
         inertia_weighted(),
         vec![object],
-    )
+    );
+    for run in &mut runs {
+        run.posture = Some(TIP_FORCE_POSTURE);
+    }
+    runs
 }
 
-/// A 10 N force, perpendicular to the arm's second segment, held for 100 s while the tip
-/// reference stays put.
+/// A 10 N force, fixed in the world along the normal of the arm's second segment at t = 0,
+/// applied from 0.5 s for 100 s while the tip reference stays put.
 fn held(point: Point, what: &str) -> Vec<Setup> {
     let q0 = start([0.75, 0.0]);
     let tip = xr4000_arm4::forward_kinematics(&q0);
@@ -336,7 +352,7 @@ fn held(point: Point, what: &str) -> Vec<Setup> {
 }
 
 /// A circle of `radius` and `period` about a point `reach` ahead of the arm base, started at
-/// angle `start`; once round after a 10 % ramp.
+/// angle `start`; the run ends when the angle has gone once round, the 10 % ramp included.
 fn real_circle(
     radius: f64,
     period: f64,
@@ -386,15 +402,18 @@ fn obstacles() -> Vec<Setup> {
     with_arm.loads.push(Load::Post {
         centre: ARM_POST,
         radius: 0.05,
-        stiffness: 500.0,
+        stiffness: 1000.0,
         damping: 10.0,
     });
     platform_only.name = "obstacles-platform-combined".into();
     vec![platform_only, with_arm]
 }
 
-/// An unsensed post in the arm's way (5.2.3, "obstacles near the platform and the arm").
-pub const ARM_POST: [f64; 2] = [0.534, 0.377];
+/// An unsensed post (radius 5 cm, 1000 N/m) in the arm's way (5.2.3, "obstacles near the
+/// platform and the arm"), clear of the tip's path and of the platform's: the arm's links
+/// run into it while the tip goes round. (Posts deeper inside the arm's sweep, where it
+/// cannot yield in its null space, block it and the trajectory is lost.)
+pub const ARM_POST: [f64; 2] = [0.55, -0.35];
 
 /// Points the sonars see: a wall to one side of the platform and two posts.
 #[must_use]
@@ -406,18 +425,26 @@ pub fn obstacle_points() -> Vec<[f64; 2]> {
     points
 }
 
+/// The wall's stiffness (5.2.4: "a very stiff object"), N/m.
+pub const WALL_STIFFNESS: f64 = 20_000.0;
+
 fn wall() -> Vec<Setup> {
     let mut runs = real_circle(0.5, 50.0, 0.4, -0.5 * PI, &[Scheme::Combined], "wall");
     let mut setup = runs.remove(0);
     let Trajectory::Circle { centre, .. } = setup.trajectory else {
         unreachable!()
     };
+    let face = centre[1] + 0.47;
     setup.loads.push(Load::Surface {
-        origin: [centre[0], centre[1] + 0.4],
+        origin: [centre[0], face],
         normal: [0.0, 1.0],
-        stiffness: 2000.0,
-        damping: 20.0,
-        sticky: false,
+        stiffness: WALL_STIFFNESS,
+        damping: 100.0,
+        grip: 0.0,
     });
+    // The platform's sonars see the wall too (4.1), every 5 cm along its face.
+    setup.obstacles = (0..60)
+        .map(|i| [-1.0 + 0.05 * f64::from(i), face])
+        .collect();
     vec![setup]
 }

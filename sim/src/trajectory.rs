@@ -82,7 +82,8 @@ impl Trajectory {
         }
     }
 
-    /// The time to go once round a circle after its ramp (0 for a move).
+    /// When a circle's angle has advanced by 2π from its start, ramp included: T + ramp/2
+    /// (0 for a move).
     #[must_use]
     pub fn lap(&self) -> f64 {
         match *self {

@@ -45,7 +45,8 @@ fn at_a_period_of_1_s_all_three_stay_within_a_centimetre() {
 #[test]
 fn a_platform_force_moves_the_torque_controlled_platform_only() {
     let [velocity, combined, torque] = <[Log; 3]>::try_from(run(Scenario::PlatformForce)).unwrap();
-    // 5.1.3: combined = velocity control, the platform's own loop rejects the force.
+    // 5.1.3: combined = velocity control, the platform's own loop rejects the force (its
+    // integrator holds the offset at 4F/(m ω²) ≈ 20 µm, tests/plant.rs).
     assert!(platform_moved(&combined) < 1e-3 && platform_moved(&velocity) < 1e-3);
     assert!(
         platform_moved(&torque) > 0.1,
@@ -127,4 +128,42 @@ fn obstacles_change_the_platform_path_but_not_the_error_class() {
     assert!((0.5..2.0).contains(&ratio), "AIAE ratio {ratio}");
     // The repulsion (4.1) was active.
     assert!(avoiding.samples.iter().any(|s| norm(s.repulsion) > 0.01));
+}
+
+#[test]
+fn an_unsensed_obstacle_at_the_arm_is_pushed_against_and_yielded_to() {
+    let [free, touching] = <[Log; 2]>::try_from(run(Scenario::Obstacles)).unwrap();
+    assert!(touching.stop.is_none(), "{:?}", touching.stop);
+    let peak = touching
+        .samples
+        .iter()
+        .map(|s| norm(s.force))
+        .fold(0.0, f64::max);
+    assert!(peak > 10.0, "the links press on the post: {peak} N");
+    // 5.2.3: the error stays in the same class.
+    let ratio = touching.aiae() / free.aiae();
+    assert!((0.5..2.0).contains(&ratio), "AIAE ratio {ratio}");
+}
+
+#[test]
+fn along_a_wall_the_tip_presses_and_slides_while_the_sonars_keep_the_platform_off() {
+    let wall = run(Scenario::Wall).remove(0);
+    let free = run(Scenario::LargeCircle).remove(1);
+    assert!(wall.stop.is_none());
+    let sim::plant::Load::Surface { origin, .. } = wall.setup.loads[0] else {
+        panic!("the wall")
+    };
+    let contact =
+        wall.samples.iter().filter(|s| norm(s.force) > 0.0).count() as f64 / xr4000_arm4::RATE;
+    assert!(contact > 2.0, "in contact for {contact} s");
+    // The tip stays at the face (a stiff wall: under a millimetre in).
+    assert!(wall.samples.iter().all(|s| s.x[1] < origin[1] + 1e-3));
+    // The platform never reaches the wall.
+    assert!(
+        wall.samples
+            .iter()
+            .all(|s| s.q[1] + sim::geometry::PLATFORM_RADIUS < origin[1])
+    );
+    let ratio = wall.aiae() / free.aiae();
+    assert!((0.5..3.0).contains(&ratio), "AIAE ratio {ratio}");
 }

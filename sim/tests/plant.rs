@@ -167,3 +167,125 @@ fn aiae_is_the_time_average_of_the_error_norm() {
     assert!((log.aiae() - 2.5).abs() < 1e-12);
     assert!((log.max_error() - 5.0).abs() < 1e-12);
 }
+
+#[test]
+fn the_arm_rows_of_the_plant_satisfy_the_full_model() {
+    // (2.24) solved for q̈_m, then the full model's arm rows H q̈ + C q̇ + g = τ checked: the
+    // reduced and the full model are independent derivations in the generated crate.
+    let speeds = random_states(200);
+    for (q, qd) in random_states(200).into_iter().zip(speeds) {
+        let state = xr4000_arm4::State::new(&q);
+        let qdd_p = [qd[0] * 3.0, -qd[1], 2.0 * qd[2]];
+        let tau_m = [qd[3], -qd[4], 0.5 * qd[5], qd[6]];
+        let qdd_m = sim::plant::arm_acceleration(&state, &qd, &qdd_p, &tau_m).unwrap();
+        let qdd: [f64; N] = core::array::from_fn(|i| if i < P { qdd_p[i] } else { qdd_m[i - P] });
+        let (h, c) = (state.mass_matrix(), state.coriolis_qd(&qd));
+        for i in P..N {
+            let lhs: f64 = (0..N).map(|j| h[i][j] * qdd[j]).sum::<f64>() + c[i];
+            assert!(
+                (lhs - tau_m[i - P]).abs() < 1e-9 * (1.0 + tau_m[i - P].abs()),
+                "row {i}: {lhs} vs {}",
+                tau_m[i - P]
+            );
+        }
+    }
+}
+
+#[test]
+fn the_ideal_platform_reaches_each_reference_at_the_period_end() {
+    let dt = 0.002;
+    let mut plant = Plant::new([0.0; N], Drive::Velocity(PlatformLoop::ideal()), dt);
+    let mut reference = [0.0; P];
+    for k in 0..200 {
+        let a = [(k as f64 * 0.1).sin(), 2.0, -1.0];
+        for (r, a) in reference.iter_mut().zip(a) {
+            *r += a * dt;
+        }
+        plant
+            .advance(
+                &Input {
+                    platform_velocity: reference,
+                    torque: [0.0; N],
+                },
+                4,
+            )
+            .unwrap();
+        for (i, (v, r)) in plant.qd.iter().zip(&reference).enumerate() {
+            assert!((v - r).abs() < 1e-12, "period {k}, DoF {i}");
+        }
+    }
+}
+
+#[test]
+fn the_platform_loop_rejects_a_constant_force_with_the_hand_derived_offset() {
+    // Reference 0, force F on x: ẍ = −ω ẋ − (ω²/4) x + F/m with the PI loop of bandwidth ω, so
+    // x settles at 4F/(m ω²); m is the whole robot's mass, H₁₁ = 180 + 0.9 + 0.5 + 0.25 + 0.05.
+    let mut plant = Plant::new([0.0; N], Drive::Velocity(PlatformLoop::identified()), 0.002);
+    plant.loads.push(sim::plant::Load::Force {
+        point: Point::PlatformCentre,
+        force: [10.0, 0.0],
+        from: 0.0,
+    });
+    let input = Input {
+        platform_velocity: [0.0; P],
+        torque: [0.0; N],
+    };
+    for _ in 0..1000 {
+        plant.advance(&input, 4).unwrap();
+    }
+    let omega = PlatformLoop::identified().bandwidth;
+    let expected = 4.0 * 10.0 / (181.7 * omega * omega);
+    assert!(
+        (plant.q[0] - expected).abs() < 1e-3 * expected,
+        "{} vs {expected}",
+        plant.q[0]
+    );
+    assert!(plant.q[1].abs() < 1e-12 && plant.qd[0].abs() < 1e-9);
+}
+
+#[test]
+fn contact_forces_do_the_work_their_generalised_forces_do() {
+    // Power balance F·v = τ·q̇ for τ = Jᵀ F, at the tip against a surface and on a link
+    // against a post; and the contact pushes the robot out (F·normal < 0).
+    let surface = sim::plant::Load::Surface {
+        origin: [0.0; 2],
+        normal: [0.6, 0.8],
+        stiffness: 5000.0,
+        damping: 20.0,
+        grip: 0.5,
+    };
+    let mut pressed = 0;
+    let speeds = random_states(300);
+    for (q, qd) in random_states(300).into_iter().zip(speeds) {
+        let (tau, force) = surface.evaluate(0.0, &q, &qd);
+        let v = sim::linalg::mat_vec(&geometry::jacobian(&q, Point::tip()), &qd);
+        let power: f64 = tau.iter().zip(&qd).map(|(a, b)| a * b).sum();
+        assert!((power - (force[0] * v[0] + force[1] * v[1])).abs() < 1e-9 * (1.0 + power.abs()));
+        let x = geometry::position(&q, Point::tip());
+        let depth = 0.6 * x[0] + 0.8 * x[1];
+        if depth > 0.0 {
+            pressed += 1;
+            assert!(force[0] * 0.6 + force[1] * 0.8 <= 0.0);
+            // Within the friction cone.
+            let normal = -(force[0] * 0.6 + force[1] * 0.8);
+            let along = (force[0] * -0.8 + force[1] * 0.6).abs();
+            assert!(along <= 0.5 * normal + 1e-9);
+        } else {
+            assert_eq!(force, [0.0; 2]);
+        }
+    }
+    assert!(pressed > 30, "the sample must exercise contact");
+}
+
+#[test]
+fn halving_the_integration_step_leaves_the_aiae_put() {
+    // The friction band and the 0.5 ms step: the §5.2 results are converged in the step.
+    let mut setup = sim::scenarios::Scenario::SmallCircle.setups().remove(1);
+    let coarse = sim::run::simulate(&setup, || {}).aiae();
+    setup.substeps *= 2;
+    let fine = sim::run::simulate(&setup, || {}).aiae();
+    assert!(
+        ((coarse - fine) / fine).abs() < 0.02,
+        "AIAE {coarse} vs {fine}"
+    );
+}
