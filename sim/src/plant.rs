@@ -12,10 +12,10 @@ pub const PLATFORM_DELAY: f64 = 0.35;
 pub const LINK_RADIUS: f64 = 0.015;
 
 /// The platform's own velocity loop: the actual velocity follows the reference delayed by
-/// `delay`, through a first-order loop of `bandwidth` whose acceleration saturates at
-/// `saturation` (2.1). External forces on the platform and the arm's reaction are rejected
-/// by this loop, as identified on the real robot ("the arm's reaction force does not
-/// measurably disturb the platform").
+/// `delay`, through a PI loop (a double pole at `bandwidth / 2`) whose acceleration saturates
+/// at `saturation` (2.1). External forces on the platform act through its inertia and are
+/// rejected by the loop's integrator; the arm's reaction is not modelled, as identified on the
+/// real robot ("the arm's reaction force does not measurably disturb the platform").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlatformLoop {
     /// Pure delay, s.
@@ -24,14 +24,15 @@ pub struct PlatformLoop {
     pub saturation: [f64; P],
     /// Velocity limit per DoF (m/s, 1/s).
     pub speed_limit: [f64; P],
-    /// Bandwidth of the velocity loop below saturation, 1/s.
+    /// ω of the PI velocity loop below saturation (poles at ω/2), 1/s; infinite for the
+    /// ideal loop.
     pub bandwidth: f64,
 }
 
 impl PlatformLoop {
     /// The identified XR4000 loop (2.1): 0.35 s delay, a_sat = (3.15, 3.15, 3.53), top speed
-    /// 1.5 m/s; below saturation a 10 ms first-order lag (the thesis identified a tracking
-    /// loop, not its bandwidth).
+    /// 1.5 m/s; below saturation a PI loop with poles at 50 rad/s (the thesis identified a
+    /// tracking loop, not its bandwidth).
     #[must_use]
     pub fn identified() -> Self {
         Self {
@@ -79,10 +80,11 @@ pub struct JointFriction {
 }
 
 /// The smoothing band of the Coulomb term, rad/s. Near rest the term acts as a damper of
-/// `ks / FRICTION_BAND`; with the lightest link (q7, `(H_m⁻¹)₇₇` ≈ 1900 per kg·m²) and 0.5 ms
-/// steps a narrower band would put RK4 beyond its stability limit and make joints chatter
-/// instead of sticking. `tests/plant.rs` checks that halving the step leaves the AIAE put.
-pub const FRICTION_BAND: f64 = 0.05;
+/// `ks / FRICTION_BAND` (2 N·m·s/rad for ks = 0.05); with the lightest link (q7,
+/// `(H_m⁻¹)₇₇` ≈ 1900 per kg·m²) and 0.5 ms steps a band below about 0.017 rad/s would put
+/// RK4 beyond its stability limit and make joints chatter instead of sticking.
+/// `tests/plant.rs` checks that halving the step leaves the AIAE and the peak joint speed put.
+pub const FRICTION_BAND: f64 = 0.025;
 
 impl JointFriction {
     /// The friction torque at joint velocity `v` (opposing it).
@@ -104,8 +106,10 @@ pub enum Load {
     /// The tool tip against an object filling the half-plane `(x − origin)·normal > 0`:
     /// a spring-damper along `normal`. With `grip` µ > 0 the surface also pulls the tip back
     /// towards `origin` along the surface with the same spring, capped at µ times the normal
-    /// force (friction that holds an indentation in place until it would slip; the anchor
-    /// does not move); with µ = 0 the surface is frictionless.
+    /// force: an indentation that holds until the pull reaches the friction limit. The anchor
+    /// does not move, so once the tip has slipped the capped pull keeps pointing back to
+    /// `origin` (right for a push that slides one way, as here; not a general friction
+    /// model). With µ = 0 the surface is frictionless.
     Surface {
         origin: [f64; 2],
         normal: [f64; 2],

@@ -93,7 +93,7 @@ pub fn time_series(
             .map_err(err)?;
         lines(
             &mut chart,
-            &format!("{y_label}, log scale"),
+            &format!("{y_label}, log scale (floor: peak/1000)"),
             logs,
             &|s| signal(s).max(floor),
             SeriesLabelPosition::LowerRight,

@@ -146,7 +146,7 @@ fn an_unsensed_obstacle_at_the_arm_is_pushed_against_and_yielded_to() {
 }
 
 #[test]
-fn along_a_wall_the_tip_presses_and_slides_while_the_sonars_keep_the_platform_off() {
+fn along_a_wall_the_tip_presses_and_slides_and_the_error_stays_in_class() {
     let wall = run(Scenario::Wall).remove(0);
     let free = run(Scenario::LargeCircle).remove(1);
     assert!(wall.stop.is_none());

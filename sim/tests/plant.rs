@@ -124,7 +124,7 @@ fn the_identified_platform_waits_out_its_delay_then_accelerates_at_saturation() 
         [0.0; P],
         "nothing moves within the 0.35 s delay (2.1)"
     );
-    // After the delay the 10 ms loop asks far more than a_sat, so v grows at a_sat exactly.
+    // After the delay the PI loop asks far more than a_sat, so v grows at a_sat exactly.
     let v = at(0.45);
     assert!(
         (v[0] - 3.15 * 0.1).abs() < 1e-9 && (v[1] + 3.15 * 0.1).abs() < 1e-9,
@@ -244,48 +244,85 @@ fn the_platform_loop_rejects_a_constant_force_with_the_hand_derived_offset() {
 }
 
 #[test]
-fn contact_forces_do_the_work_their_generalised_forces_do() {
-    // Power balance F·v = τ·q̇ for τ = Jᵀ F, at the tip against a surface and on a link
-    // against a post; and the contact pushes the robot out (F·normal < 0).
-    let surface = sim::plant::Load::Surface {
-        origin: [0.0; 2],
-        normal: [0.6, 0.8],
-        stiffness: 5000.0,
-        damping: 20.0,
-        grip: 0.5,
-    };
-    let mut pressed = 0;
-    let speeds = random_states(300);
-    for (q, qd) in random_states(300).into_iter().zip(speeds) {
-        let (tau, force) = surface.evaluate(0.0, &q, &qd);
-        let v = sim::linalg::mat_vec(&geometry::jacobian(&q, Point::tip()), &qd);
-        let power: f64 = tau.iter().zip(&qd).map(|(a, b)| a * b).sum();
-        assert!((power - (force[0] * v[0] + force[1] * v[1])).abs() < 1e-9 * (1.0 + power.abs()));
-        let x = geometry::position(&q, Point::tip());
-        let depth = 0.6 * x[0] + 0.8 * x[1];
-        if depth > 0.0 {
-            pressed += 1;
-            assert!(force[0] * 0.6 + force[1] * 0.8 <= 0.0);
-            // Within the friction cone.
-            let normal = -(force[0] * 0.6 + force[1] * 0.8);
-            let along = (force[0] * -0.8 + force[1] * 0.6).abs();
-            assert!(along <= 0.5 * normal + 1e-9);
-        } else {
-            assert_eq!(force, [0.0; 2]);
-        }
+fn contacts_push_the_robot_out_and_hold_it_within_the_friction_cone() {
+    // A tip pressed 1 cm into a surface (normal n) and displaced d along it: the normal
+    // force is k·1 cm out of the surface, the friction pull −k·d back, capped at µ·F_n.
+    let q0 = [0.0, 0.0, 0.0, 0.9, 0.3, -0.3, -0.9];
+    let tip = geometry::position(&q0, Point::tip());
+    let normal = [0.6, 0.8];
+    let along = [-0.8, 0.6];
+    for (d, expected_pull) in [(0.0005, -2.5), (-0.0005, 2.5), (0.01, -25.0), (-0.01, 25.0)] {
+        // origin placed so that the tip is 1 cm in and d along.
+        let origin = [
+            tip[0] - 0.01 * normal[0] - d * along[0],
+            tip[1] - 0.01 * normal[1] - d * along[1],
+        ];
+        let surface = sim::plant::Load::Surface {
+            origin,
+            normal,
+            stiffness: 5000.0,
+            damping: 20.0,
+            grip: 0.5,
+        };
+        let (tau, force) = surface.evaluate(0.0, &q0, &[0.0; N]);
+        let push = force[0] * normal[0] + force[1] * normal[1];
+        let pull = force[0] * along[0] + force[1] * along[1];
+        assert!((push + 50.0).abs() < 1e-9, "normal force {push}");
+        assert!(
+            (pull - expected_pull).abs() < 1e-9,
+            "d = {d}: pull {pull}, expected {expected_pull}"
+        );
+        // The generalised force is that force at the tip.
+        let expected = geometry::generalised_force(&q0, Point::tip(), force);
+        assert!(tau.iter().zip(&expected).all(|(a, b)| (a - b).abs() < 1e-9));
     }
-    assert!(pressed > 30, "the sample must exercise contact");
+    // A post pushes the link it touches away from its centre, and nothing else.
+    let centre = geometry::position(
+        &q0,
+        Point::Link {
+            link: 1,
+            along: 0.09,
+        },
+    );
+    let u = [
+        geometry::joints(&q0)[2][0] - geometry::joints(&q0)[1][0],
+        geometry::joints(&q0)[2][1] - geometry::joints(&q0)[1][1],
+    ];
+    let side = [-u[1] / 0.184, u[0] / 0.184];
+    let post_centre = [centre[0] + 0.05 * side[0], centre[1] + 0.05 * side[1]];
+    let post = sim::plant::Load::Post {
+        centre: post_centre,
+        radius: 0.05,
+        stiffness: 1000.0,
+        damping: 0.0,
+    };
+    let (_, force) = post.evaluate(0.0, &q0, &[0.0; N]);
+    // 1.5 cm of the link's radius inside the post: 15 N, away from the post (−side).
+    assert!(
+        (force[0] + 15.0 * side[0]).abs() < 1e-9 && (force[1] + 15.0 * side[1]).abs() < 1e-9,
+        "{force:?}"
+    );
 }
 
 #[test]
 fn halving_the_integration_step_leaves_the_aiae_put() {
-    // The friction band and the 0.5 ms step: the §5.2 results are converged in the step.
+    // The friction band and the 0.5 ms step: the §5.2 results are converged in the step, and
+    // no joint chatters (a chattering joint's peak speed would depend on the step).
     let mut setup = sim::scenarios::Scenario::SmallCircle.setups().remove(1);
-    let coarse = sim::run::simulate(&setup, || {}).aiae();
+    let peak = |log: &Log| {
+        log.samples
+            .iter()
+            .flat_map(|s| s.qd[P..].to_vec())
+            .fold(0.0f64, |a, v| a.max(v.abs()))
+    };
+    let coarse = sim::run::simulate(&setup, || {});
     setup.substeps *= 2;
-    let fine = sim::run::simulate(&setup, || {}).aiae();
+    let fine = sim::run::simulate(&setup, || {});
+    let (a, b) = (coarse.aiae(), fine.aiae());
+    assert!(((a - b) / b).abs() < 0.02, "AIAE {a} vs {b}");
+    let (a, b) = (peak(&coarse), peak(&fine));
     assert!(
-        ((coarse - fine) / fine).abs() < 0.02,
-        "AIAE {coarse} vs {fine}"
+        ((a - b) / b).abs() < 0.02,
+        "peak arm speed {a} vs {b} rad/s"
     );
 }
