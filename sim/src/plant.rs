@@ -409,10 +409,11 @@ impl Plant {
             }
             return Some((acceleration, dz));
         }
-        let h = state.mass_matrix();
-        let h_pp: [[f64; P]; P] = core::array::from_fn(|r| core::array::from_fn(|c| h[r][c]));
+        // The full mass matrix only when a force acts on the platform (most runs have none).
         let f_p: [f64; P] = core::array::from_fn(|i| external[i]);
         let disturbance = if f_p.iter().any(|f| *f != 0.0) {
+            let h = state.mass_matrix();
+            let h_pp: [[f64; P]; P] = core::array::from_fn(|r| core::array::from_fn(|c| h[r][c]));
             solve_spd(&h_pp, &f_p)?
         } else {
             [0.0; P]
