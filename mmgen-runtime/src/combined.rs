@@ -1,0 +1,407 @@
+//! The combined velocity/torque controller of chapter 3: the resolved-acceleration law
+//! (3.2)–(3.4) with the weighted inverse (3.5)–(3.6), split into the platform's velocity
+//! reference (3.7) and the arm's torques (3.8).
+
+use crate::impedance::{Impedance, arm_mobility};
+use crate::inverse::Inverse;
+use crate::linalg::{add, mat_vec, sub};
+use crate::model::Dims;
+use crate::weight::{WeightLaw, Weighting};
+use crate::Model;
+
+/// Controller configuration. Each emitted crate's `CONFIG` holds its description's values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Config<const N: usize, const T: usize> {
+    /// Task stiffness K_p of (3.3), diagonal, 1/s².
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
+    pub kp: [f64; T],
+    /// Task damping K_d of (3.3), diagonal, 1/s.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
+    pub kd: [f64; T],
+    /// Null-space gain K_n of (3.4), diagonal (3.2.2), 1/s.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
+    pub kn: [f64; N],
+    /// The arm weight law (4.3).
+    pub weight: WeightLaw,
+    /// The weight of the generalised inverse.
+    pub weighting: Weighting,
+    /// `J W⁻¹ Jᵀ` counts as singular when a lower bound of its smallest eigenvalue falls below
+    /// this fraction of its trace; it is then damped by that amount.
+    pub singular_threshold: f64,
+    /// Configuration-independent impedance (3.2.2): when set, `K_d = M_m⁻¹ D` and
+    /// `K_p = M_m⁻¹ K` with `M_m = (J_m H_m⁻¹ J_mᵀ)⁻¹`, replacing `kp` and `kd`.
+    pub impedance: Option<Impedance<T>>,
+}
+
+/// The task reference: pose, velocity, acceleration (m, m/s, m/s² for a point task).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Reference<X, const T: usize> {
+    /// r, a pose of the model's [`Model::Pose`].
+    pub r: X,
+    /// ṙ.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
+    pub rd: [f64; T],
+    /// r̈.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
+    pub rdd: [f64; T],
+}
+
+/// The null-space reference φ, φ̇, φ̈ of (3.4), joint coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct NullReference<const N: usize> {
+    /// φ̇ (rad/s or m/s per joint); (3.4) needs only the velocity and acceleration.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
+    pub phid: [f64; N],
+    /// φ̈.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
+    pub phidd: [f64; N],
+}
+
+/// What a controller step found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Status {
+    /// `J W⁻¹ Jᵀ` was near singular (a lower bound of its smallest eigenvalue fell below
+    /// `singular_threshold` times its trace) and was damped.
+    pub singular: bool,
+    /// The arm weight k of (4.3) made W indefinite (k below the bound set by the
+    /// platform–arm coupling); W = H (k = 1) was used instead.
+    pub weight_clamped: bool,
+    /// The arm weight k used.
+    pub k: f64,
+}
+
+/// One step's commands.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Command<const N: usize, const P: usize, const M: usize> {
+    /// The platform's velocity reference q̇_pc (3.7).
+    pub platform_velocity: [f64; P],
+    /// The arm torques τ_mc (3.8).
+    pub arm_torque: [f64; M],
+    /// The commanded joint acceleration q̈_c (3.2).
+    pub acceleration: [f64; N],
+    /// Diagnostics.
+    pub status: Status,
+}
+
+/// The combined controller for the model `S`: its configuration and the integrated platform
+/// velocity reference (3.7).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Combined<S, const N: usize, const P: usize, const M: usize, const T: usize> {
+    /// The configuration.
+    pub config: Config<N, T>,
+    /// The platform velocity reference q̇_pc, integrated from q̈_pc.
+    pub platform_velocity: [f64; P],
+    model: core::marker::PhantomData<fn() -> S>,
+}
+
+impl<S, const N: usize, const P: usize, const M: usize, const T: usize> Combined<S, N, P, M, T>
+where
+    S: Model<N, P, M, T>,
+{
+    /// A controller whose platform velocity reference starts at `platform_velocity`.
+    #[must_use]
+    pub const fn new(config: Config<N, T>, platform_velocity: [f64; P]) -> Self {
+        let () = Dims::<N, P, M>::CHECK;
+        Self { config, platform_velocity, model: core::marker::PhantomData }
+    }
+
+    /// The commanded acceleration `q̈_c` of (3.2)–(3.4) at the state `model` moving with `qd`,
+    /// without side effects.
+    #[must_use]
+    pub fn acceleration(
+        &self,
+        model: &S,
+        qd: &[f64; N],
+        reference: &Reference<S::Pose, T>,
+        null: Option<&NullReference<N>>,
+    ) -> ([f64; N], Status) {
+        let inv = Inverse::new(&self.config, model, qd);
+        let e = S::task_error(&reference.r, &model.pose());
+        let ed = sub(&reference.rd, &mat_vec(&inv.j, qd));
+        // ẍ_c = r̈ + K_d ė + K_p e (3.3); with an impedance, K_d ė + K_p e = M_m⁻¹ (D ė + K e).
+        let mut feedback = [0.0; T];
+        for i in 0..T {
+            feedback[i] = match &self.config.impedance {
+                Some(z) => z.damping[i] * ed[i] + z.stiffness[i] * e[i],
+                None => self.config.kd[i] * ed[i] + self.config.kp[i] * e[i],
+            };
+        }
+        if self.config.impedance.is_some() {
+            feedback = mat_vec(&arm_mobility(model, &inv.j), &feedback);
+        }
+        let xdd_c = add(&reference.rdd, &feedback);
+        // J# (ẍ_c − J̇ q̇).
+        let task = inv.pinv(&sub(&xdd_c, &mat_vec(&inv.j_dot, qd)));
+        // Φ̈ = N φ̈ + Ṅ φ̇ + K_n ė_n with ė_n = N(φ̇ − q̇) (3.4); without a reference φ̇ = φ̈ = 0.
+        let (phid, mut big_phi) = match null {
+            Some(n) => (n.phid, add(&inv.null(&n.phidd), &inv.null_dot(&n.phid))),
+            None => ([0.0; N], [0.0; N]),
+        };
+        let e_n = inv.null(&sub(&phid, qd));
+        for (o, (k, e)) in big_phi.iter_mut().zip(self.config.kn.iter().zip(&e_n)) {
+            *o += k * e;
+        }
+        // N(Φ̈ − Ṅ q̇) (3.2).
+        let null_part = inv.null(&sub(&big_phi, &inv.null_dot(qd)));
+        (add(&task, &null_part), inv.status)
+    }
+
+    /// One control step at joint coordinates `q` and velocities `qd` (rad, m, per second),
+    /// `dt` (s) after the last: the platform velocity reference (3.7), integrated from the
+    /// commanded platform acceleration, and the arm torques (3.8).
+    pub fn step(
+        &mut self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        reference: &Reference<S::Pose, T>,
+        null: Option<&NullReference<N>>,
+        dt: f64,
+    ) -> Command<N, P, M> {
+        let model = S::new(q);
+        let (qdd, status) = self.acceleration(&model, qd, reference, null);
+        for (v, a) in self.platform_velocity.iter_mut().zip(&qdd) {
+            *v += a * dt;
+        }
+        Command {
+            platform_velocity: self.platform_velocity,
+            arm_torque: model.arm_torque(qd, &qdd),
+            acceleration: qdd,
+            status,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The controller on the hand-written cart with a 2R arm ([`crate::testing::CartArm`]).
+    use super::*;
+    use crate::testing::{CartArm, Rng, forward_dynamics};
+    use crate::{inverse_terms, torque_control, velocity_control};
+
+    type Controller = Combined<CartArm, 3, 1, 2, 2>;
+
+    fn config() -> Config<3, 2> {
+        Config {
+            kp: [100.0, 100.0],
+            kd: [20.0, 20.0],
+            kn: [5.0; 3],
+            weight: WeightLaw { a: 2.0, b: 1.0, c: 1.0 },
+            weighting: Weighting::Thesis,
+            singular_threshold: 1e-4,
+            impedance: None,
+        }
+    }
+
+    fn random_state(rng: &mut Rng) -> ([f64; 3], [f64; 3]) {
+        // Elbow bent away from the singular stretched and folded arm.
+        let q = [rng.uniform(-1.0, 1.0), rng.uniform(-1.5, 1.5), rng.uniform(0.4, 2.6)];
+        (q, rng.array(-1.0, 1.0))
+    }
+
+    #[test]
+    fn the_commanded_acceleration_realises_the_task_acceleration_exactly() {
+        // J q̈_c + J̇ q̇ = ẍ_c = r̈ + K_d ė + K_p e (3.2)–(3.3): the null-space part drops out
+        // because J N = 0.
+        let mut rng = Rng::new(11);
+        let controller = Controller::new(config(), [0.0]);
+        for _ in 0..200 {
+            let (q, qd) = random_state(&mut rng);
+            let model = CartArm::new(&q);
+            let reference = Reference { r: rng.array(-1.0, 1.0), rd: rng.array(-1.0, 1.0), rdd: rng.array(-1.0, 1.0) };
+            let null = NullReference { phid: rng.array(-1.0, 1.0), phidd: rng.array(-1.0, 1.0) };
+            let (qdd, status) = controller.acceleration(&model, &qd, &reference, Some(&null));
+            assert!(!status.singular);
+            let (x, j, jdqd) = (model.pose(), model.jacobian(), model.jacobian_dot_qd(&qd));
+            for i in 0..2 {
+                let xd: f64 = (0..3).map(|k| j[i][k] * qd[k]).sum();
+                let expected = reference.rdd[i] + 20.0 * (reference.rd[i] - xd) + 100.0 * (reference.r[i] - x[i]);
+                let got: f64 = (0..3).map(|k| j[i][k] * qdd[k]).sum::<f64>() + jdqd[i];
+                assert!((got - expected).abs() < 1e-9 * (1.0 + expected.abs()), "{got} vs {expected}");
+            }
+        }
+    }
+
+    #[test]
+    fn inverse_terms_satisfy_their_definitions() {
+        // J J# = I, J N = 0, N² = N, W-symmetry of the projector (W N is symmetric), and Ṅ
+        // against a central difference of N along the motion (k held at its rate).
+        let mut rng = Rng::new(12);
+        let config = config();
+        for _ in 0..100 {
+            let (q, qd) = random_state(&mut rng);
+            let model = CartArm::new(&q);
+            let terms = inverse_terms(&config, &model, &qd);
+            let j = model.jacobian();
+            for r in 0..2 {
+                for c in 0..2 {
+                    let jjp: f64 = (0..3).map(|k| j[r][k] * terms.pinv[k][c]).sum();
+                    assert!((jjp - if r == c { 1.0 } else { 0.0 }).abs() < 1e-10);
+                }
+                for c in 0..3 {
+                    let jn: f64 = (0..3).map(|k| j[r][k] * terms.null[k][c]).sum();
+                    assert!(jn.abs() < 1e-10);
+                }
+            }
+            for r in 0..3 {
+                for c in 0..3 {
+                    let nn: f64 = (0..3).map(|k| terms.null[r][k] * terms.null[k][c]).sum();
+                    assert!((nn - terms.null[r][c]).abs() < 1e-10);
+                }
+            }
+            let h = 1e-6;
+            let at = |s: f64| {
+                let q: [f64; 3] = core::array::from_fn(|i| q[i] + s * qd[i]);
+                inverse_terms(&config, &CartArm::new(&q), &qd).null
+            };
+            let (np, nm) = (at(h), at(-h));
+            for r in 0..3 {
+                for c in 0..3 {
+                    let fd = (np[r][c] - nm[r][c]) / (2.0 * h);
+                    assert!((fd - terms.null_dot[r][c]).abs() < 1e-6 * (1.0 + fd.abs()), "Ṅ[{r}][{c}] {fd} vs {}", terms.null_dot[r][c]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn closed_loop_error_follows_3_11() {
+        // Ideal plant: the cart's acceleration is the commanded q̈_pc, the arm is driven through
+        // the full model by the controller's torques (3.8). With the exact model the task error
+        // obeys ë + K_d ė + K_p e = 0 (3.11): here critically damped, K_d² = 4 K_p, so
+        // e(t) = e₀ (1 + ω t) e^{−ωt} with ω = 10 /s.
+        let mut controller = Controller::new(config(), [0.0]);
+        let (mut q, mut qd) = ([0.0, 0.5, 1.2], [0.0; 3]);
+        let x0 = CartArm::new(&q).pose();
+        let e0 = [0.05, -0.03];
+        let reference = Reference { r: [x0[0] + e0[0], x0[1] + e0[1]], rd: [0.0; 2], rdd: [0.0; 2] };
+        let dt = 1e-4;
+        let mut worst: f64 = 0.0;
+        for step in 1..=5000 {
+            // Semi-implicit Euler on the plant; the controller sees the exact state each step.
+            let command = controller.step(&q, &qd, &reference, None, dt);
+            let model = CartArm::new(&q);
+            // The torque the cart would need for the commanded acceleration, so that the plant
+            // realises q̈_pc exactly (an ideal velocity loop).
+            let h = model.mass_matrix();
+            let (c, g) = (model.coriolis_qd(&qd), model.gravity());
+            let qdd_c = command.acceleration;
+            let tau_p = (0..3).map(|k| h[0][k] * qdd_c[k]).sum::<f64>() + c[0] + g[0];
+            let qdd = forward_dynamics(&q, &qd, &[tau_p, command.arm_torque[0], command.arm_torque[1]]);
+            for i in 0..3 {
+                qd[i] += dt * qdd[i];
+                q[i] += dt * qd[i];
+            }
+            let t = step as f64 * dt;
+            let x = CartArm::new(&q).pose();
+            for axis in 0..2 {
+                let expected = e0[axis] * (1.0 + 10.0 * t) * (-10.0 * t).exp();
+                worst = worst.max((reference.r[axis] - x[axis] - expected).abs());
+            }
+        }
+        // At 0.5 s the exact error has fallen to 6·e^{−5} ≈ 4 % of e₀; the first-order
+        // integration error is of order ω·dt = 10⁻³ of e₀.
+        assert!(worst < 1e-3 * 0.05, "worst deviation from (3.11): {worst}");
+    }
+
+    #[test]
+    fn the_platform_reference_integrates_the_commanded_acceleration() {
+        let mut controller = Controller::new(config(), [0.25]);
+        let (q, qd) = ([0.1, 0.5, 1.2], [0.2, 0.1, -0.3]);
+        let reference = Reference { r: [0.9, 0.6], rd: [0.1, 0.0], rdd: [0.0; 2] };
+        let command = controller.step(&q, &qd, &reference, None, 0.002);
+        assert_eq!(command.platform_velocity[0], 0.25 + command.acceleration[0] * 0.002);
+        assert_eq!(controller.platform_velocity, command.platform_velocity);
+        // The arm torques are the model's (3.8) at the commanded acceleration.
+        assert_eq!(command.arm_torque, CartArm::new(&q).arm_torque(&qd, &command.acceleration));
+    }
+
+    #[test]
+    fn dynamically_consistent_weight_moves_only_the_arm_and_impedance_uses_the_arm_inertia() {
+        let mut rng = Rng::new(13);
+        let consistent = Controller::new(Config { weighting: Weighting::DynamicallyConsistent, ..config() }, [0.0]);
+        let stiffness = [400.0, 250.0];
+        let damping = [40.0, 30.0];
+        let impedance = Controller::new(Config { impedance: Some(Impedance { stiffness, damping }), ..config() }, [0.0]);
+        for _ in 0..50 {
+            let (q, qd) = random_state(&mut rng);
+            let model = CartArm::new(&q);
+            let reference = Reference { r: rng.array(-1.0, 1.0), rd: [0.0; 2], rdd: [0.0; 2] };
+            // W⁻¹ = [0 0; 0 H_m⁻¹] (3.19): J# has no platform row, so without a null-space
+            // motion (q̇ = 0, K_n ė_n = 0) the platform is not accelerated.
+            let terms = inverse_terms(&consistent.config, &model, &qd);
+            assert_eq!(terms.pinv[0], [0.0; 2]);
+            let (qdd, _) = consistent.acceleration(&model, &[0.0; 3], &reference, None);
+            assert_eq!(qdd[0], 0.0);
+            // (3.2.2): ẍ_c − r̈ = (J_m H_m⁻¹ J_mᵀ)(D ė + K e), J_m by hand from the arm columns.
+            let (qdd, _) = impedance.acceleration(&model, &qd, &reference, None);
+            let (j, x) = (model.jacobian(), model.pose());
+            let hm = model.h_m();
+            let det = hm[0][0] * hm[1][1] - hm[0][1] * hm[1][0];
+            let hm_inv = [[hm[1][1] / det, -hm[0][1] / det], [-hm[1][0] / det, hm[0][0] / det]];
+            let xd: [f64; 2] = core::array::from_fn(|i| (0..3).map(|k| j[i][k] * qd[k]).sum());
+            let f: [f64; 2] = core::array::from_fn(|i| damping[i] * -xd[i] + stiffness[i] * (reference.r[i] - x[i]));
+            let jdqd = model.jacobian_dot_qd(&qd);
+            for r in 0..2 {
+                let mut expected = 0.0;
+                for c in 0..2 {
+                    let mut mob = 0.0;
+                    for a in 0..2 {
+                        for b in 0..2 {
+                            mob += j[r][1 + a] * hm_inv[a][b] * j[c][1 + b];
+                        }
+                    }
+                    expected += mob * f[c];
+                }
+                let got: f64 = (0..3).map(|k| j[r][k] * qdd[k]).sum::<f64>() + jdqd[r];
+                assert!((got - expected).abs() < 1e-9 * (1.0 + expected.abs()));
+            }
+        }
+    }
+
+    #[test]
+    fn baselines() {
+        let mut rng = Rng::new(14);
+        let config = config();
+        for _ in 0..50 {
+            let (q, qd) = random_state(&mut rng);
+            let model = CartArm::new(&q);
+            let reference = Reference { r: rng.array(-1.0, 1.0), rd: rng.array(-1.0, 1.0), rdd: rng.array(-1.0, 1.0) };
+            // (5.1): J q̇_c = ṙ + K e, whatever the null-space velocity.
+            let gain = [5.0, 7.0];
+            let (v, _) = velocity_control(&config, &model, &qd, &reference, &gain, Some(&[1.0, -1.0, 0.5]));
+            let (j, x) = (model.jacobian(), model.pose());
+            for i in 0..2 {
+                let expected = reference.rd[i] + gain[i] * (reference.r[i] - x[i]);
+                let got: f64 = (0..3).map(|k| j[i][k] * v[k]).sum();
+                assert!((got - expected).abs() < 1e-9 * (1.0 + expected.abs()));
+            }
+            // (5.2): τ = H q̈_c + C q̇ + g with q̈_c from W = H; the plant's forward dynamics
+            // under τ realise the task acceleration.
+            let (tau, _) = torque_control(&config, &model, &qd, &reference, None);
+            let qdd = forward_dynamics(&q, &qd, &tau);
+            let jdqd = model.jacobian_dot_qd(&qd);
+            for i in 0..2 {
+                let xd: f64 = (0..3).map(|k| j[i][k] * qd[k]).sum();
+                let expected = reference.rdd[i] + 20.0 * (reference.rd[i] - xd) + 100.0 * (reference.r[i] - x[i]);
+                let got: f64 = (0..3).map(|k| j[i][k] * qdd[k]).sum::<f64>() + jdqd[i];
+                assert!((got - expected).abs() < 1e-8 * (1.0 + expected.abs()));
+            }
+        }
+    }
+
+    #[test]
+    fn a_singular_state_is_damped_and_finite() {
+        // The arm stretched (q3 = 0) and vertical: J's two rows stay independent thanks to the
+        // cart, so fold the arm back on itself with the cart's row along x — q2 = π/2, q3 = 0
+        // leaves J = [[1, −1.1, −0.5], [0, 0, 0]]: rank 1.
+        let controller = Controller::new(config(), [0.0]);
+        let model = CartArm::new(&[0.0, core::f64::consts::FRAC_PI_2, 0.0]);
+        let reference = Reference { r: [0.5, 0.5], rd: [0.0; 2], rdd: [0.0; 2] };
+        let (qdd, status) = controller.acceleration(&model, &[0.0; 3], &reference, None);
+        assert!(status.singular);
+        assert!(qdd.iter().all(|x| x.is_finite()));
+    }
+}

@@ -1,0 +1,97 @@
+//! The controller of mmgen's mobile-manipulator crates, written once for every robot: the
+//! combined velocity/torque control of D. Omrčen, *Combined velocity and torque control of a
+//! mobile robotic manipulator* (Univ. of Ljubljana, 2005), chapters 3–4, and the baselines of
+//! chapter 5.
+//!
+//! Each crate that mmgen emits (or each `mobile_manipulator!` expansion) holds only what is
+//! specific to its robot: the exact model functions, a `State` implementing [`Model`], the
+//! description's constants, and aliases of this crate's types with the robot's dimensions
+//! (`xr4000_arm4::Combined` is `Combined<xr4000_arm4::State, 7, 3, 4, 2>`). Everything here is
+//! generic over those dimensions: `N = P + M` joints (`P` platform, `M` arm) and `T` task
+//! coordinates.
+//!
+//! | thesis | here |
+//! |---|---|
+//! | (3.2)–(3.8) combined control | [`Combined`], [`Config`], [`Reference`], [`NullReference`], [`Command`] |
+//! | (3.5)–(3.6) weighted inverse, exact `Ṅ` | [`inverse_terms`] |
+//! | (3.2.2) impedance | [`Impedance`] |
+//! | (4.1) platform obstacles | [`obstacle_velocity`] |
+//! | (4.2)–(4.3), (3.19) weight | [`WeightLaw`], [`Weighting`] |
+//! | (4.4)–(4.10) saturation | [`saturate`], [`acceleration_limits`] |
+//! | (4.11)–(4.13) mobility region | [`mobility_kappa`], [`braking_deceleration`] |
+//! | (5.1), (5.2) baselines | [`velocity_control`], [`torque_control`] |
+//! | (5.2.1) friction | [`Friction`], [`friction_compensation`] |
+//!
+//! `#![no_std]`, no allocation, no `unsafe`, no panics: every loop runs over compile-time
+//! dimensions, a near-singular `J W⁻¹ Jᵀ` is damped rather than inverted (and reported in
+//! [`Status`]), and finite inputs give finite outputs.
+//!
+//! # Features
+//! - `macros`: `mobile_manipulator!(path = "robot.toml", mod = arm)`, the emitted model inside
+//!   your crate, with this crate as its only dependency.
+//! - `std`: std's sine and square root instead of `libm`'s. Cargo unifies features: one crate
+//!   of a build enabling it changes the last bits of every robot's results in that build.
+//! - `nalgebra`: [`convert`], the row-major arrays to and from `SMatrix`/`SVector`.
+//! - `serde`: `Serialize`/`Deserialize` for [`Config`] and the reference types.
+
+#![cfg_attr(not(any(feature = "std", test)), no_std)]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+mod baselines;
+mod combined;
+mod friction;
+mod impedance;
+mod inverse;
+mod linalg;
+pub mod math;
+mod mobility;
+mod model;
+mod obstacles;
+mod saturation;
+mod weight;
+
+#[cfg(feature = "nalgebra")]
+pub mod convert;
+#[cfg(feature = "serde")]
+mod serde_array;
+#[cfg(test)]
+mod testing;
+
+pub use baselines::{torque_control, velocity_control};
+pub use combined::{Combined, Command, Config, NullReference, Reference, Status};
+pub use friction::{Friction, friction_compensation};
+pub use impedance::Impedance;
+pub use inverse::{InverseTerms, inverse_terms};
+pub use mobility::{braking_deceleration, mobility_kappa};
+pub use model::Model;
+pub use obstacles::obstacle_velocity;
+pub use saturation::{Saturation, acceleration_limits, saturate};
+pub use weight::{WeightLaw, Weighting};
+
+#[cfg(feature = "macros")]
+pub use mmgen_macros::mobile_manipulator;
+
+/// What emitted code needs and users do not: not a public interface, may change in any release.
+#[doc(hidden)]
+pub mod __private {
+    pub use crate::math::{atan, sin_cos, sqrt};
+
+    /// `a − b`, for a point task's error and reach.
+    #[inline]
+    #[must_use]
+    pub fn sub<const K: usize>(a: &[f64; K], b: &[f64; K]) -> [f64; K] {
+        crate::linalg::sub(a, b)
+    }
+
+    /// `a − b` row by row.
+    #[inline]
+    #[must_use]
+    pub fn sub_rows<const R: usize, const C: usize>(a: &[[f64; C]; R], b: &[[f64; C]; R]) -> [[f64; C]; R] {
+        let mut out = *a;
+        for (o, row) in out.iter_mut().zip(b) {
+            *o = crate::linalg::sub(o, row);
+        }
+        out
+    }
+}

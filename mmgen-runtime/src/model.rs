@@ -1,0 +1,83 @@
+//! The interface between one robot's emitted model and the controller written once for all.
+
+/// A robot's model at one joint configuration, as the controller of chapters 3–4 uses it.
+///
+/// Each crate emitted by mmgen implements it for its `State` (the joint coordinates with every
+/// sine and cosine of the model computed once), with the robot's dimensions as the constant
+/// parameters:
+///
+/// - `N = P + M` joint coordinates (rad or m), the platform's `P` first, then the arm's `M`;
+/// - `T` task coordinates (m): 2 for a planar task, 3 for a position task.
+///
+/// Every array is row-major, `[[f64; COLS]; ROWS]`, in the robot's own joint coordinates, SI
+/// units. The methods are the emitted model's: what each computes and which thesis equation
+/// it is lies with the emitted function of the same name.
+///
+/// # What comes next
+/// The task is described by [`Model::Pose`] and [`Model::task_error`] rather than fixed to a
+/// point, so a 6-coordinate pose task (T = 6, a rotation in the pose, an orientation error
+/// in `task_error`) implements this same trait. A platform whose velocities are constrained
+/// (a differential drive commands (v, ω) for x, y, yaw) will be a second trait on top of this
+/// one, giving the velocity map `q̇ = T(q) u` and its derivative; the controller's types take
+/// the command's dimension from it. Until then every joint velocity is commanded, `U = N`.
+pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>: Sized {
+    /// The task's pose as the forward kinematics gives it: `[f64; T]` for a point task.
+    type Pose: Copy + core::fmt::Debug + PartialEq;
+
+    /// The model at joint coordinates `q` (rad or m), with its trigonometry computed once.
+    fn new(q: &[f64; N]) -> Self;
+
+    /// The joint coordinates the model was built at.
+    fn q(&self) -> &[f64; N];
+
+    /// The task pose `x(q)` (2.3).
+    fn pose(&self) -> Self::Pose;
+
+    /// The task error `e = r − x` of (3.3) between a reference pose and the current one, in
+    /// task coordinates.
+    fn task_error(reference: &Self::Pose, pose: &Self::Pose) -> [f64; T];
+
+    /// The task Jacobian `J` (2.4), T × N.
+    fn jacobian(&self) -> [[f64; N]; T];
+
+    /// `J̇`, T × N.
+    fn jacobian_dot(&self, qd: &[f64; N]) -> [[f64; N]; T];
+
+    /// `J̇ q̇`, the velocity-product term of `ẍ = J q̈ + J̇ q̇`.
+    fn jacobian_dot_qd(&self, qd: &[f64; N]) -> [f64; T];
+
+    /// The vector from the arm base (on the platform) to the task point, m, for the weight
+    /// law's distance `l` of (4.3); zero in rows that are not positions.
+    fn reach(&self) -> [f64; T];
+
+    /// `∂ reach / ∂q`, T × N.
+    fn reach_jacobian(&self) -> [[f64; N]; T];
+
+    /// The velocity-product term of the reach's acceleration.
+    fn reach_dot_qd(&self, qd: &[f64; N]) -> [f64; T];
+
+    /// The full inertia matrix `H` (2.6), N × N.
+    fn mass_matrix(&self) -> [[f64; N]; N];
+
+    /// `Ḣ`, N × N.
+    fn mass_matrix_dot(&self, qd: &[f64; N]) -> [[f64; N]; N];
+
+    /// The full model's `C q̇` (2.6).
+    fn coriolis_qd(&self, qd: &[f64; N]) -> [f64; N];
+
+    /// The full model's gravity terms `g` (2.6).
+    fn gravity(&self) -> [f64; N];
+
+    /// The arm's inertia matrix `H_m = H22` (2.11), M × M.
+    fn h_m(&self) -> [[f64; M]; M];
+
+    /// The arm torques `[H_pm H_m] q̈ + C_pmm q̇ + g_m` (3.8) of the reduced model (2.24).
+    fn arm_torque(&self, qd: &[f64; N], qdd: &[f64; N]) -> [f64; M];
+}
+
+/// `N = P + M`, checked when the controller is instantiated for a model.
+pub(crate) struct Dims<const N: usize, const P: usize, const M: usize>;
+
+impl<const N: usize, const P: usize, const M: usize> Dims<N, P, M> {
+    pub(crate) const CHECK: () = assert!(N == P + M, "N must equal P + M");
+}
