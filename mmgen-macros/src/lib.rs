@@ -5,9 +5,12 @@
 //! writes to `generated/<name>/`. Every problem becomes a `compile_error!` at the argument it
 //! concerns; a description's errors carry their file:line:col, as the CLI prints them.
 //!
+//! Users reach it through `mmgen-runtime`'s `macros` feature, the one dependency the expansion
+//! needs (it names `::mmgen_runtime` for the controller and the sine shim):
+//!
 //! ```ignore
-//! // Cargo.toml: mmgen-macros and libm = "0.2"
-//! mmgen_macros::mobile_manipulator!(path = "robots/xr4000_arm4.toml", mod = xr4000);
+//! // Cargo.toml: mmgen-runtime = { version = "0.1", features = ["macros"] }
+//! mmgen_runtime::mobile_manipulator!(path = "robots/xr4000_arm4.toml", mod = xr4000);
 //!
 //! fn control_step(q: &[f64; xr4000::N], qd: &[f64; xr4000::N], qdd: &[f64; xr4000::N]) -> [f64; xr4000::M] {
 //!     let state = xr4000::State::new(q); // every sine and cosine, once
@@ -20,8 +23,6 @@
 //!   it is tracked, so editing it rebuilds the crate;
 //! - `toml = r#"…"#`: an inline description (instead of `path`);
 //! - `mod = name` (optional): wrap the items in `pub mod name`.
-//!
-//! The expansion's sines go through `libm`: the calling crate depends on `libm = "0.2"`.
 
 use proc_macro::TokenStream;
 use proc_macro2::Span;
@@ -142,30 +143,10 @@ fn expand(args: Args) -> syn::Result<proc_macro2::TokenStream> {
     };
     let robot = mmgen::Robot::from_toml(&shown, &text)
         .map_err(|d| syn::Error::new(span, format!("invalid robot description:\n{d}")))?;
-    check_libm(span)?;
     mmgen::codegen::try_derive(&shown, false, || {
-        mmgen::codegen::crate_files::macro_expansion(
-            &robot,
-            &shown,
-            args.module.as_ref(),
-            tracked.as_deref(),
-        )
+        mmgen::codegen::macro_expansion(&robot, &shown, args.module.as_ref(), tracked.as_deref())
     })
     .map_err(|e| syn::Error::new(span, e.to_string()))
-}
-
-/// The expansion calls `libm`; say so plainly when the calling crate does not depend on it.
-fn check_libm(span: Span) -> syn::Result<()> {
-    let Ok(dir) = std::env::var("CARGO_MANIFEST_DIR") else {
-        return Ok(());
-    };
-    match std::fs::read_to_string(std::path::Path::new(&dir).join("Cargo.toml")) {
-        Ok(manifest) if !manifest.contains("libm") => Err(syn::Error::new(
-            span,
-            "the expanded model computes its sines with `libm`: add `libm = \"0.2\"` to this crate's [dependencies]",
-        )),
-        _ => Ok(()),
-    }
 }
 
 /// Expands to the model and controller items for a robot description (see the crate docs).

@@ -2,11 +2,11 @@
 //! control (5.1), every joint velocity-commanded, and full torque control (5.2), every joint
 //! torque-controlled through the full model.
 
+use crate::Model;
 use crate::combined::{Combined, Config, NullReference, Reference, Status};
 use crate::inverse::Inverse;
 use crate::linalg::{add, mat_vec};
 use crate::weight::{WeightLaw, Weighting};
-use crate::Model;
 
 /// Velocity control (5.1): `q̇_c = J#(ṙ + K e) + N φ̇`, the joint velocities to command at the
 /// state `model` moving with `qd`. `gain` is this law's own position gain in 1/s (not the K_p
@@ -46,8 +46,19 @@ pub fn torque_control<S, const N: usize, const P: usize, const M: usize, const T
 where
     S: Model<N, P, M, T>,
 {
-    let weight = WeightLaw { a: 0.0, b: 1.0, c: 0.0 };
-    let controller = Combined::<S, N, P, M, T>::new(Config { weight, weighting: Weighting::Thesis, ..*config }, [0.0; P]);
+    let weight = WeightLaw {
+        a: 0.0,
+        b: 1.0,
+        c: 0.0,
+    };
+    let controller = Combined::<S, N, P, M, T>::new(
+        Config {
+            weight,
+            weighting: Weighting::Thesis,
+            ..*config
+        },
+        [0.0; P],
+    );
     let (qdd, status) = controller.acceleration(model, qd, reference, null);
     let h = model.mass_matrix();
     let c = model.coriolis_qd(qd);

@@ -2,12 +2,12 @@
 //! (3.2)–(3.4) with the weighted inverse (3.5)–(3.6), split into the platform's velocity
 //! reference (3.7) and the arm's torques (3.8).
 
+use crate::Model;
 use crate::impedance::{Impedance, arm_mobility};
 use crate::inverse::Inverse;
 use crate::linalg::{add, mat_vec, sub};
 use crate::model::Dims;
 use crate::weight::{WeightLaw, Weighting};
-use crate::Model;
 
 /// Controller configuration. Each emitted crate's `CONFIG` holds its description's values.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -105,7 +105,11 @@ where
     #[must_use]
     pub const fn new(config: Config<N, T>, platform_velocity: [f64; P]) -> Self {
         let () = Dims::<N, P, M>::CHECK;
-        Self { config, platform_velocity, model: core::marker::PhantomData }
+        Self {
+            config,
+            platform_velocity,
+            model: core::marker::PhantomData,
+        }
     }
 
     /// The commanded acceleration `q̈_c` of (3.2)–(3.4) at the state `model` moving with `qd`,
@@ -177,6 +181,7 @@ where
 #[cfg(test)]
 mod tests {
     //! The controller on the hand-written cart with a 2R arm ([`crate::testing::CartArm`]).
+    #![allow(clippy::needless_range_loop)]
     use super::*;
     use crate::testing::{CartArm, Rng, forward_dynamics};
     use crate::{inverse_terms, torque_control, velocity_control};
@@ -188,7 +193,11 @@ mod tests {
             kp: [100.0, 100.0],
             kd: [20.0, 20.0],
             kn: [5.0; 3],
-            weight: WeightLaw { a: 2.0, b: 1.0, c: 1.0 },
+            weight: WeightLaw {
+                a: 2.0,
+                b: 1.0,
+                c: 1.0,
+            },
             weighting: Weighting::Thesis,
             singular_threshold: 1e-4,
             impedance: None,
@@ -197,7 +206,11 @@ mod tests {
 
     fn random_state(rng: &mut Rng) -> ([f64; 3], [f64; 3]) {
         // Elbow bent away from the singular stretched and folded arm.
-        let q = [rng.uniform(-1.0, 1.0), rng.uniform(-1.5, 1.5), rng.uniform(0.4, 2.6)];
+        let q = [
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.5, 1.5),
+            rng.uniform(0.4, 2.6),
+        ];
         (q, rng.array(-1.0, 1.0))
     }
 
@@ -210,16 +223,28 @@ mod tests {
         for _ in 0..200 {
             let (q, qd) = random_state(&mut rng);
             let model = CartArm::new(&q);
-            let reference = Reference { r: rng.array(-1.0, 1.0), rd: rng.array(-1.0, 1.0), rdd: rng.array(-1.0, 1.0) };
-            let null = NullReference { phid: rng.array(-1.0, 1.0), phidd: rng.array(-1.0, 1.0) };
+            let reference = Reference {
+                r: rng.array(-1.0, 1.0),
+                rd: rng.array(-1.0, 1.0),
+                rdd: rng.array(-1.0, 1.0),
+            };
+            let null = NullReference {
+                phid: rng.array(-1.0, 1.0),
+                phidd: rng.array(-1.0, 1.0),
+            };
             let (qdd, status) = controller.acceleration(&model, &qd, &reference, Some(&null));
             assert!(!status.singular);
             let (x, j, jdqd) = (model.pose(), model.jacobian(), model.jacobian_dot_qd(&qd));
             for i in 0..2 {
                 let xd: f64 = (0..3).map(|k| j[i][k] * qd[k]).sum();
-                let expected = reference.rdd[i] + 20.0 * (reference.rd[i] - xd) + 100.0 * (reference.r[i] - x[i]);
+                let expected = reference.rdd[i]
+                    + 20.0 * (reference.rd[i] - xd)
+                    + 100.0 * (reference.r[i] - x[i]);
                 let got: f64 = (0..3).map(|k| j[i][k] * qdd[k]).sum::<f64>() + jdqd[i];
-                assert!((got - expected).abs() < 1e-9 * (1.0 + expected.abs()), "{got} vs {expected}");
+                assert!(
+                    (got - expected).abs() < 1e-9 * (1.0 + expected.abs()),
+                    "{got} vs {expected}"
+                );
             }
         }
     }
@@ -260,7 +285,11 @@ mod tests {
             for r in 0..3 {
                 for c in 0..3 {
                     let fd = (np[r][c] - nm[r][c]) / (2.0 * h);
-                    assert!((fd - terms.null_dot[r][c]).abs() < 1e-6 * (1.0 + fd.abs()), "Ṅ[{r}][{c}] {fd} vs {}", terms.null_dot[r][c]);
+                    assert!(
+                        (fd - terms.null_dot[r][c]).abs() < 1e-6 * (1.0 + fd.abs()),
+                        "Ṅ[{r}][{c}] {fd} vs {}",
+                        terms.null_dot[r][c]
+                    );
                 }
             }
         }
@@ -276,7 +305,11 @@ mod tests {
         let (mut q, mut qd) = ([0.0, 0.5, 1.2], [0.0; 3]);
         let x0 = CartArm::new(&q).pose();
         let e0 = [0.05, -0.03];
-        let reference = Reference { r: [x0[0] + e0[0], x0[1] + e0[1]], rd: [0.0; 2], rdd: [0.0; 2] };
+        let reference = Reference {
+            r: [x0[0] + e0[0], x0[1] + e0[1]],
+            rd: [0.0; 2],
+            rdd: [0.0; 2],
+        };
         let dt = 1e-4;
         let mut worst: f64 = 0.0;
         for step in 1..=5000 {
@@ -289,7 +322,11 @@ mod tests {
             let (c, g) = (model.coriolis_qd(&qd), model.gravity());
             let qdd_c = command.acceleration;
             let tau_p = (0..3).map(|k| h[0][k] * qdd_c[k]).sum::<f64>() + c[0] + g[0];
-            let qdd = forward_dynamics(&q, &qd, &[tau_p, command.arm_torque[0], command.arm_torque[1]]);
+            let qdd = forward_dynamics(
+                &q,
+                &qd,
+                &[tau_p, command.arm_torque[0], command.arm_torque[1]],
+            );
             for i in 0..3 {
                 qd[i] += dt * qdd[i];
                 q[i] += dt * qd[i];
@@ -310,25 +347,51 @@ mod tests {
     fn the_platform_reference_integrates_the_commanded_acceleration() {
         let mut controller = Controller::new(config(), [0.25]);
         let (q, qd) = ([0.1, 0.5, 1.2], [0.2, 0.1, -0.3]);
-        let reference = Reference { r: [0.9, 0.6], rd: [0.1, 0.0], rdd: [0.0; 2] };
+        let reference = Reference {
+            r: [0.9, 0.6],
+            rd: [0.1, 0.0],
+            rdd: [0.0; 2],
+        };
         let command = controller.step(&q, &qd, &reference, None, 0.002);
-        assert_eq!(command.platform_velocity[0], 0.25 + command.acceleration[0] * 0.002);
+        assert_eq!(
+            command.platform_velocity[0],
+            0.25 + command.acceleration[0] * 0.002
+        );
         assert_eq!(controller.platform_velocity, command.platform_velocity);
         // The arm torques are the model's (3.8) at the commanded acceleration.
-        assert_eq!(command.arm_torque, CartArm::new(&q).arm_torque(&qd, &command.acceleration));
+        assert_eq!(
+            command.arm_torque,
+            CartArm::new(&q).arm_torque(&qd, &command.acceleration)
+        );
     }
 
     #[test]
     fn dynamically_consistent_weight_moves_only_the_arm_and_impedance_uses_the_arm_inertia() {
         let mut rng = Rng::new(13);
-        let consistent = Controller::new(Config { weighting: Weighting::DynamicallyConsistent, ..config() }, [0.0]);
+        let consistent = Controller::new(
+            Config {
+                weighting: Weighting::DynamicallyConsistent,
+                ..config()
+            },
+            [0.0],
+        );
         let stiffness = [400.0, 250.0];
         let damping = [40.0, 30.0];
-        let impedance = Controller::new(Config { impedance: Some(Impedance { stiffness, damping }), ..config() }, [0.0]);
+        let impedance = Controller::new(
+            Config {
+                impedance: Some(Impedance { stiffness, damping }),
+                ..config()
+            },
+            [0.0],
+        );
         for _ in 0..50 {
             let (q, qd) = random_state(&mut rng);
             let model = CartArm::new(&q);
-            let reference = Reference { r: rng.array(-1.0, 1.0), rd: [0.0; 2], rdd: [0.0; 2] };
+            let reference = Reference {
+                r: rng.array(-1.0, 1.0),
+                rd: [0.0; 2],
+                rdd: [0.0; 2],
+            };
             // W⁻¹ = [0 0; 0 H_m⁻¹] (3.19): J# has no platform row, so without a null-space
             // motion (q̇ = 0, K_n ė_n = 0) the platform is not accelerated.
             let terms = inverse_terms(&consistent.config, &model, &qd);
@@ -340,9 +403,14 @@ mod tests {
             let (j, x) = (model.jacobian(), model.pose());
             let hm = model.h_m();
             let det = hm[0][0] * hm[1][1] - hm[0][1] * hm[1][0];
-            let hm_inv = [[hm[1][1] / det, -hm[0][1] / det], [-hm[1][0] / det, hm[0][0] / det]];
+            let hm_inv = [
+                [hm[1][1] / det, -hm[0][1] / det],
+                [-hm[1][0] / det, hm[0][0] / det],
+            ];
             let xd: [f64; 2] = core::array::from_fn(|i| (0..3).map(|k| j[i][k] * qd[k]).sum());
-            let f: [f64; 2] = core::array::from_fn(|i| damping[i] * -xd[i] + stiffness[i] * (reference.r[i] - x[i]));
+            let f: [f64; 2] = core::array::from_fn(|i| {
+                damping[i] * -xd[i] + stiffness[i] * (reference.r[i] - x[i])
+            });
             let jdqd = model.jacobian_dot_qd(&qd);
             for r in 0..2 {
                 let mut expected = 0.0;
@@ -368,10 +436,21 @@ mod tests {
         for _ in 0..50 {
             let (q, qd) = random_state(&mut rng);
             let model = CartArm::new(&q);
-            let reference = Reference { r: rng.array(-1.0, 1.0), rd: rng.array(-1.0, 1.0), rdd: rng.array(-1.0, 1.0) };
+            let reference = Reference {
+                r: rng.array(-1.0, 1.0),
+                rd: rng.array(-1.0, 1.0),
+                rdd: rng.array(-1.0, 1.0),
+            };
             // (5.1): J q̇_c = ṙ + K e, whatever the null-space velocity.
             let gain = [5.0, 7.0];
-            let (v, _) = velocity_control(&config, &model, &qd, &reference, &gain, Some(&[1.0, -1.0, 0.5]));
+            let (v, _) = velocity_control(
+                &config,
+                &model,
+                &qd,
+                &reference,
+                &gain,
+                Some(&[1.0, -1.0, 0.5]),
+            );
             let (j, x) = (model.jacobian(), model.pose());
             for i in 0..2 {
                 let expected = reference.rd[i] + gain[i] * (reference.r[i] - x[i]);
@@ -385,7 +464,9 @@ mod tests {
             let jdqd = model.jacobian_dot_qd(&qd);
             for i in 0..2 {
                 let xd: f64 = (0..3).map(|k| j[i][k] * qd[k]).sum();
-                let expected = reference.rdd[i] + 20.0 * (reference.rd[i] - xd) + 100.0 * (reference.r[i] - x[i]);
+                let expected = reference.rdd[i]
+                    + 20.0 * (reference.rd[i] - xd)
+                    + 100.0 * (reference.r[i] - x[i]);
                 let got: f64 = (0..3).map(|k| j[i][k] * qdd[k]).sum::<f64>() + jdqd[i];
                 assert!((got - expected).abs() < 1e-8 * (1.0 + expected.abs()));
             }
@@ -399,7 +480,11 @@ mod tests {
         // leaves J = [[1, −1.1, −0.5], [0, 0, 0]]: rank 1.
         let controller = Controller::new(config(), [0.0]);
         let model = CartArm::new(&[0.0, core::f64::consts::FRAC_PI_2, 0.0]);
-        let reference = Reference { r: [0.5, 0.5], rd: [0.0; 2], rdd: [0.0; 2] };
+        let reference = Reference {
+            r: [0.5, 0.5],
+            rd: [0.0; 2],
+            rdd: [0.0; 2],
+        };
         let (qdd, status) = controller.acceleration(&model, &[0.0; 3], &reference, None);
         assert!(status.singular);
         assert!(qdd.iter().all(|x| x.is_finite()));

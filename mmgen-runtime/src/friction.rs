@@ -16,8 +16,21 @@ pub struct Friction {
 /// `τ_s = k_s sign(q̇)`, and the stiction `τ_l = k_l sign(τ)` while the joint is at rest
 /// (`|q̇| ≤ rest`).
 #[must_use]
-pub fn friction_compensation<const M: usize>(tau: &[f64; M], qd_arm: &[f64; M], friction: &[Friction; M], rest: f64) -> [f64; M] {
-    let sign = |x: f64| if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 };
+pub fn friction_compensation<const M: usize>(
+    tau: &[f64; M],
+    qd_arm: &[f64; M],
+    friction: &[Friction; M],
+    rest: f64,
+) -> [f64; M] {
+    let sign = |x: f64| {
+        if x > 0.0 {
+            1.0
+        } else if x < 0.0 {
+            -1.0
+        } else {
+            0.0
+        }
+    };
     let mut out = *tau;
     for i in 0..M {
         let f = &friction[i];

@@ -30,7 +30,9 @@ where
     S: Model<N, P, M, T>,
 {
     let mut out = [[0.0; T]; T];
-    let Some(l) = cholesky(&model.h_m(), 0.0) else { return out };
+    let Some(l) = cholesky(&model.h_m(), 0.0) else {
+        return out;
+    };
     for c in 0..T {
         let mut jm = [0.0; M];
         jm.copy_from_slice(&j[c][P..]);

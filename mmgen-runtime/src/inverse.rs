@@ -4,10 +4,10 @@
 // Matrix algorithms read best with explicit indices.
 #![allow(clippy::needless_range_loop)]
 
+use crate::Model;
 use crate::combined::{Config, Status};
 use crate::linalg::{add, damped_inverse, mat_t_vec, mat_vec, neg, sub};
 use crate::weight::Weight;
-use crate::Model;
 
 /// The weighted generalised inverse and its ingredients at one state, applied to vectors on
 /// demand (no N × N product is formed).
@@ -23,7 +23,11 @@ pub(crate) struct Inverse<const N: usize, const P: usize, const M: usize, const 
 }
 
 impl<const N: usize, const P: usize, const M: usize, const T: usize> Inverse<N, P, M, T> {
-    pub(crate) fn new<S: Model<N, P, M, T>>(config: &Config<N, T>, model: &S, qd: &[f64; N]) -> Self {
+    pub(crate) fn new<S: Model<N, P, M, T>>(
+        config: &Config<N, T>,
+        model: &S,
+        qd: &[f64; N],
+    ) -> Self {
         let j = model.jacobian();
         let j_dot = model.jacobian_dot(qd);
         let weight = Weight::new(&config.weight, config.weighting, model, qd);
@@ -42,8 +46,19 @@ impl<const N: usize, const P: usize, const M: usize, const T: usize> Inverse<N, 
             }
         }
         let (a_inv, singular) = damped_inverse(&a, config.singular_threshold);
-        let status = Status { singular, weight_clamped: weight.clamped, k: weight.k };
-        Inverse { weight, w_inv_jt, a_inv, j, j_dot, status }
+        let status = Status {
+            singular,
+            weight_clamped: weight.clamped,
+            k: weight.k,
+        };
+        Inverse {
+            weight,
+            w_inv_jt,
+            a_inv,
+            j,
+            j_dot,
+            status,
+        }
     }
 
     /// `J# u = W⁻¹ Jᵀ A⁻¹ u` (3.5).
@@ -123,5 +138,10 @@ where
             null_dot[r][c] = column_dot[r];
         }
     }
-    InverseTerms { pinv, null, null_dot, status: inv.status }
+    InverseTerms {
+        pinv,
+        null,
+        null_dot,
+        status: inv.status,
+    }
 }

@@ -87,7 +87,10 @@ pub mod __private {
     /// `a − b` row by row.
     #[inline]
     #[must_use]
-    pub fn sub_rows<const R: usize, const C: usize>(a: &[[f64; C]; R], b: &[[f64; C]; R]) -> [[f64; C]; R] {
+    pub fn sub_rows<const R: usize, const C: usize>(
+        a: &[[f64; C]; R],
+        b: &[[f64; C]; R],
+    ) -> [[f64; C]; R] {
         let mut out = *a;
         for (o, row) in out.iter_mut().zip(b) {
             *o = crate::linalg::sub(o, row);

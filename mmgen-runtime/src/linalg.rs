@@ -18,7 +18,10 @@ pub(crate) fn mat_vec<const R: usize, const C: usize>(a: &[[f64; C]; R], v: &[f6
 }
 
 /// `aᵀ · v`.
-pub(crate) fn mat_t_vec<const R: usize, const C: usize>(a: &[[f64; C]; R], v: &[f64; R]) -> [f64; C] {
+pub(crate) fn mat_t_vec<const R: usize, const C: usize>(
+    a: &[[f64; C]; R],
+    v: &[f64; R],
+) -> [f64; C] {
     let mut out = [0.0; C];
     for (row, x) in a.iter().zip(v) {
         for (o, y) in out.iter_mut().zip(row) {
@@ -121,7 +124,10 @@ pub(crate) fn cholesky_inverse<const K: usize>(l: &[[f64; K]; K]) -> [[f64; K]; 
 /// bound of the smallest eigenvalue (the others are at most the trace); below
 /// `threshold·trace` the matrix is damped by `δ = s·(1 − μ/s)²` with `s = threshold·trace`,
 /// which rises from 0 at the threshold to `s` at a singularity, so the command does not jump.
-pub(crate) fn damped_inverse<const K: usize>(a: &[[f64; K]; K], threshold: f64) -> ([[f64; K]; K], bool) {
+pub(crate) fn damped_inverse<const K: usize>(
+    a: &[[f64; K]; K],
+    threshold: f64,
+) -> ([[f64; K]; K], bool) {
     let trace: f64 = (0..K).map(|i| a[i][i]).sum();
     let scale = threshold * trace.abs().max(f64::MIN_POSITIVE);
     let lower_bound = match cholesky(a, 0.0) {
@@ -157,9 +163,12 @@ mod tests {
 
     fn random_spd<const K: usize>(rng: &mut Rng) -> [[f64; K]; K] {
         // B Bᵀ + I: positive definite with a bounded condition number.
-        let b: [[f64; K]; K] = core::array::from_fn(|_| core::array::from_fn(|_| rng.uniform(-1.0, 1.0)));
+        let b: [[f64; K]; K] =
+            core::array::from_fn(|_| core::array::from_fn(|_| rng.uniform(-1.0, 1.0)));
         core::array::from_fn(|i| {
-            core::array::from_fn(|j| (0..K).map(|k| b[i][k] * b[j][k]).sum::<f64>() + if i == j { 1.0 } else { 0.0 })
+            core::array::from_fn(|j| {
+                (0..K).map(|k| b[i][k] * b[j][k]).sum::<f64>() + if i == j { 1.0 } else { 0.0 }
+            })
         })
     }
 
@@ -177,7 +186,9 @@ mod tests {
         for i in 0..K {
             assert!((x[i] - nx[i]).abs() <= 1e-12 * (1.0 + nx[i].abs()));
             for j in 0..K {
-                assert!((ours[i][j] - theirs[(i, j)]).abs() <= 1e-12 * (1.0 + theirs[(i, j)].abs()));
+                assert!(
+                    (ours[i][j] - theirs[(i, j)]).abs() <= 1e-12 * (1.0 + theirs[(i, j)].abs())
+                );
                 assert!((inv[i][j] - ninv[(i, j)]).abs() <= 1e-11 * (1.0 + ninv[(i, j)].abs()));
             }
         }

@@ -36,7 +36,13 @@ pub fn braking_deceleration(v: &[f64; 2], acceleration_box: &[f64; 2]) -> [f64; 
 /// bisected on the exact maximum of g over the braking interval (its end points and the
 /// roots of g′ inside). 0 means the platform is already outside.
 #[must_use]
-pub fn mobility_kappa(offset: &[f64; 2], platform_velocity: &[f64; 2], tip_velocity: &[f64; 2], deceleration: &[f64; 2], l_max: f64) -> f64 {
+pub fn mobility_kappa(
+    offset: &[f64; 2],
+    platform_velocity: &[f64; 2],
+    tip_velocity: &[f64; 2],
+    deceleration: &[f64; 2],
+    l_max: f64,
+) -> f64 {
     let dot = |x: &[f64; 2], y: &[f64; 2]| x[0] * y[0] + x[1] * y[1];
     let a2 = dot(deceleration, deceleration);
     if !(a2 > 0.0 && a2.is_finite()) {
@@ -45,13 +51,31 @@ pub fn mobility_kappa(offset: &[f64; 2], platform_velocity: &[f64; 2], tip_veloc
     }
     let t_stop = math::sqrt(dot(platform_velocity, platform_velocity) / a2);
     let coefficients = |kappa: f64| {
-        let w = [kappa * platform_velocity[0] - tip_velocity[0], kappa * platform_velocity[1] - tip_velocity[1]];
-        [0.25 * a2, dot(&w, deceleration), dot(&w, &w) + dot(offset, deceleration), 2.0 * dot(offset, &w), dot(offset, offset) - l_max * l_max]
+        let w = [
+            kappa * platform_velocity[0] - tip_velocity[0],
+            kappa * platform_velocity[1] - tip_velocity[1],
+        ];
+        [
+            0.25 * a2,
+            dot(&w, deceleration),
+            dot(&w, &w) + dot(offset, deceleration),
+            2.0 * dot(offset, &w),
+            dot(offset, offset) - l_max * l_max,
+        ]
     };
     let inside = |kappa: f64| braking_maximum(&coefficients(kappa), kappa * t_stop) <= 0.0;
     let c1 = coefficients(1.0);
     let at_stop = |c: &[f64; 5], t: f64| (((c[0] * t + c[1]) * t + c[2]) * t + c[3]) * t + c[4];
-    if quartic_discriminant(offset, platform_velocity, tip_velocity, deceleration, l_max, 1.0) > 0.0 && at_stop(&c1, t_stop) <= 0.0 {
+    if quartic_discriminant(
+        offset,
+        platform_velocity,
+        tip_velocity,
+        deceleration,
+        l_max,
+        1.0,
+    ) > 0.0
+        && at_stop(&c1, t_stop) <= 0.0
+    {
         return 1.0;
     }
     if inside(1.0) {
@@ -81,7 +105,10 @@ fn braking_maximum(c: &[f64; 5], t_end: f64) -> f64 {
     let disc = qb * qb - 4.0 * qa * qc;
     if qa != 0.0 && disc >= 0.0 {
         let root = math::sqrt(disc);
-        for (k, r) in [(-qb - root) / (2.0 * qa), (-qb + root) / (2.0 * qa)].into_iter().enumerate() {
+        for (k, r) in [(-qb - root) / (2.0 * qa), (-qb + root) / (2.0 * qa)]
+            .into_iter()
+            .enumerate()
+        {
             cuts[k + 1] = r.clamp(0.0, t_end);
         }
     }
@@ -94,7 +121,11 @@ fn braking_maximum(c: &[f64; 5], t_end: f64) -> f64 {
         }
         for _ in 0..100 {
             let mid = 0.5 * (lo + hi);
-            if (dg(mid) > 0.0) == (dg(lo) > 0.0) { lo = mid } else { hi = mid }
+            if (dg(mid) > 0.0) == (dg(lo) > 0.0) {
+                lo = mid
+            } else {
+                hi = mid
+            }
         }
         best = best.max(g(0.5 * (lo + hi)));
     }
@@ -103,7 +134,14 @@ fn braking_maximum(c: &[f64; 5], t_end: f64) -> f64 {
 
 /// `−Δ` of the quartic `a t⁴ + b t³ + c t² + d t + e` of (4.11) at κ (sign chosen as in the
 /// thesis: positive when there are two real roots and two complex ones).
-fn quartic_discriminant(offset: &[f64; 2], vp: &[f64; 2], vt: &[f64; 2], acc: &[f64; 2], l_max: f64, kappa: f64) -> f64 {
+fn quartic_discriminant(
+    offset: &[f64; 2],
+    vp: &[f64; 2],
+    vt: &[f64; 2],
+    acc: &[f64; 2],
+    l_max: f64,
+    kappa: f64,
+) -> f64 {
     let w = [kappa * vp[0] - vt[0], kappa * vp[1] - vt[1]];
     let dot = |x: &[f64; 2], y: &[f64; 2]| x[0] * y[0] + x[1] * y[1];
     let a = 0.25 * dot(acc, acc);
@@ -111,7 +149,9 @@ fn quartic_discriminant(offset: &[f64; 2], vp: &[f64; 2], vt: &[f64; 2], acc: &[
     let c = dot(&w, &w) + dot(offset, acc);
     let d = 2.0 * dot(offset, &w);
     let e = dot(offset, offset) - l_max * l_max;
-    let delta = 256.0 * a * a * a * e * e * e - 192.0 * a * a * b * d * e * e - 128.0 * a * a * c * c * e * e
+    let delta = 256.0 * a * a * a * e * e * e
+        - 192.0 * a * a * b * d * e * e
+        - 128.0 * a * a * c * c * e * e
         + 144.0 * a * a * c * d * d * e
         - 27.0 * a * a * d * d * d * d
         + 144.0 * a * b * b * c * e * e
@@ -127,4 +167,3 @@ fn quartic_discriminant(offset: &[f64; 2], vp: &[f64; 2], vt: &[f64; 2], acc: &[
         + b * b * c * c * d * d;
     -delta
 }
-

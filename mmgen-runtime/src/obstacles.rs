@@ -11,7 +11,12 @@ use crate::math;
 #[must_use]
 pub fn obstacle_velocity(obstacles: &[[f64; 2]], d_soi: f64, k_s: f64) -> [f64; 2] {
     let distance = |d: &[f64; 2]| math::sqrt(d[0] * d[0] + d[1] * d[1]);
-    let total: f64 = obstacles.iter().map(distance).filter(|&r| r > 0.0 && r < d_soi).map(|r| d_soi - r).sum();
+    let total: f64 = obstacles
+        .iter()
+        .map(distance)
+        .filter(|&r| r > 0.0 && r < d_soi)
+        .map(|r| d_soi - r)
+        .sum();
     let mut out = [0.0; 2];
     if total <= 0.0 {
         return out;
@@ -27,4 +32,3 @@ pub fn obstacle_velocity(obstacles: &[[f64; 2]], d_soi: f64, k_s: f64) -> [f64; 
     }
     out
 }
-

@@ -23,7 +23,12 @@ pub struct Saturation {
 /// compensation since `J N = 0`. Works for velocities (4.6) and, with the limits of
 /// (4.9)–(4.10), accelerations (4.8); a jammed joint has both limits 0.
 #[must_use]
-pub fn saturate<const N: usize>(v: &[f64; N], null: &[[f64; N]; N], lower: &[f64; N], upper: &[f64; N]) -> ([f64; N], Saturation) {
+pub fn saturate<const N: usize>(
+    v: &[f64; N],
+    null: &[[f64; N]; N],
+    lower: &[f64; N],
+    upper: &[f64; N],
+) -> ([f64; N], Saturation) {
     let tolerance = 1e-12;
     let mut out = *v;
     let mut selected = [false; N];
@@ -34,12 +39,22 @@ pub fn saturate<const N: usize>(v: &[f64; N], null: &[[f64; N]; N], lower: &[f64
         for i in 0..N {
             if !selected[i] && (out[i] > upper[i] + tolerance || out[i] < lower[i] - tolerance) {
                 selected[i] = true;
-                held[i] = if out[i] > upper[i] { upper[i] } else { lower[i] };
+                held[i] = if out[i] > upper[i] {
+                    upper[i]
+                } else {
+                    lower[i]
+                };
                 changed = true;
             }
         }
         if !changed {
-            return (out, Saturation { compensated: selected.iter().filter(|s| **s).count(), scaled: false });
+            return (
+                out,
+                Saturation {
+                    compensated: selected.iter().filter(|s| **s).count(),
+                    scaled: false,
+                },
+            );
         }
         // Excess of every selected joint over its limit (4.5); the target is the limit it broke
         // (or is held at).
@@ -73,9 +88,16 @@ pub fn saturate<const N: usize>(v: &[f64; N], null: &[[f64; N]; N], lower: &[f64
             gram[a][a] = 1.0;
         }
         let trace: f64 = (0..k).map(|a| gram[a][a]).sum();
-        let factor = cholesky(&gram, 0.0).filter(|l| (0..k).all(|a| l[a][a] * l[a][a] > 1e-12 * trace.max(1e-300)));
+        let factor = cholesky(&gram, 0.0)
+            .filter(|l| (0..k).all(|a| l[a][a] * l[a][a] > 1e-12 * trace.max(1e-300)));
         let Some(l) = factor else {
-            return (scale_into(v, lower, upper), Saturation { compensated: 0, scaled: true });
+            return (
+                scale_into(v, lower, upper),
+                Saturation {
+                    compensated: 0,
+                    scaled: true,
+                },
+            );
         };
         // y = G⁻¹ S v_over; v_comp = −(SN)ᵀ y; v ← v_base + N v_comp.
         let y = cholesky_solve(&l, &over);
@@ -86,7 +108,13 @@ pub fn saturate<const N: usize>(v: &[f64; N], null: &[[f64; N]; N], lower: &[f64
         let correction = mat_vec(null, &comp);
         out = add(v, &correction);
     }
-    (scale_into(v, lower, upper), Saturation { compensated: 0, scaled: true })
+    (
+        scale_into(v, lower, upper),
+        Saturation {
+            compensated: 0,
+            scaled: true,
+        },
+    )
 }
 
 /// Uniform scaling of `v` into the box (limits straddling zero), or zero if impossible.
@@ -94,9 +122,17 @@ fn scale_into<const N: usize>(v: &[f64; N], lower: &[f64; N], upper: &[f64; N]) 
     let mut s: f64 = 1.0;
     for i in 0..N {
         if v[i] > upper[i] {
-            s = s.min(if v[i] > 0.0 { (upper[i] / v[i]).max(0.0) } else { 0.0 });
+            s = s.min(if v[i] > 0.0 {
+                (upper[i] / v[i]).max(0.0)
+            } else {
+                0.0
+            });
         } else if v[i] < lower[i] {
-            s = s.min(if v[i] < 0.0 { (lower[i] / v[i]).max(0.0) } else { 0.0 });
+            s = s.min(if v[i] < 0.0 {
+                (lower[i] / v[i]).max(0.0)
+            } else {
+                0.0
+            });
         }
     }
     let mut out = *v;
@@ -127,4 +163,3 @@ pub fn acceleration_limits<const N: usize>(
     }
     (lower, upper)
 }
-

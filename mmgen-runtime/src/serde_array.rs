@@ -9,7 +9,10 @@ use serde::ser::SerializeTuple;
 use serde::{Deserializer, Serializer};
 
 /// Writes the array as a sequence.
-pub(crate) fn serialize<S: Serializer, const K: usize>(value: &[f64; K], serializer: S) -> Result<S::Ok, S::Error> {
+pub(crate) fn serialize<S: Serializer, const K: usize>(
+    value: &[f64; K],
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
     let mut tuple = serializer.serialize_tuple(K)?;
     for x in value {
         tuple.serialize_element(x)?;
@@ -29,7 +32,9 @@ impl<'de, const K: usize> Visitor<'de> for ArrayVisitor<K> {
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
         let mut out = [0.0; K];
         for (i, o) in out.iter_mut().enumerate() {
-            *o = seq.next_element()?.ok_or_else(|| A::Error::invalid_length(i, &self))?;
+            *o = seq
+                .next_element()?
+                .ok_or_else(|| A::Error::invalid_length(i, &self))?;
         }
         if seq.next_element::<f64>()?.is_some() {
             return Err(A::Error::invalid_length(K + 1, &self));
@@ -39,6 +44,8 @@ impl<'de, const K: usize> Visitor<'de> for ArrayVisitor<K> {
 }
 
 /// Reads a sequence of exactly `K` numbers.
-pub(crate) fn deserialize<'de, D: Deserializer<'de>, const K: usize>(deserializer: D) -> Result<[f64; K], D::Error> {
+pub(crate) fn deserialize<'de, D: Deserializer<'de>, const K: usize>(
+    deserializer: D,
+) -> Result<[f64; K], D::Error> {
     deserializer.deserialize_tuple(K, ArrayVisitor::<K>(PhantomData))
 }

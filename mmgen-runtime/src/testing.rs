@@ -25,7 +25,10 @@ impl Rng {
 
     /// Uniform in `[lo, hi)`.
     pub(crate) fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        self.0 = self
+            .0
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
         lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
     }
 
@@ -64,7 +67,15 @@ impl Model<3, 1, 2, 2> for CartArm {
         let (s2, c2) = q[1].sin_cos();
         let (s3, c3) = q[2].sin_cos();
         let (s23, c23) = (q[1] + q[2]).sin_cos();
-        Self { q: *q, s2, c2, s3, c3, s23, c23 }
+        Self {
+            q: *q,
+            s2,
+            c2,
+            s3,
+            c3,
+            s23,
+            c23,
+        }
     }
 
     fn q(&self) -> &[f64; 3] {
@@ -72,7 +83,10 @@ impl Model<3, 1, 2, 2> for CartArm {
     }
 
     fn pose(&self) -> [f64; 2] {
-        [self.q[0] + L1 * self.c2 + L2 * self.c23, L1 * self.s2 + L2 * self.s23]
+        [
+            self.q[0] + L1 * self.c2 + L2 * self.c23,
+            L1 * self.s2 + L2 * self.s23,
+        ]
     }
 
     fn task_error(reference: &[f64; 2], pose: &[f64; 2]) -> [f64; 2] {
@@ -89,8 +103,16 @@ impl Model<3, 1, 2, 2> for CartArm {
     fn jacobian_dot(&self, qd: &[f64; 3]) -> [[f64; 3]; 2] {
         let w23 = qd[1] + qd[2];
         [
-            [0.0, -L1 * self.c2 * qd[1] - L2 * self.c23 * w23, -L2 * self.c23 * w23],
-            [0.0, -L1 * self.s2 * qd[1] - L2 * self.s23 * w23, -L2 * self.s23 * w23],
+            [
+                0.0,
+                -L1 * self.c2 * qd[1] - L2 * self.c23 * w23,
+                -L2 * self.c23 * w23,
+            ],
+            [
+                0.0,
+                -L1 * self.s2 * qd[1] - L2 * self.s23 * w23,
+                -L2 * self.s23 * w23,
+            ],
         ]
     }
 
@@ -158,7 +180,9 @@ impl Model<3, 1, 2, 2> for CartArm {
 
     fn arm_torque(&self, qd: &[f64; 3], qdd: &[f64; 3]) -> [f64; 2] {
         let (h, c, g) = (self.mass_matrix(), self.coriolis_qd(qd), self.gravity());
-        core::array::from_fn(|i| (0..3).map(|k| h[1 + i][k] * qdd[k]).sum::<f64>() + c[1 + i] + g[1 + i])
+        core::array::from_fn(|i| {
+            (0..3).map(|k| h[1 + i][k] * qdd[k]).sum::<f64>() + c[1 + i] + g[1 + i]
+        })
     }
 }
 
@@ -200,7 +224,10 @@ mod tests {
             // J̇ = d/dt J along q̇.
             let step: [f64; 3] = core::array::from_fn(|i| q[i] + h * qd[i]);
             let back: [f64; 3] = core::array::from_fn(|i| q[i] - h * qd[i]);
-            let (jp, jm) = (CartArm::new(&step).jacobian(), CartArm::new(&back).jacobian());
+            let (jp, jm) = (
+                CartArm::new(&step).jacobian(),
+                CartArm::new(&back).jacobian(),
+            );
             let jdqd = m.jacobian_dot_qd(&qd);
             for r in 0..2 {
                 let mut product = 0.0;
@@ -220,7 +247,9 @@ mod tests {
         let energy = |q: &[f64; 3], qd: &[f64; 3]| {
             let m = CartArm::new(q);
             let h = m.mass_matrix();
-            let kinetic: f64 = (0..3).map(|i| (0..3).map(|k| 0.5 * qd[i] * h[i][k] * qd[k]).sum::<f64>()).sum();
+            let kinetic: f64 = (0..3)
+                .map(|i| (0..3).map(|k| 0.5 * qd[i] * h[i][k] * qd[k]).sum::<f64>())
+                .sum();
             let (s2, s23) = (q[1].sin(), (q[1] + q[2]).sin());
             kinetic + (M1 * LC1 * s2 + M2 * (L1 * s2 + LC2 * s23)) * G0
         };
@@ -229,15 +258,34 @@ mod tests {
         let dt = 1e-4;
         let f = |q: &[f64; 3], qd: &[f64; 3]| forward_dynamics(q, qd, &[0.0; 3]);
         for _ in 0..20_000 {
-            let axpy = |x: &[f64; 3], y: &[f64; 3], s: f64| -> [f64; 3] { core::array::from_fn(|i| x[i] + s * y[i]) };
+            let axpy = |x: &[f64; 3], y: &[f64; 3], s: f64| -> [f64; 3] {
+                core::array::from_fn(|i| x[i] + s * y[i])
+            };
             let (k1q, k1v) = (qd, f(&q, &qd));
-            let (k2q, k2v) = (axpy(&qd, &k1v, dt / 2.0), f(&axpy(&q, &k1q, dt / 2.0), &axpy(&qd, &k1v, dt / 2.0)));
-            let (k3q, k3v) = (axpy(&qd, &k2v, dt / 2.0), f(&axpy(&q, &k2q, dt / 2.0), &axpy(&qd, &k2v, dt / 2.0)));
-            let (k4q, k4v) = (axpy(&qd, &k3v, dt), f(&axpy(&q, &k3q, dt), &axpy(&qd, &k3v, dt)));
-            q = core::array::from_fn(|i| q[i] + dt / 6.0 * (k1q[i] + 2.0 * k2q[i] + 2.0 * k3q[i] + k4q[i]));
-            qd = core::array::from_fn(|i| qd[i] + dt / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]));
+            let (k2q, k2v) = (
+                axpy(&qd, &k1v, dt / 2.0),
+                f(&axpy(&q, &k1q, dt / 2.0), &axpy(&qd, &k1v, dt / 2.0)),
+            );
+            let (k3q, k3v) = (
+                axpy(&qd, &k2v, dt / 2.0),
+                f(&axpy(&q, &k2q, dt / 2.0), &axpy(&qd, &k2v, dt / 2.0)),
+            );
+            let (k4q, k4v) = (
+                axpy(&qd, &k3v, dt),
+                f(&axpy(&q, &k3q, dt), &axpy(&qd, &k3v, dt)),
+            );
+            q = core::array::from_fn(|i| {
+                q[i] + dt / 6.0 * (k1q[i] + 2.0 * k2q[i] + 2.0 * k3q[i] + k4q[i])
+            });
+            qd = core::array::from_fn(|i| {
+                qd[i] + dt / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i])
+            });
         }
-        assert!((energy(&q, &qd) - e0).abs() < 1e-8 * e0.abs().max(1.0), "{} vs {e0}", energy(&q, &qd));
+        assert!(
+            (energy(&q, &qd) - e0).abs() < 1e-8 * e0.abs().max(1.0),
+            "{} vs {e0}",
+            energy(&q, &qd)
+        );
     }
 
     #[test]

@@ -28,7 +28,11 @@ impl WeightLaw {
         let speed = math::atan(self.c * l_dot) / half_pi + 1.0;
         let distance = self.a * l * l + self.b;
         let d_speed = self.c / (1.0 + self.c * self.c * l_dot * l_dot) / half_pi;
-        (distance * speed, 2.0 * self.a * l * speed, distance * d_speed)
+        (
+            distance * speed,
+            2.0 * self.a * l * speed,
+            distance * d_speed,
+        )
     }
 }
 
@@ -88,7 +92,12 @@ pub(crate) struct Weight<const N: usize, const P: usize, const M: usize> {
 
 impl<const N: usize, const P: usize, const M: usize> Weight<N, P, M> {
     /// `W`, `W⁻¹` and `Ẇ` at a state moving with `qd`.
-    pub(crate) fn new<const T: usize, S: Model<N, P, M, T>>(law: &WeightLaw, weighting: Weighting, model: &S, qd: &[f64; N]) -> Self {
+    pub(crate) fn new<const T: usize, S: Model<N, P, M, T>>(
+        law: &WeightLaw,
+        weighting: Weighting,
+        model: &S,
+        qd: &[f64; N],
+    ) -> Self {
         let h = model.mass_matrix();
         let h_dot = model.mass_matrix_dot(qd);
         match weighting {
@@ -104,7 +113,12 @@ impl<const N: usize, const P: usize, const M: usize> Weight<N, P, M> {
                 }
                 // A small k (the tip moving inwards fast) can make W indefinite; then W = H.
                 match cholesky(&w, 0.0) {
-                    Some(l) => Weight { inverse: WeightInverse::Full(l), w_dot, k, clamped: false },
+                    Some(l) => Weight {
+                        inverse: WeightInverse::Full(l),
+                        w_dot,
+                        k,
+                        clamped: false,
+                    },
                     None => Weight {
                         inverse: cholesky(&h, 0.0).map_or(WeightInverse::Zero, WeightInverse::Full),
                         w_dot: h_dot,
@@ -124,19 +138,34 @@ impl<const N: usize, const P: usize, const M: usize> Weight<N, P, M> {
                     }
                 }
                 let inverse = cholesky(&hm, 0.0).map_or(WeightInverse::Zero, WeightInverse::Arm);
-                Weight { inverse, w_dot, k: 1.0, clamped: false }
+                Weight {
+                    inverse,
+                    w_dot,
+                    k: 1.0,
+                    clamped: false,
+                }
             }
         }
     }
 
     /// `(d/dt W⁻¹) v = −W⁻¹ (Y (W⁻¹ v))`.
     pub(crate) fn inverse_dot(&self, v: &[f64; N]) -> [f64; N] {
-        crate::linalg::neg(&self.inverse.apply(&mat_vec(&self.w_dot, &self.inverse.apply(v))))
+        crate::linalg::neg(
+            &self
+                .inverse
+                .apply(&mat_vec(&self.w_dot, &self.inverse.apply(v))),
+        )
     }
 }
 
 /// The weight law's k of (4.3) and its rate k̇ at a state moving with `qd`.
-fn arm_weight<const N: usize, const P: usize, const M: usize, const T: usize, S: Model<N, P, M, T>>(
+fn arm_weight<
+    const N: usize,
+    const P: usize,
+    const M: usize,
+    const T: usize,
+    S: Model<N, P, M, T>,
+>(
     law: &WeightLaw,
     model: &S,
     qd: &[f64; N],
@@ -150,7 +179,10 @@ fn arm_weight<const N: usize, const P: usize, const M: usize, const T: usize, S:
     let d_ddot = model.reach_dot_qd(qd);
     let (l_dot, l_ddot) = if l > 0.0 {
         let l_dot = dot(&d, &d_dot) / l;
-        (l_dot, (dot(&d_dot, &d_dot) + dot(&d, &d_ddot) - l_dot * l_dot) / l)
+        (
+            l_dot,
+            (dot(&d_dot, &d_dot) + dot(&d, &d_ddot) - l_dot * l_dot) / l,
+        )
     } else {
         (0.0, 0.0)
     };
@@ -164,11 +196,16 @@ mod tests {
 
     #[test]
     fn weight_law_and_its_partial_derivatives() {
-        let law = WeightLaw { a: 2.0, b: 0.5, c: 3.0 };
+        let law = WeightLaw {
+            a: 2.0,
+            b: 0.5,
+            c: 3.0,
+        };
         let (l, l_dot) = (0.7, -0.2);
         let (k, dk_dl, dk_dl_dot) = law.k(l, l_dot);
         // (4.3) by hand.
-        let expected = (2.0 * l * l + 0.5) * ((3.0 * l_dot as f64).atan() / core::f64::consts::FRAC_PI_2 + 1.0);
+        let expected =
+            (2.0 * l * l + 0.5) * ((3.0 * l_dot).atan() / core::f64::consts::FRAC_PI_2 + 1.0);
         assert!((k - expected).abs() < 1e-14);
         // The partial derivatives against central differences.
         let h = 1e-6;
@@ -177,7 +214,11 @@ mod tests {
         assert!((dk_dl - fd_l).abs() < 1e-8);
         assert!((dk_dl_dot - fd_ld).abs() < 1e-8);
         // l̇ = 0 and c = 0 leave the distance factor alone: k = a l² + b.
-        let still = WeightLaw { a: 2.0, b: 0.5, c: 0.0 };
+        let still = WeightLaw {
+            a: 2.0,
+            b: 0.5,
+            c: 0.0,
+        };
         assert_eq!(still.k(l, 5.0).0, 2.0 * l * l + 0.5);
     }
 }

@@ -81,7 +81,7 @@ fn xr4000_macro_expansion(b: Bencher) {
     let text = include_str!("../../robots/xr4000_arm4.toml");
     b.bench(|| {
         let robot = Robot::from_toml("robots/xr4000_arm4.toml", black_box(text)).expect("valid");
-        mmgen::codegen::crate_files::macro_expansion(&robot, "robots/xr4000_arm4.toml", None, None)
+        mmgen::codegen::macro_expansion(&robot, "robots/xr4000_arm4.toml", None, None)
     });
 }
 

@@ -97,6 +97,20 @@ fn root_of(out_dir: &std::path::Path) -> std::path::PathBuf {
     )
 }
 
+/// How a crate written to `out_dir` reaches `mmgen-runtime`: by path when `out_dir` sits beside
+/// the runtime (the mmgen workspace's `generated/`), else by version alone.
+fn runtime_source(out_dir: &std::path::Path) -> crate::codegen::RuntimeSource {
+    if root_of(out_dir)
+        .join("mmgen-runtime")
+        .join("Cargo.toml")
+        .is_file()
+    {
+        crate::codegen::RuntimeSource::workspace()
+    } else {
+        crate::codegen::RuntimeSource::Version
+    }
+}
+
 /// `mmgen FILE [--out DIR] [--check]`.
 fn generate(
     path: &std::path::Path,
@@ -114,8 +128,9 @@ fn generate(
         }
     };
     let source = display_source(path, &root_of(out_dir));
+    let runtime = runtime_source(out_dir);
     let generated = match crate::codegen::try_derive(&source, true, || {
-        crate::codegen::generate(&robot, &source)
+        crate::codegen::generate_with(&robot, &source, &runtime)
     }) {
         Ok(generated) => generated,
         Err(e) => {
@@ -138,7 +153,7 @@ fn generate(
     let arm = generated
         .stats
         .iter()
-        .find(|s| s.name == "arm_torque")
+        .find(|s| s.id == crate::codegen::FunctionId::ArmTorque)
         .map(|s| s.standalone);
     let ops = arm.map_or(String::new(), |o| {
         format!(
@@ -190,6 +205,13 @@ fn generate(
         outcome.extra.len(),
         elapsed
     );
+    if runtime == crate::codegen::RuntimeSource::Version {
+        let _ = writeln!(
+            out,
+            "note: {} depends on mmgen-runtime by version alone; point it at your checkout with `mmgen-runtime = {{ path = \"…/mmgen-runtime\" }}` in a [patch.crates-io] section or the crate's Cargo.toml",
+            dir.join("Cargo.toml").display()
+        );
+    }
     0
 }
 

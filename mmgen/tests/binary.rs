@@ -46,6 +46,14 @@ fn scratch(name: &str) -> std::path::PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(dir.join("robots")).unwrap();
     std::fs::create_dir_all(dir.join("generated/xr4000_arm4/src")).unwrap();
+    // The runtime's manifest beside generated/ tells mmgen it writes into the mmgen workspace
+    // (the emitted Cargo.toml then names the runtime by path).
+    std::fs::create_dir_all(dir.join("mmgen-runtime")).unwrap();
+    std::fs::copy(
+        root.join("mmgen-runtime/Cargo.toml"),
+        dir.join("mmgen-runtime/Cargo.toml"),
+    )
+    .unwrap();
     std::fs::copy(
         root.join("robots/xr4000_arm4.toml"),
         dir.join("robots/xr4000_arm4.toml"),
@@ -260,4 +268,29 @@ fn numbers_too_precise_for_the_exact_derivation_are_a_clean_error() {
     );
     assert_eq!(snapshot_dir(&dir.join("generated")), before);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_crate_written_outside_the_workspace_names_the_runtime_by_version() {
+    let dir = scratch("outside");
+    let out_dir = std::env::temp_dir().join(format!("mmgen-outside-out-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out_dir);
+    let (code, out, err) = mmgen_in(
+        &dir,
+        &[
+            "robots/xr4000_arm4.toml",
+            "--out",
+            out_dir.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(code, Some(0), "{out}{err}");
+    assert!(out.contains("by version alone"), "{out}");
+    let manifest = std::fs::read_to_string(out_dir.join("xr4000_arm4/Cargo.toml")).unwrap();
+    assert!(
+        manifest.contains("mmgen-runtime = { version = \"="),
+        "{manifest}"
+    );
+    assert!(!manifest.contains("path ="), "{manifest}");
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(&out_dir);
 }

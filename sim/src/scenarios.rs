@@ -7,7 +7,7 @@ use crate::run::{LOST_ERROR, SUBSTEPS, Setup};
 use crate::setup::place_tip;
 use crate::trajectory::Trajectory;
 use core::f64::consts::PI;
-use xr4000_arm4::{Config, M, N, WeightLaw};
+use xr4000_arm4::{CONFIG, Config, M, N, WeightLaw};
 
 /// A scenario: one experiment of chapter 5, run under one or more schemes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -163,7 +163,7 @@ pub const COMPARISON_KN: [f64; N] = [1.0, 1.0, 1.0, 30.0, 30.0, 30.0, 30.0];
 pub fn comparison() -> Config {
     Config {
         kn: COMPARISON_KN,
-        ..Config::default()
+        ..CONFIG
     }
 }
 
@@ -208,7 +208,7 @@ fn base_setup(
         loads: Vec::new(),
         obstacles: Vec::new(),
         friction: [JointFriction::default(); M],
-        config: Config::default(),
+        config: CONFIG,
         velocity: VelocityGains::default(),
         duration,
         lost_error: LOST_ERROR,

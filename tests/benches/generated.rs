@@ -174,7 +174,7 @@ fn five_sin_cos_std(b: Bencher) {
 #[divan::bench]
 fn combined_step(b: Bencher) {
     let s = states();
-    let mut controller = g::Combined::new(g::Config::default(), [0.0; g::P]);
+    let mut controller = g::Combined::new(g::CONFIG, [0.0; g::P]);
     let mut i = 0;
     b.bench_local(|| {
         i = (i + 1) & (STATES - 1);
@@ -199,7 +199,7 @@ fn combined_step(b: Bencher) {
 #[divan::bench]
 fn combined_step_with_null_reference(b: Bencher) {
     let s = states();
-    let mut controller = g::Combined::new(g::Config::default(), [0.0; g::P]);
+    let mut controller = g::Combined::new(g::CONFIG, [0.0; g::P]);
     let null = g::NullReference {
         phid: [0.01; g::N],
         phidd: [0.0; g::N],

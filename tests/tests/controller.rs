@@ -78,7 +78,7 @@ fn rk4<const K: usize>(x: [f64; K], dt: f64, f: impl Fn(&[f64; K]) -> [f64; K]) 
 
 #[test]
 fn task_error_follows_3_11_with_the_exact_model() {
-    let config = Config::default();
+    let config = g::CONFIG;
     let controller = Combined::new(config, [0.0; P]);
     let q0 = [0.1, -0.2, 0.3, 0.9, 1.6, 2.2, 2.5];
     let x0 = g::forward_kinematics(&q0);
@@ -123,7 +123,7 @@ fn task_error_follows_3_11_with_the_exact_model() {
 
 #[test]
 fn null_dot_is_the_time_derivative_of_n() {
-    let config = Config::default();
+    let config = g::CONFIG;
     let (q, qd) = (
         [0.2, 0.1, 0.4, 0.7, 1.1, 1.9, 2.6],
         [0.3, -0.2, 0.5, 0.8, -0.6, 0.4, 1.1],
@@ -161,7 +161,7 @@ fn dynamically_consistent_weight_gives_no_null_space_acceleration_from_a_tip_for
     // H_m⁻¹ J_mᵀ F (platform held by its velocity loop), and N maps that to zero.
     let config = Config {
         weighting: Weighting::DynamicallyConsistent,
-        ..Config::default()
+        ..g::CONFIG
     };
     let q = [0.2, 0.1, 0.4, 0.7, 1.1, 1.9, 2.6];
     let terms = g::inverse_terms(&config, &State::new(&q), &[0.0; N]);
@@ -187,7 +187,7 @@ fn dynamically_consistent_weight_gives_no_null_space_acceleration_from_a_tip_for
     }
     // With the thesis's weight the same arm acceleration keeps a null-space part: that weight
     // couples platform and arm, which is why (3.19) is only for analysis.
-    let thesis = g::inverse_terms(&Config::default(), &State::new(&q), &[0.0; N]);
+    let thesis = g::inverse_terms(&g::CONFIG, &State::new(&q), &[0.0; N]);
     let mut h22 = [[0.0; M]; M];
     let mut jt_f = [0.0; M];
     for i in 0..M {
@@ -218,7 +218,7 @@ fn a_stretched_arm_is_flagged_and_stays_finite() {
     // (all absolute arm angles equal) its Jacobian loses rank.
     let config = Config {
         weighting: Weighting::DynamicallyConsistent,
-        ..Config::default()
+        ..g::CONFIG
     };
     let q = [0.0, 0.0, 0.0, 0.5, 0.5, 0.5, 0.5];
     let x = g::forward_kinematics(&q);
@@ -239,8 +239,7 @@ fn a_stretched_arm_is_flagged_and_stays_finite() {
             .all(|v| v.is_finite())
     );
     // The thesis's weight includes the platform, which keeps J W⁻¹ Jᵀ regular here.
-    let command =
-        Combined::new(Config::default(), [0.0; P]).step(&q, &[0.0; N], &reference, None, 0.002);
+    let command = Combined::new(g::CONFIG, [0.0; P]).step(&q, &[0.0; N], &reference, None, 0.002);
     assert!(!command.status.singular);
 }
 
@@ -253,7 +252,7 @@ fn the_step_integrates_the_platform_velocity_reference_3_7() {
         rd: [0.0; 2],
         rdd: [0.0; 2],
     };
-    let mut controller = Combined::new(Config::default(), [0.0; P]);
+    let mut controller = Combined::new(g::CONFIG, [0.0; P]);
     let first = controller.step(&q, &[0.0; N], &reference, None, 0.002);
     for i in 0..P {
         assert!((first.platform_velocity[i] - 0.002 * first.acceleration[i]).abs() < 1e-15);
@@ -295,7 +294,7 @@ mod chapter4 {
 
     /// `q̇_c = J# ẋ + N q̇_n` with a null-space motion that breaks the 0.3 rad/s limits.
     fn demo(q: &[f64; 4], xd: [f64; 2], qn: [f64; 4]) -> ([f64; 4], a::InverseTerms) {
-        let terms = a::inverse_terms(&a::Config::default(), &a::State::new(q), &[0.0; 4]);
+        let terms = a::inverse_terms(&a::CONFIG, &a::State::new(q), &[0.0; 4]);
         let mut qd = [0.0; 4];
         for r in 0..4 {
             qd[r] = (0..2).map(|c| terms.pinv[r][c] * xd[c]).sum::<f64>()
@@ -550,7 +549,7 @@ mod chapter4 {
         };
         let config = a::Config {
             impedance: Some(z),
-            ..a::Config::default()
+            ..a::CONFIG
         };
         let controller = a::Combined::new(config, [0.0; 0]);
         let (q, qd) = ([0.3, 0.9, 1.6, 2.2], [0.1, -0.2, 0.3, 0.05]);
@@ -609,7 +608,7 @@ fn a_tiny_arm_weight_falls_back_to_w_equals_h() {
             b: 1e-6,
             c: 0.0,
         },
-        ..Config::default()
+        ..g::CONFIG
     };
     let q = [0.2, 0.1, 0.4, 0.7, 1.1, 1.9, 2.6];
     let x = g::forward_kinematics(&q);
@@ -640,7 +639,7 @@ fn near_singular_damping_keeps_the_command_bounded() {
     // task): flagged, and the command stays bounded.
     let config = Config {
         weighting: Weighting::DynamicallyConsistent,
-        ..Config::default()
+        ..g::CONFIG
     };
     let q = [0.0, 0.0, 0.0, 0.5, 0.5 + 1e-4, 0.5, 0.5 - 1e-4];
     let x = g::forward_kinematics(&q);
@@ -673,7 +672,7 @@ fn near_singular_damping_keeps_the_command_bounded() {
 fn null_dot_is_exact_for_the_dynamically_consistent_weight_too() {
     let config = Config {
         weighting: Weighting::DynamicallyConsistent,
-        ..Config::default()
+        ..g::CONFIG
     };
     let (q, qd) = (
         [0.2, 0.1, 0.4, 0.7, 1.1, 1.9, 2.6],
@@ -703,7 +702,7 @@ fn impedance_on_the_mobile_robot_3_2_2() {
     };
     let config = Config {
         impedance: Some(z),
-        ..Config::default()
+        ..g::CONFIG
     };
     let (q, qd) = (
         [0.2, 0.1, 0.4, 0.7, 1.1, 1.9, 2.6],

@@ -88,7 +88,7 @@ macro_rules! numeric_agreement {
             let robot = common::robot(stringify!($krate));
             let derived = Derived::new(&robot);
             let fns = functions(&robot, &derived);
-            let f = |name: &str| fns.iter().find(|f| f.name == name).unwrap();
+            let f = |name: &str| fns.iter().find(|f| f.name() == name).unwrap();
             let p = robot.p();
             let mass = total_mass(&robot);
             let mut rng = Rng::new(0x9e37_79b9 ^ g::N as u64);

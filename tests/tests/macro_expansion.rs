@@ -1,9 +1,9 @@
 //! `mobile_manipulator!` in a user crate: the expansion is the CLI's emitted crate, as code and
 //! as numbers.
 
-mmgen_macros::mobile_manipulator!(path = "../robots/xr4000_arm4.toml", mod = xr4000);
+mmgen_runtime::mobile_manipulator!(path = "../robots/xr4000_arm4.toml", mod = xr4000);
 
-mmgen_macros::mobile_manipulator!(
+mmgen_runtime::mobile_manipulator!(
     toml = r#"
         name = "two_link"
         [platform]
@@ -45,8 +45,7 @@ fn expansion_modules_are_the_emitted_crates_files() {
         "/../robots/xr4000_arm4.toml"
     ));
     let robot = mmgen::cli::load(path).unwrap();
-    let tokens =
-        mmgen::codegen::crate_files::macro_expansion(&robot, "robots/xr4000_arm4.toml", None, None);
+    let tokens = mmgen::codegen::macro_expansion(&robot, "robots/xr4000_arm4.toml", None, None);
     let file: syn::File = syn::parse2(tokens).unwrap();
     // Without `mod = …` the items sit in a private `__mmgen_<name>` module, re-exported by name.
     let wrapper = file
@@ -69,11 +68,6 @@ fn expansion_modules_are_the_emitted_crates_files() {
             continue;
         };
         let name = module.ident.to_string();
-        if name == "math" {
-            // The one intended difference: the macro's shim is libm-only (a user crate's
-            // features are not ours to name).
-            continue;
-        }
         let (_, items) = module.content.unwrap();
         // The module's inner attributes and items, as a file of their own.
         let inner = module.attrs;
@@ -86,6 +80,23 @@ fn expansion_modules_are_the_emitted_crates_files() {
         compared += 1;
     }
     assert_eq!(compared, 5, "controller, full, kinematics, model, state");
+    // And nothing else: the emitted crate has exactly these modules beside its root.
+    let mut files: Vec<String> = std::fs::read_dir(generated)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    files.sort();
+    assert_eq!(
+        files,
+        [
+            "controller.rs",
+            "full.rs",
+            "kinematics.rs",
+            "lib.rs",
+            "model.rs",
+            "state.rs"
+        ]
+    );
 }
 
 #[test]
@@ -103,7 +114,8 @@ fn expansion_gives_the_generated_crates_numbers() {
             array(rng.vector(7, -2.0, 2.0)),
             array(rng.vector(7, -5.0, 5.0)),
         );
-        // Both use libm's sines and identical straight-line code: bit-for-bit equal.
+        // Both use the runtime's sine shim and identical straight-line code: bit-for-bit equal
+        // (whichever shim the build's features select, both get the same one).
         assert_eq!(
             xr4000::arm_torque(&q, &qd, &qdd),
             g::arm_torque(&q, &qd, &qdd)

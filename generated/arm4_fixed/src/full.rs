@@ -9,10 +9,10 @@ use super::{State, N};
 #[inline]
 pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
     let [q1, q2, q3, q4] = *q;
-    let (s1, c1) = super::math::sin_cos(q1);
-    let (s2, c2) = super::math::sin_cos(q2);
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
+    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
+    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
     let t0 = c2 * c1;
     let t1 = s2 * s1;
     let t2 = t0 + t1;
@@ -52,10 +52,10 @@ pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
 pub fn mass_matrix_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
     let [q1, q2, q3, q4] = *q;
     let [qd1, qd2, qd3, qd4] = *qd;
-    let (s1, c1) = super::math::sin_cos(q1);
-    let (s2, c2) = super::math::sin_cos(q2);
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
+    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
+    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
     let t0 = c2 * s1;
     let t1 = s2 * c1;
     let t2 = t0 - t1;
@@ -109,10 +109,10 @@ pub fn mass_matrix_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
 pub fn coriolis_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let [q1, q2, q3, q4] = *q;
     let [qd1, qd2, qd3, qd4] = *qd;
-    let (s1, c1) = super::math::sin_cos(q1);
-    let (s2, c2) = super::math::sin_cos(q2);
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
+    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
+    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
     let t0 = c2 * s1;
     let t1 = s2 * c1;
     let t2 = t0 - t1;

@@ -11,10 +11,10 @@ use super::{State, N, TASK};
 #[inline]
 pub fn forward_kinematics(q: &[f64; N]) -> [f64; TASK] {
     let [q1, q2, q3, q4] = *q;
-    let (s1, c1) = super::math::sin_cos(q1);
-    let (s2, c2) = super::math::sin_cos(q2);
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
+    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
+    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
     let t0 = c3 + c2;
     let t1 = c1 + t0;
     let t2 = c4 * 1.1032608695652173;
@@ -36,10 +36,10 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; TASK] {
 #[inline]
 pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let [q1, q2, q3, q4] = *q;
-    let (s1, c1) = super::math::sin_cos(q1);
-    let (s2, c2) = super::math::sin_cos(q2);
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
+    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
+    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
     let t0 = s1 * 0.184;
     let t1 = -t0;
     let t2 = 0.184 * s2;
@@ -62,10 +62,10 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
 pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let [q1, q2, q3, q4] = *q;
     let [qd1, qd2, qd3, qd4] = *qd;
-    let (s1, c1) = super::math::sin_cos(q1);
-    let (s2, c2) = super::math::sin_cos(q2);
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
+    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
+    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
     let t0 = qd3 * qd3;
     let t1 = t0 * c3;
     let t2 = qd2 * qd2;
@@ -100,10 +100,10 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
 pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let [q1, q2, q3, q4] = *q;
     let [qd1, qd2, qd3, qd4] = *qd;
-    let (s1, c1) = super::math::sin_cos(q1);
-    let (s2, c2) = super::math::sin_cos(q2);
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
+    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
+    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
     let t0 = c1 * 0.184;
     let t1 = t0 * qd1;
     let t2 = -t1;

@@ -18,10 +18,10 @@ pub fn h_pm(q: &[f64; N]) -> [[f64; P]; M] {
 #[inline]
 pub fn h_m(q: &[f64; N]) -> [[f64; M]; M] {
     let [q1, q2, q3, q4] = *q;
-    let (s1, c1) = super::math::sin_cos(q1);
-    let (s2, c2) = super::math::sin_cos(q2);
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
+    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
+    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
     let t0 = c2 * c1;
     let t1 = s2 * s1;
     let t2 = t0 + t1;
@@ -61,10 +61,10 @@ pub fn h_m(q: &[f64; N]) -> [[f64; M]; M] {
 pub fn c_pmm(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; M] {
     let [q1, q2, q3, q4] = *q;
     let [qd1, qd2, qd3, qd4] = *qd;
-    let (s1, c1) = super::math::sin_cos(q1);
-    let (s2, c2) = super::math::sin_cos(q2);
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
+    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
+    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
     let t0 = c2 * s1;
     let t1 = s2 * c1;
     let t2 = t0 - t1;
@@ -124,10 +124,10 @@ pub fn c_pmm(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; M] {
 pub fn c_pmm_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; M] {
     let [q1, q2, q3, q4] = *q;
     let [qd1, qd2, qd3, qd4] = *qd;
-    let (s1, c1) = super::math::sin_cos(q1);
-    let (s2, c2) = super::math::sin_cos(q2);
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
+    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
+    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
     let t0 = c2 * s1;
     let t1 = s2 * c1;
     let t2 = t0 - t1;
@@ -203,10 +203,10 @@ pub fn arm_torque(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; M] {
     let [q1, q2, q3, q4] = *q;
     let [qd1, qd2, qd3, qd4] = *qd;
     let [qdd1, qdd2, qdd3, qdd4] = *qdd;
-    let (s1, c1) = super::math::sin_cos(q1);
-    let (s2, c2) = super::math::sin_cos(q2);
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
+    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
+    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
     let t0 = c4 * c1;
     let t1 = s4 * s1;
     let t2 = c4 * s1;

@@ -9,9 +9,9 @@ use super::{State, N};
 #[inline]
 pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
     let [_, _, q3, q4, q5] = *q;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
     let t0 = c4 * c3;
     let t1 = s4 * s3;
     let t2 = c4 * s3;
@@ -89,9 +89,9 @@ pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
 pub fn mass_matrix_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
     let [_, _, q3, q4, q5] = *q;
     let [_, _, qd3, qd4, qd5] = *qd;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
     let t0 = c4 * c3;
     let t1 = s4 * s3;
     let t2 = c4 * s3;
@@ -193,9 +193,9 @@ pub fn mass_matrix_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
 pub fn coriolis_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let [_, _, q3, q4, q5] = *q;
     let [_, _, qd3, qd4, qd5] = *qd;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
     let t0 = c5 * c3;
     let t1 = s5 * s3;
     let t2 = c5 * s3;
@@ -311,8 +311,8 @@ pub fn coriolis_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
 #[inline]
 pub fn gravity(q: &[f64; N]) -> [f64; N] {
     let [_, _, _, q4, q5] = *q;
-    let (_s4, c4) = super::math::sin_cos(q4);
-    let (_s5, c5) = super::math::sin_cos(q5);
+    let (_s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (_s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
     let t0 = c4 * 7.3575;
     let t1 = c5 * 1.839375;
     [0.0, 0.0, 0.0, t0, t1]

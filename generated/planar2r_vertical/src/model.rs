@@ -9,9 +9,9 @@ use super::{State, M, N, P};
 #[inline]
 pub fn h_pm(q: &[f64; N]) -> [[f64; P]; M] {
     let [_, _, q3, q4, q5] = *q;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
     let t0 = c4 * c3;
     let t1 = s4 * s3;
     let t2 = c4 * s3;
@@ -47,8 +47,8 @@ pub fn h_pm(q: &[f64; N]) -> [[f64; P]; M] {
 #[inline]
 pub fn h_m(q: &[f64; N]) -> [[f64; M]; M] {
     let [_, _, _, q4, q5] = *q;
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
     let t0 = c5 * c4;
     let t1 = s5 * s4;
     let t2 = t0 + t1;
@@ -63,8 +63,8 @@ pub fn h_m(q: &[f64; N]) -> [[f64; M]; M] {
 pub fn c_pmm(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; M] {
     let [_, _, _, q4, q5] = *q;
     let [_, _, qd3, qd4, qd5] = *qd;
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
     let t0 = c5 * s4;
     let t1 = s5 * c4;
     let t2 = t0 - t1;
@@ -104,8 +104,8 @@ pub fn c_pmm(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; M] {
 pub fn c_pmm_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; M] {
     let [_, _, _, q4, q5] = *q;
     let [_, _, qd3, qd4, qd5] = *qd;
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
     let t0 = c5 * s4;
     let t1 = s5 * c4;
     let t2 = t0 - t1;
@@ -149,8 +149,8 @@ pub fn c_pmm_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; M] {
 #[inline]
 pub fn g_m(q: &[f64; N]) -> [f64; M] {
     let [_, _, _, q4, q5] = *q;
-    let (_s4, c4) = super::math::sin_cos(q4);
-    let (_s5, c5) = super::math::sin_cos(q5);
+    let (_s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (_s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
     let t0 = c4 * 7.3575;
     let t1 = c5 * 1.839375;
     [t0, t1]
@@ -166,9 +166,9 @@ pub fn arm_torque(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; M] {
     let [_, _, q3, q4, q5] = *q;
     let [_, _, qd3, qd4, qd5] = *qd;
     let [qdd1, qdd2, _, qdd4, qdd5] = *qdd;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
     let t0 = c5 * c4;
     let t1 = s5 * s4;
     let t2 = c5 * s4;

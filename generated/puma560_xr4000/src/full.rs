@@ -9,12 +9,12 @@ use super::{State, N};
 #[inline]
 pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
     let [_, _, q3, q4, q5, q6, q7, q8, _] = *q;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
-    let (s8, c8) = super::math::sin_cos(q8);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
+    let (s8, c8) = ::mmgen_runtime::__private::sin_cos(q8);
     let t0 = c4 * c3;
     let t1 = s4 * s3;
     let t2 = c4 * s3;
@@ -1152,12 +1152,12 @@ pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
 pub fn mass_matrix_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
     let [_, _, q3, q4, q5, q6, q7, q8, _] = *q;
     let [_, _, qd3, qd4, qd5, qd6, qd7, qd8, _] = *qd;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
-    let (s8, c8) = super::math::sin_cos(q8);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
+    let (s8, c8) = ::mmgen_runtime::__private::sin_cos(q8);
     let t0 = c4 * c3;
     let t1 = s4 * s3;
     let t2 = c4 * s3;
@@ -2975,12 +2975,12 @@ pub fn mass_matrix_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
 pub fn coriolis_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let [_, _, q3, q4, q5, q6, q7, q8, _] = *q;
     let [_, _, qd3, qd4, qd5, qd6, qd7, qd8, qd9] = *qd;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
-    let (s8, c8) = super::math::sin_cos(q8);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
+    let (s8, c8) = ::mmgen_runtime::__private::sin_cos(q8);
     let t0 = c4 * c3;
     let t1 = s4 * s3;
     let t2 = c4 * s3;
@@ -4860,10 +4860,10 @@ pub fn coriolis_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
 #[inline]
 pub fn gravity(q: &[f64; N]) -> [f64; N] {
     let [_, _, _, _, q5, q6, q7, q8, _] = *q;
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
-    let (s8, c8) = super::math::sin_cos(q8);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
+    let (s8, c8) = ::mmgen_runtime::__private::sin_cos(q8);
     let t0 = c5 * 37.2347379;
     let t1 = s5 * 1.024164;
     let t2 = c5 * c6;

@@ -9,12 +9,12 @@ use super::{State, M, N, P};
 #[inline]
 pub fn h_pm(q: &[f64; N]) -> [[f64; P]; M] {
     let [_, _, q3, q4, q5, q6, q7, q8, _] = *q;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
-    let (s8, c8) = super::math::sin_cos(q8);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
+    let (s8, c8) = ::mmgen_runtime::__private::sin_cos(q8);
     let t0 = c4 * c3;
     let t1 = s4 * s3;
     let t2 = c4 * s3;
@@ -942,10 +942,10 @@ pub fn h_pm(q: &[f64; N]) -> [[f64; P]; M] {
 #[inline]
 pub fn h_m(q: &[f64; N]) -> [[f64; M]; M] {
     let [_, _, _, _, q5, q6, q7, q8, _] = *q;
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
-    let (s8, c8) = super::math::sin_cos(q8);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
+    let (s8, c8) = ::mmgen_runtime::__private::sin_cos(q8);
     let t0 = c5 * c5;
     let t1 = s5 * s5;
     let t2 = c5 * s5;
@@ -1515,11 +1515,11 @@ pub fn h_m(q: &[f64; N]) -> [[f64; M]; M] {
 pub fn c_pmm(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; M] {
     let [_, _, _, q4, q5, q6, q7, q8, _] = *q;
     let [_, _, qd3, qd4, qd5, qd6, qd7, qd8, qd9] = *qd;
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
-    let (s8, c8) = super::math::sin_cos(q8);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
+    let (s8, c8) = ::mmgen_runtime::__private::sin_cos(q8);
     let t0 = c5 * c5;
     let t1 = s5 * s5;
     let t2 = c5 * s5;
@@ -2802,11 +2802,11 @@ pub fn c_pmm(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; M] {
 pub fn c_pmm_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; M] {
     let [_, _, _, q4, q5, q6, q7, q8, _] = *q;
     let [_, _, qd3, qd4, qd5, qd6, qd7, qd8, qd9] = *qd;
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
-    let (s8, c8) = super::math::sin_cos(q8);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
+    let (s8, c8) = ::mmgen_runtime::__private::sin_cos(q8);
     let t0 = c5 * c5;
     let t1 = s5 * s5;
     let t2 = c5 * s5;
@@ -4003,10 +4003,10 @@ pub fn c_pmm_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; M] {
 #[inline]
 pub fn g_m(q: &[f64; N]) -> [f64; M] {
     let [_, _, _, _, q5, q6, q7, q8, _] = *q;
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
-    let (s8, c8) = super::math::sin_cos(q8);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
+    let (s8, c8) = ::mmgen_runtime::__private::sin_cos(q8);
     let t0 = c5 * 37.2347379;
     let t1 = s5 * 1.024164;
     let t2 = c5 * c6;
@@ -4075,12 +4075,12 @@ pub fn arm_torque(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; M] {
     let [_, _, q3, q4, q5, q6, q7, q8, _] = *q;
     let [_, _, qd3, qd4, qd5, qd6, qd7, qd8, qd9] = *qd;
     let [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6, qdd7, qdd8, qdd9] = *qdd;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
-    let (s8, c8) = super::math::sin_cos(q8);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
+    let (s8, c8) = ::mmgen_runtime::__private::sin_cos(q8);
     let t0 = c5 * c5;
     let t1 = s5 * s5;
     let t2 = c5 * s5;

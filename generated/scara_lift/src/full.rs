@@ -9,9 +9,9 @@ use super::{State, N};
 #[inline]
 pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
     let [_, _, q3, _, q5, q6] = *q;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
     let t0 = s3 * 1.449;
     let t1 = c3 * c5;
     let t2 = s3 * s5;
@@ -73,9 +73,9 @@ pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
 pub fn mass_matrix_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
     let [_, _, q3, _, q5, q6] = *q;
     let [_, _, qd3, _, qd5, qd6] = *qd;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
     let t0 = c3 * 1.449;
     let t1 = t0 * qd3;
     let t2 = c3 * c5;
@@ -159,9 +159,9 @@ pub fn mass_matrix_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
 pub fn coriolis_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let [_, _, q3, _, q5, q6] = *q;
     let [_, _, qd3, _, qd5, qd6] = *qd;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
     let t0 = c3 * 1.449;
     let t1 = qd3 * qd3;
     let t2 = t0 * t1;

@@ -11,9 +11,9 @@ use super::{State, N, TASK};
 #[inline]
 pub fn forward_kinematics(q: &[f64; N]) -> [f64; TASK] {
     let [q1, q2, q3, q4, q5, q6] = *q;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
     let t0 = c3 * 0.207;
     let t1 = c3 * c5;
     let t2 = s3 * s5;
@@ -50,9 +50,9 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; TASK] {
 #[inline]
 pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let [_, _, q3, _, q5, q6] = *q;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
     let t0 = s3 * 0.207;
     let t1 = c3 * c5;
     let t2 = s3 * s5;
@@ -94,9 +94,9 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
 pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let [_, _, q3, _, q5, q6] = *q;
     let [_, _, qd3, _, qd5, qd6] = *qd;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
     let t0 = c3 * 0.207;
     let t1 = qd3 * qd3;
     let t2 = t0 * t1;
@@ -142,9 +142,9 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
 pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let [_, _, q3, _, q5, q6] = *q;
     let [_, _, qd3, _, qd5, qd6] = *qd;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
     let t0 = c3 * 0.207;
     let t1 = t0 * qd3;
     let t2 = c3 * c5;
@@ -197,7 +197,7 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
 #[inline]
 pub fn arm_base(q: &[f64; N]) -> [f64; TASK] {
     let [q1, q2, q3, _, _, _] = *q;
-    let (s3, c3) = super::math::sin_cos(q3);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
     let t0 = c3 * 0.207;
     let t1 = q1 + t0;
     let t2 = s3 * 0.207;
@@ -211,7 +211,7 @@ pub fn arm_base(q: &[f64; N]) -> [f64; TASK] {
 #[inline]
 pub fn arm_base_jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let [_, _, q3, _, _, _] = *q;
-    let (s3, c3) = super::math::sin_cos(q3);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
     let t0 = s3 * 0.207;
     let t1 = -t0;
     let t2 = c3 * 0.207;
@@ -229,7 +229,7 @@ pub fn arm_base_jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
 pub fn arm_base_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let [_, _, q3, _, _, _] = *q;
     let [_, _, qd3, _, _, _] = *qd;
-    let (s3, c3) = super::math::sin_cos(q3);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
     let t0 = c3 * 0.207;
     let t1 = qd3 * qd3;
     let t2 = t0 * t1;

@@ -20,7 +20,7 @@
 //!
 //! Every function exists twice: as a free function taking `q`, which computes its own trigonometry, and as a method of [`State`], which shares it.
 //!
-//! The controller of chapters 3–4: [`Combined`] (the combined velocity/torque controller, (3.2)–(3.8): platform velocity reference and arm torques per step), [`velocity_control`] (5.1) and [`torque_control`] (5.2) as baselines, [`inverse_terms`] (J#, N, Ṅ), [`saturate`] and [`acceleration_limits`] (4.4)–(4.10), [`obstacle_velocity`] (4.1), [`mobility_kappa`] and [`braking_deceleration`] (4.11)–(4.13), [`friction_compensation`] (5.2.1); [`Config::default`] holds the description's gains.
+//! The controller of chapters 3–4 is `mmgen_runtime`'s, for this robot's [`State`] (which implements `mmgen_runtime::Model`): [`Combined`] (the combined velocity/torque controller, (3.2)–(3.8): platform velocity reference and arm torques per step), [`velocity_control`] (5.1) and [`torque_control`] (5.2) as baselines, [`inverse_terms`] (J#, N, Ṅ), [`saturate`] and [`acceleration_limits`] (4.4)–(4.10), [`obstacle_velocity`] (4.1), [`mobility_kappa`] and [`braking_deceleration`] (4.11)–(4.13), [`friction_compensation`] (5.2.1); [`CONFIG`] holds the description's gains.
 //!
 //! | function | mul | add | sin_cos | mul on a `State` | add on a `State` |
 //! |---|---|---|---|---|---|
@@ -41,7 +41,7 @@
 //! | [`mass_matrix_dot`] | 34 | 19 | 3 | 24 | 14 |
 //! | [`coriolis_qd`] | 43 | 22 | 3 | 33 | 17 |
 //! | [`gravity`] | 0 | 0 | 0 | 0 | 0 |
-#![cfg_attr(not(feature = "std"), no_std)]
+#![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #[rustfmt::skip]
@@ -50,8 +50,6 @@ mod controller;
 mod full;
 #[rustfmt::skip]
 mod kinematics;
-#[rustfmt::skip]
-mod math;
 #[rustfmt::skip]
 mod model;
 #[rustfmt::skip]
@@ -69,3 +67,4 @@ pub const P: usize = 3;
 pub const M: usize = 3;
 /// The task-space dimension.
 pub const TASK: usize = 3;
+const _: () = assert!(N == P + M);

@@ -9,9 +9,9 @@ use super::{State, M, N, P};
 #[inline]
 pub fn h_pm(q: &[f64; N]) -> [[f64; P]; M] {
     let [_, _, q3, _, q5, q6] = *q;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
     let t0 = c5 * c3;
     let t1 = s5 * s3;
     let t2 = c5 * s3;
@@ -53,7 +53,7 @@ pub fn h_pm(q: &[f64; N]) -> [[f64; P]; M] {
 #[inline]
 pub fn h_m(q: &[f64; N]) -> [[f64; M]; M] {
     let [_, _, _, _, _, q6] = *q;
-    let (_s6, c6) = super::math::sin_cos(q6);
+    let (_s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
     let t0 = c6 * 0.1575;
     let t1 = 0.3308333333333333 + t0;
     let t2 = c6 * 0.07875;
@@ -68,8 +68,8 @@ pub fn h_m(q: &[f64; N]) -> [[f64; M]; M] {
 pub fn c_pmm(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; M] {
     let [_, _, _, _, q5, q6] = *q;
     let [_, _, qd3, _, qd5, qd6] = *qd;
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
     let t0 = s6 * 0.07875;
     let t1 = t0 * qd6;
     let t2 = s5 * 0.1992375;
@@ -105,8 +105,8 @@ pub fn c_pmm(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; M] {
 pub fn c_pmm_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; M] {
     let [_, _, _, _, q5, q6] = *q;
     let [_, _, qd3, _, qd5, qd6] = *qd;
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
     let t0 = s6 * 0.1575;
     let t1 = qd6 * 0.5;
     let t2 = qd5 + qd3;
@@ -151,9 +151,9 @@ pub fn arm_torque(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; M] {
     let [_, _, q3, _, q5, q6] = *q;
     let [_, _, qd3, _, qd5, qd6] = *qd;
     let [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6] = *qdd;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
     let t0 = qdd4 * 0.1019367991845056;
     let t1 = t0 + 1.0;
     let t2 = t1 * 68.67;

@@ -9,11 +9,11 @@ use super::{State, N};
 #[inline]
 pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
     let [_, _, q3, q4, q5, q6, q7] = *q;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
     let t0 = s3 * 0.3519;
     let t1 = c3 * c7;
     let t2 = s3 * s7;
@@ -143,11 +143,11 @@ pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
 pub fn mass_matrix_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
     let [_, _, q3, q4, q5, q6, q7] = *q;
     let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
     let t0 = c3 * 0.3519;
     let t1 = t0 * qd3;
     let t2 = c3 * c7;
@@ -319,11 +319,11 @@ pub fn mass_matrix_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
 pub fn coriolis_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let [_, _, q3, q4, q5, q6, q7] = *q;
     let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
     let t0 = c3 * 0.3519;
     let t1 = qd3 * qd3;
     let t2 = t0 * t1;

@@ -11,11 +11,11 @@ use super::{State, N, TASK};
 #[inline]
 pub fn forward_kinematics(q: &[f64; N]) -> [f64; TASK] {
     let [q1, q2, q3, q4, q5, q6, q7] = *q;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
     let t0 = c6 * c3;
     let t1 = s6 * s3;
     let t2 = c6 * s3;
@@ -69,11 +69,11 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; TASK] {
 #[inline]
 pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let [_, _, q3, q4, q5, q6, q7] = *q;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
     let t0 = s3 * 0.207;
     let t1 = c3 * c7;
     let t2 = s3 * s7;
@@ -131,11 +131,11 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
 pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let [_, _, q3, q4, q5, q6, q7] = *q;
     let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
     let t0 = c3 * 0.207;
     let t1 = qd3 * qd3;
     let t2 = t0 * t1;
@@ -209,11 +209,11 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
 pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let [_, _, q3, q4, q5, q6, q7] = *q;
     let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
     let t0 = c3 * 0.207;
     let t1 = t0 * qd3;
     let t2 = c3 * c7;
@@ -289,7 +289,7 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
 #[inline]
 pub fn arm_base(q: &[f64; N]) -> [f64; TASK] {
     let [q1, q2, q3, _, _, _, _] = *q;
-    let (s3, c3) = super::math::sin_cos(q3);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
     let t0 = c3 * 0.207;
     let t1 = q1 + t0;
     let t2 = s3 * 0.207;
@@ -303,7 +303,7 @@ pub fn arm_base(q: &[f64; N]) -> [f64; TASK] {
 #[inline]
 pub fn arm_base_jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let [_, _, q3, _, _, _, _] = *q;
-    let (s3, c3) = super::math::sin_cos(q3);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
     let t0 = s3 * 0.207;
     let t1 = -t0;
     let t2 = c3 * 0.207;
@@ -317,7 +317,7 @@ pub fn arm_base_jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
 pub fn arm_base_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let [_, _, q3, _, _, _, _] = *q;
     let [_, _, qd3, _, _, _, _] = *qd;
-    let (s3, c3) = super::math::sin_cos(q3);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
     let t0 = c3 * 0.207;
     let t1 = qd3 * qd3;
     let t2 = t0 * t1;

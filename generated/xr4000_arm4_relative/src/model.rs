@@ -9,11 +9,11 @@ use super::{State, M, N, P};
 #[inline]
 pub fn h_pm(q: &[f64; N]) -> [[f64; P]; M] {
     let [_, _, q3, q4, q5, q6, q7] = *q;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
     let t0 = c4 * c3;
     let t1 = s4 * s3;
     let t2 = c4 * s3;
@@ -140,9 +140,9 @@ pub fn h_pm(q: &[f64; N]) -> [[f64; P]; M] {
 #[inline]
 pub fn h_m(q: &[f64; N]) -> [[f64; M]; M] {
     let [_, _, _, _, q5, q6, q7] = *q;
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
     let t0 = c7 * 0.0018676;
     let t1 = c6 * 0.0118496;
     let t2 = c7 * c6;
@@ -202,10 +202,10 @@ pub fn h_m(q: &[f64; N]) -> [[f64; M]; M] {
 pub fn c_pmm(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; M] {
     let [_, _, _, q4, q5, q6, q7] = *q;
     let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
     let t0 = s7 * 0.0009338;
     let t1 = t0 * qd7;
     let t2 = s6 * 0.0059248;
@@ -342,10 +342,10 @@ pub fn c_pmm(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; M] {
 pub fn c_pmm_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; M] {
     let [_, _, _, q4, q5, q6, q7] = *q;
     let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
     let t0 = s7 * 0.0018676;
     let t1 = qd7 * 0.5;
     let t2 = qd6 + qd5;
@@ -510,11 +510,11 @@ pub fn arm_torque(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; M] {
     let [_, _, q3, q4, q5, q6, q7] = *q;
     let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
     let [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6, qdd7] = *qdd;
-    let (s3, c3) = super::math::sin_cos(q3);
-    let (s4, c4) = super::math::sin_cos(q4);
-    let (s5, c5) = super::math::sin_cos(q5);
-    let (s6, c6) = super::math::sin_cos(q6);
-    let (s7, c7) = super::math::sin_cos(q7);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
     let t0 = qdd7 * 0.011792460254209375;
     let t1 = qdd6 * 0.08929893395976159;
     let t2 = qdd5 * 0.3605715919291943;

@@ -4,8 +4,11 @@
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
+use super::FunctionStats;
+use super::format::doc_attrs;
 use super::functions::{Args, Function};
-use crate::sym::lower::{Instr, Program, TrigMode};
+use crate::sym::Expr;
+use crate::sym::lower::{Basis, Instr, Program, TrigMode, lower_with};
 use crate::sym::{MAX_JOINTS, Var};
 
 /// Where a function body reads its inputs from.
@@ -112,7 +115,7 @@ pub fn lowered(
             } else {
                 format_ident!("_{}", trig_name(false, i))
             };
-            stmts.extend(quote!(let (#sn, #cn) = super::math::sin_cos(#q);));
+            stmts.extend(quote!(let (#sn, #cn) = ::mmgen_runtime::__private::sin_cos(#q);));
         }
     }
     // Operands: inputs, trigonometry and constants by name or literal; the rest as temporaries.
@@ -169,13 +172,13 @@ pub fn lowered(
 pub fn array(f: &Function, outputs: &[TokenStream]) -> TokenStream {
     match f.cols {
         None => quote!([#(#outputs),*]),
-        Some((cols, _)) => {
+        Some((_, cols)) => {
             let rows = outputs
                 .chunks(cols.max(1))
-                .take(f.rows.0)
+                .take(f.rows.1)
                 .map(|row| quote!([#(#row),*]));
             if cols == 0 {
-                let empty = (0..f.rows.0).map(|_| quote!([]));
+                let empty = (0..f.rows.1).map(|_| quote!([]));
                 quote!([#(#empty),*])
             } else {
                 quote!([#(#rows),*])
@@ -194,11 +197,11 @@ fn bind(stmts: &mut TokenStream, temps: &mut usize, value: TokenStream) -> Token
 
 /// The return type `[f64; ROWS]` or `[[f64; COLS]; ROWS]`.
 pub fn return_type(f: &Function) -> TokenStream {
-    let rows = ident(f.rows.1);
+    let rows = ident(f.rows.0.constant());
     match f.cols {
         None => quote!([f64; #rows]),
-        Some((_, cols)) => {
-            let cols = ident(cols);
+        Some((cols, _)) => {
+            let cols = ident(cols.constant());
             quote!([[f64; #cols]; #rows])
         }
     }
@@ -218,5 +221,81 @@ pub fn mode(receiver: Receiver) -> TrigMode {
     match receiver {
         Receiver::Free => TrigMode::Inline,
         Receiver::State => TrigMode::Loaded,
+    }
+}
+
+/// The live basis functions a state-method program loads.
+fn loaded_bases(program: &Program) -> Vec<Basis> {
+    let live = program.reachable(0..program.outputs.len());
+    program
+        .instrs
+        .iter()
+        .zip(&live)
+        .filter_map(|(instr, l)| match instr {
+            Instr::Basis(b) if *l => Some(*b),
+            _ => None,
+        })
+        .collect()
+}
+
+/// One function, emitted twice: as a free function and as a `State` method.
+pub struct Emitted {
+    /// `pub fn name(q, …)`, computing its own trigonometry.
+    pub free: TokenStream,
+    /// `pub fn name(&self, …)`, on the precomputed state.
+    pub method: TokenStream,
+    /// Operation counts of both.
+    pub stats: FunctionStats,
+    /// The basis functions (sines and cosines of angle combinations) the method loads.
+    pub bases: Vec<Basis>,
+}
+
+/// Lowers `f` (of a robot with `n` joints) to both forms.
+pub fn emit_function(f: &Function, n: usize) -> Emitted {
+    let outputs: Vec<&Expr> = f.outputs.iter().collect();
+    let free_program = lower_with(&outputs, mode(Receiver::Free));
+    let state_program = lower_with(&outputs, mode(Receiver::State));
+    let name = format_ident!("{}", f.name());
+    let ret = return_type(f);
+    let params = extra_params(f.args);
+    let doc = doc_attrs(&f.doc);
+    let (free_stmts, free_out) = lowered(&free_program, n, Receiver::Free, f.args);
+    let free_result = array(f, &free_out);
+    let (state_stmts, state_out) = lowered(&state_program, n, Receiver::State, f.args);
+    let state_result = array(f, &state_out);
+    let see = format!(
+        " Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::{}`].",
+        f.name()
+    );
+    let free = quote! {
+        #doc
+        #[doc = ""]
+        #[doc = #see]
+        #[must_use]
+        #[inline]
+        pub fn #name(q: &[f64; N] #params) -> #ret {
+            #free_stmts
+            #free_result
+        }
+    };
+    let method = quote! {
+        #doc
+        #[must_use]
+        #[inline]
+        pub fn #name(&self #params) -> #ret {
+            #state_stmts
+            #state_result
+        }
+    };
+    Emitted {
+        free,
+        method,
+        stats: FunctionStats {
+            id: f.id,
+            standalone: free_program.total_op_count(),
+            on_state: state_program.total_op_count(),
+            zero: f.is_zero(),
+        },
+        bases: loaded_bases(&state_program),
     }
 }

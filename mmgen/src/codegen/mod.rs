@@ -1,15 +1,30 @@
 //! Code generation: the derived model → a specialised `#![no_std]`, allocation-free crate.
 //!
-//! The data path: [`functions`] lists what the crate computes (in the description's own
-//! coordinates), [`emit`] lowers each function to straight-line Rust tokens, [`crate_files`]
-//! assembles and formats the files, and [`write`](mod@write) puts them on disk (or checks them).
+//! The data path: [`functions`] catalogues what the crate computes (in the description's own
+//! coordinates), [`emit`] lowers each function to straight-line Rust tokens, one module per
+//! output builds the rest (`state`, `controller`, the crate root, `Cargo.toml`), [`items`]
+//! gathers them for both the emitted crate ([`generate`]) and the macro
+//! ([`macro_expansion`]), and [`write`](mod@write) puts the crate on disk (or checks it).
+//!
+//! The emitted crate holds only what is specific to its robot; the controller of chapters 3–4
+//! is `mmgen-runtime`'s, reached as `::mmgen_runtime`.
 
-pub mod crate_files;
+mod controller;
 pub mod emit;
+mod expansion;
+mod format;
 pub mod functions;
+pub mod items;
+mod manifest;
+mod root;
+mod state;
 pub mod write;
 
-pub use functions::Derived;
+pub use expansion::macro_expansion;
+pub use functions::{Derived, FunctionId};
+pub use manifest::RuntimeSource;
+
+use quote::{format_ident, quote};
 
 use crate::robot::Robot;
 use crate::sym::lower::OpCount;
@@ -26,8 +41,8 @@ pub struct GeneratedFile {
 /// Operation counts of one emitted function.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct FunctionStats {
-    /// The function's name.
-    pub name: &'static str,
+    /// The function.
+    pub id: FunctionId,
     /// The free function: its own trigonometry included.
     pub standalone: OpCount,
     /// The `State` method: arithmetic on precomputed sines and cosines.
@@ -47,14 +62,61 @@ pub struct Generated {
     pub stats: Vec<FunctionStats>,
 }
 
-/// Derives and emits the crate for `robot`; `source` is the description's path as it should
-/// appear in the generated headers (`robots/<name>.toml`).
-///
-/// # Panics
-/// When an exact coefficient outgrows 128-bit rationals (see [`try_derive`]).
+/// Derives and emits the crate for `robot` as it stands in the mmgen workspace
+/// (`generated/<robot>/`, the runtime at `../../mmgen-runtime`); `source` is the description's
+/// path as it should appear in the generated headers (`robots/<name>.toml`).
 pub fn generate(robot: &Robot, source: &str) -> Generated {
-    let derived = Derived::new(robot);
-    crate_files::generate_crate(robot, &derived, source)
+    generate_with(robot, source, &RuntimeSource::workspace())
+}
+
+/// [`generate`] with the runtime dependency found at `runtime`.
+pub fn generate_with(robot: &Robot, source: &str, runtime: &RuntimeSource) -> Generated {
+    let tokens = items::crate_tokens(robot, &Derived::new(robot), source);
+    let mut files = vec![GeneratedFile {
+        path: "Cargo.toml".into(),
+        contents: manifest::cargo_toml(robot, source, runtime),
+    }];
+    let rs = |path: &str, tokens: proc_macro2::TokenStream| GeneratedFile {
+        path: path.into(),
+        contents: format!(
+            "{}{}",
+            format::header(source, "//"),
+            format::format_file(tokens)
+        ),
+    };
+    let doc = format::doc_lines(&tokens.doc);
+    let mods = tokens
+        .modules
+        .iter()
+        .map(|(name, _)| format_ident!("{}", name));
+    let reexports = tokens.reexports();
+    let consts = &tokens.consts;
+    // The modules are formatted by prettyplease, not rustfmt: `rustfmt::skip` keeps `cargo fmt`
+    // (the generated crates are workspace members) from rewriting them behind the drift check.
+    files.push(rs(
+        "src/lib.rs",
+        quote! {
+            #(#![doc = #doc])*
+            #![no_std]
+            #![forbid(unsafe_code)]
+            #![warn(missing_docs)]
+
+            #(#[rustfmt::skip] mod #mods;)*
+
+            #reexports
+
+            #consts
+        },
+    ));
+    // Files in a fixed order: the library root first, then the modules.
+    for (name, body) in &tokens.modules {
+        files.push(rs(&format!("src/{name}.rs"), body.clone()));
+    }
+    Generated {
+        crate_name: robot.name.clone(),
+        files,
+        stats: tokens.stats,
+    }
 }
 
 /// Why a valid description could not be derived.
@@ -120,7 +182,7 @@ impl Generated {
             let zero = if s.zero { "  (identically zero)" } else { "" };
             out.push_str(&format!(
                 "{:<20} {:>5} {:>5} {:>4} {:>8} | {:>5} {:>5} {:>4}{zero}\n",
-                s.name,
+                s.id.name(),
                 s.standalone.mul,
                 s.standalone.add,
                 s.standalone.neg,

@@ -1,0 +1,169 @@
+//! The emitted `controller` module: the runtime's controller of chapters 3–4 for this robot —
+//! aliases of `mmgen_runtime`'s generic types with the robot's dimensions, re-exports of its
+//! functions, and the description's limits, friction and gains as constants. No algorithm is
+//! emitted: it lives once, in `mmgen-runtime`.
+
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote};
+
+use super::emit::literal;
+use crate::robot::Robot;
+use crate::sym::Rational;
+
+/// The runtime's items that the module re-exports unchanged (generic over the dimensions,
+/// which the arguments fix).
+const REEXPORTS: [&str; 14] = [
+    "Friction",
+    "Saturation",
+    "Status",
+    "WeightLaw",
+    "Weighting",
+    "acceleration_limits",
+    "braking_deceleration",
+    "friction_compensation",
+    "inverse_terms",
+    "mobility_kappa",
+    "obstacle_velocity",
+    "saturate",
+    "torque_control",
+    "velocity_control",
+];
+
+/// `(alias, the runtime type it names)`, with the robot's dimensions.
+fn aliases() -> [(&'static str, TokenStream, &'static str); 7] {
+    [
+        (
+            "Combined",
+            quote!(::mmgen_runtime::Combined<State, N, P, M, TASK>),
+            "The combined velocity/torque controller (3.2)–(3.8) for this robot.",
+        ),
+        (
+            "Command",
+            quote!(::mmgen_runtime::Command<N, P, M>),
+            "One step's commands: platform velocity (3.7), arm torques (3.8).",
+        ),
+        (
+            "Config",
+            quote!(::mmgen_runtime::Config<N, TASK>),
+            "Controller configuration; [`CONFIG`] holds the description's.",
+        ),
+        (
+            "Impedance",
+            quote!(::mmgen_runtime::Impedance<TASK>),
+            "Task-space stiffness and damping of (3.2.2).",
+        ),
+        (
+            "InverseTerms",
+            quote!(::mmgen_runtime::InverseTerms<N, TASK>),
+            "`J#`, `N` and `Ṅ` (3.5)–(3.6) at a state.",
+        ),
+        (
+            "NullReference",
+            quote!(::mmgen_runtime::NullReference<N>),
+            "The null-space reference of (3.4).",
+        ),
+        (
+            "Reference",
+            quote!(::mmgen_runtime::Reference<[f64; TASK], TASK>),
+            "The task reference r, ṙ, r̈ (m, m/s, m/s²).",
+        ),
+    ]
+}
+
+/// The constants the module defines from the description.
+const CONSTANTS: [&str; 8] = [
+    "ACCELERATION_LIMITS",
+    "CONFIG",
+    "D_SOI",
+    "FRICTION",
+    "K_S",
+    "RATE",
+    "TORQUE_LIMITS",
+    "VELOCITY_LIMITS",
+];
+
+/// Every public name of the module, for the macro's explicit re-exports.
+pub(super) fn exports() -> Vec<String> {
+    let mut names: Vec<String> = REEXPORTS.iter().map(|s| (*s).to_owned()).collect();
+    names.extend(aliases().into_iter().map(|(name, _, _)| name.to_owned()));
+    names.extend(CONSTANTS.iter().map(|s| (*s).to_owned()));
+    names.sort();
+    names
+}
+
+/// The `controller` module's body.
+pub(super) fn controller_module(robot: &Robot) -> TokenStream {
+    let f = |x: Rational| literal(x.to_f64());
+    let c = &robot.controller;
+    let (kp, kd, kn) = (
+        c.kp.iter().map(|x| f(*x)),
+        c.kd.iter().map(|x| f(*x)),
+        c.kn.iter().map(|x| f(*x)),
+    );
+    let (a, b, cc) = (f(c.weight.a), f(c.weight.b), f(c.weight.c));
+    // The arm joints' friction from the description (5.2.1); zero where none is given.
+    let friction = robot.joints[robot.p()..].iter().map(|j| {
+        let (kv, ks, kl) = j.friction.map_or(
+            (f(Rational::ZERO), f(Rational::ZERO), f(Rational::ZERO)),
+            |fr| (f(fr.kv), f(fr.ks), f(fr.kl)),
+        );
+        quote!(Friction { kv: #kv, ks: #ks, kl: #kl })
+    });
+    let limit = |x: Option<Rational>| match x {
+        Some(v) => f(v),
+        None => quote!(f64::INFINITY),
+    };
+    let velocity = robot.joints.iter().map(|j| limit(j.limits.velocity));
+    let acceleration = robot.joints.iter().map(|j| limit(j.limits.acceleration));
+    let torque = robot.joints.iter().map(|j| limit(j.limits.torque));
+    let (rate, d_soi, k_s) = (f(c.rate), f(c.obstacles.d_soi), f(c.obstacles.k_s));
+    let reexports = REEXPORTS.iter().map(|name| format_ident!("{}", name));
+    let aliases = aliases().into_iter().map(|(name, target, doc)| {
+        let name = format_ident!("{}", name);
+        let doc = format!(" {doc}");
+        quote! {
+            #[doc = #doc]
+            pub type #name = #target;
+        }
+    });
+    quote! {
+        //! The controller of chapters 3–4 for this robot: `mmgen_runtime`'s algorithms with this
+        //! robot's dimensions, and the description's limits, friction and gains.
+
+        use super::{M, N, P, State, TASK};
+
+        pub use ::mmgen_runtime::{#(#reexports),*};
+
+        #(#aliases)*
+
+        /// The description's controller configuration: K_p, K_d (3.3), K_n (3.4), the weight
+        /// law (4.3).
+        pub const CONFIG: Config = Config {
+            kp: [#(#kp),*],
+            kd: [#(#kd),*],
+            kn: [#(#kn),*],
+            weight: WeightLaw { a: #a, b: #b, c: #cc },
+            weighting: Weighting::Thesis,
+            singular_threshold: 1e-4,
+            impedance: None,
+        };
+
+        /// Joint velocity limits from the description (rad/s or m/s; infinite where none),
+        /// for [`saturate`]; for the platform, its top speeds of (2.1).
+        pub const VELOCITY_LIMITS: [f64; N] = [#(#velocity),*];
+        /// Joint acceleration limits (rad/s² or m/s²; infinite where none); for the platform,
+        /// the saturation `a_sat` of its velocity loop (2.1), for [`braking_deceleration`].
+        pub const ACCELERATION_LIMITS: [f64; N] = [#(#acceleration),*];
+        /// Joint torque or force limits (N·m or N; infinite where none).
+        pub const TORQUE_LIMITS: [f64; N] = [#(#torque),*];
+        /// The control loop rate from the description, Hz.
+        pub const RATE: f64 = #rate;
+        /// The obstacle sphere of influence d_soi of (4.1), m.
+        pub const D_SOI: f64 = #d_soi;
+        /// The obstacle repulsion gain K_s of (4.1), 1/s.
+        pub const K_S: f64 = #k_s;
+        /// The arm joints' friction parameters from the description (5.2.1), for
+        /// [`friction_compensation`]; zero for joints that give none.
+        pub const FRICTION: [Friction; M] = [#(#friction),*];
+    }
+}

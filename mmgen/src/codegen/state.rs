@@ -1,0 +1,190 @@
+//! The emitted `state` module: `State`, the joint coordinates with every sine and cosine the
+//! model uses, and its implementation of the runtime's `Model` trait.
+
+use proc_macro2::{Ident, Span, TokenStream};
+use quote::quote;
+
+use super::emit::{Receiver, lowered};
+use super::functions::Args;
+use crate::robot::Robot;
+use crate::sym::Expr;
+use crate::sym::lower::{Basis, TrigMode, lower_with};
+
+/// The `state` module's body, for a `State` holding `bases`.
+pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> TokenStream {
+    let n = robot.n();
+    let exprs: Vec<Expr> = bases.iter().map(|b| b.to_expr()).collect();
+    let program = lower_with(&exprs.iter().collect::<Vec<_>>(), TrigMode::Inline);
+    let (stmts, outputs) = lowered(&program, n, Receiver::Free, Args::Q);
+    let names: Vec<Ident> = bases
+        .iter()
+        .map(|b| Ident::new(&b.ident(), Span::call_site()))
+        .collect();
+    let field_docs: Vec<String> = bases
+        .iter()
+        .map(|b| format!(" `{}`", describe(b)))
+        .collect();
+    // Field init shorthand where the value already has the field's name.
+    let fields = names.iter().zip(&outputs).map(|(name, value)| {
+        if *name == value.to_string() {
+            quote!(#name)
+        } else {
+            quote!(#name: #value)
+        }
+    });
+    let model = model_impl();
+    quote! {
+        //! The precomputed state every function can share, and the controller's view of it.
+        // Folded physical constants can coincide with the digits of π or e.
+        #![allow(clippy::approx_constant)]
+
+        use super::{M, N, P, TASK};
+
+        /// The joint coordinates with the sine and cosine of every angle combination the
+        /// model uses, computed once: one `sin_cos` per joint angle, the combinations by the
+        /// addition formulas. Build it once per control step and call its methods, so that no
+        /// sine is evaluated twice.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct State {
+            pub(super) q: [f64; N],
+            #(
+                #[doc = #field_docs]
+                pub(super) #names: f64,
+            )*
+        }
+
+        impl State {
+            /// Computes the state at the joint coordinates `q` (rad or m).
+            #[must_use]
+            pub fn new(q: &[f64; N]) -> Self {
+                #stmts
+                Self { q: *q, #(#fields),* }
+            }
+
+            /// The joint coordinates this state was built from.
+            #[must_use]
+            pub fn q(&self) -> &[f64; N] {
+                &self.q
+            }
+        }
+
+        #model
+    }
+}
+
+/// `impl Model for State`: each method the emitted one of the same name; the task is the
+/// tool point, its error `r − x`, and the weight law's reach the tool point less the arm base.
+fn model_impl() -> TokenStream {
+    quote! {
+        /// The controller's view of the model (`mmgen_runtime::Model`): every method is the
+        /// emitted function of the same name.
+        impl ::mmgen_runtime::Model<N, P, M, TASK> for State {
+            type Pose = [f64; TASK];
+
+            #[inline]
+            fn new(q: &[f64; N]) -> Self {
+                State::new(q)
+            }
+
+            #[inline]
+            fn q(&self) -> &[f64; N] {
+                State::q(self)
+            }
+
+            #[inline]
+            fn pose(&self) -> [f64; TASK] {
+                self.forward_kinematics()
+            }
+
+            #[inline]
+            fn task_error(reference: &[f64; TASK], pose: &[f64; TASK]) -> [f64; TASK] {
+                ::mmgen_runtime::__private::sub(reference, pose)
+            }
+
+            #[inline]
+            fn jacobian(&self) -> [[f64; N]; TASK] {
+                State::jacobian(self)
+            }
+
+            #[inline]
+            fn jacobian_dot(&self, qd: &[f64; N]) -> [[f64; N]; TASK] {
+                State::jacobian_dot(self, qd)
+            }
+
+            #[inline]
+            fn jacobian_dot_qd(&self, qd: &[f64; N]) -> [f64; TASK] {
+                State::jacobian_dot_qd(self, qd)
+            }
+
+            #[inline]
+            fn reach(&self) -> [f64; TASK] {
+                ::mmgen_runtime::__private::sub(&self.forward_kinematics(), &self.arm_base())
+            }
+
+            #[inline]
+            fn reach_jacobian(&self) -> [[f64; N]; TASK] {
+                ::mmgen_runtime::__private::sub_rows(&State::jacobian(self), &self.arm_base_jacobian())
+            }
+
+            #[inline]
+            fn reach_dot_qd(&self, qd: &[f64; N]) -> [f64; TASK] {
+                ::mmgen_runtime::__private::sub(&State::jacobian_dot_qd(self, qd), &self.arm_base_dot_qd(qd))
+            }
+
+            #[inline]
+            fn mass_matrix(&self) -> [[f64; N]; N] {
+                State::mass_matrix(self)
+            }
+
+            #[inline]
+            fn mass_matrix_dot(&self, qd: &[f64; N]) -> [[f64; N]; N] {
+                State::mass_matrix_dot(self, qd)
+            }
+
+            #[inline]
+            fn coriolis_qd(&self, qd: &[f64; N]) -> [f64; N] {
+                State::coriolis_qd(self, qd)
+            }
+
+            #[inline]
+            fn gravity(&self) -> [f64; N] {
+                State::gravity(self)
+            }
+
+            #[inline]
+            fn h_m(&self) -> [[f64; M]; M] {
+                State::h_m(self)
+            }
+
+            #[inline]
+            fn arm_torque(&self, qd: &[f64; N], qdd: &[f64; N]) -> [f64; M] {
+                State::arm_torque(self, qd, qdd)
+            }
+        }
+    }
+}
+
+/// `cos(q4 − q5)`-style text for a basis function, joints 1-based.
+fn describe(b: &Basis) -> String {
+    let mut angle = String::new();
+    for (i, &k) in b
+        .coefficients()
+        .iter()
+        .enumerate()
+        .filter(|(_, k)| **k != 0)
+    {
+        let sign = match (k < 0, angle.is_empty()) {
+            (true, true) => "-".to_owned(),
+            (true, false) => " - ".to_owned(),
+            (false, true) => String::new(),
+            (false, false) => " + ".to_owned(),
+        };
+        let times = if k.unsigned_abs() > 1 {
+            format!("{}·", k.unsigned_abs())
+        } else {
+            String::new()
+        };
+        angle.push_str(&format!("{sign}{times}q{}", i + 1));
+    }
+    format!("{}({angle})", if b.is_sin() { "sin" } else { "cos" })
+}
