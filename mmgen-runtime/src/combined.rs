@@ -69,7 +69,8 @@ pub struct Status {
     /// The arm weight k of (4.3) made W indefinite (k below the bound set by the
     /// platform–arm coupling); W = H (k = 1) was used instead.
     pub weight_clamped: bool,
-    /// The arm weight k used.
+    /// The arm weight k used; under the dynamically consistent weight (3.19), which does not
+    /// use it, the law's value at this state.
     pub k: f64,
 }
 
@@ -488,5 +489,60 @@ mod tests {
         let (qdd, status) = controller.acceleration(&model, &[0.0; 3], &reference, None);
         assert!(status.singular);
         assert!(qdd.iter().all(|x| x.is_finite()));
+    }
+}
+
+#[cfg(all(test, feature = "serde"))]
+mod serde_tests {
+    use super::*;
+
+    #[test]
+    fn config_and_references_round_trip_through_toml() {
+        let config: Config<3, 2> = Config {
+            kp: [1000.0, 900.5],
+            kd: [160.0, 150.25],
+            kn: [1.0, 2.0, 0.125],
+            weight: WeightLaw {
+                a: 50.0,
+                b: 1.0,
+                c: 5.0,
+            },
+            weighting: Weighting::DynamicallyConsistent,
+            singular_threshold: 1e-4,
+            impedance: Some(Impedance {
+                stiffness: [400.0, 300.0],
+                damping: [40.0, 30.0],
+            }),
+        };
+        let text = toml::to_string(&config).expect("serialises");
+        assert!(text.contains("kn = [1.0, 2.0, 0.125]"), "{text}");
+        let back: Config<3, 2> = toml::from_str(&text).expect("deserialises");
+        assert_eq!(back, config);
+        // Gains written by hand, as a user's file would hold them.
+        let by_hand = "kp = [100, 100]\nkd = [20, 20]\nkn = [1, 1, 1]\nweighting = \"Thesis\"\nsingular_threshold = 0.0001\n\
+                       [weight]\na = 0\nb = 1\nc = 0\n";
+        let parsed: Config<3, 2> = toml::from_str(by_hand).expect("a hand-written config");
+        assert_eq!(parsed.kn, [1.0; 3]);
+        assert_eq!(parsed.impedance, None);
+        // A list of the wrong length is an error, not a truncation.
+        let wrong = by_hand.replace("kn = [1, 1, 1]", "kn = [1, 1]");
+        let err = toml::from_str::<Config<3, 2>>(&wrong).expect_err("two entries for three joints");
+        assert!(err.to_string().contains("a list of 3 numbers"), "{err}");
+        let reference = Reference {
+            r: [0.5, 0.25],
+            rd: [0.0, 1.0],
+            rdd: [2.0, 0.0],
+        };
+        let back: Reference<[f64; 2], 2> =
+            toml::from_str(&toml::to_string(&reference).expect("serialises"))
+                .expect("deserialises");
+        assert_eq!(back, reference);
+        let null = NullReference {
+            phid: [0.1, 0.2, 0.3],
+            phidd: [0.0; 3],
+        };
+        let back: NullReference<3> =
+            toml::from_str(&toml::to_string(&null).expect("serialises")).expect("deserialises");
+        assert_eq!(back, null);
     }
 }

@@ -84,7 +84,8 @@ pub(crate) struct Weight<const N: usize, const P: usize, const M: usize> {
     /// The `Y` of `d/dt W⁻¹ = −W⁻¹ Y W⁻¹`: `Ẇ` (or `Ḣ_m`'s block for (3.19)), applied on demand
     /// rather than formed as a product.
     pub(crate) w_dot: [[f64; N]; N],
-    /// The arm weight k used (1 when W = H was substituted).
+    /// The arm weight k of (4.3) at this state: 1 when W = H was substituted; under (3.19),
+    /// which does not use it, the law's value.
     pub(crate) k: f64,
     /// k made W indefinite and W = H was used instead.
     pub(crate) clamped: bool,
@@ -100,9 +101,10 @@ impl<const N: usize, const P: usize, const M: usize> Weight<N, P, M> {
     ) -> Self {
         let h = model.mass_matrix();
         let h_dot = model.mass_matrix_dot(qd);
+        // k is reported in the step's status under either weighting.
+        let (k, k_dot) = arm_weight(law, model, qd);
         match weighting {
             Weighting::Thesis => {
-                let (k, k_dot) = arm_weight(law, model, qd);
                 // W of (4.2): the arm block scaled by k.
                 let (mut w, mut w_dot) = (h, h_dot);
                 for i in P..N {
@@ -141,7 +143,7 @@ impl<const N: usize, const P: usize, const M: usize> Weight<N, P, M> {
                 Weight {
                     inverse,
                     w_dot,
-                    k: 1.0,
+                    k,
                     clamped: false,
                 }
             }
