@@ -43,3 +43,20 @@ pub fn friction_compensation<const M: usize>(
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn viscous_coulomb_and_stiction_by_hand() {
+        let f = [Friction {
+            kv: 0.1,
+            ks: 0.5,
+            kl: 0.8,
+        }; 3];
+        // Moving: τ + k_v q̇ + k_s sign(q̇); at rest: τ + k_l sign(τ).
+        let out = friction_compensation(&[1.0, 1.0, -2.0], &[2.0, -0.001, 0.0], &f, 0.01);
+        assert_eq!(out, [1.0 + 0.2 + 0.5, 1.0 - 0.0001 + 0.8, -2.0 - 0.8]);
+    }
+}

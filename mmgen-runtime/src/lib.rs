@@ -31,7 +31,7 @@
 //!   your crate, with this crate as its only dependency.
 //! - `std`: std's sine and square root instead of `libm`'s. Cargo unifies features: one crate
 //!   of a build enabling it changes the last bits of every robot's results in that build.
-//! - `nalgebra`: [`convert`], the row-major arrays to and from `SMatrix`/`SVector`.
+//! - `nalgebra`: `convert`, the row-major arrays to and from `SMatrix`/`SVector`.
 //! - `serde`: `Serialize`/`Deserialize` for [`Config`] and the reference types.
 
 #![cfg_attr(not(any(feature = "std", test)), no_std)]

@@ -167,3 +167,77 @@ fn quartic_discriminant(
         + b * b * c * c * d * d;
     -delta
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The largest κ on a grid for which braking from κ v_p keeps |offset + w t + ½ a t²| ≤ L
+    /// at every sampled instant until the platform stops: a brute force of (4.11).
+    fn brute_force(
+        offset: &[f64; 2],
+        vp: &[f64; 2],
+        vt: &[f64; 2],
+        acc: &[f64; 2],
+        l_max: f64,
+    ) -> f64 {
+        let a2 = acc[0] * acc[0] + acc[1] * acc[1];
+        let mut best = 0.0;
+        for step in 0..=1000 {
+            let kappa = f64::from(step) / 1000.0;
+            let t_stop = kappa * (vp[0] * vp[0] + vp[1] * vp[1]).sqrt() / a2.sqrt();
+            let inside = (0..=2000).all(|i| {
+                let t = t_stop * f64::from(i) / 2000.0;
+                let p = [
+                    offset[0] + (kappa * vp[0] - vt[0]) * t + 0.5 * acc[0] * t * t,
+                    offset[1] + (kappa * vp[1] - vt[1]) * t + 0.5 * acc[1] * t * t,
+                ];
+                p[0] * p[0] + p[1] * p[1] <= l_max * l_max
+            });
+            if inside {
+                best = kappa;
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn kappa_agrees_with_a_brute_force_of_the_braking_path() {
+        // Limited by hand: 0.5 m ahead of the tip moving away at 3 m/s, braking at 3.15 m/s²
+        // for 0.3 m more: κ² 9/(2·3.15) = 0.3, κ ≈ 0.458.
+        let cases = [
+            ([0.5, 0.0], [3.0, 0.0], [0.0, 0.0], 0.8, Some(0.458)),
+            ([0.0, 0.3], [1.0, 2.0], [0.5, 0.0], 0.7, None),
+            ([-0.2, 0.4], [-2.5, 1.0], [0.3, 0.3], 0.9, None),
+            ([0.3, 0.0], [1.0, 0.0], [0.0, 0.0], 0.8, Some(1.0)),
+            // Already outside: no speed is admissible.
+            ([1.0, 0.0], [1.0, 0.0], [0.0, 0.0], 0.8, Some(0.0)),
+        ];
+        let mut limited = 0;
+        for (offset, vp, vt, l_max, by_hand) in cases {
+            let acc = braking_deceleration(&vp, &[3.15, 3.15]);
+            let kappa = mobility_kappa(&offset, &vp, &vt, &acc, l_max);
+            let expected = brute_force(&offset, &vp, &vt, &acc, l_max);
+            assert!(
+                (kappa - expected).abs() <= 2e-3,
+                "{offset:?} {vp:?}: κ = {kappa}, brute force {expected}"
+            );
+            if let Some(hand) = by_hand {
+                assert!(
+                    (kappa - hand).abs() <= 1e-3,
+                    "{offset:?} {vp:?}: κ = {kappa}, by hand {hand}"
+                );
+            }
+            limited += usize::from(kappa > 0.0 && kappa < 1.0);
+        }
+        assert!(limited >= 2, "only {limited} cases limited the speed");
+    }
+
+    #[test]
+    fn braking_deceleration_saturates_the_first_axis_of_the_box() {
+        // Along (3, 4)/5 the x axis allows 1/0.6, the y axis 2/0.8 = 2.5: x limits.
+        let a = braking_deceleration(&[3.0, 4.0], &[1.0, 2.0]);
+        assert!((a[0] + 1.0).abs() < 1e-15 && (a[1] + 4.0 / 3.0).abs() < 1e-15);
+        assert_eq!(braking_deceleration(&[0.0, 0.0], &[1.0, 1.0]), [0.0, 0.0]);
+    }
+}

@@ -32,3 +32,20 @@ pub fn obstacle_velocity(obstacles: &[[f64; 2]], d_soi: f64, k_s: f64) -> [f64; 
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn repulsion_by_hand_and_independent_of_repeated_readings() {
+        // One point 0.2 m ahead along x, d_soi = 0.4, K_s = 0.1: φ̇ = −0.1 (0.4/0.2 − 1) x̂.
+        let one = obstacle_velocity(&[[0.2, 0.0]], 0.4, 0.1);
+        assert!((one[0] + 0.1).abs() < 1e-15 && one[1] == 0.0);
+        // The same point seen by three sonars pushes as hard as seen by one (w_i sums to 1).
+        let three = obstacle_velocity(&[[0.2, 0.0]; 3], 0.4, 0.1);
+        assert!((three[0] - one[0]).abs() < 1e-15);
+        // Beyond d_soi, nothing.
+        assert_eq!(obstacle_velocity(&[[0.5, 0.0]], 0.4, 0.1), [0.0, 0.0]);
+    }
+}

@@ -163,3 +163,82 @@ pub fn acceleration_limits<const N: usize>(
     }
     (lower, upper)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::{CartArm, Rng};
+    use crate::{Config, Model, WeightLaw, Weighting, inverse_terms};
+
+    #[test]
+    fn saturated_joints_are_held_at_their_limits_and_the_task_is_kept() {
+        // The cart with its 2R arm: one redundant DoF. A velocity that breaks one joint's limit
+        // is brought back to it through N, and J v does not change (J N = 0).
+        let config = Config {
+            kp: [0.0; 2],
+            kd: [0.0; 2],
+            kn: [0.0; 3],
+            weight: WeightLaw {
+                a: 0.0,
+                b: 1.0,
+                c: 0.0,
+            },
+            weighting: Weighting::Thesis,
+            singular_threshold: 1e-4,
+            impedance: None,
+        };
+        let mut rng = Rng::new(21);
+        let (mut compensated, mut scaled) = (0, 0);
+        for _ in 0..300 {
+            let q = [
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-1.5, 1.5),
+                rng.uniform(0.4, 2.6),
+            ];
+            let model = CartArm::new(&q);
+            let null = inverse_terms(&config, &model, &[0.0; 3]).null;
+            let v: [f64; 3] = rng.array(-1.0, 1.0);
+            let (lower, upper) = ([-0.5; 3], [0.5; 3]);
+            let (out, how) = saturate(&v, &null, &lower, &upper);
+            for i in 0..3 {
+                assert!(
+                    out[i] <= upper[i] + 1e-9 && out[i] >= lower[i] - 1e-9,
+                    "{out:?}"
+                );
+            }
+            let j = model.jacobian();
+            if how.scaled {
+                scaled += 1;
+                // Uniform scaling keeps the direction: out = s v.
+                let s = out[0] / v[0];
+                assert!((0..3).all(|i| (out[i] - s * v[i]).abs() < 1e-12));
+            } else {
+                compensated += usize::from(how.compensated > 0);
+                for r in 0..2 {
+                    let (a, b): (f64, f64) = (
+                        (0..3).map(|k| j[r][k] * v[k]).sum(),
+                        (0..3).map(|k| j[r][k] * out[k]).sum(),
+                    );
+                    assert!((a - b).abs() < 1e-9, "task velocity changed: {a} → {b}");
+                }
+            }
+        }
+        // Both branches were exercised.
+        assert!(
+            compensated > 20 && scaled > 20,
+            "{compensated} compensated, {scaled} scaled"
+        );
+    }
+
+    #[test]
+    fn acceleration_limits_close_the_direction_of_a_reached_velocity_limit() {
+        let (lower, upper) = acceleration_limits(
+            &[1.0, -1.0, 0.2],
+            &[-1.0; 3],
+            &[1.0; 3],
+            &[-3.0; 3],
+            &[3.0; 3],
+        );
+        assert_eq!((lower, upper), ([-3.0, 0.0, -3.0], [0.0, 3.0, 3.0]));
+    }
+}
