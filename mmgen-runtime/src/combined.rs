@@ -252,8 +252,8 @@ mod tests {
 
     #[test]
     fn inverse_terms_satisfy_their_definitions() {
-        // J J# = I, J N = 0, N² = N, W-symmetry of the projector (W N is symmetric), and Ṅ
-        // against a central difference of N along the motion (k held at its rate).
+        // J J# = I, J N = 0, N² = N, and Ṅ against a central difference of N along the motion
+        // with q̇ held (so along q̈ = 0, as the exact Ṅ is taken).
         let mut rng = Rng::new(12);
         let config = config();
         for _ in 0..100 {
