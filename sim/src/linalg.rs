@@ -1,33 +1,19 @@
-//! The small dense solves the plant needs: `A x = b` for a symmetric positive definite `A`
-//! (a mass matrix) by Cholesky factorisation.
+//! The small dense algebra the plant needs: `A x = b` for a symmetric positive definite `A`
+//! (a mass matrix) by nalgebra's fixed-size Cholesky factorisation, and two array helpers for
+//! the row-major `[[f64; C]; R]` arrays the generated model returns.
 
-/// Solves `a x = b` for symmetric positive definite `a`; `None` if `a` is not (numerically)
-/// positive definite.
+use nalgebra::{SMatrix, SVector};
+
+/// Solves `a x = b` for symmetric positive definite `a` (row-major, `K × K`; only its lower
+/// triangle is read); `None` if `a` is not (numerically) positive definite, i.e. a pivot is
+/// zero, negative or NaN.
 #[must_use]
 pub fn solve_spd<const K: usize>(a: &[[f64; K]; K], b: &[f64; K]) -> Option<[f64; K]> {
-    let mut l = [[0.0; K]; K];
-    for i in 0..K {
-        for j in 0..=i {
-            let s: f64 = a[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>();
-            if i == j {
-                if s.is_nan() || s <= 0.0 {
-                    return None;
-                }
-                l[i][i] = s.sqrt();
-            } else {
-                l[i][j] = s / l[j][j];
-            }
-        }
-    }
-    let mut y = [0.0; K];
-    for i in 0..K {
-        y[i] = (b[i] - (0..i).map(|k| l[i][k] * y[k]).sum::<f64>()) / l[i][i];
-    }
-    let mut x = [0.0; K];
-    for i in (0..K).rev() {
-        x[i] = (y[i] - (i + 1..K).map(|k| l[k][i] * x[k]).sum::<f64>()) / l[i][i];
-    }
-    Some(x)
+    // `from_fn` takes (row, column): nalgebra's `From<[[f64; K]; K]>` would read each inner
+    // array as a column, which for the lower triangle means the transpose.
+    let a = SMatrix::<f64, K, K>::from_fn(|r, c| a[r][c]);
+    let x = a.cholesky()?.solve(&SVector::from(*b));
+    Some(x.into())
 }
 
 /// `a · v`.
@@ -40,4 +26,33 @@ pub fn mat_vec<const R: usize, const C: usize>(a: &[[f64; C]; R], v: &[f64; C]) 
 #[must_use]
 pub fn norm(v: [f64; 2]) -> f64 {
     v[0].hypot(v[1])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solves_a_hand_checked_system_reading_rows_and_the_lower_triangle() {
+        // 4x + 2y = 2, 2x + 3y = 1 ⇒ (x, y) = (0.5, 0). The upper entry is never read: were
+        // the arrays read as columns, the lower triangle would hold the 99.
+        let x = solve_spd(&[[4.0, 99.0], [2.0, 3.0]], &[2.0, 1.0]).unwrap();
+        assert!((x[0] - 0.5).abs() < 1e-15 && x[1].abs() < 1e-15, "{x:?}");
+    }
+
+    #[test]
+    fn refuses_what_is_not_positive_definite() {
+        assert_eq!(solve_spd(&[[1.0, 2.0], [2.0, 1.0]], &[1.0, 0.0]), None);
+        assert_eq!(solve_spd(&[[0.0, 0.0], [0.0, 1.0]], &[1.0, 0.0]), None);
+        assert_eq!(solve_spd(&[[f64::NAN, 0.0], [0.0, 1.0]], &[1.0, 0.0]), None);
+    }
+
+    #[test]
+    fn the_residual_of_a_3x3_solve_is_at_rounding_level() {
+        let a = [[5.0, 1.0, -2.0], [1.0, 4.0, 0.5], [-2.0, 0.5, 3.0]];
+        let b = [1.0, -2.0, 0.25];
+        let x = solve_spd(&a, &b).unwrap();
+        let r = mat_vec(&a, &x);
+        assert!(r.iter().zip(&b).all(|(r, b)| (r - b).abs() < 1e-14), "{r:?}");
+    }
 }
