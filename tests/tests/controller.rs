@@ -13,28 +13,20 @@ const N: usize = g::N;
 const P: usize = g::P;
 const M: usize = g::M;
 
-/// Solves `A x = b` by Gaussian elimination with partial pivoting (test-only, small sizes).
-fn solve<const K: usize>(mut a: [[f64; K]; K], mut b: [f64; K]) -> [f64; K] {
-    for c in 0..K {
-        let p = (c..K)
-            .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
-            .unwrap();
-        a.swap(c, p);
-        b.swap(c, p);
-        for r in c + 1..K {
-            let f = a[r][c] / a[c][c];
-            for k in c..K {
-                a[r][k] -= f * a[c][k];
-            }
-            b[r] -= f * b[c];
-        }
-    }
-    let mut x = [0.0; K];
-    for r in (0..K).rev() {
-        let s: f64 = (r + 1..K).map(|k| a[r][k] * x[k]).sum();
-        x[r] = (b[r] - s) / a[r][r];
-    }
-    x
+/// Solves `A x = b` (row-major `K × K`) by nalgebra's LU with partial pivoting: a different
+/// factorisation from the controller's Cholesky, so the oracle does not share its rounding or
+/// its failure modes. Panics if `A` is singular (test-only, small sizes).
+fn solve<const K: usize>(a: [[f64; K]; K], b: [f64; K]) -> [f64; K]
+where
+    nalgebra::Const<K>: nalgebra::DimMin<nalgebra::Const<K>, Output = nalgebra::Const<K>>,
+{
+    // `from_fn` takes (row, column); `From<[[f64; K]; K]>` would read the arrays as columns.
+    let a = nalgebra::SMatrix::<f64, K, K>::from_fn(|r, c| a[r][c]);
+    let b = nalgebra::SVector::<f64, K>::from(b);
+    let x = nalgebra::LU::new(a)
+        .solve::<nalgebra::Const<K>, nalgebra::Const<1>, _>(&b)
+        .expect("a singular matrix in a test");
+    x.into()
 }
 
 /// The plant: an ideal platform (its acceleration is the commanded q̈_pc) and the arm
@@ -572,7 +564,7 @@ mod chapter4 {
             z.damping[0] * ed[0] + z.stiffness[0] * e[0],
             z.damping[1] * ed[1] + z.stiffness[1] * e[1],
         ];
-        // H_m⁻¹ J_mᵀ by solving H_m y = J_mᵀ column by column (Gauss, test-side).
+        // H_m⁻¹ J_mᵀ by solving H_m y = J_mᵀ column by column (LU, test-side).
         let h = a::h_m(&q);
         let mut lambda = [[0.0; 2]; 2];
         for c in 0..2 {
