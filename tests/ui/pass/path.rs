@@ -1,5 +1,6 @@
-// A user crate that reads the thesis robot's description file (relative to its manifest dir).
-mmgen_macros::mobile_manipulator!(path = "../../../../robots/xr4000_arm4.toml", mod = xr4000);
+// A user crate that reads the thesis robot's description file, relative to its manifest dir
+// (`tests/ui.rs` copies `robots/xr4000_arm4.toml` there).
+mmgen_macros::mobile_manipulator!(path = "robots/xr4000_arm4.toml", mod = xr4000);
 
 fn main() {
     let q = [0.0, 0.0, 0.3, 0.1, 0.2, 0.3, 0.4];
