@@ -53,6 +53,9 @@ mod tests {
         let b = [1.0, -2.0, 0.25];
         let x = solve_spd(&a, &b).unwrap();
         let r = mat_vec(&a, &x);
-        assert!(r.iter().zip(&b).all(|(r, b)| (r - b).abs() < 1e-14), "{r:?}");
+        assert!(
+            r.iter().zip(&b).all(|(r, b)| (r - b).abs() < 1e-14),
+            "{r:?}"
+        );
     }
 }

@@ -20,7 +20,9 @@ fn place_fixtures() {
     let robots = trybuild_project_dir().join("robots");
     std::fs::create_dir_all(&robots).unwrap();
     let name = "xr4000_arm4.toml";
-    let source = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../robots").join(name);
+    let source = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../robots")
+        .join(name);
     std::fs::copy(&source, robots.join(name)).unwrap();
 }
 
