@@ -1,3 +1,3 @@
-mmgen_macros::mobile_manipulator!(toml = "", toml = "");
+mmgen_runtime::mobile_manipulator!(toml = "", toml = "");
 
 fn main() {}

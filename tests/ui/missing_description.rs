@@ -1,3 +1,3 @@
-mmgen_macros::mobile_manipulator!(mod = robot);
+mmgen_runtime::mobile_manipulator!(mod = robot);
 
 fn main() {}

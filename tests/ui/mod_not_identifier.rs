@@ -1,3 +1,3 @@
-mmgen_macros::mobile_manipulator!(toml = "", mod = "robot");
+mmgen_runtime::mobile_manipulator!(toml = "", mod = "robot");
 
 fn main() {}

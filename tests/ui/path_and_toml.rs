@@ -1,3 +1,3 @@
-mmgen_macros::mobile_manipulator!(path = "robots/xr4000_arm4.toml", toml = "name = \"x\"");
+mmgen_runtime::mobile_manipulator!(path = "robots/xr4000_arm4.toml", toml = "name = \"x\"");
 
 fn main() {}

@@ -1,3 +1,3 @@
-mmgen_macros::mobile_manipulator!(paht = "robots/xr4000_arm4.toml");
+mmgen_runtime::mobile_manipulator!(paht = "robots/xr4000_arm4.toml");
 
 fn main() {}

@@ -1,5 +1,5 @@
 // A negative mass: the message names inline.toml:LINE:COL, as the CLI would.
-mmgen_macros::mobile_manipulator!(
+mmgen_runtime::mobile_manipulator!(
     toml = r#"
 name = "bad"
 [platform]

@@ -1,3 +1,3 @@
-mmgen_macros::mobile_manipulator!(path = 42);
+mmgen_runtime::mobile_manipulator!(path = 42);
 
 fn main() {}

@@ -1,5 +1,5 @@
 // A user crate with an inline description: a slide carrying one link.
-mmgen_macros::mobile_manipulator!(
+mmgen_runtime::mobile_manipulator!(
     toml = r#"
 name = "slide_arm"
 [platform]
