@@ -18,7 +18,9 @@ fn length(i: usize) -> Expr {
 
 /// Cumulative angle q1 + … + q_{i+1} of a relative-angle planar chain.
 fn cumulative(i: usize) -> Angle {
-    (0..=i).fold(Angle::ZERO, |a, j| a.plus(Angle::joint(j)))
+    (0..=i).fold(Angle::ZERO, |a, j| {
+        a.plus(Angle::joint(j).unwrap()).unwrap()
+    })
 }
 
 /// x and y of the centre of mass of link `i` (at half its length).

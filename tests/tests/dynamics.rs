@@ -195,14 +195,15 @@ fn thesis_kinematics() -> (Vec<Expr>, Vec<Vec<Expr>>) {
     ];
     // The world angle of link i: q3 for link 3, q_i + q3 for arm links (c_i3 of (2.3)).
     let angle = |i: usize| {
+        let q3 = Angle::joint(2).unwrap();
         if i == 2 {
-            Angle::joint(2)
+            q3
         } else {
-            Angle::joint(i).plus(Angle::joint(2))
+            Angle::joint(i).unwrap().plus(q3).unwrap()
         }
     };
-    let mut x = Expr::var(Var::Q(0));
-    let mut y = Expr::var(Var::Q(1));
+    let mut x = Expr::var(Var::Q(0)).unwrap();
+    let mut y = Expr::var(Var::Q(1)).unwrap();
     for &(len, i) in &lengths {
         x = x + &l(len) * &Expr::cos(angle(i));
         y = y + &l(len) * &Expr::sin(angle(i));
@@ -271,12 +272,12 @@ fn jacobian_dot_times_qd_matches_differentiating_j_qd() {
             let v: Expr = row
                 .iter()
                 .enumerate()
-                .map(|(j, e)| e.mul_var(Var::Qd(j)))
+                .map(|(j, e)| e * Expr::var(Var::Qd(j)).unwrap())
                 .sum();
             let jq: Expr = row
                 .iter()
                 .enumerate()
-                .map(|(j, e)| e.mul_var(Var::Qdd(j)))
+                .map(|(j, e)| e * Expr::var(Var::Qdd(j)).unwrap())
                 .sum();
             assert_eq!(&v.time_derivative().unwrap() - &jq, *jd, "{name}");
         }

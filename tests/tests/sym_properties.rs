@@ -57,20 +57,24 @@ fn tree(accelerations: bool) -> impl Strategy<Value = Tree> {
 fn angle_of(parts: &[(usize, i8)]) -> Angle {
     parts.iter().fold(Angle::ZERO, |acc, &(j, k)| {
         if j == ANGLES {
-            return acc.plus(Angle::quarter_turns(i64::from(k)));
+            return acc.plus_quarter_turns(i64::from(k));
         }
         let mut a = Angle::ZERO;
         for _ in 0..k.unsigned_abs() {
-            a = a.plus(Angle::joint(j));
+            a = a.plus(Angle::joint(j).unwrap()).unwrap();
         }
-        if k < 0 { acc.minus(a) } else { acc.plus(a) }
+        if k < 0 {
+            acc.minus(a).unwrap()
+        } else {
+            acc.plus(a).unwrap()
+        }
     })
 }
 
 fn build(t: &Tree) -> Expr {
     match t {
         Tree::Const(n, d) => Expr::constant(Rational::new(i128::from(*n), i128::from(*d)).unwrap()),
-        Tree::Var(v) => Expr::var(*v),
+        Tree::Var(v) => Expr::var(*v).unwrap(),
         Tree::Cos(a) => Expr::cos(angle_of(a)),
         Tree::Sin(a) => Expr::sin(angle_of(a)),
         Tree::Add(a, b) => build(a) + build(b),
@@ -192,7 +196,7 @@ proptest! {
         let map_abs = |x: &[f64]| -> Vec<f64> { (0..6).map(|i| (0..6).map(|j| (p[i][j] as f64 * x[j]).abs()).sum()).collect() };
         let (aq, aqd, aqdd) = (map_abs(&q), map_abs(&qd), map_abs(&qdd));
         let (_, scale) = naive(&t, &Point { q: &aq, qd: &aqd, qdd: &aqdd });
-        let got = e.substitute_linear(&p).eval(&Point { q: &q, qd: &qd, qdd: &qdd });
+        let got = e.substitute_linear(&p).unwrap().eval(&Point { q: &q, qd: &qd, qdd: &qdd });
         prop_assert!(close(got, expected, scale, 1e-12), "{got} vs {expected}");
     }
 

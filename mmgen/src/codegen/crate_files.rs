@@ -291,35 +291,31 @@ fn controller_module(robot: &Robot) -> TokenStream {
     use quote::ToTokens;
     let template: syn::File = syn::parse_file(include_str!("../../templates/controller.rs"))
         .expect("the controller template is valid Rust");
-    let f = |x: crate::sym::Rational| super::emit::literal(x.to_f64());
+    let f = |x: &crate::sym::Rational| super::emit::literal(x.to_f64());
     let c = &robot.controller;
-    let (kp, kd, kn) = (
-        c.kp.iter().map(|x| f(*x)),
-        c.kd.iter().map(|x| f(*x)),
-        c.kn.iter().map(|x| f(*x)),
-    );
-    let (a, b, cc) = (f(c.weight.a), f(c.weight.b), f(c.weight.c));
+    let (kp, kd, kn) = (c.kp.iter().map(f), c.kd.iter().map(f), c.kn.iter().map(f));
+    let (a, b, cc) = (f(&c.weight.a), f(&c.weight.b), f(&c.weight.c));
     let mut tokens = template.into_token_stream();
     // The arm joints' friction from the description (5.2.1); zero where none is given.
     let friction = robot.joints[robot.p()..].iter().map(|j| {
-        let (kv, ks, kl) = j.friction.map_or(
+        let (kv, ks, kl) = j.friction.as_ref().map_or(
             (
-                f(crate::sym::Rational::ZERO),
-                f(crate::sym::Rational::ZERO),
-                f(crate::sym::Rational::ZERO),
+                f(&crate::sym::Rational::ZERO),
+                f(&crate::sym::Rational::ZERO),
+                f(&crate::sym::Rational::ZERO),
             ),
-            |fr| (f(fr.kv), f(fr.ks), f(fr.kl)),
+            |fr| (f(&fr.kv), f(&fr.ks), f(&fr.kl)),
         );
         quote!(Friction { kv: #kv, ks: #ks, kl: #kl })
     });
-    let limit = |x: Option<crate::sym::Rational>| match x {
+    let limit = |x: &Option<crate::sym::Rational>| match x {
         Some(v) => f(v),
         None => quote!(f64::INFINITY),
     };
-    let velocity = robot.joints.iter().map(|j| limit(j.limits.velocity));
-    let acceleration = robot.joints.iter().map(|j| limit(j.limits.acceleration));
-    let torque = robot.joints.iter().map(|j| limit(j.limits.torque));
-    let (rate, d_soi, k_s) = (f(c.rate), f(c.obstacles.d_soi), f(c.obstacles.k_s));
+    let velocity = robot.joints.iter().map(|j| limit(&j.limits.velocity));
+    let acceleration = robot.joints.iter().map(|j| limit(&j.limits.acceleration));
+    let torque = robot.joints.iter().map(|j| limit(&j.limits.torque));
+    let (rate, d_soi, k_s) = (f(&c.rate), f(&c.obstacles.d_soi), f(&c.obstacles.k_s));
     tokens.extend(quote! {
         /// Joint velocity limits from the description (rad/s or m/s; infinite where none),
         /// for [`saturate`]; for the platform, its top speeds of (2.1).

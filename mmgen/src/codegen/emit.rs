@@ -124,7 +124,7 @@ pub fn lowered(
                 let name = ident(&var_name(v));
                 quote!(#name)
             }
-            Instr::Const(c) => literal(c.to_f64()),
+            Instr::Const(ref c) => literal(c.to_f64()),
             Instr::Cos(i) => {
                 let name = ident(&trig_name(false, i));
                 quote!(#name)

@@ -69,7 +69,7 @@ impl Derived {
         let arm_base = if robot.p() == 0 {
             robot.base.translation[..dims]
                 .iter()
-                .map(|x| Expr::constant(*x))
+                .map(|x| Expr::constant(x.clone()))
                 .collect()
         } else {
             kinematics.origin[robot.p() - 1][..dims].to_vec()

@@ -3,8 +3,8 @@
 use super::christoffel::{InertiaDerivatives, Symbol, coriolis_row, times_qd};
 use super::gravity::gravity_terms;
 use super::inertia::{Matrix, inertia_block};
-use crate::kinematics::Kinematics;
 use crate::kinematics::linalg::constant_vec;
+use crate::kinematics::{Kinematics, Span};
 use crate::robot::Robot;
 use crate::sym::Expr;
 
@@ -22,10 +22,14 @@ pub struct FullModel {
 }
 
 impl FullModel {
-    /// Derives the full model from whole-chain kinematics (in whatever coordinates those use).
+    /// Derives the full model from whole-chain kinematics (in whatever coordinates those use;
+    /// derived afresh when `kinematics` spans only the arm).
     pub fn derive(robot: &Robot, kinematics: &Kinematics, symbol: Symbol) -> Self {
+        if kinematics.first != 0 {
+            let whole = Kinematics::new(robot, Span::Whole, kinematics.coordinates);
+            return Self::derive(robot, &whole, symbol);
+        }
         let n = robot.n();
-        assert_eq!(kinematics.first, 0, "the full model needs the whole chain");
         let h = inertia_block(robot, kinematics, 0..n, 0..n, 0..n);
         let derivatives = InertiaDerivatives::new(&h);
         let c: Matrix = (0..n)

@@ -19,7 +19,7 @@ pub fn gravity_terms(
 ) -> Vec<Expr> {
     let potential: Expr = links
         .map(|link| {
-            let mass = Expr::constant(robot.joints[link].link.mass);
+            let mass = Expr::constant(robot.joints[link].link.mass.clone());
             -(&mass * &dot(gravity, &kinematics.com[link - kinematics.first]))
         })
         .sum();

@@ -31,7 +31,7 @@ pub fn inertia_block(
     for link in links {
         let l = link - kinematics.first;
         let body = &robot.joints[link].link;
-        let mass = Expr::constant(body.mass);
+        let mass = Expr::constant(body.mass.clone());
         let r = &kinematics.rotation[l];
         let inertia = mat_mul(
             &mat_mul(r, &constant_mat(&body.inertia.matrix())),

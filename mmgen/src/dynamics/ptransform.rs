@@ -37,8 +37,13 @@ impl PTransform {
     }
 
     /// `q_r → P q_nr` in an expression (q, q̇ and q̈ alike).
+    ///
+    /// # Panics
+    /// Beyond the expressions' key capacity ([`Expr`]): P is the robot's own, square and at most
+    /// MAX_JOINTS wide, so only a transformed angle coefficient beyond ±127 could fail.
     pub fn substitute(&self, e: &Expr) -> Expr {
         e.substitute_linear(&self.p)
+            .unwrap_or_else(|_| crate::sym::capacity_overflow())
     }
 
     /// `L[rows, rows] · X(P q) · P` for X holding the rows `rows` of an n-column matrix (or

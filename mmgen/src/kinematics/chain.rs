@@ -86,7 +86,11 @@ impl Kinematics {
             .collect();
         let to_coordinates = |e: &Expr| match coordinates {
             Coordinates::Relative => e.clone(),
-            Coordinates::Robot => e.substitute_linear(&p),
+            // P is the robot's own (square, at most MAX_JOINTS wide): only the key capacity
+            // can be exceeded.
+            Coordinates::Robot => e
+                .substitute_linear(&p)
+                .unwrap_or_else(|_| crate::sym::capacity_overflow()),
         };
         let mut k = Kinematics {
             n,
@@ -135,7 +139,7 @@ impl Kinematics {
                         if weight != 0 {
                             let w = crate::sym::Rational::from(weight);
                             for (c, a) in column.iter_mut().zip(&axes[j]) {
-                                *c = &*c + &to_coordinates(a).scale(w);
+                                *c = &*c + &to_coordinates(a).scale(w.clone());
                             }
                         }
                     }
@@ -175,12 +179,15 @@ pub struct Task {
 }
 
 impl Task {
-    /// Derives the task quantities from whole-chain kinematics.
-    ///
-    /// # Panics
-    /// If `kinematics` does not span the whole chain.
+    /// Derives the task quantities from whole-chain kinematics (derived afresh, in the same
+    /// coordinates, when `kinematics` spans only the arm).
     pub fn new(robot: &Robot, kinematics: &Kinematics) -> Self {
-        assert_eq!(kinematics.first, 0, "the task needs the whole chain");
+        if kinematics.first != 0 {
+            return Self::new(
+                robot,
+                &Kinematics::new(robot, Span::Whole, kinematics.coordinates),
+            );
+        }
         let n = kinematics.n;
         let point = kinematics.point(robot.task.link, &constant_vec(&robot.task.offset));
         let dims = match robot.task.kind {

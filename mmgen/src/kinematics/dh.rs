@@ -13,18 +13,20 @@ use crate::sym::{Angle, Expr, Rational, Var};
 pub fn joint_transform(joint: &Joint, index: usize, dh: DhConvention) -> (Mat3, Vec3) {
     let theta = match joint.kind {
         JointKind::Revolute => {
-            Angle::joint(index).plus(Angle::quarter_turns(i64::from(joint.theta.count())))
+            Angle::robot_joint(index).plus_quarter_turns(i64::from(joint.theta.count()))
         }
         JointKind::Prismatic => Angle::quarter_turns(i64::from(joint.theta.count())),
     };
     let d = match joint.kind {
-        JointKind::Revolute => Expr::constant(joint.d),
-        JointKind::Prismatic => &Expr::var(Var::Q(index)) + &Expr::constant(joint.d),
+        JointKind::Revolute => Expr::constant(joint.d.clone()),
+        JointKind::Prismatic => {
+            Expr::one().mul_var(Var::Q(index)) + Expr::constant(joint.d.clone())
+        }
     };
     let (ct, st) = (Expr::cos(theta), Expr::sin(theta));
-    let int = |x: i8| Expr::constant(Rational::integer(i128::from(x)));
+    let int = |x: i8| Expr::constant(Rational::from(i64::from(x)));
     let (ca, sa) = (int(joint.alpha.cos()), int(joint.alpha.sin()));
-    let a = Expr::constant(joint.a);
+    let a = Expr::constant(joint.a.clone());
     let zero = Expr::zero;
     match dh {
         DhConvention::Standard => (

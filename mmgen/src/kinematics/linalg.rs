@@ -9,12 +9,12 @@ pub type Mat3 = [[Expr; 3]; 3];
 
 /// The constant matrix with rational entries.
 pub fn constant_mat(m: &[[Rational; 3]; 3]) -> Mat3 {
-    core::array::from_fn(|i| core::array::from_fn(|j| Expr::constant(m[i][j])))
+    core::array::from_fn(|i| core::array::from_fn(|j| Expr::constant(m[i][j].clone())))
 }
 
 /// The constant vector with rational entries.
 pub fn constant_vec(v: &[Rational; 3]) -> Vec3 {
-    core::array::from_fn(|i| Expr::constant(v[i]))
+    core::array::from_fn(|i| Expr::constant(v[i].clone()))
 }
 
 /// `a · b`.

@@ -19,10 +19,10 @@
 
 use core::ops::Range;
 
-use crate::sym::{DecimalError, Rational};
+use crate::sym::Rational;
 
 /// An exact constant `value · π^pi_power`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Exact {
     /// The rational factor.
     pub value: Rational,
@@ -37,7 +37,7 @@ impl Exact {
     }
 
     /// The nearest `f64` of the value, π included.
-    pub fn to_f64(self) -> f64 {
+    pub fn to_f64(&self) -> f64 {
         self.value.to_f64() * core::f64::consts::PI.powi(self.pi_power)
     }
 }
@@ -123,6 +123,11 @@ struct Parser<'a> {
 /// enough that π-power arithmetic can never overflow.
 const MAX_PI_POWER: i32 = 64;
 
+/// Largest size, in bits of numerator and denominator, of a power `a^k` an expression may
+/// write (a 16 384-bit number has some 4 900 digits): `2^99999` is a typo, not a length, and
+/// exact powers grow without bound.
+const MAX_POWER_BITS: u64 = 1 << 14;
+
 /// Deepest nesting of parentheses and unary operators accepted; bounds the recursion.
 const MAX_DEPTH: usize = 64;
 
@@ -147,10 +152,10 @@ impl<'a> Parser<'a> {
         })
     }
 
-    fn overflow<T>(span: Range<usize>) -> Result<T, ExprError> {
+    fn pi_power_out_of_range<T>(span: Range<usize>) -> Result<T, ExprError> {
         Self::error(
             span,
-            "the exact value of this expression exceeds 128-bit rationals",
+            format!("the power of π in this expression exceeds ±{MAX_PI_POWER}"),
         )
     }
 
@@ -161,10 +166,7 @@ impl<'a> Parser<'a> {
             let rhs = self.term()?;
             let span = lhs.1.start..rhs.1.end;
             let rhs_value = if op == b'-' {
-                match rhs.0.value.checked_neg() {
-                    Some(v) => v,
-                    None => return Self::overflow(span),
-                }
+                -&rhs.0.value
             } else {
                 rhs.0.value
             };
@@ -178,9 +180,7 @@ impl<'a> Parser<'a> {
                     "cannot keep a sum of a multiple of π and a plain number exact",
                 );
             };
-            let Some(value) = lhs.0.value.checked_add(rhs_value) else {
-                return Self::overflow(span);
-            };
+            let value = &lhs.0.value + &rhs_value;
             let pi_power = if value.is_zero() { 0 } else { pi_power };
             lhs = (Exact { value, pi_power }, span);
         }
@@ -195,22 +195,17 @@ impl<'a> Parser<'a> {
             let span = lhs.1.start..rhs.1.end;
             let (value, pi_power) = if op == b'*' {
                 (
-                    lhs.0.value.checked_mul(rhs.0.value),
+                    &lhs.0.value * &rhs.0.value,
                     lhs.0.pi_power.checked_add(rhs.0.pi_power),
                 )
             } else {
-                if rhs.0.value.is_zero() {
+                let Some(quotient) = lhs.0.value.checked_div(&rhs.0.value) else {
                     return Self::error(rhs.1, "division by zero");
-                }
-                (
-                    lhs.0.value.checked_div(rhs.0.value),
-                    lhs.0.pi_power.checked_sub(rhs.0.pi_power),
-                )
+                };
+                (quotient, lhs.0.pi_power.checked_sub(rhs.0.pi_power))
             };
-            let (Some(value), Some(pi_power)) =
-                (value, pi_power.filter(|k| k.abs() <= MAX_PI_POWER))
-            else {
-                return Self::overflow(span);
+            let Some(pi_power) = pi_power.filter(|k| k.abs() <= MAX_PI_POWER) else {
+                return Self::pi_power_out_of_range(span);
             };
             let pi_power = if value.is_zero() { 0 } else { pi_power };
             lhs = (Exact { value, pi_power }, span);
@@ -243,14 +238,17 @@ impl<'a> Parser<'a> {
                 let (inner, span) = self.unary()?;
                 let span = start..span.end;
                 let value = if op == b'-' {
-                    match inner.value.checked_neg() {
-                        Some(v) => v,
-                        None => return Self::overflow(span),
-                    }
+                    -&inner.value
                 } else {
                     inner.value
                 };
-                Ok((Exact { value, ..inner }, span))
+                Ok((
+                    Exact {
+                        value,
+                        pi_power: inner.pi_power,
+                    },
+                    span,
+                ))
             }
             _ => self.power(),
         }
@@ -267,21 +265,50 @@ impl<'a> Parser<'a> {
         if exp.pi_power != 0 || !exp.value.is_integer() {
             return Self::error(exp_span, "exponents must be integers");
         }
-        let Ok(e) = i32::try_from(exp.value.numer()) else {
-            return Self::overflow(full);
+        // |a^k| has at least (bits(a) − 2)·|k| bits (bits counts numerator and denominator):
+        // refuse what would exceed MAX_POWER_BITS before computing it.
+        let too_large = || {
+            Self::error(
+                full.clone(),
+                format!("the exact value of this power has more than {MAX_POWER_BITS} bits"),
+            )
+        };
+        let trivial = base.value.is_zero() || base.value.abs() == Rational::ONE;
+        let e = match exp.value.to_i128().and_then(|e| i32::try_from(e).ok()) {
+            Some(e) => e,
+            None if trivial && base.pi_power == 0 => {
+                // 0, 1 and −1 to a huge power: only the exponent's sign and parity matter.
+                let odd = !(&exp.value * &Rational::HALF).is_integer();
+                let magnitude = if odd { 1 } else { 2 };
+                if exp.value.signum() < 0 {
+                    -magnitude
+                } else {
+                    magnitude
+                }
+            }
+            None => return too_large(),
         };
         if base.value.is_zero() && e < 0 {
             return Self::error(full, "division by zero");
         }
+        if !trivial
+            && u64::from(e.unsigned_abs()).saturating_mul(base.value.bits().saturating_sub(2))
+                > MAX_POWER_BITS
+        {
+            return too_large();
+        }
         let Some(value) = base.value.checked_pow(e) else {
-            return Self::overflow(full);
+            return Self::error(full, "division by zero");
         };
+        if value.bits() > MAX_POWER_BITS {
+            return too_large();
+        }
         let Some(pi_power) = base
             .pi_power
             .checked_mul(e)
             .filter(|k| k.abs() <= MAX_PI_POWER)
         else {
-            return Self::overflow(full);
+            return Self::pi_power_out_of_range(full);
         };
         Ok((Exact { value, pi_power }, full))
     }
@@ -294,15 +321,7 @@ impl<'a> Parser<'a> {
         match token {
             Token::Number(text) => match Rational::parse_decimal(text) {
                 Ok(value) => Ok((Exact::rational(value), span)),
-                Err(DecimalError::Syntax(_)) => {
-                    Self::error(span, format!("`{text}` is not a decimal number"))
-                }
-                Err(DecimalError::TooPrecise(_)) => Self::error(
-                    span,
-                    format!(
-                        "`{text}` has too many digits or too large an exponent to be kept exact"
-                    ),
-                ),
+                Err(e) => Self::error(span, e.to_string()),
             },
             Token::Pi => Ok((
                 Exact {
@@ -380,8 +399,19 @@ mod tests {
             ("pi - pi", q(0, 1), 0),
             ("0*pi + 1", q(1, 1), 0),
             ("1e-3", q(1, 1000), 0),
+            // 17 significant digits, as xacro writes them, kept exactly.
+            (
+                "0.16249999999999998^2",
+                q(8_124_999_999_999_999, 50_000_000_000_000_000)
+                    .checked_pow(2)
+                    .unwrap(),
+                0,
+            ),
+            ("(-1)^99999999999", q(-1, 1), 0),
+            ("1e-60 * 1e60", q(1, 1), 0),
         ];
-        for &(text, value, pi_power) in cases {
+        for (text, value, pi_power) in cases {
+            let (value, pi_power) = (value.clone(), *pi_power);
             assert_eq!(
                 parse_expression(text),
                 Ok(Exact { value, pi_power }),

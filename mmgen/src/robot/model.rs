@@ -83,7 +83,7 @@ impl QuarterTurns {
 }
 
 /// The inertia tensor of a link about its centre of mass, in the link's frame (kg·m²).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
 #[allow(missing_docs)]
 pub struct Inertia {
     pub xx: Rational,
@@ -98,9 +98,9 @@ impl Inertia {
     /// The symmetric 3×3 matrix, row-major.
     pub fn matrix(&self) -> [[Rational; 3]; 3] {
         [
-            [self.xx, self.xy, self.xz],
-            [self.xy, self.yy, self.yz],
-            [self.xz, self.yz, self.zz],
+            [self.xx.clone(), self.xy.clone(), self.xz.clone()],
+            [self.xy.clone(), self.yy.clone(), self.yz.clone()],
+            [self.xz.clone(), self.yz.clone(), self.zz.clone()],
         ]
     }
 }
@@ -119,7 +119,7 @@ pub struct Link {
 /// Optional per-joint limits, all ≥ 0 (a limit of 0 models a jammed joint). Velocity in m/s or
 /// rad/s, acceleration in m/s² or rad/s², torque in N or N·m. For platform joints the
 /// acceleration limit is the velocity loop's saturation `a_sat` of (2.1).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
 #[allow(missing_docs)]
 pub struct Limits {
     pub velocity: Option<Rational>,
@@ -128,7 +128,7 @@ pub struct Limits {
 }
 
 /// Joint friction of thesis 5.2.1: viscous `k_v q̇`, Coulomb `k_s sign(q̇)`, stiction `k_l`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 #[allow(missing_docs)]
 pub struct Friction {
     pub kv: Rational,
@@ -160,7 +160,7 @@ pub struct Joint {
 }
 
 /// The base: DH frame 0 expressed in the world frame (z up).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Base {
     /// Rotation, row-major; its columns are frame 0's axes in world coordinates. Exactly
     /// orthonormal with determinant +1.
@@ -171,10 +171,10 @@ pub struct Base {
 
 impl Default for Base {
     fn default() -> Self {
-        let (o, z) = (Rational::ONE, Rational::ZERO);
+        let (o, z) = (|| Rational::ONE, || Rational::ZERO);
         Self {
-            rotation: [[o, z, z], [z, o, z], [z, z, o]],
-            translation: [z; 3],
+            rotation: [[o(), z(), z()], [z(), o(), z()], [z(), z(), o()]],
+            translation: [z(), z(), z()],
         }
     }
 }
@@ -189,7 +189,7 @@ pub struct Platform {
 }
 
 /// The task point and task space.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Task {
     /// Which world components are controlled.
     pub kind: TaskKind,
@@ -200,7 +200,7 @@ pub struct Task {
 }
 
 /// Platform obstacle repulsion parameters of (4.1).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Obstacles {
     /// Sphere of influence d_soi, m.
     pub d_soi: Rational,
@@ -209,7 +209,7 @@ pub struct Obstacles {
 }
 
 /// The arm weight law k = (a l² + b)(arctan(c l̇)/(π/2) + 1) of (4.3).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 #[allow(missing_docs)]
 pub struct WeightLaw {
     pub a: Rational,

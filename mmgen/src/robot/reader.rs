@@ -12,7 +12,7 @@ use toml::de::{DeTable, DeValue};
 
 use super::diagnostic::Diagnostic;
 use super::exact::{Exact, parse_expression};
-use crate::sym::{DecimalError, Rational};
+use crate::sym::{DecimalError, MAX_DECIMAL_EXPONENT, Rational};
 
 /// A spanned TOML value.
 pub(crate) type Value<'i> = Spanned<DeValue<'i>>;
@@ -249,10 +249,12 @@ impl<'s> Reader<'s> {
                 }
                 match Rational::parse_decimal(text) {
                     Ok(v) => Some(Exact::rational(v)),
-                    Err(DecimalError::TooPrecise(_)) => {
+                    Err(DecimalError::Exponent(_)) => {
                         self.error(
                             span,
-                            format!("{what} ({text}) has too many digits or too large an exponent to be kept exact"),
+                            format!(
+                                "{what} ({text}) has an exponent beyond ±{MAX_DECIMAL_EXPONENT}"
+                            ),
                         );
                         None
                     }
@@ -318,10 +320,10 @@ impl<'s> Reader<'s> {
         value: &Value<'_>,
         what: &str,
         rule: &str,
-        ok: impl Fn(Rational) -> bool,
+        ok: impl Fn(&Rational) -> bool,
     ) -> Option<Rational> {
         let v = self.rational(value, what)?;
-        if ok(v) {
+        if ok(&v) {
             Some(v)
         } else {
             let literal = self.source.get(value.span()).unwrap_or("").trim();
@@ -367,7 +369,8 @@ impl<'s> Reader<'s> {
     /// A 3-vector of rationals.
     pub fn vec3(&mut self, value: &Value<'_>, what: &str) -> Option<[Rational; 3]> {
         let v = self.list(value, what, 3, |r, v, w| r.rational(v, w))?;
-        Some([v[0], v[1], v[2]])
+        let [x, y, z]: [Rational; 3] = v.try_into().ok()?;
+        Some([x, y, z])
     }
 }
 

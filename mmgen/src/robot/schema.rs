@@ -59,11 +59,11 @@ pub(crate) struct Draft {
     pub names_ok: Vec<bool>,
 }
 
-fn nonneg(v: Rational) -> bool {
+fn nonneg(v: &Rational) -> bool {
     v.signum() >= 0
 }
 
-fn positive(v: Rational) -> bool {
+fn positive(v: &Rational) -> bool {
     v.signum() > 0
 }
 
@@ -109,11 +109,10 @@ impl Reader<'_> {
             return Some(QuarterTurns::default());
         }
         if pi_power == 1
-            && let Some(twice) = v
-                .checked_mul(Rational::integer(2))
-                .filter(|t| t.is_integer())
+            && let Some(twice) = (&v * &Rational::integer(2)).to_i128()
         {
-            return Some(QuarterTurns::new(twice.numer() as i64));
+            // Only the residue mod 4 matters; rem_euclid keeps it for any i128.
+            return Some(QuarterTurns::new(twice.rem_euclid(4) as i64));
         }
         let literal = self
             .source
@@ -155,7 +154,7 @@ impl Reader<'_> {
         len: usize,
         per: &str,
         rule: &str,
-        ok: fn(Rational) -> bool,
+        ok: fn(&Rational) -> bool,
     ) -> Option<Vec<Rational>> {
         if let DeValue::Array(items) = value.get_ref() {
             if items.len() != len {
@@ -181,7 +180,7 @@ impl Reader<'_> {
         key: &str,
         what: &str,
         rule: &str,
-        ok: fn(Rational) -> bool,
+        ok: fn(&Rational) -> bool,
     ) -> Option<Rational> {
         let value = table.require(self, key)?;
         self.rational_where(value, what, rule, ok)
@@ -193,7 +192,7 @@ impl Reader<'_> {
         key: &str,
         what: &str,
         rule: &str,
-        ok: fn(Rational) -> bool,
+        ok: fn(&Rational) -> bool,
         default: Rational,
     ) -> Option<Rational> {
         match table.get(key) {
@@ -211,7 +210,9 @@ fn read_base(r: &mut Reader<'_>, value: &Value<'_>) -> Option<Base> {
         let rows = r.list(v, "base rotation", 3, |r, row, w| r.vec3(row, w));
         match rows {
             Some(rows) => {
-                let rotation = [rows[0], rows[1], rows[2]];
+                let Ok::<[[Rational; 3]; 3], _>(rotation) = rows.try_into() else {
+                    return None;
+                };
                 ok &= validate::rotation(r, &rotation, v.span());
                 base.rotation = rotation;
             }
@@ -232,7 +233,7 @@ fn read_link(r: &mut Reader<'_>, t: &Table<'_, '_>, what: &str) -> Option<Link> 
     let mass = r.rational_where(mass_value, &format!("mass of {what}"), "≥ 0", nonneg);
     let com = match t.get("com") {
         Some(v) => r.vec3(v, &format!("centre of mass of {what}")),
-        None => Some([Rational::ZERO; 3]),
+        None => Some(Default::default()),
     };
     let inertia = match t.get("inertia") {
         Some(v) => read_inertia(r, v, what),
@@ -240,8 +241,8 @@ fn read_link(r: &mut Reader<'_>, t: &Table<'_, '_>, what: &str) -> Option<Link> 
     };
     let mass = mass?;
     if mass.is_zero()
-        && let (Some(v), Some(i)) = (t.get("inertia"), inertia)
-        && i != Inertia::default()
+        && let (Some(v), Some(i)) = (t.get("inertia"), &inertia)
+        && *i != Inertia::default()
     {
         r.errors.push(
             super::diagnostic::Diagnostic::new(v.span(), format!("{what} has zero mass but a non-zero inertia"))
@@ -249,7 +250,7 @@ fn read_link(r: &mut Reader<'_>, t: &Table<'_, '_>, what: &str) -> Option<Link> 
         );
         return None;
     }
-    if positive(mass) {
+    if positive(&mass) {
         for key in ["com", "inertia"] {
             if t.get(key).is_none() {
                 r.errors.push(

@@ -6,7 +6,7 @@ use super::model::*;
 use crate::sym::Rational;
 
 /// A number as a user wrote it where that is exact (`0.9`), else as a fraction.
-fn show(x: Rational) -> String {
+fn show(x: &Rational) -> String {
     x.to_decimal().unwrap_or_else(|| x.to_string())
 }
 
@@ -41,7 +41,7 @@ impl fmt::Display for Robot {
                 j.name,
                 kind,
                 part,
-                show(j.link.mass)
+                show(&j.link.mass)
             )?;
         }
         let task = match self.task.kind {

@@ -9,43 +9,19 @@ use super::reader::Reader;
 use super::schema::Draft;
 use crate::sym::Rational;
 
-fn add(a: Rational, b: Rational) -> Option<Rational> {
-    a.checked_add(b)
-}
-fn mul(a: Rational, b: Rational) -> Option<Rational> {
-    a.checked_mul(b)
-}
-fn sub(a: Rational, b: Rational) -> Option<Rational> {
-    a.checked_sub(b)
-}
-
-/// The 2×2 principal minors and the determinant of a symmetric 3×3 matrix.
-fn minors(m: &[[Rational; 3]; 3]) -> Option<[Rational; 4]> {
-    let minor = |i: usize, j: usize| sub(mul(m[i][i], m[j][j])?, mul(m[i][j], m[i][j])?);
-    let det = add(
-        sub(
-            mul(
-                m[0][0],
-                sub(mul(m[1][1], m[2][2])?, mul(m[1][2], m[2][1])?)?,
-            )?,
-            mul(
-                m[0][1],
-                sub(mul(m[1][0], m[2][2])?, mul(m[1][2], m[2][0])?)?,
-            )?,
-        )?,
-        mul(
-            m[0][2],
-            sub(mul(m[1][0], m[2][1])?, mul(m[1][1], m[2][0])?)?,
-        )?,
-    )?;
-    Some([minor(0, 1)?, minor(0, 2)?, minor(1, 2)?, det])
+/// The 2×2 principal minors and the determinant of a symmetric 3×3 matrix, exactly.
+fn minors(m: &[[Rational; 3]; 3]) -> [Rational; 4] {
+    let minor = |i: usize, j: usize| &m[i][i] * &m[j][j] - &m[i][j] * &m[i][j];
+    let cofactor =
+        |a: usize, b: usize, c: usize, d: usize| &m[1][a] * &m[2][b] - &m[1][c] * &m[2][d];
+    let det = &m[0][0] * &cofactor(1, 2, 2, 1) - &m[0][1] * &cofactor(0, 2, 2, 0)
+        + &m[0][2] * &cofactor(0, 1, 1, 0);
+    [minor(0, 1), minor(0, 2), minor(1, 2), det]
 }
 
 /// Exact positive semi-definiteness of a symmetric 3×3 matrix: every principal minor ≥ 0.
-/// `None` when the exact minors overflow.
-fn is_psd(m: &[[Rational; 3]; 3]) -> Option<bool> {
-    let diagonal = (0..3).all(|i| m[i][i].signum() >= 0);
-    Some(diagonal && minors(m)?.iter().all(|x| x.signum() >= 0))
+fn is_psd(m: &[[Rational; 3]; 3]) -> bool {
+    (0..3).all(|i| m[i][i].signum() >= 0) && minors(m).iter().all(|x| x.signum() >= 0)
 }
 
 /// Checks that an inertia tensor is physically realisable: positive semi-definite, and its
@@ -59,71 +35,57 @@ pub(crate) fn inertia(
     what: &str,
 ) -> bool {
     let m = inertia.matrix();
-    let second_moment = (|| {
-        let half_trace = add(add(m[0][0], m[1][1])?, m[2][2])?.checked_mul(Rational::new(1, 2)?)?;
-        let mut s = [[Rational::ZERO; 3]; 3];
-        for i in 0..3 {
-            for j in 0..3 {
-                let diag = if i == j { half_trace } else { Rational::ZERO };
-                s[i][j] = sub(diag, m[i][j])?;
-            }
-        }
-        Some(s)
-    })();
-    match (is_psd(&m), second_moment.and_then(|s| is_psd(&s))) {
-        (Some(false), _) => {
-            r.errors.push(
-                Diagnostic::new(span, format!("the inertia tensor of {what} is not positive semi-definite"))
-                    .with_help("give the inertia about the centre of mass in kg·m²; products of inertia (xy, xz, yz) enter with their sign as matrix entries"),
-            );
-            false
-        }
-        (Some(true), Some(false)) => {
-            r.errors.push(
-                Diagnostic::new(
-                    span,
-                    format!("the inertia tensor of {what} violates the triangle inequality"),
-                )
-                .with_help("no rigid body has principal moments with I1 + I2 < I3"),
-            );
-            false
-        }
-        (Some(true), Some(true)) => true,
-        _ => {
-            r.error(
-                span,
-                format!("the inertia tensor of {what} has too many digits to be checked exactly"),
-            );
-            false
-        }
+    let half_trace = &(&(&m[0][0] + &m[1][1]) + &m[2][2]) * &Rational::HALF;
+    let second_moment: [[Rational; 3]; 3] = core::array::from_fn(|i| {
+        core::array::from_fn(|j| {
+            let diag = if i == j {
+                half_trace.clone()
+            } else {
+                Rational::ZERO
+            };
+            &diag - &m[i][j]
+        })
+    });
+    if !is_psd(&m) {
+        r.errors.push(
+            Diagnostic::new(span, format!("the inertia tensor of {what} is not positive semi-definite"))
+                .with_help("give the inertia about the centre of mass in kg·m²; products of inertia (xy, xz, yz) enter with their sign as matrix entries"),
+        );
+        return false;
     }
+    if !is_psd(&second_moment) {
+        r.errors.push(
+            Diagnostic::new(
+                span,
+                format!("the inertia tensor of {what} violates the triangle inequality"),
+            )
+            .with_help("no rigid body has principal moments with I1 + I2 < I3"),
+        );
+        return false;
+    }
+    true
 }
 
 /// Checks that the base rotation is exactly orthonormal with determinant +1.
 pub(crate) fn rotation(r: &mut Reader<'_>, m: &[[Rational; 3]; 3], span: Range<usize>) -> bool {
-    let check = || -> Option<(bool, Rational)> {
-        let mut orthonormal = true;
-        for i in 0..3 {
-            for j in 0..3 {
-                let mut dot = Rational::ZERO;
-                for (a, b) in m[i].iter().zip(&m[j]) {
-                    dot = add(dot, mul(*a, *b)?)?;
-                }
-                let expected = if i == j {
-                    Rational::ONE
-                } else {
-                    Rational::ZERO
-                };
-                orthonormal &= dot == expected;
+    let orthonormal = (0..3).all(|i| {
+        (0..3).all(|j| {
+            let dot = m[i]
+                .iter()
+                .zip(&m[j])
+                .fold(Rational::ZERO, |acc, (a, b)| &acc + &(a * b));
+            dot == if i == j {
+                Rational::ONE
+            } else {
+                Rational::ZERO
             }
-        }
-        Some((orthonormal, minors(m)?[3]))
-    };
-    let message = match check() {
-        Some((true, det)) if det == Rational::ONE => return true,
-        Some((true, _)) => "the base rotation is a reflection (determinant −1), not a rotation",
-        Some((false, _)) => "the base rotation is not orthonormal (R Rᵀ ≠ I exactly)",
-        None => "the base rotation has too many digits to be checked exactly",
+        })
+    });
+    let [.., det] = minors(m);
+    let message = match (orthonormal, det == Rational::ONE) {
+        (true, true) => return true,
+        (true, false) => "the base rotation is a reflection (determinant −1), not a rotation",
+        (false, _) => "the base rotation is not orthonormal (R Rᵀ ≠ I exactly)",
     };
     r.errors.push(
         Diagnostic::new(span, message)

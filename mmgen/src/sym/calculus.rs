@@ -20,13 +20,16 @@ impl Expr {
     /// polynomial occurrences of q_i and the angles it enters: `∂cos(k·q)/∂q_i = −k_i sin(k·q)`,
     /// `∂sin(k·q)/∂q_i = k_i cos(k·q)`.
     pub fn diff(&self, v: Var) -> Expr {
-        let slot = v.slot();
+        // No expression holds a variable beyond the keys: its derivative is zero.
+        let Some(slot) = v.slot() else {
+            return Expr::zero();
+        };
         let angle = match v {
             Var::Q(i) => Some(i),
             _ => None,
         };
         let mut terms = Vec::with_capacity(2 * self.terms.len());
-        for &(key, c) in &self.terms {
+        for (key, c) in &self.terms {
             let e = key.mono.e[slot];
             if e > 0 {
                 let mut mono = key.mono;
@@ -36,7 +39,7 @@ impl Expr {
                         trig: key.trig,
                         mono,
                     },
-                    c * Rational::integer(i128::from(e)),
+                    c * &Rational::from(i64::from(e)),
                 ));
             }
             if let Some(i) = angle {
@@ -46,16 +49,16 @@ impl Expr {
                     let mut trig = key.trig;
                     trig.sin = !trig.sin;
                     let factor = if key.trig.sin {
-                        i128::from(k)
+                        i64::from(k)
                     } else {
-                        -i128::from(k)
+                        -i64::from(k)
                     };
                     terms.push((
                         Key {
                             trig,
                             mono: key.mono,
                         },
-                        c * Rational::integer(factor),
+                        c * &Rational::from(factor),
                     ));
                 }
             }
@@ -85,19 +88,23 @@ impl Expr {
         }
         let mut total = Vec::new();
         for i in 0..MAX_JOINTS {
-            if used_q[i] {
-                total.extend(self.diff(Var::Q(i)).terms_times(Var::Qd(i)));
+            // Joints below MAX_JOINTS always have velocity and acceleration slots.
+            if used_q[i]
+                && let Some(qd) = Mono::var(Var::Qd(i))
+            {
+                total.extend(self.diff(Var::Q(i)).terms_times(qd));
             }
-            if used_qd[i] {
-                total.extend(self.diff(Var::Qd(i)).terms_times(Var::Qdd(i)));
+            if used_qd[i]
+                && let Some(qdd) = Mono::var(Var::Qdd(i))
+            {
+                total.extend(self.diff(Var::Qd(i)).terms_times(qdd));
             }
         }
         Ok(Expr::from_terms(total))
     }
 
-    /// The terms of `self · v`, not yet merged.
-    fn terms_times(self, v: Var) -> impl Iterator<Item = (Key, Rational)> {
-        let m = Mono::var(v);
+    /// The terms of `self · m`, not yet merged.
+    fn terms_times(self, m: Mono) -> impl Iterator<Item = (Key, Rational)> {
         self.terms.into_iter().map(move |(k, c)| {
             (
                 Key {

@@ -8,7 +8,7 @@ use super::expr::Expr;
 use super::term::{Key, Trig};
 use super::var::Var;
 
-fn coefficient(c: Rational) -> String {
+fn coefficient(c: &Rational) -> String {
     c.to_decimal().unwrap_or_else(|| c.to_string())
 }
 
@@ -107,11 +107,11 @@ impl fmt::Display for Expr {
             let magnitude = c.abs();
             let parts = factors(key);
             if parts.is_empty() {
-                write!(f, "{}", coefficient(magnitude))?;
+                write!(f, "{}", coefficient(&magnitude))?;
             } else if magnitude == Rational::ONE {
                 write!(f, "{}", parts.join(" "))?;
             } else {
-                write!(f, "{} {}", coefficient(magnitude), parts.join(" "))?;
+                write!(f, "{} {}", coefficient(&magnitude), parts.join(" "))?;
             }
         }
         Ok(())

@@ -1,6 +1,7 @@
 //! Floating-point evaluation, for tests and cross-checks (never used during derivation).
 
 use super::expr::Expr;
+use super::term::Trig;
 use super::var::{MAX_JOINTS, Var};
 
 /// A state at which to evaluate: joint coordinates, velocities and accelerations
@@ -27,6 +28,17 @@ impl Point<'_> {
     }
 }
 
+impl Trig {
+    /// Its value at a point.
+    pub fn eval(&self, point: &Point<'_>) -> f64 {
+        let angle: f64 = (0..MAX_JOINTS)
+            .filter(|&i| self.k[i] != 0)
+            .map(|i| f64::from(self.k[i]) * point.value(Var::Q(i)))
+            .sum();
+        if self.sin { angle.sin() } else { angle.cos() }
+    }
+}
+
 impl Expr {
     /// The value at `point`, term by term (straightforward, not fast).
     pub fn eval(&self, point: &Point<'_>) -> f64 {
@@ -38,15 +50,7 @@ impl Expr {
                     x *= point.value(v).powi(i32::from(e));
                 }
                 if !key.trig.is_one() {
-                    let angle: f64 = (0..MAX_JOINTS)
-                        .filter(|&i| key.trig.k[i] != 0)
-                        .map(|i| f64::from(key.trig.k[i]) * point.value(Var::Q(i)))
-                        .sum();
-                    x *= if key.trig.sin {
-                        angle.sin()
-                    } else {
-                        angle.cos()
-                    };
+                    x *= key.trig.eval(point);
                 }
                 x
             })

@@ -3,7 +3,7 @@
 use core::ops::{Add, Mul, Neg, Sub};
 
 use super::Rational;
-use super::term::{Key, Mono, Trig};
+use super::term::{Key, Mono, Trig, TrigProduct};
 use super::var::{Angle, Var};
 
 /// An exact expression in canonical form.
@@ -26,8 +26,8 @@ use super::var::{Angle, Var};
 ///
 /// ```
 /// use mmgen::sym::{Angle, Expr};
-/// let (q3, q4) = (Angle::joint(2), Angle::joint(3));
-/// let c34 = Expr::cos(q3.plus(q4));
+/// let (q3, q4) = (Angle::joint(2).unwrap(), Angle::joint(3).unwrap());
+/// let c34 = Expr::cos(q3.plus(q4).unwrap());
 /// let expanded = &Expr::cos(q3) * &Expr::cos(q4) - &(&Expr::sin(q3) * &Expr::sin(q4));
 /// assert_eq!(c34, expanded);
 /// assert_eq!(c34.term_count(), 1);
@@ -39,6 +39,10 @@ use super::var::{Angle, Var};
 /// serial chains are naturally sums of cosines of angle *combinations* (`c_43` in (2.3)), so
 /// the canonical form stays as short as the thesis's own notation, and the emitter rebuilds
 /// each combination from the single-angle `sin_cos` values by the addition formulas.
+///
+/// **Capacity.** Keys are fixed-size: angle coefficients within ±127 and monomial exponents up
+/// to 255. Multiplying past that capacity panics, as a `Vec` does past its capacity; the models
+/// derived from descriptions stay far inside it (|k_i| and exponents of a few units).
 #[derive(Clone, PartialEq, Eq, Hash, Debug, Default)]
 pub struct Expr {
     pub(crate) terms: Vec<(Key, Rational)>,
@@ -66,15 +70,15 @@ impl Expr {
         )
     }
 
-    /// A polynomial variable.
-    pub fn var(v: Var) -> Self {
-        Self::from_term(
+    /// A polynomial variable; `None` for a joint index of [`super::MAX_JOINTS`] or more.
+    pub fn var(v: Var) -> Option<Self> {
+        Some(Self::from_term(
             Key {
                 trig: Trig::ONE,
-                mono: Mono::var(v),
+                mono: Mono::var(v)?,
             },
             Rational::ONE,
-        )
+        ))
     }
 
     /// `cos(angle)`, exact for the angle's quarter-turn offset.
@@ -98,7 +102,7 @@ impl Expr {
                 trig,
                 mono: Mono::ONE,
             },
-            Rational::integer(i128::from(sign * n)),
+            Rational::from(i64::from(sign * n)),
         )
     }
 
@@ -119,7 +123,7 @@ impl Expr {
         let mut out: Vec<(Key, Rational)> = Vec::with_capacity(terms.len());
         for (key, c) in terms {
             match out.last_mut() {
-                Some((last, acc)) if *last == key => *acc = *acc + c,
+                Some((last, acc)) if *last == key => *acc += &c,
                 _ => out.push((key, c)),
             }
         }
@@ -129,7 +133,7 @@ impl Expr {
 
     /// The trigonometric basis functions this expression uses (the constant 1 excluded), in
     /// canonical order, without repeats.
-    pub fn bases(&self) -> Vec<super::lower::Basis> {
+    pub fn bases(&self) -> Vec<Trig> {
         let mut out: Vec<Trig> = self
             .terms
             .iter()
@@ -155,7 +159,7 @@ impl Expr {
     pub fn as_constant(&self) -> Option<Rational> {
         match self.terms.as_slice() {
             [] => Some(Rational::ZERO),
-            [(key, c)] if key.trig.is_one() && key.mono.is_one() => Some(*c),
+            [(key, c)] if key.trig.is_one() && key.mono.is_one() => Some(c.clone()),
             _ => None,
         }
     }
@@ -166,24 +170,30 @@ impl Expr {
             return Self::zero();
         }
         Self {
-            terms: self.terms.iter().map(|&(k, x)| (k, x * c)).collect(),
+            terms: self.terms.iter().map(|(k, x)| (*k, x * &c)).collect(),
         }
     }
 
     /// `self · v` for a polynomial variable: shifts exponents, no re-sorting of coefficients
-    /// beyond what the new keys need.
-    pub fn mul_var(&self, v: Var) -> Self {
-        let m = Mono::var(v);
+    /// beyond what the new keys need. For the derivation, whose joints are those of a validated
+    /// robot; [`Expr::var`] is the checked way in.
+    pub(crate) fn mul_var(&self, v: Var) -> Self {
+        #[allow(
+            clippy::expect_used,
+            reason = "every caller in the crate passes a joint of a validated robot (validation \
+                      refuses more than MAX_JOINTS joints) or one read from an expression's keys"
+        )]
+        let m = Mono::var(v).expect("joint index below MAX_JOINTS");
         Self::from_terms(
             self.terms
                 .iter()
-                .map(|&(k, c)| {
+                .map(|(k, c)| {
                     (
                         Key {
                             trig: k.trig,
                             mono: k.mono.times(&m),
                         },
-                        c,
+                        c.clone(),
                     )
                 })
                 .collect(),
@@ -206,22 +216,28 @@ impl Expr {
         result
     }
 
-    fn merge(&self, other: &Self, sign: Rational) -> Self {
+    /// `self + other`, or `self − other` when `negate`.
+    fn merge(&self, other: &Self, negate: bool) -> Self {
+        let signed = |c: &Rational| if negate { -c } else { c.clone() };
         let (a, b) = (&self.terms, &other.terms);
         let mut out = Vec::with_capacity(a.len() + b.len());
         let (mut i, mut j) = (0, 0);
         while i < a.len() && j < b.len() {
             match a[i].0.cmp(&b[j].0) {
                 core::cmp::Ordering::Less => {
-                    out.push(a[i]);
+                    out.push(a[i].clone());
                     i += 1;
                 }
                 core::cmp::Ordering::Greater => {
-                    out.push((b[j].0, b[j].1 * sign));
+                    out.push((b[j].0, signed(&b[j].1)));
                     j += 1;
                 }
                 core::cmp::Ordering::Equal => {
-                    let c = a[i].1 + b[j].1 * sign;
+                    let c = if negate {
+                        &a[i].1 - &b[j].1
+                    } else {
+                        &a[i].1 + &b[j].1
+                    };
                     if !c.is_zero() {
                         out.push((a[i].0, c));
                     }
@@ -231,7 +247,7 @@ impl Expr {
             }
         }
         out.extend_from_slice(&a[i..]);
-        out.extend(b[j..].iter().map(|&(k, c)| (k, c * sign)));
+        out.extend(b[j..].iter().map(|(k, c)| (*k, signed(c))));
         Self { terms: out }
     }
 
@@ -249,11 +265,18 @@ impl Expr {
         for (ka, ca) in &self.terms {
             for (kb, cb) in &other.terms {
                 let mono = ka.mono.times(&kb.mono);
-                let c = *ca * *cb;
-                let (parts, count) = ka.trig.product(&kb.trig);
-                for &(f, trig) in &parts[..count] {
-                    if !f.is_zero() {
-                        terms.push((Key { trig, mono }, c * f));
+                let c = ca * cb;
+                match ka.trig.product(&kb.trig) {
+                    TrigProduct::One(trig) => terms.push((Key { trig, mono }, c)),
+                    TrigProduct::Halves(parts) => {
+                        let half = &c * &Rational::HALF;
+                        for (sign, trig) in parts {
+                            match sign {
+                                0 => {}
+                                1 => terms.push((Key { trig, mono }, half.clone())),
+                                _ => terms.push((Key { trig, mono }, -&half)),
+                            }
+                        }
                     }
                 }
             }
@@ -265,14 +288,14 @@ impl Expr {
 impl Add<&Expr> for &Expr {
     type Output = Expr;
     fn add(self, rhs: &Expr) -> Expr {
-        self.merge(rhs, Rational::ONE)
+        self.merge(rhs, false)
     }
 }
 
 impl Sub<&Expr> for &Expr {
     type Output = Expr;
     fn sub(self, rhs: &Expr) -> Expr {
-        self.merge(rhs, -Rational::ONE)
+        self.merge(rhs, true)
     }
 }
 
@@ -327,6 +350,21 @@ impl Neg for Expr {
 impl core::iter::Sum for Expr {
     fn sum<I: Iterator<Item = Expr>>(iter: I) -> Expr {
         iter.fold(Expr::zero(), |acc, x| acc + x)
+    }
+}
+
+impl Trig {
+    /// This basis function as an expression.
+    pub fn to_expr(self) -> Expr {
+        let angle = Angle {
+            k: self.k,
+            quarter: 0,
+        };
+        if self.sin {
+            Expr::sin(angle)
+        } else {
+            Expr::cos(angle)
+        }
     }
 }
 

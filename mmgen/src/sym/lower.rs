@@ -21,16 +21,16 @@ use super::Rational;
 use super::eval::Point;
 use super::expr::Expr;
 use super::term::Trig;
+use super::var::{MAX_JOINTS, Var};
 
 /// A trigonometric basis function `cos(k·q)` or `sin(k·q)` (see [`Expr`]).
 pub type Basis = Trig;
-use super::var::{MAX_JOINTS, Var};
 
 /// An SSA value: the index of the instruction that computes it.
 pub type Id = u32;
 
 /// One instruction of a [`Program`].
-#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+#[derive(Clone, PartialEq, Eq, Hash, Debug)]
 pub enum Instr {
     /// An input variable.
     Input(Var),
@@ -135,8 +135,12 @@ impl Builder {
         if let Some(&id) = self.interned.get(&instr) {
             return id;
         }
+        #[allow(
+            clippy::expect_used,
+            reason = "2^32 instructions would take over 100 GB: lowering runs out of memory first"
+        )]
         let id = Id::try_from(self.instrs.len()).expect("program too large");
-        self.instrs.push(instr);
+        self.instrs.push(instr.clone());
         self.interned.insert(instr, id);
         id
     }
@@ -146,10 +150,13 @@ impl Builder {
         if let Some(&pair) = self.angle_pairs.get(&k) {
             return pair;
         }
-        let last = k
-            .iter()
-            .rposition(|&x| x != 0)
-            .expect("angle_pair of the zero angle");
+        let Some(last) = k.iter().rposition(|&x| x != 0) else {
+            // The zero angle: cos 0 = 1, sin 0 = 0.
+            return (
+                self.push(Instr::Const(Rational::ONE)),
+                self.push(Instr::Const(Rational::ZERO)),
+            );
+        };
         let sign = k[last].signum();
         let mut rest = k;
         rest[last] -= sign;
@@ -216,7 +223,7 @@ impl Builder {
     }
 
     /// `±c · Π atoms`, multiplying left to right so equal prefixes are shared.
-    fn product(&mut self, c: Rational, atoms: &[Atom]) -> Signed {
+    fn product(&mut self, c: &Rational, atoms: &[Atom]) -> Signed {
         let negated = c.signum() < 0;
         let magnitude = c.abs();
         let mut acc: Option<Id> = None;
@@ -263,7 +270,7 @@ impl Builder {
     }
 
     /// `±c · x` for a lowered `x`, without multiplying by 1.
-    fn scaled(&mut self, c: Rational, x: Signed) -> Signed {
+    fn scaled(&mut self, c: &Rational, x: Signed) -> Signed {
         let id = if c.abs() == Rational::ONE {
             x.id
         } else {
@@ -280,26 +287,37 @@ impl Builder {
     fn parts(&mut self, terms: Vec<Product>) -> Vec<Signed> {
         match terms.len() {
             0 => return Vec::new(),
-            1 => return vec![self.product(terms[0].0, &terms[0].1)],
+            1 => return vec![self.product(&terms[0].0, &terms[0].1)],
             _ => {}
         }
         // Content: `g · Σ (c/g) m`, with g the most frequent coefficient magnitude and the
         // sign of the first term, so that sums equal up to a constant factor share their code.
+        // (A sum of no parts is zero, so the empty cases below are exact, not errors.)
         let g = content(&terms);
-        if g != Rational::ONE {
-            let normalized: Vec<Product> =
-                terms.into_iter().map(|(c, atoms)| (c / g, atoms)).collect();
-            let inner = self.sum(normalized).expect("non-empty");
-            return vec![self.scaled(g, inner)];
+        if g != Rational::ONE
+            && let Some(inverse) = g.recip()
+        {
+            let normalized: Vec<Product> = terms
+                .into_iter()
+                .map(|(c, atoms)| (c * &inverse, atoms))
+                .collect();
+            return self
+                .sum(normalized)
+                .map(|inner| self.scaled(&g, inner))
+                .into_iter()
+                .collect();
         }
         // A perfect square of a linear form, `(a + b)²` — the centrifugal terms of links whose
         // angular velocity is a sum of joint rates — costs one multiplication.
         if let Some(linear) = square_root(&terms) {
-            let root = self.sum(linear).expect("non-empty");
-            return vec![Signed {
-                id: self.push(Instr::Mul(root.id, root.id)),
-                negated: false,
-            }];
+            return self
+                .sum(linear)
+                .map(|root| Signed {
+                    id: self.push(Instr::Mul(root.id, root.id)),
+                    negated: false,
+                })
+                .into_iter()
+                .collect();
         }
         // The factor present in the most terms (ties: the smallest, for determinism).
         let mut counts: BTreeMap<Atom, usize> = BTreeMap::new();
@@ -329,12 +347,14 @@ impl Builder {
                     None => without.push((c, atoms)),
                 }
             }
-            let inner = self.sum(with).expect("at least two terms share the factor");
-            let factor = self.atom(atom);
-            let mut parts = vec![Signed {
-                id: self.push(Instr::Mul(factor, inner.id)),
-                negated: inner.negated,
-            }];
+            let mut parts = Vec::new();
+            if let Some(inner) = self.sum(with) {
+                let factor = self.atom(atom);
+                parts.push(Signed {
+                    id: self.push(Instr::Mul(factor, inner.id)),
+                    negated: inner.negated,
+                });
+            }
             parts.extend(self.parts(without));
             return parts;
         }
@@ -350,35 +370,39 @@ impl Builder {
         }
         let mut parts = Vec::with_capacity(groups.len());
         for (magnitude, members) in groups {
-            if members.len() == 1 && members[0].1.is_empty() {
+            if let [(unit, atoms)] = members.as_slice()
+                && atoms.is_empty()
+            {
                 // A lone constant: its magnitude is the constant itself.
+                let negated = unit.signum() < 0;
                 let id = self.push(Instr::Const(magnitude));
-                parts.push(Signed {
-                    id,
-                    negated: members[0].0.signum() < 0,
-                });
+                parts.push(Signed { id, negated });
                 continue;
             }
             let products: Vec<Signed> = members
                 .iter()
-                .map(|(unit, atoms)| self.product(*unit, atoms))
+                .map(|(unit, atoms)| self.product(unit, atoms))
                 .collect();
-            let group = self.tree(products).expect("groups are non-empty");
-            parts.push(self.scaled(magnitude, group));
+            if let Some(group) = self.tree(products) {
+                parts.push(self.scaled(&magnitude, group));
+            }
         }
         parts
     }
 
-    /// `x · p` for a normalised polynomial `p` (just `x` when `p` is 1).
-    fn times_poly(&mut self, x: Signed, poly: Vec<Product>) -> Signed {
-        if poly.len() == 1 && poly[0].1.is_empty() && poly[0].0 == Rational::ONE {
-            return x;
+    /// `x · p` for a normalised polynomial `p` (just `x` when `p` is 1; `None` when it is 0).
+    fn times_poly(&mut self, x: Signed, poly: Vec<Product>) -> Option<Signed> {
+        if let [(c, atoms)] = poly.as_slice()
+            && atoms.is_empty()
+            && *c == Rational::ONE
+        {
+            return Some(x);
         }
-        let p = self.sum(poly).expect("non-empty");
-        Signed {
+        let p = self.sum(poly)?;
+        Some(Signed {
             id: self.push(Instr::Mul(x.id, p.id)),
             negated: x.negated != p.negated,
-        }
+        })
     }
 
     /// Trigonometry first: each basis function's group of terms is `(|c₀| · t) · p(vars)`,
@@ -391,8 +415,8 @@ impl Builder {
                 atoms.extend(core::iter::repeat_n(Atom::Var(v), usize::from(n)));
             }
             match groups.last_mut() {
-                Some((t, members)) if *t == key.trig => members.push((*c, atoms)),
-                _ => groups.push((key.trig, vec![(*c, atoms)])),
+                Some((t, members)) if *t == key.trig => members.push((c.clone(), atoms)),
+                _ => groups.push((key.trig, vec![(c.clone(), atoms)])),
             }
         }
         let mut values = Vec::with_capacity(groups.len());
@@ -401,20 +425,22 @@ impl Builder {
                 values.extend(self.parts(members));
                 continue;
             }
+            // The content of a non-empty group is one of its (non-zero) coefficients.
             let g = content(&members);
+            let Some(inverse) = g.recip() else { continue };
             let normalized: Vec<Product> = members
                 .into_iter()
-                .map(|(c, atoms)| (c / g, atoms))
+                .map(|(c, atoms)| (c * &inverse, atoms))
                 .collect();
             let t = self.atom(Atom::Trig(trig));
             let scaled = self.scaled(
-                g,
+                &g,
                 Signed {
                     id: t,
                     negated: false,
                 },
             );
-            values.push(self.times_poly(scaled, normalized));
+            values.extend(self.times_poly(scaled, normalized));
         }
         self.tree(values)
     }
@@ -443,30 +469,11 @@ impl Builder {
                 if !key.trig.is_one() {
                     atoms.push(Atom::Trig(key.trig));
                 }
-                (*c, atoms)
+                (c.clone(), atoms)
             })
             .collect();
         self.sum(terms)
     }
-}
-
-/// The exact square root of a non-negative rational, if it is rational.
-fn rational_sqrt(x: Rational) -> Option<Rational> {
-    fn isqrt(n: i128) -> Option<i128> {
-        if n < 0 {
-            return None;
-        }
-        let square = |r: i128| r.checked_mul(r);
-        let mut r = (n as f64).sqrt() as i128;
-        while square(r).is_none_or(|s| s > n) {
-            r -= 1;
-        }
-        while square(r + 1).is_some_and(|s| s <= n) {
-            r += 1;
-        }
-        (square(r) == Some(n)).then_some(r)
-    }
-    Rational::new(isqrt(x.numer())?, isqrt(x.denom())?)
 }
 
 /// If `terms` (content-normalised) are exactly `(Σ l_v v)²` for variables v, the linear form's
@@ -493,22 +500,22 @@ fn square_root(terms: &[Product]) -> Option<Vec<Product>> {
         terms
             .iter()
             .find(|(_, atoms)| atoms[0] == a && atoms[1] == b)
-            .map(|(c, _)| *c)
+            .map(|(c, _)| c.clone())
     };
     // l_v = ±√d_v (d_v the coefficient of v²), signed by the cross terms with the first
     // variable; then every coefficient must match (Σ l_v v)².
     let mut l = vec![Rational::ONE; k];
     for i in 0..k {
-        let magnitude = rational_sqrt(coefficient(vars[i], vars[i])?)?;
+        let magnitude = coefficient(vars[i], vars[i])?.sqrt()?;
         let negative = i > 0 && coefficient(vars[0], vars[i])?.signum() < 0;
         l[i] = if negative { -magnitude } else { magnitude };
     }
     for i in 0..k {
         for j in i..k {
             let expected = if i == j {
-                l[i] * l[i]
+                &l[i] * &l[i]
             } else {
-                Rational::integer(2) * l[i] * l[j]
+                &(&Rational::integer(2) * &l[i]) * &l[j]
             };
             if coefficient(vars[i], vars[j])? != expected {
                 return None;
@@ -523,24 +530,23 @@ fn square_root(terms: &[Product]) -> Option<Vec<Product>> {
 fn content(terms: &[Product]) -> Rational {
     let mut counts: Vec<(Rational, usize)> = Vec::new();
     for (c, _) in terms {
-        match counts.iter_mut().find(|(m, _)| *m == c.abs()) {
+        let m = c.abs();
+        match counts.iter_mut().find(|(x, _)| *x == m) {
             Some((_, n)) => *n += 1,
-            None => counts.push((c.abs(), 1)),
+            None => counts.push((m, 1)),
         }
     }
     // Most frequent magnitude; on a tie 1 wins (pulling it out costs nothing), then the earliest.
-    let (magnitude, _) = counts
-        .iter()
-        .fold(
-            None,
-            |best: Option<(Rational, usize)>, &(m, n)| match best {
-                Some((b, k)) if k > n || (k == n && (b == Rational::ONE || m != Rational::ONE)) => {
-                    best
-                }
-                _ => Some((m, n)),
-            },
-        )
-        .unwrap_or((Rational::ONE, 0));
+    let mut best: Option<(Rational, usize)> = None;
+    for (m, n) in counts {
+        let keep = best.as_ref().is_some_and(|(b, k)| {
+            *k > n || (*k == n && (*b == Rational::ONE || m != Rational::ONE))
+        });
+        if !keep {
+            best = Some((m, n));
+        }
+    }
+    let magnitude = best.map_or(Rational::ONE, |(m, _)| m);
     if terms.first().is_some_and(|(c, _)| c.signum() < 0) {
         -magnitude
     } else {
@@ -570,11 +576,13 @@ pub fn lower_with(outputs: &[&Expr], mode: TrigMode) -> Program {
         let c = p.total_op_count();
         (c.mul, c.add + c.neg)
     };
-    [Strategy::ByBasis, Strategy::Greedy]
-        .into_iter()
-        .map(|s| lower_strategy(outputs, mode, s))
-        .min_by_key(cost)
-        .expect("two strategies")
+    let by_basis = lower_strategy(outputs, mode, Strategy::ByBasis);
+    let greedy = lower_strategy(outputs, mode, Strategy::Greedy);
+    if cost(&greedy) < cost(&by_basis) {
+        greedy
+    } else {
+        by_basis
+    }
 }
 
 fn lower_strategy(outputs: &[&Expr], mode: TrigMode, strategy: Strategy) -> Program {
@@ -695,16 +703,12 @@ mod tests {
     #[test]
     fn operation_counts_of_small_cases_are_as_hand_derived() {
         let (c, s) = (Expr::cos, Expr::sin);
-        let (q1, q2, q3, q4) = (
-            Angle::joint(0),
-            Angle::joint(1),
-            Angle::joint(2),
-            Angle::joint(3),
-        );
+        let q = |i| Angle::joint(i).unwrap();
+        let (q1, q2, q3, q4) = (q(0), q(1), q(2), q(3));
         let half = Expr::constant(Rational::new(1, 2).unwrap());
-        let v = Expr::var;
+        let v = |x| Expr::var(x).unwrap();
         // cos(q3 + q4) = c3 c4 − s3 s4.
-        assert_eq!(count(&c(q3.plus(q4))), ops(2, 1, 0, 2));
+        assert_eq!(count(&c(q3.plus(q4).unwrap())), ops(2, 1, 0, 2));
         // s3² + c3² is the constant 1.
         assert_eq!(count(&(s(q3).pow(2) + c(q3).pow(2))), ops(0, 0, 0, 0));
         // q̇1 s1 + q̇2 s1 = s1 (q̇1 + q̇2).
@@ -720,12 +724,15 @@ mod tests {
         // −q̇1 − q̇2 = −(q̇1 + q̇2).
         assert_eq!(count(&(-v(Var::Qd(0)) - v(Var::Qd(1)))), ops(0, 1, 1, 0));
         // cos(q2 − q1) = c1 c2 + s1 s2.
-        assert_eq!(count(&c(q2.minus(q1))), ops(2, 1, 0, 2));
+        assert_eq!(count(&c(q2.minus(q1).unwrap())), ops(2, 1, 0, 2));
     }
 
     #[test]
     fn perfect_squares_of_linear_forms_cost_one_multiplication() {
-        let (a, b) = (Expr::var(Var::Qd(2)), Expr::var(Var::Qd(4)));
+        let (a, b) = (
+            Expr::var(Var::Qd(2)).unwrap(),
+            Expr::var(Var::Qd(4)).unwrap(),
+        );
         let two = Expr::constant(Rational::integer(2));
         // (a + b)² = a² + 2ab + b²: one add, one mul.
         let square = (&a + &b).pow(2);
@@ -750,9 +757,14 @@ mod tests {
 
     #[test]
     fn zero_outputs_are_none_and_shared_work_is_counted_once() {
-        let c34 = Expr::cos(Angle::joint(2).plus(Angle::joint(3)));
-        let a = &c34 * &Expr::var(Var::Qd(0));
-        let b = &c34 * &Expr::var(Var::Qd(1));
+        let c34 = Expr::cos(
+            Angle::joint(2)
+                .unwrap()
+                .plus(Angle::joint(3).unwrap())
+                .unwrap(),
+        );
+        let a = &c34 * &Expr::var(Var::Qd(0)).unwrap();
+        let b = &c34 * &Expr::var(Var::Qd(1)).unwrap();
         let program = lower(&[&a, &Expr::zero(), &b]);
         assert_eq!(program.outputs[1], None);
         assert_eq!(program.op_count(0), ops(3, 1, 0, 2));

@@ -4,7 +4,21 @@ use std::collections::BTreeMap;
 
 use super::Rational;
 use super::expr::Expr;
-use super::var::{Angle, MAX_JOINTS, Var};
+use super::var::{Angle, MAX_COEFFICIENT, MAX_JOINTS, Var};
+
+/// Why [`Expr::substitute_linear`] cannot apply a matrix.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum SubstitutionError {
+    /// The matrix is not square, or is wider than the expressions' joints.
+    #[error("P must be square and at most {MAX_JOINTS} wide, got {rows} rows")]
+    Shape {
+        /// Its number of rows.
+        rows: usize,
+    },
+    /// An angle's new coefficients `Pᵀk` leave ±[`MAX_COEFFICIENT`].
+    #[error("an angle coefficient after substitution exceeds ±{MAX_COEFFICIENT}")]
+    Coefficient,
+}
 
 /// The same kind of variable as `v`, for joint `j`.
 fn like(v: Var, j: usize) -> Var {
@@ -23,14 +37,14 @@ impl Expr {
     /// replaced by their linear combinations and expanded. Coordinates beyond P's size are left
     /// unchanged.
     ///
-    /// # Panics
-    /// If `p` is not square or is larger than [`MAX_JOINTS`].
-    pub fn substitute_linear(&self, p: &[Vec<i64>]) -> Expr {
+    /// # Errors
+    /// If `p` is not square or is wider than [`MAX_JOINTS`], or a transformed angle's
+    /// coefficient leaves ±[`MAX_COEFFICIENT`].
+    pub fn substitute_linear(&self, p: &[Vec<i64>]) -> Result<Expr, SubstitutionError> {
         let n = p.len();
-        assert!(
-            n <= MAX_JOINTS && p.iter().all(|row| row.len() == n),
-            "P must be square and at most MAX_JOINTS wide"
-        );
+        if n > MAX_JOINTS || p.iter().any(|row| row.len() != n) {
+            return Err(SubstitutionError::Shape { rows: n });
+        }
         let entry = |i: usize, j: usize| {
             if i < n && j < n {
                 p[i][j]
@@ -40,27 +54,35 @@ impl Expr {
         };
         let mut images: BTreeMap<Var, Expr> = BTreeMap::new();
         let mut terms = Vec::with_capacity(self.terms.len());
-        for &(key, c) in &self.terms {
+        for (key, c) in &self.terms {
             // k_new_j = Σ_i P_ij k_old_i.
             let mut angle = Angle::ZERO;
             for (j, kj) in angle.k.iter_mut().enumerate() {
-                let acc: i64 = (0..MAX_JOINTS)
+                let acc: Option<i64> = (0..MAX_JOINTS)
                     .filter(|&i| key.trig.k[i] != 0)
-                    .map(|i| entry(i, j) * i64::from(key.trig.k[i]))
-                    .sum();
-                *kj = i8::try_from(acc).expect("angle coefficient overflow after substitution");
+                    .try_fold(0i64, |acc, i| {
+                        acc.checked_add(entry(i, j).checked_mul(i64::from(key.trig.k[i]))?)
+                    });
+                *kj = acc
+                    .and_then(|k| i8::try_from(k).ok())
+                    .filter(|k| k.unsigned_abs() <= MAX_COEFFICIENT.unsigned_abs())
+                    .ok_or(SubstitutionError::Coefficient)?;
             }
             let mut term = if key.trig.sin {
                 Expr::sin(angle)
             } else {
                 Expr::cos(angle)
             }
-            .scale(c);
+            .scale(c.clone());
             for (v, e) in key.mono.factors() {
+                // Variables of an expression are below MAX_JOINTS, and so are their images.
                 let replacement = images.entry(v).or_insert_with(|| {
                     (0..MAX_JOINTS)
                         .filter(|&j| entry(v.joint(), j) != 0)
-                        .map(|j| Expr::var(like(v, j)).scale(Rational::from(entry(v.joint(), j))))
+                        .filter_map(|j| {
+                            let x = Expr::var(like(v, j))?;
+                            Some(x.scale(Rational::from(entry(v.joint(), j))))
+                        })
                         .sum()
                 });
                 for _ in 0..e {
@@ -69,6 +91,6 @@ impl Expr {
             }
             terms.extend(term.terms);
         }
-        Expr::from_terms(terms)
+        Ok(Expr::from_terms(terms))
     }
 }

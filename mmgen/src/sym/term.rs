@@ -1,7 +1,22 @@
 //! The keys of an expression's terms: a trigonometric basis function times a monomial.
 
-use super::Rational;
-use super::var::{MAX_JOINTS, SLOTS, Var};
+use super::var::{MAX_JOINTS, SLOTS, Var, add_coefficients};
+
+/// An expression outgrew the fixed-size keys: an angle coefficient beyond
+/// ±[`super::var::MAX_COEFFICIENT`] or a monomial exponent beyond 255, the capacity documented on
+/// [`super::Expr`].
+#[cold]
+#[allow(
+    clippy::panic,
+    reason = "a capacity limit of the representation, reported like `Vec`'s capacity overflow; \
+              derivations from valid descriptions stay an order of magnitude inside it (see the \
+              test `derived_models_stay_inside_the_key_capacity`)"
+)]
+pub(crate) fn capacity_overflow() -> ! {
+    panic!(
+        "expression key capacity exceeded: an angle coefficient beyond ±127 or an exponent beyond 255"
+    )
+}
 
 /// `cos(k·q)` or `sin(k·q)` in normal form: `k` is zero only for the constant function 1
 /// (`sin` false), and otherwise its first non-zero entry is positive.
@@ -21,28 +36,6 @@ impl Trig {
     /// `true` for `sin(k·q)`, `false` for `cos(k·q)`.
     pub fn is_sin(&self) -> bool {
         self.sin
-    }
-
-    /// This basis function as an expression.
-    pub fn to_expr(self) -> super::Expr {
-        let angle = super::Angle {
-            k: self.k,
-            quarter: 0,
-        };
-        if self.sin {
-            super::Expr::sin(angle)
-        } else {
-            super::Expr::cos(angle)
-        }
-    }
-
-    /// Its value at a point.
-    pub fn eval(&self, point: &super::Point<'_>) -> f64 {
-        let angle: f64 = (0..MAX_JOINTS)
-            .filter(|&i| self.k[i] != 0)
-            .map(|i| f64::from(self.k[i]) * point.value(Var::Q(i)))
-            .sum();
-        if self.sin { angle.sin() } else { angle.cos() }
     }
 
     /// An identifier for generated code, joints 1-based: `c3` = cos q3, `s3_4` = sin(q3 + q4),
@@ -70,19 +63,20 @@ impl Trig {
         sin: false,
     };
 
+    /// `true` for the constant 1.
     pub fn is_one(&self) -> bool {
         *self == Self::ONE
     }
 
     /// Brings `cos(k·q)` or `sin(k·q)` to normal form, returning the sign it picks up
-    /// (`0` for `sin 0 = 0`).
-    pub fn normalize(mut k: [i8; MAX_JOINTS], sin: bool) -> (i8, Self) {
+    /// (`0` for `sin 0 = 0`). Coefficients are within ±127, so negating them stays in range.
+    pub(crate) fn normalize(mut k: [i8; MAX_JOINTS], sin: bool) -> (i8, Self) {
         match k.iter().find(|&&x| x != 0) {
             None if sin => (0, Self::ONE),
             None => (1, Self::ONE),
             Some(&first) if first < 0 => {
                 for x in &mut k {
-                    *x = x.checked_neg().expect("angle coefficient overflow");
+                    *x = x.wrapping_neg();
                 }
                 // cos(−x) = cos x, sin(−x) = −sin x.
                 (if sin { -1 } else { 1 }, Self { k, sin })
@@ -91,27 +85,29 @@ impl Trig {
         }
     }
 
-    /// `self · other` as at most two signed basis functions with coefficient ±½ (or one with
-    /// coefficient 1 when a factor is the constant 1), by the product-to-sum formulas.
-    pub fn product(&self, other: &Self) -> ([(Rational, Trig); 2], usize) {
-        let zero = (Rational::ZERO, Self::ONE);
+    /// `self · other` by the product-to-sum formulas: `One(t)` when a factor is the constant 1,
+    /// else `Halves` — two basis functions, each with a coefficient of ±½ or 0 (the sign given).
+    ///
+    /// # Panics
+    /// Beyond the key capacity ([`capacity_overflow`]).
+    pub(crate) fn product(&self, other: &Self) -> TrigProduct {
         if self.is_one() {
-            return ([(Rational::ONE, *other), zero], 1);
+            return TrigProduct::One(*other);
         }
         if other.is_one() {
-            return ([(Rational::ONE, *self), zero], 1);
+            return TrigProduct::One(*self);
         }
         let mut plus = self.k;
         let mut minus = self.k;
         for i in 0..MAX_JOINTS {
-            plus[i] = plus[i]
-                .checked_add(other.k[i])
-                .expect("angle coefficient overflow");
-            minus[i] = minus[i]
-                .checked_sub(other.k[i])
-                .expect("angle coefficient overflow");
+            let (Some(p), Some(m)) = (
+                add_coefficients(self.k[i], other.k[i]),
+                add_coefficients(self.k[i], other.k[i].wrapping_neg()),
+            ) else {
+                capacity_overflow()
+            };
+            (plus[i], minus[i]) = (p, m);
         }
-        let half = Rational::new(1, 2).expect("constant");
         // (sign of the cos/sin(A−B) part, sign of the (A+B) part, result is sin)
         let (s_minus, s_plus, sin) = match (self.sin, other.sin) {
             (false, false) => (1, 1, false), // cos A cos B = ½cos(A−B) + ½cos(A+B)
@@ -121,10 +117,16 @@ impl Trig {
         };
         let (n_minus, t_minus) = Self::normalize(minus, sin);
         let (n_plus, t_plus) = Self::normalize(plus, sin);
-        let c_minus = half * Rational::integer(i128::from(s_minus * n_minus));
-        let c_plus = half * Rational::integer(i128::from(s_plus * n_plus));
-        ([(c_minus, t_minus), (c_plus, t_plus)], 2)
+        TrigProduct::Halves([(s_minus * n_minus, t_minus), (s_plus * n_plus, t_plus)])
     }
+}
+
+/// The product of two basis functions ([`Trig::product`]).
+pub(crate) enum TrigProduct {
+    /// One basis function, coefficient 1.
+    One(Trig),
+    /// Two basis functions with coefficients `sign · ½` (`sign` in −1, 0, 1).
+    Halves([(i8, Trig); 2]),
 }
 
 /// A monomial: the exponent of every polynomial variable.
@@ -136,20 +138,24 @@ pub(crate) struct Mono {
 impl Mono {
     pub const ONE: Self = Self { e: [0; SLOTS] };
 
-    pub fn var(v: Var) -> Self {
+    /// The monomial `v`; `None` for a joint index beyond the keys.
+    pub fn var(v: Var) -> Option<Self> {
         let mut m = Self::ONE;
-        m.e[v.slot()] = 1;
-        m
+        m.e[v.slot()?] = 1;
+        Some(m)
     }
 
+    /// # Panics
+    /// Beyond the key capacity ([`capacity_overflow`]).
     pub fn times(&self, other: &Self) -> Self {
         let mut e = self.e;
         for (a, b) in e.iter_mut().zip(other.e) {
-            *a = a.checked_add(b).expect("monomial degree overflow (> 255)");
+            *a = a.checked_add(b).unwrap_or_else(|| capacity_overflow());
         }
         Self { e }
     }
 
+    /// `true` for the constant 1.
     pub fn is_one(&self) -> bool {
         self.e.iter().all(|&x| x == 0)
     }

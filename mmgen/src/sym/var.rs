@@ -23,18 +23,15 @@ pub enum Var {
 pub(crate) const SLOTS: usize = 3 * MAX_JOINTS;
 
 impl Var {
-    /// The exponent slot of this variable in a monomial.
-    pub(crate) fn slot(self) -> usize {
+    /// The exponent slot of this variable in a monomial; `None` for a joint index of
+    /// [`MAX_JOINTS`] or more, which no expression can hold.
+    pub(crate) fn slot(self) -> Option<usize> {
         let (base, i) = match self {
             Var::Q(i) => (0, i),
             Var::Qd(i) => (MAX_JOINTS, i),
             Var::Qdd(i) => (2 * MAX_JOINTS, i),
         };
-        assert!(
-            i < MAX_JOINTS,
-            "joint index {i} ≥ MAX_JOINTS ({MAX_JOINTS})"
-        );
-        base + i
+        (i < MAX_JOINTS).then_some(base + i)
     }
 
     /// The variable of a monomial exponent slot.
@@ -56,11 +53,15 @@ impl Var {
 
 /// An angle `Σ k_i q_i + j·π/2` with integer `k_i` and a constant quarter-turn offset `j`.
 ///
+/// Coefficients lie in `−`[`MAX_COEFFICIENT`]`..=`[`MAX_COEFFICIENT`]; the constructors and the
+/// arithmetic return `None` rather than leave that range.
+///
 /// ```
 /// use mmgen::sym::Angle;
 /// // q3 + q4 of (2.3), 0-based joints 2 and 3:
-/// let a = Angle::joint(2).plus(Angle::joint(3));
+/// let a = Angle::joint(2).unwrap().plus(Angle::joint(3).unwrap()).unwrap();
 /// assert_eq!(a.coefficient(2), 1);
+/// assert_eq!(Angle::joint(16), None);
 /// ```
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug, Default)]
 pub struct Angle {
@@ -68,8 +69,13 @@ pub struct Angle {
     pub(crate) quarter: u8,
 }
 
-fn checked(x: Option<i8>) -> i8 {
-    x.expect("angle coefficient overflow: |k_i| > 127")
+/// The largest magnitude of an angle coefficient `k_i` (the keys store them in an `i8`, and
+/// −128 is left out so that negation stays in range).
+pub const MAX_COEFFICIENT: i8 = 127;
+
+/// `a + b` if it lies in `−MAX_COEFFICIENT..=MAX_COEFFICIENT`.
+pub(crate) fn add_coefficients(a: i8, b: i8) -> Option<i8> {
+    a.checked_add(b).filter(|&k| k != i8::MIN)
 }
 
 impl Angle {
@@ -79,12 +85,16 @@ impl Angle {
         quarter: 0,
     };
 
-    /// The joint angle q_i (0-based).
-    pub fn joint(i: usize) -> Self {
-        assert!(
-            i < MAX_JOINTS,
-            "joint index {i} ≥ MAX_JOINTS ({MAX_JOINTS})"
-        );
+    /// The joint angle q_i (0-based); `None` for `i ≥ MAX_JOINTS`.
+    pub fn joint(i: usize) -> Option<Self> {
+        let mut a = Self::ZERO;
+        *a.k.get_mut(i)? = 1;
+        Some(a)
+    }
+
+    /// The joint angle q_i of a joint of a validated robot. Indexing panics for
+    /// `i ≥ MAX_JOINTS`, which validation rules out for every caller in the crate.
+    pub(crate) fn robot_joint(i: usize) -> Self {
         let mut a = Self::ZERO;
         a.k[i] = 1;
         a
@@ -98,28 +108,36 @@ impl Angle {
         }
     }
 
-    /// `self + other`.
-    pub fn plus(self, other: Self) -> Self {
-        let mut k = self.k;
-        for (a, b) in k.iter_mut().zip(other.k) {
-            *a = checked(a.checked_add(b));
-        }
+    /// This angle plus a constant `j · π/2`.
+    pub fn plus_quarter_turns(self, j: i64) -> Self {
         Self {
-            k,
-            quarter: (self.quarter + other.quarter) % 4,
+            k: self.k,
+            quarter: ((i64::from(self.quarter) + j.rem_euclid(4)) % 4) as u8,
         }
     }
 
-    /// `−self`.
+    /// `self + other`; `None` if a coefficient would exceed [`MAX_COEFFICIENT`].
+    pub fn plus(self, other: Self) -> Option<Self> {
+        let mut k = self.k;
+        for (a, b) in k.iter_mut().zip(other.k) {
+            *a = add_coefficients(*a, b)?;
+        }
+        Some(Self {
+            k,
+            quarter: (self.quarter + other.quarter) % 4,
+        })
+    }
+
+    /// `−self` (coefficients never reach −128, so this cannot leave the range).
     pub fn negated(self) -> Self {
         Self {
-            k: self.k.map(|x| checked(x.checked_neg())),
+            k: self.k.map(|x| x.wrapping_neg()),
             quarter: (4 - self.quarter) % 4,
         }
     }
 
-    /// `self − other`.
-    pub fn minus(self, other: Self) -> Self {
+    /// `self − other`; `None` if a coefficient would exceed [`MAX_COEFFICIENT`].
+    pub fn minus(self, other: Self) -> Option<Self> {
         self.plus(other.negated())
     }
 

@@ -101,13 +101,13 @@ pub struct Params {
 
 impl Params {
     pub fn new(robot: &Robot) -> Self {
-        let v = |x: &[mmgen::sym::Rational; 3]| x.map(|c| c.to_f64());
+        let v = |x: &[mmgen::sym::Rational; 3]| x.each_ref().map(|c| c.to_f64());
         Self {
             n: robot.n(),
             p: robot.p(),
             absolute: robot.convention == AngleConvention::Absolute,
             standard: robot.dh == DhConvention::Standard,
-            base_rot: robot.base.rotation.map(|row| v(&row)),
+            base_rot: robot.base.rotation.each_ref().map(v),
             base_origin: v(&robot.base.translation),
             gravity: v(&robot.gravity),
             joints: robot
