@@ -143,15 +143,12 @@ fn expand(args: Args) -> syn::Result<proc_macro2::TokenStream> {
     let robot = mmgen::Robot::from_toml(&shown, &text)
         .map_err(|d| syn::Error::new(span, format!("invalid robot description:\n{d}")))?;
     check_libm(span)?;
-    mmgen::codegen::try_derive(&shown, false, || {
-        mmgen::codegen::crate_files::macro_expansion(
-            &robot,
-            &shown,
-            args.module.as_ref(),
-            tracked.as_deref(),
-        )
-    })
-    .map_err(|e| syn::Error::new(span, e.to_string()))
+    Ok(mmgen::codegen::crate_files::macro_expansion(
+        &robot,
+        &shown,
+        args.module.as_ref(),
+        tracked.as_deref(),
+    ))
 }
 
 /// The expansion calls `libm`; say so plainly when the calling crate does not depend on it.

@@ -60,7 +60,7 @@ fn main() {
         let path = format!("{}/../robots/{name}.toml", env!("CARGO_MANIFEST_DIR"));
         report(
             name,
-            &mmgen::cli::load(std::path::Path::new(&path)).unwrap(),
+            &mmgen::Robot::from_path(std::path::Path::new(&path)).unwrap(),
         );
     }
 }

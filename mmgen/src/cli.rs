@@ -67,14 +67,26 @@ fn command() -> Command {
 /// The description's path as generated headers show it: relative to `root` (the directory
 /// that holds the output directory, normally the workspace root), so that `robots/x.toml`,
 /// `./robots/x.toml` and `../robots/x.toml` from a subdirectory all give `robots/x.toml`;
-/// failing that, the path as given without `.` components.
-pub fn display_source(path: &std::path::Path, root: &std::path::Path) -> String {
+/// failing that (a description outside the workspace), the path as given without `.`
+/// components, `/`-separated: `/home/me/arm.toml`, never `//home/me/arm.toml`.
+pub(crate) fn display_source(path: &std::path::Path, root: &std::path::Path) -> String {
+    use std::path::Component;
     let join = |p: &std::path::Path| {
-        p.components()
-            .filter(|c| !matches!(c, std::path::Component::CurDir))
-            .map(|c| c.as_os_str().to_string_lossy().into_owned())
-            .collect::<Vec<_>>()
-            .join("/")
+        let mut shown = String::new();
+        for c in p.components() {
+            match c {
+                Component::CurDir => {}
+                Component::RootDir => shown.push('/'),
+                Component::Prefix(prefix) => shown.push_str(&prefix.as_os_str().to_string_lossy()),
+                Component::ParentDir | Component::Normal(_) => {
+                    if !shown.is_empty() && !shown.ends_with('/') {
+                        shown.push('/');
+                    }
+                    shown.push_str(&c.as_os_str().to_string_lossy());
+                }
+            }
+        }
+        shown
     };
     let root = if root.as_os_str().is_empty() {
         std::path::Path::new(".")
@@ -106,23 +118,12 @@ fn generate(
     err: &mut dyn Write,
 ) -> u8 {
     let start = std::time::Instant::now();
-    let robot = match load(path) {
+    let robot = match Robot::from_path(path) {
         Ok(robot) => robot,
-        Err(e) => {
-            let _ = writeln!(err, "{e}");
-            return EXIT_INVALID;
-        }
+        Err(e) => return fail(err, e),
     };
     let source = display_source(path, &root_of(out_dir));
-    let generated = match crate::codegen::try_derive(&source, true, || {
-        crate::codegen::generate(&robot, &source)
-    }) {
-        Ok(generated) => generated,
-        Err(e) => {
-            let _ = writeln!(err, "{e}");
-            return EXIT_INVALID;
-        }
-    };
+    let generated = crate::codegen::generate(&robot, &source);
     let outcome = match crate::codegen::write::ensure_crate(&generated, out_dir, check) {
         Ok(outcome) => outcome,
         Err(e) => {
@@ -193,14 +194,6 @@ fn generate(
     0
 }
 
-/// Reads and validates a description file. On failure the rendered errors are the `Err`.
-pub fn load(path: &std::path::Path) -> Result<Robot, String> {
-    let shown = path.display().to_string();
-    let source =
-        std::fs::read_to_string(path).map_err(|e| format!("error: cannot read {shown}: {e}"))?;
-    Robot::from_toml(&shown, &source).map_err(|d| d.to_string())
-}
-
 /// Prints an error and gives the invalid-input exit code.
 fn fail(err: &mut dyn Write, e: impl core::fmt::Display) -> u8 {
     let _ = writeln!(err, "{e}");
@@ -227,91 +220,104 @@ where
             };
         }
     };
+    let file = |m: &clap::ArgMatches| m.get_one::<std::path::PathBuf>("file").cloned();
     match matches.subcommand() {
-        Some(("stats", sub)) => {
-            let path = sub
-                .get_one::<std::path::PathBuf>("file")
-                .expect("required by clap");
-            match load(path) {
-                Ok(robot) => {
-                    let source = display_source(path, std::path::Path::new("."));
-                    match crate::codegen::try_derive(&source, true, || {
-                        crate::codegen::generate(&robot, &source)
-                    }) {
-                        Ok(generated) => {
-                            let _ = write!(out, "{}", generated.stats_table());
-                            0
-                        }
-                        Err(e) => fail(err, e),
-                    }
-                }
-                Err(rendered) => fail(err, rendered),
-            }
-        }
-        Some(("check", sub)) => {
-            let path = sub
-                .get_one::<std::path::PathBuf>("file")
-                .expect("required by clap");
-            match load(path) {
-                Ok(robot) => {
-                    let _ = write!(out, "{robot}");
-                    let shown = path.display().to_string();
-                    let derived = crate::codegen::try_derive(&shown, true, || {
-                        crate::dynamics::ReducedModel::derive(
-                            &robot,
-                            crate::dynamics::Symbol::Christoffel,
-                        )
-                        .claims
-                    });
-                    match derived {
-                        Ok(claims) => {
-                            let mark = |ok: bool| {
-                                if ok {
-                                    "holds"
-                                } else {
-                                    "does not hold: extra terms derived"
-                                }
-                            };
-                            let _ = writeln!(out, "thesis claims, checked exactly:");
-                            let _ = writeln!(
-                                out,
-                                "  H22 = H_m, the fixed-base arm's (2.11): {}",
-                                mark(claims.h22_is_fixed_base)
-                            );
-                            let _ = writeln!(
-                                out,
-                                "  h_ijk = 0 for translational platform DoF (2.19): {}",
-                                mark(claims.translational_symbols_nonzero.is_empty())
-                            );
-                            let _ = writeln!(
-                                out,
-                                "  g2 = g_m(q_m), horizontal platform (2.10): {}",
-                                mark(claims.gravity_platform_independent)
-                            );
-                            let _ = writeln!(out, "{shown}: ok");
-                            0
-                        }
-                        Err(e) => fail(err, e),
-                    }
-                }
-                Err(rendered) => fail(err, rendered),
-            }
-        }
-        _ => match matches.get_one::<std::path::PathBuf>("file") {
+        Some(("stats", sub)) => match file(sub) {
+            Some(path) => stats(&path, out, err),
+            None => usage(err),
+        },
+        Some(("check", sub)) => match file(sub) {
+            Some(path) => check(&path, out, err),
+            None => usage(err),
+        },
+        _ => match file(&matches) {
             Some(path) => {
                 let out_dir = matches
                     .get_one::<std::path::PathBuf>("out")
-                    .expect("has a default");
-                generate(path, out_dir, matches.get_flag("check"), out, err)
+                    .map_or_else(|| std::path::PathBuf::from("generated"), Clone::clone);
+                generate(&path, &out_dir, matches.get_flag("check"), out, err)
             }
-            None => {
-                let _ = write!(err, "{}", command().render_usage());
-                let _ = writeln!(
-                    err,
-                    "\nerror: give a robot description, e.g. `mmgen robots/xr4000_arm4.toml`, or a subcommand (check, stats)"
-                );
-                EXIT_INVALID
-            }
+            None => usage(err),
         },
+    }
+}
+
+/// `mmgen` without a description.
+fn usage(err: &mut dyn Write) -> u8 {
+    let _ = write!(err, "{}", command().render_usage());
+    let _ = writeln!(
+        err,
+        "\nerror: give a robot description, e.g. `mmgen robots/xr4000_arm4.toml`, or a subcommand (check, stats)"
+    );
+    EXIT_INVALID
+}
+
+/// `mmgen stats FILE`.
+fn stats(path: &std::path::Path, out: &mut dyn Write, err: &mut dyn Write) -> u8 {
+    match Robot::from_path(path) {
+        Ok(robot) => {
+            let source = display_source(path, std::path::Path::new("."));
+            let generated = crate::codegen::generate(&robot, &source);
+            let _ = write!(out, "{}", generated.stats_table());
+            0
+        }
+        Err(e) => fail(err, e),
+    }
+}
+
+/// `mmgen check FILE`: the summary and the thesis claims, checked exactly.
+fn check(path: &std::path::Path, out: &mut dyn Write, err: &mut dyn Write) -> u8 {
+    let robot = match Robot::from_path(path) {
+        Ok(robot) => robot,
+        Err(e) => return fail(err, e),
+    };
+    let _ = write!(out, "{robot}");
+    let claims =
+        crate::dynamics::ReducedModel::derive(&robot, crate::dynamics::Symbol::Christoffel).claims;
+    let mark = |ok: bool| {
+        if ok {
+            "holds"
+        } else {
+            "does not hold: extra terms derived"
+        }
+    };
+    let _ = writeln!(out, "thesis claims, checked exactly:");
+    let _ = writeln!(
+        out,
+        "  H22 = H_m, the fixed-base arm's (2.11): {}",
+        mark(claims.h22_is_fixed_base)
+    );
+    let _ = writeln!(
+        out,
+        "  h_ijk = 0 for translational platform DoF (2.19): {}",
+        mark(claims.translational_symbols_nonzero.is_empty())
+    );
+    let _ = writeln!(
+        out,
+        "  g2 = g_m(q_m), horizontal platform (2.10): {}",
+        mark(claims.gravity_platform_independent)
+    );
+    let _ = writeln!(out, "{}: ok", path.display());
+    0
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::display_source;
+
+    #[test]
+    fn header_paths_are_clean() {
+        let root = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
+        let inside = root.join("robots/xr4000_arm4.toml");
+        for (path, expected) in [
+            (inside.as_path(), "robots/xr4000_arm4.toml"),
+            (Path::new("/no/such/dir/arm.toml"), "/no/such/dir/arm.toml"),
+            (Path::new("./no/such/./arm.toml"), "no/such/arm.toml"),
+            (Path::new("../no/such/arm.toml"), "../no/such/arm.toml"),
+        ] {
+            assert_eq!(display_source(path, root), expected, "{}", path.display());
+        }
     }
 }

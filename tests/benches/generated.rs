@@ -38,7 +38,7 @@ fn states() -> Vec<([f64; g::N], [f64; g::N], [f64; g::N])> {
 
 fn params() -> rnea::Params {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/xr4000_arm4.toml");
-    rnea::Params::new(&mmgen::cli::load(std::path::Path::new(path)).unwrap())
+    rnea::Params::new(&mmgen::Robot::from_path(std::path::Path::new(path)).unwrap())
 }
 
 #[divan::bench]

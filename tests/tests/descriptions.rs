@@ -121,13 +121,13 @@ fn xr4000_check_prints_the_p_matrix_of_2_32() {
         .collect();
     let expected: Vec<Vec<i8>> = P_2_32.iter().map(|r| r.to_vec()).collect();
     assert_eq!(rows, expected, "{out}");
-    let robot = mmgen::cli::load(Path::new(&path)).unwrap();
+    let robot = mmgen::Robot::from_path(Path::new(&path)).unwrap();
     assert_eq!(robot.p_matrix(), expected);
 }
 
 #[test]
 fn xr4000_numbers_are_kept_exact() {
-    let robot = mmgen::cli::load(Path::new(&workspace("robots/xr4000_arm4.toml"))).unwrap();
+    let robot = mmgen::Robot::from_path(Path::new(&workspace("robots/xr4000_arm4.toml"))).unwrap();
     let dec = |s: &str| Rational::parse_decimal(s).unwrap();
     let q4 = &robot.joints[3];
     assert_eq!(q4.a, dec("0.184"));

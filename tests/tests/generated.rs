@@ -24,20 +24,16 @@ fn committed_crates_match_a_regeneration_in_memory() {
         }
         robots += 1;
         let source = format!("robots/{}", path.file_name().unwrap().to_string_lossy());
-        let robot = mmgen::cli::load(&path).unwrap();
+        let robot = mmgen::Robot::from_path(&path).unwrap();
         let generated = mmgen::codegen::generate(&robot, &source);
-        for file in &generated.files {
-            let committed = root()
-                .join("generated")
-                .join(&generated.crate_name)
-                .join(&file.path);
-            let text = std::fs::read_to_string(&committed).unwrap_or_default();
-            assert!(
-                text == file.contents,
-                "{} is out of date: run `cargo run --release -p mmgen -- {source}`",
-                committed.display()
-            );
-        }
+        // The CLI's own drift check, in check mode: stale, missing and extra files all count.
+        let outcome =
+            mmgen::codegen::write::ensure_crate(&generated, &root().join("generated"), true)
+                .unwrap();
+        assert!(
+            outcome.stale.is_empty() && outcome.extra.is_empty() && outcome.written.is_empty(),
+            "{outcome:?} is out of date: run `cargo run --release -p mmgen -- {source}`"
+        );
     }
     assert!(robots >= 5);
 }

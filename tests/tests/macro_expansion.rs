@@ -44,7 +44,7 @@ fn expansion_modules_are_the_emitted_crates_files() {
         env!("CARGO_MANIFEST_DIR"),
         "/../robots/xr4000_arm4.toml"
     ));
-    let robot = mmgen::cli::load(path).unwrap();
+    let robot = mmgen::Robot::from_path(path).unwrap();
     let tokens =
         mmgen::codegen::crate_files::macro_expansion(&robot, "robots/xr4000_arm4.toml", None, None);
     let file: syn::File = syn::parse2(tokens).unwrap();

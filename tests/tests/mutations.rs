@@ -184,8 +184,8 @@ proptest! {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
 
-    /// Mutants that still validate go all the way through derivation and emission: no panic,
-    /// at worst a clean coefficient-overflow error.
+    /// Mutants that still validate go all the way through derivation and emission, without a
+    /// panic (the derivation has no failure mode left).
     #[test]
     fn valid_mutants_derive_and_emit(mutations in prop::collection::vec(mutation(), 1..3)) {
         let mut text = SOURCE.to_owned();
@@ -193,10 +193,8 @@ proptest! {
             text = apply(&text, m);
         }
         if let Ok(robot) = Robot::from_toml("mutated.toml", &text) {
-            let result = mmgen::codegen::try_derive("mutated.toml", false, || mmgen::codegen::generate(&robot, "robots/mutated.toml"));
-            if let Ok(generated) = result {
-                prop_assert!(generated.files.iter().all(|f| f.contents.starts_with("// @generated") || f.contents.starts_with("# @generated")));
-            }
+            let generated = mmgen::codegen::generate(&robot, "robots/mutated.toml");
+            prop_assert!(generated.files.iter().all(|f| f.contents.starts_with("// @generated") || f.contents.starts_with("# @generated")));
         }
     }
 }

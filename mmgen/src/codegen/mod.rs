@@ -49,60 +49,9 @@ pub struct Generated {
 
 /// Derives and emits the crate for `robot`; `source` is the description's path as it should
 /// appear in the generated headers (`robots/<name>.toml`).
-///
-/// # Panics
-/// When an exact coefficient outgrows 128-bit rationals (see [`try_derive`]).
 pub fn generate(robot: &Robot, source: &str) -> Generated {
     let derived = Derived::new(robot);
     crate_files::generate_crate(robot, &derived, source)
-}
-
-/// Why a valid description could not be derived.
-#[derive(Debug, thiserror::Error)]
-pub enum DeriveError {
-    /// An exact coefficient outgrew 128-bit numerators or denominators: the description's
-    /// numbers carry more significant digits than the exact derivation can multiply.
-    #[error(
-        "{file}: error: the exact model needs coefficients beyond 128-bit rationals; give the description's numbers fewer significant digits (e.g. round lengths to 0.1 mm and masses to 1 g)"
-    )]
-    Overflow {
-        /// The description's name in messages.
-        file: String,
-    },
-}
-
-/// Runs `work` (a derivation) and turns the engine's coefficient-overflow panic into a
-/// [`DeriveError`]; any other panic is a bug and propagates. `quiet` silences the default
-/// panic message while it runs (for single-threaded callers such as the CLI).
-///
-/// # Errors
-/// [`DeriveError::Overflow`].
-pub fn try_derive<T>(file: &str, quiet: bool, work: impl FnOnce() -> T) -> Result<T, DeriveError> {
-    let hook = quiet.then(std::panic::take_hook);
-    if quiet {
-        std::panic::set_hook(Box::new(|_| {}));
-    }
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(work));
-    if let Some(hook) = hook {
-        std::panic::set_hook(hook);
-    }
-    match result {
-        Ok(value) => Ok(value),
-        Err(payload) => {
-            let message = payload
-                .downcast_ref::<String>()
-                .map(String::as_str)
-                .or_else(|| payload.downcast_ref::<&str>().copied())
-                .unwrap_or("");
-            if message.contains("rational overflow") {
-                Err(DeriveError::Overflow {
-                    file: file.to_owned(),
-                })
-            } else {
-                std::panic::resume_unwind(payload)
-            }
-        }
-    }
 }
 
 impl Generated {

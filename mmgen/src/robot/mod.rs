@@ -18,7 +18,36 @@ pub use model::*;
 
 use toml::de::DeTable;
 
+/// Why a description file could not be loaded. `Display` renders what the command line prints.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    /// The file could not be read.
+    #[error("error: cannot read {}: {source}", path.display())]
+    Io {
+        /// The file, as given.
+        path: std::path::PathBuf,
+        /// What reading it reported.
+        source: std::io::Error,
+    },
+    /// The file was read but is not a valid description.
+    #[error(transparent)]
+    Invalid(#[from] Diagnostics),
+}
+
 impl Robot {
+    /// Reads and validates a description file; messages name it as given.
+    ///
+    /// # Errors
+    /// [`LoadError::Io`] if it cannot be read, [`LoadError::Invalid`] with every problem found
+    /// otherwise.
+    pub fn from_path(path: &std::path::Path) -> Result<Robot, LoadError> {
+        let source = std::fs::read_to_string(path).map_err(|source| LoadError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Ok(Robot::from_toml(&path.display().to_string(), &source)?)
+    }
+
     /// Parses and validates a description. `file` names the source in messages.
     ///
     /// # Errors

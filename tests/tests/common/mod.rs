@@ -26,7 +26,7 @@ pub fn robots() -> Vec<(String, Robot)> {
         .map(|p| {
             (
                 p.file_stem().unwrap().to_string_lossy().into_owned(),
-                mmgen::cli::load(&p).unwrap(),
+                mmgen::Robot::from_path(&p).unwrap(),
             )
         })
         .collect()
