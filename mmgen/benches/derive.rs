@@ -3,9 +3,7 @@
 //! Run with `cargo bench -p mmgen --bench derive`.
 
 use divan::{Bencher, black_box};
-use mmgen::Robot;
-use mmgen::dynamics::{FullModel, PTransform, ReducedModel, Symbol};
-use mmgen::kinematics::{Coordinates, Kinematics, Span};
+use mmgen::{Coordinates, FullModel, Kinematics, PTransform, ReducedModel, Robot, Span, Symbol};
 
 #[path = "support/planar.rs"]
 mod planar;

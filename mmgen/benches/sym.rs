@@ -2,8 +2,8 @@
 //! Run with `cargo bench -p mmgen --bench sym`.
 
 use divan::{Bencher, black_box};
-use mmgen::sym::lower::lower;
-use mmgen::sym::{Angle, Expr, Rational, Var};
+use mmgen::lower::lower;
+use mmgen::{Angle, Expr, Rational, Var};
 
 fn main() {
     divan::main();

@@ -1,10 +1,9 @@
 //! Prints the term counts of the derived models for the scaling series and the PUMA, to put
 //! beside the derivation benchmarks: `cargo run --release -p mmgen --example scaling`.
 
-use mmgen::Robot;
-use mmgen::dynamics::{FullModel, Matrix, PTransform, ReducedModel, Symbol};
-use mmgen::kinematics::{Coordinates, Kinematics, Span};
-use mmgen::sym::Expr;
+use mmgen::{
+    Coordinates, Expr, FullModel, Kinematics, Matrix, PTransform, ReducedModel, Robot, Span, Symbol,
+};
 
 #[path = "../benches/support/planar.rs"]
 mod planar;

@@ -2,16 +2,52 @@
 //! specialised `no_std` controller crate, following D. Omrčen, *Combined velocity and torque
 //! control of a mobile robotic manipulator* (Univ. of Ljubljana, 2005).
 //!
-//! The data path is the module layout: [`robot`] (description → validated model), [`sym`]
-//! (exact symbolic algebra), and the command line in [`cli`].
+//! The modules follow the data path and stay private; this root is the surface, in the same
+//! order: descriptions ([`Robot`], parse → validate), the exact symbolic engine ([`Expr`] over
+//! [`Rational`]), kinematics ([`Kinematics`]), dynamics ([`FullModel`], [`ReducedModel`], the
+//! [`PTransform`]), then [`codegen`] (the emitted crate, and writing it) and, behind the default
+//! `cli` feature, the command line in [`cli`]. The proc-macro crate depends on mmgen without
+//! that feature, so it does not build clap.
+//!
+//! ```
+//! let robot = mmgen::Robot::from_toml("arm.toml", include_str!("../../robots/arm4_fixed.toml"))
+//!     .unwrap();
+//! let generated = mmgen::codegen::generate(&robot, "robots/arm4_fixed.toml");
+//! assert!(generated.files.iter().any(|f| f.path == "src/lib.rs"));
+//! ```
 
 #![warn(missing_docs)]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod codegen;
-pub mod dynamics;
-pub mod kinematics;
-pub mod robot;
-pub mod sym;
+mod dynamics;
+mod kinematics;
+mod robot;
+mod sym;
 
-pub use robot::{Diagnostics, Robot};
+// Descriptions: the validated model, its parts, and why a description is refused.
+pub use robot::{
+    AngleConvention, Base, Controller, DhConvention, Diagnostic, Diagnostics, Exact, ExprError,
+    Friction, Inertia, Joint, JointKind, Limits, Link, LoadError, Obstacles, Platform,
+    QuarterTurns, Robot, Task, TaskKind, WeightLaw, parse_expression,
+};
+
+// The symbolic engine: exact rationals, canonical expressions, their vectors and matrices, and
+// the lowering to straight-line programs.
+pub use sym::{
+    Angle, DecimalError, Expr, MAX_COEFFICIENT, MAX_DECIMAL_EXPONENT, MAX_JOINTS, Mat3, Matrix,
+    Point, Rational, SubstitutionError, TimeDerivativeError, Var, Vec3, lower, matrix,
+};
+
+// Kinematics: frames, Jacobians and the task point.
+pub use kinematics::{
+    Coordinates, Kinematics, Span, Task as TaskKinematics, jacobian_of, velocity_product,
+};
+
+// Dynamics: the full model, the thesis's reduced model and the P transform.
+pub use dynamics::{Claims, FullModel, Left, PTransform, ReducedModel, Symbol};

@@ -3,8 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use mmgen::Robot;
-use mmgen::sym::Rational;
+use mmgen::{Rational, Robot};
 
 fn run(args: &[&str]) -> (u8, String, String) {
     let (mut out, mut err) = (Vec::new(), Vec::new());

@@ -8,11 +8,10 @@
 mod common;
 
 use common::{Rng, assert_close_floor, rnea, robot, robots, total_mass};
-use mmgen::Robot;
-use mmgen::dynamics::{FullModel, Left, Matrix, PTransform, ReducedModel, Symbol};
-use mmgen::kinematics::{Coordinates, Kinematics, Span, Task};
-use mmgen::robot::AngleConvention;
-use mmgen::sym::{Angle, Expr, Point, Rational, Var};
+use mmgen::{
+    Angle, AngleConvention, Coordinates, Expr, FullModel, Kinematics, Left, Matrix, PTransform,
+    Point, Rational, ReducedModel, Robot, Span, Symbol, TaskKinematics as Task, Var,
+};
 
 fn full(robot: &Robot, coordinates: Coordinates, symbol: Symbol) -> FullModel {
     FullModel::derive(

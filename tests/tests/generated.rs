@@ -6,9 +6,9 @@ mod common;
 use std::path::Path;
 
 use common::{Rng, assert_close_floor, rnea, total_mass};
+use mmgen::Point;
 use mmgen::codegen::Derived;
 use mmgen::codegen::functions::{Function, functions};
-use mmgen::sym::Point;
 
 fn root() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))

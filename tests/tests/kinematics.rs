@@ -3,9 +3,8 @@
 
 mod common;
 
-use mmgen::kinematics::linalg::{Mat3, mat_mul, transpose};
-use mmgen::kinematics::{Coordinates, Kinematics, Span};
-use mmgen::sym::{Expr, Var};
+use mmgen::matrix::{Mat3, mat_mul, transpose};
+use mmgen::{Coordinates, Expr, Kinematics, Span, Var};
 
 fn vee_of_rdot_rt(r: &Mat3, j: usize) -> [Expr; 3] {
     let dr: Mat3 = core::array::from_fn(|a| core::array::from_fn(|b| r[a][b].diff(Var::Q(j))));

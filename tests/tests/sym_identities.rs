@@ -1,7 +1,7 @@
 //! The symbolic engine's identities, one line each: both sides are built independently and
 //! must have identical canonical forms.
 
-use mmgen::sym::{Angle, Expr, Rational, Var};
+use mmgen::{Angle, Expr, Rational, Var};
 
 fn q(i: usize) -> Angle {
     Angle::joint(i).unwrap()

@@ -4,8 +4,8 @@
 
 use proptest::prelude::*;
 
-use mmgen::sym::lower::lower;
-use mmgen::sym::{Angle, Expr, Point, Rational, Var};
+use mmgen::lower::lower;
+use mmgen::{Angle, Expr, Point, Rational, Var};
 
 /// Joints 0..4 enter as angles, 4 and 5 as prismatic coordinates.
 const ANGLES: usize = 4;

@@ -2,7 +2,7 @@
 
 use std::cell::OnceCell;
 
-use super::inertia::Matrix;
+use crate::sym::Matrix;
 use crate::sym::{Expr, Rational, Var};
 
 /// Which three-index symbol builds `C` from `H`.

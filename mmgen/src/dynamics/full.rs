@@ -2,11 +2,12 @@
 
 use super::christoffel::{InertiaDerivatives, Symbol, coriolis_row, times_qd};
 use super::gravity::gravity_terms;
-use super::inertia::{Matrix, inertia_block};
-use crate::kinematics::linalg::constant_vec;
+use super::inertia::inertia_block;
 use crate::kinematics::{Kinematics, Span};
 use crate::robot::Robot;
 use crate::sym::Expr;
+use crate::sym::Matrix;
+use crate::sym::matrix::constant_vec;
 
 /// The whole robot's model, every row.
 #[derive(Clone, Debug, PartialEq, Eq)]

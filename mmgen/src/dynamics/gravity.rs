@@ -3,8 +3,8 @@
 use core::ops::Range;
 
 use crate::kinematics::Kinematics;
-use crate::kinematics::linalg::{Vec3, dot};
 use crate::robot::Robot;
+use crate::sym::matrix::{Vec3, dot};
 use crate::sym::{Expr, Var};
 
 /// `∂V/∂q_i` for `i` in `rows`, with V the potential energy of `links` in the gravity field

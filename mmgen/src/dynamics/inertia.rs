@@ -3,12 +3,9 @@
 use core::ops::Range;
 
 use crate::kinematics::Kinematics;
-use crate::kinematics::linalg::{Vec3, constant_mat, dot, mat_mul, mat_vec, transpose};
 use crate::robot::Robot;
 use crate::sym::Expr;
-
-/// A matrix of expressions, row-major.
-pub type Matrix = Vec<Vec<Expr>>;
+use crate::sym::matrix::{Matrix, Vec3, constant_mat, dot, mat_mul, mat_vec, transpose};
 
 /// The block `rows × cols` of Σ over `links` of `m J_L^(i)ᵀ J_L^(i) + J_A^(i)ᵀ I_i J_A^(i)`,
 /// with `I_i` rotated into the frame the Jacobians are expressed in (`R I Rᵀ`).

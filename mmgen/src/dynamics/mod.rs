@@ -11,9 +11,7 @@ mod inertia;
 mod ptransform;
 mod reduced;
 
-pub use christoffel::{InertiaDerivatives, Symbol, coriolis_row, times_qd};
+pub use christoffel::Symbol;
 pub use full::FullModel;
-pub use gravity::gravity_terms;
-pub use inertia::{Matrix, inertia_block};
 pub use ptransform::{Left, PTransform};
 pub use reduced::{Claims, ReducedModel};

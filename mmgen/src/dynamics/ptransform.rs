@@ -6,10 +6,10 @@
 use core::ops::Range;
 
 use super::full::FullModel;
-use super::inertia::Matrix;
 use super::reduced::ReducedModel;
 use crate::robot::Robot;
 use crate::sym::Expr;
+use crate::sym::Matrix;
 
 /// Which matrix multiplies the velocity terms from the left.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

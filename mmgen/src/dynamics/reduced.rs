@@ -13,10 +13,11 @@
 
 use super::christoffel::{InertiaDerivatives, Symbol, times_qd};
 use super::gravity::gravity_terms;
-use super::inertia::{Matrix, inertia_block};
-use crate::kinematics::linalg::{constant_mat, constant_vec, mat_vec, transpose};
+use super::inertia::inertia_block;
 use crate::kinematics::{Coordinates, Kinematics, Span};
 use crate::robot::{JointKind, Robot};
+use crate::sym::Matrix;
+use crate::sym::matrix::{constant_mat, constant_vec, mat_vec, transpose};
 use crate::sym::{Expr, Var};
 
 /// Which of the thesis's structural claims hold for this robot (each checked exactly).

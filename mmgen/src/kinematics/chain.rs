@@ -1,8 +1,8 @@
 //! Forward kinematics of the chain and the link Jacobians of (2.12), symbolically.
 
 use super::dh::joint_transform;
-use super::linalg::{Mat3, Vec3, constant_mat, constant_vec, mat_mul, mat_vec, vec_add};
 use crate::robot::{Robot, TaskKind};
+use crate::sym::matrix::{Mat3, Vec3, constant_mat, constant_vec, mat_mul, mat_vec, vec_add};
 use crate::sym::{Expr, Var};
 
 /// Which joint coordinates expressions are written in.

@@ -1,7 +1,7 @@
 //! One joint's homogeneous transform from its DH parameters, symbolically.
 
-use super::linalg::{Mat3, Vec3};
 use crate::robot::{DhConvention, Joint, JointKind};
+use crate::sym::matrix::{Mat3, Vec3};
 use crate::sym::{Angle, Expr, Rational, Var};
 
 /// The rotation and translation of frame i in frame i−1 for joint `index` (0-based), in the

@@ -3,7 +3,5 @@
 
 mod chain;
 mod dh;
-pub mod linalg;
 
 pub use chain::{Coordinates, Kinematics, Span, Task, jacobian_of, velocity_product};
-pub use dh::joint_transform;

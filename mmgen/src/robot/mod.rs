@@ -1,10 +1,11 @@
 //! Robot descriptions: TOML text → validated [`Robot`].
 //!
 //! The pipeline is parse (TOML syntax, via `toml`'s spanned tree) → read (each value's type and
-//! range, in `schema`) → validate (rules relating values, in `validate`). Every problem found is
-//! kept, so one run reports them all, each with its file:line:col.
+//! range, in `schema`, into a `draft`) → validate (rules relating values, in `validate`). Every
+//! problem found is kept, so one run reports them all, each with its file:line:col.
 
 mod diagnostic;
+mod draft;
 mod exact;
 mod model;
 mod reader;

@@ -4,9 +4,9 @@
 use core::ops::Range;
 
 use super::diagnostic::Diagnostic;
+use super::draft::Draft;
 use super::model::*;
 use super::reader::Reader;
-use super::schema::Draft;
 use crate::sym::Rational;
 
 /// The 2×2 principal minors and the determinant of a symmetric 3×3 matrix, exactly.

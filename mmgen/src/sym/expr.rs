@@ -25,7 +25,7 @@ use super::var::{Angle, Var};
 /// `½ cos(q3 − q4) + ½ cos(q3 + q4)`; and `s3² + c3²` is the single term `1`:
 ///
 /// ```
-/// use mmgen::sym::{Angle, Expr};
+/// use mmgen::{Angle, Expr};
 /// let (q3, q4) = (Angle::joint(2).unwrap(), Angle::joint(3).unwrap());
 /// let c34 = Expr::cos(q3.plus(q4).unwrap());
 /// let expanded = &Expr::cos(q3) * &Expr::cos(q4) - &(&Expr::sin(q3) * &Expr::sin(q4));

@@ -26,7 +26,7 @@ use num_traits::{One, Signed, ToPrimitive, Zero};
 /// An exact rational number `num / den` in lowest terms with `den > 0`.
 ///
 /// ```
-/// use mmgen::sym::Rational;
+/// use mmgen::Rational;
 /// let l4 = Rational::parse_decimal("0.184").unwrap();
 /// assert_eq!(l4, Rational::new(23, 125).unwrap());
 /// assert_eq!(l4.to_string(), "23/125");

@@ -57,7 +57,7 @@ impl Var {
 /// arithmetic return `None` rather than leave that range.
 ///
 /// ```
-/// use mmgen::sym::Angle;
+/// use mmgen::Angle;
 /// // q3 + q4 of (2.3), 0-based joints 2 and 3:
 /// let a = Angle::joint(2).unwrap().plus(Angle::joint(3).unwrap()).unwrap();
 /// assert_eq!(a.coefficient(2), 1);

@@ -11,8 +11,7 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use mmgen::Robot;
-use mmgen::robot::{AngleConvention, DhConvention, JointKind};
+use mmgen::{AngleConvention, DhConvention, JointKind, Robot};
 
 type V3 = [f64; 3];
 type M3 = [[f64; 3]; 3];
@@ -101,7 +100,7 @@ pub struct Params {
 
 impl Params {
     pub fn new(robot: &Robot) -> Self {
-        let v = |x: &[mmgen::sym::Rational; 3]| x.each_ref().map(|c| c.to_f64());
+        let v = |x: &[mmgen::Rational; 3]| x.each_ref().map(|c| c.to_f64());
         Self {
             n: robot.n(),
             p: robot.p(),

@@ -1,6 +1,11 @@
-//! 3-vectors and 3×3 matrices of expressions, row-major.
+//! Vectors and matrices of expressions, row-major: the 3-vectors and 3×3 rotations of the
+//! kinematics, and the n × n matrices of the dynamics.
 
-use crate::sym::{Expr, Rational};
+use super::Rational;
+use super::expr::Expr;
+
+/// A matrix of expressions, row-major (the n × n inertia matrix, its blocks, C).
+pub type Matrix = Vec<Vec<Expr>>;
 
 /// A 3-vector of expressions.
 pub type Vec3 = [Expr; 3];
