@@ -50,4 +50,4 @@ pub use kinematics::{
 };
 
 // Dynamics: the full model, the thesis's reduced model and the P transform.
-pub use dynamics::{Claims, FullModel, Left, PTransform, ReducedModel, Symbol};
+pub use dynamics::{Block, Claims, FullModel, Left, PTransform, ReducedModel, Symbol};

@@ -9,8 +9,8 @@ mod common;
 
 use common::{Rng, assert_close_floor, rnea, robot, robots, total_mass};
 use mmgen::{
-    Angle, AngleConvention, Coordinates, Expr, FullModel, Kinematics, Left, Matrix, PTransform,
-    Point, Rational, ReducedModel, Robot, Span, Symbol, TaskKinematics as Task, Var,
+    Angle, AngleConvention, Block, Coordinates, Expr, FullModel, Kinematics, Left, Matrix,
+    PTransform, Point, Rational, ReducedModel, Robot, Span, Symbol, TaskKinematics as Task, Var,
 };
 
 fn full(robot: &Robot, coordinates: Coordinates, symbol: Symbol) -> FullModel {
@@ -119,12 +119,11 @@ fn erratum_2_31_p_instead_of_p_transpose_gives_a_different_model() {
         let robot = robot(name);
         assert_eq!(robot.convention, AngleConvention::Absolute);
         let p = robot.p();
-        let n = robot.n();
         let t = PTransform::new(&robot);
         let relative = ReducedModel::derive(&robot, Symbol::Christoffel);
         let direct = full(&robot, Coordinates::Robot, Symbol::Christoffel);
-        let printed = t.vector(&relative.c_pmm_qd, p..n, Left::PrintedP);
-        let corrected = t.vector(&relative.c_pmm_qd, p..n, Left::Transpose);
+        let printed = t.vector(&relative.c_pmm_qd, Block::Arm, Left::PrintedP);
+        let corrected = t.vector(&relative.c_pmm_qd, Block::Arm, Left::Transpose);
         assert_eq!(corrected, direct.c_qd[p..].to_vec(), "{name}: Pᵀ");
         let differences: Vec<Expr> = printed
             .iter()

@@ -4,8 +4,13 @@
 //! coordinates), [`emit`] lowers each function to straight-line Rust tokens, [`crate_files`]
 //! assembles and formats the files, and [`write`](mod@write) puts them on disk (or checks them).
 
+// TODO(merge): crate_files and functions are being rewritten in parallel; their expects (the
+// controller template and the emitted tokens parse, kinematic terms hold no accelerations) go
+// with that work.
+#[allow(clippy::expect_used, clippy::unwrap_used, clippy::panic)]
 pub mod crate_files;
 pub mod emit;
+#[allow(clippy::expect_used, clippy::unwrap_used, clippy::panic)]
 pub mod functions;
 pub mod write;
 

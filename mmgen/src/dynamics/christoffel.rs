@@ -44,7 +44,7 @@ impl<'a> InertiaDerivatives<'a> {
 
     /// The symbol `h_ijk` of the chosen kind.
     pub fn symbol(&self, kind: Symbol, i: usize, j: usize, k: usize) -> Expr {
-        let half = Rational::new(1, 2).expect("constant");
+        let half = Rational::HALF;
         match kind {
             Symbol::Christoffel => {
                 (&(self.get(i, j, k) + self.get(i, k, j)) - self.get(j, k, i)).scale(half)

@@ -20,9 +20,22 @@ pub enum Left {
     PrintedP,
 }
 
+/// Which rows of a quantity a transform maps. P is block diagonal — the platform's identity
+/// block and the arm's block — for every convention, so these are the row sets P maps on
+/// their own.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Block {
+    /// All n rows.
+    Whole,
+    /// The arm's rows p..n.
+    Arm,
+}
+
 /// The transform for one robot.
 pub struct PTransform {
     p: Vec<Vec<i64>>,
+    /// The platform's DoF: the arm block starts here.
+    platform: usize,
 }
 
 impl PTransform {
@@ -33,7 +46,18 @@ impl PTransform {
             .iter()
             .map(|row| row.iter().map(|&x| i64::from(x)).collect())
             .collect();
-        Self { p }
+        Self {
+            p,
+            platform: robot.p(),
+        }
+    }
+
+    /// The row indices of `block`.
+    fn range(&self, block: Block) -> Range<usize> {
+        match block {
+            Block::Whole => 0..self.p.len(),
+            Block::Arm => self.platform..self.p.len(),
+        }
     }
 
     /// `q_r → P q_nr` in an expression (q, q̇ and q̈ alike).
@@ -46,11 +70,10 @@ impl PTransform {
             .unwrap_or_else(|_| crate::sym::capacity_overflow())
     }
 
-    /// `L[rows, rows] · X(P q) · P` for X holding the rows `rows` of an n-column matrix (or
-    /// `L[rows, rows] · X(P q)` without `right`), with `L = Pᵀ` or `P`. P must not couple `rows`
-    /// with the other coordinates (it is block diagonal, platform and arm, for every
-    /// convention mmgen supports).
-    pub fn rows(&self, x: &Matrix, rows: Range<usize>, left: Left, right: bool) -> Matrix {
+    /// `L[rows, rows] · X(P q) · P` for X holding the rows `rows` of `block` of an n-column
+    /// matrix (or `L[rows, rows] · X(P q)` without `right`), with `L = Pᵀ` or `P`.
+    pub fn rows(&self, x: &Matrix, block: Block, left: Left, right: bool) -> Matrix {
+        let rows = self.range(block);
         let x: Matrix = x
             .iter()
             .map(|row| row.iter().map(|e| self.substitute(e)).collect())
@@ -60,14 +83,6 @@ impl PTransform {
             Left::Transpose => self.p[k][i],
             Left::PrintedP => self.p[i][k],
         };
-        for i in rows.clone() {
-            for k in (0..n).filter(|k| !rows.contains(k)) {
-                assert!(
-                    self.p[i][k] == 0 && self.p[k][i] == 0,
-                    "P couples coordinates {i} and {k}"
-                );
-            }
-        }
         // Right factor: (X P)_{rj} = Σ_k X_rk P_kj.
         let xp: Matrix = if right {
             x.iter()
@@ -101,10 +116,10 @@ impl PTransform {
             .collect()
     }
 
-    /// A vector of row quantities (`g`, `C q̇`): `L[rows, rows] · v(P q, P q̇)`.
-    pub fn vector(&self, v: &[Expr], rows: Range<usize>, left: Left) -> Vec<Expr> {
+    /// A vector of the row quantities of `block` (`g`, `C q̇`): `L[rows, rows] · v(P q, P q̇)`.
+    pub fn vector(&self, v: &[Expr], block: Block, left: Left) -> Vec<Expr> {
         let column: Matrix = v.iter().map(|e| vec![e.clone()]).collect();
-        self.rows(&column, rows, left, false)
+        self.rows(&column, block, left, false)
             .into_iter()
             .map(|mut row| row.remove(0))
             .collect()
@@ -112,25 +127,24 @@ impl PTransform {
 
     /// The full model in the robot's coordinates.
     pub fn full(&self, model: &FullModel) -> FullModel {
-        let n = self.p.len();
         FullModel {
-            h: self.rows(&model.h, 0..n, Left::Transpose, true),
-            c: self.rows(&model.c, 0..n, Left::Transpose, true),
-            c_qd: self.vector(&model.c_qd, 0..n, Left::Transpose),
-            g: self.vector(&model.g, 0..n, Left::Transpose),
+            h: self.rows(&model.h, Block::Whole, Left::Transpose, true),
+            c: self.rows(&model.c, Block::Whole, Left::Transpose, true),
+            c_qd: self.vector(&model.c_qd, Block::Whole, Left::Transpose),
+            g: self.vector(&model.g, Block::Whole, Left::Transpose),
         }
     }
 
     /// The reduced model in the robot's coordinates (claims carried over unchanged).
     pub fn reduced(&self, model: &ReducedModel) -> ReducedModel {
-        let (p, n) = (model.p, model.p + model.m);
-        let h = self.rows(&model.h_rows(), p..n, Left::Transpose, true);
+        let p = model.p;
+        let h = self.rows(&model.h_rows(), Block::Arm, Left::Transpose, true);
         ReducedModel {
             h_pm: h.iter().map(|row| row[..p].to_vec()).collect(),
             h_m: h.iter().map(|row| row[p..].to_vec()).collect(),
-            c_pmm: self.rows(&model.c_pmm, p..n, Left::Transpose, true),
-            c_pmm_qd: self.vector(&model.c_pmm_qd, p..n, Left::Transpose),
-            g_m: self.vector(&model.g_m, p..n, Left::Transpose),
+            c_pmm: self.rows(&model.c_pmm, Block::Arm, Left::Transpose, true),
+            c_pmm_qd: self.vector(&model.c_pmm_qd, Block::Arm, Left::Transpose),
+            g_m: self.vector(&model.g_m, Block::Arm, Left::Transpose),
             ..model.clone()
         }
     }

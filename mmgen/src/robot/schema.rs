@@ -28,6 +28,15 @@ const JOINT_KEYS: &[&str] = &[
     "name", "type", "alpha", "a", "theta", "d", "mass", "com", "inertia", "limits", "friction",
 ];
 
+/// The default `num / den` of a value the description may leave out.
+#[allow(
+    clippy::expect_used,
+    reason = "called with literal constants only, all with non-zero denominators"
+)]
+fn constant(num: i128, den: i128) -> Rational {
+    Rational::new(num, den).expect("a non-zero denominator")
+}
+
 fn nonneg(v: &Rational) -> bool {
     v.signum() >= 0
 }
@@ -435,8 +444,8 @@ fn read_controller(
         kn: vec![Rational::ONE; n],
         rate: thesis(500),
         obstacles: Obstacles {
-            d_soi: Rational::new(2, 5).expect("constant"),
-            k_s: Rational::new(1, 10).expect("constant"),
+            d_soi: constant(2, 5),
+            k_s: constant(1, 10),
         },
         weight: WeightLaw {
             a: Rational::ZERO,
@@ -522,11 +531,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
     let mut robot = Robot {
         name: String::new(),
         dh: DhConvention::Standard,
-        gravity: [
-            Rational::ZERO,
-            Rational::ZERO,
-            Rational::new(-981, 100).expect("constant"),
-        ],
+        gravity: [Rational::ZERO, Rational::ZERO, constant(-981, 100)],
         base: Base::default(),
         joints: Vec::new(),
         platform: Platform {

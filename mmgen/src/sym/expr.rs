@@ -145,6 +145,23 @@ impl Expr {
         out
     }
 
+    /// The largest angle coefficient magnitude and the largest exponent among the keys: how
+    /// much of the key capacity the expression uses.
+    #[cfg(test)]
+    pub(crate) fn key_extent(&self) -> (u8, u8) {
+        self.terms.iter().fold((0, 0), |(k, e), (key, _)| {
+            let kmax = key
+                .trig
+                .k
+                .iter()
+                .map(|x| x.unsigned_abs())
+                .max()
+                .unwrap_or(0);
+            let emax = key.mono.e.iter().copied().max().unwrap_or(0);
+            (k.max(kmax), e.max(emax))
+        })
+    }
+
     /// The number of terms.
     pub fn term_count(&self) -> usize {
         self.terms.len()

@@ -9,8 +9,8 @@ use super::var::{MAX_JOINTS, SLOTS, Var, add_coefficients};
 #[allow(
     clippy::panic,
     reason = "a capacity limit of the representation, reported like `Vec`'s capacity overflow; \
-              derivations from valid descriptions stay an order of magnitude inside it (see the \
-              test `derived_models_stay_inside_the_key_capacity`)"
+              the models derived from the descriptions in robots/ use |k_i| ≤ 2 and exponents \
+              ≤ 2 (test `derived_models_stay_inside_the_key_capacity`)"
 )]
 pub(crate) fn capacity_overflow() -> ! {
     panic!(
