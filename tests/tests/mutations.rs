@@ -44,6 +44,18 @@ const VALUES: &[&str] = &[
     "\"q9\"",
     "-9.81",
     "[[0, 0, 1], [-1, 0, 0], [0, -1, 0]]",
+    "0.16249999999999998",
+];
+
+/// Valid numbers whose exact products run far beyond 128-bit rationals, as CAD exports and
+/// xacro write them.
+const LONG_NUMBERS: &[&str] = &[
+    "0.16249999999999998",
+    "1.2345678901234567e-3",
+    "0.18399999999999997",
+    "\"0.16249999999999998 * 0.18399999999999997^2 / 12\"",
+    "123456789.12345678901234567890123456789",
+    "9.8099999999999987",
 ];
 
 /// Keys that exist somewhere in the schema, plus near-misses.
@@ -191,6 +203,50 @@ proptest! {
         let mut text = SOURCE.to_owned();
         for m in &mutations {
             text = apply(&text, m);
+        }
+        if let Ok(robot) = Robot::from_toml("mutated.toml", &text) {
+            let generated = mmgen::codegen::generate(&robot, "robots/mutated.toml");
+            prop_assert!(generated.files.iter().all(|f| f.contents.starts_with("// @generated") || f.contents.starts_with("# @generated")));
+        }
+    }
+}
+
+/// Replaces the value of numeric line `line` (modulo the line count) with `LONG_NUMBERS[value]`.
+fn lengthen(text: &str, line: usize, value: usize) -> String {
+    let numeric: Vec<usize> = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| {
+            l.split_once('=').is_some_and(|(_, v)| {
+                let v = v.split('#').next().unwrap_or("").trim();
+                v.parse::<f64>().is_ok_and(|x| x != 0.0)
+            })
+        })
+        .map(|(i, _)| i)
+        .collect();
+    let target = numeric[line % numeric.len()];
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| match l.split_once('=') {
+            Some((key, _)) if i == target => format!("{key}= {}", LONG_NUMBERS[value]),
+            _ => l.to_owned(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// Numbers of 17 and more significant digits in place of the description's values: mostly
+    /// valid, so these exercise the big-integer coefficients through derivation and emission.
+    #[test]
+    fn long_number_mutants_derive_and_emit(
+        replacements in prop::collection::vec((any::<usize>(), 0..LONG_NUMBERS.len()), 1..5)
+    ) {
+        let mut text = SOURCE.to_owned();
+        for &(line, value) in &replacements {
+            text = lengthen(&text, line, value);
         }
         if let Ok(robot) = Robot::from_toml("mutated.toml", &text) {
             let generated = mmgen::codegen::generate(&robot, "robots/mutated.toml");
