@@ -234,10 +234,10 @@ impl<'s> Reader<'s> {
     pub fn exact(&mut self, value: &Value<'_>, what: &str) -> Option<Exact> {
         let span = value.span();
         match value.get_ref() {
-            DeValue::Integer(i) => match i128::from_str_radix(i.as_str(), i.radix()) {
-                Ok(v) => Some(Exact::rational(Rational::integer(v))),
-                Err(_) => {
-                    self.error(span, format!("{what} is out of range"));
+            DeValue::Integer(i) => match Rational::parse_integer(i.as_str(), i.radix()) {
+                Some(v) => Some(Exact::rational(v)),
+                None => {
+                    self.error(span, format!("{what} is not an integer"));
                     None
                 }
             },

@@ -87,10 +87,9 @@ impl Reader<'_> {
             return Some(QuarterTurns::default());
         }
         if pi_power == 1
-            && let Some(twice) = (&v * &Rational::integer(2)).to_i128()
+            && let Some(k) = (&v * &Rational::integer(2)).integer_rem_euclid(4)
         {
-            // Only the residue mod 4 matters; rem_euclid keeps it for any i128.
-            return Some(QuarterTurns::new(twice.rem_euclid(4) as i64));
+            return Some(QuarterTurns::new(i64::from(k)));
         }
         let literal = self
             .source

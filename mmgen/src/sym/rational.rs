@@ -206,6 +206,15 @@ impl Rational {
         }
     }
 
+    /// `self mod m` in `0..m` when the value is an integer (of any size), else `None`.
+    pub fn integer_rem_euclid(&self, m: u8) -> Option<u8> {
+        if !self.is_integer() || m == 0 {
+            return None;
+        }
+        let (num, _) = self.to_big();
+        num.mod_floor(&BigInt::from(m)).to_u8()
+    }
+
     /// `true` for the big form (for tests of the representation).
     #[cfg(test)]
     fn is_big(&self) -> bool {
@@ -365,6 +374,19 @@ impl Rational {
         let padded = format!("{scaled:0>width$}", width = digits + 1);
         let (int, frac) = padded.split_at(padded.len() - digits);
         Some(format!("{sign}{int}.{frac}"))
+    }
+
+    /// Reads an integer literal of any length in `radix` (2 to 36, an optional sign first);
+    /// `None` if the text is not one.
+    pub fn parse_integer(text: &str, radix: u32) -> Option<Self> {
+        if let Ok(n) = i128::from_str_radix(text, radix) {
+            return Some(Self::integer(n));
+        }
+        if !(2..=36).contains(&radix) {
+            return None;
+        }
+        let n = <BigInt as num_traits::Num>::from_str_radix(text, radix).ok()?;
+        Some(Self::from_big(n, BigInt::one()))
     }
 
     /// Reads a decimal literal exactly: `0.184` is `23/125`, `-9.81` is `-981/100`,
@@ -792,6 +814,16 @@ mod tests {
         assert_eq!(q(2, 1).sqrt(), None);
         assert_eq!(q(-4, 1).sqrt(), None);
         assert_eq!(Rational::HALF, q(1, 2));
+        assert_eq!(q(-3, 1).integer_rem_euclid(4), Some(1));
+        assert_eq!(dec("1e50").integer_rem_euclid(4), Some(0));
+        assert_eq!((&dec("1e50") + &q(3, 1)).integer_rem_euclid(4), Some(3));
+        assert_eq!(q(1, 2).integer_rem_euclid(4), None);
+        assert_eq!(Rational::parse_integer("-ff", 16), Some(q(-255, 1)));
+        assert_eq!(
+            Rational::parse_integer("99999999999999999999999999999999999999999", 10),
+            Some(&dec("1e41") - &Rational::ONE)
+        );
+        assert_eq!(Rational::parse_integer("12a", 10), None);
     }
 
     #[test]
