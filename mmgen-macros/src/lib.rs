@@ -143,10 +143,12 @@ fn expand(args: Args) -> syn::Result<proc_macro2::TokenStream> {
     };
     let robot = mmgen::Robot::from_toml(&shown, &text)
         .map_err(|d| syn::Error::new(span, format!("invalid robot description:\n{d}")))?;
-    mmgen::codegen::try_derive(&shown, false, || {
-        mmgen::codegen::macro_expansion(&robot, &shown, args.module.as_ref(), tracked.as_deref())
-    })
-    .map_err(|e| syn::Error::new(span, e.to_string()))
+    Ok(mmgen::codegen::macro_expansion(
+        &robot,
+        &shown,
+        args.module.as_ref(),
+        tracked.as_deref(),
+    ))
 }
 
 /// Expands to the model and controller items for a robot description (see the crate docs).

@@ -1,10 +1,9 @@
 //! Prints the term counts of the derived models for the scaling series and the PUMA, to put
 //! beside the derivation benchmarks: `cargo run --release -p mmgen --example scaling`.
 
-use mmgen::Robot;
-use mmgen::dynamics::{FullModel, Matrix, PTransform, ReducedModel, Symbol};
-use mmgen::kinematics::{Coordinates, Kinematics, Span};
-use mmgen::sym::Expr;
+use mmgen::{
+    Coordinates, Expr, FullModel, Kinematics, Matrix, PTransform, ReducedModel, Robot, Span, Symbol,
+};
 
 #[path = "../benches/support/planar.rs"]
 mod planar;
@@ -60,7 +59,7 @@ fn main() {
         let path = format!("{}/../robots/{name}.toml", env!("CARGO_MANIFEST_DIR"));
         report(
             name,
-            &mmgen::cli::load(std::path::Path::new(&path)).unwrap(),
+            &mmgen::Robot::from_path(std::path::Path::new(&path)).unwrap(),
         );
     }
 }

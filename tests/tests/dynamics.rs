@@ -8,11 +8,10 @@
 mod common;
 
 use common::{Rng, assert_close_floor, rnea, robot, robots, total_mass};
-use mmgen::Robot;
-use mmgen::dynamics::{FullModel, Left, Matrix, PTransform, ReducedModel, Symbol};
-use mmgen::kinematics::{Coordinates, Kinematics, Span, Task};
-use mmgen::robot::AngleConvention;
-use mmgen::sym::{Angle, Expr, Point, Rational, Var};
+use mmgen::{
+    Angle, AngleConvention, Block, Coordinates, Expr, FullModel, Kinematics, Left, Matrix,
+    PTransform, Point, Rational, ReducedModel, Robot, Span, Symbol, TaskKinematics as Task, Var,
+};
 
 fn full(robot: &Robot, coordinates: Coordinates, symbol: Symbol) -> FullModel {
     FullModel::derive(
@@ -120,12 +119,11 @@ fn erratum_2_31_p_instead_of_p_transpose_gives_a_different_model() {
         let robot = robot(name);
         assert_eq!(robot.convention, AngleConvention::Absolute);
         let p = robot.p();
-        let n = robot.n();
         let t = PTransform::new(&robot);
         let relative = ReducedModel::derive(&robot, Symbol::Christoffel);
         let direct = full(&robot, Coordinates::Robot, Symbol::Christoffel);
-        let printed = t.vector(&relative.c_pmm_qd, p..n, Left::PrintedP);
-        let corrected = t.vector(&relative.c_pmm_qd, p..n, Left::Transpose);
+        let printed = t.vector(&relative.c_pmm_qd, Block::Arm, Left::PrintedP);
+        let corrected = t.vector(&relative.c_pmm_qd, Block::Arm, Left::Transpose);
         assert_eq!(corrected, direct.c_qd[p..].to_vec(), "{name}: Pᵀ");
         let differences: Vec<Expr> = printed
             .iter()
@@ -195,14 +193,15 @@ fn thesis_kinematics() -> (Vec<Expr>, Vec<Vec<Expr>>) {
     ];
     // The world angle of link i: q3 for link 3, q_i + q3 for arm links (c_i3 of (2.3)).
     let angle = |i: usize| {
+        let q3 = Angle::joint(2).unwrap();
         if i == 2 {
-            Angle::joint(2)
+            q3
         } else {
-            Angle::joint(i).plus(Angle::joint(2))
+            Angle::joint(i).unwrap().plus(q3).unwrap()
         }
     };
-    let mut x = Expr::var(Var::Q(0));
-    let mut y = Expr::var(Var::Q(1));
+    let mut x = Expr::var(Var::Q(0)).unwrap();
+    let mut y = Expr::var(Var::Q(1)).unwrap();
     for &(len, i) in &lengths {
         x = x + &l(len) * &Expr::cos(angle(i));
         y = y + &l(len) * &Expr::sin(angle(i));
@@ -271,12 +270,12 @@ fn jacobian_dot_times_qd_matches_differentiating_j_qd() {
             let v: Expr = row
                 .iter()
                 .enumerate()
-                .map(|(j, e)| e.mul_var(Var::Qd(j)))
+                .map(|(j, e)| e * Expr::var(Var::Qd(j)).unwrap())
                 .sum();
             let jq: Expr = row
                 .iter()
                 .enumerate()
-                .map(|(j, e)| e.mul_var(Var::Qdd(j)))
+                .map(|(j, e)| e * Expr::var(Var::Qdd(j)).unwrap())
                 .sum();
             assert_eq!(&v.time_derivative().unwrap() - &jq, *jd, "{name}");
         }

@@ -93,30 +93,26 @@ pub(super) fn exports() -> Vec<String> {
 
 /// The `controller` module's body.
 pub(super) fn controller_module(robot: &Robot) -> TokenStream {
-    let f = |x: Rational| literal(x.to_f64());
+    let f = |x: &Rational| literal(x.to_f64());
     let c = &robot.controller;
-    let (kp, kd, kn) = (
-        c.kp.iter().map(|x| f(*x)),
-        c.kd.iter().map(|x| f(*x)),
-        c.kn.iter().map(|x| f(*x)),
-    );
-    let (a, b, cc) = (f(c.weight.a), f(c.weight.b), f(c.weight.c));
+    let (kp, kd, kn) = (c.kp.iter().map(f), c.kd.iter().map(f), c.kn.iter().map(f));
+    let (a, b, cc) = (f(&c.weight.a), f(&c.weight.b), f(&c.weight.c));
     // The arm joints' friction from the description (5.2.1); zero where none is given.
     let friction = robot.joints[robot.p()..].iter().map(|j| {
-        let (kv, ks, kl) = j.friction.map_or(
-            (f(Rational::ZERO), f(Rational::ZERO), f(Rational::ZERO)),
-            |fr| (f(fr.kv), f(fr.ks), f(fr.kl)),
+        let (kv, ks, kl) = j.friction.as_ref().map_or(
+            (f(&Rational::ZERO), f(&Rational::ZERO), f(&Rational::ZERO)),
+            |fr| (f(&fr.kv), f(&fr.ks), f(&fr.kl)),
         );
         quote!(Friction { kv: #kv, ks: #ks, kl: #kl })
     });
-    let limit = |x: Option<Rational>| match x {
+    let limit = |x: &Option<Rational>| match x {
         Some(v) => f(v),
         None => quote!(f64::INFINITY),
     };
-    let velocity = robot.joints.iter().map(|j| limit(j.limits.velocity));
-    let acceleration = robot.joints.iter().map(|j| limit(j.limits.acceleration));
-    let torque = robot.joints.iter().map(|j| limit(j.limits.torque));
-    let (rate, d_soi, k_s) = (f(c.rate), f(c.obstacles.d_soi), f(c.obstacles.k_s));
+    let velocity = robot.joints.iter().map(|j| limit(&j.limits.velocity));
+    let acceleration = robot.joints.iter().map(|j| limit(&j.limits.acceleration));
+    let torque = robot.joints.iter().map(|j| limit(&j.limits.torque));
+    let (rate, d_soi, k_s) = (f(&c.rate), f(&c.obstacles.d_soi), f(&c.obstacles.k_s));
     let reexports = REEXPORTS.iter().map(|name| format_ident!("{}", name));
     let aliases = aliases().into_iter().map(|(name, target, doc)| {
         let name = format_ident!("{}", name);

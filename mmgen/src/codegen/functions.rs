@@ -209,7 +209,7 @@ impl Derived {
         let arm_base = if robot.p() == 0 {
             robot.base.translation[..dims]
                 .iter()
-                .map(|x| Expr::constant(*x))
+                .map(|x| Expr::constant(x.clone()))
                 .collect()
         } else {
             kinematics.origin[robot.p() - 1][..dims].to_vec()
@@ -227,14 +227,13 @@ fn flat(m: &[Vec<Expr>]) -> Vec<Expr> {
     m.iter().flatten().cloned().collect()
 }
 
-/// `Ẋ = Σ_k ∂X/∂q_k q̇_k` of a matrix that depends on q only.
-fn time_derivative(m: &[Vec<Expr>]) -> Vec<Expr> {
+/// `Ẋ = Σ_k ∂X/∂q_k q̇_k` of a matrix of the robot's `n` joints that depends on q only (the
+/// kinematic and inertia terms), built directly so that no velocity term can be mistaken for
+/// one to differentiate.
+fn time_derivative(m: &[Vec<Expr>], n: usize) -> Vec<Expr> {
     m.iter()
         .flatten()
-        .map(|e| {
-            e.time_derivative()
-                .expect("kinematic and inertia terms hold no accelerations")
-        })
+        .map(|e| (0..n).map(|k| e.diff(Var::Q(k)).mul_var(Var::Qd(k))).sum())
         .collect()
 }
 
@@ -316,7 +315,7 @@ pub fn functions(robot: &Robot, d: &Derived) -> Vec<Function> {
             args: Args::QQd,
             rows: (Dim::Task, task),
             cols: Some((Dim::N, n)),
-            outputs: time_derivative(&d.task.jacobian),
+            outputs: time_derivative(&d.task.jacobian, n),
         },
         Function {
             id: FunctionId::ArmBase,
@@ -397,7 +396,7 @@ pub fn functions(robot: &Robot, d: &Derived) -> Vec<Function> {
             args: Args::QQd,
             rows: (Dim::N, n),
             cols: Some((Dim::N, n)),
-            outputs: time_derivative(&d.full.h),
+            outputs: time_derivative(&d.full.h, n),
         },
         Function {
             id: FunctionId::CoriolisQd,

@@ -1,10 +1,11 @@
 //! Robot descriptions: TOML text → validated [`Robot`].
 //!
 //! The pipeline is parse (TOML syntax, via `toml`'s spanned tree) → read (each value's type and
-//! range, in `schema`) → validate (rules relating values, in `validate`). Every problem found is
-//! kept, so one run reports them all, each with its file:line:col.
+//! range, in `schema`, into a `draft`) → validate (rules relating values, in `validate`). Every
+//! problem found is kept, so one run reports them all, each with its file:line:col.
 
 mod diagnostic;
+mod draft;
 mod exact;
 mod model;
 mod reader;
@@ -18,7 +19,36 @@ pub use model::*;
 
 use toml::de::DeTable;
 
+/// Why a description file could not be loaded. `Display` renders what the command line prints.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    /// The file could not be read.
+    #[error("error: cannot read {}: {source}", path.display())]
+    Io {
+        /// The file, as given.
+        path: std::path::PathBuf,
+        /// What reading it reported.
+        source: std::io::Error,
+    },
+    /// The file was read but is not a valid description.
+    #[error(transparent)]
+    Invalid(#[from] Diagnostics),
+}
+
 impl Robot {
+    /// Reads and validates a description file; messages name it as given.
+    ///
+    /// # Errors
+    /// [`LoadError::Io`] if it cannot be read, [`LoadError::Invalid`] with every problem found
+    /// otherwise.
+    pub fn from_path(path: &std::path::Path) -> Result<Robot, LoadError> {
+        let source = std::fs::read_to_string(path).map_err(|source| LoadError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Ok(Robot::from_toml(&path.display().to_string(), &source)?)
+    }
+
     /// Parses and validates a description. `file` names the source in messages.
     ///
     /// # Errors

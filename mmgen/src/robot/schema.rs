@@ -6,6 +6,7 @@ use core::ops::Range;
 
 use toml::de::{DeTable, DeValue};
 
+use super::draft::{Draft, JointSpans, Spans};
 use super::exact::Exact;
 use super::model::*;
 use super::reader::{Reader, Table, Value, entries};
@@ -27,43 +28,20 @@ const JOINT_KEYS: &[&str] = &[
     "name", "type", "alpha", "a", "theta", "d", "mass", "com", "inertia", "limits", "friction",
 ];
 
-/// Where the values that cross-field rules talk about were written (only those that read).
-#[derive(Default)]
-pub(crate) struct Spans {
-    pub dof: Option<Range<usize>>,
-    pub convention: Option<Range<usize>>,
-    pub task_link: Option<Range<usize>>,
-    pub task_section: Option<Range<usize>>,
-    pub joints: Vec<JointSpans>,
+/// The default `num / den` of a value the description may leave out.
+#[allow(
+    clippy::expect_used,
+    reason = "called with literal constants only, all with non-zero denominators"
+)]
+fn constant(num: i128, den: i128) -> Rational {
+    Rational::new(num, den).expect("a non-zero denominator")
 }
 
-/// Spans of one joint's table and fields.
-#[derive(Default, Clone)]
-pub(crate) struct JointSpans {
-    pub table: Range<usize>,
-    pub name: Option<Range<usize>>,
-    pub kind: Option<Range<usize>>,
-    pub alpha: Option<Range<usize>>,
-}
-
-/// What reading produced: the model (with defaults where a value failed to read) and, per
-/// cross-checked value, whether it read successfully.
-pub(crate) struct Draft {
-    pub robot: Robot,
-    pub spans: Spans,
-    /// Values needed by cross-field rules that failed to read; such rules are skipped.
-    pub dof_ok: bool,
-    pub task_ok: bool,
-    pub joints_ok: Vec<bool>,
-    /// Per joint: its name read (it may still be a stand-in's name if the joint did not).
-    pub names_ok: Vec<bool>,
-}
-
-fn nonneg(v: Rational) -> bool {
+fn nonneg(v: &Rational) -> bool {
     v.signum() >= 0
 }
 
-fn positive(v: Rational) -> bool {
+fn positive(v: &Rational) -> bool {
     v.signum() > 0
 }
 
@@ -109,11 +87,9 @@ impl Reader<'_> {
             return Some(QuarterTurns::default());
         }
         if pi_power == 1
-            && let Some(twice) = v
-                .checked_mul(Rational::integer(2))
-                .filter(|t| t.is_integer())
+            && let Some(k) = (&v * &Rational::integer(2)).integer_rem_euclid(4)
         {
-            return Some(QuarterTurns::new(twice.numer() as i64));
+            return Some(QuarterTurns::new(i64::from(k)));
         }
         let literal = self
             .source
@@ -155,7 +131,7 @@ impl Reader<'_> {
         len: usize,
         per: &str,
         rule: &str,
-        ok: fn(Rational) -> bool,
+        ok: fn(&Rational) -> bool,
     ) -> Option<Vec<Rational>> {
         if let DeValue::Array(items) = value.get_ref() {
             if items.len() != len {
@@ -181,7 +157,7 @@ impl Reader<'_> {
         key: &str,
         what: &str,
         rule: &str,
-        ok: fn(Rational) -> bool,
+        ok: fn(&Rational) -> bool,
     ) -> Option<Rational> {
         let value = table.require(self, key)?;
         self.rational_where(value, what, rule, ok)
@@ -193,7 +169,7 @@ impl Reader<'_> {
         key: &str,
         what: &str,
         rule: &str,
-        ok: fn(Rational) -> bool,
+        ok: fn(&Rational) -> bool,
         default: Rational,
     ) -> Option<Rational> {
         match table.get(key) {
@@ -211,7 +187,9 @@ fn read_base(r: &mut Reader<'_>, value: &Value<'_>) -> Option<Base> {
         let rows = r.list(v, "base rotation", 3, |r, row, w| r.vec3(row, w));
         match rows {
             Some(rows) => {
-                let rotation = [rows[0], rows[1], rows[2]];
+                let Ok::<[[Rational; 3]; 3], _>(rotation) = rows.try_into() else {
+                    return None;
+                };
                 ok &= validate::rotation(r, &rotation, v.span());
                 base.rotation = rotation;
             }
@@ -232,7 +210,7 @@ fn read_link(r: &mut Reader<'_>, t: &Table<'_, '_>, what: &str) -> Option<Link> 
     let mass = r.rational_where(mass_value, &format!("mass of {what}"), "≥ 0", nonneg);
     let com = match t.get("com") {
         Some(v) => r.vec3(v, &format!("centre of mass of {what}")),
-        None => Some([Rational::ZERO; 3]),
+        None => Some(Default::default()),
     };
     let inertia = match t.get("inertia") {
         Some(v) => read_inertia(r, v, what),
@@ -240,8 +218,8 @@ fn read_link(r: &mut Reader<'_>, t: &Table<'_, '_>, what: &str) -> Option<Link> 
     };
     let mass = mass?;
     if mass.is_zero()
-        && let (Some(v), Some(i)) = (t.get("inertia"), inertia)
-        && i != Inertia::default()
+        && let (Some(v), Some(i)) = (t.get("inertia"), &inertia)
+        && *i != Inertia::default()
     {
         r.errors.push(
             super::diagnostic::Diagnostic::new(v.span(), format!("{what} has zero mass but a non-zero inertia"))
@@ -249,7 +227,7 @@ fn read_link(r: &mut Reader<'_>, t: &Table<'_, '_>, what: &str) -> Option<Link> 
         );
         return None;
     }
-    if positive(mass) {
+    if positive(&mass) {
         for key in ["com", "inertia"] {
             if t.get(key).is_none() {
                 r.errors.push(
@@ -465,8 +443,8 @@ fn read_controller(
         kn: vec![Rational::ONE; n],
         rate: thesis(500),
         obstacles: Obstacles {
-            d_soi: Rational::new(2, 5).expect("constant"),
-            k_s: Rational::new(1, 10).expect("constant"),
+            d_soi: constant(2, 5),
+            k_s: constant(1, 10),
         },
         weight: WeightLaw {
             a: Rational::ZERO,
@@ -552,11 +530,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
     let mut robot = Robot {
         name: String::new(),
         dh: DhConvention::Standard,
-        gravity: [
-            Rational::ZERO,
-            Rational::ZERO,
-            Rational::new(-981, 100).expect("constant"),
-        ],
+        gravity: [Rational::ZERO, Rational::ZERO, constant(-981, 100)],
         base: Base::default(),
         joints: Vec::new(),
         platform: Platform {

@@ -1,6 +1,11 @@
-//! 3-vectors and 3×3 matrices of expressions, row-major.
+//! Vectors and matrices of expressions, row-major: the 3-vectors and 3×3 rotations of the
+//! kinematics, and the n × n matrices of the dynamics.
 
-use crate::sym::{Expr, Rational};
+use super::Rational;
+use super::expr::Expr;
+
+/// A matrix of expressions, row-major (the n × n inertia matrix, its blocks, C).
+pub type Matrix = Vec<Vec<Expr>>;
 
 /// A 3-vector of expressions.
 pub type Vec3 = [Expr; 3];
@@ -9,12 +14,12 @@ pub type Mat3 = [[Expr; 3]; 3];
 
 /// The constant matrix with rational entries.
 pub fn constant_mat(m: &[[Rational; 3]; 3]) -> Mat3 {
-    core::array::from_fn(|i| core::array::from_fn(|j| Expr::constant(m[i][j])))
+    core::array::from_fn(|i| core::array::from_fn(|j| Expr::constant(m[i][j].clone())))
 }
 
 /// The constant vector with rational entries.
 pub fn constant_vec(v: &[Rational; 3]) -> Vec3 {
-    core::array::from_fn(|i| Expr::constant(v[i]))
+    core::array::from_fn(|i| Expr::constant(v[i].clone()))
 }
 
 /// `a · b`.
