@@ -1,8 +1,8 @@
 //! Code generation: the derived model → a specialised `#![no_std]`, allocation-free crate.
 //!
 //! The data path: [`functions`] catalogues what the crate computes (in the description's own
-//! coordinates), [`emit`] lowers each function to straight-line Rust tokens, one module per
-//! output builds the rest (`state`, `controller`, the crate root, `Cargo.toml`), [`items`]
+//! coordinates), `emit` lowers each function to straight-line Rust tokens, one module per
+//! output builds the rest (`state`, `controller`, the crate root, `Cargo.toml`), `items`
 //! gathers them for both the emitted crate ([`generate`]) and the macro
 //! ([`macro_expansion`]), and [`write`](mod@write) puts the crate on disk (or checks it).
 //!
@@ -10,11 +10,11 @@
 //! is `mmgen-runtime`'s, reached as `::mmgen_runtime`.
 
 mod controller;
-pub mod emit;
+mod emit;
 mod expansion;
 mod format;
 pub mod functions;
-pub mod items;
+mod items;
 mod manifest;
 mod root;
 mod state;
