@@ -143,12 +143,8 @@ fn expand(args: Args) -> syn::Result<proc_macro2::TokenStream> {
     };
     let robot = mmgen::Robot::from_toml(&shown, &text)
         .map_err(|d| syn::Error::new(span, format!("invalid robot description:\n{d}")))?;
-    Ok(mmgen::codegen::macro_expansion(
-        &robot,
-        &shown,
-        args.module.as_ref(),
-        tracked.as_deref(),
-    ))
+    mmgen::codegen::macro_expansion(&robot, &shown, args.module.as_ref(), tracked.as_deref())
+        .map_err(|e| syn::Error::new(span, e.to_string()))
 }
 
 /// Expands to the model and controller items for a robot description (see the crate docs).

@@ -3,7 +3,7 @@
 //! torque-controlled through the full model.
 
 use crate::Model;
-use crate::combined::{Combined, Config, NullReference, Reference, Status};
+use crate::combined::{Config, NullReference, Reference, Status, acceleration};
 use crate::inverse::Inverse;
 use crate::linalg::{add, mat_vec};
 use crate::weight::{WeightLaw, Weighting};
@@ -51,15 +51,12 @@ where
         b: 1.0,
         c: 0.0,
     };
-    let controller = Combined::<S, N, P, M, T>::new(
-        Config {
-            weight,
-            weighting: Weighting::Thesis,
-            ..*config
-        },
-        [0.0; P],
-    );
-    let (qdd, status) = controller.acceleration(model, qd, reference, null);
+    let config = Config {
+        weight,
+        weighting: Weighting::Thesis,
+        ..*config
+    };
+    let (qdd, status) = acceleration(&config, model, qd, reference, null);
     let h = model.mass_matrix();
     let c = model.coriolis_qd(qd);
     let g = model.gravity();

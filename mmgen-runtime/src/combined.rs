@@ -38,7 +38,8 @@ pub struct Config<const N: usize, const T: usize> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Reference<X, const T: usize> {
-    /// r, a pose of the model's [`Model::Pose`].
+    /// r, the reference pose, of the model's [`Pose`](crate::Model::Pose) type (`[f64; T]`,
+    /// m, for a point task).
     pub r: X,
     /// ṙ.
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
@@ -74,12 +75,16 @@ pub struct Status {
     pub k: f64,
 }
 
-/// One step's commands.
+/// One step's commands, for a platform commanded by `C` (its model's
+/// [`PlatformCommand`](crate::Model::PlatformCommand)).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Command<const N: usize, const P: usize, const M: usize> {
-    /// The platform's velocity reference q̇_pc (3.7).
-    pub platform_velocity: [f64; P],
-    /// The arm torques τ_mc (3.8).
+pub struct Command<C, const N: usize, const M: usize> {
+    /// The platform's velocity reference q̇_pc (3.7). For a platform commanded in its joint
+    /// coordinates (`[f64; P]`, the first P of q̇) and described as x, y, yaw, that is the
+    /// world-frame ẋ, ẏ (m/s) and φ̇ (rad/s); a base that takes body-frame velocities needs
+    /// them rotated by −φ.
+    pub platform_velocity: C,
+    /// The arm torques τ_mc (3.8): N·m for revolute joints, N for prismatic ones.
     pub arm_torque: [f64; M],
     /// The commanded joint acceleration q̈_c (3.2).
     pub acceleration: [f64; N],
@@ -89,13 +94,52 @@ pub struct Command<const N: usize, const P: usize, const M: usize> {
 
 /// The combined controller for the model `S`: its configuration and the integrated platform
 /// velocity reference (3.7).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Combined<S, const N: usize, const P: usize, const M: usize, const T: usize> {
+pub struct Combined<
+    S: Model<N, P, M, T>,
+    const N: usize,
+    const P: usize,
+    const M: usize,
+    const T: usize,
+> {
     /// The configuration.
     pub config: Config<N, T>,
-    /// The platform velocity reference q̇_pc, integrated from q̈_pc.
-    pub platform_velocity: [f64; P],
+    /// The platform velocity reference q̇_pc, integrated from the commanded platform
+    /// acceleration.
+    pub platform_velocity: S::PlatformCommand,
     model: core::marker::PhantomData<fn() -> S>,
+}
+
+// By hand: derives would demand `S: Clone` etc. of the model rather than of its command.
+impl<S: Model<N, P, M, T>, const N: usize, const P: usize, const M: usize, const T: usize> Clone
+    for Combined<S, N, P, M, T>
+{
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<S: Model<N, P, M, T>, const N: usize, const P: usize, const M: usize, const T: usize> Copy
+    for Combined<S, N, P, M, T>
+{
+}
+
+impl<S: Model<N, P, M, T>, const N: usize, const P: usize, const M: usize, const T: usize>
+    core::fmt::Debug for Combined<S, N, P, M, T>
+{
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Combined")
+            .field("config", &self.config)
+            .field("platform_velocity", &self.platform_velocity)
+            .finish()
+    }
+}
+
+impl<S: Model<N, P, M, T>, const N: usize, const P: usize, const M: usize, const T: usize> PartialEq
+    for Combined<S, N, P, M, T>
+{
+    fn eq(&self, other: &Self) -> bool {
+        self.config == other.config && self.platform_velocity == other.platform_velocity
+    }
 }
 
 impl<S, const N: usize, const P: usize, const M: usize, const T: usize> Combined<S, N, P, M, T>
@@ -104,7 +148,7 @@ where
 {
     /// A controller whose platform velocity reference starts at `platform_velocity`.
     #[must_use]
-    pub const fn new(config: Config<N, T>, platform_velocity: [f64; P]) -> Self {
+    pub const fn new(config: Config<N, T>, platform_velocity: S::PlatformCommand) -> Self {
         let () = Dims::<N, P, M>::CHECK;
         Self {
             config,
@@ -123,35 +167,7 @@ where
         reference: &Reference<S::Pose, T>,
         null: Option<&NullReference<N>>,
     ) -> ([f64; N], Status) {
-        let inv = Inverse::new(&self.config, model, qd);
-        let e = S::task_error(&reference.r, &model.pose());
-        let ed = sub(&reference.rd, &mat_vec(&inv.j, qd));
-        // ẍ_c = r̈ + K_d ė + K_p e (3.3); with an impedance, K_d ė + K_p e = M_m⁻¹ (D ė + K e).
-        let mut feedback = [0.0; T];
-        for i in 0..T {
-            feedback[i] = match &self.config.impedance {
-                Some(z) => z.damping[i] * ed[i] + z.stiffness[i] * e[i],
-                None => self.config.kd[i] * ed[i] + self.config.kp[i] * e[i],
-            };
-        }
-        if self.config.impedance.is_some() {
-            feedback = mat_vec(&arm_mobility(model, &inv.j), &feedback);
-        }
-        let xdd_c = add(&reference.rdd, &feedback);
-        // J# (ẍ_c − J̇ q̇).
-        let task = inv.pinv(&sub(&xdd_c, &mat_vec(&inv.j_dot, qd)));
-        // Φ̈ = N φ̈ + Ṅ φ̇ + K_n ė_n with ė_n = N(φ̇ − q̇) (3.4); without a reference φ̇ = φ̈ = 0.
-        let (phid, mut big_phi) = match null {
-            Some(n) => (n.phid, add(&inv.null(&n.phidd), &inv.null_dot(&n.phid))),
-            None => ([0.0; N], [0.0; N]),
-        };
-        let e_n = inv.null(&sub(&phid, qd));
-        for (o, (k, e)) in big_phi.iter_mut().zip(self.config.kn.iter().zip(&e_n)) {
-            *o += k * e;
-        }
-        // N(Φ̈ − Ṅ q̇) (3.2).
-        let null_part = inv.null(&sub(&big_phi, &inv.null_dot(qd)));
-        (add(&task, &null_part), inv.status)
+        acceleration(&self.config, model, qd, reference, null)
     }
 
     /// One control step at joint coordinates `q` and velocities `qd` (rad, m, per second),
@@ -164,10 +180,16 @@ where
         reference: &Reference<S::Pose, T>,
         null: Option<&NullReference<N>>,
         dt: f64,
-    ) -> Command<N, P, M> {
+    ) -> Command<S::PlatformCommand, N, M> {
         let model = S::new(q);
         let (qdd, status) = self.acceleration(&model, qd, reference, null);
-        for (v, a) in self.platform_velocity.iter_mut().zip(&qdd) {
+        let rate = model.platform_command_rate(&qdd);
+        for (v, a) in self
+            .platform_velocity
+            .as_mut()
+            .iter_mut()
+            .zip(rate.as_ref())
+        {
             *v += a * dt;
         }
         Command {
@@ -177,6 +199,49 @@ where
             status,
         }
     }
+}
+
+/// The commanded acceleration `q̈_c` of (3.2)–(3.4) with `config`, at the state `model` moving
+/// with `qd`.
+pub(crate) fn acceleration<S, const N: usize, const P: usize, const M: usize, const T: usize>(
+    config: &Config<N, T>,
+    model: &S,
+    qd: &[f64; N],
+    reference: &Reference<S::Pose, T>,
+    null: Option<&NullReference<N>>,
+) -> ([f64; N], Status)
+where
+    S: Model<N, P, M, T>,
+{
+    let inv = Inverse::new(config, model, qd);
+    let e = S::task_error(&reference.r, &model.pose());
+    let ed = sub(&reference.rd, &mat_vec(&inv.j, qd));
+    // ẍ_c = r̈ + K_d ė + K_p e (3.3); with an impedance, K_d ė + K_p e = M_m⁻¹ (D ė + K e).
+    let mut feedback = [0.0; T];
+    for i in 0..T {
+        feedback[i] = match &config.impedance {
+            Some(z) => z.damping[i] * ed[i] + z.stiffness[i] * e[i],
+            None => config.kd[i] * ed[i] + config.kp[i] * e[i],
+        };
+    }
+    if config.impedance.is_some() {
+        feedback = mat_vec(&arm_mobility(model, &inv.j), &feedback);
+    }
+    let xdd_c = add(&reference.rdd, &feedback);
+    // J# (ẍ_c − J̇ q̇).
+    let task = inv.pinv(&sub(&xdd_c, &mat_vec(&inv.j_dot, qd)));
+    // Φ̈ = N φ̈ + Ṅ φ̇ + K_n ė_n with ė_n = N(φ̇ − q̇) (3.4); without a reference φ̇ = φ̈ = 0.
+    let (phid, mut big_phi) = match null {
+        Some(n) => (n.phid, add(&inv.null(&n.phidd), &inv.null_dot(&n.phid))),
+        None => ([0.0; N], [0.0; N]),
+    };
+    let e_n = inv.null(&sub(&phid, qd));
+    for (o, (k, e)) in big_phi.iter_mut().zip(config.kn.iter().zip(&e_n)) {
+        *o += k * e;
+    }
+    // N(Φ̈ − Ṅ q̇) (3.2).
+    let null_part = inv.null(&sub(&big_phi, &inv.null_dot(qd)));
+    (add(&task, &null_part), inv.status)
 }
 
 #[cfg(test)]

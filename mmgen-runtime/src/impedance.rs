@@ -7,6 +7,7 @@
 
 use crate::Model;
 use crate::linalg::{cholesky, cholesky_solve};
+use crate::model::Dims;
 
 /// Desired task-space stiffness and damping of (3.2.2), diagonal.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,6 +30,7 @@ pub(crate) fn arm_mobility<S, const N: usize, const P: usize, const M: usize, co
 where
     S: Model<N, P, M, T>,
 {
+    let () = Dims::<N, P, M>::CHECK;
     let mut out = [[0.0; T]; T];
     let Some(l) = cholesky(&model.h_m(), 0.0) else {
         return out;

@@ -7,6 +7,7 @@
 use crate::Model;
 use crate::combined::{Config, Status};
 use crate::linalg::{add, damped_inverse, mat_t_vec, mat_vec, neg, sub};
+use crate::model::Dims;
 use crate::weight::Weight;
 
 /// The weighted generalised inverse and its ingredients at one state, applied to vectors on
@@ -28,6 +29,9 @@ impl<const N: usize, const P: usize, const M: usize, const T: usize> Inverse<N, 
         model: &S,
         qd: &[f64; N],
     ) -> Self {
+        // Every algorithm but saturation goes through here: a model whose N ≠ P + M fails to
+        // compile rather than index out of bounds.
+        let () = Dims::<N, P, M>::CHECK;
         let j = model.jacobian();
         let j_dot = model.jacobian_dot(qd);
         let weight = Weight::new(&config.weight, config.weighting, model, qd);

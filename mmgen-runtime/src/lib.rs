@@ -84,6 +84,22 @@ pub mod __private {
         crate::linalg::sub(a, b)
     }
 
+    /// The first `P` entries of `a`: the platform's part of a joint vector.
+    #[inline]
+    #[must_use]
+    pub fn head<const N: usize, const P: usize>(a: &[f64; N]) -> [f64; P] {
+        let () = Head::<N, P>::CHECK;
+        let mut out = [0.0; P];
+        out.copy_from_slice(&a[..P]);
+        out
+    }
+
+    struct Head<const N: usize, const P: usize>;
+
+    impl<const N: usize, const P: usize> Head<N, P> {
+        const CHECK: () = assert!(P <= N, "the platform has at most N coordinates");
+    }
+
     /// `a − b` row by row.
     #[inline]
     #[must_use]

@@ -13,16 +13,27 @@
 /// units. The methods are the emitted model's: what each computes and which thesis equation
 /// it is lies with the emitted function of the same name.
 ///
-/// # What comes next
+/// # Tasks and platforms beyond the thesis's
 /// The task is described by [`Model::Pose`] and [`Model::task_error`] rather than fixed to a
 /// point, so a 6-coordinate pose task (T = 6, a rotation in the pose, an orientation error
-/// in `task_error`) implements this same trait. A platform whose velocities are constrained
-/// (a differential drive commands (v, ω) for x, y, yaw) will be a second trait on top of this
-/// one, giving the velocity map `q̇ = T(q) u` and its derivative; the controller's types take
-/// the command's dimension from it. Until then every joint velocity is commanded, `U = N`.
+/// in `task_error`) implements this same trait. The platform's command is
+/// [`Model::PlatformCommand`] rather than fixed to its P joint velocities, so a differential
+/// drive ((v, ω) for x, y, yaw) fits the controller's types as they are; its velocity map
+/// `q̇ = T(q) u` is still to come, and until then every emitted model commands its platform in
+/// its joint coordinates.
 pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>: Sized {
     /// The task's pose as the forward kinematics gives it: `[f64; T]` for a point task.
     type Pose: Copy + core::fmt::Debug + PartialEq;
+
+    /// What the platform's velocity loop takes: `[f64; P]`, its joint velocities, for a
+    /// platform that moves in every coordinate it has (the thesis's XR4000); a differential
+    /// drive takes (v, ω).
+    type PlatformCommand: Copy + core::fmt::Debug + PartialEq + AsRef<[f64]> + AsMut<[f64]>;
+
+    /// The rate of the platform command for the commanded joint acceleration `qdd`, which
+    /// (3.7) integrates into the velocity reference: `q̈_p`, the first P entries, for a platform
+    /// commanded in its joint coordinates.
+    fn platform_command_rate(&self, qdd: &[f64; N]) -> Self::PlatformCommand;
 
     /// The model at joint coordinates `q` (rad or m), with its trigonometry computed once.
     fn new(q: &[f64; N]) -> Self;

@@ -62,6 +62,11 @@ pub(crate) struct CartArm {
 
 impl Model<3, 1, 2, 2> for CartArm {
     type Pose = [f64; 2];
+    type PlatformCommand = [f64; 1];
+
+    fn platform_command_rate(&self, qdd: &[f64; 3]) -> [f64; 1] {
+        [qdd[0]]
+    }
 
     fn new(q: &[f64; 3]) -> Self {
         let (s2, c2) = q[1].sin_cos();

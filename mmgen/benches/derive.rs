@@ -79,7 +79,7 @@ fn xr4000_macro_expansion(b: Bencher) {
     let text = include_str!("../../robots/xr4000_arm4.toml");
     b.bench(|| {
         let robot = Robot::from_toml("robots/xr4000_arm4.toml", black_box(text)).expect("valid");
-        mmgen::codegen::macro_expansion(&robot, "robots/xr4000_arm4.toml", None, None)
+        mmgen::codegen::macro_expansion(&robot, "robots/xr4000_arm4.toml", None, None).unwrap()
     });
 }
 
@@ -89,6 +89,6 @@ fn xr4000_generate_crate(b: Bencher) {
     let text = include_str!("../../robots/xr4000_arm4.toml");
     b.bench(|| {
         let robot = Robot::from_toml("robots/xr4000_arm4.toml", black_box(text)).expect("valid");
-        mmgen::codegen::generate(&robot, "robots/xr4000_arm4.toml")
+        mmgen::codegen::generate(&robot, "robots/xr4000_arm4.toml").unwrap()
     });
 }

@@ -37,5 +37,5 @@ fn derive(b: Bencher, name: &str) {
 #[divan::bench(args = ROBOTS, sample_count = 10)]
 fn generate(b: Bencher, name: &str) {
     let (robot, source) = load(name);
-    b.bench(|| mmgen::codegen::generate(black_box(&robot), &source));
+    b.bench(|| mmgen::codegen::generate(black_box(&robot), &source).unwrap());
 }

@@ -47,6 +47,13 @@ fn command() -> Command {
                 .value_parser(value_parser!(std::path::PathBuf)),
         )
         .arg(
+            Arg::new("runtime")
+                .long("runtime")
+                .value_name("DIR")
+                .help("the mmgen-runtime crate the emitted Cargo.toml names by path (default: the one beside the output directory, else by version alone)")
+                .value_parser(value_parser!(std::path::PathBuf)),
+        )
+        .arg(
             Arg::new("check")
                 .long("check")
                 .help("write nothing; exit 1 if the generated crate is out of date")
@@ -109,24 +116,77 @@ fn root_of(out_dir: &std::path::Path) -> std::path::PathBuf {
     )
 }
 
-/// How a crate written to `out_dir` reaches `mmgen-runtime`: by path when `out_dir` sits beside
-/// the runtime (the mmgen workspace's `generated/`), else by version alone.
-fn runtime_source(out_dir: &std::path::Path) -> crate::codegen::RuntimeSource {
-    if root_of(out_dir)
-        .join("mmgen-runtime")
+/// How a crate written to `out_dir` reaches `mmgen-runtime`: by path to `runtime` when one is
+/// given, or to the runtime beside `out_dir` (the mmgen workspace's `generated/`), else by
+/// version alone. `Err` is the message for a `runtime` that is not the runtime crate.
+fn runtime_source(
+    out_dir: &std::path::Path,
+    crate_name: &str,
+    runtime: Option<&std::path::Path>,
+) -> Result<crate::codegen::RuntimeSource, String> {
+    let Some(runtime) = runtime else {
+        let beside = root_of(out_dir).join("mmgen-runtime").join("Cargo.toml");
+        return Ok(if beside.is_file() {
+            crate::codegen::RuntimeSource::workspace()
+        } else {
+            crate::codegen::RuntimeSource::Version
+        });
+    };
+    let target = runtime
         .join("Cargo.toml")
-        .is_file()
-    {
-        crate::codegen::RuntimeSource::workspace()
-    } else {
-        crate::codegen::RuntimeSource::Version
+        .canonicalize()
+        .ok()
+        .and_then(|manifest| manifest.parent().map(std::path::Path::to_path_buf))
+        .ok_or_else(|| {
+            format!(
+                "error: --runtime {}: no mmgen-runtime crate there (no Cargo.toml)",
+                runtime.display()
+            )
+        })?;
+    let from = resolved(&out_dir.join(crate_name))
+        .ok_or_else(|| format!("error: cannot resolve {}", out_dir.display()))?;
+    Ok(crate::codegen::RuntimeSource::Path(relative(
+        &from, &target,
+    )))
+}
+
+/// `path` made absolute with its longest existing ancestor's symbolic links resolved (the rest
+/// need not exist yet), so that it compares with canonical paths.
+fn resolved(path: &std::path::Path) -> Option<std::path::PathBuf> {
+    let absolute = std::path::absolute(path).ok()?;
+    let mut existing = absolute.as_path();
+    let mut rest = Vec::new();
+    loop {
+        if let Ok(canonical) = existing.canonicalize() {
+            return Some(rest.iter().rev().fold(canonical, |p, c| p.join(c)));
+        }
+        rest.push(existing.file_name()?.to_os_string());
+        existing = existing.parent()?;
     }
 }
 
-/// `mmgen FILE [--out DIR] [--check]`.
+/// The `/`-separated path from directory `from` to `to`, both absolute.
+fn relative(from: &std::path::Path, to: &std::path::Path) -> String {
+    let (a, b): (Vec<_>, Vec<_>) = (from.components().collect(), to.components().collect());
+    let common = a.iter().zip(&b).take_while(|(x, y)| x == y).count();
+    let mut parts: Vec<String> = vec!["..".to_owned(); a.len() - common];
+    parts.extend(
+        b[common..]
+            .iter()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned()),
+    );
+    if parts.is_empty() {
+        ".".to_owned()
+    } else {
+        parts.join("/")
+    }
+}
+
+/// `mmgen FILE [--out DIR] [--runtime DIR] [--check]`.
 fn generate(
     path: &std::path::Path,
     out_dir: &std::path::Path,
+    runtime_dir: Option<&std::path::Path>,
     check: bool,
     out: &mut dyn Write,
     err: &mut dyn Write,
@@ -137,8 +197,14 @@ fn generate(
         Err(e) => return fail(err, e),
     };
     let source = display_source(path, &root_of(out_dir));
-    let runtime = runtime_source(out_dir);
-    let generated = crate::codegen::generate_with(&robot, &source, &runtime);
+    let runtime = match runtime_source(out_dir, &robot.name, runtime_dir) {
+        Ok(runtime) => runtime,
+        Err(message) => return fail(err, message),
+    };
+    let generated = match crate::codegen::generate_with(&robot, &source, &runtime) {
+        Ok(generated) => generated,
+        Err(e) => return fail(err, e),
+    };
     let outcome = match crate::codegen::write::ensure_crate(&generated, out_dir, check) {
         Ok(outcome) => outcome,
         Err(e) => {
@@ -185,14 +251,18 @@ fn generate(
                 path.display()
             );
         }
-        let out_flag = if out_dir == std::path::Path::new("generated") {
-            String::new()
-        } else {
-            format!(" --out {}", out_dir.display())
-        };
+        // The command as the user can run it from here: the description's path as given.
+        let mut flags = String::new();
+        if out_dir != std::path::Path::new("generated") {
+            flags.push_str(&format!(" --out {}", out_dir.display()));
+        }
+        if let Some(runtime) = runtime_dir {
+            flags.push_str(&format!(" --runtime {}", runtime.display()));
+        }
+        let given = path.display();
         let _ = writeln!(
             err,
-            "help: run `mmgen {source}{out_flag}` (cargo run --release -p mmgen -- {source}{out_flag}) to regenerate"
+            "help: run `mmgen {given}{flags}` (cargo run --release -p mmgen -- {given}{flags}) to regenerate"
         );
         return EXIT_DRIFT;
     }
@@ -209,11 +279,25 @@ fn generate(
     if runtime == crate::codegen::RuntimeSource::Version {
         let _ = writeln!(
             out,
-            "note: {} depends on mmgen-runtime by version alone; point it at your checkout with `mmgen-runtime = {{ path = \"…/mmgen-runtime\" }}` in a [patch.crates-io] section or the crate's Cargo.toml",
+            "note: {} names mmgen-runtime by version alone: rerun with `--runtime <path to mmgen-runtime>` to name it by path, or give the workspace that uses the crate a `[patch.crates-io]` entry `mmgen-runtime = {{ path = \"…\" }}` (edits to the generated Cargo.toml are overwritten by the next run)",
             dir.join("Cargo.toml").display()
         );
     }
     0
+}
+
+/// Whether the command line names more than one description file (clap reads the second as
+/// an unknown subcommand, which would be a confusing message).
+fn several_descriptions(args: &[OsString]) -> bool {
+    let files = args
+        .iter()
+        .skip(1)
+        .filter(|a| {
+            let path = std::path::Path::new(a);
+            path.extension().is_some_and(|e| e == "toml" || e == "urdf") || path.is_file()
+        })
+        .count();
+    files > 1
 }
 
 /// Prints an error and gives the invalid-input exit code.
@@ -229,8 +313,16 @@ where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
-    let matches = match command().try_get_matches_from(args) {
+    let args: Vec<OsString> = args.into_iter().map(Into::into).collect();
+    let matches = match command().try_get_matches_from(&args) {
         Ok(m) => m,
+        Err(_) if several_descriptions(&args) => {
+            let _ = writeln!(
+                err,
+                "error: mmgen takes one description at a time; run it once per file, e.g. `for f in robots/*.toml; do mmgen \"$f\"; done`"
+            );
+            return EXIT_INVALID;
+        }
         Err(e) => {
             let rendered = e.render().to_string();
             return if e.use_stderr() {
@@ -257,7 +349,15 @@ where
                 let out_dir = matches
                     .get_one::<std::path::PathBuf>("out")
                     .map_or_else(|| std::path::PathBuf::from("generated"), Clone::clone);
-                generate(&path, &out_dir, matches.get_flag("check"), out, err)
+                let runtime = matches.get_one::<std::path::PathBuf>("runtime");
+                generate(
+                    &path,
+                    &out_dir,
+                    runtime.map(std::path::PathBuf::as_path),
+                    matches.get_flag("check"),
+                    out,
+                    err,
+                )
             }
             None => usage(err),
         },
@@ -279,9 +379,13 @@ fn stats(path: &std::path::Path, out: &mut dyn Write, err: &mut dyn Write) -> u8
     match Robot::from_path(path) {
         Ok(robot) => {
             let source = display_source(path, std::path::Path::new("."));
-            let generated = crate::codegen::generate(&robot, &source);
-            let _ = write!(out, "{}", generated.stats_table());
-            0
+            match crate::codegen::generate(&robot, &source) {
+                Ok(generated) => {
+                    let _ = write!(out, "{}", generated.stats_table());
+                    0
+                }
+                Err(e) => fail(err, e),
+            }
         }
         Err(e) => fail(err, e),
     }

@@ -12,7 +12,7 @@
 //! ```
 //! let robot = mmgen::Robot::from_toml("arm.toml", include_str!("../../robots/arm4_fixed.toml"))
 //!     .unwrap();
-//! let generated = mmgen::codegen::generate(&robot, "robots/arm4_fixed.toml");
+//! let generated = mmgen::codegen::generate(&robot, "robots/arm4_fixed.toml").unwrap();
 //! assert!(generated.files.iter().any(|f| f.path == "src/lib.rs"));
 //! ```
 

@@ -299,7 +299,7 @@ fn a_description_outside_the_workspace_gets_a_clean_header_path() {
 
 #[test]
 fn a_crate_written_outside_the_workspace_names_the_runtime_by_version() {
-    let dir = scratch("outside");
+    let dir = scratch("outside-version");
     let out_dir = std::env::temp_dir().join(format!("mmgen-outside-out-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out_dir);
     let (code, out, err) = mmgen_in(
@@ -320,4 +320,87 @@ fn a_crate_written_outside_the_workspace_names_the_runtime_by_version() {
     assert!(!manifest.contains("path ="), "{manifest}");
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_dir_all(&out_dir);
+}
+
+#[test]
+fn runtime_names_the_runtime_by_a_path_relative_to_the_crate() {
+    let dir = scratch("runtime-flag");
+    let out_dir = dir.join("far/away/crates");
+    let runtime = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../mmgen-runtime"));
+    let args = [
+        "robots/xr4000_arm4.toml",
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--runtime",
+        runtime.to_str().unwrap(),
+    ];
+    let (code, out, err) = mmgen_in(&dir, &args);
+    assert_eq!(code, Some(0), "{out}{err}");
+    assert!(!out.contains("by version alone"), "{out}");
+    let crate_dir = out_dir.join("xr4000_arm4");
+    let manifest = std::fs::read_to_string(crate_dir.join("Cargo.toml")).unwrap();
+    let line = manifest
+        .lines()
+        .find(|l| l.starts_with("mmgen-runtime = { path = \""))
+        .unwrap_or_else(|| panic!("{manifest}"));
+    let relative = line["mmgen-runtime = { path = \"".len()..]
+        .split('"')
+        .next()
+        .unwrap();
+    assert!(relative.starts_with(".."), "{relative}");
+    // The relative path, followed from the crate, is the runtime.
+    assert_eq!(
+        crate_dir.join(relative).canonicalize().unwrap(),
+        runtime.canonicalize().unwrap()
+    );
+    // The same flags check clean; a directory that is not the runtime is a clear error.
+    let mut check = args.to_vec();
+    check.push("--check");
+    let (code, out, err) = mmgen_in(&dir, &check);
+    assert_eq!(code, Some(0), "{out}{err}");
+    let (code, _, err) = mmgen_in(
+        &dir,
+        &[
+            "robots/xr4000_arm4.toml",
+            "--out",
+            out_dir.to_str().unwrap(),
+            "--runtime",
+            "robots",
+        ],
+    );
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("no mmgen-runtime crate there"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn two_descriptions_at_once_are_refused_with_a_plain_message() {
+    let out = mmgen(&[
+        "robots/xr4000_arm4.toml",
+        "robots/scara_lift.toml",
+        "--check",
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("one description at a time"), "{stderr}");
+    assert!(!stderr.contains("subcommand"), "{stderr}");
+}
+
+#[test]
+fn numbers_too_large_for_f64_are_an_error_not_a_panic() {
+    let dir = scratch("huge");
+    let path = dir.join("robots/xr4000_arm4.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    // Link 4's length, 1e308 m: valid, exact, but its square in the model has no f64.
+    let huge = text.replacen("a = 0.184", "a = 1e308", 1);
+    assert_ne!(huge, text);
+    std::fs::write(&path, huge).unwrap();
+    let before = snapshot_dir(&dir.join("generated"));
+    let (code, out, err) = mmgen_in(&dir, &["robots/xr4000_arm4.toml"]);
+    assert_eq!(code, Some(2), "{out}{err}");
+    assert!(err.contains("beyond the range of f64"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    // Nothing half-written.
+    assert_eq!(snapshot_dir(&dir.join("generated")), before);
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -25,7 +25,7 @@ fn committed_crates_match_a_regeneration_in_memory() {
         robots += 1;
         let source = format!("robots/{}", path.file_name().unwrap().to_string_lossy());
         let robot = mmgen::Robot::from_path(&path).unwrap();
-        let generated = mmgen::codegen::generate(&robot, &source);
+        let generated = mmgen::codegen::generate(&robot, &source).unwrap();
         // The CLI's own drift check, in check mode: stale, missing and extra files all count.
         let outcome =
             mmgen::codegen::write::ensure_crate(&generated, &root().join("generated"), true)
@@ -41,8 +41,8 @@ fn committed_crates_match_a_regeneration_in_memory() {
 #[test]
 fn generating_twice_gives_identical_bytes() {
     let robot = common::robot("xr4000_arm4");
-    let a = mmgen::codegen::generate(&robot, "robots/xr4000_arm4.toml");
-    let b = mmgen::codegen::generate(&robot, "robots/xr4000_arm4.toml");
+    let a = mmgen::codegen::generate(&robot, "robots/xr4000_arm4.toml").unwrap();
+    let b = mmgen::codegen::generate(&robot, "robots/xr4000_arm4.toml").unwrap();
     assert_eq!(a, b);
     for file in &a.files {
         let comment = if file.path.ends_with(".toml") {
@@ -64,7 +64,9 @@ fn generating_twice_gives_identical_bytes() {
 fn stats_of_xr4000_arm4() {
     let robot = common::robot("xr4000_arm4");
     insta::assert_snapshot!(
-        mmgen::codegen::generate(&robot, "robots/xr4000_arm4.toml").stats_table()
+        mmgen::codegen::generate(&robot, "robots/xr4000_arm4.toml")
+            .unwrap()
+            .stats_table()
     );
 }
 

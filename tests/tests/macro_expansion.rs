@@ -45,7 +45,8 @@ fn expansion_modules_are_the_emitted_crates_files() {
         "/../robots/xr4000_arm4.toml"
     ));
     let robot = mmgen::Robot::from_path(path).unwrap();
-    let tokens = mmgen::codegen::macro_expansion(&robot, "robots/xr4000_arm4.toml", None, None);
+    let tokens =
+        mmgen::codegen::macro_expansion(&robot, "robots/xr4000_arm4.toml", None, None).unwrap();
     let file: syn::File = syn::parse2(tokens).unwrap();
     // Without `mod = …` the items sit in a private `__mmgen_<name>` module, re-exported by name.
     let wrapper = file

@@ -205,9 +205,26 @@ proptest! {
             text = apply(&text, m);
         }
         if let Ok(robot) = Robot::from_toml("mutated.toml", &text) {
-            let generated = mmgen::codegen::generate(&robot, "robots/mutated.toml");
-            prop_assert!(generated.files.iter().all(|f| f.contents.starts_with("// @generated") || f.contents.starts_with("# @generated")));
+            prop_assert!(emits_or_refuses_cleanly(&robot)?);
         }
+    }
+}
+
+/// A valid robot either emits (every file with mmgen's header) or is refused with an error
+/// value: only a constant beyond f64's range may stop it (`a = 1e308`, say).
+fn emits_or_refuses_cleanly(robot: &Robot) -> Result<bool, TestCaseError> {
+    match mmgen::codegen::generate(robot, "robots/mutated.toml") {
+        Ok(generated) => Ok(generated.files.iter().all(|f| {
+            f.contents.starts_with("// @generated") || f.contents.starts_with("# @generated")
+        })),
+        Err(e @ mmgen::codegen::EmitError::NonFinite { .. }) => {
+            prop_assert!(
+                e.to_string().starts_with("robots/mutated.toml: error: "),
+                "{e}"
+            );
+            Ok(true)
+        }
+        Err(e) => Err(TestCaseError::fail(e.to_string())),
     }
 }
 
@@ -249,8 +266,7 @@ proptest! {
             text = lengthen(&text, line, value);
         }
         if let Ok(robot) = Robot::from_toml("mutated.toml", &text) {
-            let generated = mmgen::codegen::generate(&robot, "robots/mutated.toml");
-            prop_assert!(generated.files.iter().all(|f| f.contents.starts_with("// @generated") || f.contents.starts_with("# @generated")));
+            prop_assert!(emits_or_refuses_cleanly(&robot)?);
         }
     }
 }

@@ -39,6 +39,15 @@
 //! | [`mass_matrix_dot`] | 24 | 12 | 4 | 12 | 6 |
 //! | [`coriolis_qd`] | 34 | 14 | 4 | 22 | 8 |
 //! | [`gravity`] | 0 | 0 | 0 | 0 | 0 |
+//!
+//! The joints, in the order of `q` (platform first):
+//!
+//! | q | name | type | part |
+//! |---|---|---|---|
+//! | q1 | `q1` | revolute (rad) | arm |
+//! | q2 | `q2` | revolute (rad) | arm |
+//! | q3 | `q3` | revolute (rad) | arm |
+//! | q4 | `q4` | revolute (rad) | arm |
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -56,7 +65,7 @@ pub use controller::*;
 pub use full::*;
 pub use kinematics::*;
 pub use model::*;
-pub use state::State;
+pub use state::*;
 /// N = P + M, the number of joint coordinates.
 pub const N: usize = 4;
 /// P, the platform's degrees of freedom.

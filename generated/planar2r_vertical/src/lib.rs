@@ -40,6 +40,16 @@
 //! | [`mass_matrix_dot`] | 44 | 35 | 3 | 32 | 23 |
 //! | [`coriolis_qd`] | 60 | 41 | 3 | 48 | 29 |
 //! | [`gravity`] | 2 | 0 | 2 | 2 | 0 |
+//!
+//! The joints, in the order of `q` (platform first):
+//!
+//! | q | name | type | part |
+//! |---|---|---|---|
+//! | q1 | `x` | prismatic (m) | platform |
+//! | q2 | `y` | prismatic (m) | platform |
+//! | q3 | `phi` | revolute (rad) | platform |
+//! | q4 | `q4` | revolute (rad) | arm |
+//! | q5 | `q5` | revolute (rad) | arm |
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -57,7 +67,7 @@ pub use controller::*;
 pub use full::*;
 pub use kinematics::*;
 pub use model::*;
-pub use state::State;
+pub use state::*;
 /// N = P + M, the number of joint coordinates.
 pub const N: usize = 5;
 /// P, the platform's degrees of freedom.

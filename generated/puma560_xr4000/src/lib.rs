@@ -44,6 +44,20 @@
 //! | [`mass_matrix_dot`] | 701 | 1067 | 6 | 434 | 850 |
 //! | [`coriolis_qd`] | 793 | 1067 | 6 | 526 | 850 |
 //! | [`gravity`] | 24 | 31 | 4 | 10 | 19 |
+//!
+//! The joints, in the order of `q` (platform first):
+//!
+//! | q | name | type | part |
+//! |---|---|---|---|
+//! | q1 | `x` | prismatic (m) | platform |
+//! | q2 | `y` | prismatic (m) | platform |
+//! | q3 | `phi` | revolute (rad) | platform |
+//! | q4 | `q1` | revolute (rad) | arm |
+//! | q5 | `q2` | revolute (rad) | arm |
+//! | q6 | `q3` | revolute (rad) | arm |
+//! | q7 | `q4` | revolute (rad) | arm |
+//! | q8 | `q5` | revolute (rad) | arm |
+//! | q9 | `q6` | revolute (rad) | arm |
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -61,7 +75,7 @@ pub use controller::*;
 pub use full::*;
 pub use kinematics::*;
 pub use model::*;
-pub use state::State;
+pub use state::*;
 /// N = P + M, the number of joint coordinates.
 pub const N: usize = 9;
 /// P, the platform's degrees of freedom.

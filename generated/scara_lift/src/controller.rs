@@ -7,10 +7,10 @@ pub use ::mmgen_runtime::{
     braking_deceleration, friction_compensation, inverse_terms, mobility_kappa,
     obstacle_velocity, saturate, torque_control, velocity_control,
 };
-/// The combined velocity/torque controller (3.2)–(3.8) for this robot.
+/// The combined velocity/torque controller (3.2)–(3.8) for this robot: `Combined::new(CONFIG, [0.0; P])`, then every control period `step(&q, &qd, &reference, None, dt)` gives the platform velocity reference (3.7) and the arm torques (3.8); the methods are [`mmgen_runtime::Combined`]'s.
 pub type Combined = ::mmgen_runtime::Combined<State, N, P, M, TASK>;
 /// One step's commands: platform velocity (3.7), arm torques (3.8).
-pub type Command = ::mmgen_runtime::Command<N, P, M>;
+pub type Command = ::mmgen_runtime::Command<[f64; P], N, M>;
 /// Controller configuration; [`CONFIG`] holds the description's.
 pub type Config = ::mmgen_runtime::Config<N, TASK>;
 /// Task-space stiffness and damping of (3.2.2).
@@ -21,8 +21,7 @@ pub type InverseTerms = ::mmgen_runtime::InverseTerms<N, TASK>;
 pub type NullReference = ::mmgen_runtime::NullReference<N>;
 /// The task reference r, ṙ, r̈ (m, m/s, m/s²).
 pub type Reference = ::mmgen_runtime::Reference<[f64; TASK], TASK>;
-/// The description's controller configuration: K_p, K_d (3.3), K_n (3.4), the weight
-/// law (4.3).
+/// The description's controller configuration: K_p = [1000, 1000, 1000] (1/s²) and K_d = [160, 160, 160] (1/s) of (3.3), K_n = [1, 1, 1, 1, 1, 1] (1/s) of (3.4), the weight law (4.3) a = 0, b = 1, c = 0; the thesis's weight (4.2), no impedance.
 pub const CONFIG: Config = Config {
     kp: [1000.0, 1000.0, 1000.0],
     kd: [160.0, 160.0, 160.0],

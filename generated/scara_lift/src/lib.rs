@@ -41,6 +41,17 @@
 //! | [`mass_matrix_dot`] | 34 | 19 | 3 | 24 | 14 |
 //! | [`coriolis_qd`] | 43 | 22 | 3 | 33 | 17 |
 //! | [`gravity`] | 0 | 0 | 0 | 0 | 0 |
+//!
+//! The joints, in the order of `q` (platform first):
+//!
+//! | q | name | type | part |
+//! |---|---|---|---|
+//! | q1 | `x` | prismatic (m) | platform |
+//! | q2 | `y` | prismatic (m) | platform |
+//! | q3 | `phi` | revolute (rad) | platform |
+//! | q4 | `lift` | prismatic (m) | arm |
+//! | q5 | `q5` | revolute (rad) | arm |
+//! | q6 | `q6` | revolute (rad) | arm |
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -58,7 +69,7 @@ pub use controller::*;
 pub use full::*;
 pub use kinematics::*;
 pub use model::*;
-pub use state::State;
+pub use state::*;
 /// N = P + M, the number of joint coordinates.
 pub const N: usize = 6;
 /// P, the platform's degrees of freedom.

@@ -42,6 +42,18 @@
 //! | [`mass_matrix_dot`] | 94 | 79 | 5 | 60 | 62 |
 //! | [`coriolis_qd`] | 130 | 118 | 5 | 96 | 101 |
 //! | [`gravity`] | 0 | 0 | 0 | 0 | 0 |
+//!
+//! The joints, in the order of `q` (platform first):
+//!
+//! | q | name | type | part |
+//! |---|---|---|---|
+//! | q1 | `x` | prismatic (m) | platform |
+//! | q2 | `y` | prismatic (m) | platform |
+//! | q3 | `phi` | revolute (rad) | platform |
+//! | q4 | `q4` | revolute (rad) | arm |
+//! | q5 | `q5` | revolute (rad) | arm |
+//! | q6 | `q6` | revolute (rad) | arm |
+//! | q7 | `q7` | revolute (rad) | arm |
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -59,7 +71,7 @@ pub use controller::*;
 pub use full::*;
 pub use kinematics::*;
 pub use model::*;
-pub use state::State;
+pub use state::*;
 /// N = P + M, the number of joint coordinates.
 pub const N: usize = 7;
 /// P, the platform's degrees of freedom.

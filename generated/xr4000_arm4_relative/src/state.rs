@@ -184,6 +184,11 @@ impl State {
 /// emitted function of the same name.
 impl ::mmgen_runtime::Model<N, P, M, TASK> for State {
     type Pose = [f64; TASK];
+    type PlatformCommand = [f64; P];
+    #[inline]
+    fn platform_command_rate(&self, qdd: &[f64; N]) -> [f64; P] {
+        ::mmgen_runtime::__private::head(qdd)
+    }
     #[inline]
     fn new(q: &[f64; N]) -> Self {
         State::new(q)

@@ -6,7 +6,7 @@
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
-use super::emit::literal;
+use super::emit::{NonFinite, literal};
 use crate::robot::Robot;
 use crate::sym::Rational;
 
@@ -35,11 +35,11 @@ fn aliases() -> [(&'static str, TokenStream, &'static str); 7] {
         (
             "Combined",
             quote!(::mmgen_runtime::Combined<State, N, P, M, TASK>),
-            "The combined velocity/torque controller (3.2)–(3.8) for this robot.",
+            "The combined velocity/torque controller (3.2)–(3.8) for this robot: `Combined::new(CONFIG, [0.0; P])`, then every control period `step(&q, &qd, &reference, None, dt)` gives the platform velocity reference (3.7) and the arm torques (3.8); the methods are [`mmgen_runtime::Combined`]'s.",
         ),
         (
             "Command",
-            quote!(::mmgen_runtime::Command<N, P, M>),
+            quote!(::mmgen_runtime::Command<[f64; P], N, M>),
             "One step's commands: platform velocity (3.7), arm torques (3.8).",
         ),
         (
@@ -70,49 +70,48 @@ fn aliases() -> [(&'static str, TokenStream, &'static str); 7] {
     ]
 }
 
-/// The constants the module defines from the description.
-const CONSTANTS: [&str; 8] = [
-    "ACCELERATION_LIMITS",
-    "CONFIG",
-    "D_SOI",
-    "FRICTION",
-    "K_S",
-    "RATE",
-    "TORQUE_LIMITS",
-    "VELOCITY_LIMITS",
-];
-
-/// Every public name of the module, for the macro's explicit re-exports.
-pub(super) fn exports() -> Vec<String> {
-    let mut names: Vec<String> = REEXPORTS.iter().map(|s| (*s).to_owned()).collect();
-    names.extend(aliases().into_iter().map(|(name, _, _)| name.to_owned()));
-    names.extend(CONSTANTS.iter().map(|s| (*s).to_owned()));
-    names.sort();
-    names
-}
-
 /// The `controller` module's body.
-pub(super) fn controller_module(robot: &Robot) -> TokenStream {
+pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite> {
     let f = |x: &Rational| literal(x.to_f64());
+    let all = |xs: &[Rational]| xs.iter().map(f).collect::<Result<Vec<_>, _>>();
     let c = &robot.controller;
-    let (kp, kd, kn) = (c.kp.iter().map(f), c.kd.iter().map(f), c.kn.iter().map(f));
-    let (a, b, cc) = (f(&c.weight.a), f(&c.weight.b), f(&c.weight.c));
+    let (kp, kd, kn) = (all(&c.kp)?, all(&c.kd)?, all(&c.kn)?);
+    let (a, b, cc) = (f(&c.weight.a)?, f(&c.weight.b)?, f(&c.weight.c)?);
     // The arm joints' friction from the description (5.2.1); zero where none is given.
-    let friction = robot.joints[robot.p()..].iter().map(|j| {
-        let (kv, ks, kl) = j.friction.as_ref().map_or(
-            (f(&Rational::ZERO), f(&Rational::ZERO), f(&Rational::ZERO)),
-            |fr| (f(&fr.kv), f(&fr.ks), f(&fr.kl)),
-        );
-        quote!(Friction { kv: #kv, ks: #ks, kl: #kl })
-    });
-    let limit = |x: &Option<Rational>| match x {
-        Some(v) => f(v),
-        None => quote!(f64::INFINITY),
+    let friction = robot.joints[robot.p()..]
+        .iter()
+        .map(|j| {
+            let (kv, ks, kl) = match &j.friction {
+                Some(fr) => (f(&fr.kv)?, f(&fr.ks)?, f(&fr.kl)?),
+                None => (quote!(0.0), quote!(0.0), quote!(0.0)),
+            };
+            Ok(quote!(Friction { kv: #kv, ks: #ks, kl: #kl }))
+        })
+        .collect::<Result<Vec<_>, NonFinite>>()?;
+    // A limit beyond f64's range is no limit at all.
+    let limit = |x: &Option<Rational>| match x.as_ref().map(f) {
+        Some(Ok(v)) => v,
+        Some(Err(NonFinite)) | None => quote!(f64::INFINITY),
     };
     let velocity = robot.joints.iter().map(|j| limit(&j.limits.velocity));
     let acceleration = robot.joints.iter().map(|j| limit(&j.limits.acceleration));
     let torque = robot.joints.iter().map(|j| limit(&j.limits.torque));
-    let (rate, d_soi, k_s) = (f(&c.rate), f(&c.obstacles.d_soi), f(&c.obstacles.k_s));
+    let (rate, d_soi, k_s) = (f(&c.rate)?, f(&c.obstacles.d_soi)?, f(&c.obstacles.k_s)?);
+    let show = |xs: &[Rational]| {
+        xs.iter()
+            .map(|x| x.to_f64().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let config_doc = format!(
+        " The description's controller configuration: K_p = [{}] (1/s²) and K_d = [{}] (1/s) of (3.3), K_n = [{}] (1/s) of (3.4), the weight law (4.3) a = {}, b = {}, c = {}; the thesis's weight (4.2), no impedance.",
+        show(&c.kp),
+        show(&c.kd),
+        show(&c.kn),
+        c.weight.a.to_f64(),
+        c.weight.b.to_f64(),
+        c.weight.c.to_f64()
+    );
     let reexports = REEXPORTS.iter().map(|name| format_ident!("{}", name));
     let aliases = aliases().into_iter().map(|(name, target, doc)| {
         let name = format_ident!("{}", name);
@@ -122,7 +121,7 @@ pub(super) fn controller_module(robot: &Robot) -> TokenStream {
             pub type #name = #target;
         }
     });
-    quote! {
+    Ok(quote! {
         //! The controller of chapters 3–4 for this robot: `mmgen_runtime`'s algorithms with this
         //! robot's dimensions, and the description's limits, friction and gains.
 
@@ -132,8 +131,7 @@ pub(super) fn controller_module(robot: &Robot) -> TokenStream {
 
         #(#aliases)*
 
-        /// The description's controller configuration: K_p, K_d (3.3), K_n (3.4), the weight
-        /// law (4.3).
+        #[doc = #config_doc]
         pub const CONFIG: Config = Config {
             kp: [#(#kp),*],
             kd: [#(#kd),*],
@@ -161,5 +159,5 @@ pub(super) fn controller_module(robot: &Robot) -> TokenStream {
         /// The arm joints' friction parameters from the description (5.2.1), for
         /// [`friction_compensation`]; zero for joints that give none.
         pub const FRICTION: [Friction; M] = [#(#friction),*];
-    }
+    })
 }

@@ -37,10 +37,18 @@ fn var_name(v: Var) -> String {
     }
 }
 
-/// The nearest `f64` of an exact constant as a literal that parses back to the same value.
-pub fn literal(x: f64) -> TokenStream {
+/// A constant of the exact model whose nearest `f64` is infinite.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NonFinite;
+
+/// The nearest `f64` of an exact constant as a literal that parses back to the same value;
+/// [`NonFinite`] beyond f64's range (a literal cannot be infinite).
+pub fn literal(x: f64) -> Result<TokenStream, NonFinite> {
+    if !x.is_finite() {
+        return Err(NonFinite);
+    }
     let lit = Literal::f64_unsuffixed(x);
-    quote!(#lit)
+    Ok(quote!(#lit))
 }
 
 /// `let [q1, _, q3] = <source>;` binding only the entries `used` marks; `source` is an array
@@ -65,7 +73,7 @@ pub fn lowered(
     n: usize,
     receiver: Receiver,
     args: Args,
-) -> (TokenStream, Vec<TokenStream>) {
+) -> Result<(TokenStream, Vec<TokenStream>), NonFinite> {
     let live = program.reachable(0..program.outputs.len());
     let mut used = [[false; MAX_JOINTS]; 3];
     let mut trig = [[false; 2]; MAX_JOINTS];
@@ -127,7 +135,7 @@ pub fn lowered(
                 let name = ident(&var_name(v));
                 quote!(#name)
             }
-            Instr::Const(ref c) => literal(c.to_f64()),
+            Instr::Const(ref c) => literal(c.to_f64())?,
             Instr::Cos(i) => {
                 let name = ident(&trig_name(false, i));
                 quote!(#name)
@@ -162,10 +170,10 @@ pub fn lowered(
         .iter()
         .map(|o| match o {
             Some(id) => operand[*id as usize].clone(),
-            None => literal(0.0),
+            None => quote!(0.0),
         })
         .collect();
-    (stmts, outputs)
+    Ok((stmts, outputs))
 }
 
 /// The outputs as an array of the function's shape (row-major outputs).
@@ -251,7 +259,7 @@ pub struct Emitted {
 }
 
 /// Lowers `f` (of a robot with `n` joints) to both forms.
-pub fn emit_function(f: &Function, n: usize) -> Emitted {
+pub fn emit_function(f: &Function, n: usize) -> Result<Emitted, NonFinite> {
     let outputs: Vec<&Expr> = f.outputs.iter().collect();
     let free_program = lower_with(&outputs, mode(Receiver::Free));
     let state_program = lower_with(&outputs, mode(Receiver::State));
@@ -259,9 +267,9 @@ pub fn emit_function(f: &Function, n: usize) -> Emitted {
     let ret = return_type(f);
     let params = extra_params(f.args);
     let doc = doc_attrs(&f.doc);
-    let (free_stmts, free_out) = lowered(&free_program, n, Receiver::Free, f.args);
+    let (free_stmts, free_out) = lowered(&free_program, n, Receiver::Free, f.args)?;
     let free_result = array(f, &free_out);
-    let (state_stmts, state_out) = lowered(&state_program, n, Receiver::State, f.args);
+    let (state_stmts, state_out) = lowered(&state_program, n, Receiver::State, f.args)?;
     let state_result = array(f, &state_out);
     let see = format!(
         " Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::{}`].",
@@ -287,7 +295,7 @@ pub fn emit_function(f: &Function, n: usize) -> Emitted {
             #state_result
         }
     };
-    Emitted {
+    Ok(Emitted {
         free,
         method,
         stats: FunctionStats {
@@ -297,5 +305,5 @@ pub fn emit_function(f: &Function, n: usize) -> Emitted {
             zero: f.is_zero(),
         },
         bases: loaded_bases(&state_program),
-    }
+    })
 }

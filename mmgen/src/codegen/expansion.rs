@@ -3,22 +3,25 @@
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
-use super::Derived;
 use super::format::doc_lines;
 use super::items::crate_tokens;
+use super::{Derived, EmitError};
 use crate::robot::Robot;
 
 /// The same items as the emitted crate, wrapped in `pub mod <module>` when one is named, and
 /// tracking `tracked` (the description file) with `include_bytes!` so that editing it rebuilds
 /// the user's crate. The items reach the runtime as `::mmgen_runtime`, the one dependency the
 /// user's crate has.
+///
+/// # Errors
+/// As [`generate`](super::generate).
 pub fn macro_expansion(
     robot: &Robot,
     source: &str,
     module: Option<&Ident>,
     tracked: Option<&str>,
-) -> TokenStream {
-    let tokens = crate_tokens(robot, &Derived::new(robot), source);
+) -> Result<TokenStream, EmitError> {
+    let tokens = crate_tokens(robot, &Derived::new(robot), source)?;
     let mods = tokens.modules.iter().map(|(name, body)| {
         let name = format_ident!("{}", name);
         quote!(mod #name { #body })
@@ -39,7 +42,7 @@ pub fn macro_expansion(
         #consts
         #track
     };
-    match module {
+    Ok(match module {
         Some(module) => {
             let doc = doc_lines(&tokens.doc);
             quote! {
@@ -64,5 +67,5 @@ pub fn macro_expansion(
                 pub use #inner::{#(#exports),*};
             }
         }
-    }
+    })
 }

@@ -6,7 +6,7 @@ use quote::{format_ident, quote};
 
 use super::emit::{Emitted, emit_function};
 use super::functions::{Dim, Function, Module, functions};
-use super::{Derived, FunctionStats, controller, root, state};
+use super::{Derived, EmitError, FunctionStats, controller, root, state};
 use crate::robot::Robot;
 use crate::sym::lower::Basis;
 
@@ -61,12 +61,28 @@ fn function_module(module: Module, emitted: &[(&Function, Emitted)]) -> TokenStr
 
 /// Emits every item for `robot`. Module bodies refer to each other through `super::` and to
 /// the runtime through `::mmgen_runtime`, so they work at a crate root and inside any module.
-pub fn crate_tokens(robot: &Robot, derived: &Derived, source: &str) -> CrateTokens {
+///
+/// # Errors
+/// [`EmitError::NonFinite`] when a constant of the model (or of the description's controller
+/// settings) has no finite `f64`.
+pub fn crate_tokens(
+    robot: &Robot,
+    derived: &Derived,
+    source: &str,
+) -> Result<CrateTokens, EmitError> {
+    let non_finite = |item: &'static str| EmitError::NonFinite {
+        file: source.to_owned(),
+        item,
+    };
     let fns = functions(robot, derived);
     let emitted: Vec<(&Function, Emitted)> = fns
         .iter()
-        .map(|f| (f, emit_function(f, robot.n())))
-        .collect();
+        .map(|f| {
+            emit_function(f, robot.n())
+                .map(|e| (f, e))
+                .map_err(|_| non_finite(f.name()))
+        })
+        .collect::<Result<_, _>>()?;
     let mut bases: Vec<Basis> = emitted
         .iter()
         .flat_map(|(_, e)| e.bases.iter().copied())
@@ -75,8 +91,14 @@ pub fn crate_tokens(robot: &Robot, derived: &Derived, source: &str) -> CrateToke
     bases.dedup();
     let stats: Vec<FunctionStats> = emitted.iter().map(|(_, e)| e.stats.clone()).collect();
     let mut modules: Vec<(&'static str, TokenStream)> = vec![
-        ("state", state::state_module(robot, &bases)),
-        ("controller", controller::controller_module(robot)),
+        (
+            "state",
+            state::state_module(robot, &bases).map_err(|_| non_finite("State"))?,
+        ),
+        (
+            "controller",
+            controller::controller_module(robot).map_err(|_| non_finite("CONFIG"))?,
+        ),
     ];
     modules.extend(
         Module::ALL
@@ -85,34 +107,64 @@ pub fn crate_tokens(robot: &Robot, derived: &Derived, source: &str) -> CrateToke
     );
     // Alphabetical, as rustfmt orders `mod` and `use` items.
     modules.sort_by_key(|(name, _)| *name);
-    let mut exports: Vec<String> = ["N", "P", "M", "TASK", "State"]
-        .iter()
-        .map(|s| (*s).to_owned())
-        .collect();
-    exports.extend(controller::exports());
-    exports.extend(fns.iter().map(|f| f.name().to_owned()));
-    CrateTokens {
+    let consts = root::constants(robot);
+    // The public names, read off the emitted items themselves so that no list can drift.
+    let mut exports = Vec::new();
+    for (name, body) in modules.iter().chain([&("lib", consts.clone())]) {
+        let file: syn::File = syn::parse2(body.clone()).map_err(|e| EmitError::Unparsable {
+            file: source.to_owned(),
+            module: name,
+            message: e.to_string(),
+        })?;
+        exports.extend(public_names(&file.items));
+    }
+    Ok(CrateTokens {
         doc: root::crate_doc(robot, source, &stats),
-        consts: root::constants(robot),
+        consts,
         modules,
         stats,
         exports,
+    })
+}
+
+/// The names `items` make public: functions, types, constants, and what `pub use` re-exports.
+fn public_names(items: &[syn::Item]) -> Vec<String> {
+    fn leaves(tree: &syn::UseTree, out: &mut Vec<String>) {
+        match tree {
+            syn::UseTree::Path(p) => leaves(&p.tree, out),
+            syn::UseTree::Name(n) => out.push(n.ident.to_string()),
+            syn::UseTree::Rename(r) => out.push(r.rename.to_string()),
+            syn::UseTree::Group(g) => g.items.iter().for_each(|t| leaves(t, out)),
+            // The emitted modules glob-import nothing publicly.
+            syn::UseTree::Glob(_) => {}
+        }
     }
+    let public = |vis: &syn::Visibility| matches!(vis, syn::Visibility::Public(_));
+    let mut out = Vec::new();
+    for item in items {
+        match item {
+            syn::Item::Fn(f) if public(&f.vis) => out.push(f.sig.ident.to_string()),
+            syn::Item::Struct(s) if public(&s.vis) => out.push(s.ident.to_string()),
+            syn::Item::Enum(e) if public(&e.vis) => out.push(e.ident.to_string()),
+            syn::Item::Type(t) if public(&t.vis) => out.push(t.ident.to_string()),
+            syn::Item::Const(c) if public(&c.vis) => out.push(c.ident.to_string()),
+            syn::Item::Use(u) if public(&u.vis) => leaves(&u.tree, &mut out),
+            _ => {}
+        }
+    }
+    out
 }
 
 impl CrateTokens {
-    /// `pub use` of the item modules and `State`, as globs in rustfmt's order, so that
-    /// `cargo fmt` leaves the crate root as emitted.
+    /// `pub use` of every item module, as globs in rustfmt's order, so that `cargo fmt` leaves
+    /// the crate root as emitted.
     pub(super) fn reexports(&self) -> TokenStream {
         let modules = self
             .modules
             .iter()
-            .map(|(name, _)| *name)
-            .filter(|name| *name != "state")
-            .map(|name| format_ident!("{}", name));
+            .map(|(name, _)| format_ident!("{}", name));
         quote! {
             #(pub use #modules::*;)*
-            pub use state::State;
         }
     }
 }

@@ -62,27 +62,73 @@ pub struct Generated {
     pub stats: Vec<FunctionStats>,
 }
 
+/// Why a valid description's crate could not be emitted.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum EmitError {
+    /// A constant of the exact model (or of the description's controller settings) has no
+    /// finite `f64`: the description's numbers are too large (`a = 1e308`, say) for the model
+    /// to be evaluated in floating point.
+    #[error(
+        "{file}: error: a constant of `{item}` is beyond the range of f64 (|x| > 1.8e308): the description's numbers are too large for the model to be emitted in floating point"
+    )]
+    NonFinite {
+        /// The description's name in messages.
+        file: String,
+        /// The emitted item the constant belongs to.
+        item: &'static str,
+    },
+    /// The emitted tokens do not parse as Rust: a bug in mmgen, reported rather than written.
+    #[error(
+        "{file}: error: mmgen emitted a `{module}` module that does not parse as Rust ({message}); please report this"
+    )]
+    Unparsable {
+        /// The description's name in messages.
+        file: String,
+        /// The emitted module.
+        module: &'static str,
+        /// syn's message.
+        message: String,
+    },
+}
+
 /// Derives and emits the crate for `robot` as it stands in the mmgen workspace
 /// (`generated/<robot>/`, the runtime at `../../mmgen-runtime`); `source` is the description's
 /// path as it should appear in the generated headers (`robots/<name>.toml`).
-pub fn generate(robot: &Robot, source: &str) -> Generated {
+///
+/// # Errors
+/// [`EmitError`]: a constant beyond `f64`'s range.
+pub fn generate(robot: &Robot, source: &str) -> Result<Generated, EmitError> {
     generate_with(robot, source, &RuntimeSource::workspace())
 }
 
 /// [`generate`] with the runtime dependency found at `runtime`.
-pub fn generate_with(robot: &Robot, source: &str, runtime: &RuntimeSource) -> Generated {
-    let tokens = items::crate_tokens(robot, &Derived::new(robot), source);
+///
+/// # Errors
+/// As [`generate`].
+pub fn generate_with(
+    robot: &Robot,
+    source: &str,
+    runtime: &RuntimeSource,
+) -> Result<Generated, EmitError> {
+    let tokens = items::crate_tokens(robot, &Derived::new(robot), source)?;
     let mut files = vec![GeneratedFile {
         path: "Cargo.toml".into(),
         contents: manifest::cargo_toml(robot, source, runtime),
     }];
-    let rs = |path: &str, tokens: proc_macro2::TokenStream| GeneratedFile {
-        path: path.into(),
-        contents: format!(
-            "{}{}",
-            format::header(source, "//"),
-            format::format_file(tokens)
-        ),
+    let rs = |module: &'static str, tokens: proc_macro2::TokenStream| {
+        let text = format::format_file(tokens).map_err(|message| EmitError::Unparsable {
+            file: source.to_owned(),
+            module,
+            message,
+        })?;
+        Ok::<_, EmitError>(GeneratedFile {
+            path: if module == "lib" {
+                "src/lib.rs".to_owned()
+            } else {
+                format!("src/{module}.rs")
+            },
+            contents: format!("{}{text}", format::header(source, "//")),
+        })
     };
     let doc = format::doc_lines(&tokens.doc);
     let mods = tokens
@@ -94,7 +140,7 @@ pub fn generate_with(robot: &Robot, source: &str, runtime: &RuntimeSource) -> Ge
     // The modules are formatted by prettyplease, not rustfmt: `rustfmt::skip` keeps `cargo fmt`
     // (the generated crates are workspace members) from rewriting them behind the drift check.
     files.push(rs(
-        "src/lib.rs",
+        "lib",
         quote! {
             #(#![doc = #doc])*
             #![no_std]
@@ -107,16 +153,16 @@ pub fn generate_with(robot: &Robot, source: &str, runtime: &RuntimeSource) -> Ge
 
             #consts
         },
-    ));
+    )?);
     // Files in a fixed order: the library root first, then the modules.
     for (name, body) in &tokens.modules {
-        files.push(rs(&format!("src/{name}.rs"), body.clone()));
+        files.push(rs(name, body.clone())?);
     }
-    Generated {
+    Ok(Generated {
         crate_name: robot.name.clone(),
         files,
         stats: tokens.stats,
-    }
+    })
 }
 
 impl Generated {

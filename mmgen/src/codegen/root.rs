@@ -88,5 +88,18 @@ pub(super) fn crate_doc(robot: &Robot, source: &str, stats: &[FunctionStats]) ->
             s.on_state.add
         ));
     }
+    doc.push_str("\nThe joints, in the order of `q` (platform first):\n\n| q | name | type | part |\n|---|---|---|---|\n");
+    for (i, joint) in robot.joints.iter().enumerate() {
+        let kind = match joint.kind {
+            crate::robot::JointKind::Revolute => "revolute (rad)",
+            crate::robot::JointKind::Prismatic => "prismatic (m)",
+        };
+        let part = if i < robot.p() { "platform" } else { "arm" };
+        doc.push_str(&format!(
+            "| q{} | `{}` | {kind} | {part} |\n",
+            i + 1,
+            joint.name
+        ));
+    }
     doc
 }

@@ -4,18 +4,18 @@
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
-use super::emit::{Receiver, lowered};
+use super::emit::{NonFinite, Receiver, lowered};
 use super::functions::Args;
 use crate::robot::Robot;
 use crate::sym::Expr;
 use crate::sym::lower::{Basis, TrigMode, lower_with};
 
 /// The `state` module's body, for a `State` holding `bases`.
-pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> TokenStream {
+pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream, NonFinite> {
     let n = robot.n();
     let exprs: Vec<Expr> = bases.iter().map(|b| b.to_expr()).collect();
     let program = lower_with(&exprs.iter().collect::<Vec<_>>(), TrigMode::Inline);
-    let (stmts, outputs) = lowered(&program, n, Receiver::Free, Args::Q);
+    let (stmts, outputs) = lowered(&program, n, Receiver::Free, Args::Q)?;
     let names: Vec<Ident> = bases
         .iter()
         .map(|b| Ident::new(&b.ident(), Span::call_site()))
@@ -33,7 +33,7 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> TokenStream {
         }
     });
     let model = model_impl();
-    quote! {
+    Ok(quote! {
         //! The precomputed state every function can share, and the controller's view of it.
         // Folded physical constants can coincide with the digits of π or e.
         #![allow(clippy::approx_constant)]
@@ -69,17 +69,24 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> TokenStream {
         }
 
         #model
-    }
+    })
 }
 
 /// `impl Model for State`: each method the emitted one of the same name; the task is the
-/// tool point, its error `r − x`, and the weight law's reach the tool point less the arm base.
+/// tool point, its error `r − x`, the weight law's reach the tool point less the arm base, and
+/// the platform is commanded in its joint coordinates.
 fn model_impl() -> TokenStream {
     quote! {
         /// The controller's view of the model (`mmgen_runtime::Model`): every method is the
         /// emitted function of the same name.
         impl ::mmgen_runtime::Model<N, P, M, TASK> for State {
             type Pose = [f64; TASK];
+            type PlatformCommand = [f64; P];
+
+            #[inline]
+            fn platform_command_rate(&self, qdd: &[f64; N]) -> [f64; P] {
+                ::mmgen_runtime::__private::head(qdd)
+            }
 
             #[inline]
             fn new(q: &[f64; N]) -> Self {

@@ -134,7 +134,7 @@ impl fmt::Display for Diagnostics {
         let count = self.items.len();
         write!(
             f,
-            "\nerror: {} could not be read: {count} error{}",
+            "\nerror: {} is invalid: {count} error{}",
             self.file,
             if count == 1 { "" } else { "s" }
         )
@@ -159,7 +159,7 @@ mod tests {
         };
         assert_eq!(
             diagnostics.to_string(),
-            "robots/x.toml:4:8: error: mass must be ≥ 0, got -1.0\n  |\n4 | mass = -1.0\n  |        ^^^^\n  = help: masses are in kg\n\nerror: robots/x.toml could not be read: 1 error"
+            "robots/x.toml:4:8: error: mass must be ≥ 0, got -1.0\n  |\n4 | mass = -1.0\n  |        ^^^^\n  = help: masses are in kg\n\nerror: robots/x.toml is invalid: 1 error"
         );
     }
 
