@@ -9,6 +9,9 @@ use crate::linalg::{add, mat_vec, sub};
 use crate::model::Dims;
 use crate::weight::{WeightLaw, Weighting};
 
+/// The default of [`Config::singular_threshold`]: `J W⁻¹ Jᵀ` is damped below 10⁻⁴ of its trace.
+pub const DEFAULT_SINGULAR_THRESHOLD: f64 = 1e-4;
+
 /// Controller configuration. Each emitted crate's `CONFIG` holds its description's values.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -411,6 +414,7 @@ mod tests {
 
     #[test]
     fn the_platform_reference_integrates_the_commanded_acceleration() {
+        // Wiring of (3.7)–(3.8) in `step`: the numbers themselves are checked above.
         let mut controller = Controller::new(config(), [0.25]);
         let (q, qd) = ([0.1, 0.5, 1.2], [0.2, 0.1, -0.3]);
         let reference = Reference {
@@ -541,9 +545,8 @@ mod tests {
 
     #[test]
     fn a_singular_state_is_damped_and_finite() {
-        // The arm stretched (q3 = 0) and vertical: J's two rows stay independent thanks to the
-        // cart, so fold the arm back on itself with the cart's row along x — q2 = π/2, q3 = 0
-        // leaves J = [[1, −1.1, −0.5], [0, 0, 0]]: rank 1.
+        // The arm stretched (q3 = 0) and pointing straight up (q2 = π/2): the tip cannot move
+        // vertically, J = [[1, −1.1, −0.5], [0, 0, 0]] has rank 1.
         let controller = Controller::new(config(), [0.0]);
         let model = CartArm::new(&[0.0, core::f64::consts::FRAC_PI_2, 0.0]);
         let reference = Reference {

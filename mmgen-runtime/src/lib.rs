@@ -59,7 +59,9 @@ mod serde_array;
 mod testing;
 
 pub use baselines::{torque_control, velocity_control};
-pub use combined::{Combined, Command, Config, NullReference, Reference, Status};
+pub use combined::{
+    Combined, Command, Config, DEFAULT_SINGULAR_THRESHOLD, NullReference, Reference, Status,
+};
 pub use friction::{Friction, friction_compensation};
 pub use impedance::Impedance;
 pub use inverse::{InverseTerms, inverse_terms};

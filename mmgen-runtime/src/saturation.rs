@@ -214,6 +214,24 @@ mod tests {
                 assert!((0..3).all(|i| (out[i] - s * v[i]).abs() < 1e-12));
             } else {
                 compensated += usize::from(how.compensated > 0);
+                // A joint that broke its limit is held exactly on it (4.5): S(v + N v_comp) is
+                // the limit.
+                for i in 0..3 {
+                    let broken = if v[i] > upper[i] {
+                        Some(upper[i])
+                    } else if v[i] < lower[i] {
+                        Some(lower[i])
+                    } else {
+                        None
+                    };
+                    if let Some(limit) = broken {
+                        assert!(
+                            (out[i] - limit).abs() < 1e-9,
+                            "joint {i}: {} not on {limit}",
+                            out[i]
+                        );
+                    }
+                }
                 for r in 0..2 {
                     let (a, b): (f64, f64) = (
                         (0..3).map(|k| j[r][k] * v[k]).sum(),

@@ -294,6 +294,44 @@ mod tests {
     }
 
     #[test]
+    fn coriolis_is_the_lagrangian_of_the_mass_matrix() {
+        // C q̇ = Ḣ q̇ − ½ ∂(q̇ᵀ H q̇)/∂q (2.5), with both derivatives of H by central differences:
+        // this fixes every component of C q̇, including those orthogonal to q̇ that the energy
+        // balance cannot see.
+        let mut rng = Rng::new(4);
+        for _ in 0..50 {
+            let (q, qd): ([f64; 3], [f64; 3]) = (rng.array(-2.0, 2.0), rng.array(-1.0, 1.0));
+            let h = 1e-6;
+            let at =
+                |dq: [f64; 3]| CartArm::new(&core::array::from_fn(|i| q[i] + dq[i])).mass_matrix();
+            let quad = |m: &[[f64; 3]; 3]| {
+                (0..3)
+                    .map(|i| (0..3).map(|k| qd[i] * m[i][k] * qd[k]).sum::<f64>())
+                    .sum::<f64>()
+            };
+            let (hp, hm) = (
+                at(core::array::from_fn(|i| h * qd[i])),
+                at(core::array::from_fn(|i| -h * qd[i])),
+            );
+            let cqd = CartArm::new(&q).coriolis_qd(&qd);
+            for r in 0..3 {
+                let h_dot_qd: f64 = (0..3)
+                    .map(|k| (hp[r][k] - hm[r][k]) / (2.0 * h) * qd[k])
+                    .sum();
+                let mut e = [0.0; 3];
+                e[r] = h;
+                let grad = (quad(&at(e)) - quad(&at(core::array::from_fn(|i| -e[i])))) / (2.0 * h);
+                let expected = h_dot_qd - 0.5 * grad;
+                assert!(
+                    (cqd[r] - expected).abs() < 1e-7,
+                    "row {r}: {} vs {expected}",
+                    cqd[r]
+                );
+            }
+        }
+    }
+
+    #[test]
     fn mass_matrix_dot_is_the_derivative_along_qd() {
         let mut rng = Rng::new(2);
         let (q, qd): ([f64; 3], [f64; 3]) = (rng.array(-2.0, 2.0), rng.array(-1.0, 1.0));

@@ -32,7 +32,7 @@ pub const CONFIG: Config = Config {
         c: 0.0,
     },
     weighting: Weighting::Thesis,
-    singular_threshold: 1e-4,
+    singular_threshold: ::mmgen_runtime::DEFAULT_SINGULAR_THRESHOLD,
     impedance: None,
 };
 /// Joint velocity limits from the description (rad/s or m/s; infinite where none),

@@ -138,7 +138,7 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
             kn: [#(#kn),*],
             weight: WeightLaw { a: #a, b: #b, c: #cc },
             weighting: Weighting::Thesis,
-            singular_threshold: 1e-4,
+            singular_threshold: ::mmgen_runtime::DEFAULT_SINGULAR_THRESHOLD,
             impedance: None,
         };
 

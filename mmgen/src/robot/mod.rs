@@ -22,13 +22,14 @@ use toml::de::DeTable;
 /// Why a description file could not be loaded. `Display` renders what the command line prints.
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
-    /// The file could not be read.
-    #[error("error: cannot read {}: {source}", path.display())]
+    /// The file could not be read. The I/O error is part of the message, not a `source()`,
+    /// so that reporters that walk the chain do not print it twice.
+    #[error("error: cannot read {}: {reason}", path.display())]
     Io {
         /// The file, as given.
         path: std::path::PathBuf,
         /// What reading it reported.
-        source: std::io::Error,
+        reason: std::io::Error,
     },
     /// The file was read but is not a valid description.
     #[error(transparent)]
@@ -42,9 +43,9 @@ impl Robot {
     /// [`LoadError::Io`] if it cannot be read, [`LoadError::Invalid`] with every problem found
     /// otherwise.
     pub fn from_path(path: &std::path::Path) -> Result<Robot, LoadError> {
-        let source = std::fs::read_to_string(path).map_err(|source| LoadError::Io {
+        let source = std::fs::read_to_string(path).map_err(|reason| LoadError::Io {
             path: path.to_path_buf(),
-            source,
+            reason,
         })?;
         Ok(Robot::from_toml(&path.display().to_string(), &source)?)
     }
