@@ -124,6 +124,12 @@ pub(crate) fn cholesky_inverse<const K: usize>(l: &[[f64; K]; K]) -> [[f64; K]; 
 /// bound of the smallest eigenvalue (the others are at most the trace); below
 /// `threshold·trace` the matrix is damped by `δ = s·(1 − μ/s)²` with `s = threshold·trace`,
 /// which rises from 0 at the threshold to `s` at a singularity, so the command does not jump.
+///
+/// The bound is tight enough for the point tasks emitted today (K ≤ 3: μ ≥ λ_min/K^(K−1), so
+/// a well-conditioned 3 × 3 matrix is never damped), but it degrades as K^(K−1): for a 6 × 6
+/// pose task even the identity would be flagged. A pose task needs a bound that does not
+/// degrade with K (e.g. whether `cholesky(a, −s)` succeeds, which holds exactly when λ_min > s)
+/// and a trace that does not mix m² with rad².
 pub(crate) fn damped_inverse<const K: usize>(
     a: &[[f64; K]; K],
     threshold: f64,

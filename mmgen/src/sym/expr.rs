@@ -218,6 +218,12 @@ impl Expr {
     }
 
     /// `self^n`, by repeated squaring.
+    ///
+    /// # Panics
+    /// When a result leaves the canonical form's key capacity: a variable's exponent beyond
+    /// 255 or an angle coefficient beyond ±127 (`q1.pow(256)`, `cos(q1)^128`). Products (`*`)
+    /// have the same limit. The models of real robots stay far inside it (exponents and
+    /// coefficients of at most 2 for every robot in `robots/`).
     pub fn pow(&self, mut n: u32) -> Self {
         let mut result = Self::one();
         let mut base = self.clone();
