@@ -614,3 +614,107 @@ mod serde_tests {
         assert_eq!(back, null);
     }
 }
+
+#[cfg(test)]
+mod finite {
+    //! "Finite inputs give finite outputs" (the crate's promise) over random states, singular
+    //! ones included, every weighting and option.
+    use super::*;
+    use crate::testing::{CartArm, Rng};
+    use crate::{
+        braking_deceleration, inverse_terms, mobility_kappa, obstacle_velocity, saturate,
+        torque_control, velocity_control,
+    };
+
+    fn all_finite(xs: &[f64]) -> bool {
+        xs.iter().all(|x| x.is_finite())
+    }
+
+    #[test]
+    fn every_algorithm_stays_finite_on_random_and_singular_states() {
+        let mut rng = Rng::new(99);
+        let singular = [0.0, core::f64::consts::PI, -core::f64::consts::PI];
+        for case in 0..3000 {
+            let mut q: [f64; 3] = rng.array(-10.0, 10.0);
+            if case % 3 == 0 {
+                // Stretched or folded elbows: J loses rank.
+                q[2] = singular[case % singular.len()];
+            }
+            let qd: [f64; 3] = rng.array(-20.0, 20.0);
+            let model = CartArm::new(&q);
+            let config = Config {
+                kp: rng.array(0.0, 1e4),
+                kd: rng.array(0.0, 500.0),
+                kn: rng.array(0.0, 100.0),
+                weight: WeightLaw {
+                    a: rng.uniform(0.0, 1e3),
+                    b: rng.uniform(1e-6, 10.0),
+                    c: rng.uniform(0.0, 50.0),
+                },
+                weighting: if case % 2 == 0 {
+                    Weighting::Thesis
+                } else {
+                    Weighting::DynamicallyConsistent
+                },
+                singular_threshold: DEFAULT_SINGULAR_THRESHOLD,
+                impedance: (case % 5 == 0).then(|| Impedance {
+                    stiffness: rng.array(0.0, 1e4),
+                    damping: rng.array(0.0, 1e3),
+                }),
+            };
+            let reference = Reference {
+                r: rng.array(-5.0, 5.0),
+                rd: rng.array(-5.0, 5.0),
+                rdd: rng.array(-50.0, 50.0),
+            };
+            let null = NullReference {
+                phid: rng.array(-5.0, 5.0),
+                phidd: rng.array(-5.0, 5.0),
+            };
+            let mut controller = Combined::<CartArm, 3, 1, 2, 2>::new(config, [0.0]);
+            let command = controller.step(&q, &qd, &reference, Some(&null), 0.002);
+            assert!(
+                all_finite(&command.acceleration)
+                    && all_finite(&command.arm_torque)
+                    && all_finite(&command.platform_velocity),
+                "{q:?} {qd:?}: {command:?}"
+            );
+            let terms = inverse_terms(&config, &model, &qd);
+            assert!(
+                all_finite(terms.pinv.as_flattened())
+                    && all_finite(terms.null.as_flattened())
+                    && all_finite(terms.null_dot.as_flattened())
+            );
+            let (v, _) = velocity_control(
+                &config,
+                &model,
+                &qd,
+                &reference,
+                &[5.0; 2],
+                Some(&null.phid),
+            );
+            let (tau, _) = torque_control(&config, &model, &qd, &reference, None);
+            assert!(all_finite(&v) && all_finite(&tau));
+            let limit = rng.uniform(0.0, 2.0);
+            let (s, _) = saturate(&v, &terms.null, &[-limit; 3], &[limit; 3]);
+            assert!(all_finite(&s));
+            let acc = braking_deceleration(&rng.array(-3.0, 3.0), &[3.15, 3.15]);
+            let kappa = mobility_kappa(
+                &rng.array(-2.0, 2.0),
+                &rng.array(-3.0, 3.0),
+                &rng.array(-1.0, 1.0),
+                &acc,
+                rng.uniform(0.0, 1.5),
+            );
+            assert!((0.0..=1.0).contains(&kappa));
+            assert!(
+                all_finite(&acc)
+                    && all_finite(&obstacle_velocity(
+                        &[rng.array(-0.5, 0.5), [0.0, 0.0]],
+                        0.4,
+                        0.1
+                    ))
+            );
+        }
+    }
+}
