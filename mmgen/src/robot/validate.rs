@@ -24,16 +24,22 @@ fn is_psd(m: &[[Rational; 3]; 3]) -> bool {
     (0..3).all(|i| m[i][i].signum() >= 0) && minors(m).iter().all(|x| x.signum() >= 0)
 }
 
-/// Checks that an inertia tensor is physically realisable: positive semi-definite, and its
+/// Why an inertia tensor is not physically realisable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum InertiaFault {
+    /// Not positive semi-definite: some axis has a negative moment.
+    NotPsd,
+    /// Positive semi-definite, but principal moments with `I1 + I2 < I3`.
+    Triangle,
+}
+
+/// Whether an inertia tensor is physically realisable, exactly: positive semi-definite, and its
 /// principal moments satisfy the triangle inequality `I1 + I2 ≥ I3`. The second holds iff
 /// `Σ = ½ tr(I)·1 − I` (the mass distribution's second moment) is positive semi-definite,
-/// which is checked exactly without computing eigenvalues.
-pub(crate) fn inertia(
-    r: &mut Reader<'_>,
-    inertia: &Inertia,
-    span: Range<usize>,
-    what: &str,
-) -> bool {
+/// which is checked exactly without computing eigenvalues. Both checks are invariant under
+/// rotation, so the frame the tensor is given in does not matter. Shared by the TOML and the
+/// URDF front ends.
+pub(crate) fn inertia_fault(inertia: &Inertia) -> Option<InertiaFault> {
     let m = inertia.matrix();
     let half_trace = &(&(&m[0][0] + &m[1][1]) + &m[2][2]) * &Rational::HALF;
     let second_moment: [[Rational; 3]; 3] = core::array::from_fn(|i| {
@@ -47,23 +53,41 @@ pub(crate) fn inertia(
         })
     });
     if !is_psd(&m) {
-        r.errors.push(
-            Diagnostic::new(span, format!("the inertia tensor of {what} is not positive semi-definite"))
-                .with_help("give the inertia about the centre of mass in kg·m²; products of inertia (xy, xz, yz) enter with their sign as matrix entries"),
-        );
-        return false;
+        Some(InertiaFault::NotPsd)
+    } else if !is_psd(&second_moment) {
+        Some(InertiaFault::Triangle)
+    } else {
+        None
     }
-    if !is_psd(&second_moment) {
-        r.errors.push(
-            Diagnostic::new(
-                span,
-                format!("the inertia tensor of {what} violates the triangle inequality"),
-            )
-            .with_help("no rigid body has principal moments with I1 + I2 < I3"),
-        );
-        return false;
+}
+
+/// Checks that an inertia tensor is physically realisable (see [`inertia_fault`]).
+pub(crate) fn inertia(
+    r: &mut Reader<'_>,
+    inertia: &Inertia,
+    span: Range<usize>,
+    what: &str,
+) -> bool {
+    match inertia_fault(inertia) {
+        None => true,
+        Some(InertiaFault::NotPsd) => {
+            r.errors.push(
+                Diagnostic::new(span, format!("the inertia tensor of {what} is not positive semi-definite"))
+                    .with_help("give the inertia about the centre of mass in kg·m²; products of inertia (xy, xz, yz) enter with their sign as matrix entries"),
+            );
+            false
+        }
+        Some(InertiaFault::Triangle) => {
+            r.errors.push(
+                Diagnostic::new(
+                    span,
+                    format!("the inertia tensor of {what} violates the triangle inequality"),
+                )
+                .with_help("no rigid body has principal moments with I1 + I2 < I3"),
+            );
+            false
+        }
     }
-    true
 }
 
 /// Checks that the base rotation is exactly orthonormal with determinant +1.
