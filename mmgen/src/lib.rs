@@ -37,6 +37,12 @@ pub use robot::{
     QuarterTurns, Robot, Task, TaskKind, WeightLaw, parse_expression,
 };
 
+// URDF files, read exactly and located, and the chain root → tip; not yet a description.
+pub use robot::{
+    Located, Urdf, UrdfChain, UrdfInertia, UrdfInertial, UrdfJoint, UrdfJointKind, UrdfLimit,
+    UrdfLink, UrdfOrigin,
+};
+
 // The symbolic engine: exact rationals, canonical expressions, their vectors and matrices, and
 // the lowering to straight-line programs.
 pub use sym::{

@@ -11,11 +11,16 @@ mod model;
 mod reader;
 mod schema;
 mod summary;
+mod urdf;
 mod validate;
 
 pub use diagnostic::{Diagnostic, Diagnostics};
 pub use exact::{Exact, ExprError, parse_expression};
 pub use model::*;
+pub use urdf::{
+    Chain as UrdfChain, Located, Urdf, UrdfInertia, UrdfInertial, UrdfJoint, UrdfJointKind,
+    UrdfLimit, UrdfLink, UrdfOrigin,
+};
 
 use toml::de::DeTable;
 
