@@ -86,6 +86,112 @@ pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>:
     fn arm_torque(&self, qd: &[f64; N], qdd: &[f64; N]) -> [f64; M];
 }
 
+/// `impl Model for State` of an emitted crate: the same delegation for every robot. Each method
+/// is the emitted (inherent) function of the same name; the task is the tool point, its error
+/// `r − x`, the weight law's reach the tool point less the arm base, and the platform is
+/// commanded in its joint coordinates, `[f64; P]`, at the rate `q̈_p`. Not a public interface:
+/// emitted code reaches it as `mmgen_runtime::__private::impl_model!`.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __impl_model {
+    ($state:ident, $n:ident, $p:ident, $m:ident, $t:ident) => {
+        /// The controller's view of the model (`mmgen_runtime::Model`): every method is the
+        /// emitted function of the same name.
+        impl $crate::Model<$n, $p, $m, $t> for $state {
+            type Pose = [f64; $t];
+            type PlatformCommand = [f64; $p];
+
+            #[inline]
+            fn platform_command_rate(&self, qdd: &[f64; $n]) -> [f64; $p] {
+                $crate::__private::head(qdd)
+            }
+
+            #[inline]
+            fn new(q: &[f64; $n]) -> Self {
+                $state::new(q)
+            }
+
+            #[inline]
+            fn q(&self) -> &[f64; $n] {
+                $state::q(self)
+            }
+
+            #[inline]
+            fn pose(&self) -> [f64; $t] {
+                self.forward_kinematics()
+            }
+
+            #[inline]
+            fn task_error(reference: &[f64; $t], pose: &[f64; $t]) -> [f64; $t] {
+                $crate::__private::sub(reference, pose)
+            }
+
+            #[inline]
+            fn jacobian(&self) -> [[f64; $n]; $t] {
+                $state::jacobian(self)
+            }
+
+            #[inline]
+            fn jacobian_dot(&self, qd: &[f64; $n]) -> [[f64; $n]; $t] {
+                $state::jacobian_dot(self, qd)
+            }
+
+            #[inline]
+            fn jacobian_dot_qd(&self, qd: &[f64; $n]) -> [f64; $t] {
+                $state::jacobian_dot_qd(self, qd)
+            }
+
+            #[inline]
+            fn reach(&self) -> [f64; $t] {
+                $crate::__private::sub(&self.forward_kinematics(), &self.arm_base())
+            }
+
+            #[inline]
+            fn reach_jacobian(&self) -> [[f64; $n]; $t] {
+                $crate::__private::sub_rows(&$state::jacobian(self), &self.arm_base_jacobian())
+            }
+
+            #[inline]
+            fn reach_dot_qd(&self, qd: &[f64; $n]) -> [f64; $t] {
+                $crate::__private::sub(
+                    &$state::jacobian_dot_qd(self, qd),
+                    &self.arm_base_dot_qd(qd),
+                )
+            }
+
+            #[inline]
+            fn mass_matrix(&self) -> [[f64; $n]; $n] {
+                $state::mass_matrix(self)
+            }
+
+            #[inline]
+            fn mass_matrix_dot(&self, qd: &[f64; $n]) -> [[f64; $n]; $n] {
+                $state::mass_matrix_dot(self, qd)
+            }
+
+            #[inline]
+            fn coriolis_qd(&self, qd: &[f64; $n]) -> [f64; $n] {
+                $state::coriolis_qd(self, qd)
+            }
+
+            #[inline]
+            fn gravity(&self) -> [f64; $n] {
+                $state::gravity(self)
+            }
+
+            #[inline]
+            fn h_m(&self) -> [[f64; $m]; $m] {
+                $state::h_m(self)
+            }
+
+            #[inline]
+            fn arm_torque(&self, qd: &[f64; $n], qdd: &[f64; $n]) -> [f64; $m] {
+                $state::arm_torque(self, qd, qdd)
+            }
+        }
+    };
+}
+
 /// `N = P + M`, checked when the controller is instantiated for a model.
 pub(crate) struct Dims<const N: usize, const P: usize, const M: usize>;
 

@@ -72,102 +72,13 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
     })
 }
 
-/// `impl Model for State`: each method the emitted one of the same name; the task is the
+/// `impl Model for State`, the same delegation for every robot, so it is written once in the
+/// runtime (`impl_model!`): each method is the emitted one of the same name; the task is the
 /// tool point, its error `r − x`, the weight law's reach the tool point less the arm base, and
 /// the platform is commanded in its joint coordinates.
 fn model_impl() -> TokenStream {
     quote! {
-        /// The controller's view of the model (`mmgen_runtime::Model`): every method is the
-        /// emitted function of the same name.
-        impl ::mmgen_runtime::Model<N, P, M, TASK> for State {
-            type Pose = [f64; TASK];
-            type PlatformCommand = [f64; P];
-
-            #[inline]
-            fn platform_command_rate(&self, qdd: &[f64; N]) -> [f64; P] {
-                ::mmgen_runtime::__private::head(qdd)
-            }
-
-            #[inline]
-            fn new(q: &[f64; N]) -> Self {
-                State::new(q)
-            }
-
-            #[inline]
-            fn q(&self) -> &[f64; N] {
-                State::q(self)
-            }
-
-            #[inline]
-            fn pose(&self) -> [f64; TASK] {
-                self.forward_kinematics()
-            }
-
-            #[inline]
-            fn task_error(reference: &[f64; TASK], pose: &[f64; TASK]) -> [f64; TASK] {
-                ::mmgen_runtime::__private::sub(reference, pose)
-            }
-
-            #[inline]
-            fn jacobian(&self) -> [[f64; N]; TASK] {
-                State::jacobian(self)
-            }
-
-            #[inline]
-            fn jacobian_dot(&self, qd: &[f64; N]) -> [[f64; N]; TASK] {
-                State::jacobian_dot(self, qd)
-            }
-
-            #[inline]
-            fn jacobian_dot_qd(&self, qd: &[f64; N]) -> [f64; TASK] {
-                State::jacobian_dot_qd(self, qd)
-            }
-
-            #[inline]
-            fn reach(&self) -> [f64; TASK] {
-                ::mmgen_runtime::__private::sub(&self.forward_kinematics(), &self.arm_base())
-            }
-
-            #[inline]
-            fn reach_jacobian(&self) -> [[f64; N]; TASK] {
-                ::mmgen_runtime::__private::sub_rows(&State::jacobian(self), &self.arm_base_jacobian())
-            }
-
-            #[inline]
-            fn reach_dot_qd(&self, qd: &[f64; N]) -> [f64; TASK] {
-                ::mmgen_runtime::__private::sub(&State::jacobian_dot_qd(self, qd), &self.arm_base_dot_qd(qd))
-            }
-
-            #[inline]
-            fn mass_matrix(&self) -> [[f64; N]; N] {
-                State::mass_matrix(self)
-            }
-
-            #[inline]
-            fn mass_matrix_dot(&self, qd: &[f64; N]) -> [[f64; N]; N] {
-                State::mass_matrix_dot(self, qd)
-            }
-
-            #[inline]
-            fn coriolis_qd(&self, qd: &[f64; N]) -> [f64; N] {
-                State::coriolis_qd(self, qd)
-            }
-
-            #[inline]
-            fn gravity(&self) -> [f64; N] {
-                State::gravity(self)
-            }
-
-            #[inline]
-            fn h_m(&self) -> [[f64; M]; M] {
-                State::h_m(self)
-            }
-
-            #[inline]
-            fn arm_torque(&self, qd: &[f64; N], qdd: &[f64; N]) -> [f64; M] {
-                State::arm_torque(self, qd, qdd)
-            }
-        }
+        ::mmgen_runtime::__private::impl_model!(State, N, P, M, TASK);
     }
 }
 
