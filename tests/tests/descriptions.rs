@@ -203,3 +203,44 @@ fn a_joint_that_fails_to_read_keeps_its_name_for_later_rules() {
         "{err}"
     );
 }
+
+#[test]
+fn limits_may_use_pi_and_stay_non_negative() {
+    let source = std::fs::read_to_string(workspace("robots/xr4000_arm4.toml")).unwrap();
+    let with_pi = source.replacen(
+        "limits = { velocity = 1.5,",
+        "limits = { velocity = \"pi/2\",",
+        1,
+    );
+    assert_ne!(with_pi, source);
+    let robot =
+        Robot::from_toml("robots/xr4000_arm4.toml", &with_pi).unwrap_or_else(|e| panic!("{e}"));
+    let generated = mmgen::codegen::generate(&robot, "robots/xr4000_arm4.toml").unwrap();
+    let controller = generated
+        .files
+        .iter()
+        .find(|f| f.path == "src/controller.rs")
+        .unwrap();
+    // π/2 as the nearest f64, the first velocity limit.
+    let limits = controller
+        .contents
+        .split("pub const VELOCITY_LIMITS: [f64; N] = [")
+        .nth(1)
+        .unwrap();
+    let first = limits.split(',').next().unwrap().trim();
+    assert_eq!(
+        first.parse::<f64>().unwrap(),
+        std::f64::consts::FRAC_PI_2,
+        "{first}"
+    );
+    // A negative multiple of π is refused where it is written.
+    let negative = source.replacen(
+        "limits = { velocity = 1.5,",
+        "limits = { velocity = \"-pi\",",
+        1,
+    );
+    let err = Robot::from_toml("robots/xr4000_arm4.toml", &negative)
+        .unwrap_err()
+        .to_string();
+    assert!(err.starts_with("robots/xr4000_arm4.toml:55:23: error: velocity limit of joint `x` must be ≥ 0, got \"-pi\""), "{err}");
+}

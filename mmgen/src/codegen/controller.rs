@@ -89,7 +89,7 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
         })
         .collect::<Result<Vec<_>, NonFinite>>()?;
     // A limit beyond f64's range is no limit at all.
-    let limit = |x: &Option<Rational>| match x.as_ref().map(f) {
+    let limit = |x: &Option<crate::robot::Exact>| match x.as_ref().map(|v| literal(v.to_f64())) {
         Some(Ok(v)) => v,
         Some(Err(NonFinite)) | None => quote!(f64::INFINITY),
     };

@@ -1,5 +1,6 @@
 //! The validated robot description: plain values, every number exact, SI units and radians.
 
+use super::exact::Exact;
 use crate::sym::Rational;
 
 /// Which Denavit–Hartenberg convention the joint table uses.
@@ -118,13 +119,14 @@ pub struct Link {
 
 /// Optional per-joint limits, all ≥ 0 (a limit of 0 models a jammed joint). Velocity in m/s or
 /// rad/s, acceleration in m/s² or rad/s², torque in N or N·m. For platform joints the
-/// acceleration limit is the velocity loop's saturation `a_sat` of (2.1).
+/// acceleration limit is the velocity loop's saturation `a_sat` of (2.1). Exact, and they may
+/// hold π (`velocity = "pi/2"`): they only ever become `f64` constants of the controller.
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
 #[allow(missing_docs)]
 pub struct Limits {
-    pub velocity: Option<Rational>,
-    pub acceleration: Option<Rational>,
-    pub torque: Option<Rational>,
+    pub velocity: Option<Exact>,
+    pub acceleration: Option<Exact>,
+    pub torque: Option<Exact>,
 }
 
 /// Joint friction of thesis 5.2.1: viscous `k_v q̇`, Coulomb `k_s sign(q̇)`, stiction `k_l`.

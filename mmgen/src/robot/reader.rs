@@ -335,6 +335,29 @@ impl<'s> Reader<'s> {
         }
     }
 
+    /// An exact value, π allowed (`"pi/2"`), whose rational factor must satisfy `ok` (π's
+    /// powers are positive, so a sign rule on the factor is the rule on the value); `rule`
+    /// completes "… must be {rule}".
+    pub fn exact_where(
+        &mut self,
+        value: &Value<'_>,
+        what: &str,
+        rule: &str,
+        ok: impl Fn(&Rational) -> bool,
+    ) -> Option<Exact> {
+        let v = self.exact(value, what)?;
+        if ok(&v.value) {
+            Some(v)
+        } else {
+            let literal = self.source.get(value.span()).unwrap_or("").trim();
+            self.error(
+                value.span(),
+                format!("{what} must be {rule}, got {literal}"),
+            );
+            None
+        }
+    }
+
     /// A fixed-length list of items read by `item`; the list is `None` if any item failed.
     pub fn list<T>(
         &mut self,

@@ -290,7 +290,8 @@ fn read_limits(r: &mut Reader<'_>, value: &Value<'_>, what: &str) -> Option<Limi
     let mut ok = true;
     let mut get = |r: &mut Reader<'_>, key: &str| match t.get(key) {
         Some(v) => {
-            let x = r.rational_where(v, &format!("{key} limit of {what}"), "≥ 0", nonneg);
+            // Limits may hold π ("pi/2" rad/s): they only ever become f64 constants.
+            let x = r.exact_where(v, &format!("{key} limit of {what}"), "≥ 0", nonneg);
             ok &= x.is_some();
             x
         }
