@@ -32,9 +32,10 @@ mod sym;
 
 // Descriptions: the validated model, its parts, and why a description is refused.
 pub use robot::{
-    AngleConvention, Base, Controller, DhConvention, Diagnostic, Diagnostics, Exact, ExprError,
-    Friction, Inertia, Joint, JointKind, Limits, Link, LoadError, Obstacles, Platform,
-    QuarterTurns, Robot, Task, TaskKind, WeightLaw, parse_expression,
+    AngleConvention, ConstAngle, ConstantAngle, Controller, Dh, DhConvention, Diagnostic,
+    Diagnostics, Exact, ExprError, Frame, Friction, Geometry, Inertia, Joint, JointKind, Limits,
+    Link, LoadError, Obstacles, Platform, QuarterTurns, Robot, Rounding, Task, TaskKind, WeightLaw,
+    parse_expression,
 };
 
 // URDF files, read exactly and located, and the chain root → tip; not yet a description.
@@ -46,8 +47,9 @@ pub use robot::{
 // The symbolic engine: exact rationals, canonical expressions, their vectors and matrices, and
 // the lowering to straight-line programs.
 pub use sym::{
-    Angle, DecimalError, Expr, MAX_COEFFICIENT, MAX_DECIMAL_EXPONENT, MAX_JOINTS, Mat3, Matrix,
-    Point, Rational, SubstitutionError, TimeDerivativeError, Var, Vec3, lower, matrix,
+    Angle, DecimalError, Expr, MAX_COEFFICIENT, MAX_CONSTANT_ANGLES, MAX_DECIMAL_EXPONENT,
+    MAX_JOINTS, Mat3, Matrix, Point, Rational, SubstitutionError, TimeDerivativeError, Var, Vec3,
+    lower, matrix,
 };
 
 // Kinematics: frames, Jacobians and the task point.

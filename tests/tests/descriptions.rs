@@ -128,19 +128,20 @@ fn xr4000_check_prints_the_p_matrix_of_2_32() {
 fn xr4000_numbers_are_kept_exact() {
     let robot = mmgen::Robot::from_path(Path::new(&workspace("robots/xr4000_arm4.toml"))).unwrap();
     let dec = |s: &str| Rational::parse_decimal(s).unwrap();
+    let c = |e: &mmgen::Expr| e.as_constant().unwrap();
     let q4 = &robot.joints[3];
-    assert_eq!(q4.a, dec("0.184"));
+    assert_eq!(q4.dh().unwrap().a, dec("0.184"));
     // m L² / 12 and m r² / 2 for link 4, multiplied out by hand: 0.9 · 0.033856 / 12 and
     // 0.9 · 0.000225 / 2.
-    assert_eq!(q4.link.inertia.yy, dec("0.0025392"));
-    assert_eq!(q4.link.inertia.xx, dec("0.00010125"));
-    assert_eq!(robot.joints[2].link.com[2], dec("-0.405"));
+    assert_eq!(c(&q4.link.inertia[1][1]), dec("0.0025392"));
+    assert_eq!(c(&q4.link.inertia[0][0]), dec("0.00010125"));
+    assert_eq!(c(&robot.joints[2].link.com[2]), dec("-0.405"));
     assert_eq!(robot.gravity[2], dec("-9.81"));
-    assert_eq!(robot.joints[0].alpha.count(), 3); // −π/2
-    assert_eq!(robot.joints[2].theta.count(), 2); // π offset on joint 3
+    assert_eq!(robot.joints[0].dh().unwrap().alpha.quarter.count(), 3); // −π/2
+    assert_eq!(robot.joints[2].dh().unwrap().theta.quarter.count(), 2); // π offset on joint 3
     // 0.05 · 0.203² / 12 = 0.00206045 / 12, which has no finite decimal expansion.
     assert_eq!(
-        robot.joints[6].link.inertia.zz,
+        c(&robot.joints[6].link.inertia[2][2]),
         Rational::new(206_045, 1_200_000_000).unwrap()
     );
 }

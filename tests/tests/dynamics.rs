@@ -285,7 +285,7 @@ fn jacobian_dot_times_qd_matches_differentiating_j_qd() {
 #[test]
 fn symbolic_full_model_agrees_with_numeric_newton_euler() {
     let mut rng = Rng::new(0x5eed);
-    for (name, robot) in robots() {
+    for (name, robot) in common::dh_robots() {
         let f = full(&robot, Coordinates::Robot, Symbol::Christoffel);
         let task = Task::new(
             &robot,
@@ -296,6 +296,7 @@ fn symbolic_full_model_agrees_with_numeric_newton_euler() {
         for _ in 0..100 {
             let (q, qd) = (rng.vector(n, -3.0, 3.0), rng.vector(n, -2.0, 2.0));
             let point = Point {
+                angles: &robot.constant_angle_values(),
                 q: &q,
                 qd: &qd,
                 qdd: &[],

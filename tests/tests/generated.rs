@@ -74,7 +74,14 @@ fn stats_of_xr4000_arm4() {
 fn symbolic(f: &Function, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<f64> {
     f.outputs
         .iter()
-        .map(|e| e.eval(&Point { q, qd, qdd }))
+        .map(|e| {
+            e.eval(&Point {
+                angles: &[],
+                q,
+                qd,
+                qdd,
+            })
+        })
         .collect()
 }
 

@@ -110,8 +110,11 @@ fn a_robot_whose_every_number_has_17_digits_derives_and_emits() {
         Robot::from_toml("robots/xr4000_arm4_17.toml", &text).unwrap_or_else(|e| panic!("{e}"));
     let original = Robot::from_toml("robots/xr4000_arm4.toml", SOURCE).unwrap();
     // Read exactly: the 17 digits of 0.184's lower neighbour, not 0.184.
-    assert_ne!(robot.joints[3].a, original.joints[3].a);
-    assert_eq!(robot.joints[3].a.to_f64(), next_down(0.184));
+    assert_ne!(
+        robot.joints[3].dh().unwrap().a,
+        original.joints[3].dh().unwrap().a
+    );
+    assert_eq!(robot.joints[3].dh().unwrap().a.to_f64(), next_down(0.184));
 
     let generated = mmgen::codegen::generate(&robot, "robots/xr4000_arm4_17.toml").unwrap();
     let paths =
@@ -140,6 +143,7 @@ fn a_robot_whose_every_number_has_17_digits_derives_and_emits() {
         [0.1, 0.2, -0.3, 0.4, 0.5, -0.6, 0.7],
     );
     let point = Point {
+        angles: &[],
         q: &q,
         qd: &qd,
         qdd: &[],

@@ -141,7 +141,7 @@ proptest! {
 
     #[test]
     fn canonical_form_evaluates_like_the_construction(t in tree(true), (q, qd, qdd) in state()) {
-        let p = Point { q: &q, qd: &qd, qdd: &qdd };
+        let p = Point { angles: &[], q: &q, qd: &qd, qdd: &qdd };
         let (expected, scale) = naive(&t, &p);
         let got = build(&t).eval(&p);
         prop_assert!(close(got, expected, scale, 1e-12), "{got} vs {expected} (scale {scale})");
@@ -154,12 +154,12 @@ proptest! {
         let at = |dq: f64| {
             let mut q2 = q.clone();
             q2[j] += dq;
-            let (x, m) = naive(&t, &Point { q: &q2, qd: &qd, qdd: &qdd });
+            let (x, m) = naive(&t, &Point { angles: &[], q: &q2, qd: &qd, qdd: &qdd });
             (x, m)
         };
         let ((plus, m1), (minus, m2)) = (at(h), at(-h));
         let fd = (plus - minus) / (2.0 * h);
-        let d = e.diff(Var::Q(j)).eval(&Point { q: &q, qd: &qd, qdd: &qdd });
+        let d = e.diff(Var::Q(j)).eval(&Point { angles: &[], q: &q, qd: &qd, qdd: &qdd });
         // Central differences err by O(h²·f''') plus rounding O(ε·|f|/h).
         let scale = m1.max(m2) * 50.0;
         prop_assert!(close(d, fd, scale, 1e-6), "∂/∂q{j}: {d} vs {fd}");
@@ -173,11 +173,11 @@ proptest! {
         let at = |s: f64| {
             let qs: Vec<f64> = (0..6).map(|i| q[i] + qd[i] * s + 0.5 * qdd[i] * s * s).collect();
             let qds: Vec<f64> = (0..6).map(|i| qd[i] + qdd[i] * s).collect();
-            naive(&t, &Point { q: &qs, qd: &qds, qdd: &[] })
+            naive(&t, &Point { angles: &[], q: &qs, qd: &qds, qdd: &[] })
         };
         let ((plus, m1), (minus, m2)) = (at(h), at(-h));
         let fd = (plus - minus) / (2.0 * h);
-        let d = e.time_derivative().unwrap().eval(&Point { q: &q, qd: &qd, qdd: &qdd });
+        let d = e.time_derivative().unwrap().eval(&Point { angles: &[], q: &q, qd: &qd, qdd: &qdd });
         prop_assert!(close(d, fd, m1.max(m2) * 50.0, 1e-6), "d/dt: {d} vs {fd}");
     }
 
@@ -190,13 +190,13 @@ proptest! {
         let e = build(&t);
         let map = |x: &[f64]| -> Vec<f64> { (0..6).map(|i| (0..6).map(|j| p[i][j] as f64 * x[j]).sum()).collect() };
         let (pq, pqd, pqdd) = (map(&q), map(&qd), map(&qdd));
-        let expected = e.eval(&Point { q: &pq, qd: &pqd, qdd: &pqdd });
+        let expected = e.eval(&Point { angles: &[], q: &pq, qd: &pqd, qdd: &pqdd });
         // Expansion can cancel heavily: bound the expanded terms by evaluating the magnitudes
         // at |P|·|x|.
         let map_abs = |x: &[f64]| -> Vec<f64> { (0..6).map(|i| (0..6).map(|j| (p[i][j] as f64 * x[j]).abs()).sum()).collect() };
         let (aq, aqd, aqdd) = (map_abs(&q), map_abs(&qd), map_abs(&qdd));
-        let (_, scale) = naive(&t, &Point { q: &aq, qd: &aqd, qdd: &aqdd });
-        let got = e.substitute_linear(&p).unwrap().eval(&Point { q: &q, qd: &qd, qdd: &qdd });
+        let (_, scale) = naive(&t, &Point { angles: &[], q: &aq, qd: &aqd, qdd: &aqdd });
+        let got = e.substitute_linear(&p).unwrap().eval(&Point { angles: &[], q: &q, qd: &qd, qdd: &qdd });
         prop_assert!(close(got, expected, scale, 1e-12), "{got} vs {expected}");
     }
 
@@ -204,7 +204,7 @@ proptest! {
     fn lowered_program_evaluates_like_the_expression(ts in prop::collection::vec(tree(true), 1..4), (q, qd, qdd) in state()) {
         let exprs: Vec<Expr> = ts.iter().map(build).collect();
         let program = lower(&exprs.iter().collect::<Vec<_>>());
-        let p = Point { q: &q, qd: &qd, qdd: &qdd };
+        let p = Point { angles: &[], q: &q, qd: &qd, qdd: &qdd };
         let got = program.eval(&p);
         for (i, (e, t)) in exprs.iter().zip(&ts).enumerate() {
             let (_, scale) = naive(t, &p);

@@ -71,6 +71,7 @@ fn destructure(prefix: &str, source: TokenStream, used: &[bool]) -> TokenStream 
 pub fn lowered(
     program: &Program,
     n: usize,
+    angles: &[f64],
     receiver: Receiver,
     args: Args,
 ) -> Result<(TokenStream, Vec<TokenStream>), NonFinite> {
@@ -136,6 +137,11 @@ pub fn lowered(
                 quote!(#name)
             }
             Instr::Const(ref c) => literal(c.to_f64())?,
+            // A sine or cosine of constant angles: an f64 constant, first here.
+            Instr::Constant(t) => literal(t.eval(&crate::sym::Point {
+                angles,
+                ..Default::default()
+            }))?,
             Instr::Cos(i) => {
                 let name = ident(&trig_name(false, i));
                 quote!(#name)
@@ -258,8 +264,9 @@ pub struct Emitted {
     pub bases: Vec<Basis>,
 }
 
-/// Lowers `f` (of a robot with `n` joints) to both forms.
-pub fn emit_function(f: &Function, n: usize) -> Result<Emitted, NonFinite> {
+/// Lowers `f` (of a robot with `n` joints and the constant angles `angles`, radians) to both
+/// forms.
+pub fn emit_function(f: &Function, n: usize, angles: &[f64]) -> Result<Emitted, NonFinite> {
     let outputs: Vec<&Expr> = f.outputs.iter().collect();
     let free_program = lower_with(&outputs, mode(Receiver::Free));
     let state_program = lower_with(&outputs, mode(Receiver::State));
@@ -267,9 +274,9 @@ pub fn emit_function(f: &Function, n: usize) -> Result<Emitted, NonFinite> {
     let ret = return_type(f);
     let params = extra_params(f.args);
     let doc = doc_attrs(&f.doc);
-    let (free_stmts, free_out) = lowered(&free_program, n, Receiver::Free, f.args)?;
+    let (free_stmts, free_out) = lowered(&free_program, n, angles, Receiver::Free, f.args)?;
     let free_result = array(f, &free_out);
-    let (state_stmts, state_out) = lowered(&state_program, n, Receiver::State, f.args)?;
+    let (state_stmts, state_out) = lowered(&state_program, n, angles, Receiver::State, f.args)?;
     let state_result = array(f, &state_out);
     let see = format!(
         " Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::{}`].",

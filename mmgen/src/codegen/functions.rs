@@ -207,10 +207,7 @@ impl Derived {
         let full = FullModel::derive(robot, &kinematics, Symbol::Christoffel);
         let dims = task.position.len();
         let arm_base = if robot.p() == 0 {
-            robot.base.translation[..dims]
-                .iter()
-                .map(|x| Expr::constant(x.clone()))
-                .collect()
+            robot.base.translation[..dims].to_vec()
         } else {
             kinematics.origin[robot.p() - 1][..dims].to_vec()
         };

@@ -75,10 +75,11 @@ pub fn crate_tokens(
         item,
     };
     let fns = functions(robot, derived);
+    let angles = robot.constant_angle_values();
     let emitted: Vec<(&Function, Emitted)> = fns
         .iter()
         .map(|f| {
-            emit_function(f, robot.n())
+            emit_function(f, robot.n(), &angles)
                 .map(|e| (f, e))
                 .map_err(|_| non_finite(f.name()))
         })

@@ -15,7 +15,13 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
     let n = robot.n();
     let exprs: Vec<Expr> = bases.iter().map(|b| b.to_expr()).collect();
     let program = lower_with(&exprs.iter().collect::<Vec<_>>(), TrigMode::Inline);
-    let (stmts, outputs) = lowered(&program, n, Receiver::Free, Args::Q)?;
+    let (stmts, outputs) = lowered(
+        &program,
+        n,
+        &robot.constant_angle_values(),
+        Receiver::Free,
+        Args::Q,
+    )?;
     let names: Vec<Ident> = bases
         .iter()
         .map(|b| Ident::new(&b.ident(), Span::call_site()))

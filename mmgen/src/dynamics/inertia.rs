@@ -5,7 +5,7 @@ use core::ops::Range;
 use crate::kinematics::Kinematics;
 use crate::robot::Robot;
 use crate::sym::Expr;
-use crate::sym::matrix::{Matrix, Vec3, constant_mat, dot, mat_mul, mat_vec, transpose};
+use crate::sym::matrix::{Matrix, Vec3, dot, mat_mul, mat_vec, transpose};
 
 /// The block `rows × cols` of Σ over `links` of `m J_L^(i)ᵀ J_L^(i) + J_A^(i)ᵀ I_i J_A^(i)`,
 /// with `I_i` rotated into the frame the Jacobians are expressed in (`R I Rᵀ`).
@@ -30,10 +30,7 @@ pub fn inertia_block(
         let body = &robot.joints[link].link;
         let mass = Expr::constant(body.mass.clone());
         let r = &kinematics.rotation[l];
-        let inertia = mat_mul(
-            &mat_mul(r, &constant_mat(&body.inertia.matrix())),
-            &transpose(r),
-        );
+        let inertia = mat_mul(&mat_mul(r, &body.inertia), &transpose(r));
         let (jl, ja) = (&kinematics.j_lin[l], &kinematics.j_ang[l]);
         // I J_A for each column, computed once per link.
         let i_ja: Vec<Vec3> = cols.clone().map(|c| mat_vec(&inertia, &ja[c])).collect();

@@ -17,7 +17,7 @@ use super::inertia::inertia_block;
 use crate::kinematics::{Coordinates, Kinematics, Span};
 use crate::robot::{JointKind, Robot};
 use crate::sym::Matrix;
-use crate::sym::matrix::{constant_mat, constant_vec, mat_vec, transpose};
+use crate::sym::matrix::{constant_vec, mat_vec, transpose};
 use crate::sym::{Expr, Var};
 
 /// Which of the thesis's structural claims hold for this robot (each checked exactly).
@@ -126,12 +126,12 @@ impl ReducedModel {
 
         // (2.10): gravity in the platform frame, g^(p) = R_pᵀ g.
         let r_p = if p == 0 {
-            constant_mat(&robot.base.rotation)
+            robot.base.rotation.clone()
         } else {
             whole.rotation[p - 1].clone()
         };
         let g_p = mat_vec(&transpose(&r_p), &constant_vec(&robot.gravity));
-        let gravity_platform_independent = g_p.iter().all(|e| e.as_constant().is_some());
+        let gravity_platform_independent = g_p.iter().all(Expr::is_joint_independent);
         let g_m = gravity_terms(robot, &arm, p..n, &g_p, p..n);
 
         Self {

@@ -2,7 +2,7 @@
 
 use super::dh::joint_transform;
 use crate::robot::{Robot, TaskKind};
-use crate::sym::matrix::{Mat3, Vec3, constant_mat, constant_vec, mat_mul, mat_vec, vec_add};
+use crate::sym::matrix::{Mat3, Vec3, mat_mul, mat_vec, vec_add};
 use crate::sym::{Expr, Var};
 
 /// Which joint coordinates expressions are written in.
@@ -67,16 +67,10 @@ impl Kinematics {
             Span::ArmOnFixedPlatform => robot.p(),
         };
         let (mut r, mut o) = match span {
-            Span::Whole => (
-                constant_mat(&robot.base.rotation),
-                constant_vec(&robot.base.translation),
-            ),
+            Span::Whole => (robot.base.rotation.clone(), robot.base.translation.clone()),
             Span::ArmOnFixedPlatform => {
-                let identity = crate::robot::Base::default();
-                (
-                    constant_mat(&identity.rotation),
-                    constant_vec(&identity.translation),
-                )
+                let identity = crate::robot::Frame::identity();
+                (identity.rotation, identity.translation)
             }
         };
         let p: Vec<Vec<i64>> = robot
@@ -107,18 +101,15 @@ impl Kinematics {
         let mut axes: Vec<Vec3> = (0..n).map(|_| zero()).collect();
         for (i, joint) in robot.joints.iter().enumerate().skip(first) {
             let revolute = joint.kind == crate::robot::JointKind::Revolute;
-            // Standard DH: joint i turns about z of frame i−1; modified: about z of frame i.
-            if revolute && robot.dh == crate::robot::DhConvention::Standard {
-                axes[i] = [r[0][2].clone(), r[1][2].clone(), r[2][2].clone()];
+            // T_world,i = T_world,i−1 · T_i, in relative coordinates; the joint turns about
+            // the z axis of its `before` frame.
+            let (t, axis) = joint_transform(joint, i, robot.dh);
+            if revolute {
+                axes[i] = mat_vec(&r, &axis);
             }
-            // T_world,i = T_world,i−1 · T_i, in relative coordinates.
-            let (ri, oi) = joint_transform(joint, i, robot.dh);
-            o = vec_add(&o, &mat_vec(&r, &oi));
-            r = mat_mul(&r, &ri);
-            if revolute && robot.dh == crate::robot::DhConvention::Modified {
-                axes[i] = [r[0][2].clone(), r[1][2].clone(), r[2][2].clone()];
-            }
-            let com_r = vec_add(&o, &mat_vec(&r, &constant_vec(&joint.link.com)));
+            o = vec_add(&o, &mat_vec(&r, &t.translation));
+            r = mat_mul(&r, &t.rotation);
+            let com_r = vec_add(&o, &mat_vec(&r, &joint.link.com));
             let (rotation, origin, com) = (
                 map_mat(&r, &to_coordinates),
                 map_vec(&o, &to_coordinates),
@@ -189,7 +180,7 @@ impl Task {
             );
         }
         let n = kinematics.n;
-        let point = kinematics.point(robot.task.link, &constant_vec(&robot.task.offset));
+        let point = kinematics.point(robot.task.link, &robot.task.offset);
         let dims = match robot.task.kind {
             TaskKind::Planar => 2,
             TaskKind::Position => 3,

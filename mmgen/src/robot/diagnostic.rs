@@ -65,7 +65,7 @@ pub struct Diagnostics {
 }
 
 /// Line (1-based), column (1-based, in characters) and the line's byte range for a byte offset.
-fn locate(source: &str, offset: usize) -> (usize, usize, Range<usize>) {
+pub(crate) fn locate(source: &str, offset: usize) -> (usize, usize, Range<usize>) {
     let offset = floor_char_boundary(source, offset.min(source.len()));
     let line_start = source[..offset].rfind('\n').map_or(0, |i| i + 1);
     let line_end = source[offset..]

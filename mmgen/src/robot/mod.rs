@@ -4,9 +4,12 @@
 //! range, in `schema`, into a `draft`) → validate (rules relating values, in `validate`). Every
 //! problem found is kept, so one run reports them all, each with its file:line:col.
 
+mod assemble;
 mod diagnostic;
 mod draft;
 mod exact;
+pub(crate) mod frames;
+mod joints;
 mod model;
 mod reader;
 mod schema;
@@ -86,15 +89,19 @@ impl Robot {
             }
         };
         let mut reader = reader::Reader {
+            file,
             source,
             errors: Vec::new(),
+            angles: frames::Angles::default(),
+            external: None,
+            sources: Vec::new(),
         };
         let draft = schema::read(&mut reader, doc.get_ref(), doc.span());
         validate::cross(&mut reader, &draft);
-        if reader.errors.is_empty() {
-            Ok(draft.robot)
-        } else {
-            Err(fail(reader.errors))
+        match (reader.errors.is_empty(), reader.external) {
+            (true, None) => Ok(draft.robot),
+            (true, Some(urdf)) => Err(urdf),
+            (false, _) => Err(fail(reader.errors)),
         }
     }
 }

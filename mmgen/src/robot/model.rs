@@ -1,7 +1,7 @@
 //! The validated robot description: plain values, every number exact, SI units and radians.
 
 use super::exact::Exact;
-use crate::sym::Rational;
+use crate::sym::{Angle, Expr, Mat3, Rational, Vec3};
 
 /// Which Denavit–Hartenberg convention the joint table uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -83,7 +83,7 @@ impl QuarterTurns {
     }
 }
 
-/// The inertia tensor of a link about its centre of mass, in the link's frame (kg·m²).
+/// An inertia tensor about a body's centre of mass (kg·m²), as a description writes it.
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
 #[allow(missing_docs)]
 pub struct Inertia {
@@ -106,24 +106,43 @@ impl Inertia {
     }
 }
 
-/// The rigid body a joint moves (thesis: link i rides on joint i).
+/// The rigid body a joint moves (thesis: link i rides on joint i), with everything merged into
+/// it exactly (fixed links, and links off the chain frozen at zero).
+///
+/// The centre of mass and the inertia are constant expressions: rationals, or — where a body
+/// was given in a frame at a constant angle other than a quarter turn — exact expressions in
+/// the robot's constant angles ([`Robot::constant_angles`]).
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
 pub struct Link {
     /// Mass in kg, ≥ 0.
     pub mass: Rational,
     /// Centre of mass in the link's frame, m.
-    pub com: [Rational; 3],
-    /// Inertia about the centre of mass, in the link's frame, kg·m².
-    pub inertia: Inertia,
+    pub com: Vec3,
+    /// Inertia about the centre of mass, in the link's frame axes, kg·m², row-major.
+    pub inertia: Mat3,
 }
 
-/// Optional per-joint limits, all ≥ 0 (a limit of 0 models a jammed joint). Velocity in m/s or
+impl Link {
+    /// A body given by rationals in the link's own axes.
+    pub fn new(mass: Rational, com: &[Rational; 3], inertia: &Inertia) -> Self {
+        Self {
+            mass,
+            com: crate::sym::matrix::constant_vec(com),
+            inertia: crate::sym::matrix::constant_mat(&inertia.matrix()),
+        }
+    }
+}
+
+/// Optional per-joint limits. Position limits `lower ≤ upper` of any sign; the rest ≥ 0 (a limit of 0 models a jammed joint). Velocity in m/s or
 /// rad/s, acceleration in m/s² or rad/s², torque in N or N·m. For platform joints the
 /// acceleration limit is the velocity loop's saturation `a_sat` of (2.1). Exact, and they may
 /// hold π (`velocity = "pi/2"`): they only ever become `f64` constants of the controller.
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
 #[allow(missing_docs)]
 pub struct Limits {
+    /// Position limits, rad or m (any sign; `lower ≤ upper`).
+    pub lower: Option<Exact>,
+    pub upper: Option<Exact>,
     pub velocity: Option<Exact>,
     pub acceleration: Option<Exact>,
     pub torque: Option<Exact>,
@@ -138,6 +157,183 @@ pub struct Friction {
     pub kl: Rational,
 }
 
+/// A constant angle of a description, `k·π/2 + φ`: a quarter-turn part, exact as integers, and
+/// optionally one of the robot's constant-angle symbols φ ([`Robot::constant_angles`]), exact as
+/// a symbol of the canonical form.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct ConstAngle {
+    /// The quarter turns k.
+    pub quarter: QuarterTurns,
+    /// The constant-angle symbol φ (an index into [`Robot::constant_angles`]), if any.
+    pub symbol: Option<usize>,
+}
+
+impl ConstAngle {
+    /// `k · π/2`.
+    pub const fn quarter_turns(k: i64) -> Self {
+        Self {
+            quarter: QuarterTurns::new(k),
+            symbol: None,
+        }
+    }
+
+    /// The angle of the symbolic engine.
+    pub fn angle(self) -> Angle {
+        let base = self.symbol.and_then(Angle::constant).unwrap_or(Angle::ZERO);
+        base.plus_quarter_turns(i64::from(self.quarter.count()))
+    }
+
+    /// Its exact cosine.
+    pub fn cos(self) -> Expr {
+        Expr::cos(self.angle())
+    }
+
+    /// Its exact sine.
+    pub fn sin(self) -> Expr {
+        Expr::sin(self.angle())
+    }
+
+    /// Its value in radians, given the robot's constant angles.
+    pub fn radians(self, angles: &[ConstantAngle]) -> f64 {
+        self.quarter.radians() + self.symbol.map_or(0.0, |f| angles[f].radians())
+    }
+}
+
+/// What one of the robot's constant-angle symbols φ stands for.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ConstantAngle {
+    /// An angle written in the description (or URDF), exactly.
+    Value(Exact),
+    /// `atan2(y, x)`: the azimuth of a joint axis, so that `cos φ = x / √(x² + y²)`.
+    Direction {
+        /// The sine's numerator.
+        y: Rational,
+        /// The cosine's numerator.
+        x: Rational,
+    },
+    /// `atan2(√h, z)`: the inclination of a joint axis `(x, y, z)` from z, `h = x² + y²`
+    /// (when `√h` is not rational).
+    Inclination {
+        /// `x² + y²`.
+        horizontal_squared: Rational,
+        /// The axis's z.
+        z: Rational,
+    },
+}
+
+impl ConstantAngle {
+    /// The nearest `f64` of the angle, radians.
+    pub fn radians(&self) -> f64 {
+        match self {
+            Self::Value(v) => v.to_f64(),
+            Self::Direction { y, x } => y.to_f64().atan2(x.to_f64()),
+            Self::Inclination {
+                horizontal_squared,
+                z,
+            } => horizontal_squared.to_f64().sqrt().atan2(z.to_f64()),
+        }
+    }
+}
+
+/// A constant angle within 10⁻⁶ of a quarter-turn multiple, read as that multiple (URDFs write
+/// π/2 as `1.57079632679`): `mmgen check` lists each with its size.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Rounding {
+    /// Where it was written, `file:line:col`.
+    pub location: String,
+    /// What the angle is (`roll of joint "elbow_joint"`).
+    pub what: String,
+    /// The angle as written.
+    pub angle: ConstantAngle,
+    /// The multiple of π/2 it was read as.
+    pub quarter_turns: i64,
+}
+
+impl Rounding {
+    /// `written − k·π/2`, radians.
+    pub fn size(&self) -> f64 {
+        self.angle.radians() - self.quarter_turns as f64 * core::f64::consts::FRAC_PI_2
+    }
+}
+
+/// A constant rigid transform `(R, p)`, exact: the rotation's and translation's entries are
+/// constant expressions (rationals, or exact in the robot's constant angles).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Frame {
+    /// Rotation, row-major: its columns are the frame's axes in the outer frame.
+    pub rotation: Mat3,
+    /// The frame's origin in the outer frame, m.
+    pub translation: Vec3,
+}
+
+impl Default for Frame {
+    fn default() -> Self {
+        Self::identity()
+    }
+}
+
+impl Frame {
+    /// The identity.
+    pub fn identity() -> Self {
+        let (o, z) = (Expr::one, Expr::zero);
+        Self {
+            rotation: [[o(), z(), z()], [z(), o(), z()], [z(), z(), o()]],
+            translation: [z(), z(), z()],
+        }
+    }
+
+    /// `self · other`.
+    pub fn then(&self, other: &Frame) -> Frame {
+        use crate::sym::matrix::{mat_mul, mat_vec, vec_add};
+        Frame {
+            rotation: mat_mul(&self.rotation, &other.rotation),
+            translation: vec_add(
+                &self.translation,
+                &mat_vec(&self.rotation, &other.translation),
+            ),
+        }
+    }
+
+    /// A point given in this frame, in the outer frame.
+    pub fn point(&self, local: &Vec3) -> Vec3 {
+        use crate::sym::matrix::{mat_vec, vec_add};
+        vec_add(&self.translation, &mat_vec(&self.rotation, local))
+    }
+}
+
+/// The Denavit–Hartenberg parameters of a joint given as a DH row.
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+pub struct Dh {
+    /// DH twist α.
+    pub alpha: ConstAngle,
+    /// DH length a, m.
+    pub a: Rational,
+    /// DH θ: the constant angle of a prismatic joint, the offset added to q of a revolute one.
+    pub theta: ConstAngle,
+    /// DH d, m: the constant offset of a revolute joint, the offset added to q of a prismatic one.
+    pub d: Rational,
+}
+
+/// How a joint's frame follows from its parent's.
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[allow(
+    clippy::large_enum_variant,
+    reason = "a description holds a few joints, built once: boxing would buy nothing"
+)]
+pub enum Geometry {
+    /// A DH row, in the robot's [`DhConvention`].
+    Dh(Dh),
+    /// `T_i = before · Z(q_i) · after`, with `Z` the rotation about (revolute) or translation
+    /// along (prismatic) the z axis: the URDF way (`before` = origin · a frame taking z to the
+    /// axis, `after` = that frame's inverse), with any fixed joints before it folded in.
+    Frames {
+        /// The constant transform before the motion.
+        before: Frame,
+        /// The constant transform after it.
+        after: Frame,
+    },
+}
+
 /// One joint of the chain with the link it moves.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Joint {
@@ -145,14 +341,8 @@ pub struct Joint {
     pub name: String,
     /// Revolute or prismatic.
     pub kind: JointKind,
-    /// DH twist α (a quarter-turn multiple).
-    pub alpha: QuarterTurns,
-    /// DH length a, m.
-    pub a: Rational,
-    /// DH θ: the constant angle of a prismatic joint, the offset added to q of a revolute one.
-    pub theta: QuarterTurns,
-    /// DH d, m: the constant offset of a revolute joint, the offset added to q of a prismatic one.
-    pub d: Rational,
+    /// Its frame relative to the previous joint's.
+    pub geometry: Geometry,
     /// The link this joint moves.
     pub link: Link,
     /// Optional limits.
@@ -161,22 +351,12 @@ pub struct Joint {
     pub friction: Option<Friction>,
 }
 
-/// The base: DH frame 0 expressed in the world frame (z up).
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Base {
-    /// Rotation, row-major; its columns are frame 0's axes in world coordinates. Exactly
-    /// orthonormal with determinant +1.
-    pub rotation: [[Rational; 3]; 3],
-    /// Position of frame 0's origin in the world, m.
-    pub translation: [Rational; 3],
-}
-
-impl Default for Base {
-    fn default() -> Self {
-        let (o, z) = (|| Rational::ONE, || Rational::ZERO);
-        Self {
-            rotation: [[o(), z(), z()], [z(), o(), z()], [z(), z(), o()]],
-            translation: [z(), z(), z()],
+impl Joint {
+    /// Its DH row, if it was given as one.
+    pub fn dh(&self) -> Option<&Dh> {
+        match &self.geometry {
+            Geometry::Dh(dh) => Some(dh),
+            Geometry::Frames { .. } => None,
         }
     }
 }
@@ -197,8 +377,9 @@ pub struct Task {
     pub kind: TaskKind,
     /// Index (0-based) of the joint whose link carries the tool.
     pub link: usize,
-    /// The tool point in that link's frame, m.
-    pub offset: [Rational; 3],
+    /// The tool point in that link's frame, m (a constant expression: a tool on a fixed child
+    /// link at a constant angle is exact in that angle).
+    pub offset: Vec3,
 }
 
 /// Platform obstacle repulsion parameters of (4.1).
@@ -245,8 +426,8 @@ pub struct Robot {
     pub dh: DhConvention,
     /// Gravitational acceleration in the world frame, m/s².
     pub gravity: [Rational; 3],
-    /// Frame 0 in the world.
-    pub base: Base,
+    /// Frame 0 in the world (z up); exactly a rotation.
+    pub base: Frame,
     /// The chain, platform joints first.
     pub joints: Vec<Joint>,
     /// Platform DoF and velocity loop.
@@ -257,12 +438,25 @@ pub struct Robot {
     pub task: Task,
     /// Controller defaults.
     pub controller: Controller,
+    /// The constant-angle symbols φ the model's expressions may hold (0-based).
+    pub constant_angles: Vec<ConstantAngle>,
+    /// Constant angles read as the nearest quarter turn.
+    pub roundings: Vec<Rounding>,
 }
 
 impl Robot {
     /// n = p + m, the number of generalised coordinates.
     pub fn n(&self) -> usize {
         self.joints.len()
+    }
+
+    /// The values of the constant angles, radians: what a [`crate::Point`] evaluates them at,
+    /// and the emitted constants follow from.
+    pub fn constant_angle_values(&self) -> Vec<f64> {
+        self.constant_angles
+            .iter()
+            .map(ConstantAngle::radians)
+            .collect()
     }
 
     /// p, the platform DoF.

@@ -19,8 +19,16 @@ pub(crate) type Value<'i> = Spanned<DeValue<'i>>;
 
 /// Accumulates diagnostics while reading.
 pub(crate) struct Reader<'s> {
+    /// The file, as messages name it.
+    pub file: &'s str,
     pub source: &'s str,
     pub errors: Vec<Diagnostic>,
+    /// The constant-angle symbols and roundings met so far.
+    pub angles: super::frames::Angles,
+    /// Problems found in another file the description names (its URDF), located there.
+    pub external: Option<super::diagnostic::Diagnostics>,
+    /// Other files the description was read from (its URDF).
+    pub sources: Vec<std::path::PathBuf>,
 }
 
 /// The TOML type name of a value, as used in messages.
@@ -109,6 +117,12 @@ impl<'t, 'i> Table<'t, 'i> {
 }
 
 impl<'s> Reader<'s> {
+    /// `file:line:col` of a byte offset, for notes that outlive the reading.
+    pub fn location(&self, offset: usize) -> String {
+        let (line, col, _) = super::diagnostic::locate(self.source, offset);
+        format!("{}:{line}:{col}", self.file)
+    }
+
     pub fn error(&mut self, span: Range<usize>, message: impl Into<String>) {
         self.errors.push(Diagnostic::new(span, message));
     }

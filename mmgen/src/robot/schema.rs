@@ -6,10 +6,13 @@ use core::ops::Range;
 
 use toml::de::{DeTable, DeValue};
 
+use super::assemble::{Entry, NotAChain, assemble};
 use super::draft::{Draft, JointSpans, Spans};
-use super::exact::Exact;
+use super::joints::{read_joint, read_link};
 use super::model::*;
 use super::reader::{Reader, Table, Value, entries};
+use super::urdf::Urdf;
+use super::urdf::import::{Imported, Motion, UrdfPlatform, import};
 use super::validate;
 use crate::sym::Rational;
 
@@ -23,9 +26,7 @@ const TOP_KEYS: &[&str] = &[
     "task",
     "controller",
     "joint",
-];
-const JOINT_KEYS: &[&str] = &[
-    "name", "type", "alpha", "a", "theta", "d", "mass", "com", "inertia", "limits", "friction",
+    "urdf",
 ];
 
 /// The default `num / den` of a value the description may leave out.
@@ -45,7 +46,7 @@ fn positive(v: &Rational) -> bool {
     v.signum() > 0
 }
 
-fn is_identifier(s: &str, lowercase_only: bool) -> bool {
+pub(crate) fn is_identifier(s: &str, lowercase_only: bool) -> bool {
     let mut chars = s.chars();
     let first_ok = |c: char| {
         if lowercase_only {
@@ -66,63 +67,7 @@ fn is_identifier(s: &str, lowercase_only: bool) -> bool {
         })
 }
 
-/// How to write `k · π/2` in a description.
-fn quarter_turn_text(k: i64) -> String {
-    match k {
-        0 => "0".into(),
-        1 => "\"pi/2\"".into(),
-        -1 => "\"-pi/2\"".into(),
-        2 => "\"pi\"".into(),
-        -2 => "\"-pi\"".into(),
-        k if k % 2 == 0 => format!("\"{}*pi\"", k / 2),
-        k => format!("\"{k}*pi/2\""),
-    }
-}
-
 impl Reader<'_> {
-    /// A constant angle, which must be an exact multiple of π/2.
-    fn angle(&mut self, value: &Value<'_>, what: &str) -> Option<QuarterTurns> {
-        let Exact { value: v, pi_power } = self.exact(value, what)?;
-        if v.is_zero() {
-            return Some(QuarterTurns::default());
-        }
-        if pi_power == 1
-            && let Some(k) = (&v * &Rational::integer(2)).integer_rem_euclid(4)
-        {
-            return Some(QuarterTurns::new(i64::from(k)));
-        }
-        let literal = self
-            .source
-            .get(value.span())
-            .unwrap_or("")
-            .trim()
-            .to_owned();
-        let x = Exact { value: v, pi_power }.to_f64();
-        let k = (x / core::f64::consts::FRAC_PI_2).round();
-        let help = if pi_power == 0 && [90.0, 180.0, 270.0, -90.0, -180.0, -270.0].contains(&x) {
-            format!(
-                "angles are in radians: did you mean {}?",
-                quarter_turn_text((x / 90.0) as i64)
-            )
-        } else if (x - k * core::f64::consts::FRAC_PI_2).abs() < 1e-3 && k.abs() < 1e6 {
-            format!(
-                "write {} to give the exact angle",
-                quarter_turn_text(k as i64)
-            )
-        } else {
-            "constant angles must be multiples of π/2 so that their sine and cosine are exact"
-                .into()
-        };
-        self.errors.push(
-            super::diagnostic::Diagnostic::new(
-                value.span(),
-                format!("{what} must be an exact multiple of π/2, got {literal}"),
-            )
-            .with_help(help),
-        );
-        None
-    }
-
     /// A gain given as one number for every entry or as a list of `len` entries.
     fn gains(
         &mut self,
@@ -163,7 +108,7 @@ impl Reader<'_> {
         self.rational_where(value, what, rule, ok)
     }
 
-    fn optional_rational(
+    pub(crate) fn optional_rational(
         &mut self,
         table: &Table<'_, '_>,
         key: &str,
@@ -179,9 +124,96 @@ impl Reader<'_> {
     }
 }
 
-fn read_base(r: &mut Reader<'_>, value: &Value<'_>) -> Option<Base> {
+/// `motions = ["x", "y", "yaw"]`: a subset of the platform's motions, in that order.
+fn read_motions(r: &mut Reader<'_>, value: &Value<'_>) -> Option<Vec<Motion>> {
+    let items = r.array(value, "platform motions")?;
+    let mut out: Vec<Motion> = Vec::new();
+    let mut ok = true;
+    for item in items {
+        let Some(m) = r.choice(
+            item,
+            "platform motion",
+            &[("x", Motion::X), ("y", Motion::Y), ("yaw", Motion::Yaw)],
+        ) else {
+            ok = false;
+            continue;
+        };
+        let order = |m: Motion| m as u8;
+        if out.last().is_some_and(|&last| order(last) >= order(m)) {
+            r.errors.push(
+                super::diagnostic::Diagnostic::new(item.span(), format!("platform motion \"{}\" is repeated or out of order", m.name()))
+                    .with_help("list each motion once, in the order x, y, yaw: these are the first joint coordinates"),
+            );
+            ok = false;
+        }
+        out.push(m);
+    }
+    ok.then_some(out)
+}
+
+/// The `[urdf]` table: reads the URDF file (relative to the description), finds the chain
+/// root → tip and imports it onto `platform`. Problems inside the URDF become the reader's
+/// external diagnostics, located in the URDF.
+fn read_urdf(r: &mut Reader<'_>, value: &Value<'_>, platform: &UrdfPlatform) -> Option<Imported> {
+    let t = r.table(value, "[urdf]", &["file", "tip", "root"])?;
+    let fv = t.require(r, "file");
+    let file = fv.and_then(|v| r.string(v, "URDF file").map(|s| (s.to_owned(), v.span())));
+    let tv = t.require(r, "tip");
+    let tip = tv.and_then(|v| r.string(v, "tip link").map(|s| (s.to_owned(), v.span())));
+    let root = match t.get("root") {
+        Some(v) => Some(r.string(v, "root link").map(|s| (s.to_owned(), v.span()))?),
+        None => None,
+    };
+    let ((file, file_span), (tip, tip_span)) = (file?, tip?);
+    let dir = std::path::Path::new(r.file)
+        .parent()
+        .unwrap_or(std::path::Path::new(""));
+    let path = dir.join(&file);
+    let source = match std::fs::read_to_string(&path) {
+        Ok(s) => s,
+        Err(e) => {
+            r.error(file_span, format!("cannot read {}: {e}", path.display()));
+            return None;
+        }
+    };
+    let urdf = match Urdf::parse(&path.display().to_string(), &source) {
+        Ok(u) => u,
+        Err(d) => {
+            r.external = Some(d);
+            return None;
+        }
+    };
+    let chain = match urdf.chain_located(root.as_ref().map(|(s, _)| s.as_str()), &tip) {
+        Ok(c) => c,
+        Err(d) => {
+            // A missing or misplaced link is the description's mistake: point at its name.
+            let span = match (&root, d.message.contains("root link")) {
+                (Some((_, span)), true) => span.clone(),
+                _ => tip_span,
+            };
+            let mut located = super::diagnostic::Diagnostic::new(span, d.message);
+            if let Some(help) = d.help {
+                located = located.with_help(help);
+            }
+            r.errors.push(located);
+            return None;
+        }
+    };
+    match import(&urdf, &chain, platform, &mut r.angles) {
+        Ok(imported) => {
+            r.sources.push(path);
+            Some(imported)
+        }
+        Err(d) => {
+            r.external = Some(urdf.diagnostics(vec![d]));
+            None
+        }
+    }
+}
+
+fn read_base(r: &mut Reader<'_>, value: &Value<'_>) -> Option<Frame> {
     let t = r.table(value, "[base]", &["rotation", "translation"])?;
-    let mut base = Base::default();
+    let mut base = Frame::identity();
     let mut ok = true;
     if let Some(v) = t.get("rotation") {
         let rows = r.list(v, "base rotation", 3, |r, row, w| r.vec3(row, w));
@@ -191,243 +223,18 @@ fn read_base(r: &mut Reader<'_>, value: &Value<'_>) -> Option<Base> {
                     return None;
                 };
                 ok &= validate::rotation(r, &rotation, v.span());
-                base.rotation = rotation;
+                base.rotation = crate::sym::matrix::constant_mat(&rotation);
             }
             None => ok = false,
         }
     }
     if let Some(v) = t.get("translation") {
         match r.vec3(v, "base translation") {
-            Some(x) => base.translation = x,
+            Some(x) => base.translation = crate::sym::matrix::constant_vec(&x),
             None => ok = false,
         }
     }
     ok.then_some(base)
-}
-
-fn read_link(r: &mut Reader<'_>, t: &Table<'_, '_>, what: &str) -> Option<Link> {
-    let mass_value = t.require(r, "mass")?;
-    let mass = r.rational_where(mass_value, &format!("mass of {what}"), "≥ 0", nonneg);
-    let com = match t.get("com") {
-        Some(v) => r.vec3(v, &format!("centre of mass of {what}")),
-        None => Some(Default::default()),
-    };
-    let inertia = match t.get("inertia") {
-        Some(v) => read_inertia(r, v, what),
-        None => Some(Inertia::default()),
-    };
-    let mass = mass?;
-    if mass.is_zero()
-        && let (Some(v), Some(i)) = (t.get("inertia"), &inertia)
-        && *i != Inertia::default()
-    {
-        r.errors.push(
-            super::diagnostic::Diagnostic::new(v.span(), format!("{what} has zero mass but a non-zero inertia"))
-                .with_help("a rigid body without mass has no rotational inertia; give the link its mass or drop `inertia`"),
-        );
-        return None;
-    }
-    if positive(&mass) {
-        for key in ["com", "inertia"] {
-            if t.get(key).is_none() {
-                r.errors.push(
-                    super::diagnostic::Diagnostic::new(
-                        mass_value.span(),
-                        format!("{what} has mass but no `{key}`"),
-                    )
-                    .with_help(format!("give `{key}` for every link with a non-zero mass")),
-                );
-            }
-        }
-    }
-    Some(Link {
-        mass,
-        com: com?,
-        inertia: inertia?,
-    })
-}
-
-fn read_inertia(r: &mut Reader<'_>, value: &Value<'_>, what: &str) -> Option<Inertia> {
-    let t = r.table(
-        value,
-        format!("the inertia of {what}"),
-        &["xx", "yy", "zz", "xy", "xz", "yz"],
-    )?;
-    let get = |r: &mut Reader<'_>, key: &str, required: bool| -> Option<Rational> {
-        let v = if required {
-            t.require(r, key)?
-        } else {
-            match t.get(key) {
-                Some(v) => v,
-                None => return Some(Rational::ZERO),
-            }
-        };
-        r.rational(v, &format!("inertia {key} of {what}"))
-    };
-    let xx = get(r, "xx", true);
-    let yy = get(r, "yy", true);
-    let zz = get(r, "zz", true);
-    let xy = get(r, "xy", false);
-    let xz = get(r, "xz", false);
-    let yz = get(r, "yz", false);
-    let inertia = Inertia {
-        xx: xx?,
-        yy: yy?,
-        zz: zz?,
-        xy: xy?,
-        xz: xz?,
-        yz: yz?,
-    };
-    validate::inertia(r, &inertia, value.span(), what).then_some(inertia)
-}
-
-fn read_limits(r: &mut Reader<'_>, value: &Value<'_>, what: &str) -> Option<Limits> {
-    let t = r.table(
-        value,
-        format!("the limits of {what}"),
-        &["velocity", "acceleration", "torque"],
-    )?;
-    let mut ok = true;
-    let mut get = |r: &mut Reader<'_>, key: &str| match t.get(key) {
-        Some(v) => {
-            // Limits may hold π ("pi/2" rad/s): they only ever become f64 constants.
-            let x = r.exact_where(v, &format!("{key} limit of {what}"), "≥ 0", nonneg);
-            ok &= x.is_some();
-            x
-        }
-        None => None,
-    };
-    let limits = Limits {
-        velocity: get(r, "velocity"),
-        acceleration: get(r, "acceleration"),
-        torque: get(r, "torque"),
-    };
-    ok.then_some(limits)
-}
-
-fn read_friction(r: &mut Reader<'_>, value: &Value<'_>, what: &str) -> Option<Friction> {
-    let t = r.table(
-        value,
-        format!("the friction of {what}"),
-        &["kv", "ks", "kl"],
-    )?;
-    let kv = r.optional_rational(
-        &t,
-        "kv",
-        &format!("friction kv of {what}"),
-        "≥ 0",
-        nonneg,
-        Rational::ZERO,
-    );
-    let ks = r.optional_rational(
-        &t,
-        "ks",
-        &format!("friction ks of {what}"),
-        "≥ 0",
-        nonneg,
-        Rational::ZERO,
-    );
-    let kl = r.optional_rational(
-        &t,
-        "kl",
-        &format!("friction kl of {what}"),
-        "≥ 0",
-        nonneg,
-        Rational::ZERO,
-    );
-    Some(Friction {
-        kv: kv?,
-        ks: ks?,
-        kl: kl?,
-    })
-}
-
-/// Reads one joint; also returns its name when that read, even if the joint as a whole did not.
-fn read_joint(
-    r: &mut Reader<'_>,
-    value: &Value<'_>,
-    index: usize,
-) -> (Option<Joint>, JointSpans, Option<String>) {
-    let mut spans = JointSpans {
-        table: value.span(),
-        ..Default::default()
-    };
-    let fallback = format!("joint {}", index + 1);
-    let Some(t) = r.table(value, format!("[[joint]] {}", index + 1), JOINT_KEYS) else {
-        return (None, spans, None);
-    };
-    spans.table = t.header_span(r.source);
-    let name = match t.get("name") {
-        Some(v) => {
-            spans.name = Some(v.span());
-            match r.string(v, "joint name") {
-                Some(s) if is_identifier(s, false) => Some(s.to_owned()),
-                Some(s) => {
-                    r.error(
-                        v.span(),
-                        format!(
-                            "joint name \"{s}\" must be an identifier ([A-Za-z_][A-Za-z0-9_]*)"
-                        ),
-                    );
-                    None
-                }
-                None => None,
-            }
-        }
-        None => Some(format!("q{}", index + 1)),
-    };
-    let name_read = name.clone();
-    let what = match &name {
-        Some(n) => format!("joint `{n}`"),
-        None => fallback,
-    };
-    let kind = t.require(r, "type").and_then(|v| {
-        spans.kind = Some(v.span());
-        r.choice(
-            v,
-            "joint type",
-            &[
-                ("revolute", JointKind::Revolute),
-                ("prismatic", JointKind::Prismatic),
-            ],
-        )
-    });
-    let alpha = t.require(r, "alpha").and_then(|v| {
-        spans.alpha = Some(v.span());
-        r.angle(v, &format!("alpha of {what}"))
-    });
-    let a = t
-        .require(r, "a")
-        .and_then(|v| r.rational(v, &format!("a of {what}")));
-    let theta = t
-        .require(r, "theta")
-        .and_then(|v| r.angle(v, &format!("theta of {what}")));
-    let d = t
-        .require(r, "d")
-        .and_then(|v| r.rational(v, &format!("d of {what}")));
-    let link = read_link(r, &t, &what);
-    let limits = match t.get("limits") {
-        Some(v) => read_limits(r, v, &what),
-        None => Some(Limits::default()),
-    };
-    let friction = match t.get("friction") {
-        Some(v) => read_friction(r, v, &what).map(Some),
-        None => Some(None),
-    };
-    let joint = (|| {
-        Some(Joint {
-            name: name?,
-            kind: kind?,
-            alpha: alpha?,
-            a: a?,
-            theta: theta?,
-            d: d?,
-            link: link?,
-            limits: limits?,
-            friction: friction?,
-        })
-    })();
-    (joint, spans, name_read)
 }
 
 fn read_controller(
@@ -532,7 +339,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
         name: String::new(),
         dh: DhConvention::Standard,
         gravity: [Rational::ZERO, Rational::ZERO, constant(-981, 100)],
-        base: Base::default(),
+        base: Frame::identity(),
         joints: Vec::new(),
         platform: Platform {
             dof: 0,
@@ -542,7 +349,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
         task: Task {
             kind: TaskKind::Planar,
             link: 0,
-            offset: [Rational::ZERO; 3],
+            offset: Default::default(),
         },
         controller: Controller {
             kp: vec![],
@@ -559,6 +366,8 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
                 c: Rational::ZERO,
             },
         },
+        constant_angles: Vec::new(),
+        roundings: Vec::new(),
     };
 
     if let Some(v) = top.get("name") {
@@ -595,67 +404,123 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
     {
         robot.gravity = g;
     }
-    if let Some(v) = top.get("base")
-        && let Some(b) = read_base(r, v)
-    {
-        robot.base = b;
+    if let Some(v) = top.get("base") {
+        if top.get("urdf").is_some() {
+            r.errors.push(
+                super::diagnostic::Diagnostic::new(
+                    v.span(),
+                    "with [urdf], the root link is placed by the platform's `mount`",
+                )
+                .with_help(
+                    "move the frame into [platform] as mount = { xyz = [...], rpy = [...] }",
+                ),
+            );
+        } else if let Some(b) = read_base(r, v) {
+            robot.base = b;
+        }
     }
 
-    // The chain.
-    let mut joints_ok = Vec::new();
-    let mut names_ok = Vec::new();
-    match top.get("joint") {
-        None => r.errors.push(
+    // The chain: `[[joint]]` tables, or a URDF's chain (read after `[platform]`, which places it).
+    let urdf_value = top.get("urdf");
+    let mut entries: Vec<Option<Entry>> = Vec::new();
+    let mut entry_spans: Vec<JointSpans> = Vec::new();
+    let mut entry_names_ok: Vec<bool> = Vec::new();
+    let mut names: Vec<String> = Vec::new();
+    match (top.get("joint"), urdf_value) {
+        (Some(v), Some(_)) => r.errors.push(
+            super::diagnostic::Diagnostic::new(v.span(), "a description takes its chain from `[urdf]` or from [[joint]] tables, not both")
+                .with_help("remove the [[joint]] tables, or the [urdf] table"),
+        ),
+        (None, Some(_)) => {}
+        (None, None) => r.errors.push(
             super::diagnostic::Diagnostic::file_level(
                 "empty chain: the description has no [[joint]] tables",
             )
             .with_help(
-                "list the joints in order, platform joints first, each as a [[joint]] table",
+                "list the joints in order, platform joints first, each as a [[joint]] table, or take them from a URDF with an [urdf] table",
             ),
         ),
-        Some(v) => {
+        (Some(v), None) => {
             if let Some(items) = r.array(v, "`joint`") {
                 if items.is_empty() {
                     r.error(v.span(), "empty chain: `joint` holds no joints");
                 }
                 for (i, item) in items.iter().enumerate() {
-                    let (joint, js, name) = read_joint(r, item, i);
-                    joints_ok.push(joint.is_some());
-                    names_ok.push(name.is_some());
+                    let (entry, js, name) = read_joint(r, item, i, &names);
+                    entry_names_ok.push(name.is_some());
                     // A stand-in for a joint that failed to read keeps the name that did
                     // read, so that later rules do not report phantom problems.
-                    let name = name.unwrap_or_else(|| format!("q{}", i + 1));
-                    robot.joints.push(joint.unwrap_or_else(|| Joint {
-                        name,
-                        kind: JointKind::Revolute,
-                        alpha: QuarterTurns::default(),
-                        a: Rational::ZERO,
-                        theta: QuarterTurns::default(),
-                        d: Rational::ZERO,
-                        link: Link::default(),
-                        limits: Limits::default(),
-                        friction: None,
-                    }));
-                    spans.joints.push(js);
+                    names.push(name.unwrap_or_else(|| format!("q{}", i + 1)));
+                    entries.push(entry);
+                    entry_spans.push(js);
                 }
             }
         }
     }
-    let n = robot.joints.len();
 
     let mut dof_ok = false;
+    let mut urdf_platform = None;
+    let mut urdf_chain: Option<Imported> = None;
     if let Some(v) = top.require(r, "platform")
-        && let Some(t) = r.table(v, "[platform]", &["dof", "delay"])
+        && let Some(t) = r.table(
+            v,
+            "[platform]",
+            &["dof", "delay", "motions", "mount", "body"],
+        )
     {
-        if let Some(dv) = t.require(r, "dof") {
-            spans.dof = Some(dv.span());
-            match r.integer(dv, "platform dof") {
-                Some(p) if p >= 0 => {
-                    robot.platform.dof = p as usize;
-                    dof_ok = true;
+        if urdf_value.is_none() {
+            for key in ["motions", "mount", "body"] {
+                if let Some(kv) = t.get(key) {
+                    r.errors.push(
+                        super::diagnostic::Diagnostic::new(kv.span(), format!("`{key}` places the root link of a URDF chain"))
+                            .with_help("with [[joint]] tables the platform is the first `dof` joints; give its bodies as their links"),
+                    );
                 }
-                Some(p) => r.error(dv.span(), format!("platform dof must be ≥ 0, got {p}")),
-                None => {}
+            }
+        }
+        let motions = match (t.get("motions"), urdf_value) {
+            (Some(mv), Some(_)) => {
+                spans.dof = Some(mv.span());
+                read_motions(r, mv)
+            }
+            _ => None,
+        };
+        match (motions, t.get("dof")) {
+            (Some(m), Some(dv)) => {
+                r.error(
+                    dv.span(),
+                    "give the platform `dof` or its `motions`, not both",
+                );
+                robot.platform.dof = m.len();
+            }
+            (Some(m), None) => {
+                robot.platform.dof = m.len();
+                dof_ok = true;
+                urdf_platform = Some(m);
+            }
+            (None, dv) => {
+                let dv = match dv {
+                    Some(dv) => Some(dv),
+                    None if t.get("motions").is_some() => None,
+                    None => t.require(r, "dof"),
+                };
+                if let Some(dv) = dv {
+                    spans.dof = Some(dv.span());
+                    match r.integer(dv, "platform dof") {
+                        Some(p) if p >= 0 && (urdf_value.is_none() || p <= 3) => {
+                            robot.platform.dof = p as usize;
+                            dof_ok = true;
+                            let all = [Motion::X, Motion::Y, Motion::Yaw];
+                            urdf_platform = all.get(..p as usize).map(<[Motion]>::to_vec);
+                        }
+                        Some(p) if p >= 0 => r.errors.push(
+                            super::diagnostic::Diagnostic::new(dv.span(), format!("a URDF's root link moves by at most 3 platform motions (x, y, yaw), got dof = {p}"))
+                                .with_help("dof = 3 is x, y and yaw; pick fewer with motions = [\"x\"]"),
+                        ),
+                        Some(p) => r.error(dv.span(), format!("platform dof must be ≥ 0, got {p}")),
+                        None => {}
+                    }
+                }
             }
         }
         robot.platform.delay = vec![Rational::ZERO; robot.platform.dof];
@@ -672,7 +537,102 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
         {
             robot.platform.delay = x;
         }
+        if let (Some(uv), Some(motions)) = (urdf_value, urdf_platform.take()) {
+            let mount = match t.get("mount") {
+                Some(mv) => r.origin(mv, "the platform mount"),
+                None => Some(Frame::identity()),
+            };
+            let body = match t.get("body") {
+                Some(bv) => r
+                    .table(
+                        bv,
+                        "the platform body",
+                        &["mass", "com", "inertia", "inertia_rpy"],
+                    )
+                    .and_then(|bt| read_link(r, &bt, "the platform body"))
+                    .map(Some),
+                None => Some(None),
+            };
+            if let (Some(mount), Some(body)) = (mount, body) {
+                let platform = UrdfPlatform {
+                    motions,
+                    mount,
+                    body,
+                };
+                urdf_chain = read_urdf(r, uv, &platform);
+            }
+        }
     }
+    if let Some(imported) = &urdf_chain {
+        let span = urdf_value.map_or(0..0, |v| v.span());
+        for e in &imported.entries {
+            names.push(e.name.clone());
+            entries.push(Some(e.clone()));
+            entry_names_ok.push(true);
+            entry_spans.push(JointSpans {
+                table: span.clone(),
+                ..Default::default()
+            });
+        }
+        robot.convention = AngleConvention::Relative;
+    }
+
+    // Fold the fixed joints away.
+    let mut placement: Option<Vec<(Option<usize>, Frame)>> = None;
+    let mut joints_ok = Vec::new();
+    let mut names_ok = Vec::new();
+    if !entries.is_empty() && entries.iter().all(Option::is_some) {
+        let all: Vec<Entry> = entries.iter().flatten().cloned().collect();
+        match assemble(&all, &robot.base, robot.dh) {
+            Ok(chain) => {
+                robot.base = chain.base;
+                robot.joints = chain.joints;
+                for &e in &chain.entry_of {
+                    spans.joints.push(entry_spans[e].clone());
+                    joints_ok.push(true);
+                    names_ok.push(true);
+                }
+                placement = Some(chain.placement);
+            }
+            Err(NotAChain { entry, expected }) => {
+                let what = &all[entry].name;
+                let after = expected.map_or("the world".to_owned(), |n| format!("joint `{n}`"));
+                r.errors.push(
+                    super::diagnostic::Diagnostic::new(
+                        entry_spans[entry].table.clone(),
+                        format!("joint `{what}` does not continue the chain from {after}"),
+                    )
+                    .with_help("each movable joint must hang, through fixed joints only, from the movable joint before it: mmgen models one chain"),
+                );
+            }
+        }
+    }
+    if placement.is_none() {
+        // Stand-ins, so that the remaining rules can still run on what did read.
+        for (i, entry) in entries.iter().enumerate() {
+            if entry.as_ref().is_some_and(|e| e.kind.is_none()) {
+                continue;
+            }
+            robot.joints.push(Joint {
+                name: names[i].clone(),
+                kind: entry
+                    .as_ref()
+                    .and_then(|e| e.kind)
+                    .unwrap_or(JointKind::Revolute),
+                geometry: entry
+                    .as_ref()
+                    .map_or(Geometry::Dh(Dh::default()), |e| e.geometry.clone()),
+                link: entry.as_ref().map(|e| e.body.clone()).unwrap_or_default(),
+                limits: Limits::default(),
+                friction: None,
+            });
+            spans.joints.push(entry_spans[i].clone());
+            joints_ok.push(entry.is_some());
+            names_ok.push(entry_names_ok[i]);
+        }
+    }
+    let n = robot.joints.len();
+
     if let Some(v) = top.get("arm")
         && let Some(t) = r.table(v, "[arm]", &["convention"])
         && let Some(cv) = t.require(r, "convention")
@@ -686,7 +646,19 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
                 ("absolute", AngleConvention::Absolute),
             ],
         ) {
-            robot.convention = c;
+            if urdf_value.is_some() && c == AngleConvention::Absolute {
+                r.errors.push(
+                    super::diagnostic::Diagnostic::new(
+                        cv.span(),
+                        "a URDF's joint angles are relative",
+                    )
+                    .with_help(
+                        "absolute arm angles (thesis 2.5.1) need a DH table of parallel axes",
+                    ),
+                );
+            } else {
+                robot.convention = c;
+            }
         }
     }
 
@@ -705,49 +677,92 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
                     ],
                 )
             });
-            let link = match t.get("link") {
-                Some(lv) => {
+            // The entry carrying the tool: named by `link`, the URDF's tip, or the last one.
+            let entry = match (t.get("link"), &urdf_chain) {
+                (Some(lv), Some(_)) => {
+                    r.errors.push(
+                        super::diagnostic::Diagnostic::new(
+                            lv.span(),
+                            "with [urdf], the tool is on the `tip` link",
+                        )
+                        .with_help("remove `link` from [task]; name the link in [urdf] as `tip`"),
+                    );
+                    None
+                }
+                (None, Some(imported)) => Some(imported.tip),
+                (Some(lv), None) => {
                     spans.task_link = Some(lv.span());
                     r.string(lv, "task link").and_then(|name| {
-                        let found = robot.joints.iter().position(|j| j.name == name);
+                        let found = names.iter().position(|j| j == name);
                         // Only sure it is missing when every joint's name was read.
                         if found.is_none()
-                            && !robot.joints.is_empty()
-                            && names_ok.iter().all(|&ok| ok)
+                            && !names.is_empty()
+                            && entry_names_ok.iter().all(|&ok| ok)
                         {
-                            let names: Vec<&str> =
-                                robot.joints.iter().map(|j| j.name.as_str()).collect();
+                            let all: Vec<&str> = names.iter().map(String::as_str).collect();
                             let mut d = super::diagnostic::Diagnostic::new(
                                 lv.span(),
                                 format!(
                                     "the tool is on link \"{name}\", but no joint has that name"
                                 ),
                             );
-                            d = match super::reader::suggest(name, &names) {
+                            d = match super::reader::suggest(name, &all) {
                                 Some(s) => d.with_help(format!("did you mean \"{s}\"?")),
-                                None => d.with_help(format!("joints: {}", names.join(", "))),
+                                None => d.with_help(format!("joints: {}", all.join(", "))),
                             };
                             r.errors.push(d);
                         }
                         found
                     })
                 }
-                None => n.checked_sub(1),
+                (None, None) => names.len().checked_sub(1),
             };
             let offset = match t.get("offset") {
                 Some(ov) => r.vec3(ov, "tool offset"),
-                None => Some([Rational::ZERO; 3]),
+                None => Some([Rational::ZERO, Rational::ZERO, Rational::ZERO]),
             };
-            if let (Some(kind), Some(link), Some(offset)) = (kind, link, offset) {
-                robot.task = Task { kind, link, offset };
-                task_ok = true;
+            if let (Some(kind), Some(entry), Some(offset)) = (kind, entry, offset) {
+                let offset = crate::sym::matrix::constant_vec(&offset);
+                let placed = match &placement {
+                    Some(placement) => match &placement[entry] {
+                        (Some(link), frame) => Some((*link, frame.point(&offset))),
+                        (None, _) => {
+                            r.errors.push(
+                                super::diagnostic::Diagnostic::new(
+                                    spans
+                                        .task_link
+                                        .clone()
+                                        .or(spans.task_section.clone())
+                                        .unwrap_or(0..0),
+                                    format!(
+                                        "the tool is on `{}`, which is fixed to the world",
+                                        names[entry]
+                                    ),
+                                )
+                                .with_help("the task point must ride on a moving link"),
+                            );
+                            None
+                        }
+                    },
+                    // Stand-in joints: the movable entries only, in order.
+                    None => robot
+                        .joints
+                        .iter()
+                        .position(|j| j.name == names[entry])
+                        .map(|link| (link, offset)),
+                };
+                if let Some((link, offset)) = placed {
+                    robot.task = Task { kind, link, offset };
+                    task_ok = true;
+                }
             }
         }
     }
-
     if let Some(c) = read_controller(r, top.get("controller"), robot.task.kind.dim(), n) {
         robot.controller = c;
     }
+    robot.constant_angles = r.angles.table.clone();
+    robot.roundings = r.angles.roundings.clone();
 
     Draft {
         robot,

@@ -7,7 +7,7 @@ use super::diagnostic::Diagnostic;
 use super::draft::Draft;
 use super::model::*;
 use super::reader::Reader;
-use crate::sym::Rational;
+use crate::sym::{Expr, Rational};
 
 /// The 2×2 principal minors and the determinant of a symmetric 3×3 matrix, exactly.
 fn minors(m: &[[Rational; 3]; 3]) -> [Rational; 4] {
@@ -218,7 +218,15 @@ pub(crate) fn cross(r: &mut Reader<'_>, draft: &Draft) {
                 DhConvention::Standard => i + 1 < n,
                 DhConvention::Modified => i > p,
             };
-            if twist_between && joint.alpha.count() != 0 {
+            let Some(dh) = joint.dh() else {
+                let span = spans.joints[i].table.clone();
+                r.errors.push(
+                    Diagnostic::new(span, format!("the arm convention is \"absolute\", but arm joint `{}` is not a DH row", joint.name))
+                        .with_help("absolute angles (thesis 2.5.1) are defined for a DH table of parallel axes; use convention = \"relative\""),
+                );
+                continue;
+            };
+            if twist_between && (dh.alpha.quarter.count() != 0 || dh.alpha.symbol.is_some()) {
                 let span = spans.joints[i].alpha.clone().unwrap_or(conv_span.clone());
                 r.errors.push(
                     Diagnostic::new(span, format!("the arm convention is \"absolute\", but alpha of arm joint `{}` makes its neighbouring axes non-parallel", joint.name))
@@ -250,14 +258,17 @@ pub(crate) fn cross(r: &mut Reader<'_>, draft: &Draft) {
         } else if (p..=link).all(|i| draft.joints_ok[i]) {
             let all_revolute = (p..=link).all(|i| robot.joints[i].kind == JointKind::Revolute);
             let lengths_zero = (p..=link).all(|i| {
-                let j = &robot.joints[i];
+                // Only DH rows are checked here; frames given the URDF way are taken as given.
+                let Some(j) = robot.joints[i].dh() else {
+                    return false;
+                };
                 // The first arm joint's d runs along its own axis (both conventions), and in
                 // modified DH its a places that axis; neither moves the tool when it turns.
                 let a_counts = !(robot.dh == DhConvention::Modified && i == p);
                 let d_counts = i != p;
                 (!a_counts || j.a.is_zero()) && (!d_counts || j.d.is_zero())
             });
-            if all_revolute && lengths_zero && robot.task.offset.iter().all(|x| x.is_zero()) {
+            if all_revolute && lengths_zero && robot.task.offset.iter().all(Expr::is_zero) {
                 r.errors.push(
                     Diagnostic::new(span, "zero-length task chain: the task point lies on the first arm axis, so the arm cannot move it")
                         .with_help("give the arm links their lengths (a, d) or the tool an `offset`"),

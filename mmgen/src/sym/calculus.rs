@@ -82,7 +82,8 @@ impl Expr {
                     Var::Qdd(i) => return Err(TimeDerivativeError::Acceleration(i)),
                 }
             }
-            for (i, &k) in key.trig.k.iter().enumerate() {
+            // Constant angles (the slots after the joints) have no time derivative.
+            for (i, &k) in key.trig.coefficients().iter().enumerate() {
                 used_q[i] |= k != 0;
             }
         }

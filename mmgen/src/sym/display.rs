@@ -6,7 +6,7 @@ use core::fmt;
 use super::Rational;
 use super::expr::Expr;
 use super::term::{Key, Trig};
-use super::var::Var;
+use super::var::{MAX_JOINTS, Var};
 
 fn coefficient(c: &Rational) -> String {
     c.to_decimal().unwrap_or_else(|| c.to_string())
@@ -20,7 +20,7 @@ fn trig(t: &Trig) -> String {
             .map(|(i, k)| (i + 1, *k))
             .collect();
     let prefix = if t.sin { "s" } else { "c" };
-    if used.iter().all(|&(_, k)| k == 1) {
+    if t.constant_coefficients().iter().all(|&k| k == 0) && used.iter().all(|&(_, k)| k == 1) {
         let indices: Vec<String> = used.iter().map(|(i, _)| i.to_string()).collect();
         let wide = used.iter().any(|&(i, _)| i >= 10);
         return format!("{prefix}{}", indices.join(if wide { "," } else { "" }));
@@ -42,7 +42,13 @@ fn trig(t: &Trig) -> String {
         } else {
             mag.to_string()
         };
-        angle.push_str(&format!("{sep}{sign}{space}{mag}q{i}"));
+        // Constant angles (slots after the joints) are φ1, φ2, ….
+        let symbol = if i > MAX_JOINTS {
+            format!("φ{}", i - MAX_JOINTS)
+        } else {
+            format!("q{i}")
+        };
+        angle.push_str(&format!("{sep}{sign}{space}{mag}{symbol}"));
     }
     let name = if t.sin { "sin" } else { "cos" };
     format!("{name}({angle})")

@@ -5,9 +5,13 @@ use super::term::Trig;
 use super::var::{MAX_JOINTS, Var};
 
 /// A state at which to evaluate: joint coordinates, velocities and accelerations
-/// (radians or metres, per second, per second squared). Missing entries count as zero.
+/// (radians or metres, per second, per second squared), and the values of the constant angles
+/// ([`super::Angle::constant`], the robot's [`crate::Robot::constant_angles`]). Missing
+/// entries count as zero.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Point<'a> {
+    /// The constant angles φ, radians.
+    pub angles: &'a [f64],
     /// q.
     pub q: &'a [f64],
     /// q̇.
@@ -31,10 +35,16 @@ impl Point<'_> {
 impl Trig {
     /// Its value at a point.
     pub fn eval(&self, point: &Point<'_>) -> f64 {
-        let angle: f64 = (0..MAX_JOINTS)
+        let joints = (0..MAX_JOINTS)
             .filter(|&i| self.k[i] != 0)
-            .map(|i| f64::from(self.k[i]) * point.value(Var::Q(i)))
-            .sum();
+            .map(|i| f64::from(self.k[i]) * point.value(Var::Q(i)));
+        let constants = self
+            .constant_coefficients()
+            .iter()
+            .enumerate()
+            .filter(|(_, k)| **k != 0)
+            .map(|(f, &k)| f64::from(k) * point.angles.get(f).copied().unwrap_or(0.0));
+        let angle: f64 = joints.chain(constants).sum();
         if self.sin { angle.sin() } else { angle.cos() }
     }
 }

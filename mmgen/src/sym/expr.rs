@@ -181,6 +181,13 @@ impl Expr {
         }
     }
 
+    /// `true` if no joint variable occurs: a rational, or an expression in constant angles only.
+    pub fn is_joint_independent(&self) -> bool {
+        self.terms
+            .iter()
+            .all(|(key, _)| key.mono.is_one() && key.trig.is_constant())
+    }
+
     /// `c · self`.
     pub fn scale(&self, c: Rational) -> Self {
         if c.is_zero() {

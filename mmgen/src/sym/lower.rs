@@ -6,7 +6,9 @@
 //!   that joint, which the emitter fuses into one `sin_cos` call; every other basis function
 //!   `cos(k·q)`, `sin(k·q)` is built from them by the addition formulas, peeling one unit of
 //!   the last joint at a time so that the cumulative angles of a chain (`q3+q4`, `q3+q4+q5`)
-//!   are shared prefixes.
+//!   are shared prefixes. A basis function of constant angles only (see [`super::Angle::constant`])
+//!   is one [`Instr::Constant`], an `f64` literal at emission; an angle mixing joints and
+//!   constant angles is the joint part's pair combined with that constant pair.
 //! - **Factoring:** sums are lowered by a greedy multivariate Horner scheme — the factor
 //!   occurring in most terms is pulled out, `a·(…) + (…)`, recursively — and terms that share
 //!   no factor are grouped by coefficient magnitude so that each distinct constant is
@@ -21,7 +23,7 @@ use super::Rational;
 use super::eval::Point;
 use super::expr::Expr;
 use super::term::Trig;
-use super::var::{MAX_JOINTS, Var};
+use super::var::{ANGLE_SLOTS, MAX_JOINTS, Var};
 
 /// A trigonometric basis function `cos(k·q)` or `sin(k·q)` (see [`Expr`]).
 pub type Basis = Trig;
@@ -40,6 +42,9 @@ pub enum Instr {
     Cos(usize),
     /// `sin q_i` of a joint angle.
     Sin(usize),
+    /// A basis function of constant angles only, `cos(l·φ)` / `sin(l·φ)`: a constant whose
+    /// value the robot's table of constant angles gives (emitted as the nearest `f64`).
+    Constant(Basis),
     /// A trigonometric basis function `cos(k·q)` / `sin(k·q)` loaded from precomputed
     /// state ([`TrigMode::Loaded`]).
     Basis(Basis),
@@ -121,7 +126,7 @@ struct Builder {
     strategy: Strategy,
     instrs: Vec<Instr>,
     interned: HashMap<Instr, Id>,
-    angle_pairs: HashMap<[i8; MAX_JOINTS], (Id, Id)>,
+    angle_pairs: HashMap<[i8; ANGLE_SLOTS], (Id, Id)>,
 }
 
 impl Builder {
@@ -146,8 +151,13 @@ impl Builder {
     }
 
     /// `(cos(k·q), sin(k·q))` for any integer vector k (not necessarily normalised).
-    fn angle_pair(&mut self, k: [i8; MAX_JOINTS]) -> (Id, Id) {
+    fn angle_pair(&mut self, k: [i8; ANGLE_SLOTS]) -> (Id, Id) {
         if let Some(&pair) = self.angle_pairs.get(&k) {
+            return pair;
+        }
+        if k[MAX_JOINTS..].iter().any(|&x| x != 0) {
+            let pair = self.constant_angle_pair(k);
+            self.angle_pairs.insert(k, pair);
             return pair;
         }
         let Some(last) = k.iter().rposition(|&x| x != 0) else {
@@ -189,9 +199,43 @@ impl Builder {
         pair
     }
 
+    /// `(cos, sin)` of an angle with a constant-angle part F: of F alone two
+    /// [`Instr::Constant`]s; with a joint part A, `cos(A + F) = cA cF − sA sF`,
+    /// `sin(A + F) = sA cF + cA sF` from A's pair.
+    fn constant_angle_pair(&mut self, k: [i8; ANGLE_SLOTS]) -> (Id, Id) {
+        let mut joints = k;
+        joints[MAX_JOINTS..].fill(0);
+        let mut constants = k;
+        constants[..MAX_JOINTS].fill(0);
+        let constant = |builder: &mut Self, sin: bool| {
+            let (sign, trig) = Trig::normalize(constants, sin);
+            let id = builder.push(Instr::Constant(trig));
+            if sign < 0 {
+                builder.push(Instr::Neg(id))
+            } else {
+                id
+            }
+        };
+        let (cf, sf) = (constant(self, false), constant(self, true));
+        if joints.iter().all(|&x| x == 0) {
+            return (cf, sf);
+        }
+        let (ca, sa) = self.angle_pair(joints);
+        let (cacf, sasf) = (self.push(Instr::Mul(ca, cf)), self.push(Instr::Mul(sa, sf)));
+        let (sacf, casf) = (self.push(Instr::Mul(sa, cf)), self.push(Instr::Mul(ca, sf)));
+        (
+            self.push(Instr::Sub(cacf, sasf)),
+            self.push(Instr::Add(sacf, casf)),
+        )
+    }
+
     fn atom(&mut self, atom: Atom) -> Id {
         match atom {
             Atom::Var(v) => self.push(Instr::Input(v)),
+            Atom::Trig(t) if t.is_constant() => {
+                let (c, s) = self.angle_pair(t.k);
+                if t.sin { s } else { c }
+            }
             Atom::Trig(t) if self.mode == TrigMode::Loaded => self.push(Instr::Basis(t)),
             Atom::Trig(t) => {
                 let (c, s) = self.angle_pair(t.k);
@@ -637,7 +681,7 @@ impl Program {
                 Instr::Mul(..) => count.mul += 1,
                 Instr::Neg(_) => count.neg += 1,
                 Instr::Cos(i) | Instr::Sin(i) => trig_joints[*i] = true,
-                Instr::Input(_) | Instr::Const(_) | Instr::Basis(_) => {}
+                Instr::Input(_) | Instr::Const(_) | Instr::Constant(_) | Instr::Basis(_) => {}
             }
         }
         count.trig = trig_joints.iter().filter(|&&t| t).count();
@@ -664,7 +708,7 @@ impl Program {
                 Instr::Const(c) => c.to_f64(),
                 Instr::Cos(i) => point.value(Var::Q(*i)).cos(),
                 Instr::Sin(i) => point.value(Var::Q(*i)).sin(),
-                Instr::Basis(t) => t.eval(point),
+                Instr::Basis(t) | Instr::Constant(t) => t.eval(point),
                 Instr::Add(a, b) => v(a) + v(b),
                 Instr::Sub(a, b) => v(a) - v(b),
                 Instr::Mul(a, b) => v(a) * v(b),
@@ -747,6 +791,7 @@ mod tests {
         let program = lower(&[&not_square]);
         let (qd, q) = ([0.0, 0.0, 1.5, 0.0, -0.25], [0.0; 5]);
         let value = program.eval(&Point {
+            angles: &[],
             q: &q,
             qd: &qd,
             qdd: &[],

@@ -47,4 +47,4 @@ pub use matrix::{Mat3, Matrix, Vec3};
 pub use rational::{DecimalError, MAX_DECIMAL_EXPONENT, Rational};
 pub use subst::SubstitutionError;
 pub(crate) use term::capacity_overflow;
-pub use var::{Angle, MAX_COEFFICIENT, MAX_JOINTS, Var};
+pub use var::{Angle, MAX_COEFFICIENT, MAX_CONSTANT_ANGLES, MAX_JOINTS, Var};

@@ -56,8 +56,10 @@ impl Expr {
         let mut terms = Vec::with_capacity(self.terms.len());
         for (key, c) in &self.terms {
             // k_new_j = Σ_i P_ij k_old_i.
+            // Constant angles (after the joints) are not coordinates: they stay.
             let mut angle = Angle::ZERO;
-            for (j, kj) in angle.k.iter_mut().enumerate() {
+            angle.k[MAX_JOINTS..].copy_from_slice(key.trig.constant_coefficients());
+            for (j, kj) in angle.k.iter_mut().take(MAX_JOINTS).enumerate() {
                 let acc: Option<i64> = (0..MAX_JOINTS)
                     .filter(|&i| key.trig.k[i] != 0)
                     .try_fold(0i64, |acc, i| {

@@ -1,6 +1,6 @@
 //! The keys of an expression's terms: a trigonometric basis function times a monomial.
 
-use super::var::{MAX_JOINTS, SLOTS, Var, add_coefficients};
+use super::var::{ANGLE_SLOTS, MAX_JOINTS, SLOTS, Var, add_coefficients};
 
 /// An expression outgrew the fixed-size keys: an angle coefficient beyond
 /// ±[`super::var::MAX_COEFFICIENT`] or a monomial exponent beyond 255, the capacity documented on
@@ -23,14 +23,25 @@ pub(crate) fn capacity_overflow() -> ! {
 /// A trigonometric basis function of an [`super::Expr`].
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
 pub struct Trig {
-    pub(crate) k: [i8; MAX_JOINTS],
+    pub(crate) k: [i8; ANGLE_SLOTS],
     pub(crate) sin: bool,
 }
 
 impl Trig {
-    /// The angle's integer coefficients `k` (0-based joints).
+    /// The angle's integer coefficients of the joints (0-based).
     pub fn coefficients(&self) -> &[i8; MAX_JOINTS] {
-        &self.k
+        self.k.first_chunk().unwrap_or(&[0; MAX_JOINTS])
+    }
+
+    /// The angle's integer coefficients of the constant angles (0-based).
+    pub fn constant_coefficients(&self) -> &[i8] {
+        &self.k[MAX_JOINTS..]
+    }
+
+    /// `true` if the angle involves no joint: the basis function is a constant (a function of
+    /// constant angles only).
+    pub fn is_constant(&self) -> bool {
+        self.k[..MAX_JOINTS].iter().all(|&x| x == 0)
     }
 
     /// `true` for `sin(k·q)`, `false` for `cos(k·q)`.
@@ -39,9 +50,10 @@ impl Trig {
     }
 
     /// An identifier for generated code, joints 1-based: `c3` = cos q3, `s3_4` = sin(q3 + q4),
-    /// `c4_m5` = cos(q4 − q5), `c2x3` = cos 2q3.
+    /// `c4_m5` = cos(q4 − q5), `c2x3` = cos 2q3; constant angles as `f1`, `f2`, …:
+    /// `c3_f1` = cos(q3 + φ1).
     pub fn ident(&self) -> String {
-        let parts: Vec<String> = (0..MAX_JOINTS)
+        let parts: Vec<String> = (0..ANGLE_SLOTS)
             .filter(|&i| self.k[i] != 0)
             .map(|i| {
                 let k = self.k[i];
@@ -51,7 +63,11 @@ impl Trig {
                 } else {
                     String::new()
                 };
-                format!("{sign}{times}{}", i + 1)
+                if i < MAX_JOINTS {
+                    format!("{sign}{times}{}", i + 1)
+                } else {
+                    format!("{sign}{times}f{}", i - MAX_JOINTS + 1)
+                }
             })
             .collect();
         format!("{}{}", if self.sin { "s" } else { "c" }, parts.join("_"))
@@ -59,7 +75,7 @@ impl Trig {
 
     /// The constant 1 = cos(0).
     pub const ONE: Self = Self {
-        k: [0; MAX_JOINTS],
+        k: [0; ANGLE_SLOTS],
         sin: false,
     };
 
@@ -70,7 +86,7 @@ impl Trig {
 
     /// Brings `cos(k·q)` or `sin(k·q)` to normal form, returning the sign it picks up
     /// (`0` for `sin 0 = 0`). Coefficients are within ±127, so negating them stays in range.
-    pub(crate) fn normalize(mut k: [i8; MAX_JOINTS], sin: bool) -> (i8, Self) {
+    pub(crate) fn normalize(mut k: [i8; ANGLE_SLOTS], sin: bool) -> (i8, Self) {
         match k.iter().find(|&&x| x != 0) {
             None if sin => (0, Self::ONE),
             None => (1, Self::ONE),
@@ -99,7 +115,7 @@ impl Trig {
         }
         let mut plus = self.k;
         let mut minus = self.k;
-        for i in 0..MAX_JOINTS {
+        for i in 0..ANGLE_SLOTS {
             let (Some(p), Some(m)) = (
                 add_coefficients(self.k[i], other.k[i]),
                 add_coefficients(self.k[i], other.k[i].wrapping_neg()),

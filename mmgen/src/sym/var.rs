@@ -3,6 +3,12 @@
 /// The largest number of joints (generalised coordinates) an expression can refer to.
 pub const MAX_JOINTS: usize = 16;
 
+/// The largest number of constant angles (see [`Angle::constant`]) an expression can refer to.
+pub const MAX_CONSTANT_ANGLES: usize = 8;
+
+/// Angle slots of a key: the joints, then the constant angles.
+pub(crate) const ANGLE_SLOTS: usize = MAX_JOINTS + MAX_CONSTANT_ANGLES;
+
 /// A polynomial variable: a joint coordinate, velocity or acceleration (0-based joint index;
 /// displayed 1-based, as in the thesis).
 ///
@@ -51,7 +57,15 @@ impl Var {
     }
 }
 
-/// An angle `Σ k_i q_i + j·π/2` with integer `k_i` and a constant quarter-turn offset `j`.
+/// An angle `Σ k_i q_i + Σ l_f φ_f + j·π/2` with integer `k_i`, `l_f`, joint angles `q_i`,
+/// *constant angles* `φ_f` and a constant quarter-turn offset `j`.
+///
+/// A constant angle is a frozen symbol: it has a sine and a cosine like a joint angle, but no
+/// time derivative and no partial derivative with respect to any joint, so a model stays exact
+/// in it — `cos(q1 + φ)` is one basis function — and its value enters only when the program is
+/// emitted or evaluated (the robot's table of constant angles, [`super::Point::angles`]). This
+/// is how URDF frames at angles other than quarter turns (`rpy = "0 0.649 0"`) and arbitrary
+/// joint axes stay exact without growing the coefficients.
 ///
 /// Coefficients lie in `−`[`MAX_COEFFICIENT`]`..=`[`MAX_COEFFICIENT`]; the constructors and the
 /// arithmetic return `None` rather than leave that range.
@@ -65,7 +79,7 @@ impl Var {
 /// ```
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug, Default)]
 pub struct Angle {
-    pub(crate) k: [i8; MAX_JOINTS],
+    pub(crate) k: [i8; ANGLE_SLOTS],
     pub(crate) quarter: u8,
 }
 
@@ -81,14 +95,21 @@ pub(crate) fn add_coefficients(a: i8, b: i8) -> Option<i8> {
 impl Angle {
     /// The zero angle.
     pub const ZERO: Self = Self {
-        k: [0; MAX_JOINTS],
+        k: [0; ANGLE_SLOTS],
         quarter: 0,
     };
 
     /// The joint angle q_i (0-based); `None` for `i ≥ MAX_JOINTS`.
     pub fn joint(i: usize) -> Option<Self> {
         let mut a = Self::ZERO;
-        *a.k.get_mut(i)? = 1;
+        *a.k[..MAX_JOINTS].get_mut(i)? = 1;
+        Some(a)
+    }
+
+    /// The constant angle φ_f (0-based); `None` for `f ≥ MAX_CONSTANT_ANGLES`.
+    pub fn constant(f: usize) -> Option<Self> {
+        let mut a = Self::ZERO;
+        *a.k.get_mut(MAX_JOINTS..)?.get_mut(f)? = 1;
         Some(a)
     }
 
@@ -103,7 +124,7 @@ impl Angle {
     /// The constant angle `j · π/2`.
     pub fn quarter_turns(j: i64) -> Self {
         Self {
-            k: [0; MAX_JOINTS],
+            k: [0; ANGLE_SLOTS],
             quarter: j.rem_euclid(4) as u8,
         }
     }
@@ -144,6 +165,11 @@ impl Angle {
     /// The integer coefficient of q_i.
     pub fn coefficient(self, i: usize) -> i8 {
         self.k[i]
+    }
+
+    /// The integer coefficient of the constant angle φ_f.
+    pub fn constant_coefficient(self, f: usize) -> i8 {
+        self.k[MAX_JOINTS + f]
     }
 
     /// The constant offset, in quarter turns (0..4).

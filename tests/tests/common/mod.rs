@@ -32,6 +32,15 @@ pub fn robots() -> Vec<(String, Robot)> {
         .collect()
 }
 
+/// The robots whose every joint is a DH row: what the DH Newton–Euler baseline of [`rnea`]
+/// takes. The URDF robots are checked against [`urdf_model`]'s instead.
+pub fn dh_robots() -> Vec<(String, Robot)> {
+    robots()
+        .into_iter()
+        .filter(|(_, r)| r.joints.iter().all(|j| j.dh().is_some()))
+        .collect()
+}
+
 /// One robot by file stem.
 pub fn robot(name: &str) -> Robot {
     robots()

@@ -101,30 +101,42 @@ pub struct Params {
 impl Params {
     pub fn new(robot: &Robot) -> Self {
         let v = |x: &[mmgen::Rational; 3]| x.each_ref().map(|c| c.to_f64());
+        // Constants of a DH description are rationals: read them as such.
+        let e = |x: &[mmgen::Expr; 3]| {
+            x.each_ref().map(|c| {
+                c.as_constant()
+                    .expect("a DH description's constants are rational")
+                    .to_f64()
+            })
+        };
+        let angles = &robot.constant_angles;
         Self {
             n: robot.n(),
             p: robot.p(),
             absolute: robot.convention == AngleConvention::Absolute,
             standard: robot.dh == DhConvention::Standard,
-            base_rot: robot.base.rotation.each_ref().map(v),
-            base_origin: v(&robot.base.translation),
+            base_rot: robot.base.rotation.each_ref().map(e),
+            base_origin: e(&robot.base.translation),
             gravity: v(&robot.gravity),
             joints: robot
                 .joints
                 .iter()
-                .map(|j| Joint {
-                    revolute: j.kind == JointKind::Revolute,
-                    alpha: j.alpha.radians(),
-                    a: j.a.to_f64(),
-                    theta: j.theta.radians(),
-                    d: j.d.to_f64(),
-                    mass: j.link.mass.to_f64(),
-                    com: v(&j.link.com),
-                    inertia: j.link.inertia.matrix().map(|row| v(&row)),
+                .map(|j| {
+                    let dh = j.dh().expect("this baseline takes DH rows");
+                    Joint {
+                        revolute: j.kind == JointKind::Revolute,
+                        alpha: dh.alpha.radians(angles),
+                        a: dh.a.to_f64(),
+                        theta: dh.theta.radians(angles),
+                        d: dh.d.to_f64(),
+                        mass: j.link.mass.to_f64(),
+                        com: e(&j.link.com),
+                        inertia: j.link.inertia.each_ref().map(e),
+                    }
                 })
                 .collect(),
             tool_link: robot.task.link,
-            tool_offset: v(&robot.task.offset),
+            tool_offset: e(&robot.task.offset),
             task_dim: robot.task.kind.dim(),
         }
     }

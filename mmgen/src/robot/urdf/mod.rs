@@ -9,10 +9,10 @@
 //! [`Rational::parse_decimal`], never through `f64`, so `1.57079632679` stays distinguishable
 //! from `π/2`. Only the elements the model needs are read (`<link>` with `<inertial>`,
 //! `<joint>` with `<parent>`, `<child>`, `<origin>`, `<axis>`, `<limit>`); visual, collision,
-//! gazebo, transmission and every other element or attribute is ignored. This layer does not
-//! yet feed the derivation: building frames from `origin`/`axis` and merging fixed links is the
-//! next one.
+//! gazebo, transmission and every other element or attribute is ignored. [`import`] turns a
+//! chain into the description's entries, for the `[urdf]` table.
 
+pub(crate) mod import;
 mod tree;
 mod xml;
 
@@ -209,6 +209,17 @@ impl Urdf {
         }
     }
 
+    /// `file:line:col` of a byte offset in the URDF.
+    pub(crate) fn location(&self, offset: usize) -> String {
+        let (line, col, _) = super::diagnostic::locate(&self.source, offset);
+        format!("{}:{line}:{col}", self.file)
+    }
+
+    /// The file, as messages name it.
+    pub fn file(&self) -> &str {
+        &self.file
+    }
+
     /// The link named `name`, if there is one.
     pub fn link(&self, name: &str) -> Option<&UrdfLink> {
         self.links.iter().find(|l| l.name.value == name)
@@ -232,6 +243,16 @@ impl Urdf {
             .copied()
             .flatten()
             .map(|j| &self.joints[j])
+    }
+
+    /// [`Urdf::chain`] with the problem as one diagnostic, for a caller that locates it itself.
+    pub(crate) fn chain_located(&self, root: Option<&str>, tip: &str) -> Result<Chain, Diagnostic> {
+        tree::chain(self, root, tip)
+    }
+
+    /// Diagnostics located in this URDF.
+    pub(crate) fn diagnostics(&self, items: Vec<Diagnostic>) -> Diagnostics {
+        diagnostics(&self.file, &self.source, items)
     }
 
     /// The chain from link `root` (default: the URDF's root link) to link `tip`; see [`Chain`].
