@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod rnea;
+pub mod urdf_model;
 
 use std::path::{Path, PathBuf};
 
