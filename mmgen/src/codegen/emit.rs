@@ -264,12 +264,36 @@ pub struct Emitted {
     pub bases: Vec<Basis>,
 }
 
-/// Lowers `f` (of a robot with `n` joints and the constant angles `angles`, radians) to both
-/// forms.
-pub fn emit_function(f: &Function, n: usize, angles: &[f64]) -> Result<Emitted, NonFinite> {
+/// A function's two programs: computing its own trigonometry, and on a `State`.
+pub struct Programs {
+    /// For the free function.
+    pub free: Program,
+    /// For the `State` method.
+    pub state: Program,
+}
+
+/// Lowers `f` for both receivers: the costly step, plain data, so callers may run it on
+/// several threads.
+pub fn programs(f: &Function) -> Programs {
     let outputs: Vec<&Expr> = f.outputs.iter().collect();
-    let free_program = lower_with(&outputs, mode(Receiver::Free));
-    let state_program = lower_with(&outputs, mode(Receiver::State));
+    Programs {
+        free: lower_with(&outputs, mode(Receiver::Free)),
+        state: lower_with(&outputs, mode(Receiver::State)),
+    }
+}
+
+/// Emits `f` (of a robot with `n` joints and the constant angles `angles`, radians) in both
+/// forms from its `programs`.
+pub fn emit_function(
+    f: &Function,
+    programs: Programs,
+    n: usize,
+    angles: &[f64],
+) -> Result<Emitted, NonFinite> {
+    let Programs {
+        free: free_program,
+        state: state_program,
+    } = programs;
     let name = format_ident!("{}", f.name());
     let ret = return_type(f);
     let params = extra_params(f.args);

@@ -4,7 +4,7 @@
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
-use super::emit::{Emitted, emit_function};
+use super::emit::{Emitted, Programs, emit_function, programs};
 use super::functions::{Dim, Function, Module, functions};
 use super::{Derived, EmitError, FunctionStats, controller, root, state};
 use crate::robot::Robot;
@@ -59,6 +59,46 @@ fn function_module(module: Module, emitted: &[(&Function, Emitted)]) -> TokenStr
     }
 }
 
+/// Every function's programs, in order, lowered on as many threads as the machine offers (each
+/// lowering is deterministic and independent, so the result does not depend on the split).
+fn lowered(fns: &[Function]) -> Vec<Programs> {
+    let threads = std::thread::available_parallelism()
+        .map_or(1, usize::from)
+        .min(fns.len().max(1));
+    // Function i goes to worker i mod threads: the large ones are spread out.
+    let mut slots: Vec<Option<Programs>> = (0..fns.len()).map(|_| None).collect();
+    std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads)
+            .map(|w| {
+                scope.spawn(move || {
+                    fns.iter()
+                        .enumerate()
+                        .skip(w)
+                        .step_by(threads)
+                        .map(|(i, f)| (i, programs(f)))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        for worker in workers {
+            // A worker only lowers: a panic there is a bug in the lowering, surfaced as one.
+            match worker.join() {
+                Ok(done) => {
+                    for (i, p) in done {
+                        slots[i] = Some(p);
+                    }
+                }
+                Err(panic) => std::panic::resume_unwind(panic),
+            }
+        }
+    });
+    slots
+        .into_iter()
+        .zip(fns)
+        .map(|(slot, f)| slot.unwrap_or_else(|| programs(f)))
+        .collect()
+}
+
 /// Emits every item for `robot`. Module bodies refer to each other through `super::` and to
 /// the runtime through `::mmgen_runtime`, so they work at a crate root and inside any module.
 ///
@@ -78,8 +118,9 @@ pub fn crate_tokens(
     let angles = robot.constant_angle_values();
     let emitted: Vec<(&Function, Emitted)> = fns
         .iter()
-        .map(|f| {
-            emit_function(f, robot.n(), &angles)
+        .zip(lowered(&fns))
+        .map(|(f, programs)| {
+            emit_function(f, programs, robot.n(), &angles)
                 .map(|e| (f, e))
                 .map_err(|_| non_finite(f.name()))
         })

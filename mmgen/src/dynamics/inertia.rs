@@ -5,10 +5,11 @@ use core::ops::Range;
 use crate::kinematics::Kinematics;
 use crate::robot::Robot;
 use crate::sym::Expr;
-use crate::sym::matrix::{Matrix, Vec3, dot, mat_mul, mat_vec, transpose};
+use crate::sym::matrix::{Matrix, Vec3, dot, mat_vec};
 
 /// The block `rows × cols` of Σ over `links` of `m J_L^(i)ᵀ J_L^(i) + J_A^(i)ᵀ I_i J_A^(i)`,
-/// with `I_i` rotated into the frame the Jacobians are expressed in (`R I Rᵀ`).
+/// summed with the Jacobians in each link's own frame, where `I_i` is the description's
+/// constant (the terms are invariant under the frame; see [`Kinematics::j_lin_body`]).
 ///
 /// Over all links and all rows and columns this is H of (2.12); over the arm links with arm
 /// rows and platform columns it is H_pm = H21 of (2.16); over the arm links of the fixed-base
@@ -29,11 +30,14 @@ pub fn inertia_block(
         let l = link - kinematics.first;
         let body = &robot.joints[link].link;
         let mass = Expr::constant(body.mass.clone());
-        let r = &kinematics.rotation[l];
-        let inertia = mat_mul(&mat_mul(r, &body.inertia), &transpose(r));
-        let (jl, ja) = (&kinematics.j_lin[l], &kinematics.j_ang[l]);
+        // In the link's own frame, where the inertia is constant and the Jacobians are
+        // smallest: `(Rᵀ J)ᵀ I (Rᵀ J) = Jᵀ (R I Rᵀ) J`, `|Rᵀ v|² = |v|²`.
+        let (jl, ja) = (&kinematics.j_lin_body[l], &kinematics.j_ang_body[l]);
         // I J_A for each column, computed once per link.
-        let i_ja: Vec<Vec3> = cols.clone().map(|c| mat_vec(&inertia, &ja[c])).collect();
+        let i_ja: Vec<Vec3> = cols
+            .clone()
+            .map(|c| mat_vec(&body.inertia, &ja[c]))
+            .collect();
         for (bi, i) in rows.clone().enumerate() {
             for (bj, j) in cols.clone().enumerate() {
                 if symmetric && bj < bi {

@@ -2,7 +2,7 @@
 
 use super::dh::joint_transform;
 use crate::robot::{Robot, TaskKind};
-use crate::sym::matrix::{Mat3, Vec3, mat_mul, mat_vec, vec_add};
+use crate::sym::matrix::{Mat3, Vec3, cross, mat_mul, mat_vec, transpose, vec_add, vec_sub};
 use crate::sym::{Expr, Var};
 
 /// Which joint coordinates expressions are written in.
@@ -48,6 +48,14 @@ pub struct Kinematics {
     /// base frame: the axes of the revolute joints up to the link (relative coordinates),
     /// times P in the robot's coordinates (`ω = J_A,r q̇_r = J_A,r P q̇_nr`).
     pub j_ang: Vec<Vec<Vec3>>,
+    /// Per link, per column: `Rᵀ J_L`, the centre of mass's velocity Jacobian in the link's own
+    /// frame. Built recursively from the joint transforms, so an entry involves only the joints
+    /// between the column's joint and the link, never the base or the joints before: the form
+    /// the inertia matrix is summed in ([`crate::dynamics`]), whose terms are invariant under
+    /// the frame.
+    pub j_lin_body: Vec<Vec<Vec3>>,
+    /// Per link, per column: `Rᵀ J_A`, the angular Jacobian in the link's own frame.
+    pub j_ang_body: Vec<Vec<Vec3>>,
 }
 
 fn map_vec(v: &Vec3, f: &impl Fn(&Expr) -> Expr) -> Vec3 {
@@ -95,7 +103,18 @@ impl Kinematics {
             com: Vec::new(),
             j_lin: Vec::new(),
             j_ang: Vec::new(),
+            j_lin_body: Vec::new(),
+            j_ang_body: Vec::new(),
         };
+        // Body-frame columns of the previous link (relative coordinates): per joint j so far,
+        // its axis z_j and the vector r_j from a point of that axis to the link's origin, both
+        // in the link's frame. The base frame enters with the first link.
+        let base = match span {
+            Span::Whole => robot.base.clone(),
+            Span::ArmOnFixedPlatform => crate::robot::Frame::identity(),
+        };
+        let mut z_body: Vec<Vec3> = Vec::new();
+        let mut r_body: Vec<Vec3> = Vec::new();
         let zero = || [Expr::zero(), Expr::zero(), Expr::zero()];
         // Joint axes in relative coordinates (zero for prismatic joints and those off the chain).
         let mut axes: Vec<Vec3> = (0..n).map(|_| zero()).collect();
@@ -103,10 +122,27 @@ impl Kinematics {
             let revolute = joint.kind == crate::robot::JointKind::Revolute;
             // T_world,i = T_world,i−1 · T_i, in relative coordinates; the joint turns about
             // the z axis of its `before` frame.
-            let (t, axis) = joint_transform(joint, i, robot.dh);
+            let (t, axis, point) = joint_transform(joint, i, robot.dh);
             if revolute {
                 axes[i] = mat_vec(&r, &axis);
             }
+            // This link's frame in the previous one's (in the base's for the first link).
+            let (local, axis, point) = if i == first {
+                (
+                    base.then(&t),
+                    mat_vec(&base.rotation, &axis),
+                    base.point(&point),
+                )
+            } else {
+                (t.clone(), axis, point)
+            };
+            let rt = transpose(&local.rotation);
+            for (z, rj) in z_body.iter_mut().zip(r_body.iter_mut()) {
+                *z = mat_vec(&rt, z);
+                *rj = mat_vec(&rt, &vec_add(rj, &local.translation));
+            }
+            z_body.push(mat_vec(&rt, &axis));
+            r_body.push(mat_vec(&rt, &vec_sub(&local.translation, &point)));
             o = vec_add(&o, &mat_vec(&r, &t.translation));
             r = mat_mul(&r, &t.rotation);
             let com_r = vec_add(&o, &mat_vec(&r, &joint.link.com));
@@ -137,6 +173,40 @@ impl Kinematics {
                     column
                 })
                 .collect();
+            // Relative-coordinate columns: revolute j moves the centre by z_j × (r_j + c) and
+            // turns the link about z_j; prismatic j moves it along z_j.
+            let columns: Vec<(Vec3, Vec3)> = (first..=i)
+                .map(|j| {
+                    let (z, rj) = (&z_body[j - first], &r_body[j - first]);
+                    if robot.joints[j].kind == crate::robot::JointKind::Revolute {
+                        (cross(z, &vec_add(rj, &joint.link.com)), z.clone())
+                    } else {
+                        (z.clone(), zero())
+                    }
+                })
+                .collect();
+            let (j_lin_body, j_ang_body): (Vec<Vec3>, Vec<Vec3>) = (0..n)
+                .map(|kk| {
+                    let (mut lin, mut ang) = (zero(), zero());
+                    for j in first..=i {
+                        let weight = match coordinates {
+                            Coordinates::Relative => i64::from(j == kk),
+                            Coordinates::Robot => p[j][kk],
+                        };
+                        if weight != 0 {
+                            let w = crate::sym::Rational::from(weight);
+                            let (l, a) = &columns[j - first];
+                            for c in 0..3 {
+                                lin[c] = &lin[c] + &to_coordinates(&l[c]).scale(w.clone());
+                                ang[c] = &ang[c] + &to_coordinates(&a[c]).scale(w.clone());
+                            }
+                        }
+                    }
+                    (lin, ang)
+                })
+                .unzip();
+            k.j_lin_body.push(j_lin_body);
+            k.j_ang_body.push(j_ang_body);
             k.rotation.push(rotation);
             k.origin.push(origin);
             k.com.push(com);

@@ -119,7 +119,7 @@ impl Expr {
     /// Builds the canonical form of an arbitrary list of terms: sorts, merges equal keys,
     /// drops zeros.
     pub(crate) fn from_terms(mut terms: Vec<(Key, Rational)>) -> Self {
-        terms.sort_unstable_by_key(|t| t.0);
+        terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
         let mut out: Vec<(Key, Rational)> = Vec::with_capacity(terms.len());
         for (key, c) in terms {
             match out.last_mut() {

@@ -572,12 +572,17 @@ fn square_root(terms: &[Product]) -> Option<Vec<Product>> {
 /// The factor `sum` pulls out of a sum: the most frequent coefficient magnitude (ties: the
 /// earliest), signed like the first term; 1 when nothing is gained.
 fn content(terms: &[Product]) -> Rational {
+    // Counts in order of first occurrence (a map only finds the slot).
     let mut counts: Vec<(Rational, usize)> = Vec::new();
+    let mut slot: HashMap<Rational, usize> = HashMap::new();
     for (c, _) in terms {
         let m = c.abs();
-        match counts.iter_mut().find(|(x, _)| *x == m) {
-            Some((_, n)) => *n += 1,
-            None => counts.push((m, 1)),
+        match slot.get(&m) {
+            Some(&i) => counts[i].1 += 1,
+            None => {
+                slot.insert(m.clone(), counts.len());
+                counts.push((m, 1));
+            }
         }
     }
     // Most frequent magnitude; on a tie 1 wins (pulling it out costs nothing), then the earliest.

@@ -46,3 +46,17 @@ pub fn vec_add(a: &Vec3, b: &Vec3) -> Vec3 {
 pub fn dot(a: &Vec3, b: &Vec3) -> Expr {
     (0..3).map(|i| &a[i] * &b[i]).sum()
 }
+
+/// `a − b`.
+pub fn vec_sub(a: &Vec3, b: &Vec3) -> Vec3 {
+    core::array::from_fn(|i| &a[i] - &b[i])
+}
+
+/// `a × b`.
+pub fn cross(a: &Vec3, b: &Vec3) -> Vec3 {
+    [
+        &(&a[1] * &b[2]) - &(&a[2] * &b[1]),
+        &(&a[2] * &b[0]) - &(&a[0] * &b[2]),
+        &(&a[0] * &b[1]) - &(&a[1] * &b[0]),
+    ]
+}
