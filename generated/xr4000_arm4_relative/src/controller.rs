@@ -35,6 +35,26 @@ pub const CONFIG: Config = Config {
     singular_threshold: ::mmgen_runtime::DEFAULT_SINGULAR_THRESHOLD,
     impedance: None,
 };
+/// Joint position lower limits from the description (rad or m; −∞ where none).
+pub const LOWER_LIMITS: [f64; N] = [
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+];
+/// Joint position upper limits from the description (rad or m; +∞ where none).
+pub const UPPER_LIMITS: [f64; N] = [
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+];
 /// Joint velocity limits from the description (rad/s or m/s; infinite where none),
 /// for [`saturate`]; for the platform, its top speeds of (2.1).
 pub const VELOCITY_LIMITS: [f64; N] = [

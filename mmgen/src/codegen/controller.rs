@@ -93,6 +93,23 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
         Some(Ok(v)) => v,
         Some(Err(NonFinite)) | None => quote!(f64::INFINITY),
     };
+    // Position limits have either sign; beyond f64 (or absent) they are no limit.
+    let position = |x: &Option<crate::robot::Exact>, none: TokenStream| match x
+        .as_ref()
+        .map(|v| (v.to_f64(), literal(v.to_f64().abs())))
+    {
+        Some((v, Ok(lit))) if v < 0.0 => quote!(-#lit),
+        Some((_, Ok(lit))) => lit,
+        Some((_, Err(NonFinite))) | None => none,
+    };
+    let lower = robot
+        .joints
+        .iter()
+        .map(|j| position(&j.limits.lower, quote!(f64::NEG_INFINITY)));
+    let upper = robot
+        .joints
+        .iter()
+        .map(|j| position(&j.limits.upper, quote!(f64::INFINITY)));
     let velocity = robot.joints.iter().map(|j| limit(&j.limits.velocity));
     let acceleration = robot.joints.iter().map(|j| limit(&j.limits.acceleration));
     let torque = robot.joints.iter().map(|j| limit(&j.limits.torque));
@@ -142,6 +159,10 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
             impedance: None,
         };
 
+        /// Joint position lower limits from the description (rad or m; −∞ where none).
+        pub const LOWER_LIMITS: [f64; N] = [#(#lower),*];
+        /// Joint position upper limits from the description (rad or m; +∞ where none).
+        pub const UPPER_LIMITS: [f64; N] = [#(#upper),*];
         /// Joint velocity limits from the description (rad/s or m/s; infinite where none),
         /// for [`saturate`]; for the platform, its top speeds of (2.1).
         pub const VELOCITY_LIMITS: [f64; N] = [#(#velocity),*];
