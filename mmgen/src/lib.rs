@@ -27,6 +27,7 @@ pub mod cli;
 pub mod codegen;
 mod dynamics;
 mod kinematics;
+mod recursive;
 mod robot;
 mod sym;
 
@@ -59,3 +60,7 @@ pub use kinematics::{
 
 // Dynamics: the full model, the thesis's reduced model and the P transform.
 pub use dynamics::{Block, Claims, FullModel, Left, PTransform, ReducedModel, Symbol};
+
+// The recursive path (Newton–Euler, composite bodies) in canonical form, to prove it equal to
+// the Lagrange model.
+pub use recursive::canonical_outputs;

@@ -9,6 +9,10 @@ use super::{M, N, P, TASK};
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct State {
     pub(super) q: [f64; N],
+    /// `cos(q9)`
+    pub(super) c9: f64,
+    /// `sin(q9)`
+    pub(super) s9: f64,
     /// `cos(q8)`
     pub(super) c8: f64,
     /// `sin(q8)`
@@ -466,13 +470,14 @@ impl State {
     /// Computes the state at the joint coordinates `q` (rad or m).
     #[must_use]
     pub fn new(q: &[f64; N]) -> Self {
-        let [_, _, q3, q4, q5, q6, q7, q8, _] = *q;
+        let [_, _, q3, q4, q5, q6, q7, q8, q9] = *q;
         let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
         let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
         let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
         let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
         let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
         let (s8, c8) = ::mmgen_runtime::__private::sin_cos(q8);
+        let (s9, c9) = ::mmgen_runtime::__private::sin_cos(q9);
         let t0 = c8 * c8;
         let t1 = s8 * s8;
         let t2 = c8 * s8;
@@ -1098,6 +1103,8 @@ impl State {
         let t622 = t617 + t618;
         Self {
             q: *q,
+            c9,
+            s9,
             c8,
             s8,
             c2x8: t3,

@@ -9,6 +9,10 @@ use super::{M, N, P, TASK};
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct State {
     pub(super) q: [f64; N],
+    /// `cos(q9)`
+    pub(super) c9: f64,
+    /// `sin(q9)`
+    pub(super) s9: f64,
     /// `cos(2·q9)`
     pub(super) c2x9: f64,
     /// `sin(2·q9)`
@@ -189,6 +193,14 @@ pub struct State {
     pub(super) c2x5_2x6_2x7_2x8_2x9: f64,
     /// `sin(2·q5 + 2·q6 + 2·q7 + 2·q8 + 2·q9)`
     pub(super) s2x5_2x6_2x7_2x8_2x9: f64,
+    /// `cos(q4)`
+    pub(super) c4: f64,
+    /// `sin(q4)`
+    pub(super) s4: f64,
+    /// `cos(q3)`
+    pub(super) c3: f64,
+    /// `sin(q3)`
+    pub(super) s3: f64,
     /// `cos(q3 + q4 - q5 - q6 - q7 - q8)`
     pub(super) c3_4_m5_m6_m7_m8: f64,
     /// `sin(q3 + q4 - q5 - q6 - q7 - q8)`
@@ -661,6 +673,8 @@ impl State {
         let t404 = t399 + t400;
         Self {
             q: *q,
+            c9,
+            s9,
             c2x9: t3,
             s2x9: t4,
             c8_m2x9: t15,
@@ -751,6 +765,10 @@ impl State {
             s2x5_2x6_2x7_2x8: t322,
             c2x5_2x6_2x7_2x8_2x9: t341,
             s2x5_2x6_2x7_2x8_2x9: t342,
+            c4,
+            s4,
+            c3,
+            s3,
             c3_4_m5_m6_m7_m8: t371,
             s3_4_m5_m6_m7_m8: t372,
             c3_4_m5_m6_m7: t365,

@@ -274,11 +274,34 @@ pub struct Programs {
 
 /// Lowers `f` for both receivers: the costly step, plain data, so callers may run it on
 /// several threads.
-pub fn programs(f: &Function) -> Programs {
+///
+/// Two lowerings compete: the canonical form's ([`lower_with`]) and, for the dynamics, the
+/// recursive algorithms' ([`crate::recursive::program`]); the one with fewer operations
+/// (multiplications, additions and negations together) is kept, the canonical one on a tie.
+/// The canonical form is not even lowered when it cannot win: a sum of T terms needs T − 1
+/// additions, so an output of more terms than the recursive program has operations loses.
+pub fn programs(f: &Function, robot: &crate::robot::Robot) -> Programs {
     let outputs: Vec<&Expr> = f.outputs.iter().collect();
+    let widest = f.outputs.iter().map(Expr::term_count).max().unwrap_or(0);
+    let total = |p: &Program| {
+        let c = p.total_op_count();
+        c.mul + c.add + c.neg
+    };
+    let pick = |mode: TrigMode| match crate::recursive::program(robot, f.id, mode) {
+        Some(recursive) if widest.saturating_sub(1) >= total(&recursive) => recursive,
+        Some(recursive) => {
+            let canonical = lower_with(&outputs, mode);
+            if total(&recursive) < total(&canonical) {
+                recursive
+            } else {
+                canonical
+            }
+        }
+        None => lower_with(&outputs, mode),
+    };
     Programs {
-        free: lower_with(&outputs, mode(Receiver::Free)),
-        state: lower_with(&outputs, mode(Receiver::State)),
+        free: pick(mode(Receiver::Free)),
+        state: pick(mode(Receiver::State)),
     }
 }
 

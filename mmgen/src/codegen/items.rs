@@ -61,7 +61,7 @@ fn function_module(module: Module, emitted: &[(&Function, Emitted)]) -> TokenStr
 
 /// Every function's programs, in order, lowered on as many threads as the machine offers (each
 /// lowering is deterministic and independent, so the result does not depend on the split).
-fn lowered(fns: &[Function]) -> Vec<Programs> {
+fn lowered(fns: &[Function], robot: &Robot) -> Vec<Programs> {
     let threads = std::thread::available_parallelism()
         .map_or(1, usize::from)
         .min(fns.len().max(1));
@@ -75,7 +75,7 @@ fn lowered(fns: &[Function]) -> Vec<Programs> {
                         .enumerate()
                         .skip(w)
                         .step_by(threads)
-                        .map(|(i, f)| (i, programs(f)))
+                        .map(|(i, f)| (i, programs(f, robot)))
                         .collect::<Vec<_>>()
                 })
             })
@@ -95,7 +95,7 @@ fn lowered(fns: &[Function]) -> Vec<Programs> {
     slots
         .into_iter()
         .zip(fns)
-        .map(|(slot, f)| slot.unwrap_or_else(|| programs(f)))
+        .map(|(slot, f)| slot.unwrap_or_else(|| programs(f, robot)))
         .collect()
 }
 
@@ -118,7 +118,7 @@ pub fn crate_tokens(
     let angles = robot.constant_angle_values();
     let emitted: Vec<(&Function, Emitted)> = fns
         .iter()
-        .zip(lowered(&fns))
+        .zip(lowered(&fns, robot))
         .map(|(f, programs)| {
             emit_function(f, programs, robot.n(), &angles)
                 .map(|e| (f, e))

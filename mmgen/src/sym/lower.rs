@@ -649,6 +649,137 @@ fn lower_strategy(outputs: &[&Expr], mode: TrigMode, strategy: Strategy) -> Prog
     }
 }
 
+/// A value traced onto a [`Tape`]: an exact constant (a joint-independent expression: a
+/// rational, or exact in the constant angles), or an instruction's result.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Value {
+    /// Known exactly while tracing; folded with other constants.
+    Const(Expr),
+    /// Computed by the program.
+    Id(Id),
+}
+
+/// Straight-line code recorded from an algorithm run on traced values: the same instructions,
+/// interning and trigonometry as the lowering of expressions, with exact constant folding
+/// (`0·x = 0`, `1·x = x`, `x + 0 = x`, constants combined exactly), so that a recursive
+/// algorithm run on a description drops every operation on the zeros and ones of its frames.
+pub struct Tape {
+    b: Builder,
+}
+
+impl Tape {
+    /// An empty tape, trigonometry as `mode` says.
+    pub fn new(mode: TrigMode) -> Self {
+        Self {
+            b: Builder {
+                mode,
+                strategy: Strategy::ByBasis,
+                instrs: Vec::new(),
+                interned: HashMap::new(),
+                angle_pairs: HashMap::new(),
+            },
+        }
+    }
+
+    /// An input variable.
+    pub fn input(&mut self, v: Var) -> Value {
+        Value::Id(self.b.push(Instr::Input(v)))
+    }
+
+    /// `(cos a, sin a)` of a joint angle combination (no quarter-turn offset).
+    pub fn angle(&mut self, a: super::Angle) -> (Value, Value) {
+        let basis = |b: &mut Builder, sin: bool| {
+            let (sign, trig) = Trig::normalize(a.k, sin);
+            match sign {
+                0 => Value::Const(Expr::zero()),
+                _ if trig.is_one() => Value::Const(Expr::constant(Rational::from(i64::from(sign)))),
+                _ => {
+                    let id = b.atom(Atom::Trig(trig));
+                    Value::Id(if sign < 0 { b.push(Instr::Neg(id)) } else { id })
+                }
+            }
+        };
+        (basis(&mut self.b, false), basis(&mut self.b, true))
+    }
+
+    /// The instruction computing a value (a constant is lowered once, like any expression).
+    fn id(&mut self, v: &Value) -> Option<Id> {
+        match v {
+            Value::Id(id) => Some(*id),
+            Value::Const(e) => self.b.lower(e),
+        }
+    }
+
+    /// `a + b`.
+    pub fn add(&mut self, a: &Value, b: &Value) -> Value {
+        match (a, b) {
+            (Value::Const(x), Value::Const(y)) => Value::Const(x + y),
+            (Value::Const(x), other) | (other, Value::Const(x)) if x.is_zero() => other.clone(),
+            _ => {
+                let (x, y) = (self.id(a), self.id(b));
+                match (x, y) {
+                    (Some(x), Some(y)) => Value::Id(self.b.push(Instr::Add(x, y))),
+                    _ => Value::Const(Expr::zero()),
+                }
+            }
+        }
+    }
+
+    /// `a − b`.
+    pub fn sub(&mut self, a: &Value, b: &Value) -> Value {
+        match (a, b) {
+            (Value::Const(x), Value::Const(y)) => Value::Const(x - y),
+            (_, Value::Const(y)) if y.is_zero() => a.clone(),
+            (Value::Const(x), _) if x.is_zero() => self.neg(b),
+            (Value::Id(x), Value::Id(y)) if x == y => Value::Const(Expr::zero()),
+            _ => match (self.id(a), self.id(b)) {
+                (Some(x), Some(y)) => Value::Id(self.b.push(Instr::Sub(x, y))),
+                _ => Value::Const(Expr::zero()),
+            },
+        }
+    }
+
+    /// `−a`.
+    pub fn neg(&mut self, a: &Value) -> Value {
+        match a {
+            Value::Const(x) => Value::Const(-x),
+            Value::Id(id) => match self.b.instrs[*id as usize] {
+                Instr::Neg(inner) => Value::Id(inner),
+                _ => Value::Id(self.b.push(Instr::Neg(*id))),
+            },
+        }
+    }
+
+    /// `a · b`.
+    pub fn mul(&mut self, a: &Value, b: &Value) -> Value {
+        match (a, b) {
+            (Value::Const(x), Value::Const(y)) => Value::Const(x * y),
+            (Value::Const(x), other) | (other, Value::Const(x)) => match x.as_constant() {
+                Some(c) if c.is_zero() => Value::Const(Expr::zero()),
+                Some(c) if c == Rational::ONE => other.clone(),
+                Some(c) if c == -Rational::ONE => self.neg(other),
+                _ => {
+                    let (k, y) = (self.id(&Value::Const(x.clone())), self.id(other));
+                    match (k, y) {
+                        (Some(k), Some(y)) => Value::Id(self.b.push(Instr::Mul(k, y))),
+                        _ => Value::Const(Expr::zero()),
+                    }
+                }
+            },
+            (Value::Id(x), Value::Id(y)) => Value::Id(self.b.push(Instr::Mul(*x, *y))),
+        }
+    }
+
+    /// The program computing `outputs`.
+    pub fn finish(mut self, outputs: &[Value]) -> Program {
+        let outputs = outputs.iter().map(|v| self.id(v)).collect();
+        Program {
+            instrs: self.b.instrs,
+            outputs,
+        }
+    }
+}
+
 impl Instr {
     /// The operands of this instruction.
     pub fn operands(&self) -> impl Iterator<Item = Id> {

@@ -1,0 +1,329 @@
+//! The model's dynamics by recursive algorithms: a second lowering path, next to the canonical
+//! Lagrange form, for the functions whose canonical expansion a recursion shares better.
+//!
+//! The algorithms — Newton–Euler ([`newton_euler`]) and the composite rigid body algorithm
+//! ([`composite`]) — are written once over a [`Scalar`] and run on:
+//!
+//! - [`Traced`] values, which record the program to emit, dropping every operation on the
+//!   exact zeros and ones of the frames (a *customised symbolic* Newton–Euler, Khalil and
+//!   Kleinfinger 1987);
+//! - canonical [`Expr`]s, which gives the same functions in the canonical form, so a test can
+//!   compare them exactly with the Lagrange derivation (the model of record).
+//!
+//! In the description's coordinates (`q_r = P q_nr`, 2.25): `q̇_r = P q̇_nr`, `τ_nr = Pᵀ τ_r`,
+//! `H_nr = Pᵀ H_r P`. Ḣ is the derivative of H along q̇ by dual numbers, and the Christoffel
+//! matrix is `C = ½ ∂(C q̇)/∂q̇` (the symbols `c_ijk` are symmetric in j, k), one dual pass of
+//! Newton–Euler per column.
+
+mod chain;
+mod composite;
+mod newton_euler;
+mod scalar;
+
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use chain::{JointInput, Link, links};
+pub use scalar::{Dual, Scalar, Traced};
+
+use crate::codegen::FunctionId;
+use crate::robot::{JointKind, Robot};
+use crate::sym::lower::{Program, Tape, TrigMode, Value};
+use crate::sym::matrix::constant_vec;
+use crate::sym::{Angle, Expr, Rational, Var};
+
+/// The functions this path computes.
+pub fn covers(id: FunctionId) -> bool {
+    use FunctionId::*;
+    matches!(
+        id,
+        HPm | HM
+            | CPmm
+            | CPmmQd
+            | GM
+            | ArmTorque
+            | MassMatrix
+            | MassMatrixDot
+            | CoriolisQd
+            | Gravity
+    )
+}
+
+/// A state's inputs on scalar type S, in the description's coordinates.
+pub struct State<S> {
+    /// Per joint, cos and sin of the relative angle, or the prismatic coordinate.
+    pub joints: Vec<JointInput<S>>,
+    /// q̇_nr.
+    pub qd: Vec<S>,
+    /// q̈_nr.
+    pub qdd: Vec<S>,
+}
+
+fn p_matrix(robot: &Robot) -> Vec<Vec<i64>> {
+    robot
+        .p_matrix()
+        .iter()
+        .map(|row| row.iter().map(|&x| i64::from(x)).collect())
+        .collect()
+}
+
+fn int<S: Scalar>(k: i64) -> S {
+    S::constant(&Expr::constant(Rational::from(k)))
+}
+
+/// `P x` (x in the description's coordinates → relative).
+fn to_relative<S: Scalar>(p: &[Vec<i64>], x: &[S]) -> Vec<S> {
+    p.iter()
+        .map(|row| {
+            row.iter().zip(x).fold(S::zero(), |acc, (&w, xi)| match w {
+                0 => acc,
+                1 => acc.add(xi),
+                -1 => acc.sub(xi),
+                w => acc.add(&int::<S>(w).mul(xi)),
+            })
+        })
+        .collect()
+}
+
+/// `Pᵀ y` (generalised forces, relative → the description's coordinates).
+fn from_relative<S: Scalar>(p: &[Vec<i64>], y: &[S]) -> Vec<S> {
+    let n = p.len();
+    (0..n)
+        .map(|k| {
+            (0..n).fold(S::zero(), |acc, i| match p[i][k] {
+                0 => acc,
+                1 => acc.add(&y[i]),
+                -1 => acc.sub(&y[i]),
+                w => acc.add(&int::<S>(w).mul(&y[i])),
+            })
+        })
+        .collect()
+}
+
+/// `Pᵀ H P`.
+fn congruence<S: Scalar>(p: &[Vec<i64>], h: &[Vec<S>]) -> Vec<Vec<S>> {
+    let n = p.len();
+    let cols: Vec<Vec<S>> = (0..n)
+        .map(|j| from_relative(p, &h.iter().map(|row| row[j].clone()).collect::<Vec<_>>()))
+        .collect();
+    // cols[j][k] = (Pᵀ H)[k][j]; now multiply by P on the right.
+    (0..n)
+        .map(|k| {
+            let row: Vec<S> = (0..n).map(|j| cols[j][k].clone()).collect();
+            (0..n)
+                .map(|m| {
+                    (0..n).fold(S::zero(), |acc, j| match p[j][m] {
+                        0 => acc,
+                        1 => acc.add(&row[j]),
+                        -1 => acc.sub(&row[j]),
+                        w => acc.add(&int::<S>(w).mul(&row[j])),
+                    })
+                })
+                .collect()
+        })
+        .collect()
+}
+
+fn gravity<S: Scalar>(robot: &Robot) -> [S; 3] {
+    let g = constant_vec(&robot.gravity);
+    core::array::from_fn(|i| S::constant(&g[i]))
+}
+
+/// The outputs of function `id` (row-major, as the catalogue lays them out) at `state`, or
+/// `None` for a function this path does not compute.
+pub fn outputs<S: Scalar>(robot: &Robot, id: FunctionId, state: &State<S>) -> Option<Vec<S>> {
+    use FunctionId::*;
+    let (n, p) = (robot.n(), robot.p());
+    let pm = p_matrix(robot);
+    let chain: Vec<Link<S>> = links(robot, 0);
+    let zeros = || vec![S::zero(); n];
+    let qd = to_relative(&pm, &state.qd);
+    let qdd = to_relative(&pm, &state.qdd);
+    let g = gravity::<S>(robot);
+    let tau = |qd: &[S], qdd: &[S], g: Option<&[S; 3]>| {
+        from_relative(
+            &pm,
+            &newton_euler::inverse_dynamics(&chain, &state.joints, qd, qdd, g),
+        )
+    };
+    let h = || congruence(&pm, &composite::inertia_matrix(&chain, &state.joints));
+    let block = |m: &[Vec<S>], cols: core::ops::Range<usize>| -> Vec<S> {
+        m[p..]
+            .iter()
+            .flat_map(|row| row[cols.clone()].to_vec())
+            .collect()
+    };
+    Some(match id {
+        MassMatrix => h().into_iter().flatten().collect(),
+        HPm => block(&h(), 0..p),
+        HM => block(&h(), p..n),
+        Gravity => tau(&zeros(), &zeros(), Some(&g)),
+        GM => tau(&zeros(), &zeros(), Some(&g))[p..].to_vec(),
+        CoriolisQd => tau(&qd, &zeros(), None),
+        CPmmQd => tau(&qd, &zeros(), None)[p..].to_vec(),
+        ArmTorque => tau(&qd, &qdd, Some(&g))[p..].to_vec(),
+        MassMatrixDot => {
+            // H along the trajectory: each input carries its rate.
+            let dual = dual_along_qd(&state.joints, &qd);
+            let dchain: Vec<Link<Dual<S>>> = links(robot, 0);
+            let hd = composite::inertia_matrix(&dchain, &dual);
+            let rates: Vec<Vec<S>> = hd
+                .into_iter()
+                .map(|row| row.into_iter().map(|x| x.d).collect())
+                .collect();
+            congruence(&pm, &rates).into_iter().flatten().collect()
+        }
+        CPmm => {
+            // C = ½ ∂(C q̇)/∂q̇, column k by seeding q̇_nr,k (so q̇_r moves along P e_k).
+            let dchain: Vec<Link<Dual<S>>> = links(robot, 0);
+            let joints: Vec<JointInput<Dual<S>>> =
+                state.joints.iter().map(constant_input).collect();
+            let half = S::constant(&Expr::constant(Rational::HALF));
+            let columns: Vec<Vec<S>> = (0..n)
+                .map(|k| {
+                    let seeded: Vec<Dual<S>> = (0..n)
+                        .map(|i| Dual {
+                            v: qd[i].clone(),
+                            d: int::<S>(pm[i][k]),
+                        })
+                        .collect();
+                    let none = vec![Dual::<S>::zero(); n];
+                    let t = newton_euler::inverse_dynamics(&dchain, &joints, &seeded, &none, None);
+                    let d: Vec<S> = t.into_iter().map(|x| x.d).collect();
+                    from_relative(&pm, &d)
+                        .into_iter()
+                        .map(|x| half.mul(&x))
+                        .collect()
+                })
+                .collect();
+            (p..n)
+                .flat_map(|i| columns.iter().map(move |col| col[i].clone()))
+                .collect()
+        }
+        _ => return None,
+    })
+}
+
+fn constant_input<S: Scalar>(j: &JointInput<S>) -> JointInput<Dual<S>> {
+    let c = |x: &S| Dual {
+        v: x.clone(),
+        d: S::zero(),
+    };
+    match j {
+        JointInput::Revolute(co, si) => JointInput::Revolute(c(co), c(si)),
+        JointInput::Prismatic(q) => JointInput::Prismatic(c(q)),
+    }
+}
+
+/// The inputs as dual numbers carrying their time derivatives: `ċ = −s q̇`, `ṡ = c q̇`,
+/// `q̇` (relative rates `qd`).
+fn dual_along_qd<S: Scalar>(joints: &[JointInput<S>], qd: &[S]) -> Vec<JointInput<Dual<S>>> {
+    joints
+        .iter()
+        .zip(qd)
+        .map(|(j, r)| match j {
+            JointInput::Revolute(c, s) => JointInput::Revolute(
+                Dual {
+                    v: c.clone(),
+                    d: s.mul(r).neg(),
+                },
+                Dual {
+                    v: s.clone(),
+                    d: c.mul(r),
+                },
+            ),
+            JointInput::Prismatic(q) => JointInput::Prismatic(Dual {
+                v: q.clone(),
+                d: r.clone(),
+            }),
+        })
+        .collect()
+}
+
+/// The relative angle of joint i in the description's coordinates: `Σ_k P_ik q_k`.
+fn relative_angle(p: &[Vec<i64>], i: usize) -> Angle {
+    let mut a = Angle::ZERO;
+    for (k, &w) in p[i].iter().enumerate() {
+        for _ in 0..w.unsigned_abs() {
+            let q = Angle::robot_joint(k);
+            a = if w > 0 { a.plus(q) } else { a.minus(q) }.unwrap_or(a);
+        }
+    }
+    a
+}
+
+/// The state as canonical expressions: `cos`, `sin` of the relative angles, `q`, `q̇`, `q̈`.
+pub fn symbolic_state(robot: &Robot) -> State<Expr> {
+    let pm = p_matrix(robot);
+    let var = |v: Var| Expr::one().mul_var(v);
+    State {
+        joints: robot
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| match j.kind {
+                JointKind::Revolute => {
+                    let a = relative_angle(&pm, i);
+                    JointInput::Revolute(Expr::cos(a), Expr::sin(a))
+                }
+                JointKind::Prismatic => {
+                    // A prismatic coordinate is its own relative coordinate (P is the identity
+                    // on prismatic joints).
+                    JointInput::Prismatic(var(Var::Q(i)))
+                }
+            })
+            .collect(),
+        qd: (0..robot.n()).map(|i| var(Var::Qd(i))).collect(),
+        qdd: (0..robot.n()).map(|i| var(Var::Qdd(i))).collect(),
+    }
+}
+
+/// The program computing function `id` recursively, trigonometry as `mode` says; `None` for a
+/// function this path does not compute.
+pub fn program(robot: &Robot, id: FunctionId, mode: TrigMode) -> Option<Program> {
+    if !covers(id) {
+        return None;
+    }
+    let tape = Rc::new(RefCell::new(Tape::new(mode)));
+    let values: Vec<Value> = {
+        let pm = p_matrix(robot);
+        let on = |v: Value| match v {
+            Value::Const(e) => Traced::Const(e),
+            v => Traced::On(tape.clone(), v),
+        };
+        let input = |v: Var| {
+            let x = tape.borrow_mut().input(v);
+            on(x)
+        };
+        let joints = robot
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| match j.kind {
+                JointKind::Revolute => {
+                    let (c, s) = tape.borrow_mut().angle(relative_angle(&pm, i));
+                    JointInput::Revolute(on(c), on(s))
+                }
+                JointKind::Prismatic => JointInput::Prismatic(input(Var::Q(i))),
+            })
+            .collect();
+        let state = State {
+            joints,
+            qd: (0..robot.n()).map(|i| input(Var::Qd(i))).collect(),
+            qdd: (0..robot.n()).map(|i| input(Var::Qdd(i))).collect(),
+        };
+        outputs(robot, id, &state)?
+            .iter()
+            .map(Traced::value)
+            .collect()
+    };
+    let tape = Rc::try_unwrap(tape).ok()?.into_inner();
+    Some(tape.finish(&values))
+}
+
+/// Function `id` computed by this path in canonical form: the same algorithm the emitted
+/// program records, run on exact expressions, so that it can be compared term by term with
+/// the Lagrange derivation. `None` for a function this path does not compute.
+pub fn canonical_outputs(robot: &Robot, id: FunctionId) -> Option<Vec<Expr>> {
+    outputs(robot, id, &symbolic_state(robot))
+}
