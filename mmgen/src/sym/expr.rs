@@ -167,6 +167,23 @@ impl Expr {
         self.terms.len()
     }
 
+    /// The size of the largest coefficient, in bits of numerator and denominator together
+    /// ([`Rational::bits`]); 0 for the zero expression. How big the exact numbers of a model
+    /// grow, for callers that bound it.
+    ///
+    /// ```
+    /// use mmgen::{Angle, Expr, Rational};
+    /// let q1 = Angle::joint(0).unwrap();
+    /// // 3/4 takes 2 + 3 bits, 1/1024 takes 1 + 11.
+    /// let e = Expr::constant(Rational::new(3, 4).unwrap())
+    ///     + Expr::cos(q1).scale(Rational::new(1, 1024).unwrap());
+    /// assert_eq!(e.max_coefficient_bits(), 12);
+    /// assert_eq!(Expr::zero().max_coefficient_bits(), 0);
+    /// ```
+    pub fn max_coefficient_bits(&self) -> u64 {
+        self.terms.iter().map(|(_, c)| c.bits()).max().unwrap_or(0)
+    }
+
     /// `true` for the zero expression: the exact zero test.
     pub fn is_zero(&self) -> bool {
         self.terms.is_empty()
