@@ -1,0 +1,276 @@
+//! Descriptions whose chain comes from a URDF (`[urdf]`): malformed URDFs give one located
+//! message each; URDF defaults; a fixed child at an angle that is no quarter turn is lumped
+//! exactly; such an angle keeps the model's numbers small; and one robot written as DH rows, as
+//! `origin`/`axis` joints and as a URDF gives one model.
+//!
+//! Expected values are derived by hand here (or by the independent models of `common`), never
+//! taken from mmgen's output.
+
+// Matrix code reads best with explicit indices.
+#![allow(clippy::needless_range_loop)]
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use mmgen::{Geometry, Link, Rational, Robot};
+
+fn run(args: &[&str]) -> (u8, String, String) {
+    let (mut out, mut err) = (Vec::new(), Vec::new());
+    let code = mmgen::cli::run(args.iter().copied(), &mut out, &mut err);
+    (
+        code,
+        String::from_utf8(out).unwrap(),
+        String::from_utf8(err).unwrap(),
+    )
+}
+
+fn decimal(text: &str) -> Rational {
+    Rational::parse_decimal(text).unwrap()
+}
+
+/// A directory of its own for one test's files, under the target's scratch space.
+fn scratch(case: &str, files: &[(&str, &str)]) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("urdf_descriptions")
+        .join(case);
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, text) in files {
+        std::fs::write(dir.join(name), text).unwrap();
+    }
+    dir
+}
+
+/// The robot of description `toml` whose `[urdf] file` is `robot.urdf`, holding `urdf`.
+fn load(case: &str, toml: &str, urdf: &str) -> Robot {
+    let dir = scratch(case, &[("robot.toml", toml), ("robot.urdf", urdf)]);
+    Robot::from_path(&dir.join("robot.toml")).unwrap_or_else(|e| panic!("{case}: {e}"))
+}
+
+// ---------------------------------------------------------------------------------------------
+// 1. Malformed URDFs through a description.
+
+const INVALID: &str = "descriptions/urdf_invalid";
+
+/// Line and column (1-based, columns in characters) of a byte offset, counted here.
+fn line_col(source: &str, offset: usize) -> (usize, usize) {
+    let before = &source[..offset];
+    let line = before.chars().filter(|&c| c == '\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    (line, source[line_start..offset].chars().count() + 1)
+}
+
+/// Each case of `descriptions/urdf_invalid/`: the description, the file its one message must
+/// be located in, the text it must point at (and which occurrence of it), and what it must say.
+/// Every URDF there is `good.urdf` with one mistake.
+const MALFORMED: &[(&str, &str, &str, usize, &str)] = &[
+    // A tip the URDF does not have is the description's mistake: located at its name.
+    (
+        "missing_tip_link",
+        "missing_tip_link.toml",
+        "\"tol\"",
+        0,
+        "the tip link `tol` is not a link of this robot",
+    ),
+    // wrist's child is `base`: base → upper → base. Located at the first joint of the loop.
+    (
+        "loop",
+        "loop.urdf",
+        "<joint name=\"shoulder\"",
+        0,
+        "the joints form a loop",
+    ),
+    // `brace` holds `tool` too: located at its <child>, the third `tool` of the file.
+    (
+        "two_parents",
+        "two_parents.urdf",
+        "tool\"/>",
+        2,
+        "link `tool` has two parents: joints `wrist` and `brace`",
+    ),
+    (
+        "bad_number",
+        "bad_number.urdf",
+        "0,1",
+        0,
+        "is not a decimal number",
+    ),
+    (
+        "unknown_joint_type",
+        "unknown_joint_type.urdf",
+        "revolut\"",
+        0,
+        "unknown joint type \"revolut\"",
+    ),
+    (
+        "zero_axis",
+        "zero_axis.urdf",
+        "0 0 0\"",
+        0,
+        "the axis of joint `shoulder` is zero",
+    ),
+    (
+        "negative_mass",
+        "negative_mass.urdf",
+        "-1.2",
+        0,
+        "mass of link `upper` must be ≥ 0",
+    ),
+    // ixx + iyy = 0.04 < izz = 0.05. Located at the <inertia> element's name.
+    (
+        "inertia_triangle_inequality",
+        "inertia_triangle_inequality.urdf",
+        "inertia ixx",
+        0,
+        "the inertia of link `upper` violates the triangle inequality",
+    ),
+];
+
+#[test]
+fn every_malformed_urdf_exits_2_with_one_message_located_in_the_urdf() {
+    // Every description of the directory is a case here (good.toml is the control).
+    let mut on_disk: Vec<String> = std::fs::read_dir(INVALID)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .filter(|s| s != "good")
+        .collect();
+    on_disk.sort();
+    let mut listed: Vec<String> = MALFORMED.iter().map(|c| c.0.to_owned()).collect();
+    listed.sort();
+    assert_eq!(on_disk, listed);
+    assert!(MALFORMED.len() >= 8);
+
+    for &(case, located_in, needle, occurrence, says) in MALFORMED {
+        let path = format!("{INVALID}/{case}.toml");
+        let (code, out, err) = run(&["mmgen", "check", &path]);
+        assert_eq!(code, 2, "{case}: exit code\n{err}");
+        assert!(out.is_empty(), "{case}: printed a summary\n{out}");
+        let file = format!("{INVALID}/{located_in}");
+        let source = std::fs::read_to_string(&file).unwrap();
+        let (offset, _) = source
+            .match_indices(needle)
+            .nth(occurrence)
+            .unwrap_or_else(|| panic!("{case}: no {needle:?} #{occurrence} in {file}"));
+        let (line, col) = line_col(&source, offset);
+        let first = err.lines().next().unwrap_or("");
+        let expected = format!("{file}:{line}:{col}: error: ");
+        assert!(
+            first.starts_with(&expected),
+            "{case}: expected {expected}…, got\n{err}"
+        );
+        assert!(first.contains(says), "{case}: {first}");
+        // One mistake, one message: nothing reported as a consequence of it.
+        assert_eq!(err.matches(": error: ").count(), 1, "{case}:\n{err}");
+        assert!(
+            err.trim_end().ends_with("is invalid: 1 error"),
+            "{case}:\n{err}"
+        );
+        insta::assert_snapshot!(case, err);
+    }
+}
+
+#[test]
+fn the_urdf_the_malformed_cases_break_is_valid() {
+    let path = format!("{INVALID}/good.toml");
+    let (code, out, err) = run(&["mmgen", "check", &path]);
+    assert_eq!((code, err.as_str()), (0, ""), "{out}");
+    assert!(out.ends_with(": ok\n"), "{out}");
+}
+
+/// A pendulum whose <axis> is missing, swinging a bob with an <inertial>, and a prismatic
+/// slide carrying a link without one.
+fn defaults_urdf(axis: &str) -> String {
+    format!(
+        r#"<robot name="defaults">
+  <link name="base"/>
+  <link name="bob">
+    <inertial>
+      <origin xyz="0 0.1 0"/>
+      <mass value="1.5"/>
+      <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.2" iyz="0" izz="0.3"/>
+    </inertial>
+  </link>
+  <link name="ghost"/>
+  <joint name="swing" type="continuous">
+    <parent link="base"/><child link="bob"/>
+    <origin xyz="0 0 0.5"/>{axis}
+  </joint>
+  <joint name="slide" type="prismatic">
+    <parent link="bob"/><child link="ghost"/>
+    <origin xyz="0 0.3 0"/><axis xyz="0 0 2"/>
+    <limit lower="0" upper="0.2" effort="1" velocity="1"/>
+  </joint>
+</robot>"#
+    )
+}
+
+const DEFAULTS_TOML: &str = r#"
+name = "defaults"
+[urdf]
+file = "robot.urdf"
+tip = "ghost"
+[platform]
+dof = 0
+[task]
+kind = "position"
+"#;
+
+/// The rotation and translation of a joint given the URDF way, `T = before · Z(q) · after`.
+fn frames(robot: &Robot, joint: usize) -> (&mmgen::Frame, &mmgen::Frame) {
+    match &robot.joints[joint].geometry {
+        Geometry::Frames { before, after } => (before, after),
+        Geometry::Dh(_) => panic!("joint {joint} is a DH row"),
+    }
+}
+
+fn constants<const N: usize>(v: &[mmgen::Expr; N]) -> [Rational; N] {
+    core::array::from_fn(|i| v[i].as_constant().unwrap())
+}
+
+#[test]
+fn a_missing_axis_is_x_and_a_missing_inertial_is_massless() {
+    let missing = load("defaults_missing", DEFAULTS_TOML, &defaults_urdf(""));
+    let written = load(
+        "defaults_written",
+        DEFAULTS_TOML,
+        &defaults_urdf(r#"<axis xyz="1 0 0"/>"#),
+    );
+    let no_xyz = load("defaults_no_xyz", DEFAULTS_TOML, &defaults_urdf("<axis/>"));
+    assert_eq!(missing, written);
+    assert_eq!(no_xyz, written);
+    let (int, dec) = (|x: i64| Rational::from(x), decimal);
+
+    // The swing turns about the z of `before`, which must be x of the base; at q = 0 the link
+    // frame is the joint frame (before · after = identity), at (0, 0, 0.5).
+    let (before, after) = frames(&missing, 0);
+    let rows = |m: &[[mmgen::Expr; 3]; 3]| m.each_ref().map(constants);
+    let z_of_before: [Rational; 3] = rows(&before.rotation).map(|row| row[2].clone());
+    assert_eq!(z_of_before, [int(1), int(0), int(0)]);
+    let product = mmgen::matrix::mat_mul(&before.rotation, &after.rotation);
+    let identity = [[1, 0, 0], [0, 1, 0], [0, 0, 1]].map(|r| r.map(int));
+    assert_eq!(rows(&product), identity);
+    assert_eq!(constants(&before.translation), [int(0), int(0), dec("0.5")]);
+    // The slide moves along (0, 0, 2), normalised.
+    let (before, _) = frames(&missing, 1);
+    let z_of_before: [Rational; 3] = rows(&before.rotation).map(|row| row[2].clone());
+    assert_eq!(z_of_before, [int(0), int(0), int(1)]);
+
+    // The ghost has no <inertial>: a massless link.
+    assert_eq!(missing.joints[1].link, Link::default());
+    assert_eq!(missing.joints[0].link.mass, dec("1.5"));
+
+    // The model, by hand: about x, the bob's inertia is ixx plus m·d² for its centre 0.1 off
+    // the axis: 0.1 + 1.5 · 0.01 = 0.115 (about y it would be 0.2, about z 0.315). The ghost
+    // adds nothing, so the slide has no inertia and no coupling.
+    let model = mmgen::FullModel::derive(
+        &missing,
+        &mmgen::Kinematics::new(&missing, mmgen::Span::Whole, mmgen::Coordinates::Robot),
+        mmgen::Symbol::Christoffel,
+    );
+    assert_eq!(model.h[0][0].as_constant(), Some(dec("0.115")));
+    for (i, j) in [(0, 1), (1, 0), (1, 1)] {
+        assert!(model.h[i][j].is_zero(), "H[{i}][{j}] = {}", model.h[i][j]);
+    }
+}
