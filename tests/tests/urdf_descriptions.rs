@@ -124,6 +124,15 @@ const MALFORMED: &[(&str, &str, &str, usize, &str)] = &[
         0,
         "the inertia of link `upper` violates the triangle inequality",
     ),
+    // A `kn` of one gain per joint of the chain the URDF would give: the URDF's mistake is the
+    // one to report, not a count against a chain that could not be read.
+    (
+        "kn_per_joint_over_a_bad_urdf",
+        "bad_number.urdf",
+        "0,1",
+        0,
+        "is not a decimal number",
+    ),
 ];
 
 #[test]
@@ -140,7 +149,7 @@ fn every_malformed_urdf_exits_2_with_one_message_located_in_the_urdf() {
     let mut listed: Vec<String> = MALFORMED.iter().map(|c| c.0.to_owned()).collect();
     listed.sort();
     assert_eq!(on_disk, listed);
-    assert!(MALFORMED.len() >= 8);
+    assert!(MALFORMED.len() >= 9);
 
     for &(case, located_in, needle, occurrence, says) in MALFORMED {
         let path = format!("{INVALID}/{case}.toml");
@@ -177,6 +186,23 @@ fn the_urdf_the_malformed_cases_break_is_valid() {
     let (code, out, err) = run(&["mmgen", "check", &path]);
     assert_eq!((code, err.as_str()), (0, ""), "{out}");
     assert!(out.ends_with(": ok\n"), "{out}");
+    // And the `kn` of the `kn` case fits the chain it gives: a platform slide and the shoulder.
+    let source = std::fs::read_to_string(format!("{INVALID}/kn_per_joint_over_a_bad_urdf.toml"))
+        .unwrap()
+        .replace("bad_number.urdf", "good.urdf");
+    let robot = Robot::from_toml(&format!("{INVALID}/kn_control.toml"), &source)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(robot.n(), 2);
+    assert_eq!(
+        robot.controller.kn,
+        [Rational::from(1i64), Rational::from(2i64)]
+    );
+    // Over a URDF that reads, the gains are still counted against its chain.
+    let three = source.replace("kn = [1, 2]", "kn = [1, 2, 3]");
+    let err = Robot::from_toml(&format!("{INVALID}/kn_control.toml"), &three)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("kn must have 2 entries, found 3"), "{err}");
 }
 
 /// A pendulum whose <axis> is missing, swinging a bob with an <inertial>, and a prismatic

@@ -237,18 +237,21 @@ fn read_base(r: &mut Reader<'_>, value: &Value<'_>) -> Option<Frame> {
     ok.then_some(base)
 }
 
+/// The `[controller]` table of a robot with `task_dim` task dimensions and `n` joints; `n` is
+/// `None` when the chain could not be read (its URDF is invalid, and reported), so that a gain
+/// per joint is checked entry by entry but not counted against a chain that is not there.
 fn read_controller(
     r: &mut Reader<'_>,
     value: Option<&Value<'_>>,
     task_dim: usize,
-    n: usize,
+    n: Option<usize>,
 ) -> Option<Controller> {
     // The thesis's values (chapter 5) where the description gives none.
     let thesis = Rational::integer;
     let mut c = Controller {
         kp: vec![thesis(1000); task_dim],
         kd: vec![thesis(160); task_dim],
-        kn: vec![Rational::ONE; n],
+        kn: vec![Rational::ONE; n.unwrap_or(0)],
         rate: thesis(500),
         obstacles: Obstacles {
             d_soi: constant(2, 5),
@@ -284,6 +287,11 @@ fn read_controller(
         );
     }
     if let Some(v) = t.get("kn") {
+        let listed = match v.get_ref() {
+            DeValue::Array(items) => Some(items.len()),
+            _ => None,
+        };
+        let n = n.or(listed).unwrap_or(0);
         set(
             &mut c.kn,
             r.gains(v, "kn", n, "one per joint", "≥ 0", nonneg),
@@ -758,7 +766,14 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
             }
         }
     }
-    if let Some(c) = read_controller(r, top.get("controller"), robot.task.kind.dim(), n) {
+    // A URDF that did not read has left no chain: its joints are not known to be none.
+    let chain_known = urdf_value.is_none() || urdf_chain.is_some();
+    if let Some(c) = read_controller(
+        r,
+        top.get("controller"),
+        robot.task.kind.dim(),
+        chain_known.then_some(n),
+    ) {
         robot.controller = c;
     }
     robot.constant_angles = r.angles.table.clone();
