@@ -300,3 +300,202 @@ fn a_missing_axis_is_x_and_a_missing_inertial_is_massless() {
         assert!(model.h[i][j].is_zero(), "H[{i}][{j}] = {}", model.h[i][j]);
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// 2. Lumping at an angle that is no quarter turn.
+
+type V3 = [f64; 3];
+type M3 = [[f64; 3]; 3];
+
+/// URDF's `Rz(y)·Ry(p)·Rx(r)`, multiplied out.
+fn rpy(r: f64, p: f64, y: f64) -> M3 {
+    let (sr, cr, sp, cp, sy, cy) = (r.sin(), r.cos(), p.sin(), p.cos(), y.sin(), y.cos());
+    [
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ]
+}
+
+fn mul(a: &M3, b: &M3) -> M3 {
+    let mut out = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            for k in 0..3 {
+                out[i][j] += a[i][k] * b[k][j];
+            }
+        }
+    }
+    out
+}
+
+fn apply(a: &M3, v: V3) -> V3 {
+    core::array::from_fn(|i| (0..3).map(|k| a[i][k] * v[k]).sum())
+}
+
+/// `R I Rᵀ` for the tensor (ixx, ixy, ixz, iyy, iyz, izz) given in axes turned by R.
+fn turned(r: &M3, [ixx, ixy, ixz, iyy, iyz, izz]: [f64; 6]) -> M3 {
+    let i = [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]];
+    let rt: M3 = core::array::from_fn(|a| core::array::from_fn(|b| r[b][a]));
+    mul(&mul(r, &i), &rt)
+}
+
+/// A hinged arm with a gadget welded on at roll, pitch, yaw = (0.3, 0.649, −1.1), both with
+/// their inertial frames turned too. Six distinct angles (0.25 and −0.4 are used twice).
+const WELDED: &str = r#"<robot name="welded">
+  <link name="base"/>
+  <link name="arm">
+    <inertial>
+      <origin xyz="0.1 -0.02 0.05" rpy="0.25 0 -0.4"/>
+      <mass value="2.35"/>
+      <inertia ixx="0.03" ixy="0.001" ixz="-0.002" iyy="0.025" iyz="0.0015" izz="0.02"/>
+    </inertial>
+  </link>
+  <link name="gadget">
+    <inertial>
+      <origin xyz="0.03 0.04 -0.01" rpy="-0.4 0.25 1.3"/>
+      <mass value="0.815"/>
+      <inertia ixx="0.004" ixy="-0.0003" ixz="0.0002" iyy="0.006" iyz="0.0001" izz="0.005"/>
+    </inertial>
+  </link>
+  <joint name="hinge" type="revolute">
+    <parent link="base"/><child link="arm"/>
+    <origin xyz="0 0 0.5"/><axis xyz="0 0 1"/>
+  </joint>
+  <joint name="weld" type="fixed">
+    <parent link="arm"/><child link="gadget"/>
+    <origin xyz="0.2 0.05 -0.07" rpy="0.3 0.649 -1.1"/>
+  </joint>
+</robot>"#;
+
+const WELDED_TOML: &str = r#"
+name = "welded"
+[urdf]
+file = "robot.urdf"
+tip = "gadget"
+[platform]
+dof = 0
+[task]
+kind = "position"
+"#;
+
+/// The same arm and gadget as `[[joint]]` tables.
+const WELDED_JOINTS: &str = r#"
+name = "welded"
+[platform]
+dof = 0
+[task]
+kind = "position"
+link = "weld"
+
+[[joint]]
+name = "hinge"
+type = "revolute"
+origin = { xyz = [0, 0, 0.5] }
+axis = [0, 0, 1]
+mass = 2.35
+com = [0.1, -0.02, 0.05]
+inertia = { xx = 0.03, xy = 0.001, xz = -0.002, yy = 0.025, yz = 0.0015, zz = 0.02 }
+inertia_rpy = [0.25, 0, -0.4]
+
+[[joint]]
+name = "weld"
+type = "fixed"
+origin = { xyz = [0.2, 0.05, -0.07], rpy = [0.3, 0.649, -1.1] }
+mass = 0.815
+com = [0.03, 0.04, -0.01]
+inertia = { xx = 0.004, xy = -0.0003, xz = 0.0002, yy = 0.006, yz = 0.0001, zz = 0.005 }
+inertia_rpy = [-0.4, 0.25, 1.3]
+"#;
+
+/// Mass, centre of mass and inertia about it of `WELDED`'s arm and gadget as one body in the
+/// arm's frame, by hand.
+fn welded_by_hand() -> (f64, V3, M3) {
+    let (m_a, c_a) = (2.35, [0.1, -0.02, 0.05]);
+    let i_a = turned(
+        &rpy(0.25, 0.0, -0.4),
+        [0.03, 0.001, -0.002, 0.025, 0.0015, 0.02],
+    );
+    // The gadget's frame in the arm's is (R_w, p_w): its centre p_w + R_w c, its tensor turned
+    // by R_w · R_inertial.
+    let r_w = rpy(0.3, 0.649, -1.1);
+    let m_g = 0.815;
+    let offset = apply(&r_w, [0.03, 0.04, -0.01]);
+    let c_g = [0.2 + offset[0], 0.05 + offset[1], -0.07 + offset[2]];
+    let i_g = turned(
+        &mul(&r_w, &rpy(-0.4, 0.25, 1.3)),
+        [0.004, -0.0003, 0.0002, 0.006, 0.0001, 0.005],
+    );
+    let m = m_a + m_g;
+    let c: V3 = core::array::from_fn(|k| (m_a * c_a[k] + m_g * c_g[k]) / m);
+    // Parallel axes: about the common centre, a part of mass m_k at offset d adds
+    // m_k (d_y² + d_z²) to I_xx, −m_k d_x d_y to I_xy, and so on.
+    let mut inertia = [[0.0; 3]; 3];
+    for (mk, ck, ik) in [(m_a, c_a, i_a), (m_g, c_g, i_g)] {
+        let [dx, dy, dz] = [ck[0] - c[0], ck[1] - c[1], ck[2] - c[2]];
+        let shift = [
+            [dy * dy + dz * dz, -dx * dy, -dx * dz],
+            [-dx * dy, dx * dx + dz * dz, -dy * dz],
+            [-dx * dz, -dy * dz, dx * dx + dy * dy],
+        ];
+        for i in 0..3 {
+            for j in 0..3 {
+                inertia[i][j] += ik[i][j] + mk * shift[i][j];
+            }
+        }
+    }
+    (m, c, inertia)
+}
+
+/// `|a − b| ≤ rel · max(|a|, |b|)` entrywise.
+fn assert_relative(a: &[f64], b: &[f64], rel: f64, what: &str) {
+    assert_eq!(a.len(), b.len(), "{what}");
+    for (i, (x, y)) in a.iter().zip(b).enumerate() {
+        let scale = x.abs().max(y.abs());
+        assert!((x - y).abs() <= rel * scale, "{what}[{i}]: {x} vs {y}");
+    }
+}
+
+#[test]
+fn a_fixed_child_at_an_odd_angle_is_merged_exactly_by_the_parallel_axis_theorem() {
+    let robot = load("welded", WELDED_TOML, WELDED);
+    assert_eq!(robot.n(), 1);
+    let mut angles = robot.constant_angle_values();
+    angles.sort_by(f64::total_cmp);
+    assert_eq!(angles, [-1.1, -0.4, 0.25, 0.3, 0.649, 1.3]);
+    assert!(robot.roundings.is_empty());
+
+    let link = &robot.joints[0].link;
+    // 2.35 + 0.815, exactly.
+    assert_eq!(link.mass, decimal("3.165"));
+    let values = robot.constant_angle_values();
+    let point = mmgen::Point {
+        angles: &values,
+        ..Default::default()
+    };
+    let eval = |e: &mmgen::Expr| {
+        assert!(e.is_joint_independent(), "{e}");
+        e.eval(&point)
+    };
+    let (mass, com, inertia) = welded_by_hand();
+    assert!((link.mass.to_f64() - mass).abs() <= 1e-15 * mass);
+    assert_relative(
+        &link.com.each_ref().map(eval),
+        &com,
+        1e-14,
+        "centre of mass",
+    );
+    let got: Vec<f64> = link.inertia.iter().flatten().map(eval).collect();
+    assert_relative(&got, inertia.as_flattened(), 1e-14, "inertia");
+    // The tool is at the gadget's origin: the weld's translation in the arm's frame, exactly.
+    assert_eq!(robot.task.link, 0);
+    assert_eq!(
+        constants(&robot.task.offset),
+        [decimal("0.2"), decimal("0.05"), decimal("-0.07")]
+    );
+
+    // Written as [[joint]] tables, the same body, exactly, in the same angle symbols.
+    let joints = Robot::from_toml("welded.toml", WELDED_JOINTS).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(joints.constant_angles, robot.constant_angles);
+    assert_eq!(joints.joints[0].link, *link);
+}
