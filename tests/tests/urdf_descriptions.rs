@@ -499,3 +499,164 @@ fn a_fixed_child_at_an_odd_angle_is_merged_exactly_by_the_parallel_axis_theorem(
     assert_eq!(joints.constant_angles, robot.constant_angles);
     assert_eq!(joints.joints[0].link, *link);
 }
+
+// ---------------------------------------------------------------------------------------------
+// 3. A joint at 0.649 rad: the angle is a symbol, so the numbers stay small.
+
+/// A 3R arm on a platform slide whose second joint's frame is pitched by `pitch` (as written)
+/// about y, and turns about its x: the pitch does not commute with the joint's own rotation, so
+/// it cannot fold into the joint's angle.
+fn bent_arm(pitch: &str) -> String {
+    format!(
+        r#"<robot name="bent">
+  <link name="base"/>
+  <link name="l1">
+    <inertial>
+      <origin xyz="0.01 0.02 0.1"/>
+      <mass value="3.2"/>
+      <inertia ixx="0.05" ixy="0.002" ixz="-0.001" iyy="0.04" iyz="0.003" izz="0.03"/>
+    </inertial>
+  </link>
+  <link name="l2">
+    <inertial>
+      <origin xyz="0.15 0.01 -0.02"/>
+      <mass value="2.1"/>
+      <inertia ixx="0.01" ixy="-0.001" ixz="0.0005" iyy="0.03" iyz="0.0002" izz="0.025"/>
+    </inertial>
+  </link>
+  <link name="l3">
+    <inertial>
+      <origin xyz="0.12 -0.01 0.005"/>
+      <mass value="0.9"/>
+      <inertia ixx="0.002" ixy="0.0001" ixz="0" iyy="0.008" iyz="-0.0002" izz="0.007"/>
+    </inertial>
+  </link>
+  <link name="tool"/>
+  <joint name="j1" type="revolute">
+    <parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 0 1"/>
+  </joint>
+  <joint name="j2" type="revolute">
+    <parent link="l1"/><child link="l2"/>
+    <origin xyz="0.05 0 0.2" rpy="0 {pitch} 0"/><axis xyz="1 0 0"/>
+  </joint>
+  <joint name="j3" type="revolute">
+    <parent link="l2"/><child link="l3"/>
+    <origin xyz="0.3 0 0"/><axis xyz="0 1 0"/>
+  </joint>
+  <joint name="flange" type="fixed">
+    <parent link="l3"/><child link="tool"/>
+    <origin xyz="0.25 0 0"/>
+  </joint>
+</robot>"#
+    )
+}
+
+const BENT_TOML: &str = r#"
+name = "bent"
+gravity = [0, 0, -9.81]
+[urdf]
+file = "robot.urdf"
+tip = "tool"
+[platform]
+motions = ["x"]
+[task]
+kind = "position"
+"#;
+
+fn full_model(robot: &Robot) -> mmgen::FullModel {
+    mmgen::FullModel::derive(
+        robot,
+        &mmgen::Kinematics::new(robot, mmgen::Span::Whole, mmgen::Coordinates::Robot),
+        mmgen::Symbol::Christoffel,
+    )
+}
+
+/// The largest coefficient in bits and the number of terms, over H, C q̇ and g.
+#[derive(Debug)]
+struct Size {
+    bits: [u64; 3],
+    terms: [usize; 3],
+}
+
+fn size(model: &mmgen::FullModel) -> Size {
+    let parts: [Vec<&mmgen::Expr>; 3] = [
+        model.h.iter().flatten().collect(),
+        model.c_qd.iter().collect(),
+        model.g.iter().collect(),
+    ];
+    Size {
+        bits: parts
+            .each_ref()
+            .map(|p| p.iter().map(|e| e.max_coefficient_bits()).max().unwrap()),
+        terms: parts
+            .each_ref()
+            .map(|p| p.iter().map(|e| e.term_count()).sum()),
+    }
+}
+
+#[test]
+fn a_joint_at_0_649_rad_keeps_the_coefficients_as_small_as_at_a_quarter_turn() {
+    let straight = load("bent_0", BENT_TOML, &bent_arm("0"));
+    let bent_xml = bent_arm("0.649");
+    let bent = load("bent_0649", BENT_TOML, &bent_xml);
+    assert!(straight.constant_angles.is_empty());
+    assert_eq!(bent.constant_angle_values(), [0.649]);
+    let (straight_model, bent_model) = (full_model(&straight), full_model(&bent));
+    let (s, b) = (size(&straight_model), size(&bent_model));
+    println!(
+        "pitch 0:     max coefficient bits (H, C q̇, g) {:?}, terms {:?}",
+        s.bits, s.terms
+    );
+    println!(
+        "pitch 0.649: max coefficient bits (H, C q̇, g) {:?}, terms {:?}",
+        b.bits, b.terms
+    );
+    for k in 0..3 {
+        // cos φ and sin φ are symbols: φ adds factors ½ of the product-to-sum formulas, never
+        // the 50-odd bits of a rational cos 0.649.
+        assert!(b.bits[k] <= s.bits[k] + 4, "{k}: {b:?} vs {s:?}");
+        assert!(b.bits[k] <= 64, "{k}: {b:?}");
+        // More terms (the Fourier slots of φ), but not without bound: cos φ, sin φ and their
+        // products with the joint terms.
+        assert!(b.terms[k] > s.terms[k], "{k}: {b:?} vs {s:?}");
+        assert!(b.terms[k] <= 4 * s.terms[k], "{k}: {b:?} vs {s:?}");
+    }
+
+    // H, C q̇ and g against the independent numeric model of the same URDF text.
+    let reference = common::urdf_model::UrdfModel::new(
+        &bent_xml,
+        "base",
+        "tool",
+        common::urdf_model::PlatformSpec {
+            motions: vec![common::urdf_model::Motion::X],
+            ..common::urdf_model::PlatformSpec::fixed()
+        },
+        [0.0, 0.0, -9.81],
+        [0.0; 3],
+    )
+    .unwrap();
+    let angles = bent.constant_angle_values();
+    let mut rng = common::Rng::new(649);
+    for _ in 0..50 {
+        let (q, qd) = (rng.vector(4, -3.0, 3.0), rng.vector(4, -2.0, 2.0));
+        let point = mmgen::Point {
+            angles: &angles,
+            q: &q,
+            qd: &qd,
+            qdd: &[],
+        };
+        let h: Vec<f64> = bent_model
+            .h
+            .iter()
+            .flatten()
+            .map(|e| e.eval(&point))
+            .collect();
+        let expected: Vec<f64> = reference.mass_matrix(&q).concat();
+        common::assert_close(&h, &expected, 1e-12, "H");
+        let c: Vec<f64> = bent_model.c_qd.iter().map(|e| e.eval(&point)).collect();
+        common::assert_close(&c, &reference.coriolis_qd(&q, &qd), 1e-12, "C q̇");
+        let g: Vec<f64> = bent_model.g.iter().map(|e| e.eval(&point)).collect();
+        common::assert_close(&g, &reference.gravity(&q), 1e-12, "g");
+    }
+}
