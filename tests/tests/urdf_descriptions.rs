@@ -660,3 +660,168 @@ fn a_joint_at_0_649_rad_keeps_the_coefficients_as_small_as_at_a_quarter_turn() {
         common::assert_close(&g, &reference.gravity(&q), 1e-12, "g");
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// 4. One robot written three ways.
+
+const THREE_WAYS: &str = "descriptions/three_ways";
+
+fn three_ways(stem: &str) -> Robot {
+    Robot::from_path(Path::new(&format!("{THREE_WAYS}/{stem}.toml")))
+        .unwrap_or_else(|e| panic!("{stem}: {e}"))
+}
+
+fn task_position(robot: &Robot) -> Vec<mmgen::Expr> {
+    let kinematics = mmgen::Kinematics::new(robot, mmgen::Span::Whole, mmgen::Coordinates::Robot);
+    mmgen::TaskKinematics::new(robot, &kinematics).position
+}
+
+fn assert_same_expr(a: &mmgen::Expr, b: &mmgen::Expr, what: &str) {
+    assert!(a == b, "{what}:\n{a}\nvs\n{b}");
+}
+
+fn assert_same_model(a: &mmgen::FullModel, b: &mmgen::FullModel, what: &str) {
+    let n = a.h.len();
+    assert_eq!(b.h.len(), n, "{what}: n");
+    for i in 0..n {
+        for j in 0..n {
+            assert_same_expr(&a.h[i][j], &b.h[i][j], &format!("{what}: H[{i}][{j}]"));
+        }
+        assert_same_expr(&a.c_qd[i], &b.c_qd[i], &format!("{what}: (C q̇)[{i}]"));
+        assert_same_expr(&a.g[i], &b.g[i], &format!("{what}: g[{i}]"));
+    }
+}
+
+/// DH rows, `origin`/`axis` joints and a URDF of the same robot with the same link frames: the
+/// same model, exactly. The URDF writes π/2 as 1.5707963267949 (3.4·10⁻¹⁵ rad off; a URDF
+/// cannot write it exactly), which the reader rounds to the quarter turn, so that model is
+/// exact too; against the independent numeric model, which takes 1.5707963267949 as written,
+/// it agrees to 1e-12.
+#[test]
+fn one_robot_as_dh_rows_as_origins_and_axes_and_as_a_urdf_is_one_model() {
+    let (dh, frames, urdf) = (three_ways("dh"), three_ways("frames"), three_ways("urdf"));
+    for robot in [&dh, &frames, &urdf] {
+        assert_eq!((robot.n(), robot.p()), (7, 3), "{}", robot.name);
+        assert!(robot.constant_angles.is_empty(), "{}", robot.name);
+    }
+    for stem in ["dh", "frames", "urdf"] {
+        let (code, out, err) = run(&["mmgen", "check", &format!("{THREE_WAYS}/{stem}.toml")]);
+        assert_eq!((code, err.as_str()), (0, ""), "{out}");
+    }
+    assert!(dh.roundings.is_empty() && frames.roundings.is_empty());
+    // The four quarter turns of arm.urdf, each where it is written.
+    let source = std::fs::read_to_string(format!("{THREE_WAYS}/arm.urdf")).unwrap();
+    let robot_element = source.find("<robot").unwrap();
+    let written: Vec<(usize, usize)> = source[robot_element..]
+        .match_indices("1.5707963267949")
+        .map(|(i, _)| {
+            let i = robot_element + i;
+            let sign = usize::from(source[..i].ends_with('-'));
+            line_col(&source, i - sign)
+        })
+        .collect();
+    let rounded: Vec<(usize, usize)> = urdf
+        .roundings
+        .iter()
+        .map(|r| {
+            let (file, at) = r.location.split_once(".urdf:").unwrap();
+            assert_eq!(file, format!("{THREE_WAYS}/arm"));
+            let (line, col) = at.split_once(':').unwrap();
+            (line.parse().unwrap(), col.parse().unwrap())
+        })
+        .collect();
+    assert_eq!(rounded, written);
+    let turns: Vec<i64> = urdf.roundings.iter().map(|r| r.quarter_turns).collect();
+    assert_eq!(turns, [-1, -1, 1, 1]);
+    for r in &urdf.roundings {
+        // 1.5707963267949 − π/2 = 3.3897…·10⁻¹⁵.
+        let off = r.size() * r.quarter_turns as f64;
+        assert!((off - 3.4e-15).abs() < 0.2e-15, "{}: {off:e}", r.what);
+    }
+
+    let model = full_model(&dh);
+    assert_same_model(&full_model(&frames), &model, "origin/axis vs DH");
+    assert_same_model(&full_model(&urdf), &model, "URDF vs DH");
+    let position = task_position(&dh);
+    assert_eq!(
+        task_position(&frames),
+        position,
+        "task position, origin/axis"
+    );
+    assert_eq!(task_position(&urdf), position, "task position, URDF");
+
+    // The origin/axis joints with π/2 written as a URDF would: rounded, the same model again.
+    let toml = std::fs::read_to_string(format!("{THREE_WAYS}/frames.toml")).unwrap();
+    let decimals = toml
+        .replace("\"-pi/2\"", "-1.5707963267949")
+        .replace("\"pi/2\"", "1.5707963267949");
+    assert_ne!(decimals, toml);
+    let rounded_frames = Robot::from_toml(&format!("{THREE_WAYS}/frames_decimal.toml"), &decimals)
+        .unwrap_or_else(|e| panic!("{e}"));
+    // Two in each of x, y and elbow, one in each of pan and lift.
+    assert_eq!(rounded_frames.roundings.len(), 8);
+    assert_same_model(
+        &full_model(&rounded_frames),
+        &model,
+        "decimal origins vs DH",
+    );
+
+    // Numerically: the independent URDF model of arm.urdf (angles as written) and the DH
+    // Newton–Euler baseline of dh.toml.
+    use common::urdf_model::{Motion, PlatformSpec, UrdfModel};
+    let reference = UrdfModel::new(
+        &source,
+        "platform",
+        "wrist",
+        PlatformSpec {
+            motions: vec![Motion::X, Motion::Y, Motion::Yaw],
+            mount_xyz: [0.2, 0.0, 0.3],
+            mount_rpy: [0.0; 3],
+            body: None,
+        },
+        [0.0, 0.0, -9.81],
+        [0.05, 0.0, 0.1],
+    )
+    .unwrap();
+    let mass = common::total_mass(&dh);
+    let mut rng = common::Rng::new(0x3_ae5);
+    for _ in 0..50 {
+        let (q, qd) = (rng.vector(7, -3.0, 3.0), rng.vector(7, -2.0, 2.0));
+        let point = mmgen::Point {
+            q: &q,
+            qd: &qd,
+            ..Default::default()
+        };
+        let eval = |v: &[mmgen::Expr]| -> Vec<f64> { v.iter().map(|e| e.eval(&point)).collect() };
+        let h: Vec<f64> = model.h.iter().flat_map(|row| eval(row)).collect();
+        let (c, g, x) = (eval(&model.c_qd), eval(&model.g), eval(&position));
+        // Entries that vanish are compared at the scale of the recursion's intermediate
+        // forces, as in tests/dynamics.rs: 10⁻³ of the total mass, times 4 m/s² for C q̇ and
+        // 9.81 m/s² for g (the pan's g is exactly 0 here, the recursion's 2·10⁻¹⁴).
+        let close = |a: &[f64], b: &[f64], floor: f64, what: &str| {
+            common::assert_close_floor(a, b, 1e-12, floor, what);
+        };
+        let (h_dh, c_dh, g_dh) = common::rnea::model(&dh, &q, &qd);
+        for (name, h_ref, c_ref, g_ref, x_ref) in [
+            (
+                "URDF",
+                reference.mass_matrix(&q).concat(),
+                reference.coriolis_qd(&q, &qd),
+                reference.gravity(&q),
+                reference.tool_point(&q).to_vec(),
+            ),
+            (
+                "DH",
+                h_dh.concat(),
+                c_dh,
+                g_dh,
+                common::rnea::task_position(&dh, &q),
+            ),
+        ] {
+            close(&h, &h_ref, 1e-3 * mass, &format!("H, {name}"));
+            close(&c, &c_ref, 4e-3 * mass, &format!("C q̇, {name}"));
+            close(&g, &g_ref, 9.81e-3 * mass, &format!("g, {name}"));
+            close(&x, &x_ref, 1.0, &format!("task, {name}"));
+        }
+    }
+}
