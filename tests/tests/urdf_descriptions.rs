@@ -734,9 +734,14 @@ fn one_robot_as_dh_rows_as_origins_and_axes_and_as_a_urdf_is_one_model() {
     let turns: Vec<i64> = urdf.roundings.iter().map(|r| r.quarter_turns).collect();
     assert_eq!(turns, [-1, -1, 1, 1]);
     for r in &urdf.roundings {
-        // 1.5707963267949 − π/2 = 3.3897…·10⁻¹⁵.
+        // 1.5707963267949 − 1.57079632679489661923132169163975… = 3.3807686783083602…·10⁻¹⁵
+        // (in f64 arithmetic the difference would be 8 ulps of π/2, 3.55·10⁻¹⁵).
         let off = r.size() * r.quarter_turns as f64;
-        assert!((off - 3.4e-15).abs() < 0.2e-15, "{}: {off:e}", r.what);
+        assert!(
+            (off - 3.380_768_678_308_36e-15).abs() < 1e-30,
+            "{}: {off:e}",
+            r.what
+        );
     }
 
     let model = full_model(&dh);

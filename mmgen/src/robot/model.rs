@@ -249,9 +249,27 @@ pub struct Rounding {
     pub quarter_turns: i64,
 }
 
+/// π/2 to 37 decimals, so that `written − k·π/2` keeps its digits when the two nearly cancel.
+const HALF_PI: &str = "1.5707963267948966192313216916397514421";
+
 impl Rounding {
-    /// `written − k·π/2`, radians.
+    /// `written − k·π/2`, radians. For an angle written as a number (or a multiple of π) the
+    /// difference is taken exactly, then rounded once: in `f64` it would be a few ulps of π/2
+    /// (`1.5707963267949 − π/2` is 3.38·10⁻¹⁵, not the 3.55·10⁻¹⁵ of `f64` subtraction).
     pub fn size(&self) -> f64 {
+        let k = Rational::from(self.quarter_turns);
+        match &self.angle {
+            ConstantAngle::Value(v) if v.pi_power == 0 => {
+                if let Ok(half_pi) = Rational::parse_decimal(HALF_PI) {
+                    return (&v.value - &(&k * &half_pi)).to_f64();
+                }
+            }
+            // (x − k/2)·π, exactly up to the last multiplication.
+            ConstantAngle::Value(v) if v.pi_power == 1 => {
+                return (&v.value - &(&k * &Rational::HALF)).to_f64() * core::f64::consts::PI;
+            }
+            _ => {}
+        }
         self.angle.radians() - self.quarter_turns as f64 * core::f64::consts::FRAC_PI_2
     }
 }
