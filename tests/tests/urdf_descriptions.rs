@@ -830,3 +830,30 @@ fn one_robot_as_dh_rows_as_origins_and_axes_and_as_a_urdf_is_one_model() {
         }
     }
 }
+
+/// `mmgen check` lists the angles it read as quarter turns, as the documentation of
+/// `Rounding` and robots/ur5_ridgeback.toml say: each where it is written, with what it was
+/// read as and by how much it was off.
+#[test]
+fn mmgen_check_lists_each_angle_read_as_a_quarter_turn() {
+    let urdf = three_ways("urdf");
+    let (code, out, err) = run(&["mmgen", "check", &format!("{THREE_WAYS}/urdf.toml")]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    let listed: Vec<&str> = out.lines().filter(|l| l.contains("arm.urdf:")).collect();
+    assert_eq!(listed.len(), 4, "{out}");
+    for (line, rounding) in listed.iter().zip(&urdf.roundings) {
+        let line = line.trim_start();
+        assert!(line.starts_with(&rounding.location), "{line}");
+        let (written, read_as, off) = match rounding.quarter_turns {
+            1 => ("1.5707963267949", "π/2", "3.4e-15"),
+            _ => ("-1.5707963267949", "-π/2", "-3.4e-15"),
+        };
+        assert!(
+            line.contains(&format!("{written} as {read_as} (off by {off} rad)")),
+            "{line}"
+        );
+    }
+    // Nothing to list where every quarter turn is exact.
+    let (_, out, _) = run(&["mmgen", "check", &format!("{THREE_WAYS}/dh.toml")]);
+    assert!(!out.contains("quarter turn"), "{out}");
+}

@@ -10,6 +10,27 @@ fn show(x: &Rational) -> String {
     x.to_decimal().unwrap_or_else(|| x.to_string())
 }
 
+/// `k · π/2` in the summary's notation: `0`, `π/2`, `-π`, `3π/2`.
+fn quarter_turns(k: i64) -> String {
+    match k {
+        0 => "0".into(),
+        1 => "π/2".into(),
+        -1 => "-π/2".into(),
+        2 => "π".into(),
+        -2 => "-π".into(),
+        k if k % 2 == 0 => format!("{}π", k / 2),
+        k => format!("{k}π/2"),
+    }
+}
+
+/// An angle as written: its decimal where it has one, else the nearest `f64`.
+fn written(angle: &ConstantAngle) -> String {
+    match angle {
+        ConstantAngle::Value(v) if v.pi_power == 0 => show(&v.value),
+        other => format!("{}", other.radians()),
+    }
+}
+
 impl fmt::Display for Robot {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let (n, p, m) = (self.n(), self.p(), self.m());
@@ -43,6 +64,24 @@ impl fmt::Display for Robot {
                 part,
                 show(&j.link.mass)
             )?;
+        }
+        if !self.roundings.is_empty() {
+            writeln!(
+                f,
+                "angles read as the nearest quarter turn (within {:e} rad):",
+                super::frames::QUARTER_TURN_TOLERANCE
+            )?;
+            for r in &self.roundings {
+                writeln!(
+                    f,
+                    "  {}  {}: {} as {} (off by {:.1e} rad)",
+                    r.location,
+                    r.what,
+                    written(&r.angle),
+                    quarter_turns(r.quarter_turns),
+                    r.size()
+                )?;
+            }
         }
         let task = match self.task.kind {
             TaskKind::Planar => "planar (world x, y)",
