@@ -1,7 +1,8 @@
 //! Descriptions whose chain comes from a URDF (`[urdf]`): malformed URDFs give one located
 //! message each; URDF defaults; a fixed child at an angle that is no quarter turn is lumped
-//! exactly; such an angle keeps the model's numbers small; and one robot written as DH rows, as
-//! `origin`/`axis` joints and as a URDF gives one model.
+//! exactly; such an angle keeps the model's numbers small; one robot written as DH rows, as
+//! `origin`/`axis` joints and as a URDF gives one model; and `mmgen check` lists the angles it
+//! read as quarter turns.
 //!
 //! Expected values are derived by hand here (or by the independent models of `common`), never
 //! taken from mmgen's output.
