@@ -185,6 +185,47 @@ fn the_readme_example_is_a_valid_description() {
 }
 
 #[test]
+fn a_urdf_platform_moves_as_the_same_joints_written_as_tables() {
+    // x, y and yaw of an [urdf] description are the [[joint]] tables with axes [1, 0, 0],
+    // [0, 1, 0] and [0, 0, 1]: the same frames, so the two forms give one model.
+    let tables = r#"
+name = "slides"
+[platform]
+dof = 3
+[task]
+kind = "position"
+[[joint]]
+name = "x"
+type = "prismatic"
+axis = [1, 0, 0]
+mass = 0
+[[joint]]
+name = "y"
+type = "prismatic"
+axis = [0, 1, 0]
+mass = 0
+[[joint]]
+name = "yaw"
+type = "revolute"
+axis = [0, 0, 1]
+mass = 0
+[[joint]]
+name = "arm"
+type = "revolute"
+axis = [0, 0, 1]
+mass = 0
+"#;
+    let tables = Robot::from_toml("slides.toml", tables).unwrap_or_else(|e| panic!("{e}"));
+    let urdf = Robot::from_path(Path::new(&workspace("robots/ur5_ridgeback.toml"))).unwrap();
+    for (a, b) in tables.joints.iter().zip(&urdf.joints).take(3) {
+        assert_eq!(
+            (&a.name, a.kind, &a.geometry),
+            (&b.name, b.kind, &b.geometry)
+        );
+    }
+}
+
+#[test]
 fn a_joint_that_fails_to_read_keeps_its_name_for_later_rules() {
     // One mistake (a misspelt joint type) must give one error: the task link and the duplicate
     // check still see the joint's real name.

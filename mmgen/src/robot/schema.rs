@@ -130,11 +130,7 @@ fn read_motions(r: &mut Reader<'_>, value: &Value<'_>) -> Option<Vec<Motion>> {
     let mut out: Vec<Motion> = Vec::new();
     let mut ok = true;
     for item in items {
-        let Some(m) = r.choice(
-            item,
-            "platform motion",
-            &[("x", Motion::X), ("y", Motion::Y), ("yaw", Motion::Yaw)],
-        ) else {
+        let Some(m) = r.choice(item, "platform motion", &Motion::ALL.map(|m| (m.name(), m))) else {
             ok = false;
             continue;
         };
@@ -510,7 +506,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
                         Some(p) if p >= 0 && (urdf_value.is_none() || p <= 3) => {
                             robot.platform.dof = p as usize;
                             dof_ok = true;
-                            let all = [Motion::X, Motion::Y, Motion::Yaw];
+                            let all = Motion::ALL;
                             urdf_platform = all.get(..p as usize).map(<[Motion]>::to_vec);
                         }
                         Some(p) if p >= 0 => r.errors.push(

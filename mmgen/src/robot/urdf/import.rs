@@ -16,8 +16,6 @@
 //! Entries come in breadth-first order from the root, so a parent entry always precedes its
 //! children and the path's movable joints appear in path order.
 
-use std::collections::VecDeque;
-
 use super::{Chain, Urdf, UrdfInertial, UrdfLimit, UrdfOrigin};
 use crate::robot::assemble::Entry;
 use crate::robot::diagnostic::Diagnostic;
@@ -39,12 +37,34 @@ pub(crate) enum Motion {
 }
 
 impl Motion {
+    /// Every motion, in the order a platform lists them.
+    pub const ALL: [Motion; 3] = [Self::X, Self::Y, Self::Yaw];
+
     /// Its name, as a joint name and in `motions = [...]`.
     pub fn name(self) -> &'static str {
         match self {
             Self::X => "x",
             Self::Y => "y",
             Self::Yaw => "yaw",
+        }
+    }
+
+    /// The joint it is: a slide along x or y, a turn about z.
+    pub fn kind(self) -> JointKind {
+        match self {
+            Self::X | Self::Y => JointKind::Prismatic,
+            Self::Yaw => JointKind::Revolute,
+        }
+    }
+
+    /// Its axis in the platform frame (the world's axes at zero): the `axis` of the same joint
+    /// written as a `[[joint]]` table, and read the same way ([`Angles::axis_frame`]).
+    pub fn axis(self) -> [Rational; 3] {
+        let unit = |k: usize| core::array::from_fn(|i| Rational::from(i64::from(i == k)));
+        match self {
+            Self::X => unit(0),
+            Self::Y => unit(1),
+            Self::Yaw => unit(2),
         }
     }
 }
@@ -80,14 +100,16 @@ fn located_angle(
             || urdf.location(value.span.start),
             what,
         )
-        .map_err(|TooManyAngles| {
-            Diagnostic::new(
-                value.span.clone(),
-                format!(
-                    "more than {MAX_CONSTANT_ANGLES} distinct constant angles that are not multiples of π/2"
-                ),
-            )
-        })
+        .map_err(|TooManyAngles| too_many_angles(value.span.clone()))
+}
+
+fn too_many_angles(span: core::ops::Range<usize>) -> Diagnostic {
+    Diagnostic::new(
+        span,
+        format!(
+            "more than {MAX_CONSTANT_ANGLES} distinct constant angles that are not multiples of π/2"
+        ),
+    )
 }
 
 /// `Trans(xyz)·Rz(y)Ry(p)Rx(r)`.
@@ -156,18 +178,11 @@ pub(crate) fn import(
     let mut entries = Vec::new();
     let massless = Link::default;
     for &motion in &platform.motions {
-        let (kind, turn) = match motion {
-            // z → x by Ry(π/2), z → y by Rx(−π/2): exact.
-            Motion::X => (
-                JointKind::Prismatic,
-                frames::rot_y(ConstAngle::quarter_turns(1)),
-            ),
-            Motion::Y => (
-                JointKind::Prismatic,
-                frames::rot_x(ConstAngle::quarter_turns(-1)),
-            ),
-            Motion::Yaw => (JointKind::Revolute, Frame::identity().rotation),
-        };
+        // Axis-aligned: quarter turns, never a rounding or a symbol.
+        let turn = angles
+            .axis_frame(&motion.axis(), &String::new)
+            .map_err(|TooManyAngles| too_many_angles(0..0))?;
+        let kind = motion.kind();
         entries.push(Entry {
             name: motion.name().to_owned(),
             kind: Some(kind),
@@ -206,65 +221,47 @@ pub(crate) fn import(
     let mut entry_of_link = vec![None; urdf.links.len()];
     entry_of_link[chain.root] = Some(entries.len() - 1);
 
-    let mut queue = VecDeque::from([chain.root]);
-    while let Some(link) = queue.pop_front() {
-        for (j, joint) in urdf.joints.iter().enumerate() {
-            if urdf.tree.parent_link[j] != link {
-                continue;
-            }
-            let Some(child) = urdf
-                .links
-                .iter()
-                .position(|l| l.name.value == joint.child.value)
-            else {
-                continue;
-            };
-            let owner = format!("joint `{}`", joint.name.value);
-            let origin = origin_frame(urdf, angles, &joint.origin, &owner)?;
-            let moving = chain.joints.contains(&j);
-            let kind = joint.kind.value.movable().filter(|_| moving);
-            let geometry = match kind {
-                None => Geometry::Frames {
-                    before: origin,
-                    after: Frame::identity(),
-                },
-                Some(_) => {
-                    let axis = joint.axis.clone().map(|a| a.value);
-                    let span = joint.axis[0].span.start;
-                    let turn = angles
-                        .axis_frame(&axis, &|| urdf.location(span))
-                        .map_err(|TooManyAngles| {
-                            Diagnostic::new(
-                                joint.axis[0].span.clone(),
-                                format!("more than {MAX_CONSTANT_ANGLES} distinct constant angles that are not multiples of π/2"),
-                            )
-                        })?;
-                    Geometry::Frames {
-                        before: origin.then(&frames::rotation(turn.clone())),
-                        after: frames::rotation(transpose(&turn)),
-                    }
+    for (j, child) in urdf.below(chain.root) {
+        let joint = &urdf.joints[j];
+        let owner = format!("joint `{}`", joint.name.value);
+        let origin = origin_frame(urdf, angles, &joint.origin, &owner)?;
+        let moving = chain.joints.contains(&j);
+        let kind = joint.kind.value.movable().filter(|_| moving);
+        let geometry = match kind {
+            None => Geometry::Frames {
+                before: origin,
+                after: Frame::identity(),
+            },
+            Some(_) => {
+                let axis = joint.axis.clone().map(|a| a.value);
+                let span = joint.axis[0].span.start;
+                let turn = angles
+                    .axis_frame(&axis, &|| urdf.location(span))
+                    .map_err(|TooManyAngles| too_many_angles(joint.axis[0].span.clone()))?;
+                Geometry::Frames {
+                    before: origin.then(&frames::rotation(turn.clone())),
+                    after: frames::rotation(transpose(&turn)),
                 }
-            };
-            let child_link = &urdf.links[child];
-            let b = body(
-                urdf,
-                angles,
-                child_link.inertial.as_ref(),
-                &format!("link `{}`", child_link.name.value),
-            )?;
-            let continuous = joint.kind.value == super::UrdfJointKind::Continuous;
-            entries.push(Entry {
-                name: joint.name.value.clone(),
-                kind,
-                geometry,
-                parent: entry_of_link[link],
-                body: b,
-                limits: limits(joint.limit.as_ref(), continuous),
-                friction: None,
-            });
-            entry_of_link[child] = Some(entries.len() - 1);
-            queue.push_back(child);
-        }
+            }
+        };
+        let child_link = &urdf.links[child];
+        let b = body(
+            urdf,
+            angles,
+            child_link.inertial.as_ref(),
+            &format!("link `{}`", child_link.name.value),
+        )?;
+        let continuous = joint.kind.value == super::UrdfJointKind::Continuous;
+        entries.push(Entry {
+            name: joint.name.value.clone(),
+            kind,
+            geometry,
+            parent: entry_of_link[urdf.tree.parent_link[j]],
+            body: b,
+            limits: limits(joint.limit.as_ref(), continuous),
+            friction: None,
+        });
+        entry_of_link[child] = Some(entries.len() - 1);
     }
     let tip = entry_of_link[chain.tip].unwrap_or(entries.len() - 1);
     Ok(Imported { entries, tip })

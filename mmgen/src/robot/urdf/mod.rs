@@ -250,6 +250,12 @@ impl Urdf {
         tree::chain(self, root, tip)
     }
 
+    /// The joints below link `root` (an index into [`Urdf::links`]) with their child links,
+    /// parents first (breadth-first, each link's joints in file order).
+    pub(crate) fn below(&self, root: usize) -> Vec<(usize, usize)> {
+        tree::below(self, root)
+    }
+
     /// Diagnostics located in this URDF.
     pub(crate) fn diagnostics(&self, items: Vec<Diagnostic>) -> Diagnostics {
         diagnostics(&self.file, &self.source, items)

@@ -207,6 +207,33 @@ pub(super) fn check(
     })
 }
 
+/// The joints below link `root` with their child links, parents first: breadth-first from
+/// `root`, each link's joints in file order. Both the `[urdf]` import and `mmgen import` walk
+/// this order, so that the two forms of a robot read their entries (and constant angles) alike.
+pub(crate) fn below(urdf: &Urdf, root: usize) -> Vec<(usize, usize)> {
+    let tree = &urdf.tree;
+    let mut child_of = vec![None; urdf.joints.len()];
+    for (link, joint) in tree.parent_joint.iter().enumerate() {
+        if let Some(j) = joint {
+            child_of[*j] = Some(link);
+        }
+    }
+    let mut out = Vec::new();
+    let mut queue = std::collections::VecDeque::from([root]);
+    while let Some(link) = queue.pop_front() {
+        for (j, &parent) in tree.parent_link.iter().enumerate() {
+            if parent != link {
+                continue;
+            }
+            if let Some(child) = child_of[j] {
+                out.push((j, child));
+                queue.push_back(child);
+            }
+        }
+    }
+    out
+}
+
 /// The chain root → tip of a URDF; see [`Urdf::chain`].
 pub(super) fn chain(urdf: &Urdf, root: Option<&str>, tip: &str) -> Result<Chain, Diagnostic> {
     let tree = &urdf.tree;
