@@ -10,6 +10,8 @@ use std::io::Write;
 use clap::{Arg, Command, value_parser};
 
 use crate::robot::Robot;
+use crate::robot::urdf::export;
+use crate::robot::urdf::import::Motion;
 
 /// Exit code for invalid input: an unreadable or invalid description, or bad usage.
 pub const EXIT_INVALID: u8 = 2;
@@ -68,6 +70,49 @@ fn command() -> Command {
             Command::new("check")
                 .about("Validate a robot description and print its summary (n, p, m, joints, P)")
                 .arg(file_arg()),
+        )
+        .subcommand(
+            Command::new("import")
+                .about("Print the self-contained TOML description of a URDF's chain on a platform, for review and editing")
+                .arg(
+                    Arg::new("file")
+                        .help("the URDF, e.g. robots/urdf/ur5_robot.urdf")
+                        .required(true)
+                        .value_parser(value_parser!(std::path::PathBuf)),
+                )
+                .arg(
+                    Arg::new("tip")
+                        .long("tip")
+                        .value_name("LINK")
+                        .required(true)
+                        .help("the link that carries the tool: the chain runs from the root down to it"),
+                )
+                .arg(
+                    Arg::new("root")
+                        .long("root")
+                        .value_name("LINK")
+                        .help("the link the platform moves (default: the URDF's root link)"),
+                )
+                .arg(
+                    Arg::new("dof")
+                        .long("dof")
+                        .value_name("N")
+                        .help("platform motions: the first N of x, y, yaw [default: 3]")
+                        .value_parser(value_parser!(u8).range(0..=3))
+                        .conflicts_with("motions"),
+                )
+                .arg(
+                    Arg::new("motions")
+                        .long("motions")
+                        .value_name("LIST")
+                        .help("platform motions, a subset of x,y,yaw in that order, e.g. x,yaw"),
+                )
+                .arg(
+                    Arg::new("name")
+                        .long("name")
+                        .value_name("NAME")
+                        .help("the robot's name (default: the URDF's robot name, lowercase)"),
+                ),
         )
 }
 
@@ -344,6 +389,10 @@ where
             Some(path) => check(&path, out, err),
             None => usage(err),
         },
+        Some(("import", sub)) => match file(sub) {
+            Some(path) => import(&path, sub, out, err),
+            None => usage(err),
+        },
         _ => match file(&matches) {
             Some(path) => {
                 let out_dir = matches
@@ -369,7 +418,7 @@ fn usage(err: &mut dyn Write) -> u8 {
     let _ = write!(err, "{}", command().render_usage());
     let _ = writeln!(
         err,
-        "\nerror: give a robot description, e.g. `mmgen robots/xr4000_arm4.toml`, or a subcommand (check, stats)"
+        "\nerror: give a robot description, e.g. `mmgen robots/xr4000_arm4.toml`, or a subcommand (check, stats, import)"
     );
     EXIT_INVALID
 }
@@ -425,6 +474,102 @@ fn check(path: &std::path::Path, out: &mut dyn Write, err: &mut dyn Write) -> u8
     );
     let _ = writeln!(out, "{}: ok", path.display());
     0
+}
+
+/// `--motions x,y,yaw`: a subset of the platform motions, in that order.
+fn motions(list: &str) -> Result<Vec<Motion>, String> {
+    let mut out: Vec<Motion> = Vec::new();
+    for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let Some(m) = Motion::ALL.into_iter().find(|m| m.name() == item) else {
+            return Err(format!(
+                "error: --motions: unknown platform motion `{item}`, expected x, y or yaw"
+            ));
+        };
+        if out.last().is_some_and(|&last| last as u8 >= m as u8) {
+            return Err(format!(
+                "error: --motions: `{item}` is repeated or out of order; list each motion once, in the order x, y, yaw"
+            ));
+        }
+        out.push(m);
+    }
+    Ok(out)
+}
+
+/// `mmgen import FILE.urdf --tip LINK [--root LINK] [--dof N | --motions LIST] [--name NAME]`:
+/// the description, on `out`; then it is read back, and any problem with it as it stands is
+/// reported (exit 2), so that the printed text is never silently unusable.
+fn import(
+    path: &std::path::Path,
+    matches: &clap::ArgMatches,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> u8 {
+    let arg = |id: &str| matches.get_one::<String>(id).map(String::as_str);
+    let tip = arg("tip").unwrap_or_default();
+    let root = arg("root");
+    let mut command = format!("mmgen import {} --tip {tip}", path.display());
+    if let Some(root) = root {
+        command.push_str(&format!(" --root {root}"));
+    }
+    let chosen = match (arg("motions"), matches.get_one::<u8>("dof")) {
+        (Some(list), _) => {
+            command.push_str(&format!(" --motions {list}"));
+            motions(list)
+        }
+        (None, dof) => {
+            let dof = dof.copied().unwrap_or(3);
+            if matches.get_one::<u8>("dof").is_some() {
+                command.push_str(&format!(" --dof {dof}"));
+            }
+            Ok(Motion::ALL[..usize::from(dof)].to_vec())
+        }
+    };
+    let chosen = match chosen {
+        Ok(m) => m,
+        Err(message) => return fail(err, message),
+    };
+    let urdf = match crate::robot::Urdf::from_path(path) {
+        Ok(urdf) => urdf,
+        Err(e) => return fail(err, e),
+    };
+    let chain = match urdf.chain(root, tip) {
+        Ok(chain) => chain,
+        Err(e) => return fail(err, e),
+    };
+    let name = match arg("name") {
+        Some(name) if crate::robot::is_identifier(name, true) => {
+            command.push_str(&format!(" --name {name}"));
+            name.to_owned()
+        }
+        Some(name) => {
+            return fail(
+                err,
+                format!(
+                    "error: --name `{name}` is not a lowercase identifier: it names the generated crate; use [a-z][a-z0-9_]*"
+                ),
+            );
+        }
+        None => {
+            let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+            urdf.identifier_name(stem.as_deref().unwrap_or("robot"))
+        }
+    };
+    let settings = export::Settings {
+        name: &name,
+        motions: &chosen,
+        command: &command,
+    };
+    let text = export::description(&urdf, &chain, &settings);
+    let _ = write!(out, "{text}");
+    match Robot::from_toml(&format!("{name}.toml"), &text) {
+        Ok(_) => 0,
+        Err(e) => fail(
+            err,
+            format!(
+                "error: the imported description (printed above, shown here as {name}.toml) does not read back as it stands; edit it before use:\n{e}"
+            ),
+        ),
+    }
 }
 
 #[cfg(test)]

@@ -14,12 +14,14 @@ mod model;
 mod reader;
 mod schema;
 mod summary;
-mod urdf;
+pub(crate) mod urdf;
 mod validate;
 
 pub use diagnostic::{Diagnostic, Diagnostics};
 pub use exact::{Exact, ExprError, parse_expression};
 pub use model::*;
+#[cfg(feature = "cli")]
+pub(crate) use schema::is_identifier;
 pub use urdf::{
     Chain as UrdfChain, Located, Urdf, UrdfInertia, UrdfInertial, UrdfJoint, UrdfJointKind,
     UrdfLimit, UrdfLink, UrdfOrigin,

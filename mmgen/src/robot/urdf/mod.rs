@@ -10,8 +10,12 @@
 //! from `π/2`. Only the elements the model needs are read (`<link>` with `<inertial>`,
 //! `<joint>` with `<parent>`, `<child>`, `<origin>`, `<axis>`, `<limit>`); visual, collision,
 //! gazebo, transmission and every other element or attribute is ignored. [`import`] turns a
-//! chain into the description's entries, for the `[urdf]` table.
+//! chain into the description's entries, for the `[urdf]` table; `export` prints the same
+//! entries as a self-contained description (`mmgen import`).
 
+// Only the command line prints descriptions; the proc-macro builds mmgen without it.
+#[cfg(feature = "cli")]
+pub(crate) mod export;
 pub(crate) mod import;
 mod tree;
 mod xml;
@@ -220,6 +224,12 @@ impl Urdf {
         &self.file
     }
 
+    /// A name for the robot: the `<robot name>` (else `fallback`) as [`robot_identifier`].
+    #[cfg(feature = "cli")]
+    pub(crate) fn identifier_name(&self, fallback: &str) -> String {
+        robot_identifier(self.name.as_ref().map_or(fallback, |n| n.value.as_str()))
+    }
+
     /// The link named `name`, if there is one.
     pub fn link(&self, name: &str) -> Option<&UrdfLink> {
         self.links.iter().find(|l| l.name.value == name)
@@ -269,6 +279,29 @@ impl Urdf {
     pub fn chain(&self, root: Option<&str>, tip: &str) -> Result<Chain, Diagnostics> {
         tree::chain(self, root, tip).map_err(|d| diagnostics(&self.file, &self.source, vec![d]))
     }
+}
+
+/// `given` lowercased and made an identifier (`[a-z][a-z0-9_]*`, `robot` if empty), as a
+/// description's `name` must be: `Corner-Case 2` is `corner_case_2`.
+#[cfg(feature = "cli")]
+pub(crate) fn robot_identifier(given: &str) -> String {
+    let mut name: String = given
+        .chars()
+        .map(|c| {
+            let c = c.to_ascii_lowercase();
+            if c.is_ascii_lowercase() || c.is_ascii_digit() {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if name.is_empty() {
+        name.push_str("robot");
+    } else if !name.starts_with(|c: char| c.is_ascii_lowercase()) {
+        name.insert_str(0, "robot_");
+    }
+    name
 }
 
 /// Diagnostics of one URDF, sorted by position, duplicates dropped.
