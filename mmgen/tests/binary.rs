@@ -404,3 +404,36 @@ fn numbers_too_large_for_f64_are_an_error_not_a_panic() {
     assert_eq!(snapshot_dir(&dir.join("generated")), before);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_urdf_given_as_the_description_is_named_and_writes_nothing() {
+    let dir = scratch("urdf-given");
+    std::fs::create_dir_all(dir.join("robots/urdf")).unwrap();
+    let root = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
+    std::fs::copy(
+        root.join("robots/urdf/panda.urdf"),
+        dir.join("robots/urdf/panda.urdf"),
+    )
+    .unwrap();
+    let before = snapshot_dir(&dir.join("generated"));
+    for args in [
+        &["robots/urdf/panda.urdf"][..],
+        &["check", "robots/urdf/panda.urdf"],
+        &["stats", "robots/urdf/panda.urdf"],
+    ] {
+        let (code, out, err) = mmgen_in(&dir, args);
+        assert_eq!(code, Some(2), "{args:?}: {out}{err}");
+        assert!(
+            err.starts_with(
+                "robots/urdf/panda.urdf:1:1: error: this is a URDF, not a TOML description"
+            ),
+            "{err}"
+        );
+        assert!(
+            err.contains("[urdf]\n") && err.contains("mmgen import robots/urdf/panda.urdf --tip"),
+            "{err}"
+        );
+    }
+    assert_eq!(snapshot_dir(&dir.join("generated")), before);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -286,3 +286,42 @@ fn limits_may_use_pi_and_stay_non_negative() {
         .to_string();
     assert!(err.starts_with("robots/xr4000_arm4.toml:55:23: error: velocity limit of joint `x` must be ≥ 0, got \"-pi\""), "{err}");
 }
+
+#[test]
+fn a_urdf_given_as_a_description_shows_the_urdf_table_to_write() {
+    let (code, out, err) = run(&["mmgen", "check", "../robots/urdf/ur5_robot.urdf"]);
+    assert_eq!((code, out.as_str()), (2, ""));
+    assert!(
+        err.starts_with(
+            "../robots/urdf/ur5_robot.urdf:1:1: error: this is a URDF, not a TOML description"
+        ),
+        "{err}"
+    );
+    // The [urdf] form, filled in from the URDF, and `mmgen import`.
+    for part in [
+        "file = \"ur5_robot.urdf\"",
+        "root = \"world\"",
+        "tip = \"ee_link\"",
+        "dof = 3",
+        "`mmgen import ../robots/urdf/ur5_robot.urdf --tip ee_link`",
+    ] {
+        assert!(err.contains(part), "{part}: {err}");
+    }
+    // The snippet is a description: with the path made relative to the tests, it reads.
+    let snippet: String = err
+        .lines()
+        .skip_while(|l| !l.trim_start().starts_with("name = "))
+        .take_while(|l| !l.trim().is_empty())
+        .map(|l| format!("{}\n", l.trim()))
+        .collect();
+    let robot = Robot::from_toml("../robots/urdf/check.toml", &snippet)
+        .unwrap_or_else(|e| panic!("{e}\n{snippet}"));
+    assert_eq!((robot.p(), robot.m()), (3, 6));
+    // XML that is not a URDF is named too, not reported as a TOML syntax error.
+    let err = Robot::from_toml("launch.toml", "<launch>\n</launch>\n").unwrap_err();
+    assert!(
+        err.to_string()
+            .starts_with("launch.toml:1:1: error: this is XML, not a TOML description"),
+        "{err}"
+    );
+}

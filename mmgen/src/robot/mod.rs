@@ -76,6 +76,9 @@ impl Robot {
                 items,
             }
         };
+        if urdf::misplaced::is_xml(file, source) {
+            return Err(urdf::misplaced::diagnostics(file, source));
+        }
         let doc = match DeTable::parse(source) {
             Ok(doc) => doc,
             Err(e) => {

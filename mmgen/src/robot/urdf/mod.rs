@@ -11,12 +11,14 @@
 //! `<joint>` with `<parent>`, `<child>`, `<origin>`, `<axis>`, `<limit>`); visual, collision,
 //! gazebo, transmission and every other element or attribute is ignored. [`import`] turns a
 //! chain into the description's entries, for the `[urdf]` table; `export` prints the same
-//! entries as a self-contained description (`mmgen import`).
+//! entries as a self-contained description (`mmgen import`); [`misplaced`] is the error for a
+//! URDF given where a description is expected.
 
 // Only the command line prints descriptions; the proc-macro builds mmgen without it.
 #[cfg(feature = "cli")]
 pub(crate) mod export;
 pub(crate) mod import;
+pub(crate) mod misplaced;
 mod tree;
 mod xml;
 
@@ -225,7 +227,6 @@ impl Urdf {
     }
 
     /// A name for the robot: the `<robot name>` (else `fallback`) as [`robot_identifier`].
-    #[cfg(feature = "cli")]
     pub(crate) fn identifier_name(&self, fallback: &str) -> String {
         robot_identifier(self.name.as_ref().map_or(fallback, |n| n.value.as_str()))
     }
@@ -283,7 +284,6 @@ impl Urdf {
 
 /// `given` lowercased and made an identifier (`[a-z][a-z0-9_]*`, `robot` if empty), as a
 /// description's `name` must be: `Corner-Case 2` is `corner_case_2`.
-#[cfg(feature = "cli")]
 pub(crate) fn robot_identifier(given: &str) -> String {
     let mut name: String = given
         .chars()
