@@ -406,6 +406,20 @@ fn numbers_too_large_for_f64_are_an_error_not_a_panic() {
 }
 
 #[test]
+fn check_of_a_urdf_robot_lists_its_roundings() {
+    // As a user runs it from the workspace root: the URDF's locations relative as given.
+    let out = mmgen(&["check", "robots/ur5_ridgeback.toml"]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    insta::assert_snapshot!("check_ur5_ridgeback", stdout);
+}
+
+#[test]
 fn a_urdf_given_as_the_description_is_named_and_writes_nothing() {
     let dir = scratch("urdf-given");
     std::fs::create_dir_all(dir.join("robots/urdf")).unwrap();

@@ -146,6 +146,13 @@ fn the_panda_reads_back_with_its_constant_angle() {
             text.contains("origin = { rpy = [0, 0, -0.7853981633974483] }"),
             "{text}"
         );
+        // `mmgen check` lists it with its value.
+        let summary = expected.to_string();
+        assert!(
+            summary.contains("\n  φ1 = -0.7853981633974483 rad\n"),
+            "{summary}"
+        );
+        assert!(!summary.contains("DH convention"), "{summary}");
         // The fingers are frozen: seven arm joints, and the task on panda_joint8's frame.
         assert_eq!(imported.m(), 7);
         assert!(text.contains("link = \"panda_joint8\""), "{text}");
