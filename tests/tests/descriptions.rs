@@ -226,6 +226,21 @@ mass = 0
 }
 
 #[test]
+fn the_readme_urdf_example_is_a_valid_description() {
+    let readme = std::fs::read_to_string(workspace("README.md")).unwrap();
+    let example = readme
+        .split("```toml\n")
+        .skip(1)
+        .map(|block| &block[..block.find("```").unwrap()])
+        .find(|block| block.contains("[urdf]"))
+        .expect("README has an [urdf] example");
+    // Its `file` is relative to a description in robots/.
+    let robot =
+        Robot::from_toml("../robots/readme.toml", example).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((robot.n(), robot.p(), robot.m()), (9, 3, 6));
+}
+
+#[test]
 fn a_joint_that_fails_to_read_keeps_its_name_for_later_rules() {
     // One mistake (a misspelt joint type) must give one error: the task link and the duplicate
     // check still see the joint's real name.
