@@ -185,6 +185,62 @@ fn the_readme_example_is_a_valid_description() {
 }
 
 #[test]
+fn a_urdf_platform_moves_as_the_same_joints_written_as_tables() {
+    // x, y and yaw of an [urdf] description are the [[joint]] tables with axes [1, 0, 0],
+    // [0, 1, 0] and [0, 0, 1]: the same frames, so the two forms give one model.
+    let tables = r#"
+name = "slides"
+[platform]
+dof = 3
+[task]
+kind = "position"
+[[joint]]
+name = "x"
+type = "prismatic"
+axis = [1, 0, 0]
+mass = 0
+[[joint]]
+name = "y"
+type = "prismatic"
+axis = [0, 1, 0]
+mass = 0
+[[joint]]
+name = "yaw"
+type = "revolute"
+axis = [0, 0, 1]
+mass = 0
+[[joint]]
+name = "arm"
+type = "revolute"
+axis = [0, 0, 1]
+mass = 0
+"#;
+    let tables = Robot::from_toml("slides.toml", tables).unwrap_or_else(|e| panic!("{e}"));
+    let urdf = Robot::from_path(Path::new(&workspace("robots/ur5_ridgeback.toml"))).unwrap();
+    for (a, b) in tables.joints.iter().zip(&urdf.joints).take(3) {
+        assert_eq!(
+            (&a.name, a.kind, &a.geometry),
+            (&b.name, b.kind, &b.geometry)
+        );
+    }
+}
+
+#[test]
+fn the_readme_urdf_example_is_a_valid_description() {
+    let readme = std::fs::read_to_string(workspace("README.md")).unwrap();
+    let example = readme
+        .split("```toml\n")
+        .skip(1)
+        .map(|block| &block[..block.find("```").unwrap()])
+        .find(|block| block.contains("[urdf]"))
+        .expect("README has an [urdf] example");
+    // Its `file` is relative to a description in robots/.
+    let robot =
+        Robot::from_toml("../robots/readme.toml", example).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((robot.n(), robot.p(), robot.m()), (9, 3, 6));
+}
+
+#[test]
 fn a_joint_that_fails_to_read_keeps_its_name_for_later_rules() {
     // One mistake (a misspelt joint type) must give one error: the task link and the duplicate
     // check still see the joint's real name.
@@ -244,4 +300,43 @@ fn limits_may_use_pi_and_stay_non_negative() {
         .unwrap_err()
         .to_string();
     assert!(err.starts_with("robots/xr4000_arm4.toml:55:23: error: velocity limit of joint `x` must be ≥ 0, got \"-pi\""), "{err}");
+}
+
+#[test]
+fn a_urdf_given_as_a_description_shows_the_urdf_table_to_write() {
+    let (code, out, err) = run(&["mmgen", "check", "../robots/urdf/ur5_robot.urdf"]);
+    assert_eq!((code, out.as_str()), (2, ""));
+    assert!(
+        err.starts_with(
+            "../robots/urdf/ur5_robot.urdf:1:1: error: this is a URDF, not a TOML description"
+        ),
+        "{err}"
+    );
+    // The [urdf] form, filled in from the URDF, and `mmgen import`.
+    for part in [
+        "file = \"ur5_robot.urdf\"",
+        "root = \"world\"",
+        "tip = \"ee_link\"",
+        "dof = 3",
+        "`mmgen import ../robots/urdf/ur5_robot.urdf --tip ee_link`",
+    ] {
+        assert!(err.contains(part), "{part}: {err}");
+    }
+    // The snippet is a description: with the path made relative to the tests, it reads.
+    let snippet: String = err
+        .lines()
+        .skip_while(|l| !l.trim_start().starts_with("name = "))
+        .take_while(|l| !l.trim().is_empty())
+        .map(|l| format!("{}\n", l.trim()))
+        .collect();
+    let robot = Robot::from_toml("../robots/urdf/check.toml", &snippet)
+        .unwrap_or_else(|e| panic!("{e}\n{snippet}"));
+    assert_eq!((robot.p(), robot.m()), (3, 6));
+    // XML that is not a URDF is named too, not reported as a TOML syntax error.
+    let err = Robot::from_toml("launch.toml", "<launch>\n</launch>\n").unwrap_err();
+    assert!(
+        err.to_string()
+            .starts_with("launch.toml:1:1: error: this is XML, not a TOML description"),
+        "{err}"
+    );
 }
