@@ -831,8 +831,8 @@ fn dh_standard(theta: f64, d: f64, a: f64, alpha: f64) -> Pose {
 // ur5_ridgeback: robots/ur5_ridgeback.toml.
 
 /// The platform of `robots/ur5_ridgeback.toml`: x, y, yaw; `world` mounted at (0, 0, 0.32) in
-/// the platform frame; a 135 kg box 0.96 × 0.79 × 0.32 m with its centre at (0, 0, −0.16) in
-/// the platform frame (as the TOML writes it) and the TOML's box inertias m(b² + c²)/12 about
+/// the platform frame; a 135 kg box 0.96 × 0.79 × 0.32 m with its centre at (0, 0, 0.16) in
+/// the platform frame (on the floor, as the TOML writes it) and the TOML's box inertias m(b² + c²)/12 about
 /// it, worked by hand:
 /// xx = 135·(0.79² + 0.32²)/12 = 135·(0.6241 + 0.1024)/12 = 135·0.7265/12 = 8.173125,
 /// yy = 135·(0.96² + 0.32²)/12 = 135·(0.9216 + 0.1024)/12 = 135·1.024/12 = 11.52,
@@ -844,7 +844,7 @@ fn ur5_ridgeback_platform() -> PlatformSpec {
         mount_rpy: [0.0; 3],
         body: Some(Body::new(
             135.0,
-            [0.0, 0.0, -0.16],
+            [0.0, 0.0, 0.16],
             [8.173125, 11.52, 17.389125, 0.0, 0.0, 0.0],
         )),
     }
@@ -910,11 +910,84 @@ fn ur5_ridgeback() -> UrdfRobot {
     }
 }
 
-urdf_robot_tests!(
-    ur5_ridgeback_vs_urdf,
-    ur5_ridgeback,
-    position_limits: #[ignore = "position limits not emitted yet"]
-);
+urdf_robot_tests!(ur5_ridgeback_vs_urdf, ur5_ridgeback, position_limits:);
+
+// ---------------------------------------------------------------------------------------------
+// panda_mobile: robots/panda_mobile.toml.
+
+const PANDA: &str = include_str!("../../robots/urdf/panda.urdf");
+
+/// The platform of `robots/panda_mobile.toml`: x, y, yaw; `panda_link0` mounted at
+/// (0, 0, 0.4); an 80 kg box 0.6 × 0.6 × 0.4 m with its centre at (0, 0, 0.2) and the TOML's
+/// box inertias m(b² + c²)/12, worked by hand: xx = yy = 80·(0.36 + 0.16)/12 = 80·0.52/12 =
+/// 3.4666…, zz = 80·(0.36 + 0.36)/12 = 80·0.72/12 = 4.8.
+fn panda_mobile_platform() -> PlatformSpec {
+    PlatformSpec {
+        motions: vec![Motion::X, Motion::Y, Motion::Yaw],
+        mount_xyz: [0.0, 0.0, 0.4],
+        mount_rpy: [0.0; 3],
+        body: Some(Body::new(
+            80.0,
+            [0.0, 0.0, 0.2],
+            [80.0 * 0.52 / 12.0, 80.0 * 0.52 / 12.0, 4.8, 0.0, 0.0, 0.0],
+        )),
+    }
+}
+
+/// Modified DH (Craig): Rx(α) Tx(a) Rz(θ) Tz(d).
+fn dh_modified(a: f64, alpha: f64, theta: f64, d: f64) -> Pose {
+    compose(
+        &compose(&compose(&rx(alpha), &trans([a, 0.0, 0.0])), &rz(theta)),
+        &trans([0.0, 0.0, d]),
+    )
+}
+
+/// Franka's published modified DH of the Panda (θᵢ = qᵢ): a = (0, 0, 0, 0.0825, −0.0825, 0,
+/// 0.088), d = (0.333, 0, 0.316, 0, 0.384, 0, 0), α = (0, −π/2, π/2, π/2, −π/2, π/2, π/2),
+/// then the flange d = 0.107; `panda_link0` ← `panda_link8` is exactly this chain (identity at
+/// base and tip, derived by hand in `urdf_numeric.rs`), on the platform and mount:
+/// world ← panda_link8 = Trans(x, y, 0)·Rz(yaw)·Trans(0, 0, 0.4)·MDH(q)·Tz(0.107).
+fn panda_published_tool_point(q: &[f64]) -> [f64; 3] {
+    let a = [0.0, 0.0, 0.0, 0.0825, -0.0825, 0.0, 0.088];
+    let d = [0.333, 0.0, 0.316, 0.0, 0.384, 0.0, 0.0];
+    let alpha = [
+        0.0, -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2,
+    ];
+    let platform = compose(&trans([q[0], q[1], 0.0]), &rz(q[2]));
+    let base = compose(&platform, &trans([0.0, 0.0, 0.4]));
+    let arm = (0..7).fold(base, |t, i| {
+        compose(&t, &dh_modified(a[i], alpha[i], q[3 + i], d[i]))
+    });
+    compose(&arm, &trans([0.0, 0.0, 0.107])).1
+}
+
+/// The Panda URDF writes π/2 as the f64 nearest it, which is mmgen's exact quarter turn in
+/// f64, so the numeric model reads the file as it is. The hand's −π/4 yaw is not a quarter
+/// turn: mmgen keeps it as a constant-angle symbol, the numeric model as the f64 written.
+fn panda_mobile() -> UrdfRobot {
+    UrdfRobot {
+        emitted: emitted!(panda_mobile),
+        model: UrdfModel::new(
+            PANDA,
+            "panda_link0",
+            "panda_link8",
+            panda_mobile_platform(),
+            [0.0, 0.0, -9.81],
+            [0.0; 3],
+        )
+        .unwrap(),
+        urdf: PANDA,
+        velocity_limits: &panda_mobile::VELOCITY_LIMITS,
+        torque_limits: &panda_mobile::TORQUE_LIMITS,
+        source: concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../generated/panda_mobile/src"
+        ),
+        published_tool_point: panda_published_tool_point,
+    }
+}
+
+urdf_robot_tests!(panda_mobile_vs_urdf, panda_mobile, position_limits:);
 
 /// The TOML's inertia expressions, evaluated in f64, are the hand-worked values above.
 #[test]
@@ -933,7 +1006,7 @@ fn ur5_ridgeback_platform_inertias_are_the_tomls() {
     let text = include_str!("../../robots/ur5_ridgeback.toml");
     for needle in [
         r#"mount = { xyz = [0, 0, 0.32] }"#,
-        r#"body = { mass = 135, com = [0, 0, -0.16], inertia = { "#,
+        r#"body = { mass = 135, com = [0, 0, 0.16], inertia = { "#,
         r#"xx = "135 * (0.79^2 + 0.32^2) / 12", "#,
         r#"yy = "135 * (0.96^2 + 0.32^2) / 12", "#,
         r#"zz = "135 * (0.96^2 + 0.79^2) / 12" } }"#,
