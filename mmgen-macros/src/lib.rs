@@ -141,7 +141,20 @@ fn expand(args: Args) -> syn::Result<proc_macro2::TokenStream> {
         }
         Source::Inline(lit) => (lit.value(), "inline.toml".to_owned(), None, lit.span()),
     };
-    let robot = mmgen::Robot::from_toml(&shown, &text)
+    // The files a description names (its URDF) are relative to the description itself.
+    let dir = tracked
+        .as_deref()
+        .and_then(|t| {
+            std::path::Path::new(t)
+                .parent()
+                .map(std::path::Path::to_path_buf)
+        })
+        .unwrap_or_else(|| {
+            std::path::PathBuf::from(
+                std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".into()),
+            )
+        });
+    let robot = mmgen::Robot::from_toml_in(&shown, &text, &dir)
         .map_err(|d| syn::Error::new(span, format!("invalid robot description:\n{d}")))?;
     mmgen::codegen::macro_expansion(&robot, &shown, args.module.as_ref(), tracked.as_deref())
         .map_err(|e| syn::Error::new(span, e.to_string()))

@@ -18,12 +18,15 @@ fn ui() {
 /// relative path from there back into the checkout works for every `CARGO_TARGET_DIR`.
 fn place_fixtures() {
     let robots = trybuild_project_dir().join("robots");
-    std::fs::create_dir_all(&robots).unwrap();
-    let name = "xr4000_arm4.toml";
-    let source = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../robots")
-        .join(name);
-    std::fs::copy(&source, robots.join(name)).unwrap();
+    std::fs::create_dir_all(robots.join("urdf")).unwrap();
+    let checkout = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../robots");
+    for name in [
+        "xr4000_arm4.toml",
+        "ur5_ridgeback.toml",
+        "urdf/ur5_robot.urdf",
+    ] {
+        std::fs::copy(checkout.join(name), robots.join(name)).unwrap();
+    }
 }
 
 /// Where trybuild builds: it asks `cargo metadata` for the target directory (so the

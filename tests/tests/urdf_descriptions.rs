@@ -43,9 +43,15 @@ fn scratch(case: &str, files: &[(&str, &str)]) -> PathBuf {
 }
 
 /// The robot of description `toml` whose `[urdf] file` is `robot.urdf`, holding `urdf`.
+/// The robot of a description beside its URDF; without `files` (where the URDF lies differs
+/// from case to case, the model does not).
 fn load(case: &str, toml: &str, urdf: &str) -> Robot {
     let dir = scratch(case, &[("robot.toml", toml), ("robot.urdf", urdf)]);
-    Robot::from_path(&dir.join("robot.toml")).unwrap_or_else(|e| panic!("{case}: {e}"))
+    let robot = Robot::from_path(&dir.join("robot.toml")).unwrap_or_else(|e| panic!("{case}: {e}"));
+    Robot {
+        files: Vec::new(),
+        ..robot
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -847,10 +853,10 @@ fn mmgen_check_lists_each_angle_read_as_a_quarter_turn() {
         assert!(line.starts_with(&rounding.location), "{line}");
         let (written, read_as, off) = match rounding.quarter_turns {
             1 => ("1.5707963267949", "π/2", "3.4e-15"),
-            _ => ("-1.5707963267949", "-π/2", "-3.4e-15"),
+            _ => ("-1.5707963267949", "−π/2", "−3.4e-15"),
         };
         assert!(
-            line.contains(&format!("{written} as {read_as} (off by {off} rad)")),
+            line.contains(&format!("{written} read as {read_as} ({off} rad)")),
             "{line}"
         );
     }

@@ -979,10 +979,7 @@ fn panda_mobile() -> UrdfRobot {
         urdf: PANDA,
         velocity_limits: &panda_mobile::VELOCITY_LIMITS,
         torque_limits: &panda_mobile::TORQUE_LIMITS,
-        source: concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../generated/panda_mobile/src"
-        ),
+        source: concat!(env!("CARGO_MANIFEST_DIR"), "/../generated/panda_mobile/src"),
         published_tool_point: panda_published_tool_point,
     }
 }

@@ -28,7 +28,13 @@ pub fn macro_expansion(
     });
     let reexports = tokens.reexports();
     let consts = &tokens.consts;
-    let track = tracked.map(|path| {
+    // The description and the files it was read from (its URDF): editing any rebuilds.
+    let files: Vec<String> = tracked
+        .map(str::to_owned)
+        .into_iter()
+        .chain(robot.files.iter().map(|f| f.display().to_string()))
+        .collect();
+    let track = files.iter().map(|path| {
         quote!(
             const _: &[u8] = include_bytes!(#path);
         )
@@ -40,7 +46,7 @@ pub fn macro_expansion(
         #(#mods)*
         #reexports
         #consts
-        #track
+        #(#track)*
     };
     Ok(match module {
         Some(module) => {

@@ -60,12 +60,29 @@ impl Robot {
         Ok(Robot::from_toml(&path.display().to_string(), &source)?)
     }
 
-    /// Parses and validates a description. `file` names the source in messages.
+    /// Parses and validates a description. `file` names the source in messages, and the files
+    /// it names (`[urdf] file`) are found relative to `file`'s directory.
     ///
     /// # Errors
     /// Every syntax, type, range and consistency problem found, rendered by
     /// [`Diagnostics`]'s `Display`.
     pub fn from_toml(file: &str, source: &str) -> Result<Robot, Diagnostics> {
+        let dir = std::path::Path::new(file)
+            .parent()
+            .unwrap_or(std::path::Path::new(""));
+        Self::from_toml_in(file, source, dir)
+    }
+
+    /// [`Robot::from_toml`] with the files the description names found relative to `dir`
+    /// (for a caller that shows `file` shortened, like the `mobile_manipulator!` macro).
+    ///
+    /// # Errors
+    /// As [`Robot::from_toml`].
+    pub fn from_toml_in(
+        file: &str,
+        source: &str,
+        dir: &std::path::Path,
+    ) -> Result<Robot, Diagnostics> {
         let fail = |items: Vec<Diagnostic>| {
             let mut items = items;
             items.sort_by_key(|d| (d.span.start, d.span.end));
@@ -100,11 +117,15 @@ impl Robot {
             angles: frames::Angles::default(),
             external: None,
             sources: Vec::new(),
+            dir,
         };
         let draft = schema::read(&mut reader, doc.get_ref(), doc.span());
         validate::cross(&mut reader, &draft);
         match (reader.errors.is_empty(), reader.external) {
-            (true, None) => Ok(draft.robot),
+            (true, None) => Ok(Robot {
+                files: reader.sources,
+                ..draft.robot
+            }),
             (true, Some(urdf)) => Err(urdf),
             (false, _) => Err(fail(reader.errors)),
         }

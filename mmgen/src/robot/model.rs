@@ -460,6 +460,9 @@ pub struct Robot {
     pub constant_angles: Vec<ConstantAngle>,
     /// Constant angles read as the nearest quarter turn.
     pub roundings: Vec<Rounding>,
+    /// The other files the description was read from (its URDF), as found: what a build
+    /// that embeds the model must watch.
+    pub files: Vec<std::path::PathBuf>,
 }
 
 impl Robot {

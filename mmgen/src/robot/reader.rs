@@ -29,6 +29,8 @@ pub(crate) struct Reader<'s> {
     pub external: Option<super::diagnostic::Diagnostics>,
     /// Other files the description was read from (its URDF).
     pub sources: Vec<std::path::PathBuf>,
+    /// Where the files the description names are found.
+    pub dir: &'s std::path::Path,
 }
 
 /// The TOML type name of a value, as used in messages.

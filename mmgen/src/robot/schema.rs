@@ -161,10 +161,7 @@ fn read_urdf(r: &mut Reader<'_>, value: &Value<'_>, platform: &UrdfPlatform) -> 
         None => None,
     };
     let ((file, file_span), (tip, tip_span)) = (file?, tip?);
-    let dir = std::path::Path::new(r.file)
-        .parent()
-        .unwrap_or(std::path::Path::new(""));
-    let path = dir.join(&file);
+    let path = r.dir.join(&file);
     let source = match std::fs::read_to_string(&path) {
         Ok(s) => s,
         Err(e) => {
@@ -372,6 +369,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
         },
         constant_angles: Vec::new(),
         roundings: Vec::new(),
+        files: Vec::new(),
     };
 
     if let Some(v) = top.get("name") {
