@@ -70,18 +70,12 @@ fn stats_of_xr4000_arm4() {
     );
 }
 
-/// Evaluates a function's symbolic outputs at a state.
-fn symbolic(f: &Function, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<f64> {
+/// Evaluates a function's symbolic outputs at a state, the robot's constant angles at their
+/// values.
+fn symbolic(f: &Function, angles: &[f64], q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<f64> {
     f.outputs
         .iter()
-        .map(|e| {
-            e.eval(&Point {
-                angles: &[],
-                q,
-                qd,
-                qdd,
-            })
-        })
+        .map(|e| e.eval(&Point { angles, q, qd, qdd }))
         .collect()
 }
 
@@ -95,6 +89,7 @@ macro_rules! numeric_agreement {
             let fns = functions(&robot, &derived);
             let f = |name: &str| fns.iter().find(|f| f.name() == name).unwrap();
             let p = robot.p();
+            let angles = robot.constant_angle_values();
             let mass = total_mass(&robot);
             let mut rng = Rng::new(0x9e37_79b9 ^ g::N as u64);
             let array = |v: Vec<f64>| -> [f64; g::N] { v.try_into().unwrap() };
@@ -103,7 +98,7 @@ macro_rules! numeric_agreement {
                 let qd = array(rng.vector(g::N, -2.0, 2.0));
                 let qdd = array(rng.vector(g::N, -5.0, 5.0));
                 let st = g::State::new(&q);
-                let sym = |name: &str| symbolic(f(name), &q, &qd, &qdd);
+                let sym = |name: &str| symbolic(f(name), &angles, &q, &qd, &qdd);
                 // Free function and State method against mmgen's symbolic model (1e-12).
                 let pairs: Vec<(&str, Vec<f64>, Vec<f64>)> = vec![
                     (

@@ -864,3 +864,68 @@ fn mmgen_check_lists_each_angle_read_as_a_quarter_turn() {
     let (_, out, _) = run(&["mmgen", "check", &format!("{THREE_WAYS}/dh.toml")]);
     assert!(!out.contains("quarter turn"), "{out}");
 }
+
+/// An angle and its opposite share one symbol, so that frames at +θ and −θ cancel exactly:
+/// two fixed joints pitched by 0.3 and −0.3 rad before a joint are no transform at all.
+#[test]
+fn opposite_constant_angles_cancel_exactly() {
+    let arm = |welds: &str| {
+        format!(
+            r#"
+name = "welds"
+[platform]
+dof = 1
+[task]
+kind = "position"
+offset = [0.2, 0, 0]
+[[joint]]
+name = "x"
+type = "prismatic"
+axis = [1, 0, 0]
+mass = 1
+com = [0, 0, 0]
+inertia = {{ xx = 0.1, yy = 0.1, zz = 0.1 }}
+{welds}
+[[joint]]
+name = "swing"
+type = "revolute"
+origin = {{ xyz = [0, 0, 0.5], rpy = [0.2, 0, 0] }}
+axis = [0, 0, 1]
+mass = 2
+com = [0.1, 0, 0]
+inertia = {{ xx = 0.01, yy = 0.02, zz = 0.02 }}
+"#
+        )
+    };
+    let welds = r#"
+[[joint]]
+name = "up"
+type = "fixed"
+origin = { rpy = [0, 0.3, 0] }
+mass = 0
+[[joint]]
+name = "down"
+type = "fixed"
+origin = { rpy = [0, -0.3, 0] }
+mass = 0
+"#;
+    let plain = Robot::from_toml("plain.toml", &arm("")).unwrap();
+    let welded = Robot::from_toml("welded.toml", &arm(welds)).unwrap();
+    // One symbol for 0.3 and −0.3 (φ1), and one for the swing's 0.2 roll (φ1 of `plain`, φ2
+    // here): the swing's frame holds no trace of φ1, only its own roll.
+    assert_eq!(welded.constant_angles.len(), 2);
+    let text = |r: &Robot| match &r.joints[1].geometry {
+        mmgen::Geometry::Frames { before, .. } => before
+            .rotation
+            .iter()
+            .flatten()
+            .map(|e| e.to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
+        mmgen::Geometry::Dh(_) => panic!("the swing is given the URDF way"),
+    };
+    assert!(!text(&welded).contains("φ1"), "{}", text(&welded));
+    assert_eq!(text(&welded), text(&plain).replace("φ1", "φ2"));
+    assert_eq!(welded.joints[0], plain.joints[0]);
+    assert_eq!(welded.joints[1].link, plain.joints[1].link);
+}

@@ -55,9 +55,11 @@ fn assert_same_model(imported: &Robot, expected: &Robot) {
     assert_eq!(imported.platform, expected.platform);
     assert_eq!(imported.constant_angles, expected.constant_angles);
     assert_eq!(rounded(&imported.roundings), rounded(&expected.roundings));
-    // And everything else: the whole robot but where the roundings were written.
+    // And everything else: the whole robot but where the roundings were written and the files
+    // read (the [urdf] form also read its URDF).
     let mut located = imported.clone();
     located.roundings = expected.roundings.clone();
+    located.files = expected.files.clone();
     assert_eq!(&located, expected);
 }
 

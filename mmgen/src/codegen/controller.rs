@@ -141,6 +141,8 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
     Ok(quote! {
         //! The controller of chapters 3–4 for this robot: `mmgen_runtime`'s algorithms with this
         //! robot's dimensions, and the description's limits, friction and gains.
+        // Limits are the description's numbers as written, which can be ±2π to 12 digits.
+        #![allow(clippy::approx_constant)]
 
         use super::{M, N, P, State, TASK};
 

@@ -130,18 +130,52 @@ pub fn lowered(
     // Operands: inputs, trigonometry and constants by name or literal; the rest as temporaries.
     let mut operand: Vec<TokenStream> = Vec::with_capacity(program.instrs.len());
     let mut temps = 0usize;
+    // Values known here: constants, with whether a constant angle's sine or cosine entered.
+    // Arithmetic on constants where one did is folded to one literal (the same IEEE operation
+    // the target would do), so no `-1.0 * 0.0007865` reaches the emitted code.
+    let mut known: Vec<Option<(f64, bool)>> = Vec::with_capacity(program.instrs.len());
     for (id, instr) in program.instrs.iter().enumerate() {
+        let folded = match *instr {
+            Instr::Const(ref c) => Some((c.to_f64(), false)),
+            Instr::Constant(t) => Some((
+                t.eval(&crate::sym::Point {
+                    angles,
+                    ..Default::default()
+                }),
+                true,
+            )),
+            Instr::Add(a, b) | Instr::Sub(a, b) | Instr::Mul(a, b) => {
+                match (known[a as usize], known[b as usize]) {
+                    (Some((x, fx)), Some((y, fy))) if fx || fy => Some((
+                        match instr {
+                            Instr::Add(..) => x + y,
+                            Instr::Sub(..) => x - y,
+                            _ => x * y,
+                        },
+                        true,
+                    )),
+                    _ => None,
+                }
+            }
+            Instr::Neg(a) => known[a as usize].filter(|&(_, f)| f).map(|(x, f)| (-x, f)),
+            _ => None,
+        };
+        known.push(folded);
+        if let Some((x, true)) = folded {
+            let magnitude = literal(x.abs())?;
+            operand.push(if x < 0.0 {
+                quote!(-#magnitude)
+            } else {
+                magnitude
+            });
+            continue;
+        }
         let tokens = match *instr {
             Instr::Input(v) => {
                 let name = ident(&var_name(v));
                 quote!(#name)
             }
             Instr::Const(ref c) => literal(c.to_f64())?,
-            // A sine or cosine of constant angles: an f64 constant, first here.
-            Instr::Constant(t) => literal(t.eval(&crate::sym::Point {
-                angles,
-                ..Default::default()
-            }))?,
             Instr::Cos(i) => {
                 let name = ident(&trig_name(false, i));
                 quote!(#name)
@@ -278,8 +312,10 @@ pub struct Programs {
 /// Two lowerings compete: the canonical form's ([`lower_with`]) and, for the dynamics, the
 /// recursive algorithms' ([`crate::recursive::program`]); the one with fewer operations
 /// (multiplications, additions and negations together) is kept, the canonical one on a tie.
-/// The canonical form is not even lowered when it cannot win: a sum of T terms needs T − 1
-/// additions, so an output of more terms than the recursive program has operations loses.
+/// The canonical form is not even lowered when one of its outputs has more than four times as
+/// many terms as the recursive program has operations: a heuristic (factoring and shared
+/// subexpressions can save more than one addition per term, but not at that ratio in practice),
+/// which spares the tens of seconds that lowering 10⁵ terms costs (the Panda's C q̇).
 pub fn programs(f: &Function, robot: &crate::robot::Robot) -> Programs {
     let outputs: Vec<&Expr> = f.outputs.iter().collect();
     let widest = f.outputs.iter().map(Expr::term_count).max().unwrap_or(0);
@@ -288,7 +324,7 @@ pub fn programs(f: &Function, robot: &crate::robot::Robot) -> Programs {
         c.mul + c.add + c.neg
     };
     let pick = |mode: TrigMode| match crate::recursive::program(robot, f.id, mode) {
-        Some(recursive) if widest.saturating_sub(1) >= total(&recursive) => recursive,
+        Some(recursive) if widest > 4 * total(&recursive) => recursive,
         Some(recursive) => {
             let canonical = lower_with(&outputs, mode);
             if total(&recursive) < total(&canonical) {

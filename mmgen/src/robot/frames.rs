@@ -63,19 +63,26 @@ impl Angles {
         self.symbol(ConstantAngle::Value(value.clone()))
     }
 
-    /// The symbol for `angle`, reusing an equal one.
+    /// The symbol for `angle`, reusing one for the same angle or its opposite (so that
+    /// `Ry(0.3)·Ry(−0.3)` is exactly the identity).
     fn symbol(&mut self, angle: ConstantAngle) -> Result<ConstAngle, TooManyAngles> {
-        let index = match self.table.iter().position(|a| *a == angle) {
-            Some(i) => i,
+        let found = self
+            .table
+            .iter()
+            .enumerate()
+            .find_map(|(i, a)| same_or_opposite(a, &angle).map(|negated| (i, negated)));
+        let (index, negated) = match found {
+            Some(hit) => hit,
             None if self.table.len() < MAX_CONSTANT_ANGLES => {
                 self.table.push(angle);
-                self.table.len() - 1
+                (self.table.len() - 1, false)
             }
             None => return Err(TooManyAngles),
         };
         Ok(ConstAngle {
             quarter: QuarterTurns::default(),
             symbol: Some(index),
+            negated,
         })
     }
 
@@ -162,6 +169,48 @@ impl Angles {
             }
         };
         Ok(mat_mul(&rot_z(azimuth), &rot_y(inclination)))
+    }
+}
+
+/// `Some(false)` if `b` is the same angle as `a`, `Some(true)` if it is `−a`, exactly: values
+/// equal up to sign; directions `(x, y)` on the same ray (the opposite angle mirrors y);
+/// inclinations of the same ratio `h / z²` with z of the same sign (mirroring z gives `π − ψ`,
+/// not `−ψ`).
+fn same_or_opposite(a: &ConstantAngle, b: &ConstantAngle) -> Option<bool> {
+    use ConstantAngle::*;
+    match (a, b) {
+        (Value(x), Value(y)) if x.pi_power == y.pi_power => {
+            if x.value == y.value {
+                Some(false)
+            } else if x.value == -&y.value {
+                Some(true)
+            } else {
+                None
+            }
+        }
+        (Direction { y: ya, x: xa }, Direction { y: yb, x: xb }) => {
+            let ray = |y1: &Rational, x1: &Rational, y2: &Rational, x2: &Rational| {
+                y1 * x2 == y2 * x1 && x1.signum() == x2.signum() && y1.signum() == y2.signum()
+            };
+            if ray(ya, xa, yb, xb) {
+                Some(false)
+            } else if ray(ya, xa, &-yb, xb) {
+                Some(true)
+            } else {
+                None
+            }
+        }
+        (
+            Inclination {
+                horizontal_squared: ha,
+                z: za,
+            },
+            Inclination {
+                horizontal_squared: hb,
+                z: zb,
+            },
+        ) if za.signum() == zb.signum() && ha * &(zb * zb) == hb * &(za * za) => Some(false),
+        _ => None,
     }
 }
 

@@ -166,6 +166,9 @@ pub struct ConstAngle {
     pub quarter: QuarterTurns,
     /// The constant-angle symbol φ (an index into [`Robot::constant_angles`]), if any.
     pub symbol: Option<usize>,
+    /// `true` for `k·π/2 − φ`: an angle and its opposite share one symbol, so that frames at
+    /// `+θ` and `−θ` cancel exactly.
+    pub negated: bool,
 }
 
 impl ConstAngle {
@@ -174,12 +177,14 @@ impl ConstAngle {
         Self {
             quarter: QuarterTurns::new(k),
             symbol: None,
+            negated: false,
         }
     }
 
     /// The angle of the symbolic engine.
     pub fn angle(self) -> Angle {
         let base = self.symbol.and_then(Angle::constant).unwrap_or(Angle::ZERO);
+        let base = if self.negated { base.negated() } else { base };
         base.plus_quarter_turns(i64::from(self.quarter.count()))
     }
 
@@ -195,7 +200,8 @@ impl ConstAngle {
 
     /// Its value in radians, given the robot's constant angles.
     pub fn radians(self, angles: &[ConstantAngle]) -> f64 {
-        self.quarter.radians() + self.symbol.map_or(0.0, |f| angles[f].radians())
+        let phi = self.symbol.map_or(0.0, |f| angles[f].radians());
+        self.quarter.radians() + if self.negated { -phi } else { phi }
     }
 }
 

@@ -6,8 +6,8 @@ use super::var::{MAX_JOINTS, Var};
 
 /// A state at which to evaluate: joint coordinates, velocities and accelerations
 /// (radians or metres, per second, per second squared), and the values of the constant angles
-/// ([`super::Angle::constant`], the robot's [`crate::Robot::constant_angles`]). Missing
-/// entries count as zero.
+/// ([`super::Angle::constant`], the robot's [`crate::Robot::constant_angles`]). Missing joint
+/// entries count as zero; a missing constant angle is a mistake (checked in debug builds).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Point<'a> {
     /// The constant angles φ, radians.
@@ -43,7 +43,15 @@ impl Trig {
             .iter()
             .enumerate()
             .filter(|(_, k)| **k != 0)
-            .map(|(f, &k)| f64::from(k) * point.angles.get(f).copied().unwrap_or(0.0));
+            .map(|(f, &k)| {
+                // A point must give every constant angle an expression holds.
+                debug_assert!(
+                    f < point.angles.len(),
+                    "constant angle φ{} has no value",
+                    f + 1
+                );
+                f64::from(k) * point.angles.get(f).copied().unwrap_or(0.0)
+            });
         let angle: f64 = joints.chain(constants).sum();
         if self.sin { angle.sin() } else { angle.cos() }
     }

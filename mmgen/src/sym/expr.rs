@@ -119,6 +119,11 @@ impl Expr {
     /// Builds the canonical form of an arbitrary list of terms: sorts, merges equal keys,
     /// drops zeros.
     pub(crate) fn from_terms(mut terms: Vec<(Key, Rational)>) -> Self {
+        #[allow(
+            clippy::unnecessary_sort_by,
+            reason = "by reference: a key is 72 bytes, and `sort_unstable_by_key` copies it for \
+                      every comparison"
+        )]
         terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
         let mut out: Vec<(Key, Rational)> = Vec::with_capacity(terms.len());
         for (key, c) in terms {
