@@ -51,7 +51,7 @@ pub struct Kinematics {
     /// Per link, per column: `Rᵀ J_L`, the centre of mass's velocity Jacobian in the link's own
     /// frame. Built recursively from the joint transforms, so an entry involves only the joints
     /// between the column's joint and the link, never the base or the joints before: the form
-    /// the inertia matrix is summed in ([`crate::dynamics`]), whose terms are invariant under
+    /// the inertia matrix is summed in (by the dynamics), whose terms are invariant under
     /// the frame.
     pub j_lin_body: Vec<Vec<Vec3>>,
     /// Per link, per column: `Rᵀ J_A`, the angular Jacobian in the link's own frame.
