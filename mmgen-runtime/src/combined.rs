@@ -7,6 +7,7 @@ use crate::impedance::{Impedance, arm_mobility};
 use crate::inverse::Inverse;
 use crate::linalg::{add, mat_vec, sub};
 use crate::model::Dims;
+use crate::posture::Posture;
 use crate::weight::{WeightLaw, Weighting};
 
 /// The default of [`Config::singular_threshold`]: `J W⁻¹ Jᵀ` is damped below 10⁻⁴ of its trace.
@@ -29,27 +30,74 @@ pub struct Config<const N: usize, const T: usize> {
     pub weight: WeightLaw,
     /// The weight of the generalised inverse.
     pub weighting: Weighting,
-    /// `J W⁻¹ Jᵀ` counts as singular when a lower bound of its smallest eigenvalue falls below
+    /// `J W⁻¹ Jᵀ` counts as singular when its smallest eigenvalue falls below
     /// this fraction of its trace; it is then damped by that amount.
     pub singular_threshold: f64,
     /// Configuration-independent impedance (3.2.2): when set, `K_d = M_m⁻¹ D` and
     /// `K_p = M_m⁻¹ K` with `M_m = (J_m H_m⁻¹ J_mᵀ)⁻¹`, replacing `kp` and `kd`.
     pub impedance: Option<Impedance<T>>,
+    /// The null-space posture law, the reference of (3.4) when a step is given none
+    /// ([`Posture::OFF`] for none at all, as in the thesis; also what a configuration file
+    /// without `posture` reads as).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub posture: Posture<N>,
 }
 
-/// The task reference: pose, velocity, acceleration (m, m/s, m/s² for a point task).
+/// The task reference of (3.3): pose r, velocity ṙ and acceleration r̈.
+///
+/// `r` is of the model's [`Pose`](crate::Model::Pose) type; `rd` and `rdd` are in the task's
+/// velocity rows, those of the emitted `jacobian`:
+///
+/// | task kind | `r` | `rd` (and `rdd`, per second more) |
+/// |---|---|---|
+/// | `planar`, `position` | `[x, y]` or `[x, y, z]`, m | the point's velocity, m/s |
+/// | `planar_pose` | [`PlanarPose`](crate::PlanarPose) `{ position: [x, y], heading }` | `[ẋ, ẏ, ψ̇]`, m/s and rad/s |
+/// | `pose` | [`Pose`](crate::Pose) `{ position, rotation }` | `[v; ω]`: linear then angular velocity, world frame |
+///
+/// ```
+/// use mmgen_runtime::{PlanarPose, Pose, Reference, rotation};
+///
+/// // A point to hold, and one moving along x at 0.1 m/s.
+/// let hold = Reference::at([0.8, 0.0, 0.5]);
+/// let moving = Reference { r: [0.8, 0.0, 0.5], rd: [0.1, 0.0, 0.0], rdd: [0.0; 3] };
+/// # let _: (Reference<[f64; 3], 3>, Reference<[f64; 3], 3>) = (hold, moving);
+/// // The tool at (1, 0.5) facing world y, turning at 0.2 rad/s.
+/// let planar = Reference {
+///     r: PlanarPose { position: [1.0, 0.5], heading: core::f64::consts::FRAC_PI_2 },
+///     rd: [0.0, 0.0, 0.2],
+///     rdd: [0.0; 3],
+/// };
+/// # let _: Reference<PlanarPose, 3> = planar;
+/// // A top-down grasp: the tool's z axis pointing down (a half turn about world x), held still.
+/// let grasp = Reference::at(Pose {
+///     position: [0.6, 0.1, 0.3],
+///     rotation: rotation::from_rpy(core::f64::consts::PI, 0.0, 0.0),
+/// });
+/// # let _: Reference<Pose, 6> = grasp;
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Reference<X, const T: usize> {
-    /// r, the reference pose, of the model's [`Pose`](crate::Model::Pose) type (`[f64; T]`,
-    /// m, for a point task).
+    /// r, the reference pose: the point (m), a planar pose or a pose.
     pub r: X,
-    /// ṙ.
+    /// ṙ, in the task's velocity rows.
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub rd: [f64; T],
-    /// r̈.
+    /// r̈, in the task's velocity rows.
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub rdd: [f64; T],
+}
+
+impl<X, const T: usize> Reference<X, T> {
+    /// The pose `r` held still: ṙ = r̈ = 0.
+    #[must_use]
+    pub const fn at(r: X) -> Self {
+        Self {
+            r,
+            rd: [0.0; T],
+            rdd: [0.0; T],
+        }
+    }
 }
 
 /// The null-space reference φ, φ̇, φ̈ of (3.4), joint coordinates.
@@ -67,7 +115,7 @@ pub struct NullReference<const N: usize> {
 /// What a controller step found.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Status {
-    /// `J W⁻¹ Jᵀ` was near singular (a lower bound of its smallest eigenvalue fell below
+    /// `J W⁻¹ Jᵀ` was near singular (its smallest eigenvalue fell below
     /// `singular_threshold` times its trace) and was damped.
     pub singular: bool,
     /// The arm weight k of (4.3) made W indefinite (k below the bound set by the
@@ -233,6 +281,16 @@ where
     let xdd_c = add(&reference.rdd, &feedback);
     // J# (ẍ_c − J̇ q̇).
     let task = inv.pinv(&sub(&xdd_c, &mat_vec(&inv.j_dot, qd)));
+    // Without a reference of its own, the posture law's (zero when it is off).
+    let posture;
+    let null = match null {
+        Some(n) => Some(n),
+        None if config.posture.gain != 0.0 => {
+            posture = config.posture.reference(P, model.q(), qd);
+            Some(&posture)
+        }
+        None => None,
+    };
     // Φ̈ = N φ̈ + Ṅ φ̇ + K_n ė_n with ė_n = N(φ̇ − q̇) (3.4); without a reference φ̇ = φ̈ = 0.
     let (phid, mut big_phi) = match null {
         Some(n) => (n.phid, add(&inv.null(&n.phidd), &inv.null_dot(&n.phid))),
@@ -270,6 +328,7 @@ mod tests {
             weighting: Weighting::Thesis,
             singular_threshold: 1e-4,
             impedance: None,
+            posture: Posture::OFF,
         }
     }
 
@@ -581,6 +640,10 @@ mod serde_tests {
                 stiffness: [400.0, 300.0],
                 damping: [40.0, 30.0],
             }),
+            posture: Posture {
+                gain: 2.0,
+                rest: [0.0, 0.5, -0.25],
+            },
         };
         let text = toml::to_string(&config).expect("serialises");
         assert!(text.contains("kn = [1.0, 2.0, 0.125]"), "{text}");
@@ -661,6 +724,10 @@ mod finite {
                     stiffness: rng.array(0.0, 1e4),
                     damping: rng.array(0.0, 1e3),
                 }),
+                posture: Posture {
+                    gain: rng.uniform(0.0, 20.0),
+                    rest: rng.array(-5.0, 5.0),
+                },
             };
             let reference = Reference {
                 r: rng.array(-5.0, 5.0),

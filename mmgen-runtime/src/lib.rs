@@ -13,6 +13,8 @@
 //! | thesis | here |
 //! |---|---|
 //! | (3.2)–(3.8) combined control | [`Combined`], [`Config`], [`Reference`], [`NullReference`], [`Command`] |
+//! | (3.4) null-space posture law | [`Posture`] |
+//! | (2.3), (3.3) task pose and error | [`TaskPose`]: a point `[f64; T]`, [`PlanarPose`], [`Pose`]; [`rotation`] |
 //! | (3.5)–(3.6) weighted inverse, exact `Ṅ` | [`inverse_terms`] |
 //! | (3.2.2) impedance | [`Impedance`] |
 //! | (4.1) platform obstacles | [`obstacle_velocity`] |
@@ -41,6 +43,7 @@
 mod baselines;
 mod combined;
 mod friction;
+mod heading;
 mod impedance;
 mod inverse;
 mod linalg;
@@ -48,6 +51,9 @@ pub mod math;
 mod mobility;
 mod model;
 mod obstacles;
+mod pose;
+mod posture;
+pub mod rotation;
 mod saturation;
 mod weight;
 
@@ -68,6 +74,8 @@ pub use inverse::{InverseTerms, inverse_terms};
 pub use mobility::{braking_deceleration, mobility_kappa};
 pub use model::Model;
 pub use obstacles::obstacle_velocity;
+pub use pose::{PlanarPose, Pose, TaskPose};
+pub use posture::Posture;
 pub use saturation::{Saturation, acceleration_limits, saturate};
 pub use weight::{WeightLaw, Weighting};
 
@@ -78,13 +86,53 @@ pub use mmgen_macros::mobile_manipulator;
 #[doc(hidden)]
 pub mod __private {
     pub use crate::__impl_model as impl_model;
+    pub use crate::heading::{heading_jacobian, heading_jacobian_dot, heading_jacobian_dot_qd};
     pub use crate::math::{atan, sin_cos, sqrt};
 
-    /// `a − b`, for a point task's error and reach.
+    /// The weight law's reach: `point − base` in the first K of T task rows, zero in the
+    /// orientation rows.
     #[inline]
     #[must_use]
-    pub fn sub<const K: usize>(a: &[f64; K], b: &[f64; K]) -> [f64; K] {
-        crate::linalg::sub(a, b)
+    pub fn reach<const K: usize, const T: usize>(point: &[f64; K], base: &[f64; K]) -> [f64; T] {
+        let () = Rows::<K, T>::CHECK;
+        let mut out = [0.0; T];
+        for (o, (a, b)) in out.iter_mut().zip(point.iter().zip(base)) {
+            *o = a - b;
+        }
+        out
+    }
+
+    /// A task-row vector less the arm base's in its first K rows, zero in the rest.
+    #[inline]
+    #[must_use]
+    pub fn reach_rate<const K: usize, const T: usize>(
+        task: &[f64; T],
+        base: &[f64; K],
+    ) -> [f64; T] {
+        let mut point = [0.0; K];
+        point.copy_from_slice(&task[..K.min(T)]);
+        reach(&point, base)
+    }
+
+    /// A task-row matrix less the arm base's in its first K rows, zero in the rest.
+    #[inline]
+    #[must_use]
+    pub fn reach_rows<const K: usize, const T: usize, const N: usize>(
+        task: &[[f64; N]; T],
+        base: &[[f64; N]; K],
+    ) -> [[f64; N]; T] {
+        let () = Rows::<K, T>::CHECK;
+        let mut out = [[0.0; N]; T];
+        for ((o, t), b) in out.iter_mut().zip(task).zip(base) {
+            *o = crate::linalg::sub(t, b);
+        }
+        out
+    }
+
+    struct Rows<const K: usize, const T: usize>;
+
+    impl<const K: usize, const T: usize> Rows<K, T> {
+        const CHECK: () = assert!(K <= T, "the tool point has at most TASK rows");
     }
 
     /// The first `P` entries of `a`: the platform's part of a joint vector.
@@ -101,19 +149,5 @@ pub mod __private {
 
     impl<const N: usize, const P: usize> Head<N, P> {
         const CHECK: () = assert!(P <= N, "the platform has at most N coordinates");
-    }
-
-    /// `a − b` row by row.
-    #[inline]
-    #[must_use]
-    pub fn sub_rows<const R: usize, const C: usize>(
-        a: &[[f64; C]; R],
-        b: &[[f64; C]; R],
-    ) -> [[f64; C]; R] {
-        let mut out = *a;
-        for (o, row) in out.iter_mut().zip(b) {
-            *o = crate::linalg::sub(o, row);
-        }
-        out
     }
 }

@@ -120,43 +120,47 @@ pub(crate) fn cholesky_inverse<const K: usize>(l: &[[f64; K]; K]) -> [[f64; K]; 
 }
 
 /// The inverse of a symmetric positive semi-definite `a` (`J W⁻¹ Jᵀ` of (3.5)), damped
-/// smoothly near singularity, and whether it was damped. `μ = det / trace^(K−1)` is a lower
-/// bound of the smallest eigenvalue (the others are at most the trace); below
-/// `threshold·trace` the matrix is damped by `δ = s·(1 − μ/s)²` with `s = threshold·trace`,
-/// which rises from 0 at the threshold to `s` at a singularity, so the command does not jump.
-///
-/// The bound is tight enough for the point tasks emitted today (K ≤ 3: μ ≥ λ_min/K^(K−1), so
-/// a well-conditioned 3 × 3 matrix is never damped), but it degrades as K^(K−1): for a 6 × 6
-/// pose task even the identity would be flagged. A pose task needs a bound that does not
-/// degrade with K (e.g. whether `cholesky(a, −s)` succeeds, which holds exactly when λ_min > s)
-/// and a trace that does not mix m² with rad².
+/// smoothly near singularity, and whether it was damped. With `s = threshold·trace`, `a` is
+/// regular when its smallest eigenvalue λ exceeds s, which holds exactly when `a − s I` has a
+/// Cholesky factor (one factorisation, whatever K: point and pose tasks alike). Below, λ is
+/// found by bisection on that test (30 halvings of [0, s], only then), and `a` is damped by
+/// `δ = s·(1 − λ/s)²`, which rises from 0 at the threshold to `s` at a singularity, so the
+/// command does not jump.
 pub(crate) fn damped_inverse<const K: usize>(
     a: &[[f64; K]; K],
     threshold: f64,
 ) -> ([[f64; K]; K], bool) {
     let trace: f64 = (0..K).map(|i| a[i][i]).sum();
     let scale = threshold * trace.abs().max(f64::MIN_POSITIVE);
-    let lower_bound = match cholesky(a, 0.0) {
-        Some(l) => {
-            let det: f64 = (0..K).map(|i| l[i][i] * l[i][i]).product();
-            let mut others = 1.0;
-            for _ in 1..K {
-                others *= trace;
-            }
-            det / others
-        }
-        None => 0.0,
-    };
-    let delta = if lower_bound >= scale {
+    let delta = if cholesky(a, -scale).is_some() {
         0.0
     } else {
-        let r = 1.0 - lower_bound / scale;
+        let r = 1.0 - smallest_eigenvalue_below(a, scale) / scale;
         scale * r * r
     };
     match cholesky(a, delta) {
         Some(l) => (cholesky_inverse(&l), delta > 0.0),
         None => ([[0.0; K]; K], true),
     }
+}
+
+/// The smallest eigenvalue of the symmetric `a`, known to be at most `s`, to 2⁻³⁰ s: the
+/// largest shift t ∈ [0, s] for which `a − t I` still has a Cholesky factor (0 when `a` is not
+/// positive definite).
+fn smallest_eigenvalue_below<const K: usize>(a: &[[f64; K]; K], s: f64) -> f64 {
+    if cholesky(a, 0.0).is_none() {
+        return 0.0;
+    }
+    let (mut lo, mut hi) = (0.0, s);
+    for _ in 0..30 {
+        let mid = 0.5 * (lo + hi);
+        if cholesky(a, -mid).is_some() {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
 }
 
 #[cfg(test)]
@@ -239,5 +243,52 @@ mod tests {
         let det = (1.0 + s) * (1.0 + s) - 1.0;
         assert!((inv[0][0] - (1.0 + s) / det).abs() < 1e-6 * inv[0][0]);
         assert!((inv[0][1] + 1.0 / det).abs() < 1e-6 * inv[0][0]);
+    }
+
+    #[test]
+    fn a_pose_task_sized_matrix_is_damped_only_below_the_threshold() {
+        // Q diag(λ) Qᵀ with a known spectrum, Q a product of rotations in coordinate planes.
+        let spectrum = |smallest: f64| -> [[f64; 6]; 6] {
+            let lambda = [smallest, 0.5, 1.0, 2.0, 3.0, 4.0 - smallest];
+            let mut q = [[0.0; 6]; 6];
+            for i in 0..6 {
+                q[i][i] = 1.0;
+            }
+            for (i, j, t) in [
+                (0, 1, 0.3),
+                (2, 5, -1.1),
+                (1, 4, 0.7),
+                (3, 0, 2.0),
+                (4, 5, 0.4),
+            ] {
+                let (s, c) = (f64::sin(t), f64::cos(t));
+                for row in q.iter_mut() {
+                    let (a, b) = (row[i], row[j]);
+                    row[i] = c * a - s * b;
+                    row[j] = s * a + c * b;
+                }
+            }
+            core::array::from_fn(|r| {
+                core::array::from_fn(|c| (0..6).map(|k| q[r][k] * lambda[k] * q[c][k]).sum())
+            })
+        };
+        // Trace 10.5, so s = 10⁻⁴ · 10.5: the identity-like spectrum above is not damped (the
+        // determinant bound of old flagged even I₆), one just below the threshold is, by
+        // δ = s (1 − λ/s)².
+        let (_, damped) = damped_inverse(&spectrum(0.01), 1e-4);
+        assert!(!damped);
+        let (_, damped) = damped_inverse(&[[1.0, 0.0], [0.0, 1.0]], 1e-4);
+        assert!(!damped);
+        let s = 1e-4 * 10.5;
+        let a = spectrum(0.5 * s);
+        let (inv, damped) = damped_inverse(&a, 1e-4);
+        assert!(damped);
+        let delta = s * 0.25;
+        let expected = cholesky_inverse(&cholesky(&a, delta).expect("positive definite"));
+        for i in 0..6 {
+            for j in 0..6 {
+                assert!((inv[i][j] - expected[i][j]).abs() < 1e-6 * expected[i][i].abs());
+            }
+        }
     }
 }

@@ -1,4 +1,4 @@
-//! The one math shim every sine, cosine, arctangent and square root goes through, the
+//! The one math shim every sine, cosine, arctangent, square root and rounding goes through, the
 //! emitted models' included: `libm` by default, so results are the same on host and target;
 //! `std`'s with the `std` feature.
 
@@ -48,4 +48,36 @@ pub fn sqrt(x: f64) -> f64 {
 #[must_use]
 pub fn sqrt(x: f64) -> f64 {
     x.sqrt()
+}
+
+/// `atan2(y, x)`, the angle of the point (x, y) in (−π, π].
+#[cfg(not(feature = "std"))]
+#[inline]
+#[must_use]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    libm::atan2(y, x)
+}
+
+/// `atan2(y, x)`, the angle of the point (x, y) in (−π, π].
+#[cfg(feature = "std")]
+#[inline]
+#[must_use]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    y.atan2(x)
+}
+
+/// `x` rounded to the nearest integer, halves away from zero.
+#[cfg(not(feature = "std"))]
+#[inline]
+#[must_use]
+pub fn round(x: f64) -> f64 {
+    libm::round(x)
+}
+
+/// `x` rounded to the nearest integer, halves away from zero.
+#[cfg(feature = "std")]
+#[inline]
+#[must_use]
+pub fn round(x: f64) -> f64 {
+    x.round()
 }

@@ -1,5 +1,7 @@
 //! The interface between one robot's emitted model and the controller written once for all.
 
+use crate::TaskPose;
+
 /// A robot's model at one joint configuration, as the controller of chapters 3–4 uses it.
 ///
 /// Each crate emitted by mmgen implements it for its `State` (the joint coordinates with every
@@ -7,23 +9,24 @@
 /// parameters:
 ///
 /// - `N = P + M` joint coordinates (rad or m), the platform's `P` first, then the arm's `M`;
-/// - `T` task coordinates (m): 2 for a planar task, 3 for a position task.
+/// - `T` task coordinates: 2 for a planar point (x, y), 3 for a spatial point (x, y, z) or a
+///   planar pose (x, y, heading), 6 for a pose (x, y, z and the orientation).
 ///
 /// Every array is row-major, `[[f64; COLS]; ROWS]`, in the robot's own joint coordinates, SI
 /// units. The methods are the emitted model's: what each computes and which thesis equation
 /// it is lies with the emitted function of the same name.
 ///
-/// # Tasks and platforms beyond the thesis's
-/// The task is described by [`Model::Pose`] and [`Model::task_error`] rather than fixed to a
-/// point, so a 6-coordinate pose task (T = 6, a rotation in the pose, an orientation error
-/// in `task_error`) implements this same trait. The platform's command is
-/// [`Model::PlatformCommand`] rather than fixed to its P joint velocities, so a differential
-/// drive ((v, ω) for x, y, yaw) fits the controller's types as they are; its velocity map
-/// `q̇ = T(q) u` is still to come, and until then every emitted model commands its platform in
-/// its joint coordinates.
+/// # Tasks and platforms
+/// The task is described by [`Model::Pose`] and its [`TaskPose::error`]: a point
+/// (`[f64; T]`), a [`PlanarPose`](crate::PlanarPose) or a [`Pose`](crate::Pose). The
+/// platform's command is [`Model::PlatformCommand`] rather than fixed to its P joint
+/// velocities, so a differential drive ((v, ω) for x, y, yaw) fits the controller's types as
+/// they are; its velocity map `q̇ = T(q) u` is still to come, and until then every emitted
+/// model commands its platform in its joint coordinates.
 pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>: Sized {
-    /// The task's pose as the forward kinematics gives it: `[f64; T]` for a point task.
-    type Pose: Copy + core::fmt::Debug + PartialEq;
+    /// The task's pose as the forward kinematics gives it: `[f64; T]` for a point task,
+    /// [`PlanarPose`](crate::PlanarPose) or [`Pose`](crate::Pose) for the others.
+    type Pose: TaskPose<T>;
 
     /// What the platform's velocity loop takes: `[f64; P]`, its joint velocities, for a
     /// platform that moves in every coordinate it has (the thesis's XR4000); a differential
@@ -44,11 +47,15 @@ pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>:
     /// The task pose `x(q)` (2.3).
     fn pose(&self) -> Self::Pose;
 
-    /// The task error `e = r − x` of (3.3) between a reference pose and the current one, in
-    /// task coordinates.
-    fn task_error(reference: &Self::Pose, pose: &Self::Pose) -> [f64; T];
+    /// The task error `e = r ⊖ x` of (3.3) between a reference pose and the current one, in
+    /// task coordinates: the pose type's [`TaskPose::error`].
+    #[inline]
+    fn task_error(reference: &Self::Pose, pose: &Self::Pose) -> [f64; T] {
+        TaskPose::error(reference, pose)
+    }
 
-    /// The task Jacobian `J` (2.4), T × N.
+    /// The task Jacobian `J` (2.4), T × N: the point's velocity rows, then the heading's or
+    /// the angular velocity's (world frame).
     fn jacobian(&self) -> [[f64; N]; T];
 
     /// `J̇`, T × N.
@@ -57,8 +64,8 @@ pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>:
     /// `J̇ q̇`, the velocity-product term of `ẍ = J q̈ + J̇ q̇`.
     fn jacobian_dot_qd(&self, qd: &[f64; N]) -> [f64; T];
 
-    /// The vector from the arm base (on the platform) to the task point, m, for the weight
-    /// law's distance `l` of (4.3); zero in rows that are not positions.
+    /// The vector from the arm base (on the platform) to the tool point, m, for the weight
+    /// law's distance `l` of (4.3), in the task's position rows; zero in the orientation rows.
     fn reach(&self) -> [f64; T];
 
     /// `∂ reach / ∂q`, T × N.
@@ -87,18 +94,19 @@ pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>:
 }
 
 /// `impl Model for State` of an emitted crate: the same delegation for every robot. Each method
-/// is the emitted (inherent) function of the same name; the task is the tool point, its error
-/// `r − x`, the weight law's reach the tool point less the arm base, and the platform is
-/// commanded in its joint coordinates, `[f64; P]`, at the rate `q̈_p`. Not a public interface:
-/// emitted code reaches it as `mmgen_runtime::__private::impl_model!`.
+/// is the emitted (inherent) function of the same name; the pose is the crate's `task_pose`
+/// (of its `TaskPose` type), the weight law's reach the tool point less the arm base (`POINT`
+/// position rows of the `TASK`), and the platform is commanded in its joint coordinates,
+/// `[f64; P]`, at the rate `q̈_p`. Not a public interface: emitted code reaches it as
+/// `mmgen_runtime::__private::impl_model!`.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __impl_model {
-    ($state:ident, $n:ident, $p:ident, $m:ident, $t:ident) => {
+    ($state:ident, $n:ident, $p:ident, $m:ident, $t:ident, $point:ident, $pose:ident) => {
         /// The controller's view of the model (`mmgen_runtime::Model`): every method is the
         /// emitted function of the same name.
         impl $crate::Model<$n, $p, $m, $t> for $state {
-            type Pose = [f64; $t];
+            type Pose = $pose;
             type PlatformCommand = [f64; $p];
 
             #[inline]
@@ -117,13 +125,8 @@ macro_rules! __impl_model {
             }
 
             #[inline]
-            fn pose(&self) -> [f64; $t] {
-                self.forward_kinematics()
-            }
-
-            #[inline]
-            fn task_error(reference: &[f64; $t], pose: &[f64; $t]) -> [f64; $t] {
-                $crate::__private::sub(reference, pose)
+            fn pose(&self) -> $pose {
+                self.task_pose()
             }
 
             #[inline]
@@ -143,17 +146,20 @@ macro_rules! __impl_model {
 
             #[inline]
             fn reach(&self) -> [f64; $t] {
-                $crate::__private::sub(&self.forward_kinematics(), &self.arm_base())
+                $crate::__private::reach::<$point, $t>(&self.forward_kinematics(), &self.arm_base())
             }
 
             #[inline]
             fn reach_jacobian(&self) -> [[f64; $n]; $t] {
-                $crate::__private::sub_rows(&$state::jacobian(self), &self.arm_base_jacobian())
+                $crate::__private::reach_rows::<$point, $t, $n>(
+                    &$state::jacobian(self),
+                    &self.arm_base_jacobian(),
+                )
             }
 
             #[inline]
             fn reach_dot_qd(&self, qd: &[f64; $n]) -> [f64; $t] {
-                $crate::__private::sub(
+                $crate::__private::reach_rate::<$point, $t>(
                     &$state::jacobian_dot_qd(self, qd),
                     &self.arm_base_dot_qd(qd),
                 )

@@ -155,6 +155,12 @@ macro_rules! numeric_agreement {
                     ("gravity", g::gravity(&q).to_vec(), st.gravity().to_vec()),
                 ];
                 for (name, free, method) in &pairs {
+                    // A heading row combined from its pieces at run time (a planar pose on a
+                    // tilting tool) has no single symbolic output: tests/pose_tasks.rs checks it
+                    // against the independent kinematics.
+                    if f(name).compose.is_some() {
+                        continue;
+                    }
                     let expected = sym(name);
                     // Full-model rows sum platform-mass terms (180 kg) that cancel: their
                     // rounding is relative to the robot's mass, not to the entry.
@@ -184,7 +190,8 @@ macro_rules! numeric_agreement {
                     qp[c] += h;
                     qm[c] -= h;
                     let (xp, xm) = (g::forward_kinematics(&qp), g::forward_kinematics(&qm));
-                    for r in 0..g::TASK {
+                    // The point's rows; orientation rows are checked in tests/pose_tasks.rs.
+                    for r in 0..g::POINT {
                         assert!(
                             ((xp[r] - xm[r]) / (2.0 * h) - j[r][c]).abs() < 1e-7,
                             "J[{r}][{c}]"
@@ -199,6 +206,7 @@ macro_rules! numeric_agreement {
                 };
                 let (plus, minus) = (jq(h), jq(-h));
                 let jdq = g::jacobian_dot_qd(&q, &qd);
+                // Every row: J̇ q̇ is d/dt (J q̇) along q̈ = 0 whatever the row.
                 for r in 0..g::TASK {
                     assert!(
                         ((plus[r] - minus[r]) / (2.0 * h) - jdq[r]).abs() < 1e-6,

@@ -39,8 +39,8 @@ mod common;
 use std::collections::BTreeMap;
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use common::Rng;
 use common::urdf_model::{Body, Motion, PlatformSpec, UrdfModel};
+use common::{Rng, d1, d2, shifted, unit};
 
 const UR5: &str = include_str!("../../robots/urdf/ur5_robot.urdf");
 
@@ -76,6 +76,7 @@ struct Emitted {
     jacobian: fn(&[f64]) -> Matrix,
     jacobian_dot_qd: fn(&[f64], &[f64]) -> Vec<f64>,
     jacobian_dot: fn(&[f64], &[f64]) -> Matrix,
+    tool_rotation: fn(&[f64]) -> Matrix,
 }
 
 fn rows<const C: usize>(m: &[[f64; C]]) -> Matrix {
@@ -113,6 +114,7 @@ macro_rules! emitted {
                 jacobian: |q| rows(&g::jacobian(&a(q))),
                 jacobian_dot_qd: |q, qd| g::jacobian_dot_qd(&a(q), &a(qd)).to_vec(),
                 jacobian_dot: |q, qd| rows(&g::jacobian_dot(&a(q), &a(qd))),
+                tool_rotation: |q| rows(&g::tool_rotation(&a(q))),
             },
             Emitted {
                 receiver: "State",
@@ -134,6 +136,7 @@ macro_rules! emitted {
                 jacobian: |q| rows(&st(q).jacobian()),
                 jacobian_dot_qd: |q, qd| st(q).jacobian_dot_qd(&a(qd)).to_vec(),
                 jacobian_dot: |q, qd| rows(&st(q).jacobian_dot(&a(qd))),
+                tool_rotation: |q| rows(&st(q).tool_rotation()),
             },
         ]
     }};
@@ -221,53 +224,6 @@ fn mat_vec(m: &[Vec<f64>], v: &[f64]) -> Vec<f64> {
 /// The block `rows × cols` of `m`.
 fn block(m: &[Vec<f64>], rows: std::ops::Range<usize>, cols: std::ops::Range<usize>) -> Matrix {
     m[rows].iter().map(|r| r[cols.clone()].to_vec()).collect()
-}
-
-fn shifted(q: &[f64], dir: &[f64], s: f64) -> Vec<f64> {
-    q.iter().zip(dir).map(|(a, b)| a + s * b).collect()
-}
-
-fn unit(n: usize, k: usize) -> Vec<f64> {
-    let mut e = vec![0.0; n];
-    e[k] = 1.0;
-    e
-}
-
-fn lin(terms: &[(f64, &[f64])]) -> Vec<f64> {
-    let mut r = vec![0.0; terms[0].1.len()];
-    for (c, v) in terms {
-        for (x, y) in r.iter_mut().zip(v.iter()) {
-            *x += c * y;
-        }
-    }
-    r
-}
-
-/// f′(0) by the fourth-order central difference (f(−2h) − 8f(−h) + 8f(h) − f(2h)) / 12h:
-/// truncation h⁴ f⁽⁵⁾/30, rounding ≈ 1.5·ε·|f| / h (ε = 2.2·10⁻¹⁶).
-fn d1(f: impl Fn(f64) -> Vec<f64>, h: f64) -> Vec<f64> {
-    let (m2, m1, p1, p2) = (f(-2.0 * h), f(-h), f(h), f(2.0 * h));
-    lin(&[(1.0, &m2), (-8.0, &m1), (8.0, &p1), (-1.0, &p2)])
-        .into_iter()
-        .map(|x| x / (12.0 * h))
-        .collect()
-}
-
-/// f″(0) by the fourth-order central difference
-/// (−f(−2h) + 16f(−h) − 30f(0) + 16f(h) − f(2h)) / 12h²: truncation h⁴ f⁽⁶⁾/90, rounding
-/// ≈ 5.3·ε·|f| / h².
-fn d2(f: impl Fn(f64) -> Vec<f64>, h: f64) -> Vec<f64> {
-    let (m2, m1, z, p1, p2) = (f(-2.0 * h), f(-h), f(0.0), f(h), f(2.0 * h));
-    lin(&[
-        (-1.0, &m2),
-        (16.0, &m1),
-        (-30.0, &z),
-        (16.0, &p1),
-        (-1.0, &p2),
-    ])
-    .into_iter()
-    .map(|x| x / (12.0 * h * h))
-    .collect()
 }
 
 /// A random state: every coordinate in [−π, π] (platform x and y in metres), velocities in
@@ -481,10 +437,23 @@ fn check_kinematics(r: &UrdfRobot, seed: u64) {
     let model = &r.model;
     let mut worst = Worst::default();
     let (fd, fd2) = (1e-3, 2e-3);
-    let x = |q: &[f64]| model.tool_point(q).to_vec();
+    // The task coordinates near a state `at`: the tool point, then (a pose task) the rotation
+    // vector of R(q) R(at)ᵀ, whose derivative at `at` along a direction is the tool's angular
+    // velocity (ω from Ṙ Rᵀ) and whose second derivative along a line is its angular
+    // acceleration (log(R(s) R(0)ᵀ) = s ω + s²/2 α + O(s³)).
+    let x = |at: &[f64], q: &[f64]| {
+        let mut x = model.tool_point(q).to_vec();
+        if r.emitted[0].task == 6 {
+            x.extend(rotation_vector(&mul(
+                &model.tool_rotation(q),
+                &transpose(&model.tool_rotation(at)),
+            )));
+        }
+        x
+    };
     for e in &r.emitted {
         let (n, task) = (e.n, e.task);
-        assert_eq!(task, 3, "a position task");
+        assert_eq!(task, 6, "a pose task");
         let mut rng = Rng::new(seed);
         for _ in 0..STATES {
             let (q, qd, _) = state(&mut rng, n);
@@ -493,7 +462,14 @@ fn check_kinematics(r: &UrdfRobot, seed: u64) {
             worst.check(
                 &name("forward_kinematics"),
                 &(e.forward_kinematics)(&q),
-                &x(&q),
+                &model.tool_point(&q),
+                REL,
+                &w,
+            );
+            worst.check(
+                &name("tool_rotation"),
+                &flatten(&(e.tool_rotation)(&q)),
+                model.tool_rotation(&q).as_flattened(),
                 REL,
                 &w,
             );
@@ -501,7 +477,7 @@ fn check_kinematics(r: &UrdfRobot, seed: u64) {
             let columns: Vec<Vec<f64>> = (0..n)
                 .map(|c| {
                     let e = unit(n, c);
-                    d1(|s| x(&shifted(&q, &e, s)), fd)
+                    d1(|s| x(&q, &shifted(&q, &e, s)), fd)
                 })
                 .collect();
             let j_fd: Vec<f64> = (0..task)
@@ -517,18 +493,19 @@ fn check_kinematics(r: &UrdfRobot, seed: u64) {
             worst.check(
                 &name("jacobian_dot_qd vs FD"),
                 &(e.jacobian_dot_qd)(&q, &qd),
-                &d2(|s| x(&shifted(&q, &qd, s)), fd2),
+                &d2(|s| x(&q, &shifted(&q, &qd, s)), fd2),
                 1e-7,
                 &w,
             );
             let jdot = (e.jacobian_dot)(&q, &qd);
+            // J̇'s column c: d/ds of J(q + s q̇)'s column c, each J taken at its own state.
             let jdot_columns: Vec<Vec<f64>> = (0..n)
                 .map(|c| {
                     let e = unit(n, c);
                     d1(
                         |s| {
                             let qs = shifted(&q, &qd, s);
-                            d1(|u| x(&shifted(&qs, &e, u)), fd2)
+                            d1(|u| x(&qs, &shifted(&qs, &e, u)), fd2)
                         },
                         fd2,
                     )
@@ -554,6 +531,17 @@ fn check_kinematics(r: &UrdfRobot, seed: u64) {
         }
     }
     worst.report("kinematics");
+}
+
+fn transpose(a: &M3) -> M3 {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[j][i]))
+}
+
+/// The rotation vector θu of a rotation matrix, by nalgebra (independent of mmgen's).
+fn rotation_vector(r: &M3) -> Vec<f64> {
+    let m = nalgebra::Matrix3::from_fn(|i, j| r[i][j]);
+    let v = nalgebra::Rotation3::from_matrix_unchecked(m).scaled_axis();
+    vec![v[0], v[1], v[2]]
 }
 
 /// (Check 4.) The emitted tool point against the robot's published kinematics (1e-10: see the

@@ -2,9 +2,9 @@
 //! The controller of chapters 3–4 for this robot: `mmgen_runtime`'s algorithms with this
 //! robot's dimensions, and the description's limits, friction and gains.
 #![allow(clippy::approx_constant)]
-use super::{M, N, P, State, TASK};
+use super::{M, N, P, State, TASK, TaskPose};
 pub use ::mmgen_runtime::{
-    Friction, Saturation, Status, WeightLaw, Weighting, acceleration_limits,
+    Friction, Posture, Saturation, Status, WeightLaw, Weighting, acceleration_limits,
     braking_deceleration, friction_compensation, inverse_terms, mobility_kappa,
     obstacle_velocity, saturate, torque_control, velocity_control,
 };
@@ -20,9 +20,9 @@ pub type Impedance = ::mmgen_runtime::Impedance<TASK>;
 pub type InverseTerms = ::mmgen_runtime::InverseTerms<N, TASK>;
 /// The null-space reference of (3.4).
 pub type NullReference = ::mmgen_runtime::NullReference<N>;
-/// The task reference r, ṙ, r̈ (m, m/s, m/s²).
-pub type Reference = ::mmgen_runtime::Reference<[f64; TASK], TASK>;
-/// The description's controller configuration: K_p = [1000, 1000] (1/s²) and K_d = [160, 160] (1/s) of (3.3), K_n = [1, 1, 1, 1] (1/s) of (3.4), the weight law (4.3) a = 0, b = 1, c = 0; the thesis's weight (4.2), no impedance.
+/// The task reference r, ṙ, r̈: a [`TaskPose`] and its velocity and acceleration in the rows of [`jacobian`](crate::jacobian) (m/s, rad/s; per second more).
+pub type Reference = ::mmgen_runtime::Reference<TaskPose, TASK>;
+/// The description's controller configuration: K_p = [1000, 1000] (1/s²) and K_d = [160, 160] (1/s) of (3.3), K_n = [1, 1, 1, 1] (1/s) of (3.4), the weight law (4.3) a = 0, b = 1, c = 0; the thesis's weight (4.2), no impedance; the posture law with K_r = 1 (1/s; 0: off) towards the arm's rest posture [0, 0, 0, 0].
 pub const CONFIG: Config = Config {
     kp: [1000.0, 1000.0],
     kd: [160.0, 160.0],
@@ -35,6 +35,10 @@ pub const CONFIG: Config = Config {
     weighting: Weighting::Thesis,
     singular_threshold: ::mmgen_runtime::DEFAULT_SINGULAR_THRESHOLD,
     impedance: None,
+    posture: Posture {
+        gain: 1.0,
+        rest: [0.0, 0.0, 0.0, 0.0],
+    },
 };
 /// Joint position lower limits from the description (rad or m; −∞ where none).
 pub const LOWER_LIMITS: [f64; N] = [

@@ -23,6 +23,7 @@
 //! | function | mul | add | sin_cos | mul on a `State` | add on a `State` |
 //! |---|---|---|---|---|---|
 //! | [`forward_kinematics`] | 4 | 6 | 4 | 4 | 6 |
+//! | [`tool_rotation`] | 0 | 0 | 1 | 0 | 0 |
 //! | [`jacobian`] | 8 | 0 | 4 | 8 | 0 |
 //! | [`jacobian_dot_qd`] | 16 | 6 | 4 | 16 | 6 |
 //! | [`jacobian_dot`] | 16 | 0 | 4 | 16 | 0 |
@@ -74,4 +75,6 @@ pub const P: usize = 0;
 pub const M: usize = 4;
 /// The task-space dimension.
 pub const TASK: usize = 2;
+/// The tool point's world coordinates in the task: 2 (x, y) or 3 (x, y, z).
+pub const POINT: usize = 2;
 const _: () = assert!(N == P + M);

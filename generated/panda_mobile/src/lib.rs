@@ -3,7 +3,7 @@
 //!
 //! Derived exactly (rational arithmetic) by the method of D. Omrčen, *Combined velocity and torque control of a mobile robotic manipulator* (Univ. of Ljubljana, 2005): the fixed-base arm model plus only the terms the platform contributes.
 //!
-//! - joints: N = 10 (P = 3 platform, M = 7 arm), task space TASK = 3;
+//! - joints: N = 10 (P = 3 platform, M = 7 arm), task space TASK = 6;
 //! - joint coordinates: relative (standard DH);
 //! - units: SI and radians; arrays are row-major, `[[f64; COLS]; ROWS]`.
 //!
@@ -29,9 +29,10 @@
 //! | function | mul | add | sin_cos | mul on a `State` | add on a `State` |
 //! |---|---|---|---|---|---|
 //! | [`forward_kinematics`] | 553 | 1177 | 7 | 37 | 663 |
-//! | [`jacobian`] | 662 | 2102 | 7 | 146 | 1588 |
-//! | [`jacobian_dot_qd`] | 894 | 3114 | 7 | 378 | 2600 |
-//! | [`jacobian_dot`] | 964 | 3170 | 7 | 448 | 2656 |
+//! | [`tool_rotation`] | 1443 | 3237 | 8 | 31 | 1827 |
+//! | [`jacobian`] | 688 | 2227 | 7 | 172 | 1713 |
+//! | [`jacobian_dot_qd`] | 1047 | 3565 | 7 | 531 | 3051 |
+//! | [`jacobian_dot`] | 1097 | 3607 | 7 | 581 | 3093 |
 //! | [`arm_base`] | 0 | 0 | 0 | 0 | 0 |
 //! | [`arm_base_jacobian`] | 0 | 0 | 0 | 0 | 0 |
 //! | [`arm_base_dot_qd`] | 0 | 0 | 0 | 0 | 0 |
@@ -85,5 +86,7 @@ pub const P: usize = 3;
 /// M, the arm's degrees of freedom.
 pub const M: usize = 7;
 /// The task-space dimension.
-pub const TASK: usize = 3;
+pub const TASK: usize = 6;
+/// The tool point's world coordinates in the task: 2 (x, y) or 3 (x, y, z).
+pub const POINT: usize = 3;
 const _: () = assert!(N == P + M);

@@ -24,6 +24,7 @@
 //! | function | mul | add | sin_cos | mul on a `State` | add on a `State` |
 //! |---|---|---|---|---|---|
 //! | [`forward_kinematics`] | 19 | 20 | 3 | 11 | 12 |
+//! | [`tool_rotation`] | 8 | 8 | 2 | 4 | 4 |
 //! | [`jacobian`] | 20 | 20 | 3 | 12 | 12 |
 //! | [`jacobian_dot_qd`] | 39 | 21 | 3 | 31 | 13 |
 //! | [`jacobian_dot`] | 32 | 24 | 3 | 24 | 16 |
@@ -76,4 +77,6 @@ pub const P: usize = 3;
 pub const M: usize = 2;
 /// The task-space dimension.
 pub const TASK: usize = 3;
+/// The tool point's world coordinates in the task: 2 (x, y) or 3 (x, y, z).
+pub const POINT: usize = 3;
 const _: () = assert!(N == P + M);

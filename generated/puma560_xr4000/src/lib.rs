@@ -27,10 +27,11 @@
 //!
 //! | function | mul | add | sin_cos | mul on a `State` | add on a `State` |
 //! |---|---|---|---|---|---|
-//! | [`forward_kinematics`] | 32 | 31 | 4 | 12 | 19 |
-//! | [`jacobian`] | 39 | 50 | 4 | 19 | 38 |
-//! | [`jacobian_dot_qd`] | 71 | 42 | 4 | 51 | 30 |
-//! | [`jacobian_dot`] | 58 | 58 | 4 | 38 | 46 |
+//! | [`forward_kinematics`] | 26 | 26 | 4 | 10 | 16 |
+//! | [`tool_rotation`] | 222 | 429 | 7 | 22 | 237 |
+//! | [`jacobian`] | 251 | 371 | 7 | 67 | 195 |
+//! | [`jacobian_dot_qd`] | 350 | 522 | 7 | 166 | 346 |
+//! | [`jacobian_dot`] | 441 | 582 | 7 | 257 | 406 |
 //! | [`arm_base`] | 2 | 2 | 1 | 2 | 2 |
 //! | [`arm_base_jacobian`] | 2 | 0 | 1 | 2 | 0 |
 //! | [`arm_base_dot_qd`] | 5 | 0 | 1 | 5 | 0 |
@@ -84,4 +85,6 @@ pub const P: usize = 3;
 pub const M: usize = 6;
 /// The task-space dimension.
 pub const TASK: usize = 3;
+/// The tool point's world coordinates in the task: 2 (x, y) or 3 (x, y, z).
+pub const POINT: usize = 2;
 const _: () = assert!(N == P + M);

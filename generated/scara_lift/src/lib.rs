@@ -25,6 +25,7 @@
 //! | function | mul | add | sin_cos | mul on a `State` | add on a `State` |
 //! |---|---|---|---|---|---|
 //! | [`forward_kinematics`] | 14 | 11 | 3 | 6 | 7 |
+//! | [`tool_rotation`] | 8 | 4 | 3 | 0 | 0 |
 //! | [`jacobian`] | 14 | 10 | 3 | 6 | 6 |
 //! | [`jacobian_dot_qd`] | 23 | 10 | 3 | 15 | 6 |
 //! | [`jacobian_dot`] | 20 | 13 | 3 | 12 | 9 |
@@ -78,4 +79,6 @@ pub const P: usize = 3;
 pub const M: usize = 3;
 /// The task-space dimension.
 pub const TASK: usize = 3;
+/// The tool point's world coordinates in the task: 2 (x, y) or 3 (x, y, z).
+pub const POINT: usize = 3;
 const _: () = assert!(N == P + M);

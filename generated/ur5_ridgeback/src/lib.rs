@@ -3,7 +3,7 @@
 //!
 //! Derived exactly (rational arithmetic) by the method of D. Omrčen, *Combined velocity and torque control of a mobile robotic manipulator* (Univ. of Ljubljana, 2005): the fixed-base arm model plus only the terms the platform contributes.
 //!
-//! - joints: N = 9 (P = 3 platform, M = 6 arm), task space TASK = 3;
+//! - joints: N = 9 (P = 3 platform, M = 6 arm), task space TASK = 6;
 //! - joint coordinates: relative (standard DH);
 //! - units: SI and radians; arrays are row-major, `[[f64; COLS]; ROWS]`.
 //!
@@ -28,9 +28,10 @@
 //! | function | mul | add | sin_cos | mul on a `State` | add on a `State` |
 //! |---|---|---|---|---|---|
 //! | [`forward_kinematics`] | 64 | 63 | 6 | 18 | 31 |
-//! | [`jacobian`] | 77 | 102 | 6 | 31 | 70 |
-//! | [`jacobian_dot_qd`] | 132 | 146 | 6 | 86 | 114 |
-//! | [`jacobian_dot`] | 108 | 128 | 6 | 62 | 96 |
+//! | [`tool_rotation`] | 109 | 159 | 7 | 17 | 81 |
+//! | [`jacobian`] | 88 | 97 | 6 | 40 | 63 |
+//! | [`jacobian_dot_qd`] | 169 | 180 | 6 | 121 | 146 |
+//! | [`jacobian_dot`] | 149 | 143 | 6 | 101 | 109 |
 //! | [`arm_base`] | 0 | 0 | 0 | 0 | 0 |
 //! | [`arm_base_jacobian`] | 0 | 0 | 0 | 0 | 0 |
 //! | [`arm_base_dot_qd`] | 0 | 0 | 0 | 0 | 0 |
@@ -83,5 +84,7 @@ pub const P: usize = 3;
 /// M, the arm's degrees of freedom.
 pub const M: usize = 6;
 /// The task-space dimension.
-pub const TASK: usize = 3;
+pub const TASK: usize = 6;
+/// The tool point's world coordinates in the task: 2 (x, y) or 3 (x, y, z).
+pub const POINT: usize = 3;
 const _: () = assert!(N == P + M);

@@ -26,6 +26,7 @@
 //! | function | mul | add | sin_cos | mul on a `State` | add on a `State` |
 //! |---|---|---|---|---|---|
 //! | [`forward_kinematics`] | 24 | 18 | 5 | 8 | 10 |
+//! | [`tool_rotation`] | 4 | 2 | 2 | 0 | 0 |
 //! | [`jacobian`] | 26 | 16 | 5 | 10 | 8 |
 //! | [`jacobian_dot_qd`] | 41 | 20 | 5 | 25 | 12 |
 //! | [`jacobian_dot`] | 36 | 20 | 5 | 20 | 12 |
@@ -80,4 +81,6 @@ pub const P: usize = 3;
 pub const M: usize = 4;
 /// The task-space dimension.
 pub const TASK: usize = 2;
+/// The tool point's world coordinates in the task: 2 (x, y) or 3 (x, y, z).
+pub const POINT: usize = 2;
 const _: () = assert!(N == P + M);

@@ -26,6 +26,7 @@
 //! | function | mul | add | sin_cos | mul on a `State` | add on a `State` |
 //! |---|---|---|---|---|---|
 //! | [`forward_kinematics`] | 24 | 18 | 5 | 8 | 10 |
+//! | [`tool_rotation`] | 16 | 8 | 5 | 0 | 0 |
 //! | [`jacobian`] | 26 | 24 | 5 | 10 | 16 |
 //! | [`jacobian_dot_qd`] | 51 | 34 | 5 | 35 | 26 |
 //! | [`jacobian_dot`] | 36 | 32 | 5 | 20 | 24 |
@@ -80,4 +81,6 @@ pub const P: usize = 3;
 pub const M: usize = 4;
 /// The task-space dimension.
 pub const TASK: usize = 2;
+/// The tool point's world coordinates in the task: 2 (x, y) or 3 (x, y, z).
+pub const POINT: usize = 2;
 const _: () = assert!(N == P + M);

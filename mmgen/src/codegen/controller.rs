@@ -12,8 +12,9 @@ use crate::sym::Rational;
 
 /// The runtime's items that the module re-exports unchanged (generic over the dimensions,
 /// which the arguments fix).
-const REEXPORTS: [&str; 14] = [
+const REEXPORTS: [&str; 15] = [
     "Friction",
+    "Posture",
     "Saturation",
     "Status",
     "WeightLaw",
@@ -64,8 +65,8 @@ fn aliases() -> [(&'static str, TokenStream, &'static str); 7] {
         ),
         (
             "Reference",
-            quote!(::mmgen_runtime::Reference<[f64; TASK], TASK>),
-            "The task reference r, ṙ, r̈ (m, m/s, m/s²).",
+            quote!(::mmgen_runtime::Reference<TaskPose, TASK>),
+            "The task reference r, ṙ, r̈: a [`TaskPose`] and its velocity and acceleration in the rows of [`jacobian`](crate::jacobian) (m/s, rad/s; per second more).",
         ),
     ]
 }
@@ -114,6 +115,18 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
     let acceleration = robot.joints.iter().map(|j| limit(&j.limits.acceleration));
     let torque = robot.joints.iter().map(|j| limit(&j.limits.torque));
     let (rate, d_soi, k_s) = (f(&c.rate)?, f(&c.obstacles.d_soi)?, f(&c.obstacles.k_s)?);
+    // Indexed like q: the platform's entries are not used by the law.
+    let posture_gain = f(&c.posture_gain)?;
+    let rest_values: Vec<f64> = core::iter::repeat_n(0.0, robot.p())
+        .chain(robot.rest())
+        .collect();
+    let rest = rest_values
+        .iter()
+        .map(|&x| match literal(x.abs()) {
+            Ok(lit) if x < 0.0 => Ok(quote!(-#lit)),
+            other => other,
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     let show = |xs: &[Rational]| {
         xs.iter()
             .map(|x| x.to_f64().to_string())
@@ -121,13 +134,20 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
             .join(", ")
     };
     let config_doc = format!(
-        " The description's controller configuration: K_p = [{}] (1/s²) and K_d = [{}] (1/s) of (3.3), K_n = [{}] (1/s) of (3.4), the weight law (4.3) a = {}, b = {}, c = {}; the thesis's weight (4.2), no impedance.",
+        " The description's controller configuration: K_p = [{}] (1/s²) and K_d = [{}] (1/s) of (3.3), K_n = [{}] (1/s) of (3.4), the weight law (4.3) a = {}, b = {}, c = {}; the thesis's weight (4.2), no impedance; the posture law with K_r = {} (1/s; 0: off) towards the arm's rest posture [{}].",
         show(&c.kp),
         show(&c.kd),
         show(&c.kn),
         c.weight.a.to_f64(),
         c.weight.b.to_f64(),
-        c.weight.c.to_f64()
+        c.weight.c.to_f64(),
+        c.posture_gain.to_f64(),
+        robot
+            .rest()
+            .iter()
+            .map(f64::to_string)
+            .collect::<Vec<_>>()
+            .join(", ")
     );
     let reexports = REEXPORTS.iter().map(|name| format_ident!("{}", name));
     let aliases = aliases().into_iter().map(|(name, target, doc)| {
@@ -144,7 +164,7 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
         // Limits are the description's numbers as written, which can be ±2π to 12 digits.
         #![allow(clippy::approx_constant)]
 
-        use super::{M, N, P, State, TASK};
+        use super::{M, N, P, State, TASK, TaskPose};
 
         pub use ::mmgen_runtime::{#(#reexports),*};
 
@@ -159,6 +179,7 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
             weighting: Weighting::Thesis,
             singular_threshold: ::mmgen_runtime::DEFAULT_SINGULAR_THRESHOLD,
             impedance: None,
+            posture: Posture { gain: #posture_gain, rest: [#(#rest),*] },
         };
 
         /// Joint position lower limits from the description (rad or m; −∞ where none).

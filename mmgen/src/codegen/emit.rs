@@ -2,13 +2,13 @@
 //! constants folded to `f64` literals that round-trip.
 
 use proc_macro2::{Ident, Literal, Span, TokenStream};
-use quote::{format_ident, quote};
+use quote::{ToTokens, format_ident, quote};
 
 use super::FunctionStats;
 use super::format::doc_attrs;
-use super::functions::{Args, Function};
+use super::functions::{Args, Compose, Dim, Function};
 use crate::sym::Expr;
-use crate::sym::lower::{Basis, Instr, Program, TrigMode, lower_with};
+use crate::sym::lower::{Basis, Instr, OpCount, Program, TrigMode, lower_with};
 use crate::sym::{MAX_JOINTS, Var};
 
 /// Where a function body reads its inputs from.
@@ -245,11 +245,16 @@ fn bind(stmts: &mut TokenStream, temps: &mut usize, value: TokenStream) -> Token
 
 /// The return type `[f64; ROWS]` or `[[f64; COLS]; ROWS]`.
 pub fn return_type(f: &Function) -> TokenStream {
-    let rows = ident(f.rows.0.constant());
+    let size = |d: Dim| match d.constant() {
+        Some(name) => ident(name).into_token_stream(),
+        // Only space has no constant: a rotation's 3.
+        None => Literal::usize_unsuffixed(3).into_token_stream(),
+    };
+    let rows = size(f.rows.0);
     match f.cols {
         None => quote!([f64; #rows]),
         Some((cols, _)) => {
-            let cols = ident(cols.constant());
+            let cols = size(cols);
             quote!([[f64; #cols]; #rows])
         }
     }
@@ -284,6 +289,68 @@ fn loaded_bases(program: &Program) -> Vec<Basis> {
             _ => None,
         })
         .collect()
+}
+
+/// The result of `f` from its lowered `outputs`: the array of its shape, or, for a composed
+/// result, the point's rows and the heading row the runtime combines from the pieces (the
+/// layouts of [`Compose`]).
+fn result(f: &Function, outputs: &[TokenStream]) -> TokenStream {
+    let Some(compose) = f.compose else {
+        return array(f, outputs);
+    };
+    let n = f.cols.map_or(1, |(_, cols)| cols);
+    let rows3 = |o: &[TokenStream]| {
+        let rows = o.chunks(n).map(|row| quote!([#(#row),*]));
+        quote!([#(#rows),*])
+    };
+    let vec3 = |o: &[TokenStream]| quote!([#(#o),*]);
+    let private = quote!(::mmgen_runtime::__private);
+    match compose {
+        Compose::HeadingJacobian => {
+            let (x, y, ja, r0) = (
+                &outputs[..n],
+                &outputs[n..2 * n],
+                &outputs[2 * n..5 * n],
+                &outputs[5 * n..],
+            );
+            let (ja, r0) = (rows3(ja), vec3(r0));
+            quote!([[#(#x),*], [#(#y),*], #private::heading_jacobian(&#ja, &#r0)])
+        }
+        Compose::HeadingJacobianDotQd => {
+            let (x, y) = (&outputs[0], &outputs[1]);
+            let (w, a, r0) = (
+                vec3(&outputs[2..5]),
+                vec3(&outputs[5..8]),
+                vec3(&outputs[8..11]),
+            );
+            quote!([#x, #y, #private::heading_jacobian_dot_qd(&#w, &#a, &#r0)])
+        }
+        Compose::HeadingJacobianDot => {
+            let (x, y) = (&outputs[..n], &outputs[n..2 * n]);
+            let (ja, jad) = (rows3(&outputs[2 * n..5 * n]), rows3(&outputs[5 * n..8 * n]));
+            let (w, r0) = (
+                vec3(&outputs[8 * n..8 * n + 3]),
+                vec3(&outputs[8 * n + 3..]),
+            );
+            quote!([[#(#x),*], [#(#y),*], #private::heading_jacobian_dot(&#ja, &#jad, &#w, &#r0)])
+        }
+    }
+}
+
+/// `count` plus what the runtime's heading routine adds to a composed result (counted from
+/// `mmgen_runtime`'s `heading_*`; its divisions as divisions).
+fn with_composition(f: &Function, mut count: OpCount) -> OpCount {
+    let n = f.cols.map_or(1, |(_, cols)| cols);
+    let (mul, add, div) = match f.compose {
+        None => (0, 0, 0),
+        Some(Compose::HeadingJacobian) => (2 + 3 * n, 1 + 2 * n, 1),
+        Some(Compose::HeadingJacobianDotQd) => (20, 13, 2),
+        Some(Compose::HeadingJacobianDot) => (11 + 12 * n, 4 + 8 * n, 2 * n),
+    };
+    count.mul += mul;
+    count.add += add;
+    count.div += div;
+    count
 }
 
 /// One function, emitted twice: as a free function and as a `State` method.
@@ -358,9 +425,9 @@ pub fn emit_function(
     let params = extra_params(f.args);
     let doc = doc_attrs(&f.doc);
     let (free_stmts, free_out) = lowered(&free_program, n, angles, Receiver::Free, f.args)?;
-    let free_result = array(f, &free_out);
+    let free_result = result(f, &free_out);
     let (state_stmts, state_out) = lowered(&state_program, n, angles, Receiver::State, f.args)?;
-    let state_result = array(f, &state_out);
+    let state_result = result(f, &state_out);
     let see = format!(
         " Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::{}`].",
         f.name()
@@ -390,8 +457,8 @@ pub fn emit_function(
         method,
         stats: FunctionStats {
             id: f.id,
-            standalone: free_program.total_op_count(),
-            on_state: state_program.total_op_count(),
+            standalone: with_composition(f, free_program.total_op_count()),
+            on_state: with_composition(f, state_program.total_op_count()),
             zero: f.is_zero(),
         },
         bases: loaded_bases(&state_program),

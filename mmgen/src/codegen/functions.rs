@@ -3,8 +3,10 @@
 //! description's own joint coordinates.
 
 use crate::dynamics::{FullModel, PTransform, ReducedModel, Symbol};
-use crate::kinematics::{Coordinates, Kinematics, Span, Task, jacobian_of, velocity_product};
-use crate::robot::Robot;
+use crate::kinematics::{
+    Coordinates, Kinematics, Span, Task, jacobian_of, time_derivative, velocity_product,
+};
+use crate::robot::{Robot, TaskKind};
 use crate::sym::{Expr, Var};
 
 /// The arguments a function takes besides the state (q).
@@ -29,16 +31,22 @@ pub enum Dim {
     M,
     /// `TASK`, the task coordinates.
     Task,
+    /// `POINT`, the tool point's world coordinates in the task (2 or 3).
+    Point,
+    /// 3, the dimension of space (a rotation matrix's rows and columns).
+    Space,
 }
 
 impl Dim {
-    /// The emitted constant's name.
-    pub fn constant(self) -> &'static str {
+    /// The emitted constant's name (`None` for the literal 3 of space).
+    pub fn constant(self) -> Option<&'static str> {
         match self {
-            Dim::N => "N",
-            Dim::P => "P",
-            Dim::M => "M",
-            Dim::Task => "TASK",
+            Dim::N => Some("N"),
+            Dim::P => Some("P"),
+            Dim::M => Some("M"),
+            Dim::Task => Some("TASK"),
+            Dim::Point => Some("POINT"),
+            Dim::Space => None,
         }
     }
 
@@ -49,6 +57,8 @@ impl Dim {
             Dim::P => robot.p(),
             Dim::M => robot.m(),
             Dim::Task => robot.task.kind.dim(),
+            Dim::Point => robot.task.kind.point_dim(),
+            Dim::Space => 3,
         }
     }
 }
@@ -98,6 +108,7 @@ impl Module {
 #[allow(missing_docs)] // Each variant is the function of the same name, documented where emitted.
 pub enum FunctionId {
     ForwardKinematics,
+    ToolRotation,
     Jacobian,
     JacobianDotQd,
     JacobianDot,
@@ -121,6 +132,7 @@ impl FunctionId {
     pub fn name(self) -> &'static str {
         match self {
             FunctionId::ForwardKinematics => "forward_kinematics",
+            FunctionId::ToolRotation => "tool_rotation",
             FunctionId::Jacobian => "jacobian",
             FunctionId::JacobianDotQd => "jacobian_dot_qd",
             FunctionId::JacobianDot => "jacobian_dot",
@@ -144,7 +156,7 @@ impl FunctionId {
     pub fn module(self) -> Module {
         use FunctionId::*;
         match self {
-            ForwardKinematics | Jacobian | JacobianDotQd | JacobianDot | ArmBase
+            ForwardKinematics | ToolRotation | Jacobian | JacobianDotQd | JacobianDot | ArmBase
             | ArmBaseJacobian | ArmBaseDotQd => Module::Kinematics,
             MassMatrix | MassMatrixDot | CoriolisQd | Gravity => Module::Full,
             HPm | HM | CPmm | CPmmQd | GM | ArmTorque => Module::Model,
@@ -165,8 +177,23 @@ pub struct Function {
     pub rows: (Dim, usize),
     /// Columns of a matrix output (`None` for a vector), and their count.
     pub cols: Option<(Dim, usize)>,
-    /// The outputs, row-major.
+    /// The outputs, row-major: the result itself, or its pieces under `compose`.
     pub outputs: Vec<Expr>,
+    /// How the result is assembled from the outputs when they are not the result itself.
+    pub compose: Option<Compose>,
+}
+
+/// A result the emitted function assembles from its lowered outputs by a runtime routine: the
+/// heading row of a planar-pose task on a tilting tool (see [`crate::kinematics::Task`]),
+/// whose pieces are polynomials and the row itself is not. The outputs are, in order:
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Compose {
+    /// The point's 2 rows of J (2 × N), J_A (3 × N), the tool's x axis r₀ (3).
+    HeadingJacobian,
+    /// The point's 2 entries of J̇ q̇, ω (3), J̇_A q̇ (3), r₀ (3).
+    HeadingJacobianDotQd,
+    /// The point's 2 rows of J̇ (2 × N), J_A (3 × N), J̇_A (3 × N), ω (3), r₀ (3).
+    HeadingJacobianDot,
 }
 
 impl Function {
@@ -205,7 +232,7 @@ impl Derived {
         let reduced =
             PTransform::new(robot).reduced(&ReducedModel::derive(robot, Symbol::Christoffel));
         let full = FullModel::derive(robot, &kinematics, Symbol::Christoffel);
-        let dims = task.position.len();
+        let dims = robot.task.kind.point_dim();
         let arm_base = if robot.p() == 0 {
             robot.base.translation[..dims].to_vec()
         } else {
@@ -222,16 +249,6 @@ impl Derived {
 
 fn flat(m: &[Vec<Expr>]) -> Vec<Expr> {
     m.iter().flatten().cloned().collect()
-}
-
-/// `Ẋ = Σ_k ∂X/∂q_k q̇_k` of a matrix of the robot's `n` joints that depends on q only (the
-/// kinematic and inertia terms), built directly so that no velocity term can be mistaken for
-/// one to differentiate.
-fn time_derivative(m: &[Vec<Expr>], n: usize) -> Vec<Expr> {
-    m.iter()
-        .flatten()
-        .map(|e| (0..n).map(|k| e.diff(Var::Q(k)).mul_var(Var::Qd(k))).sum())
-        .collect()
 }
 
 /// `[H_pm H_m] q̈ + C_pmm q̇ + g_m` (3.8), one expression per arm row.
@@ -265,10 +282,137 @@ fn convention_note(robot: &Robot) -> &'static str {
 
 /// The emitted functions, in emission order.
 pub fn functions(robot: &Robot, d: &Derived) -> Vec<Function> {
-    let (n, p, m) = (robot.n(), robot.p(), robot.m());
-    let task = d.task.position.len();
-    let units = "Rows are generalised forces: N·m for revolute joints, N for prismatic ones.";
+    let n = robot.n();
+    let (task, point) = (robot.task.kind.dim(), robot.task.kind.point_dim());
     let note = convention_note(robot);
+    let plain = |rows: (Dim, usize), cols: Option<(Dim, usize)>, outputs: Vec<Expr>| {
+        (rows, cols, outputs, None)
+    };
+    let rows_doc = task_rows_doc(robot);
+    // A heading row the emitted code combines from its pieces: the outputs and how.
+    let composed = |compose: Compose, parts: Vec<Expr>| {
+        move |plain: Vec<Expr>| match d.task.heading {
+            Some(_) => (plain.into_iter().chain(parts).collect(), Some(compose)),
+            None => (plain, None),
+        }
+    };
+    let h = d.task.heading.as_ref();
+    let pieces =
+        |f: &dyn Fn(&crate::kinematics::Heading) -> Vec<Expr>| h.map(f).unwrap_or_default();
+    let (j, j_compose) = composed(
+        Compose::HeadingJacobian,
+        pieces(&|h| {
+            flat(&h.angular)
+                .into_iter()
+                .chain(h.x_axis.clone())
+                .collect()
+        }),
+    )(flat(&d.task.jacobian));
+    let (jdqd, jdqd_compose) = composed(
+        Compose::HeadingJacobianDotQd,
+        pieces(&|h| {
+            h.omega
+                .iter()
+                .chain(&h.alpha)
+                .chain(&h.x_axis)
+                .cloned()
+                .collect()
+        }),
+    )(d.task.jacobian_dot_qd.clone());
+    let (jdot, jdot_compose) = composed(
+        Compose::HeadingJacobianDot,
+        pieces(&|h| {
+            flat(&h.angular)
+                .into_iter()
+                .chain(flat(&h.angular_dot))
+                .chain(h.omega.iter().chain(&h.x_axis).cloned())
+                .collect()
+        }),
+    )(flat(&d.task.jacobian_dot));
+    let kinematic = [
+        (
+            FunctionId::ForwardKinematics,
+            format!("The tool point `x(q)` in the world frame, m, as in (2.3): POINT entries, world x, y{}.\n\n{note}", if point == 3 { ", z" } else { "" }),
+            Args::Q,
+            plain((Dim::Point, point), None, d.task.position.clone()),
+        ),
+        (
+            FunctionId::ToolRotation,
+            "The tool's orientation `R`, world ← tool (the task link's frame), row-major: its columns are the tool's x, y and z axes in world coordinates.".into(),
+            Args::Q,
+            plain((Dim::Space, 3), Some((Dim::Space, 3)), flat(&d.task.rotation.iter().map(|r| r.to_vec()).collect::<Vec<_>>())),
+        ),
+        (
+            FunctionId::Jacobian,
+            format!("Task Jacobian `J` (2.4), TASK × N, {rows_doc}; in non-relative coordinates `J_nr = J_r P` (2.26).\n\n{note}"),
+            Args::Q,
+            ((Dim::Task, task), Some((Dim::N, n)), j, j_compose),
+        ),
+        (
+            FunctionId::JacobianDotQd,
+            "`J̇ q̇`, the velocity-product term of `ẍ = J q̈ + J̇ q̇` that (3.2) subtracts, TASK entries in the rows of `jacobian` (m/s², rad/s²).".into(),
+            Args::QQd,
+            ((Dim::Task, task), None, jdqd, jdqd_compose),
+        ),
+        (
+            FunctionId::JacobianDot,
+            "`J̇ = Σ_k ∂J/∂q_k q̇_k`, TASK × N: the exact time derivative the null-space term `Ṅ q̇` of (3.2) needs.".into(),
+            Args::QQd,
+            ((Dim::Task, task), Some((Dim::N, n)), jdot, jdot_compose),
+        ),
+        (
+            FunctionId::ArmBase,
+            "The arm base (origin of frame P, on the platform) in the world frame, POINT entries, m: the weight law (4.3) measures `l` from it to the tool point.".into(),
+            Args::Q,
+            plain((Dim::Point, point), None, d.arm_base.clone()),
+        ),
+        (
+            FunctionId::ArmBaseJacobian,
+            "`∂(arm base)/∂q`, POINT × N, for `l̇` in (4.3).".into(),
+            Args::Q,
+            plain((Dim::Point, point), Some((Dim::N, n)), flat(&jacobian_of(&d.arm_base, n))),
+        ),
+        (
+            FunctionId::ArmBaseDotQd,
+            "`J̇_base q̇`, the velocity-product term of the arm base's acceleration, for `l̈` in `Ẇ` (4.3).".into(),
+            Args::QQd,
+            plain((Dim::Point, point), None, velocity_product(&jacobian_of(&d.arm_base, n))),
+        ),
+    ];
+    let mut all: Vec<Function> = kinematic
+        .into_iter()
+        .map(|(id, doc, args, (rows, cols, outputs, compose))| Function {
+            id,
+            doc,
+            args,
+            rows,
+            cols,
+            outputs,
+            compose,
+        })
+        .collect();
+    all.extend(dynamics(robot, d));
+    all
+}
+
+/// What the rows of `jacobian` are, for its doc.
+fn task_rows_doc(robot: &Robot) -> &'static str {
+    match robot.task.kind {
+        TaskKind::Planar => "rows world x, y of the tool point (`∂x/∂q`)",
+        TaskKind::Position => "rows world x, y, z of the tool point (`∂x/∂q`)",
+        TaskKind::PlanarPose => {
+            "rows world x, y of the tool point (`∂x/∂q`), then the heading `ψ = atan2(R₁₀, R₀₀)`'s `∂ψ/∂q = (R₀₀ ∂R₁₀/∂q − R₁₀ ∂R₀₀/∂q) / (R₀₀² + R₁₀²)`, undefined where the tool's x axis is vertical"
+        }
+        TaskKind::Pose => {
+            "rows world x, y, z of the tool point's linear velocity (`∂x/∂q`), then the tool's angular velocity in the world frame (the geometric Jacobian, `ω = J_A q̇` of (2.12))"
+        }
+    }
+}
+
+/// The dynamics functions, in emission order.
+fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
+    let (n, p, m) = (robot.n(), robot.p(), robot.m());
+    let units = "Rows are generalised forces: N·m for revolute joints, N for prismatic ones.";
     let zero_note = |f: &[Expr]| {
         if f.iter().all(Expr::is_zero) {
             "\n\nIdentically zero for this robot."
@@ -283,68 +427,13 @@ pub fn functions(robot: &Robot, d: &Derived) -> Vec<Function> {
     let arm = arm_torque(&d.reduced);
     vec![
         Function {
-            id: FunctionId::ForwardKinematics,
-            doc: format!("Task-point position `x(q)` in the world frame, m, as in (2.3) (TASK entries: world x, y{}).\n\n{note}", if task == 3 { ", z" } else { "" }),
-            args: Args::Q,
-            rows: (Dim::Task, task),
-            cols: None,
-            outputs: d.task.position.clone(),
-        },
-        Function {
-            id: FunctionId::Jacobian,
-            doc: format!("Task Jacobian `J = ∂x/∂q` (2.4), TASK × N; in non-relative coordinates `J_nr = J_r P` (2.26).\n\n{note}"),
-            args: Args::Q,
-            rows: (Dim::Task, task),
-            cols: Some((Dim::N, n)),
-            outputs: flat(&d.task.jacobian),
-        },
-        Function {
-            id: FunctionId::JacobianDotQd,
-            doc: "`J̇ q̇`, the velocity-product term of `ẍ = J q̈ + J̇ q̇` that (3.2) subtracts, TASK entries, m/s².".into(),
-            args: Args::QQd,
-            rows: (Dim::Task, task),
-            cols: None,
-            outputs: d.task.jacobian_dot_qd.clone(),
-        },
-        Function {
-            id: FunctionId::JacobianDot,
-            doc: "`J̇ = Σ_k ∂J/∂q_k q̇_k`, TASK × N: the exact time derivative the null-space term `Ṅ q̇` of (3.2) needs.".into(),
-            args: Args::QQd,
-            rows: (Dim::Task, task),
-            cols: Some((Dim::N, n)),
-            outputs: time_derivative(&d.task.jacobian, n),
-        },
-        Function {
-            id: FunctionId::ArmBase,
-            doc: "The arm base (origin of frame P, on the platform) in task coordinates, m: the weight law (4.3) measures `l` from it to the tip.".into(),
-            args: Args::Q,
-            rows: (Dim::Task, task),
-            cols: None,
-            outputs: d.arm_base.clone(),
-        },
-        Function {
-            id: FunctionId::ArmBaseJacobian,
-            doc: "`∂(arm base)/∂q`, TASK × N, for `l̇` in (4.3).".into(),
-            args: Args::Q,
-            rows: (Dim::Task, task),
-            cols: Some((Dim::N, n)),
-            outputs: flat(&jacobian_of(&d.arm_base, n)),
-        },
-        Function {
-            id: FunctionId::ArmBaseDotQd,
-            doc: "`J̇_base q̇`, the velocity-product term of the arm base's acceleration, for `l̈` in `Ẇ` (4.3).".into(),
-            args: Args::QQd,
-            rows: (Dim::Task, task),
-            cols: None,
-            outputs: velocity_product(&jacobian_of(&d.arm_base, n)),
-        },
-        Function {
             id: FunctionId::HPm,
             doc: "Arm–platform inertia coupling `H_pm = H21` (2.16), M × P, summed over the arm links only.".into(),
             args: Args::Q,
             rows: (Dim::M, m),
             cols: Some((Dim::P, p)),
             outputs: flat(&d.reduced.h_pm),
+            compose: None,
         },
         Function {
             id: FunctionId::HM,
@@ -353,6 +442,7 @@ pub fn functions(robot: &Robot, d: &Derived) -> Vec<Function> {
             rows: (Dim::M, m),
             cols: Some((Dim::M, m)),
             outputs: flat(&d.reduced.h_m),
+            compose: None,
         },
         Function {
             id: FunctionId::CPmm,
@@ -361,6 +451,7 @@ pub fn functions(robot: &Robot, d: &Derived) -> Vec<Function> {
             rows: (Dim::M, m),
             cols: Some((Dim::N, n)),
             outputs: flat(&d.reduced.c_pmm),
+            compose: None,
         },
         Function {
             id: FunctionId::CPmmQd,
@@ -369,8 +460,9 @@ pub fn functions(robot: &Robot, d: &Derived) -> Vec<Function> {
             rows: (Dim::M, m),
             cols: None,
             outputs: d.reduced.c_pmm_qd.clone(),
+            compose: None,
         },
-        Function { id: FunctionId::GM, doc: g_m_doc, args: Args::Q, rows: (Dim::M, m), cols: None, outputs: d.reduced.g_m.clone() },
+        Function { id: FunctionId::GM, doc: g_m_doc, args: Args::Q, rows: (Dim::M, m), cols: None, outputs: d.reduced.g_m.clone(), compose: None },
         Function {
             id: FunctionId::ArmTorque,
             doc: format!("Arm torques of the combined controller (3.8): `τ_m = [H_pm H_m] q̈ + C_pmm q̇ + g_m` (2.24), M entries, for the full acceleration `q̈ = [q̈_p; q̈_m]`.\n\n{units}"),
@@ -378,6 +470,7 @@ pub fn functions(robot: &Robot, d: &Derived) -> Vec<Function> {
             rows: (Dim::M, m),
             cols: None,
             outputs: arm,
+            compose: None,
         },
         Function {
             id: FunctionId::MassMatrix,
@@ -386,6 +479,7 @@ pub fn functions(robot: &Robot, d: &Derived) -> Vec<Function> {
             rows: (Dim::N, n),
             cols: Some((Dim::N, n)),
             outputs: flat(&d.full.h),
+            compose: None,
         },
         Function {
             id: FunctionId::MassMatrixDot,
@@ -393,7 +487,8 @@ pub fn functions(robot: &Robot, d: &Derived) -> Vec<Function> {
             args: Args::QQd,
             rows: (Dim::N, n),
             cols: Some((Dim::N, n)),
-            outputs: time_derivative(&d.full.h, n),
+            outputs: flat(&time_derivative(&d.full.h, n)),
+            compose: None,
         },
         Function {
             id: FunctionId::CoriolisQd,
@@ -402,6 +497,7 @@ pub fn functions(robot: &Robot, d: &Derived) -> Vec<Function> {
             rows: (Dim::N, n),
             cols: None,
             outputs: d.full.c_qd.clone(),
+            compose: None,
         },
         Function {
             id: FunctionId::Gravity,
@@ -410,6 +506,7 @@ pub fn functions(robot: &Robot, d: &Derived) -> Vec<Function> {
             rows: (Dim::N, n),
             cols: None,
             outputs: d.full.g.clone(),
+            compose: None,
         },
     ]
 }

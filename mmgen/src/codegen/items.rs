@@ -6,7 +6,7 @@ use quote::{format_ident, quote};
 
 use super::emit::{Emitted, Programs, emit_function, programs};
 use super::functions::{Dim, Function, Module, functions};
-use super::{Derived, EmitError, FunctionStats, controller, root, state};
+use super::{Derived, EmitError, FunctionStats, controller, root, state, task};
 use crate::robot::Robot;
 use crate::sym::lower::Basis;
 
@@ -25,7 +25,11 @@ pub struct CrateTokens {
 }
 
 /// The body of a function module: its free functions and its `State` methods.
-fn function_module(module: Module, emitted: &[(&Function, Emitted)]) -> TokenStream {
+fn function_module(
+    module: Module,
+    emitted: &[(&Function, Emitted)],
+    extra: TokenStream,
+) -> TokenStream {
     let members: Vec<&(&Function, Emitted)> = emitted
         .iter()
         .filter(|(f, _)| f.id.module() == module)
@@ -41,7 +45,7 @@ fn function_module(module: Module, emitted: &[(&Function, Emitted)]) -> TokenStr
     }
     dims.sort_unstable();
     dims.dedup();
-    let mut consts: Vec<&str> = dims.iter().map(|d| d.constant()).collect();
+    let mut consts: Vec<&str> = dims.iter().filter_map(|d| d.constant()).collect();
     consts.sort_unstable();
     let consts = consts.iter().map(|c| format_ident!("{}", c));
     quote! {
@@ -56,6 +60,8 @@ fn function_module(module: Module, emitted: &[(&Function, Emitted)]) -> TokenStr
         impl State {
             #(#methods)*
         }
+
+        #extra
     }
 }
 
@@ -142,11 +148,13 @@ pub fn crate_tokens(
             controller::controller_module(robot).map_err(|_| non_finite("CONFIG"))?,
         ),
     ];
-    modules.extend(
-        Module::ALL
-            .iter()
-            .map(|&m| (m.name(), function_module(m, &emitted))),
-    );
+    modules.extend(Module::ALL.iter().map(|&m| {
+        let extra = match m {
+            Module::Kinematics => task::pose_items(robot),
+            Module::Model | Module::Full => TokenStream::new(),
+        };
+        (m.name(), function_module(m, &emitted, extra))
+    }));
     // Alphabetical, as rustfmt orders `mod` and `use` items.
     modules.sort_by_key(|(name, _)| *name);
     let consts = root::constants(robot);

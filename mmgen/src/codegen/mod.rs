@@ -18,6 +18,7 @@ mod items;
 mod manifest;
 mod root;
 mod state;
+mod task;
 pub mod write;
 
 pub use expansion::macro_expansion;

@@ -10,11 +10,12 @@ use crate::robot::{AngleConvention, Robot};
 /// The dimension constants and the compile-time check that they fit together.
 pub(super) fn constants(robot: &Robot) -> TokenStream {
     let int = |x: usize| proc_macro2::Literal::usize_unsuffixed(x);
-    let (n, p, m, task) = (
+    let (n, p, m, task, point) = (
         int(robot.n()),
         int(robot.p()),
         int(robot.m()),
         int(robot.task.kind.dim()),
+        int(robot.task.kind.point_dim()),
     );
     quote! {
         /// N = P + M, the number of joint coordinates.
@@ -25,6 +26,8 @@ pub(super) fn constants(robot: &Robot) -> TokenStream {
         pub const M: usize = #m;
         /// The task-space dimension.
         pub const TASK: usize = #task;
+        /// The tool point's world coordinates in the task: 2 (x, y) or 3 (x, y, z).
+        pub const POINT: usize = #point;
         const _: () = assert!(N == P + M);
     }
 }

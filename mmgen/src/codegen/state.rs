@@ -44,7 +44,7 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
         // Folded physical constants can coincide with the digits of π or e.
         #![allow(clippy::approx_constant)]
 
-        use super::{M, N, P, TASK};
+        use super::{M, N, P, POINT, TASK, TaskPose};
 
         /// The joint coordinates with the sine and cosine of every angle combination the
         /// model uses, computed once: one `sin_cos` per joint angle, the combinations by the
@@ -79,12 +79,12 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
 }
 
 /// `impl Model for State`, the same delegation for every robot, so it is written once in the
-/// runtime (`impl_model!`): each method is the emitted one of the same name; the task is the
-/// tool point, its error `r − x`, the weight law's reach the tool point less the arm base, and
-/// the platform is commanded in its joint coordinates.
+/// runtime (`impl_model!`): each method is the emitted one of the same name; the pose is
+/// `task_pose`, its error the pose type's, the weight law's reach the tool point less the arm
+/// base, and the platform is commanded in its joint coordinates.
 fn model_impl() -> TokenStream {
     quote! {
-        ::mmgen_runtime::__private::impl_model!(State, N, P, M, TASK);
+        ::mmgen_runtime::__private::impl_model!(State, N, P, M, TASK, POINT, TaskPose);
     }
 }
 

@@ -228,15 +228,48 @@ impl Kinematics {
     }
 }
 
-/// The task point: forward kinematics, Jacobian and J̇ q̇ (for (3.2)), in world coordinates.
+/// The task: the tool point's forward kinematics, the tool's rotation, the task Jacobian, J̇ q̇
+/// and J̇ (for (3.2)), in world coordinates.
+///
+/// Every task row is a trig polynomial except the heading row of a planar-pose task on a robot
+/// whose tool can tilt out of the floor plane. With ω = J_A q̇ the tool's angular velocity and
+/// r₀ = (R₀₀, R₁₀, R₂₀) its x axis, the heading ψ = atan2(R₁₀, R₀₀) has the rate
+/// `ψ̇ = ω_z − R₂₀ (R₀₀ ω_x + R₁₀ ω_y) / D`, `D = R₀₀² + R₁₀²` (from `ṙ₀ = ω × r₀`), a rational
+/// function whose canonical numerator over D would be far larger than its pieces. There
+/// [`Task::heading`] holds the pieces, J_A, J̇_A, ω, J̇_A q̇ and r₀, and the emitted code
+/// combines them numerically; where R₂₀ is identically zero (every axis vertical, as on the
+/// thesis's robot) ψ̇ = ω_z exactly and the heading row is J_A's z row.
 #[derive(Clone, Debug)]
 pub struct Task {
-    /// The task coordinates x(q): world x, y (planar) or x, y, z (position), m.
+    /// The tool point's world coordinates: x, y (planar kinds) or x, y, z, m.
     pub position: Vec<Expr>,
-    /// `J = ∂x/∂q`, row-major TASK × n.
+    /// The tool's rotation, world ← task link's frame.
+    pub rotation: Mat3,
+    /// `J`, row-major rows × n: `∂x/∂q` for the point's rows, then the heading's row (unless
+    /// [`Task::heading`] is set) or the angular velocity's three rows (`ω = J_A q̇`, world
+    /// frame).
     pub jacobian: Vec<Vec<Expr>>,
-    /// `J̇ q̇ = Σ_k ∂(J q̇)/∂q_k q̇_k`, the velocity-product term of ẍ = J q̈ + J̇ q̇.
+    /// `J̇ q̇`, the velocity-product term of ẍ = J q̈ + J̇ q̇, in the rows of `jacobian`.
     pub jacobian_dot_qd: Vec<Expr>,
+    /// `J̇ = Σ_k ∂J/∂q_k q̇_k`, in the rows of `jacobian`.
+    pub jacobian_dot: Vec<Vec<Expr>>,
+    /// The pieces of a heading row that is not a polynomial.
+    pub heading: Option<Heading>,
+}
+
+/// What the heading row of a planar-pose task on a tilting tool is computed from.
+#[derive(Clone, Debug)]
+pub struct Heading {
+    /// `J_A`, the tool's angular Jacobian (world frame), 3 × n.
+    pub angular: Vec<Vec<Expr>>,
+    /// `J̇_A`, 3 × n.
+    pub angular_dot: Vec<Vec<Expr>>,
+    /// `ω = J_A q̇`.
+    pub omega: Vec<Expr>,
+    /// `J̇_A q̇`.
+    pub alpha: Vec<Expr>,
+    /// The tool's x axis in the world, r₀ = (R₀₀, R₁₀, R₂₀).
+    pub x_axis: Vec<Expr>,
 }
 
 impl Task {
@@ -250,20 +283,72 @@ impl Task {
             );
         }
         let n = kinematics.n;
-        let point = kinematics.point(robot.task.link, &robot.task.offset);
-        let dims = match robot.task.kind {
-            TaskKind::Planar => 2,
-            TaskKind::Position => 3,
-        };
-        let position: Vec<Expr> = point[..dims].to_vec();
-        let jacobian = jacobian_of(&position, n);
-        let jacobian_dot_qd = velocity_product(&jacobian);
+        let link = robot.task.link;
+        let point = kinematics.point(link, &robot.task.offset);
+        let rotation = kinematics.rotation[link].clone();
+        let position: Vec<Expr> = point[..robot.task.kind.point_dim()].to_vec();
+        let mut jacobian = jacobian_of(&position, n);
+        // ω = J_A q̇ of the task link (2.12), world frame, in the robot's coordinates.
+        let angular: Vec<Vec<Expr>> = (0..3)
+            .map(|c| {
+                (0..n)
+                    .map(|j| kinematics.j_ang[link][j][c].clone())
+                    .collect()
+            })
+            .collect();
+        let mut heading = None;
+        match robot.task.kind {
+            TaskKind::Planar | TaskKind::Position => {}
+            TaskKind::Pose => jacobian.extend(angular),
+            // ψ̇ = ω_z when the tool's x axis never leaves the floor plane (R₂₀ = 0).
+            TaskKind::PlanarPose if rotation[2][0].is_zero() => {
+                jacobian.push(angular[2].clone());
+            }
+            TaskKind::PlanarPose => {
+                heading = Some(Heading {
+                    angular_dot: time_derivative(&angular, n),
+                    omega: velocity(&angular),
+                    alpha: velocity_product(&angular),
+                    x_axis: (0..3).map(|r| rotation[r][0].clone()).collect(),
+                    angular,
+                });
+            }
+        }
         Task {
+            jacobian_dot_qd: velocity_product(&jacobian),
+            jacobian_dot: time_derivative(&jacobian, n),
             position,
+            rotation,
             jacobian,
-            jacobian_dot_qd,
+            heading,
         }
     }
+}
+
+/// `J q̇`, one entry per row of `jacobian`.
+fn velocity(jacobian: &[Vec<Expr>]) -> Vec<Expr> {
+    jacobian
+        .iter()
+        .map(|row| {
+            row.iter()
+                .enumerate()
+                .map(|(j, e)| e.mul_var(Var::Qd(j)))
+                .sum()
+        })
+        .collect()
+}
+
+/// `Ẋ = Σ_k ∂X/∂q_k q̇_k` of a matrix of the robot's `n` joints that depends on q only (the
+/// kinematic and inertia terms), built directly so that no velocity term can be mistaken for
+/// one to differentiate.
+pub fn time_derivative(m: &[Vec<Expr>], n: usize) -> Vec<Vec<Expr>> {
+    m.iter()
+        .map(|row| {
+            row.iter()
+                .map(|e| (0..n).map(|k| e.diff(Var::Q(k)).mul_var(Var::Qd(k))).sum())
+                .collect()
+        })
+        .collect()
 }
 
 /// `∂x/∂q`, one row per entry of `x`, over `n` coordinates.
@@ -277,12 +362,8 @@ pub fn jacobian_of(x: &[Expr], n: usize) -> Vec<Vec<Expr>> {
 pub fn velocity_product(jacobian: &[Vec<Expr>]) -> Vec<Expr> {
     jacobian
         .iter()
-        .map(|row| {
-            let velocity: Expr = row
-                .iter()
-                .enumerate()
-                .map(|(j, e)| e.mul_var(Var::Qd(j)))
-                .sum();
+        .zip(velocity(jacobian))
+        .map(|(row, velocity)| {
             (0..row.len())
                 .map(|k| velocity.diff(Var::Q(k)).mul_var(Var::Qd(k)))
                 .sum()

@@ -4,4 +4,6 @@
 mod chain;
 mod dh;
 
-pub use chain::{Coordinates, Kinematics, Span, Task, jacobian_of, velocity_product};
+pub use chain::{
+    Coordinates, Heading, Kinematics, Span, Task, jacobian_of, time_derivative, velocity_product,
+};

@@ -33,13 +33,20 @@ pub enum AngleConvention {
     Absolute,
 }
 
-/// Which components of the task point's world position form the task space.
+/// What the task controls: which components of the tool point's world position, and whether
+/// the tool's orientation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TaskKind {
     /// World x and y: an arm moving in the floor plane, as in (2.3).
     Planar,
     /// World x, y and z.
     Position,
+    /// World x, y and the tool's heading about world z, `atan2(R₁₀, R₀₀)` of the tool
+    /// rotation R (world ← tool): the direction of the tool's x axis in the floor plane.
+    PlanarPose,
+    /// World x, y, z and the tool's orientation: 6 task coordinates, the point's linear
+    /// velocity then the tool's angular velocity, both in the world frame.
+    Pose,
 }
 
 impl TaskKind {
@@ -47,7 +54,27 @@ impl TaskKind {
     pub const fn dim(self) -> usize {
         match self {
             Self::Planar => 2,
-            Self::Position => 3,
+            Self::Position | Self::PlanarPose => 3,
+            Self::Pose => 6,
+        }
+    }
+
+    /// How many world coordinates of the tool point the task holds: 2 in the floor plane
+    /// (x, y), 3 in space.
+    pub const fn point_dim(self) -> usize {
+        match self {
+            Self::Planar | Self::PlanarPose => 2,
+            Self::Position | Self::Pose => 3,
+        }
+    }
+
+    /// The description's name of the kind.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Planar => "planar",
+            Self::Position => "position",
+            Self::PlanarPose => "planar_pose",
+            Self::Pose => "pose",
         }
     }
 }
@@ -439,6 +466,12 @@ pub struct Controller {
     pub obstacles: Obstacles,
     /// Arm weight law (4.3).
     pub weight: WeightLaw,
+    /// The null-space posture law's gain K_r (1/s): `φ̇ = K_r (q_rest − q)` on the arm joints;
+    /// zero turns it off.
+    pub posture_gain: Rational,
+    /// The arm's rest posture, one entry per arm joint (rad or m); `None`: each joint's
+    /// mid-range where it has both position limits, else 0 ([`Robot::rest`]).
+    pub rest: Option<Vec<Rational>>,
 }
 
 /// A validated mobile-manipulator description.
@@ -489,6 +522,21 @@ impl Robot {
     /// p, the platform DoF.
     pub fn p(&self) -> usize {
         self.platform.dof
+    }
+
+    /// The arm's rest posture for the posture law: the description's `rest`, or each arm
+    /// joint's mid-range where it has both position limits, else 0 (rad or m).
+    pub fn rest(&self) -> Vec<f64> {
+        match &self.controller.rest {
+            Some(rest) => rest.iter().map(Rational::to_f64).collect(),
+            None => self.joints[self.p()..]
+                .iter()
+                .map(|j| match (&j.limits.lower, &j.limits.upper) {
+                    (Some(lo), Some(hi)) => 0.5 * (lo.to_f64() + hi.to_f64()),
+                    _ => 0.0,
+                })
+                .collect(),
+        }
     }
 
     /// m, the arm DoF.

@@ -238,6 +238,7 @@ fn read_controller(
     value: Option<&Value<'_>>,
     task_dim: usize,
     n: Option<usize>,
+    m: Option<usize>,
 ) -> Option<Controller> {
     // The thesis's values (chapter 5) where the description gives none.
     let thesis = Rational::integer;
@@ -255,12 +256,23 @@ fn read_controller(
             b: Rational::ONE,
             c: Rational::ZERO,
         },
+        posture_gain: Rational::ONE,
+        rest: None,
     };
     let Some(value) = value else { return Some(c) };
     let t = r.table(
         value,
         "[controller]",
-        &["kp", "kd", "kn", "rate", "obstacles", "weight"],
+        &[
+            "kp",
+            "kd",
+            "kn",
+            "rate",
+            "obstacles",
+            "weight",
+            "rest",
+            "posture_gain",
+        ],
     )?;
     let mut ok = true;
     let mut set = |target: &mut Vec<Rational>, x: Option<Vec<Rational>>| match x {
@@ -289,6 +301,25 @@ fn read_controller(
             &mut c.kn,
             r.gains(v, "kn", n, "one per joint", "≥ 0", nonneg),
         );
+    }
+    if let Some(v) = t.get("posture_gain") {
+        match r.rational_where(v, "posture gain", "≥ 0", nonneg) {
+            Some(x) => c.posture_gain = x,
+            None => ok = false,
+        }
+    }
+    if let (Some(v), Some(m)) = (t.get("rest"), m) {
+        match r.gains(
+            v,
+            "rest",
+            m,
+            "one per arm joint, rad or m",
+            "a number",
+            |_| true,
+        ) {
+            Some(x) => c.rest = Some(x),
+            None => ok = false,
+        }
     }
     if let Some(v) = t.get("rate") {
         match r.rational_where(v, "controller rate", "> 0", positive) {
@@ -366,6 +397,8 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
                 b: Rational::ONE,
                 c: Rational::ZERO,
             },
+            posture_gain: Rational::ZERO,
+            rest: None,
         },
         constant_angles: Vec::new(),
         roundings: Vec::new(),
@@ -676,6 +709,8 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
                     &[
                         ("planar", TaskKind::Planar),
                         ("position", TaskKind::Position),
+                        ("planar_pose", TaskKind::PlanarPose),
+                        ("pose", TaskKind::Pose),
                     ],
                 )
             });
@@ -767,6 +802,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
         top.get("controller"),
         robot.task.kind.dim(),
         chain_known.then_some(n),
+        chain_known.then_some(n.saturating_sub(robot.platform.dof)),
     ) {
         robot.controller = c;
     }

@@ -113,6 +113,8 @@ impl fmt::Display for Robot {
         let task = match self.task.kind {
             TaskKind::Planar => "planar (world x, y)",
             TaskKind::Position => "position (world x, y, z)",
+            TaskKind::PlanarPose => "planar pose (world x, y, heading about z)",
+            TaskKind::Pose => "pose (world x, y, z, orientation)",
         };
         writeln!(
             f,

@@ -67,7 +67,7 @@ pub struct OpCount {
     pub add: usize,
     /// Negations.
     pub neg: usize,
-    /// Divisions (none are produced today; kept so the table's columns are stable).
+    /// Divisions (only by a common denominator, the heading row of a planar-pose task's).
     pub div: usize,
     /// Square roots (likewise).
     pub sqrt: usize,

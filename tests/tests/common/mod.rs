@@ -110,3 +110,55 @@ pub fn assert_close_floor(a: &[f64], b: &[f64], rel: f64, floor: f64, what: &str
 pub fn total_mass(robot: &Robot) -> f64 {
     robot.joints.iter().map(|j| j.link.mass.to_f64()).sum()
 }
+
+// Finite differences, for checks of derivatives against the functions they differentiate.
+
+/// `q + s · dir`.
+pub fn shifted(q: &[f64], dir: &[f64], s: f64) -> Vec<f64> {
+    q.iter().zip(dir).map(|(a, b)| a + s * b).collect()
+}
+
+/// The k-th unit vector of length n.
+pub fn unit(n: usize, k: usize) -> Vec<f64> {
+    let mut e = vec![0.0; n];
+    e[k] = 1.0;
+    e
+}
+
+/// `Σ c_i v_i`.
+pub fn lin(terms: &[(f64, &[f64])]) -> Vec<f64> {
+    let mut r = vec![0.0; terms[0].1.len()];
+    for (c, v) in terms {
+        for (x, y) in r.iter_mut().zip(v.iter()) {
+            *x += c * y;
+        }
+    }
+    r
+}
+
+/// f′(0) by the fourth-order central difference (f(−2h) − 8f(−h) + 8f(h) − f(2h)) / 12h:
+/// truncation h⁴ f⁽⁵⁾/30, rounding ≈ 1.5·ε·|f| / h (ε = 2.2·10⁻¹⁶).
+pub fn d1(f: impl Fn(f64) -> Vec<f64>, h: f64) -> Vec<f64> {
+    let (m2, m1, p1, p2) = (f(-2.0 * h), f(-h), f(h), f(2.0 * h));
+    lin(&[(1.0, &m2), (-8.0, &m1), (8.0, &p1), (-1.0, &p2)])
+        .into_iter()
+        .map(|x| x / (12.0 * h))
+        .collect()
+}
+
+/// f″(0) by the fourth-order central difference
+/// (−f(−2h) + 16f(−h) − 30f(0) + 16f(h) − f(2h)) / 12h²: truncation h⁴ f⁽⁶⁾/90, rounding
+/// ≈ 5.3·ε·|f| / h².
+pub fn d2(f: impl Fn(f64) -> Vec<f64>, h: f64) -> Vec<f64> {
+    let (m2, m1, z, p1, p2) = (f(-2.0 * h), f(-h), f(0.0), f(h), f(2.0 * h));
+    lin(&[
+        (-1.0, &m2),
+        (16.0, &m1),
+        (-30.0, &z),
+        (16.0, &p1),
+        (-1.0, &p2),
+    ])
+    .into_iter()
+    .map(|x| x / (12.0 * h * h))
+    .collect()
+}

@@ -137,7 +137,7 @@ impl Params {
                 .collect(),
             tool_link: robot.task.link,
             tool_offset: e(&robot.task.offset),
-            task_dim: robot.task.kind.dim(),
+            task_dim: robot.task.kind.point_dim(),
         }
     }
 
@@ -306,6 +306,12 @@ impl Params {
         let l = self.tool_link;
         add(origin[l], mv(&rot[l], self.tool_offset))[..self.task_dim].to_vec()
     }
+
+    /// The task link's rotation, world ← link (forward kinematics only).
+    pub fn tool_rotation(&self, q: &[f64]) -> M3 {
+        let (rot, _, _, _) = self.frames(&self.to_relative(q));
+        rot[self.tool_link]
+    }
 }
 
 /// Inverse dynamics τ(q, q̇, q̈) in the description's own coordinates.
@@ -330,6 +336,11 @@ pub fn model(robot: &Robot, q: &[f64], qd: &[f64]) -> (Vec<Vec<f64>>, Vec<f64>, 
     let c_qd = params.inverse_dynamics(q, qd, &zero, 0.0);
     let g = params.inverse_dynamics(q, &zero, &zero, 1.0);
     (h, c_qd, g)
+}
+
+/// The task link's rotation, world ← link, numerically (forward kinematics only).
+pub fn tool_rotation(robot: &Robot, q: &[f64]) -> M3 {
+    Params::new(robot).tool_rotation(q)
 }
 
 /// The task point's world position, numerically (forward kinematics only).
