@@ -12,6 +12,7 @@
 //!
 //! | thesis | here |
 //! |---|---|
+//! | (2.6), (2.24) forward dynamics | [`forward_dynamics`], [`arm_acceleration`] |
 //! | (3.2)–(3.8) combined control | [`Combined`], [`Config`], [`Reference`], [`NullReference`], [`Command`] |
 //! | (3.5)–(3.6) weighted inverse, exact `Ṅ` | [`inverse_terms`] |
 //! | (3.2.2) impedance | [`Impedance`] |
@@ -40,6 +41,7 @@
 
 mod baselines;
 mod combined;
+mod forward_dynamics;
 mod friction;
 mod impedance;
 mod inverse;
@@ -62,6 +64,7 @@ pub use baselines::{torque_control, velocity_control};
 pub use combined::{
     Combined, Command, Config, DEFAULT_SINGULAR_THRESHOLD, NullReference, Reference, Status,
 };
+pub use forward_dynamics::{arm_acceleration, forward_dynamics};
 pub use friction::{Friction, friction_compensation};
 pub use impedance::Impedance;
 pub use inverse::{InverseTerms, inverse_terms};
