@@ -19,6 +19,8 @@
 //!
 //! Every function exists twice: as a free function taking `q`, which computes its own trigonometry, and as a method of [`State`], which shares it.
 //!
+//! [`forward_dynamics`] (2.6) and [`arm_acceleration`] (2.24) solve the model for the accelerations, of the whole robot under its joint forces and of the arm under its torques while the platform's acceleration is given, by `mmgen_runtime`'s Cholesky factorisation of `H` and `H_m`.
+//!
 //! The controller of chapters 3–4 is `mmgen_runtime`'s, for this robot's [`State`] (which implements `mmgen_runtime::Model`): [`Combined`] (the combined velocity/torque controller, (3.2)–(3.8): platform velocity reference and arm torques per step), [`velocity_control`] (5.1) and [`torque_control`] (5.2) as baselines, [`inverse_terms`] (J#, N, Ṅ), [`saturate`] and [`acceleration_limits`] (4.4)–(4.10), [`obstacle_velocity`] (4.1), [`mobility_kappa`] and [`braking_deceleration`] (4.11)–(4.13), [`friction_compensation`] (5.2.1); [`CONFIG`] holds the description's gains.
 //!
 //! | function | mul | add | sin_cos | mul on a `State` | add on a `State` |

@@ -17,6 +17,7 @@ pub mod functions;
 mod items;
 mod manifest;
 mod root;
+mod solve;
 mod state;
 pub mod write;
 

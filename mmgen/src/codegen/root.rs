@@ -61,6 +61,10 @@ pub(super) fn crate_doc(robot: &Robot, source: &str, stats: &[FunctionStats]) ->
          The P matrix of (2.25), `q_r = P q_nr`:\n\n```text\n{prows}\n```\n\n\
          Every function exists twice: as a free function taking `q`, which computes its own \
          trigonometry, and as a method of [`State`], which shares it.\n\n\
+         [`forward_dynamics`] (2.6) and [`arm_acceleration`] (2.24) solve the model for the \
+         accelerations, of the whole robot under its joint forces and of the arm under its \
+         torques while the platform's acceleration is given, by `mmgen_runtime`'s Cholesky \
+         factorisation of `H` and `H_m`.\n\n\
          The controller of chapters 3–4 is `mmgen_runtime`'s, for this robot's [`State`] (which \
          implements `mmgen_runtime::Model`): [`Combined`] (the combined velocity/torque \
          controller, (3.2)–(3.8): platform velocity reference and arm torques per step), \

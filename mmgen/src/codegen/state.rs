@@ -39,8 +39,10 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
         }
     });
     let model = model_impl();
+    let solve = super::solve::solve_items();
     Ok(quote! {
-        //! The precomputed state every function can share, and the controller's view of it.
+        //! The precomputed state every function can share, the controller's view of it, and the
+        //! model solved for the accelerations.
         // Folded physical constants can coincide with the digits of π or e.
         #![allow(clippy::approx_constant)]
 
@@ -75,6 +77,8 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
         }
 
         #model
+
+        #solve
     })
 }
 
