@@ -40,9 +40,11 @@ use std::collections::BTreeMap;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use common::Rng;
-use common::urdf_model::{Body, Motion, PlatformSpec, UrdfModel};
-
-const UR5: &str = include_str!("../../robots/urdf/ur5_robot.urdf");
+use common::urdf_model::UrdfModel;
+use common::urdf_robots::{
+    PANDA, UR5, exact_quarter_turns, panda_mobile_model, ur5_ridgeback_model,
+    ur5_ridgeback_platform,
+};
 
 /// States per check.
 const STATES: usize = 200;
@@ -830,40 +832,6 @@ fn dh_standard(theta: f64, d: f64, a: f64, alpha: f64) -> Pose {
 // ---------------------------------------------------------------------------------------------
 // ur5_ridgeback: robots/ur5_ridgeback.toml.
 
-/// The platform of `robots/ur5_ridgeback.toml`: x, y, yaw; `world` mounted at (0, 0, 0.32) in
-/// the platform frame; a 135 kg box 0.96 × 0.79 × 0.32 m with its centre at (0, 0, 0.16) in
-/// the platform frame (on the floor, as the TOML writes it) and the TOML's box inertias m(b² + c²)/12 about
-/// it, worked by hand:
-/// xx = 135·(0.79² + 0.32²)/12 = 135·(0.6241 + 0.1024)/12 = 135·0.7265/12 = 8.173125,
-/// yy = 135·(0.96² + 0.32²)/12 = 135·(0.9216 + 0.1024)/12 = 135·1.024/12 = 11.52,
-/// zz = 135·(0.96² + 0.79²)/12 = 135·(0.9216 + 0.6241)/12 = 135·1.5457/12 = 17.389125.
-fn ur5_ridgeback_platform() -> PlatformSpec {
-    PlatformSpec {
-        motions: vec![Motion::X, Motion::Y, Motion::Yaw],
-        mount_xyz: [0.0, 0.0, 0.32],
-        mount_rpy: [0.0; 3],
-        body: Some(Body::new(
-            135.0,
-            [0.0, 0.0, 0.16],
-            [8.173125, 11.52, 17.389125, 0.0, 0.0, 0.0],
-        )),
-    }
-}
-
-/// The numeric model of `robots/ur5_ridgeback.toml` from `urdf` (the UR5's, or a variant):
-/// chain `world` → `tool0`, gravity (0, 0, −9.81), the tool point at tool0's origin.
-fn ur5_ridgeback_model(urdf: &str) -> UrdfModel {
-    UrdfModel::new(
-        urdf,
-        "world",
-        "tool0",
-        ur5_ridgeback_platform(),
-        [0.0, 0.0, -9.81],
-        [0.0; 3],
-    )
-    .unwrap()
-}
-
 /// Universal Robots' published standard DH of the UR5 (θᵢ = qᵢ, no offsets):
 /// d = (0.089159, 0, 0, 0.10915, 0.09465, 0.0823), a = (0, −0.425, −0.39225, 0, 0, 0),
 /// α = (π/2, 0, 0, π/2, −π/2, 0), between the constant base transform Rz(π) (`base_link` ←
@@ -885,16 +853,6 @@ fn ur5_published_tool_point(q: &[f64]) -> [f64; 3] {
         .1
 }
 
-/// The URDF with its 12-digit quarter turns `1.57079632679` written as the f64 nearest π/2,
-/// the value mmgen's exact quarter turn takes (see the module documentation). The 12-digit π
-/// `3.14159265359` stays: it turns only the massless `base` link, off the chain, and appears
-/// in position limits, which are compared as written.
-fn exact_quarter_turns(urdf: &str) -> String {
-    let exact = urdf.replace("1.57079632679", "1.5707963267948966");
-    assert_ne!(exact, urdf, "the URDF has 12-digit quarter turns");
-    exact
-}
-
 fn ur5_ridgeback() -> UrdfRobot {
     UrdfRobot {
         emitted: emitted!(ur5_ridgeback),
@@ -914,25 +872,6 @@ urdf_robot_tests!(ur5_ridgeback_vs_urdf, ur5_ridgeback, position_limits:);
 
 // ---------------------------------------------------------------------------------------------
 // panda_mobile: robots/panda_mobile.toml.
-
-const PANDA: &str = include_str!("../../robots/urdf/panda.urdf");
-
-/// The platform of `robots/panda_mobile.toml`: x, y, yaw; `panda_link0` mounted at
-/// (0, 0, 0.4); an 80 kg box 0.6 × 0.6 × 0.4 m with its centre at (0, 0, 0.2) and the TOML's
-/// box inertias m(b² + c²)/12, worked by hand: xx = yy = 80·(0.36 + 0.16)/12 = 80·0.52/12 =
-/// 3.4666…, zz = 80·(0.36 + 0.36)/12 = 80·0.72/12 = 4.8.
-fn panda_mobile_platform() -> PlatformSpec {
-    PlatformSpec {
-        motions: vec![Motion::X, Motion::Y, Motion::Yaw],
-        mount_xyz: [0.0, 0.0, 0.4],
-        mount_rpy: [0.0; 3],
-        body: Some(Body::new(
-            80.0,
-            [0.0, 0.0, 0.2],
-            [80.0 * 0.52 / 12.0, 80.0 * 0.52 / 12.0, 4.8, 0.0, 0.0, 0.0],
-        )),
-    }
-}
 
 /// Modified DH (Craig): Rx(α) Tx(a) Rz(θ) Tz(d).
 fn dh_modified(a: f64, alpha: f64, theta: f64, d: f64) -> Pose {
@@ -967,15 +906,7 @@ fn panda_published_tool_point(q: &[f64]) -> [f64; 3] {
 fn panda_mobile() -> UrdfRobot {
     UrdfRobot {
         emitted: emitted!(panda_mobile),
-        model: UrdfModel::new(
-            PANDA,
-            "panda_link0",
-            "panda_link8",
-            panda_mobile_platform(),
-            [0.0, 0.0, -9.81],
-            [0.0; 3],
-        )
-        .unwrap(),
+        model: panda_mobile_model(),
         urdf: PANDA,
         velocity_limits: &panda_mobile::VELOCITY_LIMITS,
         torque_limits: &panda_mobile::TORQUE_LIMITS,

@@ -4,6 +4,7 @@
 
 pub mod rnea;
 pub mod urdf_model;
+pub mod urdf_robots;
 
 use std::path::{Path, PathBuf};
 
