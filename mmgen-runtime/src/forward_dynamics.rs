@@ -105,6 +105,84 @@ where
     solve_inertia(&model.h_m(), &rhs)
 }
 
+/// The forward dynamics of an emitted crate, the same for every robot: the free functions
+/// `forward_dynamics(q, qd, tau)` and `arm_acceleration(q, qd, qdd_platform, tau_arm)`, each
+/// building the state at `q`, and the `State` methods of the same names, each delegating to
+/// this module's generic function. `$state` is the emitted `State`, which the items' docs link
+/// to by that name. Not a public interface: emitted code reaches it as
+/// `mmgen_runtime::__private::impl_forward_dynamics!`.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __impl_forward_dynamics {
+    ($state:ident, $n:ident, $p:ident, $m:ident) => {
+        /// Joint accelerations `q̈` (2.6), N entries, under the generalised forces `tau` at the
+        /// joint coordinates `q` moving with `qd`: `H q̈ = τ − C q̇ − g` solved by the Cholesky
+        /// factorisation of `H` in [`mmgen_runtime::forward_dynamics`], which says what happens
+        /// where `H` does not factorise (the result is always finite).
+        ///
+        /// `q` in rad or m, `qd` in rad/s or m/s, `tau` in N·m for revolute joints and N for
+        /// prismatic ones; the result in rad/s² or m/s².
+        ///
+        /// Computes its own sines and cosines; to share them between calls, build a [`State`]
+        /// once and call [`State::forward_dynamics`].
+        #[must_use]
+        #[inline]
+        pub fn forward_dynamics(q: &[f64; $n], qd: &[f64; $n], tau: &[f64; $n]) -> [f64; $n] {
+            $state::new(q).forward_dynamics(qd, tau)
+        }
+
+        /// Arm accelerations `q̈_m` (2.24), M entries, under the arm torques `tau_arm` (M
+        /// entries) while the platform accelerates with `qdd_platform` (P entries), at the
+        /// joint coordinates `q` moving with `qd` (all N): `H_m q̈_m = τ_m − H_pm q̈_p −
+        /// C_pmm q̇ − g_m` solved by the Cholesky factorisation of `H_m` in
+        /// [`mmgen_runtime::arm_acceleration`], which says what happens where `H_m` does not
+        /// factorise (the result is always finite). The inverse of [`State::arm_torque`] (3.8)
+        /// for a given platform acceleration.
+        ///
+        /// `q` in rad or m, `qd` in rad/s or m/s, `qdd_platform` in m/s² or rad/s², `tau_arm`
+        /// in N·m for revolute joints and N for prismatic ones; the result in rad/s² or m/s².
+        ///
+        /// Computes its own sines and cosines; to share them between calls, build a [`State`]
+        /// once and call [`State::arm_acceleration`].
+        #[must_use]
+        #[inline]
+        pub fn arm_acceleration(
+            q: &[f64; $n],
+            qd: &[f64; $n],
+            qdd_platform: &[f64; $p],
+            tau_arm: &[f64; $m],
+        ) -> [f64; $m] {
+            $state::new(q).arm_acceleration(qd, qdd_platform, tau_arm)
+        }
+
+        impl $state {
+            /// Joint accelerations `q̈` (2.6), N entries, under the generalised forces `tau` at
+            /// this state moving with `qd`: `H q̈ = τ − C q̇ − g` solved by
+            /// [`mmgen_runtime::forward_dynamics`]. Units as for [`forward_dynamics`].
+            #[must_use]
+            #[inline]
+            pub fn forward_dynamics(&self, qd: &[f64; $n], tau: &[f64; $n]) -> [f64; $n] {
+                $crate::forward_dynamics(self, qd, tau)
+            }
+
+            /// Arm accelerations `q̈_m` (2.24), M entries, under the arm torques `tau_arm` while
+            /// the platform accelerates with `qdd_platform`, at this state moving with `qd`:
+            /// `H_m q̈_m = τ_m − H_pm q̈_p − C_pmm q̇ − g_m` solved by
+            /// [`mmgen_runtime::arm_acceleration`]. Units as for [`arm_acceleration`].
+            #[must_use]
+            #[inline]
+            pub fn arm_acceleration(
+                &self,
+                qd: &[f64; $n],
+                qdd_platform: &[f64; $p],
+                tau_arm: &[f64; $m],
+            ) -> [f64; $m] {
+                $crate::arm_acceleration(self, qd, qdd_platform, tau_arm)
+            }
+        }
+    };
+}
+
 #[cfg(test)]
 mod tests {
     //! Against the cart-arm's own LU forward dynamics (`testing::forward_dynamics`, by

@@ -80,6 +80,7 @@ pub use mmgen_macros::mobile_manipulator;
 /// What emitted code needs and users do not: not a public interface, may change in any release.
 #[doc(hidden)]
 pub mod __private {
+    pub use crate::__impl_forward_dynamics as impl_forward_dynamics;
     pub use crate::__impl_model as impl_model;
     pub use crate::math::{atan, sin_cos, sqrt};
 
