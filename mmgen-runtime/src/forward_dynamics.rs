@@ -35,7 +35,7 @@ fn solve_inertia<const K: usize>(a: &[[f64; K]; K], b: &[f64; K]) -> [f64; K] {
 /// - `qd`: the joint velocities q̇, N entries, rad/s or m/s;
 /// - `tau`: the generalised forces τ, N entries, N·m for a revolute coordinate and N for a
 ///   prismatic one, in the robot's own joint coordinates (for absolute arm angles, the forces
-///   conjugate to them, `τ_nr = Pᵀ τ_r` of (2.30)).
+///   conjugate to them, `τ_nr = Pᵀ τ_r`, as (2.30) transforms g).
 ///
 /// Every joint is driven by its force here, the platform's too (the thesis's torque-controlled
 /// model of 5.2); for a velocity-controlled platform whose acceleration is known, see
@@ -45,13 +45,13 @@ fn solve_inertia<const K: usize>(a: &[[f64; K]; K], b: &[f64; K]) -> [f64; K] {
 /// `H` is positive definite for every physical robot. It is only semi-definite when a joint
 /// moves neither mass nor inertia (a massless, inertia-free link at the end of the chain, or a
 /// point mass on the last joint's axis), and it has no factor at all for a non-finite `q`. If
-/// the factorisation meets a pivot that is not positive, it is retried once with
-/// `H + δ I`, `δ = 10⁻¹⁰ tr H`: an acceleration along a direction that carries no inertia is
-/// then its force divided by δ (zero when `τ` is zero there: the model's own `C q̇` and `g`
-/// vanish along such a direction), and every other acceleration changes by about δ relative to the inertia along
-/// it. If `H + δ I` does not factorise either (an indefinite or non-finite `H`), or the result
-/// is not finite (a non-finite entry of `qd` or `tau` that enters it, or an overflow), the
-/// result is `[0.0; N]`, no acceleration. It never panics, and it is always finite.
+/// the factorisation meets a pivot that is not positive, it is retried once with `H + δ I`,
+/// `δ = 10⁻¹⁰ tr H`: an acceleration along a direction that carries no inertia is then its
+/// force divided by δ (zero when `τ` is zero there: the model's own `C q̇` and `g` vanish along
+/// such a direction), and the others change by about δ/λ relative, λ the inertia along them.
+/// If `H + δ I` does not factorise either (an indefinite or non-finite `H`), or the result is
+/// not finite (a non-finite entry of `qd` or `tau` that enters it, or an overflow), the result
+/// is `[0.0; N]`, no acceleration. It never panics, and it is always finite.
 #[must_use]
 pub fn forward_dynamics<S, const N: usize, const P: usize, const M: usize, const T: usize>(
     model: &S,
