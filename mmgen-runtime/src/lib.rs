@@ -12,6 +12,7 @@
 //!
 //! | thesis | here |
 //! |---|---|
+//! | (2.6), (2.24) forward dynamics | [`forward_dynamics`], [`arm_acceleration`] |
 //! | (3.2)–(3.8) combined control | [`Combined`], [`Config`], [`Reference`], [`NullReference`], [`Command`] |
 //! | (3.4) null-space posture law | [`Posture`] |
 //! | (2.3), (3.3) task pose and error | [`TaskPose`]: a point `[f64; T]`, [`PlanarPose`], [`Pose`]; [`rotation`] |
@@ -42,6 +43,7 @@
 
 mod baselines;
 mod combined;
+mod forward_dynamics;
 mod friction;
 mod heading;
 mod impedance;
@@ -68,6 +70,7 @@ pub use baselines::{torque_control, velocity_control};
 pub use combined::{
     Combined, Command, Config, DEFAULT_SINGULAR_THRESHOLD, NullReference, Reference, Status,
 };
+pub use forward_dynamics::{arm_acceleration, forward_dynamics};
 pub use friction::{Friction, friction_compensation};
 pub use impedance::Impedance;
 pub use inverse::{InverseTerms, inverse_terms};
@@ -85,6 +88,7 @@ pub use mmgen_macros::mobile_manipulator;
 /// What emitted code needs and users do not: not a public interface, may change in any release.
 #[doc(hidden)]
 pub mod __private {
+    pub use crate::__impl_forward_dynamics as impl_forward_dynamics;
     pub use crate::__impl_model as impl_model;
     pub use crate::heading::{heading_jacobian, heading_jacobian_dot, heading_jacobian_dot_qd};
     pub use crate::math::{atan, sin_cos, sqrt};
