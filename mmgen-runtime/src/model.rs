@@ -84,22 +84,48 @@ pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>:
 
     /// The arm torques `[H_pm H_m] q̈ + C_pmm q̇ + g_m` (3.8) of the reduced model (2.24).
     fn arm_torque(&self, qd: &[f64; N], qdd: &[f64; N]) -> [f64; M];
+
+    /// Joint position lower limits, rad or m; −∞ (the default) where a joint has none. With
+    /// the other limits, what [`Combined::step`](crate::Combined::step) checks a measurement
+    /// against before it trusts it (the safe hold).
+    const LOWER_LIMITS: [f64; N] = [f64::NEG_INFINITY; N];
+
+    /// Joint position upper limits, rad or m; +∞ (the default) where a joint has none.
+    const UPPER_LIMITS: [f64; N] = [f64::INFINITY; N];
+
+    /// Joint speed limits (magnitudes), rad/s or m/s; +∞ (the default) where a joint has none.
+    const VELOCITY_LIMITS: [f64; N] = [f64::INFINITY; N];
+
+    /// Joint acceleration limits (magnitudes), rad/s² or m/s²; +∞ (the default) where a joint
+    /// has none. For the platform, the saturation `a_sat` of its velocity loop (2.1): the
+    /// safe hold brakes its velocity reference at this rate.
+    const ACCELERATION_LIMITS: [f64; N] = [f64::INFINITY; N];
 }
 
 /// `impl Model for State` of an emitted crate: the same delegation for every robot. Each method
 /// is the emitted (inherent) function of the same name; the task is the tool point, its error
 /// `r − x`, the weight law's reach the tool point less the arm base, and the platform is
-/// commanded in its joint coordinates, `[f64; P]`, at the rate `q̈_p`. Not a public interface:
-/// emitted code reaches it as `mmgen_runtime::__private::impl_model!`.
+/// commanded in its joint coordinates, `[f64; P]`, at the rate `q̈_p`. The optional
+/// `limits = <module>` names the module holding the crate's `LOWER_LIMITS`, `UPPER_LIMITS`,
+/// `VELOCITY_LIMITS` and `ACCELERATION_LIMITS` for the trait's constants; without it they keep
+/// their defaults (no limits). Not a public interface: emitted code reaches it as
+/// `mmgen_runtime::__private::impl_model!`.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __impl_model {
-    ($state:ident, $n:ident, $p:ident, $m:ident, $t:ident) => {
+    ($state:ident, $n:ident, $p:ident, $m:ident, $t:ident $(, limits = $($limits:ident)::+)?) => {
         /// The controller's view of the model (`mmgen_runtime::Model`): every method is the
         /// emitted function of the same name.
         impl $crate::Model<$n, $p, $m, $t> for $state {
             type Pose = [f64; $t];
             type PlatformCommand = [f64; $p];
+
+            $(
+                const LOWER_LIMITS: [f64; $n] = $($limits::)+LOWER_LIMITS;
+                const UPPER_LIMITS: [f64; $n] = $($limits::)+UPPER_LIMITS;
+                const VELOCITY_LIMITS: [f64; $n] = $($limits::)+VELOCITY_LIMITS;
+                const ACCELERATION_LIMITS: [f64; $n] = $($limits::)+ACCELERATION_LIMITS;
+            )?
 
             #[inline]
             fn platform_command_rate(&self, qdd: &[f64; $n]) -> [f64; $p] {

@@ -11,7 +11,10 @@
 //!   `H33 = I2 + m2 lc2²` (s2 = sin q2, s23 = sin(q2 + q3), …);
 //! - `C q̇ = (−(m1 lc1 + m2 l1) c2 q̇2² − m2 lc2 c23 (q̇2 + q̇3)², −h (2 q̇2 q̇3 + q̇3²), h q̇2²)`
 //!   with `h = m2 l1 lc2 s3`;
-//! - `g = (0, (m1 lc1 + m2 l1) g0 c2 + m2 lc2 g0 c23, m2 lc2 g0 c23)`.
+//! - `g = (0, (m1 lc1 + m2 l1) g0 c2 + m2 lc2 g0 c23, m2 lc2 g0 c23)`;
+//! - limits for the safe hold: positions `[−11, 12]` m, `[−10.5, 10.75]` rad,
+//!   `[−10.25, 10.5]` rad; speeds 12 m/s, 10.5 rad/s, 11 rad/s; the cart's acceleration
+//!   2.5 m/s².
 
 use crate::Model;
 
@@ -63,6 +66,14 @@ pub(crate) struct CartArm {
 impl Model<3, 1, 2, 2> for CartArm {
     type Pose = [f64; 2];
     type PlatformCommand = [f64; 1];
+
+    // Wide enough for every random state the other tests draw (|q| ≤ 10, |q̇| ≤ 20 within
+    // twice the speed limits), and different per joint and side, so that a test of the safe
+    // hold sees which limit was used.
+    const LOWER_LIMITS: [f64; 3] = [-11.0, -10.5, -10.25];
+    const UPPER_LIMITS: [f64; 3] = [12.0, 10.75, 10.5];
+    const VELOCITY_LIMITS: [f64; 3] = [12.0, 10.5, 11.0];
+    const ACCELERATION_LIMITS: [f64; 3] = [2.5, 40.0, 50.0];
 
     fn platform_command_rate(&self, qdd: &[f64; 3]) -> [f64; 1] {
         [qdd[0]]

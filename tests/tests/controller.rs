@@ -741,3 +741,37 @@ fn limits_and_obstacle_data_come_from_the_description() {
     assert_eq!(g::ACCELERATION_LIMITS[..3], [3.15, 3.15, 3.53]);
     assert_eq!((g::RATE, g::D_SOI, g::K_S), (500.0, 0.4, 0.1));
 }
+
+#[test]
+fn the_model_carries_the_crates_limits() {
+    // What the controller's safe hold checks against: the emitted constants, through the trait.
+    use mmgen_runtime::Model;
+    assert_eq!(<State as Model<N, P, M, 2>>::LOWER_LIMITS, g::LOWER_LIMITS);
+    assert_eq!(<State as Model<N, P, M, 2>>::UPPER_LIMITS, g::UPPER_LIMITS);
+    assert_eq!(
+        <State as Model<N, P, M, 2>>::VELOCITY_LIMITS,
+        g::VELOCITY_LIMITS
+    );
+    assert_eq!(
+        <State as Model<N, P, M, 2>>::ACCELERATION_LIMITS,
+        g::ACCELERATION_LIMITS
+    );
+    use ur5_ridgeback as u;
+    type Ur5 = u::State;
+    const NU: usize = u::N;
+    assert_eq!(
+        <Ur5 as Model<NU, { u::P }, { u::M }, { u::TASK }>>::LOWER_LIMITS,
+        u::LOWER_LIMITS
+    );
+    assert_eq!(
+        <Ur5 as Model<NU, { u::P }, { u::M }, { u::TASK }>>::UPPER_LIMITS,
+        u::UPPER_LIMITS
+    );
+    assert_eq!(
+        <Ur5 as Model<NU, { u::P }, { u::M }, { u::TASK }>>::VELOCITY_LIMITS,
+        u::VELOCITY_LIMITS
+    );
+    // The UR5's elbow is limited to ±π, its other joints to ±2π; the base has no limits.
+    assert!((u::UPPER_LIMITS[5] - core::f64::consts::PI).abs() < 1e-11);
+    assert!(u::LOWER_LIMITS[..3].iter().all(|x| *x == f64::NEG_INFINITY));
+}

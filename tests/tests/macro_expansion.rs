@@ -132,6 +132,16 @@ fn expansion_gives_the_generated_crates_numbers() {
         assert_eq!(a.c_pmm(&qd), b.c_pmm(&qd));
         assert_eq!(a.h_pm(), b.h_pm());
     }
+    // The limits the controller's safe hold checks, through the trait.
+    use mmgen_runtime::Model;
+    assert_eq!(
+        <xr4000::State as Model<7, 3, 4, 2>>::VELOCITY_LIMITS,
+        g::VELOCITY_LIMITS
+    );
+    assert_eq!(
+        <xr4000::State as Model<7, 3, 4, 2>>::ACCELERATION_LIMITS,
+        g::ACCELERATION_LIMITS
+    );
 }
 
 #[test]

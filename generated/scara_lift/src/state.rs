@@ -82,4 +82,6 @@ impl State {
         &self.q
     }
 }
-::mmgen_runtime::__private::impl_model!(State, N, P, M, TASK);
+::mmgen_runtime::__private::impl_model!(
+    State, N, P, M, TASK, limits = super::controller
+);

@@ -81,10 +81,11 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
 /// `impl Model for State`, the same delegation for every robot, so it is written once in the
 /// runtime (`impl_model!`): each method is the emitted one of the same name; the task is the
 /// tool point, its error `r − x`, the weight law's reach the tool point less the arm base, and
-/// the platform is commanded in its joint coordinates.
+/// the platform is commanded in its joint coordinates. The trait's limit constants are the
+/// `controller` module's (the safe hold checks measurements against them).
 fn model_impl() -> TokenStream {
     quote! {
-        ::mmgen_runtime::__private::impl_model!(State, N, P, M, TASK);
+        ::mmgen_runtime::__private::impl_model!(State, N, P, M, TASK, limits = super::controller);
     }
 }
 
