@@ -3,6 +3,7 @@
 //! reference (3.7) and the arm's torques (3.8).
 
 use crate::Model;
+use crate::hold::{Fault, Hold, Latch};
 use crate::impedance::{Impedance, arm_mobility};
 use crate::inverse::Inverse;
 use crate::linalg::{add, mat_vec, sub};
@@ -35,6 +36,10 @@ pub struct Config<const N: usize, const T: usize> {
     /// Configuration-independent impedance (3.2.2): when set, `K_d = M_m⁻¹ D` and
     /// `K_p = M_m⁻¹ K` with `M_m = (J_m H_m⁻¹ J_mᵀ)⁻¹`, replacing `kp` and `kd`.
     pub impedance: Option<Impedance<T>>,
+    /// The safe hold on a bad measurement ([`Combined::step`]); absent from a serialised
+    /// configuration, [`Hold::DEFAULT`].
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub hold: Hold,
 }
 
 /// The task reference: pose, velocity, acceleration (m, m/s, m/s² for a point task).
@@ -74,8 +79,12 @@ pub struct Status {
     /// platform–arm coupling); W = H (k = 1) was used instead.
     pub weight_clamped: bool,
     /// The arm weight k used; under the dynamically consistent weight (3.19), which does not
-    /// use it, the law's value at this state.
+    /// use it, the law's value at this state. Zero during the safe hold, which uses no weight.
     pub k: f64,
+    /// The latched fault while the controller holds ([`Combined::step`]); `None` otherwise.
+    /// During the hold `singular` and `weight_clamped` are false: nothing of (3.2)–(3.8) is
+    /// computed.
+    pub fault: Option<Fault>,
 }
 
 /// One step's commands, for a platform commanded by `C` (its model's
@@ -89,7 +98,8 @@ pub struct Command<C, const N: usize, const M: usize> {
     pub platform_velocity: C,
     /// The arm torques τ_mc (3.8): N·m for revolute joints, N for prismatic ones.
     pub arm_torque: [f64; M],
-    /// The commanded joint acceleration q̈_c (3.2).
+    /// The commanded joint acceleration q̈_c (3.2); zero during the safe hold, which resolves
+    /// no acceleration (the platform's braking shows in `platform_velocity`).
     pub acceleration: [f64; N],
     /// Diagnostics.
     pub status: Status,
@@ -109,6 +119,7 @@ pub struct Combined<
     /// The platform velocity reference q̇_pc, integrated from the commanded platform
     /// acceleration.
     pub platform_velocity: S::PlatformCommand,
+    pub(crate) latch: Latch<N, M>,
     model: core::marker::PhantomData<fn() -> S>,
 }
 
@@ -133,6 +144,7 @@ impl<S: Model<N, P, M, T>, const N: usize, const P: usize, const M: usize, const
         f.debug_struct("Combined")
             .field("config", &self.config)
             .field("platform_velocity", &self.platform_velocity)
+            .field("latch", &self.latch)
             .finish()
     }
 }
@@ -141,7 +153,9 @@ impl<S: Model<N, P, M, T>, const N: usize, const P: usize, const M: usize, const
     for Combined<S, N, P, M, T>
 {
     fn eq(&self, other: &Self) -> bool {
-        self.config == other.config && self.platform_velocity == other.platform_velocity
+        self.config == other.config
+            && self.platform_velocity == other.platform_velocity
+            && self.latch == other.latch
     }
 }
 
@@ -156,6 +170,7 @@ where
         Self {
             config,
             platform_velocity,
+            latch: Latch::new(),
             model: core::marker::PhantomData,
         }
     }
@@ -176,6 +191,35 @@ where
     /// One control step at joint coordinates `q` and velocities `qd` (rad, m, per second),
     /// `dt` (s) after the last: the platform velocity reference (3.7), integrated from the
     /// commanded platform acceleration, and the arm torques (3.8).
+    ///
+    /// # The safe hold
+    /// The measurement is checked first against the model's limits ([`Model::LOWER_LIMITS`],
+    /// [`Model::UPPER_LIMITS`], [`Model::VELOCITY_LIMITS`]; ±∞, no check, where a robot has
+    /// none): a non-finite entry of `q` or `qd`, a coordinate beyond its limits by more than
+    /// [`Hold::margin`], or a speed above [`Hold::speed_factor`] times its limit latches a
+    /// [`Fault`], and so does a command that comes out non-finite from a valid measurement (a
+    /// non-finite reference, `dt` or gain). From that step on, until [`reset`](Self::reset),
+    /// whatever the measurements, the step returns the hold, with the fault in
+    /// [`Status::fault`]:
+    ///
+    /// - arm torques `τ_m = g_m(q_h) − k_d H_m(q_h) q̇_m`: the reduced model's gravity (2.10) at
+    ///   the hold posture `q_h`, less a damping scaled by the arm's inertia there (see [`Hold`]
+    ///   for why), with `q̇_m` clamped to the speed check's bound; without the damping when
+    ///   any entry of `qd` is not finite;
+    /// - the platform velocity reference: each entry moves toward zero by at most
+    ///   `a_max·dt`, `a_max` its joint's [`Model::ACCELERATION_LIMITS`] entry (entry `i` of
+    ///   the command braking at joint `i`'s limit: a platform commanded in its joint
+    ///   coordinates, as every emitted model's is); at once where that is not a positive
+    ///   finite number, or when `dt` is NaN or negative;
+    /// - `acceleration`: zero; `status`: `singular` and `weight_clamped` false, `k` zero.
+    ///
+    /// The hold posture `q_h` is the `q` of the last step whose measurement passed the checks:
+    /// at the fault, the one before it; during the hold, a measurement that passes does not
+    /// clear the fault but becomes `q_h`, so that gravity stays compensated where the arm is
+    /// ([`Hold`] says why). If no measurement has passed yet, it is the faulted `q` moved into
+    /// the position limits, a non-finite coordinate taken as 0: exact in the joints that
+    /// measured well, which compensates a gravity-loaded arm better than no torque (that lets
+    /// it fall). Every output is finite for any input.
     pub fn step(
         &mut self,
         q: &[f64; N],
@@ -184,23 +228,24 @@ where
         null: Option<&NullReference<N>>,
         dt: f64,
     ) -> Command<S::PlatformCommand, N, M> {
+        if let Some(hold) = self.hold_if_faulted(q, qd, dt) {
+            return hold;
+        }
         let model = S::new(q);
         let (qdd, status) = self.acceleration(&model, qd, reference, null);
         let rate = model.platform_command_rate(&qdd);
-        for (v, a) in self
-            .platform_velocity
-            .as_mut()
-            .iter_mut()
-            .zip(rate.as_ref())
-        {
+        // Committed only if the command is finite.
+        let mut platform_velocity = self.platform_velocity;
+        for (v, a) in platform_velocity.as_mut().iter_mut().zip(rate.as_ref()) {
             *v += a * dt;
         }
-        Command {
-            platform_velocity: self.platform_velocity,
+        let command = Command {
+            platform_velocity,
             arm_torque: model.arm_torque(qd, &qdd),
             acceleration: qdd,
             status,
-        }
+        };
+        self.commit_or_hold(command, q, qd, dt)
     }
 }
 
@@ -252,26 +297,10 @@ mod tests {
     //! The controller on the hand-written cart with a 2R arm ([`crate::testing::CartArm`]).
     #![allow(clippy::needless_range_loop)]
     use super::*;
-    use crate::testing::{CartArm, Rng, forward_dynamics};
+    use crate::testing::{CartArm, Rng, config, forward_dynamics};
     use crate::{inverse_terms, torque_control, velocity_control};
 
     type Controller = Combined<CartArm, 3, 1, 2, 2>;
-
-    fn config() -> Config<3, 2> {
-        Config {
-            kp: [100.0, 100.0],
-            kd: [20.0, 20.0],
-            kn: [5.0; 3],
-            weight: WeightLaw {
-                a: 2.0,
-                b: 1.0,
-                c: 1.0,
-            },
-            weighting: Weighting::Thesis,
-            singular_threshold: 1e-4,
-            impedance: None,
-        }
-    }
 
     fn random_state(rng: &mut Rng) -> ([f64; 3], [f64; 3]) {
         // Elbow bent away from the singular stretched and folded arm.
@@ -581,6 +610,11 @@ mod serde_tests {
                 stiffness: [400.0, 300.0],
                 damping: [40.0, 30.0],
             }),
+            hold: Hold {
+                margin: 0.125,
+                speed_factor: 3.0,
+                damping: 12.5,
+            },
         };
         let text = toml::to_string(&config).expect("serialises");
         assert!(text.contains("kn = [1.0, 2.0, 0.125]"), "{text}");
@@ -592,6 +626,18 @@ mod serde_tests {
         let parsed: Config<3, 2> = toml::from_str(by_hand).expect("a hand-written config");
         assert_eq!(parsed.kn, [1.0; 3]);
         assert_eq!(parsed.impedance, None);
+        // A file without `[hold]` gets the default hold; one that sets part of it, the default
+        // for the rest.
+        assert_eq!(parsed.hold, Hold::DEFAULT);
+        let partial: Config<3, 2> =
+            toml::from_str(&format!("{by_hand}[hold]\nmargin = 0.1\n")).expect("a partial hold");
+        assert_eq!(
+            partial.hold,
+            Hold {
+                margin: 0.1,
+                ..Hold::DEFAULT
+            }
+        );
         // A list of the wrong length is an error, not a truncation.
         let wrong = by_hand.replace("kn = [1, 1, 1]", "kn = [1, 1]");
         let err = toml::from_str::<Config<3, 2>>(&wrong).expect_err("two entries for three joints");
@@ -661,6 +707,7 @@ mod finite {
                     stiffness: rng.array(0.0, 1e4),
                     damping: rng.array(0.0, 1e3),
                 }),
+                hold: Hold::DEFAULT,
             };
             let reference = Reference {
                 r: rng.array(-5.0, 5.0),

@@ -54,6 +54,7 @@ impl<const N: usize, const P: usize, const M: usize, const T: usize> Inverse<N, 
             singular,
             weight_clamped: weight.clamped,
             k: weight.k,
+            fault: None,
         };
         Inverse {
             weight,

@@ -21,10 +21,34 @@
 //! | (4.11)–(4.13) mobility region | [`mobility_kappa`], [`braking_deceleration`] |
 //! | (5.1), (5.2) baselines | [`velocity_control`], [`torque_control`] |
 //! | (5.2.1) friction | [`Friction`], [`friction_compensation`] |
+//! | — the safe hold on a bad measurement | [`Combined::step`], [`Hold`], [`Fault`] |
 //!
 //! `#![no_std]`, no allocation, no `unsafe`, no panics: every loop runs over compile-time
 //! dimensions, a near-singular `J W⁻¹ Jᵀ` is damped rather than inverted (and reported in
-//! [`Status`]), and finite inputs give finite outputs.
+//! [`Status`]), and finite inputs give finite outputs; [`Combined::step`]'s outputs are finite
+//! for any input.
+//!
+//! # The safe hold
+//! [`Combined::step`] does not trust a measurement blindly. A non-finite entry of `q` or `q̇`,
+//! a coordinate beyond its position limits by more than [`Hold::margin`], a speed above
+//! [`Hold::speed_factor`] (2) times its velocity limit, or a command that comes out non-finite
+//! latches a [`Fault`] (reported in [`Status::fault`]). Until [`Combined::reset`] the step then
+//! returns the hold, whatever it measures:
+//!
+//! - the arm keeps still under gravity compensation at the last valid posture `q_h`, damped:
+//!   `τ_m = g_m(q_h) − k_d H_m(q_h) q̇_m` ((2.10), (2.11); [`Hold`] says why this D), without
+//!   the damping when `q̇` is not finite;
+//! - the platform velocity reference brakes to zero at the platform joints' acceleration
+//!   limits (`a_max·dt` per step; at once where there is no finite limit);
+//! - the commanded acceleration is zero.
+//!
+//! The limits are the model's: [`Model::LOWER_LIMITS`], [`Model::UPPER_LIMITS`],
+//! [`Model::VELOCITY_LIMITS`] and [`Model::ACCELERATION_LIMITS`], which each emitted crate fills
+//! from its description (±∞, no check, where it gives none: a robot without limits has only the
+//! non-finite checks). `Combined::new(CONFIG, …)` therefore holds safely by default; the margin,
+//! the speed factor and `k_d` are [`Config::hold`], [`Hold::DEFAULT`] in every emitted `CONFIG`.
+//! [`Combined::step`] documents every case; the baselines [`velocity_control`] and
+//! [`torque_control`] are single evaluations without it.
 //!
 //! # Features
 //! - `macros`: `mobile_manipulator!(path = "robot.toml", mod = arm)`, the emitted model inside
@@ -41,6 +65,7 @@
 mod baselines;
 mod combined;
 mod friction;
+mod hold;
 mod impedance;
 mod inverse;
 mod linalg;
@@ -63,6 +88,7 @@ pub use combined::{
     Combined, Command, Config, DEFAULT_SINGULAR_THRESHOLD, NullReference, Reference, Status,
 };
 pub use friction::{Friction, friction_compensation};
+pub use hold::{Fault, Hold};
 pub use impedance::Impedance;
 pub use inverse::{InverseTerms, inverse_terms};
 pub use mobility::{braking_deceleration, mobility_kappa};

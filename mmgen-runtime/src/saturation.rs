@@ -186,6 +186,7 @@ mod tests {
             weighting: Weighting::Thesis,
             singular_threshold: 1e-4,
             impedance: None,
+            hold: crate::Hold::DEFAULT,
         };
         let mut rng = Rng::new(21);
         let (mut compensated, mut scaled) = (0, 0);

@@ -16,7 +16,7 @@
 //!   `[−10.25, 10.5]` rad; speeds 12 m/s, 10.5 rad/s, 11 rad/s; the cart's acceleration
 //!   2.5 m/s².
 
-use crate::Model;
+use crate::{Config, Hold, Model, WeightLaw, Weighting};
 
 /// A linear congruential generator (Knuth's MMIX constants): deterministic test data.
 pub(crate) struct Rng(u64);
@@ -37,6 +37,25 @@ impl Rng {
 
     pub(crate) fn array<const K: usize>(&mut self, lo: f64, hi: f64) -> [f64; K] {
         core::array::from_fn(|_| self.uniform(lo, hi))
+    }
+}
+
+/// The controller configuration of the tests on [`CartArm`]: critically damped task gains
+/// (K_d² = 4 K_p, ω = 10 /s), the thesis's weight, the default hold.
+pub(crate) fn config() -> Config<3, 2> {
+    Config {
+        kp: [100.0, 100.0],
+        kd: [20.0, 20.0],
+        kn: [5.0; 3],
+        weight: WeightLaw {
+            a: 2.0,
+            b: 1.0,
+            c: 1.0,
+        },
+        weighting: Weighting::Thesis,
+        singular_threshold: 1e-4,
+        impedance: None,
+        hold: Hold::DEFAULT,
     }
 }
 

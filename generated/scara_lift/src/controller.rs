@@ -4,11 +4,11 @@
 #![allow(clippy::approx_constant)]
 use super::{M, N, P, State, TASK};
 pub use ::mmgen_runtime::{
-    Friction, Saturation, Status, WeightLaw, Weighting, acceleration_limits,
+    Fault, Friction, Hold, Saturation, Status, WeightLaw, Weighting, acceleration_limits,
     braking_deceleration, friction_compensation, inverse_terms, mobility_kappa,
     obstacle_velocity, saturate, torque_control, velocity_control,
 };
-/// The combined velocity/torque controller (3.2)–(3.8) for this robot: `Combined::new(CONFIG, [0.0; P])`, then every control period `step(&q, &qd, &reference, None, dt)` gives the platform velocity reference (3.7) and the arm torques (3.8); the methods are [`mmgen_runtime::Combined`]'s.
+/// The combined velocity/torque controller (3.2)–(3.8) for this robot: `Combined::new(CONFIG, [0.0; P])`, then every control period `step(&q, &qd, &reference, None, dt)` gives the platform velocity reference (3.7) and the arm torques (3.8), or the safe hold once a measurement is bad (non-finite, or beyond the limits below: see [`Fault`]); the methods are [`mmgen_runtime::Combined`]'s.
 pub type Combined = ::mmgen_runtime::Combined<State, N, P, M, TASK>;
 /// One step's commands: platform velocity (3.7), arm torques (3.8).
 pub type Command = ::mmgen_runtime::Command<[f64; P], N, M>;
@@ -22,7 +22,7 @@ pub type InverseTerms = ::mmgen_runtime::InverseTerms<N, TASK>;
 pub type NullReference = ::mmgen_runtime::NullReference<N>;
 /// The task reference r, ṙ, r̈ (m, m/s, m/s²).
 pub type Reference = ::mmgen_runtime::Reference<[f64; TASK], TASK>;
-/// The description's controller configuration: K_p = [1000, 1000, 1000] (1/s²) and K_d = [160, 160, 160] (1/s) of (3.3), K_n = [1, 1, 1, 1, 1, 1] (1/s) of (3.4), the weight law (4.3) a = 0, b = 1, c = 0; the thesis's weight (4.2), no impedance.
+/// The description's controller configuration: K_p = [1000, 1000, 1000] (1/s²) and K_d = [160, 160, 160] (1/s) of (3.3), K_n = [1, 1, 1, 1, 1, 1] (1/s) of (3.4), the weight law (4.3) a = 0, b = 1, c = 0; the thesis's weight (4.2), no impedance; the default safe hold on a bad measurement (`Hold::DEFAULT`).
 pub const CONFIG: Config = Config {
     kp: [1000.0, 1000.0, 1000.0],
     kd: [160.0, 160.0, 160.0],
@@ -35,8 +35,11 @@ pub const CONFIG: Config = Config {
     weighting: Weighting::Thesis,
     singular_threshold: ::mmgen_runtime::DEFAULT_SINGULAR_THRESHOLD,
     impedance: None,
+    hold: Hold::DEFAULT,
 };
-/// Joint position lower limits from the description (rad or m; −∞ where none).
+/// Joint position lower limits from the description (rad or m; −∞ where none). These
+/// and the velocity and acceleration limits are also `State`'s `Model` constants, which
+/// [`Combined`]'s safe hold checks measurements against and brakes the platform by.
 pub const LOWER_LIMITS: [f64; N] = [
     f64::NEG_INFINITY,
     f64::NEG_INFINITY,

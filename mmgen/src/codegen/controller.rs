@@ -12,8 +12,10 @@ use crate::sym::Rational;
 
 /// The runtime's items that the module re-exports unchanged (generic over the dimensions,
 /// which the arguments fix).
-const REEXPORTS: [&str; 14] = [
+const REEXPORTS: [&str; 16] = [
+    "Fault",
     "Friction",
+    "Hold",
     "Saturation",
     "Status",
     "WeightLaw",
@@ -35,7 +37,7 @@ fn aliases() -> [(&'static str, TokenStream, &'static str); 7] {
         (
             "Combined",
             quote!(::mmgen_runtime::Combined<State, N, P, M, TASK>),
-            "The combined velocity/torque controller (3.2)–(3.8) for this robot: `Combined::new(CONFIG, [0.0; P])`, then every control period `step(&q, &qd, &reference, None, dt)` gives the platform velocity reference (3.7) and the arm torques (3.8); the methods are [`mmgen_runtime::Combined`]'s.",
+            "The combined velocity/torque controller (3.2)–(3.8) for this robot: `Combined::new(CONFIG, [0.0; P])`, then every control period `step(&q, &qd, &reference, None, dt)` gives the platform velocity reference (3.7) and the arm torques (3.8), or the safe hold once a measurement is bad (non-finite, or beyond the limits below: see [`Fault`]); the methods are [`mmgen_runtime::Combined`]'s.",
         ),
         (
             "Command",
@@ -121,7 +123,7 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
             .join(", ")
     };
     let config_doc = format!(
-        " The description's controller configuration: K_p = [{}] (1/s²) and K_d = [{}] (1/s) of (3.3), K_n = [{}] (1/s) of (3.4), the weight law (4.3) a = {}, b = {}, c = {}; the thesis's weight (4.2), no impedance.",
+        " The description's controller configuration: K_p = [{}] (1/s²) and K_d = [{}] (1/s) of (3.3), K_n = [{}] (1/s) of (3.4), the weight law (4.3) a = {}, b = {}, c = {}; the thesis's weight (4.2), no impedance; the default safe hold on a bad measurement (`Hold::DEFAULT`).",
         show(&c.kp),
         show(&c.kd),
         show(&c.kn),
@@ -159,9 +161,12 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
             weighting: Weighting::Thesis,
             singular_threshold: ::mmgen_runtime::DEFAULT_SINGULAR_THRESHOLD,
             impedance: None,
+            hold: Hold::DEFAULT,
         };
 
-        /// Joint position lower limits from the description (rad or m; −∞ where none).
+        /// Joint position lower limits from the description (rad or m; −∞ where none). These
+        /// and the velocity and acceleration limits are also `State`'s `Model` constants, which
+        /// [`Combined`]'s safe hold checks measurements against and brakes the platform by.
         pub const LOWER_LIMITS: [f64; N] = [#(#lower),*];
         /// Joint position upper limits from the description (rad or m; +∞ where none).
         pub const UPPER_LIMITS: [f64; N] = [#(#upper),*];
