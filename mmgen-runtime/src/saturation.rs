@@ -187,6 +187,7 @@ mod tests {
             singular_threshold: 1e-4,
             impedance: None,
             posture: crate::Posture::OFF,
+            hold: crate::Hold::DEFAULT,
         };
         let mut rng = Rng::new(21);
         let (mut compensated, mut scaled) = (0, 0);

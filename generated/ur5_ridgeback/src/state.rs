@@ -1000,5 +1000,7 @@ impl State {
         &self.q
     }
 }
-::mmgen_runtime::__private::impl_model!(State, N, P, M, TASK, POINT, TaskPose);
+::mmgen_runtime::__private::impl_model!(
+    State, N, P, M, TASK, POINT, TaskPose, limits = super::controller
+);
 ::mmgen_runtime::__private::impl_forward_dynamics!(State, N, P, M);

@@ -85,10 +85,11 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
 /// `impl Model for State`, the same delegation for every robot, so it is written once in the
 /// runtime (`impl_model!`): each method is the emitted one of the same name; the pose is
 /// `task_pose`, its error the pose type's, the weight law's reach the tool point less the arm
-/// base, and the platform is commanded in its joint coordinates.
+/// base, and the platform is commanded in its joint coordinates. The trait's limit constants
+/// are the `controller` module's (the safe hold checks measurements against them).
 fn model_impl() -> TokenStream {
     quote! {
-        ::mmgen_runtime::__private::impl_model!(State, N, P, M, TASK, POINT, TaskPose);
+        ::mmgen_runtime::__private::impl_model!(State, N, P, M, TASK, POINT, TaskPose, limits = super::controller);
     }
 }
 
