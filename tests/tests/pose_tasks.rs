@@ -263,7 +263,7 @@ fn ur5_error(reference: &Pose, q: &[f64; 9]) -> [f64; 6] {
 }
 
 /// A configuration of the UR5 away from its singularities, on the base at the origin.
-const UR5_START: [f64; 9] = [0.0, 0.0, 0.0, 0.3, -1.0, 1.5, -1.5, -1.2, 0.2];
+const UR5_START: [f64; 9] = [0.0, 0.0, 0.0, 0.3, -1.4, 1.5, -1.6, -1.4, 0.2];
 
 #[test]
 fn small_pose_errors_decay_as_3_11() {
@@ -288,6 +288,7 @@ fn small_pose_errors_decay_as_3_11() {
     let mut worst = [0.0f64; 2];
     for step in 1..=2500 {
         let command = controller.step(&q, &qd, &reference, None, dt);
+        assert_eq!(command.status.fault, None);
         ur5_plant_step(&mut q, &mut qd, &command, dt);
         let t = f64::from(step) * dt;
         let e = ur5_error(&reference.r, &q);
@@ -322,18 +323,17 @@ fn a_170_degree_orientation_error_converges() {
     let start = ur5_error(&reference.r, &q);
     let norm = (start[3] * start[3] + start[4] * start[4] + start[5] * start[5]).sqrt();
     assert!((norm - 170f64.to_radians()).abs() < 1e-9, "{start:?}");
-    let mut controller = g::Combined::new(g::CONFIG, [0.0; g::P]);
+    // A half turn at K_p = 400 /s² spins the wrist past twice its speed limit, which the safe
+    // hold would (rightly) stop: on this ideal plant only the non-finite checks stay.
+    let config = g::Config {
+        hold: g::Hold::NON_FINITE_ONLY,
+        ..g::CONFIG
+    };
+    let mut controller = g::Combined::new(config, [0.0; g::P]);
     let dt = 1e-3;
-    for step in 0..3000 {
+    for _ in 0..3000 {
         let command = controller.step(&q, &qd, &reference, None, dt);
-        if step % 20 == 0 || !command.arm_torque.iter().all(|t| t.is_finite()) {
-            eprintln!(
-                "{step} {:?} q {:?} s {:?}",
-                ur5_error(&reference.r, &q),
-                q,
-                command.status
-            );
-        }
+        assert_eq!(command.status.fault, None);
         assert!(command.arm_torque.iter().all(|t| t.is_finite()));
         ur5_plant_step(&mut q, &mut qd, &command, dt);
     }

@@ -22,7 +22,7 @@ pub type InverseTerms = ::mmgen_runtime::InverseTerms<N, TASK>;
 pub type NullReference = ::mmgen_runtime::NullReference<N>;
 /// The task reference r, ṙ, r̈: a [`TaskPose`] and its velocity and acceleration in the rows of [`jacobian`](crate::jacobian) (m/s, rad/s; per second more).
 pub type Reference = ::mmgen_runtime::Reference<TaskPose, TASK>;
-/// The description's controller configuration: K_p = [400, 400, 400, 400, 400, 400] (1/s²) and K_d = [40, 40, 40, 40, 40, 40] (1/s) of (3.3), K_n = [1, 1, 1, 1, 1, 1, 1, 1, 1] (1/s) of (3.4), the weight law (4.3) a = 0, b = 1, c = 0; the thesis's weight (4.2), no impedance; the posture law with K_r = 1 (1/s; 0: off) towards the arm's rest posture [0, 0, 0, 0, 0, 0]; the default safe hold on a bad measurement (`Hold::DEFAULT`).
+/// The description's controller configuration: K_p = [400, 400, 400, 400, 400, 400] (1/s²) and K_d = [40, 40, 40, 40, 40, 40] (1/s) of (3.3), K_n = [1, 1, 1, 1, 1, 1, 1, 1, 1] (1/s) of (3.4), the weight law (4.3) a = 0, b = 1, c = 0; the thesis's weight (4.2), no impedance; the posture law with K_r = 1 (1/s; 0: off) towards the arm's rest posture [0, -1.5708, 1.5708, -1.5708, -1.5708, 0]; the default safe hold on a bad measurement (`Hold::DEFAULT`).
 pub const CONFIG: Config = Config {
     kp: [400.0, 400.0, 400.0, 400.0, 400.0, 400.0],
     kd: [40.0, 40.0, 40.0, 40.0, 40.0, 40.0],
@@ -37,7 +37,7 @@ pub const CONFIG: Config = Config {
     impedance: None,
     posture: Posture {
         gain: 1.0,
-        rest: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        rest: [0.0, 0.0, 0.0, 0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0],
     },
     hold: Hold::DEFAULT,
 };
