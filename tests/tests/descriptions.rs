@@ -299,7 +299,7 @@ fn limits_may_use_pi_and_stay_non_negative() {
     let err = Robot::from_toml("robots/xr4000_arm4.toml", &negative)
         .unwrap_err()
         .to_string();
-    assert!(err.starts_with("robots/xr4000_arm4.toml:55:23: error: velocity limit of joint `x` must be ≥ 0, got \"-pi\""), "{err}");
+    assert!(err.starts_with("robots/xr4000_arm4.toml:56:23: error: velocity limit of joint `x` must be ≥ 0, got \"-pi\""), "{err}");
 }
 
 #[test]

@@ -206,8 +206,9 @@ macro_rules! numeric_agreement {
                 };
                 let (plus, minus) = (jq(h), jq(-h));
                 let jdq = g::jacobian_dot_qd(&q, &qd);
-                // Every row: J̇ q̇ is d/dt (J q̇) along q̈ = 0 whatever the row.
-                for r in 0..g::TASK {
+                // The point's rows (a heading row's differences lose their accuracy near its
+                // singularity: tests/pose_tasks.rs checks it away from there).
+                for r in 0..g::POINT {
                     assert!(
                         ((plus[r] - minus[r]) / (2.0 * h) - jdq[r]).abs() < 1e-6,
                         "J̇ q̇[{r}]"

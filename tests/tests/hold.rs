@@ -34,6 +34,26 @@ where
 const K_D: f64 = 20.0;
 
 /// One robot's closed loop: the trace of plant states and commands, and the tests' checks.
+/// A task pose whose tool point moves at a constant velocity, the orientation held.
+trait Moving: Copy {
+    fn moved(&self, velocity: &[f64], t: f64) -> Self;
+}
+
+impl<const K: usize> Moving for [f64; K] {
+    fn moved(&self, velocity: &[f64], t: f64) -> Self {
+        core::array::from_fn(|i| self[i] + velocity[i] * t)
+    }
+}
+
+impl Moving for mmgen_runtime::Pose {
+    fn moved(&self, velocity: &[f64], t: f64) -> Self {
+        Self {
+            position: self.position.moved(velocity, t),
+            ..*self
+        }
+    }
+}
+
 macro_rules! closed_loop {
     ($module:ident, $robot:ident) => {
         mod $module {
@@ -87,14 +107,14 @@ macro_rules! closed_loop {
             pub fn run(
                 q0: [f64; N],
                 platform: [f64; P],
-                velocity: [f64; T],
+                velocity: [f64; g::POINT],
                 steps: usize,
                 fault_at: usize,
                 joint: usize,
                 frozen: bool,
             ) -> Trace {
                 let mut controller = g::Combined::new(g::CONFIG, platform);
-                let x0 = g::forward_kinematics(&q0);
+                let x0 = g::task_pose(&q0);
                 let mut qd = [0.0; N];
                 qd[..P].copy_from_slice(&platform);
                 let null = g::NullReference {
@@ -110,8 +130,8 @@ macro_rules! closed_loop {
                 for step in 0..steps {
                     let t = step as f64 * DT;
                     let reference = g::Reference {
-                        r: core::array::from_fn(|i| x0[i] + velocity[i] * t),
-                        rd: velocity,
+                        r: super::Moving::moved(&x0, &velocity, t),
+                        rd: core::array::from_fn(|i| velocity.get(i).copied().unwrap_or(0.0)),
                         rdd: [0.0; T],
                     };
                     let mut measured = q;

@@ -243,7 +243,8 @@ impl Kinematics {
 pub struct Task {
     /// The tool point's world coordinates: x, y (planar kinds) or x, y, z, m.
     pub position: Vec<Expr>,
-    /// The tool's rotation, world ← task link's frame.
+    /// The tool's rotation, world ← tool frame (the task link's, turned by the fixed rotation
+    /// to a URDF's tip).
     pub rotation: Mat3,
     /// `J`, row-major rows × n: `∂x/∂q` for the point's rows, then the heading's row (unless
     /// [`Task::heading`] is set) or the angular velocity's three rows (`ω = J_A q̇`, world
@@ -285,7 +286,7 @@ impl Task {
         let n = kinematics.n;
         let link = robot.task.link;
         let point = kinematics.point(link, &robot.task.offset);
-        let rotation = kinematics.rotation[link].clone();
+        let rotation = mat_mul(&kinematics.rotation[link], &robot.task.rotation);
         let position: Vec<Expr> = point[..robot.task.kind.point_dim()].to_vec();
         let mut jacobian = jacobian_of(&position, n);
         // ω = J_A q̇ of the task link (2.12), world frame, in the robot's coordinates.

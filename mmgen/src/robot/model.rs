@@ -431,6 +431,9 @@ pub struct Task {
     /// The tool point in that link's frame, m (a constant expression: a tool on a fixed child
     /// link at a constant angle is exact in that angle).
     pub offset: Vec3,
+    /// The tool frame's orientation in that link's frame (the identity, or the rotation of
+    /// the fixed links between it and a URDF's tip): the orientation a pose task controls.
+    pub rotation: Mat3,
 }
 
 /// Platform obstacle repulsion parameters of (4.1).

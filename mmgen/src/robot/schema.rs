@@ -382,6 +382,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
             kind: TaskKind::Planar,
             link: 0,
             offset: Default::default(),
+            rotation: Frame::identity().rotation,
         },
         controller: Controller {
             kp: vec![],
@@ -762,7 +763,9 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
                 let offset = crate::sym::matrix::constant_vec(&offset);
                 let placed = match &placement {
                     Some(placement) => match &placement[entry] {
-                        (Some(link), frame) => Some((*link, frame.point(&offset))),
+                        (Some(link), frame) => {
+                            Some((*link, frame.point(&offset), frame.rotation.clone()))
+                        }
                         (None, _) => {
                             r.errors.push(
                                 super::diagnostic::Diagnostic::new(
@@ -786,10 +789,15 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
                         .joints
                         .iter()
                         .position(|j| j.name == names[entry])
-                        .map(|link| (link, offset)),
+                        .map(|link| (link, offset, Frame::identity().rotation)),
                 };
-                if let Some((link, offset)) = placed {
-                    robot.task = Task { kind, link, offset };
+                if let Some((link, offset, rotation)) = placed {
+                    robot.task = Task {
+                        kind,
+                        link,
+                        offset,
+                        rotation,
+                    };
                     task_ok = true;
                 }
             }
