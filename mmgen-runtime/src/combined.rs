@@ -139,11 +139,16 @@ pub struct Status {
 /// [`PlatformCommand`](crate::Model::PlatformCommand)).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Command<C, const N: usize, const M: usize> {
-    /// The platform's velocity reference q̇_pc (3.7). For a platform commanded in its joint
-    /// coordinates (`[f64; P]`, the first P of q̇) and described as x, y, yaw, that is the
-    /// world-frame ẋ, ẏ (m/s) and φ̇ (rad/s); a base that takes body-frame velocities needs
-    /// them rotated by −φ.
+    /// The platform's velocity reference q̇_pc (3.7) in its joint coordinates (`[f64; P]`, the
+    /// first P of q̇): for a platform described as x, y, yaw, the **world-frame** ẋ, ẏ (m/s)
+    /// and ψ̇ (rad/s).
     pub platform_velocity: C,
+    /// The same command in the platform's **body frame**, for a base that takes body-frame
+    /// velocities (a mecanum or omni driver's `cmd_vel`): the world-frame ẋ, ẏ rotated by
+    /// the measured yaw ψ, `v_body = Rz(−ψ) (ẋ, ẏ)`, ψ̇ unchanged; the body frame is the world
+    /// frame turned by ψ (its x axis is world x at ψ = 0). For a platform without a yaw it
+    /// equals `platform_velocity` (see the emitted `platform_body_velocity`).
+    pub platform_velocity_body: C,
     /// The arm torques τ_mc (3.8): N·m for revolute joints, N for prismatic ones.
     pub arm_torque: [f64; M],
     /// The commanded joint acceleration q̈_c (3.2); zero during the safe hold, which resolves
@@ -289,6 +294,7 @@ where
         }
         let command = Command {
             platform_velocity,
+            platform_velocity_body: model.platform_body_velocity(&platform_velocity),
             arm_torque: model.arm_torque(qd, &qdd),
             acceleration: qdd,
             status,

@@ -154,6 +154,8 @@ pub(crate) struct Latch<const N: usize, const M: usize> {
     gravity: [f64; M],
     /// `k_d H_m(q_h)` at the hold posture, while holding; zero without damping.
     damping: [[f64; M]; M],
+    /// q_h, the hold posture, while holding: the body frame of the platform's braking command.
+    posture: [f64; N],
 }
 
 impl<const N: usize, const M: usize> Latch<N, M> {
@@ -164,6 +166,7 @@ impl<const N: usize, const M: usize> Latch<N, M> {
             last_valid: None,
             gravity: [0.0; M],
             damping: [[0.0; M]; M],
+            posture: [0.0; N],
         }
     }
 }
@@ -361,6 +364,7 @@ where
         self.latch = Latch {
             gravity,
             damping,
+            posture: *posture,
             ..self.latch
         };
     }
@@ -394,6 +398,9 @@ where
         }
         Command {
             platform_velocity: self.platform_velocity,
+            // In the body frame of the hold posture, the last that measured well.
+            platform_velocity_body: S::new(&self.latch.posture)
+                .platform_body_velocity(&self.platform_velocity),
             arm_torque,
             acceleration: [0.0; N],
             status: Status {

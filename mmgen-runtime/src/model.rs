@@ -38,6 +38,14 @@ pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>:
     /// commanded in its joint coordinates.
     fn platform_command_rate(&self, qdd: &[f64; N]) -> Self::PlatformCommand;
 
+    /// The platform command `world` (in the platform's joint coordinates: world-frame
+    /// velocities for x, y, yaw) in the platform's body frame, rotated by the yaw of this
+    /// state. The default, for a platform that does not turn, returns it unchanged.
+    #[inline]
+    fn platform_body_velocity(&self, world: &Self::PlatformCommand) -> Self::PlatformCommand {
+        *world
+    }
+
     /// The model at joint coordinates `q` (rad or m), with its trigonometry computed once.
     fn new(q: &[f64; N]) -> Self;
 
@@ -138,6 +146,11 @@ macro_rules! __impl_model {
             #[inline]
             fn platform_command_rate(&self, qdd: &[f64; $n]) -> [f64; $p] {
                 $crate::__private::head(qdd)
+            }
+
+            #[inline]
+            fn platform_body_velocity(&self, world: &[f64; $p]) -> [f64; $p] {
+                $state::platform_body_velocity(self, world)
             }
 
             #[inline]

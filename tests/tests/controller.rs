@@ -775,3 +775,48 @@ fn the_model_carries_the_crates_limits() {
     assert!((u::UPPER_LIMITS[5] - core::f64::consts::PI).abs() < 1e-11);
     assert!(u::LOWER_LIMITS[..3].iter().all(|x| *x == f64::NEG_INFINITY));
 }
+
+/// The body-frame platform command against the platform's heading from the independent DH
+/// kinematics: the platform link's x axis, measured from where it points at q = 0, turns by
+/// ψ; a world-frame (ẋ, ẏ) is `Rz(−ψ) (ẋ, ẏ)` in the body frame, and the yaw rate is the same
+/// in both. Then the controller's command carries it.
+#[test]
+fn the_body_frame_platform_command_turns_with_the_measured_yaw() {
+    let robot = common::robot("xr4000_arm4");
+    let params = common::rnea::Params::new(&robot);
+    let heading = |q: &[f64]| {
+        let r = params.link_rotation(q, g::P - 1);
+        r[1][0].atan2(r[0][0])
+    };
+    let psi0 = heading(&[0.0; N]);
+    let mut rng = common::Rng::new(0xb0d7);
+    for _ in 0..200 {
+        let q: [f64; N] = rng.vector(N, -3.0, 3.0).try_into().unwrap();
+        let world: [f64; g::P] = rng.vector(g::P, -1.0, 1.0).try_into().unwrap();
+        let psi = heading(&q) - psi0;
+        let (s, c) = psi.sin_cos();
+        let expected = [
+            c * world[0] + s * world[1],
+            -s * world[0] + c * world[1],
+            world[2],
+        ];
+        for got in [
+            g::platform_body_velocity(&q, &world),
+            State::new(&q).platform_body_velocity(&world),
+        ] {
+            for i in 0..g::P {
+                assert!(
+                    (got[i] - expected[i]).abs() < 1e-12,
+                    "{got:?} vs {expected:?}"
+                );
+            }
+        }
+    }
+    let q = [0.3, -0.2, 0.8, 0.7, 1.1, 1.9, 2.6];
+    let mut controller = Combined::new(g::CONFIG, [0.1, -0.2, 0.05]);
+    let command = controller.step(&q, &[0.0; N], &Reference::at(g::task_pose(&q)), None, 0.002);
+    assert_eq!(
+        command.platform_velocity_body,
+        g::platform_body_velocity(&q, &command.platform_velocity)
+    );
+}

@@ -130,3 +130,21 @@ impl State {
     State, N, P, M, TASK, POINT, TaskPose, limits = super::controller
 );
 ::mmgen_runtime::__private::impl_forward_dynamics!(State, N, P, M);
+/// The platform command `world` (its joint coordinates' velocities, world frame: the controller's `platform_velocity`) in the platform's body frame, for a base that takes body-frame velocities (a mecanum or omni driver's `cmd_vel`).
+///
+/// The platform does not turn (no revolute coordinate): its body frame is the world's, and the command is returned unchanged.
+#[must_use]
+#[inline]
+pub fn platform_body_velocity(q: &[f64; N], world: &[f64; P]) -> [f64; P] {
+    State::new(q).platform_body_velocity(world)
+}
+impl State {
+    /// The platform command `world` (its joint coordinates' velocities, world frame: the controller's `platform_velocity`) in the platform's body frame, for a base that takes body-frame velocities (a mecanum or omni driver's `cmd_vel`).
+    ///
+    /// The platform does not turn (no revolute coordinate): its body frame is the world's, and the command is returned unchanged.
+    #[must_use]
+    #[inline]
+    pub fn platform_body_velocity(&self, world: &[f64; P]) -> [f64; P] {
+        *world
+    }
+}

@@ -133,3 +133,25 @@ impl State {
     State, N, P, M, TASK, POINT, TaskPose, limits = super::controller
 );
 ::mmgen_runtime::__private::impl_forward_dynamics!(State, N, P, M);
+/// The platform command `world` (its joint coordinates' velocities, world frame: the controller's `platform_velocity`) in the platform's body frame, for a base that takes body-frame velocities (a mecanum or omni driver's `cmd_vel`).
+///
+/// Coordinates q1 and q2 move the platform along world x and y, q3 turns it about world z: the body command is `Rz(−q3) (q̇1, q̇2)`, the yaw rate unchanged. The body frame is the world frame turned by q3 (its x axis is world x at q3 = 0).
+#[must_use]
+#[inline]
+pub fn platform_body_velocity(q: &[f64; N], world: &[f64; P]) -> [f64; P] {
+    State::new(q).platform_body_velocity(world)
+}
+impl State {
+    /// The platform command `world` (its joint coordinates' velocities, world frame: the controller's `platform_velocity`) in the platform's body frame, for a base that takes body-frame velocities (a mecanum or omni driver's `cmd_vel`).
+    ///
+    /// Coordinates q1 and q2 move the platform along world x and y, q3 turns it about world z: the body command is `Rz(−q3) (q̇1, q̇2)`, the yaw rate unchanged. The body frame is the world frame turned by q3 (its x axis is world x at q3 = 0).
+    #[must_use]
+    #[inline]
+    pub fn platform_body_velocity(&self, world: &[f64; P]) -> [f64; P] {
+        let (s, c) = ::mmgen_runtime::__private::sin_cos(self.q[2]);
+        let mut body = *world;
+        body[0] = c * world[0] + s * world[1];
+        body[1] = -s * world[0] + c * world[1];
+        body
+    }
+}

@@ -16,6 +16,7 @@ mod format;
 pub mod functions;
 mod items;
 mod manifest;
+mod platform;
 mod root;
 mod solve;
 mod state;

@@ -40,6 +40,7 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
     });
     let model = model_impl();
     let solve = super::solve::solve_items();
+    let body = super::platform::body_velocity_items(robot);
     Ok(quote! {
         //! The precomputed state every function can share, the controller's view of it, and the
         //! model solved for the accelerations.
@@ -79,6 +80,8 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
         #model
 
         #solve
+
+        #body
     })
 }
 

@@ -309,8 +309,13 @@ impl Params {
 
     /// The task link's rotation, world ← link (forward kinematics only).
     pub fn tool_rotation(&self, q: &[f64]) -> M3 {
+        self.link_rotation(q, self.tool_link)
+    }
+
+    /// Link `link`'s rotation (0-based joint index), world ← link.
+    pub fn link_rotation(&self, q: &[f64], link: usize) -> M3 {
         let (rot, _, _, _) = self.frames(&self.to_relative(q));
-        rot[self.tool_link]
+        rot[link]
     }
 }
 
