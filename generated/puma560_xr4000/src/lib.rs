@@ -32,8 +32,8 @@
 //! | [`forward_kinematics`] | 26 | 26 | 4 | 10 | 16 |
 //! | [`tool_rotation`] | 222 | 429 | 7 | 22 | 237 |
 //! | [`jacobian`] | 251 | 371 | 7 | 67 | 195 |
-//! | [`jacobian_dot_qd`] | 350 | 522 | 7 | 166 | 346 |
-//! | [`jacobian_dot`] | 441 | 582 | 7 | 257 | 406 |
+//! | [`jacobian_dot_qd`] | 352 | 521 | 7 | 168 | 345 |
+//! | [`jacobian_dot`] | 432 | 574 | 7 | 248 | 398 |
 //! | [`arm_base`] | 2 | 2 | 1 | 2 | 2 |
 //! | [`arm_base_jacobian`] | 2 | 0 | 1 | 2 | 0 |
 //! | [`arm_base_dot_qd`] | 5 | 0 | 1 | 5 | 0 |

@@ -344,8 +344,8 @@ fn with_composition(f: &Function, mut count: OpCount) -> OpCount {
     let (mul, add, div) = match f.compose {
         None => (0, 0, 0),
         Some(Compose::HeadingJacobian) => (2 + 3 * n, 1 + 2 * n, 1),
-        Some(Compose::HeadingJacobianDotQd) => (20, 13, 2),
-        Some(Compose::HeadingJacobianDot) => (11 + 12 * n, 4 + 8 * n, 2 * n),
+        Some(Compose::HeadingJacobianDotQd) => (22, 12, 2),
+        Some(Compose::HeadingJacobianDot) => (11 + 11 * n, 5 + 7 * n, 2 * n),
     };
     count.mul += mul;
     count.add += add;
