@@ -223,3 +223,76 @@ fn combined_step_with_null_reference(b: Bencher) {
         )
     });
 }
+
+/// One controller step and the forward dynamics of each robot at a fixed, regular state:
+/// the platform off the origin and turned, the arm a little off its rest posture, moving
+/// slowly (well inside every limit, so the safe hold's checks pass and the law runs). States
+/// drawn as above would put the Panda beyond its joint limits, where the step is the hold,
+/// and any robot now and then near a singularity, where J W⁻¹ Jᵀ is damped after a bisection.
+mod fixed_state {
+    /// The benches of one emitted crate at the state `q`, `qd`.
+    macro_rules! robot {
+        ($robot:ident, $q:expr, $qd:expr) => {
+            mod $robot {
+                use ::$robot as g;
+                use divan::{Bencher, black_box};
+
+                const Q: [f64; g::N] = $q;
+                const QD: [f64; g::N] = $qd;
+
+                /// `Combined::step` with the crate's `CONFIG` (its posture law, its default
+                /// hold): the checks, `State::new`, the acceleration (3.2)–(3.4) and the arm
+                /// torques (3.8), towards a pose held still 0.01 rad per joint away.
+                #[divan::bench]
+                fn combined_step(b: Bencher) {
+                    let near: [f64; g::N] = core::array::from_fn(|i| Q[i] + 0.01);
+                    let reference = mmgen_runtime::Reference::at(g::task_pose(&near));
+                    let mut controller = g::Combined::new(g::CONFIG, [0.0; g::P]);
+                    let first = controller.step(&Q, &QD, &reference, None, 0.002);
+                    assert!(first.status.fault.is_none() && !first.status.singular);
+                    b.bench_local(|| {
+                        controller.step(
+                            black_box(&Q),
+                            black_box(&QD),
+                            black_box(&reference),
+                            None,
+                            0.002,
+                        )
+                    });
+                    assert!(controller.fault().is_none(), "the bench measured the hold");
+                }
+
+                /// `forward_dynamics` (2.6): `State::new`, `H`, `C q̇`, `g` and the Cholesky
+                /// solve.
+                #[divan::bench]
+                fn forward_dynamics(b: Bencher) {
+                    let tau: [f64; g::N] = core::array::from_fn(|i| 0.5 - 0.1 * i as f64);
+                    b.bench_local(|| {
+                        g::forward_dynamics(black_box(&Q), black_box(&QD), black_box(&tau))
+                    });
+                }
+            }
+        };
+    }
+
+    // The arm elbow-up, reaching forward (the sim's starting shape; absolute angles).
+    robot!(
+        xr4000_arm4,
+        [0.3, -0.2, 0.4, 0.9, 0.3, -0.3, -0.9],
+        [0.1, -0.05, 0.05, 0.2, -0.1, 0.15, -0.2]
+    );
+    // Near the description's rest posture, the upright UR5 with its wrist down.
+    robot!(
+        ur5_ridgeback,
+        [0.3, -0.2, 0.4, 0.1, -1.4708, 1.4708, -1.6708, -1.4708, 0.1],
+        [0.1, -0.05, 0.05, 0.2, -0.1, 0.15, -0.2, 0.1, -0.15]
+    );
+    // Near Franka's ready pose, the description's rest posture.
+    robot!(
+        panda_mobile,
+        [
+            0.3, -0.2, 0.4, 0.1, -0.6854, -0.1, -2.2562, 0.1, 1.4708, 0.8854
+        ],
+        [0.1, -0.05, 0.05, 0.2, -0.1, 0.15, -0.2, 0.1, -0.15, 0.2]
+    );
+}
