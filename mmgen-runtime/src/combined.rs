@@ -37,9 +37,10 @@ pub struct Config<const N: usize, const T: usize> {
     /// Configuration-independent impedance (3.2.2): when set, `K_d = M_m⁻¹ D` and
     /// `K_p = M_m⁻¹ K` with `M_m = (J_m H_m⁻¹ J_mᵀ)⁻¹`, replacing `kp` and `kd`.
     pub impedance: Option<Impedance<T>>,
-    /// The null-space posture law, the reference of (3.4) when a step is given none
-    /// ([`Posture::OFF`] for none at all, as in the thesis; also what a configuration file
-    /// without `posture` reads as).
+    /// The null-space posture law, the reference of (3.4) when a step is given none: a
+    /// `NullReference` passed to a step replaces it (add [`Posture::reference`] to yours to
+    /// keep both). [`Posture::OFF`] for none at all, as in the thesis. **A configuration file
+    /// without `posture` reads as `OFF`**, not as the description's posture.
     #[cfg_attr(feature = "serde", serde(default))]
     pub posture: Posture<N>,
     /// The safe hold on a bad measurement ([`Combined::step`]); absent from a serialised
@@ -146,8 +147,9 @@ pub struct Command<C, const N: usize, const M: usize> {
     /// The same command in the platform's **body frame**, for a base that takes body-frame
     /// velocities (a mecanum or omni driver's `cmd_vel`): the world-frame ẋ, ẏ rotated by
     /// the measured yaw ψ, `v_body = Rz(−ψ) (ẋ, ẏ)`, ψ̇ unchanged; the body frame is the world
-    /// frame turned by ψ (its x axis is world x at ψ = 0). For a platform without a yaw it
-    /// equals `platform_velocity` (see the emitted `platform_body_velocity`).
+    /// frame turned by ψ (its x axis is world x at ψ = 0). For a platform without a yaw, and
+    /// for one whose coordinates are not world x, y and a yaw, it equals `platform_velocity`:
+    /// the emitted `platform_body_velocity`'s doc says which.
     pub platform_velocity_body: C,
     /// The arm torques τ_mc (3.8): N·m for revolute joints, N for prismatic ones.
     pub arm_torque: [f64; M],

@@ -320,6 +320,7 @@ where
             .iter()
             .chain(&command.acceleration)
             .chain(command.platform_velocity.as_ref())
+            .chain(command.platform_velocity_body.as_ref())
             .all(|x| x.is_finite());
         if finite {
             self.platform_velocity = command.platform_velocity;

@@ -15,7 +15,7 @@
 //! | (2.6), (2.24) forward dynamics | [`forward_dynamics`], [`arm_acceleration`] |
 //! | (3.2)–(3.8) combined control | [`Combined`], [`Config`], [`Reference`], [`NullReference`], [`Command`] |
 //! | (3.4) null-space posture law | [`Posture`] |
-//! | (2.3), (3.3) task pose and error | [`TaskPose`]: a point `[f64; T]`, [`PlanarPose`], [`Pose`]; [`rotation`] |
+//! | (2.3), (3.3) task pose and error | [`TaskError`]: a point `[f64; T]`, [`PlanarPose`], [`Pose`]; [`rotation`] |
 //! | (3.5)–(3.6) weighted inverse, exact `Ṅ` | [`inverse_terms`] |
 //! | (3.2.2) impedance | [`Impedance`] |
 //! | (4.1) platform obstacles | [`obstacle_velocity`] |
@@ -103,7 +103,7 @@ pub use inverse::{InverseTerms, inverse_terms};
 pub use mobility::{braking_deceleration, mobility_kappa};
 pub use model::Model;
 pub use obstacles::obstacle_velocity;
-pub use pose::{PlanarPose, Pose, TaskPose};
+pub use pose::{PlanarPose, Pose, TaskError};
 pub use posture::Posture;
 pub use saturation::{Saturation, acceleration_limits, saturate};
 pub use weight::{WeightLaw, Weighting};

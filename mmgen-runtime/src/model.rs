@@ -1,6 +1,6 @@
 //! The interface between one robot's emitted model and the controller written once for all.
 
-use crate::TaskPose;
+use crate::TaskError;
 
 /// A robot's model at one joint configuration, as the controller of chapters 3–4 uses it.
 ///
@@ -17,16 +17,16 @@ use crate::TaskPose;
 /// it is lies with the emitted function of the same name.
 ///
 /// # Tasks and platforms
-/// The task is described by [`Model::Pose`] and its [`TaskPose::error`]: a point
+/// The task is described by [`Model::Pose`] and its [`TaskError::error`]: a point
 /// (`[f64; T]`), a [`PlanarPose`](crate::PlanarPose) or a [`Pose`](crate::Pose). The
 /// platform's command is [`Model::PlatformCommand`] rather than fixed to its P joint
 /// velocities, so a differential drive ((v, ω) for x, y, yaw) fits the controller's types as
 /// they are; its velocity map `q̇ = T(q) u` is still to come, and until then every emitted
 /// model commands its platform in its joint coordinates.
 pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>: Sized {
-    /// The task's pose as the forward kinematics gives it: `[f64; T]` for a point task,
+    /// The task's pose, as the emitted `task_pose` gives it: `[f64; T]` for a point task,
     /// [`PlanarPose`](crate::PlanarPose) or [`Pose`](crate::Pose) for the others.
-    type Pose: TaskPose<T>;
+    type Pose: TaskError<T>;
 
     /// What the platform's velocity loop takes: `[f64; P]`, its joint velocities, for a
     /// platform that moves in every coordinate it has (the thesis's XR4000); a differential
@@ -56,10 +56,10 @@ pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>:
     fn pose(&self) -> Self::Pose;
 
     /// The task error `e = r ⊖ x` of (3.3) between a reference pose and the current one, in
-    /// task coordinates: the pose type's [`TaskPose::error`].
+    /// task coordinates: the pose type's [`TaskError::error`].
     #[inline]
     fn task_error(reference: &Self::Pose, pose: &Self::Pose) -> [f64; T] {
-        TaskPose::error(reference, pose)
+        TaskError::error(reference, pose)
     }
 
     /// The task Jacobian `J` (2.4), T × N: the point's velocity rows, then the heading's or
@@ -119,7 +119,7 @@ pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>:
 
 /// `impl Model for State` of an emitted crate: the same delegation for every robot. Each method
 /// is the emitted (inherent) function of the same name; the pose is the crate's `task_pose`
-/// (of its `TaskPose` type), the weight law's reach the tool point less the arm base (`POINT`
+/// (of its `TaskPose` type alias), the weight law's reach the tool point less the arm base (`POINT`
 /// position rows of the `TASK`), and the platform is commanded in its joint coordinates,
 /// `[f64; P]`, at the rate `q̈_p`. The optional `limits = <module>` names the module holding
 /// the crate's `LOWER_LIMITS`, `UPPER_LIMITS`, `VELOCITY_LIMITS` and `ACCELERATION_LIMITS` for

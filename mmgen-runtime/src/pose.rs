@@ -12,14 +12,15 @@ use core::f64::consts::PI;
 use crate::math::{atan2, round};
 use crate::rotation::{Rotation, mul, rotation_vector, transpose};
 
-/// A task's pose type, with the error of (3.3) in its `T` task coordinates.
-pub trait TaskPose<const T: usize>: Copy + core::fmt::Debug + PartialEq {
+/// A task's pose type, with the error of (3.3) in its `T` task coordinates (each emitted
+/// crate's `TaskPose` is one of the three).
+pub trait TaskError<const T: usize>: Copy + core::fmt::Debug + PartialEq {
     /// `e = r ⊖ x`: how far `current` is from `reference`, in task coordinates.
     fn error(reference: &Self, current: &Self) -> [f64; T];
 }
 
 /// A point task (planar or spatial): the pose is the point, the error `r − x`.
-impl<const T: usize> TaskPose<T> for [f64; T] {
+impl<const T: usize> TaskError<T> for [f64; T] {
     #[inline]
     fn error(reference: &Self, current: &Self) -> [f64; T] {
         crate::linalg::sub(reference, current)
@@ -52,7 +53,7 @@ impl PlanarPose {
 
 /// `[x_r − x, y_r − y, ψ_r − ψ]`, the heading difference wrapped into (−π, π]: the shorter
 /// way round, and +π (not −π) for exactly opposite headings.
-impl TaskPose<3> for PlanarPose {
+impl TaskError<3> for PlanarPose {
     #[inline]
     fn error(reference: &Self, current: &Self) -> [f64; 3] {
         [
@@ -87,7 +88,7 @@ pub struct Pose {
 /// rotation that takes the current orientation to the reference's. Continuous for every
 /// error below 180° and the same vector each time at exactly 180°
 /// ([`rotation_vector`]); for small errors its rate is `ω_r − ω`.
-impl TaskPose<6> for Pose {
+impl TaskError<6> for Pose {
     #[inline]
     fn error(reference: &Self, current: &Self) -> [f64; 6] {
         let p = crate::linalg::sub(&reference.position, &current.position);

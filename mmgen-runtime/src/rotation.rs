@@ -206,7 +206,6 @@ mod tests {
         ] {
             let r = from_axis_angle(&axis, PI);
             let v = rotation_vector(&r);
-            assert_eq!(v, rotation_vector(&r));
             let n = sqrt(v.iter().map(|x| x * x).sum());
             assert!((n - PI).abs() < 1e-12, "{v:?}");
             let u: [f64; 3] = axis.map(|a| a / sqrt(axis.iter().map(|x| x * x).sum()));
@@ -221,6 +220,60 @@ mod tests {
             let v = rotation_vector(&from_axis_angle(&axis, angle));
             assert!(close(&v, &last, 1e-3), "jump at {angle}: {last:?} → {v:?}");
             last = v;
+        }
+    }
+
+    #[test]
+    fn exact_half_turns_follow_the_documented_sign_rule() {
+        // R = 2uuᵀ − I, w = 0 exactly: the component taken from a square root is positive.
+        let h = core::f64::consts::FRAC_1_SQRT_2 * PI;
+        let cases: [(Rotation, [f64; 3]); 5] = [
+            (
+                [[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]],
+                [PI, 0.0, 0.0],
+            ),
+            (
+                [[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]],
+                [0.0, PI, 0.0],
+            ),
+            (
+                [[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]],
+                [0.0, 0.0, PI],
+            ),
+            // About (1, 1, 0)/√2 and (−1, 1, 0)/√2: the x branch, so x > 0.
+            (
+                [[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]],
+                [h, h, 0.0],
+            ),
+            (
+                [[0.0, -1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, -1.0]],
+                [h, -h, 0.0],
+            ),
+        ];
+        for (r, expected) in cases {
+            let v = rotation_vector(&r);
+            assert!(close(&v, &expected, 1e-15), "{r:?}: {v:?} vs {expected:?}");
+        }
+    }
+
+    #[test]
+    fn the_error_is_continuous_across_quaternion_branches() {
+        // Sweeps of random axes from 0 to just below π pass through the w, x, y and z
+        // branches; no step may jump.
+        let mut rng = Rng::new(33);
+        for _ in 0..200 {
+            let axis = unit(&mut rng);
+            let mut last = [0.0; 3];
+            for k in 1..=400 {
+                let angle = (PI - 1e-9) * f64::from(k) / 400.0;
+                let v = rotation_vector(&from_axis_angle(&axis, angle));
+                assert!(
+                    close(&v, &last, 1e-2),
+                    "jump at {angle} about {axis:?}: {last:?} → {v:?}"
+                );
+                assert!(close(&v, &axis.map(|a| a * angle), 1e-9));
+                last = v;
+            }
         }
     }
 

@@ -340,3 +340,28 @@ fn a_urdf_given_as_a_description_shows_the_urdf_table_to_write() {
         "{err}"
     );
 }
+
+#[test]
+fn the_posture_law_keys_are_checked_where_written() {
+    let robots = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots");
+    let source =
+        std::fs::read_to_string(robots.join("ur5_ridgeback.toml")).expect("the UR5 description");
+    let with = |from: &str, to: &str| {
+        assert!(source.contains(from), "{from}");
+        let text = source.replacen(from, to, 1);
+        Robot::from_toml_in("robots/ur5_ridgeback.toml", &text, &robots)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    };
+    let rest = "rest = [0, -1.5708, 1.5708, -1.5708, -1.5708, 0]";
+    let err = with(rest, "rest = [0, -1.5708, 1.5708]").unwrap_err();
+    assert!(err.contains("rest must have 6"), "{err}");
+    let err = with(rest, "rest = [0, -1.5708, 1.5708, -1.5708, -1.5708, 7]").unwrap_err();
+    assert!(
+        err.contains("the rest posture of joint `wrist_3_joint` (7) is outside its limits"),
+        "{err}"
+    );
+    let err = with("kd = 40\n", "kd = 40\nposture_gain = -1\n").unwrap_err();
+    assert!(err.contains("posture gain must be ≥ 0"), "{err}");
+    assert_eq!(with("kd = 40\n", "kd = 40\nposture_gain = 0\n"), Ok(()));
+}

@@ -74,7 +74,10 @@ fn planar_pose_heading_row_matches_the_independent_kinematics() {
     };
     let mut rng = Rng::new(0x5eed_0001);
     let (mut checked, mut worst) = (0, [0.0f64; 4]);
-    while checked < 200 {
+    for _ in 0..10_000 {
+        if checked == 200 {
+            break;
+        }
         let q = rng.vector(n, -PI, PI);
         let qd = rng.vector(n, -1.5, 1.5);
         let r = rnea::tool_rotation(&robot, &q);
@@ -131,6 +134,10 @@ fn planar_pose_heading_row_matches_the_independent_kinematics() {
         "J {:.1e}, J̇q̇ {:.1e}, J̇ {:.1e}, J̇·q̇ − J̇q̇ {:.1e}",
         worst[0], worst[1], worst[2], worst[3]
     );
+    assert_eq!(
+        checked, 200,
+        "too few states away from the heading's singularity"
+    );
     assert!(worst[0] < 1e-8, "J vs FD: {}", worst[0]);
     assert!(worst[1] < 1e-6, "J̇ q̇ vs FD: {}", worst[1]);
     assert!(worst[2] < 1e-6, "J̇ vs FD: {}", worst[2]);
@@ -151,7 +158,10 @@ macro_rules! task_acceleration_is_realised {
             let controller = g::Combined::new(g::CONFIG, [0.0; g::P]);
             let (kp, kd) = (g::CONFIG.kp, g::CONFIG.kd);
             let mut checked = 0;
-            while checked < 100 {
+            for _ in 0..10_000 {
+                if checked == 100 {
+                    break;
+                }
                 let q: [f64; g::N] = rng.vector(g::N, -PI, PI).try_into().unwrap();
                 let qd: [f64; g::N] = rng.vector(g::N, -1.0, 1.0).try_into().unwrap();
                 let model = g::State::new(&q);
@@ -173,6 +183,7 @@ macro_rules! task_acceleration_is_realised {
                     );
                 }
             }
+            assert_eq!(checked, 100, "too few regular states");
         }
     };
 }

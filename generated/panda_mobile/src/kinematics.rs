@@ -1750,7 +1750,7 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
     let t1729 = t1728 * 0.013375;
     [t1050, t1343, t1729]
 }
-/// The tool's orientation `R`, world ← tool (the task link's frame), row-major: its columns are the tool's x, y and z axes in world coordinates.
+/// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
 ///
 /// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::tool_rotation`].
 #[must_use]
@@ -19528,7 +19528,7 @@ impl State {
         let t699 = t698 * 0.013375;
         [t292, t585, t699]
     }
-    /// The tool's orientation `R`, world ← tool (the task link's frame), row-major: its columns are the tool's x, y and z axes in world coordinates.
+    /// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
     #[must_use]
     #[inline]
     pub fn tool_rotation(&self) -> [[f64; 3]; 3] {

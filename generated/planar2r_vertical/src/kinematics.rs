@@ -55,7 +55,7 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
     let t38 = t37 * 0.83;
     [t24, t33, t38]
 }
-/// The tool's orientation `R`, world ← tool (the task link's frame), row-major: its columns are the tool's x, y and z axes in world coordinates.
+/// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
 ///
 /// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::tool_rotation`].
 #[must_use]
@@ -367,7 +367,7 @@ impl State {
         let t22 = t21 * 0.83;
         [t8, t17, t22]
     }
-    /// The tool's orientation `R`, world ← tool (the task link's frame), row-major: its columns are the tool's x, y and z axes in world coordinates.
+    /// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
     #[must_use]
     #[inline]
     pub fn tool_rotation(&self) -> [[f64; 3]; 3] {

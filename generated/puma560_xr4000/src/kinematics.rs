@@ -69,7 +69,7 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
     let t51 = 0.2159 * t50;
     [t38, t51]
 }
-/// The tool's orientation `R`, world ← tool (the task link's frame), row-major: its columns are the tool's x, y and z axes in world coordinates.
+/// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
 ///
 /// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::tool_rotation`].
 #[must_use]
@@ -3186,7 +3186,7 @@ impl State {
         let t25 = 0.2159 * t24;
         [t12, t25]
     }
-    /// The tool's orientation `R`, world ← tool (the task link's frame), row-major: its columns are the tool's x, y and z axes in world coordinates.
+    /// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
     #[must_use]
     #[inline]
     pub fn tool_rotation(&self) -> [[f64; 3]; 3] {

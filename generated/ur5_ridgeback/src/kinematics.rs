@@ -146,7 +146,7 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
     let t126 = t125 * 0.04115;
     [t81, t101, t126]
 }
-/// The tool's orientation `R`, world ← tool (the task link's frame), row-major: its columns are the tool's x, y and z axes in world coordinates.
+/// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
 ///
 /// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::tool_rotation`].
 #[must_use]
@@ -1433,7 +1433,7 @@ impl State {
         let t48 = t47 * 0.04115;
         [t19, t39, t48]
     }
-    /// The tool's orientation `R`, world ← tool (the task link's frame), row-major: its columns are the tool's x, y and z axes in world coordinates.
+    /// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
     #[must_use]
     #[inline]
     pub fn tool_rotation(&self) -> [[f64; 3]; 3] {

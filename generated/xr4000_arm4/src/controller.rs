@@ -4,9 +4,10 @@
 #![allow(clippy::approx_constant)]
 use super::{M, N, P, State, TASK, TaskPose};
 pub use ::mmgen_runtime::{
-    Fault, Friction, Hold, Posture, Saturation, Status, WeightLaw, Weighting,
-    acceleration_limits, braking_deceleration, friction_compensation, inverse_terms,
-    mobility_kappa, obstacle_velocity, saturate, torque_control, velocity_control,
+    Fault, Friction, Hold, PlanarPose, Pose, Posture, Saturation, Status, WeightLaw,
+    Weighting, acceleration_limits, braking_deceleration, friction_compensation,
+    inverse_terms, mobility_kappa, obstacle_velocity, rotation, saturate, torque_control,
+    velocity_control,
 };
 /// The combined velocity/torque controller (3.2)–(3.8) for this robot: `Combined::new(CONFIG, [0.0; P])`, then every control period `step(&q, &qd, &reference, None, dt)` gives the platform velocity reference (3.7) and the arm torques (3.8), or the safe hold once a measurement is bad (non-finite, or beyond the limits below: see [`Fault`]); the methods are [`mmgen_runtime::Combined`]'s.
 pub type Combined = ::mmgen_runtime::Combined<State, N, P, M, TASK>;

@@ -60,7 +60,7 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
     let t41 = 0.184 * t40;
     [t32, t41]
 }
-/// The tool's orientation `R`, world ← tool (the task link's frame), row-major: its columns are the tool's x, y and z axes in world coordinates.
+/// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
 ///
 /// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::tool_rotation`].
 #[must_use]
@@ -373,7 +373,7 @@ impl State {
         let t17 = 0.184 * t16;
         [t8, t17]
     }
-    /// The tool's orientation `R`, world ← tool (the task link's frame), row-major: its columns are the tool's x, y and z axes in world coordinates.
+    /// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
     #[must_use]
     #[inline]
     pub fn tool_rotation(&self) -> [[f64; 3]; 3] {

@@ -12,10 +12,12 @@ use crate::sym::Rational;
 
 /// The runtime's items that the module re-exports unchanged (generic over the dimensions,
 /// which the arguments fix).
-const REEXPORTS: [&str; 17] = [
+const REEXPORTS: [&str; 20] = [
     "Fault",
     "Friction",
     "Hold",
+    "PlanarPose",
+    "Pose",
     "Posture",
     "Saturation",
     "Status",
@@ -27,6 +29,7 @@ const REEXPORTS: [&str; 17] = [
     "inverse_terms",
     "mobility_kappa",
     "obstacle_velocity",
+    "rotation",
     "saturate",
     "torque_control",
     "velocity_control",

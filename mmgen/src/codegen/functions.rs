@@ -338,7 +338,7 @@ pub fn functions(robot: &Robot, d: &Derived) -> Vec<Function> {
         ),
         (
             FunctionId::ToolRotation,
-            "The tool's orientation `R`, world ← tool (the task link's frame), row-major: its columns are the tool's x, y and z axes in world coordinates.".into(),
+            "The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.".into(),
             Args::Q,
             plain((Dim::Space, 3), Some((Dim::Space, 3)), flat(&d.task.rotation.iter().map(|r| r.to_vec()).collect::<Vec<_>>())),
         ),

@@ -812,6 +812,42 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
         chain_known.then_some(n),
         chain_known.then_some(n.saturating_sub(robot.platform.dof)),
     ) {
+        // A rest posture outside the joint limits would drive the arm into them.
+        let rest_span = top
+            .get("controller")
+            .and_then(|v| v.get_ref().as_table())
+            .and_then(|t| t.get("rest"))
+            .map(|v| v.span());
+        if let (Some(rest), Some(span)) = (&c.rest, rest_span) {
+            let p = robot.platform.dof;
+            for (joint, x) in robot.joints.iter().skip(p).zip(rest) {
+                let x = x.to_f64();
+                let (lo, hi) = (
+                    joint
+                        .limits
+                        .lower
+                        .as_ref()
+                        .map_or(f64::NEG_INFINITY, |l| l.to_f64()),
+                    joint
+                        .limits
+                        .upper
+                        .as_ref()
+                        .map_or(f64::INFINITY, |u| u.to_f64()),
+                );
+                if x < lo || x > hi {
+                    r.errors.push(
+                        super::diagnostic::Diagnostic::new(
+                            span.clone(),
+                            format!(
+                                "the rest posture of joint `{}` ({x}) is outside its limits [{lo}, {hi}]",
+                                joint.name
+                            ),
+                        )
+                        .with_help("the posture law would drive the arm into its limits: choose a rest inside them"),
+                    );
+                }
+            }
+        }
         robot.controller = c;
     }
     robot.constant_angles = r.angles.table.clone();
