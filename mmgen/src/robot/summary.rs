@@ -121,6 +121,20 @@ impl fmt::Display for Robot {
             "task: {task}, tool on link `{}`",
             self.joints[self.task.link].name
         )?;
+        if self.controller.posture_gain.to_f64() > 0.0 {
+            let rest: Vec<String> = self.rest().iter().map(|x| format!("{x}")).collect();
+            let source = if self.controller.rest.is_some() {
+                "the description's"
+            } else {
+                "by default each joint's mid-range, 0 where it has no limits: set [controller] rest"
+            };
+            writeln!(
+                f,
+                "posture law: K_r = {} /s towards rest [{}] ({source})",
+                show(&self.controller.posture_gain),
+                rest.join(", ")
+            )?;
+        }
         if !self.roundings.is_empty() {
             writeln!(
                 f,
