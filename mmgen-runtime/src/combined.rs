@@ -37,10 +37,10 @@ pub struct Config<const N: usize, const T: usize> {
     /// Configuration-independent impedance (3.2.2): when set, `K_d = M_m⁻¹ D` and
     /// `K_p = M_m⁻¹ K` with `M_m = (J_m H_m⁻¹ J_mᵀ)⁻¹`, replacing `kp` and `kd`.
     pub impedance: Option<Impedance<T>>,
-    /// The null-space posture law, the reference of (3.4) when a step is given none: a
-    /// `NullReference` passed to a step replaces it (add [`Posture::reference`] to yours to
-    /// keep both). [`Posture::OFF`] for none at all, as in the thesis. **A configuration file
-    /// without `posture` reads as `OFF`**, not as the description's posture.
+    /// The null-space posture law ([`Posture::acceleration`]), used when a step is given no
+    /// null-space reference: a `NullReference` passed to a step replaces it by (3.4).
+    /// [`Posture::OFF`] for none at all, as in the thesis. **A configuration file without
+    /// `posture` reads as `OFF`**, not as the description's posture.
     #[cfg_attr(feature = "serde", serde(default))]
     pub posture: Posture<N>,
     /// The safe hold on a bad measurement ([`Combined::step`]); absent from a serialised
@@ -333,17 +333,16 @@ where
     }
     let xdd_c = add(&reference.rdd, &feedback);
     // J# (ẍ_c − J̇ q̇).
-    let task = inv.pinv(&sub(&xdd_c, &mat_vec(&inv.j_dot, qd)));
-    // Without a reference of its own, the posture law's (zero when it is off).
-    let posture;
-    let null = match null {
-        Some(n) => Some(n),
-        None if config.posture.gain != 0.0 => {
-            posture = config.posture.reference(P, model.q(), qd);
-            Some(&posture)
-        }
-        None => None,
-    };
+    let u = sub(&xdd_c, &mat_vec(&inv.j_dot, qd));
+    let task = inv.pinv(&u);
+    // Without a reference of its own, the posture law: the secondary acceleration q̈* that
+    // takes the arm to its rest and the task onto the platform, projected, q̈ = J#u + N(q̈* − J#u).
+    if null.is_none() && config.posture.gain != 0.0 {
+        let wanted = config
+            .posture
+            .acceleration::<P, T>(&inv.j, &u, model.q(), qd, &config.kn);
+        return (add(&task, &inv.null(&sub(&wanted, &task))), inv.status);
+    }
     // Φ̈ = N φ̈ + Ṅ φ̇ + K_n ė_n with ė_n = N(φ̇ − q̇) (3.4); without a reference φ̇ = φ̈ = 0.
     let (phid, mut big_phi) = match null {
         Some(n) => (n.phid, add(&inv.null(&n.phidd), &inv.null_dot(&n.phid))),

@@ -1,9 +1,14 @@
-//! The null-space posture law: with no null-space reference of its own, the controller pulls
-//! the arm towards a rest posture through the null space of (3.4), `φ̇ = K_r (q_rest − q)` on
-//! the arm joints. Only the arm's: a posture on the platform's coordinates would pin the
-//! platform to a place in the world.
-
-use crate::NullReference;
+//! The null-space posture law: with no null-space reference of its own, the controller takes
+//! the arm to a rest posture through the null space of (3.2) while the task stays exact. Only
+//! the arm's joints have a rest: a posture on the platform's coordinates would pin the
+//! platform to a place in the world. The arm's return is a secondary joint acceleration
+//! (critically damped at the rate K_r), the platform takes up the task in its place, and N
+//! projects the two, so `J q̈ + J̇ q̇ = ẍ_c` holds exactly whatever the posture asks.
+//!
+//! A velocity-level reference φ̇ = K_r (q_rest − q) through (3.4) is too weak under the thesis's
+//! weight (4.2): the weighted inverse keeps handing the light arm its share of the task
+//! velocity, and a first-order pull back leaves a deviation of about that share over K_r
+//! (1.4 rad on the chapter-5 circle at K_r = 10 /s).
 
 /// The posture law's gain and rest posture. Indexed like `q`; the platform's P first entries
 /// of `rest` are not used.
@@ -25,21 +30,59 @@ impl<const N: usize> Posture<N> {
         rest: [0.0; N],
     };
 
-    /// The null-space reference of (3.4) at `q`, `qd` for a robot whose first `p` coordinates
-    /// are the platform's: `φ̇ = K_r (q_rest − q)` and `φ̈ = −K_r q̇` on the arm joints, zero on
-    /// the platform's.
+    /// The secondary joint acceleration q̈* the controller projects into the null space,
+    /// `q̈ = J#u + N(q̈* − J#u)` (u = ẍ_c − J̇ q̇, so the task is exact whatever q̈*): the arm
+    /// returns to its rest critically damped at the rate K_r,
+    /// `q̈*_m = K_r² (q_rest − q)_m − 2 K_r q̇_m`, and the platform takes what remains of the
+    /// task, `q̈*_p = J_p⁺ (u − J_m q̈*_m) − (I − J_p⁺ J_p) K_n q̇_p` (least squares, its own
+    /// null-space motion damped by K_n). Where the platform can realise the task alone
+    /// (J_p of full row rank, a planar task) N passes q̈* whole and the arm follows its law
+    /// exactly; otherwise (a pose task on a 3-coordinate base) as nearly as the null space
+    /// allows in the metric W of (3.6).
     #[must_use]
-    pub fn reference(&self, p: usize, q: &[f64; N], qd: &[f64; N]) -> NullReference<N> {
-        let mut r = NullReference {
-            phid: [0.0; N],
-            phidd: [0.0; N],
-        };
-        for i in p..N {
-            r.phid[i] = self.gain * (self.rest[i] - q[i]);
-            r.phidd[i] = -self.gain * qd[i];
+    pub fn acceleration<const P: usize, const T: usize>(
+        &self,
+        j: &[[f64; N]; T],
+        u: &[f64; T],
+        q: &[f64; N],
+        qd: &[f64; N],
+        kn: &[f64; N],
+    ) -> [f64; N] {
+        let k = self.gain;
+        let mut out = [0.0; N];
+        for i in P..N {
+            out[i] = k * k * (self.rest[i] - q[i]) - 2.0 * k * qd[i];
         }
-        r
+        if P == 0 {
+            return out;
+        }
+        // What the platform must do: u − J_m q̈*_m (out's platform entries are still zero).
+        let rest_of_task = crate::linalg::sub(u, &crate::linalg::mat_vec(j, &out));
+        let pinv = platform_pinv::<N, P, T>(j);
+        let qdd_p: [f64; P] = core::array::from_fn(|r| crate::linalg::dot(&pinv[r], &rest_of_task));
+        // (I − J_p⁺ J_p)(−K_n q̇_p): damping of the platform's motion the task does not see.
+        let damp: [f64; P] = core::array::from_fn(|i| -kn[i] * qd[i]);
+        let seen: [f64; T] = core::array::from_fn(|r| (0..P).map(|c| j[r][c] * damp[c]).sum());
+        for i in 0..P {
+            out[i] = qdd_p[i] + damp[i] - crate::linalg::dot(&pinv[i], &seen);
+        }
+        out
     }
+}
+
+/// `J_p⁺ = (J_pᵀ J_p + δ)⁻¹ J_pᵀ`, P × T, of the platform's columns of `j`: least squares,
+/// damped where J_pᵀ J_p is singular (more platform coordinates than the task has rows).
+fn platform_pinv<const N: usize, const P: usize, const T: usize>(
+    j: &[[f64; N]; T],
+) -> [[f64; T]; P] {
+    let mut a = [[0.0; P]; P];
+    for r in 0..P {
+        for c in 0..P {
+            a[r][c] = (0..T).map(|k| j[k][r] * j[k][c]).sum();
+        }
+    }
+    let (a_inv, _) = crate::linalg::damped_inverse(&a, crate::DEFAULT_SINGULAR_THRESHOLD);
+    core::array::from_fn(|r| core::array::from_fn(|c| (0..P).map(|k| a_inv[r][k] * j[c][k]).sum()))
 }
 
 /// [`Posture::OFF`].
@@ -54,17 +97,21 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_reference_is_the_rest_error_on_the_arm_only() {
+    fn the_arm_returns_to_rest_and_the_platform_takes_the_task() {
         let posture = Posture {
             gain: 2.0,
             rest: [9.0, 0.5, -1.0],
         };
-        let r = posture.reference(1, &[3.0, 0.0, 0.0], &[1.0, 0.25, -0.5]);
-        assert_eq!(r.phid, [0.0, 1.0, -2.0]);
-        assert_eq!(r.phidd, [0.0, -0.5, 1.0]);
-        assert_eq!(
-            Posture::<3>::OFF.reference(1, &[1.0; 3], &[1.0; 3]).phid,
-            [0.0; 3]
-        );
+        // A cart along x carrying two joints; one task row, x, with the cart's column 1.
+        let j = [[1.0, 0.5, 0.3]];
+        let (q, qd) = ([3.0, 0.0, 0.0], [0.2, 0.25, -0.5]);
+        let a = posture.acceleration::<1, 1>(&j, &[0.7], &q, &qd, &[5.0; 3]);
+        // Arm: K_r² (rest − q) − 2 K_r q̇ = 4·0.5 − 4·0.25 = 1 and 4·(−1) + 4·0.5 = −2.
+        assert_eq!(&a[1..], &[1.0, -2.0]);
+        // Cart: the task's 0.7 less the arm's 0.5·1 + 0.3·(−2) = −0.1, so 0.8 (J_p = 1, no
+        // task-free platform motion to damp).
+        assert!((a[0] - 0.8).abs() < 1e-12, "{a:?}");
+        let x: f64 = (0..3).map(|k| j[0][k] * a[k]).sum();
+        assert!((x - 0.7).abs() < 1e-12);
     }
 }
