@@ -1,5 +1,6 @@
-//! The runtime's null-space posture law (`Config::posture`, `φ̇ = K_r (q_rest − q)` and
-//! `φ̈ = −K_r q̇` on the arm joints in (3.4)) on the thesis robot, over the chapter-5 circle
+//! The runtime's null-space posture law (`Config::posture`: the arm's secondary acceleration
+//! `K_r² (q_rest − q) − 2 K_r q̇`, the platform taking the task, projected by N) on the thesis
+//! robot, over the chapter-5 circle
 //! (5.1.1: r = 1 m, T = 1 s, the ideal platform of the comparison), run for 10 s: nine and a
 //! half laps, so that a drift of the arm would show.
 //!

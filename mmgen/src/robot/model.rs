@@ -469,7 +469,8 @@ pub struct Controller {
     pub obstacles: Obstacles,
     /// Arm weight law (4.3).
     pub weight: WeightLaw,
-    /// The null-space posture law's gain K_r (1/s): `φ̇ = K_r (q_rest − q)` on the arm joints;
+    /// The null-space posture law's rate K_r (1/s): the arm returns to its rest critically
+    /// damped, `q̈*_m = K_r² (q_rest − q)_m − 2 K_r q̇_m`, through the null space;
     /// zero turns it off.
     pub posture_gain: Rational,
     /// The arm's rest posture, one entry per arm joint (rad or m); `None`: each joint's
