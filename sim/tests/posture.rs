@@ -18,7 +18,7 @@
 use sim::control::Scheme;
 use sim::run::{Log, simulate};
 use sim::scenarios::{CIRCLE_WEIGHT, Scenario};
-use xr4000_arm4::{Config, N, P, Posture, WeightLaw};
+use xr4000_arm4::{Config, N, P, Posture};
 
 /// K_r, 1/s (see the module doc).
 const GAIN: f64 = 10.0;
@@ -31,9 +31,9 @@ fn posture_deviation(log: &Log) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The combined-control run of the 1 s circle for 10 s, with the circle's weight law scaled
-/// by `weight_factor` (k scales with it) and the posture law at `gain` (0: off).
-fn circle(weight_factor: f64, gain: f64) -> Log {
+/// The combined-control run of the 1 s circle for 10 s, with the circle's weight law and the
+/// posture law at `gain` (0: off).
+fn circle(gain: f64) -> Log {
     let mut setup = Scenario::CircleSlow
         .setups()
         .into_iter()
@@ -41,11 +41,7 @@ fn circle(weight_factor: f64, gain: f64) -> Log {
         .expect("the circle runs under combined control");
     setup.duration = 10.0;
     setup.config = Config {
-        weight: WeightLaw {
-            a: CIRCLE_WEIGHT.a * weight_factor,
-            b: CIRCLE_WEIGHT.b * weight_factor,
-            ..CIRCLE_WEIGHT
-        },
+        weight: CIRCLE_WEIGHT,
         posture: Posture {
             gain,
             rest: setup.q0,
@@ -60,7 +56,7 @@ fn circle(weight_factor: f64, gain: f64) -> Log {
 
 #[test]
 fn the_posture_law_holds_the_arm_at_rest_over_the_circle_and_keeps_the_task() {
-    let (off, on) = (circle(1.0, 0.0), circle(1.0, GAIN));
+    let (off, on) = (circle(0.0), circle(GAIN));
     let (d_off, d_on) = (posture_deviation(&off), posture_deviation(&on));
     println!(
         "deviation from rest: {d_off:.3e} rad off, {d_on:.3e} rad on; max task error {:.3e} m off, {:.3e} m on",

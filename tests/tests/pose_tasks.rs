@@ -18,22 +18,7 @@ use std::f64::consts::PI;
 use common::{Rng, d1, d2, rnea, shifted, unit};
 use mmgen_runtime::{PlanarPose, Pose, Reference};
 
-type M3 = [[f64; 3]; 3];
-
-fn mul(a: &M3, b: &M3) -> M3 {
-    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
-}
-
-fn transpose(a: &M3) -> M3 {
-    std::array::from_fn(|i| std::array::from_fn(|j| a[j][i]))
-}
-
-/// θu of a rotation, by nalgebra.
-fn log(r: &M3) -> [f64; 3] {
-    let v = nalgebra::Rotation3::from_matrix_unchecked(nalgebra::Matrix3::from_fn(|i, j| r[i][j]))
-        .scaled_axis();
-    [v[0], v[1], v[2]]
-}
+use common::{M3, mat3_mul as mul, mat3_transpose as transpose, rotation_log as log};
 
 /// The rotation by `angle` about the unit `axis`, by nalgebra.
 fn about(axis: [f64; 3], angle: f64) -> M3 {

@@ -44,7 +44,9 @@ use common::urdf_robots::{
     PANDA, UR5, exact_quarter_turns, panda_mobile_model, ur5_ridgeback_model,
     ur5_ridgeback_platform,
 };
-use common::{Rng, d1, d2, shifted, unit};
+use common::{
+    Rng, d1, d2, mat3_mul as mul, mat3_transpose as transpose, rotation_log, shifted, unit,
+};
 
 /// States per check.
 const STATES: usize = 200;
@@ -446,7 +448,7 @@ fn check_kinematics(r: &UrdfRobot, seed: u64) {
     let x = |at: &[f64], q: &[f64]| {
         let mut x = model.tool_point(q).to_vec();
         if r.emitted[0].task == 6 {
-            x.extend(rotation_vector(&mul(
+            x.extend(rotation_log(&mul(
                 &model.tool_rotation(q),
                 &transpose(&model.tool_rotation(at)),
             )));
@@ -540,17 +542,6 @@ fn check_kinematics(r: &UrdfRobot, seed: u64) {
         }
     }
     worst.report("kinematics");
-}
-
-fn transpose(a: &M3) -> M3 {
-    std::array::from_fn(|i| std::array::from_fn(|j| a[j][i]))
-}
-
-/// The rotation vector θu of a rotation matrix, by nalgebra (independent of mmgen's).
-fn rotation_vector(r: &M3) -> Vec<f64> {
-    let m = nalgebra::Matrix3::from_fn(|i, j| r[i][j]);
-    let v = nalgebra::Rotation3::from_matrix_unchecked(m).scaled_axis();
-    vec![v[0], v[1], v[2]]
 }
 
 /// (Check 4.) The emitted tool point against the robot's published kinematics (1e-10: see the
@@ -770,22 +761,10 @@ macro_rules! urdf_robot_tests {
 // ---------------------------------------------------------------------------------------------
 // Published kinematics, written out here.
 
-type M3 = [[f64; 3]; 3];
+use common::M3;
 type V3 = [f64; 3];
 /// A homogeneous transform as (rotation, translation).
 type Pose = (M3, V3);
-
-fn mul(a: &M3, b: &M3) -> M3 {
-    let mut r = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            for k in 0..3 {
-                r[i][j] += a[i][k] * b[k][j];
-            }
-        }
-    }
-    r
-}
 
 fn apply(a: &M3, v: V3) -> V3 {
     let mut r = [0.0; 3];

@@ -708,11 +708,12 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
                     kv,
                     "task kind",
                     &[
-                        ("planar", TaskKind::Planar),
-                        ("position", TaskKind::Position),
-                        ("planar_pose", TaskKind::PlanarPose),
-                        ("pose", TaskKind::Pose),
-                    ],
+                        TaskKind::Planar,
+                        TaskKind::Position,
+                        TaskKind::PlanarPose,
+                        TaskKind::Pose,
+                    ]
+                    .map(|k| (k.name(), k)),
                 )
             });
             // The entry carrying the tool: named by `link`, the URDF's tip, or the last one.

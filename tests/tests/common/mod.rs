@@ -163,3 +163,25 @@ pub fn d2(f: impl Fn(f64) -> Vec<f64>, h: f64) -> Vec<f64> {
     .map(|x| x / (12.0 * h * h))
     .collect()
 }
+
+// Rotations, for checks of orientation tasks (nalgebra's logarithm, independent of mmgen's).
+
+/// A 3 × 3 matrix, row-major.
+pub type M3 = [[f64; 3]; 3];
+
+/// `a · b`.
+pub fn mat3_mul(a: &M3, b: &M3) -> M3 {
+    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+}
+
+/// `aᵀ`.
+pub fn mat3_transpose(a: &M3) -> M3 {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[j][i]))
+}
+
+/// The rotation vector θu of a rotation matrix, by nalgebra.
+pub fn rotation_log(r: &M3) -> [f64; 3] {
+    let m = nalgebra::Matrix3::from_fn(|i, j| r[i][j]);
+    let v = nalgebra::Rotation3::from_matrix_unchecked(m).scaled_axis();
+    [v[0], v[1], v[2]]
+}
