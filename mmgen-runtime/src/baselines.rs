@@ -19,7 +19,7 @@ pub fn velocity_control<S, const N: usize, const P: usize, const M: usize, const
     reference: &Reference<S::Pose, T>,
     gain: &[f64; T],
     phid: Option<&[f64; N]>,
-) -> ([f64; N], Status)
+) -> ([f64; N], Status<N>)
 where
     S: Model<N, P, M, T>,
 {
@@ -42,7 +42,7 @@ pub fn torque_control<S, const N: usize, const P: usize, const M: usize, const T
     qd: &[f64; N],
     reference: &Reference<S::Pose, T>,
     null: Option<&NullReference<N>>,
-) -> ([f64; N], Status)
+) -> ([f64; N], Status<N>)
 where
     S: Model<N, P, M, T>,
 {

@@ -6,6 +6,7 @@ use crate::Model;
 use crate::hold::{Fault, Hold, Latch};
 use crate::impedance::{Impedance, arm_mobility};
 use crate::inverse::Inverse;
+use crate::limits::{LimitStatus, Limits};
 use crate::linalg::{add, mat_vec, sub};
 use crate::model::Dims;
 use crate::posture::Posture;
@@ -47,6 +48,10 @@ pub struct Config<const N: usize, const T: usize> {
     /// configuration, [`Hold::DEFAULT`].
     #[cfg_attr(feature = "serde", serde(default))]
     pub hold: Hold,
+    /// The limits [`Combined::step`] keeps ([`Limits`]): [`Limits::ALL`] in every emitted
+    /// `CONFIG`, and in a serialised configuration without `limits`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub limits: Limits,
 }
 
 /// The task reference of (3.3): pose r, velocity ṙ and acceleration r̈.
@@ -120,7 +125,7 @@ pub struct NullReference<const N: usize> {
 
 /// What a controller step found.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Status {
+pub struct Status<const N: usize> {
     /// `J W⁻¹ Jᵀ` was near singular (its smallest eigenvalue fell below
     /// `singular_threshold` times its trace) and was damped.
     pub singular: bool,
@@ -134,6 +139,10 @@ pub struct Status {
     /// During the hold `singular` and `weight_clamped` are false: nothing of (3.2)–(3.8) is
     /// computed.
     pub fault: Option<Fault>,
+    /// What the limits did ([`Combined::step`] with [`Config::limits`]): the task's scale and
+    /// every active limit. [`LimitStatus::NONE`] where no limit is kept (the other
+    /// algorithms, [`Combined::acceleration`], the safe hold).
+    pub limits: LimitStatus<N>,
 }
 
 /// One step's commands, for a platform commanded by `C` (its model's
@@ -157,7 +166,7 @@ pub struct Command<C, const N: usize, const M: usize> {
     /// no acceleration (the platform's braking shows in `platform_velocity`).
     pub acceleration: [f64; N],
     /// Diagnostics.
-    pub status: Status,
+    pub status: Status<N>,
 }
 
 /// The combined controller for the model `S`: its configuration and the integrated platform
@@ -239,7 +248,7 @@ where
         qd: &[f64; N],
         reference: &Reference<S::Pose, T>,
         null: Option<&NullReference<N>>,
-    ) -> ([f64; N], Status) {
+    ) -> ([f64; N], Status<N>) {
         acceleration(&self.config, model, qd, reference, null)
     }
 
@@ -287,7 +296,23 @@ where
             return hold;
         }
         let model = S::new(q);
-        let (qdd, status) = self.acceleration(&model, qd, reference, null);
+        let law = resolve(&self.config, &model, qd, reference, null);
+        let mut status = law.inv.status;
+        let limits = &self.config.limits;
+        let qdd = if limits.any() && dt > 0.0 && dt.is_finite() {
+            let (qdd, kept) = crate::limited::keep(
+                limits,
+                &model,
+                qd,
+                self.platform_velocity.as_ref(),
+                &law,
+                dt,
+            );
+            status.limits = kept;
+            qdd
+        } else {
+            law.qdd
+        };
         let rate = model.platform_command_rate(&qdd);
         // Committed only if the command is finite.
         let mut platform_velocity = self.platform_velocity;
@@ -297,11 +322,35 @@ where
         let command = Command {
             platform_velocity,
             platform_velocity_body: model.platform_body_velocity(&platform_velocity),
-            arm_torque: model.arm_torque(qd, &qdd),
+            arm_torque: self.torque_within_limits(model.arm_torque(qd, &qdd), &mut status),
             acceleration: qdd,
             status,
         };
         self.commit_or_hold(command, q, qd, dt)
+    }
+
+    /// The arm torques clamped to [`Model::TORQUE_LIMITS`] when [`Limits::torque`] is kept:
+    /// the saturation in the null space keeps them already (to rounding), so a clamp that
+    /// bites is the last resort of a conflict and sets [`LimitStatus::clamped`].
+    fn torque_within_limits(&self, mut torque: [f64; M], status: &mut Status<N>) -> [f64; M] {
+        if !self.config.limits.torque {
+            return torque;
+        }
+        for (r, t) in torque.iter_mut().enumerate() {
+            let limit = S::TORQUE_LIMITS[P + r];
+            if t.abs() > limit {
+                if t.abs() > limit * (1.0 + 1e-9) {
+                    status.limits.clamped = true;
+                    status.limits.torques[P + r] = Some(if *t > 0.0 {
+                        crate::limits::Side::Upper
+                    } else {
+                        crate::limits::Side::Lower
+                    });
+                }
+                *t = t.clamp(-limit, limit);
+            }
+        }
+        torque
     }
 }
 
@@ -313,7 +362,33 @@ pub(crate) fn acceleration<S, const N: usize, const P: usize, const M: usize, co
     qd: &[f64; N],
     reference: &Reference<S::Pose, T>,
     null: Option<&NullReference<N>>,
-) -> ([f64; N], Status)
+) -> ([f64; N], Status<N>)
+where
+    S: Model<N, P, M, T>,
+{
+    let law = resolve(config, model, qd, reference, null);
+    (law.qdd, law.inv.status)
+}
+
+/// The law of (3.2)–(3.4) at one state, with the parts the limits need.
+pub(crate) struct Law<const N: usize, const P: usize, const M: usize, const T: usize> {
+    pub(crate) inv: Inverse<N, P, M, T>,
+    /// `u = ẍ_c − J̇ q̇`, the task's acceleration to realise: `J q̈ = u`.
+    pub(crate) u: [f64; T],
+    /// The secondary acceleration `q̈₀`: `q̈ = q̈₀ + J#(u − J q̈₀)` (the posture law's `q̈*`, or
+    /// the thesis's `N(Φ̈ − Ṅ q̇)` of (3.2), which `J` annihilates).
+    pub(crate) secondary: [f64; N],
+    /// `q̈_c`.
+    pub(crate) qdd: [f64; N],
+}
+
+fn resolve<S, const N: usize, const P: usize, const M: usize, const T: usize>(
+    config: &Config<N, T>,
+    model: &S,
+    qd: &[f64; N],
+    reference: &Reference<S::Pose, T>,
+    null: Option<&NullReference<N>>,
+) -> Law<N, P, M, T>
 where
     S: Model<N, P, M, T>,
 {
@@ -341,7 +416,13 @@ where
         let wanted = config
             .posture
             .acceleration::<P, T>(&inv.j, &u, model.q(), qd, &config.kn);
-        return (add(&task, &inv.null(&sub(&wanted, &task))), inv.status);
+        let qdd = add(&task, &inv.null(&sub(&wanted, &task)));
+        return Law {
+            inv,
+            u,
+            secondary: wanted,
+            qdd,
+        };
     }
     // Φ̈ = N φ̈ + Ṅ φ̇ + K_n ė_n with ė_n = N(φ̇ − q̇) (3.4); without a reference φ̇ = φ̈ = 0.
     let (phid, mut big_phi) = match null {
@@ -354,7 +435,12 @@ where
     }
     // N(Φ̈ − Ṅ q̇) (3.2).
     let null_part = inv.null(&sub(&big_phi, &inv.null_dot(qd)));
-    (add(&task, &null_part), inv.status)
+    Law {
+        inv,
+        u,
+        secondary: null_part,
+        qdd: add(&task, &null_part),
+    }
 }
 
 #[cfg(test)]
@@ -684,6 +770,10 @@ mod serde_tests {
                 speed_factor: 3.0,
                 damping: 12.5,
             },
+            limits: Limits {
+                torque: false,
+                ..Limits::ALL
+            },
         };
         let text = toml::to_string(&config).expect("serialises");
         assert!(text.contains("kn = [1.0, 2.0, 0.125]"), "{text}");
@@ -781,6 +871,7 @@ mod finite {
                     rest: rng.array(-5.0, 5.0),
                 },
                 hold: Hold::DEFAULT,
+                limits: crate::Limits::OFF,
             };
             let reference = Reference {
                 r: rng.array(-5.0, 5.0),

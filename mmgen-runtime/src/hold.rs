@@ -409,6 +409,7 @@ where
                 weight_clamped: false,
                 k: 0.0,
                 fault: self.latch.fault,
+                limits: crate::limits::LimitStatus::NONE,
             },
         }
     }

@@ -6,6 +6,7 @@
 
 use crate::Model;
 use crate::combined::{Config, Status};
+use crate::limits::LimitStatus;
 use crate::linalg::{add, damped_inverse, mat_t_vec, mat_vec, neg, sub};
 use crate::model::Dims;
 use crate::weight::Weight;
@@ -20,7 +21,8 @@ pub(crate) struct Inverse<const N: usize, const P: usize, const M: usize, const 
     a_inv: [[f64; T]; T],
     pub(crate) j: [[f64; N]; T],
     pub(crate) j_dot: [[f64; N]; T],
-    pub(crate) status: Status,
+    pub(crate) singular_threshold: f64,
+    pub(crate) status: Status<N>,
 }
 
 impl<const N: usize, const P: usize, const M: usize, const T: usize> Inverse<N, P, M, T> {
@@ -55,6 +57,7 @@ impl<const N: usize, const P: usize, const M: usize, const T: usize> Inverse<N, 
             weight_clamped: weight.clamped,
             k: weight.k,
             fault: None,
+            limits: LimitStatus::NONE,
         };
         Inverse {
             weight,
@@ -62,8 +65,14 @@ impl<const N: usize, const P: usize, const M: usize, const T: usize> Inverse<N, 
             a_inv,
             j,
             j_dot,
+            singular_threshold: config.singular_threshold,
             status,
         }
+    }
+
+    /// `W⁻¹ v`.
+    pub(crate) fn w_inv(&self, v: &[f64; N]) -> [f64; N] {
+        self.weight.inverse.apply(v)
     }
 
     /// `J# u = W⁻¹ Jᵀ A⁻¹ u` (3.5).
@@ -110,7 +119,7 @@ pub struct InverseTerms<const N: usize, const T: usize> {
     /// `Ṅ`, exact (from the model's `J̇` and `Ḣ`), N × N.
     pub null_dot: [[f64; N]; N],
     /// Diagnostics.
-    pub status: Status,
+    pub status: Status<N>,
 }
 
 /// `J#`, `N` and `Ṅ` (3.5)–(3.6) at the state `model` moving with `qd` (rad/s or m/s).

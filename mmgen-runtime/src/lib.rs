@@ -73,6 +73,8 @@ mod heading;
 mod hold;
 mod impedance;
 mod inverse;
+mod limited;
+pub mod limits;
 mod linalg;
 pub mod math;
 mod mobility;
@@ -82,6 +84,7 @@ mod pose;
 mod posture;
 pub mod rotation;
 mod saturation;
+mod sns;
 mod weight;
 
 #[cfg(feature = "nalgebra")]
@@ -100,6 +103,7 @@ pub use friction::{Friction, friction_compensation};
 pub use hold::{Fault, Hold};
 pub use impedance::Impedance;
 pub use inverse::{InverseTerms, inverse_terms};
+pub use limits::{Active, Bound, LimitStatus, Limits, Side};
 pub use mobility::{braking_deceleration, mobility_kappa};
 pub use model::Model;
 pub use obstacles::obstacle_velocity;

@@ -115,6 +115,11 @@ pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>:
     /// has none. For the platform, the saturation `a_sat` of its velocity loop (2.1): the
     /// safe hold brakes its velocity reference at this rate.
     const ACCELERATION_LIMITS: [f64; N] = [f64::INFINITY; N];
+
+    /// Joint torque (or force) limits (magnitudes), N·m or N; +∞ (the default) where a joint
+    /// has none. The arm's are kept by [`Combined::step`](crate::Combined::step) through the
+    /// model's arm rows (3.8); the platform's (velocity-controlled) entries are not used.
+    const TORQUE_LIMITS: [f64; N] = [f64::INFINITY; N];
 }
 
 /// `impl Model for State` of an emitted crate: the same delegation for every robot. Each method
@@ -122,7 +127,8 @@ pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>:
 /// (of its `TaskPose` type alias), the weight law's reach the tool point less the arm base (`POINT`
 /// position rows of the `TASK`), and the platform is commanded in its joint coordinates,
 /// `[f64; P]`, at the rate `q̈_p`. The optional `limits = <module>` names the module holding
-/// the crate's `LOWER_LIMITS`, `UPPER_LIMITS`, `VELOCITY_LIMITS` and `ACCELERATION_LIMITS` for
+/// the crate's `LOWER_LIMITS`, `UPPER_LIMITS`, `VELOCITY_LIMITS`, `ACCELERATION_LIMITS` and
+/// `TORQUE_LIMITS` for
 /// the trait's constants; without it they keep their defaults (no limits). Not a public
 /// interface: emitted code reaches it as
 /// `mmgen_runtime::__private::impl_model!`.
@@ -141,6 +147,7 @@ macro_rules! __impl_model {
                 const UPPER_LIMITS: [f64; $n] = $($limits::)+UPPER_LIMITS;
                 const VELOCITY_LIMITS: [f64; $n] = $($limits::)+VELOCITY_LIMITS;
                 const ACCELERATION_LIMITS: [f64; $n] = $($limits::)+ACCELERATION_LIMITS;
+                const TORQUE_LIMITS: [f64; $n] = $($limits::)+TORQUE_LIMITS;
             )?
 
             #[inline]

@@ -188,6 +188,7 @@ mod tests {
             impedance: None,
             posture: crate::Posture::OFF,
             hold: crate::Hold::DEFAULT,
+            limits: crate::Limits::OFF,
         };
         let mut rng = Rng::new(21);
         let (mut compensated, mut scaled) = (0, 0);

@@ -57,6 +57,7 @@ pub(crate) fn config() -> Config<3, 2> {
         impedance: None,
         posture: crate::Posture::OFF,
         hold: Hold::DEFAULT,
+        limits: crate::Limits::OFF,
     }
 }
 

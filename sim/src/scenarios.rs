@@ -7,7 +7,7 @@ use crate::run::{LOST_ERROR, SUBSTEPS, Setup};
 use crate::setup::place_tip;
 use crate::trajectory::Trajectory;
 use core::f64::consts::PI;
-use xr4000_arm4::{CONFIG, Config, Hold, M, N, WeightLaw};
+use xr4000_arm4::{CONFIG, Config, Hold, Limits, M, N, WeightLaw};
 
 /// A scenario: one experiment of chapter 5, run under one or more schemes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -158,6 +158,13 @@ const SEED: [f64; M] = [0.9, 0.3, -0.3, -0.9];
 /// rad/s (null-space velocity ≈ H⁻¹τ/K_n), so the arm DoF get 30 (diagonal K_n, 3.2.2).
 pub const COMPARISON_KN: [f64; N] = [1.0, 1.0, 1.0, 30.0, 30.0, 30.0, 30.0];
 
+/// The description's controller without limits (`Limits::OFF`): the thesis's controller knows
+/// none, and chapter 5's experiments are run as it ran them.
+pub const THESIS: Config = Config {
+    limits: Limits::OFF,
+    ..CONFIG
+};
+
 /// The comparison's controller: the description's, with [`COMPARISON_KN`], and the safe hold
 /// checking only for non-finite measurements: the thesis's comparison has no joint limits,
 /// and its 0.1 s circle drives the platform far beyond its 1.5 m/s top speed (with the
@@ -167,7 +174,7 @@ pub fn comparison() -> Config {
     Config {
         kn: COMPARISON_KN,
         hold: Hold::NON_FINITE_ONLY,
-        ..CONFIG
+        ..THESIS
     }
 }
 
@@ -212,7 +219,7 @@ fn base_setup(
         loads: Vec::new(),
         obstacles: Vec::new(),
         friction: [JointFriction::default(); M],
-        config: CONFIG,
+        config: THESIS,
         velocity: VelocityGains::default(),
         duration,
         lost_error: LOST_ERROR,

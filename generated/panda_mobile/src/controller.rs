@@ -4,10 +4,10 @@
 #![allow(clippy::approx_constant)]
 use super::{M, N, P, State, TASK, TaskPose};
 pub use ::mmgen_runtime::{
-    Fault, Friction, Hold, PlanarPose, Pose, Posture, Saturation, Status, WeightLaw,
-    Weighting, acceleration_limits, braking_deceleration, friction_compensation,
-    inverse_terms, mobility_kappa, obstacle_velocity, rotation, saturate, torque_control,
-    velocity_control,
+    Active, Bound, Fault, Friction, Hold, Limits, PlanarPose, Pose, Posture, Saturation,
+    Side, WeightLaw, Weighting, acceleration_limits, braking_deceleration,
+    friction_compensation, inverse_terms, mobility_kappa, obstacle_velocity, rotation,
+    saturate, torque_control, velocity_control,
 };
 /// The combined velocity/torque controller (3.2)–(3.8) for this robot: `Combined::new(CONFIG, [0.0; P])`, then every control period `step(&q, &qd, &reference, None, dt)` gives the platform velocity reference (3.7) and the arm torques (3.8), or the safe hold once a measurement is bad (non-finite, or beyond the limits below: see [`Fault`]); the methods are [`mmgen_runtime::Combined`]'s.
 pub type Combined = ::mmgen_runtime::Combined<State, N, P, M, TASK>;
@@ -19,11 +19,15 @@ pub type Config = ::mmgen_runtime::Config<N, TASK>;
 pub type Impedance = ::mmgen_runtime::Impedance<TASK>;
 /// `J#`, `N` and `Ṅ` (3.5)–(3.6) at a state.
 pub type InverseTerms = ::mmgen_runtime::InverseTerms<N, TASK>;
+/// What the limits did in one step: the task's scale and every active limit.
+pub type LimitStatus = ::mmgen_runtime::LimitStatus<N>;
 /// The null-space reference of (3.4).
 pub type NullReference = ::mmgen_runtime::NullReference<N>;
 /// The task reference r, ṙ, r̈: a [`TaskPose`] and its velocity and acceleration in the rows of [`jacobian`](crate::jacobian) (m/s, rad/s; per second more).
 pub type Reference = ::mmgen_runtime::Reference<TaskPose, TASK>;
-/// The description's controller configuration: K_p = [400, 400, 400, 400, 400, 400] (1/s²) and K_d = [40, 40, 40, 40, 40, 40] (1/s) of (3.3), K_n = [1, 1, 1, 1, 1, 1, 1, 1, 1, 1] (1/s) of (3.4), the weight law (4.3) a = 0, b = 1, c = 0; the thesis's weight (4.2), no impedance; the posture law with K_r = 1 (1/s; 0: off) towards the arm's rest posture [0, -0.7854, 0, -2.3562, 0, 1.5708, 0.7854]; the default safe hold on a bad measurement (`Hold::DEFAULT`).
+/// What a controller step found: singularity, weight, fault and limits.
+pub type Status = ::mmgen_runtime::Status<N>;
+/// The description's controller configuration: K_p = [400, 400, 400, 400, 400, 400] (1/s²) and K_d = [40, 40, 40, 40, 40, 40] (1/s) of (3.3), K_n = [1, 1, 1, 1, 1, 1, 1, 1, 1, 1] (1/s) of (3.4), the weight law (4.3) a = 0, b = 1, c = 0; the thesis's weight (4.2), no impedance; the posture law with K_r = 1 (1/s; 0: off) towards the arm's rest posture [0, -0.7854, 0, -2.3562, 0, 1.5708, 0.7854]; the default safe hold on a bad measurement (`Hold::DEFAULT`); every limit below kept (`Limits::ALL`).
 pub const CONFIG: Config = Config {
     kp: [400.0, 400.0, 400.0, 400.0, 400.0, 400.0],
     kd: [40.0, 40.0, 40.0, 40.0, 40.0, 40.0],
@@ -41,10 +45,12 @@ pub const CONFIG: Config = Config {
         rest: [0.0, 0.0, 0.0, 0.0, -0.7854, 0.0, -2.3562, 0.0, 1.5708, 0.7854],
     },
     hold: Hold::DEFAULT,
+    limits: Limits::ALL,
 };
 /// Joint position lower limits from the description (rad or m; −∞ where none). These
-/// and the velocity and acceleration limits are also `State`'s `Model` constants, which
-/// [`Combined`]'s safe hold checks measurements against and brakes the platform by.
+/// and the velocity, acceleration and torque limits are also `State`'s `Model`
+/// constants, which [`Combined`] keeps (its `step`, with [`Limits`]) and its safe hold
+/// checks measurements against and brakes the platform by.
 pub const LOWER_LIMITS: [f64; N] = [
     f64::NEG_INFINITY,
     f64::NEG_INFINITY,
@@ -73,9 +79,9 @@ pub const UPPER_LIMITS: [f64; N] = [
 /// Joint velocity limits from the description (rad/s or m/s; infinite where none),
 /// for [`saturate`]; for the platform, its top speeds of (2.1).
 pub const VELOCITY_LIMITS: [f64; N] = [
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
+    1.0,
+    1.0,
+    1.5,
     2.175,
     2.175,
     2.175,
@@ -87,18 +93,19 @@ pub const VELOCITY_LIMITS: [f64; N] = [
 /// Joint acceleration limits (rad/s² or m/s²; infinite where none); for the platform,
 /// the saturation `a_sat` of its velocity loop (2.1), for [`braking_deceleration`].
 pub const ACCELERATION_LIMITS: [f64; N] = [
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
+    1.0,
+    1.0,
+    2.0,
+    15.0,
+    7.5,
+    10.0,
+    12.5,
+    15.0,
+    20.0,
+    20.0,
 ];
-/// Joint torque or force limits (N·m or N; infinite where none).
+/// Joint torque or force limits (N·m or N; infinite where none); the arm's are kept
+/// through the model's arm rows (3.8).
 pub const TORQUE_LIMITS: [f64; N] = [
     f64::INFINITY,
     f64::INFINITY,

@@ -12,15 +12,18 @@ use crate::sym::Rational;
 
 /// The runtime's items that the module re-exports unchanged (generic over the dimensions,
 /// which the arguments fix).
-const REEXPORTS: [&str; 20] = [
+const REEXPORTS: [&str; 23] = [
+    "Active",
+    "Bound",
     "Fault",
     "Friction",
     "Hold",
+    "Limits",
     "PlanarPose",
     "Pose",
     "Posture",
     "Saturation",
-    "Status",
+    "Side",
     "WeightLaw",
     "Weighting",
     "acceleration_limits",
@@ -36,7 +39,7 @@ const REEXPORTS: [&str; 20] = [
 ];
 
 /// `(alias, the runtime type it names)`, with the robot's dimensions.
-fn aliases() -> [(&'static str, TokenStream, &'static str); 7] {
+fn aliases() -> [(&'static str, TokenStream, &'static str); 9] {
     [
         (
             "Combined",
@@ -64,6 +67,11 @@ fn aliases() -> [(&'static str, TokenStream, &'static str); 7] {
             "`J#`, `N` and `Ṅ` (3.5)–(3.6) at a state.",
         ),
         (
+            "LimitStatus",
+            quote!(::mmgen_runtime::LimitStatus<N>),
+            "What the limits did in one step: the task's scale and every active limit.",
+        ),
+        (
             "NullReference",
             quote!(::mmgen_runtime::NullReference<N>),
             "The null-space reference of (3.4).",
@@ -72,6 +80,11 @@ fn aliases() -> [(&'static str, TokenStream, &'static str); 7] {
             "Reference",
             quote!(::mmgen_runtime::Reference<TaskPose, TASK>),
             "The task reference r, ṙ, r̈: a [`TaskPose`] and its velocity and acceleration in the rows of [`jacobian`](crate::jacobian) (m/s, rad/s; per second more).",
+        ),
+        (
+            "Status",
+            quote!(::mmgen_runtime::Status<N>),
+            "What a controller step found: singularity, weight, fault and limits.",
         ),
     ]
 }
@@ -139,7 +152,7 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
             .join(", ")
     };
     let config_doc = format!(
-        " The description's controller configuration: K_p = [{}] (1/s²) and K_d = [{}] (1/s) of (3.3), K_n = [{}] (1/s) of (3.4), the weight law (4.3) a = {}, b = {}, c = {}; the thesis's weight (4.2), no impedance; the posture law with K_r = {} (1/s; 0: off) towards the arm's rest posture [{}]; the default safe hold on a bad measurement (`Hold::DEFAULT`).",
+        " The description's controller configuration: K_p = [{}] (1/s²) and K_d = [{}] (1/s) of (3.3), K_n = [{}] (1/s) of (3.4), the weight law (4.3) a = {}, b = {}, c = {}; the thesis's weight (4.2), no impedance; the posture law with K_r = {} (1/s; 0: off) towards the arm's rest posture [{}]; the default safe hold on a bad measurement (`Hold::DEFAULT`); every limit below kept (`Limits::ALL`).",
         show(&c.kp),
         show(&c.kd),
         show(&c.kn),
@@ -186,11 +199,13 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
             impedance: None,
             posture: Posture { gain: #posture_gain, rest: [#(#rest),*] },
             hold: Hold::DEFAULT,
+            limits: Limits::ALL,
         };
 
         /// Joint position lower limits from the description (rad or m; −∞ where none). These
-        /// and the velocity and acceleration limits are also `State`'s `Model` constants, which
-        /// [`Combined`]'s safe hold checks measurements against and brakes the platform by.
+        /// and the velocity, acceleration and torque limits are also `State`'s `Model`
+        /// constants, which [`Combined`] keeps (its `step`, with [`Limits`]) and its safe hold
+        /// checks measurements against and brakes the platform by.
         pub const LOWER_LIMITS: [f64; N] = [#(#lower),*];
         /// Joint position upper limits from the description (rad or m; +∞ where none).
         pub const UPPER_LIMITS: [f64; N] = [#(#upper),*];
@@ -200,7 +215,8 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
         /// Joint acceleration limits (rad/s² or m/s²; infinite where none); for the platform,
         /// the saturation `a_sat` of its velocity loop (2.1), for [`braking_deceleration`].
         pub const ACCELERATION_LIMITS: [f64; N] = [#(#acceleration),*];
-        /// Joint torque or force limits (N·m or N; infinite where none).
+        /// Joint torque or force limits (N·m or N; infinite where none); the arm's are kept
+        /// through the model's arm rows (3.8).
         pub const TORQUE_LIMITS: [f64; N] = [#(#torque),*];
         /// The control loop rate from the description, Hz.
         pub const RATE: f64 = #rate;

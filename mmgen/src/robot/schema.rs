@@ -8,7 +8,7 @@ use toml::de::{DeTable, DeValue};
 
 use super::assemble::{Entry, NotAChain, assemble};
 use super::draft::{Draft, JointSpans, Spans};
-use super::joints::{read_joint, read_link};
+use super::joints::{read_joint, read_limits, read_link};
 use super::model::*;
 use super::reader::{Reader, Table, Value, entries};
 use super::urdf::Urdf;
@@ -27,6 +27,7 @@ const TOP_KEYS: &[&str] = &[
     "controller",
     "joint",
     "urdf",
+    "limits",
 ];
 
 /// The default `num / den` of a value the description may leave out.
@@ -806,6 +807,11 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
     }
     // A URDF that did not read has left no chain: its joints are not known to be none.
     let chain_known = urdf_value.is_none() || urdf_chain.is_some();
+    if let Some(v) = top.get("limits")
+        && chain_known
+    {
+        read_limit_overrides(r, v, &mut robot.joints);
+    }
     if let Some(c) = read_controller(
         r,
         top.get("controller"),
@@ -861,5 +867,50 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
         task_ok,
         joints_ok,
         names_ok,
+    }
+}
+
+/// `[limits]`: per joint, by name, limits that replace or add to the joint's own (a URDF has
+/// no acceleration limits and its platform joints none at all), e.g.
+/// `[limits] x = { velocity = 1.1, acceleration = 1 }`.
+fn read_limit_overrides(r: &mut Reader<'_>, value: &Value<'_>, joints: &mut [Joint]) {
+    let names: Vec<String> = joints.iter().map(|j| j.name.clone()).collect();
+    let keys: Vec<&str> = names.iter().map(String::as_str).collect();
+    let Some(t) = r.table(value, "[limits] (joint names)", &keys) else {
+        return;
+    };
+    for joint in joints.iter_mut() {
+        let Some(v) = t.get(&joint.name) else {
+            continue;
+        };
+        let what = format!("joint `{}`", joint.name);
+        let Some(extra) = read_limits(r, v, &what) else {
+            continue;
+        };
+        let l = &mut joint.limits;
+        for (slot, new) in [
+            (&mut l.lower, extra.lower),
+            (&mut l.upper, extra.upper),
+            (&mut l.velocity, extra.velocity),
+            (&mut l.acceleration, extra.acceleration),
+            (&mut l.torque, extra.torque),
+        ] {
+            if new.is_some() {
+                *slot = new;
+            }
+        }
+        if let (Some(lo), Some(hi)) = (&l.lower, &l.upper)
+            && lo.to_f64() > hi.to_f64()
+        {
+            r.error(
+                v.span(),
+                format!(
+                    "with these limits joint `{}` has lower ({}) > upper ({})",
+                    joint.name,
+                    lo.to_f64(),
+                    hi.to_f64()
+                ),
+            );
+        }
     }
 }

@@ -1,0 +1,320 @@
+//! Saturation in the null space: the task kept while the null space allows, then scaled,
+//! after F. Flacco, A. De Luca and O. Khatib, "Control of redundant robots under hard joint
+//! constraints: saturation in the null space", IEEE T-RO 31(3), 2015, on the acceleration
+//! level and with general linear constraints (the torque rows) beside the joint boxes.
+//!
+//! # The algorithm
+//! The controller's law is `q̈ = q̈₀ + J#(u − J q̈₀)`: the secondary acceleration `q̈₀` (the
+//! posture law, or the thesis's null-space term of (3.4)) corrected by the weighted inverse
+//! (3.5) so that `J q̈ = u = ẍ_c − J̇ q̇` (3.2). That is the acceleration nearest `q̈₀` in
+//! the weight's norm with the task met. With a set `S` of constraints held at a bound,
+//! `A_S q̈ = b_S`, and the task scaled by `s`, the nearest one is
+//!
+//! ```text
+//! q̈_S = q̈₀ + W⁻¹A_Sᵀ G⁻¹(b_S − A_S q̈₀),   G = A_S W⁻¹ A_Sᵀ,
+//! X = W⁻¹ − W⁻¹A_Sᵀ G⁻¹ A_S W⁻¹            (the weighted projector onto A_S q̈ = 0, times W⁻¹),
+//! q̈(s) = q̈_S + X Jᵀ(J X Jᵀ)⁻¹(s u − J q̈_S),
+//! ```
+//!
+//! affine in `s` and in the secondary acceleration. With `S` empty it is the law itself; with
+//! joint boxes only and `W = I` it is Flacco's `q̈_N + (J W_S)#(s u − J q̈_N)`.
+//!
+//! The task comes first, the secondary acceleration second: the loop below runs first with
+//! the task kept (`s = 1`) and the secondary scaled by `σ = λ` (`q̈₀ = σ q̈*`), and only if
+//! no held set keeps the task even without the secondary (σ = 0 infeasible), with the
+//! secondary dropped and the task scaled, `s = λ`. Either way `q̈(λ) = base + λ·dir`.
+//! Starting from `S = ∅`, `λ = 1`:
+//!
+//! 1. if every constraint outside `S` holds at `λ = 1`, that is the answer;
+//! 2. otherwise the largest `λ ∈ [0, 1]` at which they all hold (if any) is a candidate, kept
+//!    when it beats the best so far;
+//! 3. the most critical constraint, the first to leave its bounds as `λ` grows (or one that
+//!    no `λ ≤ 1` satisfies), joins `S` at the bound it leaves through, and the loop repeats;
+//! 4. when `J X Jᵀ` loses rank (the null space is used up) or a constraint cannot be held
+//!    independently of `S`, the best candidate is the answer.
+//!
+//! The thesis's uniform scaling of (4.4)–(4.6) is the case where `S` stays empty and the
+//! whole command, rather than the task, is scaled.
+
+// Matrix algorithms read best with explicit indices.
+#![allow(clippy::needless_range_loop)]
+
+use crate::inverse::Inverse;
+use crate::limits::{Interval, Side};
+use crate::linalg::{add, cholesky, cholesky_solve, damped_inverse, dot, mat_vec, sub};
+
+/// The constraints on the next joint acceleration: a box per joint, then a torque row per arm
+/// joint, `τ_r = rows_r · q̈ + bias_r` within `±torque_r` (3.8).
+pub(crate) struct Constraints<const N: usize, const M: usize> {
+    pub(crate) joints: [Interval; N],
+    pub(crate) rows: [[f64; N]; M],
+    pub(crate) bias: [f64; M],
+    pub(crate) torque: [f64; M],
+}
+
+impl<const N: usize, const M: usize> Constraints<N, M> {
+    const COUNT: usize = N + M;
+
+    fn value(&self, c: usize, qdd: &[f64; N]) -> f64 {
+        if c < N {
+            qdd[c]
+        } else {
+            dot(&self.rows[c - N], qdd)
+        }
+    }
+
+    fn row(&self, c: usize) -> [f64; N] {
+        if c < N {
+            let mut e = [0.0; N];
+            e[c] = 1.0;
+            e
+        } else {
+            self.rows[c - N]
+        }
+    }
+
+    /// The interval of constraint `c`'s value.
+    fn bounds(&self, c: usize) -> (f64, f64) {
+        if c < N {
+            (self.joints[c].lower, self.joints[c].upper)
+        } else {
+            let r = c - N;
+            (
+                -self.torque[r] - self.bias[r],
+                self.torque[r] - self.bias[r],
+            )
+        }
+    }
+
+    /// Whether `qdd` satisfies every constraint to the tolerance.
+    pub(crate) fn hold(&self, qdd: &[f64; N]) -> bool {
+        (0..Self::COUNT).all(|c| {
+            let (lo, hi) = self.bounds(c);
+            let v = self.value(c, qdd);
+            v >= lo - tolerance(lo) && v <= hi + tolerance(hi)
+        })
+    }
+}
+
+/// The slack allowed on a bound: rounding, not a margin. Relative to the bound, 10⁻¹², at
+/// least 10⁻¹² (a velocity bound `(v̄ − v)/Δt` is a thousand times the accelerations it
+/// bounds, so a looser slack would let the last bits of a held joint move the task).
+fn tolerance(bound: f64) -> f64 {
+    1e-12 * bound.abs().max(1.0)
+}
+
+/// The constraints held at a bound: at most N (the stacked rows of `[J; A_S]`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Held<const N: usize> {
+    pub(crate) index: [usize; N],
+    pub(crate) side: [Side; N],
+    pub(crate) count: usize,
+}
+
+impl<const N: usize> Held<N> {
+    const EMPTY: Held<N> = Held {
+        index: [0; N],
+        side: [Side::Lower; N],
+        count: 0,
+    };
+
+    fn contains(&self, c: usize) -> bool {
+        self.index[..self.count].contains(&c)
+    }
+}
+
+/// The SNS result: the acceleration, the scale `λ` and the constraints that set it: those
+/// held, and the one that stopped the scale short of 1 (if it was).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Solution<const N: usize> {
+    pub(crate) qdd: [f64; N],
+    pub(crate) scale: f64,
+    pub(crate) held: Held<N>,
+    pub(crate) limiting: Option<(usize, Side)>,
+}
+
+/// What the scale `λ` of [`solve`] scales.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Scaled {
+    /// The secondary acceleration (`σ = λ`), the task kept (`s = 1`).
+    Secondary,
+    /// The task (`s = λ`), the secondary dropped (`σ = 0`).
+    Task,
+}
+
+/// `q̈(λ) = base + λ·dir` for the held set, or `None` when it cannot be held with the task
+/// (a held row dependent on the others, or `J X Jᵀ` singular where `J W⁻¹ Jᵀ` is not).
+/// With `K = W⁻¹A_Sᵀ G⁻¹` and `Π v = v − X Jᵀ(J X Jᵀ)⁻¹ J v`:
+/// `q̈ = Π(K b_S) + s X Jᵀ(J X Jᵀ)⁻¹ u + σ Π(q̈* − K A_S q̈*)`.
+fn affine<const N: usize, const P: usize, const M: usize, const T: usize>(
+    inv: &Inverse<N, P, M, T>,
+    constraints: &Constraints<N, M>,
+    held: &Held<N>,
+    u: &[f64; T],
+    secondary: &[f64; N],
+    scaled: Scaled,
+) -> Option<([f64; N], [f64; N])> {
+    let k = held.count;
+    let mut rows = [[0.0; N]; N];
+    let mut w_inv_rows = [[0.0; N]; N];
+    for a in 0..k {
+        rows[a] = constraints.row(held.index[a]);
+        w_inv_rows[a] = inv.w_inv(&rows[a]);
+    }
+    // G = A_S W⁻¹ A_Sᵀ, the unused block the identity.
+    let mut gram = [[0.0; N]; N];
+    for a in 0..N {
+        for b in 0..N {
+            gram[a][b] = if a < k && b < k {
+                dot(&rows[a], &w_inv_rows[b])
+            } else if a == b {
+                1.0
+            } else {
+                0.0
+            };
+        }
+    }
+    let trace: f64 = (0..k).map(|a| gram[a][a]).sum();
+    let l = cholesky(&gram, 0.0)?;
+    if (0..k).any(|a| l[a][a] * l[a][a] <= 1e-12 * trace) {
+        return None;
+    }
+    // K r = W⁻¹A_Sᵀ G⁻¹ r for an r of the held rows.
+    let k_times = |r: &[f64; N]| -> [f64; N] {
+        let y = cholesky_solve(&l, r);
+        let mut out = [0.0; N];
+        for a in 0..k {
+            for i in 0..N {
+                out[i] += w_inv_rows[a][i] * y[a];
+            }
+        }
+        out
+    };
+    // X Jᵀ, column by column, and J X Jᵀ.
+    let mut x_jt = [[0.0; T]; N];
+    for r in 0..T {
+        let w = inv.w_inv(&inv.j[r]);
+        let mut aw = [0.0; N];
+        for a in 0..k {
+            aw[a] = dot(&rows[a], &w);
+        }
+        let column = sub(&w, &k_times(&aw));
+        for i in 0..N {
+            x_jt[i][r] = column[i];
+        }
+    }
+    let mut a_j = [[0.0; T]; T];
+    for r in 0..T {
+        for c in 0..T {
+            a_j[r][c] = (0..N).map(|i| inv.j[r][i] * x_jt[i][c]).sum();
+        }
+    }
+    let (a_inv, singular) = damped_inverse(&a_j, inv.singular_threshold);
+    if k > 0 && singular && !inv.status.singular {
+        return None;
+    }
+    let gain = |v: &[f64; T]| mat_vec(&x_jt, &mat_vec(&a_inv, v));
+    let project = |v: &[f64; N]| sub(v, &gain(&mat_vec(&inv.j, v)));
+    let mut targets = [0.0; N];
+    let mut held_secondary = [0.0; N];
+    for a in 0..k {
+        let (lo, hi) = constraints.bounds(held.index[a]);
+        targets[a] = match held.side[a] {
+            Side::Lower => lo,
+            Side::Upper => hi,
+        };
+        held_secondary[a] = dot(&rows[a], secondary);
+    }
+    let zero = project(&k_times(&targets));
+    let task = gain(u);
+    let second = project(&sub(secondary, &k_times(&held_secondary)));
+    Some(match scaled {
+        Scaled::Secondary => (add(&zero, &task), second),
+        Scaled::Task => (zero, task),
+    })
+}
+
+/// The SNS loop of the module's doc; `None` when no held set and scale satisfies every
+/// constraint (they conflict at this state).
+pub(crate) fn solve<const N: usize, const P: usize, const M: usize, const T: usize>(
+    inv: &Inverse<N, P, M, T>,
+    constraints: &Constraints<N, M>,
+    u: &[f64; T],
+    secondary: &[f64; N],
+    scaled: Scaled,
+) -> Option<Solution<N>> {
+    let mut held = Held::EMPTY;
+    let mut best: Option<Solution<N>> = None;
+    for _ in 0..=N {
+        let Some((base, dir)) = affine(inv, constraints, &held, u, secondary, scaled) else {
+            break;
+        };
+        // The scales at which every free constraint holds, and the first to leave.
+        let (mut s_lo, mut s_hi) = (0.0_f64, 1.0_f64);
+        let mut critical: Option<(usize, f64, Side)> = None;
+        for c in 0..Constraints::<N, M>::COUNT {
+            if held.contains(c) {
+                continue;
+            }
+            let (lo, hi) = constraints.bounds(c);
+            if lo == f64::NEG_INFINITY && hi == f64::INFINITY {
+                continue;
+            }
+            let (lo, hi) = (lo - tolerance(lo), hi + tolerance(hi));
+            let (b, d) = (constraints.value(c, &base), constraints.value(c, &dir));
+            // The scales [enter, exit] at which it holds, and the sides it crosses there.
+            let (enter, exit, towards) = if d > 0.0 {
+                ((lo - b) / d, (hi - b) / d, Side::Upper)
+            } else if d < 0.0 {
+                ((hi - b) / d, (lo - b) / d, Side::Lower)
+            } else if b < lo || b > hi {
+                (f64::INFINITY, f64::NEG_INFINITY, Side::Lower)
+            } else {
+                continue;
+            };
+            s_lo = s_lo.max(enter);
+            s_hi = s_hi.min(exit);
+            // It needs holding when s = 1 breaks it: through the side it leaves by as s
+            // grows (exit < 1, the more critical the sooner), or, when no s ≤ 1 reaches it,
+            // through the side it is broken on (first of all).
+            let (key, side) = if exit < 1.0 && enter <= exit {
+                (exit, towards)
+            } else if enter > 1.0 || enter > exit {
+                let broken = if b + d < lo { Side::Lower } else { Side::Upper };
+                (f64::NEG_INFINITY, broken)
+            } else {
+                continue;
+            };
+            if critical.is_none_or(|(_, e, _)| key < e) {
+                critical = Some((c, key, side));
+            }
+        }
+        let Some((c, _, side)) = critical else {
+            return Some(Solution {
+                qdd: add(&base, &dir),
+                scale: 1.0,
+                held,
+                limiting: None,
+            });
+        };
+        if s_lo <= s_hi && best.is_none_or(|b| s_hi > b.scale) {
+            let mut qdd = dir;
+            for i in 0..N {
+                qdd[i] = base[i] + s_hi * dir[i];
+            }
+            best = Some(Solution {
+                qdd,
+                scale: s_hi,
+                held,
+                limiting: Some((c, side)),
+            });
+        }
+        if held.count == N {
+            break;
+        }
+        held.index[held.count] = c;
+        held.side[held.count] = side;
+        held.count += 1;
+    }
+    best
+}
