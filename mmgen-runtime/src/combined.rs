@@ -256,6 +256,17 @@ where
     /// `dt` (s) after the last: the platform velocity reference (3.7), integrated from the
     /// commanded platform acceleration, and the arm torques (3.8).
     ///
+    /// # Limits
+    /// With [`Config::limits`] the commanded acceleration keeps the model's limits for a
+    /// command held over the next `dt` ([`Limits`]; the crate's "Limits" section): unchanged,
+    /// bit for bit, when the law's own acceleration keeps them, else brought within them by
+    /// the saturation in the null space, and reported in [`Status::limits`]. The platform's
+    /// velocity limits bound its velocity reference `q̇_pc` (what its loop is asked for), the
+    /// arm's their measured velocities. The arm torques are the model's at that acceleration
+    /// (3.8), clamped to [`Model::TORQUE_LIMITS`] only as the last resort of a conflict
+    /// ([`LimitStatus::clamped`]). A `dt` that is not a positive finite number keeps no
+    /// limit (the step's other checks then hold).
+    ///
     /// # The safe hold
     /// The measurement is checked first against the model's limits ([`Model::LOWER_LIMITS`],
     /// [`Model::UPPER_LIMITS`], [`Model::VELOCITY_LIMITS`]; ±∞, no check, where a robot has

@@ -20,7 +20,7 @@
 //! | (3.2.2) impedance | [`Impedance`] |
 //! | (4.1) platform obstacles | [`obstacle_velocity`] |
 //! | (4.2)–(4.3), (3.19) weight | [`WeightLaw`], [`Weighting`] |
-//! | (4.4)–(4.10) saturation | [`saturate`], [`acceleration_limits`] |
+//! | (4.4)–(4.10) saturation | [`saturate`], [`acceleration_limits`]; in [`Combined::step`]: [`Limits`], [`LimitStatus`] |
 //! | (4.11)–(4.13) mobility region | [`mobility_kappa`], [`braking_deceleration`] |
 //! | (5.1), (5.2) baselines | [`velocity_control`], [`torque_control`] |
 //! | (5.2.1) friction | [`Friction`], [`friction_compensation`] |
@@ -30,6 +30,27 @@
 //! dimensions, a near-singular `J W⁻¹ Jᵀ` is damped rather than inverted (and reported in
 //! [`Status`]), and finite inputs give finite outputs; [`Combined::step`]'s outputs are finite
 //! for any input.
+//!
+//! # Limits
+//! [`Combined::step`] keeps the model's position, velocity, acceleration and torque limits
+//! ([`Config::limits`], [`Limits::ALL`] in every emitted `CONFIG`):
+//!
+//! 1. each joint's acceleration for the next period is bounded so that, with the command
+//!    held over the period, it stays within its velocity and acceleration limits and can
+//!    still stop before its position limits at every later sample (the discrete-time
+//!    viability of A. Del Prete, RA-L 2018: [`limits`]);
+//! 2. the arm's torque limits are linear bounds on the same accelerations through the
+//!    model's arm rows (3.8), `τ = [H_pm H_m] q̈ + C_pmm q̇ + g_m`;
+//! 3. the law's acceleration is brought within them by the saturation in the null space
+//!    (F. Flacco, A. De Luca, O. Khatib, T-RO 2015): limits that bind are held at their
+//!    bounds and the task is kept through what is left of the null space, the secondary
+//!    acceleration (posture law or null reference) giving way first, then the task scaled —
+//!    the thesis's (4.4)–(4.10), with the task rather than the whole command scaled.
+//!
+//! [`Status::limits`] reports the task's scale, the secondary's, and every active limit.
+//! A state that breaks a limit already (a joint started past it, or moving towards it too
+//! fast to stop) is braked at the acceleration limit; limits that conflict at a state are
+//! the last resort, clamped and reported. [`Limits::OFF`] is the thesis's controller.
 //!
 //! # The safe hold
 //! [`Combined::step`] does not trust a measurement blindly. A non-finite entry of `q` or `q̇`,

@@ -262,6 +262,50 @@ mod fixed_state {
                     assert!(controller.fault().is_none(), "the bench measured the hold");
                 }
 
+                /// The same step with `Limits::OFF`: what keeping the limits costs where none
+                /// binds (the bounds, `H` and the torques at q̈ = 0 for the torque rows).
+                #[divan::bench]
+                fn combined_step_limits_off(b: Bencher) {
+                    let near: [f64; g::N] = core::array::from_fn(|i| Q[i] + 0.01);
+                    let reference = mmgen_runtime::Reference::at(g::task_pose(&near));
+                    let config = g::Config {
+                        limits: g::Limits::OFF,
+                        ..g::CONFIG
+                    };
+                    let mut controller = g::Combined::new(config, [0.0; g::P]);
+                    b.bench_local(|| {
+                        controller.step(
+                            black_box(&Q),
+                            black_box(&QD),
+                            black_box(&reference),
+                            None,
+                            0.002,
+                        )
+                    });
+                    assert!(controller.fault().is_none(), "the bench measured the hold");
+                }
+
+                /// The step where limits bind: a pose held 0.3 rad per joint away asks for
+                /// accelerations beyond the limits, and the saturation in the null space runs.
+                #[divan::bench]
+                fn combined_step_limits_binding(b: Bencher) {
+                    let far: [f64; g::N] = core::array::from_fn(|i| Q[i] + 0.3);
+                    let reference = mmgen_runtime::Reference::at(g::task_pose(&far));
+                    let mut controller = g::Combined::new(g::CONFIG, [0.0; g::P]);
+                    let first = controller.step(&Q, &QD, &reference, None, 0.002);
+                    assert!(first.status.limits.any(), "no limit binds: {:?}", first.status);
+                    b.bench_local(|| {
+                        controller.step(
+                            black_box(&Q),
+                            black_box(&QD),
+                            black_box(&reference),
+                            None,
+                            0.002,
+                        )
+                    });
+                    assert!(controller.fault().is_none(), "the bench measured the hold");
+                }
+
                 /// `forward_dynamics` (2.6): `State::new`, `H`, `C q̇`, `g` and the Cholesky
                 /// solve.
                 #[divan::bench]

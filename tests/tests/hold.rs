@@ -351,7 +351,7 @@ fn ur5_run(frozen: bool) -> (ur5::Trace, usize, usize) {
 }
 
 #[test]
-fn ur5_ridgeback_holds_its_arm_against_gravity_and_stops_its_platform_at_once() {
+fn ur5_ridgeback_holds_its_arm_against_gravity_and_brakes_its_platform_at_its_limits() {
     use ur5::{P, check_arm, check_hold};
     assert_eq!(ur5_ridgeback::CONFIG.hold.damping, K_D);
     let (trace, fault_at, elbow) = ur5_run(false);
@@ -360,16 +360,28 @@ fn ur5_ridgeback_holds_its_arm_against_gravity_and_stops_its_platform_at_once() 
         v[0] > 0.25 && v[1] > 0.15,
         "the platform must be moving: {v:?}"
     );
-    // No acceleration limits on this platform: the reference is zero from the first hold step.
-    assert!(
-        ur5_ridgeback::ACCELERATION_LIMITS[..P]
-            .iter()
-            .all(|a| a.is_infinite())
-    );
-    assert_eq!(trace.commands[fault_at].platform_velocity, [0.0; P]);
+    // Each entry of the reference moves towards zero by the platform's acceleration limit
+    // (1 m/s², 2 rad/s²) times the period, from the first hold step until it is zero.
+    let a_max = &ur5_ridgeback::ACCELERATION_LIMITS[..P];
+    let dt = 1.0 / ur5_ridgeback::RATE;
+    for k in fault_at..trace.commands.len() {
+        let (before, now) = (
+            trace.commands[k - 1].platform_velocity,
+            trace.commands[k].platform_velocity,
+        );
+        for i in 0..P {
+            let expected = if before[i] > 0.0 {
+                (before[i] - a_max[i] * dt).max(0.0)
+            } else {
+                (before[i] + a_max[i] * dt).min(0.0)
+            };
+            assert!((now[i] - expected).abs() < 1e-12, "step {k}: {now:?}");
+        }
+    }
+    assert_eq!(trace.commands[fault_at + 200].platform_velocity, [0.0; P]);
     check_hold(&trace, fault_at, elbow);
     // Gravity compensated at each valid measured posture: the arm under gravity comes to rest
-    // as the horizontal one does, its platform's sudden stop the largest push (about 0.07 rad
+    // as the horizontal one does, its platform's braking the largest push (about 0.07 rad
     // on the elbow here).
     let scale = check_arm(&trace, fault_at);
     assert!(scale < 0.1, "{scale}");
