@@ -32,7 +32,8 @@ where
         || (limits.position
             && (0..N).any(|i| {
                 S::ACCELERATION_LIMITS[i] == f64::INFINITY
-                    && (S::LOWER_LIMITS[i] > f64::NEG_INFINITY || S::UPPER_LIMITS[i] < f64::INFINITY)
+                    && (S::LOWER_LIMITS[i] > f64::NEG_INFINITY
+                        || S::UPPER_LIMITS[i] < f64::INFINITY)
             }));
     let (mut rows, mut bias) = ([[0.0; N]; M], [0.0; M]);
     if needs_rows {

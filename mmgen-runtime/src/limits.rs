@@ -430,9 +430,18 @@ mod tests {
     fn braking_from_the_torque_limits() {
         // Row 0: |2A ± 3| ≤ 10 → A ≤ 3.5; row 1: |0.5A ± 1| ≤ 4 → 6; joint 1 not on row 0.
         let rows = [[2.0, 0.0], [0.5, 1.0]];
-        assert_eq!(braking_acceleration(&rows, &[3.0, -1.0], &[10.0, 4.0], 0), 3.5);
-        assert_eq!(braking_acceleration(&rows, &[3.0, -1.0], &[10.0, 4.0], 1), 3.0);
+        assert_eq!(
+            braking_acceleration(&rows, &[3.0, -1.0], &[10.0, 4.0], 0),
+            3.5
+        );
+        assert_eq!(
+            braking_acceleration(&rows, &[3.0, -1.0], &[10.0, 4.0], 1),
+            3.0
+        );
         // Gravity beyond the limit: no braking left.
-        assert_eq!(braking_acceleration(&rows, &[11.0, 0.0], &[10.0, 4.0], 0), 0.0);
+        assert_eq!(
+            braking_acceleration(&rows, &[11.0, 0.0], &[10.0, 4.0], 0),
+            0.0
+        );
     }
 }

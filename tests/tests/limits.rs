@@ -14,8 +14,8 @@
 #![allow(clippy::needless_range_loop)]
 
 use mmgen_runtime::{
-    Active, Bound, Combined, Config, Hold, Limits, Model, NullReference, Pose, Posture, Reference, Side,
-    rotation,
+    Active, Bound, Combined, Config, Hold, Limits, Model, NullReference, Pose, Posture, Reference,
+    Side, rotation,
 };
 
 const DT: f64 = 0.002;
@@ -221,7 +221,11 @@ where
 /// Within the kept limits: positions to 10⁻⁶ rad, the rest to rounding.
 fn assert_within(w: &Worst, limits: Limits, what: &str) {
     if limits.position {
-        assert!(w.position <= 1e-6, "{what}: {} past a position limit", w.position);
+        assert!(
+            w.position <= 1e-6,
+            "{what}: {} past a position limit",
+            w.position
+        );
     }
     for (kind, kept, ratio) in [
         ("velocity", limits.velocity, w.velocity),
@@ -229,7 +233,10 @@ fn assert_within(w: &Worst, limits: Limits, what: &str) {
         ("torque", limits.torque, w.torque),
     ] {
         if kept {
-            assert!(ratio <= 1.0 + 1e-9, "{what}: {kind} at {ratio} of its limit");
+            assert!(
+                ratio <= 1.0 + 1e-9,
+                "{what}: {kind} at {ratio} of its limit"
+            );
         }
     }
 }
@@ -238,7 +245,9 @@ mod panda {
     use super::*;
     use panda_mobile::{CONFIG, N, P, State, TASK, UPPER_LIMITS};
 
-    pub const READY: [f64; N] = [0.0, 0.0, 0.0, 0.0, -0.7854, 0.0, -2.3562, 0.0, 1.5708, 0.7854];
+    pub const READY: [f64; N] = [
+        0.0, 0.0, 0.0, 0.0, -0.7854, 0.0, -2.3562, 0.0, 1.5708, 0.7854,
+    ];
 
     /// Holding the flange still while the posture law (K_r = 3/s) pulls joints 1 and 5
     /// (q₃, q₇) towards a rest beyond their upper limits 2.8973 rad (3.5 rad; the
@@ -307,7 +316,11 @@ mod panda {
         // realised speed drifts above the prediction by up to 2·10⁻⁴ of the limit here.
         let w = push(Limits::ALL, Plant::Dynamics);
         assert!(w.position <= 1e-6, "{} past a position limit", w.position);
-        assert!(w.velocity <= 1.0 + 1e-3, "velocity at {} of its limit", w.velocity);
+        assert!(
+            w.velocity <= 1.0 + 1e-3,
+            "velocity at {} of its limit",
+            w.velocity
+        );
         assert!(w.saw(P, Bound::Position, Side::Upper));
         assert!((w.q[P] - UPPER_LIMITS[P]).abs() < 1e-3);
     }
@@ -410,7 +423,11 @@ mod panda {
             "overshoot {}",
             w.position
         );
-        assert!(w.q[P + 3] <= UPPER_LIMITS[P + 3], "{} did not return", w.q[P + 3]);
+        assert!(
+            w.q[P + 3] <= UPPER_LIMITS[P + 3],
+            "{} did not return",
+            w.q[P + 3]
+        );
         assert!(w.saw(P + 3, Bound::Position, Side::Upper));
         assert!(w.acceleration <= 1.0 + 1e-9 && w.velocity <= 1.0 + 1e-9);
     }
@@ -496,6 +513,3 @@ mod ur5 {
         }
     }
 }
-
-
-

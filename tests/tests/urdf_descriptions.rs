@@ -71,6 +71,22 @@ fn line_col(source: &str, offset: usize) -> (usize, usize) {
 /// be located in, the text it must point at (and which occurrence of it), and what it must say.
 /// Every URDF there is `good.urdf` with one mistake.
 const MALFORMED: &[(&str, &str, &str, usize, &str)] = &[
+    // [limits] keys are joint names: a misspelt one is located at its key.
+    (
+        "limits_unknown_joint",
+        "limits_unknown_joint.toml",
+        "shoulderr",
+        0,
+        "unknown key `shoulderr` in [limits] (joint names)",
+    ),
+    // A lower limit above the URDF's upper one: located at the description's table.
+    (
+        "limits_lower_above_upper",
+        "limits_lower_above_upper.toml",
+        "{ lower = 1.5 }",
+        0,
+        "with these limits joint `shoulder` has lower (1.5) > upper (1)",
+    ),
     // A tip the URDF does not have is the description's mistake: located at its name.
     (
         "missing_tip_link",
@@ -260,6 +276,41 @@ fn frames(robot: &Robot, joint: usize) -> (&mmgen::Frame, &mmgen::Frame) {
 
 fn constants<const N: usize>(v: &[mmgen::Expr; N]) -> [Rational; N] {
     core::array::from_fn(|i| v[i].as_constant().unwrap())
+}
+
+#[test]
+fn limits_by_joint_name_replace_or_add_to_the_urdfs() {
+    // good.urdf's shoulder has lower −1, upper 1, effort 10, velocity 1; the platform's x
+    // none. [limits] adds a velocity and an acceleration to x, an acceleration to the
+    // shoulder and replaces its velocity; the rest stay the URDF's.
+    let dir = Path::new(INVALID);
+    let toml = std::fs::read_to_string(dir.join("good.toml")).unwrap()
+        + "\n[limits]\nx = { velocity = 1.1, acceleration = 0.5 }\nshoulder = { velocity = 2, acceleration = 5 }\n";
+    let urdf = std::fs::read_to_string(dir.join("good.urdf")).unwrap();
+    let robot = load(
+        "limits_by_name",
+        &toml.replace("good.urdf", "robot.urdf"),
+        &urdf,
+    );
+    let show = |x: &Option<mmgen::Exact>| x.as_ref().map(|x| x.to_f64());
+    let [x, shoulder] = [0, 1].map(|i| &robot.joints[i].limits);
+    assert_eq!(
+        [x.velocity.clone(), x.acceleration.clone(), x.lower.clone()]
+            .each_ref()
+            .map(show),
+        [Some(1.1), Some(0.5), None]
+    );
+    assert_eq!(
+        [
+            &shoulder.lower,
+            &shoulder.upper,
+            &shoulder.velocity,
+            &shoulder.acceleration,
+            &shoulder.torque
+        ]
+        .map(show),
+        [Some(-1.0), Some(1.0), Some(2.0), Some(5.0), Some(10.0)]
+    );
 }
 
 #[test]

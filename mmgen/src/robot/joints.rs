@@ -244,11 +244,7 @@ pub(crate) fn read_inertia(r: &mut Reader<'_>, value: &Value<'_>, what: &str) ->
     validate::inertia(r, &inertia, value.span(), what).then_some(inertia)
 }
 
-pub(super) fn read_limits(
-    r: &mut Reader<'_>,
-    value: &Value<'_>,
-    what: &str,
-) -> Option<Limits> {
+pub(super) fn read_limits(r: &mut Reader<'_>, value: &Value<'_>, what: &str) -> Option<Limits> {
     let t = r.table(
         value,
         format!("the limits of {what}"),
