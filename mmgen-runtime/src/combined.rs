@@ -735,6 +735,49 @@ mod tests {
     }
 
     #[test]
+    fn limits_that_do_not_bind_leave_the_step_bit_for_bit() {
+        // The cart's limits (testing.rs) are wide but for its 2.5 m/s² acceleration: where
+        // none binds the command with every limit kept is the thesis controller's exactly;
+        // where one does, it is reported and kept.
+        let mut rng = Rng::new(15);
+        let (mut free, mut bound) = (0, 0);
+        for _ in 0..300 {
+            let (q, qd) = random_state(&mut rng);
+            let x = CartArm::new(&q).pose();
+            let e: [f64; 2] = rng.array(-0.05, 0.05);
+            let reference = Reference {
+                r: [x[0] + e[0], x[1] + e[1]],
+                rd: [0.0; 2],
+                rdd: [0.0; 2],
+            };
+            let mut on = Controller::new(
+                Config {
+                    limits: Limits::ALL,
+                    ..config()
+                },
+                [0.0],
+            );
+            let mut off = Controller::new(config(), [0.0]);
+            let (a, b) = (
+                on.step(&q, &qd, &reference, None, 0.002),
+                off.step(&q, &qd, &reference, None, 0.002),
+            );
+            if a.status.limits.any() {
+                bound += 1;
+                for (x, limit) in a.acceleration.iter().zip(CartArm::ACCELERATION_LIMITS) {
+                    assert!(x.abs() <= limit, "{a:?}");
+                }
+            } else {
+                free += 1;
+                assert_eq!(a.acceleration, b.acceleration);
+                assert_eq!(a.arm_torque, b.arm_torque);
+                assert_eq!(a.platform_velocity, b.platform_velocity);
+            }
+        }
+        assert!(free > 50 && bound > 50, "{free} free, {bound} bound");
+    }
+
+    #[test]
     fn a_singular_state_is_damped_and_finite() {
         // The arm stretched (q3 = 0) and pointing straight up (q2 = π/2): the tip cannot move
         // vertically, J = [[1, −1.1, −0.5], [0, 0, 0]] has rank 1.

@@ -360,7 +360,7 @@ mod tests {
                     _ => rng.uniform(i.lower, i.upper),
                 };
                 (q, v) = step(q, v, a);
-                assert!(q <= 1.0 + 1e-12 && q >= -1.0 - 1e-12, "{q}");
+                assert!((-1.0 - 1e-12..=1.0 + 1e-12).contains(&q), "{q}");
                 assert!(v.abs() <= 2.0 + 1e-12, "{v}");
             }
         }

@@ -260,30 +260,42 @@ pub(crate) fn solve<const N: usize, const P: usize, const M: usize, const T: usi
             if lo == f64::NEG_INFINITY && hi == f64::INFINITY {
                 continue;
             }
-            let (lo, hi) = (lo - tolerance(lo), hi + tolerance(hi));
             let (b, d) = (constraints.value(c, &base), constraints.value(c, &dir));
-            // The scales [enter, exit] at which it holds, and the sides it crosses there.
+            // Satisfied at λ = 1 to the rounding slack: then it needs no holding.
+            let at_one = b + d;
+            let holds = at_one >= lo - tolerance(lo) && at_one <= hi + tolerance(hi);
+            // The scales [enter, exit] at which it holds exactly, and the side it leaves by
+            // as λ grows.
             let (enter, exit, towards) = if d > 0.0 {
                 ((lo - b) / d, (hi - b) / d, Side::Upper)
             } else if d < 0.0 {
                 ((hi - b) / d, (lo - b) / d, Side::Lower)
-            } else if b < lo || b > hi {
-                (f64::INFINITY, f64::NEG_INFINITY, Side::Lower)
-            } else {
+            } else if holds {
                 continue;
+            } else {
+                (f64::INFINITY, f64::NEG_INFINITY, Side::Lower)
+            };
+            let (enter, exit) = if holds {
+                (enter.min(1.0), exit.max(1.0))
+            } else {
+                (enter, exit)
             };
             s_lo = s_lo.max(enter);
             s_hi = s_hi.min(exit);
-            // It needs holding when s = 1 breaks it: through the side it leaves by as s
-            // grows (exit < 1, the more critical the sooner), or, when no s ≤ 1 reaches it,
+            // It needs holding when λ = 1 breaks it: through the side it leaves by as λ
+            // grows (exit < 1, the more critical the sooner), or, when no λ ≤ 1 reaches it,
             // through the side it is broken on (first of all).
-            let (key, side) = if exit < 1.0 && enter <= exit {
-                (exit, towards)
-            } else if enter > 1.0 || enter > exit {
-                let broken = if b + d < lo { Side::Lower } else { Side::Upper };
-                (f64::NEG_INFINITY, broken)
-            } else {
+            let (key, side) = if holds {
                 continue;
+            } else if exit < 1.0 && enter <= exit {
+                (exit, towards)
+            } else {
+                let broken = if at_one < lo {
+                    Side::Lower
+                } else {
+                    Side::Upper
+                };
+                (f64::NEG_INFINITY, broken)
             };
             if critical.is_none_or(|(_, e, _)| key < e) {
                 critical = Some((c, key, side));
@@ -317,4 +329,128 @@ pub(crate) fn solve<const N: usize, const P: usize, const M: usize, const T: usi
         held.count += 1;
     }
     best
+}
+
+#[cfg(test)]
+mod tests {
+    //! The loop on the cart with its 2R arm ([`crate::testing::CartArm`]): one redundant DoF,
+    //! random states, boxes and torque bounds, checked against the constraints themselves.
+    use super::*;
+    use crate::Model;
+    use crate::limits::Interval;
+    use crate::testing::{CartArm, Rng, config};
+
+    fn random_constraints(rng: &mut Rng, model: &CartArm, qd: &[f64; 3]) -> Constraints<3, 2> {
+        let joints = core::array::from_fn(|_| {
+            let (a, b) = (rng.uniform(-3.0, 1.0), rng.uniform(-1.0, 3.0));
+            Interval {
+                lower: a.min(b),
+                upper: a.max(b),
+                lower_by: None,
+                upper_by: None,
+            }
+        });
+        let h = model.mass_matrix();
+        Constraints {
+            joints,
+            rows: [h[1], h[2]],
+            bias: model.arm_torque(qd, &[0.0; 3]),
+            torque: rng.array(5.0, 40.0),
+        }
+    }
+
+    #[test]
+    fn solutions_keep_every_constraint_and_scale_only_the_task() {
+        let mut rng = Rng::new(31);
+        let config = config();
+        let (mut kept, mut scaled, mut none) = (0, 0, 0);
+        for _ in 0..3000 {
+            let q = [
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-1.5, 1.5),
+                rng.uniform(0.4, 2.6),
+            ];
+            let qd: [f64; 3] = rng.array(-1.0, 1.0);
+            let model = CartArm::new(&q);
+            let inv = Inverse::new(&config, &model, &qd);
+            let constraints = random_constraints(&mut rng, &model, &qd);
+            let u: [f64; 2] = rng.array(-5.0, 5.0);
+            let secondary: [f64; 3] = rng.array(-2.0, 2.0);
+            for scaled_what in [Scaled::Secondary, Scaled::Task] {
+                let Some(s) = solve(&inv, &constraints, &u, &secondary, scaled_what) else {
+                    none += 1;
+                    continue;
+                };
+                assert!((0.0..=1.0).contains(&s.scale));
+                assert!(constraints.hold(&s.qdd), "{s:?}");
+                // The task: J q̈ = u when it is kept, s·u when it is scaled.
+                let task_scale = match scaled_what {
+                    Scaled::Secondary => 1.0,
+                    Scaled::Task => s.scale,
+                };
+                for r in 0..2 {
+                    let got = dot(&inv.j[r], &s.qdd);
+                    assert!(
+                        (got - task_scale * u[r]).abs() < 1e-9 * (1.0 + u[r].abs()),
+                        "{got} vs {}",
+                        task_scale * u[r]
+                    );
+                }
+                // Held constraints sit on their bounds.
+                for a in 0..s.held.count {
+                    let c = s.held.index[a];
+                    let (lo, hi) = constraints.bounds(c);
+                    let v = constraints.value(c, &s.qdd);
+                    let bound = if s.held.side[a] == Side::Lower {
+                        lo
+                    } else {
+                        hi
+                    };
+                    assert!((v - bound).abs() < 1e-9 * (1.0 + bound.abs()));
+                }
+                if scaled_what == Scaled::Task {
+                    if s.scale < 1.0 {
+                        scaled += 1;
+                    } else {
+                        kept += 1;
+                    }
+                }
+            }
+        }
+        // Every branch ran.
+        assert!(
+            kept > 100 && scaled > 100 && none > 100,
+            "{kept} {scaled} {none}"
+        );
+    }
+
+    #[test]
+    fn with_no_constraint_binding_the_law_is_returned() {
+        // Wide boxes, no torque bounds: the loop's first pass is q̈₀ + J#(u − J q̈₀).
+        let mut rng = Rng::new(32);
+        let config = config();
+        for _ in 0..200 {
+            let q = [0.1, rng.uniform(-1.0, 1.0), rng.uniform(0.5, 2.5)];
+            let model = CartArm::new(&q);
+            let inv = Inverse::new(&config, &model, &[0.0; 3]);
+            let constraints = Constraints {
+                joints: [Interval::FREE; 3],
+                rows: [[0.0; 3]; 2],
+                bias: [0.0; 2],
+                torque: [f64::INFINITY; 2],
+            };
+            let u: [f64; 2] = rng.array(-5.0, 5.0);
+            let secondary: [f64; 3] = rng.array(-2.0, 2.0);
+            let s = solve(&inv, &constraints, &u, &secondary, Scaled::Secondary).unwrap();
+            let law = add(
+                &secondary,
+                &inv.pinv(&sub(&u, &mat_vec(&inv.j, &secondary))),
+            );
+            assert_eq!(s.scale, 1.0);
+            assert_eq!(s.held.count, 0);
+            for i in 0..3 {
+                assert!((s.qdd[i] - law[i]).abs() < 1e-10 * (1.0 + law[i].abs()));
+            }
+        }
+    }
 }

@@ -245,9 +245,8 @@ mod panda {
     use super::*;
     use panda_mobile::{CONFIG, N, P, State, TASK, UPPER_LIMITS};
 
-    pub const READY: [f64; N] = [
-        0.0, 0.0, 0.0, 0.0, -0.7854, 0.0, -2.3562, 0.0, 1.5708, 0.7854,
-    ];
+    /// Franka's ready pose, the description's rest posture, the platform at the origin.
+    pub const READY: [f64; N] = CONFIG.posture.rest;
 
     /// Holding the flange still while the posture law (K_r = 3/s) pulls joints 1 and 5
     /// (q₃, q₇) towards a rest beyond their upper limits 2.8973 rad (3.5 rad; the
@@ -437,7 +436,8 @@ mod ur5 {
     use super::*;
     use ur5_ridgeback::{CONFIG, N, P, State, TASK};
 
-    const START: [f64; N] = [0.0, 0.0, 0.0, 0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0];
+    /// The description's rest posture (upright, elbow bent), the platform at the origin.
+    const START: [f64; N] = CONFIG.posture.rest;
 
     #[test]
     fn a_task_faster_than_the_platform_is_scaled_and_reported() {
