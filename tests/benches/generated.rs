@@ -241,8 +241,11 @@ mod fixed_state {
                 const QD: [f64; g::N] = $qd;
 
                 /// `Combined::step` with the crate's `CONFIG` (its posture law, its default
-                /// hold): the checks, `State::new`, the acceleration (3.2)–(3.4) and the arm
-                /// torques (3.8), towards a pose held still 0.01 rad per joint away.
+                /// hold, every limit kept): the checks, `State::new`, the acceleration
+                /// (3.2)–(3.4) within the limits and the arm torques (3.8), towards a pose held
+                /// still 0.01 rad per joint away. At this state the platform's acceleration
+                /// limits bind on all three robots (the arm's speeds damped at K_d = 40/s ask
+                /// for more), and the Panda's task is scaled to 0.52 by its joint 2 (7.5 rad/s²).
                 #[divan::bench]
                 fn combined_step(b: Bencher) {
                     let near: [f64; g::N] = core::array::from_fn(|i| Q[i] + 0.01);
@@ -283,6 +286,25 @@ mod fixed_state {
                         )
                     });
                     assert!(controller.fault().is_none(), "the bench measured the hold");
+                }
+
+                /// The step with every limit kept where none binds: at rest, the pose held
+                /// where it is, so the command is the law's (the bounds and the checks only).
+                #[divan::bench]
+                fn combined_step_at_rest(b: Bencher) {
+                    let reference = mmgen_runtime::Reference::at(g::task_pose(&Q));
+                    let mut controller = g::Combined::new(g::CONFIG, [0.0; g::P]);
+                    let first = controller.step(&Q, &[0.0; g::N], &reference, None, 0.002);
+                    assert!(!first.status.limits.any(), "a limit binds: {:?}", first.status);
+                    b.bench_local(|| {
+                        controller.step(
+                            black_box(&Q),
+                            black_box(&[0.0; g::N]),
+                            black_box(&reference),
+                            None,
+                            0.002,
+                        )
+                    });
                 }
 
                 /// The step where limits bind: a pose held 0.3 rad per joint away asks for
