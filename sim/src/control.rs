@@ -1,11 +1,11 @@
 //! The three control schemes of chapter 5 (and the fixed-base arm of 5.2.2) on top of the
-//! generated crate's controller: what each computes every period from the measured state.
+//! runtime's controller for the robot's model: what each computes every period from the
+//! measured state.
 
 use crate::linalg::mat_vec;
-use crate::plant::{Drive, Input};
-use xr4000_arm4::{
-    Combined, Config, M, N, NullReference, P, Reference, State, Status, TASK, Weighting,
-};
+use crate::plant::{Drive, Input, PlatformLoop};
+use crate::robot::Robot;
+use mmgen_runtime::{Combined, Config, NullReference, Reference, Status, Weighting};
 
 /// A control scheme.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -36,7 +36,7 @@ impl Scheme {
 
     /// How this scheme drives the platform, given the velocity loop in use.
     #[must_use]
-    pub fn drive(self, platform: crate::plant::PlatformLoop) -> Drive {
+    pub fn drive<const P: usize>(self, platform: PlatformLoop<P>) -> Drive<P> {
         match self {
             Scheme::Velocity | Scheme::Combined => Drive::Velocity(platform),
             Scheme::Torque => Drive::Torque,
@@ -66,23 +66,34 @@ impl Default for VelocityGains {
     }
 }
 
-/// A running controller.
+/// A running controller for the robot `R`.
 #[derive(Clone, Debug)]
-pub struct Controller {
+pub struct Controller<R, const N: usize, const P: usize, const M: usize, const T: usize>
+where
+    R: Robot<N, P, M, T>,
+{
     /// The scheme.
     pub scheme: Scheme,
-    combined: Combined,
+    combined: Combined<R, N, P, M, T>,
     velocity: VelocityGains,
     kv: [f64; M],
     ki: [f64; M],
     integral: [f64; M],
 }
 
-impl Controller {
-    /// A controller for `scheme` with the description's configuration, starting at `q`
-    /// (the local loops' gains are set from the inertia there).
+impl<R, const N: usize, const P: usize, const M: usize, const T: usize> Controller<R, N, P, M, T>
+where
+    R: Robot<N, P, M, T>,
+{
+    /// A controller for `scheme` with the configuration `config`, starting at `q` (the local
+    /// loops' gains are set from the inertia there).
     #[must_use]
-    pub fn new(scheme: Scheme, config: Config, velocity: VelocityGains, q: &[f64; N]) -> Self {
+    pub fn new(
+        scheme: Scheme,
+        config: Config<N, T>,
+        velocity: VelocityGains,
+        q: &[f64; N],
+    ) -> Self {
         let config = match scheme {
             Scheme::FixedBase => Config {
                 weighting: Weighting::DynamicallyConsistent,
@@ -90,7 +101,7 @@ impl Controller {
             },
             _ => config,
         };
-        let h = State::new(q).h_m();
+        let h = R::new(q).h_m();
         let kv = core::array::from_fn(|i| velocity.bandwidth * h[i][i]);
         let ki = core::array::from_fn(|i| velocity.bandwidth * velocity.bandwidth / 4.0 * h[i][i]);
         Self {
@@ -108,10 +119,10 @@ impl Controller {
         &mut self,
         q: &[f64; N],
         qd: &[f64; N],
-        reference: &Reference,
-        null: Option<&NullReference>,
+        reference: &Reference<R::Pose, T>,
+        null: Option<&NullReference<N>>,
         dt: f64,
-    ) -> (Input, Status) {
+    ) -> (Input<N, P>, Status) {
         match self.scheme {
             Scheme::Combined | Scheme::FixedBase => {
                 let command = self.combined.step(q, qd, reference, null, dt);
@@ -128,7 +139,7 @@ impl Controller {
             Scheme::Torque => {
                 // τ = H q̈_c + C q̇ + g (5.2) with q̈_c of (3.2) under the configured weight (the
                 // generated `torque_control` fixes W = H; the tracking runs use (4.2) here too).
-                let state = State::new(q);
+                let state = R::new(q);
                 let (qdd, status) = self.combined.acceleration(&state, qd, reference, null);
                 let (h, c, g) = (state.mass_matrix(), state.coriolis_qd(qd), state.gravity());
                 let hq = mat_vec(&h, &qdd);
@@ -142,10 +153,10 @@ impl Controller {
                 )
             }
             Scheme::Velocity => {
-                let state = State::new(q);
-                let gain = [self.velocity.task; TASK];
+                let state = R::new(q);
+                let gain = [self.velocity.task; T];
                 let phid = null.map(|n| n.phid);
-                let (qd_c, status) = xr4000_arm4::velocity_control(
+                let (qd_c, status) = mmgen_runtime::velocity_control(
                     &self.combined.config,
                     &state,
                     qd,

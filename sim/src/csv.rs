@@ -1,6 +1,8 @@
 //! Every recorded signal of a run as CSV.
 
+use crate::robot::Robot;
 use crate::run::Log;
+use crate::trajectory::Task;
 use std::fmt::Write as _;
 use std::io;
 use std::path::Path;
@@ -9,18 +11,45 @@ use std::path::Path;
 pub const MAX_ROWS: usize = 10_000;
 
 /// The CSV text of a run: time, joint coordinates and velocities, task point, reference,
-/// error, external force, the platform velocity reference sent, joint torques, the null-space
-/// repulsion (4.1), the arm weight k (4.3) and the singularity flag.
+/// error (in the task's POINT coordinates: x, y or x, y, z), for an oriented task the
+/// orientation error `e_rot` (rad: the rotation angle, or the wrapped heading error), external
+/// force, the platform velocity reference sent, joint torques, the null-space repulsion (4.1),
+/// the arm weight k (4.3) and the singularity flag.
 #[must_use]
-pub fn to_csv(log: &Log) -> String {
+pub fn to_csv<R, const N: usize, const P: usize, const M: usize, const T: usize>(
+    log: &Log<R, N, P, M, T>,
+) -> String
+where
+    R: Robot<N, P, M, T>,
+{
+    let point = R::Pose::POINT;
+    let axes = &["x", "y", "z"][..point];
     let mut out = String::from("t");
     for prefix in ["q", "qd"] {
-        for i in 1..=xr4000_arm4::N {
+        for i in 1..=N {
             let _ = write!(out, ",{prefix}{i}");
         }
     }
-    out.push_str(",x,y,rx,ry,ex,ey,e,fx,fy,vref_x,vref_y,vref_phi");
-    for i in 1..=xr4000_arm4::N {
+    for prefix in ["", "r", "e"] {
+        for axis in axes {
+            let _ = write!(out, ",{prefix}{axis}");
+        }
+    }
+    out.push_str(",e");
+    if R::Pose::ORIENTED {
+        out.push_str(",e_rot");
+    }
+    for axis in axes {
+        let _ = write!(out, ",f{axis}");
+    }
+    if P == 3 {
+        out.push_str(",vref_x,vref_y,vref_phi");
+    } else {
+        for i in 1..=P {
+            let _ = write!(out, ",vref{i}");
+        }
+    }
+    for i in 1..=N {
         let _ = write!(out, ",tau{i}");
     }
     out.push_str(",repulsion_x,repulsion_y,k,singular\n");
@@ -28,12 +57,15 @@ pub fn to_csv(log: &Log) -> String {
     for s in log.samples.iter().step_by(every) {
         let e = s.error();
         let _ = write!(out, "{:.4}", s.t);
-        for v in s.q.iter().chain(&s.qd).chain(&s.x).chain(&s.r).chain(&e) {
+        let (x, r, e) = (&s.x[..point], &s.r[..point], &e[..point]);
+        for v in s.q.iter().chain(&s.qd).chain(x).chain(r).chain(e) {
             let _ = write!(out, ",{v:.9}");
         }
-        let _ = write!(out, ",{:.9}", e[0].hypot(e[1]));
-        for v in s
-            .force
+        let _ = write!(out, ",{:.9}", crate::linalg::norm(s.error()));
+        if R::Pose::ORIENTED {
+            let _ = write!(out, ",{:.9}", s.orientation_error);
+        }
+        for v in s.force[..point]
             .iter()
             .chain(&s.input.platform_velocity)
             .chain(&s.input.torque)
@@ -47,6 +79,12 @@ pub fn to_csv(log: &Log) -> String {
 }
 
 /// Writes `<dir>/<run name>.csv`.
-pub fn write(dir: &Path, log: &Log) -> io::Result<()> {
+pub fn write<R, const N: usize, const P: usize, const M: usize, const T: usize>(
+    dir: &Path,
+    log: &Log<R, N, P, M, T>,
+) -> io::Result<()>
+where
+    R: Robot<N, P, M, T>,
+{
     std::fs::write(dir.join(format!("{}.csv", log.setup.name)), to_csv(log))
 }

@@ -8,6 +8,9 @@
 
 use xr4000_arm4::{M, N};
 
+/// The thesis robot's joint coordinates (or a vector indexed like them).
+pub type Q = [f64; N];
+
 /// L3, the arm base's offset from the platform centre, m (section 2.3).
 pub const BASE_OFFSET: f64 = 0.207;
 /// L4 … L7, the arm link lengths, m.

@@ -22,10 +22,11 @@ pub fn mat_vec<const R: usize, const C: usize>(a: &[[f64; C]; R], v: &[f64; C]) 
     core::array::from_fn(|r| a[r].iter().zip(v).map(|(x, y)| x * y).sum())
 }
 
-/// The Euclidean norm of a planar vector.
+/// The Euclidean norm, by repeated `hypot` (for a planar vector, `hypot(x, y)` itself; a zero
+/// entry leaves it unchanged, so a planar vector padded with z = 0 has the same norm).
 #[must_use]
-pub fn norm(v: [f64; 2]) -> f64 {
-    v[0].hypot(v[1])
+pub fn norm<const K: usize>(v: [f64; K]) -> f64 {
+    v.iter().fold(0.0, |a, x| a.hypot(*x))
 }
 
 #[cfg(test)]

@@ -1,13 +1,17 @@
 //! The simulated robot: the platform as its identified velocity loop (2.1), or driven by
 //! torques through the full model (2.6); the arm integrated with its dynamics on the moving
 //! platform (2.24); external loads; fixed-step RK4 with the input held over a control period.
+//!
+//! Generic over the robot `R` (any generated crate, [`Robot`]); the contacts of the thesis's
+//! runs (surfaces, posts, forces along a link) act on the thesis arm's planar geometry and
+//! exist for `xr4000_arm4` only.
 
 use crate::geometry::{self, Point};
 use crate::linalg::{mat_vec, norm, solve_spd};
-use xr4000_arm4::{ACCELERATION_LIMITS, M, N, P, State, VELOCITY_LIMITS};
+use crate::robot::Robot;
+use crate::trajectory::Task;
+use core::marker::PhantomData;
 
-/// The pure delay of the XR4000's velocity loop on every DoF, s (2.1).
-pub const PLATFORM_DELAY: f64 = 0.35;
 /// The arm links' radius for contacts (the nominal inertias' 15 mm rods), m.
 pub const LINK_RADIUS: f64 = 0.015;
 
@@ -17,7 +21,7 @@ pub const LINK_RADIUS: f64 = 0.015;
 /// rejected by the loop's integrator; the arm's reaction is not modelled, as identified on the
 /// real robot ("the arm's reaction force does not measurably disturb the platform").
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PlatformLoop {
+pub struct PlatformLoop<const P: usize> {
     /// Pure delay, s.
     pub delay: f64,
     /// Acceleration saturation per DoF (m/s², 1/s²).
@@ -29,16 +33,30 @@ pub struct PlatformLoop {
     pub bandwidth: f64,
 }
 
-impl PlatformLoop {
-    /// The identified XR4000 loop (2.1): 0.35 s delay, a_sat = (3.15, 3.15, 3.53), top speed
-    /// 1.5 m/s; below saturation a PI loop with poles at 50 rad/s (the thesis identified a
-    /// tracking loop, not its bandwidth).
+impl PlatformLoop<{ xr4000_arm4::P }> {
+    /// The identified XR4000 loop of the thesis's runs: [`PlatformLoop::of`] the thesis robot.
     #[must_use]
     pub fn identified() -> Self {
+        Self::of::<xr4000_arm4::State, { xr4000_arm4::N }, { xr4000_arm4::M }, { xr4000_arm4::TASK }>(
+        )
+    }
+}
+
+impl<const P: usize> PlatformLoop<P> {
+    /// The loop of robot `R`: its description's delay, its platform joints' acceleration
+    /// limits as the saturation and their velocity limits as the top speeds (none where the
+    /// description gives none); below saturation a PI loop with poles at 50 rad/s. For the
+    /// XR4000 this is the identified loop (2.1): 0.35 s delay, a_sat = (3.15, 3.15, 3.53), top
+    /// speed 1.5 m/s (the thesis identified a tracking loop, not its bandwidth).
+    #[must_use]
+    pub fn of<R, const N: usize, const M: usize, const T: usize>() -> Self
+    where
+        R: Robot<N, P, M, T>,
+    {
         Self {
-            delay: PLATFORM_DELAY,
-            saturation: core::array::from_fn(|i| ACCELERATION_LIMITS[i]),
-            speed_limit: core::array::from_fn(|i| VELOCITY_LIMITS[i]),
+            delay: R::DELAY,
+            saturation: core::array::from_fn(|i| R::ACCELERATION_LIMITS[i]),
+            speed_limit: core::array::from_fn(|i| R::VELOCITY_LIMITS[i]),
             bandwidth: 100.0,
         }
     }
@@ -60,9 +78,9 @@ impl PlatformLoop {
 
 /// How the platform is actuated.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Drive {
+pub enum Drive<const P: usize> {
     /// Velocity-commanded through its own loop (velocity and combined control).
-    Velocity(PlatformLoop),
+    Velocity(PlatformLoop<P>),
     /// Torque-driven through the full model (full torque control, 5.2).
     Torque,
     /// Held still: the fixed-base arm.
@@ -97,13 +115,21 @@ impl JointFriction {
 /// An external load.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Load {
-    /// A constant force (N, world frame) at a point of the robot from time `from` on.
+    /// A constant force (N, world frame) on the tool point from time `from` until `until`,
+    /// `τ_ext = J_posᵀ f` with the position rows of the task Jacobian (a planar task's two
+    /// rows read x and y of it). Any robot.
+    Tool {
+        force: [f64; 3],
+        from: f64,
+        until: f64,
+    },
+    /// A constant force (N, world frame) at a point of the thesis robot from time `from` on.
     Force {
         point: Point,
         force: [f64; 2],
         from: f64,
     },
-    /// The tool tip against an object filling the half-plane `(x − origin)·normal > 0`:
+    /// The thesis robot's tool tip against an object filling the half-plane `(x − origin)·normal > 0`:
     /// a spring-damper along `normal`. With `grip` µ > 0 the surface also pulls the tip back
     /// towards `origin` along the surface with the same spring, capped at µ times the normal
     /// force: an indentation that holds until the pull reaches the friction limit. The anchor
@@ -117,7 +143,7 @@ pub enum Load {
         damping: f64,
         grip: f64,
     },
-    /// A round obstacle the arm's links can press against (not sensed by the sonars).
+    /// A round obstacle the thesis arm's links can press against (not sensed by the sonars).
     Post {
         centre: [f64; 2],
         radius: f64,
@@ -126,11 +152,58 @@ pub enum Load {
     },
 }
 
+/// The thesis robot's joint coordinates: the planar contacts are defined on its geometry.
+fn thesis<const N: usize>(q: &[f64; N]) -> &geometry::Q {
+    q.as_slice()
+        .try_into()
+        .expect("the planar contacts act on the thesis robot (xr4000_arm4) only")
+}
+
+/// A generalised force of the thesis robot as one of an N-joint robot (the same N).
+fn widen<const N: usize>(tau: geometry::Q) -> [f64; N] {
+    core::array::from_fn(|i| tau[i])
+}
+
 impl Load {
-    /// The generalised force `Σ Jᵀ F` of this load and the total force it exerts (world).
+    /// The generalised force `Σ Jᵀ F` of this load on robot `R` and the total force it exerts
+    /// (world, N; z = 0 for the planar loads).
     #[must_use]
-    pub fn evaluate(&self, t: f64, q: &[f64; N], qd: &[f64; N]) -> ([f64; N], [f64; 2]) {
+    pub fn evaluate<R, const N: usize, const P: usize, const M: usize, const T: usize>(
+        &self,
+        t: f64,
+        q: &[f64; N],
+        qd: &[f64; N],
+    ) -> ([f64; N], [f64; 3])
+    where
+        R: Robot<N, P, M, T>,
+    {
+        let (tau, force) = match *self {
+            Load::Tool { force, from, until } => {
+                if t < from || t >= until {
+                    return ([0.0; N], [0.0; 3]);
+                }
+                let j = R::new(q).jacobian();
+                let rows = R::Pose::POINT;
+                let tau = core::array::from_fn(|c| (0..rows).map(|r| j[r][c] * force[r]).sum());
+                return (tau, force);
+            }
+            _ => self.evaluate_planar(t, thesis(q), thesis(qd)),
+        };
+        (widen(tau), [force[0], force[1], 0.0])
+    }
+
+    /// The planar loads on the thesis robot.
+    fn evaluate_planar(
+        &self,
+        t: f64,
+        q: &geometry::Q,
+        qd: &geometry::Q,
+    ) -> (geometry::Q, [f64; 2]) {
+        const N: usize = xr4000_arm4::N;
+        const M: usize = xr4000_arm4::M;
         match *self {
+            // Not planar: `evaluate` applies it.
+            Load::Tool { .. } => ([0.0; N], [0.0; 2]),
             Load::Force { point, force, from } => {
                 if t < from {
                     return ([0.0; N], [0.0; 2]);
@@ -196,16 +269,16 @@ impl Load {
 /// A one-sided spring-damper contact: penetration `depth` along `normal` (pointing into the
 /// obstacle) gives the force `−(k·depth + c·rate)⁺ normal` on the robot at `point`.
 fn contact(
-    q: &[f64; N],
-    qd: &[f64; N],
+    q: &geometry::Q,
+    qd: &geometry::Q,
     point: Point,
     normal: [f64; 2],
     depth: f64,
     k: f64,
     c: f64,
-) -> ([f64; N], [f64; 2]) {
+) -> (geometry::Q, [f64; 2]) {
     if depth <= 0.0 {
-        return ([0.0; N], [0.0; 2]);
+        return ([0.0; xr4000_arm4::N], [0.0; 2]);
     }
     let j = geometry::jacobian(q, point);
     let v = mat_vec(&j, qd);
@@ -217,16 +290,63 @@ fn contact(
 
 /// What the controller sends for one period (zero-order hold).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Input {
+pub struct Input<const N: usize, const P: usize> {
     /// The platform's velocity reference (used when the platform is velocity-driven).
     pub platform_velocity: [f64; P],
     /// Joint torques: the arm's always, the platform's when it is torque-driven.
     pub torque: [f64; N],
 }
 
+/// Which model the plant's arm rows come from when the platform is velocity-driven.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ArmRows {
+    /// The reduced model (2.24), `H_m q̈_m = τ_m − H_pm q̈_p − C_pmm q̇ − g_m`: the same
+    /// functions the controller's torque law (3.8) is written with (the thesis's runs).
+    Reduced,
+    /// The full model's arm rows (2.6), `H_mm q̈_m = τ_m − H_mp q̈_p − (C q̇ + g)_m`, from
+    /// `mass_matrix`, `coriolis_qd` and `gravity`: a lowering of the model independent of the
+    /// controller's (the generic scenarios).
+    Full,
+}
+
+/// The extremes of the motion over a run, taken after every RK4 step (not only at the
+/// control samples), joint by joint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Extremes<const N: usize> {
+    /// The smallest coordinate reached, rad or m.
+    pub q_min: [f64; N],
+    /// The largest coordinate reached, rad or m.
+    pub q_max: [f64; N],
+    /// The largest speed |q̇|, rad/s or m/s.
+    pub speed: [f64; N],
+    /// The largest joint force |τ| applied, N·m or N (the platform's only when torque-driven).
+    pub torque: [f64; N],
+}
+
+impl<const N: usize> Extremes<N> {
+    /// At rest at `q`.
+    #[must_use]
+    pub fn at(q: &[f64; N]) -> Self {
+        Self {
+            q_min: *q,
+            q_max: *q,
+            speed: [0.0; N],
+            torque: [0.0; N],
+        }
+    }
+
+    fn record(&mut self, q: &[f64; N], qd: &[f64; N]) {
+        for i in 0..N {
+            self.q_min[i] = self.q_min[i].min(q[i]);
+            self.q_max[i] = self.q_max[i].max(q[i]);
+            self.speed[i] = self.speed[i].max(qd[i].abs());
+        }
+    }
+}
+
 /// The robot's state and the plant's memory (the platform loop's delay line).
 #[derive(Clone, Debug)]
-pub struct Plant {
+pub struct Plant<R, const N: usize, const P: usize, const M: usize, const T: usize> {
     /// Simulated time, s.
     pub t: f64,
     /// Joint coordinates.
@@ -234,17 +354,22 @@ pub struct Plant {
     /// Joint velocities.
     pub qd: [f64; N],
     /// How the platform is driven.
-    pub drive: Drive,
+    pub drive: Drive<P>,
+    /// Where the arm rows come from under a velocity-driven platform.
+    pub arm_rows: ArmRows,
     /// The arm joints' true friction (the controller does not know it).
     pub friction: [JointFriction; M],
     /// External loads.
     pub loads: Vec<Load>,
+    /// The extremes of the motion so far.
+    pub extremes: Extremes<N>,
     period: f64,
     history: Vec<[f64; P]>,
     /// The platform velocity at the start of the current period (for the ideal loop).
     period_start_velocity: [f64; P],
     /// The platform loop's integrator, ∫(reference − velocity).
     loop_integral: [f64; P],
+    robot: PhantomData<fn() -> R>,
 }
 
 /// The plant could not continue: its mass matrix stopped being positive definite, or a
@@ -255,42 +380,62 @@ pub struct Diverged {
     pub t: f64,
 }
 
-impl Plant {
-    /// A plant at rest at `q`, controlled every `period` seconds.
+impl<R, const N: usize, const P: usize, const M: usize, const T: usize> Plant<R, N, P, M, T>
+where
+    R: Robot<N, P, M, T>,
+{
+    /// A plant at rest at `q`, controlled every `period` seconds, its arm rows from the
+    /// reduced model.
     #[must_use]
-    pub fn new(q: [f64; N], drive: Drive, period: f64) -> Self {
+    pub fn new(q: [f64; N], drive: Drive<P>, period: f64) -> Self {
         Self {
             t: 0.0,
             q,
             qd: [0.0; N],
             drive,
+            arm_rows: ArmRows::Reduced,
             friction: [JointFriction::default(); M],
             loads: Vec::new(),
+            extremes: Extremes::at(&q),
             period,
             history: Vec::new(),
             period_start_velocity: [0.0; P],
             loop_integral: [0.0; P],
+            robot: PhantomData,
         }
     }
 
     /// The total external force now, summed over loads (world, N).
     #[must_use]
-    pub fn load_force(&self) -> [f64; 2] {
-        self.loads.iter().fold([0.0; 2], |acc, l| {
-            let f = l.evaluate(self.t, &self.q, &self.qd).1;
-            [acc[0] + f[0], acc[1] + f[1]]
+    pub fn load_force(&self) -> [f64; 3] {
+        self.loads.iter().fold([0.0; 3], |acc, l| {
+            let f = l.evaluate::<R, N, P, M, T>(self.t, &self.q, &self.qd).1;
+            core::array::from_fn(|i| acc[i] + f[i])
         })
     }
 
     /// Advances one control period with `input` held, in `substeps` RK4 steps.
-    pub fn advance(&mut self, input: &Input, substeps: usize) -> Result<(), Diverged> {
+    pub fn advance(&mut self, input: &Input<N, P>, substeps: usize) -> Result<(), Diverged> {
         self.history.push(input.platform_velocity);
         self.period_start_velocity.copy_from_slice(&self.qd[..P]);
+        let driven = match self.drive {
+            Drive::Torque => 0,
+            Drive::Velocity(_) | Drive::Locked => P,
+        };
+        for (peak, tau) in self
+            .extremes
+            .torque
+            .iter_mut()
+            .zip(&input.torque)
+            .skip(driven)
+        {
+            *peak = peak.max(tau.abs());
+        }
         let h = self.period / substeps as f64;
         for _ in 0..substeps {
             let reference = self.delayed_reference(self.t + 0.5 * h);
             let t = self.t;
-            let f = |t: f64, x: &Motion| {
+            let f = |t: f64, x: &Motion<N, P>| {
                 self.derivative(t, x, input, &reference)
                     .ok_or(Diverged { t })
             };
@@ -320,6 +465,7 @@ impl Plant {
             if !self.q.iter().chain(&self.qd).all(|x| x.is_finite()) {
                 return Err(Diverged { t: self.t });
             }
+            self.extremes.record(&self.q, &self.qd);
         }
         Ok(())
     }
@@ -341,15 +487,15 @@ impl Plant {
     fn derivative(
         &self,
         t: f64,
-        x: &Motion,
-        input: &Input,
+        x: &Motion<N, P>,
+        input: &Input<N, P>,
         reference: &[f64; P],
-    ) -> Option<Motion> {
+    ) -> Option<Motion<N, P>> {
         let (q, qd) = (&x.q, &x.qd);
         let mut tau = input.torque;
         let mut external = [0.0; N];
         for load in &self.loads {
-            let (extra, _) = load.evaluate(t, q, qd);
+            let (extra, _) = load.evaluate::<R, N, P, M, T>(t, q, qd);
             for (a, b) in external.iter_mut().zip(extra) {
                 *a += b;
             }
@@ -360,7 +506,7 @@ impl Plant {
         for (i, f) in self.friction.iter().enumerate() {
             tau[P + i] -= f.torque(qd[P + i]);
         }
-        let state = State::new(q);
+        let state = R::new(q);
         let mut z = [0.0; P];
         let qdd = match self.drive {
             Drive::Torque => {
@@ -381,7 +527,10 @@ impl Plant {
                     _ => [0.0; P],
                 };
                 let arm: [f64; M] = core::array::from_fn(|i| tau[P + i]);
-                let qdd_m = arm_acceleration(&state, qd, &qdd_p, &arm)?;
+                let qdd_m = match self.arm_rows {
+                    ArmRows::Reduced => arm_acceleration(&state, qd, &qdd_p, &arm)?,
+                    ArmRows::Full => full_arm_acceleration(&state, qd, &qdd_p, &arm)?,
+                };
                 core::array::from_fn(|i| if i < P { qdd_p[i] } else { qdd_m[i - P] })
             }
         };
@@ -395,10 +544,10 @@ impl Plant {
     /// reference at the period's end and ignores disturbances.
     fn platform_loop(
         &self,
-        platform: &PlatformLoop,
-        x: &Motion,
+        platform: &PlatformLoop<P>,
+        x: &Motion<N, P>,
         reference: &[f64; P],
-        state: &State,
+        state: &R,
         external: &[f64; N],
     ) -> Option<([f64; P], [f64; P])> {
         let mut acceleration = [0.0; P];
@@ -436,12 +585,15 @@ impl Plant {
 /// The arm's acceleration on a platform that moves with `qdd_p`: the arm rows (2.24),
 /// `H_m q̈_m = τ_m − H_pm q̈_p − C_pmm q̇ − g_m`, solved for `q̈_m`.
 #[must_use]
-pub fn arm_acceleration(
-    state: &State,
+pub fn arm_acceleration<R, const N: usize, const P: usize, const M: usize, const T: usize>(
+    state: &R,
     qd: &[f64; N],
     qdd_p: &[f64; P],
     tau_m: &[f64; M],
-) -> Option<[f64; M]> {
+) -> Option<[f64; M]>
+where
+    R: Robot<N, P, M, T>,
+{
     let coupling = mat_vec(&state.h_pm(), qdd_p);
     let c = state.c_pmm_qd(qd);
     let g = state.g_m();
@@ -449,17 +601,40 @@ pub fn arm_acceleration(
     solve_spd(&state.h_m(), &rhs)
 }
 
+/// The same from the full model's arm rows (2.6): `H_mm q̈_m = τ_m − H_mp q̈_p − (C q̇ + g)_m`
+/// with `H`, `C q̇` and `g` of `mass_matrix`, `coriolis_qd` and `gravity`.
+#[must_use]
+pub fn full_arm_acceleration<R, const N: usize, const P: usize, const M: usize, const T: usize>(
+    state: &R,
+    qd: &[f64; N],
+    qdd_p: &[f64; P],
+    tau_m: &[f64; M],
+) -> Option<[f64; M]>
+where
+    R: Robot<N, P, M, T>,
+{
+    let h = state.mass_matrix();
+    let c = state.coriolis_qd(qd);
+    let g = state.gravity();
+    let rhs: [f64; M] = core::array::from_fn(|i| {
+        let coupling: f64 = (0..P).map(|j| h[P + i][j] * qdd_p[j]).sum();
+        tau_m[i] - coupling - c[P + i] - g[P + i]
+    });
+    let h_mm: [[f64; M]; M] = core::array::from_fn(|r| core::array::from_fn(|c| h[P + r][P + c]));
+    solve_spd(&h_mm, &rhs)
+}
+
 /// The plant's integrated state: joints and the platform loop's integrator.
 #[derive(Clone, Copy, Debug)]
-struct Motion {
+struct Motion<const N: usize, const P: usize> {
     q: [f64; N],
     qd: [f64; N],
     z: [f64; P],
 }
 
-impl Motion {
+impl<const N: usize, const P: usize> Motion<N, P> {
     /// `self + h · rate`.
-    fn step(&self, h: f64, rate: &Motion) -> Motion {
+    fn step(&self, h: f64, rate: &Self) -> Self {
         Motion {
             q: core::array::from_fn(|i| self.q[i] + h * rate.q[i]),
             qd: core::array::from_fn(|i| self.qd[i] + h * rate.qd[i]),

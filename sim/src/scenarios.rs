@@ -1,13 +1,28 @@
-//! The experiments of chapter 5 (digest §6) as run setups.
+//! The experiments of chapter 5 (digest §6) as run setups, on the thesis robot
+//! `xr4000_arm4`, and the generic types instantiated for it.
 
 use crate::control::{Scheme, VelocityGains};
 use crate::geometry::{self, Point};
-use crate::plant::{JointFriction, Load, PlatformLoop};
-use crate::run::{LOST_ERROR, SUBSTEPS, Setup};
+use crate::plant::{ArmRows, JointFriction, Load, PlatformLoop};
+use crate::run::{LOST_ERROR, SUBSTEPS};
 use crate::setup::place_tip;
-use crate::trajectory::Trajectory;
+use crate::trajectory::{Trajectory, Turn};
 use core::f64::consts::PI;
-use xr4000_arm4::{CONFIG, Config, Hold, M, N, WeightLaw};
+use core::marker::PhantomData;
+use xr4000_arm4::{CONFIG, Config, Hold, M, N, P, TASK, WeightLaw};
+
+/// The thesis robot's model.
+pub type Thesis = xr4000_arm4::State;
+/// A run of the thesis robot.
+pub type Setup = crate::run::Setup<Thesis, N, P, M, TASK>;
+/// A finished run of the thesis robot.
+pub type Log = crate::run::Log<Thesis, N, P, M, TASK>;
+/// A recorded period of the thesis robot.
+pub type Sample = crate::run::Sample<N, P>;
+/// The thesis robot's plant.
+pub type Plant = crate::plant::Plant<Thesis, N, P, M, TASK>;
+/// What the controller sends the thesis robot for a period.
+pub type Input = crate::plant::Input<N, P>;
 
 /// A scenario: one experiment of chapter 5, run under one or more schemes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -151,7 +166,7 @@ pub const ARM_FRICTION: JointFriction = JointFriction { kv: 0.01, ks: 0.05 };
 const COMPARED: [Scheme; 3] = [Scheme::Velocity, Scheme::Combined, Scheme::Torque];
 
 /// The arm's starting shape: an elbow-up posture reaching forward, absolute angles.
-const SEED: [f64; M] = [0.9, 0.3, -0.3, -0.9];
+pub const SEED: [f64; M] = [0.9, 0.3, -0.3, -0.9];
 
 /// The null-space gain of the simulation comparison (5.1): the thesis gives only the real
 /// system's K_n = 1; with it a 10 N push on the 0.5 kg second link swings the arm at tens of
@@ -198,17 +213,20 @@ pub fn inertia_weighted() -> Config {
 fn base_setup(
     name: String,
     scheme: Scheme,
-    platform: PlatformLoop,
+    platform: PlatformLoop<P>,
     q0: [f64; N],
     trajectory: Trajectory,
     duration: f64,
 ) -> Setup {
     Setup {
         name,
+        legend: scheme.name().into(),
         scheme,
         platform,
+        arm_rows: ArmRows::Reduced,
         q0,
         trajectory,
+        turn: Turn::HOLD,
         loads: Vec::new(),
         obstacles: Vec::new(),
         friction: [JointFriction::default(); M],
@@ -218,6 +236,7 @@ fn base_setup(
         lost_error: LOST_ERROR,
         substeps: SUBSTEPS,
         posture: None,
+        robot: PhantomData,
     }
 }
 
@@ -229,7 +248,7 @@ fn start(tip: [f64; 2]) -> [f64; N] {
 /// The same experiment under the three compared schemes (5.1), named `<prefix>-<scheme>`.
 fn compared(
     prefix: &str,
-    platform: PlatformLoop,
+    platform: PlatformLoop<P>,
     q0: [f64; N],
     trajectory: Trajectory,
     duration: f64,
@@ -252,6 +271,7 @@ fn compared(
         .iter()
         .map(|&scheme| Setup {
             name: format!("{prefix}-{}", scheme.name()),
+            legend: scheme.name().into(),
             scheme,
             ..template.clone()
         })
@@ -262,7 +282,7 @@ fn circle(period: f64, ramp: f64, duration: f64) -> Vec<Setup> {
     let q0 = start([0.75, 0.0]);
     let tip = xr4000_arm4::forward_kinematics(&q0);
     let trajectory = Trajectory::Circle {
-        centre: [tip[0] - 1.0, tip[1]],
+        centre: [tip[0] - 1.0, tip[1], 0.0],
         radius: 1.0,
         period,
         start: 0.0,
@@ -301,8 +321,8 @@ fn tip_force() -> Vec<Setup> {
     let q0 = start([0.75, 0.0]);
     let tip = xr4000_arm4::forward_kinematics(&q0);
     let trajectory = Trajectory::Move {
-        from: tip,
-        to: [tip[0] + 0.05, tip[1]],
+        from: [tip[0], tip[1], 0.0],
+        to: [tip[0] + 0.05, tip[1], 0.0],
         duration: 0.5,
     };
     let object = Load::Surface {
@@ -332,6 +352,7 @@ fn tip_force() -> Vec<Setup> {
 fn held(point: Point, what: &str) -> Vec<Setup> {
     let q0 = start([0.75, 0.0]);
     let tip = xr4000_arm4::forward_kinematics(&q0);
+    let tip = [tip[0], tip[1], 0.0];
     let trajectory = Trajectory::Move {
         from: tip,
         to: tip,
@@ -373,7 +394,7 @@ fn real_circle(
     ];
     let q0 = start(tip);
     let trajectory = Trajectory::Circle {
-        centre,
+        centre: [centre[0], centre[1], 0.0],
         radius,
         period,
         start: start_angle,
@@ -403,6 +424,7 @@ fn obstacles() -> Vec<Setup> {
     platform_only.obstacles = obstacle_points();
     let mut with_arm = platform_only.clone();
     with_arm.name = "obstacles-arm-combined".into();
+    with_arm.legend.push_str(", arm obstacle");
     with_arm.loads.push(Load::Post {
         centre: ARM_POST,
         radius: 0.05,

@@ -1,8 +1,8 @@
 //! The thesis's qualitative claims of chapter 5, asserted on the simulated experiments.
 
 use sim::linalg::norm;
-use sim::run::{Log, simulate};
-use sim::scenarios::Scenario;
+use sim::run::simulate;
+use sim::scenarios::{Log, Scenario};
 
 fn run(scenario: Scenario) -> Vec<Log> {
     scenario

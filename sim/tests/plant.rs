@@ -2,9 +2,9 @@
 //! kinematics, energy conservation, the identified platform loop by hand, AIAE by hand.
 
 use sim::geometry::{self, Point};
-use sim::plant::{Drive, Input, Plant, PlatformLoop};
-use sim::run::{Log, Sample, Setup};
-use xr4000_arm4::{N, P};
+use sim::plant::{Drive, Extremes, PlatformLoop};
+use sim::scenarios::{Input, Log, Plant, Sample, Setup, Thesis};
+use xr4000_arm4::{M, N, P, TASK};
 
 fn random_states(count: usize) -> Vec<[f64; N]> {
     // A small deterministic generator: no dependency, reproducible.
@@ -146,9 +146,10 @@ fn aiae_is_the_time_average_of_the_error_norm() {
                 t,
                 q: [0.0; N],
                 qd: [0.0; N],
-                x: [0.0; 2],
-                r: [3.0 * t, 4.0 * t],
-                force: [0.0; 2],
+                x: [0.0; 3],
+                r: [3.0 * t, 4.0 * t, 0.0],
+                orientation_error: 0.0,
+                force: [0.0; 3],
                 input: Input {
                     platform_velocity: [0.0; P],
                     torque: [0.0; N],
@@ -156,6 +157,7 @@ fn aiae_is_the_time_average_of_the_error_norm() {
                 repulsion: [0.0; 2],
                 k: 1.0,
                 singular: false,
+                fault: None,
             }
         })
         .collect();
@@ -163,6 +165,7 @@ fn aiae_is_the_time_average_of_the_error_norm() {
         setup,
         samples,
         stop: None,
+        extremes: Extremes::at(&[0.0; N]),
     };
     assert!((log.aiae() - 2.5).abs() < 1e-12);
     assert!((log.max_error() - 5.0).abs() < 1e-12);
@@ -264,7 +267,7 @@ fn contacts_push_the_robot_out_and_hold_it_within_the_friction_cone() {
             damping: 20.0,
             grip: 0.5,
         };
-        let (tau, force) = surface.evaluate(0.0, &q0, &[0.0; N]);
+        let (tau, force) = surface.evaluate::<Thesis, N, P, M, TASK>(0.0, &q0, &[0.0; N]);
         let push = force[0] * normal[0] + force[1] * normal[1];
         let pull = force[0] * along[0] + force[1] * along[1];
         assert!((push + 50.0).abs() < 1e-9, "normal force {push}");
@@ -273,7 +276,7 @@ fn contacts_push_the_robot_out_and_hold_it_within_the_friction_cone() {
             "d = {d}: pull {pull}, expected {expected_pull}"
         );
         // The generalised force is that force at the tip.
-        let expected = geometry::generalised_force(&q0, Point::tip(), force);
+        let expected = geometry::generalised_force(&q0, Point::tip(), [force[0], force[1]]);
         assert!(tau.iter().zip(&expected).all(|(a, b)| (a - b).abs() < 1e-9));
     }
     // A post pushes the link it touches away from its centre, and nothing else.
@@ -296,7 +299,7 @@ fn contacts_push_the_robot_out_and_hold_it_within_the_friction_cone() {
         stiffness: 1000.0,
         damping: 0.0,
     };
-    let (_, force) = post.evaluate(0.0, &q0, &[0.0; N]);
+    let (_, force) = post.evaluate::<Thesis, N, P, M, TASK>(0.0, &q0, &[0.0; N]);
     // 1.5 cm of the link's radius inside the post: 15 N, away from the post (−side).
     assert!(
         (force[0] + 15.0 * side[0]).abs() < 1e-9 && (force[1] + 15.0 * side[1]).abs() < 1e-9,

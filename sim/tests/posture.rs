@@ -16,8 +16,8 @@
 //! at about that share over K_r.)
 
 use sim::control::Scheme;
-use sim::run::{Log, simulate};
-use sim::scenarios::{CIRCLE_WEIGHT, Scenario};
+use sim::run::simulate;
+use sim::scenarios::{CIRCLE_WEIGHT, Log, Scenario};
 use xr4000_arm4::{Config, N, P, Posture};
 
 /// K_r, 1/s (see the module doc).
