@@ -249,3 +249,69 @@ impl Task<6> for Pose {
         (e[3] * e[3] + e[4] * e[4] + e[5] * e[5]).sqrt()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    // Rows of a pose and its rates, read side by side.
+    #![allow(clippy::needless_range_loop)]
+    use super::*;
+
+    #[test]
+    fn each_reference_s_rates_are_the_derivatives_of_its_pose() {
+        // Central differences of the reference's pose against its rd, and of rd against rdd,
+        // for a circle with a turn: position rows, the heading and the angular velocity (the
+        // rotation vector of R(t + h) R(t − h)ᵀ over 2h).
+        let path = Trajectory::Circle {
+            centre: [0.4, -0.1, 0.8],
+            radius: 0.1,
+            period: 8.0,
+            start: 0.3,
+            ramp: 0.8,
+        };
+        let turn = Turn {
+            amplitude: 0.5,
+            period: 8.0,
+        };
+        let start = Pose {
+            position: [0.5, -0.1, 0.8],
+            rotation: rotation::from_rpy(3.0, 0.2, -0.4),
+        };
+        let planar = PlanarPose {
+            position: [0.5, -0.1],
+            heading: 1.0,
+        };
+        let h = 1e-5;
+        for t in [0.3, 1.7, 4.0, 6.5] {
+            let at = |t: f64| Pose::reference(&start, &path.at(t), &turn.at(t));
+            let (a, b, now) = (at(t - h), at(t + h), at(t));
+            let omega = rotation::rotation_vector(&rotation::mul(
+                &b.r.rotation,
+                &rotation::transpose(&a.r.rotation),
+            ));
+            for i in 0..3 {
+                let v = (b.r.position[i] - a.r.position[i]) / (2.0 * h);
+                assert!(
+                    (v - now.rd[i]).abs() < 1e-8,
+                    "t = {t}: v{i} {v} vs {}",
+                    now.rd[i]
+                );
+                assert!(
+                    (omega[i] / (2.0 * h) - now.rd[3 + i]).abs() < 1e-8,
+                    "t = {t}: ω{i}"
+                );
+            }
+            for i in 0..6 {
+                let acc = (b.rd[i] - a.rd[i]) / (2.0 * h);
+                assert!((acc - now.rdd[i]).abs() < 1e-7, "t = {t}: row {i}");
+            }
+            let at = |t: f64| PlanarPose::reference(&planar, &path.at(t), &turn.at(t));
+            let rate = (at(t + h).r.heading - at(t - h).r.heading) / (2.0 * h);
+            assert!((rate - at(t).rd[2]).abs() < 1e-8, "t = {t}: ψ̇");
+        }
+        // The turn: 0 at the start, A at half its period, back at its period.
+        assert_eq!(turn.at(0.0)[0], 0.0);
+        assert!((turn.at(4.0)[0] - 0.5).abs() < 1e-15);
+        assert!(turn.at(8.0)[0].abs() < 1e-15);
+        assert_eq!(Turn::HOLD.at(3.0), [0.0; 3]);
+    }
+}

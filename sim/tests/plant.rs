@@ -329,3 +329,69 @@ fn halving_the_integration_step_leaves_the_aiae_put() {
         "peak arm speed {a} vs {b} rad/s"
     );
 }
+
+#[test]
+fn the_full_and_the_reduced_arm_rows_agree_on_the_urdf_robots() {
+    // Two lowerings of the same rows (2.24) = (2.6): the reduced model's H_pm, C_pmm q̇, g_m, H_m
+    // against the full model's H, C q̇, g; they differ by rounding only.
+    use sim::plant::{arm_acceleration, full_arm_acceleration};
+    use ur5_ridgeback::State;
+    let mut seed = 7u64;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    for _ in 0..200 {
+        let q: [f64; 9] = core::array::from_fn(|_| 3.0 * next());
+        let qd: [f64; 9] = core::array::from_fn(|_| next());
+        let qdd_p: [f64; 3] = core::array::from_fn(|_| 2.0 * next());
+        let tau: [f64; 6] = core::array::from_fn(|_| 20.0 * next());
+        let state = State::new(&q);
+        let a = arm_acceleration(&state, &qd, &qdd_p, &tau).unwrap();
+        let b = full_arm_acceleration(&state, &qd, &qdd_p, &tau).unwrap();
+        let scale = a.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() < 1e-9 * scale, "{a:?} vs {b:?}");
+        }
+    }
+}
+
+#[test]
+fn a_force_on_the_tool_does_the_work_of_its_generalised_force() {
+    // f·v = τ·q̇ for every q̇, with v the tool's velocity by central differences of the
+    // crate's forward kinematics: τ is the tool force's generalised force whatever J says.
+    use sim::plant::Load;
+    use ur5_ridgeback::{M, N, P, State, TASK};
+    let force = [3.0, -4.0, 12.0];
+    let load = Load::Tool {
+        force,
+        from: 0.0,
+        until: 1.0,
+    };
+    let q: [f64; N] = [0.1, -0.2, 0.3, 0.4, -1.2, 1.3, -1.0, -1.5, 0.2];
+    let qd: [f64; N] = [0.3, 0.1, -0.2, 0.5, -0.4, 0.2, 0.7, -0.3, 0.9];
+    let (tau, total) = load.evaluate::<State, N, P, M, TASK>(0.5, &q, &qd);
+    assert_eq!(total, force);
+    let h = 1e-6;
+    let (plus, minus): ([f64; N], [f64; N]) = (
+        core::array::from_fn(|i| q[i] + h * qd[i]),
+        core::array::from_fn(|i| q[i] - h * qd[i]),
+    );
+    let (a, b) = (
+        ur5_ridgeback::forward_kinematics(&plus),
+        ur5_ridgeback::forward_kinematics(&minus),
+    );
+    let power: f64 = (0..3).map(|i| force[i] * (a[i] - b[i]) / (2.0 * h)).sum();
+    let virtual_power: f64 = tau.iter().zip(&qd).map(|(t, v)| t * v).sum();
+    assert!(
+        (power - virtual_power).abs() < 1e-6,
+        "{power} vs {virtual_power}"
+    );
+    // Outside [from, until) nothing.
+    assert_eq!(
+        load.evaluate::<State, N, P, M, TASK>(1.0, &q, &qd),
+        ([0.0; N], [0.0; 3])
+    );
+}

@@ -57,3 +57,41 @@ fn the_font_renders_text() {
     assert_ne!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn the_generic_figures_of_a_pose_task_are_written_and_not_blank() {
+    // The UR5's circle, shortened: error, top view, side view, orientation error, joints.
+    use sim::generic::Generic;
+    use ur5_ridgeback::{M, N, P, TASK};
+    let dir = std::env::temp_dir().join(format!("sim-plots-ur5-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let logs: Vec<_> = Generic::Circle
+        .setups::<ur5_ridgeback::State, N, P, M, TASK>()
+        .into_iter()
+        .map(|mut s| {
+            s.duration = 1.0;
+            simulate(&s, || {})
+        })
+        .collect();
+    let files = sim::report::write_generic(&dir, Generic::Circle, &logs).unwrap();
+    let pngs: Vec<_> = files
+        .iter()
+        .filter(|f| f.extension().is_some_and(|e| e == "png"))
+        .collect();
+    assert_eq!(
+        pngs.len(),
+        5,
+        "error, top, side, orientation, joints: {files:?}"
+    );
+    for png in pngs {
+        let bytes = std::fs::read(png).unwrap();
+        assert!(is_png(&bytes), "{}", png.display());
+        assert!(
+            bytes.len() > 30_000,
+            "{} is only {} bytes",
+            png.display(),
+            bytes.len()
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
