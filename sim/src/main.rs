@@ -39,7 +39,8 @@ fn cli() -> Command {
         )
         .subcommand_required(true)
         .subcommand(Command::new("all").about("Every scenario of the robot (for xr4000_arm4 chapter 5's first, then the AIAE table), then the generic ones"))
-        .subcommand(Command::new("generic").about("The generic scenarios: circle, push, obstacle, limits"));
+        .subcommand(Command::new("generic").about("The generic scenarios: circle, push, obstacle, limits"))
+        .subcommand(Command::new("robots").about("Lists the robots --robot knows, one a line"));
     for scenario in Scenario::ALL {
         command = command.subcommand(Command::new(scenario.name()).about(scenario.about()));
     }
@@ -220,6 +221,10 @@ impl Visit for Plan {
 fn main() -> ExitCode {
     let matches = cli().get_matches();
     let (name, sub) = matches.subcommand().expect("a subcommand is required");
+    if name == "robots" {
+        say(&format!("{}\n", robot::NAMES.join("\n")));
+        return ExitCode::SUCCESS;
+    }
     let robot = sub.get_one::<String>("robot").expect("defaulted");
     let thesis = robot == robot::DEFAULT;
     let chapter5: Vec<Scenario> = match name {
