@@ -98,12 +98,17 @@ where
 {
     let name = scenario.name();
     let times = scenario.snapshots();
+    // The arm as the line from the platform's centre to the tool.
+    let reach = |_: &Log<R, N, P, M, T>, s: &Sample<N, P>| Overlay {
+        arm: vec![(s.q[0], s.q[1]), (s.x[0], s.x[1])],
+        arrows: Vec::new(),
+    };
     let mut files = write_common(
         dir,
         (name, scenario.about()),
         logs,
         (&times, scenario.has_force()),
-        &|_, _| Overlay::default(),
+        &reach,
     )?;
     if R::Pose::POINT == 3 {
         let side = dir.join(format!("{name}-side.png"));
@@ -199,7 +204,7 @@ where
         let (net, path) = platform_travel(log);
         let _ = write!(
             out,
-            "  {:12} AIAE {:>10}   max |e| {:7.2} mm",
+            "  {:15} AIAE {:>10}   max |e| {:7.2} mm",
             log.setup.legend,
             format_mm(log.aiae()),
             log.max_error() * 1e3,
@@ -220,8 +225,8 @@ where
         if let Some(clearance) = closest_approach(log) {
             let _ = write!(out, "   obstacle at least {clearance:5.3} m from the ring");
         }
-        if let Some(s) = log.samples.iter().find(|s| s.fault.is_some()) {
-            let _ = write!(out, "   safe hold from t = {:.2} s: {:?}", s.t, s.fault);
+        if let Some((t, fault)) = log.samples.iter().find_map(|s| s.fault.map(|f| (s.t, f))) {
+            let _ = write!(out, "   safe hold from t = {t:.2} s: {fault:?}");
         }
         if let Some(stop) = &log.stop {
             let _ = write!(out, "   {stop}");
