@@ -17,12 +17,11 @@
 //! 0.1 m of its start, well inside the smallest arm's workspace (the thesis arm's 0.75 m
 //! reach), and the platform takes what the arm does not.
 
-use crate::control::{Scheme, VelocityGains};
+use crate::control::Scheme;
 use crate::plant::{ArmRows, JointFriction, Load, PlatformLoop};
 use crate::robot::Robot;
-use crate::run::{LOST_ERROR, SUBSTEPS, Setup};
+use crate::run::Setup;
 use crate::trajectory::{Task, Trajectory, Turn};
-use core::marker::PhantomData;
 use mmgen_runtime::{Config, Hold, Posture};
 
 /// The circle's radius, m.
@@ -181,24 +180,17 @@ where
     R: Robot<N, P, M, T>,
 {
     Setup {
-        name: name.into(),
         legend: name.into(),
-        scheme: Scheme::Combined,
-        platform: PlatformLoop::of::<R, N, M, T>(),
         arm_rows: ArmRows::Full,
-        q0: start::<R, N, P, M, T>(),
-        trajectory,
-        turn: Turn::HOLD,
-        loads: Vec::new(),
-        obstacles: Vec::new(),
         friction: R::FRICTION.map(|f| JointFriction { kv: f.kv, ks: f.ks }),
-        config: R::CONFIG,
-        velocity: VelocityGains::default(),
-        duration,
-        lost_error: LOST_ERROR,
-        substeps: SUBSTEPS,
-        posture: None,
-        robot: PhantomData,
+        ..Setup::new(
+            name.into(),
+            Scheme::Combined,
+            PlatformLoop::of::<R, N, M, T>(),
+            start::<R, N, P, M, T>(),
+            trajectory,
+            duration,
+        )
     }
 }
 

@@ -527,10 +527,7 @@ where
                     _ => [0.0; P],
                 };
                 let arm: [f64; M] = core::array::from_fn(|i| tau[P + i]);
-                let qdd_m = match self.arm_rows {
-                    ArmRows::Reduced => arm_acceleration(&state, qd, &qdd_p, &arm)?,
-                    ArmRows::Full => full_arm_acceleration(&state, qd, &qdd_p, &arm)?,
-                };
+                let qdd_m = self.arm_rows.arm_acceleration(&state, qd, &qdd_p, &arm)?;
                 core::array::from_fn(|i| if i < P { qdd_p[i] } else { qdd_m[i - P] })
             }
         };
@@ -582,46 +579,44 @@ where
     }
 }
 
-/// The arm's acceleration on a platform that moves with `qdd_p`: the arm rows (2.24),
-/// `H_m q̈_m = τ_m − H_pm q̈_p − C_pmm q̇ − g_m`, solved for `q̈_m`.
-#[must_use]
-pub fn arm_acceleration<R, const N: usize, const P: usize, const M: usize, const T: usize>(
-    state: &R,
-    qd: &[f64; N],
-    qdd_p: &[f64; P],
-    tau_m: &[f64; M],
-) -> Option<[f64; M]>
-where
-    R: Robot<N, P, M, T>,
-{
-    let coupling = mat_vec(&state.h_pm(), qdd_p);
-    let c = state.c_pmm_qd(qd);
-    let g = state.g_m();
-    let rhs: [f64; M] = core::array::from_fn(|i| tau_m[i] - coupling[i] - c[i] - g[i]);
-    solve_spd(&state.h_m(), &rhs)
-}
-
-/// The same from the full model's arm rows (2.6): `H_mm q̈_m = τ_m − H_mp q̈_p − (C q̇ + g)_m`
-/// with `H`, `C q̇` and `g` of `mass_matrix`, `coriolis_qd` and `gravity`.
-#[must_use]
-pub fn full_arm_acceleration<R, const N: usize, const P: usize, const M: usize, const T: usize>(
-    state: &R,
-    qd: &[f64; N],
-    qdd_p: &[f64; P],
-    tau_m: &[f64; M],
-) -> Option<[f64; M]>
-where
-    R: Robot<N, P, M, T>,
-{
-    let h = state.mass_matrix();
-    let c = state.coriolis_qd(qd);
-    let g = state.gravity();
-    let rhs: [f64; M] = core::array::from_fn(|i| {
-        let coupling: f64 = (0..P).map(|j| h[P + i][j] * qdd_p[j]).sum();
-        tau_m[i] - coupling - c[P + i] - g[P + i]
-    });
-    let h_mm: [[f64; M]; M] = core::array::from_fn(|r| core::array::from_fn(|c| h[P + r][P + c]));
-    solve_spd(&h_mm, &rhs)
+impl ArmRows {
+    /// The arm's acceleration on a platform that moves with `qdd_p`, under the arm torques
+    /// `tau_m`, from these rows: (2.24) `H_m q̈_m = τ_m − H_pm q̈_p − C_pmm q̇ − g_m` or (2.6)
+    /// `H_mm q̈_m = τ_m − H_mp q̈_p − (C q̇ + g)_m`, solved for `q̈_m`; `None` when the arm's
+    /// inertia is not positive definite.
+    #[must_use]
+    pub fn arm_acceleration<R, const N: usize, const P: usize, const M: usize, const T: usize>(
+        self,
+        state: &R,
+        qd: &[f64; N],
+        qdd_p: &[f64; P],
+        tau_m: &[f64; M],
+    ) -> Option<[f64; M]>
+    where
+        R: Robot<N, P, M, T>,
+    {
+        match self {
+            ArmRows::Reduced => {
+                let coupling = mat_vec(&state.h_pm(), qdd_p);
+                let c = state.c_pmm_qd(qd);
+                let g = state.g_m();
+                let rhs: [f64; M] = core::array::from_fn(|i| tau_m[i] - coupling[i] - c[i] - g[i]);
+                solve_spd(&state.h_m(), &rhs)
+            }
+            ArmRows::Full => {
+                let h = state.mass_matrix();
+                let c = state.coriolis_qd(qd);
+                let g = state.gravity();
+                let rhs: [f64; M] = core::array::from_fn(|i| {
+                    let coupling: f64 = (0..P).map(|j| h[P + i][j] * qdd_p[j]).sum();
+                    tau_m[i] - coupling - c[P + i] - g[P + i]
+                });
+                let h_mm: [[f64; M]; M] =
+                    core::array::from_fn(|r| core::array::from_fn(|c| h[P + r][P + c]));
+                solve_spd(&h_mm, &rhs)
+            }
+        }
+    }
 }
 
 /// The plant's integrated state: joints and the platform loop's integrator.

@@ -53,6 +53,45 @@ pub struct Setup<R, const N: usize, const P: usize, const M: usize, const T: usi
     pub robot: PhantomData<fn() -> R>,
 }
 
+impl<R, const N: usize, const P: usize, const M: usize, const T: usize> Setup<R, N, P, M, T>
+where
+    R: Robot<N, P, M, T>,
+{
+    /// A run of `scheme` from rest at `q0` along `trajectory` for `duration` s, its legend the
+    /// scheme's name: the robot's `CONFIG`, no loads, obstacles, turn or friction, the reduced
+    /// model's arm rows, [`LOST_ERROR`], [`SUBSTEPS`] and the default velocity gains.
+    #[must_use]
+    pub fn new(
+        name: String,
+        scheme: Scheme,
+        platform: PlatformLoop<P>,
+        q0: [f64; N],
+        trajectory: Trajectory,
+        duration: f64,
+    ) -> Self {
+        Self {
+            name,
+            legend: scheme.name().into(),
+            scheme,
+            platform,
+            arm_rows: ArmRows::Reduced,
+            q0,
+            trajectory,
+            turn: Turn::HOLD,
+            loads: Vec::new(),
+            obstacles: Vec::new(),
+            friction: [JointFriction::default(); M],
+            config: R::CONFIG,
+            velocity: VelocityGains::default(),
+            duration,
+            lost_error: LOST_ERROR,
+            substeps: SUBSTEPS,
+            posture: None,
+            robot: PhantomData,
+        }
+    }
+}
+
 /// One recorded control period.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample<const N: usize, const P: usize> {

@@ -1,14 +1,12 @@
 //! The experiments of chapter 5 (digest §6) as run setups, on the thesis robot
 //! `xr4000_arm4`, and the generic types instantiated for it.
 
-use crate::control::{Scheme, VelocityGains};
+use crate::control::Scheme;
 use crate::geometry::{self, Point};
-use crate::plant::{ArmRows, JointFriction, Load, PlatformLoop};
-use crate::run::{LOST_ERROR, SUBSTEPS};
+use crate::plant::{JointFriction, Load, PlatformLoop};
 use crate::setup::place_tip;
-use crate::trajectory::{Trajectory, Turn};
+use crate::trajectory::Trajectory;
 use core::f64::consts::PI;
-use core::marker::PhantomData;
 use xr4000_arm4::{CONFIG, Config, Hold, M, N, P, TASK, WeightLaw};
 
 /// The thesis robot's model.
@@ -210,36 +208,6 @@ pub fn inertia_weighted() -> Config {
     }
 }
 
-fn base_setup(
-    name: String,
-    scheme: Scheme,
-    platform: PlatformLoop<P>,
-    q0: [f64; N],
-    trajectory: Trajectory,
-    duration: f64,
-) -> Setup {
-    Setup {
-        name,
-        legend: scheme.name().into(),
-        scheme,
-        platform,
-        arm_rows: ArmRows::Reduced,
-        q0,
-        trajectory,
-        turn: Turn::HOLD,
-        loads: Vec::new(),
-        obstacles: Vec::new(),
-        friction: [JointFriction::default(); M],
-        config: CONFIG,
-        velocity: VelocityGains::default(),
-        duration,
-        lost_error: LOST_ERROR,
-        substeps: SUBSTEPS,
-        posture: None,
-        robot: PhantomData,
-    }
-}
-
 /// The platform at the origin, the tip at `tip`.
 fn start(tip: [f64; 2]) -> [f64; N] {
     place_tip([0.0; 3], SEED, tip).expect("the scenarios' start points are within reach")
@@ -258,7 +226,7 @@ fn compared(
     let template = Setup {
         config,
         loads,
-        ..base_setup(
+        ..Setup::new(
             String::new(),
             Scheme::Combined,
             platform,
@@ -404,7 +372,7 @@ fn real_circle(
     schemes
         .iter()
         .map(|&s| {
-            let mut setup = base_setup(
+            let mut setup = Setup::new(
                 format!("{name}-{}", s.name()),
                 s,
                 PlatformLoop::identified(),

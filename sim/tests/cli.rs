@@ -1,12 +1,11 @@
 //! The `sim` binary: one scenario end to end, and usage errors.
 
-use std::process::Command;
+use std::process::{Command, Output};
 
-#[test]
-fn a_scenario_writes_its_files_and_summary() {
-    let dir = std::env::temp_dir().join(format!("sim-cli-{}", std::process::id()));
+/// Runs `sim` with `args`; panics with its stderr unless it succeeds.
+fn sim_ok(args: &[&std::ffi::OsStr]) -> Output {
     let out = Command::new(env!("CARGO_BIN_EXE_sim"))
-        .args(["--out", dir.to_str().unwrap(), "circle-fast"])
+        .args(args)
         .output()
         .unwrap();
     assert!(
@@ -14,6 +13,13 @@ fn a_scenario_writes_its_files_and_summary() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    out
+}
+
+#[test]
+fn a_scenario_writes_its_files_and_summary() {
+    let dir = std::env::temp_dir().join(format!("sim-cli-{}", std::process::id()));
+    let out = sim_ok(&["--out".as_ref(), dir.as_os_str(), "circle-fast".as_ref()]);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         stdout.contains("circle-fast") && stdout.contains("AIAE"),
@@ -44,16 +50,10 @@ fn an_unknown_scenario_is_a_usage_error() {
 #[test]
 fn a_urdf_robot_runs_the_generic_scenarios_and_writes_their_files() {
     let dir = std::env::temp_dir().join(format!("sim-cli-ur5-{}", std::process::id()));
-    let out = Command::new(env!("CARGO_BIN_EXE_sim"))
-        .args(["--robot", "ur5_ridgeback", "--short", "all", "--out"])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let args = ["--robot", "ur5_ridgeback", "--short", "all", "--out"];
+    let mut args: Vec<&std::ffi::OsStr> = args.iter().map(|a| a.as_ref()).collect();
+    args.push(dir.as_os_str());
+    let out = sim_ok(&args);
     let stdout = String::from_utf8_lossy(&out.stdout);
     for text in [
         "circle on ur5_ridgeback",

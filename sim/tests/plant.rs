@@ -2,19 +2,23 @@
 //! kinematics, energy conservation, the identified platform loop by hand, AIAE by hand.
 
 use sim::geometry::{self, Point};
-use sim::plant::{Drive, Extremes, PlatformLoop};
+use sim::plant::{ArmRows, Drive, Extremes, PlatformLoop};
 use sim::scenarios::{Input, Log, Plant, Sample, Setup, Thesis};
 use xr4000_arm4::{M, N, P, TASK};
 
-fn random_states(count: usize) -> Vec<[f64; N]> {
-    // A small deterministic generator: no dependency, reproducible.
-    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
-    let mut next = move || {
+/// Uniform numbers in [−1, 1) from a small deterministic generator: no dependency,
+/// reproducible.
+fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+    move || {
         seed ^= seed << 13;
         seed ^= seed >> 7;
         seed ^= seed << 17;
         (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
+    }
+}
+
+fn random_states(count: usize) -> Vec<[f64; N]> {
+    let mut next = uniform(0x2545_f491_4f6c_dd1d);
     (0..count)
         .map(|_| core::array::from_fn(|_| 3.0 * next()))
         .collect()
@@ -180,7 +184,9 @@ fn the_arm_rows_of_the_plant_satisfy_the_full_model() {
         let state = xr4000_arm4::State::new(&q);
         let qdd_p = [qd[0] * 3.0, -qd[1], 2.0 * qd[2]];
         let tau_m = [qd[3], -qd[4], 0.5 * qd[5], qd[6]];
-        let qdd_m = sim::plant::arm_acceleration(&state, &qd, &qdd_p, &tau_m).unwrap();
+        let qdd_m = ArmRows::Reduced
+            .arm_acceleration(&state, &qd, &qdd_p, &tau_m)
+            .unwrap();
         let qdd: [f64; N] = core::array::from_fn(|i| if i < P { qdd_p[i] } else { qdd_m[i - P] });
         let (h, c) = (state.mass_matrix(), state.coriolis_qd(&qd));
         for i in P..N {
@@ -334,23 +340,20 @@ fn halving_the_integration_step_leaves_the_aiae_put() {
 fn the_full_and_the_reduced_arm_rows_agree_on_the_urdf_robots() {
     // Two lowerings of the same rows (2.24) = (2.6): the reduced model's H_pm, C_pmm q̇, g_m, H_m
     // against the full model's H, C q̇, g; they differ by rounding only.
-    use sim::plant::{arm_acceleration, full_arm_acceleration};
     use ur5_ridgeback::State;
-    let mut seed = 7u64;
-    let mut next = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
+    let mut next = uniform(7);
     for _ in 0..200 {
         let q: [f64; 9] = core::array::from_fn(|_| 3.0 * next());
         let qd: [f64; 9] = core::array::from_fn(|_| next());
         let qdd_p: [f64; 3] = core::array::from_fn(|_| 2.0 * next());
         let tau: [f64; 6] = core::array::from_fn(|_| 20.0 * next());
         let state = State::new(&q);
-        let a = arm_acceleration(&state, &qd, &qdd_p, &tau).unwrap();
-        let b = full_arm_acceleration(&state, &qd, &qdd_p, &tau).unwrap();
+        let a = ArmRows::Reduced
+            .arm_acceleration(&state, &qd, &qdd_p, &tau)
+            .unwrap();
+        let b = ArmRows::Full
+            .arm_acceleration(&state, &qd, &qdd_p, &tau)
+            .unwrap();
         let scale = a.iter().fold(1.0f64, |m, x| m.max(x.abs()));
         for (x, y) in a.iter().zip(&b) {
             assert!((x - y).abs() < 1e-9 * scale, "{a:?} vs {b:?}");

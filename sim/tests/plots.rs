@@ -7,21 +7,13 @@ fn is_png(bytes: &[u8]) -> bool {
     bytes.starts_with(b"\x89PNG\r\n\x1a\n")
 }
 
-#[test]
-fn every_figure_kind_is_written_and_not_blank() {
-    let dir = std::env::temp_dir().join(format!("sim-plots-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let logs: Vec<_> = Scenario::TipForce
-        .setups()
-        .iter()
-        .map(|s| simulate(s, || {}))
-        .collect();
-    let files = sim::report::write(&dir, Scenario::TipForce, &logs).unwrap();
+/// `count` of the files are PNG figures (`which`), none of them blank.
+fn assert_figures(files: &[std::path::PathBuf], count: usize, which: &str) {
     let pngs: Vec<_> = files
         .iter()
         .filter(|f| f.extension().is_some_and(|e| e == "png"))
         .collect();
-    assert_eq!(pngs.len(), 3, "error, top view, force: {files:?}");
+    assert_eq!(pngs.len(), count, "{which}: {files:?}");
     for png in pngs {
         let bytes = std::fs::read(png).unwrap();
         assert!(is_png(&bytes), "{}", png.display());
@@ -33,6 +25,19 @@ fn every_figure_kind_is_written_and_not_blank() {
             bytes.len()
         );
     }
+}
+
+#[test]
+fn every_figure_kind_is_written_and_not_blank() {
+    let dir = std::env::temp_dir().join(format!("sim-plots-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let logs: Vec<_> = Scenario::TipForce
+        .setups()
+        .iter()
+        .map(|s| simulate(s, || {}))
+        .collect();
+    let files = sim::report::write(&dir, Scenario::TipForce, &logs).unwrap();
+    assert_figures(&files, 3, "error, top view, force");
     let csv = std::fs::read_to_string(dir.join("tip-force-combined.csv")).unwrap();
     let mut lines = csv.lines();
     let columns = lines.next().unwrap().split(',').count();
@@ -74,24 +79,6 @@ fn the_generic_figures_of_a_pose_task_are_written_and_not_blank() {
         })
         .collect();
     let files = sim::report::write_generic(&dir, Generic::Circle, &logs).unwrap();
-    let pngs: Vec<_> = files
-        .iter()
-        .filter(|f| f.extension().is_some_and(|e| e == "png"))
-        .collect();
-    assert_eq!(
-        pngs.len(),
-        5,
-        "error, top, side, orientation, joints: {files:?}"
-    );
-    for png in pngs {
-        let bytes = std::fs::read(png).unwrap();
-        assert!(is_png(&bytes), "{}", png.display());
-        assert!(
-            bytes.len() > 30_000,
-            "{} is only {} bytes",
-            png.display(),
-            bytes.len()
-        );
-    }
+    assert_figures(&files, 5, "error, top, side, orientation, joints");
     std::fs::remove_dir_all(&dir).unwrap();
 }
