@@ -80,6 +80,11 @@ pub trait Visit {
 
 /// The robot table: one entry per crate, with the two numbers the crate does not emit, the
 /// arm's starting posture and the size of the generic push.
+///
+/// Not in it: `arm4_fixed` (no platform) and `scara_lift` and `planar2r_vertical`, whose
+/// rest postures (the descriptions' default of 0, a stretched arm, which their posture law
+/// pulls to) are singular for the arm in the direction the delayed platform must take: from
+/// there every generic run loses the task within 1 to 3 s.
 macro_rules! robots {
     ($($krate:ident {
         delay: $delay:expr,
@@ -173,6 +178,13 @@ robots! {
         radius: crate::geometry::PLATFORM_RADIUS,
         start: arm(&puma560_xr4000::CONFIG.posture.rest),
         push: 5.0,
+    },
+    // The thesis robot in relative arm angles: chapter 5's posture, each angle from the last.
+    xr4000_arm4_relative {
+        delay: 0.35,
+        radius: crate::geometry::PLATFORM_RADIUS,
+        start: [0.9, -0.6, -0.6, -0.6],
+        push: 0.5,
     },
 }
 

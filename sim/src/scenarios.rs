@@ -171,6 +171,12 @@ pub const SEED: [f64; M] = [0.9, 0.3, -0.3, -0.9];
 /// rad/s (null-space velocity ≈ H⁻¹τ/K_n), so the arm DoF get 30 (diagonal K_n, 3.2.2).
 pub const COMPARISON_KN: [f64; N] = [1.0, 1.0, 1.0, 30.0, 30.0, 30.0, 30.0];
 
+/// The controller of every chapter-5 run before its changes: the description's, as the
+/// thesis ran it (its §5.2 runs use it as it is). The one place the chapter-5 runs read
+/// `CONFIG`, so that what the thesis did not have (joint limits the controller keeps) is
+/// turned off for all of them here.
+pub const THESIS_CONFIG: Config = CONFIG;
+
 /// The comparison's controller: the description's, with [`COMPARISON_KN`], and the safe hold
 /// checking only for non-finite measurements: the thesis's comparison has no joint limits,
 /// and its 0.1 s circle drives the platform far beyond its 1.5 m/s top speed (with the
@@ -180,7 +186,7 @@ pub fn comparison() -> Config {
     Config {
         kn: COMPARISON_KN,
         hold: Hold::NON_FINITE_ONLY,
-        ..CONFIG
+        ..THESIS_CONFIG
     }
 }
 
@@ -381,6 +387,7 @@ fn real_circle(
                 duration,
             );
             setup.friction = [ARM_FRICTION; M];
+            setup.config = THESIS_CONFIG;
             setup
         })
         .collect()

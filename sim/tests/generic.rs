@@ -178,3 +178,35 @@ fn the_table_s_delays_are_the_descriptions() {
         assert_eq!(robot::with_robot(name, Delay), Some(delay), "{name}");
     }
 }
+
+#[test]
+fn the_thesis_robot_in_relative_angles_moves_as_in_absolute_ones() {
+    // The same robot in two sets of coordinates (q_r = P q_nr, 2.25), each crate derived on its
+    // own: started in the same posture, the tool's path under the push is the same. The
+    // controller is invariant here: its weight blocks are inertias, K_n = 1 on every joint.
+    use sim::run::Setup;
+    fn tool_path<R, const N: usize, const P: usize, const M: usize, const T: usize>(
+        setups: Vec<Setup<R, N, P, M, T>>,
+    ) -> Vec<Vec<[f64; 3]>>
+    where
+        R: Robot<N, P, M, T>,
+    {
+        setups
+            .iter()
+            .map(|s| simulate(s, || {}).samples.iter().map(|s| s.x).collect())
+            .collect()
+    }
+    let absolute = tool_path(Generic::Push.setups::<xr4000_arm4::State, 7, 3, 4, 2>());
+    let relative = tool_path(Generic::Push.setups::<xr4000_arm4_relative::State, 7, 3, 4, 2>());
+    assert_eq!(absolute.len(), relative.len());
+    for (a, b) in absolute.iter().zip(&relative) {
+        assert_eq!(a.len(), b.len());
+        let apart = a
+            .iter()
+            .zip(b)
+            .map(|(p, q)| (0..3).map(|i| (p[i] - q[i]).abs()).fold(0.0, f64::max))
+            .fold(0.0, f64::max);
+        // The push moves the tool by 22 mm: the paths agree to a micrometre.
+        assert!(apart < 1e-6, "{apart} m apart");
+    }
+}
