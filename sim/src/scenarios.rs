@@ -1,13 +1,26 @@
-//! The experiments of chapter 5 (digest §6) as run setups.
+//! The experiments of chapter 5 (digest §6) as run setups, on the thesis robot
+//! `xr4000_arm4`, and the generic types instantiated for it.
 
-use crate::control::{Scheme, VelocityGains};
+use crate::control::Scheme;
 use crate::geometry::{self, Point};
 use crate::plant::{JointFriction, Load, PlatformLoop};
-use crate::run::{LOST_ERROR, SUBSTEPS, Setup};
 use crate::setup::place_tip;
 use crate::trajectory::Trajectory;
 use core::f64::consts::PI;
-use xr4000_arm4::{CONFIG, Config, Hold, Limits, M, N, WeightLaw};
+use xr4000_arm4::{CONFIG, Config, Hold, Limits, M, N, P, TASK, WeightLaw};
+
+/// The thesis robot's model.
+pub type Thesis = xr4000_arm4::State;
+/// A run of the thesis robot.
+pub type Setup = crate::run::Setup<Thesis, N, P, M, TASK>;
+/// A finished run of the thesis robot.
+pub type Log = crate::run::Log<Thesis, N, P, M, TASK>;
+/// A recorded period of the thesis robot.
+pub type Sample = crate::run::Sample<N, P>;
+/// The thesis robot's plant.
+pub type Plant = crate::plant::Plant<Thesis, N, P, M, TASK>;
+/// What the controller sends the thesis robot for a period.
+pub type Input = crate::plant::Input<N, P>;
 
 /// A scenario: one experiment of chapter 5, run under one or more schemes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -151,16 +164,17 @@ pub const ARM_FRICTION: JointFriction = JointFriction { kv: 0.01, ks: 0.05 };
 const COMPARED: [Scheme; 3] = [Scheme::Velocity, Scheme::Combined, Scheme::Torque];
 
 /// The arm's starting shape: an elbow-up posture reaching forward, absolute angles.
-const SEED: [f64; M] = [0.9, 0.3, -0.3, -0.9];
+pub const SEED: [f64; M] = [0.9, 0.3, -0.3, -0.9];
 
 /// The null-space gain of the simulation comparison (5.1): the thesis gives only the real
 /// system's K_n = 1; with it a 10 N push on the 0.5 kg second link swings the arm at tens of
 /// rad/s (null-space velocity ≈ H⁻¹τ/K_n), so the arm DoF get 30 (diagonal K_n, 3.2.2).
 pub const COMPARISON_KN: [f64; N] = [1.0, 1.0, 1.0, 30.0, 30.0, 30.0, 30.0];
 
-/// The description's controller without limits (`Limits::OFF`): the thesis's controller knows
-/// none, and chapter 5's experiments are run as it ran them.
-pub const THESIS: Config = Config {
+/// The controller of every chapter-5 run before its changes: the description's, as the
+/// thesis ran it (its §5.2 runs use it as it is), without the limits the thesis's controller
+/// did not keep (`Limits::OFF`). The one place the chapter-5 runs read `CONFIG`.
+pub const THESIS_CONFIG: Config = Config {
     limits: Limits::OFF,
     ..CONFIG
 };
@@ -174,7 +188,7 @@ pub fn comparison() -> Config {
     Config {
         kn: COMPARISON_KN,
         hold: Hold::NON_FINITE_ONLY,
-        ..THESIS
+        ..THESIS_CONFIG
     }
 }
 
@@ -202,32 +216,6 @@ pub fn inertia_weighted() -> Config {
     }
 }
 
-fn base_setup(
-    name: String,
-    scheme: Scheme,
-    platform: PlatformLoop,
-    q0: [f64; N],
-    trajectory: Trajectory,
-    duration: f64,
-) -> Setup {
-    Setup {
-        name,
-        scheme,
-        platform,
-        q0,
-        trajectory,
-        loads: Vec::new(),
-        obstacles: Vec::new(),
-        friction: [JointFriction::default(); M],
-        config: THESIS,
-        velocity: VelocityGains::default(),
-        duration,
-        lost_error: LOST_ERROR,
-        substeps: SUBSTEPS,
-        posture: None,
-    }
-}
-
 /// The platform at the origin, the tip at `tip`.
 fn start(tip: [f64; 2]) -> [f64; N] {
     place_tip([0.0; 3], SEED, tip).expect("the scenarios' start points are within reach")
@@ -236,7 +224,7 @@ fn start(tip: [f64; 2]) -> [f64; N] {
 /// The same experiment under the three compared schemes (5.1), named `<prefix>-<scheme>`.
 fn compared(
     prefix: &str,
-    platform: PlatformLoop,
+    platform: PlatformLoop<P>,
     q0: [f64; N],
     trajectory: Trajectory,
     duration: f64,
@@ -246,7 +234,7 @@ fn compared(
     let template = Setup {
         config,
         loads,
-        ..base_setup(
+        ..Setup::new(
             String::new(),
             Scheme::Combined,
             platform,
@@ -259,6 +247,7 @@ fn compared(
         .iter()
         .map(|&scheme| Setup {
             name: format!("{prefix}-{}", scheme.name()),
+            legend: scheme.name().into(),
             scheme,
             ..template.clone()
         })
@@ -269,7 +258,7 @@ fn circle(period: f64, ramp: f64, duration: f64) -> Vec<Setup> {
     let q0 = start([0.75, 0.0]);
     let tip = xr4000_arm4::forward_kinematics(&q0);
     let trajectory = Trajectory::Circle {
-        centre: [tip[0] - 1.0, tip[1]],
+        centre: [tip[0] - 1.0, tip[1], 0.0],
         radius: 1.0,
         period,
         start: 0.0,
@@ -308,8 +297,8 @@ fn tip_force() -> Vec<Setup> {
     let q0 = start([0.75, 0.0]);
     let tip = xr4000_arm4::forward_kinematics(&q0);
     let trajectory = Trajectory::Move {
-        from: tip,
-        to: [tip[0] + 0.05, tip[1]],
+        from: [tip[0], tip[1], 0.0],
+        to: [tip[0] + 0.05, tip[1], 0.0],
         duration: 0.5,
     };
     let object = Load::Surface {
@@ -339,6 +328,7 @@ fn tip_force() -> Vec<Setup> {
 fn held(point: Point, what: &str) -> Vec<Setup> {
     let q0 = start([0.75, 0.0]);
     let tip = xr4000_arm4::forward_kinematics(&q0);
+    let tip = [tip[0], tip[1], 0.0];
     let trajectory = Trajectory::Move {
         from: tip,
         to: tip,
@@ -380,7 +370,7 @@ fn real_circle(
     ];
     let q0 = start(tip);
     let trajectory = Trajectory::Circle {
-        centre,
+        centre: [centre[0], centre[1], 0.0],
         radius,
         period,
         start: start_angle,
@@ -390,7 +380,7 @@ fn real_circle(
     schemes
         .iter()
         .map(|&s| {
-            let mut setup = base_setup(
+            let mut setup = Setup::new(
                 format!("{name}-{}", s.name()),
                 s,
                 PlatformLoop::identified(),
@@ -399,6 +389,7 @@ fn real_circle(
                 duration,
             );
             setup.friction = [ARM_FRICTION; M];
+            setup.config = THESIS_CONFIG;
             setup
         })
         .collect()
@@ -410,6 +401,7 @@ fn obstacles() -> Vec<Setup> {
     platform_only.obstacles = obstacle_points();
     let mut with_arm = platform_only.clone();
     with_arm.name = "obstacles-arm-combined".into();
+    with_arm.legend.push_str(", arm obstacle");
     with_arm.loads.push(Load::Post {
         centre: ARM_POST,
         radius: 0.05,

@@ -2,19 +2,23 @@
 //! kinematics, energy conservation, the identified platform loop by hand, AIAE by hand.
 
 use sim::geometry::{self, Point};
-use sim::plant::{Drive, Input, Plant, PlatformLoop};
-use sim::run::{Log, Sample, Setup};
-use xr4000_arm4::{N, P};
+use sim::plant::{ArmRows, Drive, Extremes, PlatformLoop};
+use sim::scenarios::{Input, Log, Plant, Sample, Setup, Thesis};
+use xr4000_arm4::{M, N, P, TASK};
 
-fn random_states(count: usize) -> Vec<[f64; N]> {
-    // A small deterministic generator: no dependency, reproducible.
-    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
-    let mut next = move || {
+/// Uniform numbers in [−1, 1) from a small deterministic generator: no dependency,
+/// reproducible.
+fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+    move || {
         seed ^= seed << 13;
         seed ^= seed >> 7;
         seed ^= seed << 17;
         (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
+    }
+}
+
+fn random_states(count: usize) -> Vec<[f64; N]> {
+    let mut next = uniform(0x2545_f491_4f6c_dd1d);
     (0..count)
         .map(|_| core::array::from_fn(|_| 3.0 * next()))
         .collect()
@@ -146,9 +150,10 @@ fn aiae_is_the_time_average_of_the_error_norm() {
                 t,
                 q: [0.0; N],
                 qd: [0.0; N],
-                x: [0.0; 2],
-                r: [3.0 * t, 4.0 * t],
-                force: [0.0; 2],
+                x: [0.0; 3],
+                r: [3.0 * t, 4.0 * t, 0.0],
+                orientation_error: 0.0,
+                force: [0.0; 3],
                 input: Input {
                     platform_velocity: [0.0; P],
                     torque: [0.0; N],
@@ -156,6 +161,7 @@ fn aiae_is_the_time_average_of_the_error_norm() {
                 repulsion: [0.0; 2],
                 k: 1.0,
                 singular: false,
+                fault: None,
             }
         })
         .collect();
@@ -163,6 +169,7 @@ fn aiae_is_the_time_average_of_the_error_norm() {
         setup,
         samples,
         stop: None,
+        extremes: Extremes::at(&[0.0; N]),
     };
     assert!((log.aiae() - 2.5).abs() < 1e-12);
     assert!((log.max_error() - 5.0).abs() < 1e-12);
@@ -177,7 +184,9 @@ fn the_arm_rows_of_the_plant_satisfy_the_full_model() {
         let state = xr4000_arm4::State::new(&q);
         let qdd_p = [qd[0] * 3.0, -qd[1], 2.0 * qd[2]];
         let tau_m = [qd[3], -qd[4], 0.5 * qd[5], qd[6]];
-        let qdd_m = sim::plant::arm_acceleration(&state, &qd, &qdd_p, &tau_m).unwrap();
+        let qdd_m = ArmRows::Reduced
+            .arm_acceleration(&state, &qd, &qdd_p, &tau_m)
+            .unwrap();
         let qdd: [f64; N] = core::array::from_fn(|i| if i < P { qdd_p[i] } else { qdd_m[i - P] });
         let (h, c) = (state.mass_matrix(), state.coriolis_qd(&qd));
         for i in P..N {
@@ -264,7 +273,7 @@ fn contacts_push_the_robot_out_and_hold_it_within_the_friction_cone() {
             damping: 20.0,
             grip: 0.5,
         };
-        let (tau, force) = surface.evaluate(0.0, &q0, &[0.0; N]);
+        let (tau, force) = surface.evaluate::<Thesis, N, P, M, TASK>(0.0, &q0, &[0.0; N]);
         let push = force[0] * normal[0] + force[1] * normal[1];
         let pull = force[0] * along[0] + force[1] * along[1];
         assert!((push + 50.0).abs() < 1e-9, "normal force {push}");
@@ -273,7 +282,7 @@ fn contacts_push_the_robot_out_and_hold_it_within_the_friction_cone() {
             "d = {d}: pull {pull}, expected {expected_pull}"
         );
         // The generalised force is that force at the tip.
-        let expected = geometry::generalised_force(&q0, Point::tip(), force);
+        let expected = geometry::generalised_force(&q0, Point::tip(), [force[0], force[1]]);
         assert!(tau.iter().zip(&expected).all(|(a, b)| (a - b).abs() < 1e-9));
     }
     // A post pushes the link it touches away from its centre, and nothing else.
@@ -296,7 +305,7 @@ fn contacts_push_the_robot_out_and_hold_it_within_the_friction_cone() {
         stiffness: 1000.0,
         damping: 0.0,
     };
-    let (_, force) = post.evaluate(0.0, &q0, &[0.0; N]);
+    let (_, force) = post.evaluate::<Thesis, N, P, M, TASK>(0.0, &q0, &[0.0; N]);
     // 1.5 cm of the link's radius inside the post: 15 N, away from the post (−side).
     assert!(
         (force[0] + 15.0 * side[0]).abs() < 1e-9 && (force[1] + 15.0 * side[1]).abs() < 1e-9,
@@ -324,5 +333,68 @@ fn halving_the_integration_step_leaves_the_aiae_put() {
     assert!(
         ((a - b) / b).abs() < 0.02,
         "peak arm speed {a} vs {b} rad/s"
+    );
+}
+
+#[test]
+fn the_full_and_the_reduced_arm_rows_agree_on_the_urdf_robots() {
+    // Two lowerings of the same rows (2.24) = (2.6): the reduced model's H_pm, C_pmm q̇, g_m, H_m
+    // against the full model's H, C q̇, g; they differ by rounding only.
+    use ur5_ridgeback::State;
+    let mut next = uniform(7);
+    for _ in 0..200 {
+        let q: [f64; 9] = core::array::from_fn(|_| 3.0 * next());
+        let qd: [f64; 9] = core::array::from_fn(|_| next());
+        let qdd_p: [f64; 3] = core::array::from_fn(|_| 2.0 * next());
+        let tau: [f64; 6] = core::array::from_fn(|_| 20.0 * next());
+        let state = State::new(&q);
+        let a = ArmRows::Reduced
+            .arm_acceleration(&state, &qd, &qdd_p, &tau)
+            .unwrap();
+        let b = ArmRows::Full
+            .arm_acceleration(&state, &qd, &qdd_p, &tau)
+            .unwrap();
+        let scale = a.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() < 1e-9 * scale, "{a:?} vs {b:?}");
+        }
+    }
+}
+
+#[test]
+fn a_force_on_the_tool_does_the_work_of_its_generalised_force() {
+    // f·v = τ·q̇ for every q̇, with v the tool's velocity by central differences of the
+    // crate's forward kinematics: τ is the tool force's generalised force whatever J says.
+    use sim::plant::Load;
+    use ur5_ridgeback::{M, N, P, State, TASK};
+    let force = [3.0, -4.0, 12.0];
+    let load = Load::Tool {
+        force,
+        from: 0.0,
+        until: 1.0,
+    };
+    let q: [f64; N] = [0.1, -0.2, 0.3, 0.4, -1.2, 1.3, -1.0, -1.5, 0.2];
+    let qd: [f64; N] = [0.3, 0.1, -0.2, 0.5, -0.4, 0.2, 0.7, -0.3, 0.9];
+    let (tau, total) = load.evaluate::<State, N, P, M, TASK>(0.5, &q, &qd);
+    assert_eq!(total, force);
+    let h = 1e-6;
+    let (plus, minus): ([f64; N], [f64; N]) = (
+        core::array::from_fn(|i| q[i] + h * qd[i]),
+        core::array::from_fn(|i| q[i] - h * qd[i]),
+    );
+    let (a, b) = (
+        ur5_ridgeback::forward_kinematics(&plus),
+        ur5_ridgeback::forward_kinematics(&minus),
+    );
+    let power: f64 = (0..3).map(|i| force[i] * (a[i] - b[i]) / (2.0 * h)).sum();
+    let virtual_power: f64 = tau.iter().zip(&qd).map(|(t, v)| t * v).sum();
+    assert!(
+        (power - virtual_power).abs() < 1e-6,
+        "{power} vs {virtual_power}"
+    );
+    // Outside [from, until) nothing.
+    assert_eq!(
+        load.evaluate::<State, N, P, M, TASK>(1.0, &q, &qd),
+        ([0.0; N], [0.0; 3])
     );
 }
