@@ -80,20 +80,22 @@ where
     if constraints.hold(&law.qdd) {
         return (law.qdd, LimitStatus::NONE);
     }
-    // The task kept, the secondary scaled; else the task scaled, the secondary dropped.
-    let (solution, scaled) = match solve(
-        &law.inv,
-        &constraints,
-        &law.u,
-        &law.secondary,
-        Scaled::Secondary,
-    ) {
-        Some(s) => (Some(s), Scaled::Secondary),
-        None => (
-            solve(&law.inv, &constraints, &law.u, &law.secondary, Scaled::Task),
-            Scaled::Task,
-        ),
-    };
+    // The task kept, the secondary scaled; else the task scaled, the secondary dropped; else
+    // the task released, the law's acceleration scaled.
+    let mut solution = None;
+    let mut scaled = Scaled::Secondary;
+    for mode in [Scaled::Secondary, Scaled::Task, Scaled::Released] {
+        let secondary = if mode == Scaled::Released {
+            &law.qdd
+        } else {
+            &law.secondary
+        };
+        solution = solve(&law.inv, &constraints, &law.u, secondary, mode);
+        scaled = mode;
+        if solution.is_some() {
+            break;
+        }
+    }
     match solution {
         // The boxes to the last bit (the solution meets them to the tolerance of `sns`).
         Some(solution) => (
@@ -147,6 +149,11 @@ fn report<const N: usize, const M: usize>(
         Scaled::Task => {
             status.task_scale = solution.scale;
             status.secondary_scale = 0.0;
+        }
+        Scaled::Released => {
+            status.task_scale = 0.0;
+            status.secondary_scale = 0.0;
+            status.released = true;
         }
     }
     let held = &solution.held;

@@ -152,6 +152,11 @@ pub struct LimitStatus<const N: usize> {
     /// reference's of (3.4)): it gives way before the task, so σ < 1 with `task_scale` 1,
     /// and σ = 0 whenever the task is scaled.
     pub secondary_scale: f64,
+    /// Not even the task's acceleration held at zero fits the limits (a joint braking for its
+    /// position limit faster than the null space can follow): the task was released for
+    /// this step, the acceleration the nearest to the law's that keeps every limit
+    /// (`task_scale` 0; the task's error then grows until the braking is over).
+    pub released: bool,
     /// The limits conflict at this state (say the torque limits cannot hold the arm's
     /// weight while it brakes for a position limit): the last resort, each joint's
     /// acceleration clamped into its interval and each torque to its limit, the task dropped
@@ -166,6 +171,7 @@ impl<const N: usize> LimitStatus<N> {
         joints: [None; N],
         torques: [None; N],
         secondary_scale: 1.0,
+        released: false,
         clamped: false,
     };
 
@@ -174,6 +180,7 @@ impl<const N: usize> LimitStatus<N> {
     pub fn any(&self) -> bool {
         self.task_scale < 1.0
             || self.secondary_scale < 1.0
+            || self.released
             || self.clamped
             || self.joints.iter().any(Option::is_some)
             || self.torques.iter().any(Option::is_some)

@@ -33,6 +33,12 @@
 //! 4. when `J X Jᵀ` loses rank (the null space is used up) or a constraint cannot be held
 //!    independently of `S`, the best candidate is the answer.
 //!
+//! When not even `s = 0` can be held (a joint braking for its position limit faster than
+//! the null space can follow with the task's acceleration held at zero), the task is
+//! released: the same loop without the task's rows and without a scale, holding one broken
+//! constraint after another at its bound, the acceleration the nearest to the law's own
+//! `q̈₁` (in the Euclidean norm: a broken joint box is clamped, the other joints keep the law's
+//! accelerations) that keeps them all.
 //! The thesis's uniform scaling of (4.4)–(4.6) is the case where `S` stays empty and the
 //! whole command, rather than the task, is scaled.
 
@@ -140,6 +146,10 @@ pub(crate) enum Scaled {
     Secondary,
     /// The task (`s = λ`), the secondary dropped (`σ = 0`).
     Task,
+    /// Neither: the task released (no `J q̈` rows at all), `q̈ = q̈₁ + K(b_S − A_S q̈₁)` with
+    /// `K = A_Sᵀ(A_S A_Sᵀ)⁻¹`, the nearest to `secondary` (`q̈₁`, the law's acceleration) in
+    /// the Euclidean norm that holds `S`; nothing scaled.
+    Released,
 }
 
 /// `q̈(λ) = base + λ·dir` for the held set, or `None` when it cannot be held with the task
@@ -159,7 +169,14 @@ fn affine<const N: usize, const P: usize, const M: usize, const T: usize>(
     let mut w_inv_rows = [[0.0; N]; N];
     for a in 0..k {
         rows[a] = constraints.row(held.index[a]);
-        w_inv_rows[a] = inv.w_inv(&rows[a]);
+        // Released, the nearest in the plain Euclidean norm: a held joint box then moves that
+        // joint alone (the clamp), where the weight's norm would move the others with it and
+        // cost the task more (on the UR5's limits run, 183 mm of error against 42 mm).
+        w_inv_rows[a] = if scaled == Scaled::Released {
+            rows[a]
+        } else {
+            inv.w_inv(&rows[a])
+        };
     }
     // G = A_S W⁻¹ A_Sᵀ, the unused block the identity.
     let mut gram = [[0.0; N]; N];
@@ -190,6 +207,20 @@ fn affine<const N: usize, const P: usize, const M: usize, const T: usize>(
         }
         out
     };
+    let mut targets = [0.0; N];
+    let mut held_secondary = [0.0; N];
+    for a in 0..k {
+        let (lo, hi) = constraints.bounds(held.index[a]);
+        targets[a] = match held.side[a] {
+            Side::Lower => lo,
+            Side::Upper => hi,
+        };
+        held_secondary[a] = dot(&rows[a], secondary);
+    }
+    if scaled == Scaled::Released {
+        let nearest = add(secondary, &k_times(&sub(&targets, &held_secondary)));
+        return Some((nearest, [0.0; N]));
+    }
     // X Jᵀ, column by column, and J X Jᵀ.
     let mut x_jt = [[0.0; T]; N];
     for r in 0..T {
@@ -215,22 +246,12 @@ fn affine<const N: usize, const P: usize, const M: usize, const T: usize>(
     }
     let gain = |v: &[f64; T]| mat_vec(&x_jt, &mat_vec(&a_inv, v));
     let project = |v: &[f64; N]| sub(v, &gain(&mat_vec(&inv.j, v)));
-    let mut targets = [0.0; N];
-    let mut held_secondary = [0.0; N];
-    for a in 0..k {
-        let (lo, hi) = constraints.bounds(held.index[a]);
-        targets[a] = match held.side[a] {
-            Side::Lower => lo,
-            Side::Upper => hi,
-        };
-        held_secondary[a] = dot(&rows[a], secondary);
-    }
     let zero = project(&k_times(&targets));
     let task = gain(u);
     let second = project(&sub(secondary, &k_times(&held_secondary)));
     Some(match scaled {
         Scaled::Secondary => (add(&zero, &task), second),
-        Scaled::Task => (zero, task),
+        Scaled::Task | Scaled::Released => (zero, task),
     })
 }
 
@@ -376,17 +397,18 @@ mod tests {
             let constraints = random_constraints(&mut rng, &model, &qd);
             let u: [f64; 2] = rng.array(-5.0, 5.0);
             let secondary: [f64; 3] = rng.array(-2.0, 2.0);
-            for scaled_what in [Scaled::Secondary, Scaled::Task] {
+            for scaled_what in [Scaled::Secondary, Scaled::Task, Scaled::Released] {
                 let Some(s) = solve(&inv, &constraints, &u, &secondary, scaled_what) else {
                     none += 1;
                     continue;
                 };
                 assert!((0.0..=1.0).contains(&s.scale));
                 assert!(constraints.hold(&s.qdd), "{s:?}");
-                // The task: J q̈ = u when it is kept, s·u when it is scaled.
+                // The task: J q̈ = u when it is kept, s·u when it is scaled; released, none.
                 let task_scale = match scaled_what {
                     Scaled::Secondary => 1.0,
                     Scaled::Task => s.scale,
+                    Scaled::Released => continue,
                 };
                 for r in 0..2 {
                     let got = dot(&inv.j[r], &s.qdd);

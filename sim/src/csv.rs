@@ -14,7 +14,9 @@ pub const MAX_ROWS: usize = 10_000;
 /// error (in the task's POINT coordinates: x, y or x, y, z), for an oriented task the
 /// orientation error `e_rot` (rad: the rotation angle, or the wrapped heading error), external
 /// force, the platform velocity reference sent, joint torques, the null-space repulsion (4.1),
-/// the arm weight k (4.3) and the singularity flag.
+/// the arm weight k (4.3) and the singularity flag; when the controller keeps limits, also the
+/// task's and the secondary's scales and the number of joints held at a limit
+/// (`task_scale,secondary_scale,limits_active`; a joint counts once, box or torque).
 #[must_use]
 pub fn to_csv<R, const N: usize, const P: usize, const M: usize, const T: usize>(
     log: &Log<R, N, P, M, T>,
@@ -52,7 +54,12 @@ where
     for i in 1..=N {
         let _ = write!(out, ",tau{i}");
     }
-    out.push_str(",repulsion_x,repulsion_y,k,singular\n");
+    out.push_str(",repulsion_x,repulsion_y,k,singular");
+    let limited = log.setup.config.limits.any();
+    if limited {
+        out.push_str(",task_scale,secondary_scale,limits_active");
+    }
+    out.push('\n');
     let every = log.samples.len().div_ceil(MAX_ROWS).max(1);
     for s in log.samples.iter().step_by(every) {
         let e = s.error();
@@ -73,7 +80,19 @@ where
         {
             let _ = write!(out, ",{v:.9}");
         }
-        let _ = writeln!(out, ",{:.6},{}", s.k, u8::from(s.singular));
+        let _ = write!(out, ",{:.6},{}", s.k, u8::from(s.singular));
+        if limited {
+            let l = &s.limits;
+            let active = (0..N)
+                .filter(|&i| l.joints[i].is_some() || l.torques[i].is_some())
+                .count();
+            let _ = write!(
+                out,
+                ",{:.6},{:.6},{active}",
+                l.task_scale, l.secondary_scale
+            );
+        }
+        out.push('\n');
     }
     out
 }

@@ -225,6 +225,19 @@ where
         if let Some(clearance) = closest_approach(log) {
             let _ = write!(out, "   obstacle at least {clearance:5.3} m from the ring");
         }
+        if log.setup.config.limits.any() {
+            let active = log.samples.iter().filter(|s| s.limits.any()).count();
+            let scale = log
+                .samples
+                .iter()
+                .map(|s| s.limits.task_scale)
+                .fold(1.0, f64::min);
+            let _ = write!(
+                out,
+                "   limits active {:4.1} % of periods, task scale ≥ {scale:.3}",
+                100.0 * active as f64 / log.samples.len().max(1) as f64
+            );
+        }
         if let Some((t, fault)) = log.samples.iter().find_map(|s| s.fault.map(|f| (s.t, f))) {
             let _ = write!(out, "   safe hold from t = {t:.2} s: {fault:?}");
         }

@@ -7,7 +7,7 @@ use crate::plant::{ArmRows, Diverged, Extremes, Input, JointFriction, Load, Plan
 use crate::robot::Robot;
 use crate::trajectory::{Task, Trajectory, Turn};
 use core::marker::PhantomData;
-use mmgen_runtime::{Config, Fault, NullReference, TaskError};
+use mmgen_runtime::{Config, Fault, LimitStatus, NullReference, TaskError};
 
 /// RK4 steps per control period by default (2 ms / 4 = 0.5 ms).
 pub const SUBSTEPS: usize = 4;
@@ -120,6 +120,9 @@ pub struct Sample<const N: usize, const P: usize> {
     pub singular: bool,
     /// The controller held (its safe hold) for this fault.
     pub fault: Option<Fault>,
+    /// What the limits the controller keeps did this period: the task's and the secondary's
+    /// scales, every active limit (`LimitStatus::NONE` when it keeps none).
+    pub limits: LimitStatus<N>,
 }
 
 impl<const N: usize, const P: usize> Sample<N, P> {
@@ -291,6 +294,7 @@ where
             k: status.k,
             singular: status.singular,
             fault: status.fault,
+            limits: status.limits,
         });
         if step == steps {
             break;

@@ -162,6 +162,7 @@ fn aiae_is_the_time_average_of_the_error_norm() {
                 k: 1.0,
                 singular: false,
                 fault: None,
+                limits: mmgen_runtime::LimitStatus::NONE,
             }
         })
         .collect();

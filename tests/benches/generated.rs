@@ -295,7 +295,11 @@ mod fixed_state {
                     let reference = mmgen_runtime::Reference::at(g::task_pose(&Q));
                     let mut controller = g::Combined::new(g::CONFIG, [0.0; g::P]);
                     let first = controller.step(&Q, &[0.0; g::N], &reference, None, 0.002);
-                    assert!(!first.status.limits.any(), "a limit binds: {:?}", first.status);
+                    assert!(
+                        !first.status.limits.any(),
+                        "a limit binds: {:?}",
+                        first.status
+                    );
                     b.bench_local(|| {
                         controller.step(
                             black_box(&Q),
