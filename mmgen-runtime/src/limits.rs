@@ -61,7 +61,12 @@ pub struct Limits {
     pub position: bool,
     /// [`Model::VELOCITY_LIMITS`](crate::Model::VELOCITY_LIMITS).
     pub velocity: bool,
-    /// [`Model::ACCELERATION_LIMITS`](crate::Model::ACCELERATION_LIMITS).
+    /// [`Model::ACCELERATION_LIMITS`](crate::Model::ACCELERATION_LIMITS). They bound the
+    /// commanded acceleration, feedback against a disturbance included: an arm whose
+    /// acceleration limits are its trajectory generator's (Franka's published ones) cannot
+    /// push back harder than them (in the simulation the Panda, keeping them, yields to 20 N at
+    /// its flange; without them, it holds within 15 mm). Turn them off to leave the bound to
+    /// the torque limits; the position limits' braking still counts on them.
     pub acceleration: bool,
     /// [`Model::TORQUE_LIMITS`](crate::Model::TORQUE_LIMITS) of the arm joints, as linear
     /// bounds on the joint accelerations through the model's arm rows (3.8).

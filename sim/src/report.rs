@@ -226,6 +226,16 @@ where
             let _ = write!(out, "   obstacle at least {clearance:5.3} m from the ring");
         }
         if log.setup.config.limits.any() {
+            // The overshoot on the realistic plant, every RK4 step: the worst of any arm joint.
+            let uses = limit_use(log);
+            let worst = |f: fn(&JointLimitUse) -> f64| uses.iter().map(f).fold(0.0, f64::max);
+            let _ = write!(
+                out,
+                "   past a limit {:.1} µrad (µm), |q̇|/limit {:.3}, |τ|/limit {:.3}",
+                1e6 * worst(|u| u.past_lower.max(u.past_upper)),
+                worst(|u| u.speed_ratio),
+                worst(|u| u.torque_ratio),
+            );
             let active = log.samples.iter().filter(|s| s.limits.any()).count();
             let scale = log
                 .samples
@@ -328,7 +338,7 @@ where
     R: Robot<N, P, M, T>,
 {
     let mut out = format!(
-        "  {}: joint limits, measured on every RK4 step (rad or m)\n    joint     lower     upper     min q     max q  past lower  past upper  |q̇|/limit  |τ|/limit\n",
+        "  {}: joint limits, measured on every RK4 step (rad or m; past a limit in µrad or µm)\n    joint     lower     upper     min q     max q  past lower  past upper  |q̇|/limit  |τ|/limit\n",
         log.setup.name
     );
     let number = |v: f64| {
@@ -343,14 +353,14 @@ where
         let j = u.joint;
         let _ = writeln!(
             out,
-            "    q{:<4} {} {} {} {}  {:10.4}  {:10.4}  {:9.3}  {:9.3}",
+            "    q{:<4} {} {} {} {}  {:10.1}  {:10.1}  {:9.3}  {:9.3}",
             j + 1,
             number(R::LOWER_LIMITS[j]),
             number(R::UPPER_LIMITS[j]),
             number(x.q_min[j]),
             number(x.q_max[j]),
-            u.past_lower,
-            u.past_upper,
+            1e6 * u.past_lower,
+            1e6 * u.past_upper,
             u.speed_ratio,
             u.torque_ratio,
         );
