@@ -104,10 +104,26 @@ fn the_limits_run_aims_past_the_limits_of_two_joints_and_measures_every_step() {
             assert!(s.input.torque[i].abs() <= x.torque[i] || i < P);
         }
     }
-    // The pose is held while the null space turns the joints: the platform turns under the
-    // arm at up to K_r² · 0.8 rad = 0.2 rad/s², which it does 0.35 s late, 0.5 m from the
-    // tool: 0.1 m/s² unforeseen, 0.25 mm over K_p = 400 /s². Bound 1 mm; measured 0.04 mm.
-    assert!(log.max_error() < 1e-3, "{} m", log.max_error());
+    // Until the joints reach their limits (at about 2.6 s) the pose is held while the null
+    // space turns them: the platform turns under the arm at up to K_r² · 0.8 rad =
+    // 0.2 rad/s², which it does 0.35 s late, 0.5 m from the tool: 0.1 m/s² unforeseen,
+    // 0.25 mm over K_p = 400 /s². Bound 1 mm; measured 0.04 mm.
+    let before = log
+        .samples
+        .iter()
+        .filter(|s| s.t < 2.0)
+        .map(|s| sim::linalg::norm(s.error()))
+        .fold(0.0, f64::max);
+    assert!(before < 1e-3, "{before} m");
+    // Then the controller keeps the limits: the joints stop on them, the realistic plant
+    // (held torques, friction) straying past by micro-radians (measured 16 µrad). Both joints
+    // turn about the vertical as the platform does, so on the limits only the platform, 0.35 s
+    // late, keeps the orientation: the error grows (measured 42 mm), the run goes on.
+    for joint in [3, 8] {
+        assert!(x.q_max[joint] - two_pi < 5e-5, "{}", x.q_max[joint]);
+        assert!(x.q_max[joint] > two_pi - 1e-3, "joint {joint} did not reach its limit");
+    }
+    assert!(log.max_error() < 0.1, "{} m", log.max_error());
     // One row per arm joint in the table.
     let table = sim::report::limits_table(&log);
     assert_eq!(table.lines().count(), 2 + M, "{table}");
