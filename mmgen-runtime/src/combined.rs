@@ -310,7 +310,8 @@ where
         let law = resolve(&self.config, &model, qd, reference, null);
         let mut status = law.inv.status;
         let limits = &self.config.limits;
-        let qdd = if limits.any() && dt > 0.0 && dt.is_finite() {
+        let kept = limits.any() && dt > 0.0 && dt.is_finite();
+        let qdd = if kept {
             let (qdd, kept) = crate::limited::keep(
                 limits,
                 &model,
@@ -333,7 +334,11 @@ where
         let command = Command {
             platform_velocity,
             platform_velocity_body: model.platform_body_velocity(&platform_velocity),
-            arm_torque: self.torque_within_limits(model.arm_torque(qd, &qdd), &mut status),
+            arm_torque: if kept {
+                self.torque_within_limits(model.arm_torque(qd, &qdd), &mut status)
+            } else {
+                model.arm_torque(qd, &qdd)
+            },
             acceleration: qdd,
             status,
         };

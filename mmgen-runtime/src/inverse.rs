@@ -22,6 +22,8 @@ pub(crate) struct Inverse<const N: usize, const P: usize, const M: usize, const 
     pub(crate) j: [[f64; N]; T],
     pub(crate) j_dot: [[f64; N]; T],
     pub(crate) singular_threshold: f64,
+    /// The trace of `J W⁻¹ Jᵀ`.
+    pub(crate) a_trace: f64,
     pub(crate) status: Status<N>,
 }
 
@@ -52,6 +54,7 @@ impl<const N: usize, const P: usize, const M: usize, const T: usize> Inverse<N, 
             }
         }
         let (a_inv, singular) = damped_inverse(&a, config.singular_threshold);
+        let a_trace = (0..T).map(|r| a[r][r]).sum();
         let status = Status {
             singular,
             weight_clamped: weight.clamped,
@@ -66,6 +69,7 @@ impl<const N: usize, const P: usize, const M: usize, const T: usize> Inverse<N, 
             j,
             j_dot,
             singular_threshold: config.singular_threshold,
+            a_trace,
             status,
         }
     }

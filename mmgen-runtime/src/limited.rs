@@ -42,16 +42,24 @@ where
         bias = model.arm_torque(qd, &[0.0; N]);
     }
     let q = model.q();
+    // The reserve: a fraction outside (0, 1] (or NaN) is taken as the default's.
+    let fraction = if limits.braking > 0.0 && limits.braking <= 1.0 {
+        limits.braking
+    } else {
+        Limits::ALL.braking
+    };
     let joints: [Interval; N] = core::array::from_fn(|i| {
         let acceleration = S::ACCELERATION_LIMITS[i];
-        let braking = limits.braking
-            * if acceleration < f64::INFINITY {
-                acceleration
-            } else if needs_rows {
-                braking_acceleration(&rows, &bias, &torque, i)
-            } else {
-                f64::INFINITY
-            };
+        let braking = |direction: f64| {
+            fraction
+                * if acceleration < f64::INFINITY {
+                    acceleration
+                } else if needs_rows {
+                    braking_acceleration(&rows, &bias, &torque, i, direction)
+                } else {
+                    f64::INFINITY
+                }
+        };
         let joint = Joint {
             q: q[i],
             v: if i < P && i < platform_velocity.len() {
@@ -63,7 +71,8 @@ where
             upper: S::UPPER_LIMITS[i],
             velocity: S::VELOCITY_LIMITS[i],
             acceleration,
-            braking,
+            braking_upper: braking(-1.0),
+            braking_lower: braking(1.0),
         };
         crate::limits::joint_interval(&joint, limits, dt)
     });
@@ -97,15 +106,20 @@ where
         }
     }
     match solution {
-        // The boxes to the last bit (the solution meets them to the tolerance of `sns`).
-        Some(solution) => (
-            core::array::from_fn(|i| {
-                solution.qdd[i]
-                    .max(constraints.joints[i].lower)
-                    .min(constraints.joints[i].upper)
-            }),
-            report::<N, M>(&solution, &constraints, scaled),
-        ),
+        // The boxes to the last bit: the solution meets them to the tolerance of `sns`, so
+        // the clamp moves it by rounding only; by more, and the status says so.
+        Some(solution) => {
+            let mut status = report::<N, M>(&solution, &constraints, scaled);
+            let qdd = core::array::from_fn(|i| {
+                let j = &constraints.joints[i];
+                let x = solution.qdd[i].max(j.lower).min(j.upper);
+                if (x - solution.qdd[i]).abs() > 1e-9 * (1.0 + x.abs()) {
+                    status.clamped = true;
+                }
+                x
+            });
+            (qdd, status)
+        }
         None => {
             // The last resort: every acceleration into its interval, the task dropped.
             let qdd = core::array::from_fn(|i| {

@@ -27,9 +27,9 @@
 //! table keeps). The set is invariant under the discrete step: from a state with
 //! `v² ≤ 2A(q̄ − q)`, braking at exactly `−A` gives `(v⁺)² − 2A(q̄ − q⁺) = v² − 2A(q̄ − q)`, so
 //! `a = −A` always satisfies the bound, and a joint that is viable now stays viable with an
-//! acceleration in `[−A, A]`, sample after sample. Between samples the held acceleration draws
-//! a parabola whose top can lie up to `A Δt²/2` past the last sample (4 µrad at 10 rad/s²
-//! and 500 Hz); the guarantee is the samples'.
+//! acceleration in `[−A, A]`, sample after sample. Between samples the held acceleration `a`
+//! draws a parabola whose top can lie up to `|a| Δt²/8` past both samples (5 µrad at
+//! 10 rad/s² and 500 Hz); the guarantee is the samples'.
 //!
 //! `A` is [`Limits::braking`] (0.9) times the joint's acceleration limit when the model gives
 //! one, and otherwise times what the torque limits allow it alone at this state,
@@ -148,7 +148,7 @@ pub struct LimitStatus<const N: usize> {
     /// (3.2) scaled by `s`), 0 when nothing of it could be kept.
     pub task_scale: f64,
     /// Per joint, the limit its acceleration was held at this step, if any: held through the
-    /// null space, or the one that stopped the task's scale short of 1.
+    /// null space, or the one that stopped the scale (the task's or the secondary's) short of 1.
     pub joints: [Option<Active>; N],
     /// Per joint, the torque limit held, if any (for the arm joints; the platform's entries
     /// are always `None`).
@@ -244,9 +244,11 @@ pub struct Joint {
     pub velocity: f64,
     /// Acceleration limit, a magnitude (∞: none).
     pub acceleration: f64,
-    /// The braking acceleration `A` of the position limits' viability, the reserve already
-    /// taken off (∞: stops at once).
-    pub braking: f64,
+    /// The braking acceleration `A` before the upper position limit (a deceleration, ≥ 0),
+    /// the reserve already taken off (∞: stops at once).
+    pub braking_upper: f64,
+    /// The same before the lower position limit.
+    pub braking_lower: f64,
 }
 
 /// The acceleration interval that keeps one joint within the kinds of `limits` for the period
@@ -268,13 +270,13 @@ pub fn joint_interval(joint: &Joint, limits: &Limits, dt: f64) -> Interval {
     if limits.position {
         let upper = if joint.upper < f64::INFINITY {
             let sample = 2.0 * (joint.upper - q - dt * v) / (dt * dt);
-            sample.min(viable(joint.upper - q, v, joint.braking, dt))
+            sample.min(viable(joint.upper - q, v, joint.braking_upper, dt))
         } else {
             f64::INFINITY
         };
         let lower = if joint.lower > f64::NEG_INFINITY {
             let sample = 2.0 * (joint.lower - q - dt * v) / (dt * dt);
-            sample.max(-viable(q - joint.lower, -v, joint.braking, dt))
+            sample.max(-viable(q - joint.lower, -v, joint.braking_lower, dt))
         } else {
             f64::NEG_INFINITY
         };
@@ -284,40 +286,55 @@ pub fn joint_interval(joint: &Joint, limits: &Limits, dt: f64) -> Interval {
 }
 
 /// The highest acceleration after which a joint `room` short of its limit, approaching it at
-/// `v`, can still stop before it braking at `braking`: the upper root of
-/// `(v + Δt a)² = 2A(room − Δt v − ½Δt² a)`; `−∞` when none (the joint is already too fast
-/// to stop: the caller's priorities then brake it at its acceleration limit).
+/// `v`, can still stop before it braking at `braking`: either it still approaches (`v⁺ ≥ 0`)
+/// and stays within the stopping distance, below the upper root of
+/// `(v + Δt a)² = 2A(room − Δt v − ½Δt² a)`, or it no longer does (`v⁺ ≤ 0`, `a ≤ −v/Δt`),
+/// which needs no stopping distance; the larger of the two (the sample's own position bound
+/// applies besides, in the caller). Without a real root (a joint too fast to stop, or already
+/// past the limit) only the second remains.
 fn viable(room: f64, v: f64, braking: f64, dt: f64) -> f64 {
     let a = braking;
     if a >= f64::INFINITY || a.is_nan() {
         return f64::INFINITY;
     }
+    let turned = -v / dt;
     let radicand = a * a - 4.0 * a * v / dt + 8.0 * a * room / (dt * dt);
     if radicand < 0.0 {
-        return f64::NEG_INFINITY;
+        return turned;
     }
-    -v / dt - 0.5 * a + 0.5 * crate::math::sqrt(radicand)
+    (-v / dt - 0.5 * a + 0.5 * crate::math::sqrt(radicand)).max(turned)
 }
 
-/// The braking acceleration joint `i` has from the torque limits alone at one state, for
-/// the viability bound of a joint whose model gives no acceleration limit: the largest `A`
-/// with `|h_r,i A + b_r| ≤ τ̄_r` and `|−h_r,i A + b_r| ≤ τ̄_r` on every arm row `r`, the other
-/// joints' accelerations zero: `min_r (τ̄_r − |b_r|)/|h_r,i|`, at least 0. `rows` are the
-/// model's arm rows of `H` (`τ = H_arm q̈ + b`, (3.8)), `bias` is `b`, the torques at `q̈ = 0`.
-/// It varies along a braking motion, so the viability it gives is exact only to the extent
-/// it does not: give acceleration limits where they are known.
+/// The braking acceleration joint `i` has from the torque limits alone at one state, towards
+/// one side, for the viability bound of a joint whose model gives no acceleration limit: the
+/// largest `A` with `|b_r + direction·h_r,i·A| ≤ τ̄_r` on every arm row `r`, the other joints'
+/// accelerations zero (`direction` −1 to brake before the upper limit, +1 before the lower).
+/// `rows` are the model's arm rows of `H` (`τ = H_arm q̈ + b`, (3.8)), `bias` is `b`, the
+/// torques at `q̈ = 0`. 0 when a row is already past its limit at `q̈ = 0` (the arm cannot
+/// even hold itself: every joint then counts on no braking at all). It varies along a
+/// braking motion, so the viability it gives is exact only to the extent it does not: give
+/// acceleration limits where they are known.
 #[must_use]
 pub fn braking_acceleration<const N: usize, const M: usize>(
     rows: &[[f64; N]; M],
     bias: &[f64; M],
     torque: &[f64; M],
     i: usize,
+    direction: f64,
 ) -> f64 {
     let mut out = f64::INFINITY;
     for r in 0..M {
-        let h = rows[r][i].abs();
-        if torque[r] < f64::INFINITY && h > 0.0 {
-            out = out.min(((torque[r] - bias[r].abs()) / h).max(0.0));
+        if torque[r] == f64::INFINITY {
+            continue;
+        }
+        if bias[r].abs() > torque[r] {
+            return 0.0;
+        }
+        let g = direction * rows[r][i];
+        if g > 0.0 {
+            out = out.min((torque[r] - bias[r]) / g);
+        } else if g < 0.0 {
+            out = out.min((torque[r] + bias[r]) / -g);
         }
     }
     out
@@ -338,7 +355,8 @@ mod tests {
             upper: 1.0,
             velocity: 2.0,
             acceleration: 10.0,
-            braking: 10.0,
+            braking_upper: 10.0,
+            braking_lower: 10.0,
         }
     }
 
@@ -350,8 +368,9 @@ mod tests {
     #[test]
     fn viable_states_stay_viable_and_inside_under_any_allowed_acceleration() {
         // From random viable states, any acceleration in the interval, step after step:
-        // positions within the limits at every sample, speeds within the limit, and the next
-        // interval is never empty (its ends stay in order and within ±A).
+        // positions within the limits at every sample, speeds within the limit, and the
+        // position limits' own bounds, before the priorities narrow them, leave −A allowed
+        // towards the upper limit and +A towards the lower (so nothing was given up to fit).
         let mut rng = Rng::new(5);
         for _ in 0..2000 {
             let (mut q, mut v) = (rng.uniform(-1.0, 1.0), rng.uniform(-2.0, 2.0));
@@ -361,6 +380,14 @@ mod tests {
                 continue;
             }
             for _ in 0..400 {
+                let raw_upper =
+                    (2.0 * (1.0 - q - DT * v) / (DT * DT)).min(viable(1.0 - q, v, 10.0, DT));
+                let raw_lower =
+                    (2.0 * (-1.0 - q - DT * v) / (DT * DT)).max(-viable(q + 1.0, -v, 10.0, DT));
+                assert!(
+                    raw_upper >= -10.0 - 1e-9 && raw_lower <= 10.0 + 1e-9,
+                    "{q} {v}: {raw_lower} {raw_upper}"
+                );
                 let i = joint_interval(&joint(q, v), &Limits::ALL, DT);
                 assert!(
                     i.lower <= i.upper && i.lower >= -10.0 - 1e-9 && i.upper <= 10.0 + 1e-9,
@@ -440,20 +467,41 @@ mod tests {
 
     #[test]
     fn braking_from_the_torque_limits() {
-        // Row 0: |2A ± 3| ≤ 10 → A ≤ 3.5; row 1: |0.5A ± 1| ≤ 4 → 6; joint 1 not on row 0.
+        // Before the upper limit (a = −A). Row 0: |3 − 2A| ≤ 10 → A ≤ 6.5; row 1:
+        // |−1 − 0.5A| ≤ 4 → A ≤ 6; joint 1 only on row 1: |−1 − A| ≤ 4 → A ≤ 3.
         let rows = [[2.0, 0.0], [0.5, 1.0]];
-        assert_eq!(
-            braking_acceleration(&rows, &[3.0, -1.0], &[10.0, 4.0], 0),
-            3.5
-        );
-        assert_eq!(
-            braking_acceleration(&rows, &[3.0, -1.0], &[10.0, 4.0], 1),
-            3.0
-        );
+        let (bias, torque) = ([3.0, -1.0], [10.0, 4.0]);
+        assert_eq!(braking_acceleration(&rows, &bias, &torque, 0, -1.0), 6.0);
+        assert_eq!(braking_acceleration(&rows, &bias, &torque, 1, -1.0), 3.0);
+        // Before the lower limit (a = +A): |3 + 2A| ≤ 10 → 3.5; |−1 + 0.5A| ≤ 4 → 10.
+        assert_eq!(braking_acceleration(&rows, &bias, &torque, 0, 1.0), 3.5);
         // Gravity beyond the limit: no braking left.
         assert_eq!(
-            braking_acceleration(&rows, &[11.0, 0.0], &[10.0, 4.0], 0),
+            braking_acceleration(&rows, &[11.0, 0.0], &torque, 0, -1.0),
             0.0
         );
+    }
+
+    #[test]
+    fn a_joint_at_rest_just_past_its_limit_is_brought_back_gently() {
+        // q = q̄ + 10⁻⁵ at rest: no stopping distance is needed to move back, so the bound is
+        // the sample's, 2(q̄ − q)/Δt² = −5 rad/s², whatever limits are kept (not −∞, nor the
+        // velocity limit's −v̄/Δt).
+        for (velocity, acceleration) in [
+            (f64::INFINITY, f64::INFINITY),
+            (2.6, f64::INFINITY),
+            (2.6, 12.5),
+        ] {
+            let j = Joint {
+                q: 1.0 + 1e-5,
+                v: 0.0,
+                velocity,
+                acceleration,
+                ..joint(0.0, 0.0)
+            };
+            let i = joint_interval(&j, &Limits::ALL, DT);
+            assert!((i.upper + 5.0).abs() < 1e-6, "{i:?}");
+            assert!(i.lower <= i.upper && i.lower.is_finite());
+        }
     }
 }

@@ -37,8 +37,9 @@
 //! the null space can follow with the task's acceleration held at zero), the task is
 //! released: the same loop without the task's rows and without a scale, holding one broken
 //! constraint after another at its bound, the acceleration the nearest to the law's own
-//! `q̈₁` (in the Euclidean norm: a broken joint box is clamped, the other joints keep the law's
-//! accelerations) that keeps them all.
+//! `q̈₁` with them held (in the Euclidean norm: a broken joint box is clamped, the other
+//! joints keep the law's accelerations; with torque rows a feasible point, not always the
+//! nearest, since a held constraint is never released).
 //! The thesis's uniform scaling of (4.4)–(4.6) is the case where `S` stays empty and the
 //! whole command, rather than the task, is scaled.
 
@@ -148,7 +149,9 @@ pub(crate) enum Scaled {
     Task,
     /// Neither: the task released (no `J q̈` rows at all), `q̈ = q̈₁ + K(b_S − A_S q̈₁)` with
     /// `K = A_Sᵀ(A_S A_Sᵀ)⁻¹`, the nearest to `secondary` (`q̈₁`, the law's acceleration) in
-    /// the Euclidean norm that holds `S`; nothing scaled.
+    /// the Euclidean norm with `S` held; nothing scaled. Constraints join `S` and never leave
+    /// it, so with torque rows it keeps every constraint but is not always the nearest point
+    /// that does.
     Released,
 }
 
@@ -241,7 +244,10 @@ fn affine<const N: usize, const P: usize, const M: usize, const T: usize>(
         }
     }
     let (a_inv, singular) = damped_inverse(&a_j, inv.singular_threshold);
-    if k > 0 && singular && !inv.status.singular {
+    // The null space used up: J X Jᵀ singular where J W⁻¹ Jᵀ is not, or, when that was damped
+    // already, J X Jᵀ vanishing against it (the damping would otherwise amplify rounding).
+    let trace = |m: &[[f64; T]; T]| (0..T).map(|r| m[r][r]).sum::<f64>();
+    if k > 0 && ((singular && !inv.status.singular) || trace(&a_j) <= 1e-9 * inv.a_trace) {
         return None;
     }
     let gain = |v: &[f64; T]| mat_vec(&x_jt, &mat_vec(&a_inv, v));
@@ -443,6 +449,101 @@ mod tests {
         assert!(
             kept > 100 && scaled > 100 && none > 100,
             "{kept} {scaled} {none}"
+        );
+    }
+
+    /// The largest task scale any acceleration allows, found independently: on the cart the
+    /// accelerations of scale `s` are the line `s p + z n` (`p` any solution of `J p = u`,
+    /// `n = j₀ × j₁`), each constraint an interval of `z`; a grid and bisection on `s` for the
+    /// largest with a common point (`None`: none on the grid).
+    fn largest_scale(j: &[[f64; 3]; 2], u: &[f64; 2], c: &Constraints<3, 2>) -> Option<f64> {
+        let n = [
+            j[0][1] * j[1][2] - j[0][2] * j[1][1],
+            j[0][2] * j[1][0] - j[0][0] * j[1][2],
+            j[0][0] * j[1][1] - j[0][1] * j[1][0],
+        ];
+        // p = Jᵀ(J Jᵀ)⁻¹ u.
+        let g = [
+            [dot(&j[0], &j[0]), dot(&j[0], &j[1])],
+            [dot(&j[1], &j[0]), dot(&j[1], &j[1])],
+        ];
+        let det = g[0][0] * g[1][1] - g[0][1] * g[1][0];
+        let y = [
+            (g[1][1] * u[0] - g[0][1] * u[1]) / det,
+            (g[0][0] * u[1] - g[1][0] * u[0]) / det,
+        ];
+        let p: [f64; 3] = core::array::from_fn(|i| j[0][i] * y[0] + j[1][i] * y[1]);
+        let feasible = |s: f64| {
+            let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+            for k in 0..Constraints::<3, 2>::COUNT {
+                let (a, b) = c.bounds(k);
+                let (v, w) = (s * c.value(k, &p), c.value(k, &n));
+                if w.abs() < 1e-12 {
+                    if v < a - 1e-9 || v > b + 1e-9 {
+                        return false;
+                    }
+                } else {
+                    let (z1, z2) = ((a - v) / w, (b - v) / w);
+                    lo = lo.max(z1.min(z2));
+                    hi = hi.min(z1.max(z2));
+                }
+            }
+            lo <= hi + 1e-12
+        };
+        // The feasible scales are an interval (the projection of a convex set), which need
+        // not hold 0: its largest point from a grid, then bisection above it.
+        if feasible(1.0) {
+            return Some(1.0);
+        }
+        let grid = (0..=2000).rev().map(|k| f64::from(k) / 2000.0);
+        let mut a = grid.clone().find(|s| feasible(*s))?;
+        let mut b = (a + 1.0 / 2000.0).min(1.0);
+        for _ in 0..60 {
+            let m = 0.5 * (a + b);
+            if feasible(m) { a = m } else { b = m }
+        }
+        Some(a)
+    }
+
+    #[test]
+    fn the_task_scale_is_never_beyond_the_largest_possible_and_mostly_reaches_it() {
+        let mut rng = Rng::new(33);
+        let config = config();
+        let (mut reached, mut total) = (0, 0);
+        let mut short = 0.0;
+        for _ in 0..3000 {
+            let q = [
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-1.5, 1.5),
+                rng.uniform(0.4, 2.6),
+            ];
+            let qd: [f64; 3] = rng.array(-1.0, 1.0);
+            let model = CartArm::new(&q);
+            let inv = Inverse::new(&config, &model, &qd);
+            let constraints = random_constraints(&mut rng, &model, &qd);
+            let u: [f64; 2] = rng.array(-5.0, 5.0);
+            let best = largest_scale(&inv.j, &u, &constraints);
+            let found = solve(&inv, &constraints, &u, &[0.0; 3], Scaled::Task);
+            match (found, best) {
+                (Some(s), Some(b)) => {
+                    assert!(s.scale <= b + 1e-6, "{} beyond the largest {b}", s.scale);
+                    total += 1;
+                    reached += usize::from(s.scale >= b - 1e-6);
+                    short += b - s.scale;
+                }
+                // Feasible scales narrower than the grid's step: the solution itself is checked
+                // against the constraints in the test above.
+                (Some(_), None) | (None, _) => {}
+            }
+        }
+        // SNS is a greedy choice of what to hold, not an optimisation (Flacco et al. give an
+        // optimal variant): it need not reach the largest scale. On these random boxes (many
+        // not holding 0) it reaches it in 76 % of the cases (88 % when every box holds 0), and
+        // falls short by 0.029 on average.
+        let mean_short = short / f64::from(u32::try_from(total).unwrap_or(u32::MAX));
+        assert!(
+            total > 1000 && reached * 100 >= total * 70 && mean_short < 0.05,
+            "{reached} of {total}, mean shortfall {mean_short}"
         );
     }
 
