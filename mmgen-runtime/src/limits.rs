@@ -47,7 +47,13 @@
 //! than its velocity limit) can leave no acceleration that satisfies everything. The bounds
 //! are then applied in order of priority, each only as far as the earlier ones allow:
 //! acceleration, velocity, position. A joint too fast for its position limit thus brakes at
-//! its acceleration limit, and the overshoot is the least the limit allows.
+//! its acceleration limit, and the overshoot is the least the limit allows. A joint measured
+//! past a limit (after such an overshoot, or as a real plant leaves it by micro-radians) is
+//! returned onto it by the next sample: the sample's bound `2(q̄ − q − Δt v)/Δt²` asks for
+//! exactly that, and it ranks below the acceleration limit, so a return the limit does not
+//! allow takes longer. (Keeping such a joint only from going further, or pulling it back
+//! gently, was tried and measured worse: on the simulated UR5 with its platform's delay, a
+//! disturbance then ratchets the joint out, 0.6 mrad past its limit against 16 µrad.)
 
 /// Which of the model's limits [`Combined::step`](crate::Combined::step) keeps: each kind
 /// on or off. [`Limits::ALL`] in every emitted `CONFIG`; [`Limits::OFF`] reproduces the
@@ -425,7 +431,8 @@ mod tests {
     fn a_joint_at_its_limit_moving_towards_it_brakes_at_its_acceleration_limit() {
         // q = q̄, v = 1 rad/s: no acceleration keeps it inside; the interval is [−A, −A] (the
         // acceleration limit outranks the position one), and braking so it overshoots by
-        // exactly v²/(2A) (at the parabola's top), then comes back.
+        // v²/(2A) at most (the parabola's top), then returns onto the limit, at the
+        // acceleration limit, with the law asking for nothing (a = 0 where allowed).
         let (mut q, mut v) = (1.0, 1.0);
         let mut peak: f64 = q;
         for _ in 0..200 {
@@ -439,7 +446,12 @@ mod tests {
             peak = peak.max(q);
         }
         assert!(peak <= 1.0 + 1.0 / 20.0 + 1e-12, "{peak}");
-        assert!(q <= 1.0, "{q} did not come back");
+        for _ in 0..200 {
+            let i = joint_interval(&joint(q, v), &Limits::ALL, DT);
+            (q, v) = step(q, v, i.upper.min(i.lower.max(0.0)));
+            assert!(q <= peak, "{q} went further");
+        }
+        assert!(q < 1.0 + 1e-6, "{q} did not come back");
     }
 
     #[test]
@@ -483,10 +495,10 @@ mod tests {
     }
 
     #[test]
-    fn a_joint_at_rest_just_past_its_limit_is_brought_back_gently() {
-        // q = q̄ + 10⁻⁵ at rest: no stopping distance is needed to move back, so the bound is
-        // the sample's, 2(q̄ − q)/Δt² = −5 rad/s², whatever limits are kept (not −∞, nor the
-        // velocity limit's −v̄/Δt).
+    fn a_joint_at_rest_just_past_its_limit_is_returned_onto_it_by_the_next_sample() {
+        // q = q̄ + 10⁻⁵ at rest: the bound is the sample's, 2(q̄ − q)/Δt² = −5 rad/s², whatever
+        // limits are kept (not −∞, nor the velocity limit's −v̄/Δt: the viability of a joint
+        // past its limit allows turning back, a ≤ −v/Δt = 0).
         for (velocity, acceleration) in [
             (f64::INFINITY, f64::INFINITY),
             (2.6, f64::INFINITY),

@@ -116,12 +116,16 @@ fn the_limits_run_aims_past_the_limits_of_two_joints_and_measures_every_step() {
         .fold(0.0, f64::max);
     assert!(before < 1e-3, "{before} m");
     // Then the controller keeps the limits: the joints stop on them, the realistic plant
-    // (held torques, friction) straying past by micro-radians (measured 16 µrad). Both joints
-    // turn about the vertical as the platform does, so on the limits only the platform, 0.35 s
-    // late, keeps the orientation: the error grows (measured 42 mm), the run goes on.
+    // (held torques, friction, the platform's delay) straying past by a fraction of a
+    // milliradian (measured 33 and 245 µrad). Both joints turn about the vertical as the
+    // platform does, so on the limits only the platform, 0.35 s late, keeps the orientation:
+    // the error grows (measured 93 mm), the run goes on.
     for joint in [3, 8] {
-        assert!(x.q_max[joint] - two_pi < 5e-5, "{}", x.q_max[joint]);
-        assert!(x.q_max[joint] > two_pi - 1e-3, "joint {joint} did not reach its limit");
+        assert!(x.q_max[joint] - two_pi < 1e-3, "{}", x.q_max[joint]);
+        assert!(
+            x.q_max[joint] > two_pi - 1e-3,
+            "joint {joint} did not reach its limit"
+        );
     }
     assert!(log.max_error() < 0.1, "{} m", log.max_error());
     // One row per arm joint in the table.

@@ -47,6 +47,7 @@ struct Worst {
     active: Vec<(usize, Active)>,
     torques: Vec<usize>,
     clamped: usize,
+    released: usize,
     /// The final state.
     q: Vec<f64>,
 }
@@ -108,6 +109,7 @@ where
         let lim = &status.limits;
         worst.scale = worst.scale.min(lim.task_scale);
         worst.clamped += usize::from(lim.clamped);
+        worst.released += usize::from(lim.released);
         for i in 0..N {
             if let Some(active) = lim.joints[i]
                 && !worst.active.contains(&(i, active))
@@ -119,7 +121,7 @@ where
             }
         }
         // The task: J q̈ = s J q̈_free, where the inverse is regular.
-        if !status.singular && !lim.clamped {
+        if !status.singular && !lim.clamped && !lim.released {
             let j = model.jacobian();
             for row in 0..T {
                 let got: f64 = (0..N).map(|k| j[row][k] * a[k]).sum();
@@ -311,6 +313,14 @@ mod panda {
         assert!(w.saw(P, Bound::Position, Side::Upper));
         // The held torques through the forward dynamics: the acceleration varies within a
         // period only by the state's change, and the samples stay inside to 10⁻⁶.
+        // Position alone on the full dynamics too.
+        let position = Limits {
+            position: true,
+            ..Limits::OFF
+        };
+        let w = push(position, Plant::Dynamics);
+        assert!(w.position <= 1e-6, "{} past a position limit", w.position);
+        assert!(w.saw(P, Bound::Position, Side::Upper));
         // Velocity and acceleration are bounded for the discrete step; under held torques the
         // realised speed drifts above the prediction by up to 2·10⁻⁴ of the limit here.
         let w = push(Limits::ALL, Plant::Dynamics);
@@ -434,7 +444,7 @@ mod panda {
 
 mod ur5 {
     use super::*;
-    use ur5_ridgeback::{CONFIG, N, P, State, TASK};
+    use ur5_ridgeback::{CONFIG, N, P, State, TASK, UPPER_LIMITS};
 
     /// The description's rest posture (upright, elbow bent), the platform at the origin.
     const START: [f64; N] = CONFIG.posture.rest;
@@ -469,6 +479,36 @@ mod ur5 {
         assert_within(&w, Limits::ALL, "ur5 run-away");
         assert!(w.scale < 1.0, "the task was never scaled");
         assert!(w.saw(0, Bound::Velocity, Side::Upper), "{:?}", w.active);
+        assert!(w.task < 1e-8, "task deviation {}", w.task);
+    }
+
+    #[test]
+    fn a_joint_without_an_acceleration_limit_measured_just_past_its_limit_returns() {
+        // The shoulder pan 10 µrad past +2π at rest (within the hold's margin, as the real
+        // plant's overshoot leaves it): the next sample puts it back on its limit
+        // (−5 rad/s² for one period). The platform cannot follow that with the tool held
+        // still (it would need more than its 1 m/s²), so for that period the task is released
+        // and reported, not silently lost; no conflict is left to clamp, and from the next
+        // period on the task is kept exactly.
+        let mut q0 = START;
+        q0[P] = UPPER_LIMITS[P] + 1e-5;
+        let r = Reference::at(State::new(&q0).task_pose());
+        let w = run::<State, N, P, { N - P }, TASK>(
+            Limits::ALL,
+            CONFIG,
+            q0,
+            [0.0; N],
+            &|_| r,
+            &|_| None,
+            0.5,
+            Plant::Discrete,
+        );
+        assert!(
+            w.position <= 1e-12,
+            "{} past after the first period",
+            w.position
+        );
+        assert!(w.released <= 1 && w.clamped == 0, "{w:?}");
         assert!(w.task < 1e-8, "task deviation {}", w.task);
     }
 
