@@ -524,16 +524,13 @@ mod tests {
             let u: [f64; 2] = rng.array(-5.0, 5.0);
             let best = largest_scale(&inv.j, &u, &constraints);
             let found = solve(&inv, &constraints, &u, &[0.0; 3], Scaled::Task);
-            match (found, best) {
-                (Some(s), Some(b)) => {
-                    assert!(s.scale <= b + 1e-6, "{} beyond the largest {b}", s.scale);
-                    total += 1;
-                    reached += usize::from(s.scale >= b - 1e-6);
-                    short += b - s.scale;
-                }
-                // Feasible scales narrower than the grid's step: the solution itself is checked
-                // against the constraints in the test above.
-                (Some(_), None) | (None, _) => {}
+            // Feasible scales narrower than the grid's step are skipped: the solution itself
+            // is checked against the constraints in the test above.
+            if let (Some(s), Some(b)) = (found, best) {
+                assert!(s.scale <= b + 1e-6, "{} beyond the largest {b}", s.scale);
+                total += 1;
+                reached += usize::from(s.scale >= b - 1e-6);
+                short += b - s.scale;
             }
         }
         // SNS is a greedy choice of what to hold, not an optimisation (Flacco et al. give an
