@@ -1,0 +1,125 @@
+//! mmgen's side of the Pinocchio comparison (`bench/pinocchio/run.sh`): draws the states,
+//! writes them for the C++ harness (`q, q̇, q̈` per line, the robot's joint order), and times the
+//! emitted `ur5_ridgeback` crate on them: `arm_torque` (the arm's rows of the inverse dynamics,
+//! 3.8), the full inverse dynamics `H q̈ + C q̇ + g` (all N rows, what Pinocchio's RNEA
+//! computes), `mass_matrix` (CRBA's) and `forward_dynamics` (ABA's). Prints ns per call and the
+//! first state's torques, for the cross-check.
+//!
+//! `cargo run --release -p mmgen-tests --example peer_ur5 -- STATES.csv`
+
+use std::hint::black_box;
+use std::io::Write as _;
+use std::time::Instant;
+use ur5_ridgeback::{N, State, forward_dynamics};
+
+/// xorshift64*: the same states on every run.
+struct Rng(u64);
+
+impl Rng {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let x = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d);
+        lo + (hi - lo) * ((x >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+type Sample = ([f64; N], [f64; N], [f64; N]);
+
+fn states(count: usize) -> Vec<Sample> {
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let pi = core::f64::consts::PI;
+    (0..count)
+        .map(|_| {
+            let q = core::array::from_fn(|i| {
+                if i < 2 {
+                    rng.uniform(-1.0, 1.0)
+                } else {
+                    rng.uniform(-pi, pi)
+                }
+            });
+            let qd = core::array::from_fn(|_| rng.uniform(-1.0, 1.0));
+            let qdd = core::array::from_fn(|_| rng.uniform(-1.0, 1.0));
+            (q, qd, qdd)
+        })
+        .collect()
+}
+
+fn inverse_dynamics(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N] {
+    let s = State::new(q);
+    let (h, c, g) = (s.mass_matrix(), s.coriolis_qd(qd), s.gravity());
+    core::array::from_fn(|i| (0..N).map(|k| h[i][k] * qdd[k]).sum::<f64>() + c[i] + g[i])
+}
+
+/// The median over 15 rounds of every state, ns per call.
+fn time<T>(samples: &[Sample], mut call: impl FnMut(&Sample) -> T) -> f64 {
+    for s in samples {
+        black_box(call(black_box(s)));
+    }
+    let mut rounds: Vec<f64> = (0..15)
+        .map(|_| {
+            let t0 = Instant::now();
+            for s in samples {
+                black_box(call(black_box(s)));
+            }
+            t0.elapsed().as_nanos() as f64 / samples.len() as f64
+        })
+        .collect();
+    rounds.sort_by(f64::total_cmp);
+    rounds[rounds.len() / 2]
+}
+
+fn main() -> std::process::ExitCode {
+    let Some(path) = std::env::args().nth(1) else {
+        eprintln!("usage: peer_ur5 STATES.csv");
+        return std::process::ExitCode::from(2);
+    };
+    let samples = states(1000);
+    let mut text = String::new();
+    for (q, qd, qdd) in &samples {
+        let row: Vec<String> = q
+            .iter()
+            .chain(qd)
+            .chain(qdd)
+            .map(|x| format!("{x:.17e}"))
+            .collect();
+        text.push_str(&row.join(","));
+        text.push('\n');
+    }
+    if let Err(e) = std::fs::write(&path, text) {
+        eprintln!("error: cannot write {path}: {e}");
+        return std::process::ExitCode::from(2);
+    }
+    let tau = [0.5; N];
+    let mut out = std::io::stdout().lock();
+    let rows = [
+        (
+            "arm_torque",
+            time(&samples, |(q, qd, qdd)| State::new(q).arm_torque(qd, qdd)),
+        ),
+        (
+            "inverse_dynamics",
+            time(&samples, |(q, qd, qdd)| inverse_dynamics(q, qd, qdd)),
+        ),
+        (
+            "mass_matrix",
+            time(&samples, |(q, _, _)| State::new(q).mass_matrix()),
+        ),
+        (
+            "forward_dynamics",
+            time(&samples, |(q, qd, _)| forward_dynamics(q, qd, &tau)),
+        ),
+    ];
+    for (name, ns) in rows {
+        let _ = writeln!(out, "mmgen {name:16} {ns:9.1} ns");
+    }
+    let (q, qd, qdd) = &samples[0];
+    let t0 = inverse_dynamics(q, qd, qdd);
+    let _ = writeln!(
+        out,
+        "mmgen tau0 {}",
+        t0.map(|x| format!("{x:.17e}")).join(" ")
+    );
+    std::process::ExitCode::SUCCESS
+}
