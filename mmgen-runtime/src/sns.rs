@@ -386,22 +386,31 @@ mod tests {
         }
     }
 
+    /// A random regular state of the cart (elbow bent), its inverse, random constraints and a
+    /// random task acceleration.
+    fn random_case(
+        rng: &mut Rng,
+        config: &crate::Config<3, 2>,
+    ) -> (Inverse<3, 1, 2, 2>, Constraints<3, 2>, [f64; 2]) {
+        let q = [
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.5, 1.5),
+            rng.uniform(0.4, 2.6),
+        ];
+        let qd: [f64; 3] = rng.array(-1.0, 1.0);
+        let model = CartArm::new(&q);
+        let inv = Inverse::new(config, &model, &qd);
+        let constraints = random_constraints(rng, &model, &qd);
+        (inv, constraints, rng.array(-5.0, 5.0))
+    }
+
     #[test]
     fn solutions_keep_every_constraint_and_scale_only_the_task() {
         let mut rng = Rng::new(31);
         let config = config();
         let (mut kept, mut scaled, mut none) = (0, 0, 0);
         for _ in 0..3000 {
-            let q = [
-                rng.uniform(-1.0, 1.0),
-                rng.uniform(-1.5, 1.5),
-                rng.uniform(0.4, 2.6),
-            ];
-            let qd: [f64; 3] = rng.array(-1.0, 1.0);
-            let model = CartArm::new(&q);
-            let inv = Inverse::new(&config, &model, &qd);
-            let constraints = random_constraints(&mut rng, &model, &qd);
-            let u: [f64; 2] = rng.array(-5.0, 5.0);
+            let (inv, constraints, u) = random_case(&mut rng, &config);
             let secondary: [f64; 3] = rng.array(-2.0, 2.0);
             for scaled_what in [Scaled::Secondary, Scaled::Task, Scaled::Released] {
                 let Some(s) = solve(&inv, &constraints, &u, &secondary, scaled_what) else {
@@ -512,16 +521,7 @@ mod tests {
         let (mut reached, mut total) = (0, 0);
         let mut short = 0.0;
         for _ in 0..3000 {
-            let q = [
-                rng.uniform(-1.0, 1.0),
-                rng.uniform(-1.5, 1.5),
-                rng.uniform(0.4, 2.6),
-            ];
-            let qd: [f64; 3] = rng.array(-1.0, 1.0);
-            let model = CartArm::new(&q);
-            let inv = Inverse::new(&config, &model, &qd);
-            let constraints = random_constraints(&mut rng, &model, &qd);
-            let u: [f64; 2] = rng.array(-5.0, 5.0);
+            let (inv, constraints, u) = random_case(&mut rng, &config);
             let best = largest_scale(&inv.j, &u, &constraints);
             let found = solve(&inv, &constraints, &u, &[0.0; 3], Scaled::Task);
             // Feasible scales narrower than the grid's step are skipped: the solution itself

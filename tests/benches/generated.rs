@@ -240,6 +240,33 @@ mod fixed_state {
                 const Q: [f64; g::N] = $q;
                 const QD: [f64; g::N] = $qd;
 
+                /// `Combined::step` at `q`, `qd`, towards the pose of `q` moved by `offset`
+                /// per joint and held still, with `config`; `check` looks at the first step's
+                /// status (what the bench measures), and no step may be the hold.
+                fn step(
+                    b: Bencher,
+                    config: g::Config,
+                    qd: &[f64; g::N],
+                    offset: f64,
+                    check: impl Fn(&g::Status) -> bool,
+                ) {
+                    let target: [f64; g::N] = core::array::from_fn(|i| Q[i] + offset);
+                    let reference = mmgen_runtime::Reference::at(g::task_pose(&target));
+                    let mut controller = g::Combined::new(config, [0.0; g::P]);
+                    let first = controller.step(&Q, qd, &reference, None, 0.002);
+                    assert!(check(&first.status), "{:?}", first.status);
+                    b.bench_local(|| {
+                        controller.step(
+                            black_box(&Q),
+                            black_box(qd),
+                            black_box(&reference),
+                            None,
+                            0.002,
+                        )
+                    });
+                    assert!(controller.fault().is_none(), "the bench measured the hold");
+                }
+
                 /// `Combined::step` with the crate's `CONFIG` (its posture law, its default
                 /// hold, every limit kept): the checks, `State::new`, the acceleration
                 /// (3.2)–(3.4) within the limits and the arm torques (3.8), towards a pose held
@@ -248,92 +275,34 @@ mod fixed_state {
                 /// for more), and the Panda's task is scaled to 0.52 by its joint 2 (7.5 rad/s²).
                 #[divan::bench]
                 fn combined_step(b: Bencher) {
-                    let near: [f64; g::N] = core::array::from_fn(|i| Q[i] + 0.01);
-                    let reference = mmgen_runtime::Reference::at(g::task_pose(&near));
-                    let mut controller = g::Combined::new(g::CONFIG, [0.0; g::P]);
-                    let first = controller.step(&Q, &QD, &reference, None, 0.002);
-                    assert!(first.status.fault.is_none() && !first.status.singular);
-                    b.bench_local(|| {
-                        controller.step(
-                            black_box(&Q),
-                            black_box(&QD),
-                            black_box(&reference),
-                            None,
-                            0.002,
-                        )
+                    step(b, g::CONFIG, &QD, 0.01, |s| {
+                        s.fault.is_none() && !s.singular
                     });
-                    assert!(controller.fault().is_none(), "the bench measured the hold");
                 }
 
-                /// The same step with `Limits::OFF`: what keeping the limits costs where none
-                /// binds (the bounds, `H` and the torques at q̈ = 0 for the torque rows).
+                /// The same step with `Limits::OFF`: against `combined_step`, what keeping
+                /// the limits costs where they bind.
                 #[divan::bench]
                 fn combined_step_limits_off(b: Bencher) {
-                    let near: [f64; g::N] = core::array::from_fn(|i| Q[i] + 0.01);
-                    let reference = mmgen_runtime::Reference::at(g::task_pose(&near));
                     let config = g::Config {
                         limits: g::Limits::OFF,
                         ..g::CONFIG
                     };
-                    let mut controller = g::Combined::new(config, [0.0; g::P]);
-                    b.bench_local(|| {
-                        controller.step(
-                            black_box(&Q),
-                            black_box(&QD),
-                            black_box(&reference),
-                            None,
-                            0.002,
-                        )
-                    });
-                    assert!(controller.fault().is_none(), "the bench measured the hold");
+                    step(b, config, &QD, 0.01, |s| !s.limits.any());
                 }
 
                 /// The step with every limit kept where none binds: at rest, the pose held
                 /// where it is, so the command is the law's (the bounds and the checks only).
                 #[divan::bench]
                 fn combined_step_at_rest(b: Bencher) {
-                    let reference = mmgen_runtime::Reference::at(g::task_pose(&Q));
-                    let mut controller = g::Combined::new(g::CONFIG, [0.0; g::P]);
-                    let first = controller.step(&Q, &[0.0; g::N], &reference, None, 0.002);
-                    assert!(
-                        !first.status.limits.any(),
-                        "a limit binds: {:?}",
-                        first.status
-                    );
-                    b.bench_local(|| {
-                        controller.step(
-                            black_box(&Q),
-                            black_box(&[0.0; g::N]),
-                            black_box(&reference),
-                            None,
-                            0.002,
-                        )
-                    });
+                    step(b, g::CONFIG, &[0.0; g::N], 0.0, |s| !s.limits.any());
                 }
 
                 /// The step where limits bind: a pose held 0.3 rad per joint away asks for
                 /// accelerations beyond the limits, and the saturation in the null space runs.
                 #[divan::bench]
                 fn combined_step_limits_binding(b: Bencher) {
-                    let far: [f64; g::N] = core::array::from_fn(|i| Q[i] + 0.3);
-                    let reference = mmgen_runtime::Reference::at(g::task_pose(&far));
-                    let mut controller = g::Combined::new(g::CONFIG, [0.0; g::P]);
-                    let first = controller.step(&Q, &QD, &reference, None, 0.002);
-                    assert!(
-                        first.status.limits.any(),
-                        "no limit binds: {:?}",
-                        first.status
-                    );
-                    b.bench_local(|| {
-                        controller.step(
-                            black_box(&Q),
-                            black_box(&QD),
-                            black_box(&reference),
-                            None,
-                            0.002,
-                        )
-                    });
-                    assert!(controller.fault().is_none(), "the bench measured the hold");
+                    step(b, g::CONFIG, &QD, 0.3, |s| s.limits.any());
                 }
 
                 /// `forward_dynamics` (2.6): `State::new`, `H`, `C q̇`, `g` and the Cholesky
