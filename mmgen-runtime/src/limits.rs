@@ -79,7 +79,8 @@ pub struct Limits {
     pub torque: bool,
     /// The fraction of a joint's acceleration (or torque-given) limit that the viability of
     /// its position limits counts on for braking, in (0, 1]: the rest is the reserve (the
-    /// module's doc). 0.9 in [`Limits::ALL`].
+    /// module's doc). 0.9 in [`Limits::ALL`]; a value outside (0, 1], or NaN, is taken as
+    /// 0.9.
     pub braking: f64,
 }
 
