@@ -27,7 +27,7 @@ for flavour in baseline native; do
     -L"$prefix/lib" -Wl,-rpath,"$prefix/lib" -lurdfdom_model \
     2> "$work/build-$flavour.log" || { cat "$work/build-$flavour.log" >&2; exit 1; }
   RUSTFLAGS="$rust_flags" CARGO_TARGET_DIR="$work/cargo-$flavour" \
-    cargo run --quiet --release -p mmgen-tests --example peer_ur5 -- "$work/states.csv" > "$work/mmgen-$flavour.txt"
+    cargo run --quiet --release -p mmgen-tests --example peer -- ur5_ridgeback "$work/states.csv" > "$work/mmgen-$flavour.txt"
   "$work/harness-$flavour" "$urdf" "$work/states.csv" > "$work/pinocchio-$flavour.txt"
   echo "== $flavour (C++ $cxx_flags; Rust ${rust_flags:-default target})"
   python3 bench/pinocchio/compare.py "$work/mmgen-$flavour.txt" "$work/pinocchio-$flavour.txt"

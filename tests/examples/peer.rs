@@ -1,0 +1,160 @@
+//! mmgen's side of the peer comparisons (`bench/pinocchio/run.sh`): draws the states, writes
+//! them for the peer's harness (`q, q̇, q̈` per line, the robot's joint order, in the
+//! description's coordinates), and times the emitted crate of ROBOT on them: `arm_torque` (the
+//! arm's rows of the inverse dynamics, 3.8), the full inverse dynamics `H q̈ + C q̇ + g` (all N
+//! rows, what Pinocchio's RNEA computes), `mass_matrix` (CRBA's) and `forward_dynamics`
+//! (ABA's). Prints ns per call and the first state's torques, for the cross-check.
+//!
+//! `cargo run --release -p mmgen-tests --example peer -- ROBOT STATES.csv`
+
+use mmgen_runtime::{Model, forward_dynamics};
+use std::hint::black_box;
+use std::io::Write as _;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// xorshift64*: the same states on every run.
+struct Rng(u64);
+
+impl Rng {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let x = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d);
+        lo + (hi - lo) * ((x >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+type Sample<const N: usize> = ([f64; N], [f64; N], [f64; N]);
+
+/// `count` states: q in ±π (the platform's x and y, where it has them, in ±1 m), q̇ and q̈ in ±1.
+fn states<const N: usize>(count: usize, platform: bool) -> Vec<Sample<N>> {
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let pi = core::f64::consts::PI;
+    (0..count)
+        .map(|_| {
+            let q = core::array::from_fn(|i| {
+                if platform && i < 2 {
+                    rng.uniform(-1.0, 1.0)
+                } else {
+                    rng.uniform(-pi, pi)
+                }
+            });
+            let qd = core::array::from_fn(|_| rng.uniform(-1.0, 1.0));
+            let qdd = core::array::from_fn(|_| rng.uniform(-1.0, 1.0));
+            (q, qd, qdd)
+        })
+        .collect()
+}
+
+fn inverse_dynamics<S, const N: usize, const P: usize, const M: usize, const T: usize>(
+    q: &[f64; N],
+    qd: &[f64; N],
+    qdd: &[f64; N],
+) -> [f64; N]
+where
+    S: Model<N, P, M, T>,
+{
+    let s = S::new(q);
+    let (h, c, g) = (s.mass_matrix(), s.coriolis_qd(qd), s.gravity());
+    core::array::from_fn(|i| (0..N).map(|k| h[i][k] * qdd[k]).sum::<f64>() + c[i] + g[i])
+}
+
+/// The median over 15 rounds of every state, ns per call.
+fn time<R, const N: usize>(samples: &[Sample<N>], mut call: impl FnMut(&Sample<N>) -> R) -> f64 {
+    for s in samples {
+        black_box(call(black_box(s)));
+    }
+    let mut rounds: Vec<f64> = (0..15)
+        .map(|_| {
+            let t0 = Instant::now();
+            for s in samples {
+                black_box(call(black_box(s)));
+            }
+            t0.elapsed().as_nanos() as f64 / samples.len() as f64
+        })
+        .collect();
+    rounds.sort_by(f64::total_cmp);
+    rounds[rounds.len() / 2]
+}
+
+/// Writes the states to `path` and prints the times and the first state's torques.
+fn run<S, const N: usize, const P: usize, const M: usize, const T: usize>(
+    path: &str,
+) -> ExitCode
+where
+    S: Model<N, P, M, T>,
+{
+    let samples = states::<N>(1000, P > 0);
+    let mut text = String::new();
+    for (q, qd, qdd) in &samples {
+        let row: Vec<String> = q
+            .iter()
+            .chain(qd)
+            .chain(qdd)
+            .map(|x| format!("{x:.17e}"))
+            .collect();
+        text.push_str(&row.join(","));
+        text.push('\n');
+    }
+    if let Err(e) = std::fs::write(path, text) {
+        eprintln!("error: cannot write {path}: {e}");
+        return ExitCode::from(2);
+    }
+    let tau = [0.5; N];
+    let mut out = std::io::stdout().lock();
+    let rows = [
+        (
+            "arm_torque",
+            time(&samples, |(q, qd, qdd)| S::new(q).arm_torque(qd, qdd)),
+        ),
+        (
+            "inverse_dynamics",
+            time(&samples, |(q, qd, qdd)| inverse_dynamics::<S, N, P, M, T>(q, qd, qdd)),
+        ),
+        (
+            "mass_matrix",
+            time(&samples, |(q, _, _)| S::new(q).mass_matrix()),
+        ),
+        (
+            "forward_dynamics",
+            time(&samples, |(q, qd, _)| forward_dynamics(&S::new(q), qd, &tau)),
+        ),
+    ];
+    for (name, ns) in rows {
+        let _ = writeln!(out, "mmgen {name:16} {ns:9.1} ns");
+    }
+    let (q, qd, qdd) = &samples[0];
+    let t0 = inverse_dynamics::<S, N, P, M, T>(q, qd, qdd);
+    let _ = writeln!(
+        out,
+        "mmgen tau0 {}",
+        t0.map(|x| format!("{x:.17e}")).join(" ")
+    );
+    ExitCode::SUCCESS
+}
+
+/// The robots of `robots/`, by name.
+macro_rules! robots {
+    ($robot:expr, $path:expr; $($name:ident),* $(,)?) => {
+        match $robot {
+            $(stringify!($name) => run::<$name::State, { $name::N }, { $name::P }, { $name::M }, { $name::TASK }>($path),)*
+            other => {
+                eprintln!("error: no robot {other:?}; one of: {}", [$(stringify!($name)),*].join(", "));
+                ExitCode::from(2)
+            }
+        }
+    };
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let [robot, path] = args.as_slice() else {
+        eprintln!("usage: peer ROBOT STATES.csv");
+        return ExitCode::from(2);
+    };
+    robots!(robot.as_str(), path;
+        xr4000_arm4, xr4000_arm4_relative, ur5_ridgeback, panda_mobile, puma560_xr4000,
+        arm4_fixed, planar2r_vertical, scara_lift)
+}
