@@ -1,13 +1,14 @@
 //! mmgen's side of the peer comparisons (`bench/pinocchio/run.sh`): draws the states, writes
 //! them for the peer's harness (`q, q̇, q̈` per line, the robot's joint order, in the
-//! description's coordinates), and times the emitted crate of ROBOT on them: `arm_torque` (the
-//! arm's rows of the inverse dynamics, 3.8), the full inverse dynamics `H q̈ + C q̇ + g` (all N
-//! rows, what Pinocchio's RNEA computes), `mass_matrix` (CRBA's) and `forward_dynamics`
-//! (ABA's). Prints ns per call and the first state's torques, for the cross-check.
+//! description's coordinates), and times the emitted crate of ROBOT on them, each function
+//! called as a user calls it once per state (the free function, which computes its own sines
+//! and cosines, as the peers' functions do): `arm_torque` (the arm's rows of the inverse
+//! dynamics, 3.8), `inverse_dynamics` (`H q̈ + C q̇ + g`, all N rows, what Pinocchio's RNEA
+//! computes), `mass_matrix` (CRBA's) and `forward_dynamics` (ABA's). Prints ns per call and
+//! the first state's torques, for the cross-check.
 //!
 //! `cargo run --release -p mmgen-tests --example peer -- ROBOT STATES.csv`
 
-use mmgen_runtime::{Model, forward_dynamics};
 use std::hint::black_box;
 use std::io::Write as _;
 use std::process::ExitCode;
@@ -48,17 +49,12 @@ fn states<const N: usize>(count: usize, platform: bool) -> Vec<Sample<N>> {
         .collect()
 }
 
-fn inverse_dynamics<S, const N: usize, const P: usize, const M: usize, const T: usize>(
-    q: &[f64; N],
-    qd: &[f64; N],
-    qdd: &[f64; N],
-) -> [f64; N]
-where
-    S: Model<N, P, M, T>,
-{
-    let s = S::new(q);
-    let (h, c, g) = (s.mass_matrix(), s.coriolis_qd(qd), s.gravity());
-    core::array::from_fn(|i| (0..N).map(|k| h[i][k] * qdd[k]).sum::<f64>() + c[i] + g[i])
+/// One robot's functions, as the emitted crate has them.
+struct Functions<const N: usize, const M: usize> {
+    arm_torque: fn(&[f64; N], &[f64; N], &[f64; N]) -> [f64; M],
+    inverse_dynamics: fn(&[f64; N], &[f64; N], &[f64; N]) -> [f64; N],
+    mass_matrix: fn(&[f64; N]) -> [[f64; N]; N],
+    forward_dynamics: fn(&[f64; N], &[f64; N], &[f64; N]) -> [f64; N],
 }
 
 /// The median over 15 rounds of every state, ns per call.
@@ -80,13 +76,12 @@ fn time<R, const N: usize>(samples: &[Sample<N>], mut call: impl FnMut(&Sample<N
 }
 
 /// Writes the states to `path` and prints the times and the first state's torques.
-fn run<S, const N: usize, const P: usize, const M: usize, const T: usize>(
+fn run<const N: usize, const M: usize>(
+    f: &Functions<N, M>,
+    platform: bool,
     path: &str,
-) -> ExitCode
-where
-    S: Model<N, P, M, T>,
-{
-    let samples = states::<N>(1000, P > 0);
+) -> ExitCode {
+    let samples = states::<N>(1000, platform);
     let mut text = String::new();
     for (q, qd, qdd) in &samples {
         let row: Vec<String> = q
@@ -107,26 +102,26 @@ where
     let rows = [
         (
             "arm_torque",
-            time(&samples, |(q, qd, qdd)| S::new(q).arm_torque(qd, qdd)),
+            time(&samples, |(q, qd, qdd)| (f.arm_torque)(q, qd, qdd)),
         ),
         (
             "inverse_dynamics",
-            time(&samples, |(q, qd, qdd)| inverse_dynamics::<S, N, P, M, T>(q, qd, qdd)),
+            time(&samples, |(q, qd, qdd)| (f.inverse_dynamics)(q, qd, qdd)),
         ),
         (
             "mass_matrix",
-            time(&samples, |(q, _, _)| S::new(q).mass_matrix()),
+            time(&samples, |(q, _, _)| (f.mass_matrix)(q)),
         ),
         (
             "forward_dynamics",
-            time(&samples, |(q, qd, _)| forward_dynamics(&S::new(q), qd, &tau)),
+            time(&samples, |(q, qd, _)| (f.forward_dynamics)(q, qd, &tau)),
         ),
     ];
     for (name, ns) in rows {
         let _ = writeln!(out, "mmgen {name:16} {ns:9.1} ns");
     }
     let (q, qd, qdd) = &samples[0];
-    let t0 = inverse_dynamics::<S, N, P, M, T>(q, qd, qdd);
+    let t0 = (f.inverse_dynamics)(q, qd, qdd);
     let _ = writeln!(
         out,
         "mmgen tau0 {}",
@@ -139,7 +134,16 @@ where
 macro_rules! robots {
     ($robot:expr, $path:expr; $($name:ident),* $(,)?) => {
         match $robot {
-            $(stringify!($name) => run::<$name::State, { $name::N }, { $name::P }, { $name::M }, { $name::TASK }>($path),)*
+            $(stringify!($name) => run(
+                &Functions {
+                    arm_torque: $name::arm_torque,
+                    inverse_dynamics: $name::inverse_dynamics,
+                    mass_matrix: $name::mass_matrix,
+                    forward_dynamics: $name::forward_dynamics,
+                },
+                $name::P > 0,
+                $path,
+            ),)*
             other => {
                 eprintln!("error: no robot {other:?}; one of: {}", [$(stringify!($name)),*].join(", "));
                 ExitCode::from(2)

@@ -153,6 +153,11 @@ macro_rules! numeric_agreement {
                         st.coriolis_qd(&qd).to_vec(),
                     ),
                     ("gravity", g::gravity(&q).to_vec(), st.gravity().to_vec()),
+                    (
+                        "inverse_dynamics",
+                        g::inverse_dynamics(&q, &qd, &qdd).to_vec(),
+                        st.inverse_dynamics(&qd, &qdd).to_vec(),
+                    ),
                 ];
                 for (name, free, method) in &pairs {
                     // A heading row combined from its pieces at run time (a planar pose on a
@@ -244,6 +249,13 @@ macro_rules! numeric_agreement {
                     1e-10,
                     1e-3 * mass * 9.81,
                     "arm_torque vs RNEA",
+                );
+                assert_close_floor(
+                    &g::inverse_dynamics(&q, &qd, &qdd),
+                    &tau,
+                    1e-10,
+                    1e-3 * mass * 9.81,
+                    "inverse_dynamics vs RNEA",
                 );
                 assert_close_floor(
                     &g::forward_kinematics(&q),

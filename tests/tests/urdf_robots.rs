@@ -76,6 +76,7 @@ struct Emitted {
     c_pmm_qd: fn(&[f64], &[f64]) -> Vec<f64>,
     g_m: fn(&[f64]) -> Vec<f64>,
     arm_torque: InverseDynamics,
+    inverse_dynamics: InverseDynamics,
     forward_kinematics: fn(&[f64]) -> Vec<f64>,
     jacobian: fn(&[f64]) -> Matrix,
     jacobian_dot_qd: fn(&[f64], &[f64]) -> Vec<f64>,
@@ -114,6 +115,7 @@ macro_rules! emitted {
                 c_pmm_qd: |q, qd| g::c_pmm_qd(&a(q), &a(qd)).to_vec(),
                 g_m: |q| g::g_m(&a(q)).to_vec(),
                 arm_torque: |q, qd, qdd| g::arm_torque(&a(q), &a(qd), &a(qdd)).to_vec(),
+                inverse_dynamics: |q, qd, qdd| g::inverse_dynamics(&a(q), &a(qd), &a(qdd)).to_vec(),
                 forward_kinematics: |q| g::forward_kinematics(&a(q)).to_vec(),
                 jacobian: |q| rows(&g::jacobian(&a(q))),
                 jacobian_dot_qd: |q, qd| g::jacobian_dot_qd(&a(q), &a(qd)).to_vec(),
@@ -136,6 +138,7 @@ macro_rules! emitted {
                 c_pmm_qd: |q, qd| st(q).c_pmm_qd(&a(qd)).to_vec(),
                 g_m: |q| st(q).g_m().to_vec(),
                 arm_torque: |q, qd, qdd| st(q).arm_torque(&a(qd), &a(qdd)).to_vec(),
+                inverse_dynamics: |q, qd, qdd| st(q).inverse_dynamics(&a(qd), &a(qdd)).to_vec(),
                 forward_kinematics: |q| st(q).forward_kinematics().to_vec(),
                 jacobian: |q| rows(&st(q).jacobian()),
                 jacobian_dot_qd: |q, qd| st(q).jacobian_dot_qd(&a(qd)).to_vec(),
@@ -340,6 +343,13 @@ fn check_reduced_model(r: &UrdfRobot, seed: u64) {
                 &name("arm_torque"),
                 &(e.arm_torque)(&q, &qd, &qdd),
                 &model.inverse_dynamics(&q, &qd, &qdd)[p..],
+                REL,
+                &w,
+            );
+            worst.check(
+                &name("inverse_dynamics"),
+                &(e.inverse_dynamics)(&q, &qd, &qdd),
+                &model.inverse_dynamics(&q, &qd, &qdd),
                 REL,
                 &w,
             );
@@ -968,6 +978,13 @@ fn quarter_turn_rounding_is_all_that_separates_the_models() {
                 "arm_torque",
                 &(e.arm_torque)(&q, &qd, &qdd),
                 &m.inverse_dynamics(&q, &qd, &qdd)[p..],
+                rel,
+                &w,
+            );
+            worst.check(
+                "inverse_dynamics",
+                &(e.inverse_dynamics)(&q, &qd, &qdd),
+                &m.inverse_dynamics(&q, &qd, &qdd),
                 rel,
                 &w,
             );

@@ -177,6 +177,124 @@ pub fn gravity(q: &[f64; N]) -> [f64; N] {
     let _ = q;
     [0.0, 0.0, 0.0, 0.0]
 }
+/// The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`] is its last M rows).
+///
+/// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
+///
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::inverse_dynamics`].
+#[must_use]
+#[inline]
+pub fn inverse_dynamics(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N] {
+    let [q1, q2, q3, q4] = *q;
+    let [qd1, qd2, qd3, qd4] = *qd;
+    let [qdd1, qdd2, qdd3, qdd4] = *qdd;
+    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
+    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
+    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let t0 = c4 * c1;
+    let t1 = s4 * s1;
+    let t2 = c4 * s1;
+    let t3 = s4 * c1;
+    let t4 = t0 + t1;
+    let t5 = t2 - t3;
+    let t6 = qdd4 * t4;
+    let t7 = qd4 * qd4;
+    let t8 = t5 * t7;
+    let t9 = t6 + t8;
+    let t10 = t9 * 0.05014822134387352;
+    let t11 = c1 * c3;
+    let t12 = s1 * s3;
+    let t13 = s1 * c3;
+    let t14 = c1 * s3;
+    let t15 = t11 + t12;
+    let t16 = t13 - t14;
+    let t17 = qdd3 * t15;
+    let t18 = qd3 * qd3;
+    let t19 = t16 * t18;
+    let t20 = t17 + t19;
+    let t21 = t20 * 0.3181818181818182;
+    let t22 = c1 * c2;
+    let t23 = s1 * s2;
+    let t24 = s1 * c2;
+    let t25 = c1 * s2;
+    let t26 = t22 + t23;
+    let t27 = t24 - t25;
+    let t28 = qdd2 * t26;
+    let t29 = qd2 * qd2;
+    let t30 = t27 * t29;
+    let t31 = t28 + t30;
+    let t32 = qdd1 * 2.0;
+    let t33 = t10 + t21;
+    let t34 = t31 + t32;
+    let t35 = t33 + t34;
+    let t36 = t35 * 0.0186208;
+    let t37 = c4 * c2;
+    let t38 = s4 * s2;
+    let t39 = c4 * s2;
+    let t40 = s4 * c2;
+    let t41 = t37 + t38;
+    let t42 = t39 - t40;
+    let t43 = qdd4 * t41;
+    let t44 = t7 * t42;
+    let t45 = t43 + t44;
+    let t46 = t45 * 0.15760869565217392;
+    let t47 = c3 * c2;
+    let t48 = s3 * s2;
+    let t49 = c3 * s2;
+    let t50 = s3 * c2;
+    let t51 = t47 + t48;
+    let t52 = t49 - t50;
+    let t53 = qdd3 * t51;
+    let t54 = t18 * t52;
+    let t55 = t53 + t54;
+    let t56 = qdd2 * 2.6666666666666665;
+    let t57 = t26 * qdd1;
+    let t58 = qd1 * qd1;
+    let t59 = t27 * t58;
+    let t60 = t57 - t59;
+    let t61 = t60 * 3.142857142857143;
+    let t62 = t46 + t55;
+    let t63 = t56 + t61;
+    let t64 = t62 + t63;
+    let t65 = t64 * 0.0059248;
+    let t66 = c4 * c3;
+    let t67 = s4 * s3;
+    let t68 = c4 * s3;
+    let t69 = s4 * c3;
+    let t70 = t66 + t67;
+    let t71 = t68 - t69;
+    let t72 = qdd4 * t70;
+    let t73 = t7 * t71;
+    let t74 = t72 + t73;
+    let t75 = 0.15760869565217392 * t74;
+    let t76 = qdd3 * 0.7619047619047619;
+    let t77 = qdd2 * t51;
+    let t78 = t29 * t52;
+    let t79 = t15 * qdd1;
+    let t80 = t16 * t58;
+    let t81 = t77 - t78;
+    let t82 = t79 - t80;
+    let t83 = t81 + t82;
+    let t84 = t75 + t76;
+    let t85 = t83 + t84;
+    let t86 = 0.0059248 * t85;
+    let t87 = qdd4 * 0.7355072463768116;
+    let t88 = qdd3 * t70;
+    let t89 = t18 * t71;
+    let t90 = qdd2 * t41;
+    let t91 = t29 * t42;
+    let t92 = t4 * qdd1;
+    let t93 = t5 * t58;
+    let t94 = t88 - t89;
+    let t95 = t90 - t91;
+    let t96 = t92 - t93;
+    let t97 = t94 + t95;
+    let t98 = t96 + t97;
+    let t99 = t87 + t98;
+    let t100 = t99 * 0.0009338;
+    [t36, t65, t86, t100]
+}
 impl State {
     /// The full model's inertia matrix `H` (2.6, 2.12), N × N, for simulation and full torque control.
     #[must_use]
@@ -274,5 +392,80 @@ impl State {
     #[inline]
     pub fn gravity(&self) -> [f64; N] {
         [0.0, 0.0, 0.0, 0.0]
+    }
+    /// The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`] is its last M rows).
+    ///
+    /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
+    #[must_use]
+    #[inline]
+    pub fn inverse_dynamics(&self, qd: &[f64; N], qdd: &[f64; N]) -> [f64; N] {
+        let [qd1, qd2, qd3, qd4] = *qd;
+        let [qdd1, qdd2, qdd3, qdd4] = *qdd;
+        let t0 = qdd4 * self.c1_m4;
+        let t1 = qd4 * qd4;
+        let t2 = t1 * self.s1_m4;
+        let t3 = t0 + t2;
+        let t4 = t3 * 0.05014822134387352;
+        let t5 = qdd3 * self.c1_m3;
+        let t6 = qd3 * qd3;
+        let t7 = t6 * self.s1_m3;
+        let t8 = t5 + t7;
+        let t9 = t8 * 0.3181818181818182;
+        let t10 = qdd2 * self.c1_m2;
+        let t11 = qd2 * qd2;
+        let t12 = t11 * self.s1_m2;
+        let t13 = t10 + t12;
+        let t14 = qdd1 * 2.0;
+        let t15 = t4 + t9;
+        let t16 = t13 + t14;
+        let t17 = t15 + t16;
+        let t18 = t17 * 0.0186208;
+        let t19 = qdd4 * self.c2_m4;
+        let t20 = t1 * self.s2_m4;
+        let t21 = t19 + t20;
+        let t22 = t21 * 0.15760869565217392;
+        let t23 = qdd3 * self.c2_m3;
+        let t24 = t6 * self.s2_m3;
+        let t25 = t23 + t24;
+        let t26 = qdd2 * 2.6666666666666665;
+        let t27 = self.c1_m2 * qdd1;
+        let t28 = qd1 * qd1;
+        let t29 = self.s1_m2 * t28;
+        let t30 = t27 - t29;
+        let t31 = t30 * 3.142857142857143;
+        let t32 = t22 + t25;
+        let t33 = t26 + t31;
+        let t34 = t32 + t33;
+        let t35 = t34 * 0.0059248;
+        let t36 = qdd4 * self.c3_m4;
+        let t37 = t1 * self.s3_m4;
+        let t38 = t36 + t37;
+        let t39 = 0.15760869565217392 * t38;
+        let t40 = qdd3 * 0.7619047619047619;
+        let t41 = qdd2 * self.c2_m3;
+        let t42 = t11 * self.s2_m3;
+        let t43 = self.c1_m3 * qdd1;
+        let t44 = self.s1_m3 * t28;
+        let t45 = t41 - t42;
+        let t46 = t43 - t44;
+        let t47 = t45 + t46;
+        let t48 = t39 + t40;
+        let t49 = t47 + t48;
+        let t50 = 0.0059248 * t49;
+        let t51 = qdd4 * 0.7355072463768116;
+        let t52 = qdd3 * self.c3_m4;
+        let t53 = t6 * self.s3_m4;
+        let t54 = qdd2 * self.c2_m4;
+        let t55 = t11 * self.s2_m4;
+        let t56 = self.c1_m4 * qdd1;
+        let t57 = self.s1_m4 * t28;
+        let t58 = t52 - t53;
+        let t59 = t54 - t55;
+        let t60 = t56 - t57;
+        let t61 = t58 + t59;
+        let t62 = t60 + t61;
+        let t63 = t51 + t62;
+        let t64 = t63 * 0.0009338;
+        [t18, t35, t50, t64]
     }
 }

@@ -42,6 +42,7 @@
 //! | [`mass_matrix_dot`] | 24 | 12 | 4 | 12 | 6 |
 //! | [`coriolis_qd`] | 34 | 14 | 4 | 22 | 8 |
 //! | [`gravity`] | 0 | 0 | 0 | 0 | 0 |
+//! | [`inverse_dynamics`] | 65 | 36 | 4 | 41 | 24 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!

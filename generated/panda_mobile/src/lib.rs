@@ -48,6 +48,7 @@
 //! | [`mass_matrix_dot`] | 967 | 784 | 8 | 967 | 784 |
 //! | [`coriolis_qd`] | 501 | 383 | 8 | 501 | 383 |
 //! | [`gravity`] | 135 | 91 | 8 | 135 | 91 |
+//! | [`inverse_dynamics`] | 527 | 420 | 8 | 527 | 420 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!

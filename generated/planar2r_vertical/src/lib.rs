@@ -43,6 +43,7 @@
 //! | [`mass_matrix_dot`] | 44 | 35 | 3 | 32 | 23 |
 //! | [`coriolis_qd`] | 60 | 41 | 3 | 48 | 29 |
 //! | [`gravity`] | 2 | 0 | 2 | 2 | 0 |
+//! | [`inverse_dynamics`] | 97 | 72 | 3 | 79 | 56 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!

@@ -47,6 +47,7 @@
 //! | [`mass_matrix_dot`] | 657 | 504 | 7 | 657 | 504 |
 //! | [`coriolis_qd`] | 296 | 201 | 7 | 296 | 201 |
 //! | [`gravity`] | 24 | 31 | 4 | 10 | 19 |
+//! | [`inverse_dynamics`] | 320 | 230 | 7 | 320 | 230 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!

@@ -44,6 +44,7 @@
 //! | [`mass_matrix_dot`] | 34 | 19 | 3 | 24 | 14 |
 //! | [`coriolis_qd`] | 43 | 22 | 3 | 33 | 17 |
 //! | [`gravity`] | 0 | 0 | 0 | 0 | 0 |
+//! | [`inverse_dynamics`] | 71 | 50 | 3 | 67 | 57 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!

@@ -47,6 +47,7 @@
 //! | [`mass_matrix_dot`] | 315 | 304 | 7 | 136 | 183 |
 //! | [`coriolis_qd`] | 243 | 157 | 7 | 243 | 157 |
 //! | [`gravity`] | 9 | 6 | 3 | 3 | 3 |
+//! | [`inverse_dynamics`] | 272 | 190 | 7 | 272 | 190 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!

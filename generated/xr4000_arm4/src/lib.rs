@@ -45,6 +45,7 @@
 //! | [`mass_matrix_dot`] | 88 | 53 | 5 | 60 | 39 |
 //! | [`coriolis_qd`] | 110 | 69 | 5 | 82 | 55 |
 //! | [`gravity`] | 0 | 0 | 0 | 0 | 0 |
+//! | [`inverse_dynamics`] | 123 | 93 | 5 | 111 | 87 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!

@@ -45,6 +45,7 @@
 //! | [`mass_matrix_dot`] | 94 | 79 | 5 | 60 | 62 |
 //! | [`coriolis_qd`] | 88 | 52 | 5 | 88 | 52 |
 //! | [`gravity`] | 0 | 0 | 0 | 0 | 0 |
+//! | [`inverse_dynamics`] | 111 | 78 | 5 | 111 | 78 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!

@@ -125,6 +125,7 @@ pub enum FunctionId {
     MassMatrixDot,
     CoriolisQd,
     Gravity,
+    InverseDynamics,
 }
 
 impl FunctionId {
@@ -149,6 +150,7 @@ impl FunctionId {
             FunctionId::MassMatrixDot => "mass_matrix_dot",
             FunctionId::CoriolisQd => "coriolis_qd",
             FunctionId::Gravity => "gravity",
+            FunctionId::InverseDynamics => "inverse_dynamics",
         }
     }
 
@@ -158,7 +160,7 @@ impl FunctionId {
         match self {
             ForwardKinematics | ToolRotation | Jacobian | JacobianDotQd | JacobianDot | ArmBase
             | ArmBaseJacobian | ArmBaseDotQd => Module::Kinematics,
-            MassMatrix | MassMatrixDot | CoriolisQd | Gravity => Module::Full,
+            MassMatrix | MassMatrixDot | CoriolisQd | Gravity | InverseDynamics => Module::Full,
             HPm | HM | CPmm | CPmmQd | GM | ArmTorque => Module::Model,
         }
     }
@@ -258,6 +260,23 @@ pub fn arm_torque(reduced: &ReducedModel) -> Vec<Expr> {
         .iter()
         .zip(&reduced.c_pmm_qd)
         .zip(&reduced.g_m)
+        .map(|((row, c), g)| {
+            let h: Expr = row
+                .iter()
+                .enumerate()
+                .map(|(j, e)| e.mul_var(Var::Qdd(j)))
+                .sum();
+            h + c + g
+        })
+        .collect()
+}
+
+/// `H q̈ + C q̇ + g` of the full model (2.6).
+fn inverse_dynamics(full: &FullModel) -> Vec<Expr> {
+    full.h
+        .iter()
+        .zip(&full.c_qd)
+        .zip(&full.g)
         .map(|((row, c), g)| {
             let h: Expr = row
                 .iter()
@@ -506,6 +525,15 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             rows: (Dim::N, n),
             cols: None,
             outputs: d.full.g.clone(),
+            compose: None,
+        },
+        Function {
+            id: FunctionId::InverseDynamics,
+            doc: format!("The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`] is its last M rows).\n\n{units}"),
+            args: Args::QQdQdd,
+            rows: (Dim::N, n),
+            cols: None,
+            outputs: inverse_dynamics(&d.full),
             compose: None,
         },
     ]

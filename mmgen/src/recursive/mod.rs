@@ -46,6 +46,7 @@ pub fn covers(id: FunctionId) -> bool {
             | MassMatrixDot
             | CoriolisQd
             | Gravity
+            | InverseDynamics
     )
 }
 
@@ -162,6 +163,7 @@ pub fn outputs<S: Scalar>(robot: &Robot, id: FunctionId, state: &State<S>) -> Op
         CoriolisQd => tau(&qd, &zeros(), None),
         CPmmQd => tau(&qd, &zeros(), None)[p..].to_vec(),
         ArmTorque => tau(&qd, &qdd, Some(&g))[p..].to_vec(),
+        InverseDynamics => tau(&qd, &qdd, Some(&g)),
         MassMatrixDot => {
             // H along the trajectory: each input carries its rate.
             let dual = dual_along_qd(&state.joints, &qd);
