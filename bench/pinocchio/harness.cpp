@@ -1,16 +1,25 @@
-// Pinocchio's RNEA, CRBA and ABA timed on the states mmgen's side draws (states.csv), for the
-// UR5 on its omnidirectional platform as robots/ur5_ridgeback.toml describes it: three
-// platform joints PX, PY, RZ (not Pinocchio's planar joint), the platform's box body on RZ,
-// the UR5 of robots/urdf/ur5_robot.urdf mounted 0.32 m up. Prints ns per call and the
-// torques of the first state, for the cross-check.
+// Pinocchio's RNEA, CRBA and ABA timed on the states mmgen's side draws (states.csv), for any
+// robot of robots/: its Pinocchio model is built from the kinematic tree mmgen writes from the
+// parsed description (tests/examples/kinematic_tree.rs; its header says the format): one
+// Pinocchio joint per joint of the description, in order, each a revolute or prismatic joint
+// about a coordinate axis where the tree gives one (the platform's x, y, yaw become PX, PY, RZ,
+// never Pinocchio's planar joint), its body (mass, centre of mass, inertia about it) on it.
+// Prints ns per call and, for the cross-check, the first state's torques (RNEA), mass matrix
+// (CRBA) and forward dynamics (ABA at τ = 0.5).
 //
-// Built and run by bench/pinocchio/run.sh; not part of .ci/run.
+// The tree is in relative coordinates, the states in the description's: for a description with
+// absolute arm angles (P ≠ I of thesis 2.25/2.32) every call maps, and the mapping is timed as
+// part of it: q_r = P q (and q̇, q̈ alike), τ = Pᵀ τ_r (RNEA); H = Pᵀ H_r P (CRBA); τ_r = P⁻ᵀ τ,
+// q̈ = P⁻¹ q̈_r (ABA). CRBA fills only the upper triangle: the lower is copied in (timed), as
+// mmgen returns the whole matrix.
+//
+// Pinocchio is header-only here: every algorithm is compiled with this file's flags (a Model
+// built by the packaged library, for the baseline target, has another layout than a native
+// build expects, and crashes it). Built and run by bench/pinocchio/run.sh; not part of .ci/run.
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
-#include <pinocchio/algorithm/model.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/multibody.hpp>
-#include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
 #include <chrono>
@@ -18,86 +27,129 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
-#include <string>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace pin = pinocchio;
 
-static pin::SE3 se3(const urdf::Pose &p) {
-  const auto &r = p.rotation;
-  const auto &t = p.position;
-  return pin::SE3(Eigen::Quaterniond(r.w, r.x, r.y, r.z).toRotationMatrix(), Eigen::Vector3d(t.x, t.y, t.z));
-}
-
-static pin::Inertia inertia_of(const urdf::LinkConstSharedPtr &link) {
-  if (!link->inertial) return pin::Inertia::Zero();
-  const auto &i = *link->inertial;
-  Eigen::Matrix3d m;
-  m << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
-  const pin::SE3 c = se3(i.origin);
-  // About the centre of mass in the inertial frame, moved into the link frame.
-  return c.act(pin::Inertia(i.mass, Eigen::Vector3d::Zero(), m));
-}
-
-// The URDF's tree below `link`, its joints added to `model` under `parent` at `placement` (the
-// fixed transforms since `parent`'s frame), fixed joints merged into the body they hang from,
-// as Pinocchio's own URDF reader does; revolute joints about a coordinate axis as RX/RY/RZ
-// and otherwise unaligned, as it does. Built here, from urdfdom's parse, so that every Eigen
-// object is compiled with this file's flags (the library's own parser, built for the baseline
-// target, hands a native build a Model of another layout).
-static void add_tree(pin::Model &model, pin::JointIndex parent, const pin::SE3 &placement,
-                     const urdf::ModelInterface &urdf, const urdf::LinkConstSharedPtr &link) {
-  for (const auto &joint : link->child_joints) {
-    const auto child = urdf.getLink(joint->child_link_name);
-    const pin::SE3 origin = placement * se3(joint->parent_to_joint_origin_transform);
-    if (joint->type == urdf::Joint::FIXED) {
-      model.appendBodyToJoint(parent, inertia_of(child), origin);
-      add_tree(model, parent, origin, urdf, child);
-      continue;
-    }
-    if (joint->type != urdf::Joint::REVOLUTE && joint->type != urdf::Joint::CONTINUOUS) {
-      throw std::runtime_error("only revolute and fixed joints: " + joint->name);
-    }
-    const Eigen::Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
-    pin::JointIndex j;
-    if (axis == Eigen::Vector3d::UnitX()) j = model.addJoint(parent, pin::JointModelRX(), origin, joint->name);
-    else if (axis == Eigen::Vector3d::UnitY()) j = model.addJoint(parent, pin::JointModelRY(), origin, joint->name);
-    else if (axis == Eigen::Vector3d::UnitZ()) j = model.addJoint(parent, pin::JointModelRZ(), origin, joint->name);
-    else j = model.addJoint(parent, pin::JointModelRevoluteUnaligned(axis), origin, joint->name);
-    model.appendBodyToJoint(j, inertia_of(child), pin::SE3::Identity());
-    add_tree(model, j, pin::SE3::Identity(), urdf, child);
+// A sparse integer matrix, as (row, column, value) entries: P, Pᵀ, P⁻¹ or P⁻ᵀ.
+struct Sparse {
+  struct Entry {
+    int row, col;
+    double value;
+  };
+  std::vector<Entry> entries;
+  // y = A x.
+  void apply(const Eigen::VectorXd &x, Eigen::VectorXd &y) const {
+    y.setZero();
+    for (const auto &e : entries) y[e.row] += e.value * x[e.col];
   }
+};
+
+struct Tree {
+  pin::Model model;
+  bool relative = true;  // P = I: no mapping
+  Sparse p, pt, p_inv, p_inv_t;
+};
+
+static void expect(std::istream &in, const char *word) {
+  std::string w;
+  if (!(in >> w) || w != word) throw std::runtime_error(std::string("tree: expected ") + word + ", read " + w);
 }
 
-static pin::Model platform_with_arm(const std::string &path) {
-  pin::Model model;
-  const pin::SE3 id = pin::SE3::Identity();
-  auto px = model.addJoint(0, pin::JointModelPX(), id, "x");
-  auto py = model.addJoint(px, pin::JointModelPY(), id, "y");
-  auto rz = model.addJoint(py, pin::JointModelRZ(), id, "yaw");
-  // 135 kg box 0.96 × 0.79 × 0.32 m, centre 0.16 m up (ur5_ridgeback.toml).
-  const double m = 135.0;
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
-  inertia(0, 0) = m * (0.79 * 0.79 + 0.32 * 0.32) / 12.0;
-  inertia(1, 1) = m * (0.96 * 0.96 + 0.32 * 0.32) / 12.0;
-  inertia(2, 2) = m * (0.96 * 0.96 + 0.79 * 0.79) / 12.0;
-  model.appendBodyToJoint(rz, pin::Inertia(m, Eigen::Vector3d(0, 0, 0.16), inertia), id);
-  const auto urdf = urdf::parseURDFFile(path);
-  if (!urdf) throw std::runtime_error("cannot read " + path);
-  // The root link `world` sits on the platform's top plate, 0.32 m up.
-  const pin::SE3 mount(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 0.32));
-  model.appendBodyToJoint(rz, inertia_of(urdf->getRoot()), mount);
-  add_tree(model, rz, mount, *urdf, urdf->getRoot());
-  return model;
+static Tree read_tree(const std::string &path) {
+  std::ifstream file(path);
+  if (!file) throw std::runtime_error("cannot read " + path);
+  Tree t;
+  std::vector<std::vector<int>> p, p_inv;
+  std::string line;
+  int n = 0;
+  while (std::getline(file, line)) {
+    std::istringstream in(line);
+    std::string kind;
+    if (!(in >> kind) || kind[0] == '#') continue;
+    if (kind == "gravity") {
+      Eigen::Vector3d g;
+      in >> g[0] >> g[1] >> g[2];
+      t.model.gravity.linear(g);
+    } else if (kind == "joint") {
+      std::string name, type;
+      int parent;
+      Eigen::Vector3d axis, translation, com;
+      Eigen::Matrix3d rotation, inertia;
+      double mass, ixx, ixy, ixz, iyy, iyz, izz;
+      in >> name >> type >> parent;
+      expect(in, "axis");
+      in >> axis[0] >> axis[1] >> axis[2];
+      expect(in, "rotation");
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) in >> rotation(r, c);
+      expect(in, "translation");
+      in >> translation[0] >> translation[1] >> translation[2];
+      expect(in, "mass");
+      in >> mass;
+      expect(in, "com");
+      in >> com[0] >> com[1] >> com[2];
+      expect(in, "inertia");
+      in >> ixx >> ixy >> ixz >> iyy >> iyz >> izz;
+      if (!in) throw std::runtime_error("tree: a short joint record: " + name);
+      inertia << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
+      const pin::SE3 placement(rotation, translation);
+      const pin::JointIndex up = parent < 0 ? 0 : pin::JointIndex(parent + 1);
+      const bool revolute = type == "revolute";
+      if (!revolute && type != "prismatic") throw std::runtime_error("tree: joint type " + type);
+      pin::JointIndex j;
+      if (axis == Eigen::Vector3d::UnitX())
+        j = revolute ? t.model.addJoint(up, pin::JointModelRX(), placement, name)
+                     : t.model.addJoint(up, pin::JointModelPX(), placement, name);
+      else if (axis == Eigen::Vector3d::UnitY())
+        j = revolute ? t.model.addJoint(up, pin::JointModelRY(), placement, name)
+                     : t.model.addJoint(up, pin::JointModelPY(), placement, name);
+      else if (axis == Eigen::Vector3d::UnitZ())
+        j = revolute ? t.model.addJoint(up, pin::JointModelRZ(), placement, name)
+                     : t.model.addJoint(up, pin::JointModelPZ(), placement, name);
+      else
+        j = revolute ? t.model.addJoint(up, pin::JointModelRevoluteUnaligned(axis), placement, name)
+                     : t.model.addJoint(up, pin::JointModelPrismaticUnaligned(axis), placement, name);
+      t.model.appendBodyToJoint(j, pin::Inertia(mass, com, inertia), pin::SE3::Identity());
+      ++n;
+    } else if (kind == "p" || kind == "p_inverse") {
+      auto &m = kind == "p" ? p : p_inv;
+      for (int r = 0; r < n; ++r) {
+        std::getline(file, line);
+        std::istringstream row(line);
+        m.emplace_back(n);
+        for (int c = 0; c < n; ++c) row >> m[r][c];
+        if (!row) throw std::runtime_error("tree: a short row of " + kind);
+      }
+    } else {
+      throw std::runtime_error("tree: unknown record " + kind);
+    }
+  }
+  if ((int)p.size() != n || (int)p_inv.size() != n) throw std::runtime_error("tree: no p or p_inverse");
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) {
+      if (p[r][c] != (r == c)) t.relative = false;
+      if (p[r][c]) {
+        t.p.entries.push_back({r, c, double(p[r][c])});
+        t.pt.entries.push_back({c, r, double(p[r][c])});
+      }
+      if (p_inv[r][c]) {
+        t.p_inv.entries.push_back({r, c, double(p_inv[r][c])});
+        t.p_inv_t.entries.push_back({c, r, double(p_inv[r][c])});
+      }
+    }
+  return t;
 }
 
 int main(int argc, char **argv) {
   if (argc < 3) {
-    std::cerr << "usage: harness ROBOT.urdf STATES.csv\n";
+    std::cerr << "usage: harness ROBOT.tree STATES.csv\n";
     return 2;
   }
-  pin::Model model = platform_with_arm(argv[1]);
+  Tree tree = read_tree(argv[1]);
+  const pin::Model &model = tree.model;
   pin::Data data(model);
   const int nv = model.nv;
   std::vector<Eigen::VectorXd> q, v, a, tau;
@@ -116,6 +168,40 @@ int main(int argc, char **argv) {
     a.push_back(Eigen::Map<Eigen::VectorXd>(x.data() + 2 * nv, nv));
     tau.push_back(Eigen::VectorXd::Constant(nv, 0.5));
   }
+  // The three algorithms on the description's coordinates, mapping where P ≠ I.
+  Eigen::VectorXd qr(nv), vr(nv), ar(nv), tr(nv), out(nv);
+  Eigen::MatrixXd h(nv, nv);
+  auto rnea = [&](size_t i) -> const Eigen::VectorXd & {
+    if (tree.relative) return pin::rnea(model, data, q[i], v[i], a[i]);
+    tree.p.apply(q[i], qr);
+    tree.p.apply(v[i], vr);
+    tree.p.apply(a[i], ar);
+    tree.pt.apply(pin::rnea(model, data, qr, vr, ar), out);
+    return out;
+  };
+  auto crba = [&](size_t i) -> const Eigen::MatrixXd & {
+    if (tree.relative) {
+      pin::crba(model, data, q[i]);
+      data.M.triangularView<Eigen::StrictlyLower>() = data.M.transpose();
+      return data.M;
+    }
+    tree.p.apply(q[i], qr);
+    pin::crba(model, data, qr);
+    data.M.triangularView<Eigen::StrictlyLower>() = data.M.transpose();
+    // H = Pᵀ H_r P, entry by entry over P's nonzeros.
+    h.setZero();
+    for (const auto &e : tree.p.entries)
+      for (const auto &f : tree.p.entries) h(e.col, f.col) += e.value * f.value * data.M(e.row, f.row);
+    return h;
+  };
+  auto aba = [&](size_t i) -> const Eigen::VectorXd & {
+    if (tree.relative) return pin::aba(model, data, q[i], v[i], tau[i]);
+    tree.p.apply(q[i], qr);
+    tree.p.apply(v[i], vr);
+    tree.p_inv_t.apply(tau[i], tr);
+    tree.p_inv.apply(pin::aba(model, data, qr, vr, tr), out);
+    return out;
+  };
   const size_t n = q.size();
   double sink = 0.0;
   auto time = [&](const char *name, auto &&call) {
@@ -131,12 +217,24 @@ int main(int argc, char **argv) {
     std::sort(rounds.begin(), rounds.end());
     std::printf("pinocchio %-6s %9.1f ns\n", name, rounds[rounds.size() / 2]);
   };
-  time("rnea", [&](size_t i) { sink += pin::rnea(model, data, q[i], v[i], a[i])[nv - 1]; });
-  time("crba", [&](size_t i) { sink += pin::crba(model, data, q[i])(nv - 1, nv - 1); });
-  time("aba", [&](size_t i) { sink += pin::aba(model, data, q[i], v[i], tau[i])[nv - 1]; });
-  Eigen::VectorXd t0 = pin::rnea(model, data, q[0], v[0], a[0]);
-  std::printf("pinocchio tau0");
-  for (int i = 0; i < nv; ++i) std::printf(" %.17g", t0[i]);
-  std::printf("\n(sink %g)\n", sink);
+  time("rnea", [&](size_t i) { sink += rnea(i)[nv - 1]; });
+  time("crba", [&](size_t i) { sink += crba(i)(nv - 1, 0); });
+  time("aba", [&](size_t i) { sink += aba(i)[nv - 1]; });
+  std::printf("pinocchio coordinates %s\n",
+              tree.relative ? "relative (P = I, no mapping)"
+                            : "absolute arm angles: P mapped in every call, timed with it");
+  auto print = [](const char *name, const double *x, int count) {
+    std::printf("pinocchio %s", name);
+    for (int i = 0; i < count; ++i) std::printf(" %.17e", x[i]);
+    std::printf("\n");
+  };
+  const Eigen::VectorXd t0 = rnea(0);
+  print("tau0", t0.data(), nv);
+  // Row-major, as mmgen prints it (the matrix is symmetric anyway).
+  const Eigen::MatrixXd h0 = crba(0).transpose();
+  print("h0", h0.data(), nv * nv);
+  const Eigen::VectorXd qdd0 = aba(0);
+  print("qdd0", qdd0.data(), nv);
+  std::printf("(sink %g)\n", sink);
   return 0;
 }

@@ -4,8 +4,9 @@
 //! called as a user calls it once per state (the free function, which computes its own sines
 //! and cosines, as the peers' functions do): `arm_torque` (the arm's rows of the inverse
 //! dynamics, 3.8), `inverse_dynamics` (`H q̈ + C q̇ + g`, all N rows, what Pinocchio's RNEA
-//! computes), `mass_matrix` (CRBA's) and `forward_dynamics` (ABA's). Prints ns per call and
-//! the first state's torques, for the cross-check.
+//! computes), `mass_matrix` (CRBA's) and `forward_dynamics` (ABA's, at τ = 0.5). Prints ns
+//! per call and, for the cross-check, the first state's torques (`mmgen tau0`), then its mass
+//! matrix (`mmgen h0`, row-major) and forward dynamics (`mmgen qdd0`).
 //!
 //! `cargo run --release -p mmgen-tests --example peer -- ROBOT STATES.csv`
 
@@ -49,12 +50,15 @@ fn states<const N: usize>(count: usize, platform: bool) -> Vec<Sample<N>> {
         .collect()
 }
 
+/// A function of the state `(q, q̇, q̈)` (or `(q, q̇, τ)`) with R values.
+type OfState<const N: usize, const R: usize> = fn(&[f64; N], &[f64; N], &[f64; N]) -> [f64; R];
+
 /// One robot's functions, as the emitted crate has them.
 struct Functions<const N: usize, const M: usize> {
-    arm_torque: fn(&[f64; N], &[f64; N], &[f64; N]) -> [f64; M],
-    inverse_dynamics: fn(&[f64; N], &[f64; N], &[f64; N]) -> [f64; N],
+    arm_torque: OfState<N, M>,
+    inverse_dynamics: OfState<N, N>,
     mass_matrix: fn(&[f64; N]) -> [[f64; N]; N],
-    forward_dynamics: fn(&[f64; N], &[f64; N], &[f64; N]) -> [f64; N],
+    forward_dynamics: OfState<N, N>,
 }
 
 /// The median over 15 rounds of every state, ns per call.
@@ -126,6 +130,24 @@ fn run<const N: usize, const M: usize>(
         out,
         "mmgen tau0 {}",
         t0.map(|x| format!("{x:.17e}")).join(" ")
+    );
+    // Also the first state's mass matrix (row-major) and forward dynamics, for the peer's
+    // CRBA and ABA.
+    let h0 = (f.mass_matrix)(q);
+    let _ = writeln!(
+        out,
+        "mmgen h0 {}",
+        h0.iter()
+            .flatten()
+            .map(|x| format!("{x:.17e}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
+    let qdd0 = (f.forward_dynamics)(q, qd, &tau);
+    let _ = writeln!(
+        out,
+        "mmgen qdd0 {}",
+        qdd0.map(|x| format!("{x:.17e}")).join(" ")
     );
     ExitCode::SUCCESS
 }
