@@ -47,7 +47,7 @@ def compare(robot, flavour, mm_path, pin_path, summary):
             ok = False
             continue
         worst = max(abs(x - y) / max(1.0, abs(y)) for x, y in zip(a, b))
-        print(f"  cross-check: first state's {what} agree to {worst:.1e} (relative, floor 1)")
+        print(f"  cross-check: first state's {what} differ by {worst:.1e} at most (relative, floor 1)")
         ok = ok and worst <= TOLERANCE
     for note in notes:
         print(f"  Pinocchio's coordinates: {note}")
