@@ -106,6 +106,7 @@ mod posture;
 pub mod rotation;
 mod saturation;
 mod sns;
+pub mod trig;
 mod weight;
 
 #[cfg(feature = "nalgebra")]
@@ -141,8 +142,10 @@ pub use mmgen_macros::mobile_manipulator;
 pub mod __private {
     pub use crate::__impl_forward_dynamics as impl_forward_dynamics;
     pub use crate::__impl_model as impl_model;
+    pub use crate::__mul_add as mul_add;
     pub use crate::heading::{heading_jacobian, heading_jacobian_dot, heading_jacobian_dot_qd};
     pub use crate::math::{atan, sin_cos, sqrt};
+    pub use crate::trig::sin_cos as sin_cos_all;
 
     /// The weight law's reach: `point − base` in the first K of T task rows, zero in the
     /// orientation rows.

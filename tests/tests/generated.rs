@@ -91,6 +91,7 @@ macro_rules! numeric_agreement {
             let p = robot.p();
             let angles = robot.constant_angle_values();
             let mass = total_mass(&robot);
+            let arm_mass: f64 = robot.joints[p..].iter().map(|j| j.link.mass.to_f64()).sum();
             let mut rng = Rng::new(0x9e37_79b9 ^ g::N as u64);
             let array = |v: Vec<f64>| -> [f64; g::N] { v.try_into().unwrap() };
             for _ in 0..1000 {
@@ -168,13 +169,25 @@ macro_rules! numeric_agreement {
                     }
                     let expected = sym(name);
                     // Full-model rows sum platform-mass terms (180 kg) that cancel: their
-                    // rounding is relative to the robot's mass, not to the entry.
+                    // rounding is relative to the robot's mass, not to the entry. The arm's
+                    // rows likewise sum terms of the arm links' masses (an entry of 0.003 N·m
+                    // from terms of 10: the fused multiply-adds round them differently).
                     let full = matches!(
                         *name,
-                        "mass_matrix" | "mass_matrix_dot" | "coriolis_qd" | "gravity"
+                        "mass_matrix"
+                            | "mass_matrix_dot"
+                            | "coriolis_qd"
+                            | "gravity"
+                            | "inverse_dynamics"
+                    );
+                    let arm_rows = matches!(
+                        *name,
+                        "h_pm" | "h_m" | "c_pmm" | "c_pmm_qd" | "g_m" | "arm_torque"
                     );
                     let floor = if full {
                         1e-3 * mass * 10.0
+                    } else if arm_rows {
+                        1e-3 * arm_mass
                     } else {
                         1e-3 * expected
                             .iter()

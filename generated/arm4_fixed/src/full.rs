@@ -9,39 +9,35 @@ use super::{State, N};
 #[inline]
 pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
     let [q1, q2, q3, q4] = *q;
-    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
-    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let t0 = c2 * c1;
-    let t1 = s2 * s1;
-    let t2 = t0 + t1;
-    let t3 = t2 * 0.0186208;
-    let t4 = c1 * c3;
-    let t5 = s1 * s3;
-    let t6 = t4 + t5;
-    let t7 = t6 * 0.0059248;
-    let t8 = c1 * c4;
-    let t9 = s1 * s4;
-    let t10 = t8 + t9;
-    let t11 = t10 * 0.0009338;
-    let t12 = c2 * c3;
-    let t13 = s2 * s3;
-    let t14 = t12 + t13;
-    let t15 = 0.0059248 * t14;
-    let t16 = c2 * c4;
-    let t17 = s2 * s4;
-    let t18 = t16 + t17;
-    let t19 = 0.0009338 * t18;
-    let t20 = c3 * c4;
-    let t21 = s3 * s4;
-    let t22 = t20 + t21;
-    let t23 = 0.0009338 * t22;
+    let ([s1, s2, s3, s4], [c1, c2, c3, c4]) = ::mmgen_runtime::__private::sin_cos_all([
+        q1,
+        q2,
+        q3,
+        q4,
+    ]);
+    let t0 = s2 * s1;
+    let t1 = ::mmgen_runtime::__private::mul_add!(c2, c1, t0);
+    let t2 = t1 * 0.0186208;
+    let t3 = s1 * s3;
+    let t4 = ::mmgen_runtime::__private::mul_add!(c1, c3, t3);
+    let t5 = t4 * 0.0059248;
+    let t6 = s1 * s4;
+    let t7 = ::mmgen_runtime::__private::mul_add!(c1, c4, t6);
+    let t8 = t7 * 0.0009338;
+    let t9 = s2 * s3;
+    let t10 = ::mmgen_runtime::__private::mul_add!(c2, c3, t9);
+    let t11 = 0.0059248 * t10;
+    let t12 = s2 * s4;
+    let t13 = ::mmgen_runtime::__private::mul_add!(c2, c4, t12);
+    let t14 = 0.0009338 * t13;
+    let t15 = s3 * s4;
+    let t16 = ::mmgen_runtime::__private::mul_add!(c3, c4, t15);
+    let t17 = 0.0009338 * t16;
     [
-        [0.0372416, t3, t7, t11],
-        [t3, 0.015799466666666668, t15, t19],
-        [t7, t15, 0.004514133333333333, t23],
-        [t11, t19, t23, 0.0006868166666666667],
+        [0.0372416, t2, t5, t8],
+        [t2, 0.015799466666666668, t11, t14],
+        [t5, t11, 0.004514133333333333, t17],
+        [t8, t14, t17, 0.0006868166666666667],
     ]
 }
 /// `Ḣ = Σ_k ∂H/∂q_k q̇_k`, N × N: the exact time derivative of the full inertia matrix, for `Ẇ` of the weight (4.2).
@@ -52,52 +48,43 @@ pub fn mass_matrix(q: &[f64; N]) -> [[f64; N]; N] {
 pub fn mass_matrix_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
     let [q1, q2, q3, q4] = *q;
     let [qd1, qd2, qd3, qd4] = *qd;
-    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
-    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let ([s1, s2, s3, s4], [c1, c2, c3, c4]) = ::mmgen_runtime::__private::sin_cos_all([
+        q1,
+        q2,
+        q3,
+        q4,
+    ]);
     let t0 = c2 * s1;
-    let t1 = s2 * c1;
-    let t2 = t0 - t1;
-    let t3 = t2 * 0.0186208;
-    let t4 = qd2 - qd1;
-    let t5 = t3 * t4;
-    let t6 = s1 * c3;
-    let t7 = c1 * s3;
-    let t8 = t6 - t7;
-    let t9 = t8 * 0.0059248;
-    let t10 = qd3 - qd1;
-    let t11 = t9 * t10;
-    let t12 = s1 * c4;
-    let t13 = c1 * s4;
-    let t14 = t12 - t13;
-    let t15 = t14 * 0.0009338;
-    let t16 = qd4 - qd1;
-    let t17 = t15 * t16;
-    let t18 = s2 * c3;
-    let t19 = c2 * s3;
-    let t20 = t18 - t19;
-    let t21 = 0.0059248 * t20;
-    let t22 = qd3 - qd2;
-    let t23 = t21 * t22;
-    let t24 = s2 * c4;
-    let t25 = c2 * s4;
-    let t26 = t24 - t25;
+    let t1 = ::mmgen_runtime::__private::mul_add!(- s2, c1, t0);
+    let t2 = t1 * 0.0186208;
+    let t3 = qd2 - qd1;
+    let t4 = t2 * t3;
+    let t5 = s1 * c3;
+    let t6 = ::mmgen_runtime::__private::mul_add!(- c1, s3, t5);
+    let t7 = t6 * 0.0059248;
+    let t8 = qd3 - qd1;
+    let t9 = t7 * t8;
+    let t10 = s1 * c4;
+    let t11 = ::mmgen_runtime::__private::mul_add!(- c1, s4, t10);
+    let t12 = t11 * 0.0009338;
+    let t13 = qd4 - qd1;
+    let t14 = t12 * t13;
+    let t15 = s2 * c3;
+    let t16 = ::mmgen_runtime::__private::mul_add!(- c2, s3, t15);
+    let t17 = 0.0059248 * t16;
+    let t18 = qd3 - qd2;
+    let t19 = t17 * t18;
+    let t20 = s2 * c4;
+    let t21 = ::mmgen_runtime::__private::mul_add!(- c2, s4, t20);
+    let t22 = 0.0009338 * t21;
+    let t23 = qd4 - qd2;
+    let t24 = t22 * t23;
+    let t25 = s3 * c4;
+    let t26 = ::mmgen_runtime::__private::mul_add!(- c3, s4, t25);
     let t27 = 0.0009338 * t26;
-    let t28 = qd4 - qd2;
+    let t28 = qd4 - qd3;
     let t29 = t27 * t28;
-    let t30 = s3 * c4;
-    let t31 = c3 * s4;
-    let t32 = t30 - t31;
-    let t33 = 0.0009338 * t32;
-    let t34 = qd4 - qd3;
-    let t35 = t33 * t34;
-    [
-        [0.0, t5, t11, t17],
-        [t5, 0.0, t23, t29],
-        [t11, t23, 0.0, t35],
-        [t17, t29, t35, 0.0],
-    ]
+    [[0.0, t4, t9, t14], [t4, 0.0, t19, t24], [t9, t19, 0.0, t29], [t14, t24, t29, 0.0]]
 }
 /// The full model's `C q̇` (2.6), N entries.
 ///
@@ -109,60 +96,48 @@ pub fn mass_matrix_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
 pub fn coriolis_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let [q1, q2, q3, q4] = *q;
     let [qd1, qd2, qd3, qd4] = *qd;
-    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
-    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let ([s1, s2, s3, s4], [c1, c2, c3, c4]) = ::mmgen_runtime::__private::sin_cos_all([
+        q1,
+        q2,
+        q3,
+        q4,
+    ]);
     let t0 = c2 * s1;
-    let t1 = s2 * c1;
-    let t2 = t0 - t1;
-    let t3 = t2 * 0.0186208;
-    let t4 = qd2 * qd2;
-    let t5 = t3 * t4;
-    let t6 = s1 * c3;
-    let t7 = c1 * s3;
-    let t8 = t6 - t7;
-    let t9 = t8 * 0.0059248;
-    let t10 = qd3 * qd3;
-    let t11 = t9 * t10;
-    let t12 = s1 * c4;
-    let t13 = c1 * s4;
-    let t14 = t12 - t13;
-    let t15 = t14 * 0.0009338;
-    let t16 = qd4 * qd4;
-    let t17 = t15 * t16;
-    let t18 = t5 + t11;
-    let t19 = t17 + t18;
-    let t20 = s2 * c3;
-    let t21 = c2 * s3;
-    let t22 = t20 - t21;
-    let t23 = 0.0059248 * t22;
-    let t24 = t10 * t23;
-    let t25 = s2 * c4;
-    let t26 = c2 * s4;
-    let t27 = t25 - t26;
-    let t28 = 0.0009338 * t27;
-    let t29 = t16 * t28;
-    let t30 = qd1 * qd1;
-    let t31 = t3 * t30;
-    let t32 = t24 + t29;
-    let t33 = t32 - t31;
-    let t34 = s3 * c4;
-    let t35 = c3 * s4;
-    let t36 = t34 - t35;
-    let t37 = 0.0009338 * t36;
-    let t38 = t16 * t37;
-    let t39 = t4 * t23;
-    let t40 = t9 * t30;
-    let t41 = t38 - t39;
-    let t42 = t41 - t40;
-    let t43 = t10 * t37;
-    let t44 = t4 * t28;
-    let t45 = t15 * t30;
-    let t46 = t43 + t44;
-    let t47 = t45 + t46;
-    let t48 = -t47;
-    [t19, t33, t42, t48]
+    let t1 = ::mmgen_runtime::__private::mul_add!(- s2, c1, t0);
+    let t2 = t1 * 0.0186208;
+    let t3 = qd2 * qd2;
+    let t4 = s1 * c3;
+    let t5 = ::mmgen_runtime::__private::mul_add!(- c1, s3, t4);
+    let t6 = t5 * 0.0059248;
+    let t7 = qd3 * qd3;
+    let t8 = s1 * c4;
+    let t9 = ::mmgen_runtime::__private::mul_add!(- c1, s4, t8);
+    let t10 = t9 * 0.0009338;
+    let t11 = qd4 * qd4;
+    let t12 = t6 * t7;
+    let t13 = ::mmgen_runtime::__private::mul_add!(t2, t3, t12);
+    let t14 = ::mmgen_runtime::__private::mul_add!(t10, t11, t13);
+    let t15 = s2 * c3;
+    let t16 = ::mmgen_runtime::__private::mul_add!(- c2, s3, t15);
+    let t17 = 0.0059248 * t16;
+    let t18 = s2 * c4;
+    let t19 = ::mmgen_runtime::__private::mul_add!(- c2, s4, t18);
+    let t20 = 0.0009338 * t19;
+    let t21 = qd1 * qd1;
+    let t22 = t11 * t20;
+    let t23 = ::mmgen_runtime::__private::mul_add!(t7, t17, t22);
+    let t24 = ::mmgen_runtime::__private::mul_add!(- t2, t21, t23);
+    let t25 = s3 * c4;
+    let t26 = ::mmgen_runtime::__private::mul_add!(- c3, s4, t25);
+    let t27 = 0.0009338 * t26;
+    let t28 = t11 * t27;
+    let t29 = ::mmgen_runtime::__private::mul_add!(- t3, t17, t28);
+    let t30 = ::mmgen_runtime::__private::mul_add!(- t6, t21, t29);
+    let t31 = t3 * t20;
+    let t32 = ::mmgen_runtime::__private::mul_add!(t7, t27, t31);
+    let t33 = ::mmgen_runtime::__private::mul_add!(t10, t21, t32);
+    let t34 = -t33;
+    [t14, t24, t30, t34]
 }
 /// The full model's gravity terms `g` (2.6), from the potential energy, N entries.
 ///
@@ -188,112 +163,84 @@ pub fn inverse_dynamics(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N]
     let [q1, q2, q3, q4] = *q;
     let [qd1, qd2, qd3, qd4] = *qd;
     let [qdd1, qdd2, qdd3, qdd4] = *qdd;
-    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
-    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let t0 = c4 * c1;
-    let t1 = s4 * s1;
+    let ([s1, s2, s3, s4], [c1, c2, c3, c4]) = ::mmgen_runtime::__private::sin_cos_all([
+        q1,
+        q2,
+        q3,
+        q4,
+    ]);
+    let t0 = s4 * s1;
+    let t1 = ::mmgen_runtime::__private::mul_add!(c4, c1, t0);
     let t2 = c4 * s1;
-    let t3 = s4 * c1;
-    let t4 = t0 + t1;
-    let t5 = t2 - t3;
-    let t6 = qdd4 * t4;
-    let t7 = qd4 * qd4;
-    let t8 = t5 * t7;
-    let t9 = t6 + t8;
-    let t10 = t9 * 0.05014822134387352;
-    let t11 = c1 * c3;
-    let t12 = s1 * s3;
-    let t13 = s1 * c3;
-    let t14 = c1 * s3;
-    let t15 = t11 + t12;
-    let t16 = t13 - t14;
-    let t17 = qdd3 * t15;
-    let t18 = qd3 * qd3;
-    let t19 = t16 * t18;
-    let t20 = t17 + t19;
-    let t21 = t20 * 0.3181818181818182;
-    let t22 = c1 * c2;
-    let t23 = s1 * s2;
-    let t24 = s1 * c2;
-    let t25 = c1 * s2;
-    let t26 = t22 + t23;
-    let t27 = t24 - t25;
-    let t28 = qdd2 * t26;
-    let t29 = qd2 * qd2;
-    let t30 = t27 * t29;
-    let t31 = t28 + t30;
-    let t32 = qdd1 * 2.0;
-    let t33 = t10 + t21;
-    let t34 = t31 + t32;
-    let t35 = t33 + t34;
-    let t36 = t35 * 0.0186208;
-    let t37 = c4 * c2;
-    let t38 = s4 * s2;
-    let t39 = c4 * s2;
-    let t40 = s4 * c2;
-    let t41 = t37 + t38;
-    let t42 = t39 - t40;
-    let t43 = qdd4 * t41;
-    let t44 = t7 * t42;
-    let t45 = t43 + t44;
-    let t46 = t45 * 0.15760869565217392;
-    let t47 = c3 * c2;
-    let t48 = s3 * s2;
-    let t49 = c3 * s2;
-    let t50 = s3 * c2;
-    let t51 = t47 + t48;
-    let t52 = t49 - t50;
-    let t53 = qdd3 * t51;
-    let t54 = t18 * t52;
-    let t55 = t53 + t54;
-    let t56 = qdd2 * 2.6666666666666665;
-    let t57 = t26 * qdd1;
-    let t58 = qd1 * qd1;
-    let t59 = t27 * t58;
-    let t60 = t57 - t59;
-    let t61 = t60 * 3.142857142857143;
-    let t62 = t46 + t55;
-    let t63 = t56 + t61;
-    let t64 = t62 + t63;
-    let t65 = t64 * 0.0059248;
-    let t66 = c4 * c3;
-    let t67 = s4 * s3;
-    let t68 = c4 * s3;
-    let t69 = s4 * c3;
-    let t70 = t66 + t67;
-    let t71 = t68 - t69;
-    let t72 = qdd4 * t70;
-    let t73 = t7 * t71;
-    let t74 = t72 + t73;
-    let t75 = 0.15760869565217392 * t74;
-    let t76 = qdd3 * 0.7619047619047619;
-    let t77 = qdd2 * t51;
-    let t78 = t29 * t52;
-    let t79 = t15 * qdd1;
-    let t80 = t16 * t58;
-    let t81 = t77 - t78;
-    let t82 = t79 - t80;
-    let t83 = t81 + t82;
-    let t84 = t75 + t76;
-    let t85 = t83 + t84;
-    let t86 = 0.0059248 * t85;
-    let t87 = qdd4 * 0.7355072463768116;
-    let t88 = qdd3 * t70;
-    let t89 = t18 * t71;
-    let t90 = qdd2 * t41;
-    let t91 = t29 * t42;
-    let t92 = t4 * qdd1;
-    let t93 = t5 * t58;
-    let t94 = t88 - t89;
-    let t95 = t90 - t91;
-    let t96 = t92 - t93;
-    let t97 = t94 + t95;
-    let t98 = t96 + t97;
-    let t99 = t87 + t98;
-    let t100 = t99 * 0.0009338;
-    [t36, t65, t86, t100]
+    let t3 = ::mmgen_runtime::__private::mul_add!(- s4, c1, t2);
+    let t4 = qd4 * qd4;
+    let t5 = t3 * t4;
+    let t6 = ::mmgen_runtime::__private::mul_add!(qdd4, t1, t5);
+    let t7 = s1 * s3;
+    let t8 = ::mmgen_runtime::__private::mul_add!(c1, c3, t7);
+    let t9 = s1 * c3;
+    let t10 = ::mmgen_runtime::__private::mul_add!(- c1, s3, t9);
+    let t11 = qd3 * qd3;
+    let t12 = t10 * t11;
+    let t13 = ::mmgen_runtime::__private::mul_add!(qdd3, t8, t12);
+    let t14 = s1 * s2;
+    let t15 = ::mmgen_runtime::__private::mul_add!(c1, c2, t14);
+    let t16 = s1 * c2;
+    let t17 = ::mmgen_runtime::__private::mul_add!(- c1, s2, t16);
+    let t18 = qd2 * qd2;
+    let t19 = t17 * t18;
+    let t20 = ::mmgen_runtime::__private::mul_add!(qdd2, t15, t19);
+    let t21 = t13 * 0.3181818181818182;
+    let t22 = ::mmgen_runtime::__private::mul_add!(t6, 0.05014822134387352, t21);
+    let t23 = ::mmgen_runtime::__private::mul_add!(qdd1, 2.0, t20);
+    let t24 = t22 + t23;
+    let t25 = t24 * 0.0186208;
+    let t26 = s4 * s2;
+    let t27 = ::mmgen_runtime::__private::mul_add!(c4, c2, t26);
+    let t28 = c4 * s2;
+    let t29 = ::mmgen_runtime::__private::mul_add!(- s4, c2, t28);
+    let t30 = t4 * t29;
+    let t31 = ::mmgen_runtime::__private::mul_add!(qdd4, t27, t30);
+    let t32 = s3 * s2;
+    let t33 = ::mmgen_runtime::__private::mul_add!(c3, c2, t32);
+    let t34 = c3 * s2;
+    let t35 = ::mmgen_runtime::__private::mul_add!(- s3, c2, t34);
+    let t36 = t11 * t35;
+    let t37 = ::mmgen_runtime::__private::mul_add!(qdd3, t33, t36);
+    let t38 = qd1 * qd1;
+    let t39 = t15 * qdd1;
+    let t40 = ::mmgen_runtime::__private::mul_add!(- t17, t38, t39);
+    let t41 = ::mmgen_runtime::__private::mul_add!(t31, 0.15760869565217392, t37);
+    let t42 = t40 * 3.142857142857143;
+    let t43 = ::mmgen_runtime::__private::mul_add!(qdd2, 2.6666666666666665, t42);
+    let t44 = t41 + t43;
+    let t45 = t44 * 0.0059248;
+    let t46 = s4 * s3;
+    let t47 = ::mmgen_runtime::__private::mul_add!(c4, c3, t46);
+    let t48 = c4 * s3;
+    let t49 = ::mmgen_runtime::__private::mul_add!(- s4, c3, t48);
+    let t50 = t4 * t49;
+    let t51 = ::mmgen_runtime::__private::mul_add!(qdd4, t47, t50);
+    let t52 = qdd2 * t33;
+    let t53 = ::mmgen_runtime::__private::mul_add!(- t18, t35, t52);
+    let t54 = t8 * qdd1;
+    let t55 = ::mmgen_runtime::__private::mul_add!(- t10, t38, t54);
+    let t56 = t53 + t55;
+    let t57 = qdd3 * 0.7619047619047619;
+    let t58 = ::mmgen_runtime::__private::mul_add!(0.15760869565217392, t51, t57);
+    let t59 = t56 + t58;
+    let t60 = 0.0059248 * t59;
+    let t61 = qdd3 * t47;
+    let t62 = ::mmgen_runtime::__private::mul_add!(- t11, t49, t61);
+    let t63 = qdd2 * t27;
+    let t64 = ::mmgen_runtime::__private::mul_add!(- t18, t29, t63);
+    let t65 = t1 * qdd1;
+    let t66 = ::mmgen_runtime::__private::mul_add!(- t3, t38, t65);
+    let t67 = t62 + t64;
+    let t68 = t66 + t67;
+    let t69 = ::mmgen_runtime::__private::mul_add!(qdd4, 0.7355072463768116, t68);
+    let t70 = t69 * 0.0009338;
+    [t25, t45, t60, t70]
 }
 impl State {
     /// The full model's inertia matrix `H` (2.6, 2.12), N × N, for simulation and full torque control.
@@ -352,36 +299,28 @@ impl State {
         let [qd1, qd2, qd3, qd4] = *qd;
         let t0 = self.s1_m2 * 0.0186208;
         let t1 = qd2 * qd2;
-        let t2 = t0 * t1;
-        let t3 = self.s1_m3 * 0.0059248;
-        let t4 = qd3 * qd3;
-        let t5 = t3 * t4;
-        let t6 = self.s1_m4 * 0.0009338;
-        let t7 = qd4 * qd4;
-        let t8 = t6 * t7;
-        let t9 = t2 + t5;
-        let t10 = t8 + t9;
-        let t11 = 0.0059248 * self.s2_m3;
-        let t12 = t4 * t11;
-        let t13 = 0.0009338 * self.s2_m4;
-        let t14 = t7 * t13;
-        let t15 = qd1 * qd1;
-        let t16 = t0 * t15;
-        let t17 = t12 + t14;
-        let t18 = t17 - t16;
-        let t19 = 0.0009338 * self.s3_m4;
-        let t20 = t7 * t19;
-        let t21 = t1 * t11;
-        let t22 = t3 * t15;
-        let t23 = t20 - t21;
-        let t24 = t23 - t22;
-        let t25 = t4 * t19;
-        let t26 = t1 * t13;
-        let t27 = t6 * t15;
-        let t28 = t25 + t26;
-        let t29 = t27 + t28;
-        let t30 = -t29;
-        [t10, t18, t24, t30]
+        let t2 = self.s1_m3 * 0.0059248;
+        let t3 = qd3 * qd3;
+        let t4 = self.s1_m4 * 0.0009338;
+        let t5 = qd4 * qd4;
+        let t6 = t2 * t3;
+        let t7 = ::mmgen_runtime::__private::mul_add!(t0, t1, t6);
+        let t8 = ::mmgen_runtime::__private::mul_add!(t4, t5, t7);
+        let t9 = 0.0059248 * self.s2_m3;
+        let t10 = 0.0009338 * self.s2_m4;
+        let t11 = qd1 * qd1;
+        let t12 = t5 * t10;
+        let t13 = ::mmgen_runtime::__private::mul_add!(t3, t9, t12);
+        let t14 = ::mmgen_runtime::__private::mul_add!(- t0, t11, t13);
+        let t15 = 0.0009338 * self.s3_m4;
+        let t16 = t5 * t15;
+        let t17 = ::mmgen_runtime::__private::mul_add!(- t1, t9, t16);
+        let t18 = ::mmgen_runtime::__private::mul_add!(- t2, t11, t17);
+        let t19 = t1 * t10;
+        let t20 = ::mmgen_runtime::__private::mul_add!(t3, t15, t19);
+        let t21 = ::mmgen_runtime::__private::mul_add!(t4, t11, t20);
+        let t22 = -t21;
+        [t8, t14, t18, t22]
     }
     /// The full model's gravity terms `g` (2.6), from the potential energy, N entries.
     ///
@@ -401,71 +340,53 @@ impl State {
     pub fn inverse_dynamics(&self, qd: &[f64; N], qdd: &[f64; N]) -> [f64; N] {
         let [qd1, qd2, qd3, qd4] = *qd;
         let [qdd1, qdd2, qdd3, qdd4] = *qdd;
-        let t0 = qdd4 * self.c1_m4;
-        let t1 = qd4 * qd4;
-        let t2 = t1 * self.s1_m4;
-        let t3 = t0 + t2;
-        let t4 = t3 * 0.05014822134387352;
-        let t5 = qdd3 * self.c1_m3;
-        let t6 = qd3 * qd3;
-        let t7 = t6 * self.s1_m3;
-        let t8 = t5 + t7;
-        let t9 = t8 * 0.3181818181818182;
-        let t10 = qdd2 * self.c1_m2;
-        let t11 = qd2 * qd2;
-        let t12 = t11 * self.s1_m2;
-        let t13 = t10 + t12;
-        let t14 = qdd1 * 2.0;
-        let t15 = t4 + t9;
-        let t16 = t13 + t14;
-        let t17 = t15 + t16;
-        let t18 = t17 * 0.0186208;
-        let t19 = qdd4 * self.c2_m4;
-        let t20 = t1 * self.s2_m4;
-        let t21 = t19 + t20;
-        let t22 = t21 * 0.15760869565217392;
-        let t23 = qdd3 * self.c2_m3;
-        let t24 = t6 * self.s2_m3;
-        let t25 = t23 + t24;
-        let t26 = qdd2 * 2.6666666666666665;
-        let t27 = self.c1_m2 * qdd1;
-        let t28 = qd1 * qd1;
-        let t29 = self.s1_m2 * t28;
-        let t30 = t27 - t29;
-        let t31 = t30 * 3.142857142857143;
-        let t32 = t22 + t25;
-        let t33 = t26 + t31;
-        let t34 = t32 + t33;
-        let t35 = t34 * 0.0059248;
-        let t36 = qdd4 * self.c3_m4;
-        let t37 = t1 * self.s3_m4;
-        let t38 = t36 + t37;
-        let t39 = 0.15760869565217392 * t38;
-        let t40 = qdd3 * 0.7619047619047619;
-        let t41 = qdd2 * self.c2_m3;
-        let t42 = t11 * self.s2_m3;
-        let t43 = self.c1_m3 * qdd1;
-        let t44 = self.s1_m3 * t28;
-        let t45 = t41 - t42;
-        let t46 = t43 - t44;
-        let t47 = t45 + t46;
-        let t48 = t39 + t40;
-        let t49 = t47 + t48;
-        let t50 = 0.0059248 * t49;
-        let t51 = qdd4 * 0.7355072463768116;
-        let t52 = qdd3 * self.c3_m4;
-        let t53 = t6 * self.s3_m4;
-        let t54 = qdd2 * self.c2_m4;
-        let t55 = t11 * self.s2_m4;
-        let t56 = self.c1_m4 * qdd1;
-        let t57 = self.s1_m4 * t28;
-        let t58 = t52 - t53;
-        let t59 = t54 - t55;
-        let t60 = t56 - t57;
-        let t61 = t58 + t59;
-        let t62 = t60 + t61;
-        let t63 = t51 + t62;
-        let t64 = t63 * 0.0009338;
-        [t18, t35, t50, t64]
+        let t0 = qd4 * qd4;
+        let t1 = t0 * self.s1_m4;
+        let t2 = ::mmgen_runtime::__private::mul_add!(qdd4, self.c1_m4, t1);
+        let t3 = qd3 * qd3;
+        let t4 = t3 * self.s1_m3;
+        let t5 = ::mmgen_runtime::__private::mul_add!(qdd3, self.c1_m3, t4);
+        let t6 = qd2 * qd2;
+        let t7 = t6 * self.s1_m2;
+        let t8 = ::mmgen_runtime::__private::mul_add!(qdd2, self.c1_m2, t7);
+        let t9 = t5 * 0.3181818181818182;
+        let t10 = ::mmgen_runtime::__private::mul_add!(t2, 0.05014822134387352, t9);
+        let t11 = ::mmgen_runtime::__private::mul_add!(qdd1, 2.0, t8);
+        let t12 = t10 + t11;
+        let t13 = t12 * 0.0186208;
+        let t14 = t0 * self.s2_m4;
+        let t15 = ::mmgen_runtime::__private::mul_add!(qdd4, self.c2_m4, t14);
+        let t16 = t3 * self.s2_m3;
+        let t17 = ::mmgen_runtime::__private::mul_add!(qdd3, self.c2_m3, t16);
+        let t18 = qd1 * qd1;
+        let t19 = self.c1_m2 * qdd1;
+        let t20 = ::mmgen_runtime::__private::mul_add!(- self.s1_m2, t18, t19);
+        let t21 = ::mmgen_runtime::__private::mul_add!(t15, 0.15760869565217392, t17);
+        let t22 = t20 * 3.142857142857143;
+        let t23 = ::mmgen_runtime::__private::mul_add!(qdd2, 2.6666666666666665, t22);
+        let t24 = t21 + t23;
+        let t25 = t24 * 0.0059248;
+        let t26 = t0 * self.s3_m4;
+        let t27 = ::mmgen_runtime::__private::mul_add!(qdd4, self.c3_m4, t26);
+        let t28 = qdd2 * self.c2_m3;
+        let t29 = ::mmgen_runtime::__private::mul_add!(- t6, self.s2_m3, t28);
+        let t30 = self.c1_m3 * qdd1;
+        let t31 = ::mmgen_runtime::__private::mul_add!(- self.s1_m3, t18, t30);
+        let t32 = t29 + t31;
+        let t33 = qdd3 * 0.7619047619047619;
+        let t34 = ::mmgen_runtime::__private::mul_add!(0.15760869565217392, t27, t33);
+        let t35 = t32 + t34;
+        let t36 = 0.0059248 * t35;
+        let t37 = qdd3 * self.c3_m4;
+        let t38 = ::mmgen_runtime::__private::mul_add!(- t3, self.s3_m4, t37);
+        let t39 = qdd2 * self.c2_m4;
+        let t40 = ::mmgen_runtime::__private::mul_add!(- t6, self.s2_m4, t39);
+        let t41 = self.c1_m4 * qdd1;
+        let t42 = ::mmgen_runtime::__private::mul_add!(- self.s1_m4, t18, t41);
+        let t43 = t38 + t40;
+        let t44 = t42 + t43;
+        let t45 = ::mmgen_runtime::__private::mul_add!(qdd4, 0.7355072463768116, t44);
+        let t46 = t45 * 0.0009338;
+        [t13, t25, t36, t46]
     }
 }

@@ -11,21 +11,21 @@ use super::{State, N, POINT, TASK};
 #[inline]
 pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
     let [q1, q2, q3, q4] = *q;
-    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
-    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let ([s1, s2, s3, s4], [c1, c2, c3, c4]) = ::mmgen_runtime::__private::sin_cos_all([
+        q1,
+        q2,
+        q3,
+        q4,
+    ]);
     let t0 = c3 + c2;
     let t1 = c1 + t0;
-    let t2 = c4 * 1.1032608695652173;
-    let t3 = t1 + t2;
-    let t4 = t3 * 0.184;
-    let t5 = s3 + s2;
-    let t6 = s1 + t5;
-    let t7 = s4 * 1.1032608695652173;
-    let t8 = t6 + t7;
-    let t9 = 0.184 * t8;
-    [t4, t9]
+    let t2 = ::mmgen_runtime::__private::mul_add!(c4, 1.1032608695652173, t1);
+    let t3 = t2 * 0.184;
+    let t4 = s3 + s2;
+    let t5 = s1 + t4;
+    let t6 = ::mmgen_runtime::__private::mul_add!(s4, 1.1032608695652173, t5);
+    let t7 = 0.184 * t6;
+    [t3, t7]
 }
 /// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
 ///
@@ -34,7 +34,7 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
 #[inline]
 pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
     let [_, _, _, q4] = *q;
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let ([s4], [c4]) = ::mmgen_runtime::__private::sin_cos_all([q4]);
     let t0 = -s4;
     [[c4, t0, 0.0], [s4, c4, 0.0], [0.0, 0.0, 1.0]]
 }
@@ -47,10 +47,12 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
 #[inline]
 pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let [q1, q2, q3, q4] = *q;
-    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
-    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let ([s1, s2, s3, s4], [c1, c2, c3, c4]) = ::mmgen_runtime::__private::sin_cos_all([
+        q1,
+        q2,
+        q3,
+        q4,
+    ]);
     let t0 = s1 * 0.184;
     let t1 = -t0;
     let t2 = 0.184 * s2;
@@ -73,35 +75,31 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
 pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let [q1, q2, q3, q4] = *q;
     let [qd1, qd2, qd3, qd4] = *qd;
-    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
-    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let ([s1, s2, s3, s4], [c1, c2, c3, c4]) = ::mmgen_runtime::__private::sin_cos_all([
+        q1,
+        q2,
+        q3,
+        q4,
+    ]);
     let t0 = qd3 * qd3;
-    let t1 = t0 * c3;
-    let t2 = qd2 * qd2;
-    let t3 = t2 * c2;
-    let t4 = qd1 * qd1;
-    let t5 = t4 * c1;
-    let t6 = t1 + t3;
-    let t7 = t5 + t6;
-    let t8 = qd4 * qd4;
-    let t9 = t8 * c4;
-    let t10 = t9 * 1.1032608695652173;
-    let t11 = t7 + t10;
-    let t12 = t11 * 0.184;
-    let t13 = -t12;
-    let t14 = t0 * s3;
-    let t15 = t2 * s2;
-    let t16 = t4 * s1;
-    let t17 = t14 + t15;
-    let t18 = t16 + t17;
-    let t19 = t8 * s4;
-    let t20 = 1.1032608695652173 * t19;
-    let t21 = t18 + t20;
-    let t22 = 0.184 * t21;
-    let t23 = -t22;
-    [t13, t23]
+    let t1 = qd2 * qd2;
+    let t2 = qd1 * qd1;
+    let t3 = t1 * c2;
+    let t4 = ::mmgen_runtime::__private::mul_add!(t0, c3, t3);
+    let t5 = ::mmgen_runtime::__private::mul_add!(t2, c1, t4);
+    let t6 = qd4 * qd4;
+    let t7 = t6 * c4;
+    let t8 = ::mmgen_runtime::__private::mul_add!(t7, 1.1032608695652173, t5);
+    let t9 = t8 * 0.184;
+    let t10 = -t9;
+    let t11 = t1 * s2;
+    let t12 = ::mmgen_runtime::__private::mul_add!(t0, s3, t11);
+    let t13 = ::mmgen_runtime::__private::mul_add!(t2, s1, t12);
+    let t14 = t6 * s4;
+    let t15 = ::mmgen_runtime::__private::mul_add!(1.1032608695652173, t14, t13);
+    let t16 = 0.184 * t15;
+    let t17 = -t16;
+    [t10, t17]
 }
 /// `J̇ = Σ_k ∂J/∂q_k q̇_k`, TASK × N: the exact time derivative the null-space term `Ṅ q̇` of (3.2) needs.
 ///
@@ -111,10 +109,12 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
 pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let [q1, q2, q3, q4] = *q;
     let [qd1, qd2, qd3, qd4] = *qd;
-    let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
-    let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
+    let ([s1, s2, s3, s4], [c1, c2, c3, c4]) = ::mmgen_runtime::__private::sin_cos_all([
+        q1,
+        q2,
+        q3,
+        q4,
+    ]);
     let t0 = c1 * 0.184;
     let t1 = t0 * qd1;
     let t2 = -t1;
@@ -178,15 +178,13 @@ impl State {
     pub fn forward_kinematics(&self) -> [f64; POINT] {
         let t0 = self.c3 + self.c2;
         let t1 = self.c1 + t0;
-        let t2 = self.c4 * 1.1032608695652173;
-        let t3 = t1 + t2;
-        let t4 = t3 * 0.184;
-        let t5 = self.s3 + self.s2;
-        let t6 = self.s1 + t5;
-        let t7 = 1.1032608695652173 * self.s4;
-        let t8 = t6 + t7;
-        let t9 = 0.184 * t8;
-        [t4, t9]
+        let t2 = ::mmgen_runtime::__private::mul_add!(self.c4, 1.1032608695652173, t1);
+        let t3 = t2 * 0.184;
+        let t4 = self.s3 + self.s2;
+        let t5 = self.s1 + t4;
+        let t6 = ::mmgen_runtime::__private::mul_add!(1.1032608695652173, self.s4, t5);
+        let t7 = 0.184 * t6;
+        [t3, t7]
     }
     /// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
     #[must_use]
@@ -221,30 +219,24 @@ impl State {
     pub fn jacobian_dot_qd(&self, qd: &[f64; N]) -> [f64; TASK] {
         let [qd1, qd2, qd3, qd4] = *qd;
         let t0 = qd3 * qd3;
-        let t1 = t0 * self.c3;
-        let t2 = qd2 * qd2;
-        let t3 = t2 * self.c2;
-        let t4 = qd1 * qd1;
-        let t5 = t4 * self.c1;
-        let t6 = t1 + t3;
-        let t7 = t5 + t6;
-        let t8 = qd4 * qd4;
-        let t9 = t8 * self.c4;
-        let t10 = t9 * 1.1032608695652173;
-        let t11 = t7 + t10;
-        let t12 = t11 * 0.184;
-        let t13 = -t12;
-        let t14 = t0 * self.s3;
-        let t15 = t2 * self.s2;
-        let t16 = t4 * self.s1;
-        let t17 = t14 + t15;
-        let t18 = t16 + t17;
-        let t19 = t8 * self.s4;
-        let t20 = 1.1032608695652173 * t19;
-        let t21 = t18 + t20;
-        let t22 = 0.184 * t21;
-        let t23 = -t22;
-        [t13, t23]
+        let t1 = qd2 * qd2;
+        let t2 = qd1 * qd1;
+        let t3 = t1 * self.c2;
+        let t4 = ::mmgen_runtime::__private::mul_add!(t0, self.c3, t3);
+        let t5 = ::mmgen_runtime::__private::mul_add!(t2, self.c1, t4);
+        let t6 = qd4 * qd4;
+        let t7 = t6 * self.c4;
+        let t8 = ::mmgen_runtime::__private::mul_add!(t7, 1.1032608695652173, t5);
+        let t9 = t8 * 0.184;
+        let t10 = -t9;
+        let t11 = t1 * self.s2;
+        let t12 = ::mmgen_runtime::__private::mul_add!(t0, self.s3, t11);
+        let t13 = ::mmgen_runtime::__private::mul_add!(t2, self.s1, t12);
+        let t14 = t6 * self.s4;
+        let t15 = ::mmgen_runtime::__private::mul_add!(1.1032608695652173, t14, t13);
+        let t16 = 0.184 * t15;
+        let t17 = -t16;
+        [t10, t17]
     }
     /// `J̇ = Σ_k ∂J/∂q_k q̇_k`, TASK × N: the exact time derivative the null-space term `Ṅ q̇` of (3.2) needs.
     #[must_use]

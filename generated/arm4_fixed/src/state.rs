@@ -4,7 +4,8 @@
 #![allow(clippy::approx_constant)]
 use super::{M, N, P, POINT, TASK, TaskPose};
 /// The joint coordinates with the sine and cosine of every angle combination the
-/// model uses, computed once: one `sin_cos` per joint angle, the combinations by the
+/// model uses, computed once: the joint angles' in one call of the runtime's
+/// vectorised sine kernel (`mmgen_runtime::trig`), the combinations by the
 /// addition formulas. Build it once per control step and call its methods, so that no
 /// sine is evaluated twice.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -56,66 +57,56 @@ impl State {
     #[must_use]
     pub fn new(q: &[f64; N]) -> Self {
         let [q1, q2, q3, q4] = *q;
-        let (s1, c1) = ::mmgen_runtime::__private::sin_cos(q1);
-        let (s2, c2) = ::mmgen_runtime::__private::sin_cos(q2);
-        let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-        let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-        let t0 = c4 * c3;
-        let t1 = s4 * s3;
+        let ([s1, s2, s3, s4], [c1, c2, c3, c4]) = ::mmgen_runtime::__private::sin_cos_all([
+            q1,
+            q2,
+            q3,
+            q4,
+        ]);
+        let t0 = s4 * s3;
+        let t1 = ::mmgen_runtime::__private::mul_add!(c4, c3, t0);
         let t2 = c4 * s3;
-        let t3 = s4 * c3;
-        let t4 = t0 + t1;
-        let t5 = t2 - t3;
-        let t6 = c3 * c2;
-        let t7 = s3 * s2;
-        let t8 = c3 * s2;
-        let t9 = s3 * c2;
-        let t10 = t6 + t7;
-        let t11 = t8 - t9;
-        let t12 = c4 * c2;
-        let t13 = s4 * s2;
-        let t14 = c4 * s2;
-        let t15 = s4 * c2;
-        let t16 = t12 + t13;
-        let t17 = t14 - t15;
-        let t18 = c2 * c1;
-        let t19 = s2 * s1;
-        let t20 = c2 * s1;
-        let t21 = s2 * c1;
-        let t22 = t18 + t19;
-        let t23 = t20 - t21;
-        let t24 = c3 * c1;
-        let t25 = s3 * s1;
-        let t26 = c3 * s1;
-        let t27 = s3 * c1;
-        let t28 = t24 + t25;
-        let t29 = t26 - t27;
-        let t30 = c4 * c1;
-        let t31 = s4 * s1;
-        let t32 = c4 * s1;
-        let t33 = s4 * c1;
-        let t34 = t30 + t31;
-        let t35 = t32 - t33;
+        let t3 = ::mmgen_runtime::__private::mul_add!(- s4, c3, t2);
+        let t4 = s3 * s2;
+        let t5 = ::mmgen_runtime::__private::mul_add!(c3, c2, t4);
+        let t6 = c3 * s2;
+        let t7 = ::mmgen_runtime::__private::mul_add!(- s3, c2, t6);
+        let t8 = s4 * s2;
+        let t9 = ::mmgen_runtime::__private::mul_add!(c4, c2, t8);
+        let t10 = c4 * s2;
+        let t11 = ::mmgen_runtime::__private::mul_add!(- s4, c2, t10);
+        let t12 = s2 * s1;
+        let t13 = ::mmgen_runtime::__private::mul_add!(c2, c1, t12);
+        let t14 = c2 * s1;
+        let t15 = ::mmgen_runtime::__private::mul_add!(- s2, c1, t14);
+        let t16 = s3 * s1;
+        let t17 = ::mmgen_runtime::__private::mul_add!(c3, c1, t16);
+        let t18 = c3 * s1;
+        let t19 = ::mmgen_runtime::__private::mul_add!(- s3, c1, t18);
+        let t20 = s4 * s1;
+        let t21 = ::mmgen_runtime::__private::mul_add!(c4, c1, t20);
+        let t22 = c4 * s1;
+        let t23 = ::mmgen_runtime::__private::mul_add!(- s4, c1, t22);
         Self {
             q: *q,
             c4,
             s4,
-            c3_m4: t4,
-            s3_m4: t5,
+            c3_m4: t1,
+            s3_m4: t3,
             c3,
             s3,
-            c2_m3: t10,
-            s2_m3: t11,
-            c2_m4: t16,
-            s2_m4: t17,
+            c2_m3: t5,
+            s2_m3: t7,
+            c2_m4: t9,
+            s2_m4: t11,
             c2,
             s2,
-            c1_m2: t22,
-            s1_m2: t23,
-            c1_m3: t28,
-            s1_m3: t29,
-            c1_m4: t34,
-            s1_m4: t35,
+            c1_m2: t13,
+            s1_m2: t15,
+            c1_m3: t17,
+            s1_m3: t19,
+            c1_m4: t21,
+            s1_m4: t23,
             c1,
             s1,
         }

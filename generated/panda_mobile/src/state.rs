@@ -4,7 +4,8 @@
 #![allow(clippy::approx_constant)]
 use super::{M, N, P, POINT, TASK, TaskPose};
 /// The joint coordinates with the sine and cosine of every angle combination the
-/// model uses, computed once: one `sin_cos` per joint angle, the combinations by the
+/// model uses, computed once: the joint angles' in one call of the runtime's
+/// vectorised sine kernel (`mmgen_runtime::trig`), the combinations by the
 /// addition formulas. Build it once per control step and call its methods, so that no
 /// sine is evaluated twice.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -2868,14 +2869,16 @@ impl State {
     #[must_use]
     pub fn new(q: &[f64; N]) -> Self {
         let [_, _, q3, q4, q5, q6, q7, q8, q9, q10] = *q;
-        let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-        let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-        let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-        let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
-        let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
-        let (s8, c8) = ::mmgen_runtime::__private::sin_cos(q8);
-        let (s9, c9) = ::mmgen_runtime::__private::sin_cos(q9);
-        let (s10, c10) = ::mmgen_runtime::__private::sin_cos(q10);
+        let ([s3, s4, s5, s6, s7, s8, s9, s10], [c3, c4, c5, c6, c7, c8, c9, c10]) = ::mmgen_runtime::__private::sin_cos_all([
+            q3,
+            q4,
+            q5,
+            q6,
+            q7,
+            q8,
+            q9,
+            q10,
+        ]);
         let t0 = c6 * c5;
         let t1 = s6 * s5;
         let t2 = c6 * s5;
@@ -3629,2075 +3632,2073 @@ impl State {
         let t750 = t744 - t745;
         let t751 = t746 + t747;
         let t752 = c4 * c3;
-        let t753 = s4 * s3;
-        let t754 = c4 * s3;
-        let t755 = s4 * c3;
-        let t756 = t752 - t753;
-        let t757 = t754 + t755;
-        let t758 = c5 * t756;
-        let t759 = s5 * t757;
-        let t760 = c5 * t757;
-        let t761 = s5 * t756;
-        let t762 = t758 + t759;
-        let t763 = t760 - t761;
-        let t764 = c6 * t762;
-        let t765 = s6 * t763;
-        let t766 = c6 * t763;
-        let t767 = s6 * t762;
-        let t768 = t764 + t765;
-        let t769 = t766 - t767;
-        let t770 = c7 * t768;
-        let t771 = s7 * t769;
-        let t772 = c7 * t769;
-        let t773 = s7 * t768;
-        let t774 = t770 + t771;
-        let t775 = t772 - t773;
-        let t776 = c8 * t774;
-        let t777 = s8 * t775;
-        let t778 = c8 * t775;
-        let t779 = s8 * t774;
-        let t780 = t776 + t777;
-        let t781 = t778 - t779;
-        let t782 = c9 * t780;
-        let t783 = s9 * t781;
-        let t784 = c9 * t781;
-        let t785 = s9 * t780;
-        let t786 = t782 + t783;
-        let t787 = t784 - t785;
-        let t788 = c10 * t786;
-        let t789 = s10 * t787;
-        let t790 = c10 * t787;
-        let t791 = s10 * t786;
-        let t792 = t788 + t789;
-        let t793 = t790 - t791;
-        let t794 = t788 - t789;
-        let t795 = t790 + t791;
-        let t796 = c10 * t780;
-        let t797 = s10 * t781;
-        let t798 = c10 * t781;
-        let t799 = s10 * t780;
-        let t800 = t796 + t797;
-        let t801 = t798 - t799;
-        let t802 = t796 - t797;
-        let t803 = t798 + t799;
-        let t804 = t782 - t783;
-        let t805 = t784 + t785;
-        let t806 = c10 * t804;
-        let t807 = s10 * t805;
-        let t808 = c10 * t805;
-        let t809 = s10 * t804;
-        let t810 = t806 + t807;
-        let t811 = t808 - t809;
-        let t812 = t806 - t807;
-        let t813 = t808 + t809;
-        let t814 = c9 * t774;
-        let t815 = s9 * t775;
-        let t816 = c9 * t775;
-        let t817 = s9 * t774;
-        let t818 = t814 + t815;
-        let t819 = t816 - t817;
-        let t820 = c10 * t818;
-        let t821 = s10 * t819;
-        let t822 = c10 * t819;
-        let t823 = s10 * t818;
-        let t824 = t820 + t821;
-        let t825 = t822 - t823;
-        let t826 = t820 - t821;
-        let t827 = t822 + t823;
-        let t828 = t814 - t815;
-        let t829 = t816 + t817;
-        let t830 = c10 * t828;
-        let t831 = s10 * t829;
-        let t832 = c10 * t829;
-        let t833 = s10 * t828;
-        let t834 = t830 + t831;
-        let t835 = t832 - t833;
-        let t836 = t830 - t831;
-        let t837 = t832 + t833;
-        let t838 = t776 - t777;
-        let t839 = t778 + t779;
-        let t840 = c9 * t838;
-        let t841 = s9 * t839;
-        let t842 = c9 * t839;
-        let t843 = s9 * t838;
-        let t844 = t840 + t841;
-        let t845 = t842 - t843;
-        let t846 = c10 * t844;
-        let t847 = s10 * t845;
-        let t848 = c10 * t845;
-        let t849 = s10 * t844;
-        let t850 = t846 + t847;
-        let t851 = t848 - t849;
-        let t852 = t846 - t847;
-        let t853 = t848 + t849;
-        let t854 = c10 * t838;
-        let t855 = s10 * t839;
-        let t856 = c10 * t839;
-        let t857 = s10 * t838;
-        let t858 = t854 + t855;
-        let t859 = t856 - t857;
-        let t860 = t854 - t855;
-        let t861 = t856 + t857;
-        let t862 = t840 - t841;
-        let t863 = t842 + t843;
-        let t864 = c10 * t862;
-        let t865 = s10 * t863;
-        let t866 = c10 * t863;
-        let t867 = s10 * t862;
-        let t868 = t864 + t865;
-        let t869 = t866 - t867;
-        let t870 = t864 - t865;
-        let t871 = t866 + t867;
-        let t872 = c8 * t768;
-        let t873 = s8 * t769;
-        let t874 = c8 * t769;
-        let t875 = s8 * t768;
-        let t876 = t872 + t873;
-        let t877 = t874 - t875;
-        let t878 = c9 * t876;
-        let t879 = s9 * t877;
-        let t880 = c9 * t877;
-        let t881 = s9 * t876;
-        let t882 = t878 + t879;
-        let t883 = t880 - t881;
-        let t884 = c10 * t882;
-        let t885 = s10 * t883;
-        let t886 = c10 * t883;
-        let t887 = s10 * t882;
-        let t888 = t884 + t885;
-        let t889 = t886 - t887;
-        let t890 = t884 - t885;
-        let t891 = t886 + t887;
-        let t892 = c10 * t876;
-        let t893 = s10 * t877;
-        let t894 = c10 * t877;
-        let t895 = s10 * t876;
-        let t896 = t892 + t893;
-        let t897 = t894 - t895;
-        let t898 = t892 - t893;
-        let t899 = t894 + t895;
-        let t900 = t878 - t879;
-        let t901 = t880 + t881;
-        let t902 = c10 * t900;
-        let t903 = s10 * t901;
-        let t904 = c10 * t901;
-        let t905 = s10 * t900;
-        let t906 = t902 + t903;
-        let t907 = t904 - t905;
-        let t908 = t902 - t903;
-        let t909 = t904 + t905;
-        let t910 = t872 - t873;
-        let t911 = t874 + t875;
-        let t912 = c9 * t910;
-        let t913 = s9 * t911;
-        let t914 = c9 * t911;
-        let t915 = s9 * t910;
-        let t916 = t912 + t913;
-        let t917 = t914 - t915;
-        let t918 = c10 * t916;
-        let t919 = s10 * t917;
-        let t920 = c10 * t917;
-        let t921 = s10 * t916;
-        let t922 = t918 + t919;
-        let t923 = t920 - t921;
-        let t924 = t918 - t919;
-        let t925 = t920 + t921;
-        let t926 = c10 * t910;
-        let t927 = s10 * t911;
-        let t928 = c10 * t911;
-        let t929 = s10 * t910;
-        let t930 = t926 + t927;
-        let t931 = t928 - t929;
-        let t932 = t926 - t927;
-        let t933 = t928 + t929;
-        let t934 = t912 - t913;
-        let t935 = t914 + t915;
-        let t936 = c10 * t934;
-        let t937 = s10 * t935;
-        let t938 = c10 * t935;
-        let t939 = s10 * t934;
-        let t940 = t936 + t937;
-        let t941 = t938 - t939;
-        let t942 = t936 - t937;
-        let t943 = t938 + t939;
-        let t944 = t770 - t771;
-        let t945 = t772 + t773;
-        let t946 = c8 * t944;
-        let t947 = s8 * t945;
-        let t948 = c8 * t945;
-        let t949 = s8 * t944;
-        let t950 = t946 + t947;
-        let t951 = t948 - t949;
-        let t952 = c9 * t950;
-        let t953 = s9 * t951;
-        let t954 = c9 * t951;
-        let t955 = s9 * t950;
-        let t956 = t952 + t953;
-        let t957 = t954 - t955;
-        let t958 = c10 * t956;
-        let t959 = s10 * t957;
-        let t960 = c10 * t957;
-        let t961 = s10 * t956;
-        let t962 = t958 + t959;
-        let t963 = t960 - t961;
-        let t964 = t958 - t959;
-        let t965 = t960 + t961;
-        let t966 = c10 * t950;
-        let t967 = s10 * t951;
-        let t968 = c10 * t951;
-        let t969 = s10 * t950;
-        let t970 = t966 + t967;
-        let t971 = t968 - t969;
-        let t972 = t966 - t967;
-        let t973 = t968 + t969;
-        let t974 = t952 - t953;
-        let t975 = t954 + t955;
-        let t976 = c10 * t974;
-        let t977 = s10 * t975;
-        let t978 = c10 * t975;
-        let t979 = s10 * t974;
-        let t980 = t976 + t977;
-        let t981 = t978 - t979;
-        let t982 = t976 - t977;
-        let t983 = t978 + t979;
-        let t984 = c9 * t944;
-        let t985 = s9 * t945;
-        let t986 = c9 * t945;
-        let t987 = s9 * t944;
-        let t988 = t984 + t985;
-        let t989 = t986 - t987;
-        let t990 = c10 * t988;
-        let t991 = s10 * t989;
-        let t992 = c10 * t989;
-        let t993 = s10 * t988;
-        let t994 = t990 + t991;
-        let t995 = t992 - t993;
-        let t996 = t990 - t991;
-        let t997 = t992 + t993;
-        let t998 = t984 - t985;
-        let t999 = t986 + t987;
-        let t1000 = c10 * t998;
-        let t1001 = s10 * t999;
-        let t1002 = c10 * t999;
-        let t1003 = s10 * t998;
-        let t1004 = t1000 + t1001;
-        let t1005 = t1002 - t1003;
-        let t1006 = t1000 - t1001;
-        let t1007 = t1002 + t1003;
-        let t1008 = t946 - t947;
-        let t1009 = t948 + t949;
-        let t1010 = c9 * t1008;
-        let t1011 = s9 * t1009;
-        let t1012 = c9 * t1009;
-        let t1013 = s9 * t1008;
-        let t1014 = t1010 + t1011;
-        let t1015 = t1012 - t1013;
-        let t1016 = c10 * t1014;
-        let t1017 = s10 * t1015;
-        let t1018 = c10 * t1015;
-        let t1019 = s10 * t1014;
-        let t1020 = t1016 + t1017;
-        let t1021 = t1018 - t1019;
-        let t1022 = t1016 - t1017;
-        let t1023 = t1018 + t1019;
-        let t1024 = c10 * t1008;
-        let t1025 = s10 * t1009;
-        let t1026 = c10 * t1009;
-        let t1027 = s10 * t1008;
-        let t1028 = t1024 + t1025;
-        let t1029 = t1026 - t1027;
-        let t1030 = t1024 - t1025;
-        let t1031 = t1026 + t1027;
-        let t1032 = t1010 - t1011;
-        let t1033 = t1012 + t1013;
-        let t1034 = c10 * t1032;
-        let t1035 = s10 * t1033;
-        let t1036 = c10 * t1033;
-        let t1037 = s10 * t1032;
-        let t1038 = t1034 + t1035;
-        let t1039 = t1036 - t1037;
-        let t1040 = t1034 - t1035;
-        let t1041 = t1036 + t1037;
-        let t1042 = c7 * t762;
-        let t1043 = s7 * t763;
-        let t1044 = c7 * t763;
-        let t1045 = s7 * t762;
-        let t1046 = t1042 + t1043;
-        let t1047 = t1044 - t1045;
-        let t1048 = c8 * t1046;
-        let t1049 = s8 * t1047;
-        let t1050 = c8 * t1047;
-        let t1051 = s8 * t1046;
-        let t1052 = t1048 + t1049;
-        let t1053 = t1050 - t1051;
-        let t1054 = c9 * t1052;
-        let t1055 = s9 * t1053;
-        let t1056 = c9 * t1053;
-        let t1057 = s9 * t1052;
-        let t1058 = t1054 + t1055;
-        let t1059 = t1056 - t1057;
-        let t1060 = c10 * t1058;
-        let t1061 = s10 * t1059;
-        let t1062 = c10 * t1059;
-        let t1063 = s10 * t1058;
-        let t1064 = t1060 + t1061;
-        let t1065 = t1062 - t1063;
-        let t1066 = t1060 - t1061;
-        let t1067 = t1062 + t1063;
-        let t1068 = c10 * t1052;
-        let t1069 = s10 * t1053;
-        let t1070 = c10 * t1053;
-        let t1071 = s10 * t1052;
-        let t1072 = t1068 + t1069;
-        let t1073 = t1070 - t1071;
-        let t1074 = t1068 - t1069;
-        let t1075 = t1070 + t1071;
-        let t1076 = t1054 - t1055;
-        let t1077 = t1056 + t1057;
-        let t1078 = c10 * t1076;
-        let t1079 = s10 * t1077;
-        let t1080 = c10 * t1077;
-        let t1081 = s10 * t1076;
-        let t1082 = t1078 + t1079;
-        let t1083 = t1080 - t1081;
-        let t1084 = t1078 - t1079;
-        let t1085 = t1080 + t1081;
-        let t1086 = c9 * t1046;
-        let t1087 = s9 * t1047;
-        let t1088 = c9 * t1047;
-        let t1089 = s9 * t1046;
-        let t1090 = t1086 + t1087;
-        let t1091 = t1088 - t1089;
-        let t1092 = c10 * t1090;
-        let t1093 = s10 * t1091;
-        let t1094 = c10 * t1091;
-        let t1095 = s10 * t1090;
-        let t1096 = t1092 + t1093;
-        let t1097 = t1094 - t1095;
-        let t1098 = t1092 - t1093;
-        let t1099 = t1094 + t1095;
-        let t1100 = t1086 - t1087;
-        let t1101 = t1088 + t1089;
-        let t1102 = c10 * t1100;
-        let t1103 = s10 * t1101;
-        let t1104 = c10 * t1101;
-        let t1105 = s10 * t1100;
-        let t1106 = t1102 + t1103;
-        let t1107 = t1104 - t1105;
-        let t1108 = t1102 - t1103;
-        let t1109 = t1104 + t1105;
-        let t1110 = t1048 - t1049;
-        let t1111 = t1050 + t1051;
-        let t1112 = c9 * t1110;
-        let t1113 = s9 * t1111;
-        let t1114 = c9 * t1111;
-        let t1115 = s9 * t1110;
-        let t1116 = t1112 + t1113;
-        let t1117 = t1114 - t1115;
-        let t1118 = c10 * t1116;
-        let t1119 = s10 * t1117;
-        let t1120 = c10 * t1117;
-        let t1121 = s10 * t1116;
-        let t1122 = t1118 + t1119;
-        let t1123 = t1120 - t1121;
-        let t1124 = t1118 - t1119;
-        let t1125 = t1120 + t1121;
-        let t1126 = c10 * t1110;
-        let t1127 = s10 * t1111;
-        let t1128 = c10 * t1111;
-        let t1129 = s10 * t1110;
-        let t1130 = t1126 + t1127;
-        let t1131 = t1128 - t1129;
-        let t1132 = t1126 - t1127;
-        let t1133 = t1128 + t1129;
-        let t1134 = t1112 - t1113;
-        let t1135 = t1114 + t1115;
-        let t1136 = c10 * t1134;
-        let t1137 = s10 * t1135;
-        let t1138 = c10 * t1135;
-        let t1139 = s10 * t1134;
-        let t1140 = t1136 + t1137;
-        let t1141 = t1138 - t1139;
-        let t1142 = t1136 - t1137;
-        let t1143 = t1138 + t1139;
-        let t1144 = t1042 - t1043;
-        let t1145 = t1044 + t1045;
-        let t1146 = c8 * t1144;
-        let t1147 = s8 * t1145;
-        let t1148 = c8 * t1145;
-        let t1149 = s8 * t1144;
-        let t1150 = t1146 + t1147;
-        let t1151 = t1148 - t1149;
-        let t1152 = c9 * t1150;
-        let t1153 = s9 * t1151;
-        let t1154 = c9 * t1151;
-        let t1155 = s9 * t1150;
-        let t1156 = t1152 + t1153;
-        let t1157 = t1154 - t1155;
-        let t1158 = c10 * t1156;
-        let t1159 = s10 * t1157;
-        let t1160 = c10 * t1157;
-        let t1161 = s10 * t1156;
-        let t1162 = t1158 + t1159;
-        let t1163 = t1160 - t1161;
-        let t1164 = t1158 - t1159;
-        let t1165 = t1160 + t1161;
-        let t1166 = c10 * t1150;
-        let t1167 = s10 * t1151;
-        let t1168 = c10 * t1151;
-        let t1169 = s10 * t1150;
-        let t1170 = t1166 + t1167;
-        let t1171 = t1168 - t1169;
-        let t1172 = t1166 - t1167;
-        let t1173 = t1168 + t1169;
-        let t1174 = t1152 - t1153;
-        let t1175 = t1154 + t1155;
-        let t1176 = c10 * t1174;
-        let t1177 = s10 * t1175;
-        let t1178 = c10 * t1175;
-        let t1179 = s10 * t1174;
-        let t1180 = t1176 + t1177;
-        let t1181 = t1178 - t1179;
-        let t1182 = t1176 - t1177;
-        let t1183 = t1178 + t1179;
-        let t1184 = c9 * t1144;
-        let t1185 = s9 * t1145;
-        let t1186 = c9 * t1145;
-        let t1187 = s9 * t1144;
-        let t1188 = t1184 + t1185;
-        let t1189 = t1186 - t1187;
-        let t1190 = c10 * t1188;
-        let t1191 = s10 * t1189;
-        let t1192 = c10 * t1189;
-        let t1193 = s10 * t1188;
-        let t1194 = t1190 + t1191;
-        let t1195 = t1192 - t1193;
-        let t1196 = t1190 - t1191;
-        let t1197 = t1192 + t1193;
-        let t1198 = t1184 - t1185;
-        let t1199 = t1186 + t1187;
-        let t1200 = c10 * t1198;
-        let t1201 = s10 * t1199;
-        let t1202 = c10 * t1199;
-        let t1203 = s10 * t1198;
-        let t1204 = t1200 + t1201;
-        let t1205 = t1202 - t1203;
-        let t1206 = t1200 - t1201;
-        let t1207 = t1202 + t1203;
-        let t1208 = t1146 - t1147;
-        let t1209 = t1148 + t1149;
-        let t1210 = c9 * t1208;
-        let t1211 = s9 * t1209;
-        let t1212 = c9 * t1209;
-        let t1213 = s9 * t1208;
-        let t1214 = t1210 + t1211;
-        let t1215 = t1212 - t1213;
-        let t1216 = c10 * t1214;
-        let t1217 = s10 * t1215;
-        let t1218 = c10 * t1215;
-        let t1219 = s10 * t1214;
-        let t1220 = t1216 + t1217;
-        let t1221 = t1218 - t1219;
-        let t1222 = t1216 - t1217;
-        let t1223 = t1218 + t1219;
-        let t1224 = c10 * t1208;
-        let t1225 = s10 * t1209;
-        let t1226 = c10 * t1209;
-        let t1227 = s10 * t1208;
-        let t1228 = t1224 + t1225;
-        let t1229 = t1226 - t1227;
-        let t1230 = t1224 - t1225;
-        let t1231 = t1226 + t1227;
-        let t1232 = t1210 - t1211;
-        let t1233 = t1212 + t1213;
-        let t1234 = c10 * t1232;
-        let t1235 = s10 * t1233;
-        let t1236 = c10 * t1233;
-        let t1237 = s10 * t1232;
-        let t1238 = t1234 + t1235;
-        let t1239 = t1236 - t1237;
-        let t1240 = t1234 - t1235;
-        let t1241 = t1236 + t1237;
-        let t1242 = t764 - t765;
-        let t1243 = t766 + t767;
-        let t1244 = c7 * t1242;
-        let t1245 = s7 * t1243;
-        let t1246 = c7 * t1243;
-        let t1247 = s7 * t1242;
-        let t1248 = t1244 + t1245;
-        let t1249 = t1246 - t1247;
-        let t1250 = c8 * t1248;
-        let t1251 = s8 * t1249;
-        let t1252 = c8 * t1249;
-        let t1253 = s8 * t1248;
-        let t1254 = t1250 + t1251;
-        let t1255 = t1252 - t1253;
-        let t1256 = c9 * t1254;
-        let t1257 = s9 * t1255;
-        let t1258 = c9 * t1255;
-        let t1259 = s9 * t1254;
-        let t1260 = t1256 + t1257;
-        let t1261 = t1258 - t1259;
-        let t1262 = c10 * t1260;
-        let t1263 = s10 * t1261;
-        let t1264 = c10 * t1261;
-        let t1265 = s10 * t1260;
-        let t1266 = t1262 + t1263;
-        let t1267 = t1264 - t1265;
-        let t1268 = t1262 - t1263;
-        let t1269 = t1264 + t1265;
-        let t1270 = c10 * t1254;
-        let t1271 = s10 * t1255;
-        let t1272 = c10 * t1255;
-        let t1273 = s10 * t1254;
-        let t1274 = t1270 + t1271;
-        let t1275 = t1272 - t1273;
-        let t1276 = t1270 - t1271;
-        let t1277 = t1272 + t1273;
-        let t1278 = t1256 - t1257;
-        let t1279 = t1258 + t1259;
-        let t1280 = c10 * t1278;
-        let t1281 = s10 * t1279;
-        let t1282 = c10 * t1279;
-        let t1283 = s10 * t1278;
-        let t1284 = t1280 + t1281;
-        let t1285 = t1282 - t1283;
-        let t1286 = t1280 - t1281;
-        let t1287 = t1282 + t1283;
-        let t1288 = c9 * t1248;
-        let t1289 = s9 * t1249;
-        let t1290 = c9 * t1249;
-        let t1291 = s9 * t1248;
-        let t1292 = t1288 + t1289;
-        let t1293 = t1290 - t1291;
-        let t1294 = c10 * t1292;
-        let t1295 = s10 * t1293;
-        let t1296 = c10 * t1293;
-        let t1297 = s10 * t1292;
-        let t1298 = t1294 + t1295;
-        let t1299 = t1296 - t1297;
-        let t1300 = t1294 - t1295;
-        let t1301 = t1296 + t1297;
-        let t1302 = t1288 - t1289;
-        let t1303 = t1290 + t1291;
-        let t1304 = c10 * t1302;
-        let t1305 = s10 * t1303;
-        let t1306 = c10 * t1303;
-        let t1307 = s10 * t1302;
-        let t1308 = t1304 + t1305;
-        let t1309 = t1306 - t1307;
-        let t1310 = t1304 - t1305;
-        let t1311 = t1306 + t1307;
-        let t1312 = t1250 - t1251;
-        let t1313 = t1252 + t1253;
-        let t1314 = c9 * t1312;
-        let t1315 = s9 * t1313;
-        let t1316 = c9 * t1313;
-        let t1317 = s9 * t1312;
-        let t1318 = t1314 + t1315;
-        let t1319 = t1316 - t1317;
-        let t1320 = c10 * t1318;
-        let t1321 = s10 * t1319;
-        let t1322 = c10 * t1319;
-        let t1323 = s10 * t1318;
-        let t1324 = t1320 + t1321;
-        let t1325 = t1322 - t1323;
-        let t1326 = t1320 - t1321;
-        let t1327 = t1322 + t1323;
-        let t1328 = c10 * t1312;
-        let t1329 = s10 * t1313;
-        let t1330 = c10 * t1313;
-        let t1331 = s10 * t1312;
-        let t1332 = t1328 + t1329;
-        let t1333 = t1330 - t1331;
-        let t1334 = t1328 - t1329;
-        let t1335 = t1330 + t1331;
-        let t1336 = t1314 - t1315;
-        let t1337 = t1316 + t1317;
-        let t1338 = c10 * t1336;
-        let t1339 = s10 * t1337;
-        let t1340 = c10 * t1337;
-        let t1341 = s10 * t1336;
-        let t1342 = t1338 + t1339;
-        let t1343 = t1340 - t1341;
-        let t1344 = t1338 - t1339;
-        let t1345 = t1340 + t1341;
-        let t1346 = c8 * t1242;
-        let t1347 = s8 * t1243;
-        let t1348 = c8 * t1243;
-        let t1349 = s8 * t1242;
-        let t1350 = t1346 + t1347;
-        let t1351 = t1348 - t1349;
-        let t1352 = c9 * t1350;
-        let t1353 = s9 * t1351;
-        let t1354 = c9 * t1351;
-        let t1355 = s9 * t1350;
-        let t1356 = t1352 + t1353;
-        let t1357 = t1354 - t1355;
-        let t1358 = c10 * t1356;
-        let t1359 = s10 * t1357;
-        let t1360 = c10 * t1357;
-        let t1361 = s10 * t1356;
-        let t1362 = t1358 + t1359;
-        let t1363 = t1360 - t1361;
-        let t1364 = t1358 - t1359;
-        let t1365 = t1360 + t1361;
-        let t1366 = c10 * t1350;
-        let t1367 = s10 * t1351;
-        let t1368 = c10 * t1351;
-        let t1369 = s10 * t1350;
-        let t1370 = t1366 + t1367;
-        let t1371 = t1368 - t1369;
-        let t1372 = t1366 - t1367;
-        let t1373 = t1368 + t1369;
-        let t1374 = t1352 - t1353;
-        let t1375 = t1354 + t1355;
-        let t1376 = c10 * t1374;
-        let t1377 = s10 * t1375;
-        let t1378 = c10 * t1375;
-        let t1379 = s10 * t1374;
-        let t1380 = t1376 + t1377;
-        let t1381 = t1378 - t1379;
-        let t1382 = t1376 - t1377;
-        let t1383 = t1378 + t1379;
-        let t1384 = t1346 - t1347;
-        let t1385 = t1348 + t1349;
-        let t1386 = c9 * t1384;
-        let t1387 = s9 * t1385;
-        let t1388 = c9 * t1385;
-        let t1389 = s9 * t1384;
-        let t1390 = t1386 + t1387;
-        let t1391 = t1388 - t1389;
-        let t1392 = c10 * t1390;
-        let t1393 = s10 * t1391;
-        let t1394 = c10 * t1391;
-        let t1395 = s10 * t1390;
-        let t1396 = t1392 + t1393;
-        let t1397 = t1394 - t1395;
-        let t1398 = t1392 - t1393;
-        let t1399 = t1394 + t1395;
-        let t1400 = c10 * t1384;
-        let t1401 = s10 * t1385;
-        let t1402 = c10 * t1385;
-        let t1403 = s10 * t1384;
-        let t1404 = t1400 + t1401;
-        let t1405 = t1402 - t1403;
-        let t1406 = t1400 - t1401;
-        let t1407 = t1402 + t1403;
-        let t1408 = t1386 - t1387;
-        let t1409 = t1388 + t1389;
-        let t1410 = c10 * t1408;
-        let t1411 = s10 * t1409;
-        let t1412 = c10 * t1409;
-        let t1413 = s10 * t1408;
-        let t1414 = t1410 + t1411;
-        let t1415 = t1412 - t1413;
-        let t1416 = t1410 - t1411;
-        let t1417 = t1412 + t1413;
-        let t1418 = t1244 - t1245;
-        let t1419 = t1246 + t1247;
-        let t1420 = c8 * t1418;
-        let t1421 = s8 * t1419;
-        let t1422 = c8 * t1419;
-        let t1423 = s8 * t1418;
-        let t1424 = t1420 + t1421;
-        let t1425 = t1422 - t1423;
-        let t1426 = c9 * t1424;
-        let t1427 = s9 * t1425;
-        let t1428 = c9 * t1425;
-        let t1429 = s9 * t1424;
-        let t1430 = t1426 + t1427;
-        let t1431 = t1428 - t1429;
-        let t1432 = c10 * t1430;
-        let t1433 = s10 * t1431;
-        let t1434 = c10 * t1431;
-        let t1435 = s10 * t1430;
-        let t1436 = t1432 + t1433;
-        let t1437 = t1434 - t1435;
-        let t1438 = t1432 - t1433;
-        let t1439 = t1434 + t1435;
-        let t1440 = c10 * t1424;
-        let t1441 = s10 * t1425;
-        let t1442 = c10 * t1425;
-        let t1443 = s10 * t1424;
-        let t1444 = t1440 + t1441;
-        let t1445 = t1442 - t1443;
-        let t1446 = t1440 - t1441;
-        let t1447 = t1442 + t1443;
-        let t1448 = t1426 - t1427;
-        let t1449 = t1428 + t1429;
-        let t1450 = c10 * t1448;
-        let t1451 = s10 * t1449;
-        let t1452 = c10 * t1449;
-        let t1453 = s10 * t1448;
-        let t1454 = t1450 + t1451;
-        let t1455 = t1452 - t1453;
-        let t1456 = t1450 - t1451;
-        let t1457 = t1452 + t1453;
-        let t1458 = c9 * t1418;
-        let t1459 = s9 * t1419;
-        let t1460 = c9 * t1419;
-        let t1461 = s9 * t1418;
-        let t1462 = t1458 + t1459;
-        let t1463 = t1460 - t1461;
-        let t1464 = c10 * t1462;
-        let t1465 = s10 * t1463;
-        let t1466 = c10 * t1463;
-        let t1467 = s10 * t1462;
-        let t1468 = t1464 + t1465;
-        let t1469 = t1466 - t1467;
-        let t1470 = t1464 - t1465;
-        let t1471 = t1466 + t1467;
-        let t1472 = t1458 - t1459;
-        let t1473 = t1460 + t1461;
-        let t1474 = c10 * t1472;
-        let t1475 = s10 * t1473;
-        let t1476 = c10 * t1473;
-        let t1477 = s10 * t1472;
-        let t1478 = t1474 + t1475;
-        let t1479 = t1476 - t1477;
-        let t1480 = t1474 - t1475;
-        let t1481 = t1476 + t1477;
-        let t1482 = t1420 - t1421;
-        let t1483 = t1422 + t1423;
-        let t1484 = c9 * t1482;
-        let t1485 = s9 * t1483;
-        let t1486 = c9 * t1483;
-        let t1487 = s9 * t1482;
-        let t1488 = t1484 + t1485;
-        let t1489 = t1486 - t1487;
-        let t1490 = c10 * t1488;
-        let t1491 = s10 * t1489;
-        let t1492 = c10 * t1489;
-        let t1493 = s10 * t1488;
-        let t1494 = t1490 + t1491;
-        let t1495 = t1492 - t1493;
-        let t1496 = t1490 - t1491;
-        let t1497 = t1492 + t1493;
-        let t1498 = c10 * t1482;
-        let t1499 = s10 * t1483;
-        let t1500 = c10 * t1483;
-        let t1501 = s10 * t1482;
-        let t1502 = t1498 + t1499;
-        let t1503 = t1500 - t1501;
-        let t1504 = t1498 - t1499;
-        let t1505 = t1500 + t1501;
-        let t1506 = t1484 - t1485;
-        let t1507 = t1486 + t1487;
-        let t1508 = c10 * t1506;
-        let t1509 = s10 * t1507;
-        let t1510 = c10 * t1507;
-        let t1511 = s10 * t1506;
-        let t1512 = t1508 + t1509;
-        let t1513 = t1510 - t1511;
-        let t1514 = t1508 - t1509;
-        let t1515 = t1510 + t1511;
-        let t1516 = c6 * t756;
-        let t1517 = s6 * t757;
-        let t1518 = c6 * t757;
-        let t1519 = s6 * t756;
-        let t1520 = t1516 + t1517;
-        let t1521 = t1518 - t1519;
-        let t1522 = c7 * t1520;
-        let t1523 = s7 * t1521;
-        let t1524 = c7 * t1521;
-        let t1525 = s7 * t1520;
-        let t1526 = t1522 + t1523;
-        let t1527 = t1524 - t1525;
-        let t1528 = c8 * t1526;
-        let t1529 = s8 * t1527;
-        let t1530 = c8 * t1527;
-        let t1531 = s8 * t1526;
-        let t1532 = t1528 + t1529;
-        let t1533 = t1530 - t1531;
-        let t1534 = c9 * t1532;
-        let t1535 = s9 * t1533;
-        let t1536 = c9 * t1533;
-        let t1537 = s9 * t1532;
-        let t1538 = t1534 + t1535;
-        let t1539 = t1536 - t1537;
-        let t1540 = c10 * t1538;
-        let t1541 = s10 * t1539;
-        let t1542 = c10 * t1539;
-        let t1543 = s10 * t1538;
-        let t1544 = t1540 + t1541;
-        let t1545 = t1542 - t1543;
-        let t1546 = t1540 - t1541;
-        let t1547 = t1542 + t1543;
-        let t1548 = c10 * t1532;
-        let t1549 = s10 * t1533;
-        let t1550 = c10 * t1533;
-        let t1551 = s10 * t1532;
-        let t1552 = t1548 + t1549;
-        let t1553 = t1550 - t1551;
-        let t1554 = t1548 - t1549;
-        let t1555 = t1550 + t1551;
-        let t1556 = t1534 - t1535;
-        let t1557 = t1536 + t1537;
-        let t1558 = c10 * t1556;
-        let t1559 = s10 * t1557;
-        let t1560 = c10 * t1557;
-        let t1561 = s10 * t1556;
-        let t1562 = t1558 + t1559;
-        let t1563 = t1560 - t1561;
-        let t1564 = t1558 - t1559;
-        let t1565 = t1560 + t1561;
-        let t1566 = c9 * t1526;
-        let t1567 = s9 * t1527;
-        let t1568 = c9 * t1527;
-        let t1569 = s9 * t1526;
-        let t1570 = t1566 + t1567;
-        let t1571 = t1568 - t1569;
-        let t1572 = c10 * t1570;
-        let t1573 = s10 * t1571;
-        let t1574 = c10 * t1571;
-        let t1575 = s10 * t1570;
-        let t1576 = t1572 + t1573;
-        let t1577 = t1574 - t1575;
-        let t1578 = t1572 - t1573;
-        let t1579 = t1574 + t1575;
-        let t1580 = t1566 - t1567;
-        let t1581 = t1568 + t1569;
-        let t1582 = c10 * t1580;
-        let t1583 = s10 * t1581;
-        let t1584 = c10 * t1581;
-        let t1585 = s10 * t1580;
-        let t1586 = t1582 + t1583;
-        let t1587 = t1584 - t1585;
-        let t1588 = t1582 - t1583;
-        let t1589 = t1584 + t1585;
-        let t1590 = t1528 - t1529;
-        let t1591 = t1530 + t1531;
-        let t1592 = c9 * t1590;
-        let t1593 = s9 * t1591;
-        let t1594 = c9 * t1591;
-        let t1595 = s9 * t1590;
-        let t1596 = t1592 + t1593;
-        let t1597 = t1594 - t1595;
-        let t1598 = c10 * t1596;
-        let t1599 = s10 * t1597;
-        let t1600 = c10 * t1597;
-        let t1601 = s10 * t1596;
-        let t1602 = t1598 + t1599;
-        let t1603 = t1600 - t1601;
-        let t1604 = t1598 - t1599;
-        let t1605 = t1600 + t1601;
-        let t1606 = c10 * t1590;
-        let t1607 = s10 * t1591;
-        let t1608 = c10 * t1591;
-        let t1609 = s10 * t1590;
-        let t1610 = t1606 + t1607;
-        let t1611 = t1608 - t1609;
-        let t1612 = t1606 - t1607;
-        let t1613 = t1608 + t1609;
-        let t1614 = t1592 - t1593;
-        let t1615 = t1594 + t1595;
-        let t1616 = c10 * t1614;
-        let t1617 = s10 * t1615;
-        let t1618 = c10 * t1615;
-        let t1619 = s10 * t1614;
-        let t1620 = t1616 + t1617;
-        let t1621 = t1618 - t1619;
-        let t1622 = t1616 - t1617;
-        let t1623 = t1618 + t1619;
-        let t1624 = c8 * t1520;
-        let t1625 = s8 * t1521;
-        let t1626 = c8 * t1521;
-        let t1627 = s8 * t1520;
-        let t1628 = t1624 + t1625;
-        let t1629 = t1626 - t1627;
-        let t1630 = c9 * t1628;
-        let t1631 = s9 * t1629;
-        let t1632 = c9 * t1629;
-        let t1633 = s9 * t1628;
-        let t1634 = t1630 + t1631;
-        let t1635 = t1632 - t1633;
-        let t1636 = c10 * t1634;
-        let t1637 = s10 * t1635;
-        let t1638 = c10 * t1635;
-        let t1639 = s10 * t1634;
-        let t1640 = t1636 + t1637;
-        let t1641 = t1638 - t1639;
-        let t1642 = t1636 - t1637;
-        let t1643 = t1638 + t1639;
-        let t1644 = c10 * t1628;
-        let t1645 = s10 * t1629;
-        let t1646 = c10 * t1629;
-        let t1647 = s10 * t1628;
-        let t1648 = t1644 + t1645;
-        let t1649 = t1646 - t1647;
-        let t1650 = t1644 - t1645;
-        let t1651 = t1646 + t1647;
-        let t1652 = t1630 - t1631;
-        let t1653 = t1632 + t1633;
-        let t1654 = c10 * t1652;
-        let t1655 = s10 * t1653;
-        let t1656 = c10 * t1653;
-        let t1657 = s10 * t1652;
-        let t1658 = t1654 + t1655;
-        let t1659 = t1656 - t1657;
-        let t1660 = t1654 - t1655;
-        let t1661 = t1656 + t1657;
-        let t1662 = t1624 - t1625;
-        let t1663 = t1626 + t1627;
-        let t1664 = c9 * t1662;
-        let t1665 = s9 * t1663;
-        let t1666 = c9 * t1663;
-        let t1667 = s9 * t1662;
-        let t1668 = t1664 + t1665;
-        let t1669 = t1666 - t1667;
-        let t1670 = c10 * t1668;
-        let t1671 = s10 * t1669;
-        let t1672 = c10 * t1669;
-        let t1673 = s10 * t1668;
-        let t1674 = t1670 + t1671;
-        let t1675 = t1672 - t1673;
-        let t1676 = t1670 - t1671;
-        let t1677 = t1672 + t1673;
-        let t1678 = c10 * t1662;
-        let t1679 = s10 * t1663;
-        let t1680 = c10 * t1663;
-        let t1681 = s10 * t1662;
-        let t1682 = t1678 + t1679;
-        let t1683 = t1680 - t1681;
-        let t1684 = t1678 - t1679;
-        let t1685 = t1680 + t1681;
-        let t1686 = t1664 - t1665;
-        let t1687 = t1666 + t1667;
-        let t1688 = c10 * t1686;
-        let t1689 = s10 * t1687;
-        let t1690 = c10 * t1687;
-        let t1691 = s10 * t1686;
-        let t1692 = t1688 + t1689;
-        let t1693 = t1690 - t1691;
-        let t1694 = t1688 - t1689;
-        let t1695 = t1690 + t1691;
-        let t1696 = t1522 - t1523;
-        let t1697 = t1524 + t1525;
-        let t1698 = c8 * t1696;
-        let t1699 = s8 * t1697;
-        let t1700 = c8 * t1697;
-        let t1701 = s8 * t1696;
-        let t1702 = t1698 + t1699;
-        let t1703 = t1700 - t1701;
-        let t1704 = c9 * t1702;
-        let t1705 = s9 * t1703;
-        let t1706 = c9 * t1703;
-        let t1707 = s9 * t1702;
-        let t1708 = t1704 + t1705;
-        let t1709 = t1706 - t1707;
-        let t1710 = c10 * t1708;
-        let t1711 = s10 * t1709;
-        let t1712 = c10 * t1709;
-        let t1713 = s10 * t1708;
-        let t1714 = t1710 + t1711;
-        let t1715 = t1712 - t1713;
-        let t1716 = t1710 - t1711;
-        let t1717 = t1712 + t1713;
-        let t1718 = c10 * t1702;
-        let t1719 = s10 * t1703;
-        let t1720 = c10 * t1703;
-        let t1721 = s10 * t1702;
-        let t1722 = t1718 + t1719;
-        let t1723 = t1720 - t1721;
-        let t1724 = t1718 - t1719;
-        let t1725 = t1720 + t1721;
-        let t1726 = t1704 - t1705;
-        let t1727 = t1706 + t1707;
-        let t1728 = c10 * t1726;
-        let t1729 = s10 * t1727;
-        let t1730 = c10 * t1727;
-        let t1731 = s10 * t1726;
-        let t1732 = t1728 + t1729;
-        let t1733 = t1730 - t1731;
-        let t1734 = t1728 - t1729;
-        let t1735 = t1730 + t1731;
-        let t1736 = c9 * t1696;
-        let t1737 = s9 * t1697;
-        let t1738 = c9 * t1697;
-        let t1739 = s9 * t1696;
-        let t1740 = t1736 + t1737;
-        let t1741 = t1738 - t1739;
-        let t1742 = c10 * t1740;
-        let t1743 = s10 * t1741;
-        let t1744 = c10 * t1741;
-        let t1745 = s10 * t1740;
-        let t1746 = t1742 + t1743;
-        let t1747 = t1744 - t1745;
-        let t1748 = t1742 - t1743;
-        let t1749 = t1744 + t1745;
-        let t1750 = t1736 - t1737;
-        let t1751 = t1738 + t1739;
-        let t1752 = c10 * t1750;
-        let t1753 = s10 * t1751;
-        let t1754 = c10 * t1751;
-        let t1755 = s10 * t1750;
-        let t1756 = t1752 + t1753;
-        let t1757 = t1754 - t1755;
-        let t1758 = t1752 - t1753;
-        let t1759 = t1754 + t1755;
-        let t1760 = t1698 - t1699;
-        let t1761 = t1700 + t1701;
-        let t1762 = c9 * t1760;
-        let t1763 = s9 * t1761;
-        let t1764 = c9 * t1761;
-        let t1765 = s9 * t1760;
-        let t1766 = t1762 + t1763;
-        let t1767 = t1764 - t1765;
-        let t1768 = c10 * t1766;
-        let t1769 = s10 * t1767;
-        let t1770 = c10 * t1767;
-        let t1771 = s10 * t1766;
-        let t1772 = t1768 + t1769;
-        let t1773 = t1770 - t1771;
-        let t1774 = t1768 - t1769;
-        let t1775 = t1770 + t1771;
-        let t1776 = c10 * t1760;
-        let t1777 = s10 * t1761;
-        let t1778 = c10 * t1761;
-        let t1779 = s10 * t1760;
-        let t1780 = t1776 + t1777;
-        let t1781 = t1778 - t1779;
-        let t1782 = t1776 - t1777;
-        let t1783 = t1778 + t1779;
-        let t1784 = t1762 - t1763;
-        let t1785 = t1764 + t1765;
-        let t1786 = c10 * t1784;
-        let t1787 = s10 * t1785;
-        let t1788 = c10 * t1785;
-        let t1789 = s10 * t1784;
-        let t1790 = t1786 + t1787;
-        let t1791 = t1788 - t1789;
-        let t1792 = t1786 - t1787;
-        let t1793 = t1788 + t1789;
-        let t1794 = t1516 - t1517;
-        let t1795 = t1518 + t1519;
-        let t1796 = c7 * t1794;
-        let t1797 = s7 * t1795;
-        let t1798 = c7 * t1795;
-        let t1799 = s7 * t1794;
-        let t1800 = t1796 + t1797;
-        let t1801 = t1798 - t1799;
-        let t1802 = c8 * t1800;
-        let t1803 = s8 * t1801;
-        let t1804 = c8 * t1801;
-        let t1805 = s8 * t1800;
-        let t1806 = t1802 + t1803;
-        let t1807 = t1804 - t1805;
-        let t1808 = c9 * t1806;
-        let t1809 = s9 * t1807;
-        let t1810 = c9 * t1807;
-        let t1811 = s9 * t1806;
-        let t1812 = t1808 + t1809;
-        let t1813 = t1810 - t1811;
-        let t1814 = c10 * t1812;
-        let t1815 = s10 * t1813;
-        let t1816 = c10 * t1813;
-        let t1817 = s10 * t1812;
-        let t1818 = t1814 + t1815;
-        let t1819 = t1816 - t1817;
-        let t1820 = t1814 - t1815;
-        let t1821 = t1816 + t1817;
-        let t1822 = c10 * t1806;
-        let t1823 = s10 * t1807;
-        let t1824 = c10 * t1807;
-        let t1825 = s10 * t1806;
-        let t1826 = t1822 + t1823;
-        let t1827 = t1824 - t1825;
-        let t1828 = t1822 - t1823;
-        let t1829 = t1824 + t1825;
-        let t1830 = t1808 - t1809;
-        let t1831 = t1810 + t1811;
-        let t1832 = c10 * t1830;
-        let t1833 = s10 * t1831;
-        let t1834 = c10 * t1831;
-        let t1835 = s10 * t1830;
-        let t1836 = t1832 + t1833;
-        let t1837 = t1834 - t1835;
-        let t1838 = t1832 - t1833;
-        let t1839 = t1834 + t1835;
-        let t1840 = c9 * t1800;
-        let t1841 = s9 * t1801;
-        let t1842 = c9 * t1801;
-        let t1843 = s9 * t1800;
-        let t1844 = t1840 + t1841;
-        let t1845 = t1842 - t1843;
-        let t1846 = c10 * t1844;
-        let t1847 = s10 * t1845;
-        let t1848 = c10 * t1845;
-        let t1849 = s10 * t1844;
-        let t1850 = t1846 + t1847;
-        let t1851 = t1848 - t1849;
-        let t1852 = t1846 - t1847;
-        let t1853 = t1848 + t1849;
-        let t1854 = t1840 - t1841;
-        let t1855 = t1842 + t1843;
-        let t1856 = c10 * t1854;
-        let t1857 = s10 * t1855;
-        let t1858 = c10 * t1855;
-        let t1859 = s10 * t1854;
-        let t1860 = t1856 + t1857;
-        let t1861 = t1858 - t1859;
-        let t1862 = t1856 - t1857;
-        let t1863 = t1858 + t1859;
-        let t1864 = t1802 - t1803;
-        let t1865 = t1804 + t1805;
-        let t1866 = c9 * t1864;
-        let t1867 = s9 * t1865;
-        let t1868 = c9 * t1865;
-        let t1869 = s9 * t1864;
-        let t1870 = t1866 + t1867;
-        let t1871 = t1868 - t1869;
-        let t1872 = c10 * t1870;
-        let t1873 = s10 * t1871;
-        let t1874 = c10 * t1871;
-        let t1875 = s10 * t1870;
-        let t1876 = t1872 + t1873;
-        let t1877 = t1874 - t1875;
-        let t1878 = t1872 - t1873;
-        let t1879 = t1874 + t1875;
-        let t1880 = c10 * t1864;
-        let t1881 = s10 * t1865;
-        let t1882 = c10 * t1865;
-        let t1883 = s10 * t1864;
-        let t1884 = t1880 + t1881;
-        let t1885 = t1882 - t1883;
-        let t1886 = t1880 - t1881;
-        let t1887 = t1882 + t1883;
-        let t1888 = t1866 - t1867;
-        let t1889 = t1868 + t1869;
-        let t1890 = c10 * t1888;
-        let t1891 = s10 * t1889;
-        let t1892 = c10 * t1889;
-        let t1893 = s10 * t1888;
-        let t1894 = t1890 + t1891;
-        let t1895 = t1892 - t1893;
-        let t1896 = t1890 - t1891;
-        let t1897 = t1892 + t1893;
-        let t1898 = c8 * t1794;
-        let t1899 = s8 * t1795;
-        let t1900 = c8 * t1795;
-        let t1901 = s8 * t1794;
-        let t1902 = t1898 + t1899;
-        let t1903 = t1900 - t1901;
-        let t1904 = c9 * t1902;
-        let t1905 = s9 * t1903;
-        let t1906 = c9 * t1903;
-        let t1907 = s9 * t1902;
-        let t1908 = t1904 + t1905;
-        let t1909 = t1906 - t1907;
-        let t1910 = c10 * t1908;
-        let t1911 = s10 * t1909;
-        let t1912 = c10 * t1909;
-        let t1913 = s10 * t1908;
-        let t1914 = t1910 + t1911;
-        let t1915 = t1912 - t1913;
-        let t1916 = t1910 - t1911;
-        let t1917 = t1912 + t1913;
-        let t1918 = c10 * t1902;
-        let t1919 = s10 * t1903;
-        let t1920 = c10 * t1903;
-        let t1921 = s10 * t1902;
-        let t1922 = t1918 + t1919;
-        let t1923 = t1920 - t1921;
-        let t1924 = t1918 - t1919;
-        let t1925 = t1920 + t1921;
-        let t1926 = t1904 - t1905;
-        let t1927 = t1906 + t1907;
-        let t1928 = c10 * t1926;
-        let t1929 = s10 * t1927;
-        let t1930 = c10 * t1927;
-        let t1931 = s10 * t1926;
-        let t1932 = t1928 + t1929;
-        let t1933 = t1930 - t1931;
-        let t1934 = t1928 - t1929;
-        let t1935 = t1930 + t1931;
-        let t1936 = t1898 - t1899;
-        let t1937 = t1900 + t1901;
-        let t1938 = c9 * t1936;
-        let t1939 = s9 * t1937;
-        let t1940 = c9 * t1937;
-        let t1941 = s9 * t1936;
-        let t1942 = t1938 + t1939;
-        let t1943 = t1940 - t1941;
-        let t1944 = c10 * t1942;
-        let t1945 = s10 * t1943;
-        let t1946 = c10 * t1943;
-        let t1947 = s10 * t1942;
-        let t1948 = t1944 + t1945;
-        let t1949 = t1946 - t1947;
-        let t1950 = t1944 - t1945;
-        let t1951 = t1946 + t1947;
-        let t1952 = c10 * t1936;
-        let t1953 = s10 * t1937;
-        let t1954 = c10 * t1937;
-        let t1955 = s10 * t1936;
-        let t1956 = t1952 + t1953;
-        let t1957 = t1954 - t1955;
-        let t1958 = t1952 - t1953;
-        let t1959 = t1954 + t1955;
-        let t1960 = t1938 - t1939;
-        let t1961 = t1940 + t1941;
-        let t1962 = c10 * t1960;
-        let t1963 = s10 * t1961;
-        let t1964 = c10 * t1961;
-        let t1965 = s10 * t1960;
-        let t1966 = t1962 + t1963;
-        let t1967 = t1964 - t1965;
-        let t1968 = t1962 - t1963;
-        let t1969 = t1964 + t1965;
-        let t1970 = t1796 - t1797;
-        let t1971 = t1798 + t1799;
-        let t1972 = c8 * t1970;
-        let t1973 = s8 * t1971;
-        let t1974 = c8 * t1971;
-        let t1975 = s8 * t1970;
-        let t1976 = t1972 + t1973;
-        let t1977 = t1974 - t1975;
-        let t1978 = c9 * t1976;
-        let t1979 = s9 * t1977;
-        let t1980 = c9 * t1977;
-        let t1981 = s9 * t1976;
-        let t1982 = t1978 + t1979;
-        let t1983 = t1980 - t1981;
-        let t1984 = c10 * t1982;
-        let t1985 = s10 * t1983;
-        let t1986 = c10 * t1983;
-        let t1987 = s10 * t1982;
-        let t1988 = t1984 + t1985;
-        let t1989 = t1986 - t1987;
-        let t1990 = t1984 - t1985;
-        let t1991 = t1986 + t1987;
-        let t1992 = c10 * t1976;
-        let t1993 = s10 * t1977;
-        let t1994 = c10 * t1977;
-        let t1995 = s10 * t1976;
-        let t1996 = t1992 + t1993;
-        let t1997 = t1994 - t1995;
-        let t1998 = t1992 - t1993;
-        let t1999 = t1994 + t1995;
-        let t2000 = t1978 - t1979;
-        let t2001 = t1980 + t1981;
-        let t2002 = c10 * t2000;
-        let t2003 = s10 * t2001;
-        let t2004 = c10 * t2001;
-        let t2005 = s10 * t2000;
-        let t2006 = t2002 + t2003;
-        let t2007 = t2004 - t2005;
-        let t2008 = t2002 - t2003;
-        let t2009 = t2004 + t2005;
-        let t2010 = c9 * t1970;
-        let t2011 = s9 * t1971;
-        let t2012 = c9 * t1971;
-        let t2013 = s9 * t1970;
-        let t2014 = t2010 + t2011;
-        let t2015 = t2012 - t2013;
-        let t2016 = c10 * t2014;
-        let t2017 = s10 * t2015;
-        let t2018 = c10 * t2015;
-        let t2019 = s10 * t2014;
-        let t2020 = t2016 + t2017;
-        let t2021 = t2018 - t2019;
-        let t2022 = t2016 - t2017;
-        let t2023 = t2018 + t2019;
-        let t2024 = t2010 - t2011;
-        let t2025 = t2012 + t2013;
-        let t2026 = c10 * t2024;
-        let t2027 = s10 * t2025;
-        let t2028 = c10 * t2025;
-        let t2029 = s10 * t2024;
-        let t2030 = t2026 + t2027;
-        let t2031 = t2028 - t2029;
-        let t2032 = t2026 - t2027;
-        let t2033 = t2028 + t2029;
-        let t2034 = t1972 - t1973;
-        let t2035 = t1974 + t1975;
-        let t2036 = c9 * t2034;
-        let t2037 = s9 * t2035;
-        let t2038 = c9 * t2035;
-        let t2039 = s9 * t2034;
-        let t2040 = t2036 + t2037;
-        let t2041 = t2038 - t2039;
-        let t2042 = c10 * t2040;
-        let t2043 = s10 * t2041;
-        let t2044 = c10 * t2041;
-        let t2045 = s10 * t2040;
-        let t2046 = t2042 + t2043;
-        let t2047 = t2044 - t2045;
-        let t2048 = t2042 - t2043;
-        let t2049 = t2044 + t2045;
-        let t2050 = c10 * t2034;
-        let t2051 = s10 * t2035;
-        let t2052 = c10 * t2035;
-        let t2053 = s10 * t2034;
-        let t2054 = t2050 + t2051;
-        let t2055 = t2052 - t2053;
-        let t2056 = t2050 - t2051;
-        let t2057 = t2052 + t2053;
-        let t2058 = t2036 - t2037;
-        let t2059 = t2038 + t2039;
-        let t2060 = c10 * t2058;
-        let t2061 = s10 * t2059;
-        let t2062 = c10 * t2059;
-        let t2063 = s10 * t2058;
-        let t2064 = t2060 + t2061;
-        let t2065 = t2062 - t2063;
-        let t2066 = t2060 - t2061;
-        let t2067 = t2062 + t2063;
-        let t2068 = t758 - t759;
-        let t2069 = t760 + t761;
-        let t2070 = c6 * t2068;
-        let t2071 = s6 * t2069;
-        let t2072 = c6 * t2069;
-        let t2073 = s6 * t2068;
-        let t2074 = t2070 + t2071;
-        let t2075 = t2072 - t2073;
-        let t2076 = c7 * t2074;
-        let t2077 = s7 * t2075;
-        let t2078 = c7 * t2075;
-        let t2079 = s7 * t2074;
-        let t2080 = t2076 + t2077;
-        let t2081 = t2078 - t2079;
-        let t2082 = c8 * t2080;
-        let t2083 = s8 * t2081;
-        let t2084 = c8 * t2081;
-        let t2085 = s8 * t2080;
-        let t2086 = t2082 + t2083;
-        let t2087 = t2084 - t2085;
-        let t2088 = c9 * t2086;
-        let t2089 = s9 * t2087;
-        let t2090 = c9 * t2087;
-        let t2091 = s9 * t2086;
-        let t2092 = t2088 + t2089;
-        let t2093 = t2090 - t2091;
-        let t2094 = c10 * t2092;
-        let t2095 = s10 * t2093;
-        let t2096 = c10 * t2093;
-        let t2097 = s10 * t2092;
-        let t2098 = t2094 + t2095;
-        let t2099 = t2096 - t2097;
-        let t2100 = t2094 - t2095;
-        let t2101 = t2096 + t2097;
-        let t2102 = c10 * t2086;
-        let t2103 = s10 * t2087;
-        let t2104 = c10 * t2087;
-        let t2105 = s10 * t2086;
-        let t2106 = t2102 + t2103;
-        let t2107 = t2104 - t2105;
-        let t2108 = t2102 - t2103;
-        let t2109 = t2104 + t2105;
-        let t2110 = t2088 - t2089;
-        let t2111 = t2090 + t2091;
-        let t2112 = c10 * t2110;
-        let t2113 = s10 * t2111;
-        let t2114 = c10 * t2111;
-        let t2115 = s10 * t2110;
-        let t2116 = t2112 + t2113;
-        let t2117 = t2114 - t2115;
-        let t2118 = t2112 - t2113;
-        let t2119 = t2114 + t2115;
-        let t2120 = c9 * t2080;
-        let t2121 = s9 * t2081;
-        let t2122 = c9 * t2081;
-        let t2123 = s9 * t2080;
-        let t2124 = t2120 + t2121;
-        let t2125 = t2122 - t2123;
-        let t2126 = c10 * t2124;
-        let t2127 = s10 * t2125;
-        let t2128 = c10 * t2125;
-        let t2129 = s10 * t2124;
-        let t2130 = t2126 + t2127;
-        let t2131 = t2128 - t2129;
-        let t2132 = t2126 - t2127;
-        let t2133 = t2128 + t2129;
-        let t2134 = t2120 - t2121;
-        let t2135 = t2122 + t2123;
-        let t2136 = c10 * t2134;
-        let t2137 = s10 * t2135;
-        let t2138 = c10 * t2135;
-        let t2139 = s10 * t2134;
-        let t2140 = t2136 + t2137;
-        let t2141 = t2138 - t2139;
-        let t2142 = t2136 - t2137;
-        let t2143 = t2138 + t2139;
-        let t2144 = t2082 - t2083;
-        let t2145 = t2084 + t2085;
-        let t2146 = c9 * t2144;
-        let t2147 = s9 * t2145;
-        let t2148 = c9 * t2145;
-        let t2149 = s9 * t2144;
-        let t2150 = t2146 + t2147;
-        let t2151 = t2148 - t2149;
-        let t2152 = c10 * t2150;
-        let t2153 = s10 * t2151;
-        let t2154 = c10 * t2151;
-        let t2155 = s10 * t2150;
-        let t2156 = t2152 + t2153;
-        let t2157 = t2154 - t2155;
-        let t2158 = t2152 - t2153;
-        let t2159 = t2154 + t2155;
-        let t2160 = c10 * t2144;
-        let t2161 = s10 * t2145;
-        let t2162 = c10 * t2145;
-        let t2163 = s10 * t2144;
-        let t2164 = t2160 + t2161;
-        let t2165 = t2162 - t2163;
-        let t2166 = t2160 - t2161;
-        let t2167 = t2162 + t2163;
-        let t2168 = t2146 - t2147;
-        let t2169 = t2148 + t2149;
-        let t2170 = c10 * t2168;
-        let t2171 = s10 * t2169;
-        let t2172 = c10 * t2169;
-        let t2173 = s10 * t2168;
-        let t2174 = t2170 + t2171;
-        let t2175 = t2172 - t2173;
-        let t2176 = t2170 - t2171;
-        let t2177 = t2172 + t2173;
-        let t2178 = c8 * t2074;
-        let t2179 = s8 * t2075;
-        let t2180 = c8 * t2075;
-        let t2181 = s8 * t2074;
-        let t2182 = t2178 + t2179;
-        let t2183 = t2180 - t2181;
-        let t2184 = c9 * t2182;
-        let t2185 = s9 * t2183;
-        let t2186 = c9 * t2183;
-        let t2187 = s9 * t2182;
-        let t2188 = t2184 + t2185;
-        let t2189 = t2186 - t2187;
-        let t2190 = c10 * t2188;
-        let t2191 = s10 * t2189;
-        let t2192 = c10 * t2189;
-        let t2193 = s10 * t2188;
-        let t2194 = t2190 + t2191;
-        let t2195 = t2192 - t2193;
-        let t2196 = t2190 - t2191;
-        let t2197 = t2192 + t2193;
-        let t2198 = c10 * t2182;
-        let t2199 = s10 * t2183;
-        let t2200 = c10 * t2183;
-        let t2201 = s10 * t2182;
-        let t2202 = t2198 + t2199;
-        let t2203 = t2200 - t2201;
-        let t2204 = t2198 - t2199;
-        let t2205 = t2200 + t2201;
-        let t2206 = t2184 - t2185;
-        let t2207 = t2186 + t2187;
-        let t2208 = c10 * t2206;
-        let t2209 = s10 * t2207;
-        let t2210 = c10 * t2207;
-        let t2211 = s10 * t2206;
-        let t2212 = t2208 + t2209;
-        let t2213 = t2210 - t2211;
-        let t2214 = t2208 - t2209;
-        let t2215 = t2210 + t2211;
-        let t2216 = t2178 - t2179;
-        let t2217 = t2180 + t2181;
-        let t2218 = c9 * t2216;
-        let t2219 = s9 * t2217;
-        let t2220 = c9 * t2217;
-        let t2221 = s9 * t2216;
-        let t2222 = t2218 + t2219;
-        let t2223 = t2220 - t2221;
-        let t2224 = c10 * t2222;
-        let t2225 = s10 * t2223;
-        let t2226 = c10 * t2223;
-        let t2227 = s10 * t2222;
-        let t2228 = t2224 + t2225;
-        let t2229 = t2226 - t2227;
-        let t2230 = t2224 - t2225;
-        let t2231 = t2226 + t2227;
-        let t2232 = c10 * t2216;
-        let t2233 = s10 * t2217;
-        let t2234 = c10 * t2217;
-        let t2235 = s10 * t2216;
-        let t2236 = t2232 + t2233;
-        let t2237 = t2234 - t2235;
-        let t2238 = t2232 - t2233;
-        let t2239 = t2234 + t2235;
-        let t2240 = t2218 - t2219;
-        let t2241 = t2220 + t2221;
-        let t2242 = c10 * t2240;
-        let t2243 = s10 * t2241;
-        let t2244 = c10 * t2241;
-        let t2245 = s10 * t2240;
-        let t2246 = t2242 + t2243;
-        let t2247 = t2244 - t2245;
-        let t2248 = t2242 - t2243;
-        let t2249 = t2244 + t2245;
-        let t2250 = t2076 - t2077;
-        let t2251 = t2078 + t2079;
-        let t2252 = c8 * t2250;
-        let t2253 = s8 * t2251;
-        let t2254 = c8 * t2251;
-        let t2255 = s8 * t2250;
-        let t2256 = t2252 + t2253;
-        let t2257 = t2254 - t2255;
-        let t2258 = c9 * t2256;
-        let t2259 = s9 * t2257;
-        let t2260 = c9 * t2257;
-        let t2261 = s9 * t2256;
-        let t2262 = t2258 + t2259;
-        let t2263 = t2260 - t2261;
-        let t2264 = c10 * t2262;
-        let t2265 = s10 * t2263;
-        let t2266 = c10 * t2263;
-        let t2267 = s10 * t2262;
-        let t2268 = t2264 + t2265;
-        let t2269 = t2266 - t2267;
-        let t2270 = t2264 - t2265;
-        let t2271 = t2266 + t2267;
-        let t2272 = c10 * t2256;
-        let t2273 = s10 * t2257;
-        let t2274 = c10 * t2257;
-        let t2275 = s10 * t2256;
-        let t2276 = t2272 + t2273;
-        let t2277 = t2274 - t2275;
-        let t2278 = t2272 - t2273;
-        let t2279 = t2274 + t2275;
-        let t2280 = t2258 - t2259;
-        let t2281 = t2260 + t2261;
-        let t2282 = c10 * t2280;
-        let t2283 = s10 * t2281;
-        let t2284 = c10 * t2281;
-        let t2285 = s10 * t2280;
-        let t2286 = t2282 + t2283;
-        let t2287 = t2284 - t2285;
-        let t2288 = t2282 - t2283;
-        let t2289 = t2284 + t2285;
-        let t2290 = c9 * t2250;
-        let t2291 = s9 * t2251;
-        let t2292 = c9 * t2251;
-        let t2293 = s9 * t2250;
-        let t2294 = t2290 + t2291;
-        let t2295 = t2292 - t2293;
-        let t2296 = c10 * t2294;
-        let t2297 = s10 * t2295;
-        let t2298 = c10 * t2295;
-        let t2299 = s10 * t2294;
-        let t2300 = t2296 + t2297;
-        let t2301 = t2298 - t2299;
-        let t2302 = t2296 - t2297;
-        let t2303 = t2298 + t2299;
-        let t2304 = t2290 - t2291;
-        let t2305 = t2292 + t2293;
-        let t2306 = c10 * t2304;
-        let t2307 = s10 * t2305;
-        let t2308 = c10 * t2305;
-        let t2309 = s10 * t2304;
-        let t2310 = t2306 + t2307;
-        let t2311 = t2308 - t2309;
-        let t2312 = t2306 - t2307;
-        let t2313 = t2308 + t2309;
-        let t2314 = t2252 - t2253;
-        let t2315 = t2254 + t2255;
-        let t2316 = c9 * t2314;
-        let t2317 = s9 * t2315;
-        let t2318 = c9 * t2315;
-        let t2319 = s9 * t2314;
-        let t2320 = t2316 + t2317;
-        let t2321 = t2318 - t2319;
-        let t2322 = c10 * t2320;
-        let t2323 = s10 * t2321;
-        let t2324 = c10 * t2321;
-        let t2325 = s10 * t2320;
-        let t2326 = t2322 + t2323;
-        let t2327 = t2324 - t2325;
-        let t2328 = t2322 - t2323;
-        let t2329 = t2324 + t2325;
-        let t2330 = c10 * t2314;
-        let t2331 = s10 * t2315;
-        let t2332 = c10 * t2315;
-        let t2333 = s10 * t2314;
-        let t2334 = t2330 + t2331;
-        let t2335 = t2332 - t2333;
-        let t2336 = t2330 - t2331;
-        let t2337 = t2332 + t2333;
-        let t2338 = t2316 - t2317;
-        let t2339 = t2318 + t2319;
-        let t2340 = c10 * t2338;
-        let t2341 = s10 * t2339;
-        let t2342 = c10 * t2339;
-        let t2343 = s10 * t2338;
-        let t2344 = t2340 + t2341;
-        let t2345 = t2342 - t2343;
-        let t2346 = t2340 - t2341;
-        let t2347 = t2342 + t2343;
-        let t2348 = c7 * t2068;
-        let t2349 = s7 * t2069;
-        let t2350 = c7 * t2069;
-        let t2351 = s7 * t2068;
-        let t2352 = t2348 + t2349;
-        let t2353 = t2350 - t2351;
-        let t2354 = c8 * t2352;
-        let t2355 = s8 * t2353;
-        let t2356 = c8 * t2353;
-        let t2357 = s8 * t2352;
-        let t2358 = t2354 + t2355;
-        let t2359 = t2356 - t2357;
-        let t2360 = c9 * t2358;
-        let t2361 = s9 * t2359;
-        let t2362 = c9 * t2359;
-        let t2363 = s9 * t2358;
-        let t2364 = t2360 + t2361;
-        let t2365 = t2362 - t2363;
-        let t2366 = c10 * t2364;
-        let t2367 = s10 * t2365;
-        let t2368 = c10 * t2365;
-        let t2369 = s10 * t2364;
-        let t2370 = t2366 + t2367;
-        let t2371 = t2368 - t2369;
-        let t2372 = t2366 - t2367;
-        let t2373 = t2368 + t2369;
-        let t2374 = c10 * t2358;
-        let t2375 = s10 * t2359;
-        let t2376 = c10 * t2359;
-        let t2377 = s10 * t2358;
-        let t2378 = t2374 + t2375;
-        let t2379 = t2376 - t2377;
-        let t2380 = t2374 - t2375;
-        let t2381 = t2376 + t2377;
-        let t2382 = t2360 - t2361;
-        let t2383 = t2362 + t2363;
-        let t2384 = c10 * t2382;
-        let t2385 = s10 * t2383;
-        let t2386 = c10 * t2383;
-        let t2387 = s10 * t2382;
-        let t2388 = t2384 + t2385;
-        let t2389 = t2386 - t2387;
-        let t2390 = t2384 - t2385;
-        let t2391 = t2386 + t2387;
-        let t2392 = c9 * t2352;
-        let t2393 = s9 * t2353;
-        let t2394 = c9 * t2353;
-        let t2395 = s9 * t2352;
-        let t2396 = t2392 + t2393;
-        let t2397 = t2394 - t2395;
-        let t2398 = c10 * t2396;
-        let t2399 = s10 * t2397;
-        let t2400 = c10 * t2397;
-        let t2401 = s10 * t2396;
-        let t2402 = t2398 + t2399;
-        let t2403 = t2400 - t2401;
-        let t2404 = t2398 - t2399;
-        let t2405 = t2400 + t2401;
-        let t2406 = t2392 - t2393;
-        let t2407 = t2394 + t2395;
-        let t2408 = c10 * t2406;
-        let t2409 = s10 * t2407;
-        let t2410 = c10 * t2407;
-        let t2411 = s10 * t2406;
-        let t2412 = t2408 + t2409;
-        let t2413 = t2410 - t2411;
-        let t2414 = t2408 - t2409;
-        let t2415 = t2410 + t2411;
-        let t2416 = t2354 - t2355;
-        let t2417 = t2356 + t2357;
-        let t2418 = c9 * t2416;
-        let t2419 = s9 * t2417;
-        let t2420 = c9 * t2417;
-        let t2421 = s9 * t2416;
-        let t2422 = t2418 + t2419;
-        let t2423 = t2420 - t2421;
-        let t2424 = c10 * t2422;
-        let t2425 = s10 * t2423;
-        let t2426 = c10 * t2423;
-        let t2427 = s10 * t2422;
-        let t2428 = t2424 + t2425;
-        let t2429 = t2426 - t2427;
-        let t2430 = t2424 - t2425;
-        let t2431 = t2426 + t2427;
-        let t2432 = c10 * t2416;
-        let t2433 = s10 * t2417;
-        let t2434 = c10 * t2417;
-        let t2435 = s10 * t2416;
-        let t2436 = t2432 + t2433;
-        let t2437 = t2434 - t2435;
-        let t2438 = t2432 - t2433;
-        let t2439 = t2434 + t2435;
-        let t2440 = t2418 - t2419;
-        let t2441 = t2420 + t2421;
-        let t2442 = c10 * t2440;
-        let t2443 = s10 * t2441;
-        let t2444 = c10 * t2441;
-        let t2445 = s10 * t2440;
-        let t2446 = t2442 + t2443;
-        let t2447 = t2444 - t2445;
-        let t2448 = t2442 - t2443;
-        let t2449 = t2444 + t2445;
-        let t2450 = t2348 - t2349;
-        let t2451 = t2350 + t2351;
-        let t2452 = c8 * t2450;
-        let t2453 = s8 * t2451;
-        let t2454 = c8 * t2451;
-        let t2455 = s8 * t2450;
-        let t2456 = t2452 + t2453;
-        let t2457 = t2454 - t2455;
-        let t2458 = c9 * t2456;
-        let t2459 = s9 * t2457;
-        let t2460 = c9 * t2457;
-        let t2461 = s9 * t2456;
-        let t2462 = t2458 + t2459;
-        let t2463 = t2460 - t2461;
-        let t2464 = c10 * t2462;
-        let t2465 = s10 * t2463;
-        let t2466 = c10 * t2463;
-        let t2467 = s10 * t2462;
-        let t2468 = t2464 + t2465;
-        let t2469 = t2466 - t2467;
-        let t2470 = t2464 - t2465;
-        let t2471 = t2466 + t2467;
-        let t2472 = c10 * t2456;
-        let t2473 = s10 * t2457;
-        let t2474 = c10 * t2457;
-        let t2475 = s10 * t2456;
-        let t2476 = t2472 + t2473;
-        let t2477 = t2474 - t2475;
-        let t2478 = t2472 - t2473;
-        let t2479 = t2474 + t2475;
-        let t2480 = t2458 - t2459;
-        let t2481 = t2460 + t2461;
-        let t2482 = c10 * t2480;
-        let t2483 = s10 * t2481;
-        let t2484 = c10 * t2481;
-        let t2485 = s10 * t2480;
-        let t2486 = t2482 + t2483;
-        let t2487 = t2484 - t2485;
-        let t2488 = t2482 - t2483;
-        let t2489 = t2484 + t2485;
-        let t2490 = c9 * t2450;
-        let t2491 = s9 * t2451;
-        let t2492 = c9 * t2451;
-        let t2493 = s9 * t2450;
-        let t2494 = t2490 + t2491;
-        let t2495 = t2492 - t2493;
-        let t2496 = c10 * t2494;
-        let t2497 = s10 * t2495;
-        let t2498 = c10 * t2495;
-        let t2499 = s10 * t2494;
-        let t2500 = t2496 + t2497;
-        let t2501 = t2498 - t2499;
-        let t2502 = t2496 - t2497;
-        let t2503 = t2498 + t2499;
-        let t2504 = t2490 - t2491;
-        let t2505 = t2492 + t2493;
-        let t2506 = c10 * t2504;
-        let t2507 = s10 * t2505;
-        let t2508 = c10 * t2505;
-        let t2509 = s10 * t2504;
-        let t2510 = t2506 + t2507;
-        let t2511 = t2508 - t2509;
-        let t2512 = t2506 - t2507;
-        let t2513 = t2508 + t2509;
-        let t2514 = t2452 - t2453;
-        let t2515 = t2454 + t2455;
-        let t2516 = c9 * t2514;
-        let t2517 = s9 * t2515;
-        let t2518 = c9 * t2515;
-        let t2519 = s9 * t2514;
-        let t2520 = t2516 + t2517;
-        let t2521 = t2518 - t2519;
-        let t2522 = c10 * t2520;
-        let t2523 = s10 * t2521;
-        let t2524 = c10 * t2521;
-        let t2525 = s10 * t2520;
-        let t2526 = t2522 + t2523;
-        let t2527 = t2524 - t2525;
-        let t2528 = t2522 - t2523;
-        let t2529 = t2524 + t2525;
-        let t2530 = c10 * t2514;
-        let t2531 = s10 * t2515;
-        let t2532 = c10 * t2515;
-        let t2533 = s10 * t2514;
-        let t2534 = t2530 + t2531;
-        let t2535 = t2532 - t2533;
-        let t2536 = t2530 - t2531;
-        let t2537 = t2532 + t2533;
-        let t2538 = t2516 - t2517;
-        let t2539 = t2518 + t2519;
-        let t2540 = c10 * t2538;
-        let t2541 = s10 * t2539;
-        let t2542 = c10 * t2539;
-        let t2543 = s10 * t2538;
-        let t2544 = t2540 + t2541;
-        let t2545 = t2542 - t2543;
-        let t2546 = t2540 - t2541;
-        let t2547 = t2542 + t2543;
-        let t2548 = t2070 - t2071;
-        let t2549 = t2072 + t2073;
-        let t2550 = c7 * t2548;
-        let t2551 = s7 * t2549;
-        let t2552 = c7 * t2549;
-        let t2553 = s7 * t2548;
-        let t2554 = t2550 + t2551;
-        let t2555 = t2552 - t2553;
-        let t2556 = c8 * t2554;
-        let t2557 = s8 * t2555;
-        let t2558 = c8 * t2555;
-        let t2559 = s8 * t2554;
-        let t2560 = t2556 + t2557;
-        let t2561 = t2558 - t2559;
-        let t2562 = c9 * t2560;
-        let t2563 = s9 * t2561;
-        let t2564 = c9 * t2561;
-        let t2565 = s9 * t2560;
-        let t2566 = t2562 + t2563;
-        let t2567 = t2564 - t2565;
-        let t2568 = c10 * t2566;
-        let t2569 = s10 * t2567;
-        let t2570 = c10 * t2567;
-        let t2571 = s10 * t2566;
-        let t2572 = t2568 + t2569;
-        let t2573 = t2570 - t2571;
-        let t2574 = t2568 - t2569;
-        let t2575 = t2570 + t2571;
-        let t2576 = c10 * t2560;
-        let t2577 = s10 * t2561;
-        let t2578 = c10 * t2561;
-        let t2579 = s10 * t2560;
-        let t2580 = t2576 + t2577;
-        let t2581 = t2578 - t2579;
-        let t2582 = t2576 - t2577;
-        let t2583 = t2578 + t2579;
-        let t2584 = t2562 - t2563;
-        let t2585 = t2564 + t2565;
-        let t2586 = c10 * t2584;
-        let t2587 = s10 * t2585;
-        let t2588 = c10 * t2585;
-        let t2589 = s10 * t2584;
-        let t2590 = t2586 + t2587;
-        let t2591 = t2588 - t2589;
-        let t2592 = t2586 - t2587;
-        let t2593 = t2588 + t2589;
-        let t2594 = c9 * t2554;
-        let t2595 = s9 * t2555;
-        let t2596 = c9 * t2555;
-        let t2597 = s9 * t2554;
-        let t2598 = t2594 + t2595;
-        let t2599 = t2596 - t2597;
-        let t2600 = c10 * t2598;
-        let t2601 = s10 * t2599;
-        let t2602 = c10 * t2599;
-        let t2603 = s10 * t2598;
-        let t2604 = t2600 + t2601;
-        let t2605 = t2602 - t2603;
-        let t2606 = t2600 - t2601;
-        let t2607 = t2602 + t2603;
-        let t2608 = t2594 - t2595;
-        let t2609 = t2596 + t2597;
-        let t2610 = c10 * t2608;
-        let t2611 = s10 * t2609;
-        let t2612 = c10 * t2609;
-        let t2613 = s10 * t2608;
-        let t2614 = t2610 + t2611;
-        let t2615 = t2612 - t2613;
-        let t2616 = t2610 - t2611;
-        let t2617 = t2612 + t2613;
-        let t2618 = t2556 - t2557;
-        let t2619 = t2558 + t2559;
-        let t2620 = c9 * t2618;
-        let t2621 = s9 * t2619;
-        let t2622 = c9 * t2619;
-        let t2623 = s9 * t2618;
-        let t2624 = t2620 + t2621;
-        let t2625 = t2622 - t2623;
-        let t2626 = c10 * t2624;
-        let t2627 = s10 * t2625;
-        let t2628 = c10 * t2625;
-        let t2629 = s10 * t2624;
-        let t2630 = t2626 + t2627;
-        let t2631 = t2628 - t2629;
-        let t2632 = t2626 - t2627;
-        let t2633 = t2628 + t2629;
-        let t2634 = c10 * t2618;
-        let t2635 = s10 * t2619;
-        let t2636 = c10 * t2619;
-        let t2637 = s10 * t2618;
-        let t2638 = t2634 + t2635;
-        let t2639 = t2636 - t2637;
-        let t2640 = t2634 - t2635;
-        let t2641 = t2636 + t2637;
-        let t2642 = t2620 - t2621;
-        let t2643 = t2622 + t2623;
-        let t2644 = c10 * t2642;
-        let t2645 = s10 * t2643;
-        let t2646 = c10 * t2643;
-        let t2647 = s10 * t2642;
-        let t2648 = t2644 + t2645;
-        let t2649 = t2646 - t2647;
-        let t2650 = t2644 - t2645;
-        let t2651 = t2646 + t2647;
-        let t2652 = c8 * t2548;
-        let t2653 = s8 * t2549;
-        let t2654 = c8 * t2549;
-        let t2655 = s8 * t2548;
-        let t2656 = t2652 + t2653;
-        let t2657 = t2654 - t2655;
-        let t2658 = c9 * t2656;
-        let t2659 = s9 * t2657;
-        let t2660 = c9 * t2657;
-        let t2661 = s9 * t2656;
-        let t2662 = t2658 + t2659;
-        let t2663 = t2660 - t2661;
-        let t2664 = c10 * t2662;
-        let t2665 = s10 * t2663;
-        let t2666 = c10 * t2663;
-        let t2667 = s10 * t2662;
-        let t2668 = t2664 + t2665;
-        let t2669 = t2666 - t2667;
-        let t2670 = t2664 - t2665;
-        let t2671 = t2666 + t2667;
-        let t2672 = c10 * t2656;
-        let t2673 = s10 * t2657;
-        let t2674 = c10 * t2657;
-        let t2675 = s10 * t2656;
-        let t2676 = t2672 + t2673;
-        let t2677 = t2674 - t2675;
-        let t2678 = t2672 - t2673;
-        let t2679 = t2674 + t2675;
-        let t2680 = t2658 - t2659;
-        let t2681 = t2660 + t2661;
-        let t2682 = c10 * t2680;
-        let t2683 = s10 * t2681;
-        let t2684 = c10 * t2681;
-        let t2685 = s10 * t2680;
-        let t2686 = t2682 + t2683;
-        let t2687 = t2684 - t2685;
-        let t2688 = t2682 - t2683;
-        let t2689 = t2684 + t2685;
-        let t2690 = t2652 - t2653;
-        let t2691 = t2654 + t2655;
-        let t2692 = c9 * t2690;
-        let t2693 = s9 * t2691;
-        let t2694 = c9 * t2691;
-        let t2695 = s9 * t2690;
-        let t2696 = t2692 + t2693;
-        let t2697 = t2694 - t2695;
-        let t2698 = c10 * t2696;
-        let t2699 = s10 * t2697;
-        let t2700 = c10 * t2697;
-        let t2701 = s10 * t2696;
-        let t2702 = t2698 + t2699;
-        let t2703 = t2700 - t2701;
-        let t2704 = t2698 - t2699;
-        let t2705 = t2700 + t2701;
-        let t2706 = c10 * t2690;
-        let t2707 = s10 * t2691;
-        let t2708 = c10 * t2691;
-        let t2709 = s10 * t2690;
-        let t2710 = t2706 + t2707;
-        let t2711 = t2708 - t2709;
-        let t2712 = t2706 - t2707;
-        let t2713 = t2708 + t2709;
-        let t2714 = t2692 - t2693;
-        let t2715 = t2694 + t2695;
-        let t2716 = c10 * t2714;
-        let t2717 = s10 * t2715;
-        let t2718 = c10 * t2715;
-        let t2719 = s10 * t2714;
-        let t2720 = t2716 + t2717;
-        let t2721 = t2718 - t2719;
-        let t2722 = t2716 - t2717;
-        let t2723 = t2718 + t2719;
-        let t2724 = t2550 - t2551;
-        let t2725 = t2552 + t2553;
-        let t2726 = c8 * t2724;
-        let t2727 = s8 * t2725;
-        let t2728 = c8 * t2725;
-        let t2729 = s8 * t2724;
-        let t2730 = t2726 + t2727;
-        let t2731 = t2728 - t2729;
-        let t2732 = c9 * t2730;
-        let t2733 = s9 * t2731;
-        let t2734 = c9 * t2731;
-        let t2735 = s9 * t2730;
-        let t2736 = t2732 + t2733;
-        let t2737 = t2734 - t2735;
-        let t2738 = c10 * t2736;
-        let t2739 = s10 * t2737;
-        let t2740 = c10 * t2737;
-        let t2741 = s10 * t2736;
-        let t2742 = t2738 + t2739;
-        let t2743 = t2740 - t2741;
-        let t2744 = t2738 - t2739;
-        let t2745 = t2740 + t2741;
-        let t2746 = c10 * t2730;
-        let t2747 = s10 * t2731;
-        let t2748 = c10 * t2731;
-        let t2749 = s10 * t2730;
-        let t2750 = t2746 + t2747;
-        let t2751 = t2748 - t2749;
-        let t2752 = t2746 - t2747;
-        let t2753 = t2748 + t2749;
-        let t2754 = t2732 - t2733;
-        let t2755 = t2734 + t2735;
-        let t2756 = c10 * t2754;
-        let t2757 = s10 * t2755;
-        let t2758 = c10 * t2755;
-        let t2759 = s10 * t2754;
-        let t2760 = t2756 + t2757;
-        let t2761 = t2758 - t2759;
-        let t2762 = t2756 - t2757;
-        let t2763 = t2758 + t2759;
-        let t2764 = c9 * t2724;
-        let t2765 = s9 * t2725;
-        let t2766 = c9 * t2725;
-        let t2767 = s9 * t2724;
-        let t2768 = t2764 + t2765;
-        let t2769 = t2766 - t2767;
-        let t2770 = c10 * t2768;
-        let t2771 = s10 * t2769;
-        let t2772 = c10 * t2769;
-        let t2773 = s10 * t2768;
-        let t2774 = t2770 + t2771;
-        let t2775 = t2772 - t2773;
-        let t2776 = t2770 - t2771;
-        let t2777 = t2772 + t2773;
-        let t2778 = t2764 - t2765;
-        let t2779 = t2766 + t2767;
-        let t2780 = c10 * t2778;
-        let t2781 = s10 * t2779;
-        let t2782 = c10 * t2779;
-        let t2783 = s10 * t2778;
-        let t2784 = t2780 + t2781;
-        let t2785 = t2782 - t2783;
-        let t2786 = t2780 - t2781;
-        let t2787 = t2782 + t2783;
-        let t2788 = t2726 - t2727;
-        let t2789 = t2728 + t2729;
-        let t2790 = c9 * t2788;
-        let t2791 = s9 * t2789;
-        let t2792 = c9 * t2789;
-        let t2793 = s9 * t2788;
-        let t2794 = t2790 + t2791;
-        let t2795 = t2792 - t2793;
-        let t2796 = c10 * t2794;
-        let t2797 = s10 * t2795;
-        let t2798 = c10 * t2795;
-        let t2799 = s10 * t2794;
-        let t2800 = t2796 + t2797;
-        let t2801 = t2798 - t2799;
-        let t2802 = t2796 - t2797;
-        let t2803 = t2798 + t2799;
-        let t2804 = c10 * t2788;
-        let t2805 = s10 * t2789;
-        let t2806 = c10 * t2789;
-        let t2807 = s10 * t2788;
-        let t2808 = t2804 + t2805;
-        let t2809 = t2806 - t2807;
-        let t2810 = t2804 - t2805;
-        let t2811 = t2806 + t2807;
-        let t2812 = t2790 - t2791;
-        let t2813 = t2792 + t2793;
-        let t2814 = c10 * t2812;
-        let t2815 = s10 * t2813;
-        let t2816 = c10 * t2813;
-        let t2817 = s10 * t2812;
-        let t2818 = t2814 + t2815;
-        let t2819 = t2816 - t2817;
-        let t2820 = t2814 - t2815;
-        let t2821 = t2816 + t2817;
+        let t753 = ::mmgen_runtime::__private::mul_add!(- s4, s3, t752);
+        let t754 = s4 * c3;
+        let t755 = ::mmgen_runtime::__private::mul_add!(c4, s3, t754);
+        let t756 = c5 * t753;
+        let t757 = s5 * t755;
+        let t758 = c5 * t755;
+        let t759 = s5 * t753;
+        let t760 = t756 + t757;
+        let t761 = t758 - t759;
+        let t762 = c6 * t760;
+        let t763 = s6 * t761;
+        let t764 = c6 * t761;
+        let t765 = s6 * t760;
+        let t766 = t762 + t763;
+        let t767 = t764 - t765;
+        let t768 = c7 * t766;
+        let t769 = s7 * t767;
+        let t770 = c7 * t767;
+        let t771 = s7 * t766;
+        let t772 = t768 + t769;
+        let t773 = t770 - t771;
+        let t774 = c8 * t772;
+        let t775 = s8 * t773;
+        let t776 = c8 * t773;
+        let t777 = s8 * t772;
+        let t778 = t774 + t775;
+        let t779 = t776 - t777;
+        let t780 = c9 * t778;
+        let t781 = s9 * t779;
+        let t782 = c9 * t779;
+        let t783 = s9 * t778;
+        let t784 = t780 + t781;
+        let t785 = t782 - t783;
+        let t786 = c10 * t784;
+        let t787 = s10 * t785;
+        let t788 = c10 * t785;
+        let t789 = s10 * t784;
+        let t790 = t786 + t787;
+        let t791 = t788 - t789;
+        let t792 = t786 - t787;
+        let t793 = t788 + t789;
+        let t794 = c10 * t778;
+        let t795 = s10 * t779;
+        let t796 = c10 * t779;
+        let t797 = s10 * t778;
+        let t798 = t794 + t795;
+        let t799 = t796 - t797;
+        let t800 = t794 - t795;
+        let t801 = t796 + t797;
+        let t802 = t780 - t781;
+        let t803 = t782 + t783;
+        let t804 = c10 * t802;
+        let t805 = s10 * t803;
+        let t806 = c10 * t803;
+        let t807 = s10 * t802;
+        let t808 = t804 + t805;
+        let t809 = t806 - t807;
+        let t810 = t804 - t805;
+        let t811 = t806 + t807;
+        let t812 = c9 * t772;
+        let t813 = s9 * t773;
+        let t814 = c9 * t773;
+        let t815 = s9 * t772;
+        let t816 = t812 + t813;
+        let t817 = t814 - t815;
+        let t818 = c10 * t816;
+        let t819 = s10 * t817;
+        let t820 = c10 * t817;
+        let t821 = s10 * t816;
+        let t822 = t818 + t819;
+        let t823 = t820 - t821;
+        let t824 = t818 - t819;
+        let t825 = t820 + t821;
+        let t826 = t812 - t813;
+        let t827 = t814 + t815;
+        let t828 = c10 * t826;
+        let t829 = s10 * t827;
+        let t830 = c10 * t827;
+        let t831 = s10 * t826;
+        let t832 = t828 + t829;
+        let t833 = t830 - t831;
+        let t834 = t828 - t829;
+        let t835 = t830 + t831;
+        let t836 = t774 - t775;
+        let t837 = t776 + t777;
+        let t838 = c9 * t836;
+        let t839 = s9 * t837;
+        let t840 = c9 * t837;
+        let t841 = s9 * t836;
+        let t842 = t838 + t839;
+        let t843 = t840 - t841;
+        let t844 = c10 * t842;
+        let t845 = s10 * t843;
+        let t846 = c10 * t843;
+        let t847 = s10 * t842;
+        let t848 = t844 + t845;
+        let t849 = t846 - t847;
+        let t850 = t844 - t845;
+        let t851 = t846 + t847;
+        let t852 = c10 * t836;
+        let t853 = s10 * t837;
+        let t854 = c10 * t837;
+        let t855 = s10 * t836;
+        let t856 = t852 + t853;
+        let t857 = t854 - t855;
+        let t858 = t852 - t853;
+        let t859 = t854 + t855;
+        let t860 = t838 - t839;
+        let t861 = t840 + t841;
+        let t862 = c10 * t860;
+        let t863 = s10 * t861;
+        let t864 = c10 * t861;
+        let t865 = s10 * t860;
+        let t866 = t862 + t863;
+        let t867 = t864 - t865;
+        let t868 = t862 - t863;
+        let t869 = t864 + t865;
+        let t870 = c8 * t766;
+        let t871 = s8 * t767;
+        let t872 = c8 * t767;
+        let t873 = s8 * t766;
+        let t874 = t870 + t871;
+        let t875 = t872 - t873;
+        let t876 = c9 * t874;
+        let t877 = s9 * t875;
+        let t878 = c9 * t875;
+        let t879 = s9 * t874;
+        let t880 = t876 + t877;
+        let t881 = t878 - t879;
+        let t882 = c10 * t880;
+        let t883 = s10 * t881;
+        let t884 = c10 * t881;
+        let t885 = s10 * t880;
+        let t886 = t882 + t883;
+        let t887 = t884 - t885;
+        let t888 = t882 - t883;
+        let t889 = t884 + t885;
+        let t890 = c10 * t874;
+        let t891 = s10 * t875;
+        let t892 = c10 * t875;
+        let t893 = s10 * t874;
+        let t894 = t890 + t891;
+        let t895 = t892 - t893;
+        let t896 = t890 - t891;
+        let t897 = t892 + t893;
+        let t898 = t876 - t877;
+        let t899 = t878 + t879;
+        let t900 = c10 * t898;
+        let t901 = s10 * t899;
+        let t902 = c10 * t899;
+        let t903 = s10 * t898;
+        let t904 = t900 + t901;
+        let t905 = t902 - t903;
+        let t906 = t900 - t901;
+        let t907 = t902 + t903;
+        let t908 = t870 - t871;
+        let t909 = t872 + t873;
+        let t910 = c9 * t908;
+        let t911 = s9 * t909;
+        let t912 = c9 * t909;
+        let t913 = s9 * t908;
+        let t914 = t910 + t911;
+        let t915 = t912 - t913;
+        let t916 = c10 * t914;
+        let t917 = s10 * t915;
+        let t918 = c10 * t915;
+        let t919 = s10 * t914;
+        let t920 = t916 + t917;
+        let t921 = t918 - t919;
+        let t922 = t916 - t917;
+        let t923 = t918 + t919;
+        let t924 = c10 * t908;
+        let t925 = s10 * t909;
+        let t926 = c10 * t909;
+        let t927 = s10 * t908;
+        let t928 = t924 + t925;
+        let t929 = t926 - t927;
+        let t930 = t924 - t925;
+        let t931 = t926 + t927;
+        let t932 = t910 - t911;
+        let t933 = t912 + t913;
+        let t934 = c10 * t932;
+        let t935 = s10 * t933;
+        let t936 = c10 * t933;
+        let t937 = s10 * t932;
+        let t938 = t934 + t935;
+        let t939 = t936 - t937;
+        let t940 = t934 - t935;
+        let t941 = t936 + t937;
+        let t942 = t768 - t769;
+        let t943 = t770 + t771;
+        let t944 = c8 * t942;
+        let t945 = s8 * t943;
+        let t946 = c8 * t943;
+        let t947 = s8 * t942;
+        let t948 = t944 + t945;
+        let t949 = t946 - t947;
+        let t950 = c9 * t948;
+        let t951 = s9 * t949;
+        let t952 = c9 * t949;
+        let t953 = s9 * t948;
+        let t954 = t950 + t951;
+        let t955 = t952 - t953;
+        let t956 = c10 * t954;
+        let t957 = s10 * t955;
+        let t958 = c10 * t955;
+        let t959 = s10 * t954;
+        let t960 = t956 + t957;
+        let t961 = t958 - t959;
+        let t962 = t956 - t957;
+        let t963 = t958 + t959;
+        let t964 = c10 * t948;
+        let t965 = s10 * t949;
+        let t966 = c10 * t949;
+        let t967 = s10 * t948;
+        let t968 = t964 + t965;
+        let t969 = t966 - t967;
+        let t970 = t964 - t965;
+        let t971 = t966 + t967;
+        let t972 = t950 - t951;
+        let t973 = t952 + t953;
+        let t974 = c10 * t972;
+        let t975 = s10 * t973;
+        let t976 = c10 * t973;
+        let t977 = s10 * t972;
+        let t978 = t974 + t975;
+        let t979 = t976 - t977;
+        let t980 = t974 - t975;
+        let t981 = t976 + t977;
+        let t982 = c9 * t942;
+        let t983 = s9 * t943;
+        let t984 = c9 * t943;
+        let t985 = s9 * t942;
+        let t986 = t982 + t983;
+        let t987 = t984 - t985;
+        let t988 = c10 * t986;
+        let t989 = s10 * t987;
+        let t990 = c10 * t987;
+        let t991 = s10 * t986;
+        let t992 = t988 + t989;
+        let t993 = t990 - t991;
+        let t994 = t988 - t989;
+        let t995 = t990 + t991;
+        let t996 = t982 - t983;
+        let t997 = t984 + t985;
+        let t998 = c10 * t996;
+        let t999 = s10 * t997;
+        let t1000 = c10 * t997;
+        let t1001 = s10 * t996;
+        let t1002 = t998 + t999;
+        let t1003 = t1000 - t1001;
+        let t1004 = t998 - t999;
+        let t1005 = t1000 + t1001;
+        let t1006 = t944 - t945;
+        let t1007 = t946 + t947;
+        let t1008 = c9 * t1006;
+        let t1009 = s9 * t1007;
+        let t1010 = c9 * t1007;
+        let t1011 = s9 * t1006;
+        let t1012 = t1008 + t1009;
+        let t1013 = t1010 - t1011;
+        let t1014 = c10 * t1012;
+        let t1015 = s10 * t1013;
+        let t1016 = c10 * t1013;
+        let t1017 = s10 * t1012;
+        let t1018 = t1014 + t1015;
+        let t1019 = t1016 - t1017;
+        let t1020 = t1014 - t1015;
+        let t1021 = t1016 + t1017;
+        let t1022 = c10 * t1006;
+        let t1023 = s10 * t1007;
+        let t1024 = c10 * t1007;
+        let t1025 = s10 * t1006;
+        let t1026 = t1022 + t1023;
+        let t1027 = t1024 - t1025;
+        let t1028 = t1022 - t1023;
+        let t1029 = t1024 + t1025;
+        let t1030 = t1008 - t1009;
+        let t1031 = t1010 + t1011;
+        let t1032 = c10 * t1030;
+        let t1033 = s10 * t1031;
+        let t1034 = c10 * t1031;
+        let t1035 = s10 * t1030;
+        let t1036 = t1032 + t1033;
+        let t1037 = t1034 - t1035;
+        let t1038 = t1032 - t1033;
+        let t1039 = t1034 + t1035;
+        let t1040 = c7 * t760;
+        let t1041 = s7 * t761;
+        let t1042 = c7 * t761;
+        let t1043 = s7 * t760;
+        let t1044 = t1040 + t1041;
+        let t1045 = t1042 - t1043;
+        let t1046 = c8 * t1044;
+        let t1047 = s8 * t1045;
+        let t1048 = c8 * t1045;
+        let t1049 = s8 * t1044;
+        let t1050 = t1046 + t1047;
+        let t1051 = t1048 - t1049;
+        let t1052 = c9 * t1050;
+        let t1053 = s9 * t1051;
+        let t1054 = c9 * t1051;
+        let t1055 = s9 * t1050;
+        let t1056 = t1052 + t1053;
+        let t1057 = t1054 - t1055;
+        let t1058 = c10 * t1056;
+        let t1059 = s10 * t1057;
+        let t1060 = c10 * t1057;
+        let t1061 = s10 * t1056;
+        let t1062 = t1058 + t1059;
+        let t1063 = t1060 - t1061;
+        let t1064 = t1058 - t1059;
+        let t1065 = t1060 + t1061;
+        let t1066 = c10 * t1050;
+        let t1067 = s10 * t1051;
+        let t1068 = c10 * t1051;
+        let t1069 = s10 * t1050;
+        let t1070 = t1066 + t1067;
+        let t1071 = t1068 - t1069;
+        let t1072 = t1066 - t1067;
+        let t1073 = t1068 + t1069;
+        let t1074 = t1052 - t1053;
+        let t1075 = t1054 + t1055;
+        let t1076 = c10 * t1074;
+        let t1077 = s10 * t1075;
+        let t1078 = c10 * t1075;
+        let t1079 = s10 * t1074;
+        let t1080 = t1076 + t1077;
+        let t1081 = t1078 - t1079;
+        let t1082 = t1076 - t1077;
+        let t1083 = t1078 + t1079;
+        let t1084 = c9 * t1044;
+        let t1085 = s9 * t1045;
+        let t1086 = c9 * t1045;
+        let t1087 = s9 * t1044;
+        let t1088 = t1084 + t1085;
+        let t1089 = t1086 - t1087;
+        let t1090 = c10 * t1088;
+        let t1091 = s10 * t1089;
+        let t1092 = c10 * t1089;
+        let t1093 = s10 * t1088;
+        let t1094 = t1090 + t1091;
+        let t1095 = t1092 - t1093;
+        let t1096 = t1090 - t1091;
+        let t1097 = t1092 + t1093;
+        let t1098 = t1084 - t1085;
+        let t1099 = t1086 + t1087;
+        let t1100 = c10 * t1098;
+        let t1101 = s10 * t1099;
+        let t1102 = c10 * t1099;
+        let t1103 = s10 * t1098;
+        let t1104 = t1100 + t1101;
+        let t1105 = t1102 - t1103;
+        let t1106 = t1100 - t1101;
+        let t1107 = t1102 + t1103;
+        let t1108 = t1046 - t1047;
+        let t1109 = t1048 + t1049;
+        let t1110 = c9 * t1108;
+        let t1111 = s9 * t1109;
+        let t1112 = c9 * t1109;
+        let t1113 = s9 * t1108;
+        let t1114 = t1110 + t1111;
+        let t1115 = t1112 - t1113;
+        let t1116 = c10 * t1114;
+        let t1117 = s10 * t1115;
+        let t1118 = c10 * t1115;
+        let t1119 = s10 * t1114;
+        let t1120 = t1116 + t1117;
+        let t1121 = t1118 - t1119;
+        let t1122 = t1116 - t1117;
+        let t1123 = t1118 + t1119;
+        let t1124 = c10 * t1108;
+        let t1125 = s10 * t1109;
+        let t1126 = c10 * t1109;
+        let t1127 = s10 * t1108;
+        let t1128 = t1124 + t1125;
+        let t1129 = t1126 - t1127;
+        let t1130 = t1124 - t1125;
+        let t1131 = t1126 + t1127;
+        let t1132 = t1110 - t1111;
+        let t1133 = t1112 + t1113;
+        let t1134 = c10 * t1132;
+        let t1135 = s10 * t1133;
+        let t1136 = c10 * t1133;
+        let t1137 = s10 * t1132;
+        let t1138 = t1134 + t1135;
+        let t1139 = t1136 - t1137;
+        let t1140 = t1134 - t1135;
+        let t1141 = t1136 + t1137;
+        let t1142 = t1040 - t1041;
+        let t1143 = t1042 + t1043;
+        let t1144 = c8 * t1142;
+        let t1145 = s8 * t1143;
+        let t1146 = c8 * t1143;
+        let t1147 = s8 * t1142;
+        let t1148 = t1144 + t1145;
+        let t1149 = t1146 - t1147;
+        let t1150 = c9 * t1148;
+        let t1151 = s9 * t1149;
+        let t1152 = c9 * t1149;
+        let t1153 = s9 * t1148;
+        let t1154 = t1150 + t1151;
+        let t1155 = t1152 - t1153;
+        let t1156 = c10 * t1154;
+        let t1157 = s10 * t1155;
+        let t1158 = c10 * t1155;
+        let t1159 = s10 * t1154;
+        let t1160 = t1156 + t1157;
+        let t1161 = t1158 - t1159;
+        let t1162 = t1156 - t1157;
+        let t1163 = t1158 + t1159;
+        let t1164 = c10 * t1148;
+        let t1165 = s10 * t1149;
+        let t1166 = c10 * t1149;
+        let t1167 = s10 * t1148;
+        let t1168 = t1164 + t1165;
+        let t1169 = t1166 - t1167;
+        let t1170 = t1164 - t1165;
+        let t1171 = t1166 + t1167;
+        let t1172 = t1150 - t1151;
+        let t1173 = t1152 + t1153;
+        let t1174 = c10 * t1172;
+        let t1175 = s10 * t1173;
+        let t1176 = c10 * t1173;
+        let t1177 = s10 * t1172;
+        let t1178 = t1174 + t1175;
+        let t1179 = t1176 - t1177;
+        let t1180 = t1174 - t1175;
+        let t1181 = t1176 + t1177;
+        let t1182 = c9 * t1142;
+        let t1183 = s9 * t1143;
+        let t1184 = c9 * t1143;
+        let t1185 = s9 * t1142;
+        let t1186 = t1182 + t1183;
+        let t1187 = t1184 - t1185;
+        let t1188 = c10 * t1186;
+        let t1189 = s10 * t1187;
+        let t1190 = c10 * t1187;
+        let t1191 = s10 * t1186;
+        let t1192 = t1188 + t1189;
+        let t1193 = t1190 - t1191;
+        let t1194 = t1188 - t1189;
+        let t1195 = t1190 + t1191;
+        let t1196 = t1182 - t1183;
+        let t1197 = t1184 + t1185;
+        let t1198 = c10 * t1196;
+        let t1199 = s10 * t1197;
+        let t1200 = c10 * t1197;
+        let t1201 = s10 * t1196;
+        let t1202 = t1198 + t1199;
+        let t1203 = t1200 - t1201;
+        let t1204 = t1198 - t1199;
+        let t1205 = t1200 + t1201;
+        let t1206 = t1144 - t1145;
+        let t1207 = t1146 + t1147;
+        let t1208 = c9 * t1206;
+        let t1209 = s9 * t1207;
+        let t1210 = c9 * t1207;
+        let t1211 = s9 * t1206;
+        let t1212 = t1208 + t1209;
+        let t1213 = t1210 - t1211;
+        let t1214 = c10 * t1212;
+        let t1215 = s10 * t1213;
+        let t1216 = c10 * t1213;
+        let t1217 = s10 * t1212;
+        let t1218 = t1214 + t1215;
+        let t1219 = t1216 - t1217;
+        let t1220 = t1214 - t1215;
+        let t1221 = t1216 + t1217;
+        let t1222 = c10 * t1206;
+        let t1223 = s10 * t1207;
+        let t1224 = c10 * t1207;
+        let t1225 = s10 * t1206;
+        let t1226 = t1222 + t1223;
+        let t1227 = t1224 - t1225;
+        let t1228 = t1222 - t1223;
+        let t1229 = t1224 + t1225;
+        let t1230 = t1208 - t1209;
+        let t1231 = t1210 + t1211;
+        let t1232 = c10 * t1230;
+        let t1233 = s10 * t1231;
+        let t1234 = c10 * t1231;
+        let t1235 = s10 * t1230;
+        let t1236 = t1232 + t1233;
+        let t1237 = t1234 - t1235;
+        let t1238 = t1232 - t1233;
+        let t1239 = t1234 + t1235;
+        let t1240 = t762 - t763;
+        let t1241 = t764 + t765;
+        let t1242 = c7 * t1240;
+        let t1243 = s7 * t1241;
+        let t1244 = c7 * t1241;
+        let t1245 = s7 * t1240;
+        let t1246 = t1242 + t1243;
+        let t1247 = t1244 - t1245;
+        let t1248 = c8 * t1246;
+        let t1249 = s8 * t1247;
+        let t1250 = c8 * t1247;
+        let t1251 = s8 * t1246;
+        let t1252 = t1248 + t1249;
+        let t1253 = t1250 - t1251;
+        let t1254 = c9 * t1252;
+        let t1255 = s9 * t1253;
+        let t1256 = c9 * t1253;
+        let t1257 = s9 * t1252;
+        let t1258 = t1254 + t1255;
+        let t1259 = t1256 - t1257;
+        let t1260 = c10 * t1258;
+        let t1261 = s10 * t1259;
+        let t1262 = c10 * t1259;
+        let t1263 = s10 * t1258;
+        let t1264 = t1260 + t1261;
+        let t1265 = t1262 - t1263;
+        let t1266 = t1260 - t1261;
+        let t1267 = t1262 + t1263;
+        let t1268 = c10 * t1252;
+        let t1269 = s10 * t1253;
+        let t1270 = c10 * t1253;
+        let t1271 = s10 * t1252;
+        let t1272 = t1268 + t1269;
+        let t1273 = t1270 - t1271;
+        let t1274 = t1268 - t1269;
+        let t1275 = t1270 + t1271;
+        let t1276 = t1254 - t1255;
+        let t1277 = t1256 + t1257;
+        let t1278 = c10 * t1276;
+        let t1279 = s10 * t1277;
+        let t1280 = c10 * t1277;
+        let t1281 = s10 * t1276;
+        let t1282 = t1278 + t1279;
+        let t1283 = t1280 - t1281;
+        let t1284 = t1278 - t1279;
+        let t1285 = t1280 + t1281;
+        let t1286 = c9 * t1246;
+        let t1287 = s9 * t1247;
+        let t1288 = c9 * t1247;
+        let t1289 = s9 * t1246;
+        let t1290 = t1286 + t1287;
+        let t1291 = t1288 - t1289;
+        let t1292 = c10 * t1290;
+        let t1293 = s10 * t1291;
+        let t1294 = c10 * t1291;
+        let t1295 = s10 * t1290;
+        let t1296 = t1292 + t1293;
+        let t1297 = t1294 - t1295;
+        let t1298 = t1292 - t1293;
+        let t1299 = t1294 + t1295;
+        let t1300 = t1286 - t1287;
+        let t1301 = t1288 + t1289;
+        let t1302 = c10 * t1300;
+        let t1303 = s10 * t1301;
+        let t1304 = c10 * t1301;
+        let t1305 = s10 * t1300;
+        let t1306 = t1302 + t1303;
+        let t1307 = t1304 - t1305;
+        let t1308 = t1302 - t1303;
+        let t1309 = t1304 + t1305;
+        let t1310 = t1248 - t1249;
+        let t1311 = t1250 + t1251;
+        let t1312 = c9 * t1310;
+        let t1313 = s9 * t1311;
+        let t1314 = c9 * t1311;
+        let t1315 = s9 * t1310;
+        let t1316 = t1312 + t1313;
+        let t1317 = t1314 - t1315;
+        let t1318 = c10 * t1316;
+        let t1319 = s10 * t1317;
+        let t1320 = c10 * t1317;
+        let t1321 = s10 * t1316;
+        let t1322 = t1318 + t1319;
+        let t1323 = t1320 - t1321;
+        let t1324 = t1318 - t1319;
+        let t1325 = t1320 + t1321;
+        let t1326 = c10 * t1310;
+        let t1327 = s10 * t1311;
+        let t1328 = c10 * t1311;
+        let t1329 = s10 * t1310;
+        let t1330 = t1326 + t1327;
+        let t1331 = t1328 - t1329;
+        let t1332 = t1326 - t1327;
+        let t1333 = t1328 + t1329;
+        let t1334 = t1312 - t1313;
+        let t1335 = t1314 + t1315;
+        let t1336 = c10 * t1334;
+        let t1337 = s10 * t1335;
+        let t1338 = c10 * t1335;
+        let t1339 = s10 * t1334;
+        let t1340 = t1336 + t1337;
+        let t1341 = t1338 - t1339;
+        let t1342 = t1336 - t1337;
+        let t1343 = t1338 + t1339;
+        let t1344 = c8 * t1240;
+        let t1345 = s8 * t1241;
+        let t1346 = c8 * t1241;
+        let t1347 = s8 * t1240;
+        let t1348 = t1344 + t1345;
+        let t1349 = t1346 - t1347;
+        let t1350 = c9 * t1348;
+        let t1351 = s9 * t1349;
+        let t1352 = c9 * t1349;
+        let t1353 = s9 * t1348;
+        let t1354 = t1350 + t1351;
+        let t1355 = t1352 - t1353;
+        let t1356 = c10 * t1354;
+        let t1357 = s10 * t1355;
+        let t1358 = c10 * t1355;
+        let t1359 = s10 * t1354;
+        let t1360 = t1356 + t1357;
+        let t1361 = t1358 - t1359;
+        let t1362 = t1356 - t1357;
+        let t1363 = t1358 + t1359;
+        let t1364 = c10 * t1348;
+        let t1365 = s10 * t1349;
+        let t1366 = c10 * t1349;
+        let t1367 = s10 * t1348;
+        let t1368 = t1364 + t1365;
+        let t1369 = t1366 - t1367;
+        let t1370 = t1364 - t1365;
+        let t1371 = t1366 + t1367;
+        let t1372 = t1350 - t1351;
+        let t1373 = t1352 + t1353;
+        let t1374 = c10 * t1372;
+        let t1375 = s10 * t1373;
+        let t1376 = c10 * t1373;
+        let t1377 = s10 * t1372;
+        let t1378 = t1374 + t1375;
+        let t1379 = t1376 - t1377;
+        let t1380 = t1374 - t1375;
+        let t1381 = t1376 + t1377;
+        let t1382 = t1344 - t1345;
+        let t1383 = t1346 + t1347;
+        let t1384 = c9 * t1382;
+        let t1385 = s9 * t1383;
+        let t1386 = c9 * t1383;
+        let t1387 = s9 * t1382;
+        let t1388 = t1384 + t1385;
+        let t1389 = t1386 - t1387;
+        let t1390 = c10 * t1388;
+        let t1391 = s10 * t1389;
+        let t1392 = c10 * t1389;
+        let t1393 = s10 * t1388;
+        let t1394 = t1390 + t1391;
+        let t1395 = t1392 - t1393;
+        let t1396 = t1390 - t1391;
+        let t1397 = t1392 + t1393;
+        let t1398 = c10 * t1382;
+        let t1399 = s10 * t1383;
+        let t1400 = c10 * t1383;
+        let t1401 = s10 * t1382;
+        let t1402 = t1398 + t1399;
+        let t1403 = t1400 - t1401;
+        let t1404 = t1398 - t1399;
+        let t1405 = t1400 + t1401;
+        let t1406 = t1384 - t1385;
+        let t1407 = t1386 + t1387;
+        let t1408 = c10 * t1406;
+        let t1409 = s10 * t1407;
+        let t1410 = c10 * t1407;
+        let t1411 = s10 * t1406;
+        let t1412 = t1408 + t1409;
+        let t1413 = t1410 - t1411;
+        let t1414 = t1408 - t1409;
+        let t1415 = t1410 + t1411;
+        let t1416 = t1242 - t1243;
+        let t1417 = t1244 + t1245;
+        let t1418 = c8 * t1416;
+        let t1419 = s8 * t1417;
+        let t1420 = c8 * t1417;
+        let t1421 = s8 * t1416;
+        let t1422 = t1418 + t1419;
+        let t1423 = t1420 - t1421;
+        let t1424 = c9 * t1422;
+        let t1425 = s9 * t1423;
+        let t1426 = c9 * t1423;
+        let t1427 = s9 * t1422;
+        let t1428 = t1424 + t1425;
+        let t1429 = t1426 - t1427;
+        let t1430 = c10 * t1428;
+        let t1431 = s10 * t1429;
+        let t1432 = c10 * t1429;
+        let t1433 = s10 * t1428;
+        let t1434 = t1430 + t1431;
+        let t1435 = t1432 - t1433;
+        let t1436 = t1430 - t1431;
+        let t1437 = t1432 + t1433;
+        let t1438 = c10 * t1422;
+        let t1439 = s10 * t1423;
+        let t1440 = c10 * t1423;
+        let t1441 = s10 * t1422;
+        let t1442 = t1438 + t1439;
+        let t1443 = t1440 - t1441;
+        let t1444 = t1438 - t1439;
+        let t1445 = t1440 + t1441;
+        let t1446 = t1424 - t1425;
+        let t1447 = t1426 + t1427;
+        let t1448 = c10 * t1446;
+        let t1449 = s10 * t1447;
+        let t1450 = c10 * t1447;
+        let t1451 = s10 * t1446;
+        let t1452 = t1448 + t1449;
+        let t1453 = t1450 - t1451;
+        let t1454 = t1448 - t1449;
+        let t1455 = t1450 + t1451;
+        let t1456 = c9 * t1416;
+        let t1457 = s9 * t1417;
+        let t1458 = c9 * t1417;
+        let t1459 = s9 * t1416;
+        let t1460 = t1456 + t1457;
+        let t1461 = t1458 - t1459;
+        let t1462 = c10 * t1460;
+        let t1463 = s10 * t1461;
+        let t1464 = c10 * t1461;
+        let t1465 = s10 * t1460;
+        let t1466 = t1462 + t1463;
+        let t1467 = t1464 - t1465;
+        let t1468 = t1462 - t1463;
+        let t1469 = t1464 + t1465;
+        let t1470 = t1456 - t1457;
+        let t1471 = t1458 + t1459;
+        let t1472 = c10 * t1470;
+        let t1473 = s10 * t1471;
+        let t1474 = c10 * t1471;
+        let t1475 = s10 * t1470;
+        let t1476 = t1472 + t1473;
+        let t1477 = t1474 - t1475;
+        let t1478 = t1472 - t1473;
+        let t1479 = t1474 + t1475;
+        let t1480 = t1418 - t1419;
+        let t1481 = t1420 + t1421;
+        let t1482 = c9 * t1480;
+        let t1483 = s9 * t1481;
+        let t1484 = c9 * t1481;
+        let t1485 = s9 * t1480;
+        let t1486 = t1482 + t1483;
+        let t1487 = t1484 - t1485;
+        let t1488 = c10 * t1486;
+        let t1489 = s10 * t1487;
+        let t1490 = c10 * t1487;
+        let t1491 = s10 * t1486;
+        let t1492 = t1488 + t1489;
+        let t1493 = t1490 - t1491;
+        let t1494 = t1488 - t1489;
+        let t1495 = t1490 + t1491;
+        let t1496 = c10 * t1480;
+        let t1497 = s10 * t1481;
+        let t1498 = c10 * t1481;
+        let t1499 = s10 * t1480;
+        let t1500 = t1496 + t1497;
+        let t1501 = t1498 - t1499;
+        let t1502 = t1496 - t1497;
+        let t1503 = t1498 + t1499;
+        let t1504 = t1482 - t1483;
+        let t1505 = t1484 + t1485;
+        let t1506 = c10 * t1504;
+        let t1507 = s10 * t1505;
+        let t1508 = c10 * t1505;
+        let t1509 = s10 * t1504;
+        let t1510 = t1506 + t1507;
+        let t1511 = t1508 - t1509;
+        let t1512 = t1506 - t1507;
+        let t1513 = t1508 + t1509;
+        let t1514 = c6 * t753;
+        let t1515 = s6 * t755;
+        let t1516 = c6 * t755;
+        let t1517 = s6 * t753;
+        let t1518 = t1514 + t1515;
+        let t1519 = t1516 - t1517;
+        let t1520 = c7 * t1518;
+        let t1521 = s7 * t1519;
+        let t1522 = c7 * t1519;
+        let t1523 = s7 * t1518;
+        let t1524 = t1520 + t1521;
+        let t1525 = t1522 - t1523;
+        let t1526 = c8 * t1524;
+        let t1527 = s8 * t1525;
+        let t1528 = c8 * t1525;
+        let t1529 = s8 * t1524;
+        let t1530 = t1526 + t1527;
+        let t1531 = t1528 - t1529;
+        let t1532 = c9 * t1530;
+        let t1533 = s9 * t1531;
+        let t1534 = c9 * t1531;
+        let t1535 = s9 * t1530;
+        let t1536 = t1532 + t1533;
+        let t1537 = t1534 - t1535;
+        let t1538 = c10 * t1536;
+        let t1539 = s10 * t1537;
+        let t1540 = c10 * t1537;
+        let t1541 = s10 * t1536;
+        let t1542 = t1538 + t1539;
+        let t1543 = t1540 - t1541;
+        let t1544 = t1538 - t1539;
+        let t1545 = t1540 + t1541;
+        let t1546 = c10 * t1530;
+        let t1547 = s10 * t1531;
+        let t1548 = c10 * t1531;
+        let t1549 = s10 * t1530;
+        let t1550 = t1546 + t1547;
+        let t1551 = t1548 - t1549;
+        let t1552 = t1546 - t1547;
+        let t1553 = t1548 + t1549;
+        let t1554 = t1532 - t1533;
+        let t1555 = t1534 + t1535;
+        let t1556 = c10 * t1554;
+        let t1557 = s10 * t1555;
+        let t1558 = c10 * t1555;
+        let t1559 = s10 * t1554;
+        let t1560 = t1556 + t1557;
+        let t1561 = t1558 - t1559;
+        let t1562 = t1556 - t1557;
+        let t1563 = t1558 + t1559;
+        let t1564 = c9 * t1524;
+        let t1565 = s9 * t1525;
+        let t1566 = c9 * t1525;
+        let t1567 = s9 * t1524;
+        let t1568 = t1564 + t1565;
+        let t1569 = t1566 - t1567;
+        let t1570 = c10 * t1568;
+        let t1571 = s10 * t1569;
+        let t1572 = c10 * t1569;
+        let t1573 = s10 * t1568;
+        let t1574 = t1570 + t1571;
+        let t1575 = t1572 - t1573;
+        let t1576 = t1570 - t1571;
+        let t1577 = t1572 + t1573;
+        let t1578 = t1564 - t1565;
+        let t1579 = t1566 + t1567;
+        let t1580 = c10 * t1578;
+        let t1581 = s10 * t1579;
+        let t1582 = c10 * t1579;
+        let t1583 = s10 * t1578;
+        let t1584 = t1580 + t1581;
+        let t1585 = t1582 - t1583;
+        let t1586 = t1580 - t1581;
+        let t1587 = t1582 + t1583;
+        let t1588 = t1526 - t1527;
+        let t1589 = t1528 + t1529;
+        let t1590 = c9 * t1588;
+        let t1591 = s9 * t1589;
+        let t1592 = c9 * t1589;
+        let t1593 = s9 * t1588;
+        let t1594 = t1590 + t1591;
+        let t1595 = t1592 - t1593;
+        let t1596 = c10 * t1594;
+        let t1597 = s10 * t1595;
+        let t1598 = c10 * t1595;
+        let t1599 = s10 * t1594;
+        let t1600 = t1596 + t1597;
+        let t1601 = t1598 - t1599;
+        let t1602 = t1596 - t1597;
+        let t1603 = t1598 + t1599;
+        let t1604 = c10 * t1588;
+        let t1605 = s10 * t1589;
+        let t1606 = c10 * t1589;
+        let t1607 = s10 * t1588;
+        let t1608 = t1604 + t1605;
+        let t1609 = t1606 - t1607;
+        let t1610 = t1604 - t1605;
+        let t1611 = t1606 + t1607;
+        let t1612 = t1590 - t1591;
+        let t1613 = t1592 + t1593;
+        let t1614 = c10 * t1612;
+        let t1615 = s10 * t1613;
+        let t1616 = c10 * t1613;
+        let t1617 = s10 * t1612;
+        let t1618 = t1614 + t1615;
+        let t1619 = t1616 - t1617;
+        let t1620 = t1614 - t1615;
+        let t1621 = t1616 + t1617;
+        let t1622 = c8 * t1518;
+        let t1623 = s8 * t1519;
+        let t1624 = c8 * t1519;
+        let t1625 = s8 * t1518;
+        let t1626 = t1622 + t1623;
+        let t1627 = t1624 - t1625;
+        let t1628 = c9 * t1626;
+        let t1629 = s9 * t1627;
+        let t1630 = c9 * t1627;
+        let t1631 = s9 * t1626;
+        let t1632 = t1628 + t1629;
+        let t1633 = t1630 - t1631;
+        let t1634 = c10 * t1632;
+        let t1635 = s10 * t1633;
+        let t1636 = c10 * t1633;
+        let t1637 = s10 * t1632;
+        let t1638 = t1634 + t1635;
+        let t1639 = t1636 - t1637;
+        let t1640 = t1634 - t1635;
+        let t1641 = t1636 + t1637;
+        let t1642 = c10 * t1626;
+        let t1643 = s10 * t1627;
+        let t1644 = c10 * t1627;
+        let t1645 = s10 * t1626;
+        let t1646 = t1642 + t1643;
+        let t1647 = t1644 - t1645;
+        let t1648 = t1642 - t1643;
+        let t1649 = t1644 + t1645;
+        let t1650 = t1628 - t1629;
+        let t1651 = t1630 + t1631;
+        let t1652 = c10 * t1650;
+        let t1653 = s10 * t1651;
+        let t1654 = c10 * t1651;
+        let t1655 = s10 * t1650;
+        let t1656 = t1652 + t1653;
+        let t1657 = t1654 - t1655;
+        let t1658 = t1652 - t1653;
+        let t1659 = t1654 + t1655;
+        let t1660 = t1622 - t1623;
+        let t1661 = t1624 + t1625;
+        let t1662 = c9 * t1660;
+        let t1663 = s9 * t1661;
+        let t1664 = c9 * t1661;
+        let t1665 = s9 * t1660;
+        let t1666 = t1662 + t1663;
+        let t1667 = t1664 - t1665;
+        let t1668 = c10 * t1666;
+        let t1669 = s10 * t1667;
+        let t1670 = c10 * t1667;
+        let t1671 = s10 * t1666;
+        let t1672 = t1668 + t1669;
+        let t1673 = t1670 - t1671;
+        let t1674 = t1668 - t1669;
+        let t1675 = t1670 + t1671;
+        let t1676 = c10 * t1660;
+        let t1677 = s10 * t1661;
+        let t1678 = c10 * t1661;
+        let t1679 = s10 * t1660;
+        let t1680 = t1676 + t1677;
+        let t1681 = t1678 - t1679;
+        let t1682 = t1676 - t1677;
+        let t1683 = t1678 + t1679;
+        let t1684 = t1662 - t1663;
+        let t1685 = t1664 + t1665;
+        let t1686 = c10 * t1684;
+        let t1687 = s10 * t1685;
+        let t1688 = c10 * t1685;
+        let t1689 = s10 * t1684;
+        let t1690 = t1686 + t1687;
+        let t1691 = t1688 - t1689;
+        let t1692 = t1686 - t1687;
+        let t1693 = t1688 + t1689;
+        let t1694 = t1520 - t1521;
+        let t1695 = t1522 + t1523;
+        let t1696 = c8 * t1694;
+        let t1697 = s8 * t1695;
+        let t1698 = c8 * t1695;
+        let t1699 = s8 * t1694;
+        let t1700 = t1696 + t1697;
+        let t1701 = t1698 - t1699;
+        let t1702 = c9 * t1700;
+        let t1703 = s9 * t1701;
+        let t1704 = c9 * t1701;
+        let t1705 = s9 * t1700;
+        let t1706 = t1702 + t1703;
+        let t1707 = t1704 - t1705;
+        let t1708 = c10 * t1706;
+        let t1709 = s10 * t1707;
+        let t1710 = c10 * t1707;
+        let t1711 = s10 * t1706;
+        let t1712 = t1708 + t1709;
+        let t1713 = t1710 - t1711;
+        let t1714 = t1708 - t1709;
+        let t1715 = t1710 + t1711;
+        let t1716 = c10 * t1700;
+        let t1717 = s10 * t1701;
+        let t1718 = c10 * t1701;
+        let t1719 = s10 * t1700;
+        let t1720 = t1716 + t1717;
+        let t1721 = t1718 - t1719;
+        let t1722 = t1716 - t1717;
+        let t1723 = t1718 + t1719;
+        let t1724 = t1702 - t1703;
+        let t1725 = t1704 + t1705;
+        let t1726 = c10 * t1724;
+        let t1727 = s10 * t1725;
+        let t1728 = c10 * t1725;
+        let t1729 = s10 * t1724;
+        let t1730 = t1726 + t1727;
+        let t1731 = t1728 - t1729;
+        let t1732 = t1726 - t1727;
+        let t1733 = t1728 + t1729;
+        let t1734 = c9 * t1694;
+        let t1735 = s9 * t1695;
+        let t1736 = c9 * t1695;
+        let t1737 = s9 * t1694;
+        let t1738 = t1734 + t1735;
+        let t1739 = t1736 - t1737;
+        let t1740 = c10 * t1738;
+        let t1741 = s10 * t1739;
+        let t1742 = c10 * t1739;
+        let t1743 = s10 * t1738;
+        let t1744 = t1740 + t1741;
+        let t1745 = t1742 - t1743;
+        let t1746 = t1740 - t1741;
+        let t1747 = t1742 + t1743;
+        let t1748 = t1734 - t1735;
+        let t1749 = t1736 + t1737;
+        let t1750 = c10 * t1748;
+        let t1751 = s10 * t1749;
+        let t1752 = c10 * t1749;
+        let t1753 = s10 * t1748;
+        let t1754 = t1750 + t1751;
+        let t1755 = t1752 - t1753;
+        let t1756 = t1750 - t1751;
+        let t1757 = t1752 + t1753;
+        let t1758 = t1696 - t1697;
+        let t1759 = t1698 + t1699;
+        let t1760 = c9 * t1758;
+        let t1761 = s9 * t1759;
+        let t1762 = c9 * t1759;
+        let t1763 = s9 * t1758;
+        let t1764 = t1760 + t1761;
+        let t1765 = t1762 - t1763;
+        let t1766 = c10 * t1764;
+        let t1767 = s10 * t1765;
+        let t1768 = c10 * t1765;
+        let t1769 = s10 * t1764;
+        let t1770 = t1766 + t1767;
+        let t1771 = t1768 - t1769;
+        let t1772 = t1766 - t1767;
+        let t1773 = t1768 + t1769;
+        let t1774 = c10 * t1758;
+        let t1775 = s10 * t1759;
+        let t1776 = c10 * t1759;
+        let t1777 = s10 * t1758;
+        let t1778 = t1774 + t1775;
+        let t1779 = t1776 - t1777;
+        let t1780 = t1774 - t1775;
+        let t1781 = t1776 + t1777;
+        let t1782 = t1760 - t1761;
+        let t1783 = t1762 + t1763;
+        let t1784 = c10 * t1782;
+        let t1785 = s10 * t1783;
+        let t1786 = c10 * t1783;
+        let t1787 = s10 * t1782;
+        let t1788 = t1784 + t1785;
+        let t1789 = t1786 - t1787;
+        let t1790 = t1784 - t1785;
+        let t1791 = t1786 + t1787;
+        let t1792 = t1514 - t1515;
+        let t1793 = t1516 + t1517;
+        let t1794 = c7 * t1792;
+        let t1795 = s7 * t1793;
+        let t1796 = c7 * t1793;
+        let t1797 = s7 * t1792;
+        let t1798 = t1794 + t1795;
+        let t1799 = t1796 - t1797;
+        let t1800 = c8 * t1798;
+        let t1801 = s8 * t1799;
+        let t1802 = c8 * t1799;
+        let t1803 = s8 * t1798;
+        let t1804 = t1800 + t1801;
+        let t1805 = t1802 - t1803;
+        let t1806 = c9 * t1804;
+        let t1807 = s9 * t1805;
+        let t1808 = c9 * t1805;
+        let t1809 = s9 * t1804;
+        let t1810 = t1806 + t1807;
+        let t1811 = t1808 - t1809;
+        let t1812 = c10 * t1810;
+        let t1813 = s10 * t1811;
+        let t1814 = c10 * t1811;
+        let t1815 = s10 * t1810;
+        let t1816 = t1812 + t1813;
+        let t1817 = t1814 - t1815;
+        let t1818 = t1812 - t1813;
+        let t1819 = t1814 + t1815;
+        let t1820 = c10 * t1804;
+        let t1821 = s10 * t1805;
+        let t1822 = c10 * t1805;
+        let t1823 = s10 * t1804;
+        let t1824 = t1820 + t1821;
+        let t1825 = t1822 - t1823;
+        let t1826 = t1820 - t1821;
+        let t1827 = t1822 + t1823;
+        let t1828 = t1806 - t1807;
+        let t1829 = t1808 + t1809;
+        let t1830 = c10 * t1828;
+        let t1831 = s10 * t1829;
+        let t1832 = c10 * t1829;
+        let t1833 = s10 * t1828;
+        let t1834 = t1830 + t1831;
+        let t1835 = t1832 - t1833;
+        let t1836 = t1830 - t1831;
+        let t1837 = t1832 + t1833;
+        let t1838 = c9 * t1798;
+        let t1839 = s9 * t1799;
+        let t1840 = c9 * t1799;
+        let t1841 = s9 * t1798;
+        let t1842 = t1838 + t1839;
+        let t1843 = t1840 - t1841;
+        let t1844 = c10 * t1842;
+        let t1845 = s10 * t1843;
+        let t1846 = c10 * t1843;
+        let t1847 = s10 * t1842;
+        let t1848 = t1844 + t1845;
+        let t1849 = t1846 - t1847;
+        let t1850 = t1844 - t1845;
+        let t1851 = t1846 + t1847;
+        let t1852 = t1838 - t1839;
+        let t1853 = t1840 + t1841;
+        let t1854 = c10 * t1852;
+        let t1855 = s10 * t1853;
+        let t1856 = c10 * t1853;
+        let t1857 = s10 * t1852;
+        let t1858 = t1854 + t1855;
+        let t1859 = t1856 - t1857;
+        let t1860 = t1854 - t1855;
+        let t1861 = t1856 + t1857;
+        let t1862 = t1800 - t1801;
+        let t1863 = t1802 + t1803;
+        let t1864 = c9 * t1862;
+        let t1865 = s9 * t1863;
+        let t1866 = c9 * t1863;
+        let t1867 = s9 * t1862;
+        let t1868 = t1864 + t1865;
+        let t1869 = t1866 - t1867;
+        let t1870 = c10 * t1868;
+        let t1871 = s10 * t1869;
+        let t1872 = c10 * t1869;
+        let t1873 = s10 * t1868;
+        let t1874 = t1870 + t1871;
+        let t1875 = t1872 - t1873;
+        let t1876 = t1870 - t1871;
+        let t1877 = t1872 + t1873;
+        let t1878 = c10 * t1862;
+        let t1879 = s10 * t1863;
+        let t1880 = c10 * t1863;
+        let t1881 = s10 * t1862;
+        let t1882 = t1878 + t1879;
+        let t1883 = t1880 - t1881;
+        let t1884 = t1878 - t1879;
+        let t1885 = t1880 + t1881;
+        let t1886 = t1864 - t1865;
+        let t1887 = t1866 + t1867;
+        let t1888 = c10 * t1886;
+        let t1889 = s10 * t1887;
+        let t1890 = c10 * t1887;
+        let t1891 = s10 * t1886;
+        let t1892 = t1888 + t1889;
+        let t1893 = t1890 - t1891;
+        let t1894 = t1888 - t1889;
+        let t1895 = t1890 + t1891;
+        let t1896 = c8 * t1792;
+        let t1897 = s8 * t1793;
+        let t1898 = c8 * t1793;
+        let t1899 = s8 * t1792;
+        let t1900 = t1896 + t1897;
+        let t1901 = t1898 - t1899;
+        let t1902 = c9 * t1900;
+        let t1903 = s9 * t1901;
+        let t1904 = c9 * t1901;
+        let t1905 = s9 * t1900;
+        let t1906 = t1902 + t1903;
+        let t1907 = t1904 - t1905;
+        let t1908 = c10 * t1906;
+        let t1909 = s10 * t1907;
+        let t1910 = c10 * t1907;
+        let t1911 = s10 * t1906;
+        let t1912 = t1908 + t1909;
+        let t1913 = t1910 - t1911;
+        let t1914 = t1908 - t1909;
+        let t1915 = t1910 + t1911;
+        let t1916 = c10 * t1900;
+        let t1917 = s10 * t1901;
+        let t1918 = c10 * t1901;
+        let t1919 = s10 * t1900;
+        let t1920 = t1916 + t1917;
+        let t1921 = t1918 - t1919;
+        let t1922 = t1916 - t1917;
+        let t1923 = t1918 + t1919;
+        let t1924 = t1902 - t1903;
+        let t1925 = t1904 + t1905;
+        let t1926 = c10 * t1924;
+        let t1927 = s10 * t1925;
+        let t1928 = c10 * t1925;
+        let t1929 = s10 * t1924;
+        let t1930 = t1926 + t1927;
+        let t1931 = t1928 - t1929;
+        let t1932 = t1926 - t1927;
+        let t1933 = t1928 + t1929;
+        let t1934 = t1896 - t1897;
+        let t1935 = t1898 + t1899;
+        let t1936 = c9 * t1934;
+        let t1937 = s9 * t1935;
+        let t1938 = c9 * t1935;
+        let t1939 = s9 * t1934;
+        let t1940 = t1936 + t1937;
+        let t1941 = t1938 - t1939;
+        let t1942 = c10 * t1940;
+        let t1943 = s10 * t1941;
+        let t1944 = c10 * t1941;
+        let t1945 = s10 * t1940;
+        let t1946 = t1942 + t1943;
+        let t1947 = t1944 - t1945;
+        let t1948 = t1942 - t1943;
+        let t1949 = t1944 + t1945;
+        let t1950 = c10 * t1934;
+        let t1951 = s10 * t1935;
+        let t1952 = c10 * t1935;
+        let t1953 = s10 * t1934;
+        let t1954 = t1950 + t1951;
+        let t1955 = t1952 - t1953;
+        let t1956 = t1950 - t1951;
+        let t1957 = t1952 + t1953;
+        let t1958 = t1936 - t1937;
+        let t1959 = t1938 + t1939;
+        let t1960 = c10 * t1958;
+        let t1961 = s10 * t1959;
+        let t1962 = c10 * t1959;
+        let t1963 = s10 * t1958;
+        let t1964 = t1960 + t1961;
+        let t1965 = t1962 - t1963;
+        let t1966 = t1960 - t1961;
+        let t1967 = t1962 + t1963;
+        let t1968 = t1794 - t1795;
+        let t1969 = t1796 + t1797;
+        let t1970 = c8 * t1968;
+        let t1971 = s8 * t1969;
+        let t1972 = c8 * t1969;
+        let t1973 = s8 * t1968;
+        let t1974 = t1970 + t1971;
+        let t1975 = t1972 - t1973;
+        let t1976 = c9 * t1974;
+        let t1977 = s9 * t1975;
+        let t1978 = c9 * t1975;
+        let t1979 = s9 * t1974;
+        let t1980 = t1976 + t1977;
+        let t1981 = t1978 - t1979;
+        let t1982 = c10 * t1980;
+        let t1983 = s10 * t1981;
+        let t1984 = c10 * t1981;
+        let t1985 = s10 * t1980;
+        let t1986 = t1982 + t1983;
+        let t1987 = t1984 - t1985;
+        let t1988 = t1982 - t1983;
+        let t1989 = t1984 + t1985;
+        let t1990 = c10 * t1974;
+        let t1991 = s10 * t1975;
+        let t1992 = c10 * t1975;
+        let t1993 = s10 * t1974;
+        let t1994 = t1990 + t1991;
+        let t1995 = t1992 - t1993;
+        let t1996 = t1990 - t1991;
+        let t1997 = t1992 + t1993;
+        let t1998 = t1976 - t1977;
+        let t1999 = t1978 + t1979;
+        let t2000 = c10 * t1998;
+        let t2001 = s10 * t1999;
+        let t2002 = c10 * t1999;
+        let t2003 = s10 * t1998;
+        let t2004 = t2000 + t2001;
+        let t2005 = t2002 - t2003;
+        let t2006 = t2000 - t2001;
+        let t2007 = t2002 + t2003;
+        let t2008 = c9 * t1968;
+        let t2009 = s9 * t1969;
+        let t2010 = c9 * t1969;
+        let t2011 = s9 * t1968;
+        let t2012 = t2008 + t2009;
+        let t2013 = t2010 - t2011;
+        let t2014 = c10 * t2012;
+        let t2015 = s10 * t2013;
+        let t2016 = c10 * t2013;
+        let t2017 = s10 * t2012;
+        let t2018 = t2014 + t2015;
+        let t2019 = t2016 - t2017;
+        let t2020 = t2014 - t2015;
+        let t2021 = t2016 + t2017;
+        let t2022 = t2008 - t2009;
+        let t2023 = t2010 + t2011;
+        let t2024 = c10 * t2022;
+        let t2025 = s10 * t2023;
+        let t2026 = c10 * t2023;
+        let t2027 = s10 * t2022;
+        let t2028 = t2024 + t2025;
+        let t2029 = t2026 - t2027;
+        let t2030 = t2024 - t2025;
+        let t2031 = t2026 + t2027;
+        let t2032 = t1970 - t1971;
+        let t2033 = t1972 + t1973;
+        let t2034 = c9 * t2032;
+        let t2035 = s9 * t2033;
+        let t2036 = c9 * t2033;
+        let t2037 = s9 * t2032;
+        let t2038 = t2034 + t2035;
+        let t2039 = t2036 - t2037;
+        let t2040 = c10 * t2038;
+        let t2041 = s10 * t2039;
+        let t2042 = c10 * t2039;
+        let t2043 = s10 * t2038;
+        let t2044 = t2040 + t2041;
+        let t2045 = t2042 - t2043;
+        let t2046 = t2040 - t2041;
+        let t2047 = t2042 + t2043;
+        let t2048 = c10 * t2032;
+        let t2049 = s10 * t2033;
+        let t2050 = c10 * t2033;
+        let t2051 = s10 * t2032;
+        let t2052 = t2048 + t2049;
+        let t2053 = t2050 - t2051;
+        let t2054 = t2048 - t2049;
+        let t2055 = t2050 + t2051;
+        let t2056 = t2034 - t2035;
+        let t2057 = t2036 + t2037;
+        let t2058 = c10 * t2056;
+        let t2059 = s10 * t2057;
+        let t2060 = c10 * t2057;
+        let t2061 = s10 * t2056;
+        let t2062 = t2058 + t2059;
+        let t2063 = t2060 - t2061;
+        let t2064 = t2058 - t2059;
+        let t2065 = t2060 + t2061;
+        let t2066 = t756 - t757;
+        let t2067 = t758 + t759;
+        let t2068 = c6 * t2066;
+        let t2069 = s6 * t2067;
+        let t2070 = c6 * t2067;
+        let t2071 = s6 * t2066;
+        let t2072 = t2068 + t2069;
+        let t2073 = t2070 - t2071;
+        let t2074 = c7 * t2072;
+        let t2075 = s7 * t2073;
+        let t2076 = c7 * t2073;
+        let t2077 = s7 * t2072;
+        let t2078 = t2074 + t2075;
+        let t2079 = t2076 - t2077;
+        let t2080 = c8 * t2078;
+        let t2081 = s8 * t2079;
+        let t2082 = c8 * t2079;
+        let t2083 = s8 * t2078;
+        let t2084 = t2080 + t2081;
+        let t2085 = t2082 - t2083;
+        let t2086 = c9 * t2084;
+        let t2087 = s9 * t2085;
+        let t2088 = c9 * t2085;
+        let t2089 = s9 * t2084;
+        let t2090 = t2086 + t2087;
+        let t2091 = t2088 - t2089;
+        let t2092 = c10 * t2090;
+        let t2093 = s10 * t2091;
+        let t2094 = c10 * t2091;
+        let t2095 = s10 * t2090;
+        let t2096 = t2092 + t2093;
+        let t2097 = t2094 - t2095;
+        let t2098 = t2092 - t2093;
+        let t2099 = t2094 + t2095;
+        let t2100 = c10 * t2084;
+        let t2101 = s10 * t2085;
+        let t2102 = c10 * t2085;
+        let t2103 = s10 * t2084;
+        let t2104 = t2100 + t2101;
+        let t2105 = t2102 - t2103;
+        let t2106 = t2100 - t2101;
+        let t2107 = t2102 + t2103;
+        let t2108 = t2086 - t2087;
+        let t2109 = t2088 + t2089;
+        let t2110 = c10 * t2108;
+        let t2111 = s10 * t2109;
+        let t2112 = c10 * t2109;
+        let t2113 = s10 * t2108;
+        let t2114 = t2110 + t2111;
+        let t2115 = t2112 - t2113;
+        let t2116 = t2110 - t2111;
+        let t2117 = t2112 + t2113;
+        let t2118 = c9 * t2078;
+        let t2119 = s9 * t2079;
+        let t2120 = c9 * t2079;
+        let t2121 = s9 * t2078;
+        let t2122 = t2118 + t2119;
+        let t2123 = t2120 - t2121;
+        let t2124 = c10 * t2122;
+        let t2125 = s10 * t2123;
+        let t2126 = c10 * t2123;
+        let t2127 = s10 * t2122;
+        let t2128 = t2124 + t2125;
+        let t2129 = t2126 - t2127;
+        let t2130 = t2124 - t2125;
+        let t2131 = t2126 + t2127;
+        let t2132 = t2118 - t2119;
+        let t2133 = t2120 + t2121;
+        let t2134 = c10 * t2132;
+        let t2135 = s10 * t2133;
+        let t2136 = c10 * t2133;
+        let t2137 = s10 * t2132;
+        let t2138 = t2134 + t2135;
+        let t2139 = t2136 - t2137;
+        let t2140 = t2134 - t2135;
+        let t2141 = t2136 + t2137;
+        let t2142 = t2080 - t2081;
+        let t2143 = t2082 + t2083;
+        let t2144 = c9 * t2142;
+        let t2145 = s9 * t2143;
+        let t2146 = c9 * t2143;
+        let t2147 = s9 * t2142;
+        let t2148 = t2144 + t2145;
+        let t2149 = t2146 - t2147;
+        let t2150 = c10 * t2148;
+        let t2151 = s10 * t2149;
+        let t2152 = c10 * t2149;
+        let t2153 = s10 * t2148;
+        let t2154 = t2150 + t2151;
+        let t2155 = t2152 - t2153;
+        let t2156 = t2150 - t2151;
+        let t2157 = t2152 + t2153;
+        let t2158 = c10 * t2142;
+        let t2159 = s10 * t2143;
+        let t2160 = c10 * t2143;
+        let t2161 = s10 * t2142;
+        let t2162 = t2158 + t2159;
+        let t2163 = t2160 - t2161;
+        let t2164 = t2158 - t2159;
+        let t2165 = t2160 + t2161;
+        let t2166 = t2144 - t2145;
+        let t2167 = t2146 + t2147;
+        let t2168 = c10 * t2166;
+        let t2169 = s10 * t2167;
+        let t2170 = c10 * t2167;
+        let t2171 = s10 * t2166;
+        let t2172 = t2168 + t2169;
+        let t2173 = t2170 - t2171;
+        let t2174 = t2168 - t2169;
+        let t2175 = t2170 + t2171;
+        let t2176 = c8 * t2072;
+        let t2177 = s8 * t2073;
+        let t2178 = c8 * t2073;
+        let t2179 = s8 * t2072;
+        let t2180 = t2176 + t2177;
+        let t2181 = t2178 - t2179;
+        let t2182 = c9 * t2180;
+        let t2183 = s9 * t2181;
+        let t2184 = c9 * t2181;
+        let t2185 = s9 * t2180;
+        let t2186 = t2182 + t2183;
+        let t2187 = t2184 - t2185;
+        let t2188 = c10 * t2186;
+        let t2189 = s10 * t2187;
+        let t2190 = c10 * t2187;
+        let t2191 = s10 * t2186;
+        let t2192 = t2188 + t2189;
+        let t2193 = t2190 - t2191;
+        let t2194 = t2188 - t2189;
+        let t2195 = t2190 + t2191;
+        let t2196 = c10 * t2180;
+        let t2197 = s10 * t2181;
+        let t2198 = c10 * t2181;
+        let t2199 = s10 * t2180;
+        let t2200 = t2196 + t2197;
+        let t2201 = t2198 - t2199;
+        let t2202 = t2196 - t2197;
+        let t2203 = t2198 + t2199;
+        let t2204 = t2182 - t2183;
+        let t2205 = t2184 + t2185;
+        let t2206 = c10 * t2204;
+        let t2207 = s10 * t2205;
+        let t2208 = c10 * t2205;
+        let t2209 = s10 * t2204;
+        let t2210 = t2206 + t2207;
+        let t2211 = t2208 - t2209;
+        let t2212 = t2206 - t2207;
+        let t2213 = t2208 + t2209;
+        let t2214 = t2176 - t2177;
+        let t2215 = t2178 + t2179;
+        let t2216 = c9 * t2214;
+        let t2217 = s9 * t2215;
+        let t2218 = c9 * t2215;
+        let t2219 = s9 * t2214;
+        let t2220 = t2216 + t2217;
+        let t2221 = t2218 - t2219;
+        let t2222 = c10 * t2220;
+        let t2223 = s10 * t2221;
+        let t2224 = c10 * t2221;
+        let t2225 = s10 * t2220;
+        let t2226 = t2222 + t2223;
+        let t2227 = t2224 - t2225;
+        let t2228 = t2222 - t2223;
+        let t2229 = t2224 + t2225;
+        let t2230 = c10 * t2214;
+        let t2231 = s10 * t2215;
+        let t2232 = c10 * t2215;
+        let t2233 = s10 * t2214;
+        let t2234 = t2230 + t2231;
+        let t2235 = t2232 - t2233;
+        let t2236 = t2230 - t2231;
+        let t2237 = t2232 + t2233;
+        let t2238 = t2216 - t2217;
+        let t2239 = t2218 + t2219;
+        let t2240 = c10 * t2238;
+        let t2241 = s10 * t2239;
+        let t2242 = c10 * t2239;
+        let t2243 = s10 * t2238;
+        let t2244 = t2240 + t2241;
+        let t2245 = t2242 - t2243;
+        let t2246 = t2240 - t2241;
+        let t2247 = t2242 + t2243;
+        let t2248 = t2074 - t2075;
+        let t2249 = t2076 + t2077;
+        let t2250 = c8 * t2248;
+        let t2251 = s8 * t2249;
+        let t2252 = c8 * t2249;
+        let t2253 = s8 * t2248;
+        let t2254 = t2250 + t2251;
+        let t2255 = t2252 - t2253;
+        let t2256 = c9 * t2254;
+        let t2257 = s9 * t2255;
+        let t2258 = c9 * t2255;
+        let t2259 = s9 * t2254;
+        let t2260 = t2256 + t2257;
+        let t2261 = t2258 - t2259;
+        let t2262 = c10 * t2260;
+        let t2263 = s10 * t2261;
+        let t2264 = c10 * t2261;
+        let t2265 = s10 * t2260;
+        let t2266 = t2262 + t2263;
+        let t2267 = t2264 - t2265;
+        let t2268 = t2262 - t2263;
+        let t2269 = t2264 + t2265;
+        let t2270 = c10 * t2254;
+        let t2271 = s10 * t2255;
+        let t2272 = c10 * t2255;
+        let t2273 = s10 * t2254;
+        let t2274 = t2270 + t2271;
+        let t2275 = t2272 - t2273;
+        let t2276 = t2270 - t2271;
+        let t2277 = t2272 + t2273;
+        let t2278 = t2256 - t2257;
+        let t2279 = t2258 + t2259;
+        let t2280 = c10 * t2278;
+        let t2281 = s10 * t2279;
+        let t2282 = c10 * t2279;
+        let t2283 = s10 * t2278;
+        let t2284 = t2280 + t2281;
+        let t2285 = t2282 - t2283;
+        let t2286 = t2280 - t2281;
+        let t2287 = t2282 + t2283;
+        let t2288 = c9 * t2248;
+        let t2289 = s9 * t2249;
+        let t2290 = c9 * t2249;
+        let t2291 = s9 * t2248;
+        let t2292 = t2288 + t2289;
+        let t2293 = t2290 - t2291;
+        let t2294 = c10 * t2292;
+        let t2295 = s10 * t2293;
+        let t2296 = c10 * t2293;
+        let t2297 = s10 * t2292;
+        let t2298 = t2294 + t2295;
+        let t2299 = t2296 - t2297;
+        let t2300 = t2294 - t2295;
+        let t2301 = t2296 + t2297;
+        let t2302 = t2288 - t2289;
+        let t2303 = t2290 + t2291;
+        let t2304 = c10 * t2302;
+        let t2305 = s10 * t2303;
+        let t2306 = c10 * t2303;
+        let t2307 = s10 * t2302;
+        let t2308 = t2304 + t2305;
+        let t2309 = t2306 - t2307;
+        let t2310 = t2304 - t2305;
+        let t2311 = t2306 + t2307;
+        let t2312 = t2250 - t2251;
+        let t2313 = t2252 + t2253;
+        let t2314 = c9 * t2312;
+        let t2315 = s9 * t2313;
+        let t2316 = c9 * t2313;
+        let t2317 = s9 * t2312;
+        let t2318 = t2314 + t2315;
+        let t2319 = t2316 - t2317;
+        let t2320 = c10 * t2318;
+        let t2321 = s10 * t2319;
+        let t2322 = c10 * t2319;
+        let t2323 = s10 * t2318;
+        let t2324 = t2320 + t2321;
+        let t2325 = t2322 - t2323;
+        let t2326 = t2320 - t2321;
+        let t2327 = t2322 + t2323;
+        let t2328 = c10 * t2312;
+        let t2329 = s10 * t2313;
+        let t2330 = c10 * t2313;
+        let t2331 = s10 * t2312;
+        let t2332 = t2328 + t2329;
+        let t2333 = t2330 - t2331;
+        let t2334 = t2328 - t2329;
+        let t2335 = t2330 + t2331;
+        let t2336 = t2314 - t2315;
+        let t2337 = t2316 + t2317;
+        let t2338 = c10 * t2336;
+        let t2339 = s10 * t2337;
+        let t2340 = c10 * t2337;
+        let t2341 = s10 * t2336;
+        let t2342 = t2338 + t2339;
+        let t2343 = t2340 - t2341;
+        let t2344 = t2338 - t2339;
+        let t2345 = t2340 + t2341;
+        let t2346 = c7 * t2066;
+        let t2347 = s7 * t2067;
+        let t2348 = c7 * t2067;
+        let t2349 = s7 * t2066;
+        let t2350 = t2346 + t2347;
+        let t2351 = t2348 - t2349;
+        let t2352 = c8 * t2350;
+        let t2353 = s8 * t2351;
+        let t2354 = c8 * t2351;
+        let t2355 = s8 * t2350;
+        let t2356 = t2352 + t2353;
+        let t2357 = t2354 - t2355;
+        let t2358 = c9 * t2356;
+        let t2359 = s9 * t2357;
+        let t2360 = c9 * t2357;
+        let t2361 = s9 * t2356;
+        let t2362 = t2358 + t2359;
+        let t2363 = t2360 - t2361;
+        let t2364 = c10 * t2362;
+        let t2365 = s10 * t2363;
+        let t2366 = c10 * t2363;
+        let t2367 = s10 * t2362;
+        let t2368 = t2364 + t2365;
+        let t2369 = t2366 - t2367;
+        let t2370 = t2364 - t2365;
+        let t2371 = t2366 + t2367;
+        let t2372 = c10 * t2356;
+        let t2373 = s10 * t2357;
+        let t2374 = c10 * t2357;
+        let t2375 = s10 * t2356;
+        let t2376 = t2372 + t2373;
+        let t2377 = t2374 - t2375;
+        let t2378 = t2372 - t2373;
+        let t2379 = t2374 + t2375;
+        let t2380 = t2358 - t2359;
+        let t2381 = t2360 + t2361;
+        let t2382 = c10 * t2380;
+        let t2383 = s10 * t2381;
+        let t2384 = c10 * t2381;
+        let t2385 = s10 * t2380;
+        let t2386 = t2382 + t2383;
+        let t2387 = t2384 - t2385;
+        let t2388 = t2382 - t2383;
+        let t2389 = t2384 + t2385;
+        let t2390 = c9 * t2350;
+        let t2391 = s9 * t2351;
+        let t2392 = c9 * t2351;
+        let t2393 = s9 * t2350;
+        let t2394 = t2390 + t2391;
+        let t2395 = t2392 - t2393;
+        let t2396 = c10 * t2394;
+        let t2397 = s10 * t2395;
+        let t2398 = c10 * t2395;
+        let t2399 = s10 * t2394;
+        let t2400 = t2396 + t2397;
+        let t2401 = t2398 - t2399;
+        let t2402 = t2396 - t2397;
+        let t2403 = t2398 + t2399;
+        let t2404 = t2390 - t2391;
+        let t2405 = t2392 + t2393;
+        let t2406 = c10 * t2404;
+        let t2407 = s10 * t2405;
+        let t2408 = c10 * t2405;
+        let t2409 = s10 * t2404;
+        let t2410 = t2406 + t2407;
+        let t2411 = t2408 - t2409;
+        let t2412 = t2406 - t2407;
+        let t2413 = t2408 + t2409;
+        let t2414 = t2352 - t2353;
+        let t2415 = t2354 + t2355;
+        let t2416 = c9 * t2414;
+        let t2417 = s9 * t2415;
+        let t2418 = c9 * t2415;
+        let t2419 = s9 * t2414;
+        let t2420 = t2416 + t2417;
+        let t2421 = t2418 - t2419;
+        let t2422 = c10 * t2420;
+        let t2423 = s10 * t2421;
+        let t2424 = c10 * t2421;
+        let t2425 = s10 * t2420;
+        let t2426 = t2422 + t2423;
+        let t2427 = t2424 - t2425;
+        let t2428 = t2422 - t2423;
+        let t2429 = t2424 + t2425;
+        let t2430 = c10 * t2414;
+        let t2431 = s10 * t2415;
+        let t2432 = c10 * t2415;
+        let t2433 = s10 * t2414;
+        let t2434 = t2430 + t2431;
+        let t2435 = t2432 - t2433;
+        let t2436 = t2430 - t2431;
+        let t2437 = t2432 + t2433;
+        let t2438 = t2416 - t2417;
+        let t2439 = t2418 + t2419;
+        let t2440 = c10 * t2438;
+        let t2441 = s10 * t2439;
+        let t2442 = c10 * t2439;
+        let t2443 = s10 * t2438;
+        let t2444 = t2440 + t2441;
+        let t2445 = t2442 - t2443;
+        let t2446 = t2440 - t2441;
+        let t2447 = t2442 + t2443;
+        let t2448 = t2346 - t2347;
+        let t2449 = t2348 + t2349;
+        let t2450 = c8 * t2448;
+        let t2451 = s8 * t2449;
+        let t2452 = c8 * t2449;
+        let t2453 = s8 * t2448;
+        let t2454 = t2450 + t2451;
+        let t2455 = t2452 - t2453;
+        let t2456 = c9 * t2454;
+        let t2457 = s9 * t2455;
+        let t2458 = c9 * t2455;
+        let t2459 = s9 * t2454;
+        let t2460 = t2456 + t2457;
+        let t2461 = t2458 - t2459;
+        let t2462 = c10 * t2460;
+        let t2463 = s10 * t2461;
+        let t2464 = c10 * t2461;
+        let t2465 = s10 * t2460;
+        let t2466 = t2462 + t2463;
+        let t2467 = t2464 - t2465;
+        let t2468 = t2462 - t2463;
+        let t2469 = t2464 + t2465;
+        let t2470 = c10 * t2454;
+        let t2471 = s10 * t2455;
+        let t2472 = c10 * t2455;
+        let t2473 = s10 * t2454;
+        let t2474 = t2470 + t2471;
+        let t2475 = t2472 - t2473;
+        let t2476 = t2470 - t2471;
+        let t2477 = t2472 + t2473;
+        let t2478 = t2456 - t2457;
+        let t2479 = t2458 + t2459;
+        let t2480 = c10 * t2478;
+        let t2481 = s10 * t2479;
+        let t2482 = c10 * t2479;
+        let t2483 = s10 * t2478;
+        let t2484 = t2480 + t2481;
+        let t2485 = t2482 - t2483;
+        let t2486 = t2480 - t2481;
+        let t2487 = t2482 + t2483;
+        let t2488 = c9 * t2448;
+        let t2489 = s9 * t2449;
+        let t2490 = c9 * t2449;
+        let t2491 = s9 * t2448;
+        let t2492 = t2488 + t2489;
+        let t2493 = t2490 - t2491;
+        let t2494 = c10 * t2492;
+        let t2495 = s10 * t2493;
+        let t2496 = c10 * t2493;
+        let t2497 = s10 * t2492;
+        let t2498 = t2494 + t2495;
+        let t2499 = t2496 - t2497;
+        let t2500 = t2494 - t2495;
+        let t2501 = t2496 + t2497;
+        let t2502 = t2488 - t2489;
+        let t2503 = t2490 + t2491;
+        let t2504 = c10 * t2502;
+        let t2505 = s10 * t2503;
+        let t2506 = c10 * t2503;
+        let t2507 = s10 * t2502;
+        let t2508 = t2504 + t2505;
+        let t2509 = t2506 - t2507;
+        let t2510 = t2504 - t2505;
+        let t2511 = t2506 + t2507;
+        let t2512 = t2450 - t2451;
+        let t2513 = t2452 + t2453;
+        let t2514 = c9 * t2512;
+        let t2515 = s9 * t2513;
+        let t2516 = c9 * t2513;
+        let t2517 = s9 * t2512;
+        let t2518 = t2514 + t2515;
+        let t2519 = t2516 - t2517;
+        let t2520 = c10 * t2518;
+        let t2521 = s10 * t2519;
+        let t2522 = c10 * t2519;
+        let t2523 = s10 * t2518;
+        let t2524 = t2520 + t2521;
+        let t2525 = t2522 - t2523;
+        let t2526 = t2520 - t2521;
+        let t2527 = t2522 + t2523;
+        let t2528 = c10 * t2512;
+        let t2529 = s10 * t2513;
+        let t2530 = c10 * t2513;
+        let t2531 = s10 * t2512;
+        let t2532 = t2528 + t2529;
+        let t2533 = t2530 - t2531;
+        let t2534 = t2528 - t2529;
+        let t2535 = t2530 + t2531;
+        let t2536 = t2514 - t2515;
+        let t2537 = t2516 + t2517;
+        let t2538 = c10 * t2536;
+        let t2539 = s10 * t2537;
+        let t2540 = c10 * t2537;
+        let t2541 = s10 * t2536;
+        let t2542 = t2538 + t2539;
+        let t2543 = t2540 - t2541;
+        let t2544 = t2538 - t2539;
+        let t2545 = t2540 + t2541;
+        let t2546 = t2068 - t2069;
+        let t2547 = t2070 + t2071;
+        let t2548 = c7 * t2546;
+        let t2549 = s7 * t2547;
+        let t2550 = c7 * t2547;
+        let t2551 = s7 * t2546;
+        let t2552 = t2548 + t2549;
+        let t2553 = t2550 - t2551;
+        let t2554 = c8 * t2552;
+        let t2555 = s8 * t2553;
+        let t2556 = c8 * t2553;
+        let t2557 = s8 * t2552;
+        let t2558 = t2554 + t2555;
+        let t2559 = t2556 - t2557;
+        let t2560 = c9 * t2558;
+        let t2561 = s9 * t2559;
+        let t2562 = c9 * t2559;
+        let t2563 = s9 * t2558;
+        let t2564 = t2560 + t2561;
+        let t2565 = t2562 - t2563;
+        let t2566 = c10 * t2564;
+        let t2567 = s10 * t2565;
+        let t2568 = c10 * t2565;
+        let t2569 = s10 * t2564;
+        let t2570 = t2566 + t2567;
+        let t2571 = t2568 - t2569;
+        let t2572 = t2566 - t2567;
+        let t2573 = t2568 + t2569;
+        let t2574 = c10 * t2558;
+        let t2575 = s10 * t2559;
+        let t2576 = c10 * t2559;
+        let t2577 = s10 * t2558;
+        let t2578 = t2574 + t2575;
+        let t2579 = t2576 - t2577;
+        let t2580 = t2574 - t2575;
+        let t2581 = t2576 + t2577;
+        let t2582 = t2560 - t2561;
+        let t2583 = t2562 + t2563;
+        let t2584 = c10 * t2582;
+        let t2585 = s10 * t2583;
+        let t2586 = c10 * t2583;
+        let t2587 = s10 * t2582;
+        let t2588 = t2584 + t2585;
+        let t2589 = t2586 - t2587;
+        let t2590 = t2584 - t2585;
+        let t2591 = t2586 + t2587;
+        let t2592 = c9 * t2552;
+        let t2593 = s9 * t2553;
+        let t2594 = c9 * t2553;
+        let t2595 = s9 * t2552;
+        let t2596 = t2592 + t2593;
+        let t2597 = t2594 - t2595;
+        let t2598 = c10 * t2596;
+        let t2599 = s10 * t2597;
+        let t2600 = c10 * t2597;
+        let t2601 = s10 * t2596;
+        let t2602 = t2598 + t2599;
+        let t2603 = t2600 - t2601;
+        let t2604 = t2598 - t2599;
+        let t2605 = t2600 + t2601;
+        let t2606 = t2592 - t2593;
+        let t2607 = t2594 + t2595;
+        let t2608 = c10 * t2606;
+        let t2609 = s10 * t2607;
+        let t2610 = c10 * t2607;
+        let t2611 = s10 * t2606;
+        let t2612 = t2608 + t2609;
+        let t2613 = t2610 - t2611;
+        let t2614 = t2608 - t2609;
+        let t2615 = t2610 + t2611;
+        let t2616 = t2554 - t2555;
+        let t2617 = t2556 + t2557;
+        let t2618 = c9 * t2616;
+        let t2619 = s9 * t2617;
+        let t2620 = c9 * t2617;
+        let t2621 = s9 * t2616;
+        let t2622 = t2618 + t2619;
+        let t2623 = t2620 - t2621;
+        let t2624 = c10 * t2622;
+        let t2625 = s10 * t2623;
+        let t2626 = c10 * t2623;
+        let t2627 = s10 * t2622;
+        let t2628 = t2624 + t2625;
+        let t2629 = t2626 - t2627;
+        let t2630 = t2624 - t2625;
+        let t2631 = t2626 + t2627;
+        let t2632 = c10 * t2616;
+        let t2633 = s10 * t2617;
+        let t2634 = c10 * t2617;
+        let t2635 = s10 * t2616;
+        let t2636 = t2632 + t2633;
+        let t2637 = t2634 - t2635;
+        let t2638 = t2632 - t2633;
+        let t2639 = t2634 + t2635;
+        let t2640 = t2618 - t2619;
+        let t2641 = t2620 + t2621;
+        let t2642 = c10 * t2640;
+        let t2643 = s10 * t2641;
+        let t2644 = c10 * t2641;
+        let t2645 = s10 * t2640;
+        let t2646 = t2642 + t2643;
+        let t2647 = t2644 - t2645;
+        let t2648 = t2642 - t2643;
+        let t2649 = t2644 + t2645;
+        let t2650 = c8 * t2546;
+        let t2651 = s8 * t2547;
+        let t2652 = c8 * t2547;
+        let t2653 = s8 * t2546;
+        let t2654 = t2650 + t2651;
+        let t2655 = t2652 - t2653;
+        let t2656 = c9 * t2654;
+        let t2657 = s9 * t2655;
+        let t2658 = c9 * t2655;
+        let t2659 = s9 * t2654;
+        let t2660 = t2656 + t2657;
+        let t2661 = t2658 - t2659;
+        let t2662 = c10 * t2660;
+        let t2663 = s10 * t2661;
+        let t2664 = c10 * t2661;
+        let t2665 = s10 * t2660;
+        let t2666 = t2662 + t2663;
+        let t2667 = t2664 - t2665;
+        let t2668 = t2662 - t2663;
+        let t2669 = t2664 + t2665;
+        let t2670 = c10 * t2654;
+        let t2671 = s10 * t2655;
+        let t2672 = c10 * t2655;
+        let t2673 = s10 * t2654;
+        let t2674 = t2670 + t2671;
+        let t2675 = t2672 - t2673;
+        let t2676 = t2670 - t2671;
+        let t2677 = t2672 + t2673;
+        let t2678 = t2656 - t2657;
+        let t2679 = t2658 + t2659;
+        let t2680 = c10 * t2678;
+        let t2681 = s10 * t2679;
+        let t2682 = c10 * t2679;
+        let t2683 = s10 * t2678;
+        let t2684 = t2680 + t2681;
+        let t2685 = t2682 - t2683;
+        let t2686 = t2680 - t2681;
+        let t2687 = t2682 + t2683;
+        let t2688 = t2650 - t2651;
+        let t2689 = t2652 + t2653;
+        let t2690 = c9 * t2688;
+        let t2691 = s9 * t2689;
+        let t2692 = c9 * t2689;
+        let t2693 = s9 * t2688;
+        let t2694 = t2690 + t2691;
+        let t2695 = t2692 - t2693;
+        let t2696 = c10 * t2694;
+        let t2697 = s10 * t2695;
+        let t2698 = c10 * t2695;
+        let t2699 = s10 * t2694;
+        let t2700 = t2696 + t2697;
+        let t2701 = t2698 - t2699;
+        let t2702 = t2696 - t2697;
+        let t2703 = t2698 + t2699;
+        let t2704 = c10 * t2688;
+        let t2705 = s10 * t2689;
+        let t2706 = c10 * t2689;
+        let t2707 = s10 * t2688;
+        let t2708 = t2704 + t2705;
+        let t2709 = t2706 - t2707;
+        let t2710 = t2704 - t2705;
+        let t2711 = t2706 + t2707;
+        let t2712 = t2690 - t2691;
+        let t2713 = t2692 + t2693;
+        let t2714 = c10 * t2712;
+        let t2715 = s10 * t2713;
+        let t2716 = c10 * t2713;
+        let t2717 = s10 * t2712;
+        let t2718 = t2714 + t2715;
+        let t2719 = t2716 - t2717;
+        let t2720 = t2714 - t2715;
+        let t2721 = t2716 + t2717;
+        let t2722 = t2548 - t2549;
+        let t2723 = t2550 + t2551;
+        let t2724 = c8 * t2722;
+        let t2725 = s8 * t2723;
+        let t2726 = c8 * t2723;
+        let t2727 = s8 * t2722;
+        let t2728 = t2724 + t2725;
+        let t2729 = t2726 - t2727;
+        let t2730 = c9 * t2728;
+        let t2731 = s9 * t2729;
+        let t2732 = c9 * t2729;
+        let t2733 = s9 * t2728;
+        let t2734 = t2730 + t2731;
+        let t2735 = t2732 - t2733;
+        let t2736 = c10 * t2734;
+        let t2737 = s10 * t2735;
+        let t2738 = c10 * t2735;
+        let t2739 = s10 * t2734;
+        let t2740 = t2736 + t2737;
+        let t2741 = t2738 - t2739;
+        let t2742 = t2736 - t2737;
+        let t2743 = t2738 + t2739;
+        let t2744 = c10 * t2728;
+        let t2745 = s10 * t2729;
+        let t2746 = c10 * t2729;
+        let t2747 = s10 * t2728;
+        let t2748 = t2744 + t2745;
+        let t2749 = t2746 - t2747;
+        let t2750 = t2744 - t2745;
+        let t2751 = t2746 + t2747;
+        let t2752 = t2730 - t2731;
+        let t2753 = t2732 + t2733;
+        let t2754 = c10 * t2752;
+        let t2755 = s10 * t2753;
+        let t2756 = c10 * t2753;
+        let t2757 = s10 * t2752;
+        let t2758 = t2754 + t2755;
+        let t2759 = t2756 - t2757;
+        let t2760 = t2754 - t2755;
+        let t2761 = t2756 + t2757;
+        let t2762 = c9 * t2722;
+        let t2763 = s9 * t2723;
+        let t2764 = c9 * t2723;
+        let t2765 = s9 * t2722;
+        let t2766 = t2762 + t2763;
+        let t2767 = t2764 - t2765;
+        let t2768 = c10 * t2766;
+        let t2769 = s10 * t2767;
+        let t2770 = c10 * t2767;
+        let t2771 = s10 * t2766;
+        let t2772 = t2768 + t2769;
+        let t2773 = t2770 - t2771;
+        let t2774 = t2768 - t2769;
+        let t2775 = t2770 + t2771;
+        let t2776 = t2762 - t2763;
+        let t2777 = t2764 + t2765;
+        let t2778 = c10 * t2776;
+        let t2779 = s10 * t2777;
+        let t2780 = c10 * t2777;
+        let t2781 = s10 * t2776;
+        let t2782 = t2778 + t2779;
+        let t2783 = t2780 - t2781;
+        let t2784 = t2778 - t2779;
+        let t2785 = t2780 + t2781;
+        let t2786 = t2724 - t2725;
+        let t2787 = t2726 + t2727;
+        let t2788 = c9 * t2786;
+        let t2789 = s9 * t2787;
+        let t2790 = c9 * t2787;
+        let t2791 = s9 * t2786;
+        let t2792 = t2788 + t2789;
+        let t2793 = t2790 - t2791;
+        let t2794 = c10 * t2792;
+        let t2795 = s10 * t2793;
+        let t2796 = c10 * t2793;
+        let t2797 = s10 * t2792;
+        let t2798 = t2794 + t2795;
+        let t2799 = t2796 - t2797;
+        let t2800 = t2794 - t2795;
+        let t2801 = t2796 + t2797;
+        let t2802 = c10 * t2786;
+        let t2803 = s10 * t2787;
+        let t2804 = c10 * t2787;
+        let t2805 = s10 * t2786;
+        let t2806 = t2802 + t2803;
+        let t2807 = t2804 - t2805;
+        let t2808 = t2802 - t2803;
+        let t2809 = t2804 + t2805;
+        let t2810 = t2788 - t2789;
+        let t2811 = t2790 + t2791;
+        let t2812 = c10 * t2810;
+        let t2813 = s10 * t2811;
+        let t2814 = c10 * t2811;
+        let t2815 = s10 * t2810;
+        let t2816 = t2812 + t2813;
+        let t2817 = t2814 - t2815;
+        let t2818 = t2812 - t2813;
+        let t2819 = t2814 + t2815;
         Self {
             q: *q,
             c10,
@@ -6092,1040 +6093,1040 @@ impl State {
             s4,
             c3,
             s3,
-            c3_4_m5_m6_m7_m8_m9_m10: t792,
-            s3_4_m5_m6_m7_m8_m9_m10: t793,
-            c3_4_m5_m6_m7_m8_m9: t786,
-            s3_4_m5_m6_m7_m8_m9: t787,
-            c3_4_m5_m6_m7_m8_m9_10: t794,
-            s3_4_m5_m6_m7_m8_m9_10: t795,
-            c3_4_m5_m6_m7_m8_m10: t800,
-            s3_4_m5_m6_m7_m8_m10: t801,
-            c3_4_m5_m6_m7_m8: t780,
-            s3_4_m5_m6_m7_m8: t781,
-            c3_4_m5_m6_m7_m8_10: t802,
-            s3_4_m5_m6_m7_m8_10: t803,
-            c3_4_m5_m6_m7_m8_9_m10: t810,
-            s3_4_m5_m6_m7_m8_9_m10: t811,
-            c3_4_m5_m6_m7_m8_9: t804,
-            s3_4_m5_m6_m7_m8_9: t805,
-            c3_4_m5_m6_m7_m8_9_10: t812,
-            s3_4_m5_m6_m7_m8_9_10: t813,
-            c3_4_m5_m6_m7_m9_m10: t824,
-            s3_4_m5_m6_m7_m9_m10: t825,
-            c3_4_m5_m6_m7_m9: t818,
-            s3_4_m5_m6_m7_m9: t819,
-            c3_4_m5_m6_m7_m9_10: t826,
-            s3_4_m5_m6_m7_m9_10: t827,
-            c3_4_m5_m6_m7: t774,
-            s3_4_m5_m6_m7: t775,
-            c3_4_m5_m6_m7_9_m10: t834,
-            s3_4_m5_m6_m7_9_m10: t835,
-            c3_4_m5_m6_m7_9: t828,
-            s3_4_m5_m6_m7_9: t829,
-            c3_4_m5_m6_m7_9_10: t836,
-            s3_4_m5_m6_m7_9_10: t837,
-            c3_4_m5_m6_m7_8_m9_m10: t850,
-            s3_4_m5_m6_m7_8_m9_m10: t851,
-            c3_4_m5_m6_m7_8_m9: t844,
-            s3_4_m5_m6_m7_8_m9: t845,
-            c3_4_m5_m6_m7_8_m9_10: t852,
-            s3_4_m5_m6_m7_8_m9_10: t853,
-            c3_4_m5_m6_m7_8_m10: t858,
-            s3_4_m5_m6_m7_8_m10: t859,
-            c3_4_m5_m6_m7_8: t838,
-            s3_4_m5_m6_m7_8: t839,
-            c3_4_m5_m6_m7_8_10: t860,
-            s3_4_m5_m6_m7_8_10: t861,
-            c3_4_m5_m6_m7_8_9_m10: t868,
-            s3_4_m5_m6_m7_8_9_m10: t869,
-            c3_4_m5_m6_m7_8_9: t862,
-            s3_4_m5_m6_m7_8_9: t863,
-            c3_4_m5_m6_m7_8_9_10: t870,
-            s3_4_m5_m6_m7_8_9_10: t871,
-            c3_4_m5_m6_m8_m9_m10: t888,
-            s3_4_m5_m6_m8_m9_m10: t889,
-            c3_4_m5_m6_m8_m9: t882,
-            s3_4_m5_m6_m8_m9: t883,
-            c3_4_m5_m6_m8_m9_10: t890,
-            s3_4_m5_m6_m8_m9_10: t891,
-            c3_4_m5_m6_m8_m10: t896,
-            s3_4_m5_m6_m8_m10: t897,
-            c3_4_m5_m6_m8: t876,
-            s3_4_m5_m6_m8: t877,
-            c3_4_m5_m6_m8_10: t898,
-            s3_4_m5_m6_m8_10: t899,
-            c3_4_m5_m6_m8_9_m10: t906,
-            s3_4_m5_m6_m8_9_m10: t907,
-            c3_4_m5_m6_m8_9: t900,
-            s3_4_m5_m6_m8_9: t901,
-            c3_4_m5_m6_m8_9_10: t908,
-            s3_4_m5_m6_m8_9_10: t909,
-            c3_4_m5_m6: t768,
-            s3_4_m5_m6: t769,
-            c3_4_m5_m6_8_m9_m10: t922,
-            s3_4_m5_m6_8_m9_m10: t923,
-            c3_4_m5_m6_8_m9: t916,
-            s3_4_m5_m6_8_m9: t917,
-            c3_4_m5_m6_8_m9_10: t924,
-            s3_4_m5_m6_8_m9_10: t925,
-            c3_4_m5_m6_8_m10: t930,
-            s3_4_m5_m6_8_m10: t931,
-            c3_4_m5_m6_8: t910,
-            s3_4_m5_m6_8: t911,
-            c3_4_m5_m6_8_10: t932,
-            s3_4_m5_m6_8_10: t933,
-            c3_4_m5_m6_8_9_m10: t940,
-            s3_4_m5_m6_8_9_m10: t941,
-            c3_4_m5_m6_8_9: t934,
-            s3_4_m5_m6_8_9: t935,
-            c3_4_m5_m6_8_9_10: t942,
-            s3_4_m5_m6_8_9_10: t943,
-            c3_4_m5_m6_7_m8_m9_m10: t962,
-            s3_4_m5_m6_7_m8_m9_m10: t963,
-            c3_4_m5_m6_7_m8_m9: t956,
-            s3_4_m5_m6_7_m8_m9: t957,
-            c3_4_m5_m6_7_m8_m9_10: t964,
-            s3_4_m5_m6_7_m8_m9_10: t965,
-            c3_4_m5_m6_7_m8_m10: t970,
-            s3_4_m5_m6_7_m8_m10: t971,
-            c3_4_m5_m6_7_m8: t950,
-            s3_4_m5_m6_7_m8: t951,
-            c3_4_m5_m6_7_m8_10: t972,
-            s3_4_m5_m6_7_m8_10: t973,
-            c3_4_m5_m6_7_m8_9_m10: t980,
-            s3_4_m5_m6_7_m8_9_m10: t981,
-            c3_4_m5_m6_7_m8_9: t974,
-            s3_4_m5_m6_7_m8_9: t975,
-            c3_4_m5_m6_7_m8_9_10: t982,
-            s3_4_m5_m6_7_m8_9_10: t983,
-            c3_4_m5_m6_7_m9_m10: t994,
-            s3_4_m5_m6_7_m9_m10: t995,
-            c3_4_m5_m6_7_m9: t988,
-            s3_4_m5_m6_7_m9: t989,
-            c3_4_m5_m6_7_m9_10: t996,
-            s3_4_m5_m6_7_m9_10: t997,
-            c3_4_m5_m6_7: t944,
-            s3_4_m5_m6_7: t945,
-            c3_4_m5_m6_7_9_m10: t1004,
-            s3_4_m5_m6_7_9_m10: t1005,
-            c3_4_m5_m6_7_9: t998,
-            s3_4_m5_m6_7_9: t999,
-            c3_4_m5_m6_7_9_10: t1006,
-            s3_4_m5_m6_7_9_10: t1007,
-            c3_4_m5_m6_7_8_m9_m10: t1020,
-            s3_4_m5_m6_7_8_m9_m10: t1021,
-            c3_4_m5_m6_7_8_m9: t1014,
-            s3_4_m5_m6_7_8_m9: t1015,
-            c3_4_m5_m6_7_8_m9_10: t1022,
-            s3_4_m5_m6_7_8_m9_10: t1023,
-            c3_4_m5_m6_7_8_m10: t1028,
-            s3_4_m5_m6_7_8_m10: t1029,
-            c3_4_m5_m6_7_8: t1008,
-            s3_4_m5_m6_7_8: t1009,
-            c3_4_m5_m6_7_8_10: t1030,
-            s3_4_m5_m6_7_8_10: t1031,
-            c3_4_m5_m6_7_8_9_m10: t1038,
-            s3_4_m5_m6_7_8_9_m10: t1039,
-            c3_4_m5_m6_7_8_9: t1032,
-            s3_4_m5_m6_7_8_9: t1033,
-            c3_4_m5_m6_7_8_9_10: t1040,
-            s3_4_m5_m6_7_8_9_10: t1041,
-            c3_4_m5_m7_m8_m9_m10: t1064,
-            s3_4_m5_m7_m8_m9_m10: t1065,
-            c3_4_m5_m7_m8_m9: t1058,
-            s3_4_m5_m7_m8_m9: t1059,
-            c3_4_m5_m7_m8_m9_10: t1066,
-            s3_4_m5_m7_m8_m9_10: t1067,
-            c3_4_m5_m7_m8_m10: t1072,
-            s3_4_m5_m7_m8_m10: t1073,
-            c3_4_m5_m7_m8: t1052,
-            s3_4_m5_m7_m8: t1053,
-            c3_4_m5_m7_m8_10: t1074,
-            s3_4_m5_m7_m8_10: t1075,
-            c3_4_m5_m7_m8_9_m10: t1082,
-            s3_4_m5_m7_m8_9_m10: t1083,
-            c3_4_m5_m7_m8_9: t1076,
-            s3_4_m5_m7_m8_9: t1077,
-            c3_4_m5_m7_m8_9_10: t1084,
-            s3_4_m5_m7_m8_9_10: t1085,
-            c3_4_m5_m7_m9_m10: t1096,
-            s3_4_m5_m7_m9_m10: t1097,
-            c3_4_m5_m7_m9: t1090,
-            s3_4_m5_m7_m9: t1091,
-            c3_4_m5_m7_m9_10: t1098,
-            s3_4_m5_m7_m9_10: t1099,
-            c3_4_m5_m7: t1046,
-            s3_4_m5_m7: t1047,
-            c3_4_m5_m7_9_m10: t1106,
-            s3_4_m5_m7_9_m10: t1107,
-            c3_4_m5_m7_9: t1100,
-            s3_4_m5_m7_9: t1101,
-            c3_4_m5_m7_9_10: t1108,
-            s3_4_m5_m7_9_10: t1109,
-            c3_4_m5_m7_8_m9_m10: t1122,
-            s3_4_m5_m7_8_m9_m10: t1123,
-            c3_4_m5_m7_8_m9: t1116,
-            s3_4_m5_m7_8_m9: t1117,
-            c3_4_m5_m7_8_m9_10: t1124,
-            s3_4_m5_m7_8_m9_10: t1125,
-            c3_4_m5_m7_8_m10: t1130,
-            s3_4_m5_m7_8_m10: t1131,
-            c3_4_m5_m7_8: t1110,
-            s3_4_m5_m7_8: t1111,
-            c3_4_m5_m7_8_10: t1132,
-            s3_4_m5_m7_8_10: t1133,
-            c3_4_m5_m7_8_9_m10: t1140,
-            s3_4_m5_m7_8_9_m10: t1141,
-            c3_4_m5_m7_8_9: t1134,
-            s3_4_m5_m7_8_9: t1135,
-            c3_4_m5_m7_8_9_10: t1142,
-            s3_4_m5_m7_8_9_10: t1143,
-            c3_4_m5: t762,
-            s3_4_m5: t763,
-            c3_4_m5_7_m8_m9_m10: t1162,
-            s3_4_m5_7_m8_m9_m10: t1163,
-            c3_4_m5_7_m8_m9: t1156,
-            s3_4_m5_7_m8_m9: t1157,
-            c3_4_m5_7_m8_m9_10: t1164,
-            s3_4_m5_7_m8_m9_10: t1165,
-            c3_4_m5_7_m8_m10: t1170,
-            s3_4_m5_7_m8_m10: t1171,
-            c3_4_m5_7_m8: t1150,
-            s3_4_m5_7_m8: t1151,
-            c3_4_m5_7_m8_10: t1172,
-            s3_4_m5_7_m8_10: t1173,
-            c3_4_m5_7_m8_9_m10: t1180,
-            s3_4_m5_7_m8_9_m10: t1181,
-            c3_4_m5_7_m8_9: t1174,
-            s3_4_m5_7_m8_9: t1175,
-            c3_4_m5_7_m8_9_10: t1182,
-            s3_4_m5_7_m8_9_10: t1183,
-            c3_4_m5_7_m9_m10: t1194,
-            s3_4_m5_7_m9_m10: t1195,
-            c3_4_m5_7_m9: t1188,
-            s3_4_m5_7_m9: t1189,
-            c3_4_m5_7_m9_10: t1196,
-            s3_4_m5_7_m9_10: t1197,
-            c3_4_m5_7: t1144,
-            s3_4_m5_7: t1145,
-            c3_4_m5_7_9_m10: t1204,
-            s3_4_m5_7_9_m10: t1205,
-            c3_4_m5_7_9: t1198,
-            s3_4_m5_7_9: t1199,
-            c3_4_m5_7_9_10: t1206,
-            s3_4_m5_7_9_10: t1207,
-            c3_4_m5_7_8_m9_m10: t1220,
-            s3_4_m5_7_8_m9_m10: t1221,
-            c3_4_m5_7_8_m9: t1214,
-            s3_4_m5_7_8_m9: t1215,
-            c3_4_m5_7_8_m9_10: t1222,
-            s3_4_m5_7_8_m9_10: t1223,
-            c3_4_m5_7_8_m10: t1228,
-            s3_4_m5_7_8_m10: t1229,
-            c3_4_m5_7_8: t1208,
-            s3_4_m5_7_8: t1209,
-            c3_4_m5_7_8_10: t1230,
-            s3_4_m5_7_8_10: t1231,
-            c3_4_m5_7_8_9_m10: t1238,
-            s3_4_m5_7_8_9_m10: t1239,
-            c3_4_m5_7_8_9: t1232,
-            s3_4_m5_7_8_9: t1233,
-            c3_4_m5_7_8_9_10: t1240,
-            s3_4_m5_7_8_9_10: t1241,
-            c3_4_m5_6_m7_m8_m9_m10: t1266,
-            s3_4_m5_6_m7_m8_m9_m10: t1267,
-            c3_4_m5_6_m7_m8_m9: t1260,
-            s3_4_m5_6_m7_m8_m9: t1261,
-            c3_4_m5_6_m7_m8_m9_10: t1268,
-            s3_4_m5_6_m7_m8_m9_10: t1269,
-            c3_4_m5_6_m7_m8_m10: t1274,
-            s3_4_m5_6_m7_m8_m10: t1275,
-            c3_4_m5_6_m7_m8: t1254,
-            s3_4_m5_6_m7_m8: t1255,
-            c3_4_m5_6_m7_m8_10: t1276,
-            s3_4_m5_6_m7_m8_10: t1277,
-            c3_4_m5_6_m7_m8_9_m10: t1284,
-            s3_4_m5_6_m7_m8_9_m10: t1285,
-            c3_4_m5_6_m7_m8_9: t1278,
-            s3_4_m5_6_m7_m8_9: t1279,
-            c3_4_m5_6_m7_m8_9_10: t1286,
-            s3_4_m5_6_m7_m8_9_10: t1287,
-            c3_4_m5_6_m7_m9_m10: t1298,
-            s3_4_m5_6_m7_m9_m10: t1299,
-            c3_4_m5_6_m7_m9: t1292,
-            s3_4_m5_6_m7_m9: t1293,
-            c3_4_m5_6_m7_m9_10: t1300,
-            s3_4_m5_6_m7_m9_10: t1301,
-            c3_4_m5_6_m7: t1248,
-            s3_4_m5_6_m7: t1249,
-            c3_4_m5_6_m7_9_m10: t1308,
-            s3_4_m5_6_m7_9_m10: t1309,
-            c3_4_m5_6_m7_9: t1302,
-            s3_4_m5_6_m7_9: t1303,
-            c3_4_m5_6_m7_9_10: t1310,
-            s3_4_m5_6_m7_9_10: t1311,
-            c3_4_m5_6_m7_8_m9_m10: t1324,
-            s3_4_m5_6_m7_8_m9_m10: t1325,
-            c3_4_m5_6_m7_8_m9: t1318,
-            s3_4_m5_6_m7_8_m9: t1319,
-            c3_4_m5_6_m7_8_m9_10: t1326,
-            s3_4_m5_6_m7_8_m9_10: t1327,
-            c3_4_m5_6_m7_8_m10: t1332,
-            s3_4_m5_6_m7_8_m10: t1333,
-            c3_4_m5_6_m7_8: t1312,
-            s3_4_m5_6_m7_8: t1313,
-            c3_4_m5_6_m7_8_10: t1334,
-            s3_4_m5_6_m7_8_10: t1335,
-            c3_4_m5_6_m7_8_9_m10: t1342,
-            s3_4_m5_6_m7_8_9_m10: t1343,
-            c3_4_m5_6_m7_8_9: t1336,
-            s3_4_m5_6_m7_8_9: t1337,
-            c3_4_m5_6_m7_8_9_10: t1344,
-            s3_4_m5_6_m7_8_9_10: t1345,
-            c3_4_m5_6_m8_m9_m10: t1362,
-            s3_4_m5_6_m8_m9_m10: t1363,
-            c3_4_m5_6_m8_m9: t1356,
-            s3_4_m5_6_m8_m9: t1357,
-            c3_4_m5_6_m8_m9_10: t1364,
-            s3_4_m5_6_m8_m9_10: t1365,
-            c3_4_m5_6_m8_m10: t1370,
-            s3_4_m5_6_m8_m10: t1371,
-            c3_4_m5_6_m8: t1350,
-            s3_4_m5_6_m8: t1351,
-            c3_4_m5_6_m8_10: t1372,
-            s3_4_m5_6_m8_10: t1373,
-            c3_4_m5_6_m8_9_m10: t1380,
-            s3_4_m5_6_m8_9_m10: t1381,
-            c3_4_m5_6_m8_9: t1374,
-            s3_4_m5_6_m8_9: t1375,
-            c3_4_m5_6_m8_9_10: t1382,
-            s3_4_m5_6_m8_9_10: t1383,
-            c3_4_m5_6: t1242,
-            s3_4_m5_6: t1243,
-            c3_4_m5_6_8_m9_m10: t1396,
-            s3_4_m5_6_8_m9_m10: t1397,
-            c3_4_m5_6_8_m9: t1390,
-            s3_4_m5_6_8_m9: t1391,
-            c3_4_m5_6_8_m9_10: t1398,
-            s3_4_m5_6_8_m9_10: t1399,
-            c3_4_m5_6_8_m10: t1404,
-            s3_4_m5_6_8_m10: t1405,
-            c3_4_m5_6_8: t1384,
-            s3_4_m5_6_8: t1385,
-            c3_4_m5_6_8_10: t1406,
-            s3_4_m5_6_8_10: t1407,
-            c3_4_m5_6_8_9_m10: t1414,
-            s3_4_m5_6_8_9_m10: t1415,
-            c3_4_m5_6_8_9: t1408,
-            s3_4_m5_6_8_9: t1409,
-            c3_4_m5_6_8_9_10: t1416,
-            s3_4_m5_6_8_9_10: t1417,
-            c3_4_m5_6_7_m8_m9_m10: t1436,
-            s3_4_m5_6_7_m8_m9_m10: t1437,
-            c3_4_m5_6_7_m8_m9: t1430,
-            s3_4_m5_6_7_m8_m9: t1431,
-            c3_4_m5_6_7_m8_m9_10: t1438,
-            s3_4_m5_6_7_m8_m9_10: t1439,
-            c3_4_m5_6_7_m8_m10: t1444,
-            s3_4_m5_6_7_m8_m10: t1445,
-            c3_4_m5_6_7_m8: t1424,
-            s3_4_m5_6_7_m8: t1425,
-            c3_4_m5_6_7_m8_10: t1446,
-            s3_4_m5_6_7_m8_10: t1447,
-            c3_4_m5_6_7_m8_9_m10: t1454,
-            s3_4_m5_6_7_m8_9_m10: t1455,
-            c3_4_m5_6_7_m8_9: t1448,
-            s3_4_m5_6_7_m8_9: t1449,
-            c3_4_m5_6_7_m8_9_10: t1456,
-            s3_4_m5_6_7_m8_9_10: t1457,
-            c3_4_m5_6_7_m9_m10: t1468,
-            s3_4_m5_6_7_m9_m10: t1469,
-            c3_4_m5_6_7_m9: t1462,
-            s3_4_m5_6_7_m9: t1463,
-            c3_4_m5_6_7_m9_10: t1470,
-            s3_4_m5_6_7_m9_10: t1471,
-            c3_4_m5_6_7: t1418,
-            s3_4_m5_6_7: t1419,
-            c3_4_m5_6_7_9_m10: t1478,
-            s3_4_m5_6_7_9_m10: t1479,
-            c3_4_m5_6_7_9: t1472,
-            s3_4_m5_6_7_9: t1473,
-            c3_4_m5_6_7_9_10: t1480,
-            s3_4_m5_6_7_9_10: t1481,
-            c3_4_m5_6_7_8_m9_m10: t1494,
-            s3_4_m5_6_7_8_m9_m10: t1495,
-            c3_4_m5_6_7_8_m9: t1488,
-            s3_4_m5_6_7_8_m9: t1489,
-            c3_4_m5_6_7_8_m9_10: t1496,
-            s3_4_m5_6_7_8_m9_10: t1497,
-            c3_4_m5_6_7_8_m10: t1502,
-            s3_4_m5_6_7_8_m10: t1503,
-            c3_4_m5_6_7_8: t1482,
-            s3_4_m5_6_7_8: t1483,
-            c3_4_m5_6_7_8_10: t1504,
-            s3_4_m5_6_7_8_10: t1505,
-            c3_4_m5_6_7_8_9_m10: t1512,
-            s3_4_m5_6_7_8_9_m10: t1513,
-            c3_4_m5_6_7_8_9: t1506,
-            s3_4_m5_6_7_8_9: t1507,
-            c3_4_m5_6_7_8_9_10: t1514,
-            s3_4_m5_6_7_8_9_10: t1515,
-            c3_4_m6_m7_m8_m9_m10: t1544,
-            s3_4_m6_m7_m8_m9_m10: t1545,
-            c3_4_m6_m7_m8_m9: t1538,
-            s3_4_m6_m7_m8_m9: t1539,
-            c3_4_m6_m7_m8_m9_10: t1546,
-            s3_4_m6_m7_m8_m9_10: t1547,
-            c3_4_m6_m7_m8_m10: t1552,
-            s3_4_m6_m7_m8_m10: t1553,
-            c3_4_m6_m7_m8: t1532,
-            s3_4_m6_m7_m8: t1533,
-            c3_4_m6_m7_m8_10: t1554,
-            s3_4_m6_m7_m8_10: t1555,
-            c3_4_m6_m7_m8_9_m10: t1562,
-            s3_4_m6_m7_m8_9_m10: t1563,
-            c3_4_m6_m7_m8_9: t1556,
-            s3_4_m6_m7_m8_9: t1557,
-            c3_4_m6_m7_m8_9_10: t1564,
-            s3_4_m6_m7_m8_9_10: t1565,
-            c3_4_m6_m7_m9_m10: t1576,
-            s3_4_m6_m7_m9_m10: t1577,
-            c3_4_m6_m7_m9: t1570,
-            s3_4_m6_m7_m9: t1571,
-            c3_4_m6_m7_m9_10: t1578,
-            s3_4_m6_m7_m9_10: t1579,
-            c3_4_m6_m7: t1526,
-            s3_4_m6_m7: t1527,
-            c3_4_m6_m7_9_m10: t1586,
-            s3_4_m6_m7_9_m10: t1587,
-            c3_4_m6_m7_9: t1580,
-            s3_4_m6_m7_9: t1581,
-            c3_4_m6_m7_9_10: t1588,
-            s3_4_m6_m7_9_10: t1589,
-            c3_4_m6_m7_8_m9_m10: t1602,
-            s3_4_m6_m7_8_m9_m10: t1603,
-            c3_4_m6_m7_8_m9: t1596,
-            s3_4_m6_m7_8_m9: t1597,
-            c3_4_m6_m7_8_m9_10: t1604,
-            s3_4_m6_m7_8_m9_10: t1605,
-            c3_4_m6_m7_8_m10: t1610,
-            s3_4_m6_m7_8_m10: t1611,
-            c3_4_m6_m7_8: t1590,
-            s3_4_m6_m7_8: t1591,
-            c3_4_m6_m7_8_10: t1612,
-            s3_4_m6_m7_8_10: t1613,
-            c3_4_m6_m7_8_9_m10: t1620,
-            s3_4_m6_m7_8_9_m10: t1621,
-            c3_4_m6_m7_8_9: t1614,
-            s3_4_m6_m7_8_9: t1615,
-            c3_4_m6_m7_8_9_10: t1622,
-            s3_4_m6_m7_8_9_10: t1623,
-            c3_4_m6_m8_m9_m10: t1640,
-            s3_4_m6_m8_m9_m10: t1641,
-            c3_4_m6_m8_m9: t1634,
-            s3_4_m6_m8_m9: t1635,
-            c3_4_m6_m8_m9_10: t1642,
-            s3_4_m6_m8_m9_10: t1643,
-            c3_4_m6_m8_m10: t1648,
-            s3_4_m6_m8_m10: t1649,
-            c3_4_m6_m8: t1628,
-            s3_4_m6_m8: t1629,
-            c3_4_m6_m8_10: t1650,
-            s3_4_m6_m8_10: t1651,
-            c3_4_m6_m8_9_m10: t1658,
-            s3_4_m6_m8_9_m10: t1659,
-            c3_4_m6_m8_9: t1652,
-            s3_4_m6_m8_9: t1653,
-            c3_4_m6_m8_9_10: t1660,
-            s3_4_m6_m8_9_10: t1661,
-            c3_4_m6: t1520,
-            s3_4_m6: t1521,
-            c3_4_m6_8_m9_m10: t1674,
-            s3_4_m6_8_m9_m10: t1675,
-            c3_4_m6_8_m9: t1668,
-            s3_4_m6_8_m9: t1669,
-            c3_4_m6_8_m9_10: t1676,
-            s3_4_m6_8_m9_10: t1677,
-            c3_4_m6_8_m10: t1682,
-            s3_4_m6_8_m10: t1683,
-            c3_4_m6_8: t1662,
-            s3_4_m6_8: t1663,
-            c3_4_m6_8_10: t1684,
-            s3_4_m6_8_10: t1685,
-            c3_4_m6_8_9_m10: t1692,
-            s3_4_m6_8_9_m10: t1693,
-            c3_4_m6_8_9: t1686,
-            s3_4_m6_8_9: t1687,
-            c3_4_m6_8_9_10: t1694,
-            s3_4_m6_8_9_10: t1695,
-            c3_4_m6_7_m8_m9_m10: t1714,
-            s3_4_m6_7_m8_m9_m10: t1715,
-            c3_4_m6_7_m8_m9: t1708,
-            s3_4_m6_7_m8_m9: t1709,
-            c3_4_m6_7_m8_m9_10: t1716,
-            s3_4_m6_7_m8_m9_10: t1717,
-            c3_4_m6_7_m8_m10: t1722,
-            s3_4_m6_7_m8_m10: t1723,
-            c3_4_m6_7_m8: t1702,
-            s3_4_m6_7_m8: t1703,
-            c3_4_m6_7_m8_10: t1724,
-            s3_4_m6_7_m8_10: t1725,
-            c3_4_m6_7_m8_9_m10: t1732,
-            s3_4_m6_7_m8_9_m10: t1733,
-            c3_4_m6_7_m8_9: t1726,
-            s3_4_m6_7_m8_9: t1727,
-            c3_4_m6_7_m8_9_10: t1734,
-            s3_4_m6_7_m8_9_10: t1735,
-            c3_4_m6_7_m9_m10: t1746,
-            s3_4_m6_7_m9_m10: t1747,
-            c3_4_m6_7_m9: t1740,
-            s3_4_m6_7_m9: t1741,
-            c3_4_m6_7_m9_10: t1748,
-            s3_4_m6_7_m9_10: t1749,
-            c3_4_m6_7: t1696,
-            s3_4_m6_7: t1697,
-            c3_4_m6_7_9_m10: t1756,
-            s3_4_m6_7_9_m10: t1757,
-            c3_4_m6_7_9: t1750,
-            s3_4_m6_7_9: t1751,
-            c3_4_m6_7_9_10: t1758,
-            s3_4_m6_7_9_10: t1759,
-            c3_4_m6_7_8_m9_m10: t1772,
-            s3_4_m6_7_8_m9_m10: t1773,
-            c3_4_m6_7_8_m9: t1766,
-            s3_4_m6_7_8_m9: t1767,
-            c3_4_m6_7_8_m9_10: t1774,
-            s3_4_m6_7_8_m9_10: t1775,
-            c3_4_m6_7_8_m10: t1780,
-            s3_4_m6_7_8_m10: t1781,
-            c3_4_m6_7_8: t1760,
-            s3_4_m6_7_8: t1761,
-            c3_4_m6_7_8_10: t1782,
-            s3_4_m6_7_8_10: t1783,
-            c3_4_m6_7_8_9_m10: t1790,
-            s3_4_m6_7_8_9_m10: t1791,
-            c3_4_m6_7_8_9: t1784,
-            s3_4_m6_7_8_9: t1785,
-            c3_4_m6_7_8_9_10: t1792,
-            s3_4_m6_7_8_9_10: t1793,
-            c3_4: t756,
-            s3_4: t757,
-            c3_4_6_m7_m8_m9_m10: t1818,
-            s3_4_6_m7_m8_m9_m10: t1819,
-            c3_4_6_m7_m8_m9: t1812,
-            s3_4_6_m7_m8_m9: t1813,
-            c3_4_6_m7_m8_m9_10: t1820,
-            s3_4_6_m7_m8_m9_10: t1821,
-            c3_4_6_m7_m8_m10: t1826,
-            s3_4_6_m7_m8_m10: t1827,
-            c3_4_6_m7_m8: t1806,
-            s3_4_6_m7_m8: t1807,
-            c3_4_6_m7_m8_10: t1828,
-            s3_4_6_m7_m8_10: t1829,
-            c3_4_6_m7_m8_9_m10: t1836,
-            s3_4_6_m7_m8_9_m10: t1837,
-            c3_4_6_m7_m8_9: t1830,
-            s3_4_6_m7_m8_9: t1831,
-            c3_4_6_m7_m8_9_10: t1838,
-            s3_4_6_m7_m8_9_10: t1839,
-            c3_4_6_m7_m9_m10: t1850,
-            s3_4_6_m7_m9_m10: t1851,
-            c3_4_6_m7_m9: t1844,
-            s3_4_6_m7_m9: t1845,
-            c3_4_6_m7_m9_10: t1852,
-            s3_4_6_m7_m9_10: t1853,
-            c3_4_6_m7: t1800,
-            s3_4_6_m7: t1801,
-            c3_4_6_m7_9_m10: t1860,
-            s3_4_6_m7_9_m10: t1861,
-            c3_4_6_m7_9: t1854,
-            s3_4_6_m7_9: t1855,
-            c3_4_6_m7_9_10: t1862,
-            s3_4_6_m7_9_10: t1863,
-            c3_4_6_m7_8_m9_m10: t1876,
-            s3_4_6_m7_8_m9_m10: t1877,
-            c3_4_6_m7_8_m9: t1870,
-            s3_4_6_m7_8_m9: t1871,
-            c3_4_6_m7_8_m9_10: t1878,
-            s3_4_6_m7_8_m9_10: t1879,
-            c3_4_6_m7_8_m10: t1884,
-            s3_4_6_m7_8_m10: t1885,
-            c3_4_6_m7_8: t1864,
-            s3_4_6_m7_8: t1865,
-            c3_4_6_m7_8_10: t1886,
-            s3_4_6_m7_8_10: t1887,
-            c3_4_6_m7_8_9_m10: t1894,
-            s3_4_6_m7_8_9_m10: t1895,
-            c3_4_6_m7_8_9: t1888,
-            s3_4_6_m7_8_9: t1889,
-            c3_4_6_m7_8_9_10: t1896,
-            s3_4_6_m7_8_9_10: t1897,
-            c3_4_6_m8_m9_m10: t1914,
-            s3_4_6_m8_m9_m10: t1915,
-            c3_4_6_m8_m9: t1908,
-            s3_4_6_m8_m9: t1909,
-            c3_4_6_m8_m9_10: t1916,
-            s3_4_6_m8_m9_10: t1917,
-            c3_4_6_m8_m10: t1922,
-            s3_4_6_m8_m10: t1923,
-            c3_4_6_m8: t1902,
-            s3_4_6_m8: t1903,
-            c3_4_6_m8_10: t1924,
-            s3_4_6_m8_10: t1925,
-            c3_4_6_m8_9_m10: t1932,
-            s3_4_6_m8_9_m10: t1933,
-            c3_4_6_m8_9: t1926,
-            s3_4_6_m8_9: t1927,
-            c3_4_6_m8_9_10: t1934,
-            s3_4_6_m8_9_10: t1935,
-            c3_4_6: t1794,
-            s3_4_6: t1795,
-            c3_4_6_8_m9_m10: t1948,
-            s3_4_6_8_m9_m10: t1949,
-            c3_4_6_8_m9: t1942,
-            s3_4_6_8_m9: t1943,
-            c3_4_6_8_m9_10: t1950,
-            s3_4_6_8_m9_10: t1951,
-            c3_4_6_8_m10: t1956,
-            s3_4_6_8_m10: t1957,
-            c3_4_6_8: t1936,
-            s3_4_6_8: t1937,
-            c3_4_6_8_10: t1958,
-            s3_4_6_8_10: t1959,
-            c3_4_6_8_9_m10: t1966,
-            s3_4_6_8_9_m10: t1967,
-            c3_4_6_8_9: t1960,
-            s3_4_6_8_9: t1961,
-            c3_4_6_8_9_10: t1968,
-            s3_4_6_8_9_10: t1969,
-            c3_4_6_7_m8_m9_m10: t1988,
-            s3_4_6_7_m8_m9_m10: t1989,
-            c3_4_6_7_m8_m9: t1982,
-            s3_4_6_7_m8_m9: t1983,
-            c3_4_6_7_m8_m9_10: t1990,
-            s3_4_6_7_m8_m9_10: t1991,
-            c3_4_6_7_m8_m10: t1996,
-            s3_4_6_7_m8_m10: t1997,
-            c3_4_6_7_m8: t1976,
-            s3_4_6_7_m8: t1977,
-            c3_4_6_7_m8_10: t1998,
-            s3_4_6_7_m8_10: t1999,
-            c3_4_6_7_m8_9_m10: t2006,
-            s3_4_6_7_m8_9_m10: t2007,
-            c3_4_6_7_m8_9: t2000,
-            s3_4_6_7_m8_9: t2001,
-            c3_4_6_7_m8_9_10: t2008,
-            s3_4_6_7_m8_9_10: t2009,
-            c3_4_6_7_m9_m10: t2020,
-            s3_4_6_7_m9_m10: t2021,
-            c3_4_6_7_m9: t2014,
-            s3_4_6_7_m9: t2015,
-            c3_4_6_7_m9_10: t2022,
-            s3_4_6_7_m9_10: t2023,
-            c3_4_6_7: t1970,
-            s3_4_6_7: t1971,
-            c3_4_6_7_9_m10: t2030,
-            s3_4_6_7_9_m10: t2031,
-            c3_4_6_7_9: t2024,
-            s3_4_6_7_9: t2025,
-            c3_4_6_7_9_10: t2032,
-            s3_4_6_7_9_10: t2033,
-            c3_4_6_7_8_m9_m10: t2046,
-            s3_4_6_7_8_m9_m10: t2047,
-            c3_4_6_7_8_m9: t2040,
-            s3_4_6_7_8_m9: t2041,
-            c3_4_6_7_8_m9_10: t2048,
-            s3_4_6_7_8_m9_10: t2049,
-            c3_4_6_7_8_m10: t2054,
-            s3_4_6_7_8_m10: t2055,
-            c3_4_6_7_8: t2034,
-            s3_4_6_7_8: t2035,
-            c3_4_6_7_8_10: t2056,
-            s3_4_6_7_8_10: t2057,
-            c3_4_6_7_8_9_m10: t2064,
-            s3_4_6_7_8_9_m10: t2065,
-            c3_4_6_7_8_9: t2058,
-            s3_4_6_7_8_9: t2059,
-            c3_4_6_7_8_9_10: t2066,
-            s3_4_6_7_8_9_10: t2067,
-            c3_4_5_m6_m7_m8_m9_m10: t2098,
-            s3_4_5_m6_m7_m8_m9_m10: t2099,
-            c3_4_5_m6_m7_m8_m9: t2092,
-            s3_4_5_m6_m7_m8_m9: t2093,
-            c3_4_5_m6_m7_m8_m9_10: t2100,
-            s3_4_5_m6_m7_m8_m9_10: t2101,
-            c3_4_5_m6_m7_m8_m10: t2106,
-            s3_4_5_m6_m7_m8_m10: t2107,
-            c3_4_5_m6_m7_m8: t2086,
-            s3_4_5_m6_m7_m8: t2087,
-            c3_4_5_m6_m7_m8_10: t2108,
-            s3_4_5_m6_m7_m8_10: t2109,
-            c3_4_5_m6_m7_m8_9_m10: t2116,
-            s3_4_5_m6_m7_m8_9_m10: t2117,
-            c3_4_5_m6_m7_m8_9: t2110,
-            s3_4_5_m6_m7_m8_9: t2111,
-            c3_4_5_m6_m7_m8_9_10: t2118,
-            s3_4_5_m6_m7_m8_9_10: t2119,
-            c3_4_5_m6_m7_m9_m10: t2130,
-            s3_4_5_m6_m7_m9_m10: t2131,
-            c3_4_5_m6_m7_m9: t2124,
-            s3_4_5_m6_m7_m9: t2125,
-            c3_4_5_m6_m7_m9_10: t2132,
-            s3_4_5_m6_m7_m9_10: t2133,
-            c3_4_5_m6_m7: t2080,
-            s3_4_5_m6_m7: t2081,
-            c3_4_5_m6_m7_9_m10: t2140,
-            s3_4_5_m6_m7_9_m10: t2141,
-            c3_4_5_m6_m7_9: t2134,
-            s3_4_5_m6_m7_9: t2135,
-            c3_4_5_m6_m7_9_10: t2142,
-            s3_4_5_m6_m7_9_10: t2143,
-            c3_4_5_m6_m7_8_m9_m10: t2156,
-            s3_4_5_m6_m7_8_m9_m10: t2157,
-            c3_4_5_m6_m7_8_m9: t2150,
-            s3_4_5_m6_m7_8_m9: t2151,
-            c3_4_5_m6_m7_8_m9_10: t2158,
-            s3_4_5_m6_m7_8_m9_10: t2159,
-            c3_4_5_m6_m7_8_m10: t2164,
-            s3_4_5_m6_m7_8_m10: t2165,
-            c3_4_5_m6_m7_8: t2144,
-            s3_4_5_m6_m7_8: t2145,
-            c3_4_5_m6_m7_8_10: t2166,
-            s3_4_5_m6_m7_8_10: t2167,
-            c3_4_5_m6_m7_8_9_m10: t2174,
-            s3_4_5_m6_m7_8_9_m10: t2175,
-            c3_4_5_m6_m7_8_9: t2168,
-            s3_4_5_m6_m7_8_9: t2169,
-            c3_4_5_m6_m7_8_9_10: t2176,
-            s3_4_5_m6_m7_8_9_10: t2177,
-            c3_4_5_m6_m8_m9_m10: t2194,
-            s3_4_5_m6_m8_m9_m10: t2195,
-            c3_4_5_m6_m8_m9: t2188,
-            s3_4_5_m6_m8_m9: t2189,
-            c3_4_5_m6_m8_m9_10: t2196,
-            s3_4_5_m6_m8_m9_10: t2197,
-            c3_4_5_m6_m8_m10: t2202,
-            s3_4_5_m6_m8_m10: t2203,
-            c3_4_5_m6_m8: t2182,
-            s3_4_5_m6_m8: t2183,
-            c3_4_5_m6_m8_10: t2204,
-            s3_4_5_m6_m8_10: t2205,
-            c3_4_5_m6_m8_9_m10: t2212,
-            s3_4_5_m6_m8_9_m10: t2213,
-            c3_4_5_m6_m8_9: t2206,
-            s3_4_5_m6_m8_9: t2207,
-            c3_4_5_m6_m8_9_10: t2214,
-            s3_4_5_m6_m8_9_10: t2215,
-            c3_4_5_m6: t2074,
-            s3_4_5_m6: t2075,
-            c3_4_5_m6_8_m9_m10: t2228,
-            s3_4_5_m6_8_m9_m10: t2229,
-            c3_4_5_m6_8_m9: t2222,
-            s3_4_5_m6_8_m9: t2223,
-            c3_4_5_m6_8_m9_10: t2230,
-            s3_4_5_m6_8_m9_10: t2231,
-            c3_4_5_m6_8_m10: t2236,
-            s3_4_5_m6_8_m10: t2237,
-            c3_4_5_m6_8: t2216,
-            s3_4_5_m6_8: t2217,
-            c3_4_5_m6_8_10: t2238,
-            s3_4_5_m6_8_10: t2239,
-            c3_4_5_m6_8_9_m10: t2246,
-            s3_4_5_m6_8_9_m10: t2247,
-            c3_4_5_m6_8_9: t2240,
-            s3_4_5_m6_8_9: t2241,
-            c3_4_5_m6_8_9_10: t2248,
-            s3_4_5_m6_8_9_10: t2249,
-            c3_4_5_m6_7_m8_m9_m10: t2268,
-            s3_4_5_m6_7_m8_m9_m10: t2269,
-            c3_4_5_m6_7_m8_m9: t2262,
-            s3_4_5_m6_7_m8_m9: t2263,
-            c3_4_5_m6_7_m8_m9_10: t2270,
-            s3_4_5_m6_7_m8_m9_10: t2271,
-            c3_4_5_m6_7_m8_m10: t2276,
-            s3_4_5_m6_7_m8_m10: t2277,
-            c3_4_5_m6_7_m8: t2256,
-            s3_4_5_m6_7_m8: t2257,
-            c3_4_5_m6_7_m8_10: t2278,
-            s3_4_5_m6_7_m8_10: t2279,
-            c3_4_5_m6_7_m8_9_m10: t2286,
-            s3_4_5_m6_7_m8_9_m10: t2287,
-            c3_4_5_m6_7_m8_9: t2280,
-            s3_4_5_m6_7_m8_9: t2281,
-            c3_4_5_m6_7_m8_9_10: t2288,
-            s3_4_5_m6_7_m8_9_10: t2289,
-            c3_4_5_m6_7_m9_m10: t2300,
-            s3_4_5_m6_7_m9_m10: t2301,
-            c3_4_5_m6_7_m9: t2294,
-            s3_4_5_m6_7_m9: t2295,
-            c3_4_5_m6_7_m9_10: t2302,
-            s3_4_5_m6_7_m9_10: t2303,
-            c3_4_5_m6_7: t2250,
-            s3_4_5_m6_7: t2251,
-            c3_4_5_m6_7_9_m10: t2310,
-            s3_4_5_m6_7_9_m10: t2311,
-            c3_4_5_m6_7_9: t2304,
-            s3_4_5_m6_7_9: t2305,
-            c3_4_5_m6_7_9_10: t2312,
-            s3_4_5_m6_7_9_10: t2313,
-            c3_4_5_m6_7_8_m9_m10: t2326,
-            s3_4_5_m6_7_8_m9_m10: t2327,
-            c3_4_5_m6_7_8_m9: t2320,
-            s3_4_5_m6_7_8_m9: t2321,
-            c3_4_5_m6_7_8_m9_10: t2328,
-            s3_4_5_m6_7_8_m9_10: t2329,
-            c3_4_5_m6_7_8_m10: t2334,
-            s3_4_5_m6_7_8_m10: t2335,
-            c3_4_5_m6_7_8: t2314,
-            s3_4_5_m6_7_8: t2315,
-            c3_4_5_m6_7_8_10: t2336,
-            s3_4_5_m6_7_8_10: t2337,
-            c3_4_5_m6_7_8_9_m10: t2344,
-            s3_4_5_m6_7_8_9_m10: t2345,
-            c3_4_5_m6_7_8_9: t2338,
-            s3_4_5_m6_7_8_9: t2339,
-            c3_4_5_m6_7_8_9_10: t2346,
-            s3_4_5_m6_7_8_9_10: t2347,
-            c3_4_5_m7_m8_m9_m10: t2370,
-            s3_4_5_m7_m8_m9_m10: t2371,
-            c3_4_5_m7_m8_m9: t2364,
-            s3_4_5_m7_m8_m9: t2365,
-            c3_4_5_m7_m8_m9_10: t2372,
-            s3_4_5_m7_m8_m9_10: t2373,
-            c3_4_5_m7_m8_m10: t2378,
-            s3_4_5_m7_m8_m10: t2379,
-            c3_4_5_m7_m8: t2358,
-            s3_4_5_m7_m8: t2359,
-            c3_4_5_m7_m8_10: t2380,
-            s3_4_5_m7_m8_10: t2381,
-            c3_4_5_m7_m8_9_m10: t2388,
-            s3_4_5_m7_m8_9_m10: t2389,
-            c3_4_5_m7_m8_9: t2382,
-            s3_4_5_m7_m8_9: t2383,
-            c3_4_5_m7_m8_9_10: t2390,
-            s3_4_5_m7_m8_9_10: t2391,
-            c3_4_5_m7_m9_m10: t2402,
-            s3_4_5_m7_m9_m10: t2403,
-            c3_4_5_m7_m9: t2396,
-            s3_4_5_m7_m9: t2397,
-            c3_4_5_m7_m9_10: t2404,
-            s3_4_5_m7_m9_10: t2405,
-            c3_4_5_m7: t2352,
-            s3_4_5_m7: t2353,
-            c3_4_5_m7_9_m10: t2412,
-            s3_4_5_m7_9_m10: t2413,
-            c3_4_5_m7_9: t2406,
-            s3_4_5_m7_9: t2407,
-            c3_4_5_m7_9_10: t2414,
-            s3_4_5_m7_9_10: t2415,
-            c3_4_5_m7_8_m9_m10: t2428,
-            s3_4_5_m7_8_m9_m10: t2429,
-            c3_4_5_m7_8_m9: t2422,
-            s3_4_5_m7_8_m9: t2423,
-            c3_4_5_m7_8_m9_10: t2430,
-            s3_4_5_m7_8_m9_10: t2431,
-            c3_4_5_m7_8_m10: t2436,
-            s3_4_5_m7_8_m10: t2437,
-            c3_4_5_m7_8: t2416,
-            s3_4_5_m7_8: t2417,
-            c3_4_5_m7_8_10: t2438,
-            s3_4_5_m7_8_10: t2439,
-            c3_4_5_m7_8_9_m10: t2446,
-            s3_4_5_m7_8_9_m10: t2447,
-            c3_4_5_m7_8_9: t2440,
-            s3_4_5_m7_8_9: t2441,
-            c3_4_5_m7_8_9_10: t2448,
-            s3_4_5_m7_8_9_10: t2449,
-            c3_4_5: t2068,
-            s3_4_5: t2069,
-            c3_4_5_7_m8_m9_m10: t2468,
-            s3_4_5_7_m8_m9_m10: t2469,
-            c3_4_5_7_m8_m9: t2462,
-            s3_4_5_7_m8_m9: t2463,
-            c3_4_5_7_m8_m9_10: t2470,
-            s3_4_5_7_m8_m9_10: t2471,
-            c3_4_5_7_m8_m10: t2476,
-            s3_4_5_7_m8_m10: t2477,
-            c3_4_5_7_m8: t2456,
-            s3_4_5_7_m8: t2457,
-            c3_4_5_7_m8_10: t2478,
-            s3_4_5_7_m8_10: t2479,
-            c3_4_5_7_m8_9_m10: t2486,
-            s3_4_5_7_m8_9_m10: t2487,
-            c3_4_5_7_m8_9: t2480,
-            s3_4_5_7_m8_9: t2481,
-            c3_4_5_7_m8_9_10: t2488,
-            s3_4_5_7_m8_9_10: t2489,
-            c3_4_5_7_m9_m10: t2500,
-            s3_4_5_7_m9_m10: t2501,
-            c3_4_5_7_m9: t2494,
-            s3_4_5_7_m9: t2495,
-            c3_4_5_7_m9_10: t2502,
-            s3_4_5_7_m9_10: t2503,
-            c3_4_5_7: t2450,
-            s3_4_5_7: t2451,
-            c3_4_5_7_9_m10: t2510,
-            s3_4_5_7_9_m10: t2511,
-            c3_4_5_7_9: t2504,
-            s3_4_5_7_9: t2505,
-            c3_4_5_7_9_10: t2512,
-            s3_4_5_7_9_10: t2513,
-            c3_4_5_7_8_m9_m10: t2526,
-            s3_4_5_7_8_m9_m10: t2527,
-            c3_4_5_7_8_m9: t2520,
-            s3_4_5_7_8_m9: t2521,
-            c3_4_5_7_8_m9_10: t2528,
-            s3_4_5_7_8_m9_10: t2529,
-            c3_4_5_7_8_m10: t2534,
-            s3_4_5_7_8_m10: t2535,
-            c3_4_5_7_8: t2514,
-            s3_4_5_7_8: t2515,
-            c3_4_5_7_8_10: t2536,
-            s3_4_5_7_8_10: t2537,
-            c3_4_5_7_8_9_m10: t2544,
-            s3_4_5_7_8_9_m10: t2545,
-            c3_4_5_7_8_9: t2538,
-            s3_4_5_7_8_9: t2539,
-            c3_4_5_7_8_9_10: t2546,
-            s3_4_5_7_8_9_10: t2547,
-            c3_4_5_6_m7_m8_m9_m10: t2572,
-            s3_4_5_6_m7_m8_m9_m10: t2573,
-            c3_4_5_6_m7_m8_m9: t2566,
-            s3_4_5_6_m7_m8_m9: t2567,
-            c3_4_5_6_m7_m8_m9_10: t2574,
-            s3_4_5_6_m7_m8_m9_10: t2575,
-            c3_4_5_6_m7_m8_m10: t2580,
-            s3_4_5_6_m7_m8_m10: t2581,
-            c3_4_5_6_m7_m8: t2560,
-            s3_4_5_6_m7_m8: t2561,
-            c3_4_5_6_m7_m8_10: t2582,
-            s3_4_5_6_m7_m8_10: t2583,
-            c3_4_5_6_m7_m8_9_m10: t2590,
-            s3_4_5_6_m7_m8_9_m10: t2591,
-            c3_4_5_6_m7_m8_9: t2584,
-            s3_4_5_6_m7_m8_9: t2585,
-            c3_4_5_6_m7_m8_9_10: t2592,
-            s3_4_5_6_m7_m8_9_10: t2593,
-            c3_4_5_6_m7_m9_m10: t2604,
-            s3_4_5_6_m7_m9_m10: t2605,
-            c3_4_5_6_m7_m9: t2598,
-            s3_4_5_6_m7_m9: t2599,
-            c3_4_5_6_m7_m9_10: t2606,
-            s3_4_5_6_m7_m9_10: t2607,
-            c3_4_5_6_m7: t2554,
-            s3_4_5_6_m7: t2555,
-            c3_4_5_6_m7_9_m10: t2614,
-            s3_4_5_6_m7_9_m10: t2615,
-            c3_4_5_6_m7_9: t2608,
-            s3_4_5_6_m7_9: t2609,
-            c3_4_5_6_m7_9_10: t2616,
-            s3_4_5_6_m7_9_10: t2617,
-            c3_4_5_6_m7_8_m9_m10: t2630,
-            s3_4_5_6_m7_8_m9_m10: t2631,
-            c3_4_5_6_m7_8_m9: t2624,
-            s3_4_5_6_m7_8_m9: t2625,
-            c3_4_5_6_m7_8_m9_10: t2632,
-            s3_4_5_6_m7_8_m9_10: t2633,
-            c3_4_5_6_m7_8_m10: t2638,
-            s3_4_5_6_m7_8_m10: t2639,
-            c3_4_5_6_m7_8: t2618,
-            s3_4_5_6_m7_8: t2619,
-            c3_4_5_6_m7_8_10: t2640,
-            s3_4_5_6_m7_8_10: t2641,
-            c3_4_5_6_m7_8_9_m10: t2648,
-            s3_4_5_6_m7_8_9_m10: t2649,
-            c3_4_5_6_m7_8_9: t2642,
-            s3_4_5_6_m7_8_9: t2643,
-            c3_4_5_6_m7_8_9_10: t2650,
-            s3_4_5_6_m7_8_9_10: t2651,
-            c3_4_5_6_m8_m9_m10: t2668,
-            s3_4_5_6_m8_m9_m10: t2669,
-            c3_4_5_6_m8_m9: t2662,
-            s3_4_5_6_m8_m9: t2663,
-            c3_4_5_6_m8_m9_10: t2670,
-            s3_4_5_6_m8_m9_10: t2671,
-            c3_4_5_6_m8_m10: t2676,
-            s3_4_5_6_m8_m10: t2677,
-            c3_4_5_6_m8: t2656,
-            s3_4_5_6_m8: t2657,
-            c3_4_5_6_m8_10: t2678,
-            s3_4_5_6_m8_10: t2679,
-            c3_4_5_6_m8_9_m10: t2686,
-            s3_4_5_6_m8_9_m10: t2687,
-            c3_4_5_6_m8_9: t2680,
-            s3_4_5_6_m8_9: t2681,
-            c3_4_5_6_m8_9_10: t2688,
-            s3_4_5_6_m8_9_10: t2689,
-            c3_4_5_6: t2548,
-            s3_4_5_6: t2549,
-            c3_4_5_6_8_m9_m10: t2702,
-            s3_4_5_6_8_m9_m10: t2703,
-            c3_4_5_6_8_m9: t2696,
-            s3_4_5_6_8_m9: t2697,
-            c3_4_5_6_8_m9_10: t2704,
-            s3_4_5_6_8_m9_10: t2705,
-            c3_4_5_6_8_m10: t2710,
-            s3_4_5_6_8_m10: t2711,
-            c3_4_5_6_8: t2690,
-            s3_4_5_6_8: t2691,
-            c3_4_5_6_8_10: t2712,
-            s3_4_5_6_8_10: t2713,
-            c3_4_5_6_8_9_m10: t2720,
-            s3_4_5_6_8_9_m10: t2721,
-            c3_4_5_6_8_9: t2714,
-            s3_4_5_6_8_9: t2715,
-            c3_4_5_6_8_9_10: t2722,
-            s3_4_5_6_8_9_10: t2723,
-            c3_4_5_6_7_m8_m9_m10: t2742,
-            s3_4_5_6_7_m8_m9_m10: t2743,
-            c3_4_5_6_7_m8_m9: t2736,
-            s3_4_5_6_7_m8_m9: t2737,
-            c3_4_5_6_7_m8_m9_10: t2744,
-            s3_4_5_6_7_m8_m9_10: t2745,
-            c3_4_5_6_7_m8_m10: t2750,
-            s3_4_5_6_7_m8_m10: t2751,
-            c3_4_5_6_7_m8: t2730,
-            s3_4_5_6_7_m8: t2731,
-            c3_4_5_6_7_m8_10: t2752,
-            s3_4_5_6_7_m8_10: t2753,
-            c3_4_5_6_7_m8_9_m10: t2760,
-            s3_4_5_6_7_m8_9_m10: t2761,
-            c3_4_5_6_7_m8_9: t2754,
-            s3_4_5_6_7_m8_9: t2755,
-            c3_4_5_6_7_m8_9_10: t2762,
-            s3_4_5_6_7_m8_9_10: t2763,
-            c3_4_5_6_7_m9_m10: t2774,
-            s3_4_5_6_7_m9_m10: t2775,
-            c3_4_5_6_7_m9: t2768,
-            s3_4_5_6_7_m9: t2769,
-            c3_4_5_6_7_m9_10: t2776,
-            s3_4_5_6_7_m9_10: t2777,
-            c3_4_5_6_7: t2724,
-            s3_4_5_6_7: t2725,
-            c3_4_5_6_7_9_m10: t2784,
-            s3_4_5_6_7_9_m10: t2785,
-            c3_4_5_6_7_9: t2778,
-            s3_4_5_6_7_9: t2779,
-            c3_4_5_6_7_9_10: t2786,
-            s3_4_5_6_7_9_10: t2787,
-            c3_4_5_6_7_8_m9_m10: t2800,
-            s3_4_5_6_7_8_m9_m10: t2801,
-            c3_4_5_6_7_8_m9: t2794,
-            s3_4_5_6_7_8_m9: t2795,
-            c3_4_5_6_7_8_m9_10: t2802,
-            s3_4_5_6_7_8_m9_10: t2803,
-            c3_4_5_6_7_8_m10: t2808,
-            s3_4_5_6_7_8_m10: t2809,
-            c3_4_5_6_7_8: t2788,
-            s3_4_5_6_7_8: t2789,
-            c3_4_5_6_7_8_10: t2810,
-            s3_4_5_6_7_8_10: t2811,
-            c3_4_5_6_7_8_9_m10: t2818,
-            s3_4_5_6_7_8_9_m10: t2819,
-            c3_4_5_6_7_8_9: t2812,
-            s3_4_5_6_7_8_9: t2813,
-            c3_4_5_6_7_8_9_10: t2820,
-            s3_4_5_6_7_8_9_10: t2821,
+            c3_4_m5_m6_m7_m8_m9_m10: t790,
+            s3_4_m5_m6_m7_m8_m9_m10: t791,
+            c3_4_m5_m6_m7_m8_m9: t784,
+            s3_4_m5_m6_m7_m8_m9: t785,
+            c3_4_m5_m6_m7_m8_m9_10: t792,
+            s3_4_m5_m6_m7_m8_m9_10: t793,
+            c3_4_m5_m6_m7_m8_m10: t798,
+            s3_4_m5_m6_m7_m8_m10: t799,
+            c3_4_m5_m6_m7_m8: t778,
+            s3_4_m5_m6_m7_m8: t779,
+            c3_4_m5_m6_m7_m8_10: t800,
+            s3_4_m5_m6_m7_m8_10: t801,
+            c3_4_m5_m6_m7_m8_9_m10: t808,
+            s3_4_m5_m6_m7_m8_9_m10: t809,
+            c3_4_m5_m6_m7_m8_9: t802,
+            s3_4_m5_m6_m7_m8_9: t803,
+            c3_4_m5_m6_m7_m8_9_10: t810,
+            s3_4_m5_m6_m7_m8_9_10: t811,
+            c3_4_m5_m6_m7_m9_m10: t822,
+            s3_4_m5_m6_m7_m9_m10: t823,
+            c3_4_m5_m6_m7_m9: t816,
+            s3_4_m5_m6_m7_m9: t817,
+            c3_4_m5_m6_m7_m9_10: t824,
+            s3_4_m5_m6_m7_m9_10: t825,
+            c3_4_m5_m6_m7: t772,
+            s3_4_m5_m6_m7: t773,
+            c3_4_m5_m6_m7_9_m10: t832,
+            s3_4_m5_m6_m7_9_m10: t833,
+            c3_4_m5_m6_m7_9: t826,
+            s3_4_m5_m6_m7_9: t827,
+            c3_4_m5_m6_m7_9_10: t834,
+            s3_4_m5_m6_m7_9_10: t835,
+            c3_4_m5_m6_m7_8_m9_m10: t848,
+            s3_4_m5_m6_m7_8_m9_m10: t849,
+            c3_4_m5_m6_m7_8_m9: t842,
+            s3_4_m5_m6_m7_8_m9: t843,
+            c3_4_m5_m6_m7_8_m9_10: t850,
+            s3_4_m5_m6_m7_8_m9_10: t851,
+            c3_4_m5_m6_m7_8_m10: t856,
+            s3_4_m5_m6_m7_8_m10: t857,
+            c3_4_m5_m6_m7_8: t836,
+            s3_4_m5_m6_m7_8: t837,
+            c3_4_m5_m6_m7_8_10: t858,
+            s3_4_m5_m6_m7_8_10: t859,
+            c3_4_m5_m6_m7_8_9_m10: t866,
+            s3_4_m5_m6_m7_8_9_m10: t867,
+            c3_4_m5_m6_m7_8_9: t860,
+            s3_4_m5_m6_m7_8_9: t861,
+            c3_4_m5_m6_m7_8_9_10: t868,
+            s3_4_m5_m6_m7_8_9_10: t869,
+            c3_4_m5_m6_m8_m9_m10: t886,
+            s3_4_m5_m6_m8_m9_m10: t887,
+            c3_4_m5_m6_m8_m9: t880,
+            s3_4_m5_m6_m8_m9: t881,
+            c3_4_m5_m6_m8_m9_10: t888,
+            s3_4_m5_m6_m8_m9_10: t889,
+            c3_4_m5_m6_m8_m10: t894,
+            s3_4_m5_m6_m8_m10: t895,
+            c3_4_m5_m6_m8: t874,
+            s3_4_m5_m6_m8: t875,
+            c3_4_m5_m6_m8_10: t896,
+            s3_4_m5_m6_m8_10: t897,
+            c3_4_m5_m6_m8_9_m10: t904,
+            s3_4_m5_m6_m8_9_m10: t905,
+            c3_4_m5_m6_m8_9: t898,
+            s3_4_m5_m6_m8_9: t899,
+            c3_4_m5_m6_m8_9_10: t906,
+            s3_4_m5_m6_m8_9_10: t907,
+            c3_4_m5_m6: t766,
+            s3_4_m5_m6: t767,
+            c3_4_m5_m6_8_m9_m10: t920,
+            s3_4_m5_m6_8_m9_m10: t921,
+            c3_4_m5_m6_8_m9: t914,
+            s3_4_m5_m6_8_m9: t915,
+            c3_4_m5_m6_8_m9_10: t922,
+            s3_4_m5_m6_8_m9_10: t923,
+            c3_4_m5_m6_8_m10: t928,
+            s3_4_m5_m6_8_m10: t929,
+            c3_4_m5_m6_8: t908,
+            s3_4_m5_m6_8: t909,
+            c3_4_m5_m6_8_10: t930,
+            s3_4_m5_m6_8_10: t931,
+            c3_4_m5_m6_8_9_m10: t938,
+            s3_4_m5_m6_8_9_m10: t939,
+            c3_4_m5_m6_8_9: t932,
+            s3_4_m5_m6_8_9: t933,
+            c3_4_m5_m6_8_9_10: t940,
+            s3_4_m5_m6_8_9_10: t941,
+            c3_4_m5_m6_7_m8_m9_m10: t960,
+            s3_4_m5_m6_7_m8_m9_m10: t961,
+            c3_4_m5_m6_7_m8_m9: t954,
+            s3_4_m5_m6_7_m8_m9: t955,
+            c3_4_m5_m6_7_m8_m9_10: t962,
+            s3_4_m5_m6_7_m8_m9_10: t963,
+            c3_4_m5_m6_7_m8_m10: t968,
+            s3_4_m5_m6_7_m8_m10: t969,
+            c3_4_m5_m6_7_m8: t948,
+            s3_4_m5_m6_7_m8: t949,
+            c3_4_m5_m6_7_m8_10: t970,
+            s3_4_m5_m6_7_m8_10: t971,
+            c3_4_m5_m6_7_m8_9_m10: t978,
+            s3_4_m5_m6_7_m8_9_m10: t979,
+            c3_4_m5_m6_7_m8_9: t972,
+            s3_4_m5_m6_7_m8_9: t973,
+            c3_4_m5_m6_7_m8_9_10: t980,
+            s3_4_m5_m6_7_m8_9_10: t981,
+            c3_4_m5_m6_7_m9_m10: t992,
+            s3_4_m5_m6_7_m9_m10: t993,
+            c3_4_m5_m6_7_m9: t986,
+            s3_4_m5_m6_7_m9: t987,
+            c3_4_m5_m6_7_m9_10: t994,
+            s3_4_m5_m6_7_m9_10: t995,
+            c3_4_m5_m6_7: t942,
+            s3_4_m5_m6_7: t943,
+            c3_4_m5_m6_7_9_m10: t1002,
+            s3_4_m5_m6_7_9_m10: t1003,
+            c3_4_m5_m6_7_9: t996,
+            s3_4_m5_m6_7_9: t997,
+            c3_4_m5_m6_7_9_10: t1004,
+            s3_4_m5_m6_7_9_10: t1005,
+            c3_4_m5_m6_7_8_m9_m10: t1018,
+            s3_4_m5_m6_7_8_m9_m10: t1019,
+            c3_4_m5_m6_7_8_m9: t1012,
+            s3_4_m5_m6_7_8_m9: t1013,
+            c3_4_m5_m6_7_8_m9_10: t1020,
+            s3_4_m5_m6_7_8_m9_10: t1021,
+            c3_4_m5_m6_7_8_m10: t1026,
+            s3_4_m5_m6_7_8_m10: t1027,
+            c3_4_m5_m6_7_8: t1006,
+            s3_4_m5_m6_7_8: t1007,
+            c3_4_m5_m6_7_8_10: t1028,
+            s3_4_m5_m6_7_8_10: t1029,
+            c3_4_m5_m6_7_8_9_m10: t1036,
+            s3_4_m5_m6_7_8_9_m10: t1037,
+            c3_4_m5_m6_7_8_9: t1030,
+            s3_4_m5_m6_7_8_9: t1031,
+            c3_4_m5_m6_7_8_9_10: t1038,
+            s3_4_m5_m6_7_8_9_10: t1039,
+            c3_4_m5_m7_m8_m9_m10: t1062,
+            s3_4_m5_m7_m8_m9_m10: t1063,
+            c3_4_m5_m7_m8_m9: t1056,
+            s3_4_m5_m7_m8_m9: t1057,
+            c3_4_m5_m7_m8_m9_10: t1064,
+            s3_4_m5_m7_m8_m9_10: t1065,
+            c3_4_m5_m7_m8_m10: t1070,
+            s3_4_m5_m7_m8_m10: t1071,
+            c3_4_m5_m7_m8: t1050,
+            s3_4_m5_m7_m8: t1051,
+            c3_4_m5_m7_m8_10: t1072,
+            s3_4_m5_m7_m8_10: t1073,
+            c3_4_m5_m7_m8_9_m10: t1080,
+            s3_4_m5_m7_m8_9_m10: t1081,
+            c3_4_m5_m7_m8_9: t1074,
+            s3_4_m5_m7_m8_9: t1075,
+            c3_4_m5_m7_m8_9_10: t1082,
+            s3_4_m5_m7_m8_9_10: t1083,
+            c3_4_m5_m7_m9_m10: t1094,
+            s3_4_m5_m7_m9_m10: t1095,
+            c3_4_m5_m7_m9: t1088,
+            s3_4_m5_m7_m9: t1089,
+            c3_4_m5_m7_m9_10: t1096,
+            s3_4_m5_m7_m9_10: t1097,
+            c3_4_m5_m7: t1044,
+            s3_4_m5_m7: t1045,
+            c3_4_m5_m7_9_m10: t1104,
+            s3_4_m5_m7_9_m10: t1105,
+            c3_4_m5_m7_9: t1098,
+            s3_4_m5_m7_9: t1099,
+            c3_4_m5_m7_9_10: t1106,
+            s3_4_m5_m7_9_10: t1107,
+            c3_4_m5_m7_8_m9_m10: t1120,
+            s3_4_m5_m7_8_m9_m10: t1121,
+            c3_4_m5_m7_8_m9: t1114,
+            s3_4_m5_m7_8_m9: t1115,
+            c3_4_m5_m7_8_m9_10: t1122,
+            s3_4_m5_m7_8_m9_10: t1123,
+            c3_4_m5_m7_8_m10: t1128,
+            s3_4_m5_m7_8_m10: t1129,
+            c3_4_m5_m7_8: t1108,
+            s3_4_m5_m7_8: t1109,
+            c3_4_m5_m7_8_10: t1130,
+            s3_4_m5_m7_8_10: t1131,
+            c3_4_m5_m7_8_9_m10: t1138,
+            s3_4_m5_m7_8_9_m10: t1139,
+            c3_4_m5_m7_8_9: t1132,
+            s3_4_m5_m7_8_9: t1133,
+            c3_4_m5_m7_8_9_10: t1140,
+            s3_4_m5_m7_8_9_10: t1141,
+            c3_4_m5: t760,
+            s3_4_m5: t761,
+            c3_4_m5_7_m8_m9_m10: t1160,
+            s3_4_m5_7_m8_m9_m10: t1161,
+            c3_4_m5_7_m8_m9: t1154,
+            s3_4_m5_7_m8_m9: t1155,
+            c3_4_m5_7_m8_m9_10: t1162,
+            s3_4_m5_7_m8_m9_10: t1163,
+            c3_4_m5_7_m8_m10: t1168,
+            s3_4_m5_7_m8_m10: t1169,
+            c3_4_m5_7_m8: t1148,
+            s3_4_m5_7_m8: t1149,
+            c3_4_m5_7_m8_10: t1170,
+            s3_4_m5_7_m8_10: t1171,
+            c3_4_m5_7_m8_9_m10: t1178,
+            s3_4_m5_7_m8_9_m10: t1179,
+            c3_4_m5_7_m8_9: t1172,
+            s3_4_m5_7_m8_9: t1173,
+            c3_4_m5_7_m8_9_10: t1180,
+            s3_4_m5_7_m8_9_10: t1181,
+            c3_4_m5_7_m9_m10: t1192,
+            s3_4_m5_7_m9_m10: t1193,
+            c3_4_m5_7_m9: t1186,
+            s3_4_m5_7_m9: t1187,
+            c3_4_m5_7_m9_10: t1194,
+            s3_4_m5_7_m9_10: t1195,
+            c3_4_m5_7: t1142,
+            s3_4_m5_7: t1143,
+            c3_4_m5_7_9_m10: t1202,
+            s3_4_m5_7_9_m10: t1203,
+            c3_4_m5_7_9: t1196,
+            s3_4_m5_7_9: t1197,
+            c3_4_m5_7_9_10: t1204,
+            s3_4_m5_7_9_10: t1205,
+            c3_4_m5_7_8_m9_m10: t1218,
+            s3_4_m5_7_8_m9_m10: t1219,
+            c3_4_m5_7_8_m9: t1212,
+            s3_4_m5_7_8_m9: t1213,
+            c3_4_m5_7_8_m9_10: t1220,
+            s3_4_m5_7_8_m9_10: t1221,
+            c3_4_m5_7_8_m10: t1226,
+            s3_4_m5_7_8_m10: t1227,
+            c3_4_m5_7_8: t1206,
+            s3_4_m5_7_8: t1207,
+            c3_4_m5_7_8_10: t1228,
+            s3_4_m5_7_8_10: t1229,
+            c3_4_m5_7_8_9_m10: t1236,
+            s3_4_m5_7_8_9_m10: t1237,
+            c3_4_m5_7_8_9: t1230,
+            s3_4_m5_7_8_9: t1231,
+            c3_4_m5_7_8_9_10: t1238,
+            s3_4_m5_7_8_9_10: t1239,
+            c3_4_m5_6_m7_m8_m9_m10: t1264,
+            s3_4_m5_6_m7_m8_m9_m10: t1265,
+            c3_4_m5_6_m7_m8_m9: t1258,
+            s3_4_m5_6_m7_m8_m9: t1259,
+            c3_4_m5_6_m7_m8_m9_10: t1266,
+            s3_4_m5_6_m7_m8_m9_10: t1267,
+            c3_4_m5_6_m7_m8_m10: t1272,
+            s3_4_m5_6_m7_m8_m10: t1273,
+            c3_4_m5_6_m7_m8: t1252,
+            s3_4_m5_6_m7_m8: t1253,
+            c3_4_m5_6_m7_m8_10: t1274,
+            s3_4_m5_6_m7_m8_10: t1275,
+            c3_4_m5_6_m7_m8_9_m10: t1282,
+            s3_4_m5_6_m7_m8_9_m10: t1283,
+            c3_4_m5_6_m7_m8_9: t1276,
+            s3_4_m5_6_m7_m8_9: t1277,
+            c3_4_m5_6_m7_m8_9_10: t1284,
+            s3_4_m5_6_m7_m8_9_10: t1285,
+            c3_4_m5_6_m7_m9_m10: t1296,
+            s3_4_m5_6_m7_m9_m10: t1297,
+            c3_4_m5_6_m7_m9: t1290,
+            s3_4_m5_6_m7_m9: t1291,
+            c3_4_m5_6_m7_m9_10: t1298,
+            s3_4_m5_6_m7_m9_10: t1299,
+            c3_4_m5_6_m7: t1246,
+            s3_4_m5_6_m7: t1247,
+            c3_4_m5_6_m7_9_m10: t1306,
+            s3_4_m5_6_m7_9_m10: t1307,
+            c3_4_m5_6_m7_9: t1300,
+            s3_4_m5_6_m7_9: t1301,
+            c3_4_m5_6_m7_9_10: t1308,
+            s3_4_m5_6_m7_9_10: t1309,
+            c3_4_m5_6_m7_8_m9_m10: t1322,
+            s3_4_m5_6_m7_8_m9_m10: t1323,
+            c3_4_m5_6_m7_8_m9: t1316,
+            s3_4_m5_6_m7_8_m9: t1317,
+            c3_4_m5_6_m7_8_m9_10: t1324,
+            s3_4_m5_6_m7_8_m9_10: t1325,
+            c3_4_m5_6_m7_8_m10: t1330,
+            s3_4_m5_6_m7_8_m10: t1331,
+            c3_4_m5_6_m7_8: t1310,
+            s3_4_m5_6_m7_8: t1311,
+            c3_4_m5_6_m7_8_10: t1332,
+            s3_4_m5_6_m7_8_10: t1333,
+            c3_4_m5_6_m7_8_9_m10: t1340,
+            s3_4_m5_6_m7_8_9_m10: t1341,
+            c3_4_m5_6_m7_8_9: t1334,
+            s3_4_m5_6_m7_8_9: t1335,
+            c3_4_m5_6_m7_8_9_10: t1342,
+            s3_4_m5_6_m7_8_9_10: t1343,
+            c3_4_m5_6_m8_m9_m10: t1360,
+            s3_4_m5_6_m8_m9_m10: t1361,
+            c3_4_m5_6_m8_m9: t1354,
+            s3_4_m5_6_m8_m9: t1355,
+            c3_4_m5_6_m8_m9_10: t1362,
+            s3_4_m5_6_m8_m9_10: t1363,
+            c3_4_m5_6_m8_m10: t1368,
+            s3_4_m5_6_m8_m10: t1369,
+            c3_4_m5_6_m8: t1348,
+            s3_4_m5_6_m8: t1349,
+            c3_4_m5_6_m8_10: t1370,
+            s3_4_m5_6_m8_10: t1371,
+            c3_4_m5_6_m8_9_m10: t1378,
+            s3_4_m5_6_m8_9_m10: t1379,
+            c3_4_m5_6_m8_9: t1372,
+            s3_4_m5_6_m8_9: t1373,
+            c3_4_m5_6_m8_9_10: t1380,
+            s3_4_m5_6_m8_9_10: t1381,
+            c3_4_m5_6: t1240,
+            s3_4_m5_6: t1241,
+            c3_4_m5_6_8_m9_m10: t1394,
+            s3_4_m5_6_8_m9_m10: t1395,
+            c3_4_m5_6_8_m9: t1388,
+            s3_4_m5_6_8_m9: t1389,
+            c3_4_m5_6_8_m9_10: t1396,
+            s3_4_m5_6_8_m9_10: t1397,
+            c3_4_m5_6_8_m10: t1402,
+            s3_4_m5_6_8_m10: t1403,
+            c3_4_m5_6_8: t1382,
+            s3_4_m5_6_8: t1383,
+            c3_4_m5_6_8_10: t1404,
+            s3_4_m5_6_8_10: t1405,
+            c3_4_m5_6_8_9_m10: t1412,
+            s3_4_m5_6_8_9_m10: t1413,
+            c3_4_m5_6_8_9: t1406,
+            s3_4_m5_6_8_9: t1407,
+            c3_4_m5_6_8_9_10: t1414,
+            s3_4_m5_6_8_9_10: t1415,
+            c3_4_m5_6_7_m8_m9_m10: t1434,
+            s3_4_m5_6_7_m8_m9_m10: t1435,
+            c3_4_m5_6_7_m8_m9: t1428,
+            s3_4_m5_6_7_m8_m9: t1429,
+            c3_4_m5_6_7_m8_m9_10: t1436,
+            s3_4_m5_6_7_m8_m9_10: t1437,
+            c3_4_m5_6_7_m8_m10: t1442,
+            s3_4_m5_6_7_m8_m10: t1443,
+            c3_4_m5_6_7_m8: t1422,
+            s3_4_m5_6_7_m8: t1423,
+            c3_4_m5_6_7_m8_10: t1444,
+            s3_4_m5_6_7_m8_10: t1445,
+            c3_4_m5_6_7_m8_9_m10: t1452,
+            s3_4_m5_6_7_m8_9_m10: t1453,
+            c3_4_m5_6_7_m8_9: t1446,
+            s3_4_m5_6_7_m8_9: t1447,
+            c3_4_m5_6_7_m8_9_10: t1454,
+            s3_4_m5_6_7_m8_9_10: t1455,
+            c3_4_m5_6_7_m9_m10: t1466,
+            s3_4_m5_6_7_m9_m10: t1467,
+            c3_4_m5_6_7_m9: t1460,
+            s3_4_m5_6_7_m9: t1461,
+            c3_4_m5_6_7_m9_10: t1468,
+            s3_4_m5_6_7_m9_10: t1469,
+            c3_4_m5_6_7: t1416,
+            s3_4_m5_6_7: t1417,
+            c3_4_m5_6_7_9_m10: t1476,
+            s3_4_m5_6_7_9_m10: t1477,
+            c3_4_m5_6_7_9: t1470,
+            s3_4_m5_6_7_9: t1471,
+            c3_4_m5_6_7_9_10: t1478,
+            s3_4_m5_6_7_9_10: t1479,
+            c3_4_m5_6_7_8_m9_m10: t1492,
+            s3_4_m5_6_7_8_m9_m10: t1493,
+            c3_4_m5_6_7_8_m9: t1486,
+            s3_4_m5_6_7_8_m9: t1487,
+            c3_4_m5_6_7_8_m9_10: t1494,
+            s3_4_m5_6_7_8_m9_10: t1495,
+            c3_4_m5_6_7_8_m10: t1500,
+            s3_4_m5_6_7_8_m10: t1501,
+            c3_4_m5_6_7_8: t1480,
+            s3_4_m5_6_7_8: t1481,
+            c3_4_m5_6_7_8_10: t1502,
+            s3_4_m5_6_7_8_10: t1503,
+            c3_4_m5_6_7_8_9_m10: t1510,
+            s3_4_m5_6_7_8_9_m10: t1511,
+            c3_4_m5_6_7_8_9: t1504,
+            s3_4_m5_6_7_8_9: t1505,
+            c3_4_m5_6_7_8_9_10: t1512,
+            s3_4_m5_6_7_8_9_10: t1513,
+            c3_4_m6_m7_m8_m9_m10: t1542,
+            s3_4_m6_m7_m8_m9_m10: t1543,
+            c3_4_m6_m7_m8_m9: t1536,
+            s3_4_m6_m7_m8_m9: t1537,
+            c3_4_m6_m7_m8_m9_10: t1544,
+            s3_4_m6_m7_m8_m9_10: t1545,
+            c3_4_m6_m7_m8_m10: t1550,
+            s3_4_m6_m7_m8_m10: t1551,
+            c3_4_m6_m7_m8: t1530,
+            s3_4_m6_m7_m8: t1531,
+            c3_4_m6_m7_m8_10: t1552,
+            s3_4_m6_m7_m8_10: t1553,
+            c3_4_m6_m7_m8_9_m10: t1560,
+            s3_4_m6_m7_m8_9_m10: t1561,
+            c3_4_m6_m7_m8_9: t1554,
+            s3_4_m6_m7_m8_9: t1555,
+            c3_4_m6_m7_m8_9_10: t1562,
+            s3_4_m6_m7_m8_9_10: t1563,
+            c3_4_m6_m7_m9_m10: t1574,
+            s3_4_m6_m7_m9_m10: t1575,
+            c3_4_m6_m7_m9: t1568,
+            s3_4_m6_m7_m9: t1569,
+            c3_4_m6_m7_m9_10: t1576,
+            s3_4_m6_m7_m9_10: t1577,
+            c3_4_m6_m7: t1524,
+            s3_4_m6_m7: t1525,
+            c3_4_m6_m7_9_m10: t1584,
+            s3_4_m6_m7_9_m10: t1585,
+            c3_4_m6_m7_9: t1578,
+            s3_4_m6_m7_9: t1579,
+            c3_4_m6_m7_9_10: t1586,
+            s3_4_m6_m7_9_10: t1587,
+            c3_4_m6_m7_8_m9_m10: t1600,
+            s3_4_m6_m7_8_m9_m10: t1601,
+            c3_4_m6_m7_8_m9: t1594,
+            s3_4_m6_m7_8_m9: t1595,
+            c3_4_m6_m7_8_m9_10: t1602,
+            s3_4_m6_m7_8_m9_10: t1603,
+            c3_4_m6_m7_8_m10: t1608,
+            s3_4_m6_m7_8_m10: t1609,
+            c3_4_m6_m7_8: t1588,
+            s3_4_m6_m7_8: t1589,
+            c3_4_m6_m7_8_10: t1610,
+            s3_4_m6_m7_8_10: t1611,
+            c3_4_m6_m7_8_9_m10: t1618,
+            s3_4_m6_m7_8_9_m10: t1619,
+            c3_4_m6_m7_8_9: t1612,
+            s3_4_m6_m7_8_9: t1613,
+            c3_4_m6_m7_8_9_10: t1620,
+            s3_4_m6_m7_8_9_10: t1621,
+            c3_4_m6_m8_m9_m10: t1638,
+            s3_4_m6_m8_m9_m10: t1639,
+            c3_4_m6_m8_m9: t1632,
+            s3_4_m6_m8_m9: t1633,
+            c3_4_m6_m8_m9_10: t1640,
+            s3_4_m6_m8_m9_10: t1641,
+            c3_4_m6_m8_m10: t1646,
+            s3_4_m6_m8_m10: t1647,
+            c3_4_m6_m8: t1626,
+            s3_4_m6_m8: t1627,
+            c3_4_m6_m8_10: t1648,
+            s3_4_m6_m8_10: t1649,
+            c3_4_m6_m8_9_m10: t1656,
+            s3_4_m6_m8_9_m10: t1657,
+            c3_4_m6_m8_9: t1650,
+            s3_4_m6_m8_9: t1651,
+            c3_4_m6_m8_9_10: t1658,
+            s3_4_m6_m8_9_10: t1659,
+            c3_4_m6: t1518,
+            s3_4_m6: t1519,
+            c3_4_m6_8_m9_m10: t1672,
+            s3_4_m6_8_m9_m10: t1673,
+            c3_4_m6_8_m9: t1666,
+            s3_4_m6_8_m9: t1667,
+            c3_4_m6_8_m9_10: t1674,
+            s3_4_m6_8_m9_10: t1675,
+            c3_4_m6_8_m10: t1680,
+            s3_4_m6_8_m10: t1681,
+            c3_4_m6_8: t1660,
+            s3_4_m6_8: t1661,
+            c3_4_m6_8_10: t1682,
+            s3_4_m6_8_10: t1683,
+            c3_4_m6_8_9_m10: t1690,
+            s3_4_m6_8_9_m10: t1691,
+            c3_4_m6_8_9: t1684,
+            s3_4_m6_8_9: t1685,
+            c3_4_m6_8_9_10: t1692,
+            s3_4_m6_8_9_10: t1693,
+            c3_4_m6_7_m8_m9_m10: t1712,
+            s3_4_m6_7_m8_m9_m10: t1713,
+            c3_4_m6_7_m8_m9: t1706,
+            s3_4_m6_7_m8_m9: t1707,
+            c3_4_m6_7_m8_m9_10: t1714,
+            s3_4_m6_7_m8_m9_10: t1715,
+            c3_4_m6_7_m8_m10: t1720,
+            s3_4_m6_7_m8_m10: t1721,
+            c3_4_m6_7_m8: t1700,
+            s3_4_m6_7_m8: t1701,
+            c3_4_m6_7_m8_10: t1722,
+            s3_4_m6_7_m8_10: t1723,
+            c3_4_m6_7_m8_9_m10: t1730,
+            s3_4_m6_7_m8_9_m10: t1731,
+            c3_4_m6_7_m8_9: t1724,
+            s3_4_m6_7_m8_9: t1725,
+            c3_4_m6_7_m8_9_10: t1732,
+            s3_4_m6_7_m8_9_10: t1733,
+            c3_4_m6_7_m9_m10: t1744,
+            s3_4_m6_7_m9_m10: t1745,
+            c3_4_m6_7_m9: t1738,
+            s3_4_m6_7_m9: t1739,
+            c3_4_m6_7_m9_10: t1746,
+            s3_4_m6_7_m9_10: t1747,
+            c3_4_m6_7: t1694,
+            s3_4_m6_7: t1695,
+            c3_4_m6_7_9_m10: t1754,
+            s3_4_m6_7_9_m10: t1755,
+            c3_4_m6_7_9: t1748,
+            s3_4_m6_7_9: t1749,
+            c3_4_m6_7_9_10: t1756,
+            s3_4_m6_7_9_10: t1757,
+            c3_4_m6_7_8_m9_m10: t1770,
+            s3_4_m6_7_8_m9_m10: t1771,
+            c3_4_m6_7_8_m9: t1764,
+            s3_4_m6_7_8_m9: t1765,
+            c3_4_m6_7_8_m9_10: t1772,
+            s3_4_m6_7_8_m9_10: t1773,
+            c3_4_m6_7_8_m10: t1778,
+            s3_4_m6_7_8_m10: t1779,
+            c3_4_m6_7_8: t1758,
+            s3_4_m6_7_8: t1759,
+            c3_4_m6_7_8_10: t1780,
+            s3_4_m6_7_8_10: t1781,
+            c3_4_m6_7_8_9_m10: t1788,
+            s3_4_m6_7_8_9_m10: t1789,
+            c3_4_m6_7_8_9: t1782,
+            s3_4_m6_7_8_9: t1783,
+            c3_4_m6_7_8_9_10: t1790,
+            s3_4_m6_7_8_9_10: t1791,
+            c3_4: t753,
+            s3_4: t755,
+            c3_4_6_m7_m8_m9_m10: t1816,
+            s3_4_6_m7_m8_m9_m10: t1817,
+            c3_4_6_m7_m8_m9: t1810,
+            s3_4_6_m7_m8_m9: t1811,
+            c3_4_6_m7_m8_m9_10: t1818,
+            s3_4_6_m7_m8_m9_10: t1819,
+            c3_4_6_m7_m8_m10: t1824,
+            s3_4_6_m7_m8_m10: t1825,
+            c3_4_6_m7_m8: t1804,
+            s3_4_6_m7_m8: t1805,
+            c3_4_6_m7_m8_10: t1826,
+            s3_4_6_m7_m8_10: t1827,
+            c3_4_6_m7_m8_9_m10: t1834,
+            s3_4_6_m7_m8_9_m10: t1835,
+            c3_4_6_m7_m8_9: t1828,
+            s3_4_6_m7_m8_9: t1829,
+            c3_4_6_m7_m8_9_10: t1836,
+            s3_4_6_m7_m8_9_10: t1837,
+            c3_4_6_m7_m9_m10: t1848,
+            s3_4_6_m7_m9_m10: t1849,
+            c3_4_6_m7_m9: t1842,
+            s3_4_6_m7_m9: t1843,
+            c3_4_6_m7_m9_10: t1850,
+            s3_4_6_m7_m9_10: t1851,
+            c3_4_6_m7: t1798,
+            s3_4_6_m7: t1799,
+            c3_4_6_m7_9_m10: t1858,
+            s3_4_6_m7_9_m10: t1859,
+            c3_4_6_m7_9: t1852,
+            s3_4_6_m7_9: t1853,
+            c3_4_6_m7_9_10: t1860,
+            s3_4_6_m7_9_10: t1861,
+            c3_4_6_m7_8_m9_m10: t1874,
+            s3_4_6_m7_8_m9_m10: t1875,
+            c3_4_6_m7_8_m9: t1868,
+            s3_4_6_m7_8_m9: t1869,
+            c3_4_6_m7_8_m9_10: t1876,
+            s3_4_6_m7_8_m9_10: t1877,
+            c3_4_6_m7_8_m10: t1882,
+            s3_4_6_m7_8_m10: t1883,
+            c3_4_6_m7_8: t1862,
+            s3_4_6_m7_8: t1863,
+            c3_4_6_m7_8_10: t1884,
+            s3_4_6_m7_8_10: t1885,
+            c3_4_6_m7_8_9_m10: t1892,
+            s3_4_6_m7_8_9_m10: t1893,
+            c3_4_6_m7_8_9: t1886,
+            s3_4_6_m7_8_9: t1887,
+            c3_4_6_m7_8_9_10: t1894,
+            s3_4_6_m7_8_9_10: t1895,
+            c3_4_6_m8_m9_m10: t1912,
+            s3_4_6_m8_m9_m10: t1913,
+            c3_4_6_m8_m9: t1906,
+            s3_4_6_m8_m9: t1907,
+            c3_4_6_m8_m9_10: t1914,
+            s3_4_6_m8_m9_10: t1915,
+            c3_4_6_m8_m10: t1920,
+            s3_4_6_m8_m10: t1921,
+            c3_4_6_m8: t1900,
+            s3_4_6_m8: t1901,
+            c3_4_6_m8_10: t1922,
+            s3_4_6_m8_10: t1923,
+            c3_4_6_m8_9_m10: t1930,
+            s3_4_6_m8_9_m10: t1931,
+            c3_4_6_m8_9: t1924,
+            s3_4_6_m8_9: t1925,
+            c3_4_6_m8_9_10: t1932,
+            s3_4_6_m8_9_10: t1933,
+            c3_4_6: t1792,
+            s3_4_6: t1793,
+            c3_4_6_8_m9_m10: t1946,
+            s3_4_6_8_m9_m10: t1947,
+            c3_4_6_8_m9: t1940,
+            s3_4_6_8_m9: t1941,
+            c3_4_6_8_m9_10: t1948,
+            s3_4_6_8_m9_10: t1949,
+            c3_4_6_8_m10: t1954,
+            s3_4_6_8_m10: t1955,
+            c3_4_6_8: t1934,
+            s3_4_6_8: t1935,
+            c3_4_6_8_10: t1956,
+            s3_4_6_8_10: t1957,
+            c3_4_6_8_9_m10: t1964,
+            s3_4_6_8_9_m10: t1965,
+            c3_4_6_8_9: t1958,
+            s3_4_6_8_9: t1959,
+            c3_4_6_8_9_10: t1966,
+            s3_4_6_8_9_10: t1967,
+            c3_4_6_7_m8_m9_m10: t1986,
+            s3_4_6_7_m8_m9_m10: t1987,
+            c3_4_6_7_m8_m9: t1980,
+            s3_4_6_7_m8_m9: t1981,
+            c3_4_6_7_m8_m9_10: t1988,
+            s3_4_6_7_m8_m9_10: t1989,
+            c3_4_6_7_m8_m10: t1994,
+            s3_4_6_7_m8_m10: t1995,
+            c3_4_6_7_m8: t1974,
+            s3_4_6_7_m8: t1975,
+            c3_4_6_7_m8_10: t1996,
+            s3_4_6_7_m8_10: t1997,
+            c3_4_6_7_m8_9_m10: t2004,
+            s3_4_6_7_m8_9_m10: t2005,
+            c3_4_6_7_m8_9: t1998,
+            s3_4_6_7_m8_9: t1999,
+            c3_4_6_7_m8_9_10: t2006,
+            s3_4_6_7_m8_9_10: t2007,
+            c3_4_6_7_m9_m10: t2018,
+            s3_4_6_7_m9_m10: t2019,
+            c3_4_6_7_m9: t2012,
+            s3_4_6_7_m9: t2013,
+            c3_4_6_7_m9_10: t2020,
+            s3_4_6_7_m9_10: t2021,
+            c3_4_6_7: t1968,
+            s3_4_6_7: t1969,
+            c3_4_6_7_9_m10: t2028,
+            s3_4_6_7_9_m10: t2029,
+            c3_4_6_7_9: t2022,
+            s3_4_6_7_9: t2023,
+            c3_4_6_7_9_10: t2030,
+            s3_4_6_7_9_10: t2031,
+            c3_4_6_7_8_m9_m10: t2044,
+            s3_4_6_7_8_m9_m10: t2045,
+            c3_4_6_7_8_m9: t2038,
+            s3_4_6_7_8_m9: t2039,
+            c3_4_6_7_8_m9_10: t2046,
+            s3_4_6_7_8_m9_10: t2047,
+            c3_4_6_7_8_m10: t2052,
+            s3_4_6_7_8_m10: t2053,
+            c3_4_6_7_8: t2032,
+            s3_4_6_7_8: t2033,
+            c3_4_6_7_8_10: t2054,
+            s3_4_6_7_8_10: t2055,
+            c3_4_6_7_8_9_m10: t2062,
+            s3_4_6_7_8_9_m10: t2063,
+            c3_4_6_7_8_9: t2056,
+            s3_4_6_7_8_9: t2057,
+            c3_4_6_7_8_9_10: t2064,
+            s3_4_6_7_8_9_10: t2065,
+            c3_4_5_m6_m7_m8_m9_m10: t2096,
+            s3_4_5_m6_m7_m8_m9_m10: t2097,
+            c3_4_5_m6_m7_m8_m9: t2090,
+            s3_4_5_m6_m7_m8_m9: t2091,
+            c3_4_5_m6_m7_m8_m9_10: t2098,
+            s3_4_5_m6_m7_m8_m9_10: t2099,
+            c3_4_5_m6_m7_m8_m10: t2104,
+            s3_4_5_m6_m7_m8_m10: t2105,
+            c3_4_5_m6_m7_m8: t2084,
+            s3_4_5_m6_m7_m8: t2085,
+            c3_4_5_m6_m7_m8_10: t2106,
+            s3_4_5_m6_m7_m8_10: t2107,
+            c3_4_5_m6_m7_m8_9_m10: t2114,
+            s3_4_5_m6_m7_m8_9_m10: t2115,
+            c3_4_5_m6_m7_m8_9: t2108,
+            s3_4_5_m6_m7_m8_9: t2109,
+            c3_4_5_m6_m7_m8_9_10: t2116,
+            s3_4_5_m6_m7_m8_9_10: t2117,
+            c3_4_5_m6_m7_m9_m10: t2128,
+            s3_4_5_m6_m7_m9_m10: t2129,
+            c3_4_5_m6_m7_m9: t2122,
+            s3_4_5_m6_m7_m9: t2123,
+            c3_4_5_m6_m7_m9_10: t2130,
+            s3_4_5_m6_m7_m9_10: t2131,
+            c3_4_5_m6_m7: t2078,
+            s3_4_5_m6_m7: t2079,
+            c3_4_5_m6_m7_9_m10: t2138,
+            s3_4_5_m6_m7_9_m10: t2139,
+            c3_4_5_m6_m7_9: t2132,
+            s3_4_5_m6_m7_9: t2133,
+            c3_4_5_m6_m7_9_10: t2140,
+            s3_4_5_m6_m7_9_10: t2141,
+            c3_4_5_m6_m7_8_m9_m10: t2154,
+            s3_4_5_m6_m7_8_m9_m10: t2155,
+            c3_4_5_m6_m7_8_m9: t2148,
+            s3_4_5_m6_m7_8_m9: t2149,
+            c3_4_5_m6_m7_8_m9_10: t2156,
+            s3_4_5_m6_m7_8_m9_10: t2157,
+            c3_4_5_m6_m7_8_m10: t2162,
+            s3_4_5_m6_m7_8_m10: t2163,
+            c3_4_5_m6_m7_8: t2142,
+            s3_4_5_m6_m7_8: t2143,
+            c3_4_5_m6_m7_8_10: t2164,
+            s3_4_5_m6_m7_8_10: t2165,
+            c3_4_5_m6_m7_8_9_m10: t2172,
+            s3_4_5_m6_m7_8_9_m10: t2173,
+            c3_4_5_m6_m7_8_9: t2166,
+            s3_4_5_m6_m7_8_9: t2167,
+            c3_4_5_m6_m7_8_9_10: t2174,
+            s3_4_5_m6_m7_8_9_10: t2175,
+            c3_4_5_m6_m8_m9_m10: t2192,
+            s3_4_5_m6_m8_m9_m10: t2193,
+            c3_4_5_m6_m8_m9: t2186,
+            s3_4_5_m6_m8_m9: t2187,
+            c3_4_5_m6_m8_m9_10: t2194,
+            s3_4_5_m6_m8_m9_10: t2195,
+            c3_4_5_m6_m8_m10: t2200,
+            s3_4_5_m6_m8_m10: t2201,
+            c3_4_5_m6_m8: t2180,
+            s3_4_5_m6_m8: t2181,
+            c3_4_5_m6_m8_10: t2202,
+            s3_4_5_m6_m8_10: t2203,
+            c3_4_5_m6_m8_9_m10: t2210,
+            s3_4_5_m6_m8_9_m10: t2211,
+            c3_4_5_m6_m8_9: t2204,
+            s3_4_5_m6_m8_9: t2205,
+            c3_4_5_m6_m8_9_10: t2212,
+            s3_4_5_m6_m8_9_10: t2213,
+            c3_4_5_m6: t2072,
+            s3_4_5_m6: t2073,
+            c3_4_5_m6_8_m9_m10: t2226,
+            s3_4_5_m6_8_m9_m10: t2227,
+            c3_4_5_m6_8_m9: t2220,
+            s3_4_5_m6_8_m9: t2221,
+            c3_4_5_m6_8_m9_10: t2228,
+            s3_4_5_m6_8_m9_10: t2229,
+            c3_4_5_m6_8_m10: t2234,
+            s3_4_5_m6_8_m10: t2235,
+            c3_4_5_m6_8: t2214,
+            s3_4_5_m6_8: t2215,
+            c3_4_5_m6_8_10: t2236,
+            s3_4_5_m6_8_10: t2237,
+            c3_4_5_m6_8_9_m10: t2244,
+            s3_4_5_m6_8_9_m10: t2245,
+            c3_4_5_m6_8_9: t2238,
+            s3_4_5_m6_8_9: t2239,
+            c3_4_5_m6_8_9_10: t2246,
+            s3_4_5_m6_8_9_10: t2247,
+            c3_4_5_m6_7_m8_m9_m10: t2266,
+            s3_4_5_m6_7_m8_m9_m10: t2267,
+            c3_4_5_m6_7_m8_m9: t2260,
+            s3_4_5_m6_7_m8_m9: t2261,
+            c3_4_5_m6_7_m8_m9_10: t2268,
+            s3_4_5_m6_7_m8_m9_10: t2269,
+            c3_4_5_m6_7_m8_m10: t2274,
+            s3_4_5_m6_7_m8_m10: t2275,
+            c3_4_5_m6_7_m8: t2254,
+            s3_4_5_m6_7_m8: t2255,
+            c3_4_5_m6_7_m8_10: t2276,
+            s3_4_5_m6_7_m8_10: t2277,
+            c3_4_5_m6_7_m8_9_m10: t2284,
+            s3_4_5_m6_7_m8_9_m10: t2285,
+            c3_4_5_m6_7_m8_9: t2278,
+            s3_4_5_m6_7_m8_9: t2279,
+            c3_4_5_m6_7_m8_9_10: t2286,
+            s3_4_5_m6_7_m8_9_10: t2287,
+            c3_4_5_m6_7_m9_m10: t2298,
+            s3_4_5_m6_7_m9_m10: t2299,
+            c3_4_5_m6_7_m9: t2292,
+            s3_4_5_m6_7_m9: t2293,
+            c3_4_5_m6_7_m9_10: t2300,
+            s3_4_5_m6_7_m9_10: t2301,
+            c3_4_5_m6_7: t2248,
+            s3_4_5_m6_7: t2249,
+            c3_4_5_m6_7_9_m10: t2308,
+            s3_4_5_m6_7_9_m10: t2309,
+            c3_4_5_m6_7_9: t2302,
+            s3_4_5_m6_7_9: t2303,
+            c3_4_5_m6_7_9_10: t2310,
+            s3_4_5_m6_7_9_10: t2311,
+            c3_4_5_m6_7_8_m9_m10: t2324,
+            s3_4_5_m6_7_8_m9_m10: t2325,
+            c3_4_5_m6_7_8_m9: t2318,
+            s3_4_5_m6_7_8_m9: t2319,
+            c3_4_5_m6_7_8_m9_10: t2326,
+            s3_4_5_m6_7_8_m9_10: t2327,
+            c3_4_5_m6_7_8_m10: t2332,
+            s3_4_5_m6_7_8_m10: t2333,
+            c3_4_5_m6_7_8: t2312,
+            s3_4_5_m6_7_8: t2313,
+            c3_4_5_m6_7_8_10: t2334,
+            s3_4_5_m6_7_8_10: t2335,
+            c3_4_5_m6_7_8_9_m10: t2342,
+            s3_4_5_m6_7_8_9_m10: t2343,
+            c3_4_5_m6_7_8_9: t2336,
+            s3_4_5_m6_7_8_9: t2337,
+            c3_4_5_m6_7_8_9_10: t2344,
+            s3_4_5_m6_7_8_9_10: t2345,
+            c3_4_5_m7_m8_m9_m10: t2368,
+            s3_4_5_m7_m8_m9_m10: t2369,
+            c3_4_5_m7_m8_m9: t2362,
+            s3_4_5_m7_m8_m9: t2363,
+            c3_4_5_m7_m8_m9_10: t2370,
+            s3_4_5_m7_m8_m9_10: t2371,
+            c3_4_5_m7_m8_m10: t2376,
+            s3_4_5_m7_m8_m10: t2377,
+            c3_4_5_m7_m8: t2356,
+            s3_4_5_m7_m8: t2357,
+            c3_4_5_m7_m8_10: t2378,
+            s3_4_5_m7_m8_10: t2379,
+            c3_4_5_m7_m8_9_m10: t2386,
+            s3_4_5_m7_m8_9_m10: t2387,
+            c3_4_5_m7_m8_9: t2380,
+            s3_4_5_m7_m8_9: t2381,
+            c3_4_5_m7_m8_9_10: t2388,
+            s3_4_5_m7_m8_9_10: t2389,
+            c3_4_5_m7_m9_m10: t2400,
+            s3_4_5_m7_m9_m10: t2401,
+            c3_4_5_m7_m9: t2394,
+            s3_4_5_m7_m9: t2395,
+            c3_4_5_m7_m9_10: t2402,
+            s3_4_5_m7_m9_10: t2403,
+            c3_4_5_m7: t2350,
+            s3_4_5_m7: t2351,
+            c3_4_5_m7_9_m10: t2410,
+            s3_4_5_m7_9_m10: t2411,
+            c3_4_5_m7_9: t2404,
+            s3_4_5_m7_9: t2405,
+            c3_4_5_m7_9_10: t2412,
+            s3_4_5_m7_9_10: t2413,
+            c3_4_5_m7_8_m9_m10: t2426,
+            s3_4_5_m7_8_m9_m10: t2427,
+            c3_4_5_m7_8_m9: t2420,
+            s3_4_5_m7_8_m9: t2421,
+            c3_4_5_m7_8_m9_10: t2428,
+            s3_4_5_m7_8_m9_10: t2429,
+            c3_4_5_m7_8_m10: t2434,
+            s3_4_5_m7_8_m10: t2435,
+            c3_4_5_m7_8: t2414,
+            s3_4_5_m7_8: t2415,
+            c3_4_5_m7_8_10: t2436,
+            s3_4_5_m7_8_10: t2437,
+            c3_4_5_m7_8_9_m10: t2444,
+            s3_4_5_m7_8_9_m10: t2445,
+            c3_4_5_m7_8_9: t2438,
+            s3_4_5_m7_8_9: t2439,
+            c3_4_5_m7_8_9_10: t2446,
+            s3_4_5_m7_8_9_10: t2447,
+            c3_4_5: t2066,
+            s3_4_5: t2067,
+            c3_4_5_7_m8_m9_m10: t2466,
+            s3_4_5_7_m8_m9_m10: t2467,
+            c3_4_5_7_m8_m9: t2460,
+            s3_4_5_7_m8_m9: t2461,
+            c3_4_5_7_m8_m9_10: t2468,
+            s3_4_5_7_m8_m9_10: t2469,
+            c3_4_5_7_m8_m10: t2474,
+            s3_4_5_7_m8_m10: t2475,
+            c3_4_5_7_m8: t2454,
+            s3_4_5_7_m8: t2455,
+            c3_4_5_7_m8_10: t2476,
+            s3_4_5_7_m8_10: t2477,
+            c3_4_5_7_m8_9_m10: t2484,
+            s3_4_5_7_m8_9_m10: t2485,
+            c3_4_5_7_m8_9: t2478,
+            s3_4_5_7_m8_9: t2479,
+            c3_4_5_7_m8_9_10: t2486,
+            s3_4_5_7_m8_9_10: t2487,
+            c3_4_5_7_m9_m10: t2498,
+            s3_4_5_7_m9_m10: t2499,
+            c3_4_5_7_m9: t2492,
+            s3_4_5_7_m9: t2493,
+            c3_4_5_7_m9_10: t2500,
+            s3_4_5_7_m9_10: t2501,
+            c3_4_5_7: t2448,
+            s3_4_5_7: t2449,
+            c3_4_5_7_9_m10: t2508,
+            s3_4_5_7_9_m10: t2509,
+            c3_4_5_7_9: t2502,
+            s3_4_5_7_9: t2503,
+            c3_4_5_7_9_10: t2510,
+            s3_4_5_7_9_10: t2511,
+            c3_4_5_7_8_m9_m10: t2524,
+            s3_4_5_7_8_m9_m10: t2525,
+            c3_4_5_7_8_m9: t2518,
+            s3_4_5_7_8_m9: t2519,
+            c3_4_5_7_8_m9_10: t2526,
+            s3_4_5_7_8_m9_10: t2527,
+            c3_4_5_7_8_m10: t2532,
+            s3_4_5_7_8_m10: t2533,
+            c3_4_5_7_8: t2512,
+            s3_4_5_7_8: t2513,
+            c3_4_5_7_8_10: t2534,
+            s3_4_5_7_8_10: t2535,
+            c3_4_5_7_8_9_m10: t2542,
+            s3_4_5_7_8_9_m10: t2543,
+            c3_4_5_7_8_9: t2536,
+            s3_4_5_7_8_9: t2537,
+            c3_4_5_7_8_9_10: t2544,
+            s3_4_5_7_8_9_10: t2545,
+            c3_4_5_6_m7_m8_m9_m10: t2570,
+            s3_4_5_6_m7_m8_m9_m10: t2571,
+            c3_4_5_6_m7_m8_m9: t2564,
+            s3_4_5_6_m7_m8_m9: t2565,
+            c3_4_5_6_m7_m8_m9_10: t2572,
+            s3_4_5_6_m7_m8_m9_10: t2573,
+            c3_4_5_6_m7_m8_m10: t2578,
+            s3_4_5_6_m7_m8_m10: t2579,
+            c3_4_5_6_m7_m8: t2558,
+            s3_4_5_6_m7_m8: t2559,
+            c3_4_5_6_m7_m8_10: t2580,
+            s3_4_5_6_m7_m8_10: t2581,
+            c3_4_5_6_m7_m8_9_m10: t2588,
+            s3_4_5_6_m7_m8_9_m10: t2589,
+            c3_4_5_6_m7_m8_9: t2582,
+            s3_4_5_6_m7_m8_9: t2583,
+            c3_4_5_6_m7_m8_9_10: t2590,
+            s3_4_5_6_m7_m8_9_10: t2591,
+            c3_4_5_6_m7_m9_m10: t2602,
+            s3_4_5_6_m7_m9_m10: t2603,
+            c3_4_5_6_m7_m9: t2596,
+            s3_4_5_6_m7_m9: t2597,
+            c3_4_5_6_m7_m9_10: t2604,
+            s3_4_5_6_m7_m9_10: t2605,
+            c3_4_5_6_m7: t2552,
+            s3_4_5_6_m7: t2553,
+            c3_4_5_6_m7_9_m10: t2612,
+            s3_4_5_6_m7_9_m10: t2613,
+            c3_4_5_6_m7_9: t2606,
+            s3_4_5_6_m7_9: t2607,
+            c3_4_5_6_m7_9_10: t2614,
+            s3_4_5_6_m7_9_10: t2615,
+            c3_4_5_6_m7_8_m9_m10: t2628,
+            s3_4_5_6_m7_8_m9_m10: t2629,
+            c3_4_5_6_m7_8_m9: t2622,
+            s3_4_5_6_m7_8_m9: t2623,
+            c3_4_5_6_m7_8_m9_10: t2630,
+            s3_4_5_6_m7_8_m9_10: t2631,
+            c3_4_5_6_m7_8_m10: t2636,
+            s3_4_5_6_m7_8_m10: t2637,
+            c3_4_5_6_m7_8: t2616,
+            s3_4_5_6_m7_8: t2617,
+            c3_4_5_6_m7_8_10: t2638,
+            s3_4_5_6_m7_8_10: t2639,
+            c3_4_5_6_m7_8_9_m10: t2646,
+            s3_4_5_6_m7_8_9_m10: t2647,
+            c3_4_5_6_m7_8_9: t2640,
+            s3_4_5_6_m7_8_9: t2641,
+            c3_4_5_6_m7_8_9_10: t2648,
+            s3_4_5_6_m7_8_9_10: t2649,
+            c3_4_5_6_m8_m9_m10: t2666,
+            s3_4_5_6_m8_m9_m10: t2667,
+            c3_4_5_6_m8_m9: t2660,
+            s3_4_5_6_m8_m9: t2661,
+            c3_4_5_6_m8_m9_10: t2668,
+            s3_4_5_6_m8_m9_10: t2669,
+            c3_4_5_6_m8_m10: t2674,
+            s3_4_5_6_m8_m10: t2675,
+            c3_4_5_6_m8: t2654,
+            s3_4_5_6_m8: t2655,
+            c3_4_5_6_m8_10: t2676,
+            s3_4_5_6_m8_10: t2677,
+            c3_4_5_6_m8_9_m10: t2684,
+            s3_4_5_6_m8_9_m10: t2685,
+            c3_4_5_6_m8_9: t2678,
+            s3_4_5_6_m8_9: t2679,
+            c3_4_5_6_m8_9_10: t2686,
+            s3_4_5_6_m8_9_10: t2687,
+            c3_4_5_6: t2546,
+            s3_4_5_6: t2547,
+            c3_4_5_6_8_m9_m10: t2700,
+            s3_4_5_6_8_m9_m10: t2701,
+            c3_4_5_6_8_m9: t2694,
+            s3_4_5_6_8_m9: t2695,
+            c3_4_5_6_8_m9_10: t2702,
+            s3_4_5_6_8_m9_10: t2703,
+            c3_4_5_6_8_m10: t2708,
+            s3_4_5_6_8_m10: t2709,
+            c3_4_5_6_8: t2688,
+            s3_4_5_6_8: t2689,
+            c3_4_5_6_8_10: t2710,
+            s3_4_5_6_8_10: t2711,
+            c3_4_5_6_8_9_m10: t2718,
+            s3_4_5_6_8_9_m10: t2719,
+            c3_4_5_6_8_9: t2712,
+            s3_4_5_6_8_9: t2713,
+            c3_4_5_6_8_9_10: t2720,
+            s3_4_5_6_8_9_10: t2721,
+            c3_4_5_6_7_m8_m9_m10: t2740,
+            s3_4_5_6_7_m8_m9_m10: t2741,
+            c3_4_5_6_7_m8_m9: t2734,
+            s3_4_5_6_7_m8_m9: t2735,
+            c3_4_5_6_7_m8_m9_10: t2742,
+            s3_4_5_6_7_m8_m9_10: t2743,
+            c3_4_5_6_7_m8_m10: t2748,
+            s3_4_5_6_7_m8_m10: t2749,
+            c3_4_5_6_7_m8: t2728,
+            s3_4_5_6_7_m8: t2729,
+            c3_4_5_6_7_m8_10: t2750,
+            s3_4_5_6_7_m8_10: t2751,
+            c3_4_5_6_7_m8_9_m10: t2758,
+            s3_4_5_6_7_m8_9_m10: t2759,
+            c3_4_5_6_7_m8_9: t2752,
+            s3_4_5_6_7_m8_9: t2753,
+            c3_4_5_6_7_m8_9_10: t2760,
+            s3_4_5_6_7_m8_9_10: t2761,
+            c3_4_5_6_7_m9_m10: t2772,
+            s3_4_5_6_7_m9_m10: t2773,
+            c3_4_5_6_7_m9: t2766,
+            s3_4_5_6_7_m9: t2767,
+            c3_4_5_6_7_m9_10: t2774,
+            s3_4_5_6_7_m9_10: t2775,
+            c3_4_5_6_7: t2722,
+            s3_4_5_6_7: t2723,
+            c3_4_5_6_7_9_m10: t2782,
+            s3_4_5_6_7_9_m10: t2783,
+            c3_4_5_6_7_9: t2776,
+            s3_4_5_6_7_9: t2777,
+            c3_4_5_6_7_9_10: t2784,
+            s3_4_5_6_7_9_10: t2785,
+            c3_4_5_6_7_8_m9_m10: t2798,
+            s3_4_5_6_7_8_m9_m10: t2799,
+            c3_4_5_6_7_8_m9: t2792,
+            s3_4_5_6_7_8_m9: t2793,
+            c3_4_5_6_7_8_m9_10: t2800,
+            s3_4_5_6_7_8_m9_10: t2801,
+            c3_4_5_6_7_8_m10: t2806,
+            s3_4_5_6_7_8_m10: t2807,
+            c3_4_5_6_7_8: t2786,
+            s3_4_5_6_7_8: t2787,
+            c3_4_5_6_7_8_10: t2808,
+            s3_4_5_6_7_8_10: t2809,
+            c3_4_5_6_7_8_9_m10: t2816,
+            s3_4_5_6_7_8_9_m10: t2817,
+            c3_4_5_6_7_8_9: t2810,
+            s3_4_5_6_7_8_9: t2811,
+            c3_4_5_6_7_8_9_10: t2818,
+            s3_4_5_6_7_8_9_10: t2819,
         }
     }
     /// The joint coordinates this state was built from.

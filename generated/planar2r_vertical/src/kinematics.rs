@@ -11,9 +11,11 @@ use super::{State, N, POINT, TASK};
 #[inline]
 pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
     let [q1, q2, q3, q4, q5] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let ([s3, s4, s5], [c3, c4, c5]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+    ]);
     let t0 = c5 * c3;
     let t1 = s5 * s3;
     let t2 = c5 * s3;
@@ -23,37 +25,32 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
     let t6 = t0 - t1;
     let t7 = t2 + t3;
     let t8 = t4 + t6;
-    let t9 = t8 * 0.8333333333333334;
-    let t10 = c3 * c4;
-    let t11 = s3 * s4;
-    let t12 = s3 * c4;
-    let t13 = c3 * s4;
-    let t14 = t10 + t11;
-    let t15 = t12 - t13;
-    let t16 = t10 - t11;
-    let t17 = t12 + t13;
-    let t18 = t14 + t16;
-    let t19 = c3 * 1.38;
-    let t20 = q1 * 6.666666666666667;
-    let t21 = t9 + t18;
-    let t22 = t19 + t20;
-    let t23 = t21 + t22;
-    let t24 = t23 * 0.15;
-    let t25 = t5 + t7;
-    let t26 = 0.8333333333333334 * t25;
-    let t27 = t15 + t17;
-    let t28 = s3 * 1.38;
-    let t29 = 6.666666666666667 * q2;
-    let t30 = t26 + t27;
-    let t31 = t28 + t29;
-    let t32 = t30 + t31;
-    let t33 = 0.15 * t32;
-    let t34 = s5 * 0.30120481927710846;
-    let t35 = s4 * 0.3614457831325301;
-    let t36 = t34 + t35;
-    let t37 = 1.0 + t36;
-    let t38 = t37 * 0.83;
-    [t24, t33, t38]
+    let t9 = c3 * c4;
+    let t10 = s3 * s4;
+    let t11 = s3 * c4;
+    let t12 = c3 * s4;
+    let t13 = t9 + t10;
+    let t14 = t11 - t12;
+    let t15 = t9 - t10;
+    let t16 = t11 + t12;
+    let t17 = t13 + t15;
+    let t18 = ::mmgen_runtime::__private::mul_add!(t8, 0.8333333333333334, t17);
+    let t19 = q1 * 6.666666666666667;
+    let t20 = ::mmgen_runtime::__private::mul_add!(c3, 1.38, t19);
+    let t21 = t18 + t20;
+    let t22 = t21 * 0.15;
+    let t23 = t5 + t7;
+    let t24 = t14 + t16;
+    let t25 = ::mmgen_runtime::__private::mul_add!(0.8333333333333334, t23, t24);
+    let t26 = 6.666666666666667 * q2;
+    let t27 = ::mmgen_runtime::__private::mul_add!(s3, 1.38, t26);
+    let t28 = t25 + t27;
+    let t29 = 0.15 * t28;
+    let t30 = s4 * 0.3614457831325301;
+    let t31 = ::mmgen_runtime::__private::mul_add!(s5, 0.30120481927710846, t30);
+    let t32 = 1.0 + t31;
+    let t33 = t32 * 0.83;
+    [t22, t29, t33]
 }
 /// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
 ///
@@ -62,8 +59,7 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
 #[inline]
 pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
     let [_, _, q3, _, q5] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let ([s3, s5], [c3, c5]) = ::mmgen_runtime::__private::sin_cos_all([q3, q5]);
     let t0 = c5 * c3;
     let t1 = s5 * s3;
     let t2 = c5 * s3;
@@ -92,9 +88,11 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
 #[inline]
 pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let [_, _, q3, q4, q5] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let ([s3, s4, s5], [c3, c4, c5]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+    ]);
     let t0 = c4 * c3;
     let t1 = s4 * s3;
     let t2 = c4 * s3;
@@ -109,34 +107,32 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t11 = t7 + t8;
     let t12 = t9 - t10;
     let t13 = t12 * 0.125;
-    let t14 = s3 * 0.207;
-    let t15 = t7 - t8;
-    let t16 = t9 + t10;
-    let t17 = 0.125 * t16;
-    let t18 = t0 - t1;
-    let t19 = t2 + t3;
-    let t20 = 0.15 * t19;
-    let t21 = t6 + t13;
-    let t22 = t14 + t17;
-    let t23 = t21 + t22;
-    let t24 = t20 + t23;
-    let t25 = -t24;
-    let t26 = t6 - t20;
-    let t27 = t13 - t17;
-    let t28 = t4 * 0.15;
-    let t29 = t11 * 0.125;
-    let t30 = c3 * 0.207;
-    let t31 = 0.125 * t15;
-    let t32 = 0.15 * t18;
-    let t33 = t28 + t29;
-    let t34 = t30 + t31;
-    let t35 = t33 + t34;
-    let t36 = t32 + t35;
-    let t37 = t32 - t28;
-    let t38 = t31 - t29;
-    let t39 = c4 * 0.3;
-    let t40 = c5 * 0.25;
-    [[1.0, 0.0, t25, t26, t27], [0.0, 1.0, t36, t37, t38], [0.0, 0.0, 0.0, t39, t40]]
+    let t14 = t7 - t8;
+    let t15 = t9 + t10;
+    let t16 = 0.125 * t15;
+    let t17 = t0 - t1;
+    let t18 = t2 + t3;
+    let t19 = 0.15 * t18;
+    let t20 = t6 + t13;
+    let t21 = ::mmgen_runtime::__private::mul_add!(s3, 0.207, t16);
+    let t22 = t20 + t21;
+    let t23 = t19 + t22;
+    let t24 = -t23;
+    let t25 = t6 - t19;
+    let t26 = t13 - t16;
+    let t27 = t4 * 0.15;
+    let t28 = t11 * 0.125;
+    let t29 = 0.125 * t14;
+    let t30 = 0.15 * t17;
+    let t31 = t27 + t28;
+    let t32 = ::mmgen_runtime::__private::mul_add!(c3, 0.207, t29);
+    let t33 = t31 + t32;
+    let t34 = t30 + t33;
+    let t35 = t30 - t27;
+    let t36 = t29 - t28;
+    let t37 = c4 * 0.3;
+    let t38 = c5 * 0.25;
+    [[1.0, 0.0, t24, t25, t26], [0.0, 1.0, t34, t35, t36], [0.0, 0.0, 0.0, t37, t38]]
 }
 /// `J̇ q̇`, the velocity-product term of `ẍ = J q̈ + J̇ q̇` that (3.2) subtracts, TASK entries in the rows of `jacobian` (m/s², rad/s²).
 ///
@@ -146,9 +142,11 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
 pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let [_, _, q3, q4, q5] = *q;
     let [_, _, qd3, qd4, qd5] = *qd;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let ([s3, s4, s5], [c3, c4, c5]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+    ]);
     let t0 = c4 * c3;
     let t1 = s4 * s3;
     let t2 = c4 * s3;
@@ -158,61 +156,54 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t6 = t4 * 0.15;
     let t7 = qd3 - qd4;
     let t8 = t7 * t7;
-    let t9 = t6 * t8;
-    let t10 = c3 * c5;
-    let t11 = s3 * s5;
-    let t12 = s3 * c5;
-    let t13 = c3 * s5;
-    let t14 = t10 + t11;
-    let t15 = t12 - t13;
-    let t16 = t14 * 0.125;
-    let t17 = qd3 - qd5;
-    let t18 = t17 * t17;
-    let t19 = t16 * t18;
-    let t20 = c3 * 0.207;
-    let t21 = qd3 * qd3;
-    let t22 = t20 * t21;
-    let t23 = t10 - t11;
-    let t24 = t12 + t13;
-    let t25 = 0.125 * t23;
-    let t26 = qd3 + qd5;
-    let t27 = t26 * t26;
-    let t28 = t25 * t27;
-    let t29 = t0 - t1;
-    let t30 = t2 + t3;
-    let t31 = 0.15 * t29;
-    let t32 = qd3 + qd4;
-    let t33 = t32 * t32;
-    let t34 = t31 * t33;
-    let t35 = t9 + t19;
-    let t36 = t22 + t28;
-    let t37 = t35 + t36;
-    let t38 = t34 + t37;
-    let t39 = -t38;
-    let t40 = t5 * 0.15;
-    let t41 = t8 * t40;
-    let t42 = t15 * 0.125;
-    let t43 = t18 * t42;
-    let t44 = s3 * 0.207;
-    let t45 = t21 * t44;
-    let t46 = 0.125 * t24;
-    let t47 = t27 * t46;
-    let t48 = 0.15 * t30;
-    let t49 = t33 * t48;
-    let t50 = t41 + t43;
-    let t51 = t45 + t47;
-    let t52 = t50 + t51;
-    let t53 = t49 + t52;
-    let t54 = -t53;
-    let t55 = s5 * 0.25;
-    let t56 = qd5 * qd5;
-    let t57 = t55 * t56;
-    let t58 = s4 * 0.3;
-    let t59 = qd4 * qd4;
-    let t60 = t58 * t59;
-    let t61 = t57 + t60;
-    let t62 = -t61;
-    [t39, t54, t62]
+    let t9 = c3 * c5;
+    let t10 = s3 * s5;
+    let t11 = s3 * c5;
+    let t12 = c3 * s5;
+    let t13 = t9 + t10;
+    let t14 = t11 - t12;
+    let t15 = t13 * 0.125;
+    let t16 = qd3 - qd5;
+    let t17 = t16 * t16;
+    let t18 = c3 * 0.207;
+    let t19 = qd3 * qd3;
+    let t20 = t9 - t10;
+    let t21 = t11 + t12;
+    let t22 = 0.125 * t20;
+    let t23 = qd3 + qd5;
+    let t24 = t23 * t23;
+    let t25 = t0 - t1;
+    let t26 = t2 + t3;
+    let t27 = 0.15 * t25;
+    let t28 = qd3 + qd4;
+    let t29 = t28 * t28;
+    let t30 = t15 * t17;
+    let t31 = ::mmgen_runtime::__private::mul_add!(t6, t8, t30);
+    let t32 = t22 * t24;
+    let t33 = ::mmgen_runtime::__private::mul_add!(t18, t19, t32);
+    let t34 = t31 + t33;
+    let t35 = ::mmgen_runtime::__private::mul_add!(t27, t29, t34);
+    let t36 = -t35;
+    let t37 = t5 * 0.15;
+    let t38 = t14 * 0.125;
+    let t39 = s3 * 0.207;
+    let t40 = 0.125 * t21;
+    let t41 = 0.15 * t26;
+    let t42 = t17 * t38;
+    let t43 = ::mmgen_runtime::__private::mul_add!(t8, t37, t42);
+    let t44 = t24 * t40;
+    let t45 = ::mmgen_runtime::__private::mul_add!(t19, t39, t44);
+    let t46 = t43 + t45;
+    let t47 = ::mmgen_runtime::__private::mul_add!(t29, t41, t46);
+    let t48 = -t47;
+    let t49 = s5 * 0.25;
+    let t50 = qd5 * qd5;
+    let t51 = s4 * 0.3;
+    let t52 = qd4 * qd4;
+    let t53 = t51 * t52;
+    let t54 = ::mmgen_runtime::__private::mul_add!(t49, t50, t53);
+    let t55 = -t54;
+    [t36, t48, t55]
 }
 /// `J̇ = Σ_k ∂J/∂q_k q̇_k`, TASK × N: the exact time derivative the null-space term `Ṅ q̇` of (3.2) needs.
 ///
@@ -222,9 +213,11 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
 pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let [_, _, q3, q4, q5] = *q;
     let [_, _, qd3, qd4, qd5] = *qd;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let ([s3, s4, s5], [c3, c4, c5]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+    ]);
     let t0 = c4 * c3;
     let t1 = s4 * s3;
     let t2 = c4 * s3;
@@ -244,50 +237,48 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t16 = qd5 - qd3;
     let t17 = t15 * t16;
     let t18 = c3 * 0.207;
-    let t19 = qd3 * t18;
-    let t20 = t9 - t10;
-    let t21 = t11 + t12;
-    let t22 = 0.125 * t20;
-    let t23 = qd3 + qd5;
-    let t24 = t22 * t23;
-    let t25 = t0 - t1;
-    let t26 = t2 + t3;
-    let t27 = 0.15 * t25;
-    let t28 = qd4 + qd3;
-    let t29 = t27 * t28;
-    let t30 = t8 + t17;
-    let t31 = t19 + t24;
-    let t32 = t30 - t31;
-    let t33 = t32 - t29;
-    let t34 = t8 + t29;
-    let t35 = -t34;
-    let t36 = t17 + t24;
-    let t37 = -t36;
-    let t38 = t5 * 0.15;
-    let t39 = t7 * t38;
-    let t40 = t14 * 0.125;
-    let t41 = t16 * t40;
-    let t42 = s3 * 0.207;
-    let t43 = qd3 * t42;
-    let t44 = 0.125 * t21;
-    let t45 = t23 * t44;
-    let t46 = 0.15 * t26;
-    let t47 = t28 * t46;
-    let t48 = t39 + t41;
-    let t49 = t43 + t45;
-    let t50 = t48 - t49;
-    let t51 = t50 - t47;
-    let t52 = t39 + t47;
+    let t19 = t9 - t10;
+    let t20 = t11 + t12;
+    let t21 = 0.125 * t19;
+    let t22 = qd3 + qd5;
+    let t23 = t21 * t22;
+    let t24 = t0 - t1;
+    let t25 = t2 + t3;
+    let t26 = 0.15 * t24;
+    let t27 = qd4 + qd3;
+    let t28 = t26 * t27;
+    let t29 = t8 + t17;
+    let t30 = ::mmgen_runtime::__private::mul_add!(qd3, t18, t23);
+    let t31 = t29 - t30;
+    let t32 = t31 - t28;
+    let t33 = t8 + t28;
+    let t34 = -t33;
+    let t35 = t17 + t23;
+    let t36 = -t35;
+    let t37 = t5 * 0.15;
+    let t38 = t7 * t37;
+    let t39 = t14 * 0.125;
+    let t40 = t16 * t39;
+    let t41 = s3 * 0.207;
+    let t42 = 0.125 * t20;
+    let t43 = t22 * t42;
+    let t44 = 0.15 * t25;
+    let t45 = t27 * t44;
+    let t46 = t38 + t40;
+    let t47 = ::mmgen_runtime::__private::mul_add!(qd3, t41, t43);
+    let t48 = t46 - t47;
+    let t49 = t48 - t45;
+    let t50 = t38 + t45;
+    let t51 = -t50;
+    let t52 = t40 + t43;
     let t53 = -t52;
-    let t54 = t41 + t45;
-    let t55 = -t54;
-    let t56 = s4 * 0.3;
-    let t57 = qd4 * t56;
-    let t58 = -t57;
-    let t59 = s5 * 0.25;
-    let t60 = qd5 * t59;
-    let t61 = -t60;
-    [[0.0, 0.0, t33, t35, t37], [0.0, 0.0, t51, t53, t55], [0.0, 0.0, 0.0, t58, t61]]
+    let t54 = s4 * 0.3;
+    let t55 = qd4 * t54;
+    let t56 = -t55;
+    let t57 = s5 * 0.25;
+    let t58 = qd5 * t57;
+    let t59 = -t58;
+    [[0.0, 0.0, t32, t34, t36], [0.0, 0.0, t49, t51, t53], [0.0, 0.0, 0.0, t56, t59]]
 }
 /// The arm base (origin of frame P, on the platform) in the world frame, POINT entries, m: the weight law (4.3) measures `l` from it to the tool point.
 ///
@@ -296,12 +287,10 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
 #[inline]
 pub fn arm_base(q: &[f64; N]) -> [f64; POINT] {
     let [q1, q2, q3, _, _] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let t0 = c3 * 0.207;
-    let t1 = q1 + t0;
-    let t2 = s3 * 0.207;
-    let t3 = q2 + t2;
-    [t1, t3, 0.83]
+    let ([s3], [c3]) = ::mmgen_runtime::__private::sin_cos_all([q3]);
+    let t0 = ::mmgen_runtime::__private::mul_add!(c3, 0.207, q1);
+    let t1 = ::mmgen_runtime::__private::mul_add!(s3, 0.207, q2);
+    [t0, t1, 0.83]
 }
 /// `∂(arm base)/∂q`, POINT × N, for `l̇` in (4.3).
 ///
@@ -310,7 +299,7 @@ pub fn arm_base(q: &[f64; N]) -> [f64; POINT] {
 #[inline]
 pub fn arm_base_jacobian(q: &[f64; N]) -> [[f64; N]; POINT] {
     let [_, _, q3, _, _] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let ([s3], [c3]) = ::mmgen_runtime::__private::sin_cos_all([q3]);
     let t0 = s3 * 0.207;
     let t1 = -t0;
     let t2 = c3 * 0.207;
@@ -324,7 +313,7 @@ pub fn arm_base_jacobian(q: &[f64; N]) -> [[f64; N]; POINT] {
 pub fn arm_base_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; POINT] {
     let [_, _, q3, _, _] = *q;
     let [_, _, qd3, _, _] = *qd;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let ([s3], [c3]) = ::mmgen_runtime::__private::sin_cos_all([q3]);
     let t0 = c3 * 0.207;
     let t1 = qd3 * qd3;
     let t2 = t0 * t1;
@@ -343,29 +332,26 @@ impl State {
     pub fn forward_kinematics(&self) -> [f64; POINT] {
         let [q1, q2, _, _, _] = self.q;
         let t0 = self.c3_m5 + self.c3_5;
-        let t1 = t0 * 0.8333333333333334;
-        let t2 = self.c3_m4 + self.c3_4;
-        let t3 = self.c3 * 1.38;
-        let t4 = q1 * 6.666666666666667;
-        let t5 = t1 + t2;
-        let t6 = t3 + t4;
-        let t7 = t5 + t6;
-        let t8 = t7 * 0.15;
-        let t9 = self.s3_m5 + self.s3_5;
-        let t10 = 0.8333333333333334 * t9;
-        let t11 = self.s3_m4 + self.s3_4;
-        let t12 = 1.38 * self.s3;
-        let t13 = 6.666666666666667 * q2;
-        let t14 = t10 + t11;
-        let t15 = t12 + t13;
-        let t16 = t14 + t15;
-        let t17 = 0.15 * t16;
-        let t18 = self.s5 * 0.30120481927710846;
-        let t19 = self.s4 * 0.3614457831325301;
-        let t20 = t18 + t19;
-        let t21 = 1.0 + t20;
-        let t22 = t21 * 0.83;
-        [t8, t17, t22]
+        let t1 = self.c3_m4 + self.c3_4;
+        let t2 = ::mmgen_runtime::__private::mul_add!(t0, 0.8333333333333334, t1);
+        let t3 = q1 * 6.666666666666667;
+        let t4 = ::mmgen_runtime::__private::mul_add!(self.c3, 1.38, t3);
+        let t5 = t2 + t4;
+        let t6 = t5 * 0.15;
+        let t7 = self.s3_m5 + self.s3_5;
+        let t8 = self.s3_m4 + self.s3_4;
+        let t9 = ::mmgen_runtime::__private::mul_add!(0.8333333333333334, t7, t8);
+        let t10 = 6.666666666666667 * q2;
+        let t11 = ::mmgen_runtime::__private::mul_add!(1.38, self.s3, t10);
+        let t12 = t9 + t11;
+        let t13 = 0.15 * t12;
+        let t14 = self.s4 * 0.3614457831325301;
+        let t15 = ::mmgen_runtime::__private::mul_add!(
+            self.s5, 0.30120481927710846, t14
+        );
+        let t16 = 1.0 + t15;
+        let t17 = t16 * 0.83;
+        [t6, t13, t17]
     }
     /// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
     #[must_use]
@@ -390,30 +376,28 @@ impl State {
     pub fn jacobian(&self) -> [[f64; N]; TASK] {
         let t0 = self.s3_m4 * 0.15;
         let t1 = self.s3_m5 * 0.125;
-        let t2 = self.s3 * 0.207;
-        let t3 = 0.125 * self.s3_5;
-        let t4 = 0.15 * self.s3_4;
-        let t5 = t0 + t1;
-        let t6 = t2 + t3;
-        let t7 = t5 + t6;
-        let t8 = t4 + t7;
-        let t9 = -t8;
-        let t10 = t0 - t4;
-        let t11 = t1 - t3;
-        let t12 = 0.15 * self.c3_m4;
-        let t13 = 0.125 * self.c3_m5;
-        let t14 = 0.207 * self.c3;
-        let t15 = 0.125 * self.c3_5;
-        let t16 = 0.15 * self.c3_4;
-        let t17 = t12 + t13;
-        let t18 = t14 + t15;
-        let t19 = t17 + t18;
-        let t20 = t16 + t19;
-        let t21 = t16 - t12;
-        let t22 = t15 - t13;
-        let t23 = self.c4 * 0.3;
-        let t24 = self.c5 * 0.25;
-        [[1.0, 0.0, t9, t10, t11], [0.0, 1.0, t20, t21, t22], [0.0, 0.0, 0.0, t23, t24]]
+        let t2 = 0.125 * self.s3_5;
+        let t3 = 0.15 * self.s3_4;
+        let t4 = t0 + t1;
+        let t5 = ::mmgen_runtime::__private::mul_add!(self.s3, 0.207, t2);
+        let t6 = t4 + t5;
+        let t7 = t3 + t6;
+        let t8 = -t7;
+        let t9 = t0 - t3;
+        let t10 = t1 - t2;
+        let t11 = 0.15 * self.c3_m4;
+        let t12 = 0.125 * self.c3_m5;
+        let t13 = 0.125 * self.c3_5;
+        let t14 = 0.15 * self.c3_4;
+        let t15 = t11 + t12;
+        let t16 = ::mmgen_runtime::__private::mul_add!(0.207, self.c3, t13);
+        let t17 = t15 + t16;
+        let t18 = t14 + t17;
+        let t19 = t14 - t11;
+        let t20 = t13 - t12;
+        let t21 = self.c4 * 0.3;
+        let t22 = self.c5 * 0.25;
+        [[1.0, 0.0, t8, t9, t10], [0.0, 1.0, t18, t19, t20], [0.0, 0.0, 0.0, t21, t22]]
     }
     /// `J̇ q̇`, the velocity-product term of `ẍ = J q̈ + J̇ q̇` that (3.2) subtracts, TASK entries in the rows of `jacobian` (m/s², rad/s²).
     #[must_use]
@@ -423,51 +407,44 @@ impl State {
         let t0 = self.c3_m4 * 0.15;
         let t1 = qd3 - qd4;
         let t2 = t1 * t1;
-        let t3 = t0 * t2;
-        let t4 = self.c3_m5 * 0.125;
-        let t5 = qd3 - qd5;
-        let t6 = t5 * t5;
-        let t7 = t4 * t6;
-        let t8 = self.c3 * 0.207;
-        let t9 = qd3 * qd3;
-        let t10 = t8 * t9;
-        let t11 = 0.125 * self.c3_5;
-        let t12 = qd3 + qd5;
+        let t3 = self.c3_m5 * 0.125;
+        let t4 = qd3 - qd5;
+        let t5 = t4 * t4;
+        let t6 = self.c3 * 0.207;
+        let t7 = qd3 * qd3;
+        let t8 = 0.125 * self.c3_5;
+        let t9 = qd3 + qd5;
+        let t10 = t9 * t9;
+        let t11 = 0.15 * self.c3_4;
+        let t12 = qd3 + qd4;
         let t13 = t12 * t12;
-        let t14 = t11 * t13;
-        let t15 = 0.15 * self.c3_4;
-        let t16 = qd3 + qd4;
-        let t17 = t16 * t16;
-        let t18 = t15 * t17;
-        let t19 = t3 + t7;
-        let t20 = t10 + t14;
-        let t21 = t19 + t20;
-        let t22 = t18 + t21;
-        let t23 = -t22;
-        let t24 = 0.15 * self.s3_m4;
-        let t25 = t2 * t24;
-        let t26 = 0.125 * self.s3_m5;
-        let t27 = t6 * t26;
-        let t28 = 0.207 * self.s3;
-        let t29 = t9 * t28;
-        let t30 = 0.125 * self.s3_5;
-        let t31 = t13 * t30;
-        let t32 = 0.15 * self.s3_4;
-        let t33 = t17 * t32;
-        let t34 = t25 + t27;
-        let t35 = t29 + t31;
-        let t36 = t34 + t35;
-        let t37 = t33 + t36;
-        let t38 = -t37;
-        let t39 = self.s5 * 0.25;
-        let t40 = qd5 * qd5;
-        let t41 = t39 * t40;
-        let t42 = self.s4 * 0.3;
-        let t43 = qd4 * qd4;
-        let t44 = t42 * t43;
-        let t45 = t41 + t44;
-        let t46 = -t45;
-        [t23, t38, t46]
+        let t14 = t3 * t5;
+        let t15 = ::mmgen_runtime::__private::mul_add!(t0, t2, t14);
+        let t16 = t8 * t10;
+        let t17 = ::mmgen_runtime::__private::mul_add!(t6, t7, t16);
+        let t18 = t15 + t17;
+        let t19 = ::mmgen_runtime::__private::mul_add!(t11, t13, t18);
+        let t20 = -t19;
+        let t21 = 0.15 * self.s3_m4;
+        let t22 = 0.125 * self.s3_m5;
+        let t23 = 0.207 * self.s3;
+        let t24 = 0.125 * self.s3_5;
+        let t25 = 0.15 * self.s3_4;
+        let t26 = t5 * t22;
+        let t27 = ::mmgen_runtime::__private::mul_add!(t2, t21, t26);
+        let t28 = t10 * t24;
+        let t29 = ::mmgen_runtime::__private::mul_add!(t7, t23, t28);
+        let t30 = t27 + t29;
+        let t31 = ::mmgen_runtime::__private::mul_add!(t13, t25, t30);
+        let t32 = -t31;
+        let t33 = self.s5 * 0.25;
+        let t34 = qd5 * qd5;
+        let t35 = self.s4 * 0.3;
+        let t36 = qd4 * qd4;
+        let t37 = t35 * t36;
+        let t38 = ::mmgen_runtime::__private::mul_add!(t33, t34, t37);
+        let t39 = -t38;
+        [t20, t32, t39]
     }
     /// `J̇ = Σ_k ∂J/∂q_k q̇_k`, TASK × N: the exact time derivative the null-space term `Ṅ q̇` of (3.2) needs.
     #[must_use]
@@ -481,57 +458,53 @@ impl State {
         let t4 = qd5 - qd3;
         let t5 = t3 * t4;
         let t6 = self.c3 * 0.207;
-        let t7 = qd3 * t6;
-        let t8 = 0.125 * self.c3_5;
-        let t9 = qd3 + qd5;
-        let t10 = t8 * t9;
-        let t11 = 0.15 * self.c3_4;
-        let t12 = qd4 + qd3;
-        let t13 = t11 * t12;
-        let t14 = t2 + t5;
-        let t15 = t7 + t10;
-        let t16 = t14 - t15;
-        let t17 = t16 - t13;
-        let t18 = t2 + t13;
-        let t19 = -t18;
-        let t20 = t5 + t10;
-        let t21 = -t20;
-        let t22 = 0.15 * self.s3_m4;
-        let t23 = t1 * t22;
-        let t24 = 0.125 * self.s3_m5;
-        let t25 = t4 * t24;
-        let t26 = 0.207 * self.s3;
-        let t27 = qd3 * t26;
-        let t28 = 0.125 * self.s3_5;
-        let t29 = t9 * t28;
-        let t30 = 0.15 * self.s3_4;
-        let t31 = t12 * t30;
-        let t32 = t23 + t25;
-        let t33 = t27 + t29;
-        let t34 = t32 - t33;
-        let t35 = t34 - t31;
-        let t36 = t23 + t31;
+        let t7 = 0.125 * self.c3_5;
+        let t8 = qd3 + qd5;
+        let t9 = t7 * t8;
+        let t10 = 0.15 * self.c3_4;
+        let t11 = qd4 + qd3;
+        let t12 = t10 * t11;
+        let t13 = t2 + t5;
+        let t14 = ::mmgen_runtime::__private::mul_add!(qd3, t6, t9);
+        let t15 = t13 - t14;
+        let t16 = t15 - t12;
+        let t17 = t2 + t12;
+        let t18 = -t17;
+        let t19 = t5 + t9;
+        let t20 = -t19;
+        let t21 = 0.15 * self.s3_m4;
+        let t22 = t1 * t21;
+        let t23 = 0.125 * self.s3_m5;
+        let t24 = t4 * t23;
+        let t25 = 0.207 * self.s3;
+        let t26 = 0.125 * self.s3_5;
+        let t27 = t8 * t26;
+        let t28 = 0.15 * self.s3_4;
+        let t29 = t11 * t28;
+        let t30 = t22 + t24;
+        let t31 = ::mmgen_runtime::__private::mul_add!(qd3, t25, t27);
+        let t32 = t30 - t31;
+        let t33 = t32 - t29;
+        let t34 = t22 + t29;
+        let t35 = -t34;
+        let t36 = t24 + t27;
         let t37 = -t36;
-        let t38 = t25 + t29;
-        let t39 = -t38;
-        let t40 = self.s4 * 0.3;
-        let t41 = qd4 * t40;
-        let t42 = -t41;
-        let t43 = self.s5 * 0.25;
-        let t44 = qd5 * t43;
-        let t45 = -t44;
-        [[0.0, 0.0, t17, t19, t21], [0.0, 0.0, t35, t37, t39], [0.0, 0.0, 0.0, t42, t45]]
+        let t38 = self.s4 * 0.3;
+        let t39 = qd4 * t38;
+        let t40 = -t39;
+        let t41 = self.s5 * 0.25;
+        let t42 = qd5 * t41;
+        let t43 = -t42;
+        [[0.0, 0.0, t16, t18, t20], [0.0, 0.0, t33, t35, t37], [0.0, 0.0, 0.0, t40, t43]]
     }
     /// The arm base (origin of frame P, on the platform) in the world frame, POINT entries, m: the weight law (4.3) measures `l` from it to the tool point.
     #[must_use]
     #[inline]
     pub fn arm_base(&self) -> [f64; POINT] {
         let [q1, q2, _, _, _] = self.q;
-        let t0 = self.c3 * 0.207;
-        let t1 = q1 + t0;
-        let t2 = 0.207 * self.s3;
-        let t3 = q2 + t2;
-        [t1, t3, 0.83]
+        let t0 = ::mmgen_runtime::__private::mul_add!(self.c3, 0.207, q1);
+        let t1 = ::mmgen_runtime::__private::mul_add!(0.207, self.s3, q2);
+        [t0, t1, 0.83]
     }
     /// `∂(arm base)/∂q`, POINT × N, for `l̇` in (4.3).
     #[must_use]

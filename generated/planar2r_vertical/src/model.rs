@@ -9,9 +9,11 @@ use super::{State, M, N, P};
 #[inline]
 pub fn h_pm(q: &[f64; N]) -> [[f64; P]; M] {
     let [_, _, q3, q4, q5] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let ([s3, s4, s5], [c3, c4, c5]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+    ]);
     let t0 = c4 * c3;
     let t1 = s4 * s3;
     let t2 = c4 * s3;
@@ -47,13 +49,11 @@ pub fn h_pm(q: &[f64; N]) -> [[f64; P]; M] {
 #[inline]
 pub fn h_m(q: &[f64; N]) -> [[f64; M]; M] {
     let [_, _, _, q4, q5] = *q;
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let t0 = c5 * c4;
-    let t1 = s5 * s4;
-    let t2 = t0 + t1;
-    let t3 = t2 * 0.05625;
-    [[0.195, t3], [t3, 0.03125]]
+    let ([s4, s5], [c4, c5]) = ::mmgen_runtime::__private::sin_cos_all([q4, q5]);
+    let t0 = s5 * s4;
+    let t1 = ::mmgen_runtime::__private::mul_add!(c5, c4, t0);
+    let t2 = t1 * 0.05625;
+    [[0.195, t2], [t2, 0.03125]]
 }
 /// Coriolis and centrifugal matrix `C_pmm = [C21 C22]` (2.19, 2.23, 2.24), M × N, from the symmetric Christoffel symbols `½(∂H_ij/∂q_k + ∂H_ik/∂q_j − ∂H_jk/∂q_i)` (erratum of 2.18); in non-relative coordinates `Pᵀ C_r P` (erratum of 2.31).
 ///
@@ -63,8 +63,7 @@ pub fn h_m(q: &[f64; N]) -> [[f64; M]; M] {
 pub fn c_pmm(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; M] {
     let [_, _, _, q4, q5] = *q;
     let [_, _, qd3, qd4, qd5] = *qd;
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let ([s4, s5], [c4, c5]) = ::mmgen_runtime::__private::sin_cos_all([q4, q5]);
     let t0 = c5 * s4;
     let t1 = s5 * c4;
     let t2 = t0 - t1;
@@ -72,27 +71,23 @@ pub fn c_pmm(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; M] {
     let t4 = t2 + t3;
     let t5 = c4 * s4;
     let t6 = t5 + t5;
-    let t7 = t6 * 3.462666666666667;
-    let t8 = s4 * 5.52;
-    let t9 = t4 + t7;
-    let t10 = t8 + t9;
-    let t11 = t10 * qd3;
-    let t12 = t11 * 0.028125;
-    let t13 = t2 * qd5;
-    let t14 = t13 * 0.05625;
-    let t15 = c5 * s5;
-    let t16 = t15 + t15;
-    let t17 = t16 * 0.5525555555555556;
-    let t18 = t3 - t2;
-    let t19 = s5 * 1.38;
-    let t20 = t17 + t18;
-    let t21 = t19 + t20;
-    let t22 = qd3 * t21;
-    let t23 = 0.028125 * t22;
-    let t24 = t2 * qd4;
-    let t25 = 0.05625 * t24;
-    let t26 = -t25;
-    [[0.0, 0.0, t12, 0.0, t14], [0.0, 0.0, t23, t26, 0.0]]
+    let t7 = ::mmgen_runtime::__private::mul_add!(t6, 3.462666666666667, t4);
+    let t8 = ::mmgen_runtime::__private::mul_add!(s4, 5.52, t7);
+    let t9 = t8 * qd3;
+    let t10 = t9 * 0.028125;
+    let t11 = t2 * qd5;
+    let t12 = t11 * 0.05625;
+    let t13 = c5 * s5;
+    let t14 = t13 + t13;
+    let t15 = t3 - t2;
+    let t16 = ::mmgen_runtime::__private::mul_add!(t14, 0.5525555555555556, t15);
+    let t17 = ::mmgen_runtime::__private::mul_add!(s5, 1.38, t16);
+    let t18 = qd3 * t17;
+    let t19 = 0.028125 * t18;
+    let t20 = t2 * qd4;
+    let t21 = 0.05625 * t20;
+    let t22 = -t21;
+    [[0.0, 0.0, t10, 0.0, t12], [0.0, 0.0, t19, t22, 0.0]]
 }
 /// `C_pmm q̇` (2.24), M entries.
 ///
@@ -104,8 +99,7 @@ pub fn c_pmm(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; M] {
 pub fn c_pmm_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; M] {
     let [_, _, _, q4, q5] = *q;
     let [_, _, qd3, qd4, qd5] = *qd;
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let ([s4, s5], [c4, c5]) = ::mmgen_runtime::__private::sin_cos_all([q4, q5]);
     let t0 = c5 * s4;
     let t1 = s5 * c4;
     let t2 = t0 - t1;
@@ -113,32 +107,26 @@ pub fn c_pmm_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; M] {
     let t4 = t2 + t3;
     let t5 = c4 * s4;
     let t6 = t5 + t5;
-    let t7 = t6 * 3.462666666666667;
-    let t8 = s4 * 5.52;
-    let t9 = t4 + t7;
-    let t10 = t8 + t9;
-    let t11 = t10 * qd3;
-    let t12 = qd3 * t11;
-    let t13 = qd5 * qd5;
-    let t14 = t2 * t13;
-    let t15 = t14 * 2.0;
-    let t16 = t12 + t15;
-    let t17 = t16 * 0.028125;
-    let t18 = c5 * s5;
-    let t19 = t18 + t18;
-    let t20 = t19 * 0.5525555555555556;
-    let t21 = t3 - t2;
-    let t22 = s5 * 1.38;
-    let t23 = t20 + t21;
-    let t24 = t22 + t23;
-    let t25 = qd3 * t24;
-    let t26 = qd3 * t25;
-    let t27 = qd4 * qd4;
-    let t28 = t2 * t27;
-    let t29 = 2.0 * t28;
-    let t30 = t26 - t29;
-    let t31 = 0.028125 * t30;
-    [t17, t31]
+    let t7 = ::mmgen_runtime::__private::mul_add!(t6, 3.462666666666667, t4);
+    let t8 = ::mmgen_runtime::__private::mul_add!(s4, 5.52, t7);
+    let t9 = t8 * qd3;
+    let t10 = qd5 * qd5;
+    let t11 = t2 * t10;
+    let t12 = t11 * 2.0;
+    let t13 = ::mmgen_runtime::__private::mul_add!(qd3, t9, t12);
+    let t14 = t13 * 0.028125;
+    let t15 = c5 * s5;
+    let t16 = t15 + t15;
+    let t17 = t3 - t2;
+    let t18 = ::mmgen_runtime::__private::mul_add!(t16, 0.5525555555555556, t17);
+    let t19 = ::mmgen_runtime::__private::mul_add!(s5, 1.38, t18);
+    let t20 = qd3 * t19;
+    let t21 = qd4 * qd4;
+    let t22 = t2 * t21;
+    let t23 = qd3 * t20;
+    let t24 = ::mmgen_runtime::__private::mul_add!(- 2.0, t22, t23);
+    let t25 = 0.028125 * t24;
+    [t14, t25]
 }
 /// Arm gravity terms `g_m = g2` (2.10), M entries.
 ///
@@ -149,8 +137,7 @@ pub fn c_pmm_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; M] {
 #[inline]
 pub fn g_m(q: &[f64; N]) -> [f64; M] {
     let [_, _, _, q4, q5] = *q;
-    let (_s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (_s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
+    let ([_s4, _s5], [c4, c5]) = ::mmgen_runtime::__private::sin_cos_all([q4, q5]);
     let t0 = c4 * 7.3575;
     let t1 = c5 * 1.839375;
     [t0, t1]
@@ -166,87 +153,74 @@ pub fn arm_torque(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; M] {
     let [_, _, q3, q4, q5] = *q;
     let [_, _, qd3, qd4, qd5] = *qd;
     let [qdd1, qdd2, _, qdd4, qdd5] = *qdd;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let t0 = c5 * c4;
-    let t1 = s5 * s4;
-    let t2 = c5 * s4;
-    let t3 = s5 * c4;
-    let t4 = t0 + t1;
-    let t5 = t2 - t3;
-    let t6 = t2 + t3;
-    let t7 = t5 + t6;
-    let t8 = c4 * s4;
-    let t9 = t8 + t8;
-    let t10 = t9 * 3.462666666666667;
-    let t11 = s4 * 5.52;
-    let t12 = t7 + t10;
-    let t13 = t11 + t12;
-    let t14 = t13 * qd3;
-    let t15 = t14 * 0.075;
-    let t16 = qd3 * t15;
-    let t17 = c4 * c3;
-    let t18 = s4 * s3;
-    let t19 = c4 * s3;
-    let t20 = s4 * c3;
-    let t21 = t17 + t18;
-    let t22 = t19 - t20;
-    let t23 = t17 - t18;
-    let t24 = t19 + t20;
-    let t25 = t22 - t24;
-    let t26 = t25 * qdd1;
-    let t27 = t21 - t23;
-    let t28 = t27 * qdd2;
-    let t29 = t4 * qdd5;
-    let t30 = qd5 * qd5;
-    let t31 = t5 * t30;
+    let ([s3, s4, s5], [c3, c4, c5]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+    ]);
+    let t0 = c5 * s4;
+    let t1 = s5 * c4;
+    let t2 = s5 * s4;
+    let t3 = ::mmgen_runtime::__private::mul_add!(c5, c4, t2);
+    let t4 = t0 - t1;
+    let t5 = t0 + t1;
+    let t6 = t4 + t5;
+    let t7 = c4 * s4;
+    let t8 = t7 + t7;
+    let t9 = ::mmgen_runtime::__private::mul_add!(t8, 3.462666666666667, t6);
+    let t10 = ::mmgen_runtime::__private::mul_add!(s4, 5.52, t9);
+    let t11 = t10 * qd3;
+    let t12 = t11 * 0.075;
+    let t13 = c4 * c3;
+    let t14 = s4 * s3;
+    let t15 = c4 * s3;
+    let t16 = s4 * c3;
+    let t17 = t13 + t14;
+    let t18 = t15 - t16;
+    let t19 = t13 - t14;
+    let t20 = t15 + t16;
+    let t21 = t18 - t20;
+    let t22 = t17 - t19;
+    let t23 = qd5 * qd5;
+    let t24 = t4 * t23;
+    let t25 = ::mmgen_runtime::__private::mul_add!(t3, qdd5, t24);
+    let t26 = ::mmgen_runtime::__private::mul_add!(qdd4, 3.466666666666667, t25);
+    let t27 = ::mmgen_runtime::__private::mul_add!(c4, 130.8, t26);
+    let t28 = t21 * qdd1;
+    let t29 = ::mmgen_runtime::__private::mul_add!(qd3, t12, t28);
+    let t30 = t27 * 0.15;
+    let t31 = ::mmgen_runtime::__private::mul_add!(- t22, qdd2, t30);
     let t32 = t29 + t31;
-    let t33 = qdd4 * 3.466666666666667;
-    let t34 = c4 * 130.8;
-    let t35 = t32 + t33;
-    let t36 = t34 + t35;
-    let t37 = t36 * 0.15;
-    let t38 = t16 + t26;
-    let t39 = t37 - t28;
-    let t40 = t38 + t39;
-    let t41 = t40 * 0.375;
-    let t42 = c5 * s5;
-    let t43 = t42 + t42;
-    let t44 = t43 * 0.5525555555555556;
-    let t45 = t6 - t5;
-    let t46 = s5 * 1.38;
-    let t47 = t44 + t45;
-    let t48 = t46 + t47;
-    let t49 = qd3 * t48;
-    let t50 = t49 * 0.3;
-    let t51 = qd3 * t50;
-    let t52 = c5 * c3;
-    let t53 = s5 * s3;
-    let t54 = c5 * s3;
-    let t55 = s5 * c3;
-    let t56 = t52 + t53;
-    let t57 = t54 - t55;
-    let t58 = t52 - t53;
-    let t59 = t54 + t55;
-    let t60 = t57 - t59;
-    let t61 = qdd1 * t60;
-    let t62 = t56 - t58;
-    let t63 = qdd2 * t62;
-    let t64 = qdd5 * 0.5555555555555556;
-    let t65 = t4 * qdd4;
-    let t66 = qd4 * qd4;
-    let t67 = t5 * t66;
-    let t68 = t65 - t67;
-    let t69 = c5 * 32.7;
-    let t70 = t64 + t68;
-    let t71 = t69 + t70;
-    let t72 = t71 * 0.6;
-    let t73 = t51 + t61;
-    let t74 = t72 - t63;
-    let t75 = t73 + t74;
-    let t76 = t75 * 0.09375;
-    [t41, t76]
+    let t33 = t32 * 0.375;
+    let t34 = c5 * s5;
+    let t35 = t34 + t34;
+    let t36 = t5 - t4;
+    let t37 = ::mmgen_runtime::__private::mul_add!(t35, 0.5525555555555556, t36);
+    let t38 = ::mmgen_runtime::__private::mul_add!(s5, 1.38, t37);
+    let t39 = qd3 * t38;
+    let t40 = t39 * 0.3;
+    let t41 = c5 * c3;
+    let t42 = s5 * s3;
+    let t43 = c5 * s3;
+    let t44 = s5 * c3;
+    let t45 = t41 + t42;
+    let t46 = t43 - t44;
+    let t47 = t41 - t42;
+    let t48 = t43 + t44;
+    let t49 = t46 - t48;
+    let t50 = t45 - t47;
+    let t51 = qd4 * qd4;
+    let t52 = t3 * qdd4;
+    let t53 = ::mmgen_runtime::__private::mul_add!(- t4, t51, t52);
+    let t54 = ::mmgen_runtime::__private::mul_add!(qdd5, 0.5555555555555556, t53);
+    let t55 = ::mmgen_runtime::__private::mul_add!(c5, 32.7, t54);
+    let t56 = qdd1 * t49;
+    let t57 = ::mmgen_runtime::__private::mul_add!(qd3, t40, t56);
+    let t58 = t55 * 0.6;
+    let t59 = ::mmgen_runtime::__private::mul_add!(- qdd2, t50, t58);
+    let t60 = t57 + t59;
+    let t61 = t60 * 0.09375;
+    [t33, t61]
 }
 impl State {
     /// Arm–platform inertia coupling `H_pm = H21` (2.16), M × P, summed over the arm links only.
@@ -278,25 +252,21 @@ impl State {
     pub fn c_pmm(&self, qd: &[f64; N]) -> [[f64; N]; M] {
         let [_, _, qd3, qd4, qd5] = *qd;
         let t0 = self.s4_m5 + self.s4_5;
-        let t1 = self.s2x4 * 3.462666666666667;
-        let t2 = self.s4 * 5.52;
-        let t3 = t0 + t1;
-        let t4 = t2 + t3;
-        let t5 = t4 * qd3;
-        let t6 = t5 * 0.028125;
-        let t7 = self.s4_m5 * qd5;
-        let t8 = t7 * 0.05625;
-        let t9 = self.s2x5 * 0.5525555555555556;
-        let t10 = self.s4_5 - self.s4_m5;
-        let t11 = self.s5 * 1.38;
-        let t12 = t9 + t10;
-        let t13 = t11 + t12;
-        let t14 = qd3 * t13;
-        let t15 = 0.028125 * t14;
-        let t16 = self.s4_m5 * qd4;
-        let t17 = 0.05625 * t16;
-        let t18 = -t17;
-        [[0.0, 0.0, t6, 0.0, t8], [0.0, 0.0, t15, t18, 0.0]]
+        let t1 = ::mmgen_runtime::__private::mul_add!(self.s2x4, 3.462666666666667, t0);
+        let t2 = ::mmgen_runtime::__private::mul_add!(self.s4, 5.52, t1);
+        let t3 = t2 * qd3;
+        let t4 = t3 * 0.028125;
+        let t5 = self.s4_m5 * qd5;
+        let t6 = t5 * 0.05625;
+        let t7 = self.s4_5 - self.s4_m5;
+        let t8 = ::mmgen_runtime::__private::mul_add!(self.s2x5, 0.5525555555555556, t7);
+        let t9 = ::mmgen_runtime::__private::mul_add!(self.s5, 1.38, t8);
+        let t10 = qd3 * t9;
+        let t11 = 0.028125 * t10;
+        let t12 = self.s4_m5 * qd4;
+        let t13 = 0.05625 * t12;
+        let t14 = -t13;
+        [[0.0, 0.0, t4, 0.0, t6], [0.0, 0.0, t11, t14, 0.0]]
     }
     /// `C_pmm q̇` (2.24), M entries.
     ///
@@ -306,30 +276,26 @@ impl State {
     pub fn c_pmm_qd(&self, qd: &[f64; N]) -> [f64; M] {
         let [_, _, qd3, qd4, qd5] = *qd;
         let t0 = self.s4_m5 + self.s4_5;
-        let t1 = self.s2x4 * 3.462666666666667;
-        let t2 = self.s4 * 5.52;
-        let t3 = t0 + t1;
-        let t4 = t2 + t3;
-        let t5 = t4 * qd3;
-        let t6 = qd3 * t5;
-        let t7 = qd5 * qd5;
-        let t8 = self.s4_m5 * t7;
-        let t9 = t8 * 2.0;
-        let t10 = t6 + t9;
-        let t11 = t10 * 0.028125;
-        let t12 = self.s2x5 * 0.5525555555555556;
-        let t13 = self.s4_5 - self.s4_m5;
-        let t14 = self.s5 * 1.38;
-        let t15 = t12 + t13;
-        let t16 = t14 + t15;
-        let t17 = qd3 * t16;
-        let t18 = qd3 * t17;
-        let t19 = qd4 * qd4;
-        let t20 = self.s4_m5 * t19;
-        let t21 = 2.0 * t20;
-        let t22 = t18 - t21;
-        let t23 = 0.028125 * t22;
-        [t11, t23]
+        let t1 = ::mmgen_runtime::__private::mul_add!(self.s2x4, 3.462666666666667, t0);
+        let t2 = ::mmgen_runtime::__private::mul_add!(self.s4, 5.52, t1);
+        let t3 = t2 * qd3;
+        let t4 = qd5 * qd5;
+        let t5 = self.s4_m5 * t4;
+        let t6 = t5 * 2.0;
+        let t7 = ::mmgen_runtime::__private::mul_add!(qd3, t3, t6);
+        let t8 = t7 * 0.028125;
+        let t9 = self.s4_5 - self.s4_m5;
+        let t10 = ::mmgen_runtime::__private::mul_add!(
+            self.s2x5, 0.5525555555555556, t9
+        );
+        let t11 = ::mmgen_runtime::__private::mul_add!(self.s5, 1.38, t10);
+        let t12 = qd3 * t11;
+        let t13 = qd4 * qd4;
+        let t14 = self.s4_m5 * t13;
+        let t15 = qd3 * t12;
+        let t16 = ::mmgen_runtime::__private::mul_add!(- 2.0, t14, t15);
+        let t17 = 0.028125 * t16;
+        [t8, t17]
     }
     /// Arm gravity terms `g_m = g2` (2.10), M entries.
     ///
@@ -350,55 +316,43 @@ impl State {
         let [_, _, qd3, qd4, qd5] = *qd;
         let [qdd1, qdd2, _, qdd4, qdd5] = *qdd;
         let t0 = self.s4_m5 + self.s4_5;
-        let t1 = self.s2x4 * 3.462666666666667;
-        let t2 = self.s4 * 5.52;
-        let t3 = t0 + t1;
-        let t4 = t2 + t3;
-        let t5 = t4 * qd3;
-        let t6 = t5 * 0.075;
-        let t7 = qd3 * t6;
-        let t8 = self.s3_m4 - self.s3_4;
-        let t9 = t8 * qdd1;
-        let t10 = self.c3_m4 - self.c3_4;
-        let t11 = t10 * qdd2;
-        let t12 = qdd5 * self.c4_m5;
-        let t13 = qd5 * qd5;
-        let t14 = self.s4_m5 * t13;
-        let t15 = t12 + t14;
-        let t16 = qdd4 * 3.466666666666667;
-        let t17 = self.c4 * 130.8;
-        let t18 = t15 + t16;
-        let t19 = t17 + t18;
-        let t20 = t19 * 0.15;
-        let t21 = t7 + t9;
-        let t22 = t20 - t11;
-        let t23 = t21 + t22;
-        let t24 = t23 * 0.375;
-        let t25 = self.s2x5 * 0.5525555555555556;
-        let t26 = self.s4_5 - self.s4_m5;
-        let t27 = self.s5 * 1.38;
-        let t28 = t25 + t26;
-        let t29 = t27 + t28;
-        let t30 = qd3 * t29;
-        let t31 = t30 * 0.3;
-        let t32 = qd3 * t31;
-        let t33 = self.s3_m5 - self.s3_5;
-        let t34 = qdd1 * t33;
-        let t35 = self.c3_m5 - self.c3_5;
-        let t36 = qdd2 * t35;
-        let t37 = qdd5 * 0.5555555555555556;
-        let t38 = self.c4_m5 * qdd4;
-        let t39 = qd4 * qd4;
-        let t40 = self.s4_m5 * t39;
-        let t41 = t38 - t40;
-        let t42 = self.c5 * 32.7;
-        let t43 = t37 + t41;
-        let t44 = t42 + t43;
-        let t45 = t44 * 0.6;
-        let t46 = t32 + t34;
-        let t47 = t45 - t36;
-        let t48 = t46 + t47;
-        let t49 = t48 * 0.09375;
-        [t24, t49]
+        let t1 = ::mmgen_runtime::__private::mul_add!(self.s2x4, 3.462666666666667, t0);
+        let t2 = ::mmgen_runtime::__private::mul_add!(self.s4, 5.52, t1);
+        let t3 = t2 * qd3;
+        let t4 = t3 * 0.075;
+        let t5 = self.s3_m4 - self.s3_4;
+        let t6 = self.c3_m4 - self.c3_4;
+        let t7 = qd5 * qd5;
+        let t8 = self.s4_m5 * t7;
+        let t9 = ::mmgen_runtime::__private::mul_add!(qdd5, self.c4_m5, t8);
+        let t10 = ::mmgen_runtime::__private::mul_add!(qdd4, 3.466666666666667, t9);
+        let t11 = ::mmgen_runtime::__private::mul_add!(self.c4, 130.8, t10);
+        let t12 = t5 * qdd1;
+        let t13 = ::mmgen_runtime::__private::mul_add!(qd3, t4, t12);
+        let t14 = t11 * 0.15;
+        let t15 = ::mmgen_runtime::__private::mul_add!(- t6, qdd2, t14);
+        let t16 = t13 + t15;
+        let t17 = t16 * 0.375;
+        let t18 = self.s4_5 - self.s4_m5;
+        let t19 = ::mmgen_runtime::__private::mul_add!(
+            self.s2x5, 0.5525555555555556, t18
+        );
+        let t20 = ::mmgen_runtime::__private::mul_add!(self.s5, 1.38, t19);
+        let t21 = qd3 * t20;
+        let t22 = t21 * 0.3;
+        let t23 = self.s3_m5 - self.s3_5;
+        let t24 = self.c3_m5 - self.c3_5;
+        let t25 = qd4 * qd4;
+        let t26 = self.c4_m5 * qdd4;
+        let t27 = ::mmgen_runtime::__private::mul_add!(- self.s4_m5, t25, t26);
+        let t28 = ::mmgen_runtime::__private::mul_add!(qdd5, 0.5555555555555556, t27);
+        let t29 = ::mmgen_runtime::__private::mul_add!(self.c5, 32.7, t28);
+        let t30 = qdd1 * t23;
+        let t31 = ::mmgen_runtime::__private::mul_add!(qd3, t22, t30);
+        let t32 = t29 * 0.6;
+        let t33 = ::mmgen_runtime::__private::mul_add!(- qdd2, t24, t32);
+        let t34 = t31 + t33;
+        let t35 = t34 * 0.09375;
+        [t17, t35]
     }
 }

@@ -4,7 +4,8 @@
 #![allow(clippy::approx_constant)]
 use super::{M, N, P, POINT, TASK, TaskPose};
 /// The joint coordinates with the sine and cosine of every angle combination the
-/// model uses, computed once: one `sin_cos` per joint angle, the combinations by the
+/// model uses, computed once: the joint angles' in one call of the runtime's
+/// vectorised sine kernel (`mmgen_runtime::trig`), the combinations by the
 /// addition formulas. Build it once per control step and call its methods, so that no
 /// sine is evaluated twice.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -60,67 +61,67 @@ impl State {
     #[must_use]
     pub fn new(q: &[f64; N]) -> Self {
         let [_, _, q3, q4, q5] = *q;
-        let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-        let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-        let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-        let t0 = c5 * c5;
-        let t1 = s5 * s5;
-        let t2 = c5 * s5;
-        let t3 = t0 - t1;
-        let t4 = t2 + t2;
-        let t5 = c5 * c4;
-        let t6 = s5 * s4;
-        let t7 = c5 * s4;
-        let t8 = s5 * c4;
-        let t9 = t5 + t6;
-        let t10 = t7 - t8;
-        let t11 = t5 - t6;
-        let t12 = t7 + t8;
+        let ([s3, s4, s5], [c3, c4, c5]) = ::mmgen_runtime::__private::sin_cos_all([
+            q3,
+            q4,
+            q5,
+        ]);
+        let t0 = c5 * s5;
+        let t1 = c5 * c5;
+        let t2 = ::mmgen_runtime::__private::mul_add!(- s5, s5, t1);
+        let t3 = t0 + t0;
+        let t4 = c5 * c4;
+        let t5 = s5 * s4;
+        let t6 = c5 * s4;
+        let t7 = s5 * c4;
+        let t8 = t4 + t5;
+        let t9 = t6 - t7;
+        let t10 = t4 - t5;
+        let t11 = t6 + t7;
+        let t12 = c4 * s4;
         let t13 = c4 * c4;
-        let t14 = s4 * s4;
-        let t15 = c4 * s4;
-        let t16 = t13 - t14;
-        let t17 = t15 + t15;
-        let t18 = c4 * c3;
-        let t19 = s4 * s3;
-        let t20 = c4 * s3;
-        let t21 = s4 * c3;
-        let t22 = t18 + t19;
-        let t23 = t20 - t21;
-        let t24 = c5 * c3;
-        let t25 = s5 * s3;
-        let t26 = c5 * s3;
-        let t27 = s5 * c3;
-        let t28 = t24 + t25;
-        let t29 = t26 - t27;
-        let t30 = t24 - t25;
-        let t31 = t26 + t27;
-        let t32 = t18 - t19;
-        let t33 = t20 + t21;
+        let t14 = ::mmgen_runtime::__private::mul_add!(- s4, s4, t13);
+        let t15 = t12 + t12;
+        let t16 = c4 * c3;
+        let t17 = s4 * s3;
+        let t18 = c4 * s3;
+        let t19 = s4 * c3;
+        let t20 = t16 + t17;
+        let t21 = t18 - t19;
+        let t22 = c5 * c3;
+        let t23 = s5 * s3;
+        let t24 = c5 * s3;
+        let t25 = s5 * c3;
+        let t26 = t22 + t23;
+        let t27 = t24 - t25;
+        let t28 = t22 - t23;
+        let t29 = t24 + t25;
+        let t30 = t16 - t17;
+        let t31 = t18 + t19;
         Self {
             q: *q,
             c5,
             s5,
-            c2x5: t3,
-            s2x5: t4,
-            c4_m5: t9,
-            s4_m5: t10,
+            c2x5: t2,
+            s2x5: t3,
+            c4_m5: t8,
+            s4_m5: t9,
             c4,
             s4,
-            c4_5: t11,
-            s4_5: t12,
-            c2x4: t16,
-            s2x4: t17,
-            c3_m4: t22,
-            s3_m4: t23,
-            c3_m5: t28,
-            s3_m5: t29,
+            c4_5: t10,
+            s4_5: t11,
+            c2x4: t14,
+            s2x4: t15,
+            c3_m4: t20,
+            s3_m4: t21,
+            c3_m5: t26,
+            s3_m5: t27,
             c3,
             s3,
-            c3_5: t30,
-            s3_5: t31,
-            c3_4: t32,
-            s3_4: t33,
+            c3_5: t28,
+            s3_5: t29,
+            c3_4: t30,
+            s3_4: t31,
         }
     }
     /// The joint coordinates this state was built from.

@@ -4,7 +4,8 @@
 #![allow(clippy::approx_constant)]
 use super::{M, N, P, POINT, TASK, TaskPose};
 /// The joint coordinates with the sine and cosine of every angle combination the
-/// model uses, computed once: one `sin_cos` per joint angle, the combinations by the
+/// model uses, computed once: the joint angles' in one call of the runtime's
+/// vectorised sine kernel (`mmgen_runtime::trig`), the combinations by the
 /// addition formulas. Build it once per control step and call its methods, so that no
 /// sine is evaluated twice.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -736,101 +737,103 @@ impl State {
     #[must_use]
     pub fn new(q: &[f64; N]) -> Self {
         let [_, _, q3, q4, q5, q6, q7, q8, q9] = *q;
-        let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-        let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-        let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-        let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
-        let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
-        let (s8, c8) = ::mmgen_runtime::__private::sin_cos(q8);
-        let (s9, c9) = ::mmgen_runtime::__private::sin_cos(q9);
-        let t0 = c8 * c8;
-        let t1 = s8 * s8;
-        let t2 = c8 * s8;
-        let t3 = t0 - t1;
-        let t4 = t2 + t2;
-        let t5 = c8 * c7;
-        let t6 = s8 * s7;
-        let t7 = c8 * s7;
-        let t8 = s8 * c7;
-        let t9 = t5 + t6;
-        let t10 = t7 - t8;
-        let t11 = c8 * t9;
-        let t12 = s8 * t10;
-        let t13 = c8 * t10;
-        let t14 = s8 * t9;
-        let t15 = t11 + t12;
-        let t16 = t13 - t14;
-        let t17 = t5 - t6;
-        let t18 = t7 + t8;
-        let t19 = c8 * t17;
-        let t20 = s8 * t18;
-        let t21 = c8 * t18;
-        let t22 = s8 * t17;
-        let t23 = t19 - t20;
-        let t24 = t21 + t22;
-        let t25 = c7 * c7;
-        let t26 = s7 * s7;
-        let t27 = c7 * s7;
-        let t28 = t25 - t26;
-        let t29 = t27 + t27;
-        let t30 = c8 * t28;
-        let t31 = s8 * t29;
+        let ([s3, s4, s5, s6, s7, s8, s9], [c3, c4, c5, c6, c7, c8, c9]) = ::mmgen_runtime::__private::sin_cos_all([
+            q3,
+            q4,
+            q5,
+            q6,
+            q7,
+            q8,
+            q9,
+        ]);
+        let t0 = c8 * s8;
+        let t1 = c8 * c8;
+        let t2 = ::mmgen_runtime::__private::mul_add!(- s8, s8, t1);
+        let t3 = t0 + t0;
+        let t4 = c8 * c7;
+        let t5 = s8 * s7;
+        let t6 = c8 * s7;
+        let t7 = s8 * c7;
+        let t8 = t4 + t5;
+        let t9 = t6 - t7;
+        let t10 = s8 * t9;
+        let t11 = ::mmgen_runtime::__private::mul_add!(c8, t8, t10);
+        let t12 = c8 * t9;
+        let t13 = ::mmgen_runtime::__private::mul_add!(- s8, t8, t12);
+        let t14 = t4 - t5;
+        let t15 = t6 + t7;
+        let t16 = c8 * t14;
+        let t17 = ::mmgen_runtime::__private::mul_add!(- s8, t15, t16);
+        let t18 = s8 * t14;
+        let t19 = ::mmgen_runtime::__private::mul_add!(c8, t15, t18);
+        let t20 = c7 * s7;
+        let t21 = c7 * c7;
+        let t22 = ::mmgen_runtime::__private::mul_add!(- s7, s7, t21);
+        let t23 = t20 + t20;
+        let t24 = c8 * t22;
+        let t25 = s8 * t23;
+        let t26 = c8 * t23;
+        let t27 = s8 * t22;
+        let t28 = t24 + t25;
+        let t29 = t26 - t27;
+        let t30 = s8 * t29;
+        let t31 = ::mmgen_runtime::__private::mul_add!(c8, t28, t30);
         let t32 = c8 * t29;
-        let t33 = s8 * t28;
-        let t34 = t30 + t31;
-        let t35 = t32 - t33;
+        let t33 = ::mmgen_runtime::__private::mul_add!(- s8, t28, t32);
+        let t34 = t24 - t25;
+        let t35 = t26 + t27;
         let t36 = c8 * t34;
-        let t37 = s8 * t35;
-        let t38 = c8 * t35;
-        let t39 = s8 * t34;
-        let t40 = t36 + t37;
-        let t41 = t38 - t39;
-        let t42 = t30 - t31;
-        let t43 = t32 + t33;
-        let t44 = c8 * t42;
-        let t45 = s8 * t43;
-        let t46 = c8 * t43;
-        let t47 = s8 * t42;
-        let t48 = t44 - t45;
-        let t49 = t46 + t47;
-        let t50 = c7 * c6;
-        let t51 = s7 * s6;
-        let t52 = c7 * s6;
-        let t53 = s7 * c6;
-        let t54 = t50 + t51;
-        let t55 = t52 - t53;
-        let t56 = c8 * t54;
-        let t57 = s8 * t55;
-        let t58 = c8 * t55;
-        let t59 = s8 * t54;
-        let t60 = t56 + t57;
-        let t61 = t58 - t59;
-        let t62 = t56 - t57;
-        let t63 = t58 + t59;
-        let t64 = c8 * c6;
-        let t65 = s8 * s6;
-        let t66 = c8 * s6;
-        let t67 = s8 * c6;
+        let t37 = ::mmgen_runtime::__private::mul_add!(- s8, t35, t36);
+        let t38 = s8 * t34;
+        let t39 = ::mmgen_runtime::__private::mul_add!(c8, t35, t38);
+        let t40 = c7 * c6;
+        let t41 = s7 * s6;
+        let t42 = c7 * s6;
+        let t43 = s7 * c6;
+        let t44 = t40 + t41;
+        let t45 = t42 - t43;
+        let t46 = c8 * t44;
+        let t47 = s8 * t45;
+        let t48 = c8 * t45;
+        let t49 = s8 * t44;
+        let t50 = t46 + t47;
+        let t51 = t48 - t49;
+        let t52 = t46 - t47;
+        let t53 = t48 + t49;
+        let t54 = c8 * c6;
+        let t55 = s8 * s6;
+        let t56 = c8 * s6;
+        let t57 = s8 * c6;
+        let t58 = t54 + t55;
+        let t59 = t56 - t57;
+        let t60 = t54 - t55;
+        let t61 = t56 + t57;
+        let t62 = t40 - t41;
+        let t63 = t42 + t43;
+        let t64 = c8 * t62;
+        let t65 = s8 * t63;
+        let t66 = c8 * t63;
+        let t67 = s8 * t62;
         let t68 = t64 + t65;
         let t69 = t66 - t67;
         let t70 = t64 - t65;
         let t71 = t66 + t67;
-        let t72 = t50 - t51;
-        let t73 = t52 + t53;
-        let t74 = c8 * t72;
-        let t75 = s8 * t73;
-        let t76 = c8 * t73;
-        let t77 = s8 * t72;
-        let t78 = t74 + t75;
-        let t79 = t76 - t77;
-        let t80 = t74 - t75;
-        let t81 = t76 + t77;
-        let t82 = c7 * c5;
-        let t83 = s7 * s5;
-        let t84 = c7 * s5;
-        let t85 = s7 * c5;
-        let t86 = t82 + t83;
-        let t87 = t84 - t85;
+        let t72 = c7 * c5;
+        let t73 = s7 * s5;
+        let t74 = c7 * s5;
+        let t75 = s7 * c5;
+        let t76 = t72 + t73;
+        let t77 = t74 - t75;
+        let t78 = c8 * t76;
+        let t79 = s8 * t77;
+        let t80 = c8 * t77;
+        let t81 = s8 * t76;
+        let t82 = t78 + t79;
+        let t83 = t80 - t81;
+        let t84 = t78 - t79;
+        let t85 = t80 + t81;
+        let t86 = t72 - t73;
+        let t87 = t74 + t75;
         let t88 = c8 * t86;
         let t89 = s8 * t87;
         let t90 = c8 * t87;
@@ -839,1135 +842,1060 @@ impl State {
         let t93 = t90 - t91;
         let t94 = t88 - t89;
         let t95 = t90 + t91;
-        let t96 = t82 - t83;
-        let t97 = t84 + t85;
-        let t98 = c8 * t96;
-        let t99 = s8 * t97;
-        let t100 = c8 * t97;
-        let t101 = s8 * t96;
-        let t102 = t98 + t99;
-        let t103 = t100 - t101;
-        let t104 = t98 - t99;
-        let t105 = t100 + t101;
-        let t106 = c6 * c5;
-        let t107 = s6 * s5;
-        let t108 = c6 * s5;
-        let t109 = s6 * c5;
-        let t110 = t106 - t107;
-        let t111 = t108 + t109;
-        let t112 = c7 * t110;
-        let t113 = s7 * t111;
-        let t114 = c7 * t111;
-        let t115 = s7 * t110;
-        let t116 = t112 + t113;
-        let t117 = t114 - t115;
-        let t118 = c7 * t116;
-        let t119 = s7 * t117;
-        let t120 = c7 * t117;
-        let t121 = s7 * t116;
-        let t122 = t118 + t119;
-        let t123 = t120 - t121;
-        let t124 = c8 * t122;
-        let t125 = s8 * t123;
-        let t126 = c8 * t123;
-        let t127 = s8 * t122;
-        let t128 = t124 + t125;
-        let t129 = t126 - t127;
-        let t130 = c8 * t128;
-        let t131 = s8 * t129;
-        let t132 = c8 * t129;
-        let t133 = s8 * t128;
-        let t134 = t130 + t131;
-        let t135 = t132 - t133;
-        let t136 = t124 - t125;
-        let t137 = t126 + t127;
-        let t138 = c8 * t136;
-        let t139 = s8 * t137;
-        let t140 = c8 * t137;
-        let t141 = s8 * t136;
-        let t142 = t138 - t139;
-        let t143 = t140 + t141;
-        let t144 = c8 * t116;
-        let t145 = s8 * t117;
-        let t146 = c8 * t117;
-        let t147 = s8 * t116;
+        let t96 = c6 * c5;
+        let t97 = ::mmgen_runtime::__private::mul_add!(- s6, s5, t96);
+        let t98 = s6 * c5;
+        let t99 = ::mmgen_runtime::__private::mul_add!(c6, s5, t98);
+        let t100 = c7 * t97;
+        let t101 = s7 * t99;
+        let t102 = c7 * t99;
+        let t103 = s7 * t97;
+        let t104 = t100 + t101;
+        let t105 = t102 - t103;
+        let t106 = s7 * t105;
+        let t107 = ::mmgen_runtime::__private::mul_add!(c7, t104, t106);
+        let t108 = c7 * t105;
+        let t109 = ::mmgen_runtime::__private::mul_add!(- s7, t104, t108);
+        let t110 = c8 * t107;
+        let t111 = s8 * t109;
+        let t112 = c8 * t109;
+        let t113 = s8 * t107;
+        let t114 = t110 + t111;
+        let t115 = t112 - t113;
+        let t116 = s8 * t115;
+        let t117 = ::mmgen_runtime::__private::mul_add!(c8, t114, t116);
+        let t118 = c8 * t115;
+        let t119 = ::mmgen_runtime::__private::mul_add!(- s8, t114, t118);
+        let t120 = t110 - t111;
+        let t121 = t112 + t113;
+        let t122 = c8 * t120;
+        let t123 = ::mmgen_runtime::__private::mul_add!(- s8, t121, t122);
+        let t124 = s8 * t120;
+        let t125 = ::mmgen_runtime::__private::mul_add!(c8, t121, t124);
+        let t126 = c8 * t104;
+        let t127 = s8 * t105;
+        let t128 = c8 * t105;
+        let t129 = s8 * t104;
+        let t130 = t126 + t127;
+        let t131 = t128 - t129;
+        let t132 = s8 * t131;
+        let t133 = ::mmgen_runtime::__private::mul_add!(c8, t130, t132);
+        let t134 = c8 * t131;
+        let t135 = ::mmgen_runtime::__private::mul_add!(- s8, t130, t134);
+        let t136 = c9 * t130;
+        let t137 = s9 * t131;
+        let t138 = c9 * t131;
+        let t139 = s9 * t130;
+        let t140 = t136 + t137;
+        let t141 = t138 - t139;
+        let t142 = t136 - t137;
+        let t143 = t138 + t139;
+        let t144 = c9 * t104;
+        let t145 = s9 * t105;
+        let t146 = c9 * t105;
+        let t147 = s9 * t104;
         let t148 = t144 + t145;
         let t149 = t146 - t147;
-        let t150 = c8 * t148;
-        let t151 = s8 * t149;
-        let t152 = c8 * t149;
-        let t153 = s8 * t148;
-        let t154 = t150 + t151;
-        let t155 = t152 - t153;
-        let t156 = c9 * t148;
-        let t157 = s9 * t149;
-        let t158 = c9 * t149;
-        let t159 = s9 * t148;
-        let t160 = t156 + t157;
-        let t161 = t158 - t159;
-        let t162 = t156 - t157;
-        let t163 = t158 + t159;
-        let t164 = c9 * t116;
-        let t165 = s9 * t117;
-        let t166 = c9 * t117;
-        let t167 = s9 * t116;
-        let t168 = t164 + t165;
-        let t169 = t166 - t167;
-        let t170 = t164 - t165;
-        let t171 = t166 + t167;
-        let t172 = t144 - t145;
-        let t173 = t146 + t147;
-        let t174 = c9 * t172;
-        let t175 = s9 * t173;
-        let t176 = c9 * t173;
-        let t177 = s9 * t172;
-        let t178 = t174 + t175;
-        let t179 = t176 - t177;
-        let t180 = t174 - t175;
-        let t181 = t176 + t177;
-        let t182 = c8 * t172;
-        let t183 = s8 * t173;
-        let t184 = c8 * t173;
-        let t185 = s8 * t172;
-        let t186 = t182 - t183;
-        let t187 = t184 + t185;
-        let t188 = c8 * t110;
-        let t189 = s8 * t111;
-        let t190 = c8 * t111;
-        let t191 = s8 * t110;
-        let t192 = t188 + t189;
-        let t193 = t190 - t191;
-        let t194 = c8 * t192;
-        let t195 = s8 * t193;
-        let t196 = c8 * t193;
-        let t197 = s8 * t192;
-        let t198 = t194 + t195;
-        let t199 = t196 - t197;
-        let t200 = c9 * t192;
-        let t201 = s9 * t193;
-        let t202 = c9 * t193;
-        let t203 = s9 * t192;
+        let t150 = t144 - t145;
+        let t151 = t146 + t147;
+        let t152 = t126 - t127;
+        let t153 = t128 + t129;
+        let t154 = c9 * t152;
+        let t155 = s9 * t153;
+        let t156 = c9 * t153;
+        let t157 = s9 * t152;
+        let t158 = t154 + t155;
+        let t159 = t156 - t157;
+        let t160 = t154 - t155;
+        let t161 = t156 + t157;
+        let t162 = c8 * t152;
+        let t163 = ::mmgen_runtime::__private::mul_add!(- s8, t153, t162);
+        let t164 = s8 * t152;
+        let t165 = ::mmgen_runtime::__private::mul_add!(c8, t153, t164);
+        let t166 = c8 * t97;
+        let t167 = s8 * t99;
+        let t168 = c8 * t99;
+        let t169 = s8 * t97;
+        let t170 = t166 + t167;
+        let t171 = t168 - t169;
+        let t172 = s8 * t171;
+        let t173 = ::mmgen_runtime::__private::mul_add!(c8, t170, t172);
+        let t174 = c8 * t171;
+        let t175 = ::mmgen_runtime::__private::mul_add!(- s8, t170, t174);
+        let t176 = c9 * t170;
+        let t177 = s9 * t171;
+        let t178 = c9 * t171;
+        let t179 = s9 * t170;
+        let t180 = t176 + t177;
+        let t181 = t178 - t179;
+        let t182 = t176 - t177;
+        let t183 = t178 + t179;
+        let t184 = t166 - t167;
+        let t185 = t168 + t169;
+        let t186 = c9 * t184;
+        let t187 = s9 * t185;
+        let t188 = c9 * t185;
+        let t189 = s9 * t184;
+        let t190 = t186 + t187;
+        let t191 = t188 - t189;
+        let t192 = t186 - t187;
+        let t193 = t188 + t189;
+        let t194 = c8 * t184;
+        let t195 = ::mmgen_runtime::__private::mul_add!(- s8, t185, t194);
+        let t196 = s8 * t184;
+        let t197 = ::mmgen_runtime::__private::mul_add!(c8, t185, t196);
+        let t198 = t100 - t101;
+        let t199 = t102 + t103;
+        let t200 = c8 * t198;
+        let t201 = s8 * t199;
+        let t202 = c8 * t199;
+        let t203 = s8 * t198;
         let t204 = t200 + t201;
         let t205 = t202 - t203;
-        let t206 = t200 - t201;
-        let t207 = t202 + t203;
-        let t208 = t188 - t189;
-        let t209 = t190 + t191;
-        let t210 = c9 * t208;
-        let t211 = s9 * t209;
-        let t212 = c9 * t209;
-        let t213 = s9 * t208;
+        let t206 = s8 * t205;
+        let t207 = ::mmgen_runtime::__private::mul_add!(c8, t204, t206);
+        let t208 = c8 * t205;
+        let t209 = ::mmgen_runtime::__private::mul_add!(- s8, t204, t208);
+        let t210 = c9 * t204;
+        let t211 = s9 * t205;
+        let t212 = c9 * t205;
+        let t213 = s9 * t204;
         let t214 = t210 + t211;
         let t215 = t212 - t213;
         let t216 = t210 - t211;
         let t217 = t212 + t213;
-        let t218 = c8 * t208;
-        let t219 = s8 * t209;
-        let t220 = c8 * t209;
-        let t221 = s8 * t208;
-        let t222 = t218 - t219;
-        let t223 = t220 + t221;
-        let t224 = t112 - t113;
-        let t225 = t114 + t115;
-        let t226 = c8 * t224;
-        let t227 = s8 * t225;
-        let t228 = c8 * t225;
-        let t229 = s8 * t224;
-        let t230 = t226 + t227;
-        let t231 = t228 - t229;
-        let t232 = c8 * t230;
-        let t233 = s8 * t231;
-        let t234 = c8 * t231;
-        let t235 = s8 * t230;
-        let t236 = t232 + t233;
-        let t237 = t234 - t235;
-        let t238 = c9 * t230;
-        let t239 = s9 * t231;
-        let t240 = c9 * t231;
-        let t241 = s9 * t230;
-        let t242 = t238 + t239;
-        let t243 = t240 - t241;
-        let t244 = t238 - t239;
-        let t245 = t240 + t241;
-        let t246 = c9 * t224;
-        let t247 = s9 * t225;
-        let t248 = c9 * t225;
-        let t249 = s9 * t224;
-        let t250 = t246 + t247;
-        let t251 = t248 - t249;
-        let t252 = t246 - t247;
-        let t253 = t248 + t249;
-        let t254 = t226 - t227;
-        let t255 = t228 + t229;
-        let t256 = c9 * t254;
-        let t257 = s9 * t255;
-        let t258 = c9 * t255;
-        let t259 = s9 * t254;
-        let t260 = t256 + t257;
-        let t261 = t258 - t259;
-        let t262 = t256 - t257;
-        let t263 = t258 + t259;
-        let t264 = c8 * t254;
-        let t265 = s8 * t255;
-        let t266 = c8 * t255;
-        let t267 = s8 * t254;
-        let t268 = t264 - t265;
-        let t269 = t266 + t267;
-        let t270 = c7 * t224;
-        let t271 = s7 * t225;
-        let t272 = c7 * t225;
-        let t273 = s7 * t224;
-        let t274 = t270 - t271;
-        let t275 = t272 + t273;
-        let t276 = c8 * t274;
-        let t277 = s8 * t275;
-        let t278 = c8 * t275;
-        let t279 = s8 * t274;
-        let t280 = t276 + t277;
-        let t281 = t278 - t279;
-        let t282 = c8 * t280;
-        let t283 = s8 * t281;
-        let t284 = c8 * t281;
-        let t285 = s8 * t280;
+        let t218 = c9 * t198;
+        let t219 = s9 * t199;
+        let t220 = c9 * t199;
+        let t221 = s9 * t198;
+        let t222 = t218 + t219;
+        let t223 = t220 - t221;
+        let t224 = t218 - t219;
+        let t225 = t220 + t221;
+        let t226 = t200 - t201;
+        let t227 = t202 + t203;
+        let t228 = c9 * t226;
+        let t229 = s9 * t227;
+        let t230 = c9 * t227;
+        let t231 = s9 * t226;
+        let t232 = t228 + t229;
+        let t233 = t230 - t231;
+        let t234 = t228 - t229;
+        let t235 = t230 + t231;
+        let t236 = c8 * t226;
+        let t237 = ::mmgen_runtime::__private::mul_add!(- s8, t227, t236);
+        let t238 = s8 * t226;
+        let t239 = ::mmgen_runtime::__private::mul_add!(c8, t227, t238);
+        let t240 = c7 * t198;
+        let t241 = ::mmgen_runtime::__private::mul_add!(- s7, t199, t240);
+        let t242 = s7 * t198;
+        let t243 = ::mmgen_runtime::__private::mul_add!(c7, t199, t242);
+        let t244 = c8 * t241;
+        let t245 = s8 * t243;
+        let t246 = c8 * t243;
+        let t247 = s8 * t241;
+        let t248 = t244 + t245;
+        let t249 = t246 - t247;
+        let t250 = s8 * t249;
+        let t251 = ::mmgen_runtime::__private::mul_add!(c8, t248, t250);
+        let t252 = c8 * t249;
+        let t253 = ::mmgen_runtime::__private::mul_add!(- s8, t248, t252);
+        let t254 = t244 - t245;
+        let t255 = t246 + t247;
+        let t256 = c8 * t254;
+        let t257 = ::mmgen_runtime::__private::mul_add!(- s8, t255, t256);
+        let t258 = s8 * t254;
+        let t259 = ::mmgen_runtime::__private::mul_add!(c8, t255, t258);
+        let t260 = c5 * s5;
+        let t261 = c5 * c5;
+        let t262 = ::mmgen_runtime::__private::mul_add!(- s5, s5, t261);
+        let t263 = t260 + t260;
+        let t264 = c6 * t262;
+        let t265 = ::mmgen_runtime::__private::mul_add!(- s6, t263, t264);
+        let t266 = s6 * t262;
+        let t267 = ::mmgen_runtime::__private::mul_add!(c6, t263, t266);
+        let t268 = c7 * t265;
+        let t269 = s7 * t267;
+        let t270 = c7 * t267;
+        let t271 = s7 * t265;
+        let t272 = t268 + t269;
+        let t273 = t270 - t271;
+        let t274 = c8 * t272;
+        let t275 = s8 * t273;
+        let t276 = c8 * t273;
+        let t277 = s8 * t272;
+        let t278 = t274 + t275;
+        let t279 = t276 - t277;
+        let t280 = t274 - t275;
+        let t281 = t276 + t277;
+        let t282 = c8 * t265;
+        let t283 = s8 * t267;
+        let t284 = c8 * t267;
+        let t285 = s8 * t265;
         let t286 = t282 + t283;
         let t287 = t284 - t285;
-        let t288 = t276 - t277;
-        let t289 = t278 + t279;
-        let t290 = c8 * t288;
-        let t291 = s8 * t289;
-        let t292 = c8 * t289;
-        let t293 = s8 * t288;
-        let t294 = t290 - t291;
-        let t295 = t292 + t293;
-        let t296 = c5 * c5;
-        let t297 = s5 * s5;
-        let t298 = c5 * s5;
-        let t299 = t296 - t297;
-        let t300 = t298 + t298;
-        let t301 = c6 * t299;
-        let t302 = s6 * t300;
-        let t303 = c6 * t300;
-        let t304 = s6 * t299;
-        let t305 = t301 - t302;
-        let t306 = t303 + t304;
-        let t307 = c7 * t305;
-        let t308 = s7 * t306;
-        let t309 = c7 * t306;
-        let t310 = s7 * t305;
-        let t311 = t307 + t308;
-        let t312 = t309 - t310;
-        let t313 = c8 * t311;
-        let t314 = s8 * t312;
-        let t315 = c8 * t312;
-        let t316 = s8 * t311;
-        let t317 = t313 + t314;
-        let t318 = t315 - t316;
-        let t319 = t313 - t314;
-        let t320 = t315 + t316;
-        let t321 = c8 * t305;
-        let t322 = s8 * t306;
-        let t323 = c8 * t306;
-        let t324 = s8 * t305;
-        let t325 = t321 + t322;
-        let t326 = t323 - t324;
-        let t327 = t321 - t322;
-        let t328 = t323 + t324;
-        let t329 = t307 - t308;
-        let t330 = t309 + t310;
-        let t331 = c8 * t329;
-        let t332 = s8 * t330;
-        let t333 = c8 * t330;
-        let t334 = s8 * t329;
-        let t335 = t331 + t332;
-        let t336 = t333 - t334;
-        let t337 = t331 - t332;
-        let t338 = t333 + t334;
-        let t339 = c6 * t305;
-        let t340 = s6 * t306;
-        let t341 = c6 * t306;
-        let t342 = s6 * t305;
-        let t343 = t339 - t340;
-        let t344 = t341 + t342;
-        let t345 = c7 * t343;
-        let t346 = s7 * t344;
-        let t347 = c7 * t344;
-        let t348 = s7 * t343;
-        let t349 = t345 + t346;
-        let t350 = t347 - t348;
-        let t351 = c7 * t349;
-        let t352 = s7 * t350;
-        let t353 = c7 * t350;
-        let t354 = s7 * t349;
-        let t355 = t351 + t352;
-        let t356 = t353 - t354;
-        let t357 = c8 * t355;
-        let t358 = s8 * t356;
-        let t359 = c8 * t356;
-        let t360 = s8 * t355;
-        let t361 = t357 + t358;
-        let t362 = t359 - t360;
-        let t363 = c8 * t361;
-        let t364 = s8 * t362;
-        let t365 = c8 * t362;
-        let t366 = s8 * t361;
-        let t367 = t363 + t364;
-        let t368 = t365 - t366;
-        let t369 = t357 - t358;
-        let t370 = t359 + t360;
-        let t371 = c8 * t369;
-        let t372 = s8 * t370;
-        let t373 = c8 * t370;
-        let t374 = s8 * t369;
-        let t375 = t371 - t372;
-        let t376 = t373 + t374;
-        let t377 = c8 * t349;
-        let t378 = s8 * t350;
-        let t379 = c8 * t350;
-        let t380 = s8 * t349;
-        let t381 = t377 + t378;
-        let t382 = t379 - t380;
-        let t383 = c8 * t381;
-        let t384 = s8 * t382;
-        let t385 = c8 * t382;
-        let t386 = s8 * t381;
-        let t387 = t383 + t384;
-        let t388 = t385 - t386;
-        let t389 = t377 - t378;
-        let t390 = t379 + t380;
-        let t391 = c8 * t389;
-        let t392 = s8 * t390;
-        let t393 = c8 * t390;
-        let t394 = s8 * t389;
-        let t395 = t391 - t392;
-        let t396 = t393 + t394;
-        let t397 = c8 * t343;
-        let t398 = s8 * t344;
-        let t399 = c8 * t344;
-        let t400 = s8 * t343;
-        let t401 = t397 + t398;
-        let t402 = t399 - t400;
-        let t403 = c8 * t401;
-        let t404 = s8 * t402;
-        let t405 = c8 * t402;
-        let t406 = s8 * t401;
-        let t407 = t403 + t404;
-        let t408 = t405 - t406;
-        let t409 = t397 - t398;
-        let t410 = t399 + t400;
-        let t411 = c8 * t409;
-        let t412 = s8 * t410;
-        let t413 = c8 * t410;
-        let t414 = s8 * t409;
-        let t415 = t411 - t412;
-        let t416 = t413 + t414;
-        let t417 = t345 - t346;
-        let t418 = t347 + t348;
-        let t419 = c8 * t417;
-        let t420 = s8 * t418;
-        let t421 = c8 * t418;
-        let t422 = s8 * t417;
-        let t423 = t419 + t420;
-        let t424 = t421 - t422;
-        let t425 = c8 * t423;
-        let t426 = s8 * t424;
-        let t427 = c8 * t424;
-        let t428 = s8 * t423;
-        let t429 = t425 + t426;
-        let t430 = t427 - t428;
-        let t431 = t419 - t420;
-        let t432 = t421 + t422;
-        let t433 = c8 * t431;
-        let t434 = s8 * t432;
-        let t435 = c8 * t432;
-        let t436 = s8 * t431;
-        let t437 = t433 - t434;
-        let t438 = t435 + t436;
-        let t439 = c7 * t417;
-        let t440 = s7 * t418;
-        let t441 = c7 * t418;
-        let t442 = s7 * t417;
-        let t443 = t439 - t440;
-        let t444 = t441 + t442;
-        let t445 = c8 * t443;
-        let t446 = s8 * t444;
-        let t447 = c8 * t444;
-        let t448 = s8 * t443;
-        let t449 = t445 + t446;
-        let t450 = t447 - t448;
-        let t451 = c8 * t449;
-        let t452 = s8 * t450;
-        let t453 = c8 * t450;
-        let t454 = s8 * t449;
-        let t455 = t451 + t452;
-        let t456 = t453 - t454;
-        let t457 = t445 - t446;
-        let t458 = t447 + t448;
-        let t459 = c8 * t457;
-        let t460 = s8 * t458;
-        let t461 = c8 * t458;
-        let t462 = s8 * t457;
-        let t463 = t459 - t460;
-        let t464 = t461 + t462;
-        let t465 = c5 * c4;
-        let t466 = s5 * s4;
-        let t467 = c5 * s4;
-        let t468 = s5 * c4;
-        let t469 = t465 + t466;
-        let t470 = t467 - t468;
-        let t471 = c6 * t469;
-        let t472 = s6 * t470;
-        let t473 = c6 * t470;
-        let t474 = s6 * t469;
-        let t475 = t471 + t472;
-        let t476 = t473 - t474;
-        let t477 = c7 * t475;
-        let t478 = s7 * t476;
-        let t479 = c7 * t476;
-        let t480 = s7 * t475;
-        let t481 = t477 + t478;
-        let t482 = t479 - t480;
-        let t483 = c8 * t481;
-        let t484 = s8 * t482;
-        let t485 = c8 * t482;
-        let t486 = s8 * t481;
-        let t487 = t483 + t484;
-        let t488 = t485 - t486;
-        let t489 = t483 - t484;
-        let t490 = t485 + t486;
-        let t491 = c8 * t475;
-        let t492 = s8 * t476;
-        let t493 = c8 * t476;
-        let t494 = s8 * t475;
-        let t495 = t491 + t492;
-        let t496 = t493 - t494;
-        let t497 = t491 - t492;
-        let t498 = t493 + t494;
-        let t499 = t477 - t478;
-        let t500 = t479 + t480;
-        let t501 = c8 * t499;
-        let t502 = s8 * t500;
-        let t503 = c8 * t500;
-        let t504 = s8 * t499;
-        let t505 = t501 + t502;
-        let t506 = t503 - t504;
-        let t507 = t501 - t502;
-        let t508 = t503 + t504;
-        let t509 = c7 * c4;
-        let t510 = s7 * s4;
-        let t511 = c7 * s4;
-        let t512 = s7 * c4;
-        let t513 = t509 + t510;
-        let t514 = t511 - t512;
-        let t515 = c8 * t513;
-        let t516 = s8 * t514;
-        let t517 = c8 * t514;
-        let t518 = s8 * t513;
-        let t519 = t515 + t516;
-        let t520 = t517 - t518;
-        let t521 = t515 - t516;
-        let t522 = t517 + t518;
-        let t523 = t509 - t510;
-        let t524 = t511 + t512;
-        let t525 = c8 * t523;
-        let t526 = s8 * t524;
-        let t527 = c8 * t524;
-        let t528 = s8 * t523;
-        let t529 = t525 + t526;
-        let t530 = t527 - t528;
-        let t531 = t525 - t526;
-        let t532 = t527 + t528;
-        let t533 = t465 - t466;
-        let t534 = t467 + t468;
-        let t535 = c6 * t533;
-        let t536 = s6 * t534;
-        let t537 = c6 * t534;
-        let t538 = s6 * t533;
-        let t539 = t535 - t536;
-        let t540 = t537 + t538;
-        let t541 = c7 * t539;
-        let t542 = s7 * t540;
-        let t543 = c7 * t540;
-        let t544 = s7 * t539;
-        let t545 = t541 + t542;
-        let t546 = t543 - t544;
-        let t547 = c8 * t545;
-        let t548 = s8 * t546;
-        let t549 = c8 * t546;
-        let t550 = s8 * t545;
-        let t551 = t547 + t548;
-        let t552 = t549 - t550;
-        let t553 = t547 - t548;
-        let t554 = t549 + t550;
-        let t555 = c8 * t539;
-        let t556 = s8 * t540;
-        let t557 = c8 * t540;
-        let t558 = s8 * t539;
-        let t559 = t555 + t556;
-        let t560 = t557 - t558;
-        let t561 = t555 - t556;
-        let t562 = t557 + t558;
-        let t563 = t541 - t542;
-        let t564 = t543 + t544;
-        let t565 = c8 * t563;
-        let t566 = s8 * t564;
-        let t567 = c8 * t564;
-        let t568 = s8 * t563;
-        let t569 = t565 + t566;
-        let t570 = t567 - t568;
-        let t571 = t565 - t566;
-        let t572 = t567 + t568;
-        let t573 = c4 * c3;
-        let t574 = s4 * s3;
-        let t575 = c4 * s3;
-        let t576 = s4 * c3;
-        let t577 = t573 - t574;
-        let t578 = t575 + t576;
-        let t579 = c5 * t577;
-        let t580 = s5 * t578;
-        let t581 = c5 * t578;
-        let t582 = s5 * t577;
-        let t583 = t579 + t580;
-        let t584 = t581 - t582;
-        let t585 = c6 * t583;
-        let t586 = s6 * t584;
-        let t587 = c6 * t584;
-        let t588 = s6 * t583;
-        let t589 = t585 + t586;
-        let t590 = t587 - t588;
-        let t591 = c7 * t589;
-        let t592 = s7 * t590;
-        let t593 = c7 * t590;
-        let t594 = s7 * t589;
-        let t595 = t591 + t592;
-        let t596 = t593 - t594;
-        let t597 = c8 * t595;
-        let t598 = s8 * t596;
-        let t599 = c8 * t596;
-        let t600 = s8 * t595;
-        let t601 = t597 + t598;
-        let t602 = t599 - t600;
-        let t603 = c9 * t601;
-        let t604 = s9 * t602;
-        let t605 = c9 * t602;
-        let t606 = s9 * t601;
-        let t607 = t603 + t604;
-        let t608 = t605 - t606;
-        let t609 = t603 - t604;
-        let t610 = t605 + t606;
-        let t611 = c9 * t595;
-        let t612 = s9 * t596;
-        let t613 = c9 * t596;
-        let t614 = s9 * t595;
-        let t615 = t611 + t612;
-        let t616 = t613 - t614;
-        let t617 = t611 - t612;
-        let t618 = t613 + t614;
-        let t619 = t597 - t598;
-        let t620 = t599 + t600;
-        let t621 = c9 * t619;
-        let t622 = s9 * t620;
-        let t623 = c9 * t620;
-        let t624 = s9 * t619;
-        let t625 = t621 + t622;
-        let t626 = t623 - t624;
-        let t627 = t621 - t622;
-        let t628 = t623 + t624;
-        let t629 = c8 * t589;
-        let t630 = s8 * t590;
-        let t631 = c8 * t590;
-        let t632 = s8 * t589;
-        let t633 = t629 + t630;
-        let t634 = t631 - t632;
-        let t635 = c9 * t633;
-        let t636 = s9 * t634;
-        let t637 = c9 * t634;
-        let t638 = s9 * t633;
-        let t639 = t635 + t636;
-        let t640 = t637 - t638;
-        let t641 = t635 - t636;
-        let t642 = t637 + t638;
-        let t643 = t629 - t630;
-        let t644 = t631 + t632;
-        let t645 = c9 * t643;
-        let t646 = s9 * t644;
-        let t647 = c9 * t644;
-        let t648 = s9 * t643;
-        let t649 = t645 + t646;
-        let t650 = t647 - t648;
-        let t651 = t645 - t646;
-        let t652 = t647 + t648;
-        let t653 = t591 - t592;
-        let t654 = t593 + t594;
-        let t655 = c8 * t653;
-        let t656 = s8 * t654;
-        let t657 = c8 * t654;
-        let t658 = s8 * t653;
-        let t659 = t655 + t656;
-        let t660 = t657 - t658;
-        let t661 = c9 * t659;
-        let t662 = s9 * t660;
-        let t663 = c9 * t660;
-        let t664 = s9 * t659;
-        let t665 = t661 + t662;
-        let t666 = t663 - t664;
-        let t667 = t661 - t662;
-        let t668 = t663 + t664;
-        let t669 = c9 * t653;
-        let t670 = s9 * t654;
-        let t671 = c9 * t654;
-        let t672 = s9 * t653;
-        let t673 = t669 + t670;
-        let t674 = t671 - t672;
-        let t675 = t669 - t670;
-        let t676 = t671 + t672;
-        let t677 = t655 - t656;
-        let t678 = t657 + t658;
-        let t679 = c9 * t677;
-        let t680 = s9 * t678;
-        let t681 = c9 * t678;
-        let t682 = s9 * t677;
-        let t683 = t679 + t680;
-        let t684 = t681 - t682;
-        let t685 = t679 - t680;
-        let t686 = t681 + t682;
-        let t687 = c7 * t577;
-        let t688 = s7 * t578;
-        let t689 = c7 * t578;
-        let t690 = s7 * t577;
-        let t691 = t687 + t688;
-        let t692 = t689 - t690;
-        let t693 = c8 * t691;
-        let t694 = s8 * t692;
-        let t695 = c8 * t692;
-        let t696 = s8 * t691;
-        let t697 = t693 + t694;
-        let t698 = t695 - t696;
-        let t699 = c9 * t697;
-        let t700 = s9 * t698;
-        let t701 = c9 * t698;
-        let t702 = s9 * t697;
-        let t703 = t699 + t700;
-        let t704 = t701 - t702;
-        let t705 = t699 - t700;
-        let t706 = t701 + t702;
-        let t707 = c9 * t691;
-        let t708 = s9 * t692;
-        let t709 = c9 * t692;
-        let t710 = s9 * t691;
-        let t711 = t707 + t708;
-        let t712 = t709 - t710;
-        let t713 = t707 - t708;
-        let t714 = t709 + t710;
-        let t715 = t693 - t694;
-        let t716 = t695 + t696;
-        let t717 = c9 * t715;
-        let t718 = s9 * t716;
-        let t719 = c9 * t716;
-        let t720 = s9 * t715;
-        let t721 = t717 + t718;
-        let t722 = t719 - t720;
-        let t723 = t717 - t718;
-        let t724 = t719 + t720;
-        let t725 = t687 - t688;
-        let t726 = t689 + t690;
-        let t727 = c8 * t725;
-        let t728 = s8 * t726;
-        let t729 = c8 * t726;
-        let t730 = s8 * t725;
-        let t731 = t727 + t728;
-        let t732 = t729 - t730;
-        let t733 = c9 * t731;
-        let t734 = s9 * t732;
-        let t735 = c9 * t732;
-        let t736 = s9 * t731;
-        let t737 = t733 + t734;
-        let t738 = t735 - t736;
-        let t739 = t733 - t734;
-        let t740 = t735 + t736;
-        let t741 = c9 * t725;
-        let t742 = s9 * t726;
-        let t743 = c9 * t726;
-        let t744 = s9 * t725;
-        let t745 = t741 + t742;
-        let t746 = t743 - t744;
-        let t747 = t741 - t742;
-        let t748 = t743 + t744;
-        let t749 = t727 - t728;
-        let t750 = t729 + t730;
-        let t751 = c9 * t749;
-        let t752 = s9 * t750;
-        let t753 = c9 * t750;
-        let t754 = s9 * t749;
-        let t755 = t751 + t752;
-        let t756 = t753 - t754;
-        let t757 = t751 - t752;
-        let t758 = t753 + t754;
-        let t759 = t579 - t580;
-        let t760 = t581 + t582;
-        let t761 = c6 * t759;
-        let t762 = s6 * t760;
-        let t763 = c6 * t760;
-        let t764 = s6 * t759;
-        let t765 = t761 - t762;
-        let t766 = t763 + t764;
-        let t767 = c7 * t765;
-        let t768 = s7 * t766;
-        let t769 = c7 * t766;
-        let t770 = s7 * t765;
-        let t771 = t767 + t768;
-        let t772 = t769 - t770;
-        let t773 = c8 * t771;
-        let t774 = s8 * t772;
-        let t775 = c8 * t772;
-        let t776 = s8 * t771;
-        let t777 = t773 + t774;
-        let t778 = t775 - t776;
-        let t779 = c9 * t777;
-        let t780 = s9 * t778;
-        let t781 = c9 * t778;
-        let t782 = s9 * t777;
-        let t783 = t779 + t780;
-        let t784 = t781 - t782;
-        let t785 = t779 - t780;
-        let t786 = t781 + t782;
-        let t787 = c9 * t771;
-        let t788 = s9 * t772;
-        let t789 = c9 * t772;
-        let t790 = s9 * t771;
-        let t791 = t787 + t788;
-        let t792 = t789 - t790;
-        let t793 = t787 - t788;
-        let t794 = t789 + t790;
-        let t795 = t773 - t774;
-        let t796 = t775 + t776;
-        let t797 = c9 * t795;
-        let t798 = s9 * t796;
-        let t799 = c9 * t796;
-        let t800 = s9 * t795;
-        let t801 = t797 + t798;
-        let t802 = t799 - t800;
-        let t803 = t797 - t798;
-        let t804 = t799 + t800;
-        let t805 = c8 * t765;
-        let t806 = s8 * t766;
-        let t807 = c8 * t766;
-        let t808 = s8 * t765;
-        let t809 = t805 + t806;
-        let t810 = t807 - t808;
-        let t811 = c9 * t809;
-        let t812 = s9 * t810;
-        let t813 = c9 * t810;
-        let t814 = s9 * t809;
-        let t815 = t811 + t812;
-        let t816 = t813 - t814;
-        let t817 = t811 - t812;
-        let t818 = t813 + t814;
-        let t819 = t805 - t806;
-        let t820 = t807 + t808;
-        let t821 = c9 * t819;
-        let t822 = s9 * t820;
-        let t823 = c9 * t820;
-        let t824 = s9 * t819;
-        let t825 = t821 + t822;
-        let t826 = t823 - t824;
-        let t827 = t821 - t822;
-        let t828 = t823 + t824;
-        let t829 = t767 - t768;
-        let t830 = t769 + t770;
-        let t831 = c8 * t829;
-        let t832 = s8 * t830;
-        let t833 = c8 * t830;
-        let t834 = s8 * t829;
-        let t835 = t831 + t832;
-        let t836 = t833 - t834;
-        let t837 = c9 * t835;
-        let t838 = s9 * t836;
-        let t839 = c9 * t836;
-        let t840 = s9 * t835;
-        let t841 = t837 + t838;
-        let t842 = t839 - t840;
-        let t843 = t837 - t838;
-        let t844 = t839 + t840;
-        let t845 = c9 * t829;
-        let t846 = s9 * t830;
-        let t847 = c9 * t830;
-        let t848 = s9 * t829;
-        let t849 = t845 + t846;
-        let t850 = t847 - t848;
-        let t851 = t845 - t846;
-        let t852 = t847 + t848;
-        let t853 = t831 - t832;
-        let t854 = t833 + t834;
-        let t855 = c9 * t853;
-        let t856 = s9 * t854;
-        let t857 = c9 * t854;
-        let t858 = s9 * t853;
-        let t859 = t855 + t856;
-        let t860 = t857 - t858;
-        let t861 = t855 - t856;
-        let t862 = t857 + t858;
+        let t288 = t282 - t283;
+        let t289 = t284 + t285;
+        let t290 = t268 - t269;
+        let t291 = t270 + t271;
+        let t292 = c8 * t290;
+        let t293 = s8 * t291;
+        let t294 = c8 * t291;
+        let t295 = s8 * t290;
+        let t296 = t292 + t293;
+        let t297 = t294 - t295;
+        let t298 = t292 - t293;
+        let t299 = t294 + t295;
+        let t300 = c6 * t265;
+        let t301 = ::mmgen_runtime::__private::mul_add!(- s6, t267, t300);
+        let t302 = s6 * t265;
+        let t303 = ::mmgen_runtime::__private::mul_add!(c6, t267, t302);
+        let t304 = c7 * t301;
+        let t305 = s7 * t303;
+        let t306 = c7 * t303;
+        let t307 = s7 * t301;
+        let t308 = t304 + t305;
+        let t309 = t306 - t307;
+        let t310 = s7 * t309;
+        let t311 = ::mmgen_runtime::__private::mul_add!(c7, t308, t310);
+        let t312 = c7 * t309;
+        let t313 = ::mmgen_runtime::__private::mul_add!(- s7, t308, t312);
+        let t314 = c8 * t311;
+        let t315 = s8 * t313;
+        let t316 = c8 * t313;
+        let t317 = s8 * t311;
+        let t318 = t314 + t315;
+        let t319 = t316 - t317;
+        let t320 = s8 * t319;
+        let t321 = ::mmgen_runtime::__private::mul_add!(c8, t318, t320);
+        let t322 = c8 * t319;
+        let t323 = ::mmgen_runtime::__private::mul_add!(- s8, t318, t322);
+        let t324 = t314 - t315;
+        let t325 = t316 + t317;
+        let t326 = c8 * t324;
+        let t327 = ::mmgen_runtime::__private::mul_add!(- s8, t325, t326);
+        let t328 = s8 * t324;
+        let t329 = ::mmgen_runtime::__private::mul_add!(c8, t325, t328);
+        let t330 = c8 * t308;
+        let t331 = s8 * t309;
+        let t332 = c8 * t309;
+        let t333 = s8 * t308;
+        let t334 = t330 + t331;
+        let t335 = t332 - t333;
+        let t336 = s8 * t335;
+        let t337 = ::mmgen_runtime::__private::mul_add!(c8, t334, t336);
+        let t338 = c8 * t335;
+        let t339 = ::mmgen_runtime::__private::mul_add!(- s8, t334, t338);
+        let t340 = t330 - t331;
+        let t341 = t332 + t333;
+        let t342 = c8 * t340;
+        let t343 = ::mmgen_runtime::__private::mul_add!(- s8, t341, t342);
+        let t344 = s8 * t340;
+        let t345 = ::mmgen_runtime::__private::mul_add!(c8, t341, t344);
+        let t346 = c8 * t301;
+        let t347 = s8 * t303;
+        let t348 = c8 * t303;
+        let t349 = s8 * t301;
+        let t350 = t346 + t347;
+        let t351 = t348 - t349;
+        let t352 = s8 * t351;
+        let t353 = ::mmgen_runtime::__private::mul_add!(c8, t350, t352);
+        let t354 = c8 * t351;
+        let t355 = ::mmgen_runtime::__private::mul_add!(- s8, t350, t354);
+        let t356 = t346 - t347;
+        let t357 = t348 + t349;
+        let t358 = c8 * t356;
+        let t359 = ::mmgen_runtime::__private::mul_add!(- s8, t357, t358);
+        let t360 = s8 * t356;
+        let t361 = ::mmgen_runtime::__private::mul_add!(c8, t357, t360);
+        let t362 = t304 - t305;
+        let t363 = t306 + t307;
+        let t364 = c8 * t362;
+        let t365 = s8 * t363;
+        let t366 = c8 * t363;
+        let t367 = s8 * t362;
+        let t368 = t364 + t365;
+        let t369 = t366 - t367;
+        let t370 = s8 * t369;
+        let t371 = ::mmgen_runtime::__private::mul_add!(c8, t368, t370);
+        let t372 = c8 * t369;
+        let t373 = ::mmgen_runtime::__private::mul_add!(- s8, t368, t372);
+        let t374 = t364 - t365;
+        let t375 = t366 + t367;
+        let t376 = c8 * t374;
+        let t377 = ::mmgen_runtime::__private::mul_add!(- s8, t375, t376);
+        let t378 = s8 * t374;
+        let t379 = ::mmgen_runtime::__private::mul_add!(c8, t375, t378);
+        let t380 = c7 * t362;
+        let t381 = ::mmgen_runtime::__private::mul_add!(- s7, t363, t380);
+        let t382 = s7 * t362;
+        let t383 = ::mmgen_runtime::__private::mul_add!(c7, t363, t382);
+        let t384 = c8 * t381;
+        let t385 = s8 * t383;
+        let t386 = c8 * t383;
+        let t387 = s8 * t381;
+        let t388 = t384 + t385;
+        let t389 = t386 - t387;
+        let t390 = s8 * t389;
+        let t391 = ::mmgen_runtime::__private::mul_add!(c8, t388, t390);
+        let t392 = c8 * t389;
+        let t393 = ::mmgen_runtime::__private::mul_add!(- s8, t388, t392);
+        let t394 = t384 - t385;
+        let t395 = t386 + t387;
+        let t396 = c8 * t394;
+        let t397 = ::mmgen_runtime::__private::mul_add!(- s8, t395, t396);
+        let t398 = s8 * t394;
+        let t399 = ::mmgen_runtime::__private::mul_add!(c8, t395, t398);
+        let t400 = c5 * c4;
+        let t401 = s5 * s4;
+        let t402 = c5 * s4;
+        let t403 = s5 * c4;
+        let t404 = t400 + t401;
+        let t405 = t402 - t403;
+        let t406 = s6 * t405;
+        let t407 = ::mmgen_runtime::__private::mul_add!(c6, t404, t406);
+        let t408 = c6 * t405;
+        let t409 = ::mmgen_runtime::__private::mul_add!(- s6, t404, t408);
+        let t410 = c7 * t407;
+        let t411 = s7 * t409;
+        let t412 = c7 * t409;
+        let t413 = s7 * t407;
+        let t414 = t410 + t411;
+        let t415 = t412 - t413;
+        let t416 = c8 * t414;
+        let t417 = s8 * t415;
+        let t418 = c8 * t415;
+        let t419 = s8 * t414;
+        let t420 = t416 + t417;
+        let t421 = t418 - t419;
+        let t422 = t416 - t417;
+        let t423 = t418 + t419;
+        let t424 = c8 * t407;
+        let t425 = s8 * t409;
+        let t426 = c8 * t409;
+        let t427 = s8 * t407;
+        let t428 = t424 + t425;
+        let t429 = t426 - t427;
+        let t430 = t424 - t425;
+        let t431 = t426 + t427;
+        let t432 = t410 - t411;
+        let t433 = t412 + t413;
+        let t434 = c8 * t432;
+        let t435 = s8 * t433;
+        let t436 = c8 * t433;
+        let t437 = s8 * t432;
+        let t438 = t434 + t435;
+        let t439 = t436 - t437;
+        let t440 = t434 - t435;
+        let t441 = t436 + t437;
+        let t442 = c7 * c4;
+        let t443 = s7 * s4;
+        let t444 = c7 * s4;
+        let t445 = s7 * c4;
+        let t446 = t442 + t443;
+        let t447 = t444 - t445;
+        let t448 = c8 * t446;
+        let t449 = s8 * t447;
+        let t450 = c8 * t447;
+        let t451 = s8 * t446;
+        let t452 = t448 + t449;
+        let t453 = t450 - t451;
+        let t454 = t448 - t449;
+        let t455 = t450 + t451;
+        let t456 = t442 - t443;
+        let t457 = t444 + t445;
+        let t458 = c8 * t456;
+        let t459 = s8 * t457;
+        let t460 = c8 * t457;
+        let t461 = s8 * t456;
+        let t462 = t458 + t459;
+        let t463 = t460 - t461;
+        let t464 = t458 - t459;
+        let t465 = t460 + t461;
+        let t466 = t400 - t401;
+        let t467 = t402 + t403;
+        let t468 = c6 * t466;
+        let t469 = ::mmgen_runtime::__private::mul_add!(- s6, t467, t468);
+        let t470 = s6 * t466;
+        let t471 = ::mmgen_runtime::__private::mul_add!(c6, t467, t470);
+        let t472 = c7 * t469;
+        let t473 = s7 * t471;
+        let t474 = c7 * t471;
+        let t475 = s7 * t469;
+        let t476 = t472 + t473;
+        let t477 = t474 - t475;
+        let t478 = c8 * t476;
+        let t479 = s8 * t477;
+        let t480 = c8 * t477;
+        let t481 = s8 * t476;
+        let t482 = t478 + t479;
+        let t483 = t480 - t481;
+        let t484 = t478 - t479;
+        let t485 = t480 + t481;
+        let t486 = c8 * t469;
+        let t487 = s8 * t471;
+        let t488 = c8 * t471;
+        let t489 = s8 * t469;
+        let t490 = t486 + t487;
+        let t491 = t488 - t489;
+        let t492 = t486 - t487;
+        let t493 = t488 + t489;
+        let t494 = t472 - t473;
+        let t495 = t474 + t475;
+        let t496 = c8 * t494;
+        let t497 = s8 * t495;
+        let t498 = c8 * t495;
+        let t499 = s8 * t494;
+        let t500 = t496 + t497;
+        let t501 = t498 - t499;
+        let t502 = t496 - t497;
+        let t503 = t498 + t499;
+        let t504 = c4 * c3;
+        let t505 = ::mmgen_runtime::__private::mul_add!(- s4, s3, t504);
+        let t506 = s4 * c3;
+        let t507 = ::mmgen_runtime::__private::mul_add!(c4, s3, t506);
+        let t508 = c5 * t505;
+        let t509 = s5 * t507;
+        let t510 = c5 * t507;
+        let t511 = s5 * t505;
+        let t512 = t508 + t509;
+        let t513 = t510 - t511;
+        let t514 = s6 * t513;
+        let t515 = ::mmgen_runtime::__private::mul_add!(c6, t512, t514);
+        let t516 = c6 * t513;
+        let t517 = ::mmgen_runtime::__private::mul_add!(- s6, t512, t516);
+        let t518 = c7 * t515;
+        let t519 = s7 * t517;
+        let t520 = c7 * t517;
+        let t521 = s7 * t515;
+        let t522 = t518 + t519;
+        let t523 = t520 - t521;
+        let t524 = c8 * t522;
+        let t525 = s8 * t523;
+        let t526 = c8 * t523;
+        let t527 = s8 * t522;
+        let t528 = t524 + t525;
+        let t529 = t526 - t527;
+        let t530 = c9 * t528;
+        let t531 = s9 * t529;
+        let t532 = c9 * t529;
+        let t533 = s9 * t528;
+        let t534 = t530 + t531;
+        let t535 = t532 - t533;
+        let t536 = t530 - t531;
+        let t537 = t532 + t533;
+        let t538 = c9 * t522;
+        let t539 = s9 * t523;
+        let t540 = c9 * t523;
+        let t541 = s9 * t522;
+        let t542 = t538 + t539;
+        let t543 = t540 - t541;
+        let t544 = t538 - t539;
+        let t545 = t540 + t541;
+        let t546 = t524 - t525;
+        let t547 = t526 + t527;
+        let t548 = c9 * t546;
+        let t549 = s9 * t547;
+        let t550 = c9 * t547;
+        let t551 = s9 * t546;
+        let t552 = t548 + t549;
+        let t553 = t550 - t551;
+        let t554 = t548 - t549;
+        let t555 = t550 + t551;
+        let t556 = c8 * t515;
+        let t557 = s8 * t517;
+        let t558 = c8 * t517;
+        let t559 = s8 * t515;
+        let t560 = t556 + t557;
+        let t561 = t558 - t559;
+        let t562 = c9 * t560;
+        let t563 = s9 * t561;
+        let t564 = c9 * t561;
+        let t565 = s9 * t560;
+        let t566 = t562 + t563;
+        let t567 = t564 - t565;
+        let t568 = t562 - t563;
+        let t569 = t564 + t565;
+        let t570 = t556 - t557;
+        let t571 = t558 + t559;
+        let t572 = c9 * t570;
+        let t573 = s9 * t571;
+        let t574 = c9 * t571;
+        let t575 = s9 * t570;
+        let t576 = t572 + t573;
+        let t577 = t574 - t575;
+        let t578 = t572 - t573;
+        let t579 = t574 + t575;
+        let t580 = t518 - t519;
+        let t581 = t520 + t521;
+        let t582 = c8 * t580;
+        let t583 = s8 * t581;
+        let t584 = c8 * t581;
+        let t585 = s8 * t580;
+        let t586 = t582 + t583;
+        let t587 = t584 - t585;
+        let t588 = c9 * t586;
+        let t589 = s9 * t587;
+        let t590 = c9 * t587;
+        let t591 = s9 * t586;
+        let t592 = t588 + t589;
+        let t593 = t590 - t591;
+        let t594 = t588 - t589;
+        let t595 = t590 + t591;
+        let t596 = c9 * t580;
+        let t597 = s9 * t581;
+        let t598 = c9 * t581;
+        let t599 = s9 * t580;
+        let t600 = t596 + t597;
+        let t601 = t598 - t599;
+        let t602 = t596 - t597;
+        let t603 = t598 + t599;
+        let t604 = t582 - t583;
+        let t605 = t584 + t585;
+        let t606 = c9 * t604;
+        let t607 = s9 * t605;
+        let t608 = c9 * t605;
+        let t609 = s9 * t604;
+        let t610 = t606 + t607;
+        let t611 = t608 - t609;
+        let t612 = t606 - t607;
+        let t613 = t608 + t609;
+        let t614 = c7 * t505;
+        let t615 = s7 * t507;
+        let t616 = c7 * t507;
+        let t617 = s7 * t505;
+        let t618 = t614 + t615;
+        let t619 = t616 - t617;
+        let t620 = c8 * t618;
+        let t621 = s8 * t619;
+        let t622 = c8 * t619;
+        let t623 = s8 * t618;
+        let t624 = t620 + t621;
+        let t625 = t622 - t623;
+        let t626 = c9 * t624;
+        let t627 = s9 * t625;
+        let t628 = c9 * t625;
+        let t629 = s9 * t624;
+        let t630 = t626 + t627;
+        let t631 = t628 - t629;
+        let t632 = t626 - t627;
+        let t633 = t628 + t629;
+        let t634 = c9 * t618;
+        let t635 = s9 * t619;
+        let t636 = c9 * t619;
+        let t637 = s9 * t618;
+        let t638 = t634 + t635;
+        let t639 = t636 - t637;
+        let t640 = t634 - t635;
+        let t641 = t636 + t637;
+        let t642 = t620 - t621;
+        let t643 = t622 + t623;
+        let t644 = c9 * t642;
+        let t645 = s9 * t643;
+        let t646 = c9 * t643;
+        let t647 = s9 * t642;
+        let t648 = t644 + t645;
+        let t649 = t646 - t647;
+        let t650 = t644 - t645;
+        let t651 = t646 + t647;
+        let t652 = t614 - t615;
+        let t653 = t616 + t617;
+        let t654 = c8 * t652;
+        let t655 = s8 * t653;
+        let t656 = c8 * t653;
+        let t657 = s8 * t652;
+        let t658 = t654 + t655;
+        let t659 = t656 - t657;
+        let t660 = c9 * t658;
+        let t661 = s9 * t659;
+        let t662 = c9 * t659;
+        let t663 = s9 * t658;
+        let t664 = t660 + t661;
+        let t665 = t662 - t663;
+        let t666 = t660 - t661;
+        let t667 = t662 + t663;
+        let t668 = c9 * t652;
+        let t669 = s9 * t653;
+        let t670 = c9 * t653;
+        let t671 = s9 * t652;
+        let t672 = t668 + t669;
+        let t673 = t670 - t671;
+        let t674 = t668 - t669;
+        let t675 = t670 + t671;
+        let t676 = t654 - t655;
+        let t677 = t656 + t657;
+        let t678 = c9 * t676;
+        let t679 = s9 * t677;
+        let t680 = c9 * t677;
+        let t681 = s9 * t676;
+        let t682 = t678 + t679;
+        let t683 = t680 - t681;
+        let t684 = t678 - t679;
+        let t685 = t680 + t681;
+        let t686 = t508 - t509;
+        let t687 = t510 + t511;
+        let t688 = c6 * t686;
+        let t689 = ::mmgen_runtime::__private::mul_add!(- s6, t687, t688);
+        let t690 = s6 * t686;
+        let t691 = ::mmgen_runtime::__private::mul_add!(c6, t687, t690);
+        let t692 = c7 * t689;
+        let t693 = s7 * t691;
+        let t694 = c7 * t691;
+        let t695 = s7 * t689;
+        let t696 = t692 + t693;
+        let t697 = t694 - t695;
+        let t698 = c8 * t696;
+        let t699 = s8 * t697;
+        let t700 = c8 * t697;
+        let t701 = s8 * t696;
+        let t702 = t698 + t699;
+        let t703 = t700 - t701;
+        let t704 = c9 * t702;
+        let t705 = s9 * t703;
+        let t706 = c9 * t703;
+        let t707 = s9 * t702;
+        let t708 = t704 + t705;
+        let t709 = t706 - t707;
+        let t710 = t704 - t705;
+        let t711 = t706 + t707;
+        let t712 = c9 * t696;
+        let t713 = s9 * t697;
+        let t714 = c9 * t697;
+        let t715 = s9 * t696;
+        let t716 = t712 + t713;
+        let t717 = t714 - t715;
+        let t718 = t712 - t713;
+        let t719 = t714 + t715;
+        let t720 = t698 - t699;
+        let t721 = t700 + t701;
+        let t722 = c9 * t720;
+        let t723 = s9 * t721;
+        let t724 = c9 * t721;
+        let t725 = s9 * t720;
+        let t726 = t722 + t723;
+        let t727 = t724 - t725;
+        let t728 = t722 - t723;
+        let t729 = t724 + t725;
+        let t730 = c8 * t689;
+        let t731 = s8 * t691;
+        let t732 = c8 * t691;
+        let t733 = s8 * t689;
+        let t734 = t730 + t731;
+        let t735 = t732 - t733;
+        let t736 = c9 * t734;
+        let t737 = s9 * t735;
+        let t738 = c9 * t735;
+        let t739 = s9 * t734;
+        let t740 = t736 + t737;
+        let t741 = t738 - t739;
+        let t742 = t736 - t737;
+        let t743 = t738 + t739;
+        let t744 = t730 - t731;
+        let t745 = t732 + t733;
+        let t746 = c9 * t744;
+        let t747 = s9 * t745;
+        let t748 = c9 * t745;
+        let t749 = s9 * t744;
+        let t750 = t746 + t747;
+        let t751 = t748 - t749;
+        let t752 = t746 - t747;
+        let t753 = t748 + t749;
+        let t754 = t692 - t693;
+        let t755 = t694 + t695;
+        let t756 = c8 * t754;
+        let t757 = s8 * t755;
+        let t758 = c8 * t755;
+        let t759 = s8 * t754;
+        let t760 = t756 + t757;
+        let t761 = t758 - t759;
+        let t762 = c9 * t760;
+        let t763 = s9 * t761;
+        let t764 = c9 * t761;
+        let t765 = s9 * t760;
+        let t766 = t762 + t763;
+        let t767 = t764 - t765;
+        let t768 = t762 - t763;
+        let t769 = t764 + t765;
+        let t770 = c9 * t754;
+        let t771 = s9 * t755;
+        let t772 = c9 * t755;
+        let t773 = s9 * t754;
+        let t774 = t770 + t771;
+        let t775 = t772 - t773;
+        let t776 = t770 - t771;
+        let t777 = t772 + t773;
+        let t778 = t756 - t757;
+        let t779 = t758 + t759;
+        let t780 = c9 * t778;
+        let t781 = s9 * t779;
+        let t782 = c9 * t779;
+        let t783 = s9 * t778;
+        let t784 = t780 + t781;
+        let t785 = t782 - t783;
+        let t786 = t780 - t781;
+        let t787 = t782 + t783;
         Self {
             q: *q,
             c9,
             s9,
             c8,
             s8,
-            c2x8: t3,
-            s2x8: t4,
-            c7_m2x8: t15,
-            s7_m2x8: t16,
-            c7_m8: t9,
-            s7_m8: t10,
+            c2x8: t2,
+            s2x8: t3,
+            c7_m2x8: t11,
+            s7_m2x8: t13,
+            c7_m8: t8,
+            s7_m8: t9,
             c7,
             s7,
-            c7_8: t17,
-            s7_8: t18,
-            c7_2x8: t23,
-            s7_2x8: t24,
-            c2x7_m2x8: t40,
-            s2x7_m2x8: t41,
-            c2x7: t28,
-            s2x7: t29,
-            c2x7_2x8: t48,
-            s2x7_2x8: t49,
-            c6_m7_m8: t60,
-            s6_m7_m8: t61,
-            c6_m7_8: t62,
-            s6_m7_8: t63,
-            c6_m8: t68,
-            s6_m8: t69,
+            c7_8: t14,
+            s7_8: t15,
+            c7_2x8: t17,
+            s7_2x8: t19,
+            c2x7_m2x8: t31,
+            s2x7_m2x8: t33,
+            c2x7: t22,
+            s2x7: t23,
+            c2x7_2x8: t37,
+            s2x7_2x8: t39,
+            c6_m7_m8: t50,
+            s6_m7_m8: t51,
+            c6_m7_8: t52,
+            s6_m7_8: t53,
+            c6_m8: t58,
+            s6_m8: t59,
             c6,
             s6,
-            c6_8: t70,
-            s6_8: t71,
-            c6_7_m8: t78,
-            s6_7_m8: t79,
-            c6_7_8: t80,
-            s6_7_8: t81,
-            c5_m7_m8: t92,
-            s5_m7_m8: t93,
-            c5_m7_8: t94,
-            s5_m7_8: t95,
+            c6_8: t60,
+            s6_8: t61,
+            c6_7_m8: t68,
+            s6_7_m8: t69,
+            c6_7_8: t70,
+            s6_7_8: t71,
+            c5_m7_m8: t82,
+            s5_m7_m8: t83,
+            c5_m7_8: t84,
+            s5_m7_8: t85,
             c5,
             s5,
-            c5_7_m8: t102,
-            s5_7_m8: t103,
-            c5_7_8: t104,
-            s5_7_8: t105,
-            c5_6_m2x7_m2x8: t134,
-            s5_6_m2x7_m2x8: t135,
-            c5_6_m2x7: t122,
-            s5_6_m2x7: t123,
-            c5_6_m2x7_2x8: t142,
-            s5_6_m2x7_2x8: t143,
-            c5_6_m7_m2x8: t154,
-            s5_6_m7_m2x8: t155,
-            c5_6_m7_m8_m9: t160,
-            s5_6_m7_m8_m9: t161,
-            c5_6_m7_m8: t148,
-            s5_6_m7_m8: t149,
-            c5_6_m7_m8_9: t162,
-            s5_6_m7_m8_9: t163,
-            c5_6_m7_m9: t168,
-            s5_6_m7_m9: t169,
-            c5_6_m7: t116,
-            s5_6_m7: t117,
-            c5_6_m7_9: t170,
-            s5_6_m7_9: t171,
-            c5_6_m7_8_m9: t178,
-            s5_6_m7_8_m9: t179,
-            c5_6_m7_8: t172,
-            s5_6_m7_8: t173,
-            c5_6_m7_8_9: t180,
-            s5_6_m7_8_9: t181,
-            c5_6_m7_2x8: t186,
-            s5_6_m7_2x8: t187,
-            c5_6_m2x8: t198,
-            s5_6_m2x8: t199,
-            c5_6_m8_m9: t204,
-            s5_6_m8_m9: t205,
-            c5_6_m8: t192,
-            s5_6_m8: t193,
-            c5_6_m8_9: t206,
-            s5_6_m8_9: t207,
-            c5_6: t110,
-            s5_6: t111,
-            c5_6_8_m9: t214,
-            s5_6_8_m9: t215,
-            c5_6_8: t208,
-            s5_6_8: t209,
-            c5_6_8_9: t216,
-            s5_6_8_9: t217,
-            c5_6_2x8: t222,
-            s5_6_2x8: t223,
-            c5_6_7_m2x8: t236,
-            s5_6_7_m2x8: t237,
-            c5_6_7_m8_m9: t242,
-            s5_6_7_m8_m9: t243,
-            c5_6_7_m8: t230,
-            s5_6_7_m8: t231,
-            c5_6_7_m8_9: t244,
-            s5_6_7_m8_9: t245,
-            c5_6_7_m9: t250,
-            s5_6_7_m9: t251,
-            c5_6_7: t224,
-            s5_6_7: t225,
-            c5_6_7_9: t252,
-            s5_6_7_9: t253,
-            c5_6_7_8_m9: t260,
-            s5_6_7_8_m9: t261,
-            c5_6_7_8: t254,
-            s5_6_7_8: t255,
-            c5_6_7_8_9: t262,
-            s5_6_7_8_9: t263,
-            c5_6_7_2x8: t268,
-            s5_6_7_2x8: t269,
-            c5_6_2x7_m2x8: t286,
-            s5_6_2x7_m2x8: t287,
-            c5_6_2x7: t274,
-            s5_6_2x7: t275,
-            c5_6_2x7_2x8: t294,
-            s5_6_2x7_2x8: t295,
-            c2x5: t299,
-            s2x5: t300,
-            c2x5_6_m7_m8: t317,
-            s2x5_6_m7_m8: t318,
-            c2x5_6_m7_8: t319,
-            s2x5_6_m7_8: t320,
-            c2x5_6_m8: t325,
-            s2x5_6_m8: t326,
-            c2x5_6: t305,
-            s2x5_6: t306,
-            c2x5_6_8: t327,
-            s2x5_6_8: t328,
-            c2x5_6_7_m8: t335,
-            s2x5_6_7_m8: t336,
-            c2x5_6_7_8: t337,
-            s2x5_6_7_8: t338,
-            c2x5_2x6_m2x7_m2x8: t367,
-            s2x5_2x6_m2x7_m2x8: t368,
-            c2x5_2x6_m2x7: t355,
-            s2x5_2x6_m2x7: t356,
-            c2x5_2x6_m2x7_2x8: t375,
-            s2x5_2x6_m2x7_2x8: t376,
-            c2x5_2x6_m7_m2x8: t387,
-            s2x5_2x6_m7_m2x8: t388,
-            c2x5_2x6_m7_m8: t381,
-            s2x5_2x6_m7_m8: t382,
-            c2x5_2x6_m7_8: t389,
-            s2x5_2x6_m7_8: t390,
-            c2x5_2x6_m7_2x8: t395,
-            s2x5_2x6_m7_2x8: t396,
-            c2x5_2x6_m2x8: t407,
-            s2x5_2x6_m2x8: t408,
-            c2x5_2x6_m8: t401,
-            s2x5_2x6_m8: t402,
-            c2x5_2x6: t343,
-            s2x5_2x6: t344,
-            c2x5_2x6_8: t409,
-            s2x5_2x6_8: t410,
-            c2x5_2x6_2x8: t415,
-            s2x5_2x6_2x8: t416,
-            c2x5_2x6_7_m2x8: t429,
-            s2x5_2x6_7_m2x8: t430,
-            c2x5_2x6_7_m8: t423,
-            s2x5_2x6_7_m8: t424,
-            c2x5_2x6_7_8: t431,
-            s2x5_2x6_7_8: t432,
-            c2x5_2x6_7_2x8: t437,
-            s2x5_2x6_7_2x8: t438,
-            c2x5_2x6_2x7_m2x8: t455,
-            s2x5_2x6_2x7_m2x8: t456,
-            c2x5_2x6_2x7: t443,
-            s2x5_2x6_2x7: t444,
-            c2x5_2x6_2x7_2x8: t463,
-            s2x5_2x6_2x7_2x8: t464,
-            c4_m5_m6_m7_m8: t487,
-            s4_m5_m6_m7_m8: t488,
-            c4_m5_m6_m7_8: t489,
-            s4_m5_m6_m7_8: t490,
-            c4_m5_m6_m8: t495,
-            s4_m5_m6_m8: t496,
-            c4_m5_m6: t475,
-            s4_m5_m6: t476,
-            c4_m5_m6_8: t497,
-            s4_m5_m6_8: t498,
-            c4_m5_m6_7_m8: t505,
-            s4_m5_m6_7_m8: t506,
-            c4_m5_m6_7_8: t507,
-            s4_m5_m6_7_8: t508,
-            c4_m5: t469,
-            s4_m5: t470,
-            c4_m7_m8: t519,
-            s4_m7_m8: t520,
-            c4_m7_8: t521,
-            s4_m7_8: t522,
+            c5_7_m8: t92,
+            s5_7_m8: t93,
+            c5_7_8: t94,
+            s5_7_8: t95,
+            c5_6_m2x7_m2x8: t117,
+            s5_6_m2x7_m2x8: t119,
+            c5_6_m2x7: t107,
+            s5_6_m2x7: t109,
+            c5_6_m2x7_2x8: t123,
+            s5_6_m2x7_2x8: t125,
+            c5_6_m7_m2x8: t133,
+            s5_6_m7_m2x8: t135,
+            c5_6_m7_m8_m9: t140,
+            s5_6_m7_m8_m9: t141,
+            c5_6_m7_m8: t130,
+            s5_6_m7_m8: t131,
+            c5_6_m7_m8_9: t142,
+            s5_6_m7_m8_9: t143,
+            c5_6_m7_m9: t148,
+            s5_6_m7_m9: t149,
+            c5_6_m7: t104,
+            s5_6_m7: t105,
+            c5_6_m7_9: t150,
+            s5_6_m7_9: t151,
+            c5_6_m7_8_m9: t158,
+            s5_6_m7_8_m9: t159,
+            c5_6_m7_8: t152,
+            s5_6_m7_8: t153,
+            c5_6_m7_8_9: t160,
+            s5_6_m7_8_9: t161,
+            c5_6_m7_2x8: t163,
+            s5_6_m7_2x8: t165,
+            c5_6_m2x8: t173,
+            s5_6_m2x8: t175,
+            c5_6_m8_m9: t180,
+            s5_6_m8_m9: t181,
+            c5_6_m8: t170,
+            s5_6_m8: t171,
+            c5_6_m8_9: t182,
+            s5_6_m8_9: t183,
+            c5_6: t97,
+            s5_6: t99,
+            c5_6_8_m9: t190,
+            s5_6_8_m9: t191,
+            c5_6_8: t184,
+            s5_6_8: t185,
+            c5_6_8_9: t192,
+            s5_6_8_9: t193,
+            c5_6_2x8: t195,
+            s5_6_2x8: t197,
+            c5_6_7_m2x8: t207,
+            s5_6_7_m2x8: t209,
+            c5_6_7_m8_m9: t214,
+            s5_6_7_m8_m9: t215,
+            c5_6_7_m8: t204,
+            s5_6_7_m8: t205,
+            c5_6_7_m8_9: t216,
+            s5_6_7_m8_9: t217,
+            c5_6_7_m9: t222,
+            s5_6_7_m9: t223,
+            c5_6_7: t198,
+            s5_6_7: t199,
+            c5_6_7_9: t224,
+            s5_6_7_9: t225,
+            c5_6_7_8_m9: t232,
+            s5_6_7_8_m9: t233,
+            c5_6_7_8: t226,
+            s5_6_7_8: t227,
+            c5_6_7_8_9: t234,
+            s5_6_7_8_9: t235,
+            c5_6_7_2x8: t237,
+            s5_6_7_2x8: t239,
+            c5_6_2x7_m2x8: t251,
+            s5_6_2x7_m2x8: t253,
+            c5_6_2x7: t241,
+            s5_6_2x7: t243,
+            c5_6_2x7_2x8: t257,
+            s5_6_2x7_2x8: t259,
+            c2x5: t262,
+            s2x5: t263,
+            c2x5_6_m7_m8: t278,
+            s2x5_6_m7_m8: t279,
+            c2x5_6_m7_8: t280,
+            s2x5_6_m7_8: t281,
+            c2x5_6_m8: t286,
+            s2x5_6_m8: t287,
+            c2x5_6: t265,
+            s2x5_6: t267,
+            c2x5_6_8: t288,
+            s2x5_6_8: t289,
+            c2x5_6_7_m8: t296,
+            s2x5_6_7_m8: t297,
+            c2x5_6_7_8: t298,
+            s2x5_6_7_8: t299,
+            c2x5_2x6_m2x7_m2x8: t321,
+            s2x5_2x6_m2x7_m2x8: t323,
+            c2x5_2x6_m2x7: t311,
+            s2x5_2x6_m2x7: t313,
+            c2x5_2x6_m2x7_2x8: t327,
+            s2x5_2x6_m2x7_2x8: t329,
+            c2x5_2x6_m7_m2x8: t337,
+            s2x5_2x6_m7_m2x8: t339,
+            c2x5_2x6_m7_m8: t334,
+            s2x5_2x6_m7_m8: t335,
+            c2x5_2x6_m7_8: t340,
+            s2x5_2x6_m7_8: t341,
+            c2x5_2x6_m7_2x8: t343,
+            s2x5_2x6_m7_2x8: t345,
+            c2x5_2x6_m2x8: t353,
+            s2x5_2x6_m2x8: t355,
+            c2x5_2x6_m8: t350,
+            s2x5_2x6_m8: t351,
+            c2x5_2x6: t301,
+            s2x5_2x6: t303,
+            c2x5_2x6_8: t356,
+            s2x5_2x6_8: t357,
+            c2x5_2x6_2x8: t359,
+            s2x5_2x6_2x8: t361,
+            c2x5_2x6_7_m2x8: t371,
+            s2x5_2x6_7_m2x8: t373,
+            c2x5_2x6_7_m8: t368,
+            s2x5_2x6_7_m8: t369,
+            c2x5_2x6_7_8: t374,
+            s2x5_2x6_7_8: t375,
+            c2x5_2x6_7_2x8: t377,
+            s2x5_2x6_7_2x8: t379,
+            c2x5_2x6_2x7_m2x8: t391,
+            s2x5_2x6_2x7_m2x8: t393,
+            c2x5_2x6_2x7: t381,
+            s2x5_2x6_2x7: t383,
+            c2x5_2x6_2x7_2x8: t397,
+            s2x5_2x6_2x7_2x8: t399,
+            c4_m5_m6_m7_m8: t420,
+            s4_m5_m6_m7_m8: t421,
+            c4_m5_m6_m7_8: t422,
+            s4_m5_m6_m7_8: t423,
+            c4_m5_m6_m8: t428,
+            s4_m5_m6_m8: t429,
+            c4_m5_m6: t407,
+            s4_m5_m6: t409,
+            c4_m5_m6_8: t430,
+            s4_m5_m6_8: t431,
+            c4_m5_m6_7_m8: t438,
+            s4_m5_m6_7_m8: t439,
+            c4_m5_m6_7_8: t440,
+            s4_m5_m6_7_8: t441,
+            c4_m5: t404,
+            s4_m5: t405,
+            c4_m7_m8: t452,
+            s4_m7_m8: t453,
+            c4_m7_8: t454,
+            s4_m7_8: t455,
             c4,
             s4,
-            c4_7_m8: t529,
-            s4_7_m8: t530,
-            c4_7_8: t531,
-            s4_7_8: t532,
-            c4_5: t533,
-            s4_5: t534,
-            c4_5_6_m7_m8: t551,
-            s4_5_6_m7_m8: t552,
-            c4_5_6_m7_8: t553,
-            s4_5_6_m7_8: t554,
-            c4_5_6_m8: t559,
-            s4_5_6_m8: t560,
-            c4_5_6: t539,
-            s4_5_6: t540,
-            c4_5_6_8: t561,
-            s4_5_6_8: t562,
-            c4_5_6_7_m8: t569,
-            s4_5_6_7_m8: t570,
-            c4_5_6_7_8: t571,
-            s4_5_6_7_8: t572,
+            c4_7_m8: t462,
+            s4_7_m8: t463,
+            c4_7_8: t464,
+            s4_7_8: t465,
+            c4_5: t466,
+            s4_5: t467,
+            c4_5_6_m7_m8: t482,
+            s4_5_6_m7_m8: t483,
+            c4_5_6_m7_8: t484,
+            s4_5_6_m7_8: t485,
+            c4_5_6_m8: t490,
+            s4_5_6_m8: t491,
+            c4_5_6: t469,
+            s4_5_6: t471,
+            c4_5_6_8: t492,
+            s4_5_6_8: t493,
+            c4_5_6_7_m8: t500,
+            s4_5_6_7_m8: t501,
+            c4_5_6_7_8: t502,
+            s4_5_6_7_8: t503,
             c3,
             s3,
-            c3_4_m5_m6_m7_m8_m9: t607,
-            s3_4_m5_m6_m7_m8_m9: t608,
-            c3_4_m5_m6_m7_m8: t601,
-            s3_4_m5_m6_m7_m8: t602,
-            c3_4_m5_m6_m7_m8_9: t609,
-            s3_4_m5_m6_m7_m8_9: t610,
-            c3_4_m5_m6_m7_m9: t615,
-            s3_4_m5_m6_m7_m9: t616,
-            c3_4_m5_m6_m7: t595,
-            s3_4_m5_m6_m7: t596,
-            c3_4_m5_m6_m7_9: t617,
-            s3_4_m5_m6_m7_9: t618,
-            c3_4_m5_m6_m7_8_m9: t625,
-            s3_4_m5_m6_m7_8_m9: t626,
-            c3_4_m5_m6_m7_8: t619,
-            s3_4_m5_m6_m7_8: t620,
-            c3_4_m5_m6_m7_8_9: t627,
-            s3_4_m5_m6_m7_8_9: t628,
-            c3_4_m5_m6_m8_m9: t639,
-            s3_4_m5_m6_m8_m9: t640,
-            c3_4_m5_m6_m8: t633,
-            s3_4_m5_m6_m8: t634,
-            c3_4_m5_m6_m8_9: t641,
-            s3_4_m5_m6_m8_9: t642,
-            c3_4_m5_m6: t589,
-            s3_4_m5_m6: t590,
-            c3_4_m5_m6_8_m9: t649,
-            s3_4_m5_m6_8_m9: t650,
-            c3_4_m5_m6_8: t643,
-            s3_4_m5_m6_8: t644,
-            c3_4_m5_m6_8_9: t651,
-            s3_4_m5_m6_8_9: t652,
-            c3_4_m5_m6_7_m8_m9: t665,
-            s3_4_m5_m6_7_m8_m9: t666,
-            c3_4_m5_m6_7_m8: t659,
-            s3_4_m5_m6_7_m8: t660,
-            c3_4_m5_m6_7_m8_9: t667,
-            s3_4_m5_m6_7_m8_9: t668,
-            c3_4_m5_m6_7_m9: t673,
-            s3_4_m5_m6_7_m9: t674,
-            c3_4_m5_m6_7: t653,
-            s3_4_m5_m6_7: t654,
-            c3_4_m5_m6_7_9: t675,
-            s3_4_m5_m6_7_9: t676,
-            c3_4_m5_m6_7_8_m9: t683,
-            s3_4_m5_m6_7_8_m9: t684,
-            c3_4_m5_m6_7_8: t677,
-            s3_4_m5_m6_7_8: t678,
-            c3_4_m5_m6_7_8_9: t685,
-            s3_4_m5_m6_7_8_9: t686,
-            c3_4_m5: t583,
-            s3_4_m5: t584,
-            c3_4_m7_m8_m9: t703,
-            s3_4_m7_m8_m9: t704,
-            c3_4_m7_m8: t697,
-            s3_4_m7_m8: t698,
-            c3_4_m7_m8_9: t705,
-            s3_4_m7_m8_9: t706,
-            c3_4_m7_m9: t711,
-            s3_4_m7_m9: t712,
-            c3_4_m7: t691,
-            s3_4_m7: t692,
-            c3_4_m7_9: t713,
-            s3_4_m7_9: t714,
-            c3_4_m7_8_m9: t721,
-            s3_4_m7_8_m9: t722,
-            c3_4_m7_8: t715,
-            s3_4_m7_8: t716,
-            c3_4_m7_8_9: t723,
-            s3_4_m7_8_9: t724,
-            c3_4: t577,
-            s3_4: t578,
-            c3_4_7_m8_m9: t737,
-            s3_4_7_m8_m9: t738,
-            c3_4_7_m8: t731,
-            s3_4_7_m8: t732,
-            c3_4_7_m8_9: t739,
-            s3_4_7_m8_9: t740,
-            c3_4_7_m9: t745,
-            s3_4_7_m9: t746,
-            c3_4_7: t725,
-            s3_4_7: t726,
-            c3_4_7_9: t747,
-            s3_4_7_9: t748,
-            c3_4_7_8_m9: t755,
-            s3_4_7_8_m9: t756,
-            c3_4_7_8: t749,
-            s3_4_7_8: t750,
-            c3_4_7_8_9: t757,
-            s3_4_7_8_9: t758,
-            c3_4_5: t759,
-            s3_4_5: t760,
-            c3_4_5_6_m7_m8_m9: t783,
-            s3_4_5_6_m7_m8_m9: t784,
-            c3_4_5_6_m7_m8: t777,
-            s3_4_5_6_m7_m8: t778,
-            c3_4_5_6_m7_m8_9: t785,
-            s3_4_5_6_m7_m8_9: t786,
-            c3_4_5_6_m7_m9: t791,
-            s3_4_5_6_m7_m9: t792,
-            c3_4_5_6_m7: t771,
-            s3_4_5_6_m7: t772,
-            c3_4_5_6_m7_9: t793,
-            s3_4_5_6_m7_9: t794,
-            c3_4_5_6_m7_8_m9: t801,
-            s3_4_5_6_m7_8_m9: t802,
-            c3_4_5_6_m7_8: t795,
-            s3_4_5_6_m7_8: t796,
-            c3_4_5_6_m7_8_9: t803,
-            s3_4_5_6_m7_8_9: t804,
-            c3_4_5_6_m8_m9: t815,
-            s3_4_5_6_m8_m9: t816,
-            c3_4_5_6_m8: t809,
-            s3_4_5_6_m8: t810,
-            c3_4_5_6_m8_9: t817,
-            s3_4_5_6_m8_9: t818,
-            c3_4_5_6: t765,
-            s3_4_5_6: t766,
-            c3_4_5_6_8_m9: t825,
-            s3_4_5_6_8_m9: t826,
-            c3_4_5_6_8: t819,
-            s3_4_5_6_8: t820,
-            c3_4_5_6_8_9: t827,
-            s3_4_5_6_8_9: t828,
-            c3_4_5_6_7_m8_m9: t841,
-            s3_4_5_6_7_m8_m9: t842,
-            c3_4_5_6_7_m8: t835,
-            s3_4_5_6_7_m8: t836,
-            c3_4_5_6_7_m8_9: t843,
-            s3_4_5_6_7_m8_9: t844,
-            c3_4_5_6_7_m9: t849,
-            s3_4_5_6_7_m9: t850,
-            c3_4_5_6_7: t829,
-            s3_4_5_6_7: t830,
-            c3_4_5_6_7_9: t851,
-            s3_4_5_6_7_9: t852,
-            c3_4_5_6_7_8_m9: t859,
-            s3_4_5_6_7_8_m9: t860,
-            c3_4_5_6_7_8: t853,
-            s3_4_5_6_7_8: t854,
-            c3_4_5_6_7_8_9: t861,
-            s3_4_5_6_7_8_9: t862,
+            c3_4_m5_m6_m7_m8_m9: t534,
+            s3_4_m5_m6_m7_m8_m9: t535,
+            c3_4_m5_m6_m7_m8: t528,
+            s3_4_m5_m6_m7_m8: t529,
+            c3_4_m5_m6_m7_m8_9: t536,
+            s3_4_m5_m6_m7_m8_9: t537,
+            c3_4_m5_m6_m7_m9: t542,
+            s3_4_m5_m6_m7_m9: t543,
+            c3_4_m5_m6_m7: t522,
+            s3_4_m5_m6_m7: t523,
+            c3_4_m5_m6_m7_9: t544,
+            s3_4_m5_m6_m7_9: t545,
+            c3_4_m5_m6_m7_8_m9: t552,
+            s3_4_m5_m6_m7_8_m9: t553,
+            c3_4_m5_m6_m7_8: t546,
+            s3_4_m5_m6_m7_8: t547,
+            c3_4_m5_m6_m7_8_9: t554,
+            s3_4_m5_m6_m7_8_9: t555,
+            c3_4_m5_m6_m8_m9: t566,
+            s3_4_m5_m6_m8_m9: t567,
+            c3_4_m5_m6_m8: t560,
+            s3_4_m5_m6_m8: t561,
+            c3_4_m5_m6_m8_9: t568,
+            s3_4_m5_m6_m8_9: t569,
+            c3_4_m5_m6: t515,
+            s3_4_m5_m6: t517,
+            c3_4_m5_m6_8_m9: t576,
+            s3_4_m5_m6_8_m9: t577,
+            c3_4_m5_m6_8: t570,
+            s3_4_m5_m6_8: t571,
+            c3_4_m5_m6_8_9: t578,
+            s3_4_m5_m6_8_9: t579,
+            c3_4_m5_m6_7_m8_m9: t592,
+            s3_4_m5_m6_7_m8_m9: t593,
+            c3_4_m5_m6_7_m8: t586,
+            s3_4_m5_m6_7_m8: t587,
+            c3_4_m5_m6_7_m8_9: t594,
+            s3_4_m5_m6_7_m8_9: t595,
+            c3_4_m5_m6_7_m9: t600,
+            s3_4_m5_m6_7_m9: t601,
+            c3_4_m5_m6_7: t580,
+            s3_4_m5_m6_7: t581,
+            c3_4_m5_m6_7_9: t602,
+            s3_4_m5_m6_7_9: t603,
+            c3_4_m5_m6_7_8_m9: t610,
+            s3_4_m5_m6_7_8_m9: t611,
+            c3_4_m5_m6_7_8: t604,
+            s3_4_m5_m6_7_8: t605,
+            c3_4_m5_m6_7_8_9: t612,
+            s3_4_m5_m6_7_8_9: t613,
+            c3_4_m5: t512,
+            s3_4_m5: t513,
+            c3_4_m7_m8_m9: t630,
+            s3_4_m7_m8_m9: t631,
+            c3_4_m7_m8: t624,
+            s3_4_m7_m8: t625,
+            c3_4_m7_m8_9: t632,
+            s3_4_m7_m8_9: t633,
+            c3_4_m7_m9: t638,
+            s3_4_m7_m9: t639,
+            c3_4_m7: t618,
+            s3_4_m7: t619,
+            c3_4_m7_9: t640,
+            s3_4_m7_9: t641,
+            c3_4_m7_8_m9: t648,
+            s3_4_m7_8_m9: t649,
+            c3_4_m7_8: t642,
+            s3_4_m7_8: t643,
+            c3_4_m7_8_9: t650,
+            s3_4_m7_8_9: t651,
+            c3_4: t505,
+            s3_4: t507,
+            c3_4_7_m8_m9: t664,
+            s3_4_7_m8_m9: t665,
+            c3_4_7_m8: t658,
+            s3_4_7_m8: t659,
+            c3_4_7_m8_9: t666,
+            s3_4_7_m8_9: t667,
+            c3_4_7_m9: t672,
+            s3_4_7_m9: t673,
+            c3_4_7: t652,
+            s3_4_7: t653,
+            c3_4_7_9: t674,
+            s3_4_7_9: t675,
+            c3_4_7_8_m9: t682,
+            s3_4_7_8_m9: t683,
+            c3_4_7_8: t676,
+            s3_4_7_8: t677,
+            c3_4_7_8_9: t684,
+            s3_4_7_8_9: t685,
+            c3_4_5: t686,
+            s3_4_5: t687,
+            c3_4_5_6_m7_m8_m9: t708,
+            s3_4_5_6_m7_m8_m9: t709,
+            c3_4_5_6_m7_m8: t702,
+            s3_4_5_6_m7_m8: t703,
+            c3_4_5_6_m7_m8_9: t710,
+            s3_4_5_6_m7_m8_9: t711,
+            c3_4_5_6_m7_m9: t716,
+            s3_4_5_6_m7_m9: t717,
+            c3_4_5_6_m7: t696,
+            s3_4_5_6_m7: t697,
+            c3_4_5_6_m7_9: t718,
+            s3_4_5_6_m7_9: t719,
+            c3_4_5_6_m7_8_m9: t726,
+            s3_4_5_6_m7_8_m9: t727,
+            c3_4_5_6_m7_8: t720,
+            s3_4_5_6_m7_8: t721,
+            c3_4_5_6_m7_8_9: t728,
+            s3_4_5_6_m7_8_9: t729,
+            c3_4_5_6_m8_m9: t740,
+            s3_4_5_6_m8_m9: t741,
+            c3_4_5_6_m8: t734,
+            s3_4_5_6_m8: t735,
+            c3_4_5_6_m8_9: t742,
+            s3_4_5_6_m8_9: t743,
+            c3_4_5_6: t689,
+            s3_4_5_6: t691,
+            c3_4_5_6_8_m9: t750,
+            s3_4_5_6_8_m9: t751,
+            c3_4_5_6_8: t744,
+            s3_4_5_6_8: t745,
+            c3_4_5_6_8_9: t752,
+            s3_4_5_6_8_9: t753,
+            c3_4_5_6_7_m8_m9: t766,
+            s3_4_5_6_7_m8_m9: t767,
+            c3_4_5_6_7_m8: t760,
+            s3_4_5_6_7_m8: t761,
+            c3_4_5_6_7_m8_9: t768,
+            s3_4_5_6_7_m8_9: t769,
+            c3_4_5_6_7_m9: t774,
+            s3_4_5_6_7_m9: t775,
+            c3_4_5_6_7: t754,
+            s3_4_5_6_7: t755,
+            c3_4_5_6_7_9: t776,
+            s3_4_5_6_7_9: t777,
+            c3_4_5_6_7_8_m9: t784,
+            s3_4_5_6_7_8_m9: t785,
+            c3_4_5_6_7_8: t778,
+            s3_4_5_6_7_8: t779,
+            c3_4_5_6_7_8_9: t786,
+            s3_4_5_6_7_8_9: t787,
         }
     }
     /// The joint coordinates this state was built from.

@@ -11,35 +11,29 @@ use super::{State, N, POINT, TASK};
 #[inline]
 pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
     let [q1, q2, q3, q4, q5, q6] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
-    let t0 = c3 * 0.207;
-    let t1 = c3 * c5;
-    let t2 = s3 * s5;
-    let t3 = s3 * c5;
-    let t4 = c3 * s5;
-    let t5 = t1 - t2;
-    let t6 = t3 + t4;
-    let t7 = t5 * 0.35;
-    let t8 = t5 * c6;
-    let t9 = t6 * s6;
-    let t10 = t6 * c6;
-    let t11 = t5 * s6;
-    let t12 = t8 - t9;
-    let t13 = t10 + t11;
-    let t14 = t12 * 0.3;
-    let t15 = q1 + t0;
-    let t16 = t7 + t14;
-    let t17 = t15 + t16;
-    let t18 = s3 * 0.207;
-    let t19 = t6 * 0.35;
-    let t20 = t13 * 0.3;
-    let t21 = q2 + t18;
-    let t22 = t19 + t20;
-    let t23 = t21 + t22;
-    let t24 = 0.88 + q4;
-    [t17, t23, t24]
+    let ([s3, s5, s6], [c3, c5, c6]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q5,
+        q6,
+    ]);
+    let t0 = c3 * c5;
+    let t1 = ::mmgen_runtime::__private::mul_add!(- s3, s5, t0);
+    let t2 = c3 * s5;
+    let t3 = ::mmgen_runtime::__private::mul_add!(s3, c5, t2);
+    let t4 = t1 * c6;
+    let t5 = ::mmgen_runtime::__private::mul_add!(- t3, s6, t4);
+    let t6 = t1 * s6;
+    let t7 = ::mmgen_runtime::__private::mul_add!(t3, c6, t6);
+    let t8 = ::mmgen_runtime::__private::mul_add!(c3, 0.207, q1);
+    let t9 = t5 * 0.3;
+    let t10 = ::mmgen_runtime::__private::mul_add!(t1, 0.35, t9);
+    let t11 = t8 + t10;
+    let t12 = ::mmgen_runtime::__private::mul_add!(s3, 0.207, q2);
+    let t13 = t7 * 0.3;
+    let t14 = ::mmgen_runtime::__private::mul_add!(t3, 0.35, t13);
+    let t15 = t12 + t14;
+    let t16 = 0.88 + q4;
+    [t11, t15, t16]
 }
 /// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
 ///
@@ -48,23 +42,21 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
 #[inline]
 pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
     let [_, _, q3, _, q5, q6] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let ([s3, s5, s6], [c3, c5, c6]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q5,
+        q6,
+    ]);
     let t0 = c5 * c3;
-    let t1 = s5 * s3;
-    let t2 = c5 * s3;
-    let t3 = s5 * c3;
-    let t4 = t0 - t1;
-    let t5 = t2 + t3;
-    let t6 = c6 * t4;
-    let t7 = s6 * t5;
-    let t8 = c6 * t5;
-    let t9 = s6 * t4;
-    let t10 = t6 - t7;
-    let t11 = t8 + t9;
-    let t12 = -t11;
-    [[t10, t12, 0.0], [t11, t10, 0.0], [0.0, 0.0, 1.0]]
+    let t1 = ::mmgen_runtime::__private::mul_add!(- s5, s3, t0);
+    let t2 = s5 * c3;
+    let t3 = ::mmgen_runtime::__private::mul_add!(c5, s3, t2);
+    let t4 = c6 * t1;
+    let t5 = ::mmgen_runtime::__private::mul_add!(- s6, t3, t4);
+    let t6 = s6 * t1;
+    let t7 = ::mmgen_runtime::__private::mul_add!(c6, t3, t6);
+    let t8 = -t7;
+    [[t5, t8, 0.0], [t7, t5, 0.0], [0.0, 0.0, 1.0]]
 }
 /// Task Jacobian `J` (2.4), TASK × N, rows world x, y, z of the tool point (`∂x/∂q`); in non-relative coordinates `J_nr = J_r P` (2.26).
 ///
@@ -75,39 +67,35 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
 #[inline]
 pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let [_, _, q3, _, q5, q6] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
-    let t0 = s3 * 0.207;
-    let t1 = c3 * c5;
-    let t2 = s3 * s5;
-    let t3 = s3 * c5;
-    let t4 = c3 * s5;
-    let t5 = t1 - t2;
-    let t6 = t3 + t4;
-    let t7 = t6 * 0.35;
-    let t8 = t5 * c6;
-    let t9 = t6 * s6;
-    let t10 = t6 * c6;
-    let t11 = t5 * s6;
-    let t12 = t8 - t9;
-    let t13 = t10 + t11;
-    let t14 = t13 * 0.3;
-    let t15 = t0 + t7;
-    let t16 = t14 + t15;
-    let t17 = -t16;
-    let t18 = t7 + t14;
-    let t19 = -t18;
-    let t20 = -t14;
-    let t21 = c3 * 0.207;
-    let t22 = t5 * 0.35;
-    let t23 = t12 * 0.3;
-    let t24 = t21 + t22;
-    let t25 = t23 + t24;
-    let t26 = t22 + t23;
+    let ([s3, s5, s6], [c3, c5, c6]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q5,
+        q6,
+    ]);
+    let t0 = c3 * c5;
+    let t1 = ::mmgen_runtime::__private::mul_add!(- s3, s5, t0);
+    let t2 = c3 * s5;
+    let t3 = ::mmgen_runtime::__private::mul_add!(s3, c5, t2);
+    let t4 = t3 * 0.35;
+    let t5 = t1 * c6;
+    let t6 = ::mmgen_runtime::__private::mul_add!(- t3, s6, t5);
+    let t7 = t1 * s6;
+    let t8 = ::mmgen_runtime::__private::mul_add!(t3, c6, t7);
+    let t9 = t8 * 0.3;
+    let t10 = ::mmgen_runtime::__private::mul_add!(s3, 0.207, t4);
+    let t11 = t9 + t10;
+    let t12 = -t11;
+    let t13 = t4 + t9;
+    let t14 = -t13;
+    let t15 = -t9;
+    let t16 = t1 * 0.35;
+    let t17 = t6 * 0.3;
+    let t18 = ::mmgen_runtime::__private::mul_add!(c3, 0.207, t16);
+    let t19 = t17 + t18;
+    let t20 = t16 + t17;
     [
-        [1.0, 0.0, t17, 0.0, t19, t20],
-        [0.0, 1.0, t25, 0.0, t26, t23],
+        [1.0, 0.0, t12, 0.0, t14, t15],
+        [0.0, 1.0, t19, 0.0, t20, t17],
         [0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
     ]
 }
@@ -119,45 +107,39 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
 pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let [_, _, q3, _, q5, q6] = *q;
     let [_, _, qd3, _, qd5, qd6] = *qd;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let ([s3, s5, s6], [c3, c5, c6]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q5,
+        q6,
+    ]);
     let t0 = c3 * 0.207;
     let t1 = qd3 * qd3;
-    let t2 = t0 * t1;
-    let t3 = c3 * c5;
-    let t4 = s3 * s5;
-    let t5 = s3 * c5;
-    let t6 = c3 * s5;
-    let t7 = t3 - t4;
-    let t8 = t5 + t6;
-    let t9 = t7 * 0.35;
-    let t10 = qd3 + qd5;
-    let t11 = t10 * t10;
-    let t12 = t9 * t11;
-    let t13 = t7 * c6;
-    let t14 = t8 * s6;
-    let t15 = t8 * c6;
-    let t16 = t7 * s6;
-    let t17 = t13 - t14;
-    let t18 = t15 + t16;
-    let t19 = t17 * 0.3;
-    let t20 = t10 + qd6;
-    let t21 = t20 * t20;
-    let t22 = t19 * t21;
-    let t23 = t2 + t12;
-    let t24 = t22 + t23;
-    let t25 = -t24;
-    let t26 = s3 * 0.207;
-    let t27 = t1 * t26;
-    let t28 = t8 * 0.35;
-    let t29 = t11 * t28;
-    let t30 = t18 * 0.3;
-    let t31 = t21 * t30;
-    let t32 = t27 + t29;
-    let t33 = t31 + t32;
-    let t34 = -t33;
-    [t25, t34, 0.0]
+    let t2 = c3 * c5;
+    let t3 = ::mmgen_runtime::__private::mul_add!(- s3, s5, t2);
+    let t4 = c3 * s5;
+    let t5 = ::mmgen_runtime::__private::mul_add!(s3, c5, t4);
+    let t6 = t3 * 0.35;
+    let t7 = qd3 + qd5;
+    let t8 = t7 * t7;
+    let t9 = t3 * c6;
+    let t10 = ::mmgen_runtime::__private::mul_add!(- t5, s6, t9);
+    let t11 = t3 * s6;
+    let t12 = ::mmgen_runtime::__private::mul_add!(t5, c6, t11);
+    let t13 = t10 * 0.3;
+    let t14 = t7 + qd6;
+    let t15 = t14 * t14;
+    let t16 = t6 * t8;
+    let t17 = ::mmgen_runtime::__private::mul_add!(t0, t1, t16);
+    let t18 = ::mmgen_runtime::__private::mul_add!(t13, t15, t17);
+    let t19 = -t18;
+    let t20 = s3 * 0.207;
+    let t21 = t5 * 0.35;
+    let t22 = t12 * 0.3;
+    let t23 = t8 * t21;
+    let t24 = ::mmgen_runtime::__private::mul_add!(t1, t20, t23);
+    let t25 = ::mmgen_runtime::__private::mul_add!(t15, t22, t24);
+    let t26 = -t25;
+    [t19, t26, 0.0]
 }
 /// `J̇ = Σ_k ∂J/∂q_k q̇_k`, TASK × N: the exact time derivative the null-space term `Ṅ q̇` of (3.2) needs.
 ///
@@ -167,51 +149,47 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
 pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let [_, _, q3, _, q5, q6] = *q;
     let [_, _, qd3, _, qd5, qd6] = *qd;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let ([s3, s5, s6], [c3, c5, c6]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q5,
+        q6,
+    ]);
     let t0 = c3 * 0.207;
-    let t1 = t0 * qd3;
-    let t2 = c3 * c5;
-    let t3 = s3 * s5;
-    let t4 = s3 * c5;
-    let t5 = c3 * s5;
-    let t6 = t2 - t3;
-    let t7 = t4 + t5;
-    let t8 = t6 * 0.35;
-    let t9 = qd3 + qd5;
-    let t10 = t8 * t9;
-    let t11 = t6 * c6;
-    let t12 = t7 * s6;
-    let t13 = t7 * c6;
-    let t14 = t6 * s6;
-    let t15 = t11 - t12;
-    let t16 = t13 + t14;
-    let t17 = t15 * 0.3;
-    let t18 = qd5 + qd6;
-    let t19 = qd3 + t18;
-    let t20 = t17 * t19;
-    let t21 = t1 + t10;
-    let t22 = t20 + t21;
-    let t23 = -t22;
-    let t24 = t10 + t20;
-    let t25 = -t24;
-    let t26 = -t20;
-    let t27 = s3 * 0.207;
-    let t28 = qd3 * t27;
-    let t29 = t7 * 0.35;
-    let t30 = t9 * t29;
-    let t31 = t16 * 0.3;
-    let t32 = t19 * t31;
-    let t33 = t28 + t30;
-    let t34 = t32 + t33;
-    let t35 = -t34;
-    let t36 = t30 + t32;
-    let t37 = -t36;
-    let t38 = -t32;
+    let t1 = c3 * c5;
+    let t2 = ::mmgen_runtime::__private::mul_add!(- s3, s5, t1);
+    let t3 = c3 * s5;
+    let t4 = ::mmgen_runtime::__private::mul_add!(s3, c5, t3);
+    let t5 = t2 * 0.35;
+    let t6 = qd3 + qd5;
+    let t7 = t5 * t6;
+    let t8 = t2 * c6;
+    let t9 = ::mmgen_runtime::__private::mul_add!(- t4, s6, t8);
+    let t10 = t2 * s6;
+    let t11 = ::mmgen_runtime::__private::mul_add!(t4, c6, t10);
+    let t12 = t9 * 0.3;
+    let t13 = qd5 + qd6;
+    let t14 = qd3 + t13;
+    let t15 = t12 * t14;
+    let t16 = ::mmgen_runtime::__private::mul_add!(t0, qd3, t7);
+    let t17 = t15 + t16;
+    let t18 = -t17;
+    let t19 = t7 + t15;
+    let t20 = -t19;
+    let t21 = -t15;
+    let t22 = s3 * 0.207;
+    let t23 = t4 * 0.35;
+    let t24 = t6 * t23;
+    let t25 = t11 * 0.3;
+    let t26 = t14 * t25;
+    let t27 = ::mmgen_runtime::__private::mul_add!(qd3, t22, t24);
+    let t28 = t26 + t27;
+    let t29 = -t28;
+    let t30 = t24 + t26;
+    let t31 = -t30;
+    let t32 = -t26;
     [
-        [0.0, 0.0, t23, 0.0, t25, t26],
-        [0.0, 0.0, t35, 0.0, t37, t38],
+        [0.0, 0.0, t18, 0.0, t20, t21],
+        [0.0, 0.0, t29, 0.0, t31, t32],
         [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
     ]
 }
@@ -222,12 +200,10 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
 #[inline]
 pub fn arm_base(q: &[f64; N]) -> [f64; POINT] {
     let [q1, q2, q3, _, _, _] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let t0 = c3 * 0.207;
-    let t1 = q1 + t0;
-    let t2 = s3 * 0.207;
-    let t3 = q2 + t2;
-    [t1, t3, 0.83]
+    let ([s3], [c3]) = ::mmgen_runtime::__private::sin_cos_all([q3]);
+    let t0 = ::mmgen_runtime::__private::mul_add!(c3, 0.207, q1);
+    let t1 = ::mmgen_runtime::__private::mul_add!(s3, 0.207, q2);
+    [t0, t1, 0.83]
 }
 /// `∂(arm base)/∂q`, POINT × N, for `l̇` in (4.3).
 ///
@@ -236,7 +212,7 @@ pub fn arm_base(q: &[f64; N]) -> [f64; POINT] {
 #[inline]
 pub fn arm_base_jacobian(q: &[f64; N]) -> [[f64; N]; POINT] {
     let [_, _, q3, _, _, _] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let ([s3], [c3]) = ::mmgen_runtime::__private::sin_cos_all([q3]);
     let t0 = s3 * 0.207;
     let t1 = -t0;
     let t2 = c3 * 0.207;
@@ -254,7 +230,7 @@ pub fn arm_base_jacobian(q: &[f64; N]) -> [[f64; N]; POINT] {
 pub fn arm_base_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; POINT] {
     let [_, _, q3, _, _, _] = *q;
     let [_, _, qd3, _, _, _] = *qd;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let ([s3], [c3]) = ::mmgen_runtime::__private::sin_cos_all([q3]);
     let t0 = c3 * 0.207;
     let t1 = qd3 * qd3;
     let t2 = t0 * t1;
@@ -272,20 +248,16 @@ impl State {
     #[inline]
     pub fn forward_kinematics(&self) -> [f64; POINT] {
         let [q1, q2, _, q4, _, _] = self.q;
-        let t0 = self.c3 * 0.207;
-        let t1 = self.c3_5 * 0.35;
-        let t2 = self.c3_5_6 * 0.3;
-        let t3 = q1 + t0;
-        let t4 = t1 + t2;
-        let t5 = t3 + t4;
-        let t6 = 0.207 * self.s3;
-        let t7 = 0.35 * self.s3_5;
-        let t8 = 0.3 * self.s3_5_6;
-        let t9 = q2 + t6;
-        let t10 = t7 + t8;
-        let t11 = t9 + t10;
-        let t12 = 0.88 + q4;
-        [t5, t11, t12]
+        let t0 = ::mmgen_runtime::__private::mul_add!(self.c3, 0.207, q1);
+        let t1 = self.c3_5_6 * 0.3;
+        let t2 = ::mmgen_runtime::__private::mul_add!(self.c3_5, 0.35, t1);
+        let t3 = t0 + t2;
+        let t4 = ::mmgen_runtime::__private::mul_add!(0.207, self.s3, q2);
+        let t5 = 0.3 * self.s3_5_6;
+        let t6 = ::mmgen_runtime::__private::mul_add!(0.35, self.s3_5, t5);
+        let t7 = t4 + t6;
+        let t8 = 0.88 + q4;
+        [t3, t7, t8]
     }
     /// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
     #[must_use]
@@ -300,24 +272,22 @@ impl State {
     #[must_use]
     #[inline]
     pub fn jacobian(&self) -> [[f64; N]; TASK] {
-        let t0 = self.s3 * 0.207;
-        let t1 = self.s3_5 * 0.35;
-        let t2 = self.s3_5_6 * 0.3;
-        let t3 = t0 + t1;
-        let t4 = t2 + t3;
-        let t5 = -t4;
-        let t6 = t1 + t2;
-        let t7 = -t6;
-        let t8 = -t2;
-        let t9 = 0.207 * self.c3;
-        let t10 = 0.35 * self.c3_5;
-        let t11 = 0.3 * self.c3_5_6;
-        let t12 = t9 + t10;
-        let t13 = t11 + t12;
-        let t14 = t10 + t11;
+        let t0 = self.s3_5 * 0.35;
+        let t1 = self.s3_5_6 * 0.3;
+        let t2 = ::mmgen_runtime::__private::mul_add!(self.s3, 0.207, t0);
+        let t3 = t1 + t2;
+        let t4 = -t3;
+        let t5 = t0 + t1;
+        let t6 = -t5;
+        let t7 = -t1;
+        let t8 = 0.35 * self.c3_5;
+        let t9 = 0.3 * self.c3_5_6;
+        let t10 = ::mmgen_runtime::__private::mul_add!(0.207, self.c3, t8);
+        let t11 = t9 + t10;
+        let t12 = t8 + t9;
         [
-            [1.0, 0.0, t5, 0.0, t7, t8],
-            [0.0, 1.0, t13, 0.0, t14, t11],
+            [1.0, 0.0, t4, 0.0, t6, t7],
+            [0.0, 1.0, t11, 0.0, t12, t9],
             [0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
         ]
     }
@@ -328,28 +298,24 @@ impl State {
         let [_, _, qd3, _, qd5, qd6] = *qd;
         let t0 = self.c3 * 0.207;
         let t1 = qd3 * qd3;
-        let t2 = t0 * t1;
-        let t3 = self.c3_5 * 0.35;
-        let t4 = qd3 + qd5;
-        let t5 = t4 * t4;
-        let t6 = t3 * t5;
-        let t7 = self.c3_5_6 * 0.3;
-        let t8 = t4 + qd6;
-        let t9 = t8 * t8;
-        let t10 = t7 * t9;
-        let t11 = t2 + t6;
-        let t12 = t10 + t11;
-        let t13 = -t12;
-        let t14 = 0.207 * self.s3;
-        let t15 = t1 * t14;
-        let t16 = 0.35 * self.s3_5;
-        let t17 = t5 * t16;
-        let t18 = 0.3 * self.s3_5_6;
-        let t19 = t9 * t18;
-        let t20 = t15 + t17;
-        let t21 = t19 + t20;
-        let t22 = -t21;
-        [t13, t22, 0.0]
+        let t2 = self.c3_5 * 0.35;
+        let t3 = qd3 + qd5;
+        let t4 = t3 * t3;
+        let t5 = self.c3_5_6 * 0.3;
+        let t6 = t3 + qd6;
+        let t7 = t6 * t6;
+        let t8 = t2 * t4;
+        let t9 = ::mmgen_runtime::__private::mul_add!(t0, t1, t8);
+        let t10 = ::mmgen_runtime::__private::mul_add!(t5, t7, t9);
+        let t11 = -t10;
+        let t12 = 0.207 * self.s3;
+        let t13 = 0.35 * self.s3_5;
+        let t14 = 0.3 * self.s3_5_6;
+        let t15 = t4 * t13;
+        let t16 = ::mmgen_runtime::__private::mul_add!(t1, t12, t15);
+        let t17 = ::mmgen_runtime::__private::mul_add!(t7, t14, t16);
+        let t18 = -t17;
+        [t11, t18, 0.0]
     }
     /// `J̇ = Σ_k ∂J/∂q_k q̇_k`, TASK × N: the exact time derivative the null-space term `Ṅ q̇` of (3.2) needs.
     #[must_use]
@@ -357,35 +323,33 @@ impl State {
     pub fn jacobian_dot(&self, qd: &[f64; N]) -> [[f64; N]; TASK] {
         let [_, _, qd3, _, qd5, qd6] = *qd;
         let t0 = self.c3 * 0.207;
-        let t1 = t0 * qd3;
-        let t2 = self.c3_5 * 0.35;
-        let t3 = qd3 + qd5;
-        let t4 = t2 * t3;
-        let t5 = self.c3_5_6 * 0.3;
-        let t6 = qd5 + qd6;
-        let t7 = qd3 + t6;
-        let t8 = t5 * t7;
-        let t9 = t1 + t4;
-        let t10 = t8 + t9;
-        let t11 = -t10;
-        let t12 = t4 + t8;
-        let t13 = -t12;
-        let t14 = -t8;
-        let t15 = 0.207 * self.s3;
-        let t16 = qd3 * t15;
-        let t17 = 0.35 * self.s3_5;
-        let t18 = t3 * t17;
-        let t19 = 0.3 * self.s3_5_6;
-        let t20 = t7 * t19;
-        let t21 = t16 + t18;
-        let t22 = t20 + t21;
+        let t1 = self.c3_5 * 0.35;
+        let t2 = qd3 + qd5;
+        let t3 = t1 * t2;
+        let t4 = self.c3_5_6 * 0.3;
+        let t5 = qd5 + qd6;
+        let t6 = qd3 + t5;
+        let t7 = t4 * t6;
+        let t8 = ::mmgen_runtime::__private::mul_add!(t0, qd3, t3);
+        let t9 = t7 + t8;
+        let t10 = -t9;
+        let t11 = t3 + t7;
+        let t12 = -t11;
+        let t13 = -t7;
+        let t14 = 0.207 * self.s3;
+        let t15 = 0.35 * self.s3_5;
+        let t16 = t2 * t15;
+        let t17 = 0.3 * self.s3_5_6;
+        let t18 = t6 * t17;
+        let t19 = ::mmgen_runtime::__private::mul_add!(qd3, t14, t16);
+        let t20 = t18 + t19;
+        let t21 = -t20;
+        let t22 = t16 + t18;
         let t23 = -t22;
-        let t24 = t18 + t20;
-        let t25 = -t24;
-        let t26 = -t20;
+        let t24 = -t18;
         [
-            [0.0, 0.0, t11, 0.0, t13, t14],
-            [0.0, 0.0, t23, 0.0, t25, t26],
+            [0.0, 0.0, t10, 0.0, t12, t13],
+            [0.0, 0.0, t21, 0.0, t23, t24],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
         ]
     }
@@ -394,11 +358,9 @@ impl State {
     #[inline]
     pub fn arm_base(&self) -> [f64; POINT] {
         let [q1, q2, _, _, _, _] = self.q;
-        let t0 = self.c3 * 0.207;
-        let t1 = q1 + t0;
-        let t2 = 0.207 * self.s3;
-        let t3 = q2 + t2;
-        [t1, t3, 0.83]
+        let t0 = ::mmgen_runtime::__private::mul_add!(self.c3, 0.207, q1);
+        let t1 = ::mmgen_runtime::__private::mul_add!(0.207, self.s3, q2);
+        [t0, t1, 0.83]
     }
     /// `∂(arm base)/∂q`, POINT × N, for `l̇` in (4.3).
     #[must_use]

@@ -9,42 +9,34 @@ use super::{State, M, N, P};
 #[inline]
 pub fn h_pm(q: &[f64; N]) -> [[f64; P]; M] {
     let [_, _, q3, _, q5, q6] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let ([s3, s5, s6], [c3, c5, c6]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q5,
+        q6,
+    ]);
     let t0 = c5 * c3;
-    let t1 = s5 * s3;
-    let t2 = c5 * s3;
-    let t3 = s5 * c3;
-    let t4 = t0 - t1;
-    let t5 = t2 + t3;
-    let t6 = t5 * 0.9625;
-    let t7 = t4 * c6;
-    let t8 = t5 * s6;
-    let t9 = t5 * c6;
-    let t10 = t4 * s6;
-    let t11 = t7 - t8;
-    let t12 = t9 + t10;
-    let t13 = t12 * 0.225;
-    let t14 = t6 + t13;
-    let t15 = -t14;
-    let t16 = t4 * 0.9625;
-    let t17 = t11 * 0.225;
+    let t1 = ::mmgen_runtime::__private::mul_add!(- s5, s3, t0);
+    let t2 = s5 * c3;
+    let t3 = ::mmgen_runtime::__private::mul_add!(c5, s3, t2);
+    let t4 = t1 * c6;
+    let t5 = ::mmgen_runtime::__private::mul_add!(- t3, s6, t4);
+    let t6 = t1 * s6;
+    let t7 = ::mmgen_runtime::__private::mul_add!(t3, c6, t6);
+    let t8 = t7 * 0.225;
+    let t9 = ::mmgen_runtime::__private::mul_add!(t3, 0.9625, t8);
+    let t10 = -t9;
+    let t11 = t5 * 0.225;
+    let t12 = ::mmgen_runtime::__private::mul_add!(t1, 0.9625, t11);
+    let t13 = c5 * c6;
+    let t14 = ::mmgen_runtime::__private::mul_add!(- s5, s6, t13);
+    let t15 = t14 * 0.046575;
+    let t16 = ::mmgen_runtime::__private::mul_add!(c6, 0.1575, 0.3308333333333333);
+    let t17 = ::mmgen_runtime::__private::mul_add!(c5, 0.1992375, t15);
     let t18 = t16 + t17;
-    let t19 = c6 * 0.1575;
-    let t20 = c5 * 0.1992375;
-    let t21 = c5 * c6;
-    let t22 = s5 * s6;
-    let t23 = t21 - t22;
-    let t24 = t23 * 0.046575;
-    let t25 = 0.3308333333333333 + t19;
-    let t26 = t20 + t24;
-    let t27 = t25 + t26;
-    let t28 = -t13;
-    let t29 = c6 * 0.07875;
-    let t30 = 0.045 + t29;
-    let t31 = t24 + t30;
-    [[0.0, 0.0, 0.0], [t15, t18, t27], [t28, t17, t31]]
+    let t19 = -t8;
+    let t20 = ::mmgen_runtime::__private::mul_add!(c6, 0.07875, 0.045);
+    let t21 = t15 + t20;
+    [[0.0, 0.0, 0.0], [t10, t12, t18], [t19, t11, t21]]
 }
 /// Arm inertia matrix `H_m = H22` (2.11), M × M: the fixed-base arm's.
 ///
@@ -53,12 +45,10 @@ pub fn h_pm(q: &[f64; N]) -> [[f64; P]; M] {
 #[inline]
 pub fn h_m(q: &[f64; N]) -> [[f64; M]; M] {
     let [_, _, _, _, _, q6] = *q;
-    let (_s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
-    let t0 = c6 * 0.1575;
-    let t1 = 0.3308333333333333 + t0;
-    let t2 = c6 * 0.07875;
-    let t3 = 0.045 + t2;
-    [[7.0, 0.0, 0.0], [0.0, t1, t3], [0.0, t3, 0.045]]
+    let ([_s6], [c6]) = ::mmgen_runtime::__private::sin_cos_all([q6]);
+    let t0 = ::mmgen_runtime::__private::mul_add!(c6, 0.1575, 0.3308333333333333);
+    let t1 = ::mmgen_runtime::__private::mul_add!(c6, 0.07875, 0.045);
+    [[7.0, 0.0, 0.0], [0.0, t0, t1], [0.0, t1, 0.045]]
 }
 /// Coriolis and centrifugal matrix `C_pmm = [C21 C22]` (2.19, 2.23, 2.24), M × N, from the symmetric Christoffel symbols `½(∂H_ij/∂q_k + ∂H_ik/∂q_j − ∂H_jk/∂q_i)` (erratum of 2.18); in non-relative coordinates `Pᵀ C_r P` (erratum of 2.31).
 ///
@@ -68,31 +58,28 @@ pub fn h_m(q: &[f64; N]) -> [[f64; M]; M] {
 pub fn c_pmm(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; M] {
     let [_, _, _, _, q5, q6] = *q;
     let [_, _, qd3, _, qd5, qd6] = *qd;
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let ([s5, s6], [c5, c6]) = ::mmgen_runtime::__private::sin_cos_all([q5, q6]);
     let t0 = s6 * 0.07875;
     let t1 = t0 * qd6;
     let t2 = s5 * 0.1992375;
-    let t3 = t2 * qd3;
-    let t4 = c6 * s5;
-    let t5 = s6 * c5;
-    let t6 = t4 + t5;
-    let t7 = t6 * 0.046575;
-    let t8 = qd3 * t7;
-    let t9 = t3 - t1;
-    let t10 = t8 + t9;
-    let t11 = -t1;
-    let t12 = qd6 + qd5;
-    let t13 = qd3 + t12;
-    let t14 = t0 * t13;
-    let t15 = -t14;
-    let t16 = qd3 + qd5;
-    let t17 = t0 * t16;
-    let t18 = t8 + t17;
+    let t3 = s6 * c5;
+    let t4 = ::mmgen_runtime::__private::mul_add!(c6, s5, t3);
+    let t5 = t4 * 0.046575;
+    let t6 = qd3 * t5;
+    let t7 = ::mmgen_runtime::__private::mul_add!(t2, qd3, - t1);
+    let t8 = t6 + t7;
+    let t9 = -t1;
+    let t10 = qd6 + qd5;
+    let t11 = qd3 + t10;
+    let t12 = t0 * t11;
+    let t13 = -t12;
+    let t14 = qd3 + qd5;
+    let t15 = t0 * t14;
+    let t16 = t6 + t15;
     [
         [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-        [0.0, 0.0, t10, 0.0, t11, t15],
-        [0.0, 0.0, t18, 0.0, t17, 0.0],
+        [0.0, 0.0, t8, 0.0, t9, t13],
+        [0.0, 0.0, t16, 0.0, t15, 0.0],
     ]
 }
 /// `C_pmm q̇` (2.24), M entries.
@@ -105,29 +92,24 @@ pub fn c_pmm(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; M] {
 pub fn c_pmm_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; M] {
     let [_, _, _, _, q5, q6] = *q;
     let [_, _, qd3, _, qd5, qd6] = *qd;
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+    let ([s5, s6], [c5, c6]) = ::mmgen_runtime::__private::sin_cos_all([q5, q6]);
     let t0 = s6 * 0.1575;
-    let t1 = qd6 * 0.5;
-    let t2 = qd5 + qd3;
-    let t3 = t1 + t2;
-    let t4 = qd6 * t3;
-    let t5 = t0 * t4;
-    let t6 = s5 * 0.1992375;
-    let t7 = qd3 * qd3;
-    let t8 = t6 * t7;
-    let t9 = c6 * s5;
-    let t10 = s6 * c5;
-    let t11 = t9 + t10;
-    let t12 = t11 * 0.046575;
-    let t13 = t7 * t12;
-    let t14 = t8 - t5;
-    let t15 = t13 + t14;
-    let t16 = s6 * 0.07875;
-    let t17 = t2 * t2;
-    let t18 = t16 * t17;
-    let t19 = t13 + t18;
-    [0.0, t15, t19]
+    let t1 = qd5 + qd3;
+    let t2 = ::mmgen_runtime::__private::mul_add!(qd6, 0.5, t1);
+    let t3 = qd6 * t2;
+    let t4 = s5 * 0.1992375;
+    let t5 = qd3 * qd3;
+    let t6 = s6 * c5;
+    let t7 = ::mmgen_runtime::__private::mul_add!(c6, s5, t6);
+    let t8 = t7 * 0.046575;
+    let t9 = t5 * t8;
+    let t10 = t4 * t5;
+    let t11 = ::mmgen_runtime::__private::mul_add!(- t0, t3, t10);
+    let t12 = t9 + t11;
+    let t13 = s6 * 0.07875;
+    let t14 = t1 * t1;
+    let t15 = ::mmgen_runtime::__private::mul_add!(t13, t14, t9);
+    [0.0, t12, t15]
 }
 /// Arm gravity terms `g_m = g2` (2.10), M entries.
 ///
@@ -151,120 +133,102 @@ pub fn arm_torque(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; M] {
     let [_, _, q3, _, q5, q6] = *q;
     let [_, _, qd3, _, qd5, qd6] = *qd;
     let [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6] = *qdd;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
-    let t0 = qdd4 * 0.1019367991845056;
-    let t1 = t0 + 1.0;
-    let t2 = t1 * 68.67;
-    let t3 = qdd6 * 0.13602015113350127;
-    let t4 = qdd5 + qdd3;
-    let t5 = t3 + t4;
-    let t6 = t5 * 0.3308333333333333;
-    let t7 = c6 * 0.1575;
-    let t8 = qdd6 * 0.5;
-    let t9 = t4 + t8;
-    let t10 = t7 * t9;
-    let t11 = s6 * 0.1575;
-    let t12 = 0.5 * qd6;
-    let t13 = qd5 + qd3;
-    let t14 = t12 + t13;
-    let t15 = qd6 * t14;
-    let t16 = t11 * t15;
-    let t17 = c5 * 0.1992375;
+    let ([s3, s5, s6], [c3, c5, c6]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q5,
+        q6,
+    ]);
+    let t0 = ::mmgen_runtime::__private::mul_add!(qdd4, 0.1019367991845056, 1.0);
+    let t1 = t0 * 68.67;
+    let t2 = qdd5 + qdd3;
+    let t3 = ::mmgen_runtime::__private::mul_add!(qdd6, 0.13602015113350127, t2);
+    let t4 = c6 * 0.1575;
+    let t5 = ::mmgen_runtime::__private::mul_add!(qdd6, 0.5, t2);
+    let t6 = s6 * 0.1575;
+    let t7 = qd5 + qd3;
+    let t8 = ::mmgen_runtime::__private::mul_add!(0.5, qd6, t7);
+    let t9 = qd6 * t8;
+    let t10 = c5 * 0.1992375;
+    let t11 = s5 * 0.1992375;
+    let t12 = qd3 * qd3;
+    let t13 = c6 * c5;
+    let t14 = ::mmgen_runtime::__private::mul_add!(- s6, s5, t13);
+    let t15 = s6 * c5;
+    let t16 = ::mmgen_runtime::__private::mul_add!(c6, s5, t15);
+    let t17 = t14 * 0.046575;
     let t18 = qdd3 * t17;
-    let t19 = s5 * 0.1992375;
-    let t20 = qd3 * qd3;
-    let t21 = t19 * t20;
-    let t22 = c6 * c5;
-    let t23 = s6 * s5;
-    let t24 = c6 * s5;
-    let t25 = s6 * c5;
-    let t26 = t22 - t23;
-    let t27 = t24 + t25;
-    let t28 = t26 * 0.046575;
-    let t29 = qdd3 * t28;
-    let t30 = t27 * 0.046575;
-    let t31 = t20 * t30;
-    let t32 = c5 * c3;
-    let t33 = s5 * s3;
-    let t34 = c5 * s3;
-    let t35 = s5 * c3;
-    let t36 = t32 - t33;
-    let t37 = t34 + t35;
-    let t38 = t36 * 0.9625;
-    let t39 = t38 * qdd2;
-    let t40 = t37 * 0.9625;
-    let t41 = t40 * qdd1;
-    let t42 = c6 * t36;
-    let t43 = s6 * t37;
-    let t44 = c6 * t37;
-    let t45 = s6 * t36;
-    let t46 = t42 - t43;
-    let t47 = t44 + t45;
-    let t48 = t46 * 0.225;
-    let t49 = qdd2 * t48;
-    let t50 = t47 * 0.225;
-    let t51 = qdd1 * t50;
-    let t52 = t6 + t10;
-    let t53 = t18 - t16;
-    let t54 = t21 + t29;
-    let t55 = t31 + t39;
-    let t56 = t49 - t41;
-    let t57 = t52 + t53;
-    let t58 = t54 + t55;
-    let t59 = t56 - t51;
-    let t60 = t57 + t58;
-    let t61 = t59 + t60;
-    let t62 = qdd6 + qdd5;
-    let t63 = qdd3 + t62;
-    let t64 = t63 * 0.045;
-    let t65 = c6 * 0.07875;
-    let t66 = t4 * t65;
-    let t67 = s6 * 0.07875;
-    let t68 = t13 * t13;
-    let t69 = t67 * t68;
-    let t70 = t64 + t66;
-    let t71 = t29 + t69;
-    let t72 = t31 + t49;
-    let t73 = t70 + t71;
-    let t74 = t72 - t51;
-    let t75 = t73 + t74;
-    [t2, t61, t75]
+    let t19 = t16 * 0.046575;
+    let t20 = t12 * t19;
+    let t21 = c5 * c3;
+    let t22 = ::mmgen_runtime::__private::mul_add!(- s5, s3, t21);
+    let t23 = s5 * c3;
+    let t24 = ::mmgen_runtime::__private::mul_add!(c5, s3, t23);
+    let t25 = t22 * 0.9625;
+    let t26 = t24 * 0.9625;
+    let t27 = c6 * t22;
+    let t28 = ::mmgen_runtime::__private::mul_add!(- s6, t24, t27);
+    let t29 = s6 * t22;
+    let t30 = ::mmgen_runtime::__private::mul_add!(c6, t24, t29);
+    let t31 = t28 * 0.225;
+    let t32 = qdd2 * t31;
+    let t33 = t30 * 0.225;
+    let t34 = qdd1 * t33;
+    let t35 = t4 * t5;
+    let t36 = ::mmgen_runtime::__private::mul_add!(t3, 0.3308333333333333, t35);
+    let t37 = qdd3 * t10;
+    let t38 = ::mmgen_runtime::__private::mul_add!(- t6, t9, t37);
+    let t39 = ::mmgen_runtime::__private::mul_add!(t11, t12, t18);
+    let t40 = ::mmgen_runtime::__private::mul_add!(t25, qdd2, t20);
+    let t41 = ::mmgen_runtime::__private::mul_add!(- t26, qdd1, t32);
+    let t42 = t36 + t38;
+    let t43 = t39 + t40;
+    let t44 = t41 - t34;
+    let t45 = t42 + t43;
+    let t46 = t44 + t45;
+    let t47 = qdd6 + qdd5;
+    let t48 = qdd3 + t47;
+    let t49 = c6 * 0.07875;
+    let t50 = s6 * 0.07875;
+    let t51 = t7 * t7;
+    let t52 = t2 * t49;
+    let t53 = ::mmgen_runtime::__private::mul_add!(t48, 0.045, t52);
+    let t54 = ::mmgen_runtime::__private::mul_add!(t50, t51, t18);
+    let t55 = t20 + t32;
+    let t56 = t53 + t54;
+    let t57 = t55 - t34;
+    let t58 = t56 + t57;
+    [t1, t46, t58]
 }
 impl State {
     /// Arm–platform inertia coupling `H_pm = H21` (2.16), M × P, summed over the arm links only.
     #[must_use]
     #[inline]
     pub fn h_pm(&self) -> [[f64; P]; M] {
-        let t0 = self.s3_5 * 0.9625;
-        let t1 = self.s3_5_6 * 0.225;
-        let t2 = t0 + t1;
-        let t3 = -t2;
-        let t4 = 0.9625 * self.c3_5;
-        let t5 = 0.225 * self.c3_5_6;
-        let t6 = t4 + t5;
-        let t7 = self.c6 * 0.1575;
-        let t8 = self.c5 * 0.1992375;
-        let t9 = self.c5_6 * 0.046575;
-        let t10 = 0.3308333333333333 + t7;
-        let t11 = t8 + t9;
-        let t12 = t10 + t11;
-        let t13 = -t1;
-        let t14 = self.c6 * 0.07875;
-        let t15 = 0.045 + t14;
-        let t16 = t9 + t15;
-        [[0.0, 0.0, 0.0], [t3, t6, t12], [t13, t5, t16]]
+        let t0 = self.s3_5_6 * 0.225;
+        let t1 = ::mmgen_runtime::__private::mul_add!(self.s3_5, 0.9625, t0);
+        let t2 = -t1;
+        let t3 = 0.225 * self.c3_5_6;
+        let t4 = ::mmgen_runtime::__private::mul_add!(0.9625, self.c3_5, t3);
+        let t5 = self.c5_6 * 0.046575;
+        let t6 = ::mmgen_runtime::__private::mul_add!(
+            self.c6, 0.1575, 0.3308333333333333
+        );
+        let t7 = ::mmgen_runtime::__private::mul_add!(self.c5, 0.1992375, t5);
+        let t8 = t6 + t7;
+        let t9 = -t0;
+        let t10 = ::mmgen_runtime::__private::mul_add!(self.c6, 0.07875, 0.045);
+        let t11 = t5 + t10;
+        [[0.0, 0.0, 0.0], [t2, t4, t8], [t9, t3, t11]]
     }
     /// Arm inertia matrix `H_m = H22` (2.11), M × M: the fixed-base arm's.
     #[must_use]
     #[inline]
     pub fn h_m(&self) -> [[f64; M]; M] {
-        let t0 = self.c6 * 0.1575;
-        let t1 = 0.3308333333333333 + t0;
-        let t2 = self.c6 * 0.07875;
-        let t3 = 0.045 + t2;
-        [[7.0, 0.0, 0.0], [0.0, t1, t3], [0.0, t3, 0.045]]
+        let t0 = ::mmgen_runtime::__private::mul_add!(
+            self.c6, 0.1575, 0.3308333333333333
+        );
+        let t1 = ::mmgen_runtime::__private::mul_add!(self.c6, 0.07875, 0.045);
+        [[7.0, 0.0, 0.0], [0.0, t0, t1], [0.0, t1, 0.045]]
     }
     /// Coriolis and centrifugal matrix `C_pmm = [C21 C22]` (2.19, 2.23, 2.24), M × N, from the symmetric Christoffel symbols `½(∂H_ij/∂q_k + ∂H_ik/∂q_j − ∂H_jk/∂q_i)` (erratum of 2.18); in non-relative coordinates `Pᵀ C_r P` (erratum of 2.31).
     #[must_use]
@@ -274,23 +238,22 @@ impl State {
         let t0 = self.s6 * 0.07875;
         let t1 = t0 * qd6;
         let t2 = self.s5 * 0.1992375;
-        let t3 = t2 * qd3;
-        let t4 = self.s5_6 * 0.046575;
-        let t5 = qd3 * t4;
-        let t6 = t3 - t1;
-        let t7 = t5 + t6;
-        let t8 = -t1;
-        let t9 = qd6 + qd5;
-        let t10 = qd3 + t9;
-        let t11 = t0 * t10;
-        let t12 = -t11;
-        let t13 = qd3 + qd5;
-        let t14 = t0 * t13;
-        let t15 = t5 + t14;
+        let t3 = self.s5_6 * 0.046575;
+        let t4 = qd3 * t3;
+        let t5 = ::mmgen_runtime::__private::mul_add!(t2, qd3, - t1);
+        let t6 = t4 + t5;
+        let t7 = -t1;
+        let t8 = qd6 + qd5;
+        let t9 = qd3 + t8;
+        let t10 = t0 * t9;
+        let t11 = -t10;
+        let t12 = qd3 + qd5;
+        let t13 = t0 * t12;
+        let t14 = t4 + t13;
         [
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.0, t7, 0.0, t8, t12],
-            [0.0, 0.0, t15, 0.0, t14, 0.0],
+            [0.0, 0.0, t6, 0.0, t7, t11],
+            [0.0, 0.0, t14, 0.0, t13, 0.0],
         ]
     }
     /// `C_pmm q̇` (2.24), M entries.
@@ -301,23 +264,20 @@ impl State {
     pub fn c_pmm_qd(&self, qd: &[f64; N]) -> [f64; M] {
         let [_, _, qd3, _, qd5, qd6] = *qd;
         let t0 = self.s6 * 0.1575;
-        let t1 = qd6 * 0.5;
-        let t2 = qd5 + qd3;
-        let t3 = t1 + t2;
-        let t4 = qd6 * t3;
-        let t5 = t0 * t4;
-        let t6 = self.s5 * 0.1992375;
-        let t7 = qd3 * qd3;
-        let t8 = t6 * t7;
-        let t9 = self.s5_6 * 0.046575;
-        let t10 = t7 * t9;
-        let t11 = t8 - t5;
-        let t12 = t10 + t11;
-        let t13 = self.s6 * 0.07875;
-        let t14 = t2 * t2;
-        let t15 = t13 * t14;
-        let t16 = t10 + t15;
-        [0.0, t12, t16]
+        let t1 = qd5 + qd3;
+        let t2 = ::mmgen_runtime::__private::mul_add!(qd6, 0.5, t1);
+        let t3 = qd6 * t2;
+        let t4 = self.s5 * 0.1992375;
+        let t5 = qd3 * qd3;
+        let t6 = self.s5_6 * 0.046575;
+        let t7 = t5 * t6;
+        let t8 = t4 * t5;
+        let t9 = ::mmgen_runtime::__private::mul_add!(- t0, t3, t8);
+        let t10 = t7 + t9;
+        let t11 = self.s6 * 0.07875;
+        let t12 = t1 * t1;
+        let t13 = ::mmgen_runtime::__private::mul_add!(t11, t12, t7);
+        [0.0, t10, t13]
     }
     /// Arm gravity terms `g_m = g2` (2.10), M entries.
     ///
@@ -335,64 +295,53 @@ impl State {
     pub fn arm_torque(&self, qd: &[f64; N], qdd: &[f64; N]) -> [f64; M] {
         let [_, _, qd3, _, qd5, qd6] = *qd;
         let [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6] = *qdd;
-        let t0 = qdd4 * 0.1019367991845056;
-        let t1 = t0 + 1.0;
-        let t2 = t1 * 68.67;
-        let t3 = qdd6 * 0.13602015113350127;
-        let t4 = qdd5 + qdd3;
-        let t5 = t3 + t4;
-        let t6 = t5 * 0.3308333333333333;
-        let t7 = self.c6 * 0.1575;
-        let t8 = qdd6 * 0.5;
-        let t9 = t4 + t8;
-        let t10 = t7 * t9;
-        let t11 = 0.1575 * self.s6;
-        let t12 = 0.5 * qd6;
-        let t13 = qd5 + qd3;
-        let t14 = t12 + t13;
-        let t15 = qd6 * t14;
-        let t16 = t11 * t15;
-        let t17 = self.c5 * 0.1992375;
-        let t18 = qdd3 * t17;
-        let t19 = 0.1992375 * self.s5;
-        let t20 = qd3 * qd3;
-        let t21 = t19 * t20;
-        let t22 = self.c5_6 * 0.046575;
-        let t23 = qdd3 * t22;
-        let t24 = 0.046575 * self.s5_6;
-        let t25 = t20 * t24;
-        let t26 = self.c3_5 * 0.9625;
-        let t27 = t26 * qdd2;
-        let t28 = 0.9625 * self.s3_5;
-        let t29 = t28 * qdd1;
-        let t30 = self.c3_5_6 * 0.225;
-        let t31 = qdd2 * t30;
-        let t32 = 0.225 * self.s3_5_6;
-        let t33 = qdd1 * t32;
-        let t34 = t6 + t10;
-        let t35 = t18 - t16;
-        let t36 = t21 + t23;
-        let t37 = t25 + t27;
-        let t38 = t31 - t29;
-        let t39 = t34 + t35;
-        let t40 = t36 + t37;
-        let t41 = t38 - t33;
-        let t42 = t39 + t40;
-        let t43 = t41 + t42;
-        let t44 = qdd6 + qdd5;
-        let t45 = qdd3 + t44;
-        let t46 = t45 * 0.045;
-        let t47 = self.c6 * 0.07875;
-        let t48 = t4 * t47;
-        let t49 = self.s6 * 0.07875;
-        let t50 = t13 * t13;
-        let t51 = t49 * t50;
-        let t52 = t46 + t48;
-        let t53 = t23 + t51;
-        let t54 = t25 + t31;
-        let t55 = t52 + t53;
-        let t56 = t54 - t33;
-        let t57 = t55 + t56;
-        [t2, t43, t57]
+        let t0 = ::mmgen_runtime::__private::mul_add!(qdd4, 0.1019367991845056, 1.0);
+        let t1 = t0 * 68.67;
+        let t2 = qdd5 + qdd3;
+        let t3 = ::mmgen_runtime::__private::mul_add!(qdd6, 0.13602015113350127, t2);
+        let t4 = self.c6 * 0.1575;
+        let t5 = ::mmgen_runtime::__private::mul_add!(qdd6, 0.5, t2);
+        let t6 = 0.1575 * self.s6;
+        let t7 = qd5 + qd3;
+        let t8 = ::mmgen_runtime::__private::mul_add!(0.5, qd6, t7);
+        let t9 = qd6 * t8;
+        let t10 = self.c5 * 0.1992375;
+        let t11 = 0.1992375 * self.s5;
+        let t12 = qd3 * qd3;
+        let t13 = self.c5_6 * 0.046575;
+        let t14 = qdd3 * t13;
+        let t15 = 0.046575 * self.s5_6;
+        let t16 = t12 * t15;
+        let t17 = self.c3_5 * 0.9625;
+        let t18 = 0.9625 * self.s3_5;
+        let t19 = self.c3_5_6 * 0.225;
+        let t20 = qdd2 * t19;
+        let t21 = 0.225 * self.s3_5_6;
+        let t22 = qdd1 * t21;
+        let t23 = t4 * t5;
+        let t24 = ::mmgen_runtime::__private::mul_add!(t3, 0.3308333333333333, t23);
+        let t25 = qdd3 * t10;
+        let t26 = ::mmgen_runtime::__private::mul_add!(- t6, t9, t25);
+        let t27 = ::mmgen_runtime::__private::mul_add!(t11, t12, t14);
+        let t28 = ::mmgen_runtime::__private::mul_add!(t17, qdd2, t16);
+        let t29 = ::mmgen_runtime::__private::mul_add!(- t18, qdd1, t20);
+        let t30 = t24 + t26;
+        let t31 = t27 + t28;
+        let t32 = t29 - t22;
+        let t33 = t30 + t31;
+        let t34 = t32 + t33;
+        let t35 = qdd6 + qdd5;
+        let t36 = qdd3 + t35;
+        let t37 = self.c6 * 0.07875;
+        let t38 = self.s6 * 0.07875;
+        let t39 = t7 * t7;
+        let t40 = t2 * t37;
+        let t41 = ::mmgen_runtime::__private::mul_add!(t36, 0.045, t40);
+        let t42 = ::mmgen_runtime::__private::mul_add!(t38, t39, t14);
+        let t43 = t16 + t20;
+        let t44 = t41 + t42;
+        let t45 = t43 - t22;
+        let t46 = t44 + t45;
+        [t1, t34, t46]
     }
 }

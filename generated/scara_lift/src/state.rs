@@ -4,7 +4,8 @@
 #![allow(clippy::approx_constant)]
 use super::{M, N, P, POINT, TASK, TaskPose};
 /// The joint coordinates with the sine and cosine of every angle combination the
-/// model uses, computed once: one `sin_cos` per joint angle, the combinations by the
+/// model uses, computed once: the joint angles' in one call of the runtime's
+/// vectorised sine kernel (`mmgen_runtime::trig`), the combinations by the
 /// addition formulas. Build it once per control step and call its methods, so that no
 /// sine is evaluated twice.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,41 +41,37 @@ impl State {
     #[must_use]
     pub fn new(q: &[f64; N]) -> Self {
         let [_, _, q3, _, q5, q6] = *q;
-        let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-        let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-        let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
+        let ([s3, s5, s6], [c3, c5, c6]) = ::mmgen_runtime::__private::sin_cos_all([
+            q3,
+            q5,
+            q6,
+        ]);
         let t0 = c6 * c5;
-        let t1 = s6 * s5;
-        let t2 = c6 * s5;
-        let t3 = s6 * c5;
-        let t4 = t0 - t1;
-        let t5 = t2 + t3;
-        let t6 = c5 * c3;
-        let t7 = s5 * s3;
-        let t8 = c5 * s3;
-        let t9 = s5 * c3;
-        let t10 = t6 - t7;
-        let t11 = t8 + t9;
-        let t12 = c6 * t10;
-        let t13 = s6 * t11;
-        let t14 = c6 * t11;
-        let t15 = s6 * t10;
-        let t16 = t12 - t13;
-        let t17 = t14 + t15;
+        let t1 = ::mmgen_runtime::__private::mul_add!(- s6, s5, t0);
+        let t2 = s6 * c5;
+        let t3 = ::mmgen_runtime::__private::mul_add!(c6, s5, t2);
+        let t4 = c5 * c3;
+        let t5 = ::mmgen_runtime::__private::mul_add!(- s5, s3, t4);
+        let t6 = s5 * c3;
+        let t7 = ::mmgen_runtime::__private::mul_add!(c5, s3, t6);
+        let t8 = c6 * t5;
+        let t9 = ::mmgen_runtime::__private::mul_add!(- s6, t7, t8);
+        let t10 = s6 * t5;
+        let t11 = ::mmgen_runtime::__private::mul_add!(c6, t7, t10);
         Self {
             q: *q,
             c6,
             s6,
             c5,
             s5,
-            c5_6: t4,
-            s5_6: t5,
+            c5_6: t1,
+            s5_6: t3,
             c3,
             s3,
-            c3_5: t10,
-            s3_5: t11,
-            c3_5_6: t16,
-            s3_5_6: t17,
+            c3_5: t5,
+            s3_5: t7,
+            c3_5_6: t9,
+            s3_5_6: t11,
         }
     }
     /// The joint coordinates this state was built from.

@@ -4,7 +4,8 @@
 #![allow(clippy::approx_constant)]
 use super::{M, N, P, POINT, TASK, TaskPose};
 /// The joint coordinates with the sine and cosine of every angle combination the
-/// model uses, computed once: one `sin_cos` per joint angle, the combinations by the
+/// model uses, computed once: the joint angles' in one call of the runtime's
+/// vectorised sine kernel (`mmgen_runtime::trig`), the combinations by the
 /// addition formulas. Build it once per control step and call its methods, so that no
 /// sine is evaluated twice.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -348,650 +349,567 @@ impl State {
     #[must_use]
     pub fn new(q: &[f64; N]) -> Self {
         let [_, _, q3, q4, q5, q6, q7, q8, q9] = *q;
-        let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-        let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-        let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-        let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
-        let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
-        let (s8, c8) = ::mmgen_runtime::__private::sin_cos(q8);
-        let (s9, c9) = ::mmgen_runtime::__private::sin_cos(q9);
-        let t0 = c9 * c9;
-        let t1 = s9 * s9;
-        let t2 = c9 * s9;
-        let t3 = t0 - t1;
-        let t4 = t2 + t2;
-        let t5 = c9 * c8;
-        let t6 = s9 * s8;
-        let t7 = c9 * s8;
-        let t8 = s9 * c8;
-        let t9 = t5 + t6;
-        let t10 = t7 - t8;
-        let t11 = c9 * t9;
-        let t12 = s9 * t10;
-        let t13 = c9 * t10;
-        let t14 = s9 * t9;
-        let t15 = t11 + t12;
-        let t16 = t13 - t14;
-        let t17 = t5 - t6;
-        let t18 = t7 + t8;
-        let t19 = c9 * t17;
-        let t20 = s9 * t18;
-        let t21 = c9 * t18;
-        let t22 = s9 * t17;
-        let t23 = t19 - t20;
-        let t24 = t21 + t22;
-        let t25 = c8 * c8;
-        let t26 = s8 * s8;
-        let t27 = c8 * s8;
-        let t28 = t25 - t26;
-        let t29 = t27 + t27;
-        let t30 = c9 * t28;
-        let t31 = s9 * t29;
+        let ([s3, s4, s5, s6, s7, s8, s9], [c3, c4, c5, c6, c7, c8, c9]) = ::mmgen_runtime::__private::sin_cos_all([
+            q3,
+            q4,
+            q5,
+            q6,
+            q7,
+            q8,
+            q9,
+        ]);
+        let t0 = c9 * s9;
+        let t1 = c9 * c9;
+        let t2 = ::mmgen_runtime::__private::mul_add!(- s9, s9, t1);
+        let t3 = t0 + t0;
+        let t4 = c9 * c8;
+        let t5 = s9 * s8;
+        let t6 = c9 * s8;
+        let t7 = s9 * c8;
+        let t8 = t4 + t5;
+        let t9 = t6 - t7;
+        let t10 = s9 * t9;
+        let t11 = ::mmgen_runtime::__private::mul_add!(c9, t8, t10);
+        let t12 = c9 * t9;
+        let t13 = ::mmgen_runtime::__private::mul_add!(- s9, t8, t12);
+        let t14 = t4 - t5;
+        let t15 = t6 + t7;
+        let t16 = c9 * t14;
+        let t17 = ::mmgen_runtime::__private::mul_add!(- s9, t15, t16);
+        let t18 = s9 * t14;
+        let t19 = ::mmgen_runtime::__private::mul_add!(c9, t15, t18);
+        let t20 = c8 * s8;
+        let t21 = c8 * c8;
+        let t22 = ::mmgen_runtime::__private::mul_add!(- s8, s8, t21);
+        let t23 = t20 + t20;
+        let t24 = c9 * t22;
+        let t25 = s9 * t23;
+        let t26 = c9 * t23;
+        let t27 = s9 * t22;
+        let t28 = t24 + t25;
+        let t29 = t26 - t27;
+        let t30 = s9 * t29;
+        let t31 = ::mmgen_runtime::__private::mul_add!(c9, t28, t30);
         let t32 = c9 * t29;
-        let t33 = s9 * t28;
-        let t34 = t30 + t31;
-        let t35 = t32 - t33;
+        let t33 = ::mmgen_runtime::__private::mul_add!(- s9, t28, t32);
+        let t34 = t24 - t25;
+        let t35 = t26 + t27;
         let t36 = c9 * t34;
-        let t37 = s9 * t35;
-        let t38 = c9 * t35;
-        let t39 = s9 * t34;
-        let t40 = t36 + t37;
-        let t41 = t38 - t39;
-        let t42 = t30 - t31;
-        let t43 = t32 + t33;
-        let t44 = c9 * t42;
-        let t45 = s9 * t43;
-        let t46 = c9 * t43;
-        let t47 = s9 * t42;
-        let t48 = t44 - t45;
-        let t49 = t46 + t47;
-        let t50 = c7 * c6;
-        let t51 = s7 * s6;
-        let t52 = c7 * s6;
-        let t53 = s7 * c6;
-        let t54 = t50 - t51;
-        let t55 = t52 + t53;
-        let t56 = c6 * c5;
-        let t57 = s6 * s5;
-        let t58 = c6 * s5;
-        let t59 = s6 * c5;
-        let t60 = t56 - t57;
-        let t61 = t58 + t59;
-        let t62 = c7 * t60;
-        let t63 = s7 * t61;
-        let t64 = c7 * t61;
-        let t65 = s7 * t60;
-        let t66 = t62 - t63;
-        let t67 = t64 + t65;
-        let t68 = c8 * t66;
-        let t69 = s8 * t67;
-        let t70 = c8 * t67;
-        let t71 = s8 * t66;
-        let t72 = t68 + t69;
-        let t73 = t70 - t71;
-        let t74 = c8 * t72;
-        let t75 = s8 * t73;
-        let t76 = c8 * t73;
-        let t77 = s8 * t72;
-        let t78 = t74 + t75;
-        let t79 = t76 - t77;
-        let t80 = c9 * t78;
-        let t81 = s9 * t79;
-        let t82 = c9 * t79;
-        let t83 = s9 * t78;
-        let t84 = t80 + t81;
-        let t85 = t82 - t83;
-        let t86 = c9 * t84;
-        let t87 = s9 * t85;
-        let t88 = c9 * t85;
-        let t89 = s9 * t84;
-        let t90 = t86 + t87;
-        let t91 = t88 - t89;
-        let t92 = t80 - t81;
-        let t93 = t82 + t83;
-        let t94 = c9 * t92;
-        let t95 = s9 * t93;
-        let t96 = c9 * t93;
-        let t97 = s9 * t92;
-        let t98 = t94 - t95;
-        let t99 = t96 + t97;
-        let t100 = c9 * t72;
-        let t101 = s9 * t73;
-        let t102 = c9 * t73;
-        let t103 = s9 * t72;
-        let t104 = t100 + t101;
-        let t105 = t102 - t103;
+        let t37 = ::mmgen_runtime::__private::mul_add!(- s9, t35, t36);
+        let t38 = s9 * t34;
+        let t39 = ::mmgen_runtime::__private::mul_add!(c9, t35, t38);
+        let t40 = c7 * c6;
+        let t41 = ::mmgen_runtime::__private::mul_add!(- s7, s6, t40);
+        let t42 = s7 * c6;
+        let t43 = ::mmgen_runtime::__private::mul_add!(c7, s6, t42);
+        let t44 = c6 * c5;
+        let t45 = ::mmgen_runtime::__private::mul_add!(- s6, s5, t44);
+        let t46 = s6 * c5;
+        let t47 = ::mmgen_runtime::__private::mul_add!(c6, s5, t46);
+        let t48 = c7 * t45;
+        let t49 = ::mmgen_runtime::__private::mul_add!(- s7, t47, t48);
+        let t50 = s7 * t45;
+        let t51 = ::mmgen_runtime::__private::mul_add!(c7, t47, t50);
+        let t52 = c8 * t49;
+        let t53 = s8 * t51;
+        let t54 = c8 * t51;
+        let t55 = s8 * t49;
+        let t56 = t52 + t53;
+        let t57 = t54 - t55;
+        let t58 = s8 * t57;
+        let t59 = ::mmgen_runtime::__private::mul_add!(c8, t56, t58);
+        let t60 = c8 * t57;
+        let t61 = ::mmgen_runtime::__private::mul_add!(- s8, t56, t60);
+        let t62 = c9 * t59;
+        let t63 = s9 * t61;
+        let t64 = c9 * t61;
+        let t65 = s9 * t59;
+        let t66 = t62 + t63;
+        let t67 = t64 - t65;
+        let t68 = s9 * t67;
+        let t69 = ::mmgen_runtime::__private::mul_add!(c9, t66, t68);
+        let t70 = c9 * t67;
+        let t71 = ::mmgen_runtime::__private::mul_add!(- s9, t66, t70);
+        let t72 = t62 - t63;
+        let t73 = t64 + t65;
+        let t74 = c9 * t72;
+        let t75 = ::mmgen_runtime::__private::mul_add!(- s9, t73, t74);
+        let t76 = s9 * t72;
+        let t77 = ::mmgen_runtime::__private::mul_add!(c9, t73, t76);
+        let t78 = c9 * t56;
+        let t79 = s9 * t57;
+        let t80 = c9 * t57;
+        let t81 = s9 * t56;
+        let t82 = t78 + t79;
+        let t83 = t80 - t81;
+        let t84 = s9 * t83;
+        let t85 = ::mmgen_runtime::__private::mul_add!(c9, t82, t84);
+        let t86 = c9 * t83;
+        let t87 = ::mmgen_runtime::__private::mul_add!(- s9, t82, t86);
+        let t88 = t78 - t79;
+        let t89 = t80 + t81;
+        let t90 = c9 * t88;
+        let t91 = ::mmgen_runtime::__private::mul_add!(- s9, t89, t90);
+        let t92 = s9 * t88;
+        let t93 = ::mmgen_runtime::__private::mul_add!(c9, t89, t92);
+        let t94 = c9 * t49;
+        let t95 = s9 * t51;
+        let t96 = c9 * t51;
+        let t97 = s9 * t49;
+        let t98 = t94 + t95;
+        let t99 = t96 - t97;
+        let t100 = s9 * t99;
+        let t101 = ::mmgen_runtime::__private::mul_add!(c9, t98, t100);
+        let t102 = c9 * t99;
+        let t103 = ::mmgen_runtime::__private::mul_add!(- s9, t98, t102);
+        let t104 = t94 - t95;
+        let t105 = t96 + t97;
         let t106 = c9 * t104;
-        let t107 = s9 * t105;
-        let t108 = c9 * t105;
-        let t109 = s9 * t104;
-        let t110 = t106 + t107;
-        let t111 = t108 - t109;
-        let t112 = t100 - t101;
-        let t113 = t102 + t103;
-        let t114 = c9 * t112;
-        let t115 = s9 * t113;
-        let t116 = c9 * t113;
-        let t117 = s9 * t112;
-        let t118 = t114 - t115;
-        let t119 = t116 + t117;
-        let t120 = c9 * t66;
-        let t121 = s9 * t67;
-        let t122 = c9 * t67;
-        let t123 = s9 * t66;
-        let t124 = t120 + t121;
-        let t125 = t122 - t123;
-        let t126 = c9 * t124;
-        let t127 = s9 * t125;
-        let t128 = c9 * t125;
-        let t129 = s9 * t124;
-        let t130 = t126 + t127;
-        let t131 = t128 - t129;
-        let t132 = t120 - t121;
-        let t133 = t122 + t123;
-        let t134 = c9 * t132;
-        let t135 = s9 * t133;
-        let t136 = c9 * t133;
-        let t137 = s9 * t132;
-        let t138 = t134 - t135;
-        let t139 = t136 + t137;
-        let t140 = t68 - t69;
-        let t141 = t70 + t71;
-        let t142 = c9 * t140;
-        let t143 = s9 * t141;
-        let t144 = c9 * t141;
-        let t145 = s9 * t140;
-        let t146 = t142 + t143;
-        let t147 = t144 - t145;
-        let t148 = c9 * t146;
-        let t149 = s9 * t147;
-        let t150 = c9 * t147;
-        let t151 = s9 * t146;
-        let t152 = t148 + t149;
-        let t153 = t150 - t151;
-        let t154 = t142 - t143;
-        let t155 = t144 + t145;
-        let t156 = c9 * t154;
-        let t157 = s9 * t155;
-        let t158 = c9 * t155;
-        let t159 = s9 * t154;
-        let t160 = t156 - t157;
-        let t161 = t158 + t159;
-        let t162 = c8 * t140;
-        let t163 = s8 * t141;
-        let t164 = c8 * t141;
-        let t165 = s8 * t140;
-        let t166 = t162 - t163;
-        let t167 = t164 + t165;
-        let t168 = c9 * t166;
-        let t169 = s9 * t167;
-        let t170 = c9 * t167;
-        let t171 = s9 * t166;
-        let t172 = t168 + t169;
-        let t173 = t170 - t171;
-        let t174 = c9 * t172;
-        let t175 = s9 * t173;
-        let t176 = c9 * t173;
-        let t177 = s9 * t172;
-        let t178 = t174 + t175;
-        let t179 = t176 - t177;
-        let t180 = t168 - t169;
-        let t181 = t170 + t171;
-        let t182 = c9 * t180;
+        let t107 = ::mmgen_runtime::__private::mul_add!(- s9, t105, t106);
+        let t108 = s9 * t104;
+        let t109 = ::mmgen_runtime::__private::mul_add!(c9, t105, t108);
+        let t110 = t52 - t53;
+        let t111 = t54 + t55;
+        let t112 = c9 * t110;
+        let t113 = s9 * t111;
+        let t114 = c9 * t111;
+        let t115 = s9 * t110;
+        let t116 = t112 + t113;
+        let t117 = t114 - t115;
+        let t118 = s9 * t117;
+        let t119 = ::mmgen_runtime::__private::mul_add!(c9, t116, t118);
+        let t120 = c9 * t117;
+        let t121 = ::mmgen_runtime::__private::mul_add!(- s9, t116, t120);
+        let t122 = t112 - t113;
+        let t123 = t114 + t115;
+        let t124 = c9 * t122;
+        let t125 = ::mmgen_runtime::__private::mul_add!(- s9, t123, t124);
+        let t126 = s9 * t122;
+        let t127 = ::mmgen_runtime::__private::mul_add!(c9, t123, t126);
+        let t128 = c8 * t110;
+        let t129 = ::mmgen_runtime::__private::mul_add!(- s8, t111, t128);
+        let t130 = s8 * t110;
+        let t131 = ::mmgen_runtime::__private::mul_add!(c8, t111, t130);
+        let t132 = c9 * t129;
+        let t133 = s9 * t131;
+        let t134 = c9 * t131;
+        let t135 = s9 * t129;
+        let t136 = t132 + t133;
+        let t137 = t134 - t135;
+        let t138 = s9 * t137;
+        let t139 = ::mmgen_runtime::__private::mul_add!(c9, t136, t138);
+        let t140 = c9 * t137;
+        let t141 = ::mmgen_runtime::__private::mul_add!(- s9, t136, t140);
+        let t142 = t132 - t133;
+        let t143 = t134 + t135;
+        let t144 = c9 * t142;
+        let t145 = ::mmgen_runtime::__private::mul_add!(- s9, t143, t144);
+        let t146 = s9 * t142;
+        let t147 = ::mmgen_runtime::__private::mul_add!(c9, t143, t146);
+        let t148 = c5 * s5;
+        let t149 = c5 * c5;
+        let t150 = ::mmgen_runtime::__private::mul_add!(- s5, s5, t149);
+        let t151 = t148 + t148;
+        let t152 = c6 * t150;
+        let t153 = ::mmgen_runtime::__private::mul_add!(- s6, t151, t152);
+        let t154 = s6 * t150;
+        let t155 = ::mmgen_runtime::__private::mul_add!(c6, t151, t154);
+        let t156 = c7 * t153;
+        let t157 = ::mmgen_runtime::__private::mul_add!(- s7, t155, t156);
+        let t158 = s7 * t153;
+        let t159 = ::mmgen_runtime::__private::mul_add!(c7, t155, t158);
+        let t160 = c6 * t153;
+        let t161 = ::mmgen_runtime::__private::mul_add!(- s6, t155, t160);
+        let t162 = s6 * t153;
+        let t163 = ::mmgen_runtime::__private::mul_add!(c6, t155, t162);
+        let t164 = c7 * t161;
+        let t165 = ::mmgen_runtime::__private::mul_add!(- s7, t163, t164);
+        let t166 = s7 * t161;
+        let t167 = ::mmgen_runtime::__private::mul_add!(c7, t163, t166);
+        let t168 = c7 * t165;
+        let t169 = ::mmgen_runtime::__private::mul_add!(- s7, t167, t168);
+        let t170 = s7 * t165;
+        let t171 = ::mmgen_runtime::__private::mul_add!(c7, t167, t170);
+        let t172 = c8 * t169;
+        let t173 = s8 * t171;
+        let t174 = c8 * t171;
+        let t175 = s8 * t169;
+        let t176 = t172 + t173;
+        let t177 = t174 - t175;
+        let t178 = s8 * t177;
+        let t179 = ::mmgen_runtime::__private::mul_add!(c8, t176, t178);
+        let t180 = c8 * t177;
+        let t181 = ::mmgen_runtime::__private::mul_add!(- s8, t176, t180);
+        let t182 = c9 * t179;
         let t183 = s9 * t181;
         let t184 = c9 * t181;
-        let t185 = s9 * t180;
-        let t186 = t182 - t183;
-        let t187 = t184 + t185;
-        let t188 = c5 * c5;
-        let t189 = s5 * s5;
-        let t190 = c5 * s5;
-        let t191 = t188 - t189;
-        let t192 = t190 + t190;
-        let t193 = c6 * t191;
-        let t194 = s6 * t192;
-        let t195 = c6 * t192;
-        let t196 = s6 * t191;
-        let t197 = t193 - t194;
-        let t198 = t195 + t196;
-        let t199 = c7 * t197;
-        let t200 = s7 * t198;
-        let t201 = c7 * t198;
-        let t202 = s7 * t197;
-        let t203 = t199 - t200;
-        let t204 = t201 + t202;
-        let t205 = c6 * t197;
-        let t206 = s6 * t198;
-        let t207 = c6 * t198;
-        let t208 = s6 * t197;
-        let t209 = t205 - t206;
-        let t210 = t207 + t208;
-        let t211 = c7 * t209;
-        let t212 = s7 * t210;
-        let t213 = c7 * t210;
-        let t214 = s7 * t209;
-        let t215 = t211 - t212;
-        let t216 = t213 + t214;
-        let t217 = c7 * t215;
-        let t218 = s7 * t216;
-        let t219 = c7 * t216;
-        let t220 = s7 * t215;
-        let t221 = t217 - t218;
-        let t222 = t219 + t220;
-        let t223 = c8 * t221;
-        let t224 = s8 * t222;
-        let t225 = c8 * t222;
-        let t226 = s8 * t221;
-        let t227 = t223 + t224;
-        let t228 = t225 - t226;
-        let t229 = c8 * t227;
-        let t230 = s8 * t228;
-        let t231 = c8 * t228;
-        let t232 = s8 * t227;
-        let t233 = t229 + t230;
-        let t234 = t231 - t232;
-        let t235 = c9 * t233;
-        let t236 = s9 * t234;
-        let t237 = c9 * t234;
-        let t238 = s9 * t233;
-        let t239 = t235 + t236;
-        let t240 = t237 - t238;
-        let t241 = c9 * t239;
-        let t242 = s9 * t240;
-        let t243 = c9 * t240;
-        let t244 = s9 * t239;
-        let t245 = t241 + t242;
-        let t246 = t243 - t244;
-        let t247 = t235 - t236;
-        let t248 = t237 + t238;
-        let t249 = c9 * t247;
-        let t250 = s9 * t248;
-        let t251 = c9 * t248;
-        let t252 = s9 * t247;
-        let t253 = t249 - t250;
-        let t254 = t251 + t252;
-        let t255 = c9 * t227;
-        let t256 = s9 * t228;
-        let t257 = c9 * t228;
-        let t258 = s9 * t227;
-        let t259 = t255 + t256;
-        let t260 = t257 - t258;
-        let t261 = c9 * t259;
-        let t262 = s9 * t260;
-        let t263 = c9 * t260;
-        let t264 = s9 * t259;
-        let t265 = t261 + t262;
-        let t266 = t263 - t264;
-        let t267 = t255 - t256;
-        let t268 = t257 + t258;
-        let t269 = c9 * t267;
-        let t270 = s9 * t268;
-        let t271 = c9 * t268;
-        let t272 = s9 * t267;
-        let t273 = t269 - t270;
-        let t274 = t271 + t272;
-        let t275 = c9 * t221;
-        let t276 = s9 * t222;
-        let t277 = c9 * t222;
-        let t278 = s9 * t221;
-        let t279 = t275 + t276;
-        let t280 = t277 - t278;
-        let t281 = c9 * t279;
-        let t282 = s9 * t280;
-        let t283 = c9 * t280;
-        let t284 = s9 * t279;
-        let t285 = t281 + t282;
-        let t286 = t283 - t284;
-        let t287 = t275 - t276;
-        let t288 = t277 + t278;
-        let t289 = c9 * t287;
-        let t290 = s9 * t288;
-        let t291 = c9 * t288;
-        let t292 = s9 * t287;
-        let t293 = t289 - t290;
-        let t294 = t291 + t292;
-        let t295 = t223 - t224;
-        let t296 = t225 + t226;
-        let t297 = c9 * t295;
-        let t298 = s9 * t296;
-        let t299 = c9 * t296;
-        let t300 = s9 * t295;
-        let t301 = t297 + t298;
-        let t302 = t299 - t300;
-        let t303 = c9 * t301;
-        let t304 = s9 * t302;
-        let t305 = c9 * t302;
-        let t306 = s9 * t301;
-        let t307 = t303 + t304;
-        let t308 = t305 - t306;
-        let t309 = t297 - t298;
-        let t310 = t299 + t300;
-        let t311 = c9 * t309;
-        let t312 = s9 * t310;
-        let t313 = c9 * t310;
-        let t314 = s9 * t309;
-        let t315 = t311 - t312;
-        let t316 = t313 + t314;
-        let t317 = c8 * t295;
-        let t318 = s8 * t296;
-        let t319 = c8 * t296;
-        let t320 = s8 * t295;
-        let t321 = t317 - t318;
-        let t322 = t319 + t320;
-        let t323 = c9 * t321;
-        let t324 = s9 * t322;
-        let t325 = c9 * t322;
-        let t326 = s9 * t321;
-        let t327 = t323 + t324;
-        let t328 = t325 - t326;
-        let t329 = c9 * t327;
-        let t330 = s9 * t328;
-        let t331 = c9 * t328;
-        let t332 = s9 * t327;
-        let t333 = t329 + t330;
-        let t334 = t331 - t332;
-        let t335 = t323 - t324;
-        let t336 = t325 + t326;
-        let t337 = c9 * t335;
-        let t338 = s9 * t336;
-        let t339 = c9 * t336;
-        let t340 = s9 * t335;
-        let t341 = t337 - t338;
-        let t342 = t339 + t340;
-        let t343 = c4 * c3;
-        let t344 = s4 * s3;
-        let t345 = c4 * s3;
-        let t346 = s4 * c3;
-        let t347 = t343 - t344;
-        let t348 = t345 + t346;
-        let t349 = c5 * t347;
-        let t350 = s5 * t348;
-        let t351 = c5 * t348;
-        let t352 = s5 * t347;
-        let t353 = t349 + t350;
-        let t354 = t351 - t352;
-        let t355 = c6 * t353;
-        let t356 = s6 * t354;
-        let t357 = c6 * t354;
-        let t358 = s6 * t353;
-        let t359 = t355 + t356;
-        let t360 = t357 - t358;
-        let t361 = c7 * t359;
-        let t362 = s7 * t360;
-        let t363 = c7 * t360;
-        let t364 = s7 * t359;
-        let t365 = t361 + t362;
-        let t366 = t363 - t364;
-        let t367 = c8 * t365;
-        let t368 = s8 * t366;
-        let t369 = c8 * t366;
-        let t370 = s8 * t365;
-        let t371 = t367 + t368;
-        let t372 = t369 - t370;
-        let t373 = c9 * t371;
-        let t374 = s9 * t372;
-        let t375 = c9 * t372;
-        let t376 = s9 * t371;
-        let t377 = t373 + t374;
-        let t378 = t375 - t376;
-        let t379 = t373 - t374;
-        let t380 = t375 + t376;
-        let t381 = c9 * t365;
-        let t382 = s9 * t366;
-        let t383 = c9 * t366;
-        let t384 = s9 * t365;
-        let t385 = t381 + t382;
-        let t386 = t383 - t384;
-        let t387 = t381 - t382;
-        let t388 = t383 + t384;
-        let t389 = t367 - t368;
-        let t390 = t369 + t370;
-        let t391 = c9 * t389;
-        let t392 = s9 * t390;
-        let t393 = c9 * t390;
-        let t394 = s9 * t389;
-        let t395 = t391 + t392;
-        let t396 = t393 - t394;
-        let t397 = t391 - t392;
-        let t398 = t393 + t394;
-        let t399 = c8 * t347;
-        let t400 = s8 * t348;
-        let t401 = c8 * t348;
-        let t402 = s8 * t347;
-        let t403 = t399 + t400;
-        let t404 = t401 - t402;
-        let t405 = c9 * t403;
-        let t406 = s9 * t404;
-        let t407 = c9 * t404;
-        let t408 = s9 * t403;
-        let t409 = t405 + t406;
-        let t410 = t407 - t408;
-        let t411 = t405 - t406;
-        let t412 = t407 + t408;
-        let t413 = t399 - t400;
-        let t414 = t401 + t402;
-        let t415 = c9 * t413;
-        let t416 = s9 * t414;
-        let t417 = c9 * t414;
-        let t418 = s9 * t413;
-        let t419 = t415 + t416;
-        let t420 = t417 - t418;
-        let t421 = t415 - t416;
-        let t422 = t417 + t418;
-        let t423 = t349 - t350;
-        let t424 = t351 + t352;
-        let t425 = c6 * t423;
-        let t426 = s6 * t424;
-        let t427 = c6 * t424;
-        let t428 = s6 * t423;
-        let t429 = t425 - t426;
-        let t430 = t427 + t428;
-        let t431 = c7 * t429;
-        let t432 = s7 * t430;
-        let t433 = c7 * t430;
-        let t434 = s7 * t429;
-        let t435 = t431 - t432;
-        let t436 = t433 + t434;
-        let t437 = c8 * t435;
-        let t438 = s8 * t436;
-        let t439 = c8 * t436;
-        let t440 = s8 * t435;
-        let t441 = t437 + t438;
-        let t442 = t439 - t440;
-        let t443 = c9 * t441;
-        let t444 = s9 * t442;
-        let t445 = c9 * t442;
-        let t446 = s9 * t441;
-        let t447 = t443 + t444;
-        let t448 = t445 - t446;
-        let t449 = t443 - t444;
-        let t450 = t445 + t446;
-        let t451 = c9 * t435;
-        let t452 = s9 * t436;
-        let t453 = c9 * t436;
-        let t454 = s9 * t435;
-        let t455 = t451 + t452;
-        let t456 = t453 - t454;
-        let t457 = t451 - t452;
-        let t458 = t453 + t454;
-        let t459 = t437 - t438;
-        let t460 = t439 + t440;
-        let t461 = c9 * t459;
-        let t462 = s9 * t460;
-        let t463 = c9 * t460;
-        let t464 = s9 * t459;
-        let t465 = t461 + t462;
-        let t466 = t463 - t464;
-        let t467 = t461 - t462;
-        let t468 = t463 + t464;
+        let t185 = s9 * t179;
+        let t186 = t182 + t183;
+        let t187 = t184 - t185;
+        let t188 = s9 * t187;
+        let t189 = ::mmgen_runtime::__private::mul_add!(c9, t186, t188);
+        let t190 = c9 * t187;
+        let t191 = ::mmgen_runtime::__private::mul_add!(- s9, t186, t190);
+        let t192 = t182 - t183;
+        let t193 = t184 + t185;
+        let t194 = c9 * t192;
+        let t195 = ::mmgen_runtime::__private::mul_add!(- s9, t193, t194);
+        let t196 = s9 * t192;
+        let t197 = ::mmgen_runtime::__private::mul_add!(c9, t193, t196);
+        let t198 = c9 * t176;
+        let t199 = s9 * t177;
+        let t200 = c9 * t177;
+        let t201 = s9 * t176;
+        let t202 = t198 + t199;
+        let t203 = t200 - t201;
+        let t204 = s9 * t203;
+        let t205 = ::mmgen_runtime::__private::mul_add!(c9, t202, t204);
+        let t206 = c9 * t203;
+        let t207 = ::mmgen_runtime::__private::mul_add!(- s9, t202, t206);
+        let t208 = t198 - t199;
+        let t209 = t200 + t201;
+        let t210 = c9 * t208;
+        let t211 = ::mmgen_runtime::__private::mul_add!(- s9, t209, t210);
+        let t212 = s9 * t208;
+        let t213 = ::mmgen_runtime::__private::mul_add!(c9, t209, t212);
+        let t214 = c9 * t169;
+        let t215 = s9 * t171;
+        let t216 = c9 * t171;
+        let t217 = s9 * t169;
+        let t218 = t214 + t215;
+        let t219 = t216 - t217;
+        let t220 = s9 * t219;
+        let t221 = ::mmgen_runtime::__private::mul_add!(c9, t218, t220);
+        let t222 = c9 * t219;
+        let t223 = ::mmgen_runtime::__private::mul_add!(- s9, t218, t222);
+        let t224 = t214 - t215;
+        let t225 = t216 + t217;
+        let t226 = c9 * t224;
+        let t227 = ::mmgen_runtime::__private::mul_add!(- s9, t225, t226);
+        let t228 = s9 * t224;
+        let t229 = ::mmgen_runtime::__private::mul_add!(c9, t225, t228);
+        let t230 = t172 - t173;
+        let t231 = t174 + t175;
+        let t232 = c9 * t230;
+        let t233 = s9 * t231;
+        let t234 = c9 * t231;
+        let t235 = s9 * t230;
+        let t236 = t232 + t233;
+        let t237 = t234 - t235;
+        let t238 = s9 * t237;
+        let t239 = ::mmgen_runtime::__private::mul_add!(c9, t236, t238);
+        let t240 = c9 * t237;
+        let t241 = ::mmgen_runtime::__private::mul_add!(- s9, t236, t240);
+        let t242 = t232 - t233;
+        let t243 = t234 + t235;
+        let t244 = c9 * t242;
+        let t245 = ::mmgen_runtime::__private::mul_add!(- s9, t243, t244);
+        let t246 = s9 * t242;
+        let t247 = ::mmgen_runtime::__private::mul_add!(c9, t243, t246);
+        let t248 = c8 * t230;
+        let t249 = ::mmgen_runtime::__private::mul_add!(- s8, t231, t248);
+        let t250 = s8 * t230;
+        let t251 = ::mmgen_runtime::__private::mul_add!(c8, t231, t250);
+        let t252 = c9 * t249;
+        let t253 = s9 * t251;
+        let t254 = c9 * t251;
+        let t255 = s9 * t249;
+        let t256 = t252 + t253;
+        let t257 = t254 - t255;
+        let t258 = s9 * t257;
+        let t259 = ::mmgen_runtime::__private::mul_add!(c9, t256, t258);
+        let t260 = c9 * t257;
+        let t261 = ::mmgen_runtime::__private::mul_add!(- s9, t256, t260);
+        let t262 = t252 - t253;
+        let t263 = t254 + t255;
+        let t264 = c9 * t262;
+        let t265 = ::mmgen_runtime::__private::mul_add!(- s9, t263, t264);
+        let t266 = s9 * t262;
+        let t267 = ::mmgen_runtime::__private::mul_add!(c9, t263, t266);
+        let t268 = c4 * c3;
+        let t269 = ::mmgen_runtime::__private::mul_add!(- s4, s3, t268);
+        let t270 = s4 * c3;
+        let t271 = ::mmgen_runtime::__private::mul_add!(c4, s3, t270);
+        let t272 = c5 * t269;
+        let t273 = s5 * t271;
+        let t274 = c5 * t271;
+        let t275 = s5 * t269;
+        let t276 = t272 + t273;
+        let t277 = t274 - t275;
+        let t278 = s6 * t277;
+        let t279 = ::mmgen_runtime::__private::mul_add!(c6, t276, t278);
+        let t280 = c6 * t277;
+        let t281 = ::mmgen_runtime::__private::mul_add!(- s6, t276, t280);
+        let t282 = s7 * t281;
+        let t283 = ::mmgen_runtime::__private::mul_add!(c7, t279, t282);
+        let t284 = c7 * t281;
+        let t285 = ::mmgen_runtime::__private::mul_add!(- s7, t279, t284);
+        let t286 = c8 * t283;
+        let t287 = s8 * t285;
+        let t288 = c8 * t285;
+        let t289 = s8 * t283;
+        let t290 = t286 + t287;
+        let t291 = t288 - t289;
+        let t292 = c9 * t290;
+        let t293 = s9 * t291;
+        let t294 = c9 * t291;
+        let t295 = s9 * t290;
+        let t296 = t292 + t293;
+        let t297 = t294 - t295;
+        let t298 = t292 - t293;
+        let t299 = t294 + t295;
+        let t300 = c9 * t283;
+        let t301 = s9 * t285;
+        let t302 = c9 * t285;
+        let t303 = s9 * t283;
+        let t304 = t300 + t301;
+        let t305 = t302 - t303;
+        let t306 = t300 - t301;
+        let t307 = t302 + t303;
+        let t308 = t286 - t287;
+        let t309 = t288 + t289;
+        let t310 = c9 * t308;
+        let t311 = s9 * t309;
+        let t312 = c9 * t309;
+        let t313 = s9 * t308;
+        let t314 = t310 + t311;
+        let t315 = t312 - t313;
+        let t316 = t310 - t311;
+        let t317 = t312 + t313;
+        let t318 = c8 * t269;
+        let t319 = s8 * t271;
+        let t320 = c8 * t271;
+        let t321 = s8 * t269;
+        let t322 = t318 + t319;
+        let t323 = t320 - t321;
+        let t324 = c9 * t322;
+        let t325 = s9 * t323;
+        let t326 = c9 * t323;
+        let t327 = s9 * t322;
+        let t328 = t324 + t325;
+        let t329 = t326 - t327;
+        let t330 = t324 - t325;
+        let t331 = t326 + t327;
+        let t332 = t318 - t319;
+        let t333 = t320 + t321;
+        let t334 = c9 * t332;
+        let t335 = s9 * t333;
+        let t336 = c9 * t333;
+        let t337 = s9 * t332;
+        let t338 = t334 + t335;
+        let t339 = t336 - t337;
+        let t340 = t334 - t335;
+        let t341 = t336 + t337;
+        let t342 = t272 - t273;
+        let t343 = t274 + t275;
+        let t344 = c6 * t342;
+        let t345 = ::mmgen_runtime::__private::mul_add!(- s6, t343, t344);
+        let t346 = s6 * t342;
+        let t347 = ::mmgen_runtime::__private::mul_add!(c6, t343, t346);
+        let t348 = c7 * t345;
+        let t349 = ::mmgen_runtime::__private::mul_add!(- s7, t347, t348);
+        let t350 = s7 * t345;
+        let t351 = ::mmgen_runtime::__private::mul_add!(c7, t347, t350);
+        let t352 = c8 * t349;
+        let t353 = s8 * t351;
+        let t354 = c8 * t351;
+        let t355 = s8 * t349;
+        let t356 = t352 + t353;
+        let t357 = t354 - t355;
+        let t358 = c9 * t356;
+        let t359 = s9 * t357;
+        let t360 = c9 * t357;
+        let t361 = s9 * t356;
+        let t362 = t358 + t359;
+        let t363 = t360 - t361;
+        let t364 = t358 - t359;
+        let t365 = t360 + t361;
+        let t366 = c9 * t349;
+        let t367 = s9 * t351;
+        let t368 = c9 * t351;
+        let t369 = s9 * t349;
+        let t370 = t366 + t367;
+        let t371 = t368 - t369;
+        let t372 = t366 - t367;
+        let t373 = t368 + t369;
+        let t374 = t352 - t353;
+        let t375 = t354 + t355;
+        let t376 = c9 * t374;
+        let t377 = s9 * t375;
+        let t378 = c9 * t375;
+        let t379 = s9 * t374;
+        let t380 = t376 + t377;
+        let t381 = t378 - t379;
+        let t382 = t376 - t377;
+        let t383 = t378 + t379;
         Self {
             q: *q,
             c9,
             s9,
-            c2x9: t3,
-            s2x9: t4,
-            c8_m2x9: t15,
-            s8_m2x9: t16,
+            c2x9: t2,
+            s2x9: t3,
+            c8_m2x9: t11,
+            s8_m2x9: t13,
             c8,
             s8,
-            c8_2x9: t23,
-            s8_2x9: t24,
-            c2x8_m2x9: t40,
-            s2x8_m2x9: t41,
-            c2x8: t28,
-            s2x8: t29,
-            c2x8_2x9: t48,
-            s2x8_2x9: t49,
+            c8_2x9: t17,
+            s8_2x9: t19,
+            c2x8_m2x9: t31,
+            s2x8_m2x9: t33,
+            c2x8: t22,
+            s2x8: t23,
+            c2x8_2x9: t37,
+            s2x8_2x9: t39,
             c7,
             s7,
             c6,
             s6,
-            c6_7: t54,
-            s6_7: t55,
+            c6_7: t41,
+            s6_7: t43,
             c5,
             s5,
-            c5_6: t60,
-            s5_6: t61,
-            c5_6_7_m2x8_m2x9: t90,
-            s5_6_7_m2x8_m2x9: t91,
-            c5_6_7_m2x8: t78,
-            s5_6_7_m2x8: t79,
-            c5_6_7_m2x8_2x9: t98,
-            s5_6_7_m2x8_2x9: t99,
-            c5_6_7_m8_m2x9: t110,
-            s5_6_7_m8_m2x9: t111,
-            c5_6_7_m8_m9: t104,
-            s5_6_7_m8_m9: t105,
-            c5_6_7_m8: t72,
-            s5_6_7_m8: t73,
-            c5_6_7_m8_9: t112,
-            s5_6_7_m8_9: t113,
-            c5_6_7_m8_2x9: t118,
-            s5_6_7_m8_2x9: t119,
-            c5_6_7_m2x9: t130,
-            s5_6_7_m2x9: t131,
-            c5_6_7_m9: t124,
-            s5_6_7_m9: t125,
-            c5_6_7: t66,
-            s5_6_7: t67,
-            c5_6_7_9: t132,
-            s5_6_7_9: t133,
-            c5_6_7_2x9: t138,
-            s5_6_7_2x9: t139,
-            c5_6_7_8_m2x9: t152,
-            s5_6_7_8_m2x9: t153,
-            c5_6_7_8_m9: t146,
-            s5_6_7_8_m9: t147,
-            c5_6_7_8: t140,
-            s5_6_7_8: t141,
-            c5_6_7_8_9: t154,
-            s5_6_7_8_9: t155,
-            c5_6_7_8_2x9: t160,
-            s5_6_7_8_2x9: t161,
-            c5_6_7_2x8_m2x9: t178,
-            s5_6_7_2x8_m2x9: t179,
-            c5_6_7_2x8: t166,
-            s5_6_7_2x8: t167,
-            c5_6_7_2x8_2x9: t186,
-            s5_6_7_2x8_2x9: t187,
-            c2x5: t191,
-            s2x5: t192,
-            c2x5_6: t197,
-            s2x5_6: t198,
-            c2x5_6_7: t203,
-            s2x5_6_7: t204,
-            c2x5_2x6: t209,
-            s2x5_2x6: t210,
-            c2x5_2x6_7: t215,
-            s2x5_2x6_7: t216,
-            c2x5_2x6_2x7_m2x8_m2x9: t245,
-            s2x5_2x6_2x7_m2x8_m2x9: t246,
-            c2x5_2x6_2x7_m2x8: t233,
-            s2x5_2x6_2x7_m2x8: t234,
-            c2x5_2x6_2x7_m2x8_2x9: t253,
-            s2x5_2x6_2x7_m2x8_2x9: t254,
-            c2x5_2x6_2x7_m8_m2x9: t265,
-            s2x5_2x6_2x7_m8_m2x9: t266,
-            c2x5_2x6_2x7_m8_2x9: t273,
-            s2x5_2x6_2x7_m8_2x9: t274,
-            c2x5_2x6_2x7_m2x9: t285,
-            s2x5_2x6_2x7_m2x9: t286,
-            c2x5_2x6_2x7: t221,
-            s2x5_2x6_2x7: t222,
-            c2x5_2x6_2x7_2x9: t293,
-            s2x5_2x6_2x7_2x9: t294,
-            c2x5_2x6_2x7_8_m2x9: t307,
-            s2x5_2x6_2x7_8_m2x9: t308,
-            c2x5_2x6_2x7_8_2x9: t315,
-            s2x5_2x6_2x7_8_2x9: t316,
-            c2x5_2x6_2x7_2x8_m2x9: t333,
-            s2x5_2x6_2x7_2x8_m2x9: t334,
-            c2x5_2x6_2x7_2x8: t321,
-            s2x5_2x6_2x7_2x8: t322,
-            c2x5_2x6_2x7_2x8_2x9: t341,
-            s2x5_2x6_2x7_2x8_2x9: t342,
+            c5_6: t45,
+            s5_6: t47,
+            c5_6_7_m2x8_m2x9: t69,
+            s5_6_7_m2x8_m2x9: t71,
+            c5_6_7_m2x8: t59,
+            s5_6_7_m2x8: t61,
+            c5_6_7_m2x8_2x9: t75,
+            s5_6_7_m2x8_2x9: t77,
+            c5_6_7_m8_m2x9: t85,
+            s5_6_7_m8_m2x9: t87,
+            c5_6_7_m8_m9: t82,
+            s5_6_7_m8_m9: t83,
+            c5_6_7_m8: t56,
+            s5_6_7_m8: t57,
+            c5_6_7_m8_9: t88,
+            s5_6_7_m8_9: t89,
+            c5_6_7_m8_2x9: t91,
+            s5_6_7_m8_2x9: t93,
+            c5_6_7_m2x9: t101,
+            s5_6_7_m2x9: t103,
+            c5_6_7_m9: t98,
+            s5_6_7_m9: t99,
+            c5_6_7: t49,
+            s5_6_7: t51,
+            c5_6_7_9: t104,
+            s5_6_7_9: t105,
+            c5_6_7_2x9: t107,
+            s5_6_7_2x9: t109,
+            c5_6_7_8_m2x9: t119,
+            s5_6_7_8_m2x9: t121,
+            c5_6_7_8_m9: t116,
+            s5_6_7_8_m9: t117,
+            c5_6_7_8: t110,
+            s5_6_7_8: t111,
+            c5_6_7_8_9: t122,
+            s5_6_7_8_9: t123,
+            c5_6_7_8_2x9: t125,
+            s5_6_7_8_2x9: t127,
+            c5_6_7_2x8_m2x9: t139,
+            s5_6_7_2x8_m2x9: t141,
+            c5_6_7_2x8: t129,
+            s5_6_7_2x8: t131,
+            c5_6_7_2x8_2x9: t145,
+            s5_6_7_2x8_2x9: t147,
+            c2x5: t150,
+            s2x5: t151,
+            c2x5_6: t153,
+            s2x5_6: t155,
+            c2x5_6_7: t157,
+            s2x5_6_7: t159,
+            c2x5_2x6: t161,
+            s2x5_2x6: t163,
+            c2x5_2x6_7: t165,
+            s2x5_2x6_7: t167,
+            c2x5_2x6_2x7_m2x8_m2x9: t189,
+            s2x5_2x6_2x7_m2x8_m2x9: t191,
+            c2x5_2x6_2x7_m2x8: t179,
+            s2x5_2x6_2x7_m2x8: t181,
+            c2x5_2x6_2x7_m2x8_2x9: t195,
+            s2x5_2x6_2x7_m2x8_2x9: t197,
+            c2x5_2x6_2x7_m8_m2x9: t205,
+            s2x5_2x6_2x7_m8_m2x9: t207,
+            c2x5_2x6_2x7_m8_2x9: t211,
+            s2x5_2x6_2x7_m8_2x9: t213,
+            c2x5_2x6_2x7_m2x9: t221,
+            s2x5_2x6_2x7_m2x9: t223,
+            c2x5_2x6_2x7: t169,
+            s2x5_2x6_2x7: t171,
+            c2x5_2x6_2x7_2x9: t227,
+            s2x5_2x6_2x7_2x9: t229,
+            c2x5_2x6_2x7_8_m2x9: t239,
+            s2x5_2x6_2x7_8_m2x9: t241,
+            c2x5_2x6_2x7_8_2x9: t245,
+            s2x5_2x6_2x7_8_2x9: t247,
+            c2x5_2x6_2x7_2x8_m2x9: t259,
+            s2x5_2x6_2x7_2x8_m2x9: t261,
+            c2x5_2x6_2x7_2x8: t249,
+            s2x5_2x6_2x7_2x8: t251,
+            c2x5_2x6_2x7_2x8_2x9: t265,
+            s2x5_2x6_2x7_2x8_2x9: t267,
             c4,
             s4,
             c3,
             s3,
-            c3_4_m5_m6_m7_m8_m9: t377,
-            s3_4_m5_m6_m7_m8_m9: t378,
-            c3_4_m5_m6_m7_m8: t371,
-            s3_4_m5_m6_m7_m8: t372,
-            c3_4_m5_m6_m7_m8_9: t379,
-            s3_4_m5_m6_m7_m8_9: t380,
-            c3_4_m5_m6_m7_m9: t385,
-            s3_4_m5_m6_m7_m9: t386,
-            c3_4_m5_m6_m7: t365,
-            s3_4_m5_m6_m7: t366,
-            c3_4_m5_m6_m7_9: t387,
-            s3_4_m5_m6_m7_9: t388,
-            c3_4_m5_m6_m7_8_m9: t395,
-            s3_4_m5_m6_m7_8_m9: t396,
-            c3_4_m5_m6_m7_8: t389,
-            s3_4_m5_m6_m7_8: t390,
-            c3_4_m5_m6_m7_8_9: t397,
-            s3_4_m5_m6_m7_8_9: t398,
-            c3_4_m5_m6: t359,
-            s3_4_m5_m6: t360,
-            c3_4_m5: t353,
-            s3_4_m5: t354,
-            c3_4_m8_m9: t409,
-            s3_4_m8_m9: t410,
-            c3_4_m8: t403,
-            s3_4_m8: t404,
-            c3_4_m8_9: t411,
-            s3_4_m8_9: t412,
-            c3_4: t347,
-            s3_4: t348,
-            c3_4_8_m9: t419,
-            s3_4_8_m9: t420,
-            c3_4_8: t413,
-            s3_4_8: t414,
-            c3_4_8_9: t421,
-            s3_4_8_9: t422,
-            c3_4_5: t423,
-            s3_4_5: t424,
-            c3_4_5_6: t429,
-            s3_4_5_6: t430,
-            c3_4_5_6_7_m8_m9: t447,
-            s3_4_5_6_7_m8_m9: t448,
-            c3_4_5_6_7_m8: t441,
-            s3_4_5_6_7_m8: t442,
-            c3_4_5_6_7_m8_9: t449,
-            s3_4_5_6_7_m8_9: t450,
-            c3_4_5_6_7_m9: t455,
-            s3_4_5_6_7_m9: t456,
-            c3_4_5_6_7: t435,
-            s3_4_5_6_7: t436,
-            c3_4_5_6_7_9: t457,
-            s3_4_5_6_7_9: t458,
-            c3_4_5_6_7_8_m9: t465,
-            s3_4_5_6_7_8_m9: t466,
-            c3_4_5_6_7_8: t459,
-            s3_4_5_6_7_8: t460,
-            c3_4_5_6_7_8_9: t467,
-            s3_4_5_6_7_8_9: t468,
+            c3_4_m5_m6_m7_m8_m9: t296,
+            s3_4_m5_m6_m7_m8_m9: t297,
+            c3_4_m5_m6_m7_m8: t290,
+            s3_4_m5_m6_m7_m8: t291,
+            c3_4_m5_m6_m7_m8_9: t298,
+            s3_4_m5_m6_m7_m8_9: t299,
+            c3_4_m5_m6_m7_m9: t304,
+            s3_4_m5_m6_m7_m9: t305,
+            c3_4_m5_m6_m7: t283,
+            s3_4_m5_m6_m7: t285,
+            c3_4_m5_m6_m7_9: t306,
+            s3_4_m5_m6_m7_9: t307,
+            c3_4_m5_m6_m7_8_m9: t314,
+            s3_4_m5_m6_m7_8_m9: t315,
+            c3_4_m5_m6_m7_8: t308,
+            s3_4_m5_m6_m7_8: t309,
+            c3_4_m5_m6_m7_8_9: t316,
+            s3_4_m5_m6_m7_8_9: t317,
+            c3_4_m5_m6: t279,
+            s3_4_m5_m6: t281,
+            c3_4_m5: t276,
+            s3_4_m5: t277,
+            c3_4_m8_m9: t328,
+            s3_4_m8_m9: t329,
+            c3_4_m8: t322,
+            s3_4_m8: t323,
+            c3_4_m8_9: t330,
+            s3_4_m8_9: t331,
+            c3_4: t269,
+            s3_4: t271,
+            c3_4_8_m9: t338,
+            s3_4_8_m9: t339,
+            c3_4_8: t332,
+            s3_4_8: t333,
+            c3_4_8_9: t340,
+            s3_4_8_9: t341,
+            c3_4_5: t342,
+            s3_4_5: t343,
+            c3_4_5_6: t345,
+            s3_4_5_6: t347,
+            c3_4_5_6_7_m8_m9: t362,
+            s3_4_5_6_7_m8_m9: t363,
+            c3_4_5_6_7_m8: t356,
+            s3_4_5_6_7_m8: t357,
+            c3_4_5_6_7_m8_9: t364,
+            s3_4_5_6_7_m8_9: t365,
+            c3_4_5_6_7_m9: t370,
+            s3_4_5_6_7_m9: t371,
+            c3_4_5_6_7: t349,
+            s3_4_5_6_7: t351,
+            c3_4_5_6_7_9: t372,
+            s3_4_5_6_7_9: t373,
+            c3_4_5_6_7_8_m9: t380,
+            s3_4_5_6_7_8_m9: t381,
+            c3_4_5_6_7_8: t374,
+            s3_4_5_6_7_8: t375,
+            c3_4_5_6_7_8_9: t382,
+            s3_4_5_6_7_8_9: t383,
         }
     }
     /// The joint coordinates this state was built from.

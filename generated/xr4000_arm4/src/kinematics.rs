@@ -11,54 +11,44 @@ use super::{State, N, POINT, TASK};
 #[inline]
 pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
     let [q1, q2, q3, q4, q5, q6, q7] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
-    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
+    let ([s3, s4, s5, s6, s7], [c3, c4, c5, c6, c7]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
     let t0 = c6 * c3;
-    let t1 = s6 * s3;
-    let t2 = c6 * s3;
-    let t3 = s6 * c3;
-    let t4 = t0 - t1;
-    let t5 = t2 + t3;
-    let t6 = c3 * c5;
-    let t7 = s3 * s5;
-    let t8 = s3 * c5;
-    let t9 = c3 * s5;
-    let t10 = t6 - t7;
-    let t11 = t8 + t9;
-    let t12 = c3 * c4;
-    let t13 = s3 * s4;
-    let t14 = s3 * c4;
-    let t15 = c3 * s4;
-    let t16 = t12 - t13;
-    let t17 = t14 + t15;
-    let t18 = t4 + t10;
-    let t19 = t16 + t18;
-    let t20 = c3 * c7;
-    let t21 = s3 * s7;
-    let t22 = s3 * c7;
-    let t23 = c3 * s7;
-    let t24 = t20 - t21;
-    let t25 = t22 + t23;
-    let t26 = t24 * 1.1032608695652173;
-    let t27 = c3 * 1.125;
-    let t28 = q1 * 5.434782608695652;
-    let t29 = t19 + t26;
-    let t30 = t27 + t28;
-    let t31 = t29 + t30;
-    let t32 = t31 * 0.184;
-    let t33 = t5 + t11;
-    let t34 = t17 + t33;
-    let t35 = t25 * 1.1032608695652173;
-    let t36 = s3 * 1.125;
-    let t37 = 5.434782608695652 * q2;
-    let t38 = t34 + t35;
-    let t39 = t36 + t37;
-    let t40 = t38 + t39;
-    let t41 = 0.184 * t40;
-    [t32, t41]
+    let t1 = ::mmgen_runtime::__private::mul_add!(- s6, s3, t0);
+    let t2 = s6 * c3;
+    let t3 = ::mmgen_runtime::__private::mul_add!(c6, s3, t2);
+    let t4 = c3 * c5;
+    let t5 = ::mmgen_runtime::__private::mul_add!(- s3, s5, t4);
+    let t6 = c3 * s5;
+    let t7 = ::mmgen_runtime::__private::mul_add!(s3, c5, t6);
+    let t8 = c3 * c4;
+    let t9 = ::mmgen_runtime::__private::mul_add!(- s3, s4, t8);
+    let t10 = c3 * s4;
+    let t11 = ::mmgen_runtime::__private::mul_add!(s3, c4, t10);
+    let t12 = t1 + t5;
+    let t13 = t9 + t12;
+    let t14 = c3 * c7;
+    let t15 = ::mmgen_runtime::__private::mul_add!(- s3, s7, t14);
+    let t16 = c3 * s7;
+    let t17 = ::mmgen_runtime::__private::mul_add!(s3, c7, t16);
+    let t18 = ::mmgen_runtime::__private::mul_add!(t15, 1.1032608695652173, t13);
+    let t19 = q1 * 5.434782608695652;
+    let t20 = ::mmgen_runtime::__private::mul_add!(c3, 1.125, t19);
+    let t21 = t18 + t20;
+    let t22 = t21 * 0.184;
+    let t23 = t3 + t7;
+    let t24 = t11 + t23;
+    let t25 = ::mmgen_runtime::__private::mul_add!(t17, 1.1032608695652173, t24);
+    let t26 = 5.434782608695652 * q2;
+    let t27 = ::mmgen_runtime::__private::mul_add!(s3, 1.125, t26);
+    let t28 = t25 + t27;
+    let t29 = 0.184 * t28;
+    [t22, t29]
 }
 /// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
 ///
@@ -67,16 +57,13 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
 #[inline]
 pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
     let [_, _, q3, _, _, _, q7] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
+    let ([s3, s7], [c3, c7]) = ::mmgen_runtime::__private::sin_cos_all([q3, q7]);
     let t0 = c7 * c3;
-    let t1 = s7 * s3;
-    let t2 = c7 * s3;
-    let t3 = s7 * c3;
-    let t4 = t0 - t1;
-    let t5 = t2 + t3;
-    let t6 = -t5;
-    [[t4, t6, 0.0], [t5, t4, 0.0], [0.0, 0.0, 1.0]]
+    let t1 = ::mmgen_runtime::__private::mul_add!(- s7, s3, t0);
+    let t2 = s7 * c3;
+    let t3 = ::mmgen_runtime::__private::mul_add!(c7, s3, t2);
+    let t4 = -t3;
+    [[t1, t4, 0.0], [t3, t1, 0.0], [0.0, 0.0, 1.0]]
 }
 /// Task Jacobian `J` (2.4), TASK × N, rows world x, y of the tool point (`∂x/∂q`); in non-relative coordinates `J_nr = J_r P` (2.26).
 ///
@@ -87,59 +74,51 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
 #[inline]
 pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let [_, _, q3, q4, q5, q6, q7] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
-    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
-    let t0 = s3 * 0.207;
-    let t1 = c3 * c7;
-    let t2 = s3 * s7;
-    let t3 = s3 * c7;
-    let t4 = c3 * s7;
-    let t5 = t1 - t2;
-    let t6 = t3 + t4;
-    let t7 = t6 * 0.203;
-    let t8 = c3 * c6;
-    let t9 = s3 * s6;
-    let t10 = s3 * c6;
-    let t11 = c3 * s6;
-    let t12 = t8 - t9;
-    let t13 = t10 + t11;
-    let t14 = t13 * 0.184;
-    let t15 = c3 * c5;
-    let t16 = s3 * s5;
-    let t17 = s3 * c5;
-    let t18 = c3 * s5;
-    let t19 = t15 - t16;
-    let t20 = t17 + t18;
-    let t21 = 0.184 * t20;
-    let t22 = c3 * c4;
-    let t23 = s3 * s4;
-    let t24 = s3 * c4;
-    let t25 = c3 * s4;
-    let t26 = t22 - t23;
-    let t27 = t24 + t25;
-    let t28 = 0.184 * t27;
-    let t29 = t0 + t7;
-    let t30 = t14 + t21;
-    let t31 = t29 + t30;
-    let t32 = t28 + t31;
-    let t33 = -t32;
-    let t34 = -t28;
-    let t35 = -t21;
-    let t36 = -t14;
-    let t37 = -t7;
-    let t38 = c3 * 0.207;
-    let t39 = t5 * 0.203;
-    let t40 = t12 * 0.184;
-    let t41 = 0.184 * t19;
-    let t42 = 0.184 * t26;
-    let t43 = t38 + t39;
-    let t44 = t40 + t41;
-    let t45 = t43 + t44;
-    let t46 = t42 + t45;
-    [[1.0, 0.0, t33, t34, t35, t36, t37], [0.0, 1.0, t46, t42, t41, t40, t39]]
+    let ([s3, s4, s5, s6, s7], [c3, c4, c5, c6, c7]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
+    let t0 = c3 * c7;
+    let t1 = ::mmgen_runtime::__private::mul_add!(- s3, s7, t0);
+    let t2 = c3 * s7;
+    let t3 = ::mmgen_runtime::__private::mul_add!(s3, c7, t2);
+    let t4 = t3 * 0.203;
+    let t5 = c3 * c6;
+    let t6 = ::mmgen_runtime::__private::mul_add!(- s3, s6, t5);
+    let t7 = c3 * s6;
+    let t8 = ::mmgen_runtime::__private::mul_add!(s3, c6, t7);
+    let t9 = t8 * 0.184;
+    let t10 = c3 * c5;
+    let t11 = ::mmgen_runtime::__private::mul_add!(- s3, s5, t10);
+    let t12 = c3 * s5;
+    let t13 = ::mmgen_runtime::__private::mul_add!(s3, c5, t12);
+    let t14 = 0.184 * t13;
+    let t15 = c3 * c4;
+    let t16 = ::mmgen_runtime::__private::mul_add!(- s3, s4, t15);
+    let t17 = c3 * s4;
+    let t18 = ::mmgen_runtime::__private::mul_add!(s3, c4, t17);
+    let t19 = 0.184 * t18;
+    let t20 = ::mmgen_runtime::__private::mul_add!(s3, 0.207, t4);
+    let t21 = t9 + t14;
+    let t22 = t20 + t21;
+    let t23 = t19 + t22;
+    let t24 = -t23;
+    let t25 = -t19;
+    let t26 = -t14;
+    let t27 = -t9;
+    let t28 = -t4;
+    let t29 = t1 * 0.203;
+    let t30 = t6 * 0.184;
+    let t31 = 0.184 * t11;
+    let t32 = 0.184 * t16;
+    let t33 = ::mmgen_runtime::__private::mul_add!(c3, 0.207, t29);
+    let t34 = t30 + t31;
+    let t35 = t33 + t34;
+    let t36 = t32 + t35;
+    [[1.0, 0.0, t24, t25, t26, t27, t28], [0.0, 1.0, t36, t32, t31, t30, t29]]
 }
 /// `J̇ q̇`, the velocity-product term of `ẍ = J q̈ + J̇ q̇` that (3.2) subtracts, TASK entries in the rows of `jacobian` (m/s², rad/s²).
 ///
@@ -149,75 +128,63 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
 pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let [_, _, q3, q4, q5, q6, q7] = *q;
     let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
-    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
+    let ([s3, s4, s5, s6, s7], [c3, c4, c5, c6, c7]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
     let t0 = c3 * 0.207;
     let t1 = qd3 * qd3;
-    let t2 = t0 * t1;
-    let t3 = c3 * c7;
-    let t4 = s3 * s7;
-    let t5 = s3 * c7;
-    let t6 = c3 * s7;
-    let t7 = t3 - t4;
-    let t8 = t5 + t6;
-    let t9 = t7 * 0.203;
-    let t10 = qd3 + qd7;
-    let t11 = t10 * t10;
-    let t12 = t9 * t11;
-    let t13 = c3 * c6;
-    let t14 = s3 * s6;
-    let t15 = s3 * c6;
-    let t16 = c3 * s6;
-    let t17 = t13 - t14;
-    let t18 = t15 + t16;
-    let t19 = t17 * 0.184;
-    let t20 = qd3 + qd6;
-    let t21 = t20 * t20;
-    let t22 = t19 * t21;
-    let t23 = c3 * c5;
-    let t24 = s3 * s5;
-    let t25 = s3 * c5;
-    let t26 = c3 * s5;
-    let t27 = t23 - t24;
-    let t28 = t25 + t26;
-    let t29 = 0.184 * t27;
-    let t30 = qd3 + qd5;
-    let t31 = t30 * t30;
-    let t32 = t29 * t31;
-    let t33 = c3 * c4;
-    let t34 = s3 * s4;
-    let t35 = s3 * c4;
-    let t36 = c3 * s4;
-    let t37 = t33 - t34;
-    let t38 = t35 + t36;
-    let t39 = 0.184 * t37;
-    let t40 = qd3 + qd4;
-    let t41 = t40 * t40;
-    let t42 = t39 * t41;
-    let t43 = t2 + t12;
-    let t44 = t22 + t32;
-    let t45 = t43 + t44;
-    let t46 = t42 + t45;
-    let t47 = -t46;
-    let t48 = s3 * 0.207;
-    let t49 = t1 * t48;
-    let t50 = t8 * 0.203;
-    let t51 = t11 * t50;
-    let t52 = t18 * 0.184;
-    let t53 = t21 * t52;
-    let t54 = 0.184 * t28;
-    let t55 = t31 * t54;
-    let t56 = 0.184 * t38;
-    let t57 = t41 * t56;
-    let t58 = t49 + t51;
-    let t59 = t53 + t55;
-    let t60 = t58 + t59;
-    let t61 = t57 + t60;
-    let t62 = -t61;
-    [t47, t62]
+    let t2 = c3 * c7;
+    let t3 = ::mmgen_runtime::__private::mul_add!(- s3, s7, t2);
+    let t4 = c3 * s7;
+    let t5 = ::mmgen_runtime::__private::mul_add!(s3, c7, t4);
+    let t6 = t3 * 0.203;
+    let t7 = qd3 + qd7;
+    let t8 = t7 * t7;
+    let t9 = c3 * c6;
+    let t10 = ::mmgen_runtime::__private::mul_add!(- s3, s6, t9);
+    let t11 = c3 * s6;
+    let t12 = ::mmgen_runtime::__private::mul_add!(s3, c6, t11);
+    let t13 = t10 * 0.184;
+    let t14 = qd3 + qd6;
+    let t15 = t14 * t14;
+    let t16 = c3 * c5;
+    let t17 = ::mmgen_runtime::__private::mul_add!(- s3, s5, t16);
+    let t18 = c3 * s5;
+    let t19 = ::mmgen_runtime::__private::mul_add!(s3, c5, t18);
+    let t20 = 0.184 * t17;
+    let t21 = qd3 + qd5;
+    let t22 = t21 * t21;
+    let t23 = c3 * c4;
+    let t24 = ::mmgen_runtime::__private::mul_add!(- s3, s4, t23);
+    let t25 = c3 * s4;
+    let t26 = ::mmgen_runtime::__private::mul_add!(s3, c4, t25);
+    let t27 = 0.184 * t24;
+    let t28 = qd3 + qd4;
+    let t29 = t28 * t28;
+    let t30 = t6 * t8;
+    let t31 = ::mmgen_runtime::__private::mul_add!(t0, t1, t30);
+    let t32 = t20 * t22;
+    let t33 = ::mmgen_runtime::__private::mul_add!(t13, t15, t32);
+    let t34 = t31 + t33;
+    let t35 = ::mmgen_runtime::__private::mul_add!(t27, t29, t34);
+    let t36 = -t35;
+    let t37 = s3 * 0.207;
+    let t38 = t5 * 0.203;
+    let t39 = t12 * 0.184;
+    let t40 = 0.184 * t19;
+    let t41 = 0.184 * t26;
+    let t42 = t8 * t38;
+    let t43 = ::mmgen_runtime::__private::mul_add!(t1, t37, t42);
+    let t44 = t22 * t40;
+    let t45 = ::mmgen_runtime::__private::mul_add!(t15, t39, t44);
+    let t46 = t43 + t45;
+    let t47 = ::mmgen_runtime::__private::mul_add!(t29, t41, t46);
+    let t48 = -t47;
+    [t36, t48]
 }
 /// `J̇ = Σ_k ∂J/∂q_k q̇_k`, TASK × N: the exact time derivative the null-space term `Ṅ q̇` of (3.2) needs.
 ///
@@ -227,78 +194,70 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
 pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let [_, _, q3, q4, q5, q6, q7] = *q;
     let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
-    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
+    let ([s3, s4, s5, s6, s7], [c3, c4, c5, c6, c7]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
     let t0 = c3 * 0.207;
-    let t1 = t0 * qd3;
-    let t2 = c3 * c7;
-    let t3 = s3 * s7;
-    let t4 = s3 * c7;
-    let t5 = c3 * s7;
-    let t6 = t2 - t3;
-    let t7 = t4 + t5;
-    let t8 = t6 * 0.203;
-    let t9 = qd3 + qd7;
-    let t10 = t8 * t9;
-    let t11 = c3 * c6;
-    let t12 = s3 * s6;
-    let t13 = s3 * c6;
-    let t14 = c3 * s6;
-    let t15 = t11 - t12;
-    let t16 = t13 + t14;
-    let t17 = t15 * 0.184;
-    let t18 = qd3 + qd6;
-    let t19 = t17 * t18;
-    let t20 = c3 * c5;
-    let t21 = s3 * s5;
-    let t22 = s3 * c5;
-    let t23 = c3 * s5;
-    let t24 = t20 - t21;
-    let t25 = t22 + t23;
-    let t26 = 0.184 * t24;
-    let t27 = qd3 + qd5;
+    let t1 = c3 * c7;
+    let t2 = ::mmgen_runtime::__private::mul_add!(- s3, s7, t1);
+    let t3 = c3 * s7;
+    let t4 = ::mmgen_runtime::__private::mul_add!(s3, c7, t3);
+    let t5 = t2 * 0.203;
+    let t6 = qd3 + qd7;
+    let t7 = t5 * t6;
+    let t8 = c3 * c6;
+    let t9 = ::mmgen_runtime::__private::mul_add!(- s3, s6, t8);
+    let t10 = c3 * s6;
+    let t11 = ::mmgen_runtime::__private::mul_add!(s3, c6, t10);
+    let t12 = t9 * 0.184;
+    let t13 = qd3 + qd6;
+    let t14 = t12 * t13;
+    let t15 = c3 * c5;
+    let t16 = ::mmgen_runtime::__private::mul_add!(- s3, s5, t15);
+    let t17 = c3 * s5;
+    let t18 = ::mmgen_runtime::__private::mul_add!(s3, c5, t17);
+    let t19 = 0.184 * t16;
+    let t20 = qd3 + qd5;
+    let t21 = t19 * t20;
+    let t22 = c3 * c4;
+    let t23 = ::mmgen_runtime::__private::mul_add!(- s3, s4, t22);
+    let t24 = c3 * s4;
+    let t25 = ::mmgen_runtime::__private::mul_add!(s3, c4, t24);
+    let t26 = 0.184 * t23;
+    let t27 = qd3 + qd4;
     let t28 = t26 * t27;
-    let t29 = c3 * c4;
-    let t30 = s3 * s4;
-    let t31 = s3 * c4;
-    let t32 = c3 * s4;
-    let t33 = t29 - t30;
-    let t34 = t31 + t32;
-    let t35 = 0.184 * t33;
-    let t36 = qd3 + qd4;
-    let t37 = t35 * t36;
-    let t38 = t1 + t10;
-    let t39 = t19 + t28;
-    let t40 = t38 + t39;
-    let t41 = t37 + t40;
-    let t42 = -t41;
-    let t43 = -t37;
-    let t44 = -t28;
-    let t45 = -t19;
-    let t46 = -t10;
-    let t47 = s3 * 0.207;
-    let t48 = qd3 * t47;
-    let t49 = t7 * 0.203;
-    let t50 = t9 * t49;
-    let t51 = t16 * 0.184;
-    let t52 = t18 * t51;
-    let t53 = 0.184 * t25;
-    let t54 = t27 * t53;
-    let t55 = 0.184 * t34;
-    let t56 = t36 * t55;
-    let t57 = t48 + t50;
-    let t58 = t52 + t54;
-    let t59 = t57 + t58;
-    let t60 = t56 + t59;
-    let t61 = -t60;
-    let t62 = -t56;
-    let t63 = -t54;
-    let t64 = -t52;
-    let t65 = -t50;
-    [[0.0, 0.0, t42, t43, t44, t45, t46], [0.0, 0.0, t61, t62, t63, t64, t65]]
+    let t29 = ::mmgen_runtime::__private::mul_add!(t0, qd3, t7);
+    let t30 = t14 + t21;
+    let t31 = t29 + t30;
+    let t32 = t28 + t31;
+    let t33 = -t32;
+    let t34 = -t28;
+    let t35 = -t21;
+    let t36 = -t14;
+    let t37 = -t7;
+    let t38 = s3 * 0.207;
+    let t39 = t4 * 0.203;
+    let t40 = t6 * t39;
+    let t41 = t11 * 0.184;
+    let t42 = t13 * t41;
+    let t43 = 0.184 * t18;
+    let t44 = t20 * t43;
+    let t45 = 0.184 * t25;
+    let t46 = t27 * t45;
+    let t47 = ::mmgen_runtime::__private::mul_add!(qd3, t38, t40);
+    let t48 = t42 + t44;
+    let t49 = t47 + t48;
+    let t50 = t46 + t49;
+    let t51 = -t50;
+    let t52 = -t46;
+    let t53 = -t44;
+    let t54 = -t42;
+    let t55 = -t40;
+    [[0.0, 0.0, t33, t34, t35, t36, t37], [0.0, 0.0, t51, t52, t53, t54, t55]]
 }
 /// The arm base (origin of frame P, on the platform) in the world frame, POINT entries, m: the weight law (4.3) measures `l` from it to the tool point.
 ///
@@ -307,12 +266,10 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
 #[inline]
 pub fn arm_base(q: &[f64; N]) -> [f64; POINT] {
     let [q1, q2, q3, _, _, _, _] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let t0 = c3 * 0.207;
-    let t1 = q1 + t0;
-    let t2 = s3 * 0.207;
-    let t3 = q2 + t2;
-    [t1, t3]
+    let ([s3], [c3]) = ::mmgen_runtime::__private::sin_cos_all([q3]);
+    let t0 = ::mmgen_runtime::__private::mul_add!(c3, 0.207, q1);
+    let t1 = ::mmgen_runtime::__private::mul_add!(s3, 0.207, q2);
+    [t0, t1]
 }
 /// `∂(arm base)/∂q`, POINT × N, for `l̇` in (4.3).
 ///
@@ -321,7 +278,7 @@ pub fn arm_base(q: &[f64; N]) -> [f64; POINT] {
 #[inline]
 pub fn arm_base_jacobian(q: &[f64; N]) -> [[f64; N]; POINT] {
     let [_, _, q3, _, _, _, _] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let ([s3], [c3]) = ::mmgen_runtime::__private::sin_cos_all([q3]);
     let t0 = s3 * 0.207;
     let t1 = -t0;
     let t2 = c3 * 0.207;
@@ -335,7 +292,7 @@ pub fn arm_base_jacobian(q: &[f64; N]) -> [[f64; N]; POINT] {
 pub fn arm_base_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; POINT] {
     let [_, _, q3, _, _, _, _] = *q;
     let [_, _, qd3, _, _, _, _] = *qd;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let ([s3], [c3]) = ::mmgen_runtime::__private::sin_cos_all([q3]);
     let t0 = c3 * 0.207;
     let t1 = qd3 * qd3;
     let t2 = t0 * t1;
@@ -355,23 +312,19 @@ impl State {
         let [q1, q2, _, _, _, _, _] = self.q;
         let t0 = self.c3_6 + self.c3_5;
         let t1 = self.c3_4 + t0;
-        let t2 = self.c3_7 * 1.1032608695652173;
-        let t3 = self.c3 * 1.125;
-        let t4 = q1 * 5.434782608695652;
-        let t5 = t1 + t2;
-        let t6 = t3 + t4;
-        let t7 = t5 + t6;
-        let t8 = t7 * 0.184;
-        let t9 = self.s3_6 + self.s3_5;
-        let t10 = self.s3_4 + t9;
-        let t11 = 1.1032608695652173 * self.s3_7;
-        let t12 = 1.125 * self.s3;
-        let t13 = 5.434782608695652 * q2;
-        let t14 = t10 + t11;
-        let t15 = t12 + t13;
-        let t16 = t14 + t15;
-        let t17 = 0.184 * t16;
-        [t8, t17]
+        let t2 = ::mmgen_runtime::__private::mul_add!(self.c3_7, 1.1032608695652173, t1);
+        let t3 = q1 * 5.434782608695652;
+        let t4 = ::mmgen_runtime::__private::mul_add!(self.c3, 1.125, t3);
+        let t5 = t2 + t4;
+        let t6 = t5 * 0.184;
+        let t7 = self.s3_6 + self.s3_5;
+        let t8 = self.s3_4 + t7;
+        let t9 = ::mmgen_runtime::__private::mul_add!(1.1032608695652173, self.s3_7, t8);
+        let t10 = 5.434782608695652 * q2;
+        let t11 = ::mmgen_runtime::__private::mul_add!(1.125, self.s3, t10);
+        let t12 = t9 + t11;
+        let t13 = 0.184 * t12;
+        [t6, t13]
     }
     /// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
     #[must_use]
@@ -386,30 +339,28 @@ impl State {
     #[must_use]
     #[inline]
     pub fn jacobian(&self) -> [[f64; N]; TASK] {
-        let t0 = self.s3 * 0.207;
-        let t1 = self.s3_7 * 0.203;
-        let t2 = self.s3_6 * 0.184;
-        let t3 = 0.184 * self.s3_5;
-        let t4 = 0.184 * self.s3_4;
-        let t5 = t0 + t1;
-        let t6 = t2 + t3;
-        let t7 = t5 + t6;
-        let t8 = t4 + t7;
-        let t9 = -t8;
-        let t10 = -t4;
-        let t11 = -t3;
-        let t12 = -t2;
-        let t13 = -t1;
-        let t14 = 0.207 * self.c3;
-        let t15 = 0.203 * self.c3_7;
-        let t16 = 0.184 * self.c3_6;
-        let t17 = 0.184 * self.c3_5;
-        let t18 = 0.184 * self.c3_4;
-        let t19 = t14 + t15;
-        let t20 = t16 + t17;
-        let t21 = t19 + t20;
-        let t22 = t18 + t21;
-        [[1.0, 0.0, t9, t10, t11, t12, t13], [0.0, 1.0, t22, t18, t17, t16, t15]]
+        let t0 = self.s3_7 * 0.203;
+        let t1 = self.s3_6 * 0.184;
+        let t2 = 0.184 * self.s3_5;
+        let t3 = 0.184 * self.s3_4;
+        let t4 = ::mmgen_runtime::__private::mul_add!(self.s3, 0.207, t0);
+        let t5 = t1 + t2;
+        let t6 = t4 + t5;
+        let t7 = t3 + t6;
+        let t8 = -t7;
+        let t9 = -t3;
+        let t10 = -t2;
+        let t11 = -t1;
+        let t12 = -t0;
+        let t13 = 0.203 * self.c3_7;
+        let t14 = 0.184 * self.c3_6;
+        let t15 = 0.184 * self.c3_5;
+        let t16 = 0.184 * self.c3_4;
+        let t17 = ::mmgen_runtime::__private::mul_add!(0.207, self.c3, t13);
+        let t18 = t14 + t15;
+        let t19 = t17 + t18;
+        let t20 = t16 + t19;
+        [[1.0, 0.0, t8, t9, t10, t11, t12], [0.0, 1.0, t20, t16, t15, t14, t13]]
     }
     /// `J̇ q̇`, the velocity-product term of `ẍ = J q̈ + J̇ q̇` that (3.2) subtracts, TASK entries in the rows of `jacobian` (m/s², rad/s²).
     #[must_use]
@@ -418,44 +369,38 @@ impl State {
         let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
         let t0 = self.c3 * 0.207;
         let t1 = qd3 * qd3;
-        let t2 = t0 * t1;
-        let t3 = self.c3_7 * 0.203;
-        let t4 = qd3 + qd7;
-        let t5 = t4 * t4;
-        let t6 = t3 * t5;
-        let t7 = self.c3_6 * 0.184;
-        let t8 = qd3 + qd6;
-        let t9 = t8 * t8;
-        let t10 = t7 * t9;
-        let t11 = 0.184 * self.c3_5;
-        let t12 = qd3 + qd5;
+        let t2 = self.c3_7 * 0.203;
+        let t3 = qd3 + qd7;
+        let t4 = t3 * t3;
+        let t5 = self.c3_6 * 0.184;
+        let t6 = qd3 + qd6;
+        let t7 = t6 * t6;
+        let t8 = 0.184 * self.c3_5;
+        let t9 = qd3 + qd5;
+        let t10 = t9 * t9;
+        let t11 = 0.184 * self.c3_4;
+        let t12 = qd3 + qd4;
         let t13 = t12 * t12;
-        let t14 = t11 * t13;
-        let t15 = 0.184 * self.c3_4;
-        let t16 = qd3 + qd4;
-        let t17 = t16 * t16;
-        let t18 = t15 * t17;
-        let t19 = t2 + t6;
-        let t20 = t10 + t14;
-        let t21 = t19 + t20;
-        let t22 = t18 + t21;
-        let t23 = -t22;
-        let t24 = 0.207 * self.s3;
-        let t25 = t1 * t24;
-        let t26 = 0.203 * self.s3_7;
-        let t27 = t5 * t26;
-        let t28 = 0.184 * self.s3_6;
-        let t29 = t9 * t28;
-        let t30 = 0.184 * self.s3_5;
-        let t31 = t13 * t30;
-        let t32 = 0.184 * self.s3_4;
-        let t33 = t17 * t32;
-        let t34 = t25 + t27;
-        let t35 = t29 + t31;
-        let t36 = t34 + t35;
-        let t37 = t33 + t36;
-        let t38 = -t37;
-        [t23, t38]
+        let t14 = t2 * t4;
+        let t15 = ::mmgen_runtime::__private::mul_add!(t0, t1, t14);
+        let t16 = t8 * t10;
+        let t17 = ::mmgen_runtime::__private::mul_add!(t5, t7, t16);
+        let t18 = t15 + t17;
+        let t19 = ::mmgen_runtime::__private::mul_add!(t11, t13, t18);
+        let t20 = -t19;
+        let t21 = 0.207 * self.s3;
+        let t22 = 0.203 * self.s3_7;
+        let t23 = 0.184 * self.s3_6;
+        let t24 = 0.184 * self.s3_5;
+        let t25 = 0.184 * self.s3_4;
+        let t26 = t4 * t22;
+        let t27 = ::mmgen_runtime::__private::mul_add!(t1, t21, t26);
+        let t28 = t10 * t24;
+        let t29 = ::mmgen_runtime::__private::mul_add!(t7, t23, t28);
+        let t30 = t27 + t29;
+        let t31 = ::mmgen_runtime::__private::mul_add!(t13, t25, t30);
+        let t32 = -t31;
+        [t20, t32]
     }
     /// `J̇ = Σ_k ∂J/∂q_k q̇_k`, TASK × N: the exact time derivative the null-space term `Ṅ q̇` of (3.2) needs.
     #[must_use]
@@ -463,59 +408,55 @@ impl State {
     pub fn jacobian_dot(&self, qd: &[f64; N]) -> [[f64; N]; TASK] {
         let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
         let t0 = self.c3 * 0.207;
-        let t1 = t0 * qd3;
-        let t2 = self.c3_7 * 0.203;
-        let t3 = qd3 + qd7;
-        let t4 = t2 * t3;
-        let t5 = self.c3_6 * 0.184;
-        let t6 = qd3 + qd6;
-        let t7 = t5 * t6;
-        let t8 = 0.184 * self.c3_5;
-        let t9 = qd3 + qd5;
-        let t10 = t8 * t9;
-        let t11 = 0.184 * self.c3_4;
-        let t12 = qd3 + qd4;
-        let t13 = t11 * t12;
-        let t14 = t1 + t4;
-        let t15 = t7 + t10;
-        let t16 = t14 + t15;
-        let t17 = t13 + t16;
-        let t18 = -t17;
-        let t19 = -t13;
-        let t20 = -t10;
-        let t21 = -t7;
-        let t22 = -t4;
-        let t23 = 0.207 * self.s3;
-        let t24 = qd3 * t23;
-        let t25 = 0.203 * self.s3_7;
-        let t26 = t3 * t25;
-        let t27 = 0.184 * self.s3_6;
-        let t28 = t6 * t27;
-        let t29 = 0.184 * self.s3_5;
-        let t30 = t9 * t29;
-        let t31 = 0.184 * self.s3_4;
-        let t32 = t12 * t31;
-        let t33 = t24 + t26;
-        let t34 = t28 + t30;
-        let t35 = t33 + t34;
-        let t36 = t32 + t35;
-        let t37 = -t36;
-        let t38 = -t32;
-        let t39 = -t30;
-        let t40 = -t28;
-        let t41 = -t26;
-        [[0.0, 0.0, t18, t19, t20, t21, t22], [0.0, 0.0, t37, t38, t39, t40, t41]]
+        let t1 = self.c3_7 * 0.203;
+        let t2 = qd3 + qd7;
+        let t3 = t1 * t2;
+        let t4 = self.c3_6 * 0.184;
+        let t5 = qd3 + qd6;
+        let t6 = t4 * t5;
+        let t7 = 0.184 * self.c3_5;
+        let t8 = qd3 + qd5;
+        let t9 = t7 * t8;
+        let t10 = 0.184 * self.c3_4;
+        let t11 = qd3 + qd4;
+        let t12 = t10 * t11;
+        let t13 = ::mmgen_runtime::__private::mul_add!(t0, qd3, t3);
+        let t14 = t6 + t9;
+        let t15 = t13 + t14;
+        let t16 = t12 + t15;
+        let t17 = -t16;
+        let t18 = -t12;
+        let t19 = -t9;
+        let t20 = -t6;
+        let t21 = -t3;
+        let t22 = 0.207 * self.s3;
+        let t23 = 0.203 * self.s3_7;
+        let t24 = t2 * t23;
+        let t25 = 0.184 * self.s3_6;
+        let t26 = t5 * t25;
+        let t27 = 0.184 * self.s3_5;
+        let t28 = t8 * t27;
+        let t29 = 0.184 * self.s3_4;
+        let t30 = t11 * t29;
+        let t31 = ::mmgen_runtime::__private::mul_add!(qd3, t22, t24);
+        let t32 = t26 + t28;
+        let t33 = t31 + t32;
+        let t34 = t30 + t33;
+        let t35 = -t34;
+        let t36 = -t30;
+        let t37 = -t28;
+        let t38 = -t26;
+        let t39 = -t24;
+        [[0.0, 0.0, t17, t18, t19, t20, t21], [0.0, 0.0, t35, t36, t37, t38, t39]]
     }
     /// The arm base (origin of frame P, on the platform) in the world frame, POINT entries, m: the weight law (4.3) measures `l` from it to the tool point.
     #[must_use]
     #[inline]
     pub fn arm_base(&self) -> [f64; POINT] {
         let [q1, q2, _, _, _, _, _] = self.q;
-        let t0 = self.c3 * 0.207;
-        let t1 = q1 + t0;
-        let t2 = 0.207 * self.s3;
-        let t3 = q2 + t2;
-        [t1, t3]
+        let t0 = ::mmgen_runtime::__private::mul_add!(self.c3, 0.207, q1);
+        let t1 = ::mmgen_runtime::__private::mul_add!(0.207, self.s3, q2);
+        [t0, t1]
     }
     /// `∂(arm base)/∂q`, POINT × N, for `l̇` in (4.3).
     #[must_use]

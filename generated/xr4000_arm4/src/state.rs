@@ -4,7 +4,8 @@
 #![allow(clippy::approx_constant)]
 use super::{M, N, P, POINT, TASK, TaskPose};
 /// The joint coordinates with the sine and cosine of every angle combination the
-/// model uses, computed once: one `sin_cos` per joint angle, the combinations by the
+/// model uses, computed once: the joint angles' in one call of the runtime's
+/// vectorised sine kernel (`mmgen_runtime::trig`), the combinations by the
 /// addition formulas. Build it once per control step and call its methods, so that no
 /// sine is evaluated twice.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -76,103 +77,85 @@ impl State {
     #[must_use]
     pub fn new(q: &[f64; N]) -> Self {
         let [_, _, q3, q4, q5, q6, q7] = *q;
-        let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-        let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-        let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-        let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
-        let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
-        let t0 = c7 * c6;
-        let t1 = s7 * s6;
+        let ([s3, s4, s5, s6, s7], [c3, c4, c5, c6, c7]) = ::mmgen_runtime::__private::sin_cos_all([
+            q3,
+            q4,
+            q5,
+            q6,
+            q7,
+        ]);
+        let t0 = s7 * s6;
+        let t1 = ::mmgen_runtime::__private::mul_add!(c7, c6, t0);
         let t2 = c7 * s6;
-        let t3 = s7 * c6;
-        let t4 = t0 + t1;
-        let t5 = t2 - t3;
-        let t6 = c6 * c5;
-        let t7 = s6 * s5;
-        let t8 = c6 * s5;
-        let t9 = s6 * c5;
-        let t10 = t6 + t7;
-        let t11 = t8 - t9;
-        let t12 = c7 * c5;
-        let t13 = s7 * s5;
-        let t14 = c7 * s5;
-        let t15 = s7 * c5;
-        let t16 = t12 + t13;
-        let t17 = t14 - t15;
-        let t18 = c5 * c4;
-        let t19 = s5 * s4;
-        let t20 = c5 * s4;
-        let t21 = s5 * c4;
-        let t22 = t18 + t19;
-        let t23 = t20 - t21;
-        let t24 = c6 * c4;
-        let t25 = s6 * s4;
-        let t26 = c6 * s4;
-        let t27 = s6 * c4;
-        let t28 = t24 + t25;
-        let t29 = t26 - t27;
-        let t30 = c7 * c4;
-        let t31 = s7 * s4;
-        let t32 = c7 * s4;
-        let t33 = s7 * c4;
-        let t34 = t30 + t31;
-        let t35 = t32 - t33;
-        let t36 = c7 * c3;
-        let t37 = s7 * s3;
-        let t38 = c7 * s3;
-        let t39 = s7 * c3;
-        let t40 = t36 - t37;
-        let t41 = t38 + t39;
-        let t42 = c6 * c3;
-        let t43 = s6 * s3;
-        let t44 = c6 * s3;
-        let t45 = s6 * c3;
-        let t46 = t42 - t43;
-        let t47 = t44 + t45;
-        let t48 = c5 * c3;
-        let t49 = s5 * s3;
-        let t50 = c5 * s3;
-        let t51 = s5 * c3;
-        let t52 = t48 - t49;
-        let t53 = t50 + t51;
-        let t54 = c4 * c3;
-        let t55 = s4 * s3;
-        let t56 = c4 * s3;
-        let t57 = s4 * c3;
-        let t58 = t54 - t55;
-        let t59 = t56 + t57;
+        let t3 = ::mmgen_runtime::__private::mul_add!(- s7, c6, t2);
+        let t4 = s6 * s5;
+        let t5 = ::mmgen_runtime::__private::mul_add!(c6, c5, t4);
+        let t6 = c6 * s5;
+        let t7 = ::mmgen_runtime::__private::mul_add!(- s6, c5, t6);
+        let t8 = s7 * s5;
+        let t9 = ::mmgen_runtime::__private::mul_add!(c7, c5, t8);
+        let t10 = c7 * s5;
+        let t11 = ::mmgen_runtime::__private::mul_add!(- s7, c5, t10);
+        let t12 = s5 * s4;
+        let t13 = ::mmgen_runtime::__private::mul_add!(c5, c4, t12);
+        let t14 = c5 * s4;
+        let t15 = ::mmgen_runtime::__private::mul_add!(- s5, c4, t14);
+        let t16 = s6 * s4;
+        let t17 = ::mmgen_runtime::__private::mul_add!(c6, c4, t16);
+        let t18 = c6 * s4;
+        let t19 = ::mmgen_runtime::__private::mul_add!(- s6, c4, t18);
+        let t20 = s7 * s4;
+        let t21 = ::mmgen_runtime::__private::mul_add!(c7, c4, t20);
+        let t22 = c7 * s4;
+        let t23 = ::mmgen_runtime::__private::mul_add!(- s7, c4, t22);
+        let t24 = c7 * c3;
+        let t25 = ::mmgen_runtime::__private::mul_add!(- s7, s3, t24);
+        let t26 = s7 * c3;
+        let t27 = ::mmgen_runtime::__private::mul_add!(c7, s3, t26);
+        let t28 = c6 * c3;
+        let t29 = ::mmgen_runtime::__private::mul_add!(- s6, s3, t28);
+        let t30 = s6 * c3;
+        let t31 = ::mmgen_runtime::__private::mul_add!(c6, s3, t30);
+        let t32 = c5 * c3;
+        let t33 = ::mmgen_runtime::__private::mul_add!(- s5, s3, t32);
+        let t34 = s5 * c3;
+        let t35 = ::mmgen_runtime::__private::mul_add!(c5, s3, t34);
+        let t36 = c4 * c3;
+        let t37 = ::mmgen_runtime::__private::mul_add!(- s4, s3, t36);
+        let t38 = s4 * c3;
+        let t39 = ::mmgen_runtime::__private::mul_add!(c4, s3, t38);
         Self {
             q: *q,
             c7,
             s7,
-            c6_m7: t4,
-            s6_m7: t5,
+            c6_m7: t1,
+            s6_m7: t3,
             c6,
             s6,
-            c5_m6: t10,
-            s5_m6: t11,
-            c5_m7: t16,
-            s5_m7: t17,
+            c5_m6: t5,
+            s5_m6: t7,
+            c5_m7: t9,
+            s5_m7: t11,
             c5,
             s5,
-            c4_m5: t22,
-            s4_m5: t23,
-            c4_m6: t28,
-            s4_m6: t29,
-            c4_m7: t34,
-            s4_m7: t35,
+            c4_m5: t13,
+            s4_m5: t15,
+            c4_m6: t17,
+            s4_m6: t19,
+            c4_m7: t21,
+            s4_m7: t23,
             c4,
             s4,
             c3,
             s3,
-            c3_7: t40,
-            s3_7: t41,
-            c3_6: t46,
-            s3_6: t47,
-            c3_5: t52,
-            s3_5: t53,
-            c3_4: t58,
-            s3_4: t59,
+            c3_7: t25,
+            s3_7: t27,
+            c3_6: t29,
+            s3_6: t31,
+            c3_5: t33,
+            s3_5: t35,
+            c3_4: t37,
+            s3_4: t39,
         }
     }
     /// The joint coordinates this state was built from.

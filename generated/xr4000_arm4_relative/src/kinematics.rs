@@ -11,54 +11,44 @@ use super::{State, N, POINT, TASK};
 #[inline]
 pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
     let [q1, q2, q3, q4, q5, q6, q7] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
-    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
+    let ([s3, s4, s5, s6, s7], [c3, c4, c5, c6, c7]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
     let t0 = c4 * c3;
-    let t1 = s4 * s3;
-    let t2 = c4 * s3;
-    let t3 = s4 * c3;
-    let t4 = t0 - t1;
-    let t5 = t2 + t3;
-    let t6 = t4 * c5;
-    let t7 = t5 * s5;
-    let t8 = t5 * c5;
-    let t9 = t4 * s5;
-    let t10 = t6 - t7;
-    let t11 = t8 + t9;
-    let t12 = t10 * c6;
-    let t13 = t11 * s6;
-    let t14 = t11 * c6;
-    let t15 = t10 * s6;
-    let t16 = t12 - t13;
-    let t17 = t14 + t15;
-    let t18 = t4 + t10;
-    let t19 = t16 + t18;
-    let t20 = t16 * c7;
-    let t21 = t17 * s7;
-    let t22 = t17 * c7;
-    let t23 = t16 * s7;
-    let t24 = t20 - t21;
-    let t25 = t22 + t23;
-    let t26 = t24 * 1.1032608695652173;
-    let t27 = c3 * 1.125;
-    let t28 = q1 * 5.434782608695652;
-    let t29 = t19 + t26;
-    let t30 = t27 + t28;
-    let t31 = t29 + t30;
-    let t32 = t31 * 0.184;
-    let t33 = t5 + t11;
-    let t34 = t17 + t33;
-    let t35 = t25 * 1.1032608695652173;
-    let t36 = s3 * 1.125;
-    let t37 = 5.434782608695652 * q2;
-    let t38 = t34 + t35;
-    let t39 = t36 + t37;
-    let t40 = t38 + t39;
-    let t41 = 0.184 * t40;
-    [t32, t41]
+    let t1 = ::mmgen_runtime::__private::mul_add!(- s4, s3, t0);
+    let t2 = s4 * c3;
+    let t3 = ::mmgen_runtime::__private::mul_add!(c4, s3, t2);
+    let t4 = t1 * c5;
+    let t5 = ::mmgen_runtime::__private::mul_add!(- t3, s5, t4);
+    let t6 = t1 * s5;
+    let t7 = ::mmgen_runtime::__private::mul_add!(t3, c5, t6);
+    let t8 = t5 * c6;
+    let t9 = ::mmgen_runtime::__private::mul_add!(- t7, s6, t8);
+    let t10 = t5 * s6;
+    let t11 = ::mmgen_runtime::__private::mul_add!(t7, c6, t10);
+    let t12 = t1 + t5;
+    let t13 = t9 + t12;
+    let t14 = t9 * c7;
+    let t15 = ::mmgen_runtime::__private::mul_add!(- t11, s7, t14);
+    let t16 = t9 * s7;
+    let t17 = ::mmgen_runtime::__private::mul_add!(t11, c7, t16);
+    let t18 = ::mmgen_runtime::__private::mul_add!(t15, 1.1032608695652173, t13);
+    let t19 = q1 * 5.434782608695652;
+    let t20 = ::mmgen_runtime::__private::mul_add!(c3, 1.125, t19);
+    let t21 = t18 + t20;
+    let t22 = t21 * 0.184;
+    let t23 = t3 + t7;
+    let t24 = t11 + t23;
+    let t25 = ::mmgen_runtime::__private::mul_add!(t17, 1.1032608695652173, t24);
+    let t26 = 5.434782608695652 * q2;
+    let t27 = ::mmgen_runtime::__private::mul_add!(s3, 1.125, t26);
+    let t28 = t25 + t27;
+    let t29 = 0.184 * t28;
+    [t22, t29]
 }
 /// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
 ///
@@ -67,37 +57,31 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
 #[inline]
 pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
     let [_, _, q3, q4, q5, q6, q7] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
-    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
+    let ([s3, s4, s5, s6, s7], [c3, c4, c5, c6, c7]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
     let t0 = c4 * c3;
-    let t1 = s4 * s3;
-    let t2 = c4 * s3;
-    let t3 = s4 * c3;
-    let t4 = t0 - t1;
-    let t5 = t2 + t3;
-    let t6 = c5 * t4;
-    let t7 = s5 * t5;
-    let t8 = c5 * t5;
-    let t9 = s5 * t4;
-    let t10 = t6 - t7;
-    let t11 = t8 + t9;
-    let t12 = c6 * t10;
-    let t13 = s6 * t11;
-    let t14 = c6 * t11;
-    let t15 = s6 * t10;
-    let t16 = t12 - t13;
-    let t17 = t14 + t15;
-    let t18 = c7 * t16;
-    let t19 = s7 * t17;
-    let t20 = c7 * t17;
-    let t21 = s7 * t16;
-    let t22 = t18 - t19;
-    let t23 = t20 + t21;
-    let t24 = -t23;
-    [[t22, t24, 0.0], [t23, t22, 0.0], [0.0, 0.0, 1.0]]
+    let t1 = ::mmgen_runtime::__private::mul_add!(- s4, s3, t0);
+    let t2 = s4 * c3;
+    let t3 = ::mmgen_runtime::__private::mul_add!(c4, s3, t2);
+    let t4 = c5 * t1;
+    let t5 = ::mmgen_runtime::__private::mul_add!(- s5, t3, t4);
+    let t6 = s5 * t1;
+    let t7 = ::mmgen_runtime::__private::mul_add!(c5, t3, t6);
+    let t8 = c6 * t5;
+    let t9 = ::mmgen_runtime::__private::mul_add!(- s6, t7, t8);
+    let t10 = s6 * t5;
+    let t11 = ::mmgen_runtime::__private::mul_add!(c6, t7, t10);
+    let t12 = c7 * t9;
+    let t13 = ::mmgen_runtime::__private::mul_add!(- s7, t11, t12);
+    let t14 = s7 * t9;
+    let t15 = ::mmgen_runtime::__private::mul_add!(c7, t11, t14);
+    let t16 = -t15;
+    [[t13, t16, 0.0], [t15, t13, 0.0], [0.0, 0.0, 1.0]]
 }
 /// Task Jacobian `J` (2.4), TASK × N, rows world x, y of the tool point (`∂x/∂q`); in non-relative coordinates `J_nr = J_r P` (2.26).
 ///
@@ -108,67 +92,59 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
 #[inline]
 pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let [_, _, q3, q4, q5, q6, q7] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
-    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
-    let t0 = s3 * 0.207;
-    let t1 = c3 * c4;
-    let t2 = s3 * s4;
-    let t3 = s3 * c4;
-    let t4 = c3 * s4;
-    let t5 = t1 - t2;
-    let t6 = t3 + t4;
-    let t7 = t6 * 0.184;
-    let t8 = t5 * c5;
-    let t9 = t6 * s5;
-    let t10 = t6 * c5;
-    let t11 = t5 * s5;
-    let t12 = t8 - t9;
-    let t13 = t10 + t11;
+    let ([s3, s4, s5, s6, s7], [c3, c4, c5, c6, c7]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
+    let t0 = c3 * c4;
+    let t1 = ::mmgen_runtime::__private::mul_add!(- s3, s4, t0);
+    let t2 = c3 * s4;
+    let t3 = ::mmgen_runtime::__private::mul_add!(s3, c4, t2);
+    let t4 = t3 * 0.184;
+    let t5 = t1 * c5;
+    let t6 = ::mmgen_runtime::__private::mul_add!(- t3, s5, t5);
+    let t7 = t1 * s5;
+    let t8 = ::mmgen_runtime::__private::mul_add!(t3, c5, t7);
+    let t9 = 0.184 * t8;
+    let t10 = t6 * c6;
+    let t11 = ::mmgen_runtime::__private::mul_add!(- t8, s6, t10);
+    let t12 = t6 * s6;
+    let t13 = ::mmgen_runtime::__private::mul_add!(t8, c6, t12);
     let t14 = 0.184 * t13;
-    let t15 = t12 * c6;
-    let t16 = t13 * s6;
-    let t17 = t13 * c6;
-    let t18 = t12 * s6;
-    let t19 = t15 - t16;
-    let t20 = t17 + t18;
-    let t21 = 0.184 * t20;
-    let t22 = t19 * c7;
-    let t23 = t20 * s7;
-    let t24 = t20 * c7;
-    let t25 = t19 * s7;
-    let t26 = t22 - t23;
-    let t27 = t24 + t25;
-    let t28 = t27 * 0.203;
-    let t29 = t0 + t7;
-    let t30 = t14 + t21;
-    let t31 = t29 + t30;
-    let t32 = t28 + t31;
-    let t33 = -t32;
-    let t34 = t7 + t14;
-    let t35 = t21 + t28;
-    let t36 = t34 + t35;
-    let t37 = -t36;
-    let t38 = t28 + t30;
-    let t39 = -t38;
-    let t40 = -t35;
-    let t41 = -t28;
-    let t42 = c3 * 0.207;
-    let t43 = t5 * 0.184;
-    let t44 = 0.184 * t12;
-    let t45 = 0.184 * t19;
-    let t46 = t26 * 0.203;
-    let t47 = t42 + t43;
-    let t48 = t44 + t45;
-    let t49 = t47 + t48;
-    let t50 = t46 + t49;
-    let t51 = t43 + t44;
-    let t52 = t45 + t46;
-    let t53 = t51 + t52;
-    let t54 = t46 + t48;
-    [[1.0, 0.0, t33, t37, t39, t40, t41], [0.0, 1.0, t50, t53, t54, t52, t46]]
+    let t15 = t11 * c7;
+    let t16 = ::mmgen_runtime::__private::mul_add!(- t13, s7, t15);
+    let t17 = t11 * s7;
+    let t18 = ::mmgen_runtime::__private::mul_add!(t13, c7, t17);
+    let t19 = t18 * 0.203;
+    let t20 = ::mmgen_runtime::__private::mul_add!(s3, 0.207, t4);
+    let t21 = t9 + t14;
+    let t22 = t20 + t21;
+    let t23 = t19 + t22;
+    let t24 = -t23;
+    let t25 = t4 + t9;
+    let t26 = t14 + t19;
+    let t27 = t25 + t26;
+    let t28 = -t27;
+    let t29 = t19 + t21;
+    let t30 = -t29;
+    let t31 = -t26;
+    let t32 = -t19;
+    let t33 = t1 * 0.184;
+    let t34 = 0.184 * t6;
+    let t35 = 0.184 * t11;
+    let t36 = t16 * 0.203;
+    let t37 = ::mmgen_runtime::__private::mul_add!(c3, 0.207, t33);
+    let t38 = t34 + t35;
+    let t39 = t37 + t38;
+    let t40 = t36 + t39;
+    let t41 = t33 + t34;
+    let t42 = t35 + t36;
+    let t43 = t41 + t42;
+    let t44 = t36 + t38;
+    [[1.0, 0.0, t24, t28, t30, t31, t32], [0.0, 1.0, t40, t43, t44, t42, t36]]
 }
 /// `J̇ q̇`, the velocity-product term of `ẍ = J q̈ + J̇ q̇` that (3.2) subtracts, TASK entries in the rows of `jacobian` (m/s², rad/s²).
 ///
@@ -178,99 +154,82 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
 pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let [_, _, q3, q4, q5, q6, q7] = *q;
     let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
-    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
+    let ([s3, s4, s5, s6, s7], [c3, c4, c5, c6, c7]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
     let t0 = c3 * 0.207;
     let t1 = qd3 * qd3;
-    let t2 = t0 * t1;
-    let t3 = c3 * c4;
-    let t4 = s3 * s4;
-    let t5 = s3 * c4;
-    let t6 = c3 * s4;
-    let t7 = t3 - t4;
-    let t8 = t5 + t6;
-    let t9 = t7 * 0.184;
-    let t10 = qd3 + qd4;
-    let t11 = t10 * t10;
-    let t12 = t9 * t11;
-    let t13 = t7 * c5;
-    let t14 = t8 * s5;
-    let t15 = t8 * c5;
-    let t16 = t7 * s5;
-    let t17 = t13 - t14;
-    let t18 = t15 + t16;
-    let t19 = 0.184 * t17;
-    let t20 = t10 + qd5;
-    let t21 = t20 * t20;
-    let t22 = t19 * t21;
-    let t23 = t17 * c6;
-    let t24 = t18 * s6;
-    let t25 = t18 * c6;
-    let t26 = t17 * s6;
-    let t27 = t23 - t24;
-    let t28 = t25 + t26;
-    let t29 = t27 * 0.368;
-    let t30 = qd3 * 0.5;
-    let t31 = qd5 + qd6;
-    let t32 = qd4 + t31;
-    let t33 = t30 + t32;
-    let t34 = qd3 * t33;
-    let t35 = qd4 * 0.5;
-    let t36 = t31 + t35;
-    let t37 = qd4 * t36;
-    let t38 = t31 * t31;
-    let t39 = 0.5 * t38;
-    let t40 = t34 + t37;
-    let t41 = t39 + t40;
-    let t42 = t29 * t41;
-    let t43 = t27 * c7;
-    let t44 = t28 * s7;
-    let t45 = t28 * c7;
-    let t46 = t27 * s7;
-    let t47 = t43 - t44;
-    let t48 = t45 + t46;
-    let t49 = t47 * 0.406;
-    let t50 = qd6 + qd7;
-    let t51 = qd4 + qd5;
-    let t52 = t50 + t51;
-    let t53 = t30 + t52;
-    let t54 = qd3 * t53;
-    let t55 = qd5 + t50;
-    let t56 = t35 + t55;
-    let t57 = qd4 * t56;
-    let t58 = qd5 * 0.5;
-    let t59 = t50 + t58;
-    let t60 = qd5 * t59;
-    let t61 = t50 * t50;
-    let t62 = 0.5 * t61;
-    let t63 = t54 + t57;
-    let t64 = t60 + t62;
-    let t65 = t63 + t64;
-    let t66 = t49 * t65;
-    let t67 = t2 + t12;
-    let t68 = t22 + t42;
-    let t69 = t67 + t68;
-    let t70 = t66 + t69;
-    let t71 = -t70;
-    let t72 = s3 * 0.207;
-    let t73 = t1 * t72;
-    let t74 = t8 * 0.184;
-    let t75 = t11 * t74;
-    let t76 = 0.184 * t18;
-    let t77 = t21 * t76;
-    let t78 = t28 * 0.368;
-    let t79 = t41 * t78;
-    let t80 = t48 * 0.406;
-    let t81 = t65 * t80;
-    let t82 = t73 + t75;
-    let t83 = t77 + t79;
-    let t84 = t82 + t83;
-    let t85 = t81 + t84;
-    let t86 = -t85;
-    [t71, t86]
+    let t2 = c3 * c4;
+    let t3 = ::mmgen_runtime::__private::mul_add!(- s3, s4, t2);
+    let t4 = c3 * s4;
+    let t5 = ::mmgen_runtime::__private::mul_add!(s3, c4, t4);
+    let t6 = t3 * 0.184;
+    let t7 = qd3 + qd4;
+    let t8 = t7 * t7;
+    let t9 = t3 * c5;
+    let t10 = ::mmgen_runtime::__private::mul_add!(- t5, s5, t9);
+    let t11 = t3 * s5;
+    let t12 = ::mmgen_runtime::__private::mul_add!(t5, c5, t11);
+    let t13 = 0.184 * t10;
+    let t14 = t7 + qd5;
+    let t15 = t14 * t14;
+    let t16 = t10 * c6;
+    let t17 = ::mmgen_runtime::__private::mul_add!(- t12, s6, t16);
+    let t18 = t10 * s6;
+    let t19 = ::mmgen_runtime::__private::mul_add!(t12, c6, t18);
+    let t20 = t17 * 0.368;
+    let t21 = qd3 * 0.5;
+    let t22 = qd5 + qd6;
+    let t23 = qd4 + t22;
+    let t24 = t21 + t23;
+    let t25 = qd4 * 0.5;
+    let t26 = t22 + t25;
+    let t27 = t22 * t22;
+    let t28 = qd4 * t26;
+    let t29 = ::mmgen_runtime::__private::mul_add!(qd3, t24, t28);
+    let t30 = ::mmgen_runtime::__private::mul_add!(0.5, t27, t29);
+    let t31 = t17 * c7;
+    let t32 = ::mmgen_runtime::__private::mul_add!(- t19, s7, t31);
+    let t33 = t17 * s7;
+    let t34 = ::mmgen_runtime::__private::mul_add!(t19, c7, t33);
+    let t35 = t32 * 0.406;
+    let t36 = qd6 + qd7;
+    let t37 = qd4 + qd5;
+    let t38 = t36 + t37;
+    let t39 = t21 + t38;
+    let t40 = qd5 + t36;
+    let t41 = t25 + t40;
+    let t42 = ::mmgen_runtime::__private::mul_add!(qd5, 0.5, t36);
+    let t43 = t36 * t36;
+    let t44 = qd4 * t41;
+    let t45 = ::mmgen_runtime::__private::mul_add!(qd3, t39, t44);
+    let t46 = 0.5 * t43;
+    let t47 = ::mmgen_runtime::__private::mul_add!(qd5, t42, t46);
+    let t48 = t45 + t47;
+    let t49 = t6 * t8;
+    let t50 = ::mmgen_runtime::__private::mul_add!(t0, t1, t49);
+    let t51 = t20 * t30;
+    let t52 = ::mmgen_runtime::__private::mul_add!(t13, t15, t51);
+    let t53 = t50 + t52;
+    let t54 = ::mmgen_runtime::__private::mul_add!(t35, t48, t53);
+    let t55 = -t54;
+    let t56 = s3 * 0.207;
+    let t57 = t5 * 0.184;
+    let t58 = 0.184 * t12;
+    let t59 = t19 * 0.368;
+    let t60 = t34 * 0.406;
+    let t61 = t8 * t57;
+    let t62 = ::mmgen_runtime::__private::mul_add!(t1, t56, t61);
+    let t63 = t30 * t59;
+    let t64 = ::mmgen_runtime::__private::mul_add!(t15, t58, t63);
+    let t65 = t62 + t64;
+    let t66 = ::mmgen_runtime::__private::mul_add!(t48, t60, t65);
+    let t67 = -t66;
+    [t55, t67]
 }
 /// `J̇ = Σ_k ∂J/∂q_k q̇_k`, TASK × N: the exact time derivative the null-space term `Ṅ q̇` of (3.2) needs.
 ///
@@ -280,90 +239,82 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
 pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let [_, _, q3, q4, q5, q6, q7] = *q;
     let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let (s4, c4) = ::mmgen_runtime::__private::sin_cos(q4);
-    let (s5, c5) = ::mmgen_runtime::__private::sin_cos(q5);
-    let (s6, c6) = ::mmgen_runtime::__private::sin_cos(q6);
-    let (s7, c7) = ::mmgen_runtime::__private::sin_cos(q7);
+    let ([s3, s4, s5, s6, s7], [c3, c4, c5, c6, c7]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
     let t0 = c3 * 0.207;
-    let t1 = t0 * qd3;
-    let t2 = c3 * c4;
-    let t3 = s3 * s4;
-    let t4 = s3 * c4;
-    let t5 = c3 * s4;
-    let t6 = t2 - t3;
-    let t7 = t4 + t5;
-    let t8 = t6 * 0.184;
-    let t9 = qd3 + qd4;
-    let t10 = t8 * t9;
-    let t11 = t6 * c5;
-    let t12 = t7 * s5;
-    let t13 = t7 * c5;
-    let t14 = t6 * s5;
-    let t15 = t11 - t12;
-    let t16 = t13 + t14;
-    let t17 = 0.184 * t15;
-    let t18 = qd4 + qd5;
-    let t19 = qd3 + t18;
-    let t20 = t17 * t19;
-    let t21 = t15 * c6;
-    let t22 = t16 * s6;
-    let t23 = t16 * c6;
-    let t24 = t15 * s6;
-    let t25 = t21 - t22;
-    let t26 = t23 + t24;
-    let t27 = 0.184 * t25;
-    let t28 = qd5 + qd6;
-    let t29 = t9 + t28;
-    let t30 = t27 * t29;
-    let t31 = t25 * c7;
-    let t32 = t26 * s7;
-    let t33 = t26 * c7;
-    let t34 = t25 * s7;
-    let t35 = t31 - t32;
-    let t36 = t33 + t34;
-    let t37 = t35 * 0.203;
-    let t38 = qd6 + qd7;
-    let t39 = t18 + t38;
-    let t40 = qd3 + t39;
-    let t41 = t37 * t40;
-    let t42 = t1 + t10;
-    let t43 = t20 + t30;
-    let t44 = t42 + t43;
-    let t45 = t41 + t44;
-    let t46 = -t45;
-    let t47 = t10 + t20;
-    let t48 = t30 + t41;
-    let t49 = t47 + t48;
-    let t50 = -t49;
-    let t51 = t41 + t43;
-    let t52 = -t51;
-    let t53 = -t48;
-    let t54 = -t41;
-    let t55 = s3 * 0.207;
-    let t56 = qd3 * t55;
-    let t57 = t7 * 0.184;
-    let t58 = t9 * t57;
-    let t59 = 0.184 * t16;
-    let t60 = t19 * t59;
-    let t61 = 0.184 * t26;
-    let t62 = t29 * t61;
-    let t63 = t36 * 0.203;
-    let t64 = t40 * t63;
-    let t65 = t56 + t58;
-    let t66 = t60 + t62;
-    let t67 = t65 + t66;
-    let t68 = t64 + t67;
-    let t69 = -t68;
-    let t70 = t58 + t60;
-    let t71 = t62 + t64;
-    let t72 = t70 + t71;
-    let t73 = -t72;
-    let t74 = t64 + t66;
-    let t75 = -t74;
-    let t76 = -t71;
-    let t77 = -t64;
-    [[0.0, 0.0, t46, t50, t52, t53, t54], [0.0, 0.0, t69, t73, t75, t76, t77]]
+    let t1 = c3 * c4;
+    let t2 = ::mmgen_runtime::__private::mul_add!(- s3, s4, t1);
+    let t3 = c3 * s4;
+    let t4 = ::mmgen_runtime::__private::mul_add!(s3, c4, t3);
+    let t5 = t2 * 0.184;
+    let t6 = qd3 + qd4;
+    let t7 = t5 * t6;
+    let t8 = t2 * c5;
+    let t9 = ::mmgen_runtime::__private::mul_add!(- t4, s5, t8);
+    let t10 = t2 * s5;
+    let t11 = ::mmgen_runtime::__private::mul_add!(t4, c5, t10);
+    let t12 = 0.184 * t9;
+    let t13 = qd4 + qd5;
+    let t14 = qd3 + t13;
+    let t15 = t12 * t14;
+    let t16 = t9 * c6;
+    let t17 = ::mmgen_runtime::__private::mul_add!(- t11, s6, t16);
+    let t18 = t9 * s6;
+    let t19 = ::mmgen_runtime::__private::mul_add!(t11, c6, t18);
+    let t20 = 0.184 * t17;
+    let t21 = qd5 + qd6;
+    let t22 = t6 + t21;
+    let t23 = t20 * t22;
+    let t24 = t17 * c7;
+    let t25 = ::mmgen_runtime::__private::mul_add!(- t19, s7, t24);
+    let t26 = t17 * s7;
+    let t27 = ::mmgen_runtime::__private::mul_add!(t19, c7, t26);
+    let t28 = t25 * 0.203;
+    let t29 = qd6 + qd7;
+    let t30 = t13 + t29;
+    let t31 = qd3 + t30;
+    let t32 = t28 * t31;
+    let t33 = ::mmgen_runtime::__private::mul_add!(t0, qd3, t7);
+    let t34 = t15 + t23;
+    let t35 = t33 + t34;
+    let t36 = t32 + t35;
+    let t37 = -t36;
+    let t38 = t7 + t15;
+    let t39 = t23 + t32;
+    let t40 = t38 + t39;
+    let t41 = -t40;
+    let t42 = t32 + t34;
+    let t43 = -t42;
+    let t44 = -t39;
+    let t45 = -t32;
+    let t46 = s3 * 0.207;
+    let t47 = t4 * 0.184;
+    let t48 = t6 * t47;
+    let t49 = 0.184 * t11;
+    let t50 = t14 * t49;
+    let t51 = 0.184 * t19;
+    let t52 = t22 * t51;
+    let t53 = t27 * 0.203;
+    let t54 = t31 * t53;
+    let t55 = ::mmgen_runtime::__private::mul_add!(qd3, t46, t48);
+    let t56 = t50 + t52;
+    let t57 = t55 + t56;
+    let t58 = t54 + t57;
+    let t59 = -t58;
+    let t60 = t48 + t50;
+    let t61 = t52 + t54;
+    let t62 = t60 + t61;
+    let t63 = -t62;
+    let t64 = t54 + t56;
+    let t65 = -t64;
+    let t66 = -t61;
+    let t67 = -t54;
+    [[0.0, 0.0, t37, t41, t43, t44, t45], [0.0, 0.0, t59, t63, t65, t66, t67]]
 }
 /// The arm base (origin of frame P, on the platform) in the world frame, POINT entries, m: the weight law (4.3) measures `l` from it to the tool point.
 ///
@@ -372,12 +323,10 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
 #[inline]
 pub fn arm_base(q: &[f64; N]) -> [f64; POINT] {
     let [q1, q2, q3, _, _, _, _] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
-    let t0 = c3 * 0.207;
-    let t1 = q1 + t0;
-    let t2 = s3 * 0.207;
-    let t3 = q2 + t2;
-    [t1, t3]
+    let ([s3], [c3]) = ::mmgen_runtime::__private::sin_cos_all([q3]);
+    let t0 = ::mmgen_runtime::__private::mul_add!(c3, 0.207, q1);
+    let t1 = ::mmgen_runtime::__private::mul_add!(s3, 0.207, q2);
+    [t0, t1]
 }
 /// `∂(arm base)/∂q`, POINT × N, for `l̇` in (4.3).
 ///
@@ -386,7 +335,7 @@ pub fn arm_base(q: &[f64; N]) -> [f64; POINT] {
 #[inline]
 pub fn arm_base_jacobian(q: &[f64; N]) -> [[f64; N]; POINT] {
     let [_, _, q3, _, _, _, _] = *q;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let ([s3], [c3]) = ::mmgen_runtime::__private::sin_cos_all([q3]);
     let t0 = s3 * 0.207;
     let t1 = -t0;
     let t2 = c3 * 0.207;
@@ -400,7 +349,7 @@ pub fn arm_base_jacobian(q: &[f64; N]) -> [[f64; N]; POINT] {
 pub fn arm_base_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; POINT] {
     let [_, _, q3, _, _, _, _] = *q;
     let [_, _, qd3, _, _, _, _] = *qd;
-    let (s3, c3) = ::mmgen_runtime::__private::sin_cos(q3);
+    let ([s3], [c3]) = ::mmgen_runtime::__private::sin_cos_all([q3]);
     let t0 = c3 * 0.207;
     let t1 = qd3 * qd3;
     let t2 = t0 * t1;
@@ -420,23 +369,23 @@ impl State {
         let [q1, q2, _, _, _, _, _] = self.q;
         let t0 = self.c3_4 + self.c3_4_5;
         let t1 = self.c3_4_5_6 + t0;
-        let t2 = self.c3_4_5_6_7 * 1.1032608695652173;
-        let t3 = self.c3 * 1.125;
-        let t4 = q1 * 5.434782608695652;
-        let t5 = t1 + t2;
-        let t6 = t3 + t4;
-        let t7 = t5 + t6;
-        let t8 = t7 * 0.184;
-        let t9 = self.s3_4 + self.s3_4_5;
-        let t10 = self.s3_4_5_6 + t9;
-        let t11 = 1.1032608695652173 * self.s3_4_5_6_7;
-        let t12 = 1.125 * self.s3;
-        let t13 = 5.434782608695652 * q2;
-        let t14 = t10 + t11;
-        let t15 = t12 + t13;
-        let t16 = t14 + t15;
-        let t17 = 0.184 * t16;
-        [t8, t17]
+        let t2 = ::mmgen_runtime::__private::mul_add!(
+            self.c3_4_5_6_7, 1.1032608695652173, t1
+        );
+        let t3 = q1 * 5.434782608695652;
+        let t4 = ::mmgen_runtime::__private::mul_add!(self.c3, 1.125, t3);
+        let t5 = t2 + t4;
+        let t6 = t5 * 0.184;
+        let t7 = self.s3_4 + self.s3_4_5;
+        let t8 = self.s3_4_5_6 + t7;
+        let t9 = ::mmgen_runtime::__private::mul_add!(
+            1.1032608695652173, self.s3_4_5_6_7, t8
+        );
+        let t10 = 5.434782608695652 * q2;
+        let t11 = ::mmgen_runtime::__private::mul_add!(1.125, self.s3, t10);
+        let t12 = t9 + t11;
+        let t13 = 0.184 * t12;
+        [t6, t13]
     }
     /// The tool's orientation `R`, world ← tool, row-major: its columns are the tool's x, y and z axes in world coordinates. The tool frame is the task link's, turned by the fixed rotation to a URDF's tip.
     #[must_use]
@@ -455,38 +404,36 @@ impl State {
     #[must_use]
     #[inline]
     pub fn jacobian(&self) -> [[f64; N]; TASK] {
-        let t0 = self.s3 * 0.207;
-        let t1 = self.s3_4 * 0.184;
-        let t2 = 0.184 * self.s3_4_5;
-        let t3 = 0.184 * self.s3_4_5_6;
-        let t4 = self.s3_4_5_6_7 * 0.203;
-        let t5 = t0 + t1;
-        let t6 = t2 + t3;
-        let t7 = t5 + t6;
-        let t8 = t4 + t7;
-        let t9 = -t8;
-        let t10 = t1 + t2;
-        let t11 = t3 + t4;
-        let t12 = t10 + t11;
-        let t13 = -t12;
-        let t14 = t4 + t6;
-        let t15 = -t14;
-        let t16 = -t11;
-        let t17 = -t4;
-        let t18 = 0.207 * self.c3;
-        let t19 = 0.184 * self.c3_4;
-        let t20 = 0.184 * self.c3_4_5;
-        let t21 = 0.184 * self.c3_4_5_6;
-        let t22 = 0.203 * self.c3_4_5_6_7;
-        let t23 = t18 + t19;
-        let t24 = t20 + t21;
-        let t25 = t23 + t24;
-        let t26 = t22 + t25;
-        let t27 = t19 + t20;
-        let t28 = t21 + t22;
-        let t29 = t27 + t28;
-        let t30 = t22 + t24;
-        [[1.0, 0.0, t9, t13, t15, t16, t17], [0.0, 1.0, t26, t29, t30, t28, t22]]
+        let t0 = self.s3_4 * 0.184;
+        let t1 = 0.184 * self.s3_4_5;
+        let t2 = 0.184 * self.s3_4_5_6;
+        let t3 = self.s3_4_5_6_7 * 0.203;
+        let t4 = ::mmgen_runtime::__private::mul_add!(self.s3, 0.207, t0);
+        let t5 = t1 + t2;
+        let t6 = t4 + t5;
+        let t7 = t3 + t6;
+        let t8 = -t7;
+        let t9 = t0 + t1;
+        let t10 = t2 + t3;
+        let t11 = t9 + t10;
+        let t12 = -t11;
+        let t13 = t3 + t5;
+        let t14 = -t13;
+        let t15 = -t10;
+        let t16 = -t3;
+        let t17 = 0.184 * self.c3_4;
+        let t18 = 0.184 * self.c3_4_5;
+        let t19 = 0.184 * self.c3_4_5_6;
+        let t20 = 0.203 * self.c3_4_5_6_7;
+        let t21 = ::mmgen_runtime::__private::mul_add!(0.207, self.c3, t17);
+        let t22 = t18 + t19;
+        let t23 = t21 + t22;
+        let t24 = t20 + t23;
+        let t25 = t17 + t18;
+        let t26 = t19 + t20;
+        let t27 = t25 + t26;
+        let t28 = t20 + t22;
+        [[1.0, 0.0, t8, t12, t14, t15, t16], [0.0, 1.0, t24, t27, t28, t26, t20]]
     }
     /// `J̇ q̇`, the velocity-product term of `ẍ = J q̈ + J̇ q̇` that (3.2) subtracts, TASK entries in the rows of `jacobian` (m/s², rad/s²).
     #[must_use]
@@ -495,68 +442,57 @@ impl State {
         let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
         let t0 = self.c3 * 0.207;
         let t1 = qd3 * qd3;
-        let t2 = t0 * t1;
-        let t3 = self.c3_4 * 0.184;
-        let t4 = qd3 + qd4;
-        let t5 = t4 * t4;
-        let t6 = t3 * t5;
-        let t7 = 0.184 * self.c3_4_5;
-        let t8 = t4 + qd5;
-        let t9 = t8 * t8;
-        let t10 = t7 * t9;
-        let t11 = self.c3_4_5_6 * 0.368;
-        let t12 = qd3 * 0.5;
-        let t13 = qd5 + qd6;
-        let t14 = qd4 + t13;
-        let t15 = t12 + t14;
-        let t16 = qd3 * t15;
-        let t17 = qd4 * 0.5;
-        let t18 = t13 + t17;
-        let t19 = qd4 * t18;
-        let t20 = t13 * t13;
-        let t21 = 0.5 * t20;
-        let t22 = t16 + t19;
-        let t23 = t21 + t22;
-        let t24 = t11 * t23;
-        let t25 = self.c3_4_5_6_7 * 0.406;
-        let t26 = qd6 + qd7;
-        let t27 = qd4 + qd5;
-        let t28 = t26 + t27;
-        let t29 = t12 + t28;
-        let t30 = qd3 * t29;
-        let t31 = qd5 + t26;
-        let t32 = t17 + t31;
-        let t33 = qd4 * t32;
-        let t34 = qd5 * 0.5;
-        let t35 = t26 + t34;
-        let t36 = qd5 * t35;
-        let t37 = t26 * t26;
-        let t38 = 0.5 * t37;
-        let t39 = t30 + t33;
-        let t40 = t36 + t38;
-        let t41 = t39 + t40;
-        let t42 = t25 * t41;
-        let t43 = t2 + t6;
-        let t44 = t10 + t24;
-        let t45 = t43 + t44;
-        let t46 = t42 + t45;
-        let t47 = -t46;
-        let t48 = 0.207 * self.s3;
-        let t49 = t1 * t48;
-        let t50 = 0.184 * self.s3_4;
-        let t51 = t5 * t50;
-        let t52 = 0.184 * self.s3_4_5;
-        let t53 = t9 * t52;
-        let t54 = 0.368 * self.s3_4_5_6;
-        let t55 = t23 * t54;
-        let t56 = 0.406 * self.s3_4_5_6_7;
-        let t57 = t41 * t56;
-        let t58 = t49 + t51;
-        let t59 = t53 + t55;
-        let t60 = t58 + t59;
-        let t61 = t57 + t60;
-        let t62 = -t61;
-        [t47, t62]
+        let t2 = self.c3_4 * 0.184;
+        let t3 = qd3 + qd4;
+        let t4 = t3 * t3;
+        let t5 = 0.184 * self.c3_4_5;
+        let t6 = t3 + qd5;
+        let t7 = t6 * t6;
+        let t8 = self.c3_4_5_6 * 0.368;
+        let t9 = qd3 * 0.5;
+        let t10 = qd5 + qd6;
+        let t11 = qd4 + t10;
+        let t12 = t9 + t11;
+        let t13 = qd4 * 0.5;
+        let t14 = t10 + t13;
+        let t15 = t10 * t10;
+        let t16 = qd4 * t14;
+        let t17 = ::mmgen_runtime::__private::mul_add!(qd3, t12, t16);
+        let t18 = ::mmgen_runtime::__private::mul_add!(0.5, t15, t17);
+        let t19 = self.c3_4_5_6_7 * 0.406;
+        let t20 = qd6 + qd7;
+        let t21 = qd4 + qd5;
+        let t22 = t20 + t21;
+        let t23 = t9 + t22;
+        let t24 = qd5 + t20;
+        let t25 = t13 + t24;
+        let t26 = ::mmgen_runtime::__private::mul_add!(qd5, 0.5, t20);
+        let t27 = t20 * t20;
+        let t28 = qd4 * t25;
+        let t29 = ::mmgen_runtime::__private::mul_add!(qd3, t23, t28);
+        let t30 = 0.5 * t27;
+        let t31 = ::mmgen_runtime::__private::mul_add!(qd5, t26, t30);
+        let t32 = t29 + t31;
+        let t33 = t2 * t4;
+        let t34 = ::mmgen_runtime::__private::mul_add!(t0, t1, t33);
+        let t35 = t8 * t18;
+        let t36 = ::mmgen_runtime::__private::mul_add!(t5, t7, t35);
+        let t37 = t34 + t36;
+        let t38 = ::mmgen_runtime::__private::mul_add!(t19, t32, t37);
+        let t39 = -t38;
+        let t40 = 0.207 * self.s3;
+        let t41 = 0.184 * self.s3_4;
+        let t42 = 0.184 * self.s3_4_5;
+        let t43 = 0.368 * self.s3_4_5_6;
+        let t44 = 0.406 * self.s3_4_5_6_7;
+        let t45 = t4 * t41;
+        let t46 = ::mmgen_runtime::__private::mul_add!(t1, t40, t45);
+        let t47 = t18 * t43;
+        let t48 = ::mmgen_runtime::__private::mul_add!(t7, t42, t47);
+        let t49 = t46 + t48;
+        let t50 = ::mmgen_runtime::__private::mul_add!(t32, t44, t49);
+        let t51 = -t50;
+        [t39, t51]
     }
     /// `J̇ = Σ_k ∂J/∂q_k q̇_k`, TASK × N: the exact time derivative the null-space term `Ṅ q̇` of (3.2) needs.
     #[must_use]
@@ -564,71 +500,67 @@ impl State {
     pub fn jacobian_dot(&self, qd: &[f64; N]) -> [[f64; N]; TASK] {
         let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
         let t0 = self.c3 * 0.207;
-        let t1 = t0 * qd3;
-        let t2 = self.c3_4 * 0.184;
-        let t3 = qd3 + qd4;
-        let t4 = t2 * t3;
-        let t5 = 0.184 * self.c3_4_5;
-        let t6 = qd4 + qd5;
-        let t7 = qd3 + t6;
-        let t8 = t5 * t7;
-        let t9 = 0.184 * self.c3_4_5_6;
-        let t10 = qd5 + qd6;
-        let t11 = t3 + t10;
-        let t12 = t9 * t11;
-        let t13 = self.c3_4_5_6_7 * 0.203;
-        let t14 = qd6 + qd7;
-        let t15 = t6 + t14;
-        let t16 = qd3 + t15;
-        let t17 = t13 * t16;
-        let t18 = t1 + t4;
-        let t19 = t8 + t12;
-        let t20 = t18 + t19;
-        let t21 = t17 + t20;
-        let t22 = -t21;
-        let t23 = t4 + t8;
-        let t24 = t12 + t17;
-        let t25 = t23 + t24;
-        let t26 = -t25;
-        let t27 = t17 + t19;
-        let t28 = -t27;
-        let t29 = -t24;
-        let t30 = -t17;
-        let t31 = 0.207 * self.s3;
-        let t32 = qd3 * t31;
-        let t33 = 0.184 * self.s3_4;
-        let t34 = t3 * t33;
-        let t35 = 0.184 * self.s3_4_5;
-        let t36 = t7 * t35;
-        let t37 = 0.184 * self.s3_4_5_6;
-        let t38 = t11 * t37;
-        let t39 = 0.203 * self.s3_4_5_6_7;
-        let t40 = t16 * t39;
-        let t41 = t32 + t34;
-        let t42 = t36 + t38;
-        let t43 = t41 + t42;
-        let t44 = t40 + t43;
-        let t45 = -t44;
-        let t46 = t34 + t36;
-        let t47 = t38 + t40;
-        let t48 = t46 + t47;
+        let t1 = self.c3_4 * 0.184;
+        let t2 = qd3 + qd4;
+        let t3 = t1 * t2;
+        let t4 = 0.184 * self.c3_4_5;
+        let t5 = qd4 + qd5;
+        let t6 = qd3 + t5;
+        let t7 = t4 * t6;
+        let t8 = 0.184 * self.c3_4_5_6;
+        let t9 = qd5 + qd6;
+        let t10 = t2 + t9;
+        let t11 = t8 * t10;
+        let t12 = self.c3_4_5_6_7 * 0.203;
+        let t13 = qd6 + qd7;
+        let t14 = t5 + t13;
+        let t15 = qd3 + t14;
+        let t16 = t12 * t15;
+        let t17 = ::mmgen_runtime::__private::mul_add!(t0, qd3, t3);
+        let t18 = t7 + t11;
+        let t19 = t17 + t18;
+        let t20 = t16 + t19;
+        let t21 = -t20;
+        let t22 = t3 + t7;
+        let t23 = t11 + t16;
+        let t24 = t22 + t23;
+        let t25 = -t24;
+        let t26 = t16 + t18;
+        let t27 = -t26;
+        let t28 = -t23;
+        let t29 = -t16;
+        let t30 = 0.207 * self.s3;
+        let t31 = 0.184 * self.s3_4;
+        let t32 = t2 * t31;
+        let t33 = 0.184 * self.s3_4_5;
+        let t34 = t6 * t33;
+        let t35 = 0.184 * self.s3_4_5_6;
+        let t36 = t10 * t35;
+        let t37 = 0.203 * self.s3_4_5_6_7;
+        let t38 = t15 * t37;
+        let t39 = ::mmgen_runtime::__private::mul_add!(qd3, t30, t32);
+        let t40 = t34 + t36;
+        let t41 = t39 + t40;
+        let t42 = t38 + t41;
+        let t43 = -t42;
+        let t44 = t32 + t34;
+        let t45 = t36 + t38;
+        let t46 = t44 + t45;
+        let t47 = -t46;
+        let t48 = t38 + t40;
         let t49 = -t48;
-        let t50 = t40 + t42;
-        let t51 = -t50;
-        let t52 = -t47;
-        let t53 = -t40;
-        [[0.0, 0.0, t22, t26, t28, t29, t30], [0.0, 0.0, t45, t49, t51, t52, t53]]
+        let t50 = -t45;
+        let t51 = -t38;
+        [[0.0, 0.0, t21, t25, t27, t28, t29], [0.0, 0.0, t43, t47, t49, t50, t51]]
     }
     /// The arm base (origin of frame P, on the platform) in the world frame, POINT entries, m: the weight law (4.3) measures `l` from it to the tool point.
     #[must_use]
     #[inline]
     pub fn arm_base(&self) -> [f64; POINT] {
         let [q1, q2, _, _, _, _, _] = self.q;
-        let t0 = self.c3 * 0.207;
-        let t1 = q1 + t0;
-        let t2 = 0.207 * self.s3;
-        let t3 = q2 + t2;
-        [t1, t3]
+        let t0 = ::mmgen_runtime::__private::mul_add!(self.c3, 0.207, q1);
+        let t1 = ::mmgen_runtime::__private::mul_add!(0.207, self.s3, q2);
+        [t0, t1]
     }
     /// `∂(arm base)/∂q`, POINT × N, for `l̇` in (4.3).
     #[must_use]

@@ -1,4 +1,4 @@
-//! SSA programs → Rust tokens: straight-line `let` bindings, one `sin_cos` per joint angle,
+//! SSA programs → Rust tokens: straight-line `let` bindings, one batched `sin_cos` of the joint angles,
 //! constants folded to `f64` literals that round-trip.
 
 use proc_macro2::{Ident, Literal, Span, TokenStream};
@@ -51,6 +51,39 @@ pub fn literal(x: f64) -> Result<TokenStream, NonFinite> {
     Ok(quote!(#lit))
 }
 
+/// `x` as a literal of its magnitude, negated when `x` is negative.
+fn signed_literal(x: f64) -> Result<TokenStream, NonFinite> {
+    let magnitude = literal(x.abs())?;
+    Ok(if x.is_sign_negative() {
+        quote!(-#magnitude)
+    } else {
+        magnitude
+    })
+}
+
+/// Which products the emission fuses into the sum that is their only use: a live `Mul`
+/// read once, by a live `Add` or `Sub`, and not an output.
+fn fusable_products(program: &Program, live: &[bool]) -> Vec<bool> {
+    let mut uses = vec![0u32; program.instrs.len()];
+    let mut by_sum = vec![false; program.instrs.len()];
+    for (instr, _) in program.instrs.iter().zip(live).filter(|(_, l)| **l) {
+        let sum = matches!(instr, Instr::Add(..) | Instr::Sub(..));
+        for o in instr.operands() {
+            uses[o as usize] += 1;
+            by_sum[o as usize] = sum;
+        }
+    }
+    for o in program.outputs.iter().flatten() {
+        uses[*o as usize] += 2;
+    }
+    program
+        .instrs
+        .iter()
+        .enumerate()
+        .map(|(id, instr)| matches!(instr, Instr::Mul(..)) && uses[id] == 1 && by_sum[id])
+        .collect()
+}
+
 /// `let [q1, _, q3] = <source>;` binding only the entries `used` marks; `source` is an array
 /// value (`*q`, `self.q`).
 fn destructure(prefix: &str, source: TokenStream, used: &[bool]) -> TokenStream {
@@ -65,7 +98,8 @@ fn destructure(prefix: &str, source: TokenStream, used: &[bool]) -> TokenStream 
     quote!(let [#(#names),*] = #source;)
 }
 
-/// The statements computing `program`, and a token per output (a name, a literal, or `0.0`).
+/// The statements computing `program`, a token per output (a name, a literal, or `0.0`), and
+/// the number of multiply-adds among the statements.
 /// Parameters the program does not read are discarded with `let _ = …;` so that no warning
 /// fires; `args` names the parameters besides `q`.
 pub fn lowered(
@@ -74,7 +108,7 @@ pub fn lowered(
     angles: &[f64],
     receiver: Receiver,
     args: Args,
-) -> Result<(TokenStream, Vec<TokenStream>), NonFinite> {
+) -> Result<(TokenStream, Vec<TokenStream>, usize), NonFinite> {
     let live = program.reachable(0..program.outputs.len());
     let mut used = [[false; MAX_JOINTS]; 3];
     let mut trig = [[false; 2]; MAX_JOINTS];
@@ -111,25 +145,35 @@ pub fn lowered(
             stmts.extend(quote!(let _ = #name;));
         }
     }
-    for (i, [s, c]) in trig.iter().enumerate().take(n) {
-        if *s || *c {
-            let q = format_ident!("q{}", i + 1);
-            let sn = if *s {
-                ident(&trig_name(true, i))
+    // Every angle's sine and cosine in one call of the runtime's kernel, which the compiler
+    // vectorises over the angles.
+    let angles_used: Vec<usize> = (0..n).filter(|&i| trig[i][0] || trig[i][1]).collect();
+    if !angles_used.is_empty() {
+        let name = |sin: bool, i: usize| {
+            if trig[i][usize::from(!sin)] {
+                ident(&trig_name(sin, i))
             } else {
-                format_ident!("_{}", trig_name(true, i))
-            };
-            let cn = if *c {
-                ident(&trig_name(false, i))
-            } else {
-                format_ident!("_{}", trig_name(false, i))
-            };
-            stmts.extend(quote!(let (#sn, #cn) = ::mmgen_runtime::__private::sin_cos(#q);));
-        }
+                format_ident!("_{}", trig_name(sin, i))
+            }
+        };
+        let qs = angles_used.iter().map(|&i| format_ident!("q{}", i + 1));
+        let sins = angles_used.iter().map(|&i| name(true, i));
+        let coss = angles_used.iter().map(|&i| name(false, i));
+        stmts.extend(quote!(
+            let ([#(#sins),*], [#(#coss),*]) = ::mmgen_runtime::__private::sin_cos_all([#(#qs),*]);
+        ));
     }
     // Operands: inputs, trigonometry and constants by name or literal; the rest as temporaries.
     let mut operand: Vec<TokenStream> = Vec::with_capacity(program.instrs.len());
     let mut temps = 0usize;
+    // A product whose only use is a sum is not bound: the sum is emitted as a multiply-add,
+    // `a·b + c` (`mul_add`, fused where the target has the instruction), so `c ± a·b` and
+    // `a·b − c` are one operation there. Elsewhere `mul_add` is the same multiplication and
+    // addition as before, bit for bit.
+    let fusable = fusable_products(program, &live);
+    let mut fused = 0usize;
+    let mut deferred: Vec<Option<(TokenStream, TokenStream, Option<f64>)>> =
+        Vec::with_capacity(program.instrs.len());
     // Values known here: constants, with whether a constant angle's sine or cosine entered.
     // Arithmetic on constants where one did is folded to one literal (the same IEEE operation
     // the target would do), so no `-1.0 * 0.0007865` reaches the emitted code.
@@ -161,13 +205,9 @@ pub fn lowered(
             _ => None,
         };
         known.push(folded);
+        deferred.push(None);
         if let Some((x, true)) = folded {
-            let magnitude = literal(x.abs())?;
-            operand.push(if x < 0.0 {
-                quote!(-#magnitude)
-            } else {
-                magnitude
-            });
+            operand.push(signed_literal(x)?);
             continue;
         }
         let tokens = match *instr {
@@ -188,12 +228,56 @@ pub fn lowered(
                 let name = ident(&b.ident());
                 quote!(self.#name)
             }
+            Instr::Mul(a, b) if live[id] && fusable[id] => {
+                deferred[id] = Some((
+                    operand[a as usize].clone(),
+                    operand[b as usize].clone(),
+                    known[a as usize].map(|(v, _)| v),
+                ));
+                TokenStream::new()
+            }
             Instr::Add(a, b) | Instr::Sub(a, b) | Instr::Mul(a, b) if live[id] => {
-                let (x, y) = (&operand[a as usize], &operand[b as usize]);
-                let value = match instr {
-                    Instr::Add(..) => quote!(#x + #y),
-                    Instr::Sub(..) => quote!(#x - #y),
-                    _ => quote!(#x * #y),
+                let (a, b) = (a as usize, b as usize);
+                let (da, db) = (deferred[a].take(), deferred[b].take());
+                // A deferred product as a plain operand: bound here, before its use.
+                let plain = |d: Option<(TokenStream, TokenStream, Option<f64>)>,
+                             k: usize,
+                             stmts: &mut TokenStream,
+                             temps: &mut usize| match d {
+                    Some((x, y, _)) => bind(stmts, temps, quote!(#x * #y)),
+                    None => operand[k].clone(),
+                };
+                let mut mul_add = |x: &TokenStream, y: &TokenStream, z: &TokenStream| {
+                    fused += 1;
+                    quote!(::mmgen_runtime::__private::mul_add!(#x, #y, #z))
+                };
+                let value = match (instr, da, db) {
+                    (Instr::Add(..), Some((x, y, _)), db) => {
+                        let z = plain(db, b, &mut stmts, &mut temps);
+                        mul_add(&x, &y, &z)
+                    }
+                    (Instr::Add(..), None, Some((x, y, _))) => mul_add(&x, &y, &operand[a]),
+                    (Instr::Sub(..), da, Some((x, y, constant))) => {
+                        // a − x·y = (−x)·y + a.
+                        let z = plain(da, a, &mut stmts, &mut temps);
+                        let minus_x = match constant {
+                            Some(v) => signed_literal(-v)?,
+                            None => quote!(-#x),
+                        };
+                        mul_add(&minus_x, &y, &z)
+                    }
+                    (Instr::Sub(..), Some((x, y, _)), None) => {
+                        let z = &operand[b];
+                        mul_add(&x, &y, &quote!(-#z))
+                    }
+                    (op, _, _) => {
+                        let (x, y) = (&operand[a], &operand[b]);
+                        match op {
+                            Instr::Add(..) => quote!(#x + #y),
+                            Instr::Sub(..) => quote!(#x - #y),
+                            _ => quote!(#x * #y),
+                        }
+                    }
                 };
                 bind(&mut stmts, &mut temps, value)
             }
@@ -213,7 +297,7 @@ pub fn lowered(
             None => quote!(0.0),
         })
         .collect();
-    Ok((stmts, outputs))
+    Ok((stmts, outputs, fused))
 }
 
 /// The outputs as an array of the function's shape (row-major outputs).
@@ -424,9 +508,11 @@ pub fn emit_function(
     let ret = return_type(f);
     let params = extra_params(f.args);
     let doc = doc_attrs(&f.doc);
-    let (free_stmts, free_out) = lowered(&free_program, n, angles, Receiver::Free, f.args)?;
+    let (free_stmts, free_out, free_fused) =
+        lowered(&free_program, n, angles, Receiver::Free, f.args)?;
     let free_result = result(f, &free_out);
-    let (state_stmts, state_out) = lowered(&state_program, n, angles, Receiver::State, f.args)?;
+    let (state_stmts, state_out, state_fused) =
+        lowered(&state_program, n, angles, Receiver::State, f.args)?;
     let state_result = result(f, &state_out);
     let see = format!(
         " Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::{}`].",
@@ -457,10 +543,75 @@ pub fn emit_function(
         method,
         stats: FunctionStats {
             id: f.id,
-            standalone: with_composition(f, free_program.total_op_count()),
-            on_state: with_composition(f, state_program.total_op_count()),
+            standalone: OpCount {
+                fused: free_fused,
+                ..with_composition(f, free_program.total_op_count())
+            },
+            on_state: OpCount {
+                fused: state_fused,
+                ..with_composition(f, state_program.total_op_count())
+            },
             zero: f.is_zero(),
         },
         bases: loaded_bases(&state_program),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sym::Var;
+
+    /// The statements emitted for `instrs` with outputs `outputs`, and the multiply-add count.
+    fn emitted(instrs: Vec<Instr>, outputs: Vec<u32>) -> (String, usize) {
+        let program = Program {
+            instrs,
+            outputs: outputs.into_iter().map(Some).collect(),
+        };
+        let (stmts, _, fused) = lowered(&program, 3, &[], Receiver::Free, Args::QQdQdd).unwrap();
+        (stmts.to_string(), fused)
+    }
+
+    fn inputs() -> Vec<Instr> {
+        (0..3).map(|i| Instr::Input(Var::Qd(i))).collect()
+    }
+
+    #[test]
+    fn a_product_read_once_by_a_sum_is_a_multiply_add() {
+        let mut sum = inputs();
+        sum.extend([Instr::Mul(0, 1), Instr::Add(3, 2)]);
+        let (code, fused) = emitted(sum, vec![4]);
+        assert!(code.contains("mul_add ! (qd1 , qd2 , qd3)"), "{code}");
+        assert_eq!(fused, 1);
+        // c − a·b = (−a)·b + c; a·b − c = a·b + (−c).
+        let mut minus = inputs();
+        minus.extend([Instr::Mul(0, 1), Instr::Sub(2, 3)]);
+        let (code, _) = emitted(minus, vec![4]);
+        assert!(code.contains("mul_add ! (- qd1 , qd2 , qd3)"), "{code}");
+        let mut less = inputs();
+        less.extend([Instr::Mul(0, 1), Instr::Sub(3, 2)]);
+        let (code, _) = emitted(less, vec![4]);
+        assert!(code.contains("mul_add ! (qd1 , qd2 , - qd3)"), "{code}");
+    }
+
+    #[test]
+    fn a_product_read_twice_or_returned_stays_a_product() {
+        let mut twice = inputs();
+        twice.extend([Instr::Mul(0, 1), Instr::Add(3, 2), Instr::Sub(3, 2)]);
+        let (code, fused) = emitted(twice, vec![4, 5]);
+        assert!(!code.contains("mul_add"), "{code}");
+        assert_eq!(fused, 0);
+        let mut returned = inputs();
+        returned.extend([Instr::Mul(0, 1), Instr::Add(3, 2)]);
+        let (code, fused) = emitted(returned, vec![3, 4]);
+        assert!(!code.contains("mul_add"), "{code}");
+        assert_eq!(fused, 0);
+        // Two products into one sum: one fused, the other bound before it.
+        let mut both = inputs();
+        both.extend([Instr::Mul(0, 1), Instr::Mul(1, 2), Instr::Add(3, 4)]);
+        let (code, fused) = emitted(both, vec![5]);
+        assert_eq!(fused, 1);
+        assert!(code.contains("let t0 = qd2 * qd3 ;"), "{code}");
+        assert!(code.contains("mul_add ! (qd1 , qd2 , t0)"), "{code}");
+    }
 }

@@ -23,6 +23,7 @@ mod state;
 mod task;
 pub mod write;
 
+pub use emit::{Programs, programs};
 pub use expansion::macro_expansion;
 pub use functions::{Derived, FunctionId};
 pub use manifest::RuntimeSource;
@@ -169,27 +170,30 @@ pub fn generate_with(
 }
 
 impl Generated {
-    /// The `mmgen stats` table: operation counts per function.
+    /// The `mmgen stats` table: operation counts per function (`fma`: the multiplications and
+    /// additions among them emitted in pairs as one multiply-add).
     pub fn stats_table(&self) -> String {
         let mut out = format!(
-            "{:<20} {:>5} {:>5} {:>4} {:>8} | {:>5} {:>5} {:>4}\n",
-            "function", "mul", "add", "neg", "sin_cos", "mul", "add", "neg"
+            "{:<20} {:>5} {:>5} {:>5} {:>4} {:>8} | {:>5} {:>5} {:>5} {:>4}\n",
+            "function", "mul", "add", "fma", "neg", "sin_cos", "mul", "add", "fma", "neg"
         );
         out.push_str(&format!(
-            "{:<20}{:^26} | {:^17}\n",
+            "{:<20}{:^32} | {:^23}\n",
             "", "standalone (free fn)", "on a State"
         ));
         for s in &self.stats {
             let zero = if s.zero { "  (identically zero)" } else { "" };
             out.push_str(&format!(
-                "{:<20} {:>5} {:>5} {:>4} {:>8} | {:>5} {:>5} {:>4}{zero}\n",
+                "{:<20} {:>5} {:>5} {:>5} {:>4} {:>8} | {:>5} {:>5} {:>5} {:>4}{zero}\n",
                 s.id.name(),
                 s.standalone.mul,
                 s.standalone.add,
+                s.standalone.fused,
                 s.standalone.neg,
                 s.standalone.trig,
                 s.on_state.mul,
                 s.on_state.add,
+                s.on_state.fused,
                 s.on_state.neg
             ));
         }

@@ -15,7 +15,7 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
     let n = robot.n();
     let exprs: Vec<Expr> = bases.iter().map(|b| b.to_expr()).collect();
     let program = lower_with(&exprs.iter().collect::<Vec<_>>(), TrigMode::Inline);
-    let (stmts, outputs) = lowered(
+    let (stmts, outputs, _) = lowered(
         &program,
         n,
         &robot.constant_angle_values(),
@@ -50,7 +50,8 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
         use super::{M, N, P, POINT, TASK, TaskPose};
 
         /// The joint coordinates with the sine and cosine of every angle combination the
-        /// model uses, computed once: one `sin_cos` per joint angle, the combinations by the
+        /// model uses, computed once: the joint angles' in one call of the runtime's
+        /// vectorised sine kernel (`mmgen_runtime::trig`), the combinations by the
         /// addition formulas. Build it once per control step and call its methods, so that no
         /// sine is evaluated twice.
         #[derive(Clone, Copy, Debug, PartialEq)]

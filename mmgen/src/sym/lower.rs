@@ -3,7 +3,8 @@
 //! - **Hash-consing:** every instruction is interned, so a subexpression used by several
 //!   outputs (or twice in one) is computed once.
 //! - **Trigonometry:** each joint angle's sine and cosine are [`Instr::Sin`]/[`Instr::Cos`] of
-//!   that joint, which the emitter fuses into one `sin_cos` call; every other basis function
+//!   that joint, which the emitter computes for all joints in one call of the runtime's
+//!   vectorised kernel (`mmgen_runtime::trig::sin_cos`); every other basis function
 //!   `cos(k·q)`, `sin(k·q)` is built from them by the addition formulas, peeling one unit of
 //!   the last joint at a time so that the cumulative angles of a chain (`q3+q4`, `q3+q4+q5`)
 //!   are shared prefixes. A basis function of constant angles only (see [`super::Angle::constant`])
@@ -73,6 +74,10 @@ pub struct OpCount {
     pub sqrt: usize,
     /// `sin_cos` evaluations: joints whose sine or cosine is used.
     pub trig: usize,
+    /// Of the multiplications and additions, the pairs emitted as one multiply-add
+    /// (`mul_add`: a single instruction with the `fma` target feature and the runtime's `std`
+    /// feature); counted by the emission, zero for a program not emitted.
+    pub fused: usize,
 }
 
 impl core::fmt::Display for OpCount {
@@ -88,8 +93,8 @@ impl core::fmt::Display for OpCount {
 /// How trigonometric basis functions enter a program.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TrigMode {
-    /// Computed in the program: one `sin_cos` per joint angle, combinations by the addition
-    /// formulas.
+    /// Computed in the program: the joint angles' sines and cosines in one batched call,
+    /// combinations by the addition formulas.
     Inline,
     /// Loaded ready-made ([`Instr::Basis`]) from a state that computed them once.
     Loaded,
@@ -834,6 +839,32 @@ impl Program {
         self.count(&self.reachable(0..self.outputs.len()))
     }
 
+    /// Every output in canonical form, computed instruction by instruction in exact
+    /// arithmetic: what the program computes, as an expression, so that a test can prove it
+    /// equal to the expressions it was lowered from (or to the model of record) symbolically.
+    pub fn to_exprs(&self) -> Vec<Expr> {
+        let mut values: Vec<Expr> = Vec::with_capacity(self.instrs.len());
+        for instr in &self.instrs {
+            let v = |id: &Id| &values[*id as usize];
+            let x = match instr {
+                Instr::Input(var) => Expr::one().mul_var(*var),
+                Instr::Const(c) => Expr::constant(c.clone()),
+                Instr::Cos(i) => Expr::cos(super::Angle::robot_joint(*i)),
+                Instr::Sin(i) => Expr::sin(super::Angle::robot_joint(*i)),
+                Instr::Basis(t) | Instr::Constant(t) => t.to_expr(),
+                Instr::Add(a, b) => v(a) + v(b),
+                Instr::Sub(a, b) => v(a) - v(b),
+                Instr::Mul(a, b) => v(a) * v(b),
+                Instr::Neg(a) => -v(a),
+            };
+            values.push(x);
+        }
+        self.outputs
+            .iter()
+            .map(|o| o.map_or_else(Expr::zero, |id| values[id as usize].clone()))
+            .collect()
+    }
+
     /// Evaluates every output at `point` (for tests).
     pub fn eval(&self, point: &Point<'_>) -> Vec<f64> {
         let mut values = Vec::with_capacity(self.instrs.len());
@@ -873,6 +904,7 @@ mod tests {
             div: 0,
             sqrt: 0,
             trig,
+            fused: 0,
         }
     }
 

@@ -26,7 +26,7 @@
 //! reduced-versus-full comparison must be exact.
 //!
 //! [`lower`] turns a set of expressions into one SSA program with shared subexpressions,
-//! one `sin_cos` per joint angle, angle sums by the addition formulas, and a greedy Horner
+//! the joint angles' sines and cosines, angle sums by the addition formulas, and a greedy Horner
 //! pass that factors common factors out of sums; it reports operation counts.
 
 mod calculus;
