@@ -339,3 +339,46 @@ mod fixed_state {
         [0.1, -0.05, 0.05, 0.2, -0.1, 0.15, -0.2, 0.1, -0.15, 0.2]
     );
 }
+
+/// The sine/cosine kernel on 7 angles (the UR5 on its platform: yaw and six arm joints)
+/// against 7 calls of the shims it replaces: `libm::sincos` (the runtime's default shim) and
+/// std's `sin_cos` (glibc's, the `std` feature's).
+mod trig {
+    use divan::{Bencher, black_box};
+
+    fn angles() -> Vec<[f64; 7]> {
+        (0..64)
+            .map(|i| core::array::from_fn(|j| 3.0 * (((i * 7 + j) as f64) * 0.37).sin()))
+            .collect()
+    }
+
+    #[divan::bench]
+    fn kernel_7(b: Bencher) {
+        let x = angles();
+        let mut i = 0;
+        b.bench_local(|| {
+            i = (i + 1) & 63;
+            mmgen_runtime::trig::sin_cos(black_box(x[i]))
+        });
+    }
+
+    #[divan::bench]
+    fn libm_7(b: Bencher) {
+        let x = angles();
+        let mut i = 0;
+        b.bench_local(|| {
+            i = (i + 1) & 63;
+            black_box(x[i]).map(libm::sincos)
+        });
+    }
+
+    #[divan::bench]
+    fn std_7(b: Bencher) {
+        let x = angles();
+        let mut i = 0;
+        b.bench_local(|| {
+            i = (i + 1) & 63;
+            black_box(x[i]).map(f64::sin_cos)
+        });
+    }
+}

@@ -10,45 +10,11 @@
 //!
 //! `cargo run --release -p mmgen-tests --example peer -- ROBOT STATES.csv`
 
-use std::hint::black_box;
+mod timing;
+
 use std::io::Write as _;
 use std::process::ExitCode;
-use std::time::Instant;
-
-/// xorshift64*: the same states on every run.
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let x = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d);
-        lo + (hi - lo) * ((x >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
-
-type Sample<const N: usize> = ([f64; N], [f64; N], [f64; N]);
-
-/// `count` states: q in ±π (the platform's x and y, where it has them, in ±1 m), q̇ and q̈ in ±1.
-fn states<const N: usize>(count: usize, platform: bool) -> Vec<Sample<N>> {
-    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
-    let pi = core::f64::consts::PI;
-    (0..count)
-        .map(|_| {
-            let q = core::array::from_fn(|i| {
-                if platform && i < 2 {
-                    rng.uniform(-1.0, 1.0)
-                } else {
-                    rng.uniform(-pi, pi)
-                }
-            });
-            let qd = core::array::from_fn(|_| rng.uniform(-1.0, 1.0));
-            let qdd = core::array::from_fn(|_| rng.uniform(-1.0, 1.0));
-            (q, qd, qdd)
-        })
-        .collect()
-}
+use timing::{states, time};
 
 /// A function of the state `(q, q̇, q̈)` (or `(q, q̇, τ)`) with R values.
 type OfState<const N: usize, const R: usize> = fn(&[f64; N], &[f64; N], &[f64; N]) -> [f64; R];
@@ -59,24 +25,6 @@ struct Functions<const N: usize, const M: usize> {
     inverse_dynamics: OfState<N, N>,
     mass_matrix: fn(&[f64; N]) -> [[f64; N]; N],
     forward_dynamics: OfState<N, N>,
-}
-
-/// The median over 15 rounds of every state, ns per call.
-fn time<R, const N: usize>(samples: &[Sample<N>], mut call: impl FnMut(&Sample<N>) -> R) -> f64 {
-    for s in samples {
-        black_box(call(black_box(s)));
-    }
-    let mut rounds: Vec<f64> = (0..15)
-        .map(|_| {
-            let t0 = Instant::now();
-            for s in samples {
-                black_box(call(black_box(s)));
-            }
-            t0.elapsed().as_nanos() as f64 / samples.len() as f64
-        })
-        .collect();
-    rounds.sort_by(f64::total_cmp);
-    rounds[rounds.len() / 2]
 }
 
 /// Writes the states to `path` and prints the times and the first state's torques.

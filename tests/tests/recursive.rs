@@ -26,3 +26,33 @@ fn recursive_path_equals_the_lagrange_model_exactly() {
     // Ten functions on each of the robots.
     assert!(compared >= 10 * 7, "only {compared} functions compared");
 }
+
+/// What is emitted, proven: every function's two programs (the free function's, computing its
+/// own trigonometry by the addition formulas, and the `State` method's, on loaded basis
+/// functions), whichever lowering produced them, evaluated instruction by instruction in exact
+/// arithmetic, equal the Lagrange model's canonical outputs term for term.
+#[test]
+fn every_emitted_program_equals_the_lagrange_model_exactly() {
+    let mut compared = 0;
+    for (name, robot) in common::robots() {
+        let derived = Derived::new(&robot);
+        for f in functions(&robot, &derived) {
+            let programs = mmgen::codegen::programs(&f, &robot);
+            for (receiver, program) in [("free", &programs.free), ("State", &programs.state)] {
+                let exprs = program.to_exprs();
+                assert_eq!(exprs.len(), f.outputs.len(), "{name} {}", f.name());
+                for (k, (a, b)) in exprs.iter().zip(&f.outputs).enumerate() {
+                    assert_eq!(
+                        a,
+                        b,
+                        "{name} {} ({receiver}) output {k}: program ≠ Lagrange",
+                        f.name()
+                    );
+                }
+                compared += 1;
+            }
+        }
+    }
+    // Nineteen functions, two programs each, on each of the robots.
+    assert!(compared >= 2 * 19 * 7, "only {compared} programs compared");
+}
