@@ -1,9 +1,9 @@
 //! The one math shim every sine, cosine, arctangent, square root and rounding goes through:
 //! `libm` by default, so results are the same on host and target; `std`'s with the `std`
-//! feature. The emitted models compute their joint angles' sines and cosines with the
-//! vectorised kernel of [`crate::trig`] instead, which falls back on [`sin_cos`] here beyond
-//! its range (and takes it for every angle with the `trig-shim` feature), and write their
-//! multiply-adds with [`mul_add`].
+//! feature. The emitted models compute their joint angles' sines and cosines through
+//! [`crate::trig::sin_cos`]: on a target with AVX the vectorised kernel there (which falls
+//! back on [`sin_cos`] here beyond its range), else [`sin_cos`] here per angle; and they write
+//! their multiply-adds as [`mul_add`] computes them.
 
 /// `(sin x, cos x)`.
 #[cfg(not(feature = "std"))]

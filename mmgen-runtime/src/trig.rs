@@ -3,8 +3,9 @@
 //! x86-64 target, one AVX register with `-C target-cpu=native`), accurate to less than 1 ulp for
 //! |x| ≤ [`KERNEL_LIMIT`] and `libm`'s (or `std`'s) beyond, for NaN and ±∞, and for ±0.
 //!
-//! Every emitted model computes its joints' sines and cosines with [`sin_cos`]; with the
-//! `trig-shim` feature it is [`crate::math::sin_cos`] per angle instead.
+//! Every emitted model computes its joints' sines and cosines with [`sin_cos`]: the kernel on a
+//! target with AVX, [`crate::math::sin_cos`] per angle on the baseline target or with the
+//! `trig-shim` feature ([`KERNEL`] says which).
 //!
 //! # The kernel
 //! 1. **Range reduction** (Cody–Waite): `k = round(x · 2/π)` by the magic-number trick (adding
@@ -141,6 +142,9 @@ fn kernel(x: f64, exact: bool) -> (f64, f64) {
 /// where two chunks of 4 keep two in flight.)
 const LANES: usize = 4;
 
+/// Chunks in the largest batch: mmgen's robots have at most 16 joints.
+const MAX_CHUNKS: usize = 4;
+
 /// The kernel on `LANES` angles at once, by the two-part reduction, and whether every lane's
 /// result is final (in the kernel's range, not too close to a multiple of π/2).
 #[inline(always)]
@@ -165,28 +169,66 @@ fn in_kernel(x: f64) -> bool {
     a <= KERNEL_LIMIT && a != 0.0
 }
 
-/// `(sin x, cos x)` of every entry of `x`, element by element: the kernel's for
-/// 0 < |x| ≤ [`KERNEL_LIMIT`] (< 1 ulp), the shim's ([`crate::math::sin_cos`]) otherwise.
-#[cfg(not(feature = "trig-shim"))]
-#[inline]
+/// Whether [`sin_cos`] runs the kernel: on a target with AVX (`-C target-cpu=native` on any
+/// x86-64 since 2011), unless the `trig-shim` feature is on. On the baseline x86-64 target
+/// (SSE2, two lanes) the kernel measured no faster than `libm`'s per-angle `sincos`, whose
+/// arguments below 9π/4 skip the range reduction, and slower on the smaller robots, so there
+/// the batch is the shim's: the default build computes the same bits as a `no_std` target's.
+pub const KERNEL: bool = cfg!(all(target_feature = "avx", not(feature = "trig-shim")));
+
+/// `(sin x, cos x)` of every entry of `x`, element by element: the kernel's ([`KERNEL`]) or the
+/// shim's ([`crate::math::sin_cos`], one call per angle).
+#[inline(always)]
 #[must_use]
 pub fn sin_cos<const K: usize>(x: [f64; K]) -> ([f64; K], [f64; K]) {
-    let mut sin = [0.0; K];
-    let mut cos = [0.0; K];
-    // Chunks of LANES angles (the last one padded), each lane the same straight-line
-    // arithmetic, which the compiler turns into vector instructions.
-    let mut start = 0;
+    if KERNEL {
+        kernel_batch(x)
+    } else {
+        let mut sin = [0.0; K];
+        let mut cos = [0.0; K];
+        for i in 0..K {
+            (sin[i], cos[i]) = crate::math::sin_cos(x[i]);
+        }
+        (sin, cos)
+    }
+}
+
+/// `(sin x, cos x)` of every entry of `x` by the kernel for 0 < |x| ≤ [`KERNEL_LIMIT`]
+/// (< 1 ulp), by the shim ([`crate::math::sin_cos`]) otherwise: [`sin_cos`] where [`KERNEL`]
+/// holds; public for its tests, which run on every target.
+#[doc(hidden)]
+#[inline(always)]
+#[must_use]
+pub fn kernel_batch<const K: usize>(x: [f64; K]) -> ([f64; K], [f64; K]) {
+    // Whole chunks of LANES angles, each lane the same straight-line arithmetic, which the
+    // compiler turns into vector instructions. The last chunk ends at the last angle (it
+    // overlaps the one before, recomputing the shared lanes to the same bits): a partly filled
+    // chunk measured twice as slow as a full one. Fewer than LANES angles are padded.
+    let chunks = K.div_ceil(LANES);
+    let start = |chunk: usize| (chunk * LANES).min(K.saturating_sub(LANES));
     let mut fine = true;
-    while start < K {
-        let lanes: [f64; LANES] =
-            core::array::from_fn(|l| x.get(start + l).copied().unwrap_or(0.0));
+    let mut out = [([0.0; LANES], [0.0; LANES]); MAX_CHUNKS];
+    for (chunk, o) in out.iter_mut().enumerate().take(chunks) {
+        let s0 = start(chunk);
+        let lanes: [f64; LANES] = core::array::from_fn(|l| x.get(s0 + l).copied().unwrap_or(1.0));
         let (s, c, f) = kernel_lanes(lanes);
         fine &= f;
-        let take = LANES.min(K - start);
-        sin[start..start + take].copy_from_slice(&s[..take]);
-        cos[start..start + take].copy_from_slice(&c[..take]);
-        start += LANES;
+        *o = (s, c);
     }
+    // Each angle from the first chunk that holds it (lane by lane, so that the results stay in
+    // registers rather than going through overlapping stores).
+    let pick = |i: usize| {
+        let chunk = (i / LANES).min(chunks - 1);
+        (chunk, i - start(chunk))
+    };
+    let mut sin: [f64; K] = core::array::from_fn(|i| {
+        let (c, l) = pick(i);
+        out[c].0[l]
+    });
+    let mut cos: [f64; K] = core::array::from_fn(|i| {
+        let (c, l) = pick(i);
+        out[c].1[l]
+    });
     // One test of every lane (no branch per lane); the shim where one is out of range, the
     // four-part reduction where one is too close to a multiple of π/2.
     if !fine {
@@ -201,22 +243,8 @@ pub fn sin_cos<const K: usize>(x: [f64; K]) -> ([f64; K], [f64; K]) {
     (sin, cos)
 }
 
-/// `(sin x, cos x)` of every entry of `x` by [`crate::math::sin_cos`] (the `trig-shim`
-/// feature).
-#[cfg(feature = "trig-shim")]
-#[inline]
-#[must_use]
-pub fn sin_cos<const K: usize>(x: [f64; K]) -> ([f64; K], [f64; K]) {
-    let mut sin = [0.0; K];
-    let mut cos = [0.0; K];
-    for i in 0..K {
-        (sin[i], cos[i]) = crate::math::sin_cos(x[i]);
-    }
-    (sin, cos)
-}
-
-/// The kernel alone on one argument in its range, the reduction chosen as [`sin_cos`] does,
-/// for the tests of its error bound (the `trig-shim` feature does not remove it).
+/// The kernel alone on one argument in its range, the reduction chosen as [`kernel_batch`]
+/// does, for the tests of its error bound.
 #[doc(hidden)]
 #[must_use]
 pub fn kernel_sin_cos(x: f64) -> (f64, f64) {

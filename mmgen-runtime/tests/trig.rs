@@ -9,7 +9,9 @@
 //! default, and `--features std` with `RUSTFLAGS="-C target-feature=+fma"` (fused
 //! multiply-adds in the kernel).
 
-use mmgen_runtime::trig::{EXACT_BELOW, KERNEL_LIMIT, kernel_sin_cos, sin_cos};
+use mmgen_runtime::trig::{
+    EXACT_BELOW, KERNEL, KERNEL_LIMIT, kernel_batch, kernel_sin_cos, sin_cos,
+};
 
 /// π − 3 in hexadecimal, 512 bits.
 const PI_FRACTION_HEX: &str = "243F6A8885A308D313198A2E03707344A4093822299F31D0082EFA98EC4E6C89452821E638D01377BE5466CF34E90C6CC0AC29B7C97C50DD3F84D5B5B5470917";
@@ -254,19 +256,21 @@ fn below_one_ulp_at_every_double_nearest_a_multiple_of_half_pi() {
     assert_below_one_ulp("nearest k·π/2", worst(xs.iter().copied()));
 }
 
-#[test]
-fn the_batch_is_the_kernel_lane_by_lane() {
-    let mut rng = Rng(0x2545_f491_4f6c_dd1d);
-    for round in 0..20_000 {
+/// The kernel's batch of K angles equals the kernel on each, and `sin_cos` is the batch or
+/// the shim as [`KERNEL`] says.
+fn batch_matches_the_kernel<const K: usize>(rng: &mut Rng, rounds: usize) {
+    for round in 0..rounds {
         // Mostly joint-sized angles; every tenth batch with a lane on a multiple of π/2.
-        let mut x: [f64; 7] = core::array::from_fn(|_| 8.0 * (rng.unit() - 0.5));
+        let mut x: [f64; K] = core::array::from_fn(|_| 8.0 * (rng.unit() - 0.5));
         if round % 10 == 0 {
-            x[round % 7] = (round % 5) as f64 * core::f64::consts::FRAC_PI_2;
+            x[round % K] = (round % 5) as f64 * core::f64::consts::FRAC_PI_2;
         }
-        let (s, c) = sin_cos(x);
-        for i in 0..7 {
-            let (es, ec) = if cfg!(feature = "trig-shim") || x[i] == 0.0 {
-                mmgen_runtime::math::sin_cos(x[i])
+        let (s, c) = kernel_batch(x);
+        let (ss, cc) = sin_cos(x);
+        for i in 0..K {
+            let shim = mmgen_runtime::math::sin_cos(x[i]);
+            let (es, ec) = if x[i] == 0.0 {
+                shim
             } else {
                 kernel_sin_cos(x[i])
             };
@@ -275,8 +279,27 @@ fn the_batch_is_the_kernel_lane_by_lane() {
                 (es.to_bits(), ec.to_bits()),
                 "{x:?}"
             );
+            let (es, ec) = if KERNEL { (es, ec) } else { shim };
+            assert_eq!(
+                (ss[i].to_bits(), cc[i].to_bits()),
+                (es.to_bits(), ec.to_bits()),
+                "{x:?}"
+            );
         }
     }
+}
+
+#[test]
+fn the_batch_is_the_kernel_lane_by_lane() {
+    // Fewer angles than a chunk, a chunk and a part, whole chunks, the most a robot has.
+    let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+    batch_matches_the_kernel::<1>(&mut rng, 2_000);
+    batch_matches_the_kernel::<3>(&mut rng, 2_000);
+    batch_matches_the_kernel::<5>(&mut rng, 2_000);
+    batch_matches_the_kernel::<7>(&mut rng, 10_000);
+    batch_matches_the_kernel::<8>(&mut rng, 2_000);
+    batch_matches_the_kernel::<13>(&mut rng, 2_000);
+    batch_matches_the_kernel::<16>(&mut rng, 2_000);
 }
 
 #[test]
@@ -295,10 +318,10 @@ fn the_batch_takes_the_shim_beyond_the_kernel() {
         0.7,
         -3.0,
     ];
-    let (s, c) = sin_cos(xs);
+    let (s, c) = kernel_batch(xs);
     for (i, x) in xs.iter().enumerate() {
         let inside = x.abs() <= KERNEL_LIMIT && *x != 0.0;
-        let (es, ec) = if inside && cfg!(not(feature = "trig-shim")) {
+        let (es, ec) = if inside {
             kernel_sin_cos(*x)
         } else {
             mmgen_runtime::math::sin_cos(*x)

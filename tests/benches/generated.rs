@@ -358,7 +358,7 @@ mod trig {
         let mut i = 0;
         b.bench_local(|| {
             i = (i + 1) & 63;
-            mmgen_runtime::trig::sin_cos(black_box(x[i]))
+            mmgen_runtime::trig::kernel_batch(black_box(x[i]))
         });
     }
 

@@ -104,12 +104,17 @@ fn target() -> String {
     ];
     let on: Vec<&str> = features.iter().filter(|f| f.1).map(|f| f.0).collect();
     format!(
-        "{} with {}",
+        "{} with {}; sines {}",
         std::env::consts::ARCH,
         if on.is_empty() {
             "no vector features".to_owned()
         } else {
             on.join(", ")
+        },
+        if mmgen_runtime::trig::KERNEL {
+            "by the vectorised kernel"
+        } else {
+            "by libm, per angle"
         }
     )
 }

@@ -2,6 +2,7 @@
 //! Task-point kinematics: forward kinematics (2.3), Jacobian (2.4), J̇ and J̇ q̇, and the arm base for the weight law (4.3).
 #![allow(clippy::approx_constant)]
 use super::{State, N, POINT, TASK};
+use ::mmgen_runtime::__private::mul_add;
 /// The tool point `x(q)` in the world frame, m, as in (2.3): POINT entries, world x, y.
 ///
 /// Joint coordinates are the description's: arm angles measured from the platform (absolute, thesis 2.5.1); the relative-angle model was mapped by the P transform (2.25)–(2.32).
@@ -19,11 +20,11 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
     ]);
     let t0 = c3 + c2;
     let t1 = c1 + t0;
-    let t2 = ::mmgen_runtime::__private::mul_add!(c4, 1.1032608695652173, t1);
+    let t2 = mul_add!(c4, 1.1032608695652173, t1);
     let t3 = t2 * 0.184;
     let t4 = s3 + s2;
     let t5 = s1 + t4;
-    let t6 = ::mmgen_runtime::__private::mul_add!(s4, 1.1032608695652173, t5);
+    let t6 = mul_add!(s4, 1.1032608695652173, t5);
     let t7 = 0.184 * t6;
     [t3, t7]
 }
@@ -85,18 +86,18 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t1 = qd2 * qd2;
     let t2 = qd1 * qd1;
     let t3 = t1 * c2;
-    let t4 = ::mmgen_runtime::__private::mul_add!(t0, c3, t3);
-    let t5 = ::mmgen_runtime::__private::mul_add!(t2, c1, t4);
+    let t4 = mul_add!(t0, c3, t3);
+    let t5 = mul_add!(t2, c1, t4);
     let t6 = qd4 * qd4;
     let t7 = t6 * c4;
-    let t8 = ::mmgen_runtime::__private::mul_add!(t7, 1.1032608695652173, t5);
+    let t8 = mul_add!(t7, 1.1032608695652173, t5);
     let t9 = t8 * 0.184;
     let t10 = -t9;
     let t11 = t1 * s2;
-    let t12 = ::mmgen_runtime::__private::mul_add!(t0, s3, t11);
-    let t13 = ::mmgen_runtime::__private::mul_add!(t2, s1, t12);
+    let t12 = mul_add!(t0, s3, t11);
+    let t13 = mul_add!(t2, s1, t12);
     let t14 = t6 * s4;
-    let t15 = ::mmgen_runtime::__private::mul_add!(1.1032608695652173, t14, t13);
+    let t15 = mul_add!(1.1032608695652173, t14, t13);
     let t16 = 0.184 * t15;
     let t17 = -t16;
     [t10, t17]
@@ -178,11 +179,11 @@ impl State {
     pub fn forward_kinematics(&self) -> [f64; POINT] {
         let t0 = self.c3 + self.c2;
         let t1 = self.c1 + t0;
-        let t2 = ::mmgen_runtime::__private::mul_add!(self.c4, 1.1032608695652173, t1);
+        let t2 = mul_add!(self.c4, 1.1032608695652173, t1);
         let t3 = t2 * 0.184;
         let t4 = self.s3 + self.s2;
         let t5 = self.s1 + t4;
-        let t6 = ::mmgen_runtime::__private::mul_add!(1.1032608695652173, self.s4, t5);
+        let t6 = mul_add!(1.1032608695652173, self.s4, t5);
         let t7 = 0.184 * t6;
         [t3, t7]
     }
@@ -222,18 +223,18 @@ impl State {
         let t1 = qd2 * qd2;
         let t2 = qd1 * qd1;
         let t3 = t1 * self.c2;
-        let t4 = ::mmgen_runtime::__private::mul_add!(t0, self.c3, t3);
-        let t5 = ::mmgen_runtime::__private::mul_add!(t2, self.c1, t4);
+        let t4 = mul_add!(t0, self.c3, t3);
+        let t5 = mul_add!(t2, self.c1, t4);
         let t6 = qd4 * qd4;
         let t7 = t6 * self.c4;
-        let t8 = ::mmgen_runtime::__private::mul_add!(t7, 1.1032608695652173, t5);
+        let t8 = mul_add!(t7, 1.1032608695652173, t5);
         let t9 = t8 * 0.184;
         let t10 = -t9;
         let t11 = t1 * self.s2;
-        let t12 = ::mmgen_runtime::__private::mul_add!(t0, self.s3, t11);
-        let t13 = ::mmgen_runtime::__private::mul_add!(t2, self.s1, t12);
+        let t12 = mul_add!(t0, self.s3, t11);
+        let t13 = mul_add!(t2, self.s1, t12);
         let t14 = t6 * self.s4;
-        let t15 = ::mmgen_runtime::__private::mul_add!(1.1032608695652173, t14, t13);
+        let t15 = mul_add!(1.1032608695652173, t14, t13);
         let t16 = 0.184 * t15;
         let t17 = -t16;
         [t10, t17]

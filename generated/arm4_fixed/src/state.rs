@@ -3,6 +3,7 @@
 //! model solved for the accelerations.
 #![allow(clippy::approx_constant)]
 use super::{M, N, P, POINT, TASK, TaskPose};
+use ::mmgen_runtime::__private::mul_add;
 /// The joint coordinates with the sine and cosine of every angle combination the
 /// model uses, computed once: the joint angles' in one call of the runtime's
 /// vectorised sine kernel (`mmgen_runtime::trig`), the combinations by the
@@ -64,29 +65,29 @@ impl State {
             q4,
         ]);
         let t0 = s4 * s3;
-        let t1 = ::mmgen_runtime::__private::mul_add!(c4, c3, t0);
+        let t1 = mul_add!(c4, c3, t0);
         let t2 = c4 * s3;
-        let t3 = ::mmgen_runtime::__private::mul_add!(- s4, c3, t2);
+        let t3 = mul_add!(- s4, c3, t2);
         let t4 = s3 * s2;
-        let t5 = ::mmgen_runtime::__private::mul_add!(c3, c2, t4);
+        let t5 = mul_add!(c3, c2, t4);
         let t6 = c3 * s2;
-        let t7 = ::mmgen_runtime::__private::mul_add!(- s3, c2, t6);
+        let t7 = mul_add!(- s3, c2, t6);
         let t8 = s4 * s2;
-        let t9 = ::mmgen_runtime::__private::mul_add!(c4, c2, t8);
+        let t9 = mul_add!(c4, c2, t8);
         let t10 = c4 * s2;
-        let t11 = ::mmgen_runtime::__private::mul_add!(- s4, c2, t10);
+        let t11 = mul_add!(- s4, c2, t10);
         let t12 = s2 * s1;
-        let t13 = ::mmgen_runtime::__private::mul_add!(c2, c1, t12);
+        let t13 = mul_add!(c2, c1, t12);
         let t14 = c2 * s1;
-        let t15 = ::mmgen_runtime::__private::mul_add!(- s2, c1, t14);
+        let t15 = mul_add!(- s2, c1, t14);
         let t16 = s3 * s1;
-        let t17 = ::mmgen_runtime::__private::mul_add!(c3, c1, t16);
+        let t17 = mul_add!(c3, c1, t16);
         let t18 = c3 * s1;
-        let t19 = ::mmgen_runtime::__private::mul_add!(- s3, c1, t18);
+        let t19 = mul_add!(- s3, c1, t18);
         let t20 = s4 * s1;
-        let t21 = ::mmgen_runtime::__private::mul_add!(c4, c1, t20);
+        let t21 = mul_add!(c4, c1, t20);
         let t22 = c4 * s1;
-        let t23 = ::mmgen_runtime::__private::mul_add!(- s4, c1, t22);
+        let t23 = mul_add!(- s4, c1, t22);
         Self {
             q: *q,
             c4,

@@ -2,6 +2,7 @@
 //! Task-point kinematics: forward kinematics (2.3), Jacobian (2.4), J̇ and J̇ q̇, and the arm base for the weight law (4.3).
 #![allow(clippy::approx_constant)]
 use super::{State, N, POINT, TASK};
+use ::mmgen_runtime::__private::mul_add;
 /// The tool point `x(q)` in the world frame, m, as in (2.3): POINT entries, world x, y, z.
 ///
 /// Joint coordinates are relative (standard DH) angles.
@@ -21,9 +22,9 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
         q9,
     ]);
     let t0 = c4 * c3;
-    let t1 = ::mmgen_runtime::__private::mul_add!(- s4, s3, t0);
+    let t1 = mul_add!(- s4, s3, t0);
     let t2 = s4 * c3;
-    let t3 = ::mmgen_runtime::__private::mul_add!(c4, s3, t2);
+    let t3 = mul_add!(c4, s3, t2);
     let t4 = c5 * t1;
     let t5 = s5 * t3;
     let t6 = c5 * t3;
@@ -1045,21 +1046,21 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
     let t1022 = t1020 + t1021;
     let t1023 = t131 - t9;
     let t1024 = t313 * 0.6079545454545454;
-    let t1025 = ::mmgen_runtime::__private::mul_add!(t282, 0.5, t1024);
-    let t1026 = ::mmgen_runtime::__private::mul_add!(t831, 1.2159090909090908, t768);
+    let t1025 = mul_add!(t282, 0.5, t1024);
+    let t1026 = mul_add!(t831, 1.2159090909090908, t768);
     let t1027 = t973 * 2.0;
-    let t1028 = ::mmgen_runtime::__private::mul_add!(- t838, 1.875, t1027);
+    let t1028 = mul_add!(- t838, 1.875, t1027);
     let t1029 = t1007 * 3.75;
-    let t1030 = ::mmgen_runtime::__private::mul_add!(t996, 2.4318181818181817, t1029);
+    let t1030 = mul_add!(t996, 2.4318181818181817, t1029);
     let t1031 = t1015 * 8.727272727272727;
-    let t1032 = ::mmgen_runtime::__private::mul_add!(t1008, 7.5, t1031);
+    let t1032 = mul_add!(t1008, 7.5, t1031);
     let t1033 = t1023 * 28.727272727272727;
-    let t1034 = ::mmgen_runtime::__private::mul_add!(t1022, 17.454545454545453, t1033);
+    let t1034 = mul_add!(t1022, 17.454545454545453, t1033);
     let t1035 = t1025 + t1026;
     let t1036 = t1028 + t1030;
     let t1037 = t1032 + t1034;
     let t1038 = t1035 + t1036;
-    let t1039 = ::mmgen_runtime::__private::mul_add!(q1, 181.8181818181818, t1037);
+    let t1039 = mul_add!(q1, 181.8181818181818, t1037);
     let t1040 = t1038 + t1039;
     let t1041 = t1040 * 0.0055;
     let t1042 = t33 + t35;
@@ -1331,21 +1332,21 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
     let t1308 = t1306 + t1307;
     let t1309 = t8 - t130;
     let t1310 = 0.5 * t1103;
-    let t1311 = ::mmgen_runtime::__private::mul_add!(t1072, 0.411214953271028, t1310);
-    let t1312 = ::mmgen_runtime::__private::mul_add!(t1166, 0.822429906542056, t1229);
+    let t1311 = mul_add!(t1072, 0.411214953271028, t1310);
+    let t1312 = mul_add!(t1166, 0.822429906542056, t1229);
     let t1313 = t1259 * 1.644859813084112;
-    let t1314 = ::mmgen_runtime::__private::mul_add!(- t1236, 1.5420560747663552, t1313);
+    let t1314 = mul_add!(- t1236, 1.5420560747663552, t1313);
     let t1315 = t1293 * 3.0841121495327104;
-    let t1316 = ::mmgen_runtime::__private::mul_add!(2.0, t1282, t1315);
+    let t1316 = mul_add!(2.0, t1282, t1315);
     let t1317 = t1301 * 7.177570093457944;
-    let t1318 = ::mmgen_runtime::__private::mul_add!(t1294, 6.168224299065421, t1317);
+    let t1318 = mul_add!(t1294, 6.168224299065421, t1317);
     let t1319 = t1309 * 23.626168224299064;
-    let t1320 = ::mmgen_runtime::__private::mul_add!(t1308, 14.355140186915888, t1319);
+    let t1320 = mul_add!(t1308, 14.355140186915888, t1319);
     let t1321 = t1311 + t1312;
     let t1322 = t1314 + t1316;
     let t1323 = t1318 + t1320;
     let t1324 = t1321 + t1322;
-    let t1325 = ::mmgen_runtime::__private::mul_add!(q2, 149.53271028037383, t1323);
+    let t1325 = mul_add!(q2, 149.53271028037383, t1323);
     let t1326 = t1324 + t1325;
     let t1327 = t1326 * 0.0066875;
     let t1328 = c6 * c5;
@@ -1713,17 +1714,15 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
     let t1690 = t1688 + t1689;
     let t1691 = t1522 + t1548;
     let t1692 = 0.5 * t1477;
-    let t1693 = ::mmgen_runtime::__private::mul_add!(- 0.411214953271028, t1462, t1692);
-    let t1694 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t1636, t1659);
+    let t1693 = mul_add!(- 0.411214953271028, t1462, t1692);
+    let t1694 = mul_add!(0.822429906542056, t1636, t1659);
     let t1695 = 1.644859813084112 * t1681;
-    let t1696 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t1662, t1695);
+    let t1696 = mul_add!(1.5420560747663552, t1662, t1695);
     let t1697 = 3.0841121495327104 * t1687;
-    let t1698 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1684, t1697);
+    let t1698 = mul_add!(- 2.0, t1684, t1697);
     let t1699 = 14.355140186915888 * t1691;
-    let t1700 = ::mmgen_runtime::__private::mul_add!(7.177570093457944, t1690, t1699);
-    let t1701 = ::mmgen_runtime::__private::mul_add!(
-        c5, 23.626168224299064, 54.80373831775701
-    );
+    let t1700 = mul_add!(7.177570093457944, t1690, t1699);
+    let t1701 = mul_add!(c5, 23.626168224299064, 54.80373831775701);
     let t1702 = t1693 + t1694;
     let t1703 = t1696 + t1698;
     let t1704 = t1700 + t1701;
@@ -1750,9 +1749,9 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
         q10,
     ]);
     let t0 = c4 * c3;
-    let t1 = ::mmgen_runtime::__private::mul_add!(- s4, s3, t0);
+    let t1 = mul_add!(- s4, s3, t0);
     let t2 = s4 * c3;
-    let t3 = ::mmgen_runtime::__private::mul_add!(c4, s3, t2);
+    let t3 = mul_add!(c4, s3, t2);
     let t4 = c5 * t1;
     let t5 = s5 * t3;
     let t6 = c5 * t3;
@@ -4141,9 +4140,9 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
     let t2389 = t2385 + t2386;
     let t2390 = t2387 + t2388;
     let t2391 = t2389 + t2390;
-    let t2392 = ::mmgen_runtime::__private::mul_add!(t570, 0.5, t1761);
+    let t2392 = mul_add!(t570, 0.5, t1761);
     let t2393 = t2391 * 4.0;
-    let t2394 = ::mmgen_runtime::__private::mul_add!(t2352, 2.0, t2393);
+    let t2394 = mul_add!(t2352, 2.0, t2393);
     let t2395 = t2392 + t2394;
     let t2396 = t2395 * 0.03125;
     let t2397 = t39 - t41;
@@ -4470,9 +4469,9 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
     let t2718 = t2714 + t2715;
     let t2719 = t2716 + t2717;
     let t2720 = t2718 + t2719;
-    let t2721 = ::mmgen_runtime::__private::mul_add!(0.5, t2459, t2618);
+    let t2721 = mul_add!(0.5, t2459, t2618);
     let t2722 = 4.0 * t2720;
-    let t2723 = ::mmgen_runtime::__private::mul_add!(2.0, t2713, t2722);
+    let t2723 = mul_add!(2.0, t2713, t2722);
     let t2724 = t2721 + t2723;
     let t2725 = 0.03125 * t2724;
     let t2726 = t33 - t43;
@@ -4592,8 +4591,8 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
     let t2840 = t2836 + t2837;
     let t2841 = t2838 + t2839;
     let t2842 = t2840 + t2841;
-    let t2843 = ::mmgen_runtime::__private::mul_add!(0.5, t2756, t2819);
-    let t2844 = ::mmgen_runtime::__private::mul_add!(2.0, t2842, t2843);
+    let t2843 = mul_add!(0.5, t2756, t2819);
+    let t2844 = mul_add!(2.0, t2842, t2843);
     let t2845 = t2844 * 0.0625;
     let t2846 = -t2845;
     let t2847 = t39 + t41;
@@ -4920,9 +4919,9 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
     let t3168 = t3164 + t3165;
     let t3169 = t3166 + t3167;
     let t3170 = t3168 + t3169;
-    let t3171 = ::mmgen_runtime::__private::mul_add!(0.5, t2909, t3068);
+    let t3171 = mul_add!(0.5, t2909, t3068);
     let t3172 = 4.0 * t3170;
-    let t3173 = ::mmgen_runtime::__private::mul_add!(2.0, t3163, t3172);
+    let t3173 = mul_add!(2.0, t3163, t3172);
     let t3174 = t3171 + t3173;
     let t3175 = 0.03125 * t3174;
     let t3176 = t38 - t40;
@@ -5249,9 +5248,9 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
     let t3497 = t3493 + t3494;
     let t3498 = t3495 + t3496;
     let t3499 = t3497 + t3498;
-    let t3500 = ::mmgen_runtime::__private::mul_add!(0.5, t3238, t3397);
+    let t3500 = mul_add!(0.5, t3238, t3397);
     let t3501 = 4.0 * t3499;
-    let t3502 = ::mmgen_runtime::__private::mul_add!(2.0, t3492, t3501);
+    let t3502 = mul_add!(2.0, t3492, t3501);
     let t3503 = t3500 + t3502;
     let t3504 = 0.03125 * t3503;
     let t3505 = -t3504;
@@ -5372,8 +5371,8 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
     let t3620 = t3616 + t3617;
     let t3621 = t3618 + t3619;
     let t3622 = t3620 + t3621;
-    let t3623 = ::mmgen_runtime::__private::mul_add!(0.5, t3536, t3599);
-    let t3624 = ::mmgen_runtime::__private::mul_add!(2.0, t3622, t3623);
+    let t3623 = mul_add!(0.5, t3536, t3599);
+    let t3624 = mul_add!(2.0, t3622, t3623);
     let t3625 = 0.0625 * t3624;
     let t3626 = c6 * c5;
     let t3627 = s6 * s5;
@@ -6244,8 +6243,8 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
     let t4492 = t4488 + t4489;
     let t4493 = t4490 + t4491;
     let t4494 = t4492 + t4493;
-    let t4495 = ::mmgen_runtime::__private::mul_add!(0.5, t3904, t4359);
-    let t4496 = ::mmgen_runtime::__private::mul_add!(2.0, t4494, t4495);
+    let t4495 = mul_add!(0.5, t3904, t4359);
+    let t4496 = mul_add!(2.0, t4494, t4495);
     let t4497 = 0.0625 * t4496;
     let t4498 = -t4497;
     let t4499 = t3654 - t3656;
@@ -6365,8 +6364,8 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
     let t4613 = t4609 + t4610;
     let t4614 = t4611 + t4612;
     let t4615 = t4613 + t4614;
-    let t4616 = ::mmgen_runtime::__private::mul_add!(0.5, t4529, t4592);
-    let t4617 = ::mmgen_runtime::__private::mul_add!(2.0, t4615, t4616);
+    let t4616 = mul_add!(0.5, t4529, t4592);
+    let t4617 = mul_add!(2.0, t4615, t4616);
     let t4618 = 0.0625 * t4617;
     let t4619 = t3648 - t3658;
     let t4620 = t3674 - t3684;
@@ -6409,8 +6408,8 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
     let t4657 = t4388 + t4398;
     let t4658 = t4428 + t4438;
     let t4659 = t4657 + t4658;
-    let t4660 = ::mmgen_runtime::__private::mul_add!(0.5, t4633, t4656);
-    let t4661 = ::mmgen_runtime::__private::mul_add!(2.0, t4659, t4660);
+    let t4660 = mul_add!(0.5, t4633, t4656);
+    let t4661 = mul_add!(2.0, t4659, t4660);
     let t4662 = t4661 * 0.125;
     let t4663 = -t4662;
     [[t2396, t2725, t2846], [t3175, t3505, t3625], [t4498, t4618, t4663]]
@@ -6434,9 +6433,9 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
         q9,
     ]);
     let t0 = c4 * c3;
-    let t1 = ::mmgen_runtime::__private::mul_add!(- s4, s3, t0);
+    let t1 = mul_add!(- s4, s3, t0);
     let t2 = s4 * c3;
-    let t3 = ::mmgen_runtime::__private::mul_add!(c4, s3, t2);
+    let t3 = mul_add!(c4, s3, t2);
     let t4 = c5 * t1;
     let t5 = s5 * t3;
     let t6 = c5 * t3;
@@ -7459,15 +7458,15 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t1023 = t1020 - t1021;
     let t1024 = t1022 + t1023;
     let t1025 = t8 - t130;
-    let t1026 = ::mmgen_runtime::__private::mul_add!(t282, 0.411214953271028, t314);
-    let t1027 = ::mmgen_runtime::__private::mul_add!(t769, 0.822429906542056, t832);
+    let t1026 = mul_add!(t282, 0.411214953271028, t314);
+    let t1027 = mul_add!(t769, 0.822429906542056, t832);
     let t1028 = t974 * 1.644859813084112;
-    let t1029 = ::mmgen_runtime::__private::mul_add!(- t839, 1.5420560747663552, t1028);
-    let t1030 = ::mmgen_runtime::__private::mul_add!(t1009, 3.0841121495327104, t998);
+    let t1029 = mul_add!(- t839, 1.5420560747663552, t1028);
+    let t1030 = mul_add!(t1009, 3.0841121495327104, t998);
     let t1031 = t1017 * 7.177570093457944;
-    let t1032 = ::mmgen_runtime::__private::mul_add!(t1010, 6.168224299065421, t1031);
+    let t1032 = mul_add!(t1010, 6.168224299065421, t1031);
     let t1033 = t1025 * 23.626168224299064;
-    let t1034 = ::mmgen_runtime::__private::mul_add!(t1024, 14.355140186915888, t1033);
+    let t1034 = mul_add!(t1024, 14.355140186915888, t1033);
     let t1035 = t1026 + t1027;
     let t1036 = t1029 + t1030;
     let t1037 = t1032 + t1034;
@@ -7544,17 +7543,17 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t1108 = t1018 + t1021;
     let t1109 = t8 + t130;
     let t1110 = 0.5 * t1058;
-    let t1111 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t1042, t1110);
-    let t1112 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t1073, t1094);
+    let t1111 = mul_add!(0.411214953271028, t1042, t1110);
+    let t1112 = mul_add!(0.822429906542056, t1073, t1094);
     let t1113 = 1.644859813084112 * t1099;
-    let t1114 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t1095, t1113);
+    let t1114 = mul_add!(1.5420560747663552, t1095, t1113);
     let t1115 = 3.0841121495327104 * t1103;
-    let t1116 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1100, t1115);
+    let t1116 = mul_add!(- 2.0, t1100, t1115);
     let t1117 = 14.355140186915888 * t1108;
-    let t1118 = ::mmgen_runtime::__private::mul_add!(7.177570093457944, t1107, t1117);
+    let t1118 = mul_add!(7.177570093457944, t1107, t1117);
     let t1119 = t1111 + t1112;
     let t1120 = t1114 + t1116;
-    let t1121 = ::mmgen_runtime::__private::mul_add!(23.626168224299064, t1109, t1118);
+    let t1121 = mul_add!(23.626168224299064, t1109, t1118);
     let t1122 = t1119 + t1120;
     let t1123 = t1121 + t1122;
     let t1124 = 0.0066875 * t1123;
@@ -7628,17 +7627,17 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t1192 = t519 - t545;
     let t1193 = t1019 + t1192;
     let t1194 = 0.5 * t1137;
-    let t1195 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t1127, t1194);
-    let t1196 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t1147, t1164);
+    let t1195 = mul_add!(0.411214953271028, t1127, t1194);
+    let t1196 = mul_add!(0.822429906542056, t1147, t1164);
     let t1197 = 1.644859813084112 * t1174;
-    let t1198 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t1167, t1197);
+    let t1198 = mul_add!(1.5420560747663552, t1167, t1197);
     let t1199 = 3.0841121495327104 * t1186;
-    let t1200 = ::mmgen_runtime::__private::mul_add!(2.0, t1181, t1199);
+    let t1200 = mul_add!(2.0, t1181, t1199);
     let t1201 = 7.177570093457944 * t1191;
-    let t1202 = ::mmgen_runtime::__private::mul_add!(- 6.168224299065421, t1187, t1201);
+    let t1202 = mul_add!(- 6.168224299065421, t1187, t1201);
     let t1203 = t1195 + t1196;
     let t1204 = t1198 + t1200;
-    let t1205 = ::mmgen_runtime::__private::mul_add!(14.355140186915888, t1193, t1202);
+    let t1205 = mul_add!(14.355140186915888, t1193, t1202);
     let t1206 = t1203 + t1204;
     let t1207 = t1205 + t1206;
     let t1208 = 0.0066875 * t1207;
@@ -7741,14 +7740,14 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t1305 = t1303 - t1302;
     let t1306 = t1304 + t1305;
     let t1307 = 0.5 * t1225;
-    let t1308 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t1215, t1307);
-    let t1309 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t1241, t1262);
+    let t1308 = mul_add!(0.411214953271028, t1215, t1307);
+    let t1309 = mul_add!(0.822429906542056, t1241, t1262);
     let t1310 = 1.644859813084112 * t1278;
-    let t1311 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t1269, t1310);
+    let t1311 = mul_add!(1.5420560747663552, t1269, t1310);
     let t1312 = 3.0841121495327104 * t1292;
-    let t1313 = ::mmgen_runtime::__private::mul_add!(2.0, t1285, t1312);
+    let t1313 = mul_add!(2.0, t1285, t1312);
     let t1314 = 14.355140186915888 * t1306;
-    let t1315 = ::mmgen_runtime::__private::mul_add!(- 7.177570093457944, t1299, t1314);
+    let t1315 = mul_add!(- 7.177570093457944, t1299, t1314);
     let t1316 = t1308 + t1309;
     let t1317 = t1311 + t1313;
     let t1318 = t1316 + t1317;
@@ -7842,10 +7841,10 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t1406 = t982 + t1176;
     let t1407 = t1405 + t1406;
     let t1408 = 0.5 * t1351;
-    let t1409 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t1335, t1408);
-    let t1410 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t1374, t1400);
+    let t1409 = mul_add!(0.411214953271028, t1335, t1408);
+    let t1410 = mul_add!(0.822429906542056, t1374, t1400);
     let t1411 = 2.0 * t1407;
-    let t1412 = ::mmgen_runtime::__private::mul_add!(- 1.644859813084112, t1403, t1411);
+    let t1412 = mul_add!(- 1.644859813084112, t1403, t1411);
     let t1413 = t1409 + t1410;
     let t1414 = t1412 + t1413;
     let t1415 = 0.0066875 * t1414;
@@ -8085,9 +8084,9 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t1649 = t1646 + t1647;
     let t1650 = t1648 + t1649;
     let t1651 = 2.0 * t1650;
-    let t1652 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t1446, t1478);
-    let t1653 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t1541, t1604);
-    let t1654 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t1627, t1651);
+    let t1652 = mul_add!(0.411214953271028, t1446, t1478);
+    let t1653 = mul_add!(0.822429906542056, t1541, t1604);
+    let t1654 = mul_add!(1.644859813084112, t1627, t1651);
     let t1655 = t1652 + t1653;
     let t1656 = t1654 + t1655;
     let t1657 = 0.0066875 * t1656;
@@ -8213,15 +8212,15 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t1777 = t1289 + t1775;
     let t1778 = t1776 + t1777;
     let t1779 = t131 - t9;
-    let t1780 = ::mmgen_runtime::__private::mul_add!(t1688, 0.6079545454545454, t1478);
-    let t1781 = ::mmgen_runtime::__private::mul_add!(t1743, 1.2159090909090908, t1604);
-    let t1782 = ::mmgen_runtime::__private::mul_add!(- t1299, 1.875, t1651);
+    let t1780 = mul_add!(t1688, 0.6079545454545454, t1478);
+    let t1781 = mul_add!(t1743, 1.2159090909090908, t1604);
+    let t1782 = mul_add!(- t1299, 1.875, t1651);
     let t1783 = t1765 * 3.75;
-    let t1784 = ::mmgen_runtime::__private::mul_add!(t1756, 2.4318181818181817, t1783);
+    let t1784 = mul_add!(t1756, 2.4318181818181817, t1783);
     let t1785 = t1773 * 8.727272727272727;
-    let t1786 = ::mmgen_runtime::__private::mul_add!(t1766, 7.5, t1785);
+    let t1786 = mul_add!(t1766, 7.5, t1785);
     let t1787 = t1779 * 28.727272727272727;
-    let t1788 = ::mmgen_runtime::__private::mul_add!(t1778, 17.454545454545453, t1787);
+    let t1788 = mul_add!(t1778, 17.454545454545453, t1787);
     let t1789 = t1780 + t1781;
     let t1790 = t1782 + t1784;
     let t1791 = t1786 + t1788;
@@ -8261,17 +8260,17 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t1825 = t1286 + t1289;
     let t1826 = t9 + t131;
     let t1827 = 0.6079545454545454 * t1796;
-    let t1828 = ::mmgen_runtime::__private::mul_add!(0.5, t1795, t1827);
-    let t1829 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1814, t1811);
+    let t1828 = mul_add!(0.5, t1795, t1827);
+    let t1829 = mul_add!(1.2159090909090908, t1814, t1811);
     let t1830 = 2.0 * t1819;
-    let t1831 = ::mmgen_runtime::__private::mul_add!(1.875, t1815, t1830);
+    let t1831 = mul_add!(1.875, t1815, t1830);
     let t1832 = 3.75 * t1823;
-    let t1833 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1820, t1832);
+    let t1833 = mul_add!(2.4318181818181817, t1820, t1832);
     let t1834 = 8.727272727272727 * t1824;
-    let t1835 = ::mmgen_runtime::__private::mul_add!(- 17.454545454545453, t1825, t1834);
+    let t1835 = mul_add!(- 17.454545454545453, t1825, t1834);
     let t1836 = t1828 + t1829;
     let t1837 = t1831 + t1833;
-    let t1838 = ::mmgen_runtime::__private::mul_add!(- 28.727272727272727, t1826, t1835);
+    let t1838 = mul_add!(- 28.727272727272727, t1826, t1835);
     let t1839 = t1836 + t1837;
     let t1840 = t1838 + t1839;
     let t1841 = 0.0055 * t1840;
@@ -8321,17 +8320,17 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t1885 = t1883 + t1884;
     let t1886 = t1288 + t1774;
     let t1887 = 0.6079545454545454 * t1848;
-    let t1888 = ::mmgen_runtime::__private::mul_add!(0.5, t1845, t1887);
-    let t1889 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1863, t1858);
+    let t1888 = mul_add!(0.5, t1845, t1887);
+    let t1889 = mul_add!(1.2159090909090908, t1863, t1858);
     let t1890 = 2.0 * t1873;
-    let t1891 = ::mmgen_runtime::__private::mul_add!(1.875, t1866, t1890);
+    let t1891 = mul_add!(1.875, t1866, t1890);
     let t1892 = 3.75 * t1881;
-    let t1893 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1876, t1892);
+    let t1893 = mul_add!(2.4318181818181817, t1876, t1892);
     let t1894 = 8.727272727272727 * t1885;
-    let t1895 = ::mmgen_runtime::__private::mul_add!(- 7.5, t1882, t1894);
+    let t1895 = mul_add!(- 7.5, t1882, t1894);
     let t1896 = t1888 + t1889;
     let t1897 = t1891 + t1893;
-    let t1898 = ::mmgen_runtime::__private::mul_add!(17.454545454545453, t1886, t1895);
+    let t1898 = mul_add!(17.454545454545453, t1886, t1895);
     let t1899 = t1896 + t1897;
     let t1900 = t1898 + t1899;
     let t1901 = 0.0055 * t1900;
@@ -8403,14 +8402,14 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t1967 = t1002 + t1965;
     let t1968 = t1966 + t1967;
     let t1969 = 0.6079545454545454 * t1916;
-    let t1970 = ::mmgen_runtime::__private::mul_add!(0.5, t1909, t1969);
-    let t1971 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1947, t1932);
+    let t1970 = mul_add!(0.5, t1909, t1969);
+    let t1971 = mul_add!(1.2159090909090908, t1947, t1932);
     let t1972 = 2.0 * t1956;
-    let t1973 = ::mmgen_runtime::__private::mul_add!(t1017, 1.875, t1972);
+    let t1973 = mul_add!(t1017, 1.875, t1972);
     let t1974 = t1024 * 3.75;
-    let t1975 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1963, t1974);
+    let t1975 = mul_add!(2.4318181818181817, t1963, t1974);
     let t1976 = 17.454545454545453 * t1968;
-    let t1977 = ::mmgen_runtime::__private::mul_add!(t839, 8.727272727272727, t1976);
+    let t1977 = mul_add!(t839, 8.727272727272727, t1976);
     let t1978 = t1970 + t1971;
     let t1979 = t1973 + t1975;
     let t1980 = t1978 + t1979;
@@ -8500,10 +8499,10 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t2064 = t1613 + t1746;
     let t2065 = t2063 + t2064;
     let t2066 = 0.6079545454545454 * t2013;
-    let t2067 = ::mmgen_runtime::__private::mul_add!(0.5, t1998, t2066);
-    let t2068 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2059, t2036);
+    let t2067 = mul_add!(0.5, t1998, t2066);
+    let t2068 = mul_add!(1.2159090909090908, t2059, t2036);
     let t2069 = 2.4318181818181817 * t2065;
-    let t2070 = ::mmgen_runtime::__private::mul_add!(- 2.0, t2062, t2069);
+    let t2070 = mul_add!(- 2.0, t2062, t2069);
     let t2071 = t2067 + t2068;
     let t2072 = t2070 + t2071;
     let t2073 = 0.0055 * t2072;
@@ -8529,9 +8528,9 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t2093 = t1098 + t1171;
     let t2094 = t2091 + t2092;
     let t2095 = t2093 + t2094;
-    let t2096 = ::mmgen_runtime::__private::mul_add!(- t282, 0.6079545454545454, t314);
-    let t2097 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2085, t832);
-    let t2098 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t2095, t998);
+    let t2096 = mul_add!(- t282, 0.6079545454545454, t314);
+    let t2097 = mul_add!(1.2159090909090908, t2085, t832);
+    let t2098 = mul_add!(2.4318181818181817, t2095, t998);
     let t2099 = t2096 + t2097;
     let t2100 = t2098 + t2099;
     let t2101 = 0.0055 * t2100;
@@ -8901,17 +8900,17 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t2465 = t2463 + t2464;
     let t2466 = t2298 + t2324;
     let t2467 = 0.6079545454545454 * t2252;
-    let t2468 = ::mmgen_runtime::__private::mul_add!(0.5, t2237, t2467);
-    let t2469 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2434, t2411);
+    let t2468 = mul_add!(0.5, t2237, t2467);
+    let t2469 = mul_add!(1.2159090909090908, t2434, t2411);
     let t2470 = 2.0 * t2456;
-    let t2471 = ::mmgen_runtime::__private::mul_add!(- 1.875, t2437, t2470);
+    let t2471 = mul_add!(- 1.875, t2437, t2470);
     let t2472 = 3.75 * t2462;
-    let t2473 = ::mmgen_runtime::__private::mul_add!(- 2.4318181818181817, t2459, t2472);
+    let t2473 = mul_add!(- 2.4318181818181817, t2459, t2472);
     let t2474 = 17.454545454545453 * t2466;
-    let t2475 = ::mmgen_runtime::__private::mul_add!(8.727272727272727, t2465, t2474);
+    let t2475 = mul_add!(8.727272727272727, t2465, t2474);
     let t2476 = t2468 + t2469;
     let t2477 = t2471 + t2473;
-    let t2478 = ::mmgen_runtime::__private::mul_add!(s5, 28.727272727272727, t2475);
+    let t2478 = mul_add!(s5, 28.727272727272727, t2475);
     let t2479 = t2476 + t2477;
     let t2480 = t2478 + t2479;
     let t2481 = t2480 * 0.011;
@@ -8941,13 +8940,13 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t2505 = t2107 - t2165;
     let t2506 = t2198 - t2172;
     let t2507 = t2463 + t2506;
-    let t2508 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2491, t2483);
+    let t2508 = mul_add!(1.2159090909090908, t2491, t2483);
     let t2509 = 2.4318181818181817 * t2503;
-    let t2510 = ::mmgen_runtime::__private::mul_add!(2.0, t2497, t2509);
+    let t2510 = mul_add!(2.0, t2497, t2509);
     let t2511 = 7.5 * t2505;
-    let t2512 = ::mmgen_runtime::__private::mul_add!(3.75, t2504, t2511);
+    let t2512 = mul_add!(3.75, t2504, t2511);
     let t2513 = t2508 + t2510;
-    let t2514 = ::mmgen_runtime::__private::mul_add!(17.454545454545453, t2507, t2512);
+    let t2514 = mul_add!(17.454545454545453, t2507, t2512);
     let t2515 = t2513 + t2514;
     let t2516 = 0.0055 * t2515;
     let t2517 = t2231 - t2232;
@@ -8984,15 +8983,15 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t2548 = t2172 + t2198;
     let t2549 = t2547 + t2548;
     let t2550 = t2298 - t2324;
-    let t2551 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2525, t2519);
+    let t2551 = mul_add!(1.2159090909090908, t2525, t2519);
     let t2552 = 2.4318181818181817 * t2539;
-    let t2553 = ::mmgen_runtime::__private::mul_add!(2.0, t2531, t2552);
+    let t2553 = mul_add!(2.0, t2531, t2552);
     let t2554 = t2544 * 4.0;
-    let t2555 = ::mmgen_runtime::__private::mul_add!(3.75, t2542, t2554);
+    let t2555 = mul_add!(3.75, t2542, t2554);
     let t2556 = t2545 * 4.863636363636363;
-    let t2557 = ::mmgen_runtime::__private::mul_add!(- 7.5, t2546, t2556);
+    let t2557 = mul_add!(- 7.5, t2546, t2556);
     let t2558 = t2550 * 34.90909090909091;
-    let t2559 = ::mmgen_runtime::__private::mul_add!(17.454545454545453, t2549, t2558);
+    let t2559 = mul_add!(17.454545454545453, t2549, t2558);
     let t2560 = t2551 + t2553;
     let t2561 = t2555 + t2557;
     let t2562 = t2560 + t2561;
@@ -9029,9 +9028,9 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t2593 = t2589 + t2590;
     let t2594 = t2591 + t2592;
     let t2595 = t2593 + t2594;
-    let t2596 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2579, t2571);
+    let t2596 = mul_add!(1.2159090909090908, t2579, t2571);
     let t2597 = 2.4318181818181817 * t2595;
-    let t2598 = ::mmgen_runtime::__private::mul_add!(2.0, t2586, t2597);
+    let t2598 = mul_add!(2.0, t2586, t2597);
     let t2599 = t2596 + t2598;
     let t2600 = 0.0055 * t2599;
     let t2601 = t2125 - t2127;
@@ -9118,9 +9117,9 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t2682 = t2445 - t2443;
     let t2683 = t2453 - t2451;
     let t2684 = t2682 + t2683;
-    let t2685 = ::mmgen_runtime::__private::mul_add!(- 0.6079545454545454, t2631, t2616);
-    let t2686 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2677, t2654);
-    let t2687 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t2684, t2681);
+    let t2685 = mul_add!(- 0.6079545454545454, t2631, t2616);
+    let t2686 = mul_add!(1.2159090909090908, t2677, t2654);
+    let t2687 = mul_add!(2.4318181818181817, t2684, t2681);
     let t2688 = t2685 + t2686;
     let t2689 = t2687 + t2688;
     let t2690 = 0.011 * t2689;
@@ -9129,10 +9128,10 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t2693 = 0.5 * t2692;
     let t2694 = -t2693;
     let t2695 = t1182 + t1183;
-    let t2696 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1187, t2695);
+    let t2696 = mul_add!(- 2.0, t1187, t2695);
     let t2697 = t2696 * 0.25;
     let t2698 = -t2697;
-    let t2699 = ::mmgen_runtime::__private::mul_add!(2.0, t1778, t1773);
+    let t2699 = mul_add!(2.0, t1778, t1773);
     let t2700 = t2699 * 0.125;
     let t2701 = t27 - t37;
     let t2702 = t53 - t63;
@@ -9175,17 +9174,17 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t2739 = t869 + t879;
     let t2740 = t909 + t919;
     let t2741 = t2739 + t2740;
-    let t2742 = ::mmgen_runtime::__private::mul_add!(0.5, t2715, t2738);
-    let t2743 = ::mmgen_runtime::__private::mul_add!(- 2.0, t2741, t2742);
+    let t2742 = mul_add!(0.5, t2715, t2738);
+    let t2743 = mul_add!(- 2.0, t2741, t2742);
     let t2744 = 0.125 * t2743;
     let t2745 = -t2744;
-    let t2746 = ::mmgen_runtime::__private::mul_add!(0.5, t1446, t1541);
-    let t2747 = ::mmgen_runtime::__private::mul_add!(2.0, t1627, t2746);
+    let t2746 = mul_add!(0.5, t1446, t1541);
+    let t2747 = mul_add!(2.0, t1627, t2746);
     let t2748 = t2747 * 0.0625;
     let t2749 = -t2748;
     let t2750 = 0.5 * t1025;
     let t2751 = t1877 + t1878;
-    let t2752 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1882, t2751);
+    let t2752 = mul_add!(- 2.0, t1882, t2751);
     let t2753 = 0.25 * t2752;
     let t2754 = t20 - t46;
     let t2755 = t1188 + t2754;
@@ -9194,7 +9193,7 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t2758 = t2757 - t1018;
     let t2759 = t1021 + t1192;
     let t2760 = t2758 + t2759;
-    let t2761 = ::mmgen_runtime::__private::mul_add!(2.0, t2760, t2756);
+    let t2761 = mul_add!(2.0, t2760, t2756);
     let t2762 = 0.125 * t2761;
     let t2763 = -t2762;
     let t2764 = t26 - t36;
@@ -9238,8 +9237,8 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t2802 = t868 + t878;
     let t2803 = t908 + t918;
     let t2804 = t2802 + t2803;
-    let t2805 = ::mmgen_runtime::__private::mul_add!(0.5, t2778, t2801);
-    let t2806 = ::mmgen_runtime::__private::mul_add!(- 2.0, t2804, t2805);
+    let t2805 = mul_add!(0.5, t2778, t2801);
+    let t2806 = mul_add!(- 2.0, t2804, t2805);
     let t2807 = 0.125 * t2806;
     let t2808 = t314 + t832;
     let t2809 = t998 + t2808;
@@ -9249,7 +9248,7 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t2813 = t2113 - t2139;
     let t2814 = t2171 - t2197;
     let t2815 = t2813 + t2814;
-    let t2816 = ::mmgen_runtime::__private::mul_add!(2.0, t2546, t2815);
+    let t2816 = mul_add!(2.0, t2546, t2815);
     let t2817 = 0.25 * t2816;
     let t2818 = t2119 - t2129;
     let t2819 = t2145 - t2155;
@@ -9265,7 +9264,7 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t2829 = t2825 + t2826;
     let t2830 = t2827 - t2828;
     let t2831 = t2829 + t2830;
-    let t2832 = ::mmgen_runtime::__private::mul_add!(2.0, t2831, t2824);
+    let t2832 = mul_add!(2.0, t2831, t2824);
     let t2833 = 0.125 * t2832;
     let t2834 = -t2833;
     let t2835 = t2616 + t2654;
@@ -9299,9 +9298,9 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
         q9,
     ]);
     let t0 = c4 * c3;
-    let t1 = ::mmgen_runtime::__private::mul_add!(- s4, s3, t0);
+    let t1 = mul_add!(- s4, s3, t0);
     let t2 = s4 * c3;
-    let t3 = ::mmgen_runtime::__private::mul_add!(c4, s3, t2);
+    let t3 = mul_add!(c4, s3, t2);
     let t4 = c5 * t1;
     let t5 = s5 * t3;
     let t6 = c5 * t3;
@@ -10329,11 +10328,11 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t1028 = t1027 * 17.454545454545453;
     let t1029 = t131 - t9;
     let t1030 = t1029 * 28.727272727272727;
-    let t1031 = ::mmgen_runtime::__private::mul_add!(t314, 0.6079545454545454, t283);
-    let t1032 = ::mmgen_runtime::__private::mul_add!(t832, 1.2159090909090908, t769);
+    let t1031 = mul_add!(t314, 0.6079545454545454, t283);
+    let t1032 = mul_add!(t832, 1.2159090909090908, t769);
     let t1033 = t976 - t840;
-    let t1034 = ::mmgen_runtime::__private::mul_add!(t1011, 3.75, t1000);
-    let t1035 = ::mmgen_runtime::__private::mul_add!(t1012, 7.5, t1020);
+    let t1034 = mul_add!(t1011, 3.75, t1000);
+    let t1035 = mul_add!(t1012, 7.5, t1020);
     let t1036 = t1028 + t1030;
     let t1037 = t1031 + t1032;
     let t1038 = t1033 + t1034;
@@ -10577,9 +10576,9 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t1276 = t1272 + t1273;
     let t1277 = t1274 + t1275;
     let t1278 = t1276 + t1277;
-    let t1279 = ::mmgen_runtime::__private::mul_add!(- 0.6079545454545454, t1105, t1074);
-    let t1280 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1231, t1168);
-    let t1281 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1278, t1255);
+    let t1279 = mul_add!(- 0.6079545454545454, t1105, t1074);
+    let t1280 = mul_add!(1.2159090909090908, t1231, t1168);
+    let t1281 = mul_add!(2.4318181818181817, t1278, t1255);
     let t1282 = t1279 + t1280;
     let t1283 = t1281 + t1282;
     let t1284 = t1283 * qd9;
@@ -10703,13 +10702,13 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t1402 = t1398 - t1399;
     let t1403 = t1400 + t1401;
     let t1404 = t1402 + t1403;
-    let t1405 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t1311, t1292);
-    let t1406 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1357, t1330);
-    let t1407 = ::mmgen_runtime::__private::mul_add!(1.875, t1364, t1376);
+    let t1405 = mul_add!(0.6079545454545454, t1311, t1292);
+    let t1406 = mul_add!(1.2159090909090908, t1357, t1330);
+    let t1407 = mul_add!(1.875, t1364, t1376);
     let t1408 = 3.75 * t1390;
-    let t1409 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1383, t1408);
+    let t1409 = mul_add!(2.4318181818181817, t1383, t1408);
     let t1410 = 17.454545454545453 * t1404;
-    let t1411 = ::mmgen_runtime::__private::mul_add!(8.727272727272727, t1397, t1410);
+    let t1411 = mul_add!(8.727272727272727, t1397, t1410);
     let t1412 = t1405 + t1406;
     let t1413 = t1407 + t1409;
     let t1414 = t1412 + t1413;
@@ -10792,16 +10791,16 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t1491 = t1489 + t1490;
     let t1492 = t546 - t520;
     let t1493 = t1022 + t1492;
-    let t1494 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t1431, t1420);
-    let t1495 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1463, t1444);
-    let t1496 = ::mmgen_runtime::__private::mul_add!(1.875, t1466, t1473);
+    let t1494 = mul_add!(0.6079545454545454, t1431, t1420);
+    let t1495 = mul_add!(1.2159090909090908, t1463, t1444);
+    let t1496 = mul_add!(1.875, t1466, t1473);
     let t1497 = 3.75 * t1485;
-    let t1498 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1480, t1497);
+    let t1498 = mul_add!(2.4318181818181817, t1480, t1497);
     let t1499 = 8.727272727272727 * t1491;
-    let t1500 = ::mmgen_runtime::__private::mul_add!(- 7.5, t1486, t1499);
+    let t1500 = mul_add!(- 7.5, t1486, t1499);
     let t1501 = t1494 + t1495;
     let t1502 = t1496 + t1498;
-    let t1503 = ::mmgen_runtime::__private::mul_add!(17.454545454545453, t1493, t1500);
+    let t1503 = mul_add!(17.454545454545453, t1493, t1500);
     let t1504 = t1501 + t1502;
     let t1505 = t1503 + t1504;
     let t1506 = t1505 * qd6;
@@ -10849,16 +10848,16 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t1548 = t1017 + t1547;
     let t1549 = t1021 + t1024;
     let t1550 = t9 + t131;
-    let t1551 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t1514, t1508);
-    let t1552 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1536, t1523);
-    let t1553 = ::mmgen_runtime::__private::mul_add!(1.875, t1537, t1541);
+    let t1551 = mul_add!(0.6079545454545454, t1514, t1508);
+    let t1552 = mul_add!(1.2159090909090908, t1536, t1523);
+    let t1553 = mul_add!(1.875, t1537, t1541);
     let t1554 = 3.75 * t1545;
-    let t1555 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1542, t1554);
+    let t1555 = mul_add!(2.4318181818181817, t1542, t1554);
     let t1556 = 8.727272727272727 * t1548;
-    let t1557 = ::mmgen_runtime::__private::mul_add!(- 17.454545454545453, t1549, t1556);
+    let t1557 = mul_add!(- 17.454545454545453, t1549, t1556);
     let t1558 = t1551 + t1552;
     let t1559 = t1553 + t1555;
-    let t1560 = ::mmgen_runtime::__private::mul_add!(- 28.727272727272727, t1550, t1557);
+    let t1560 = mul_add!(- 28.727272727272727, t1550, t1557);
     let t1561 = t1558 + t1559;
     let t1562 = t1560 + t1561;
     let t1563 = t1562 * qd5;
@@ -10951,20 +10950,20 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t1650 = t980 + t1649;
     let t1651 = t984 + t1475;
     let t1652 = t1650 + t1651;
-    let t1653 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t1595, t1579);
-    let t1654 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1644, t1618);
-    let t1655 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1652, - t1648);
+    let t1653 = mul_add!(0.6079545454545454, t1595, t1579);
+    let t1654 = mul_add!(1.2159090909090908, t1644, t1618);
+    let t1655 = mul_add!(2.4318181818181817, t1652, - t1648);
     let t1656 = t1653 + t1654;
     let t1657 = t1655 + t1656;
     let t1658 = t1657 * qd8;
     let t1659 = t1041 * qd4;
-    let t1660 = ::mmgen_runtime::__private::mul_add!(t1042, qd3, t1659);
+    let t1660 = mul_add!(t1042, qd3, t1659);
     let t1661 = t1284 + t1416;
     let t1662 = t1506 + t1563;
     let t1663 = t1661 - t1660;
     let t1664 = t1658 + t1662;
     let t1665 = t1663 + t1664;
-    let t1666 = ::mmgen_runtime::__private::mul_add!(- t1042, qd4, t1284);
+    let t1666 = mul_add!(- t1042, qd4, t1284);
     let t1667 = t1416 + t1506;
     let t1668 = t1563 + t1658;
     let t1669 = t1666 + t1667;
@@ -11046,9 +11045,9 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t1745 = t1269 + t1270;
     let t1746 = t1743 + t1744;
     let t1747 = t1745 + t1746;
-    let t1748 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t1695, t1692);
-    let t1749 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1732, t1717);
-    let t1750 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1747, t1740);
+    let t1748 = mul_add!(0.6079545454545454, t1695, t1692);
+    let t1749 = mul_add!(1.2159090909090908, t1732, t1717);
+    let t1750 = mul_add!(2.4318181818181817, t1747, t1740);
     let t1751 = t1748 + t1749;
     let t1752 = t1750 + t1751;
     let t1753 = t60 - t58;
@@ -11131,9 +11130,9 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t1830 = t1826 + t1827;
     let t1831 = t1828 + t1829;
     let t1832 = t1830 + t1831;
-    let t1833 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t1773, t1766);
-    let t1834 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1814, t1797);
-    let t1835 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1832, t1822);
+    let t1833 = mul_add!(0.6079545454545454, t1773, t1766);
+    let t1834 = mul_add!(1.2159090909090908, t1814, t1797);
+    let t1835 = mul_add!(2.4318181818181817, t1832, t1822);
     let t1836 = t1833 + t1834;
     let t1837 = t1835 + t1836;
     let t1838 = t156 - t154;
@@ -11171,9 +11170,9 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t1870 = t942 - t944;
     let t1871 = t1825 + t1870;
     let t1872 = t1268 + t1871;
-    let t1873 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t1845, t1844);
-    let t1874 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1867, t1858);
-    let t1875 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1872, - t1869);
+    let t1873 = mul_add!(0.6079545454545454, t1845, t1844);
+    let t1874 = mul_add!(1.2159090909090908, t1867, t1858);
+    let t1875 = mul_add!(2.4318181818181817, t1872, - t1869);
     let t1876 = t1873 + t1874;
     let t1877 = t1875 + t1876;
     let t1878 = t44 - t42;
@@ -11265,17 +11264,17 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t1964 = t1259 + t1260;
     let t1965 = t1263 + t1264;
     let t1966 = t1964 + t1965;
-    let t1967 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t1909, t1894);
-    let t1968 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1958, t1935);
-    let t1969 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1966, t1963);
+    let t1967 = mul_add!(0.6079545454545454, t1909, t1894);
+    let t1968 = mul_add!(1.2159090909090908, t1958, t1935);
+    let t1969 = mul_add!(2.4318181818181817, t1966, t1963);
     let t1970 = t1967 + t1968;
     let t1971 = t1969 + t1970;
     let t1972 = qd6 * t1752;
-    let t1973 = ::mmgen_runtime::__private::mul_add!(qd9, t1674, t1972);
+    let t1973 = mul_add!(qd9, t1674, t1972);
     let t1974 = qd5 * t1877;
-    let t1975 = ::mmgen_runtime::__private::mul_add!(qd7, t1837, t1974);
+    let t1975 = mul_add!(qd7, t1837, t1974);
     let t1976 = t1973 + t1975;
-    let t1977 = ::mmgen_runtime::__private::mul_add!(qd8, t1971, t1976);
+    let t1977 = mul_add!(qd8, t1971, t1976);
     let t1978 = 2.0 * t1977;
     let t1979 = t707 + t710;
     let t1980 = t715 + t718;
@@ -11318,10 +11317,10 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2017 = t1003 + t2015;
     let t2018 = t2016 - t1004;
     let t2019 = t2017 + t2018;
-    let t2020 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2004, t1991);
-    let t2021 = ::mmgen_runtime::__private::mul_add!(2.0, t2009, - t840);
+    let t2020 = mul_add!(1.2159090909090908, t2004, t1991);
+    let t2021 = mul_add!(2.0, t2009, - t840);
     let t2022 = 3.75 * t2019;
-    let t2023 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t2014, t2022);
+    let t2023 = mul_add!(2.4318181818181817, t2014, t2022);
     let t2024 = t1020 + t1028;
     let t2025 = t1031 + t2020;
     let t2026 = t2021 + t2023;
@@ -11357,15 +11356,15 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2056 = t1395 - t1396;
     let t2057 = t642 - t616;
     let t2058 = t1398 + t2057;
-    let t2059 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2036, t2032);
+    let t2059 = mul_add!(1.2159090909090908, t2036, t2032);
     let t2060 = 2.4318181818181817 * t2046;
-    let t2061 = ::mmgen_runtime::__private::mul_add!(2.0, t2042, t2060);
+    let t2061 = mul_add!(2.0, t2042, t2060);
     let t2062 = t2052 * 4.0;
-    let t2063 = ::mmgen_runtime::__private::mul_add!(3.75, t2050, t2062);
+    let t2063 = mul_add!(3.75, t2050, t2062);
     let t2064 = 7.5 * t2055;
-    let t2065 = ::mmgen_runtime::__private::mul_add!(t2054, 4.863636363636363, t2064);
+    let t2065 = mul_add!(t2054, 4.863636363636363, t2064);
     let t2066 = t2058 * 34.90909090909091;
-    let t2067 = ::mmgen_runtime::__private::mul_add!(17.454545454545453, t2056, t2066);
+    let t2067 = mul_add!(17.454545454545453, t2056, t2066);
     let t2068 = t2059 + t2061;
     let t2069 = t2063 + t2065;
     let t2070 = t2068 + t2069;
@@ -11404,15 +11403,15 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2103 = t1393 - t1394;
     let t2104 = t2102 + t2103;
     let t2105 = t1399 + t1400;
-    let t2106 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2079, t2075);
+    let t2106 = mul_add!(1.2159090909090908, t2079, t2075);
     let t2107 = 2.4318181818181817 * t2092;
-    let t2108 = ::mmgen_runtime::__private::mul_add!(2.0, t2086, t2107);
+    let t2108 = mul_add!(2.0, t2086, t2107);
     let t2109 = 4.0 * t2098;
-    let t2110 = ::mmgen_runtime::__private::mul_add!(3.75, t2096, t2109);
+    let t2110 = mul_add!(3.75, t2096, t2109);
     let t2111 = 7.5 * t2101;
-    let t2112 = ::mmgen_runtime::__private::mul_add!(4.863636363636363, t2099, t2111);
+    let t2112 = mul_add!(4.863636363636363, t2099, t2111);
     let t2113 = 17.454545454545453 * t2104;
-    let t2114 = ::mmgen_runtime::__private::mul_add!(- 34.90909090909091, t2105, t2113);
+    let t2114 = mul_add!(- 34.90909090909091, t2105, t2113);
     let t2115 = t2106 + t2108;
     let t2116 = t2110 + t2112;
     let t2117 = t2115 + t2116;
@@ -11461,14 +11460,14 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2160 = t2156 + t2157;
     let t2161 = t2158 + t2159;
     let t2162 = t2160 + t2161;
-    let t2163 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2140, t2129);
+    let t2163 = mul_add!(1.2159090909090908, t2140, t2129);
     let t2164 = 2.4318181818181817 * t2162;
-    let t2165 = ::mmgen_runtime::__private::mul_add!(2.0, t2151, t2164);
+    let t2165 = mul_add!(2.0, t2151, t2164);
     let t2166 = t2163 + t2165;
     let t2167 = qd5 * t2071;
-    let t2168 = ::mmgen_runtime::__private::mul_add!(qd7, t2028, t2167);
+    let t2168 = mul_add!(qd7, t2028, t2167);
     let t2169 = qd8 * t2166;
-    let t2170 = ::mmgen_runtime::__private::mul_add!(qd6, t2118, t2169);
+    let t2170 = mul_add!(qd6, t2118, t2169);
     let t2171 = t2168 + t2170;
     let t2172 = t755 + t757;
     let t2173 = t760 + t762;
@@ -11488,13 +11487,13 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2187 = t2185 - t1004;
     let t2188 = t2186 + t2187;
     let t2189 = t1022 + t1023;
-    let t2190 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2179, t2175);
-    let t2191 = ::mmgen_runtime::__private::mul_add!(2.0, t2181, - t840);
+    let t2190 = mul_add!(1.2159090909090908, t2179, t2175);
+    let t2191 = mul_add!(2.0, t2181, - t840);
     let t2192 = 3.75 * t2188;
-    let t2193 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t2183, t2192);
+    let t2193 = mul_add!(2.4318181818181817, t2183, t2192);
     let t2194 = t1031 + t2190;
     let t2195 = t2191 + t2193;
-    let t2196 = ::mmgen_runtime::__private::mul_add!(17.454545454545453, t2189, t1035);
+    let t2196 = mul_add!(17.454545454545453, t2189, t1035);
     let t2197 = t2194 + t2195;
     let t2198 = t2196 + t2197;
     let t2199 = t279 - t278;
@@ -11511,13 +11510,13 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2210 = t1481 + t2209;
     let t2211 = t1016 + t1546;
     let t2212 = t1489 + t2211;
-    let t2213 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2202, t2200);
+    let t2213 = mul_add!(1.2159090909090908, t2202, t2200);
     let t2214 = 2.4318181818181817 * t2206;
-    let t2215 = ::mmgen_runtime::__private::mul_add!(2.0, t2204, t2214);
+    let t2215 = mul_add!(2.0, t2204, t2214);
     let t2216 = 7.5 * t2210;
-    let t2217 = ::mmgen_runtime::__private::mul_add!(3.75, t2208, t2216);
+    let t2217 = mul_add!(3.75, t2208, t2216);
     let t2218 = t2213 + t2215;
-    let t2219 = ::mmgen_runtime::__private::mul_add!(17.454545454545453, t2212, t2217);
+    let t2219 = mul_add!(17.454545454545453, t2212, t2217);
     let t2220 = t2218 + t2219;
     let t2221 = t257 - t256;
     let t2222 = t265 - t264;
@@ -11552,16 +11551,16 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2251 = t1646 - t1645;
     let t2252 = t985 + t1474;
     let t2253 = t1650 + t2252;
-    let t2254 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2234, t2227);
+    let t2254 = mul_add!(1.2159090909090908, t2234, t2227);
     let t2255 = 2.4318181818181817 * t2250;
-    let t2256 = ::mmgen_runtime::__private::mul_add!(2.0, t2241, t2255);
+    let t2256 = mul_add!(2.0, t2241, t2255);
     let t2257 = 4.863636363636363 * t2253;
-    let t2258 = ::mmgen_runtime::__private::mul_add!(4.0, t2251, t2257);
+    let t2258 = mul_add!(4.0, t2251, t2257);
     let t2259 = t2254 + t2256;
     let t2260 = t2258 + t2259;
     let t2261 = qd5 * t2220;
-    let t2262 = ::mmgen_runtime::__private::mul_add!(qd6, t2198, t2261);
-    let t2263 = ::mmgen_runtime::__private::mul_add!(qd8, t2260, t2262);
+    let t2262 = mul_add!(qd6, t2198, t2261);
+    let t2263 = mul_add!(qd8, t2260, t2262);
     let t2264 = t757 + t760;
     let t2265 = t763 + t2264;
     let t2266 = t766 + t2265;
@@ -11572,11 +11571,11 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2271 = t989 - t994;
     let t2272 = t1007 + t1009;
     let t2273 = t1024 - t1021;
-    let t2274 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2269, t2266);
-    let t2275 = ::mmgen_runtime::__private::mul_add!(2.0, t2270, - t840);
+    let t2274 = mul_add!(1.2159090909090908, t2269, t2266);
+    let t2275 = mul_add!(2.0, t2270, - t840);
     let t2276 = 3.75 * t2272;
-    let t2277 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t2271, t2276);
-    let t2278 = ::mmgen_runtime::__private::mul_add!(17.454545454545453, t2273, t1020);
+    let t2277 = mul_add!(2.4318181818181817, t2271, t2276);
+    let t2278 = mul_add!(17.454545454545453, t2273, t1020);
     let t2279 = t1031 + t2274;
     let t2280 = t2275 + t2277;
     let t2281 = t1030 + t2278;
@@ -11601,12 +11600,12 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2300 = t2155 + t2244;
     let t2301 = t2299 + t2300;
     let t2302 = t1640 + t2301;
-    let t2303 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2291, t2287);
+    let t2303 = mul_add!(1.2159090909090908, t2291, t2287);
     let t2304 = 2.4318181818181817 * t2302;
-    let t2305 = ::mmgen_runtime::__private::mul_add!(2.0, t2296, t2304);
+    let t2305 = mul_add!(2.0, t2296, t2304);
     let t2306 = t2303 + t2305;
     let t2307 = qd8 * t2306;
-    let t2308 = ::mmgen_runtime::__private::mul_add!(qd5, t2283, t2307);
+    let t2308 = mul_add!(qd5, t2283, t2307);
     let t2309 = t708 - t709;
     let t2310 = t717 - t716;
     let t2311 = t728 - t729;
@@ -11637,22 +11636,22 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2336 = t980 + t981;
     let t2337 = t984 + t985;
     let t2338 = t2336 + t2337;
-    let t2339 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2332, t2320);
+    let t2339 = mul_add!(1.2159090909090908, t2332, t2320);
     let t2340 = 2.4318181818181817 * t2338;
-    let t2341 = ::mmgen_runtime::__private::mul_add!(2.0, t2335, t2340);
+    let t2341 = mul_add!(2.0, t2335, t2340);
     let t2342 = t1031 + t2339;
     let t2343 = t2341 + t2342;
     let t2344 = qd8 * t2343;
     let t2345 = qd9 * t1978;
-    let t2346 = ::mmgen_runtime::__private::mul_add!(- qd4, t1671, t2345);
+    let t2346 = mul_add!(- qd4, t1671, t2345);
     let t2347 = qd6 * t2263;
-    let t2348 = ::mmgen_runtime::__private::mul_add!(qd7, t2171, t2347);
+    let t2348 = mul_add!(qd7, t2171, t2347);
     let t2349 = qd8 * t2344;
-    let t2350 = ::mmgen_runtime::__private::mul_add!(qd5, t2308, t2349);
+    let t2350 = mul_add!(qd5, t2308, t2349);
     let t2351 = t2346 + t2348;
     let t2352 = t2350 + t2351;
     let t2353 = 0.5 * t2352;
-    let t2354 = ::mmgen_runtime::__private::mul_add!(- qd3, t1665, t2353);
+    let t2354 = mul_add!(- qd3, t1665, t2353);
     let t2355 = t2354 * 0.011;
     let t2356 = -t2355;
     let t2357 = t320 - t322;
@@ -11692,11 +11691,11 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2391 = t1390 * 14.355140186915888;
     let t2392 = t8 - t130;
     let t2393 = t2392 * 23.626168224299064;
-    let t2394 = ::mmgen_runtime::__private::mul_add!(t1105, 0.411214953271028, t1074);
-    let t2395 = ::mmgen_runtime::__private::mul_add!(t2367, 0.822429906542056, t1168);
+    let t2394 = mul_add!(t1105, 0.411214953271028, t1074);
+    let t2395 = mul_add!(t2367, 0.822429906542056, t1168);
     let t2396 = t2379 - t2368;
-    let t2397 = ::mmgen_runtime::__private::mul_add!(t2388, 3.0841121495327104, t1255);
-    let t2398 = ::mmgen_runtime::__private::mul_add!(t2389, 6.168224299065421, t2390);
+    let t2397 = mul_add!(t2388, 3.0841121495327104, t1255);
+    let t2398 = mul_add!(t2389, 6.168224299065421, t2390);
     let t2399 = t2391 + t2393;
     let t2400 = t2394 + t2395;
     let t2401 = t2396 + t2397;
@@ -11733,9 +11732,9 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2432 = t994 + t1477;
     let t2433 = t2430 + t2431;
     let t2434 = t2432 + t2433;
-    let t2435 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2410, t283);
-    let t2436 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2426, t769);
-    let t2437 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2434, t976);
+    let t2435 = mul_add!(0.411214953271028, t2410, t283);
+    let t2436 = mul_add!(0.822429906542056, t2426, t769);
+    let t2437 = mul_add!(1.644859813084112, t2434, t976);
     let t2438 = t2435 + t2436;
     let t2439 = t2437 + t2438;
     let t2440 = qd9 * t2439;
@@ -11775,13 +11774,13 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2474 = t1021 + t2473;
     let t2475 = t1492 - t1024;
     let t2476 = t2474 + t2475;
-    let t2477 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2447, t1766);
-    let t2478 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2462, t1797);
+    let t2477 = mul_add!(0.411214953271028, t2447, t1766);
+    let t2478 = mul_add!(0.822429906542056, t2462, t1797);
     let t2479 = 1.644859813084112 * t2472;
-    let t2480 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t2465, t2479);
-    let t2481 = ::mmgen_runtime::__private::mul_add!(3.0841121495327104, t2476, t1822);
+    let t2480 = mul_add!(1.5420560747663552, t2465, t2479);
+    let t2481 = mul_add!(3.0841121495327104, t2476, t1822);
     let t2482 = t2019 * 14.355140186915888;
-    let t2483 = ::mmgen_runtime::__private::mul_add!(- t839, 7.177570093457944, t2482);
+    let t2483 = mul_add!(- t839, 7.177570093457944, t2482);
     let t2484 = t2477 + t2478;
     let t2485 = t2480 + t2481;
     let t2486 = t2484 + t2485;
@@ -11806,16 +11805,16 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2505 = t1400 + t2503;
     let t2506 = t2504 + t2505;
     let t2507 = t456 + t514;
-    let t2508 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2491, t1692);
-    let t2509 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2495, t1717);
+    let t2508 = mul_add!(0.411214953271028, t2491, t1692);
+    let t2509 = mul_add!(0.822429906542056, t2495, t1717);
     let t2510 = 1.644859813084112 * t2501;
-    let t2511 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t2498, t2510);
-    let t2512 = ::mmgen_runtime::__private::mul_add!(3.0841121495327104, t2506, t1740);
+    let t2511 = mul_add!(1.5420560747663552, t2498, t2510);
+    let t2512 = mul_add!(3.0841121495327104, t2506, t1740);
     let t2513 = t2096 * 7.177570093457944;
-    let t2514 = ::mmgen_runtime::__private::mul_add!(- 6.168224299065421, t2507, t2513);
+    let t2514 = mul_add!(- 6.168224299065421, t2507, t2513);
     let t2515 = t2508 + t2509;
     let t2516 = t2511 + t2512;
-    let t2517 = ::mmgen_runtime::__private::mul_add!(t2101, 14.355140186915888, t2514);
+    let t2517 = mul_add!(t2101, 14.355140186915888, t2514);
     let t2518 = t2515 + t2516;
     let t2519 = t2517 + t2518;
     let t2520 = qd6 * t2519;
@@ -11829,16 +11828,16 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2528 = t2527 - t2383;
     let t2529 = t2384 + t2528;
     let t2530 = t8 + t130;
-    let t2531 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2521, t1844);
-    let t2532 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2524, t1858);
+    let t2531 = mul_add!(0.411214953271028, t2521, t1844);
+    let t2532 = mul_add!(0.822429906542056, t2524, t1858);
     let t2533 = 1.644859813084112 * t2526;
-    let t2534 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t2525, t2533);
-    let t2535 = ::mmgen_runtime::__private::mul_add!(3.0841121495327104, t2529, - t1869);
+    let t2534 = mul_add!(1.5420560747663552, t2525, t2533);
+    let t2535 = mul_add!(3.0841121495327104, t2529, - t1869);
     let t2536 = t2055 * 14.355140186915888;
-    let t2537 = ::mmgen_runtime::__private::mul_add!(t2050, 7.177570093457944, t2536);
+    let t2537 = mul_add!(t2050, 7.177570093457944, t2536);
     let t2538 = t2531 + t2532;
     let t2539 = t2534 + t2535;
-    let t2540 = ::mmgen_runtime::__private::mul_add!(23.626168224299064, t2530, t2537);
+    let t2540 = mul_add!(23.626168224299064, t2530, t2537);
     let t2541 = t2538 + t2539;
     let t2542 = t2540 + t2541;
     let t2543 = qd5 * t2542;
@@ -11876,20 +11875,20 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2575 = t2571 + t2572;
     let t2576 = t2573 + t2574;
     let t2577 = t2575 + t2576;
-    let t2578 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2558, t1894);
-    let t2579 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2577, t1935);
-    let t2580 = ::mmgen_runtime::__private::mul_add!(- t1966, 1.644859813084112, t1963);
+    let t2578 = mul_add!(0.411214953271028, t2558, t1894);
+    let t2579 = mul_add!(0.822429906542056, t2577, t1935);
+    let t2580 = mul_add!(- t1966, 1.644859813084112, t1963);
     let t2581 = t2578 + t2579;
     let t2582 = t2580 + t2581;
     let t2583 = qd8 * t2582;
     let t2584 = qd4 * t2404;
-    let t2585 = ::mmgen_runtime::__private::mul_add!(qd3, t2405, t2584);
+    let t2585 = mul_add!(qd3, t2405, t2584);
     let t2586 = t2440 + t2488;
     let t2587 = t2520 + t2543;
     let t2588 = t2586 - t2585;
     let t2589 = t2583 + t2587;
     let t2590 = t2588 + t2589;
-    let t2591 = ::mmgen_runtime::__private::mul_add!(- qd4, t2405, t2440);
+    let t2591 = mul_add!(- qd4, t2405, t2440);
     let t2592 = t2488 + t2520;
     let t2593 = t2543 + t2583;
     let t2594 = t2591 + t2592;
@@ -11906,9 +11905,9 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2605 = t2205 + t2604;
     let t2606 = t2428 + t2429;
     let t2607 = t2182 + t2606;
-    let t2608 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2601, t1420);
-    let t2609 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2605, t1444);
-    let t2610 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2607, t1473);
+    let t2608 = mul_add!(0.411214953271028, t2601, t1420);
+    let t2609 = mul_add!(0.822429906542056, t2605, t1444);
+    let t2610 = mul_add!(1.644859813084112, t2607, t1473);
     let t2611 = t2608 + t2609;
     let t2612 = t2610 + t2611;
     let t2613 = t301 + t2407;
@@ -11925,18 +11924,18 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2624 = t2623 - t1378;
     let t2625 = t1379 + t2053;
     let t2626 = t2624 + t2625;
-    let t2627 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2615, t1292);
-    let t2628 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2622, t1330);
-    let t2629 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2626, t1376);
+    let t2627 = mul_add!(0.411214953271028, t2615, t1292);
+    let t2628 = mul_add!(0.822429906542056, t2622, t1330);
+    let t2629 = mul_add!(1.644859813084112, t2626, t1376);
     let t2630 = t2627 + t2628;
     let t2631 = t2629 + t2630;
     let t2632 = t313 + t2409;
     let t2633 = t823 + t1456;
     let t2634 = t2421 + t2633;
     let t2635 = t829 + t2634;
-    let t2636 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2632, t1508);
-    let t2637 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2635, t1523);
-    let t2638 = ::mmgen_runtime::__private::mul_add!(- t1542, 1.644859813084112, t1541);
+    let t2636 = mul_add!(0.411214953271028, t2632, t1508);
+    let t2637 = mul_add!(0.822429906542056, t2635, t1523);
+    let t2638 = mul_add!(- t1542, 1.644859813084112, t1541);
     let t2639 = t2636 + t2637;
     let t2640 = t2638 + t2639;
     let t2641 = t285 + t2406;
@@ -11955,17 +11954,17 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2654 = t2301 + t2653;
     let t2655 = t981 + t2427;
     let t2656 = t2252 + t2655;
-    let t2657 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2644, t1579);
-    let t2658 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2654, t1618);
-    let t2659 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2656, - t1648);
+    let t2657 = mul_add!(0.411214953271028, t2644, t1579);
+    let t2658 = mul_add!(0.822429906542056, t2654, t1618);
+    let t2659 = mul_add!(1.644859813084112, t2656, - t1648);
     let t2660 = t2657 + t2658;
     let t2661 = t2659 + t2660;
     let t2662 = qd6 * t2612;
-    let t2663 = ::mmgen_runtime::__private::mul_add!(qd9, t2599, t2662);
+    let t2663 = mul_add!(qd9, t2599, t2662);
     let t2664 = qd5 * t2640;
-    let t2665 = ::mmgen_runtime::__private::mul_add!(qd7, t2631, t2664);
+    let t2665 = mul_add!(qd7, t2631, t2664);
     let t2666 = t2663 + t2665;
-    let t2667 = ::mmgen_runtime::__private::mul_add!(qd8, t2661, t2666);
+    let t2667 = mul_add!(qd8, t2661, t2666);
     let t2668 = 2.0 * t2667;
     let t2669 = t1798 + t2357;
     let t2670 = t1718 + t1719;
@@ -12007,10 +12006,10 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2706 = t1399 + t2705;
     let t2707 = t2057 - t1400;
     let t2708 = t2706 + t2707;
-    let t2709 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2681, t2694);
-    let t2710 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2699, - t2368);
+    let t2709 = mul_add!(0.822429906542056, t2681, t2694);
+    let t2710 = mul_add!(1.644859813084112, t2699, - t2368);
     let t2711 = 3.0841121495327104 * t2708;
-    let t2712 = ::mmgen_runtime::__private::mul_add!(2.0, t2704, t2711);
+    let t2712 = mul_add!(2.0, t2704, t2711);
     let t2713 = t2390 + t2391;
     let t2714 = t2394 + t2709;
     let t2715 = t2710 + t2712;
@@ -12032,15 +12031,15 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2731 = t1815 + t2730;
     let t2732 = t615 - t641;
     let t2733 = t2015 + t2732;
-    let t2734 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2718, t2722);
+    let t2734 = mul_add!(0.822429906542056, t2718, t2722);
     let t2735 = 2.0 * t2727;
-    let t2736 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2723, t2735);
+    let t2736 = mul_add!(1.644859813084112, t2723, t2735);
     let t2737 = t2729 * 3.289719626168224;
-    let t2738 = ::mmgen_runtime::__private::mul_add!(3.0841121495327104, t2728, t2737);
+    let t2738 = mul_add!(3.0841121495327104, t2728, t2737);
     let t2739 = t1549 * 6.168224299065421;
-    let t2740 = ::mmgen_runtime::__private::mul_add!(4.0, t2731, t2739);
+    let t2740 = mul_add!(4.0, t2731, t2739);
     let t2741 = t2733 * 28.710280373831775;
-    let t2742 = ::mmgen_runtime::__private::mul_add!(t1537, 14.355140186915888, t2741);
+    let t2742 = mul_add!(t1537, 14.355140186915888, t2741);
     let t2743 = t2734 + t2736;
     let t2744 = t2738 + t2740;
     let t2745 = t2743 + t2744;
@@ -12069,15 +12068,15 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2768 = t1816 + t1817;
     let t2769 = t1023 + t2473;
     let t2770 = t1003 + t1004;
-    let t2771 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2749, t2753);
+    let t2771 = mul_add!(0.822429906542056, t2749, t2753);
     let t2772 = 2.0 * t2764;
-    let t2773 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2758, t2772);
+    let t2773 = mul_add!(1.644859813084112, t2758, t2772);
     let t2774 = 3.289719626168224 * t2767;
-    let t2775 = ::mmgen_runtime::__private::mul_add!(3.0841121495327104, t2766, t2774);
+    let t2775 = mul_add!(3.0841121495327104, t2766, t2774);
     let t2776 = 6.168224299065421 * t2769;
-    let t2777 = ::mmgen_runtime::__private::mul_add!(- 4.0, t2768, t2776);
+    let t2777 = mul_add!(- 4.0, t2768, t2776);
     let t2778 = 28.710280373831775 * t2770;
-    let t2779 = ::mmgen_runtime::__private::mul_add!(t1466, 14.355140186915888, t2778);
+    let t2779 = mul_add!(t1466, 14.355140186915888, t2778);
     let t2780 = t2771 + t2773;
     let t2781 = t2775 + t2777;
     let t2782 = t2780 + t2781;
@@ -12118,14 +12117,14 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2817 = t2813 + t2814;
     let t2818 = t2815 + t2816;
     let t2819 = t2817 + t2818;
-    let t2820 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2790, t2801);
+    let t2820 = mul_add!(0.822429906542056, t2790, t2801);
     let t2821 = 2.0 * t2819;
-    let t2822 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2808, t2821);
+    let t2822 = mul_add!(1.644859813084112, t2808, t2821);
     let t2823 = t2820 + t2822;
     let t2824 = qd5 * t2746;
-    let t2825 = ::mmgen_runtime::__private::mul_add!(qd7, t2717, t2824);
+    let t2825 = mul_add!(qd7, t2717, t2824);
     let t2826 = qd8 * t2823;
-    let t2827 = ::mmgen_runtime::__private::mul_add!(qd6, t2783, t2826);
+    let t2827 = mul_add!(qd6, t2783, t2826);
     let t2828 = t2825 + t2827;
     let t2829 = t1726 + t2360;
     let t2830 = t1727 + t1862;
@@ -12144,13 +12143,13 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2843 = t2841 - t1400;
     let t2844 = t2842 + t2843;
     let t2845 = t1385 + t1386;
-    let t2846 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2832, t2836);
-    let t2847 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2837, - t2368);
+    let t2846 = mul_add!(0.822429906542056, t2832, t2836);
+    let t2847 = mul_add!(1.644859813084112, t2837, - t2368);
     let t2848 = 3.0841121495327104 * t2844;
-    let t2849 = ::mmgen_runtime::__private::mul_add!(2.0, t2839, t2848);
+    let t2849 = mul_add!(2.0, t2839, t2848);
     let t2850 = t2394 + t2846;
     let t2851 = t2847 + t2849;
-    let t2852 = ::mmgen_runtime::__private::mul_add!(14.355140186915888, t2845, t2398);
+    let t2852 = mul_add!(14.355140186915888, t2845, t2398);
     let t2853 = t2850 + t2851;
     let t2854 = t2852 + t2853;
     let t2855 = t1694 + t2489;
@@ -12164,13 +12163,13 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2863 = t2502 + t2862;
     let t2864 = t1361 + t2047;
     let t2865 = t2094 + t2864;
-    let t2866 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2855, t2857);
+    let t2866 = mul_add!(0.822429906542056, t2855, t2857);
     let t2867 = 2.0 * t2860;
-    let t2868 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2858, t2867);
+    let t2868 = mul_add!(1.644859813084112, t2858, t2867);
     let t2869 = 6.168224299065421 * t2863;
-    let t2870 = ::mmgen_runtime::__private::mul_add!(3.0841121495327104, t2861, t2869);
+    let t2870 = mul_add!(3.0841121495327104, t2861, t2869);
     let t2871 = t2866 + t2868;
-    let t2872 = ::mmgen_runtime::__private::mul_add!(14.355140186915888, t2865, t2870);
+    let t2872 = mul_add!(14.355140186915888, t2865, t2870);
     let t2873 = t2871 + t2872;
     let t2874 = t1904 + t2552;
     let t2875 = t1906 + t2554;
@@ -12199,16 +12198,16 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2898 = t1965 - t1964;
     let t2899 = t1240 + t1733;
     let t2900 = t1960 + t2899;
-    let t2901 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2876, t2883);
+    let t2901 = mul_add!(0.822429906542056, t2876, t2883);
     let t2902 = 2.0 * t2897;
-    let t2903 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2888, t2902);
+    let t2903 = mul_add!(1.644859813084112, t2888, t2902);
     let t2904 = 4.0 * t2900;
-    let t2905 = ::mmgen_runtime::__private::mul_add!(3.289719626168224, t2898, t2904);
+    let t2905 = mul_add!(3.289719626168224, t2898, t2904);
     let t2906 = t2901 + t2903;
     let t2907 = t2905 + t2906;
     let t2908 = qd5 * t2873;
-    let t2909 = ::mmgen_runtime::__private::mul_add!(qd6, t2854, t2908);
-    let t2910 = ::mmgen_runtime::__private::mul_add!(qd8, t2907, t2909);
+    let t2909 = mul_add!(qd6, t2854, t2908);
+    let t2910 = mul_add!(qd8, t2907, t2909);
     let t2911 = t1726 + t1862;
     let t2912 = t2362 + t2911;
     let t2913 = t1865 + t2912;
@@ -12219,11 +12218,11 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2918 = t1249 - t1244;
     let t2919 = t2384 + t2386;
     let t2920 = t1384 - t1387;
-    let t2921 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2913, t2916);
-    let t2922 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2917, - t2368);
+    let t2921 = mul_add!(0.822429906542056, t2913, t2916);
+    let t2922 = mul_add!(1.644859813084112, t2917, - t2368);
     let t2923 = 3.0841121495327104 * t2919;
-    let t2924 = ::mmgen_runtime::__private::mul_add!(2.0, t2918, t2923);
-    let t2925 = ::mmgen_runtime::__private::mul_add!(14.355140186915888, t2920, t2390);
+    let t2924 = mul_add!(2.0, t2918, t2923);
+    let t2925 = mul_add!(14.355140186915888, t2920, t2390);
     let t2926 = t2394 + t2921;
     let t2927 = t2922 + t2924;
     let t2928 = t2393 + t2925;
@@ -12241,12 +12240,12 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2940 = t2812 + t2891;
     let t2941 = t2939 + t2940;
     let t2942 = t1931 + t2941;
-    let t2943 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2931, t2935);
+    let t2943 = mul_add!(0.822429906542056, t2931, t2935);
     let t2944 = 2.0 * t2942;
-    let t2945 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2936, t2944);
+    let t2945 = mul_add!(1.644859813084112, t2936, t2944);
     let t2946 = t2943 + t2945;
     let t2947 = qd8 * t2946;
-    let t2948 = ::mmgen_runtime::__private::mul_add!(qd5, t2930, t2947);
+    let t2948 = mul_add!(qd5, t2930, t2947);
     let t2949 = t1170 - t1171;
     let t2950 = t1179 - t1178;
     let t2951 = t1190 - t1191;
@@ -12277,22 +12276,22 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t2976 = t1235 + t1236;
     let t2977 = t1239 + t1240;
     let t2978 = t2976 + t2977;
-    let t2979 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2960, t2972);
+    let t2979 = mul_add!(0.822429906542056, t2960, t2972);
     let t2980 = 2.0 * t2978;
-    let t2981 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2975, t2980);
+    let t2981 = mul_add!(1.644859813084112, t2975, t2980);
     let t2982 = t2394 + t2979;
     let t2983 = t2981 + t2982;
     let t2984 = qd8 * t2983;
     let t2985 = qd9 * t2668;
-    let t2986 = ::mmgen_runtime::__private::mul_add!(- qd4, t2596, t2985);
+    let t2986 = mul_add!(- qd4, t2596, t2985);
     let t2987 = qd6 * t2910;
-    let t2988 = ::mmgen_runtime::__private::mul_add!(qd7, t2828, t2987);
+    let t2988 = mul_add!(qd7, t2828, t2987);
     let t2989 = qd8 * t2984;
-    let t2990 = ::mmgen_runtime::__private::mul_add!(qd5, t2948, t2989);
+    let t2990 = mul_add!(qd5, t2948, t2989);
     let t2991 = t2986 + t2988;
     let t2992 = t2990 + t2991;
     let t2993 = 0.5 * t2992;
-    let t2994 = ::mmgen_runtime::__private::mul_add!(- qd3, t2590, t2993);
+    let t2994 = mul_add!(- qd3, t2590, t2993);
     let t2995 = t2994 * 0.013375;
     let t2996 = -t2995;
     let t2997 = c6 * c5;
@@ -12664,14 +12663,14 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3363 = 7.177570093457944 * t3362;
     let t3364 = t3191 + t3217;
     let t3365 = 0.5 * t3146;
-    let t3366 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t3131, t3365);
-    let t3367 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3305, t3328);
+    let t3366 = mul_add!(0.411214953271028, t3131, t3365);
+    let t3367 = mul_add!(0.822429906542056, t3305, t3328);
     let t3368 = t3352 - t3332;
-    let t3369 = ::mmgen_runtime::__private::mul_add!(3.0841121495327104, t3359, t3356);
-    let t3370 = ::mmgen_runtime::__private::mul_add!(- 14.355140186915888, t3364, t3363);
+    let t3369 = mul_add!(3.0841121495327104, t3359, t3356);
+    let t3370 = mul_add!(- 14.355140186915888, t3364, t3363);
     let t3371 = t3366 + t3367;
     let t3372 = t3368 + t3369;
-    let t3373 = ::mmgen_runtime::__private::mul_add!(- c5, 23.626168224299064, t3370);
+    let t3373 = mul_add!(- c5, 23.626168224299064, t3370);
     let t3374 = t3371 + t3372;
     let t3375 = t3373 + t3374;
     let t3376 = t3020 - t3022;
@@ -12757,10 +12756,10 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3456 = t3345 - t3347;
     let t3457 = t3455 + t3456;
     let t3458 = 0.5 * t3405;
-    let t3459 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t3390, t3458);
-    let t3460 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3428, t3451);
+    let t3459 = mul_add!(0.411214953271028, t3390, t3458);
+    let t3460 = mul_add!(0.822429906542056, t3428, t3451);
     let t3461 = 2.0 * t3457;
-    let t3462 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3454, t3461);
+    let t3462 = mul_add!(1.644859813084112, t3454, t3461);
     let t3463 = t3459 + t3460;
     let t3464 = t3462 + t3463;
     let t3465 = t3125 - t3126;
@@ -12802,14 +12801,14 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3501 = t3499 + t3500;
     let t3502 = t3217 - t3191;
     let t3503 = 0.5 * t3476;
-    let t3504 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t3467, t3503);
-    let t3505 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3483, t3491);
+    let t3504 = mul_add!(0.411214953271028, t3467, t3503);
+    let t3505 = mul_add!(0.822429906542056, t3483, t3491);
     let t3506 = 1.644859813084112 * t3496;
-    let t3507 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t3494, t3506);
+    let t3507 = mul_add!(1.5420560747663552, t3494, t3506);
     let t3508 = 2.0 * t3497;
-    let t3509 = ::mmgen_runtime::__private::mul_add!(- 3.0841121495327104, t3498, t3508);
+    let t3509 = mul_add!(- 3.0841121495327104, t3498, t3508);
     let t3510 = 14.355140186915888 * t3502;
-    let t3511 = ::mmgen_runtime::__private::mul_add!(- 7.177570093457944, t3501, t3510);
+    let t3511 = mul_add!(- 7.177570093457944, t3501, t3510);
     let t3512 = t3504 + t3505;
     let t3513 = t3507 + t3509;
     let t3514 = t3512 + t3513;
@@ -12836,12 +12835,12 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3535 = t3065 - t3091;
     let t3536 = t3360 + t3535;
     let t3537 = 0.5 * t3521;
-    let t3538 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t3516, t3537);
-    let t3539 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3526, t3532);
+    let t3538 = mul_add!(0.411214953271028, t3516, t3537);
+    let t3539 = mul_add!(0.822429906542056, t3526, t3532);
     let t3540 = 3.0841121495327104 * t3534;
-    let t3541 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t3533, t3540);
+    let t3541 = mul_add!(1.5420560747663552, t3533, t3540);
     let t3542 = t3538 + t3539;
-    let t3543 = ::mmgen_runtime::__private::mul_add!(7.177570093457944, t3536, t3541);
+    let t3543 = mul_add!(7.177570093457944, t3536, t3541);
     let t3544 = t3542 + t3543;
     let t3545 = t3117 - t3118;
     let t3546 = t3119 - t3120;
@@ -12875,16 +12874,16 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3574 = t3571 + t3572;
     let t3575 = t3573 + t3574;
     let t3576 = 0.5 * t3559;
-    let t3577 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t3551, t3576);
-    let t3578 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3566, t3575);
+    let t3577 = mul_add!(0.411214953271028, t3551, t3576);
+    let t3578 = mul_add!(0.822429906542056, t3566, t3575);
     let t3579 = t3577 + t3578;
     let t3580 = qd7 * t3515;
-    let t3581 = ::mmgen_runtime::__private::mul_add!(qd9, t3464, t3580);
+    let t3581 = mul_add!(qd9, t3464, t3580);
     let t3582 = qd8 * t3579;
-    let t3583 = ::mmgen_runtime::__private::mul_add!(qd6, t3544, t3582);
+    let t3583 = mul_add!(qd6, t3544, t3582);
     let t3584 = t3581 + t3583;
     let t3585 = 2.0 * t3584;
-    let t3586 = ::mmgen_runtime::__private::mul_add!(- qd5, t3375, t3585);
+    let t3586 = mul_add!(- qd5, t3375, t3585);
     let t3587 = t3352 + t3356;
     let t3588 = t3371 + t3587;
     let t3589 = t3048 - t3046;
@@ -12917,11 +12916,11 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3616 = t3452 - t3453;
     let t3617 = t3347 - t3345;
     let t3618 = t3455 + t3617;
-    let t3619 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3597, t3600);
+    let t3619 = mul_add!(0.822429906542056, t3597, t3600);
     let t3620 = 2.0 * t3615;
-    let t3621 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3608, t3620);
+    let t3621 = mul_add!(1.644859813084112, t3608, t3620);
     let t3622 = 4.0 * t3618;
-    let t3623 = ::mmgen_runtime::__private::mul_add!(3.289719626168224, t3616, t3622);
+    let t3623 = mul_add!(3.289719626168224, t3616, t3622);
     let t3624 = t3619 + t3621;
     let t3625 = t3623 + t3624;
     let t3626 = t3080 - t3078;
@@ -12941,9 +12940,9 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3640 = t3610 - t3439;
     let t3641 = t3639 + t3640;
     let t3642 = t3447 + t3641;
-    let t3643 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3630, t3631);
+    let t3643 = mul_add!(0.822429906542056, t3630, t3631);
     let t3644 = 2.0 * t3642;
-    let t3645 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3637, t3644);
+    let t3645 = mul_add!(1.644859813084112, t3637, t3644);
     let t3646 = t3643 + t3645;
     let t3647 = t3032 - t3030;
     let t3648 = t3376 + t3647;
@@ -12976,14 +12975,14 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3675 = t3671 + t3672;
     let t3676 = t3673 - t3674;
     let t3677 = t3675 + t3676;
-    let t3678 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3654, t3661);
+    let t3678 = mul_add!(0.822429906542056, t3654, t3661);
     let t3679 = 2.0 * t3677;
-    let t3680 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3670, t3679);
+    let t3680 = mul_add!(1.644859813084112, t3670, t3679);
     let t3681 = t3678 + t3680;
     let t3682 = qd7 * t3625;
-    let t3683 = ::mmgen_runtime::__private::mul_add!(qd9, t3588, t3682);
+    let t3683 = mul_add!(qd9, t3588, t3682);
     let t3684 = qd8 * t3681;
-    let t3685 = ::mmgen_runtime::__private::mul_add!(qd6, t3646, t3684);
+    let t3685 = mul_add!(qd6, t3646, t3684);
     let t3686 = t3683 + t3685;
     let t3687 = t3283 + t3286;
     let t3688 = t3291 + t3294;
@@ -12996,8 +12995,8 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3695 = t3321 + t3693;
     let t3696 = t3694 + t3695;
     let t3697 = t3218 - t3192;
-    let t3698 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3691, t3696);
-    let t3699 = ::mmgen_runtime::__private::mul_add!(3.0841121495327104, t3697, t3356);
+    let t3698 = mul_add!(0.822429906542056, t3691, t3696);
+    let t3699 = mul_add!(3.0841121495327104, t3697, t3356);
     let t3700 = t3366 + t3698;
     let t3701 = t3368 + t3699;
     let t3702 = t3700 + t3701;
@@ -13012,11 +13011,11 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3711 = t3066 - t3092;
     let t3712 = t3492 + t3711;
     let t3713 = t3500 - t3499;
-    let t3714 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3705, t3707);
+    let t3714 = mul_add!(0.822429906542056, t3705, t3707);
     let t3715 = 2.0 * t3710;
-    let t3716 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3709, t3715);
+    let t3716 = mul_add!(1.644859813084112, t3709, t3715);
     let t3717 = 14.355140186915888 * t3713;
-    let t3718 = ::mmgen_runtime::__private::mul_add!(3.0841121495327104, t3712, t3717);
+    let t3718 = mul_add!(3.0841121495327104, t3712, t3717);
     let t3719 = t3714 + t3716;
     let t3720 = t3718 + t3719;
     let t3721 = t3120 - t3119;
@@ -13033,18 +13032,18 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3732 = t3561 + t3731;
     let t3733 = t3313 + t3484;
     let t3734 = t3570 + t3733;
-    let t3735 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3725, t3730);
+    let t3735 = mul_add!(0.822429906542056, t3725, t3730);
     let t3736 = 2.0 * t3734;
-    let t3737 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3732, t3736);
+    let t3737 = mul_add!(1.644859813084112, t3732, t3736);
     let t3738 = t3735 + t3737;
     let t3739 = qd6 * t3720;
-    let t3740 = ::mmgen_runtime::__private::mul_add!(qd7, t3703, t3739);
-    let t3741 = ::mmgen_runtime::__private::mul_add!(qd8, t3738, t3740);
+    let t3740 = mul_add!(qd7, t3703, t3739);
+    let t3741 = mul_add!(qd8, t3738, t3740);
     let t3742 = t3301 + t3303;
     let t3743 = t3324 + t3326;
     let t3744 = t3002 + t3060;
-    let t3745 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3742, t3743);
-    let t3746 = ::mmgen_runtime::__private::mul_add!(3.0841121495327104, t3744, - t3332);
+    let t3745 = mul_add!(0.822429906542056, t3742, t3743);
+    let t3746 = mul_add!(3.0841121495327104, t3744, - t3332);
     let t3747 = t3366 + t3745;
     let t3748 = t3363 + t3746;
     let t3749 = t3747 + t3748;
@@ -13057,12 +13056,12 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3756 = t3560 + t3563;
     let t3757 = t3316 + t3527;
     let t3758 = t3569 + t3757;
-    let t3759 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3752, t3755);
+    let t3759 = mul_add!(0.822429906542056, t3752, t3755);
     let t3760 = 2.0 * t3758;
-    let t3761 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3756, t3760);
+    let t3761 = mul_add!(1.644859813084112, t3756, t3760);
     let t3762 = t3759 + t3761;
     let t3763 = qd8 * t3762;
-    let t3764 = ::mmgen_runtime::__private::mul_add!(qd6, t3749, t3763);
+    let t3764 = mul_add!(qd6, t3749, t3763);
     let t3765 = t3284 - t3285;
     let t3766 = t3293 - t3292;
     let t3767 = t3297 + t3765;
@@ -13073,15 +13072,15 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3772 = t3320 + t3770;
     let t3773 = t3321 + t3771;
     let t3774 = t3772 + t3773;
-    let t3775 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3769, t3774);
+    let t3775 = mul_add!(0.822429906542056, t3769, t3774);
     let t3776 = t3366 + t3775;
     let t3777 = qd8 * t3776;
     let t3778 = qd9 * t3686;
-    let t3779 = ::mmgen_runtime::__private::mul_add!(- qd5, t3586, t3778);
+    let t3779 = mul_add!(- qd5, t3586, t3778);
     let t3780 = qd6 * t3764;
-    let t3781 = ::mmgen_runtime::__private::mul_add!(qd7, t3741, t3780);
+    let t3781 = mul_add!(qd7, t3741, t3780);
     let t3782 = t3779 + t3781;
-    let t3783 = ::mmgen_runtime::__private::mul_add!(qd8, t3777, t3782);
+    let t3783 = mul_add!(qd8, t3777, t3782);
     let t3784 = 0.013375 * t3783;
     let t3785 = t1074 + t1168;
     let t3786 = t1255 + t3785;
@@ -13096,13 +13095,13 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3795 = t1894 + t1935;
     let t3796 = t1963 + t3795;
     let t3797 = qd4 * t3786;
-    let t3798 = ::mmgen_runtime::__private::mul_add!(qd3, t3786, t3797);
+    let t3798 = mul_add!(qd3, t3786, t3797);
     let t3799 = qd6 * t3790;
-    let t3800 = ::mmgen_runtime::__private::mul_add!(qd9, t3788, t3799);
+    let t3800 = mul_add!(qd9, t3788, t3799);
     let t3801 = qd5 * t3794;
-    let t3802 = ::mmgen_runtime::__private::mul_add!(qd7, t3792, t3801);
+    let t3802 = mul_add!(qd7, t3792, t3801);
     let t3803 = t3800 - t3798;
-    let t3804 = ::mmgen_runtime::__private::mul_add!(qd8, t3796, t3802);
+    let t3804 = mul_add!(qd8, t3796, t3802);
     let t3805 = t3803 + t3804;
     let t3806 = t26 - t36;
     let t3807 = t52 - t62;
@@ -13145,8 +13144,8 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3844 = t869 + t879;
     let t3845 = t909 + t919;
     let t3846 = t3844 + t3845;
-    let t3847 = ::mmgen_runtime::__private::mul_add!(0.5, t3820, t3843);
-    let t3848 = ::mmgen_runtime::__private::mul_add!(- 2.0, t3846, t3847);
+    let t3847 = mul_add!(0.5, t3820, t3843);
+    let t3848 = mul_add!(- 2.0, t3846, t3847);
     let t3849 = t26 + t36;
     let t3850 = t52 + t62;
     let t3851 = t84 + t94;
@@ -13188,8 +13187,8 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3887 = t879 - t869;
     let t3888 = t919 - t909;
     let t3889 = t3887 + t3888;
-    let t3890 = ::mmgen_runtime::__private::mul_add!(0.5, t3863, t3886);
-    let t3891 = ::mmgen_runtime::__private::mul_add!(2.0, t3889, t3890);
+    let t3890 = mul_add!(0.5, t3863, t3886);
+    let t3891 = mul_add!(2.0, t3889, t3890);
     let t3892 = t94 - t84;
     let t3893 = t120 - t110;
     let t3894 = t216 - t206;
@@ -13208,8 +13207,8 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3907 = t3904 + t3905;
     let t3908 = t3906 + t3907;
     let t3909 = t3845 - t3844;
-    let t3910 = ::mmgen_runtime::__private::mul_add!(0.5, t3900, t3908);
-    let t3911 = ::mmgen_runtime::__private::mul_add!(2.0, t3909, t3910);
+    let t3910 = mul_add!(0.5, t3900, t3908);
+    let t3911 = mul_add!(2.0, t3909, t3910);
     let t3912 = t158 - t148;
     let t3913 = t184 - t174;
     let t3914 = t3912 + t3913;
@@ -13221,7 +13220,7 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3920 = t3832 + t3918;
     let t3921 = t3919 + t3920;
     let t3922 = t3839 + t3921;
-    let t3923 = ::mmgen_runtime::__private::mul_add!(0.5, t3916, t3922);
+    let t3923 = mul_add!(0.5, t3916, t3922);
     let t3924 = t62 - t52;
     let t3925 = t3806 + t3924;
     let t3926 = t3808 + t3893;
@@ -13239,13 +13238,13 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3938 = t3934 + t3935;
     let t3939 = t3936 + t3937;
     let t3940 = t3938 + t3939;
-    let t3941 = ::mmgen_runtime::__private::mul_add!(0.5, t3931, t3940);
+    let t3941 = mul_add!(0.5, t3931, t3940);
     let t3942 = qd4 * t3848;
-    let t3943 = ::mmgen_runtime::__private::mul_add!(qd3, t3848, t3942);
+    let t3943 = mul_add!(qd3, t3848, t3942);
     let t3944 = qd6 * t3911;
-    let t3945 = ::mmgen_runtime::__private::mul_add!(qd8, t3891, t3944);
+    let t3945 = mul_add!(qd8, t3891, t3944);
     let t3946 = qd7 * t3941;
-    let t3947 = ::mmgen_runtime::__private::mul_add!(qd5, t3923, t3946);
+    let t3947 = mul_add!(qd5, t3923, t3946);
     let t3948 = t3945 - t3943;
     let t3949 = t3947 + t3948;
     let t3950 = t20 - t46;
@@ -13255,73 +13254,73 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t3954 = t3953 - t1384;
     let t3955 = t1387 + t2100;
     let t3956 = t3954 + t3955;
-    let t3957 = ::mmgen_runtime::__private::mul_add!(2.0, t3956, t3952);
+    let t3957 = mul_add!(2.0, t3956, t3952);
     let t3958 = t385 - t359;
     let t3959 = t3958 - t1003;
     let t3960 = t1004 + t2732;
     let t3961 = t3959 + t3960;
-    let t3962 = ::mmgen_runtime::__private::mul_add!(2.0, t3961, t839);
+    let t3962 = mul_add!(2.0, t3961, t839);
     let t3963 = t1363 + t3951;
-    let t3964 = ::mmgen_runtime::__private::mul_add!(- 2.0, t2055, t3963);
+    let t3964 = mul_add!(- 2.0, t2055, t3963);
     let t3965 = t1359 + t3950;
     let t3966 = t2864 + t3965;
     let t3967 = t1386 + t3953;
-    let t3968 = ::mmgen_runtime::__private::mul_add!(2.0, t3967, t3966);
+    let t3968 = mul_add!(2.0, t3967, t3966);
     let t3969 = qd4 * t3957;
-    let t3970 = ::mmgen_runtime::__private::mul_add!(qd3, t3957, t3969);
+    let t3970 = mul_add!(qd3, t3957, t3969);
     let t3971 = qd5 * t3964;
-    let t3972 = ::mmgen_runtime::__private::mul_add!(qd7, t3962, t3971);
+    let t3972 = mul_add!(qd7, t3962, t3971);
     let t3973 = t3972 - t3970;
-    let t3974 = ::mmgen_runtime::__private::mul_add!(qd6, t3968, t3973);
+    let t3974 = mul_add!(qd6, t3968, t3973);
     let t3975 = 0.5 * t3974;
     let t3976 = t1481 + t1482;
-    let t3977 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1486, t3976);
+    let t3977 = mul_add!(- 2.0, t1486, t3976);
     let t3978 = t2184 + t2185;
-    let t3979 = ::mmgen_runtime::__private::mul_add!(2.0, t1012, t3978);
+    let t3979 = mul_add!(2.0, t1012, t3978);
     let t3980 = qd4 * t3977;
-    let t3981 = ::mmgen_runtime::__private::mul_add!(qd3, t3977, t3980);
+    let t3981 = mul_add!(qd3, t3977, t3980);
     let t3982 = qd5 * t2210;
-    let t3983 = ::mmgen_runtime::__private::mul_add!(qd6, t3979, t3982);
+    let t3983 = mul_add!(qd6, t3979, t3982);
     let t3984 = t3983 - t3981;
     let t3985 = qd5 - qd4;
     let t3986 = t3985 - qd3;
     let t3987 = qd4 + qd5;
     let t3988 = qd3 + t3987;
     let t3989 = t130 * t3988;
-    let t3990 = ::mmgen_runtime::__private::mul_add!(t8, t3986, t3989);
+    let t3990 = mul_add!(t8, t3986, t3989);
     let t3991 = qd3 + qd4;
     let t3992 = t1 * t3991;
     let t3993 = qd5 * t3992;
     let t3994 = qd6 * t3990;
-    let t3995 = ::mmgen_runtime::__private::mul_add!(- 2.0, t3993, t3994);
+    let t3995 = mul_add!(- 2.0, t3993, t3994);
     let t3996 = 2.0 * t3995;
-    let t3997 = ::mmgen_runtime::__private::mul_add!(qd7, t3984, t3996);
-    let t3998 = ::mmgen_runtime::__private::mul_add!(qd8, t3975, - t3997);
+    let t3997 = mul_add!(qd7, t3984, t3996);
+    let t3998 = mul_add!(qd8, t3975, - t3997);
     let t3999 = qd9 * t3949;
-    let t4000 = ::mmgen_runtime::__private::mul_add!(- 2.0, t3998, t3999);
+    let t4000 = mul_add!(- 2.0, t3998, t3999);
     let t4001 = 2.0 * t4000;
-    let t4002 = ::mmgen_runtime::__private::mul_add!(t3805, qd10, t4001);
+    let t4002 = mul_add!(t3805, qd10, t4001);
     let t4003 = t4002 * 0.0625;
-    let t4004 = ::mmgen_runtime::__private::mul_add!(0.5, t2410, t2426);
-    let t4005 = ::mmgen_runtime::__private::mul_add!(2.0, t2434, t4004);
-    let t4006 = ::mmgen_runtime::__private::mul_add!(0.5, t1105, t2367);
-    let t4007 = ::mmgen_runtime::__private::mul_add!(2.0, t2378, t4006);
-    let t4008 = ::mmgen_runtime::__private::mul_add!(0.5, t2601, t2605);
-    let t4009 = ::mmgen_runtime::__private::mul_add!(2.0, t2607, t4008);
-    let t4010 = ::mmgen_runtime::__private::mul_add!(0.5, t2615, t2622);
-    let t4011 = ::mmgen_runtime::__private::mul_add!(2.0, t2626, t4010);
-    let t4012 = ::mmgen_runtime::__private::mul_add!(0.5, t2632, t2635);
-    let t4013 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1542, t4012);
-    let t4014 = ::mmgen_runtime::__private::mul_add!(0.5, t2644, t2654);
-    let t4015 = ::mmgen_runtime::__private::mul_add!(2.0, t2656, t4014);
+    let t4004 = mul_add!(0.5, t2410, t2426);
+    let t4005 = mul_add!(2.0, t2434, t4004);
+    let t4006 = mul_add!(0.5, t1105, t2367);
+    let t4007 = mul_add!(2.0, t2378, t4006);
+    let t4008 = mul_add!(0.5, t2601, t2605);
+    let t4009 = mul_add!(2.0, t2607, t4008);
+    let t4010 = mul_add!(0.5, t2615, t2622);
+    let t4011 = mul_add!(2.0, t2626, t4010);
+    let t4012 = mul_add!(0.5, t2632, t2635);
+    let t4013 = mul_add!(- 2.0, t1542, t4012);
+    let t4014 = mul_add!(0.5, t2644, t2654);
+    let t4015 = mul_add!(2.0, t2656, t4014);
     let t4016 = qd4 * t4005;
-    let t4017 = ::mmgen_runtime::__private::mul_add!(qd3, t4005, t4016);
+    let t4017 = mul_add!(qd3, t4005, t4016);
     let t4018 = qd6 * t4009;
-    let t4019 = ::mmgen_runtime::__private::mul_add!(qd9, t4007, t4018);
+    let t4019 = mul_add!(qd9, t4007, t4018);
     let t4020 = qd5 * t4013;
-    let t4021 = ::mmgen_runtime::__private::mul_add!(qd7, t4011, t4020);
+    let t4021 = mul_add!(qd7, t4011, t4020);
     let t4022 = t4019 - t4017;
-    let t4023 = ::mmgen_runtime::__private::mul_add!(qd8, t4015, t4021);
+    let t4023 = mul_add!(qd8, t4015, t4021);
     let t4024 = t4022 + t4023;
     let t4025 = t27 - t37;
     let t4026 = t53 - t63;
@@ -13364,8 +13363,8 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t4063 = t870 + t880;
     let t4064 = t910 + t920;
     let t4065 = t4063 + t4064;
-    let t4066 = ::mmgen_runtime::__private::mul_add!(0.5, t4039, t4062);
-    let t4067 = ::mmgen_runtime::__private::mul_add!(- 2.0, t4065, t4066);
+    let t4066 = mul_add!(0.5, t4039, t4062);
+    let t4067 = mul_add!(- 2.0, t4065, t4066);
     let t4068 = t27 + t37;
     let t4069 = t53 + t63;
     let t4070 = t85 + t95;
@@ -13407,8 +13406,8 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t4106 = t880 - t870;
     let t4107 = t920 - t910;
     let t4108 = t4106 + t4107;
-    let t4109 = ::mmgen_runtime::__private::mul_add!(0.5, t4082, t4105);
-    let t4110 = ::mmgen_runtime::__private::mul_add!(2.0, t4108, t4109);
+    let t4109 = mul_add!(0.5, t4082, t4105);
+    let t4110 = mul_add!(2.0, t4108, t4109);
     let t4111 = t95 - t85;
     let t4112 = t121 - t111;
     let t4113 = t217 - t207;
@@ -13427,8 +13426,8 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t4126 = t4123 + t4124;
     let t4127 = t4125 + t4126;
     let t4128 = t4064 - t4063;
-    let t4129 = ::mmgen_runtime::__private::mul_add!(0.5, t4119, t4127);
-    let t4130 = ::mmgen_runtime::__private::mul_add!(2.0, t4128, t4129);
+    let t4129 = mul_add!(0.5, t4119, t4127);
+    let t4130 = mul_add!(2.0, t4128, t4129);
     let t4131 = t159 - t149;
     let t4132 = t185 - t175;
     let t4133 = t4131 + t4132;
@@ -13440,7 +13439,7 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t4139 = t4051 + t4137;
     let t4140 = t4138 + t4139;
     let t4141 = t4058 + t4140;
-    let t4142 = ::mmgen_runtime::__private::mul_add!(0.5, t4135, t4141);
+    let t4142 = mul_add!(0.5, t4135, t4141);
     let t4143 = t63 - t53;
     let t4144 = t4025 + t4143;
     let t4145 = t4027 + t4112;
@@ -13458,63 +13457,63 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t4157 = t4153 + t4154;
     let t4158 = t4155 + t4156;
     let t4159 = t4157 + t4158;
-    let t4160 = ::mmgen_runtime::__private::mul_add!(0.5, t4150, t4159);
+    let t4160 = mul_add!(0.5, t4150, t4159);
     let t4161 = qd4 * t4067;
-    let t4162 = ::mmgen_runtime::__private::mul_add!(qd3, t4067, t4161);
+    let t4162 = mul_add!(qd3, t4067, t4161);
     let t4163 = qd6 * t4130;
-    let t4164 = ::mmgen_runtime::__private::mul_add!(qd8, t4110, t4163);
+    let t4164 = mul_add!(qd8, t4110, t4163);
     let t4165 = qd7 * t4160;
-    let t4166 = ::mmgen_runtime::__private::mul_add!(qd5, t4142, t4165);
+    let t4166 = mul_add!(qd5, t4142, t4165);
     let t4167 = t4164 - t4162;
     let t4168 = t4166 + t4167;
-    let t4169 = ::mmgen_runtime::__private::mul_add!(2.0, t1027, t1019);
-    let t4170 = ::mmgen_runtime::__private::mul_add!(2.0, t1404, t1397);
-    let t4171 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1549, t1548);
-    let t4172 = ::mmgen_runtime::__private::mul_add!(2.0, t1493, t1491);
+    let t4169 = mul_add!(2.0, t1027, t1019);
+    let t4170 = mul_add!(2.0, t1404, t1397);
+    let t4171 = mul_add!(- 2.0, t1549, t1548);
+    let t4172 = mul_add!(2.0, t1493, t1491);
     let t4173 = qd4 * t4169;
-    let t4174 = ::mmgen_runtime::__private::mul_add!(qd3, t4169, t4173);
+    let t4174 = mul_add!(qd3, t4169, t4173);
     let t4175 = qd5 * t4171;
-    let t4176 = ::mmgen_runtime::__private::mul_add!(qd7, t4170, t4175);
+    let t4176 = mul_add!(qd7, t4170, t4175);
     let t4177 = t4176 - t4174;
-    let t4178 = ::mmgen_runtime::__private::mul_add!(qd6, t4172, t4177);
+    let t4178 = mul_add!(qd6, t4172, t4177);
     let t4179 = 0.5 * t4178;
     let t4180 = t2502 + t2503;
-    let t4181 = ::mmgen_runtime::__private::mul_add!(- 2.0, t2507, t4180);
+    let t4181 = mul_add!(- 2.0, t2507, t4180);
     let t4182 = t2840 + t2841;
-    let t4183 = ::mmgen_runtime::__private::mul_add!(2.0, t2389, t4182);
+    let t4183 = mul_add!(2.0, t2389, t4182);
     let t4184 = qd4 * t4181;
-    let t4185 = ::mmgen_runtime::__private::mul_add!(qd3, t4181, t4184);
+    let t4185 = mul_add!(qd3, t4181, t4184);
     let t4186 = qd5 * t2863;
-    let t4187 = ::mmgen_runtime::__private::mul_add!(qd6, t4183, t4186);
+    let t4187 = mul_add!(qd6, t4183, t4186);
     let t4188 = t4187 - t4185;
     let t4189 = t131 * t3988;
-    let t4190 = ::mmgen_runtime::__private::mul_add!(t9, t3986, t4189);
+    let t4190 = mul_add!(t9, t3986, t4189);
     let t4191 = t3 * t3991;
     let t4192 = qd5 * t4191;
     let t4193 = qd6 * t4190;
-    let t4194 = ::mmgen_runtime::__private::mul_add!(- 2.0, t4192, t4193);
+    let t4194 = mul_add!(- 2.0, t4192, t4193);
     let t4195 = 2.0 * t4194;
-    let t4196 = ::mmgen_runtime::__private::mul_add!(qd7, t4188, t4195);
-    let t4197 = ::mmgen_runtime::__private::mul_add!(qd8, t4179, - t4196);
+    let t4196 = mul_add!(qd7, t4188, t4195);
+    let t4197 = mul_add!(qd8, t4179, - t4196);
     let t4198 = qd9 * t4168;
-    let t4199 = ::mmgen_runtime::__private::mul_add!(- 2.0, t4197, t4198);
+    let t4199 = mul_add!(- 2.0, t4197, t4198);
     let t4200 = 2.0 * t4199;
-    let t4201 = ::mmgen_runtime::__private::mul_add!(qd10, t4024, t4200);
+    let t4201 = mul_add!(qd10, t4024, t4200);
     let t4202 = 0.0625 * t4201;
-    let t4203 = ::mmgen_runtime::__private::mul_add!(0.5, t3390, t3428);
-    let t4204 = ::mmgen_runtime::__private::mul_add!(2.0, t3454, t4203);
-    let t4205 = ::mmgen_runtime::__private::mul_add!(0.5, t3131, t3305);
-    let t4206 = ::mmgen_runtime::__private::mul_add!(2.0, t3351, t4205);
-    let t4207 = ::mmgen_runtime::__private::mul_add!(0.5, t3597, t3608);
-    let t4208 = ::mmgen_runtime::__private::mul_add!(2.0, t3616, t4207);
-    let t4209 = ::mmgen_runtime::__private::mul_add!(0.5, t3630, t3637);
-    let t4210 = ::mmgen_runtime::__private::mul_add!(0.5, t3654, t3670);
+    let t4203 = mul_add!(0.5, t3390, t3428);
+    let t4204 = mul_add!(2.0, t3454, t4203);
+    let t4205 = mul_add!(0.5, t3131, t3305);
+    let t4206 = mul_add!(2.0, t3351, t4205);
+    let t4207 = mul_add!(0.5, t3597, t3608);
+    let t4208 = mul_add!(2.0, t3616, t4207);
+    let t4209 = mul_add!(0.5, t3630, t3637);
+    let t4210 = mul_add!(0.5, t3654, t3670);
     let t4211 = qd9 * t4206;
-    let t4212 = ::mmgen_runtime::__private::mul_add!(- qd5, t4204, t4211);
+    let t4212 = mul_add!(- qd5, t4204, t4211);
     let t4213 = qd6 * t4209;
-    let t4214 = ::mmgen_runtime::__private::mul_add!(qd7, t4208, t4213);
+    let t4214 = mul_add!(qd7, t4208, t4213);
     let t4215 = t4212 + t4214;
-    let t4216 = ::mmgen_runtime::__private::mul_add!(qd8, t4210, t4215);
+    let t4216 = mul_add!(qd8, t4210, t4215);
     let t4217 = t3014 - t3024;
     let t4218 = t3040 - t3050;
     let t4219 = t3072 - t3082;
@@ -13529,7 +13528,7 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t4228 = t4224 + t4225;
     let t4229 = t4226 - t4227;
     let t4230 = t4228 + t4229;
-    let t4231 = ::mmgen_runtime::__private::mul_add!(2.0, t4230, t4223);
+    let t4231 = mul_add!(2.0, t4230, t4223);
     let t4232 = t3014 + t3024;
     let t4233 = t3040 + t3050;
     let t4234 = t3072 + t3082;
@@ -13544,46 +13543,46 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t4243 = t4239 + t4240;
     let t4244 = t4242 - t4241;
     let t4245 = t4243 + t4244;
-    let t4246 = ::mmgen_runtime::__private::mul_add!(2.0, t4245, t4238);
+    let t4246 = mul_add!(2.0, t4245, t4238);
     let t4247 = t3082 - t3072;
     let t4248 = t3108 - t3098;
     let t4249 = t4247 + t4248;
     let t4250 = t4221 + t4249;
     let t4251 = t4224 + t4227;
-    let t4252 = ::mmgen_runtime::__private::mul_add!(2.0, t4251, t4250);
+    let t4252 = mul_add!(2.0, t4251, t4250);
     let t4253 = t3050 - t3040;
     let t4254 = t4217 + t4253;
     let t4255 = t4219 + t4248;
     let t4256 = t4254 + t4255;
     let t4257 = t3224 - t3234;
     let t4258 = t4225 + t4257;
-    let t4259 = ::mmgen_runtime::__private::mul_add!(2.0, t4258, t4256);
+    let t4259 = mul_add!(2.0, t4258, t4256);
     let t4260 = qd8 * t4246;
-    let t4261 = ::mmgen_runtime::__private::mul_add!(- qd5, t4231, t4260);
+    let t4261 = mul_add!(- qd5, t4231, t4260);
     let t4262 = qd7 * t4259;
-    let t4263 = ::mmgen_runtime::__private::mul_add!(qd6, t4252, t4262);
+    let t4263 = mul_add!(qd6, t4252, t4262);
     let t4264 = t4261 + t4263;
     let t4265 = 0.5 * t4264;
     let t4266 = t3008 - t3034;
     let t4267 = t3711 + t4266;
-    let t4268 = ::mmgen_runtime::__private::mul_add!(2.0, t3498, t4267);
+    let t4268 = mul_add!(2.0, t3498, t4267);
     let t4269 = t3192 - t3218;
-    let t4270 = ::mmgen_runtime::__private::mul_add!(2.0, t4269, t3331);
+    let t4270 = mul_add!(2.0, t4269, t3331);
     let t4271 = t3493 + t4266;
     let t4272 = qd7 * t4270;
-    let t4273 = ::mmgen_runtime::__private::mul_add!(- qd5, t4268, t4272);
-    let t4274 = ::mmgen_runtime::__private::mul_add!(qd6, t4271, t4273);
+    let t4273 = mul_add!(- qd5, t4268, t4272);
+    let t4274 = mul_add!(qd6, t4271, t4273);
     let t4275 = qd6 * t3744;
-    let t4276 = ::mmgen_runtime::__private::mul_add!(- qd5, t3534, t4275);
+    let t4276 = mul_add!(- qd5, t3534, t4275);
     let t4277 = qd6 * qd5;
     let t4278 = s5 * t4277;
     let t4279 = 2.0 * t4278;
-    let t4280 = ::mmgen_runtime::__private::mul_add!(qd7, t4276, t4279);
+    let t4280 = mul_add!(qd7, t4276, t4279);
     let t4281 = qd8 * t4274;
-    let t4282 = ::mmgen_runtime::__private::mul_add!(- 2.0, t4280, t4281);
-    let t4283 = ::mmgen_runtime::__private::mul_add!(qd9, t4265, - t4282);
+    let t4282 = mul_add!(- 2.0, t4280, t4281);
+    let t4283 = mul_add!(qd9, t4265, - t4282);
     let t4284 = 2.0 * t4283;
-    let t4285 = ::mmgen_runtime::__private::mul_add!(qd10, t4216, t4284);
+    let t4285 = mul_add!(qd10, t4216, t4284);
     let t4286 = t4285 * 0.125;
     let t4287 = -t4286;
     [t2356, t2996, t3784, t4003, t4202, t4287]
@@ -13606,9 +13605,9 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
         q9,
     ]);
     let t0 = c4 * c3;
-    let t1 = ::mmgen_runtime::__private::mul_add!(- s4, s3, t0);
+    let t1 = mul_add!(- s4, s3, t0);
     let t2 = s4 * c3;
-    let t3 = ::mmgen_runtime::__private::mul_add!(c4, s3, t2);
+    let t3 = mul_add!(c4, s3, t2);
     let t4 = c5 * t1;
     let t5 = s5 * t3;
     let t6 = c5 * t3;
@@ -14636,11 +14635,11 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t1028 = t1027 * 17.454545454545453;
     let t1029 = t131 - t9;
     let t1030 = t1029 * 28.727272727272727;
-    let t1031 = ::mmgen_runtime::__private::mul_add!(t314, 0.6079545454545454, t283);
-    let t1032 = ::mmgen_runtime::__private::mul_add!(t832, 1.2159090909090908, t769);
+    let t1031 = mul_add!(t314, 0.6079545454545454, t283);
+    let t1032 = mul_add!(t832, 1.2159090909090908, t769);
     let t1033 = t976 - t840;
-    let t1034 = ::mmgen_runtime::__private::mul_add!(t1011, 3.75, t1000);
-    let t1035 = ::mmgen_runtime::__private::mul_add!(t1012, 7.5, t1020);
+    let t1034 = mul_add!(t1011, 3.75, t1000);
+    let t1035 = mul_add!(t1012, 7.5, t1020);
     let t1036 = t1028 + t1030;
     let t1037 = t1031 + t1032;
     let t1038 = t1033 + t1034;
@@ -14883,9 +14882,9 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t1275 = t1271 + t1272;
     let t1276 = t1273 + t1274;
     let t1277 = t1275 + t1276;
-    let t1278 = ::mmgen_runtime::__private::mul_add!(- 0.6079545454545454, t1104, t1073);
-    let t1279 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1230, t1167);
-    let t1280 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1277, t1254);
+    let t1278 = mul_add!(- 0.6079545454545454, t1104, t1073);
+    let t1279 = mul_add!(1.2159090909090908, t1230, t1167);
+    let t1280 = mul_add!(2.4318181818181817, t1277, t1254);
     let t1281 = t1278 + t1279;
     let t1282 = t1280 + t1281;
     let t1283 = t268 - t269;
@@ -15008,13 +15007,13 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t1400 = t1396 - t1397;
     let t1401 = t1398 + t1399;
     let t1402 = t1400 + t1401;
-    let t1403 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t1309, t1290);
-    let t1404 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1355, t1328);
-    let t1405 = ::mmgen_runtime::__private::mul_add!(1.875, t1362, t1374);
+    let t1403 = mul_add!(0.6079545454545454, t1309, t1290);
+    let t1404 = mul_add!(1.2159090909090908, t1355, t1328);
+    let t1405 = mul_add!(1.875, t1362, t1374);
     let t1406 = 3.75 * t1388;
-    let t1407 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1381, t1406);
+    let t1407 = mul_add!(2.4318181818181817, t1381, t1406);
     let t1408 = 17.454545454545453 * t1402;
-    let t1409 = ::mmgen_runtime::__private::mul_add!(8.727272727272727, t1395, t1408);
+    let t1409 = mul_add!(8.727272727272727, t1395, t1408);
     let t1410 = t1403 + t1404;
     let t1411 = t1405 + t1407;
     let t1412 = t1410 + t1411;
@@ -15096,16 +15095,16 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t1488 = t1486 + t1487;
     let t1489 = t546 - t520;
     let t1490 = t1022 + t1489;
-    let t1491 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t1428, t1417);
-    let t1492 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1460, t1441);
-    let t1493 = ::mmgen_runtime::__private::mul_add!(1.875, t1463, t1470);
+    let t1491 = mul_add!(0.6079545454545454, t1428, t1417);
+    let t1492 = mul_add!(1.2159090909090908, t1460, t1441);
+    let t1493 = mul_add!(1.875, t1463, t1470);
     let t1494 = 3.75 * t1482;
-    let t1495 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1477, t1494);
+    let t1495 = mul_add!(2.4318181818181817, t1477, t1494);
     let t1496 = 8.727272727272727 * t1488;
-    let t1497 = ::mmgen_runtime::__private::mul_add!(- 7.5, t1483, t1496);
+    let t1497 = mul_add!(- 7.5, t1483, t1496);
     let t1498 = t1491 + t1492;
     let t1499 = t1493 + t1495;
-    let t1500 = ::mmgen_runtime::__private::mul_add!(17.454545454545453, t1490, t1497);
+    let t1500 = mul_add!(17.454545454545453, t1490, t1497);
     let t1501 = t1498 + t1499;
     let t1502 = t1500 + t1501;
     let t1503 = t280 - t281;
@@ -15152,16 +15151,16 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t1544 = t1017 + t1543;
     let t1545 = t1021 + t1024;
     let t1546 = t9 + t131;
-    let t1547 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t1510, t1504);
-    let t1548 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1532, t1519);
-    let t1549 = ::mmgen_runtime::__private::mul_add!(1.875, t1533, t1537);
+    let t1547 = mul_add!(0.6079545454545454, t1510, t1504);
+    let t1548 = mul_add!(1.2159090909090908, t1532, t1519);
+    let t1549 = mul_add!(1.875, t1533, t1537);
     let t1550 = 3.75 * t1541;
-    let t1551 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1538, t1550);
+    let t1551 = mul_add!(2.4318181818181817, t1538, t1550);
     let t1552 = 8.727272727272727 * t1544;
-    let t1553 = ::mmgen_runtime::__private::mul_add!(- 17.454545454545453, t1545, t1552);
+    let t1553 = mul_add!(- 17.454545454545453, t1545, t1552);
     let t1554 = t1547 + t1548;
     let t1555 = t1549 + t1551;
-    let t1556 = ::mmgen_runtime::__private::mul_add!(- 28.727272727272727, t1546, t1553);
+    let t1556 = mul_add!(- 28.727272727272727, t1546, t1553);
     let t1557 = t1554 + t1555;
     let t1558 = t1556 + t1557;
     let t1559 = t252 - t253;
@@ -15253,19 +15252,19 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t1645 = t980 + t1644;
     let t1646 = t984 + t1472;
     let t1647 = t1645 + t1646;
-    let t1648 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t1590, t1574);
-    let t1649 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1639, t1613);
-    let t1650 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1647, - t1643);
+    let t1648 = mul_add!(0.6079545454545454, t1590, t1574);
+    let t1649 = mul_add!(1.2159090909090908, t1639, t1613);
+    let t1650 = mul_add!(2.4318181818181817, t1647, - t1643);
     let t1651 = t1648 + t1649;
     let t1652 = t1650 + t1651;
     let t1653 = t1041 * qd4;
-    let t1654 = ::mmgen_runtime::__private::mul_add!(t1041, qd3, t1653);
+    let t1654 = mul_add!(t1041, qd3, t1653);
     let t1655 = t1413 * qd7;
-    let t1656 = ::mmgen_runtime::__private::mul_add!(t1282, qd9, t1655);
+    let t1656 = mul_add!(t1282, qd9, t1655);
     let t1657 = t1558 * qd5;
-    let t1658 = ::mmgen_runtime::__private::mul_add!(t1502, qd6, t1657);
+    let t1658 = mul_add!(t1502, qd6, t1657);
     let t1659 = t1656 - t1654;
-    let t1660 = ::mmgen_runtime::__private::mul_add!(t1652, qd8, t1658);
+    let t1660 = mul_add!(t1652, qd8, t1658);
     let t1661 = t1659 + t1660;
     let t1662 = t1661 * 0.0055;
     let t1663 = t757 + t760;
@@ -15278,11 +15277,11 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t1670 = t989 - t994;
     let t1671 = t1007 + t1009;
     let t1672 = t1024 - t1021;
-    let t1673 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1668, t1665);
-    let t1674 = ::mmgen_runtime::__private::mul_add!(2.0, t1669, - t840);
+    let t1673 = mul_add!(1.2159090909090908, t1668, t1665);
+    let t1674 = mul_add!(2.0, t1669, - t840);
     let t1675 = 3.75 * t1671;
-    let t1676 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1670, t1675);
-    let t1677 = ::mmgen_runtime::__private::mul_add!(17.454545454545453, t1672, t1020);
+    let t1676 = mul_add!(2.4318181818181817, t1670, t1675);
+    let t1677 = mul_add!(17.454545454545453, t1672, t1020);
     let t1678 = t1031 + t1673;
     let t1679 = t1674 + t1676;
     let t1680 = t1030 + t1677;
@@ -15348,9 +15347,9 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t1740 = t950 - t952;
     let t1741 = t1739 + t1740;
     let t1742 = t1267 + t1741;
-    let t1743 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t1700, t1699);
-    let t1744 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1736, t1721);
-    let t1745 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1742, - t1738);
+    let t1743 = mul_add!(0.6079545454545454, t1700, t1699);
+    let t1744 = mul_add!(1.2159090909090908, t1736, t1721);
+    let t1745 = mul_add!(2.4318181818181817, t1742, - t1738);
     let t1746 = t1743 + t1744;
     let t1747 = t1745 + t1746;
     let t1748 = t273 - t272;
@@ -15384,14 +15383,14 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t1776 = t642 - t616;
     let t1777 = t1396 + t1776;
     let t1778 = 0.6079545454545454 * t1755;
-    let t1779 = ::mmgen_runtime::__private::mul_add!(0.5, t1751, t1778);
-    let t1780 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1765, t1761);
+    let t1779 = mul_add!(0.5, t1751, t1778);
+    let t1780 = mul_add!(1.2159090909090908, t1765, t1761);
     let t1781 = 2.0 * t1771;
-    let t1782 = ::mmgen_runtime::__private::mul_add!(1.875, t1769, t1781);
+    let t1782 = mul_add!(1.875, t1769, t1781);
     let t1783 = 3.75 * t1774;
-    let t1784 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1773, t1783);
+    let t1784 = mul_add!(2.4318181818181817, t1773, t1783);
     let t1785 = 17.454545454545453 * t1777;
-    let t1786 = ::mmgen_runtime::__private::mul_add!(8.727272727272727, t1775, t1785);
+    let t1786 = mul_add!(8.727272727272727, t1775, t1785);
     let t1787 = t1779 + t1780;
     let t1788 = t1782 + t1784;
     let t1789 = t1787 + t1788;
@@ -15411,12 +15410,12 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t1803 = t1016 + t1542;
     let t1804 = t1486 + t1803;
     let t1805 = 0.6079545454545454 * t1794;
-    let t1806 = ::mmgen_runtime::__private::mul_add!(0.5, t1792, t1805);
-    let t1807 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1798, t1796);
+    let t1806 = mul_add!(0.5, t1792, t1805);
+    let t1807 = mul_add!(1.2159090909090908, t1798, t1796);
     let t1808 = 3.75 * t1802;
-    let t1809 = ::mmgen_runtime::__private::mul_add!(1.875, t1800, t1808);
+    let t1809 = mul_add!(1.875, t1800, t1808);
     let t1810 = t1806 + t1807;
-    let t1811 = ::mmgen_runtime::__private::mul_add!(8.727272727272727, t1804, t1809);
+    let t1811 = mul_add!(8.727272727272727, t1804, t1809);
     let t1812 = t1810 + t1811;
     let t1813 = t261 - t260;
     let t1814 = t263 - t262;
@@ -15449,17 +15448,17 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t1841 = t1839 + t1840;
     let t1842 = t1635 + t1841;
     let t1843 = 0.6079545454545454 * t1828;
-    let t1844 = ::mmgen_runtime::__private::mul_add!(0.5, t1820, t1843);
-    let t1845 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1842, t1834);
+    let t1844 = mul_add!(0.5, t1820, t1843);
+    let t1845 = mul_add!(1.2159090909090908, t1842, t1834);
     let t1846 = t1844 + t1845;
     let t1847 = qd4 * t1558;
-    let t1848 = ::mmgen_runtime::__private::mul_add!(qd3, t1558, t1847);
+    let t1848 = mul_add!(qd3, t1558, t1847);
     let t1849 = qd9 * t1747;
-    let t1850 = ::mmgen_runtime::__private::mul_add!(qd5, t1682, t1849);
+    let t1850 = mul_add!(qd5, t1682, t1849);
     let t1851 = qd6 * t1812;
-    let t1852 = ::mmgen_runtime::__private::mul_add!(qd7, t1790, t1851);
+    let t1852 = mul_add!(qd7, t1790, t1851);
     let t1853 = t1850 - t1848;
-    let t1854 = ::mmgen_runtime::__private::mul_add!(qd8, t1846, t1852);
+    let t1854 = mul_add!(qd8, t1846, t1852);
     let t1855 = t1853 + t1854;
     let t1856 = 0.0055 * t1855;
     let t1857 = -t1856;
@@ -15483,13 +15482,13 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t1875 = t1873 - t1004;
     let t1876 = t1874 + t1875;
     let t1877 = t1022 + t1023;
-    let t1878 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1867, t1862);
-    let t1879 = ::mmgen_runtime::__private::mul_add!(2.0, t1869, - t840);
+    let t1878 = mul_add!(1.2159090909090908, t1867, t1862);
+    let t1879 = mul_add!(2.0, t1869, - t840);
     let t1880 = 3.75 * t1876;
-    let t1881 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1871, t1880);
+    let t1881 = mul_add!(2.4318181818181817, t1871, t1880);
     let t1882 = t1031 + t1878;
     let t1883 = t1879 + t1881;
-    let t1884 = ::mmgen_runtime::__private::mul_add!(17.454545454545453, t1877, t1035);
+    let t1884 = mul_add!(17.454545454545453, t1877, t1035);
     let t1885 = t1882 + t1883;
     let t1886 = t1884 + t1885;
     let t1887 = t92 - t90;
@@ -15548,9 +15547,9 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t1940 = t1268 + t1269;
     let t1941 = t1938 + t1939;
     let t1942 = t1940 + t1941;
-    let t1943 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t1900, t1897);
-    let t1944 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1927, t1917);
-    let t1945 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1942, t1935);
+    let t1943 = mul_add!(0.6079545454545454, t1900, t1897);
+    let t1944 = mul_add!(1.2159090909090908, t1927, t1917);
+    let t1945 = mul_add!(2.4318181818181817, t1942, t1935);
     let t1946 = t1943 + t1944;
     let t1947 = t1945 + t1946;
     let t1948 = t271 - t270;
@@ -15588,14 +15587,14 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t1980 = t1978 + t1979;
     let t1981 = t1397 + t1398;
     let t1982 = 0.6079545454545454 * t1955;
-    let t1983 = ::mmgen_runtime::__private::mul_add!(0.5, t1951, t1982);
-    let t1984 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t1968, t1962);
+    let t1983 = mul_add!(0.5, t1951, t1982);
+    let t1984 = mul_add!(1.2159090909090908, t1968, t1962);
     let t1985 = 2.0 * t1974;
-    let t1986 = ::mmgen_runtime::__private::mul_add!(1.875, t1972, t1985);
+    let t1986 = mul_add!(1.875, t1972, t1985);
     let t1987 = 3.75 * t1977;
-    let t1988 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t1975, t1987);
+    let t1988 = mul_add!(2.4318181818181817, t1975, t1987);
     let t1989 = 8.727272727272727 * t1980;
-    let t1990 = ::mmgen_runtime::__private::mul_add!(- 17.454545454545453, t1981, t1989);
+    let t1990 = mul_add!(- 17.454545454545453, t1981, t1989);
     let t1991 = t1983 + t1984;
     let t1992 = t1986 + t1988;
     let t1993 = t1991 + t1992;
@@ -15633,20 +15632,20 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2025 = t985 + t1471;
     let t2026 = t1645 + t2025;
     let t2027 = 0.6079545454545454 * t2006;
-    let t2028 = ::mmgen_runtime::__private::mul_add!(0.5, t2000, t2027);
-    let t2029 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2023, t2014);
+    let t2028 = mul_add!(0.5, t2000, t2027);
+    let t2029 = mul_add!(1.2159090909090908, t2023, t2014);
     let t2030 = 2.4318181818181817 * t2026;
-    let t2031 = ::mmgen_runtime::__private::mul_add!(2.0, t2024, t2030);
+    let t2031 = mul_add!(2.0, t2024, t2030);
     let t2032 = t2028 + t2029;
     let t2033 = t2031 + t2032;
     let t2034 = qd4 * t1502;
-    let t2035 = ::mmgen_runtime::__private::mul_add!(qd3, t1502, t2034);
+    let t2035 = mul_add!(qd3, t1502, t2034);
     let t2036 = qd9 * t1947;
-    let t2037 = ::mmgen_runtime::__private::mul_add!(qd6, t1886, t2036);
+    let t2037 = mul_add!(qd6, t1886, t2036);
     let t2038 = qd5 * t1812;
-    let t2039 = ::mmgen_runtime::__private::mul_add!(qd7, t1994, t2038);
+    let t2039 = mul_add!(qd7, t1994, t2038);
     let t2040 = t2037 - t2035;
-    let t2041 = ::mmgen_runtime::__private::mul_add!(qd8, t2033, t2039);
+    let t2041 = mul_add!(qd8, t2033, t2039);
     let t2042 = t2040 + t2041;
     let t2043 = 0.0055 * t2042;
     let t2044 = -t2043;
@@ -15689,10 +15688,10 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2081 = t1003 + t2079;
     let t2082 = t2080 - t1004;
     let t2083 = t2081 + t2082;
-    let t2084 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2068, t2056);
-    let t2085 = ::mmgen_runtime::__private::mul_add!(2.0, t2073, - t840);
+    let t2084 = mul_add!(1.2159090909090908, t2068, t2056);
+    let t2085 = mul_add!(2.0, t2073, - t840);
     let t2086 = 3.75 * t2083;
-    let t2087 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t2078, t2086);
+    let t2087 = mul_add!(2.4318181818181817, t2078, t2086);
     let t2088 = t1020 + t1028;
     let t2089 = t1031 + t2084;
     let t2090 = t2085 + t2087;
@@ -15770,9 +15769,9 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2162 = t2158 + t2159;
     let t2163 = t2160 + t2161;
     let t2164 = t2162 + t2163;
-    let t2165 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t2110, t2103);
-    let t2166 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2147, t2131);
-    let t2167 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t2164, t2155);
+    let t2165 = mul_add!(0.6079545454545454, t2110, t2103);
+    let t2166 = mul_add!(1.2159090909090908, t2147, t2131);
+    let t2167 = mul_add!(2.4318181818181817, t2164, t2155);
     let t2168 = t2165 + t2166;
     let t2169 = t2167 + t2168;
     let t2170 = t255 - t254;
@@ -15810,17 +15809,17 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2202 = t2199 + t2200;
     let t2203 = t2201 + t2202;
     let t2204 = 0.6079545454545454 * t2185;
-    let t2205 = ::mmgen_runtime::__private::mul_add!(0.5, t2177, t2204);
-    let t2206 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2203, t2194);
+    let t2205 = mul_add!(0.5, t2177, t2204);
+    let t2206 = mul_add!(1.2159090909090908, t2203, t2194);
     let t2207 = t2205 + t2206;
     let t2208 = qd4 * t1413;
-    let t2209 = ::mmgen_runtime::__private::mul_add!(qd3, t1413, t2208);
+    let t2209 = mul_add!(qd3, t1413, t2208);
     let t2210 = qd9 * t2169;
-    let t2211 = ::mmgen_runtime::__private::mul_add!(qd7, t2092, t2210);
+    let t2211 = mul_add!(qd7, t2092, t2210);
     let t2212 = qd6 * t1994;
-    let t2213 = ::mmgen_runtime::__private::mul_add!(qd5, t1790, t2212);
+    let t2213 = mul_add!(qd5, t1790, t2212);
     let t2214 = t2211 - t2209;
-    let t2215 = ::mmgen_runtime::__private::mul_add!(qd8, t2207, t2213);
+    let t2215 = mul_add!(qd8, t2207, t2213);
     let t2216 = t2214 + t2215;
     let t2217 = 0.0055 * t2216;
     let t2218 = -t2217;
@@ -15854,9 +15853,9 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2246 = t980 + t981;
     let t2247 = t984 + t985;
     let t2248 = t2246 + t2247;
-    let t2249 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2242, t2230);
+    let t2249 = mul_add!(1.2159090909090908, t2242, t2230);
     let t2250 = 2.4318181818181817 * t2248;
-    let t2251 = ::mmgen_runtime::__private::mul_add!(2.0, t2245, t2250);
+    let t2251 = mul_add!(2.0, t2245, t2250);
     let t2252 = t1031 + t2249;
     let t2253 = t2251 + t2252;
     let t2254 = t44 - t42;
@@ -15948,32 +15947,32 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2340 = t1258 + t1259;
     let t2341 = t1262 + t1263;
     let t2342 = t2340 + t2341;
-    let t2343 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t2285, t2270);
-    let t2344 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t2334, t2311);
-    let t2345 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t2342, t2339);
+    let t2343 = mul_add!(0.6079545454545454, t2285, t2270);
+    let t2344 = mul_add!(1.2159090909090908, t2334, t2311);
+    let t2345 = mul_add!(2.4318181818181817, t2342, t2339);
     let t2346 = t2343 + t2344;
     let t2347 = t2345 + t2346;
     let t2348 = qd4 * t1652;
-    let t2349 = ::mmgen_runtime::__private::mul_add!(qd3, t1652, t2348);
+    let t2349 = mul_add!(qd3, t1652, t2348);
     let t2350 = qd9 * t2347;
-    let t2351 = ::mmgen_runtime::__private::mul_add!(qd8, t2253, t2350);
+    let t2351 = mul_add!(qd8, t2253, t2350);
     let t2352 = qd5 * t1846;
-    let t2353 = ::mmgen_runtime::__private::mul_add!(qd6, t2033, t2352);
+    let t2353 = mul_add!(qd6, t2033, t2352);
     let t2354 = t2351 - t2349;
-    let t2355 = ::mmgen_runtime::__private::mul_add!(qd7, t2207, t2353);
+    let t2355 = mul_add!(qd7, t2207, t2353);
     let t2356 = t2354 + t2355;
     let t2357 = 0.0055 * t2356;
     let t2358 = -t2357;
     let t2359 = t976 + t1000;
     let t2360 = t1037 + t2359;
     let t2361 = qd4 * t1282;
-    let t2362 = ::mmgen_runtime::__private::mul_add!(qd3, t1282, t2361);
+    let t2362 = mul_add!(qd3, t1282, t2361);
     let t2363 = qd6 * t1947;
-    let t2364 = ::mmgen_runtime::__private::mul_add!(qd9, t2360, t2363);
+    let t2364 = mul_add!(qd9, t2360, t2363);
     let t2365 = qd5 * t1747;
-    let t2366 = ::mmgen_runtime::__private::mul_add!(qd7, t2169, t2365);
+    let t2366 = mul_add!(qd7, t2169, t2365);
     let t2367 = t2364 - t2362;
-    let t2368 = ::mmgen_runtime::__private::mul_add!(qd8, t2347, t2366);
+    let t2368 = mul_add!(qd8, t2347, t2366);
     let t2369 = t2367 + t2368;
     let t2370 = 0.0055 * t2369;
     let t2371 = -t2370;
@@ -16014,11 +16013,11 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2406 = t1388 * 14.355140186915888;
     let t2407 = t8 - t130;
     let t2408 = t2407 * 23.626168224299064;
-    let t2409 = ::mmgen_runtime::__private::mul_add!(t1104, 0.411214953271028, t1073);
-    let t2410 = ::mmgen_runtime::__private::mul_add!(t2382, 0.822429906542056, t1167);
+    let t2409 = mul_add!(t1104, 0.411214953271028, t1073);
+    let t2410 = mul_add!(t2382, 0.822429906542056, t1167);
     let t2411 = t2394 - t2383;
-    let t2412 = ::mmgen_runtime::__private::mul_add!(t2403, 3.0841121495327104, t1254);
-    let t2413 = ::mmgen_runtime::__private::mul_add!(t2404, 6.168224299065421, t2405);
+    let t2412 = mul_add!(t2403, 3.0841121495327104, t1254);
+    let t2413 = mul_add!(t2404, 6.168224299065421, t2405);
     let t2414 = t2406 + t2408;
     let t2415 = t2409 + t2410;
     let t2416 = t2411 + t2412;
@@ -16054,9 +16053,9 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2446 = t994 + t1474;
     let t2447 = t2444 + t2445;
     let t2448 = t2446 + t2447;
-    let t2449 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2424, t283);
-    let t2450 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2440, t769);
-    let t2451 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2448, t976);
+    let t2449 = mul_add!(0.411214953271028, t2424, t283);
+    let t2450 = mul_add!(0.822429906542056, t2440, t769);
+    let t2451 = mul_add!(1.644859813084112, t2448, t976);
     let t2452 = t2449 + t2450;
     let t2453 = t2451 + t2452;
     let t2454 = t1090 - t1091;
@@ -16095,13 +16094,13 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2487 = t1021 + t2486;
     let t2488 = t1489 - t1024;
     let t2489 = t2487 + t2488;
-    let t2490 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2460, t2103);
-    let t2491 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2475, t2131);
+    let t2490 = mul_add!(0.411214953271028, t2460, t2103);
+    let t2491 = mul_add!(0.822429906542056, t2475, t2131);
     let t2492 = 1.644859813084112 * t2485;
-    let t2493 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t2478, t2492);
-    let t2494 = ::mmgen_runtime::__private::mul_add!(3.0841121495327104, t2489, t2155);
+    let t2493 = mul_add!(1.5420560747663552, t2478, t2492);
+    let t2494 = mul_add!(3.0841121495327104, t2489, t2155);
     let t2495 = t2083 * 14.355140186915888;
-    let t2496 = ::mmgen_runtime::__private::mul_add!(- t839, 7.177570093457944, t2495);
+    let t2496 = mul_add!(- t839, 7.177570093457944, t2495);
     let t2497 = t2490 + t2491;
     let t2498 = t2493 + t2494;
     let t2499 = t2497 + t2498;
@@ -16125,16 +16124,16 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2517 = t1398 + t2515;
     let t2518 = t2516 + t2517;
     let t2519 = t456 + t514;
-    let t2520 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2503, t1897);
-    let t2521 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2507, t1917);
+    let t2520 = mul_add!(0.411214953271028, t2503, t1897);
+    let t2521 = mul_add!(0.822429906542056, t2507, t1917);
     let t2522 = 1.644859813084112 * t2513;
-    let t2523 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t2510, t2522);
-    let t2524 = ::mmgen_runtime::__private::mul_add!(3.0841121495327104, t2518, t1935);
+    let t2523 = mul_add!(1.5420560747663552, t2510, t2522);
+    let t2524 = mul_add!(3.0841121495327104, t2518, t1935);
     let t2525 = t1972 * 7.177570093457944;
-    let t2526 = ::mmgen_runtime::__private::mul_add!(- 6.168224299065421, t2519, t2525);
+    let t2526 = mul_add!(- 6.168224299065421, t2519, t2525);
     let t2527 = t2520 + t2521;
     let t2528 = t2523 + t2524;
-    let t2529 = ::mmgen_runtime::__private::mul_add!(t1977, 14.355140186915888, t2526);
+    let t2529 = mul_add!(t1977, 14.355140186915888, t2526);
     let t2530 = t2527 + t2528;
     let t2531 = t2529 + t2530;
     let t2532 = t1102 - t1103;
@@ -16147,16 +16146,16 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2539 = t2538 - t2398;
     let t2540 = t2399 + t2539;
     let t2541 = t8 + t130;
-    let t2542 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2532, t1699);
-    let t2543 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2535, t1721);
+    let t2542 = mul_add!(0.411214953271028, t2532, t1699);
+    let t2543 = mul_add!(0.822429906542056, t2535, t1721);
     let t2544 = 1.644859813084112 * t2537;
-    let t2545 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t2536, t2544);
-    let t2546 = ::mmgen_runtime::__private::mul_add!(3.0841121495327104, t2540, - t1738);
+    let t2545 = mul_add!(1.5420560747663552, t2536, t2544);
+    let t2546 = mul_add!(3.0841121495327104, t2540, - t1738);
     let t2547 = t1774 * 14.355140186915888;
-    let t2548 = ::mmgen_runtime::__private::mul_add!(t1769, 7.177570093457944, t2547);
+    let t2548 = mul_add!(t1769, 7.177570093457944, t2547);
     let t2549 = t2542 + t2543;
     let t2550 = t2545 + t2546;
-    let t2551 = ::mmgen_runtime::__private::mul_add!(23.626168224299064, t2541, t2548);
+    let t2551 = mul_add!(23.626168224299064, t2541, t2548);
     let t2552 = t2549 + t2550;
     let t2553 = t2551 + t2552;
     let t2554 = t1074 - t1075;
@@ -16193,19 +16192,19 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2585 = t2581 + t2582;
     let t2586 = t2583 + t2584;
     let t2587 = t2585 + t2586;
-    let t2588 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2568, t2270);
-    let t2589 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2587, t2311);
-    let t2590 = ::mmgen_runtime::__private::mul_add!(- t2342, 1.644859813084112, t2339);
+    let t2588 = mul_add!(0.411214953271028, t2568, t2270);
+    let t2589 = mul_add!(0.822429906542056, t2587, t2311);
+    let t2590 = mul_add!(- t2342, 1.644859813084112, t2339);
     let t2591 = t2588 + t2589;
     let t2592 = t2590 + t2591;
     let t2593 = qd4 * t2419;
-    let t2594 = ::mmgen_runtime::__private::mul_add!(qd3, t2419, t2593);
+    let t2594 = mul_add!(qd3, t2419, t2593);
     let t2595 = qd7 * t2500;
-    let t2596 = ::mmgen_runtime::__private::mul_add!(qd9, t2453, t2595);
+    let t2596 = mul_add!(qd9, t2453, t2595);
     let t2597 = qd5 * t2553;
-    let t2598 = ::mmgen_runtime::__private::mul_add!(qd6, t2531, t2597);
+    let t2598 = mul_add!(qd6, t2531, t2597);
     let t2599 = t2596 - t2594;
-    let t2600 = ::mmgen_runtime::__private::mul_add!(qd8, t2592, t2598);
+    let t2600 = mul_add!(qd8, t2592, t2598);
     let t2601 = t2599 + t2600;
     let t2602 = t2601 * 0.0066875;
     let t2603 = t1730 + t1922;
@@ -16218,11 +16217,11 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2610 = t1248 - t1243;
     let t2611 = t2399 + t2401;
     let t2612 = t1382 - t1385;
-    let t2613 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2605, t2608);
-    let t2614 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2609, - t2383);
+    let t2613 = mul_add!(0.822429906542056, t2605, t2608);
+    let t2614 = mul_add!(1.644859813084112, t2609, - t2383);
     let t2615 = 3.0841121495327104 * t2611;
-    let t2616 = ::mmgen_runtime::__private::mul_add!(2.0, t2610, t2615);
-    let t2617 = ::mmgen_runtime::__private::mul_add!(14.355140186915888, t2612, t2405);
+    let t2616 = mul_add!(2.0, t2610, t2615);
+    let t2617 = mul_add!(14.355140186915888, t2612, t2405);
     let t2618 = t2409 + t2613;
     let t2619 = t2614 + t2616;
     let t2620 = t2408 + t2617;
@@ -16232,9 +16231,9 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2624 = t823 + t1453;
     let t2625 = t2435 + t2624;
     let t2626 = t829 + t2625;
-    let t2627 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2623, t1504);
-    let t2628 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2626, t1519);
-    let t2629 = ::mmgen_runtime::__private::mul_add!(- t1538, 1.644859813084112, t1537);
+    let t2627 = mul_add!(0.411214953271028, t2623, t1504);
+    let t2628 = mul_add!(0.822429906542056, t2626, t1519);
+    let t2629 = mul_add!(- t1538, 1.644859813084112, t1537);
     let t2630 = t2627 + t2628;
     let t2631 = t2629 + t2630;
     let t2632 = t2109 + t2458;
@@ -16254,14 +16253,14 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2646 = t615 - t641;
     let t2647 = t2079 + t2646;
     let t2648 = 0.5 * t2636;
-    let t2649 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2632, t2648);
-    let t2650 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2637, t2641);
+    let t2649 = mul_add!(0.411214953271028, t2632, t2648);
+    let t2650 = mul_add!(0.822429906542056, t2637, t2641);
     let t2651 = 1.644859813084112 * t2643;
-    let t2652 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t2642, t2651);
+    let t2652 = mul_add!(1.5420560747663552, t2642, t2651);
     let t2653 = t1545 * 3.0841121495327104;
-    let t2654 = ::mmgen_runtime::__private::mul_add!(2.0, t2645, t2653);
+    let t2654 = mul_add!(2.0, t2645, t2653);
     let t2655 = 14.355140186915888 * t2647;
-    let t2656 = ::mmgen_runtime::__private::mul_add!(t1533, 7.177570093457944, t2655);
+    let t2656 = mul_add!(t1533, 7.177570093457944, t2655);
     let t2657 = t2649 + t2650;
     let t2658 = t2652 + t2654;
     let t2659 = t2657 + t2658;
@@ -16278,12 +16277,12 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2670 = t1359 + t1766;
     let t2671 = t1970 + t2670;
     let t2672 = 0.5 * t2663;
-    let t2673 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2661, t2672);
-    let t2674 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2664, t2666);
+    let t2673 = mul_add!(0.411214953271028, t2661, t2672);
+    let t2674 = mul_add!(0.822429906542056, t2664, t2666);
     let t2675 = 3.0841121495327104 * t2669;
-    let t2676 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t2667, t2675);
+    let t2676 = mul_add!(1.5420560747663552, t2667, t2675);
     let t2677 = t2673 + t2674;
-    let t2678 = ::mmgen_runtime::__private::mul_add!(7.177570093457944, t2671, t2676);
+    let t2678 = mul_add!(7.177570093457944, t2671, t2676);
     let t2679 = t2677 + t2678;
     let t2680 = t2284 + t2566;
     let t2681 = t1051 + t1683;
@@ -16304,17 +16303,17 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2696 = t2694 + t2695;
     let t2697 = t2307 + t2696;
     let t2698 = 0.5 * t2688;
-    let t2699 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2680, t2698);
-    let t2700 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2689, t2697);
+    let t2699 = mul_add!(0.411214953271028, t2680, t2698);
+    let t2700 = mul_add!(0.822429906542056, t2689, t2697);
     let t2701 = t2699 + t2700;
     let t2702 = qd4 * t2553;
-    let t2703 = ::mmgen_runtime::__private::mul_add!(qd3, t2553, t2702);
+    let t2703 = mul_add!(qd3, t2553, t2702);
     let t2704 = qd9 * t2631;
-    let t2705 = ::mmgen_runtime::__private::mul_add!(qd5, t2622, t2704);
+    let t2705 = mul_add!(qd5, t2622, t2704);
     let t2706 = qd6 * t2679;
-    let t2707 = ::mmgen_runtime::__private::mul_add!(qd7, t2660, t2706);
+    let t2707 = mul_add!(qd7, t2660, t2706);
     let t2708 = t2705 - t2703;
-    let t2709 = ::mmgen_runtime::__private::mul_add!(qd8, t2701, t2707);
+    let t2709 = mul_add!(qd8, t2701, t2707);
     let t2710 = t2708 + t2709;
     let t2711 = 0.0066875 * t2710;
     let t2712 = -t2711;
@@ -16337,13 +16336,13 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2729 = t2727 - t1398;
     let t2730 = t2728 + t2729;
     let t2731 = t1383 + t1384;
-    let t2732 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2717, t2722);
-    let t2733 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2723, - t2383);
+    let t2732 = mul_add!(0.822429906542056, t2717, t2722);
+    let t2733 = mul_add!(1.644859813084112, t2723, - t2383);
     let t2734 = 3.0841121495327104 * t2730;
-    let t2735 = ::mmgen_runtime::__private::mul_add!(2.0, t2725, t2734);
+    let t2735 = mul_add!(2.0, t2725, t2734);
     let t2736 = t2409 + t2732;
     let t2737 = t2733 + t2735;
-    let t2738 = ::mmgen_runtime::__private::mul_add!(14.355140186915888, t2731, t2413);
+    let t2738 = mul_add!(14.355140186915888, t2731, t2413);
     let t2739 = t2736 + t2737;
     let t2740 = t2738 + t2739;
     let t2741 = t309 + t2422;
@@ -16354,9 +16353,9 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2746 = t1797 + t2745;
     let t2747 = t2442 + t2443;
     let t2748 = t1870 + t2747;
-    let t2749 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2742, t1417);
-    let t2750 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2746, t1441);
-    let t2751 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2748, t1470);
+    let t2749 = mul_add!(0.411214953271028, t2742, t1417);
+    let t2750 = mul_add!(0.822429906542056, t2746, t1441);
+    let t2751 = mul_add!(1.644859813084112, t2748, t1470);
     let t2752 = t2749 + t2750;
     let t2753 = t2751 + t2752;
     let t2754 = t2105 + t2454;
@@ -16384,14 +16383,14 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2776 = t1023 + t2486;
     let t2777 = t1003 + t1004;
     let t2778 = 0.5 * t2760;
-    let t2779 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2756, t2778);
-    let t2780 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2765, t2771);
+    let t2779 = mul_add!(0.411214953271028, t2756, t2778);
+    let t2780 = mul_add!(0.822429906542056, t2765, t2771);
     let t2781 = 1.644859813084112 * t2774;
-    let t2782 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t2773, t2781);
+    let t2782 = mul_add!(1.5420560747663552, t2773, t2781);
     let t2783 = 3.0841121495327104 * t2776;
-    let t2784 = ::mmgen_runtime::__private::mul_add!(- 2.0, t2775, t2783);
+    let t2784 = mul_add!(- 2.0, t2775, t2783);
     let t2785 = 14.355140186915888 * t2777;
-    let t2786 = ::mmgen_runtime::__private::mul_add!(t1463, 7.177570093457944, t2785);
+    let t2786 = mul_add!(t1463, 7.177570093457944, t2785);
     let t2787 = t2779 + t2780;
     let t2788 = t2782 + t2784;
     let t2789 = t2787 + t2788;
@@ -16423,20 +16422,20 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2815 = t1239 + t1928;
     let t2816 = t2336 + t2815;
     let t2817 = 0.5 * t2799;
-    let t2818 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2793, t2817);
-    let t2819 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2804, t2813);
+    let t2818 = mul_add!(0.411214953271028, t2793, t2817);
+    let t2819 = mul_add!(0.822429906542056, t2804, t2813);
     let t2820 = 2.0 * t2816;
-    let t2821 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2814, t2820);
+    let t2821 = mul_add!(1.644859813084112, t2814, t2820);
     let t2822 = t2818 + t2819;
     let t2823 = t2821 + t2822;
     let t2824 = qd4 * t2531;
-    let t2825 = ::mmgen_runtime::__private::mul_add!(qd3, t2531, t2824);
+    let t2825 = mul_add!(qd3, t2531, t2824);
     let t2826 = qd9 * t2753;
-    let t2827 = ::mmgen_runtime::__private::mul_add!(qd6, t2740, t2826);
+    let t2827 = mul_add!(qd6, t2740, t2826);
     let t2828 = qd5 * t2679;
-    let t2829 = ::mmgen_runtime::__private::mul_add!(qd7, t2790, t2828);
+    let t2829 = mul_add!(qd7, t2790, t2828);
     let t2830 = t2827 - t2825;
-    let t2831 = ::mmgen_runtime::__private::mul_add!(qd8, t2823, t2829);
+    let t2831 = mul_add!(qd8, t2823, t2829);
     let t2832 = t2830 + t2831;
     let t2833 = 0.0066875 * t2832;
     let t2834 = -t2833;
@@ -16478,10 +16477,10 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2870 = t1397 + t2869;
     let t2871 = t1776 - t1398;
     let t2872 = t2870 + t2871;
-    let t2873 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2846, t2858);
-    let t2874 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2863, - t2383);
+    let t2873 = mul_add!(0.822429906542056, t2846, t2858);
+    let t2874 = mul_add!(1.644859813084112, t2863, - t2383);
     let t2875 = 3.0841121495327104 * t2872;
-    let t2876 = ::mmgen_runtime::__private::mul_add!(2.0, t2868, t2875);
+    let t2876 = mul_add!(2.0, t2868, t2875);
     let t2877 = t2405 + t2406;
     let t2878 = t2409 + t2873;
     let t2879 = t2874 + t2876;
@@ -16501,9 +16500,9 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2893 = t2892 - t1376;
     let t2894 = t1377 + t1772;
     let t2895 = t2893 + t2894;
-    let t2896 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2884, t1290);
-    let t2897 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2891, t1328);
-    let t2898 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2895, t1374);
+    let t2896 = mul_add!(0.411214953271028, t2884, t1290);
+    let t2897 = mul_add!(0.822429906542056, t2891, t1328);
+    let t2898 = mul_add!(1.644859813084112, t2895, t1374);
     let t2899 = t2896 + t2897;
     let t2900 = t2898 + t2899;
     let t2901 = t2272 + t2554;
@@ -16538,17 +16537,17 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2930 = t2927 + t2928;
     let t2931 = t2929 + t2930;
     let t2932 = 0.5 * t2915;
-    let t2933 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2907, t2932);
-    let t2934 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2922, t2931);
+    let t2933 = mul_add!(0.411214953271028, t2907, t2932);
+    let t2934 = mul_add!(0.822429906542056, t2922, t2931);
     let t2935 = t2933 + t2934;
     let t2936 = qd4 * t2500;
-    let t2937 = ::mmgen_runtime::__private::mul_add!(qd3, t2500, t2936);
+    let t2937 = mul_add!(qd3, t2500, t2936);
     let t2938 = qd9 * t2900;
-    let t2939 = ::mmgen_runtime::__private::mul_add!(qd7, t2881, t2938);
+    let t2939 = mul_add!(qd7, t2881, t2938);
     let t2940 = qd6 * t2790;
-    let t2941 = ::mmgen_runtime::__private::mul_add!(qd5, t2660, t2940);
+    let t2941 = mul_add!(qd5, t2660, t2940);
     let t2942 = t2939 - t2937;
-    let t2943 = ::mmgen_runtime::__private::mul_add!(qd8, t2935, t2941);
+    let t2943 = mul_add!(qd8, t2935, t2941);
     let t2944 = t2942 + t2943;
     let t2945 = 0.0066875 * t2944;
     let t2946 = -t2945;
@@ -16582,9 +16581,9 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2974 = t1234 + t1235;
     let t2975 = t1238 + t1239;
     let t2976 = t2974 + t2975;
-    let t2977 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2958, t2970);
+    let t2977 = mul_add!(0.822429906542056, t2958, t2970);
     let t2978 = 2.0 * t2976;
-    let t2979 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2973, t2978);
+    let t2979 = mul_add!(1.644859813084112, t2973, t2978);
     let t2980 = t2409 + t2977;
     let t2981 = t2979 + t2980;
     let t2982 = t285 + t2420;
@@ -16603,32 +16602,32 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t2995 = t1841 + t2994;
     let t2996 = t981 + t2441;
     let t2997 = t2025 + t2996;
-    let t2998 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2985, t1574);
-    let t2999 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2995, t1613);
-    let t3000 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2997, - t1643);
+    let t2998 = mul_add!(0.411214953271028, t2985, t1574);
+    let t2999 = mul_add!(0.822429906542056, t2995, t1613);
+    let t3000 = mul_add!(1.644859813084112, t2997, - t1643);
     let t3001 = t2998 + t2999;
     let t3002 = t3000 + t3001;
     let t3003 = qd4 * t2592;
-    let t3004 = ::mmgen_runtime::__private::mul_add!(qd3, t2592, t3003);
+    let t3004 = mul_add!(qd3, t2592, t3003);
     let t3005 = qd9 * t3002;
-    let t3006 = ::mmgen_runtime::__private::mul_add!(qd8, t2981, t3005);
+    let t3006 = mul_add!(qd8, t2981, t3005);
     let t3007 = qd5 * t2701;
-    let t3008 = ::mmgen_runtime::__private::mul_add!(qd6, t2823, t3007);
+    let t3008 = mul_add!(qd6, t2823, t3007);
     let t3009 = t3006 - t3004;
-    let t3010 = ::mmgen_runtime::__private::mul_add!(qd7, t2935, t3008);
+    let t3010 = mul_add!(qd7, t2935, t3008);
     let t3011 = t3009 + t3010;
     let t3012 = 0.0066875 * t3011;
     let t3013 = -t3012;
     let t3014 = t1254 + t2394;
     let t3015 = t2415 + t3014;
     let t3016 = qd4 * t2453;
-    let t3017 = ::mmgen_runtime::__private::mul_add!(qd3, t2453, t3016);
+    let t3017 = mul_add!(qd3, t2453, t3016);
     let t3018 = qd6 * t2753;
-    let t3019 = ::mmgen_runtime::__private::mul_add!(qd9, t3015, t3018);
+    let t3019 = mul_add!(qd9, t3015, t3018);
     let t3020 = qd5 * t2631;
-    let t3021 = ::mmgen_runtime::__private::mul_add!(qd7, t2900, t3020);
+    let t3021 = mul_add!(qd7, t2900, t3020);
     let t3022 = t3019 - t3017;
-    let t3023 = ::mmgen_runtime::__private::mul_add!(qd8, t3002, t3021);
+    let t3023 = mul_add!(qd8, t3002, t3021);
     let t3024 = t3022 + t3023;
     let t3025 = 0.0066875 * t3024;
     let t3026 = -t3025;
@@ -16999,15 +16998,15 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t3391 = t3389 + t3390;
     let t3392 = t3221 + t3247;
     let t3393 = 0.5 * t3176;
-    let t3394 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t3161, t3393);
-    let t3395 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3335, t3358);
-    let t3396 = ::mmgen_runtime::__private::mul_add!(- 1.5420560747663552, t3361, t3381);
-    let t3397 = ::mmgen_runtime::__private::mul_add!(3.0841121495327104, t3388, t3385);
+    let t3394 = mul_add!(0.411214953271028, t3161, t3393);
+    let t3395 = mul_add!(0.822429906542056, t3335, t3358);
+    let t3396 = mul_add!(- 1.5420560747663552, t3361, t3381);
+    let t3397 = mul_add!(3.0841121495327104, t3388, t3385);
     let t3398 = 7.177570093457944 * t3391;
-    let t3399 = ::mmgen_runtime::__private::mul_add!(- 14.355140186915888, t3392, t3398);
+    let t3399 = mul_add!(- 14.355140186915888, t3392, t3398);
     let t3400 = t3394 + t3395;
     let t3401 = t3396 + t3397;
-    let t3402 = ::mmgen_runtime::__private::mul_add!(- c5, 23.626168224299064, t3399);
+    let t3402 = mul_add!(- c5, 23.626168224299064, t3399);
     let t3403 = t3400 + t3401;
     let t3404 = t3402 + t3403;
     let t3405 = t3050 - t3052;
@@ -17093,10 +17092,10 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t3485 = t3374 - t3376;
     let t3486 = t3484 + t3485;
     let t3487 = 0.5 * t3434;
-    let t3488 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t3419, t3487);
-    let t3489 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3457, t3480);
+    let t3488 = mul_add!(0.411214953271028, t3419, t3487);
+    let t3489 = mul_add!(0.822429906542056, t3457, t3480);
     let t3490 = 2.0 * t3486;
-    let t3491 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3483, t3490);
+    let t3491 = mul_add!(1.644859813084112, t3483, t3490);
     let t3492 = t3488 + t3489;
     let t3493 = t3491 + t3492;
     let t3494 = t3155 - t3156;
@@ -17138,14 +17137,14 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t3530 = t3528 + t3529;
     let t3531 = t3247 - t3221;
     let t3532 = 0.5 * t3505;
-    let t3533 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t3496, t3532);
-    let t3534 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3512, t3520);
+    let t3533 = mul_add!(0.411214953271028, t3496, t3532);
+    let t3534 = mul_add!(0.822429906542056, t3512, t3520);
     let t3535 = 1.644859813084112 * t3525;
-    let t3536 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t3523, t3535);
+    let t3536 = mul_add!(1.5420560747663552, t3523, t3535);
     let t3537 = 2.0 * t3526;
-    let t3538 = ::mmgen_runtime::__private::mul_add!(- 3.0841121495327104, t3527, t3537);
+    let t3538 = mul_add!(- 3.0841121495327104, t3527, t3537);
     let t3539 = 14.355140186915888 * t3531;
-    let t3540 = ::mmgen_runtime::__private::mul_add!(- 7.177570093457944, t3530, t3539);
+    let t3540 = mul_add!(- 7.177570093457944, t3530, t3539);
     let t3541 = t3533 + t3534;
     let t3542 = t3536 + t3538;
     let t3543 = t3541 + t3542;
@@ -17172,12 +17171,12 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t3564 = t3095 - t3121;
     let t3565 = t3389 + t3564;
     let t3566 = 0.5 * t3550;
-    let t3567 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t3545, t3566);
-    let t3568 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3555, t3561);
+    let t3567 = mul_add!(0.411214953271028, t3545, t3566);
+    let t3568 = mul_add!(0.822429906542056, t3555, t3561);
     let t3569 = 3.0841121495327104 * t3563;
-    let t3570 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t3562, t3569);
+    let t3570 = mul_add!(1.5420560747663552, t3562, t3569);
     let t3571 = t3567 + t3568;
-    let t3572 = ::mmgen_runtime::__private::mul_add!(7.177570093457944, t3565, t3570);
+    let t3572 = mul_add!(7.177570093457944, t3565, t3570);
     let t3573 = t3571 + t3572;
     let t3574 = t3147 - t3148;
     let t3575 = t3149 - t3150;
@@ -17211,34 +17210,34 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t3603 = t3600 + t3601;
     let t3604 = t3602 + t3603;
     let t3605 = 0.5 * t3588;
-    let t3606 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t3580, t3605);
-    let t3607 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3595, t3604);
+    let t3606 = mul_add!(0.411214953271028, t3580, t3605);
+    let t3607 = mul_add!(0.822429906542056, t3595, t3604);
     let t3608 = t3606 + t3607;
     let t3609 = qd9 * t3493;
-    let t3610 = ::mmgen_runtime::__private::mul_add!(- qd5, t3404, t3609);
+    let t3610 = mul_add!(- qd5, t3404, t3609);
     let t3611 = qd6 * t3573;
-    let t3612 = ::mmgen_runtime::__private::mul_add!(qd7, t3544, t3611);
+    let t3612 = mul_add!(qd7, t3544, t3611);
     let t3613 = t3610 + t3612;
-    let t3614 = ::mmgen_runtime::__private::mul_add!(qd8, t3608, t3613);
+    let t3614 = mul_add!(qd8, t3608, t3613);
     let t3615 = t3614 * 0.013375;
     let t3616 = -t3615;
-    let t3617 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3545, t3550);
+    let t3617 = mul_add!(0.822429906542056, t3545, t3550);
     let t3618 = 2.0 * t3561;
-    let t3619 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3555, t3618);
+    let t3619 = mul_add!(1.644859813084112, t3555, t3618);
     let t3620 = 6.168224299065421 * t3563;
-    let t3621 = ::mmgen_runtime::__private::mul_add!(3.0841121495327104, t3562, t3620);
+    let t3621 = mul_add!(3.0841121495327104, t3562, t3620);
     let t3622 = t3617 + t3619;
-    let t3623 = ::mmgen_runtime::__private::mul_add!(14.355140186915888, t3565, t3621);
+    let t3623 = mul_add!(14.355140186915888, t3565, t3621);
     let t3624 = t3622 + t3623;
     let t3625 = t3331 + t3333;
     let t3626 = t3354 + t3356;
     let t3627 = 3.0841121495327104 * t3361;
     let t3628 = t3032 + t3090;
     let t3629 = 14.355140186915888 * t3391;
-    let t3630 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3161, t3176);
+    let t3630 = mul_add!(0.822429906542056, t3161, t3176);
     let t3631 = 2.0 * t3626;
-    let t3632 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3625, t3631);
-    let t3633 = ::mmgen_runtime::__private::mul_add!(6.168224299065421, t3628, - t3627);
+    let t3632 = mul_add!(1.644859813084112, t3625, t3631);
+    let t3633 = mul_add!(6.168224299065421, t3628, - t3627);
     let t3634 = t3630 + t3632;
     let t3635 = t3629 + t3633;
     let t3636 = t3634 + t3635;
@@ -17263,9 +17262,9 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t3655 = t3653 - t3468;
     let t3656 = t3654 + t3655;
     let t3657 = t3476 + t3656;
-    let t3658 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3644, t3645);
+    let t3658 = mul_add!(0.822429906542056, t3644, t3645);
     let t3659 = 2.0 * t3657;
-    let t3660 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3651, t3659);
+    let t3660 = mul_add!(1.644859813084112, t3651, t3659);
     let t3661 = t3658 + t3660;
     let t3662 = t3158 - t3157;
     let t3663 = t3494 + t3662;
@@ -17277,11 +17276,11 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t3669 = t3096 - t3122;
     let t3670 = t3521 + t3669;
     let t3671 = t3529 - t3528;
-    let t3672 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3663, t3665);
+    let t3672 = mul_add!(0.822429906542056, t3663, t3665);
     let t3673 = 2.0 * t3668;
-    let t3674 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3667, t3673);
+    let t3674 = mul_add!(1.644859813084112, t3667, t3673);
     let t3675 = 14.355140186915888 * t3671;
-    let t3676 = ::mmgen_runtime::__private::mul_add!(3.0841121495327104, t3670, t3675);
+    let t3676 = mul_add!(3.0841121495327104, t3670, t3675);
     let t3677 = t3672 + t3674;
     let t3678 = t3676 + t3677;
     let t3679 = t3152 - t3151;
@@ -17295,26 +17294,26 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t3687 = t3589 + t3592;
     let t3688 = t3346 + t3556;
     let t3689 = t3598 + t3688;
-    let t3690 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3682, t3686);
+    let t3690 = mul_add!(0.822429906542056, t3682, t3686);
     let t3691 = 2.0 * t3689;
-    let t3692 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3687, t3691);
+    let t3692 = mul_add!(1.644859813084112, t3687, t3691);
     let t3693 = t3690 + t3692;
     let t3694 = qd6 * t3636;
-    let t3695 = ::mmgen_runtime::__private::mul_add!(- qd5, t3624, t3694);
+    let t3695 = mul_add!(- qd5, t3624, t3694);
     let t3696 = qd7 * t3678;
-    let t3697 = ::mmgen_runtime::__private::mul_add!(qd9, t3661, t3696);
+    let t3697 = mul_add!(qd9, t3661, t3696);
     let t3698 = t3695 + t3697;
-    let t3699 = ::mmgen_runtime::__private::mul_add!(qd8, t3693, t3698);
+    let t3699 = mul_add!(qd8, t3693, t3698);
     let t3700 = 0.0066875 * t3699;
-    let t3701 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3496, t3505);
+    let t3701 = mul_add!(0.822429906542056, t3496, t3505);
     let t3702 = 2.0 * t3520;
-    let t3703 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3512, t3702);
+    let t3703 = mul_add!(1.644859813084112, t3512, t3702);
     let t3704 = t3525 * 3.289719626168224;
-    let t3705 = ::mmgen_runtime::__private::mul_add!(3.0841121495327104, t3523, t3704);
+    let t3705 = mul_add!(3.0841121495327104, t3523, t3704);
     let t3706 = t3526 * 4.0;
-    let t3707 = ::mmgen_runtime::__private::mul_add!(- 6.168224299065421, t3527, t3706);
+    let t3707 = mul_add!(- 6.168224299065421, t3527, t3706);
     let t3708 = t3531 * 28.710280373831775;
-    let t3709 = ::mmgen_runtime::__private::mul_add!(- 14.355140186915888, t3530, t3708);
+    let t3709 = mul_add!(- 14.355140186915888, t3530, t3708);
     let t3710 = t3701 + t3703;
     let t3711 = t3705 + t3707;
     let t3712 = t3710 + t3711;
@@ -17331,11 +17330,11 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t3723 = t3721 + t3722;
     let t3724 = t3248 - t3222;
     let t3725 = 2.0 * t3723;
-    let t3726 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3718, t3725);
-    let t3727 = ::mmgen_runtime::__private::mul_add!(t3380, 3.289719626168224, - t3627);
+    let t3726 = mul_add!(1.644859813084112, t3718, t3725);
+    let t3727 = mul_add!(t3380, 3.289719626168224, - t3627);
     let t3728 = 6.168224299065421 * t3724;
-    let t3729 = ::mmgen_runtime::__private::mul_add!(t3384, 4.0, t3728);
-    let t3730 = ::mmgen_runtime::__private::mul_add!(- t3392, 28.710280373831775, t3629);
+    let t3729 = mul_add!(t3384, 4.0, t3728);
+    let t3730 = mul_add!(- t3392, 28.710280373831775, t3629);
     let t3731 = t3630 + t3726;
     let t3732 = t3727 + t3729;
     let t3733 = t3731 + t3732;
@@ -17366,11 +17365,11 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t3758 = t3481 - t3482;
     let t3759 = t3376 - t3374;
     let t3760 = t3484 + t3759;
-    let t3761 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3740, t3743);
+    let t3761 = mul_add!(0.822429906542056, t3740, t3743);
     let t3762 = 2.0 * t3757;
-    let t3763 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3751, t3762);
+    let t3763 = mul_add!(1.644859813084112, t3751, t3762);
     let t3764 = 4.0 * t3760;
-    let t3765 = ::mmgen_runtime::__private::mul_add!(3.289719626168224, t3758, t3764);
+    let t3765 = mul_add!(3.289719626168224, t3758, t3764);
     let t3766 = t3761 + t3763;
     let t3767 = t3765 + t3766;
     let t3768 = t3150 - t3149;
@@ -17385,20 +17384,20 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t3777 = t3590 + t3776;
     let t3778 = t3343 + t3513;
     let t3779 = t3599 + t3778;
-    let t3780 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3771, t3775);
+    let t3780 = mul_add!(0.822429906542056, t3771, t3775);
     let t3781 = 2.0 * t3779;
-    let t3782 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3777, t3781);
+    let t3782 = mul_add!(1.644859813084112, t3777, t3781);
     let t3783 = t3780 + t3782;
     let t3784 = qd7 * t3734;
-    let t3785 = ::mmgen_runtime::__private::mul_add!(- qd5, t3713, t3784);
+    let t3785 = mul_add!(- qd5, t3713, t3784);
     let t3786 = qd6 * t3678;
-    let t3787 = ::mmgen_runtime::__private::mul_add!(qd9, t3767, t3786);
+    let t3787 = mul_add!(qd9, t3767, t3786);
     let t3788 = t3785 + t3787;
-    let t3789 = ::mmgen_runtime::__private::mul_add!(qd8, t3783, t3788);
+    let t3789 = mul_add!(qd8, t3783, t3788);
     let t3790 = 0.0066875 * t3789;
-    let t3791 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3580, t3588);
+    let t3791 = mul_add!(0.822429906542056, t3580, t3588);
     let t3792 = 2.0 * t3604;
-    let t3793 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3595, t3792);
+    let t3793 = mul_add!(1.644859813084112, t3595, t3792);
     let t3794 = t3791 + t3793;
     let t3795 = t3314 - t3315;
     let t3796 = t3323 - t3322;
@@ -17411,7 +17410,7 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t3803 = t3351 + t3801;
     let t3804 = t3802 + t3803;
     let t3805 = 2.0 * t3804;
-    let t3806 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3799, t3805);
+    let t3806 = mul_add!(1.644859813084112, t3799, t3805);
     let t3807 = t3630 + t3806;
     let t3808 = t3062 - t3060;
     let t3809 = t3405 + t3808;
@@ -17444,40 +17443,40 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t3836 = t3832 + t3833;
     let t3837 = t3834 - t3835;
     let t3838 = t3836 + t3837;
-    let t3839 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3815, t3822);
+    let t3839 = mul_add!(0.822429906542056, t3815, t3822);
     let t3840 = 2.0 * t3838;
-    let t3841 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3831, t3840);
+    let t3841 = mul_add!(1.644859813084112, t3831, t3840);
     let t3842 = t3839 + t3841;
     let t3843 = qd8 * t3807;
-    let t3844 = ::mmgen_runtime::__private::mul_add!(- qd5, t3794, t3843);
+    let t3844 = mul_add!(- qd5, t3794, t3843);
     let t3845 = qd6 * t3693;
-    let t3846 = ::mmgen_runtime::__private::mul_add!(qd9, t3842, t3845);
+    let t3846 = mul_add!(qd9, t3842, t3845);
     let t3847 = t3844 + t3846;
-    let t3848 = ::mmgen_runtime::__private::mul_add!(qd7, t3783, t3847);
+    let t3848 = mul_add!(qd7, t3783, t3847);
     let t3849 = 0.0066875 * t3848;
     let t3850 = t3381 + t3385;
     let t3851 = t3400 + t3850;
     let t3852 = 0.5 * t3743;
-    let t3853 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t3740, t3852);
-    let t3854 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3751, t3757);
+    let t3853 = mul_add!(0.411214953271028, t3740, t3852);
+    let t3854 = mul_add!(0.822429906542056, t3751, t3757);
     let t3855 = 2.0 * t3760;
-    let t3856 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t3758, t3855);
+    let t3856 = mul_add!(1.644859813084112, t3758, t3855);
     let t3857 = t3853 + t3854;
     let t3858 = t3856 + t3857;
     let t3859 = 0.5 * t3645;
-    let t3860 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t3644, t3859);
-    let t3861 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3651, t3657);
+    let t3860 = mul_add!(0.411214953271028, t3644, t3859);
+    let t3861 = mul_add!(0.822429906542056, t3651, t3657);
     let t3862 = t3860 + t3861;
     let t3863 = 0.5 * t3822;
-    let t3864 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t3815, t3863);
-    let t3865 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t3831, t3838);
+    let t3864 = mul_add!(0.411214953271028, t3815, t3863);
+    let t3865 = mul_add!(0.822429906542056, t3831, t3838);
     let t3866 = t3864 + t3865;
     let t3867 = qd9 * t3851;
-    let t3868 = ::mmgen_runtime::__private::mul_add!(- qd5, t3493, t3867);
+    let t3868 = mul_add!(- qd5, t3493, t3867);
     let t3869 = qd6 * t3862;
-    let t3870 = ::mmgen_runtime::__private::mul_add!(qd7, t3858, t3869);
+    let t3870 = mul_add!(qd7, t3858, t3869);
     let t3871 = t3868 + t3870;
-    let t3872 = ::mmgen_runtime::__private::mul_add!(qd8, t3866, t3871);
+    let t3872 = mul_add!(qd8, t3866, t3871);
     let t3873 = 0.013375 * t3872;
     let t3874 = qd3 + qd4;
     let t3875 = t1 * t3874;
@@ -17487,16 +17486,16 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t3879 = qd4 + qd5;
     let t3880 = qd3 + t3879;
     let t3881 = t130 * t3880;
-    let t3882 = ::mmgen_runtime::__private::mul_add!(t8, t3878, t3881);
+    let t3882 = mul_add!(t8, t3878, t3881);
     let t3883 = 0.5 * t3882;
     let t3884 = t1478 + t1479;
-    let t3885 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1483, t3884);
+    let t3885 = mul_add!(- 2.0, t1483, t3884);
     let t3886 = t1872 + t1873;
-    let t3887 = ::mmgen_runtime::__private::mul_add!(2.0, t1012, t3886);
+    let t3887 = mul_add!(2.0, t1012, t3886);
     let t3888 = qd4 * t3885;
-    let t3889 = ::mmgen_runtime::__private::mul_add!(qd3, t3885, t3888);
+    let t3889 = mul_add!(qd3, t3885, t3888);
     let t3890 = qd5 * t1802;
-    let t3891 = ::mmgen_runtime::__private::mul_add!(qd6, t3887, t3890);
+    let t3891 = mul_add!(qd6, t3887, t3890);
     let t3892 = t3891 - t3889;
     let t3893 = t3892 * 0.25;
     let t3894 = t20 - t46;
@@ -17506,24 +17505,24 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t3898 = t3897 - t1382;
     let t3899 = t1385 + t1976;
     let t3900 = t3898 + t3899;
-    let t3901 = ::mmgen_runtime::__private::mul_add!(2.0, t3900, t3896);
+    let t3901 = mul_add!(2.0, t3900, t3896);
     let t3902 = t385 - t359;
     let t3903 = t3902 - t1003;
     let t3904 = t1004 + t2646;
     let t3905 = t3903 + t3904;
-    let t3906 = ::mmgen_runtime::__private::mul_add!(2.0, t3905, t839);
+    let t3906 = mul_add!(2.0, t3905, t839);
     let t3907 = t1361 + t3895;
-    let t3908 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1774, t3907);
+    let t3908 = mul_add!(- 2.0, t1774, t3907);
     let t3909 = t1357 + t3894;
     let t3910 = t2670 + t3909;
     let t3911 = t1384 + t3897;
-    let t3912 = ::mmgen_runtime::__private::mul_add!(2.0, t3911, t3910);
+    let t3912 = mul_add!(2.0, t3911, t3910);
     let t3913 = qd4 * t3901;
-    let t3914 = ::mmgen_runtime::__private::mul_add!(qd3, t3901, t3913);
+    let t3914 = mul_add!(qd3, t3901, t3913);
     let t3915 = qd5 * t3908;
-    let t3916 = ::mmgen_runtime::__private::mul_add!(qd7, t3906, t3915);
+    let t3916 = mul_add!(qd7, t3906, t3915);
     let t3917 = t3916 - t3914;
-    let t3918 = ::mmgen_runtime::__private::mul_add!(qd6, t3912, t3917);
+    let t3918 = mul_add!(qd6, t3912, t3917);
     let t3919 = t3918 * 0.125;
     let t3920 = -t3919;
     let t3921 = t26 - t36;
@@ -17567,8 +17566,8 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t3959 = t869 + t879;
     let t3960 = t909 + t919;
     let t3961 = t3959 + t3960;
-    let t3962 = ::mmgen_runtime::__private::mul_add!(0.5, t3935, t3958);
-    let t3963 = ::mmgen_runtime::__private::mul_add!(- 2.0, t3961, t3962);
+    let t3962 = mul_add!(0.5, t3935, t3958);
+    let t3963 = mul_add!(- 2.0, t3961, t3962);
     let t3964 = t26 + t36;
     let t3965 = t52 + t62;
     let t3966 = t84 + t94;
@@ -17610,8 +17609,8 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t4002 = t879 - t869;
     let t4003 = t919 - t909;
     let t4004 = t4002 + t4003;
-    let t4005 = ::mmgen_runtime::__private::mul_add!(0.5, t3978, t4001);
-    let t4006 = ::mmgen_runtime::__private::mul_add!(2.0, t4004, t4005);
+    let t4005 = mul_add!(0.5, t3978, t4001);
+    let t4006 = mul_add!(2.0, t4004, t4005);
     let t4007 = t94 - t84;
     let t4008 = t120 - t110;
     let t4009 = t216 - t206;
@@ -17630,8 +17629,8 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t4022 = t4019 + t4020;
     let t4023 = t4021 + t4022;
     let t4024 = t3960 - t3959;
-    let t4025 = ::mmgen_runtime::__private::mul_add!(0.5, t4015, t4023);
-    let t4026 = ::mmgen_runtime::__private::mul_add!(2.0, t4024, t4025);
+    let t4025 = mul_add!(0.5, t4015, t4023);
+    let t4026 = mul_add!(2.0, t4024, t4025);
     let t4027 = t158 - t148;
     let t4028 = t184 - t174;
     let t4029 = t4027 + t4028;
@@ -17643,7 +17642,7 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t4035 = t3947 + t4033;
     let t4036 = t4034 + t4035;
     let t4037 = t3954 + t4036;
-    let t4038 = ::mmgen_runtime::__private::mul_add!(0.5, t4031, t4037);
+    let t4038 = mul_add!(0.5, t4031, t4037);
     let t4039 = t62 - t52;
     let t4040 = t3921 + t4039;
     let t4041 = t3923 + t4008;
@@ -17661,13 +17660,13 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t4053 = t4049 + t4050;
     let t4054 = t4051 + t4052;
     let t4055 = t4053 + t4054;
-    let t4056 = ::mmgen_runtime::__private::mul_add!(0.5, t4046, t4055);
+    let t4056 = mul_add!(0.5, t4046, t4055);
     let t4057 = qd4 * t3963;
-    let t4058 = ::mmgen_runtime::__private::mul_add!(qd3, t3963, t4057);
+    let t4058 = mul_add!(qd3, t3963, t4057);
     let t4059 = qd6 * t4026;
-    let t4060 = ::mmgen_runtime::__private::mul_add!(qd8, t4006, t4059);
+    let t4060 = mul_add!(qd8, t4006, t4059);
     let t4061 = qd7 * t4056;
-    let t4062 = ::mmgen_runtime::__private::mul_add!(qd5, t4038, t4061);
+    let t4062 = mul_add!(qd5, t4038, t4061);
     let t4063 = t4060 - t4058;
     let t4064 = t4062 + t4063;
     let t4065 = 0.125 * t4064;
@@ -17684,40 +17683,40 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t4076 = t2270 + t2311;
     let t4077 = t2339 + t4076;
     let t4078 = qd4 * t4067;
-    let t4079 = ::mmgen_runtime::__private::mul_add!(qd3, t4067, t4078);
+    let t4079 = mul_add!(qd3, t4067, t4078);
     let t4080 = qd6 * t4071;
-    let t4081 = ::mmgen_runtime::__private::mul_add!(qd9, t4069, t4080);
+    let t4081 = mul_add!(qd9, t4069, t4080);
     let t4082 = qd5 * t4075;
-    let t4083 = ::mmgen_runtime::__private::mul_add!(qd7, t4073, t4082);
+    let t4083 = mul_add!(qd7, t4073, t4082);
     let t4084 = t4081 - t4079;
-    let t4085 = ::mmgen_runtime::__private::mul_add!(qd8, t4077, t4083);
+    let t4085 = mul_add!(qd8, t4077, t4083);
     let t4086 = t4084 + t4085;
     let t4087 = t4086 * 0.0625;
     let t4088 = t3 * t3874;
     let t4089 = -t4088;
     let t4090 = t131 * t3880;
-    let t4091 = ::mmgen_runtime::__private::mul_add!(t9, t3878, t4090);
+    let t4091 = mul_add!(t9, t3878, t4090);
     let t4092 = 0.5 * t4091;
     let t4093 = t2514 + t2515;
-    let t4094 = ::mmgen_runtime::__private::mul_add!(- 2.0, t2519, t4093);
+    let t4094 = mul_add!(- 2.0, t2519, t4093);
     let t4095 = t2726 + t2727;
-    let t4096 = ::mmgen_runtime::__private::mul_add!(2.0, t2404, t4095);
+    let t4096 = mul_add!(2.0, t2404, t4095);
     let t4097 = qd4 * t4094;
-    let t4098 = ::mmgen_runtime::__private::mul_add!(qd3, t4094, t4097);
+    let t4098 = mul_add!(qd3, t4094, t4097);
     let t4099 = qd5 * t2669;
-    let t4100 = ::mmgen_runtime::__private::mul_add!(qd6, t4096, t4099);
+    let t4100 = mul_add!(qd6, t4096, t4099);
     let t4101 = t4100 - t4098;
     let t4102 = 0.25 * t4101;
-    let t4103 = ::mmgen_runtime::__private::mul_add!(2.0, t1027, t1019);
-    let t4104 = ::mmgen_runtime::__private::mul_add!(2.0, t1402, t1395);
-    let t4105 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1545, t1544);
-    let t4106 = ::mmgen_runtime::__private::mul_add!(2.0, t1490, t1488);
+    let t4103 = mul_add!(2.0, t1027, t1019);
+    let t4104 = mul_add!(2.0, t1402, t1395);
+    let t4105 = mul_add!(- 2.0, t1545, t1544);
+    let t4106 = mul_add!(2.0, t1490, t1488);
     let t4107 = qd4 * t4103;
-    let t4108 = ::mmgen_runtime::__private::mul_add!(qd3, t4103, t4107);
+    let t4108 = mul_add!(qd3, t4103, t4107);
     let t4109 = qd5 * t4105;
-    let t4110 = ::mmgen_runtime::__private::mul_add!(qd7, t4104, t4109);
+    let t4110 = mul_add!(qd7, t4104, t4109);
     let t4111 = t4110 - t4108;
-    let t4112 = ::mmgen_runtime::__private::mul_add!(qd6, t4106, t4111);
+    let t4112 = mul_add!(qd6, t4106, t4111);
     let t4113 = 0.125 * t4112;
     let t4114 = -t4113;
     let t4115 = t27 - t37;
@@ -17761,8 +17760,8 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t4153 = t870 + t880;
     let t4154 = t910 + t920;
     let t4155 = t4153 + t4154;
-    let t4156 = ::mmgen_runtime::__private::mul_add!(0.5, t4129, t4152);
-    let t4157 = ::mmgen_runtime::__private::mul_add!(- 2.0, t4155, t4156);
+    let t4156 = mul_add!(0.5, t4129, t4152);
+    let t4157 = mul_add!(- 2.0, t4155, t4156);
     let t4158 = t27 + t37;
     let t4159 = t53 + t63;
     let t4160 = t85 + t95;
@@ -17804,8 +17803,8 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t4196 = t880 - t870;
     let t4197 = t920 - t910;
     let t4198 = t4196 + t4197;
-    let t4199 = ::mmgen_runtime::__private::mul_add!(0.5, t4172, t4195);
-    let t4200 = ::mmgen_runtime::__private::mul_add!(2.0, t4198, t4199);
+    let t4199 = mul_add!(0.5, t4172, t4195);
+    let t4200 = mul_add!(2.0, t4198, t4199);
     let t4201 = t95 - t85;
     let t4202 = t121 - t111;
     let t4203 = t217 - t207;
@@ -17824,8 +17823,8 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t4216 = t4213 + t4214;
     let t4217 = t4215 + t4216;
     let t4218 = t4154 - t4153;
-    let t4219 = ::mmgen_runtime::__private::mul_add!(0.5, t4209, t4217);
-    let t4220 = ::mmgen_runtime::__private::mul_add!(2.0, t4218, t4219);
+    let t4219 = mul_add!(0.5, t4209, t4217);
+    let t4220 = mul_add!(2.0, t4218, t4219);
     let t4221 = t159 - t149;
     let t4222 = t185 - t175;
     let t4223 = t4221 + t4222;
@@ -17837,7 +17836,7 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t4229 = t4141 + t4227;
     let t4230 = t4228 + t4229;
     let t4231 = t4148 + t4230;
-    let t4232 = ::mmgen_runtime::__private::mul_add!(0.5, t4225, t4231);
+    let t4232 = mul_add!(0.5, t4225, t4231);
     let t4233 = t63 - t53;
     let t4234 = t4115 + t4233;
     let t4235 = t4117 + t4202;
@@ -17855,53 +17854,53 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t4247 = t4243 + t4244;
     let t4248 = t4245 + t4246;
     let t4249 = t4247 + t4248;
-    let t4250 = ::mmgen_runtime::__private::mul_add!(0.5, t4240, t4249);
+    let t4250 = mul_add!(0.5, t4240, t4249);
     let t4251 = qd4 * t4157;
-    let t4252 = ::mmgen_runtime::__private::mul_add!(qd3, t4157, t4251);
+    let t4252 = mul_add!(qd3, t4157, t4251);
     let t4253 = qd6 * t4220;
-    let t4254 = ::mmgen_runtime::__private::mul_add!(qd8, t4200, t4253);
+    let t4254 = mul_add!(qd8, t4200, t4253);
     let t4255 = qd7 * t4250;
-    let t4256 = ::mmgen_runtime::__private::mul_add!(qd5, t4232, t4255);
+    let t4256 = mul_add!(qd5, t4232, t4255);
     let t4257 = t4254 - t4252;
     let t4258 = t4256 + t4257;
     let t4259 = 0.125 * t4258;
-    let t4260 = ::mmgen_runtime::__private::mul_add!(0.5, t2424, t2440);
-    let t4261 = ::mmgen_runtime::__private::mul_add!(2.0, t2448, t4260);
-    let t4262 = ::mmgen_runtime::__private::mul_add!(0.5, t1104, t2382);
-    let t4263 = ::mmgen_runtime::__private::mul_add!(2.0, t2393, t4262);
-    let t4264 = ::mmgen_runtime::__private::mul_add!(0.5, t2742, t2746);
-    let t4265 = ::mmgen_runtime::__private::mul_add!(2.0, t2748, t4264);
-    let t4266 = ::mmgen_runtime::__private::mul_add!(0.5, t2884, t2891);
-    let t4267 = ::mmgen_runtime::__private::mul_add!(2.0, t2895, t4266);
-    let t4268 = ::mmgen_runtime::__private::mul_add!(0.5, t2623, t2626);
-    let t4269 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1538, t4268);
-    let t4270 = ::mmgen_runtime::__private::mul_add!(0.5, t2985, t2995);
-    let t4271 = ::mmgen_runtime::__private::mul_add!(2.0, t2997, t4270);
+    let t4260 = mul_add!(0.5, t2424, t2440);
+    let t4261 = mul_add!(2.0, t2448, t4260);
+    let t4262 = mul_add!(0.5, t1104, t2382);
+    let t4263 = mul_add!(2.0, t2393, t4262);
+    let t4264 = mul_add!(0.5, t2742, t2746);
+    let t4265 = mul_add!(2.0, t2748, t4264);
+    let t4266 = mul_add!(0.5, t2884, t2891);
+    let t4267 = mul_add!(2.0, t2895, t4266);
+    let t4268 = mul_add!(0.5, t2623, t2626);
+    let t4269 = mul_add!(- 2.0, t1538, t4268);
+    let t4270 = mul_add!(0.5, t2985, t2995);
+    let t4271 = mul_add!(2.0, t2997, t4270);
     let t4272 = qd4 * t4261;
-    let t4273 = ::mmgen_runtime::__private::mul_add!(qd3, t4261, t4272);
+    let t4273 = mul_add!(qd3, t4261, t4272);
     let t4274 = qd6 * t4265;
-    let t4275 = ::mmgen_runtime::__private::mul_add!(qd9, t4263, t4274);
+    let t4275 = mul_add!(qd9, t4263, t4274);
     let t4276 = qd5 * t4269;
-    let t4277 = ::mmgen_runtime::__private::mul_add!(qd7, t4267, t4276);
+    let t4277 = mul_add!(qd7, t4267, t4276);
     let t4278 = t4275 - t4273;
-    let t4279 = ::mmgen_runtime::__private::mul_add!(qd8, t4271, t4277);
+    let t4279 = mul_add!(qd8, t4271, t4277);
     let t4280 = t4278 + t4279;
     let t4281 = 0.0625 * t4280;
     let t4282 = s5 * qd5;
     let t4283 = -t4282;
     let t4284 = qd6 * t3628;
-    let t4285 = ::mmgen_runtime::__private::mul_add!(- qd5, t3563, t4284);
+    let t4285 = mul_add!(- qd5, t3563, t4284);
     let t4286 = 0.5 * t4285;
     let t4287 = -t4286;
     let t4288 = t3038 - t3064;
     let t4289 = t3669 + t4288;
-    let t4290 = ::mmgen_runtime::__private::mul_add!(2.0, t3527, t4289);
+    let t4290 = mul_add!(2.0, t3527, t4289);
     let t4291 = t3222 - t3248;
-    let t4292 = ::mmgen_runtime::__private::mul_add!(2.0, t4291, t3361);
+    let t4292 = mul_add!(2.0, t4291, t3361);
     let t4293 = t3522 + t4288;
     let t4294 = qd7 * t4292;
-    let t4295 = ::mmgen_runtime::__private::mul_add!(- qd5, t4290, t4294);
-    let t4296 = ::mmgen_runtime::__private::mul_add!(qd6, t4293, t4295);
+    let t4295 = mul_add!(- qd5, t4290, t4294);
+    let t4296 = mul_add!(qd6, t4293, t4295);
     let t4297 = 0.25 * t4296;
     let t4298 = t3044 - t3054;
     let t4299 = t3070 - t3080;
@@ -17917,7 +17916,7 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t4309 = t4305 + t4306;
     let t4310 = t4307 - t4308;
     let t4311 = t4309 + t4310;
-    let t4312 = ::mmgen_runtime::__private::mul_add!(2.0, t4311, t4304);
+    let t4312 = mul_add!(2.0, t4311, t4304);
     let t4313 = t3044 + t3054;
     let t4314 = t3070 + t3080;
     let t4315 = t3102 + t3112;
@@ -17932,41 +17931,41 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t4324 = t4320 + t4321;
     let t4325 = t4323 - t4322;
     let t4326 = t4324 + t4325;
-    let t4327 = ::mmgen_runtime::__private::mul_add!(2.0, t4326, t4319);
+    let t4327 = mul_add!(2.0, t4326, t4319);
     let t4328 = t3112 - t3102;
     let t4329 = t3138 - t3128;
     let t4330 = t4328 + t4329;
     let t4331 = t4302 + t4330;
     let t4332 = t4305 + t4308;
-    let t4333 = ::mmgen_runtime::__private::mul_add!(2.0, t4332, t4331);
+    let t4333 = mul_add!(2.0, t4332, t4331);
     let t4334 = t3080 - t3070;
     let t4335 = t4298 + t4334;
     let t4336 = t4300 + t4329;
     let t4337 = t4335 + t4336;
     let t4338 = t3254 - t3264;
     let t4339 = t4306 + t4338;
-    let t4340 = ::mmgen_runtime::__private::mul_add!(2.0, t4339, t4337);
+    let t4340 = mul_add!(2.0, t4339, t4337);
     let t4341 = qd8 * t4327;
-    let t4342 = ::mmgen_runtime::__private::mul_add!(- qd5, t4312, t4341);
+    let t4342 = mul_add!(- qd5, t4312, t4341);
     let t4343 = qd7 * t4340;
-    let t4344 = ::mmgen_runtime::__private::mul_add!(qd6, t4333, t4343);
+    let t4344 = mul_add!(qd6, t4333, t4343);
     let t4345 = t4342 + t4344;
     let t4346 = 0.125 * t4345;
     let t4347 = -t4346;
-    let t4348 = ::mmgen_runtime::__private::mul_add!(0.5, t3419, t3457);
-    let t4349 = ::mmgen_runtime::__private::mul_add!(2.0, t3483, t4348);
-    let t4350 = ::mmgen_runtime::__private::mul_add!(0.5, t3161, t3335);
-    let t4351 = ::mmgen_runtime::__private::mul_add!(2.0, t3380, t4350);
-    let t4352 = ::mmgen_runtime::__private::mul_add!(0.5, t3740, t3751);
-    let t4353 = ::mmgen_runtime::__private::mul_add!(2.0, t3758, t4352);
-    let t4354 = ::mmgen_runtime::__private::mul_add!(0.5, t3644, t3651);
-    let t4355 = ::mmgen_runtime::__private::mul_add!(0.5, t3815, t3831);
+    let t4348 = mul_add!(0.5, t3419, t3457);
+    let t4349 = mul_add!(2.0, t3483, t4348);
+    let t4350 = mul_add!(0.5, t3161, t3335);
+    let t4351 = mul_add!(2.0, t3380, t4350);
+    let t4352 = mul_add!(0.5, t3740, t3751);
+    let t4353 = mul_add!(2.0, t3758, t4352);
+    let t4354 = mul_add!(0.5, t3644, t3651);
+    let t4355 = mul_add!(0.5, t3815, t3831);
     let t4356 = qd9 * t4351;
-    let t4357 = ::mmgen_runtime::__private::mul_add!(- qd5, t4349, t4356);
+    let t4357 = mul_add!(- qd5, t4349, t4356);
     let t4358 = qd6 * t4354;
-    let t4359 = ::mmgen_runtime::__private::mul_add!(qd7, t4353, t4358);
+    let t4359 = mul_add!(qd7, t4353, t4358);
     let t4360 = t4357 + t4359;
-    let t4361 = ::mmgen_runtime::__private::mul_add!(qd8, t4355, t4360);
+    let t4361 = mul_add!(qd8, t4355, t4360);
     let t4362 = 0.125 * t4361;
     let t4363 = -t4362;
     [
@@ -18287,21 +18286,21 @@ impl State {
         let t266 = t264 + t265;
         let t267 = self.s3_4_5 - self.s3_4_m5;
         let t268 = t61 * 0.6079545454545454;
-        let t269 = ::mmgen_runtime::__private::mul_add!(t30, 0.5, t268);
-        let t270 = ::mmgen_runtime::__private::mul_add!(t187, 1.2159090909090908, t124);
+        let t269 = mul_add!(t30, 0.5, t268);
+        let t270 = mul_add!(t187, 1.2159090909090908, t124);
         let t271 = t217 * 2.0;
-        let t272 = ::mmgen_runtime::__private::mul_add!(- t194, 1.875, t271);
+        let t272 = mul_add!(- t194, 1.875, t271);
         let t273 = t251 * 3.75;
-        let t274 = ::mmgen_runtime::__private::mul_add!(t240, 2.4318181818181817, t273);
+        let t274 = mul_add!(t240, 2.4318181818181817, t273);
         let t275 = t259 * 8.727272727272727;
-        let t276 = ::mmgen_runtime::__private::mul_add!(t252, 7.5, t275);
+        let t276 = mul_add!(t252, 7.5, t275);
         let t277 = t267 * 28.727272727272727;
-        let t278 = ::mmgen_runtime::__private::mul_add!(t266, 17.454545454545453, t277);
+        let t278 = mul_add!(t266, 17.454545454545453, t277);
         let t279 = t269 + t270;
         let t280 = t272 + t274;
         let t281 = t276 + t278;
         let t282 = t279 + t280;
-        let t283 = ::mmgen_runtime::__private::mul_add!(q1, 181.8181818181818, t281);
+        let t283 = mul_add!(q1, 181.8181818181818, t281);
         let t284 = t282 + t283;
         let t285 = t284 * 0.0055;
         let t286 = self.s3_4_m5_m6_m7_m8_m9 + self.s3_4_m5_m6_m7_m8_9;
@@ -18573,23 +18572,21 @@ impl State {
         let t552 = t550 + t551;
         let t553 = self.c3_4_m5 - self.c3_4_5;
         let t554 = 0.5 * t347;
-        let t555 = ::mmgen_runtime::__private::mul_add!(t316, 0.411214953271028, t554);
-        let t556 = ::mmgen_runtime::__private::mul_add!(t410, 0.822429906542056, t473);
+        let t555 = mul_add!(t316, 0.411214953271028, t554);
+        let t556 = mul_add!(t410, 0.822429906542056, t473);
         let t557 = t503 * 1.644859813084112;
-        let t558 = ::mmgen_runtime::__private::mul_add!(
-            - t480, 1.5420560747663552, t557
-        );
+        let t558 = mul_add!(- t480, 1.5420560747663552, t557);
         let t559 = t537 * 3.0841121495327104;
-        let t560 = ::mmgen_runtime::__private::mul_add!(2.0, t526, t559);
+        let t560 = mul_add!(2.0, t526, t559);
         let t561 = t545 * 7.177570093457944;
-        let t562 = ::mmgen_runtime::__private::mul_add!(t538, 6.168224299065421, t561);
+        let t562 = mul_add!(t538, 6.168224299065421, t561);
         let t563 = t553 * 23.626168224299064;
-        let t564 = ::mmgen_runtime::__private::mul_add!(t552, 14.355140186915888, t563);
+        let t564 = mul_add!(t552, 14.355140186915888, t563);
         let t565 = t555 + t556;
         let t566 = t558 + t560;
         let t567 = t562 + t564;
         let t568 = t565 + t566;
-        let t569 = ::mmgen_runtime::__private::mul_add!(q2, 149.53271028037383, t567);
+        let t569 = mul_add!(q2, 149.53271028037383, t567);
         let t570 = t568 + t569;
         let t571 = t570 * 0.0066875;
         let t572 = self.s5_m6_m7_m8_m9 + self.s5_m6_m7_m8_9;
@@ -18685,17 +18682,15 @@ impl State {
         let t662 = t660 + t661;
         let t663 = self.c5_m7 + self.c5_7;
         let t664 = 0.5 * t601;
-        let t665 = ::mmgen_runtime::__private::mul_add!(- 0.411214953271028, t586, t664);
-        let t666 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t624, t647);
+        let t665 = mul_add!(- 0.411214953271028, t586, t664);
+        let t666 = mul_add!(0.822429906542056, t624, t647);
         let t667 = 1.644859813084112 * t653;
-        let t668 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t650, t667);
+        let t668 = mul_add!(1.5420560747663552, t650, t667);
         let t669 = 3.0841121495327104 * t659;
-        let t670 = ::mmgen_runtime::__private::mul_add!(- 2.0, t656, t669);
+        let t670 = mul_add!(- 2.0, t656, t669);
         let t671 = 14.355140186915888 * t663;
-        let t672 = ::mmgen_runtime::__private::mul_add!(7.177570093457944, t662, t671);
-        let t673 = ::mmgen_runtime::__private::mul_add!(
-            23.626168224299064, self.c5, 54.80373831775701
-        );
+        let t672 = mul_add!(7.177570093457944, t662, t671);
+        let t673 = mul_add!(23.626168224299064, self.c5, 54.80373831775701);
         let t674 = t665 + t666;
         let t675 = t668 + t670;
         let t676 = t672 + t673;
@@ -19032,9 +19027,9 @@ impl State {
         let t321 = t317 + t318;
         let t322 = t319 + t320;
         let t323 = t321 + t322;
-        let t324 = ::mmgen_runtime::__private::mul_add!(t62, 0.5, t221);
+        let t324 = mul_add!(t62, 0.5, t221);
         let t325 = t323 * 4.0;
-        let t326 = ::mmgen_runtime::__private::mul_add!(t316, 2.0, t325);
+        let t326 = mul_add!(t316, 2.0, t325);
         let t327 = t324 + t326;
         let t328 = t327 * 0.03125;
         let t329 = self.s3_4_m5_m6_m7_m8_m9_m10 - self.s3_4_m5_m6_m7_m8_m9_10;
@@ -19361,9 +19356,9 @@ impl State {
         let t650 = t646 + t647;
         let t651 = t648 + t649;
         let t652 = t650 + t651;
-        let t653 = ::mmgen_runtime::__private::mul_add!(0.5, t391, t550);
+        let t653 = mul_add!(0.5, t391, t550);
         let t654 = 4.0 * t652;
-        let t655 = ::mmgen_runtime::__private::mul_add!(2.0, t645, t654);
+        let t655 = mul_add!(2.0, t645, t654);
         let t656 = t653 + t655;
         let t657 = 0.03125 * t656;
         let t658 = self.s3_4_m5_m6_m7_m8_m9 - self.s3_4_m5_m6_m7_m8_9;
@@ -19483,8 +19478,8 @@ impl State {
         let t772 = t768 + t769;
         let t773 = t770 + t771;
         let t774 = t772 + t773;
-        let t775 = ::mmgen_runtime::__private::mul_add!(0.5, t688, t751);
-        let t776 = ::mmgen_runtime::__private::mul_add!(2.0, t774, t775);
+        let t775 = mul_add!(0.5, t688, t751);
+        let t776 = mul_add!(2.0, t774, t775);
         let t777 = t776 * 0.0625;
         let t778 = -t777;
         let t779 = self.s3_4_m5_m6_m7_m8_m9_m10 + self.s3_4_m5_m6_m7_m8_m9_10;
@@ -19811,9 +19806,9 @@ impl State {
         let t1100 = t1096 + t1097;
         let t1101 = t1098 + t1099;
         let t1102 = t1100 + t1101;
-        let t1103 = ::mmgen_runtime::__private::mul_add!(0.5, t841, t1000);
+        let t1103 = mul_add!(0.5, t841, t1000);
         let t1104 = 4.0 * t1102;
-        let t1105 = ::mmgen_runtime::__private::mul_add!(2.0, t1095, t1104);
+        let t1105 = mul_add!(2.0, t1095, t1104);
         let t1106 = t1103 + t1105;
         let t1107 = 0.03125 * t1106;
         let t1108 = self.c3_4_m5_m6_m7_m8_m9_m10 - self.c3_4_m5_m6_m7_m8_m9_10;
@@ -20140,9 +20135,9 @@ impl State {
         let t1429 = t1425 + t1426;
         let t1430 = t1427 + t1428;
         let t1431 = t1429 + t1430;
-        let t1432 = ::mmgen_runtime::__private::mul_add!(0.5, t1170, t1329);
+        let t1432 = mul_add!(0.5, t1170, t1329);
         let t1433 = 4.0 * t1431;
-        let t1434 = ::mmgen_runtime::__private::mul_add!(2.0, t1424, t1433);
+        let t1434 = mul_add!(2.0, t1424, t1433);
         let t1435 = t1432 + t1434;
         let t1436 = 0.03125 * t1435;
         let t1437 = -t1436;
@@ -20263,8 +20258,8 @@ impl State {
         let t1552 = t1548 + t1549;
         let t1553 = t1550 + t1551;
         let t1554 = t1552 + t1553;
-        let t1555 = ::mmgen_runtime::__private::mul_add!(0.5, t1468, t1531);
-        let t1556 = ::mmgen_runtime::__private::mul_add!(2.0, t1554, t1555);
+        let t1555 = mul_add!(0.5, t1468, t1531);
+        let t1556 = mul_add!(2.0, t1554, t1555);
         let t1557 = 0.0625 * t1556;
         let t1558 = self.s5_m6_m7_m8_m9_m10 + self.s5_m6_m7_m8_m9_10;
         let t1559 = self.s5_m6_m7_m8_9_m10 + self.s5_m6_m7_m8_9_10;
@@ -20383,8 +20378,8 @@ impl State {
         let t1672 = t1668 + t1669;
         let t1673 = t1670 + t1671;
         let t1674 = t1672 + t1673;
-        let t1675 = ::mmgen_runtime::__private::mul_add!(0.5, t1588, t1651);
-        let t1676 = ::mmgen_runtime::__private::mul_add!(2.0, t1674, t1675);
+        let t1675 = mul_add!(0.5, t1588, t1651);
+        let t1676 = mul_add!(2.0, t1674, t1675);
         let t1677 = 0.0625 * t1676;
         let t1678 = -t1677;
         let t1679 = self.c5_m6_m7_m8_m9_m10 - self.c5_m6_m7_m8_m9_10;
@@ -20504,8 +20499,8 @@ impl State {
         let t1793 = t1789 + t1790;
         let t1794 = t1791 + t1792;
         let t1795 = t1793 + t1794;
-        let t1796 = ::mmgen_runtime::__private::mul_add!(0.5, t1709, t1772);
-        let t1797 = ::mmgen_runtime::__private::mul_add!(2.0, t1795, t1796);
+        let t1796 = mul_add!(0.5, t1709, t1772);
+        let t1797 = mul_add!(2.0, t1795, t1796);
         let t1798 = 0.0625 * t1797;
         let t1799 = self.c5_m6_m7_m8_m9 - self.c5_m6_m7_m8_9;
         let t1800 = self.c5_m6_m7_8_m9 - self.c5_m6_m7_8_9;
@@ -20548,8 +20543,8 @@ impl State {
         let t1837 = self.c5_m7_m9 + self.c5_m7_9;
         let t1838 = self.c5_7_m9 + self.c5_7_9;
         let t1839 = t1837 + t1838;
-        let t1840 = ::mmgen_runtime::__private::mul_add!(0.5, t1813, t1836);
-        let t1841 = ::mmgen_runtime::__private::mul_add!(2.0, t1839, t1840);
+        let t1840 = mul_add!(0.5, t1813, t1836);
+        let t1841 = mul_add!(2.0, t1839, t1840);
         let t1842 = t1841 * 0.125;
         let t1843 = -t1842;
         [[t328, t657, t778], [t1107, t1437, t1557], [t1678, t1798, t1843]]
@@ -20830,17 +20825,15 @@ impl State {
         let t267 = t264 - t265;
         let t268 = t266 + t267;
         let t269 = self.c3_4_m5 - self.c3_4_5;
-        let t270 = ::mmgen_runtime::__private::mul_add!(t30, 0.411214953271028, t62);
-        let t271 = ::mmgen_runtime::__private::mul_add!(t125, 0.822429906542056, t188);
+        let t270 = mul_add!(t30, 0.411214953271028, t62);
+        let t271 = mul_add!(t125, 0.822429906542056, t188);
         let t272 = t218 * 1.644859813084112;
-        let t273 = ::mmgen_runtime::__private::mul_add!(
-            - t195, 1.5420560747663552, t272
-        );
-        let t274 = ::mmgen_runtime::__private::mul_add!(t253, 3.0841121495327104, t242);
+        let t273 = mul_add!(- t195, 1.5420560747663552, t272);
+        let t274 = mul_add!(t253, 3.0841121495327104, t242);
         let t275 = t261 * 7.177570093457944;
-        let t276 = ::mmgen_runtime::__private::mul_add!(t254, 6.168224299065421, t275);
+        let t276 = mul_add!(t254, 6.168224299065421, t275);
         let t277 = t269 * 23.626168224299064;
-        let t278 = ::mmgen_runtime::__private::mul_add!(t268, 14.355140186915888, t277);
+        let t278 = mul_add!(t268, 14.355140186915888, t277);
         let t279 = t270 + t271;
         let t280 = t273 + t274;
         let t281 = t276 + t278;
@@ -20917,17 +20910,17 @@ impl State {
         let t352 = t262 + t265;
         let t353 = self.c3_4_m5 + self.c3_4_5;
         let t354 = 0.5 * t302;
-        let t355 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t286, t354);
-        let t356 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t317, t338);
+        let t355 = mul_add!(0.411214953271028, t286, t354);
+        let t356 = mul_add!(0.822429906542056, t317, t338);
         let t357 = 1.644859813084112 * t343;
-        let t358 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t339, t357);
+        let t358 = mul_add!(1.5420560747663552, t339, t357);
         let t359 = 3.0841121495327104 * t347;
-        let t360 = ::mmgen_runtime::__private::mul_add!(- 2.0, t344, t359);
+        let t360 = mul_add!(- 2.0, t344, t359);
         let t361 = 14.355140186915888 * t352;
-        let t362 = ::mmgen_runtime::__private::mul_add!(7.177570093457944, t351, t361);
+        let t362 = mul_add!(7.177570093457944, t351, t361);
         let t363 = t355 + t356;
         let t364 = t358 + t360;
-        let t365 = ::mmgen_runtime::__private::mul_add!(23.626168224299064, t353, t362);
+        let t365 = mul_add!(23.626168224299064, t353, t362);
         let t366 = t363 + t364;
         let t367 = t365 + t366;
         let t368 = 0.0066875 * t367;
@@ -21001,17 +20994,17 @@ impl State {
         let t436 = self.c3_4_6_m7 - self.c3_4_6_7;
         let t437 = t263 + t436;
         let t438 = 0.5 * t381;
-        let t439 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t371, t438);
-        let t440 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t391, t408);
+        let t439 = mul_add!(0.411214953271028, t371, t438);
+        let t440 = mul_add!(0.822429906542056, t391, t408);
         let t441 = 1.644859813084112 * t418;
-        let t442 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t411, t441);
+        let t442 = mul_add!(1.5420560747663552, t411, t441);
         let t443 = 3.0841121495327104 * t430;
-        let t444 = ::mmgen_runtime::__private::mul_add!(2.0, t425, t443);
+        let t444 = mul_add!(2.0, t425, t443);
         let t445 = 7.177570093457944 * t435;
-        let t446 = ::mmgen_runtime::__private::mul_add!(- 6.168224299065421, t431, t445);
+        let t446 = mul_add!(- 6.168224299065421, t431, t445);
         let t447 = t439 + t440;
         let t448 = t442 + t444;
-        let t449 = ::mmgen_runtime::__private::mul_add!(14.355140186915888, t437, t446);
+        let t449 = mul_add!(14.355140186915888, t437, t446);
         let t450 = t447 + t448;
         let t451 = t449 + t450;
         let t452 = 0.0066875 * t451;
@@ -21114,14 +21107,14 @@ impl State {
         let t549 = t547 - t546;
         let t550 = t548 + t549;
         let t551 = 0.5 * t469;
-        let t552 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t459, t551);
-        let t553 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t485, t506);
+        let t552 = mul_add!(0.411214953271028, t459, t551);
+        let t553 = mul_add!(0.822429906542056, t485, t506);
         let t554 = 1.644859813084112 * t522;
-        let t555 = ::mmgen_runtime::__private::mul_add!(1.5420560747663552, t513, t554);
+        let t555 = mul_add!(1.5420560747663552, t513, t554);
         let t556 = 3.0841121495327104 * t536;
-        let t557 = ::mmgen_runtime::__private::mul_add!(2.0, t529, t556);
+        let t557 = mul_add!(2.0, t529, t556);
         let t558 = 14.355140186915888 * t550;
-        let t559 = ::mmgen_runtime::__private::mul_add!(- 7.177570093457944, t543, t558);
+        let t559 = mul_add!(- 7.177570093457944, t543, t558);
         let t560 = t552 + t553;
         let t561 = t555 + t557;
         let t562 = t560 + t561;
@@ -21215,10 +21208,10 @@ impl State {
         let t650 = t226 + t420;
         let t651 = t649 + t650;
         let t652 = 0.5 * t595;
-        let t653 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t579, t652);
-        let t654 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t618, t644);
+        let t653 = mul_add!(0.411214953271028, t579, t652);
+        let t654 = mul_add!(0.822429906542056, t618, t644);
         let t655 = 2.0 * t651;
-        let t656 = ::mmgen_runtime::__private::mul_add!(- 1.644859813084112, t647, t655);
+        let t656 = mul_add!(- 1.644859813084112, t647, t655);
         let t657 = t653 + t654;
         let t658 = t656 + t657;
         let t659 = 0.0066875 * t658;
@@ -21458,9 +21451,9 @@ impl State {
         let t893 = t890 + t891;
         let t894 = t892 + t893;
         let t895 = 2.0 * t894;
-        let t896 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t690, t722);
-        let t897 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t785, t848);
-        let t898 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t871, t895);
+        let t896 = mul_add!(0.411214953271028, t690, t722);
+        let t897 = mul_add!(0.822429906542056, t785, t848);
+        let t898 = mul_add!(1.644859813084112, t871, t895);
         let t899 = t896 + t897;
         let t900 = t898 + t899;
         let t901 = 0.0066875 * t900;
@@ -21586,19 +21579,15 @@ impl State {
         let t1021 = t533 + t1019;
         let t1022 = t1020 + t1021;
         let t1023 = self.s3_4_5 - self.s3_4_m5;
-        let t1024 = ::mmgen_runtime::__private::mul_add!(t932, 0.6079545454545454, t722);
-        let t1025 = ::mmgen_runtime::__private::mul_add!(t987, 1.2159090909090908, t848);
-        let t1026 = ::mmgen_runtime::__private::mul_add!(- t543, 1.875, t895);
+        let t1024 = mul_add!(t932, 0.6079545454545454, t722);
+        let t1025 = mul_add!(t987, 1.2159090909090908, t848);
+        let t1026 = mul_add!(- t543, 1.875, t895);
         let t1027 = t1009 * 3.75;
-        let t1028 = ::mmgen_runtime::__private::mul_add!(
-            t1000, 2.4318181818181817, t1027
-        );
+        let t1028 = mul_add!(t1000, 2.4318181818181817, t1027);
         let t1029 = t1017 * 8.727272727272727;
-        let t1030 = ::mmgen_runtime::__private::mul_add!(t1010, 7.5, t1029);
+        let t1030 = mul_add!(t1010, 7.5, t1029);
         let t1031 = t1023 * 28.727272727272727;
-        let t1032 = ::mmgen_runtime::__private::mul_add!(
-            t1022, 17.454545454545453, t1031
-        );
+        let t1032 = mul_add!(t1022, 17.454545454545453, t1031);
         let t1033 = t1024 + t1025;
         let t1034 = t1026 + t1028;
         let t1035 = t1030 + t1032;
@@ -21638,25 +21627,17 @@ impl State {
         let t1069 = t530 + t533;
         let t1070 = self.s3_4_m5 + self.s3_4_5;
         let t1071 = 0.6079545454545454 * t1040;
-        let t1072 = ::mmgen_runtime::__private::mul_add!(0.5, t1039, t1071);
-        let t1073 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1058, t1055
-        );
+        let t1072 = mul_add!(0.5, t1039, t1071);
+        let t1073 = mul_add!(1.2159090909090908, t1058, t1055);
         let t1074 = 2.0 * t1063;
-        let t1075 = ::mmgen_runtime::__private::mul_add!(1.875, t1059, t1074);
+        let t1075 = mul_add!(1.875, t1059, t1074);
         let t1076 = 3.75 * t1067;
-        let t1077 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t1064, t1076
-        );
+        let t1077 = mul_add!(2.4318181818181817, t1064, t1076);
         let t1078 = 8.727272727272727 * t1068;
-        let t1079 = ::mmgen_runtime::__private::mul_add!(
-            - 17.454545454545453, t1069, t1078
-        );
+        let t1079 = mul_add!(- 17.454545454545453, t1069, t1078);
         let t1080 = t1072 + t1073;
         let t1081 = t1075 + t1077;
-        let t1082 = ::mmgen_runtime::__private::mul_add!(
-            - 28.727272727272727, t1070, t1079
-        );
+        let t1082 = mul_add!(- 28.727272727272727, t1070, t1079);
         let t1083 = t1080 + t1081;
         let t1084 = t1082 + t1083;
         let t1085 = 0.0055 * t1084;
@@ -21706,23 +21687,17 @@ impl State {
         let t1129 = t1127 + t1128;
         let t1130 = t532 + t1018;
         let t1131 = 0.6079545454545454 * t1092;
-        let t1132 = ::mmgen_runtime::__private::mul_add!(0.5, t1089, t1131);
-        let t1133 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1107, t1102
-        );
+        let t1132 = mul_add!(0.5, t1089, t1131);
+        let t1133 = mul_add!(1.2159090909090908, t1107, t1102);
         let t1134 = 2.0 * t1117;
-        let t1135 = ::mmgen_runtime::__private::mul_add!(1.875, t1110, t1134);
+        let t1135 = mul_add!(1.875, t1110, t1134);
         let t1136 = 3.75 * t1125;
-        let t1137 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t1120, t1136
-        );
+        let t1137 = mul_add!(2.4318181818181817, t1120, t1136);
         let t1138 = 8.727272727272727 * t1129;
-        let t1139 = ::mmgen_runtime::__private::mul_add!(- 7.5, t1126, t1138);
+        let t1139 = mul_add!(- 7.5, t1126, t1138);
         let t1140 = t1132 + t1133;
         let t1141 = t1135 + t1137;
-        let t1142 = ::mmgen_runtime::__private::mul_add!(
-            17.454545454545453, t1130, t1139
-        );
+        let t1142 = mul_add!(17.454545454545453, t1130, t1139);
         let t1143 = t1140 + t1141;
         let t1144 = t1142 + t1143;
         let t1145 = 0.0055 * t1144;
@@ -21794,18 +21769,14 @@ impl State {
         let t1211 = t246 + t1209;
         let t1212 = t1210 + t1211;
         let t1213 = 0.6079545454545454 * t1160;
-        let t1214 = ::mmgen_runtime::__private::mul_add!(0.5, t1153, t1213);
-        let t1215 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1191, t1176
-        );
+        let t1214 = mul_add!(0.5, t1153, t1213);
+        let t1215 = mul_add!(1.2159090909090908, t1191, t1176);
         let t1216 = 2.0 * t1200;
-        let t1217 = ::mmgen_runtime::__private::mul_add!(t261, 1.875, t1216);
+        let t1217 = mul_add!(t261, 1.875, t1216);
         let t1218 = t268 * 3.75;
-        let t1219 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t1207, t1218
-        );
+        let t1219 = mul_add!(2.4318181818181817, t1207, t1218);
         let t1220 = 17.454545454545453 * t1212;
-        let t1221 = ::mmgen_runtime::__private::mul_add!(t195, 8.727272727272727, t1220);
+        let t1221 = mul_add!(t195, 8.727272727272727, t1220);
         let t1222 = t1214 + t1215;
         let t1223 = t1217 + t1219;
         let t1224 = t1222 + t1223;
@@ -21895,12 +21866,10 @@ impl State {
         let t1308 = t857 + t990;
         let t1309 = t1307 + t1308;
         let t1310 = 0.6079545454545454 * t1257;
-        let t1311 = ::mmgen_runtime::__private::mul_add!(0.5, t1242, t1310);
-        let t1312 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1303, t1280
-        );
+        let t1311 = mul_add!(0.5, t1242, t1310);
+        let t1312 = mul_add!(1.2159090909090908, t1303, t1280);
         let t1313 = 2.4318181818181817 * t1309;
-        let t1314 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1306, t1313);
+        let t1314 = mul_add!(- 2.0, t1306, t1313);
         let t1315 = t1311 + t1312;
         let t1316 = t1314 + t1315;
         let t1317 = 0.0055 * t1316;
@@ -21926,13 +21895,9 @@ impl State {
         let t1337 = t342 + t415;
         let t1338 = t1335 + t1336;
         let t1339 = t1337 + t1338;
-        let t1340 = ::mmgen_runtime::__private::mul_add!(- t30, 0.6079545454545454, t62);
-        let t1341 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1329, t188
-        );
-        let t1342 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t1339, t242
-        );
+        let t1340 = mul_add!(- t30, 0.6079545454545454, t62);
+        let t1341 = mul_add!(1.2159090909090908, t1329, t188);
+        let t1342 = mul_add!(2.4318181818181817, t1339, t242);
         let t1343 = t1340 + t1341;
         let t1344 = t1342 + t1343;
         let t1345 = 0.0055 * t1344;
@@ -22030,25 +21995,17 @@ impl State {
         let t1437 = t1435 + t1436;
         let t1438 = self.s5_m7 + self.s5_7;
         let t1439 = 0.6079545454545454 * t1376;
-        let t1440 = ::mmgen_runtime::__private::mul_add!(0.5, t1361, t1439);
-        let t1441 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1422, t1399
-        );
+        let t1440 = mul_add!(0.5, t1361, t1439);
+        let t1441 = mul_add!(1.2159090909090908, t1422, t1399);
         let t1442 = 2.0 * t1428;
-        let t1443 = ::mmgen_runtime::__private::mul_add!(- 1.875, t1425, t1442);
+        let t1443 = mul_add!(- 1.875, t1425, t1442);
         let t1444 = 3.75 * t1434;
-        let t1445 = ::mmgen_runtime::__private::mul_add!(
-            - 2.4318181818181817, t1431, t1444
-        );
+        let t1445 = mul_add!(- 2.4318181818181817, t1431, t1444);
         let t1446 = 17.454545454545453 * t1438;
-        let t1447 = ::mmgen_runtime::__private::mul_add!(
-            8.727272727272727, t1437, t1446
-        );
+        let t1447 = mul_add!(8.727272727272727, t1437, t1446);
         let t1448 = t1440 + t1441;
         let t1449 = t1443 + t1445;
-        let t1450 = ::mmgen_runtime::__private::mul_add!(
-            28.727272727272727, self.s5, t1447
-        );
+        let t1450 = mul_add!(28.727272727272727, self.s5, t1447);
         let t1451 = t1448 + t1449;
         let t1452 = t1450 + t1451;
         let t1453 = t1452 * 0.011;
@@ -22078,17 +22035,13 @@ impl State {
         let t1477 = self.c5_m6 - self.c5_6;
         let t1478 = self.s5_6_7 - self.s5_6_m7;
         let t1479 = t1435 + t1478;
-        let t1480 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1463, t1455
-        );
+        let t1480 = mul_add!(1.2159090909090908, t1463, t1455);
         let t1481 = 2.4318181818181817 * t1475;
-        let t1482 = ::mmgen_runtime::__private::mul_add!(2.0, t1469, t1481);
+        let t1482 = mul_add!(2.0, t1469, t1481);
         let t1483 = 7.5 * t1477;
-        let t1484 = ::mmgen_runtime::__private::mul_add!(3.75, t1476, t1483);
+        let t1484 = mul_add!(3.75, t1476, t1483);
         let t1485 = t1480 + t1482;
-        let t1486 = ::mmgen_runtime::__private::mul_add!(
-            17.454545454545453, t1479, t1484
-        );
+        let t1486 = mul_add!(17.454545454545453, t1479, t1484);
         let t1487 = t1485 + t1486;
         let t1488 = 0.0055 * t1487;
         let t1489 = t1355 - t1356;
@@ -22125,19 +22078,15 @@ impl State {
         let t1520 = self.s5_6_m7 + self.s5_6_7;
         let t1521 = t1519 + t1520;
         let t1522 = self.s5_m7 - self.s5_7;
-        let t1523 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1497, t1491
-        );
+        let t1523 = mul_add!(1.2159090909090908, t1497, t1491);
         let t1524 = 2.4318181818181817 * t1511;
-        let t1525 = ::mmgen_runtime::__private::mul_add!(2.0, t1503, t1524);
+        let t1525 = mul_add!(2.0, t1503, t1524);
         let t1526 = t1516 * 4.0;
-        let t1527 = ::mmgen_runtime::__private::mul_add!(3.75, t1514, t1526);
+        let t1527 = mul_add!(3.75, t1514, t1526);
         let t1528 = t1517 * 4.863636363636363;
-        let t1529 = ::mmgen_runtime::__private::mul_add!(- 7.5, t1518, t1528);
+        let t1529 = mul_add!(- 7.5, t1518, t1528);
         let t1530 = t1522 * 34.90909090909091;
-        let t1531 = ::mmgen_runtime::__private::mul_add!(
-            17.454545454545453, t1521, t1530
-        );
+        let t1531 = mul_add!(17.454545454545453, t1521, t1530);
         let t1532 = t1523 + t1525;
         let t1533 = t1527 + t1529;
         let t1534 = t1532 + t1533;
@@ -22174,11 +22123,9 @@ impl State {
         let t1565 = t1561 + t1562;
         let t1566 = t1563 + t1564;
         let t1567 = t1565 + t1566;
-        let t1568 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1551, t1543
-        );
+        let t1568 = mul_add!(1.2159090909090908, t1551, t1543);
         let t1569 = 2.4318181818181817 * t1567;
-        let t1570 = ::mmgen_runtime::__private::mul_add!(2.0, t1558, t1569);
+        let t1570 = mul_add!(2.0, t1558, t1569);
         let t1571 = t1568 + t1570;
         let t1572 = 0.0055 * t1571;
         let t1573 = self.c5_m6_m7_m8_m9 - self.c5_m6_m7_m8_9;
@@ -22265,15 +22212,9 @@ impl State {
         let t1654 = self.s5_m7_9 - self.s5_m7_m9;
         let t1655 = self.s5_7_9 - self.s5_7_m9;
         let t1656 = t1654 + t1655;
-        let t1657 = ::mmgen_runtime::__private::mul_add!(
-            - 0.6079545454545454, t1603, t1588
-        );
-        let t1658 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1649, t1626
-        );
-        let t1659 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t1656, t1653
-        );
+        let t1657 = mul_add!(- 0.6079545454545454, t1603, t1588);
+        let t1658 = mul_add!(1.2159090909090908, t1649, t1626);
+        let t1659 = mul_add!(2.4318181818181817, t1656, t1653);
         let t1660 = t1657 + t1658;
         let t1661 = t1659 + t1660;
         let t1662 = 0.011 * t1661;
@@ -22282,10 +22223,10 @@ impl State {
         let t1665 = 0.5 * t1664;
         let t1666 = -t1665;
         let t1667 = t426 + t427;
-        let t1668 = ::mmgen_runtime::__private::mul_add!(- 2.0, t431, t1667);
+        let t1668 = mul_add!(- 2.0, t431, t1667);
         let t1669 = t1668 * 0.25;
         let t1670 = -t1669;
-        let t1671 = ::mmgen_runtime::__private::mul_add!(2.0, t1022, t1017);
+        let t1671 = mul_add!(2.0, t1022, t1017);
         let t1672 = t1671 * 0.125;
         let t1673 = self.s3_4_m5_m6_m7_m8 - self.s3_4_m5_m6_m7_8;
         let t1674 = self.s3_4_m5_m6_7_m8 - self.s3_4_m5_m6_7_8;
@@ -22328,17 +22269,17 @@ impl State {
         let t1711 = self.s3_4_m6_m8 + self.s3_4_m6_8;
         let t1712 = self.s3_4_6_m8 + self.s3_4_6_8;
         let t1713 = t1711 + t1712;
-        let t1714 = ::mmgen_runtime::__private::mul_add!(0.5, t1687, t1710);
-        let t1715 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1713, t1714);
+        let t1714 = mul_add!(0.5, t1687, t1710);
+        let t1715 = mul_add!(- 2.0, t1713, t1714);
         let t1716 = 0.125 * t1715;
         let t1717 = -t1716;
-        let t1718 = ::mmgen_runtime::__private::mul_add!(0.5, t690, t785);
-        let t1719 = ::mmgen_runtime::__private::mul_add!(2.0, t871, t1718);
+        let t1718 = mul_add!(0.5, t690, t785);
+        let t1719 = mul_add!(2.0, t871, t1718);
         let t1720 = t1719 * 0.0625;
         let t1721 = -t1720;
         let t1722 = 0.5 * t269;
         let t1723 = t1121 + t1122;
-        let t1724 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1126, t1723);
+        let t1724 = mul_add!(- 2.0, t1126, t1723);
         let t1725 = 0.25 * t1724;
         let t1726 = self.c3_4_m5_m6_m7 - self.c3_4_m5_m6_7;
         let t1727 = t432 + t1726;
@@ -22347,7 +22288,7 @@ impl State {
         let t1730 = t1729 - t262;
         let t1731 = t265 + t436;
         let t1732 = t1730 + t1731;
-        let t1733 = ::mmgen_runtime::__private::mul_add!(2.0, t1732, t1728);
+        let t1733 = mul_add!(2.0, t1732, t1728);
         let t1734 = 0.125 * t1733;
         let t1735 = -t1734;
         let t1736 = self.c3_4_m5_m6_m7_m8 - self.c3_4_m5_m6_m7_8;
@@ -22391,8 +22332,8 @@ impl State {
         let t1774 = self.c3_4_m6_m8 + self.c3_4_m6_8;
         let t1775 = self.c3_4_6_m8 + self.c3_4_6_8;
         let t1776 = t1774 + t1775;
-        let t1777 = ::mmgen_runtime::__private::mul_add!(0.5, t1750, t1773);
-        let t1778 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1776, t1777);
+        let t1777 = mul_add!(0.5, t1750, t1773);
+        let t1778 = mul_add!(- 2.0, t1776, t1777);
         let t1779 = 0.125 * t1778;
         let t1780 = t62 + t188;
         let t1781 = t242 + t1780;
@@ -22402,7 +22343,7 @@ impl State {
         let t1785 = self.c5_m6_m7 - self.c5_m6_7;
         let t1786 = self.c5_6_m7 - self.c5_6_7;
         let t1787 = t1785 + t1786;
-        let t1788 = ::mmgen_runtime::__private::mul_add!(2.0, t1518, t1787);
+        let t1788 = mul_add!(2.0, t1518, t1787);
         let t1789 = 0.25 * t1788;
         let t1790 = self.c5_m6_m7_m8 - self.c5_m6_m7_8;
         let t1791 = self.c5_m6_7_m8 - self.c5_m6_7_8;
@@ -22418,7 +22359,7 @@ impl State {
         let t1801 = t1797 + t1798;
         let t1802 = t1799 - t1800;
         let t1803 = t1801 + t1802;
-        let t1804 = ::mmgen_runtime::__private::mul_add!(2.0, t1803, t1796);
+        let t1804 = mul_add!(2.0, t1803, t1796);
         let t1805 = 0.125 * t1804;
         let t1806 = -t1805;
         let t1807 = t1588 + t1626;
@@ -22714,11 +22655,11 @@ impl State {
         let t272 = t271 * 17.454545454545453;
         let t273 = self.s3_4_5 - self.s3_4_m5;
         let t274 = t273 * 28.727272727272727;
-        let t275 = ::mmgen_runtime::__private::mul_add!(t62, 0.6079545454545454, t31);
-        let t276 = ::mmgen_runtime::__private::mul_add!(t188, 1.2159090909090908, t125);
+        let t275 = mul_add!(t62, 0.6079545454545454, t31);
+        let t276 = mul_add!(t188, 1.2159090909090908, t125);
         let t277 = t220 - t196;
-        let t278 = ::mmgen_runtime::__private::mul_add!(t255, 3.75, t244);
-        let t279 = ::mmgen_runtime::__private::mul_add!(t256, 7.5, t264);
+        let t278 = mul_add!(t255, 3.75, t244);
+        let t279 = mul_add!(t256, 7.5, t264);
         let t280 = t272 + t274;
         let t281 = t275 + t276;
         let t282 = t277 + t278;
@@ -22962,11 +22903,9 @@ impl State {
         let t520 = t516 + t517;
         let t521 = t518 + t519;
         let t522 = t520 + t521;
-        let t523 = ::mmgen_runtime::__private::mul_add!(
-            - 0.6079545454545454, t349, t318
-        );
-        let t524 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t475, t412);
-        let t525 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t522, t499);
+        let t523 = mul_add!(- 0.6079545454545454, t349, t318);
+        let t524 = mul_add!(1.2159090909090908, t475, t412);
+        let t525 = mul_add!(2.4318181818181817, t522, t499);
         let t526 = t523 + t524;
         let t527 = t525 + t526;
         let t528 = t527 * qd9;
@@ -23090,13 +23029,13 @@ impl State {
         let t646 = t642 - t643;
         let t647 = t644 + t645;
         let t648 = t646 + t647;
-        let t649 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t555, t536);
-        let t650 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t601, t574);
-        let t651 = ::mmgen_runtime::__private::mul_add!(1.875, t608, t620);
+        let t649 = mul_add!(0.6079545454545454, t555, t536);
+        let t650 = mul_add!(1.2159090909090908, t601, t574);
+        let t651 = mul_add!(1.875, t608, t620);
         let t652 = 3.75 * t634;
-        let t653 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t627, t652);
+        let t653 = mul_add!(2.4318181818181817, t627, t652);
         let t654 = 17.454545454545453 * t648;
-        let t655 = ::mmgen_runtime::__private::mul_add!(8.727272727272727, t641, t654);
+        let t655 = mul_add!(8.727272727272727, t641, t654);
         let t656 = t649 + t650;
         let t657 = t651 + t653;
         let t658 = t656 + t657;
@@ -23179,16 +23118,16 @@ impl State {
         let t735 = t733 + t734;
         let t736 = self.s3_4_6_7 - self.s3_4_6_m7;
         let t737 = t266 + t736;
-        let t738 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t675, t664);
-        let t739 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t707, t688);
-        let t740 = ::mmgen_runtime::__private::mul_add!(1.875, t710, t717);
+        let t738 = mul_add!(0.6079545454545454, t675, t664);
+        let t739 = mul_add!(1.2159090909090908, t707, t688);
+        let t740 = mul_add!(1.875, t710, t717);
         let t741 = 3.75 * t729;
-        let t742 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t724, t741);
+        let t742 = mul_add!(2.4318181818181817, t724, t741);
         let t743 = 8.727272727272727 * t735;
-        let t744 = ::mmgen_runtime::__private::mul_add!(- 7.5, t730, t743);
+        let t744 = mul_add!(- 7.5, t730, t743);
         let t745 = t738 + t739;
         let t746 = t740 + t742;
-        let t747 = ::mmgen_runtime::__private::mul_add!(17.454545454545453, t737, t744);
+        let t747 = mul_add!(17.454545454545453, t737, t744);
         let t748 = t745 + t746;
         let t749 = t747 + t748;
         let t750 = t749 * qd6;
@@ -23236,20 +23175,16 @@ impl State {
         let t792 = t261 + t791;
         let t793 = t265 + t268;
         let t794 = self.s3_4_m5 + self.s3_4_5;
-        let t795 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t758, t752);
-        let t796 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t780, t767);
-        let t797 = ::mmgen_runtime::__private::mul_add!(1.875, t781, t785);
+        let t795 = mul_add!(0.6079545454545454, t758, t752);
+        let t796 = mul_add!(1.2159090909090908, t780, t767);
+        let t797 = mul_add!(1.875, t781, t785);
         let t798 = 3.75 * t789;
-        let t799 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t786, t798);
+        let t799 = mul_add!(2.4318181818181817, t786, t798);
         let t800 = 8.727272727272727 * t792;
-        let t801 = ::mmgen_runtime::__private::mul_add!(
-            - 17.454545454545453, t793, t800
-        );
+        let t801 = mul_add!(- 17.454545454545453, t793, t800);
         let t802 = t795 + t796;
         let t803 = t797 + t799;
-        let t804 = ::mmgen_runtime::__private::mul_add!(
-            - 28.727272727272727, t794, t801
-        );
+        let t804 = mul_add!(- 28.727272727272727, t794, t801);
         let t805 = t802 + t803;
         let t806 = t804 + t805;
         let t807 = t806 * qd5;
@@ -23342,22 +23277,20 @@ impl State {
         let t894 = t224 + t893;
         let t895 = t228 + t719;
         let t896 = t894 + t895;
-        let t897 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t839, t823);
-        let t898 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t888, t862);
-        let t899 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t896, - t892
-        );
+        let t897 = mul_add!(0.6079545454545454, t839, t823);
+        let t898 = mul_add!(1.2159090909090908, t888, t862);
+        let t899 = mul_add!(2.4318181818181817, t896, - t892);
         let t900 = t897 + t898;
         let t901 = t899 + t900;
         let t902 = t901 * qd8;
         let t903 = t285 * qd4;
-        let t904 = ::mmgen_runtime::__private::mul_add!(t286, qd3, t903);
+        let t904 = mul_add!(t286, qd3, t903);
         let t905 = t528 + t660;
         let t906 = t750 + t807;
         let t907 = t905 - t904;
         let t908 = t902 + t906;
         let t909 = t907 + t908;
-        let t910 = ::mmgen_runtime::__private::mul_add!(- t286, qd4, t528);
+        let t910 = mul_add!(- t286, qd4, t528);
         let t911 = t660 + t750;
         let t912 = t807 + t902;
         let t913 = t910 + t911;
@@ -23439,9 +23372,9 @@ impl State {
         let t989 = t513 + t514;
         let t990 = t987 + t988;
         let t991 = t989 + t990;
-        let t992 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t939, t936);
-        let t993 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t976, t961);
-        let t994 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t991, t984);
+        let t992 = mul_add!(0.6079545454545454, t939, t936);
+        let t993 = mul_add!(1.2159090909090908, t976, t961);
+        let t994 = mul_add!(2.4318181818181817, t991, t984);
         let t995 = t992 + t993;
         let t996 = t994 + t995;
         let t997 = self.c3_4_m5_m6_7_m8_9 - self.c3_4_m5_m6_7_m8_m9;
@@ -23524,15 +23457,9 @@ impl State {
         let t1074 = t1070 + t1071;
         let t1075 = t1072 + t1073;
         let t1076 = t1074 + t1075;
-        let t1077 = ::mmgen_runtime::__private::mul_add!(
-            0.6079545454545454, t1017, t1010
-        );
-        let t1078 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1058, t1041
-        );
-        let t1079 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t1076, t1066
-        );
+        let t1077 = mul_add!(0.6079545454545454, t1017, t1010);
+        let t1078 = mul_add!(1.2159090909090908, t1058, t1041);
+        let t1079 = mul_add!(2.4318181818181817, t1076, t1066);
         let t1080 = t1077 + t1078;
         let t1081 = t1079 + t1080;
         let t1082 = self.c3_4_5_m6_m7_m8_9 - self.c3_4_5_m6_m7_m8_m9;
@@ -23570,15 +23497,9 @@ impl State {
         let t1114 = self.s3_4_5_m7_m9 - self.s3_4_5_m7_9;
         let t1115 = t1069 + t1114;
         let t1116 = t512 + t1115;
-        let t1117 = ::mmgen_runtime::__private::mul_add!(
-            0.6079545454545454, t1089, t1088
-        );
-        let t1118 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1111, t1102
-        );
-        let t1119 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t1116, - t1113
-        );
+        let t1117 = mul_add!(0.6079545454545454, t1089, t1088);
+        let t1118 = mul_add!(1.2159090909090908, t1111, t1102);
+        let t1119 = mul_add!(2.4318181818181817, t1116, - t1113);
         let t1120 = t1117 + t1118;
         let t1121 = t1119 + t1120;
         let t1122 = self.c3_4_m5_m6_m7_8_9 - self.c3_4_m5_m6_m7_8_m9;
@@ -23670,23 +23591,17 @@ impl State {
         let t1208 = t503 + t504;
         let t1209 = t507 + t508;
         let t1210 = t1208 + t1209;
-        let t1211 = ::mmgen_runtime::__private::mul_add!(
-            0.6079545454545454, t1153, t1138
-        );
-        let t1212 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1202, t1179
-        );
-        let t1213 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t1210, t1207
-        );
+        let t1211 = mul_add!(0.6079545454545454, t1153, t1138);
+        let t1212 = mul_add!(1.2159090909090908, t1202, t1179);
+        let t1213 = mul_add!(2.4318181818181817, t1210, t1207);
         let t1214 = t1211 + t1212;
         let t1215 = t1213 + t1214;
         let t1216 = qd6 * t996;
-        let t1217 = ::mmgen_runtime::__private::mul_add!(qd9, t918, t1216);
+        let t1217 = mul_add!(qd9, t918, t1216);
         let t1218 = qd5 * t1121;
-        let t1219 = ::mmgen_runtime::__private::mul_add!(qd7, t1081, t1218);
+        let t1219 = mul_add!(qd7, t1081, t1218);
         let t1220 = t1217 + t1219;
-        let t1221 = ::mmgen_runtime::__private::mul_add!(qd8, t1215, t1220);
+        let t1221 = mul_add!(qd8, t1215, t1220);
         let t1222 = 2.0 * t1221;
         let t1223 = t63 + t66;
         let t1224 = t71 + t74;
@@ -23729,14 +23644,10 @@ impl State {
         let t1261 = t247 + t1259;
         let t1262 = t1260 - t248;
         let t1263 = t1261 + t1262;
-        let t1264 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1248, t1235
-        );
-        let t1265 = ::mmgen_runtime::__private::mul_add!(2.0, t1253, - t196);
+        let t1264 = mul_add!(1.2159090909090908, t1248, t1235);
+        let t1265 = mul_add!(2.0, t1253, - t196);
         let t1266 = 3.75 * t1263;
-        let t1267 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t1258, t1266
-        );
+        let t1267 = mul_add!(2.4318181818181817, t1258, t1266);
         let t1268 = t264 + t272;
         let t1269 = t275 + t1264;
         let t1270 = t1265 + t1267;
@@ -23772,21 +23683,15 @@ impl State {
         let t1300 = t639 - t640;
         let t1301 = self.s3_4_5_7 - self.s3_4_5_m7;
         let t1302 = t642 + t1301;
-        let t1303 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1280, t1276
-        );
+        let t1303 = mul_add!(1.2159090909090908, t1280, t1276);
         let t1304 = 2.4318181818181817 * t1290;
-        let t1305 = ::mmgen_runtime::__private::mul_add!(2.0, t1286, t1304);
+        let t1305 = mul_add!(2.0, t1286, t1304);
         let t1306 = t1296 * 4.0;
-        let t1307 = ::mmgen_runtime::__private::mul_add!(3.75, t1294, t1306);
+        let t1307 = mul_add!(3.75, t1294, t1306);
         let t1308 = 7.5 * t1299;
-        let t1309 = ::mmgen_runtime::__private::mul_add!(
-            t1298, 4.863636363636363, t1308
-        );
+        let t1309 = mul_add!(t1298, 4.863636363636363, t1308);
         let t1310 = t1302 * 34.90909090909091;
-        let t1311 = ::mmgen_runtime::__private::mul_add!(
-            17.454545454545453, t1300, t1310
-        );
+        let t1311 = mul_add!(17.454545454545453, t1300, t1310);
         let t1312 = t1303 + t1305;
         let t1313 = t1307 + t1309;
         let t1314 = t1312 + t1313;
@@ -23825,21 +23730,15 @@ impl State {
         let t1347 = t637 - t638;
         let t1348 = t1346 + t1347;
         let t1349 = t643 + t644;
-        let t1350 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1323, t1319
-        );
+        let t1350 = mul_add!(1.2159090909090908, t1323, t1319);
         let t1351 = 2.4318181818181817 * t1336;
-        let t1352 = ::mmgen_runtime::__private::mul_add!(2.0, t1330, t1351);
+        let t1352 = mul_add!(2.0, t1330, t1351);
         let t1353 = 4.0 * t1342;
-        let t1354 = ::mmgen_runtime::__private::mul_add!(3.75, t1340, t1353);
+        let t1354 = mul_add!(3.75, t1340, t1353);
         let t1355 = 7.5 * t1345;
-        let t1356 = ::mmgen_runtime::__private::mul_add!(
-            4.863636363636363, t1343, t1355
-        );
+        let t1356 = mul_add!(4.863636363636363, t1343, t1355);
         let t1357 = 17.454545454545453 * t1348;
-        let t1358 = ::mmgen_runtime::__private::mul_add!(
-            - 34.90909090909091, t1349, t1357
-        );
+        let t1358 = mul_add!(- 34.90909090909091, t1349, t1357);
         let t1359 = t1350 + t1352;
         let t1360 = t1354 + t1356;
         let t1361 = t1359 + t1360;
@@ -23888,16 +23787,14 @@ impl State {
         let t1404 = t1400 + t1401;
         let t1405 = t1402 + t1403;
         let t1406 = t1404 + t1405;
-        let t1407 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1384, t1373
-        );
+        let t1407 = mul_add!(1.2159090909090908, t1384, t1373);
         let t1408 = 2.4318181818181817 * t1406;
-        let t1409 = ::mmgen_runtime::__private::mul_add!(2.0, t1395, t1408);
+        let t1409 = mul_add!(2.0, t1395, t1408);
         let t1410 = t1407 + t1409;
         let t1411 = qd5 * t1315;
-        let t1412 = ::mmgen_runtime::__private::mul_add!(qd7, t1272, t1411);
+        let t1412 = mul_add!(qd7, t1272, t1411);
         let t1413 = qd8 * t1410;
-        let t1414 = ::mmgen_runtime::__private::mul_add!(qd6, t1362, t1413);
+        let t1414 = mul_add!(qd6, t1362, t1413);
         let t1415 = t1412 + t1414;
         let t1416 = t111 + t113;
         let t1417 = t116 + t118;
@@ -23917,19 +23814,13 @@ impl State {
         let t1431 = t1429 - t248;
         let t1432 = t1430 + t1431;
         let t1433 = t266 + t267;
-        let t1434 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1423, t1419
-        );
-        let t1435 = ::mmgen_runtime::__private::mul_add!(2.0, t1425, - t196);
+        let t1434 = mul_add!(1.2159090909090908, t1423, t1419);
+        let t1435 = mul_add!(2.0, t1425, - t196);
         let t1436 = 3.75 * t1432;
-        let t1437 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t1427, t1436
-        );
+        let t1437 = mul_add!(2.4318181818181817, t1427, t1436);
         let t1438 = t275 + t1434;
         let t1439 = t1435 + t1437;
-        let t1440 = ::mmgen_runtime::__private::mul_add!(
-            17.454545454545453, t1433, t279
-        );
+        let t1440 = mul_add!(17.454545454545453, t1433, t279);
         let t1441 = t1438 + t1439;
         let t1442 = t1440 + t1441;
         let t1443 = t27 - t26;
@@ -23946,17 +23837,13 @@ impl State {
         let t1454 = t725 + t1453;
         let t1455 = t260 + t790;
         let t1456 = t733 + t1455;
-        let t1457 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1446, t1444
-        );
+        let t1457 = mul_add!(1.2159090909090908, t1446, t1444);
         let t1458 = 2.4318181818181817 * t1450;
-        let t1459 = ::mmgen_runtime::__private::mul_add!(2.0, t1448, t1458);
+        let t1459 = mul_add!(2.0, t1448, t1458);
         let t1460 = 7.5 * t1454;
-        let t1461 = ::mmgen_runtime::__private::mul_add!(3.75, t1452, t1460);
+        let t1461 = mul_add!(3.75, t1452, t1460);
         let t1462 = t1457 + t1459;
-        let t1463 = ::mmgen_runtime::__private::mul_add!(
-            17.454545454545453, t1456, t1461
-        );
+        let t1463 = mul_add!(17.454545454545453, t1456, t1461);
         let t1464 = t1462 + t1463;
         let t1465 = t5 - t4;
         let t1466 = t13 - t12;
@@ -23991,18 +23878,16 @@ impl State {
         let t1495 = t890 - t889;
         let t1496 = t229 + t718;
         let t1497 = t894 + t1496;
-        let t1498 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1478, t1471
-        );
+        let t1498 = mul_add!(1.2159090909090908, t1478, t1471);
         let t1499 = 2.4318181818181817 * t1494;
-        let t1500 = ::mmgen_runtime::__private::mul_add!(2.0, t1485, t1499);
+        let t1500 = mul_add!(2.0, t1485, t1499);
         let t1501 = 4.863636363636363 * t1497;
-        let t1502 = ::mmgen_runtime::__private::mul_add!(4.0, t1495, t1501);
+        let t1502 = mul_add!(4.0, t1495, t1501);
         let t1503 = t1498 + t1500;
         let t1504 = t1502 + t1503;
         let t1505 = qd5 * t1464;
-        let t1506 = ::mmgen_runtime::__private::mul_add!(qd6, t1442, t1505);
-        let t1507 = ::mmgen_runtime::__private::mul_add!(qd8, t1504, t1506);
+        let t1506 = mul_add!(qd6, t1442, t1505);
+        let t1507 = mul_add!(qd8, t1504, t1506);
         let t1508 = t113 + t116;
         let t1509 = t119 + t1508;
         let t1510 = t122 + t1509;
@@ -24013,17 +23898,11 @@ impl State {
         let t1515 = t233 - t238;
         let t1516 = t251 + t253;
         let t1517 = t268 - t265;
-        let t1518 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1513, t1510
-        );
-        let t1519 = ::mmgen_runtime::__private::mul_add!(2.0, t1514, - t196);
+        let t1518 = mul_add!(1.2159090909090908, t1513, t1510);
+        let t1519 = mul_add!(2.0, t1514, - t196);
         let t1520 = 3.75 * t1516;
-        let t1521 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t1515, t1520
-        );
-        let t1522 = ::mmgen_runtime::__private::mul_add!(
-            17.454545454545453, t1517, t264
-        );
+        let t1521 = mul_add!(2.4318181818181817, t1515, t1520);
+        let t1522 = mul_add!(17.454545454545453, t1517, t264);
         let t1523 = t275 + t1518;
         let t1524 = t1519 + t1521;
         let t1525 = t274 + t1522;
@@ -24048,14 +23927,12 @@ impl State {
         let t1544 = t1399 + t1488;
         let t1545 = t1543 + t1544;
         let t1546 = t884 + t1545;
-        let t1547 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1535, t1531
-        );
+        let t1547 = mul_add!(1.2159090909090908, t1535, t1531);
         let t1548 = 2.4318181818181817 * t1546;
-        let t1549 = ::mmgen_runtime::__private::mul_add!(2.0, t1540, t1548);
+        let t1549 = mul_add!(2.0, t1540, t1548);
         let t1550 = t1547 + t1549;
         let t1551 = qd8 * t1550;
-        let t1552 = ::mmgen_runtime::__private::mul_add!(qd5, t1527, t1551);
+        let t1552 = mul_add!(qd5, t1527, t1551);
         let t1553 = t64 - t65;
         let t1554 = t73 - t72;
         let t1555 = t84 - t85;
@@ -24086,24 +23963,22 @@ impl State {
         let t1580 = t224 + t225;
         let t1581 = t228 + t229;
         let t1582 = t1580 + t1581;
-        let t1583 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1576, t1564
-        );
+        let t1583 = mul_add!(1.2159090909090908, t1576, t1564);
         let t1584 = 2.4318181818181817 * t1582;
-        let t1585 = ::mmgen_runtime::__private::mul_add!(2.0, t1579, t1584);
+        let t1585 = mul_add!(2.0, t1579, t1584);
         let t1586 = t275 + t1583;
         let t1587 = t1585 + t1586;
         let t1588 = qd8 * t1587;
         let t1589 = qd9 * t1222;
-        let t1590 = ::mmgen_runtime::__private::mul_add!(- qd4, t915, t1589);
+        let t1590 = mul_add!(- qd4, t915, t1589);
         let t1591 = qd6 * t1507;
-        let t1592 = ::mmgen_runtime::__private::mul_add!(qd7, t1415, t1591);
+        let t1592 = mul_add!(qd7, t1415, t1591);
         let t1593 = qd8 * t1588;
-        let t1594 = ::mmgen_runtime::__private::mul_add!(qd5, t1552, t1593);
+        let t1594 = mul_add!(qd5, t1552, t1593);
         let t1595 = t1590 + t1592;
         let t1596 = t1594 + t1595;
         let t1597 = 0.5 * t1596;
-        let t1598 = ::mmgen_runtime::__private::mul_add!(- qd3, t909, t1597);
+        let t1598 = mul_add!(- qd3, t909, t1597);
         let t1599 = t1598 * 0.011;
         let t1600 = -t1599;
         let t1601 = self.s3_4_m5_m6_m7_m9 - self.s3_4_m5_m6_m7_9;
@@ -24143,15 +24018,11 @@ impl State {
         let t1635 = t634 * 14.355140186915888;
         let t1636 = self.c3_4_m5 - self.c3_4_5;
         let t1637 = t1636 * 23.626168224299064;
-        let t1638 = ::mmgen_runtime::__private::mul_add!(t349, 0.411214953271028, t318);
-        let t1639 = ::mmgen_runtime::__private::mul_add!(t1611, 0.822429906542056, t412);
+        let t1638 = mul_add!(t349, 0.411214953271028, t318);
+        let t1639 = mul_add!(t1611, 0.822429906542056, t412);
         let t1640 = t1623 - t1612;
-        let t1641 = ::mmgen_runtime::__private::mul_add!(
-            t1632, 3.0841121495327104, t499
-        );
-        let t1642 = ::mmgen_runtime::__private::mul_add!(
-            t1633, 6.168224299065421, t1634
-        );
+        let t1641 = mul_add!(t1632, 3.0841121495327104, t499);
+        let t1642 = mul_add!(t1633, 6.168224299065421, t1634);
         let t1643 = t1635 + t1637;
         let t1644 = t1638 + t1639;
         let t1645 = t1640 + t1641;
@@ -24188,9 +24059,9 @@ impl State {
         let t1676 = t238 + t721;
         let t1677 = t1674 + t1675;
         let t1678 = t1676 + t1677;
-        let t1679 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t1654, t31);
-        let t1680 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t1670, t125);
-        let t1681 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t1678, t220);
+        let t1679 = mul_add!(0.411214953271028, t1654, t31);
+        let t1680 = mul_add!(0.822429906542056, t1670, t125);
+        let t1681 = mul_add!(1.644859813084112, t1678, t220);
         let t1682 = t1679 + t1680;
         let t1683 = t1681 + t1682;
         let t1684 = qd9 * t1683;
@@ -24230,23 +24101,13 @@ impl State {
         let t1718 = t265 + t1717;
         let t1719 = t736 - t268;
         let t1720 = t1718 + t1719;
-        let t1721 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t1691, t1010
-        );
-        let t1722 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t1706, t1041
-        );
+        let t1721 = mul_add!(0.411214953271028, t1691, t1010);
+        let t1722 = mul_add!(0.822429906542056, t1706, t1041);
         let t1723 = 1.644859813084112 * t1716;
-        let t1724 = ::mmgen_runtime::__private::mul_add!(
-            1.5420560747663552, t1709, t1723
-        );
-        let t1725 = ::mmgen_runtime::__private::mul_add!(
-            3.0841121495327104, t1720, t1066
-        );
+        let t1724 = mul_add!(1.5420560747663552, t1709, t1723);
+        let t1725 = mul_add!(3.0841121495327104, t1720, t1066);
         let t1726 = t1263 * 14.355140186915888;
-        let t1727 = ::mmgen_runtime::__private::mul_add!(
-            - t195, 7.177570093457944, t1726
-        );
+        let t1727 = mul_add!(- t195, 7.177570093457944, t1726);
         let t1728 = t1721 + t1722;
         let t1729 = t1724 + t1725;
         let t1730 = t1728 + t1729;
@@ -24271,24 +24132,16 @@ impl State {
         let t1749 = t644 + t1747;
         let t1750 = t1748 + t1749;
         let t1751 = self.s3_4_m6 + self.s3_4_6;
-        let t1752 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t1735, t936);
-        let t1753 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t1739, t961);
+        let t1752 = mul_add!(0.411214953271028, t1735, t936);
+        let t1753 = mul_add!(0.822429906542056, t1739, t961);
         let t1754 = 1.644859813084112 * t1745;
-        let t1755 = ::mmgen_runtime::__private::mul_add!(
-            1.5420560747663552, t1742, t1754
-        );
-        let t1756 = ::mmgen_runtime::__private::mul_add!(
-            3.0841121495327104, t1750, t984
-        );
+        let t1755 = mul_add!(1.5420560747663552, t1742, t1754);
+        let t1756 = mul_add!(3.0841121495327104, t1750, t984);
         let t1757 = t1340 * 7.177570093457944;
-        let t1758 = ::mmgen_runtime::__private::mul_add!(
-            - 6.168224299065421, t1751, t1757
-        );
+        let t1758 = mul_add!(- 6.168224299065421, t1751, t1757);
         let t1759 = t1752 + t1753;
         let t1760 = t1755 + t1756;
-        let t1761 = ::mmgen_runtime::__private::mul_add!(
-            t1345, 14.355140186915888, t1758
-        );
+        let t1761 = mul_add!(t1345, 14.355140186915888, t1758);
         let t1762 = t1759 + t1760;
         let t1763 = t1761 + t1762;
         let t1764 = qd6 * t1763;
@@ -24302,28 +24155,16 @@ impl State {
         let t1772 = t1771 - t1627;
         let t1773 = t1628 + t1772;
         let t1774 = self.c3_4_m5 + self.c3_4_5;
-        let t1775 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t1765, t1088
-        );
-        let t1776 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t1768, t1102
-        );
+        let t1775 = mul_add!(0.411214953271028, t1765, t1088);
+        let t1776 = mul_add!(0.822429906542056, t1768, t1102);
         let t1777 = 1.644859813084112 * t1770;
-        let t1778 = ::mmgen_runtime::__private::mul_add!(
-            1.5420560747663552, t1769, t1777
-        );
-        let t1779 = ::mmgen_runtime::__private::mul_add!(
-            3.0841121495327104, t1773, - t1113
-        );
+        let t1778 = mul_add!(1.5420560747663552, t1769, t1777);
+        let t1779 = mul_add!(3.0841121495327104, t1773, - t1113);
         let t1780 = t1299 * 14.355140186915888;
-        let t1781 = ::mmgen_runtime::__private::mul_add!(
-            t1294, 7.177570093457944, t1780
-        );
+        let t1781 = mul_add!(t1294, 7.177570093457944, t1780);
         let t1782 = t1775 + t1776;
         let t1783 = t1778 + t1779;
-        let t1784 = ::mmgen_runtime::__private::mul_add!(
-            23.626168224299064, t1774, t1781
-        );
+        let t1784 = mul_add!(23.626168224299064, t1774, t1781);
         let t1785 = t1782 + t1783;
         let t1786 = t1784 + t1785;
         let t1787 = qd5 * t1786;
@@ -24361,26 +24202,20 @@ impl State {
         let t1819 = t1815 + t1816;
         let t1820 = t1817 + t1818;
         let t1821 = t1819 + t1820;
-        let t1822 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t1802, t1138
-        );
-        let t1823 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t1821, t1179
-        );
-        let t1824 = ::mmgen_runtime::__private::mul_add!(
-            - t1210, 1.644859813084112, t1207
-        );
+        let t1822 = mul_add!(0.411214953271028, t1802, t1138);
+        let t1823 = mul_add!(0.822429906542056, t1821, t1179);
+        let t1824 = mul_add!(- t1210, 1.644859813084112, t1207);
         let t1825 = t1822 + t1823;
         let t1826 = t1824 + t1825;
         let t1827 = qd8 * t1826;
         let t1828 = qd4 * t1648;
-        let t1829 = ::mmgen_runtime::__private::mul_add!(qd3, t1649, t1828);
+        let t1829 = mul_add!(qd3, t1649, t1828);
         let t1830 = t1684 + t1732;
         let t1831 = t1764 + t1787;
         let t1832 = t1830 - t1829;
         let t1833 = t1827 + t1831;
         let t1834 = t1832 + t1833;
-        let t1835 = ::mmgen_runtime::__private::mul_add!(- qd4, t1649, t1684);
+        let t1835 = mul_add!(- qd4, t1649, t1684);
         let t1836 = t1732 + t1764;
         let t1837 = t1787 + t1827;
         let t1838 = t1835 + t1836;
@@ -24397,9 +24232,9 @@ impl State {
         let t1849 = t1449 + t1848;
         let t1850 = t1672 + t1673;
         let t1851 = t1426 + t1850;
-        let t1852 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t1845, t664);
-        let t1853 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t1849, t688);
-        let t1854 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t1851, t717);
+        let t1852 = mul_add!(0.411214953271028, t1845, t664);
+        let t1853 = mul_add!(0.822429906542056, t1849, t688);
+        let t1854 = mul_add!(1.644859813084112, t1851, t717);
         let t1855 = t1852 + t1853;
         let t1856 = t1854 + t1855;
         let t1857 = t49 + t1651;
@@ -24416,20 +24251,18 @@ impl State {
         let t1868 = t1867 - t622;
         let t1869 = t623 + t1297;
         let t1870 = t1868 + t1869;
-        let t1871 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t1859, t536);
-        let t1872 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t1866, t574);
-        let t1873 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t1870, t620);
+        let t1871 = mul_add!(0.411214953271028, t1859, t536);
+        let t1872 = mul_add!(0.822429906542056, t1866, t574);
+        let t1873 = mul_add!(1.644859813084112, t1870, t620);
         let t1874 = t1871 + t1872;
         let t1875 = t1873 + t1874;
         let t1876 = t61 + t1653;
         let t1877 = t179 + t700;
         let t1878 = t1665 + t1877;
         let t1879 = t185 + t1878;
-        let t1880 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t1876, t752);
-        let t1881 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t1879, t767);
-        let t1882 = ::mmgen_runtime::__private::mul_add!(
-            - t786, 1.644859813084112, t785
-        );
+        let t1880 = mul_add!(0.411214953271028, t1876, t752);
+        let t1881 = mul_add!(0.822429906542056, t1879, t767);
+        let t1882 = mul_add!(- t786, 1.644859813084112, t785);
         let t1883 = t1880 + t1881;
         let t1884 = t1882 + t1883;
         let t1885 = t33 + t1650;
@@ -24448,19 +24281,17 @@ impl State {
         let t1898 = t1545 + t1897;
         let t1899 = t225 + t1671;
         let t1900 = t1496 + t1899;
-        let t1901 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t1888, t823);
-        let t1902 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t1898, t862);
-        let t1903 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t1900, - t892
-        );
+        let t1901 = mul_add!(0.411214953271028, t1888, t823);
+        let t1902 = mul_add!(0.822429906542056, t1898, t862);
+        let t1903 = mul_add!(1.644859813084112, t1900, - t892);
         let t1904 = t1901 + t1902;
         let t1905 = t1903 + t1904;
         let t1906 = qd6 * t1856;
-        let t1907 = ::mmgen_runtime::__private::mul_add!(qd9, t1843, t1906);
+        let t1907 = mul_add!(qd9, t1843, t1906);
         let t1908 = qd5 * t1884;
-        let t1909 = ::mmgen_runtime::__private::mul_add!(qd7, t1875, t1908);
+        let t1909 = mul_add!(qd7, t1875, t1908);
         let t1910 = t1907 + t1909;
-        let t1911 = ::mmgen_runtime::__private::mul_add!(qd8, t1905, t1910);
+        let t1911 = mul_add!(qd8, t1905, t1910);
         let t1912 = 2.0 * t1911;
         let t1913 = t1042 + t1601;
         let t1914 = t962 + t963;
@@ -24502,14 +24333,10 @@ impl State {
         let t1950 = t643 + t1949;
         let t1951 = t1301 - t644;
         let t1952 = t1950 + t1951;
-        let t1953 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t1925, t1938
-        );
-        let t1954 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t1943, - t1612
-        );
+        let t1953 = mul_add!(0.822429906542056, t1925, t1938);
+        let t1954 = mul_add!(1.644859813084112, t1943, - t1612);
         let t1955 = 3.0841121495327104 * t1952;
-        let t1956 = ::mmgen_runtime::__private::mul_add!(2.0, t1948, t1955);
+        let t1956 = mul_add!(2.0, t1948, t1955);
         let t1957 = t1634 + t1635;
         let t1958 = t1638 + t1953;
         let t1959 = t1954 + t1956;
@@ -24531,23 +24358,15 @@ impl State {
         let t1975 = t1059 + t1974;
         let t1976 = self.c3_4_5_m7 - self.c3_4_5_7;
         let t1977 = t1259 + t1976;
-        let t1978 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t1962, t1966
-        );
+        let t1978 = mul_add!(0.822429906542056, t1962, t1966);
         let t1979 = 2.0 * t1971;
-        let t1980 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t1967, t1979
-        );
+        let t1980 = mul_add!(1.644859813084112, t1967, t1979);
         let t1981 = t1973 * 3.289719626168224;
-        let t1982 = ::mmgen_runtime::__private::mul_add!(
-            3.0841121495327104, t1972, t1981
-        );
+        let t1982 = mul_add!(3.0841121495327104, t1972, t1981);
         let t1983 = t793 * 6.168224299065421;
-        let t1984 = ::mmgen_runtime::__private::mul_add!(4.0, t1975, t1983);
+        let t1984 = mul_add!(4.0, t1975, t1983);
         let t1985 = t1977 * 28.710280373831775;
-        let t1986 = ::mmgen_runtime::__private::mul_add!(
-            t781, 14.355140186915888, t1985
-        );
+        let t1986 = mul_add!(t781, 14.355140186915888, t1985);
         let t1987 = t1978 + t1980;
         let t1988 = t1982 + t1984;
         let t1989 = t1987 + t1988;
@@ -24576,23 +24395,15 @@ impl State {
         let t2012 = t1060 + t1061;
         let t2013 = t267 + t1717;
         let t2014 = t247 + t248;
-        let t2015 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t1993, t1997
-        );
+        let t2015 = mul_add!(0.822429906542056, t1993, t1997);
         let t2016 = 2.0 * t2008;
-        let t2017 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2002, t2016
-        );
+        let t2017 = mul_add!(1.644859813084112, t2002, t2016);
         let t2018 = 3.289719626168224 * t2011;
-        let t2019 = ::mmgen_runtime::__private::mul_add!(
-            3.0841121495327104, t2010, t2018
-        );
+        let t2019 = mul_add!(3.0841121495327104, t2010, t2018);
         let t2020 = 6.168224299065421 * t2013;
-        let t2021 = ::mmgen_runtime::__private::mul_add!(- 4.0, t2012, t2020);
+        let t2021 = mul_add!(- 4.0, t2012, t2020);
         let t2022 = 28.710280373831775 * t2014;
-        let t2023 = ::mmgen_runtime::__private::mul_add!(
-            t710, 14.355140186915888, t2022
-        );
+        let t2023 = mul_add!(t710, 14.355140186915888, t2022);
         let t2024 = t2015 + t2017;
         let t2025 = t2019 + t2021;
         let t2026 = t2024 + t2025;
@@ -24633,18 +24444,14 @@ impl State {
         let t2061 = t2057 + t2058;
         let t2062 = t2059 + t2060;
         let t2063 = t2061 + t2062;
-        let t2064 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2034, t2045
-        );
+        let t2064 = mul_add!(0.822429906542056, t2034, t2045);
         let t2065 = 2.0 * t2063;
-        let t2066 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2052, t2065
-        );
+        let t2066 = mul_add!(1.644859813084112, t2052, t2065);
         let t2067 = t2064 + t2066;
         let t2068 = qd5 * t1990;
-        let t2069 = ::mmgen_runtime::__private::mul_add!(qd7, t1961, t2068);
+        let t2069 = mul_add!(qd7, t1961, t2068);
         let t2070 = qd8 * t2067;
-        let t2071 = ::mmgen_runtime::__private::mul_add!(qd6, t2027, t2070);
+        let t2071 = mul_add!(qd6, t2027, t2070);
         let t2072 = t2069 + t2071;
         let t2073 = t970 + t1604;
         let t2074 = t971 + t1106;
@@ -24663,19 +24470,13 @@ impl State {
         let t2087 = t2085 - t644;
         let t2088 = t2086 + t2087;
         let t2089 = t629 + t630;
-        let t2090 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2076, t2080
-        );
-        let t2091 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2081, - t1612
-        );
+        let t2090 = mul_add!(0.822429906542056, t2076, t2080);
+        let t2091 = mul_add!(1.644859813084112, t2081, - t1612);
         let t2092 = 3.0841121495327104 * t2088;
-        let t2093 = ::mmgen_runtime::__private::mul_add!(2.0, t2083, t2092);
+        let t2093 = mul_add!(2.0, t2083, t2092);
         let t2094 = t1638 + t2090;
         let t2095 = t2091 + t2093;
-        let t2096 = ::mmgen_runtime::__private::mul_add!(
-            14.355140186915888, t2089, t1642
-        );
+        let t2096 = mul_add!(14.355140186915888, t2089, t1642);
         let t2097 = t2094 + t2095;
         let t2098 = t2096 + t2097;
         let t2099 = t938 + t1733;
@@ -24689,21 +24490,13 @@ impl State {
         let t2107 = t1746 + t2106;
         let t2108 = t605 + t1291;
         let t2109 = t1338 + t2108;
-        let t2110 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2099, t2101
-        );
+        let t2110 = mul_add!(0.822429906542056, t2099, t2101);
         let t2111 = 2.0 * t2104;
-        let t2112 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2102, t2111
-        );
+        let t2112 = mul_add!(1.644859813084112, t2102, t2111);
         let t2113 = 6.168224299065421 * t2107;
-        let t2114 = ::mmgen_runtime::__private::mul_add!(
-            3.0841121495327104, t2105, t2113
-        );
+        let t2114 = mul_add!(3.0841121495327104, t2105, t2113);
         let t2115 = t2110 + t2112;
-        let t2116 = ::mmgen_runtime::__private::mul_add!(
-            14.355140186915888, t2109, t2114
-        );
+        let t2116 = mul_add!(14.355140186915888, t2109, t2114);
         let t2117 = t2115 + t2116;
         let t2118 = t1148 + t1796;
         let t2119 = t1150 + t1798;
@@ -24732,22 +24525,16 @@ impl State {
         let t2142 = t1209 - t1208;
         let t2143 = t484 + t977;
         let t2144 = t1204 + t2143;
-        let t2145 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2120, t2127
-        );
+        let t2145 = mul_add!(0.822429906542056, t2120, t2127);
         let t2146 = 2.0 * t2141;
-        let t2147 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2132, t2146
-        );
+        let t2147 = mul_add!(1.644859813084112, t2132, t2146);
         let t2148 = 4.0 * t2144;
-        let t2149 = ::mmgen_runtime::__private::mul_add!(
-            3.289719626168224, t2142, t2148
-        );
+        let t2149 = mul_add!(3.289719626168224, t2142, t2148);
         let t2150 = t2145 + t2147;
         let t2151 = t2149 + t2150;
         let t2152 = qd5 * t2117;
-        let t2153 = ::mmgen_runtime::__private::mul_add!(qd6, t2098, t2152);
-        let t2154 = ::mmgen_runtime::__private::mul_add!(qd8, t2151, t2153);
+        let t2153 = mul_add!(qd6, t2098, t2152);
+        let t2154 = mul_add!(qd8, t2151, t2153);
         let t2155 = t970 + t1106;
         let t2156 = t1606 + t2155;
         let t2157 = t1109 + t2156;
@@ -24758,17 +24545,11 @@ impl State {
         let t2162 = t493 - t488;
         let t2163 = t1628 + t1630;
         let t2164 = t628 - t631;
-        let t2165 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2157, t2160
-        );
-        let t2166 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2161, - t1612
-        );
+        let t2165 = mul_add!(0.822429906542056, t2157, t2160);
+        let t2166 = mul_add!(1.644859813084112, t2161, - t1612);
         let t2167 = 3.0841121495327104 * t2163;
-        let t2168 = ::mmgen_runtime::__private::mul_add!(2.0, t2162, t2167);
-        let t2169 = ::mmgen_runtime::__private::mul_add!(
-            14.355140186915888, t2164, t1634
-        );
+        let t2168 = mul_add!(2.0, t2162, t2167);
+        let t2169 = mul_add!(14.355140186915888, t2164, t1634);
         let t2170 = t1638 + t2165;
         let t2171 = t2166 + t2168;
         let t2172 = t1637 + t2169;
@@ -24786,16 +24567,12 @@ impl State {
         let t2184 = t2056 + t2135;
         let t2185 = t2183 + t2184;
         let t2186 = t1175 + t2185;
-        let t2187 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2175, t2179
-        );
+        let t2187 = mul_add!(0.822429906542056, t2175, t2179);
         let t2188 = 2.0 * t2186;
-        let t2189 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2180, t2188
-        );
+        let t2189 = mul_add!(1.644859813084112, t2180, t2188);
         let t2190 = t2187 + t2189;
         let t2191 = qd8 * t2190;
-        let t2192 = ::mmgen_runtime::__private::mul_add!(qd5, t2174, t2191);
+        let t2192 = mul_add!(qd5, t2174, t2191);
         let t2193 = t414 - t415;
         let t2194 = t423 - t422;
         let t2195 = t434 - t435;
@@ -24826,26 +24603,22 @@ impl State {
         let t2220 = t479 + t480;
         let t2221 = t483 + t484;
         let t2222 = t2220 + t2221;
-        let t2223 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2204, t2216
-        );
+        let t2223 = mul_add!(0.822429906542056, t2204, t2216);
         let t2224 = 2.0 * t2222;
-        let t2225 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2219, t2224
-        );
+        let t2225 = mul_add!(1.644859813084112, t2219, t2224);
         let t2226 = t1638 + t2223;
         let t2227 = t2225 + t2226;
         let t2228 = qd8 * t2227;
         let t2229 = qd9 * t1912;
-        let t2230 = ::mmgen_runtime::__private::mul_add!(- qd4, t1840, t2229);
+        let t2230 = mul_add!(- qd4, t1840, t2229);
         let t2231 = qd6 * t2154;
-        let t2232 = ::mmgen_runtime::__private::mul_add!(qd7, t2072, t2231);
+        let t2232 = mul_add!(qd7, t2072, t2231);
         let t2233 = qd8 * t2228;
-        let t2234 = ::mmgen_runtime::__private::mul_add!(qd5, t2192, t2233);
+        let t2234 = mul_add!(qd5, t2192, t2233);
         let t2235 = t2230 + t2232;
         let t2236 = t2234 + t2235;
         let t2237 = 0.5 * t2236;
-        let t2238 = ::mmgen_runtime::__private::mul_add!(- qd3, t1834, t2237);
+        let t2238 = mul_add!(- qd3, t1834, t2237);
         let t2239 = t2238 * 0.013375;
         let t2240 = -t2239;
         let t2241 = self.s5_m6_m7_m8_m9 + self.s5_m6_m7_m8_9;
@@ -24945,24 +24718,14 @@ impl State {
         let t2335 = 7.177570093457944 * t2334;
         let t2336 = self.c5_m7 + self.c5_7;
         let t2337 = 0.5 * t2270;
-        let t2338 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t2255, t2337
-        );
-        let t2339 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2293, t2316
-        );
+        let t2338 = mul_add!(0.411214953271028, t2255, t2337);
+        let t2339 = mul_add!(0.822429906542056, t2293, t2316);
         let t2340 = t2324 - t2320;
-        let t2341 = ::mmgen_runtime::__private::mul_add!(
-            3.0841121495327104, t2331, t2328
-        );
-        let t2342 = ::mmgen_runtime::__private::mul_add!(
-            - 14.355140186915888, t2336, t2335
-        );
+        let t2341 = mul_add!(3.0841121495327104, t2331, t2328);
+        let t2342 = mul_add!(- 14.355140186915888, t2336, t2335);
         let t2343 = t2338 + t2339;
         let t2344 = t2340 + t2341;
-        let t2345 = ::mmgen_runtime::__private::mul_add!(
-            - 23.626168224299064, self.c5, t2342
-        );
+        let t2345 = mul_add!(- 23.626168224299064, self.c5, t2342);
         let t2346 = t2343 + t2344;
         let t2347 = t2345 + t2346;
         let t2348 = self.s5_m6_m7_m8_m9 - self.s5_m6_m7_m8_9;
@@ -25048,16 +24811,10 @@ impl State {
         let t2428 = self.c5_7_m9 - self.c5_7_9;
         let t2429 = t2427 + t2428;
         let t2430 = 0.5 * t2377;
-        let t2431 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t2362, t2430
-        );
-        let t2432 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2400, t2423
-        );
+        let t2431 = mul_add!(0.411214953271028, t2362, t2430);
+        let t2432 = mul_add!(0.822429906542056, t2400, t2423);
         let t2433 = 2.0 * t2429;
-        let t2434 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2426, t2433
-        );
+        let t2434 = mul_add!(1.644859813084112, t2426, t2433);
         let t2435 = t2431 + t2432;
         let t2436 = t2434 + t2435;
         let t2437 = t2249 - t2250;
@@ -25099,24 +24856,14 @@ impl State {
         let t2473 = t2471 + t2472;
         let t2474 = self.c5_7 - self.c5_m7;
         let t2475 = 0.5 * t2448;
-        let t2476 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t2439, t2475
-        );
-        let t2477 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2455, t2463
-        );
+        let t2476 = mul_add!(0.411214953271028, t2439, t2475);
+        let t2477 = mul_add!(0.822429906542056, t2455, t2463);
         let t2478 = 1.644859813084112 * t2468;
-        let t2479 = ::mmgen_runtime::__private::mul_add!(
-            1.5420560747663552, t2466, t2478
-        );
+        let t2479 = mul_add!(1.5420560747663552, t2466, t2478);
         let t2480 = 2.0 * t2469;
-        let t2481 = ::mmgen_runtime::__private::mul_add!(
-            - 3.0841121495327104, t2470, t2480
-        );
+        let t2481 = mul_add!(- 3.0841121495327104, t2470, t2480);
         let t2482 = 14.355140186915888 * t2474;
-        let t2483 = ::mmgen_runtime::__private::mul_add!(
-            - 7.177570093457944, t2473, t2482
-        );
+        let t2483 = mul_add!(- 7.177570093457944, t2473, t2482);
         let t2484 = t2476 + t2477;
         let t2485 = t2479 + t2481;
         let t2486 = t2484 + t2485;
@@ -25143,20 +24890,12 @@ impl State {
         let t2507 = self.c5_6_m7 - self.c5_6_7;
         let t2508 = t2332 + t2507;
         let t2509 = 0.5 * t2493;
-        let t2510 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t2488, t2509
-        );
-        let t2511 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2498, t2504
-        );
+        let t2510 = mul_add!(0.411214953271028, t2488, t2509);
+        let t2511 = mul_add!(0.822429906542056, t2498, t2504);
         let t2512 = 3.0841121495327104 * t2506;
-        let t2513 = ::mmgen_runtime::__private::mul_add!(
-            1.5420560747663552, t2505, t2512
-        );
+        let t2513 = mul_add!(1.5420560747663552, t2505, t2512);
         let t2514 = t2510 + t2511;
-        let t2515 = ::mmgen_runtime::__private::mul_add!(
-            7.177570093457944, t2508, t2513
-        );
+        let t2515 = mul_add!(7.177570093457944, t2508, t2513);
         let t2516 = t2514 + t2515;
         let t2517 = t2241 - t2242;
         let t2518 = t2243 - t2244;
@@ -25190,20 +24929,16 @@ impl State {
         let t2546 = t2543 + t2544;
         let t2547 = t2545 + t2546;
         let t2548 = 0.5 * t2531;
-        let t2549 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t2523, t2548
-        );
-        let t2550 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2538, t2547
-        );
+        let t2549 = mul_add!(0.411214953271028, t2523, t2548);
+        let t2550 = mul_add!(0.822429906542056, t2538, t2547);
         let t2551 = t2549 + t2550;
         let t2552 = qd7 * t2487;
-        let t2553 = ::mmgen_runtime::__private::mul_add!(qd9, t2436, t2552);
+        let t2553 = mul_add!(qd9, t2436, t2552);
         let t2554 = qd8 * t2551;
-        let t2555 = ::mmgen_runtime::__private::mul_add!(qd6, t2516, t2554);
+        let t2555 = mul_add!(qd6, t2516, t2554);
         let t2556 = t2553 + t2555;
         let t2557 = 2.0 * t2556;
-        let t2558 = ::mmgen_runtime::__private::mul_add!(- qd5, t2347, t2557);
+        let t2558 = mul_add!(- qd5, t2347, t2557);
         let t2559 = t2324 + t2328;
         let t2560 = t2343 + t2559;
         let t2561 = self.s5_m6_7_m8_9 - self.s5_m6_7_m8_m9;
@@ -25236,17 +24971,11 @@ impl State {
         let t2588 = t2424 - t2425;
         let t2589 = self.c5_7_9 - self.c5_7_m9;
         let t2590 = t2427 + t2589;
-        let t2591 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2569, t2572
-        );
+        let t2591 = mul_add!(0.822429906542056, t2569, t2572);
         let t2592 = 2.0 * t2587;
-        let t2593 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2580, t2592
-        );
+        let t2593 = mul_add!(1.644859813084112, t2580, t2592);
         let t2594 = 4.0 * t2590;
-        let t2595 = ::mmgen_runtime::__private::mul_add!(
-            3.289719626168224, t2588, t2594
-        );
+        let t2595 = mul_add!(3.289719626168224, t2588, t2594);
         let t2596 = t2591 + t2593;
         let t2597 = t2595 + t2596;
         let t2598 = self.s5_6_m7_m8_9 - self.s5_6_m7_m8_m9;
@@ -25266,13 +24995,9 @@ impl State {
         let t2612 = t2582 - t2411;
         let t2613 = t2611 + t2612;
         let t2614 = t2419 + t2613;
-        let t2615 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2602, t2603
-        );
+        let t2615 = mul_add!(0.822429906542056, t2602, t2603);
         let t2616 = 2.0 * t2614;
-        let t2617 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2609, t2616
-        );
+        let t2617 = mul_add!(1.644859813084112, t2609, t2616);
         let t2618 = t2615 + t2617;
         let t2619 = self.s5_m6_m7_8_9 - self.s5_m6_m7_8_m9;
         let t2620 = t2348 + t2619;
@@ -25305,18 +25030,14 @@ impl State {
         let t2647 = t2643 + t2644;
         let t2648 = t2645 - t2646;
         let t2649 = t2647 + t2648;
-        let t2650 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2626, t2633
-        );
+        let t2650 = mul_add!(0.822429906542056, t2626, t2633);
         let t2651 = 2.0 * t2649;
-        let t2652 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2642, t2651
-        );
+        let t2652 = mul_add!(1.644859813084112, t2642, t2651);
         let t2653 = t2650 + t2652;
         let t2654 = qd7 * t2597;
-        let t2655 = ::mmgen_runtime::__private::mul_add!(qd9, t2560, t2654);
+        let t2655 = mul_add!(qd9, t2560, t2654);
         let t2656 = qd8 * t2653;
-        let t2657 = ::mmgen_runtime::__private::mul_add!(qd6, t2618, t2656);
+        let t2657 = mul_add!(qd6, t2618, t2656);
         let t2658 = t2655 + t2657;
         let t2659 = t2271 + t2274;
         let t2660 = t2279 + t2282;
@@ -25329,12 +25050,8 @@ impl State {
         let t2667 = t2309 + t2665;
         let t2668 = t2666 + t2667;
         let t2669 = self.s5_7 - self.s5_m7;
-        let t2670 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2663, t2668
-        );
-        let t2671 = ::mmgen_runtime::__private::mul_add!(
-            3.0841121495327104, t2669, t2328
-        );
+        let t2670 = mul_add!(0.822429906542056, t2663, t2668);
+        let t2671 = mul_add!(3.0841121495327104, t2669, t2328);
         let t2672 = t2338 + t2670;
         let t2673 = t2340 + t2671;
         let t2674 = t2672 + t2673;
@@ -25349,17 +25066,11 @@ impl State {
         let t2683 = self.s5_6_m7 - self.s5_6_7;
         let t2684 = t2464 + t2683;
         let t2685 = t2472 - t2471;
-        let t2686 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2677, t2679
-        );
+        let t2686 = mul_add!(0.822429906542056, t2677, t2679);
         let t2687 = 2.0 * t2682;
-        let t2688 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2681, t2687
-        );
+        let t2688 = mul_add!(1.644859813084112, t2681, t2687);
         let t2689 = 14.355140186915888 * t2685;
-        let t2690 = ::mmgen_runtime::__private::mul_add!(
-            3.0841121495327104, t2684, t2689
-        );
+        let t2690 = mul_add!(3.0841121495327104, t2684, t2689);
         let t2691 = t2686 + t2688;
         let t2692 = t2690 + t2691;
         let t2693 = t2244 - t2243;
@@ -25376,26 +25087,18 @@ impl State {
         let t2704 = t2533 + t2703;
         let t2705 = t2301 + t2456;
         let t2706 = t2542 + t2705;
-        let t2707 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2697, t2702
-        );
+        let t2707 = mul_add!(0.822429906542056, t2697, t2702);
         let t2708 = 2.0 * t2706;
-        let t2709 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2704, t2708
-        );
+        let t2709 = mul_add!(1.644859813084112, t2704, t2708);
         let t2710 = t2707 + t2709;
         let t2711 = qd6 * t2692;
-        let t2712 = ::mmgen_runtime::__private::mul_add!(qd7, t2675, t2711);
-        let t2713 = ::mmgen_runtime::__private::mul_add!(qd8, t2710, t2712);
+        let t2712 = mul_add!(qd7, t2675, t2711);
+        let t2713 = mul_add!(qd8, t2710, t2712);
         let t2714 = t2289 + t2291;
         let t2715 = t2312 + t2314;
         let t2716 = self.s5_m6 + self.s5_6;
-        let t2717 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2714, t2715
-        );
-        let t2718 = ::mmgen_runtime::__private::mul_add!(
-            3.0841121495327104, t2716, - t2320
-        );
+        let t2717 = mul_add!(0.822429906542056, t2714, t2715);
+        let t2718 = mul_add!(3.0841121495327104, t2716, - t2320);
         let t2719 = t2338 + t2717;
         let t2720 = t2335 + t2718;
         let t2721 = t2719 + t2720;
@@ -25408,16 +25111,12 @@ impl State {
         let t2728 = t2532 + t2535;
         let t2729 = t2304 + t2499;
         let t2730 = t2541 + t2729;
-        let t2731 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2724, t2727
-        );
+        let t2731 = mul_add!(0.822429906542056, t2724, t2727);
         let t2732 = 2.0 * t2730;
-        let t2733 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2728, t2732
-        );
+        let t2733 = mul_add!(1.644859813084112, t2728, t2732);
         let t2734 = t2731 + t2733;
         let t2735 = qd8 * t2734;
-        let t2736 = ::mmgen_runtime::__private::mul_add!(qd6, t2721, t2735);
+        let t2736 = mul_add!(qd6, t2721, t2735);
         let t2737 = t2272 - t2273;
         let t2738 = t2281 - t2280;
         let t2739 = t2285 + t2737;
@@ -25428,17 +25127,15 @@ impl State {
         let t2744 = t2308 + t2742;
         let t2745 = t2309 + t2743;
         let t2746 = t2744 + t2745;
-        let t2747 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2741, t2746
-        );
+        let t2747 = mul_add!(0.822429906542056, t2741, t2746);
         let t2748 = t2338 + t2747;
         let t2749 = qd8 * t2748;
         let t2750 = qd9 * t2658;
-        let t2751 = ::mmgen_runtime::__private::mul_add!(- qd5, t2558, t2750);
+        let t2751 = mul_add!(- qd5, t2558, t2750);
         let t2752 = qd6 * t2736;
-        let t2753 = ::mmgen_runtime::__private::mul_add!(qd7, t2713, t2752);
+        let t2753 = mul_add!(qd7, t2713, t2752);
         let t2754 = t2751 + t2753;
-        let t2755 = ::mmgen_runtime::__private::mul_add!(qd8, t2749, t2754);
+        let t2755 = mul_add!(qd8, t2749, t2754);
         let t2756 = 0.013375 * t2755;
         let t2757 = t318 + t412;
         let t2758 = t499 + t2757;
@@ -25453,13 +25150,13 @@ impl State {
         let t2767 = t1138 + t1179;
         let t2768 = t1207 + t2767;
         let t2769 = qd4 * t2758;
-        let t2770 = ::mmgen_runtime::__private::mul_add!(qd3, t2758, t2769);
+        let t2770 = mul_add!(qd3, t2758, t2769);
         let t2771 = qd6 * t2762;
-        let t2772 = ::mmgen_runtime::__private::mul_add!(qd9, t2760, t2771);
+        let t2772 = mul_add!(qd9, t2760, t2771);
         let t2773 = qd5 * t2766;
-        let t2774 = ::mmgen_runtime::__private::mul_add!(qd7, t2764, t2773);
+        let t2774 = mul_add!(qd7, t2764, t2773);
         let t2775 = t2772 - t2770;
-        let t2776 = ::mmgen_runtime::__private::mul_add!(qd8, t2768, t2774);
+        let t2776 = mul_add!(qd8, t2768, t2774);
         let t2777 = t2775 + t2776;
         let t2778 = self.c3_4_m5_m6_m7_m8 - self.c3_4_m5_m6_m7_8;
         let t2779 = self.c3_4_m5_m6_7_m8 - self.c3_4_m5_m6_7_8;
@@ -25502,8 +25199,8 @@ impl State {
         let t2816 = self.c3_4_m6_m8 + self.c3_4_m6_8;
         let t2817 = self.c3_4_6_m8 + self.c3_4_6_8;
         let t2818 = t2816 + t2817;
-        let t2819 = ::mmgen_runtime::__private::mul_add!(0.5, t2792, t2815);
-        let t2820 = ::mmgen_runtime::__private::mul_add!(- 2.0, t2818, t2819);
+        let t2819 = mul_add!(0.5, t2792, t2815);
+        let t2820 = mul_add!(- 2.0, t2818, t2819);
         let t2821 = self.c3_4_m5_m6_m7_m8 + self.c3_4_m5_m6_m7_8;
         let t2822 = self.c3_4_m5_m6_7_m8 + self.c3_4_m5_m6_7_8;
         let t2823 = self.c3_4_m5_6_m7_m8 + self.c3_4_m5_6_m7_8;
@@ -25545,8 +25242,8 @@ impl State {
         let t2859 = self.c3_4_m6_8 - self.c3_4_m6_m8;
         let t2860 = self.c3_4_6_8 - self.c3_4_6_m8;
         let t2861 = t2859 + t2860;
-        let t2862 = ::mmgen_runtime::__private::mul_add!(0.5, t2835, t2858);
-        let t2863 = ::mmgen_runtime::__private::mul_add!(2.0, t2861, t2862);
+        let t2862 = mul_add!(0.5, t2835, t2858);
+        let t2863 = mul_add!(2.0, t2861, t2862);
         let t2864 = self.c3_4_m5_6_m7_8 - self.c3_4_m5_6_m7_m8;
         let t2865 = self.c3_4_m5_6_7_8 - self.c3_4_m5_6_7_m8;
         let t2866 = self.c3_4_5_6_m7_8 - self.c3_4_5_6_m7_m8;
@@ -25565,8 +25262,8 @@ impl State {
         let t2879 = t2876 + t2877;
         let t2880 = t2878 + t2879;
         let t2881 = t2817 - t2816;
-        let t2882 = ::mmgen_runtime::__private::mul_add!(0.5, t2872, t2880);
-        let t2883 = ::mmgen_runtime::__private::mul_add!(2.0, t2881, t2882);
+        let t2882 = mul_add!(0.5, t2872, t2880);
+        let t2883 = mul_add!(2.0, t2881, t2882);
         let t2884 = self.c3_4_5_m6_m7_8 - self.c3_4_5_m6_m7_m8;
         let t2885 = self.c3_4_5_m6_7_8 - self.c3_4_5_m6_7_m8;
         let t2886 = t2884 + t2885;
@@ -25578,7 +25275,7 @@ impl State {
         let t2892 = t2804 + t2890;
         let t2893 = t2891 + t2892;
         let t2894 = t2811 + t2893;
-        let t2895 = ::mmgen_runtime::__private::mul_add!(0.5, t2888, t2894);
+        let t2895 = mul_add!(0.5, t2888, t2894);
         let t2896 = self.c3_4_m5_m6_7_8 - self.c3_4_m5_m6_7_m8;
         let t2897 = t2778 + t2896;
         let t2898 = t2780 + t2865;
@@ -25596,13 +25293,13 @@ impl State {
         let t2910 = t2906 + t2907;
         let t2911 = t2908 + t2909;
         let t2912 = t2910 + t2911;
-        let t2913 = ::mmgen_runtime::__private::mul_add!(0.5, t2903, t2912);
+        let t2913 = mul_add!(0.5, t2903, t2912);
         let t2914 = qd4 * t2820;
-        let t2915 = ::mmgen_runtime::__private::mul_add!(qd3, t2820, t2914);
+        let t2915 = mul_add!(qd3, t2820, t2914);
         let t2916 = qd6 * t2883;
-        let t2917 = ::mmgen_runtime::__private::mul_add!(qd8, t2863, t2916);
+        let t2917 = mul_add!(qd8, t2863, t2916);
         let t2918 = qd7 * t2913;
-        let t2919 = ::mmgen_runtime::__private::mul_add!(qd5, t2895, t2918);
+        let t2919 = mul_add!(qd5, t2895, t2918);
         let t2920 = t2917 - t2915;
         let t2921 = t2919 + t2920;
         let t2922 = self.c3_4_m5_m6_m7 - self.c3_4_m5_m6_7;
@@ -25612,73 +25309,73 @@ impl State {
         let t2926 = t2925 - t628;
         let t2927 = t631 + t1344;
         let t2928 = t2926 + t2927;
-        let t2929 = ::mmgen_runtime::__private::mul_add!(2.0, t2928, t2924);
+        let t2929 = mul_add!(2.0, t2928, t2924);
         let t2930 = self.c3_4_m5_7 - self.c3_4_m5_m7;
         let t2931 = t2930 - t247;
         let t2932 = t248 + t1976;
         let t2933 = t2931 + t2932;
-        let t2934 = ::mmgen_runtime::__private::mul_add!(2.0, t2933, t195);
+        let t2934 = mul_add!(2.0, t2933, t195);
         let t2935 = t607 + t2923;
-        let t2936 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1299, t2935);
+        let t2936 = mul_add!(- 2.0, t1299, t2935);
         let t2937 = t603 + t2922;
         let t2938 = t2108 + t2937;
         let t2939 = t630 + t2925;
-        let t2940 = ::mmgen_runtime::__private::mul_add!(2.0, t2939, t2938);
+        let t2940 = mul_add!(2.0, t2939, t2938);
         let t2941 = qd4 * t2929;
-        let t2942 = ::mmgen_runtime::__private::mul_add!(qd3, t2929, t2941);
+        let t2942 = mul_add!(qd3, t2929, t2941);
         let t2943 = qd5 * t2936;
-        let t2944 = ::mmgen_runtime::__private::mul_add!(qd7, t2934, t2943);
+        let t2944 = mul_add!(qd7, t2934, t2943);
         let t2945 = t2944 - t2942;
-        let t2946 = ::mmgen_runtime::__private::mul_add!(qd6, t2940, t2945);
+        let t2946 = mul_add!(qd6, t2940, t2945);
         let t2947 = 0.5 * t2946;
         let t2948 = t725 + t726;
-        let t2949 = ::mmgen_runtime::__private::mul_add!(- 2.0, t730, t2948);
+        let t2949 = mul_add!(- 2.0, t730, t2948);
         let t2950 = t1428 + t1429;
-        let t2951 = ::mmgen_runtime::__private::mul_add!(2.0, t256, t2950);
+        let t2951 = mul_add!(2.0, t256, t2950);
         let t2952 = qd4 * t2949;
-        let t2953 = ::mmgen_runtime::__private::mul_add!(qd3, t2949, t2952);
+        let t2953 = mul_add!(qd3, t2949, t2952);
         let t2954 = qd5 * t1454;
-        let t2955 = ::mmgen_runtime::__private::mul_add!(qd6, t2951, t2954);
+        let t2955 = mul_add!(qd6, t2951, t2954);
         let t2956 = t2955 - t2953;
         let t2957 = qd5 - qd4;
         let t2958 = t2957 - qd3;
         let t2959 = qd4 + qd5;
         let t2960 = qd3 + t2959;
         let t2961 = self.c3_4_5 * t2960;
-        let t2962 = ::mmgen_runtime::__private::mul_add!(self.c3_4_m5, t2958, t2961);
+        let t2962 = mul_add!(self.c3_4_m5, t2958, t2961);
         let t2963 = qd3 + qd4;
         let t2964 = t2963 * self.c3_4;
         let t2965 = qd5 * t2964;
         let t2966 = qd6 * t2962;
-        let t2967 = ::mmgen_runtime::__private::mul_add!(- 2.0, t2965, t2966);
+        let t2967 = mul_add!(- 2.0, t2965, t2966);
         let t2968 = 2.0 * t2967;
-        let t2969 = ::mmgen_runtime::__private::mul_add!(qd7, t2956, t2968);
-        let t2970 = ::mmgen_runtime::__private::mul_add!(qd8, t2947, - t2969);
+        let t2969 = mul_add!(qd7, t2956, t2968);
+        let t2970 = mul_add!(qd8, t2947, - t2969);
         let t2971 = qd9 * t2921;
-        let t2972 = ::mmgen_runtime::__private::mul_add!(- 2.0, t2970, t2971);
+        let t2972 = mul_add!(- 2.0, t2970, t2971);
         let t2973 = 2.0 * t2972;
-        let t2974 = ::mmgen_runtime::__private::mul_add!(t2777, qd10, t2973);
+        let t2974 = mul_add!(t2777, qd10, t2973);
         let t2975 = t2974 * 0.0625;
-        let t2976 = ::mmgen_runtime::__private::mul_add!(0.5, t1654, t1670);
-        let t2977 = ::mmgen_runtime::__private::mul_add!(2.0, t1678, t2976);
-        let t2978 = ::mmgen_runtime::__private::mul_add!(0.5, t349, t1611);
-        let t2979 = ::mmgen_runtime::__private::mul_add!(2.0, t1622, t2978);
-        let t2980 = ::mmgen_runtime::__private::mul_add!(0.5, t1845, t1849);
-        let t2981 = ::mmgen_runtime::__private::mul_add!(2.0, t1851, t2980);
-        let t2982 = ::mmgen_runtime::__private::mul_add!(0.5, t1859, t1866);
-        let t2983 = ::mmgen_runtime::__private::mul_add!(2.0, t1870, t2982);
-        let t2984 = ::mmgen_runtime::__private::mul_add!(0.5, t1876, t1879);
-        let t2985 = ::mmgen_runtime::__private::mul_add!(- 2.0, t786, t2984);
-        let t2986 = ::mmgen_runtime::__private::mul_add!(0.5, t1888, t1898);
-        let t2987 = ::mmgen_runtime::__private::mul_add!(2.0, t1900, t2986);
+        let t2976 = mul_add!(0.5, t1654, t1670);
+        let t2977 = mul_add!(2.0, t1678, t2976);
+        let t2978 = mul_add!(0.5, t349, t1611);
+        let t2979 = mul_add!(2.0, t1622, t2978);
+        let t2980 = mul_add!(0.5, t1845, t1849);
+        let t2981 = mul_add!(2.0, t1851, t2980);
+        let t2982 = mul_add!(0.5, t1859, t1866);
+        let t2983 = mul_add!(2.0, t1870, t2982);
+        let t2984 = mul_add!(0.5, t1876, t1879);
+        let t2985 = mul_add!(- 2.0, t786, t2984);
+        let t2986 = mul_add!(0.5, t1888, t1898);
+        let t2987 = mul_add!(2.0, t1900, t2986);
         let t2988 = qd4 * t2977;
-        let t2989 = ::mmgen_runtime::__private::mul_add!(qd3, t2977, t2988);
+        let t2989 = mul_add!(qd3, t2977, t2988);
         let t2990 = qd6 * t2981;
-        let t2991 = ::mmgen_runtime::__private::mul_add!(qd9, t2979, t2990);
+        let t2991 = mul_add!(qd9, t2979, t2990);
         let t2992 = qd5 * t2985;
-        let t2993 = ::mmgen_runtime::__private::mul_add!(qd7, t2983, t2992);
+        let t2993 = mul_add!(qd7, t2983, t2992);
         let t2994 = t2991 - t2989;
-        let t2995 = ::mmgen_runtime::__private::mul_add!(qd8, t2987, t2993);
+        let t2995 = mul_add!(qd8, t2987, t2993);
         let t2996 = t2994 + t2995;
         let t2997 = self.s3_4_m5_m6_m7_m8 - self.s3_4_m5_m6_m7_8;
         let t2998 = self.s3_4_m5_m6_7_m8 - self.s3_4_m5_m6_7_8;
@@ -25721,8 +25418,8 @@ impl State {
         let t3035 = self.s3_4_m6_m8 + self.s3_4_m6_8;
         let t3036 = self.s3_4_6_m8 + self.s3_4_6_8;
         let t3037 = t3035 + t3036;
-        let t3038 = ::mmgen_runtime::__private::mul_add!(0.5, t3011, t3034);
-        let t3039 = ::mmgen_runtime::__private::mul_add!(- 2.0, t3037, t3038);
+        let t3038 = mul_add!(0.5, t3011, t3034);
+        let t3039 = mul_add!(- 2.0, t3037, t3038);
         let t3040 = self.s3_4_m5_m6_m7_m8 + self.s3_4_m5_m6_m7_8;
         let t3041 = self.s3_4_m5_m6_7_m8 + self.s3_4_m5_m6_7_8;
         let t3042 = self.s3_4_m5_6_m7_m8 + self.s3_4_m5_6_m7_8;
@@ -25764,8 +25461,8 @@ impl State {
         let t3078 = self.s3_4_m6_8 - self.s3_4_m6_m8;
         let t3079 = self.s3_4_6_8 - self.s3_4_6_m8;
         let t3080 = t3078 + t3079;
-        let t3081 = ::mmgen_runtime::__private::mul_add!(0.5, t3054, t3077);
-        let t3082 = ::mmgen_runtime::__private::mul_add!(2.0, t3080, t3081);
+        let t3081 = mul_add!(0.5, t3054, t3077);
+        let t3082 = mul_add!(2.0, t3080, t3081);
         let t3083 = self.s3_4_m5_6_m7_8 - self.s3_4_m5_6_m7_m8;
         let t3084 = self.s3_4_m5_6_7_8 - self.s3_4_m5_6_7_m8;
         let t3085 = self.s3_4_5_6_m7_8 - self.s3_4_5_6_m7_m8;
@@ -25784,8 +25481,8 @@ impl State {
         let t3098 = t3095 + t3096;
         let t3099 = t3097 + t3098;
         let t3100 = t3036 - t3035;
-        let t3101 = ::mmgen_runtime::__private::mul_add!(0.5, t3091, t3099);
-        let t3102 = ::mmgen_runtime::__private::mul_add!(2.0, t3100, t3101);
+        let t3101 = mul_add!(0.5, t3091, t3099);
+        let t3102 = mul_add!(2.0, t3100, t3101);
         let t3103 = self.s3_4_5_m6_m7_8 - self.s3_4_5_m6_m7_m8;
         let t3104 = self.s3_4_5_m6_7_8 - self.s3_4_5_m6_7_m8;
         let t3105 = t3103 + t3104;
@@ -25797,7 +25494,7 @@ impl State {
         let t3111 = t3023 + t3109;
         let t3112 = t3110 + t3111;
         let t3113 = t3030 + t3112;
-        let t3114 = ::mmgen_runtime::__private::mul_add!(0.5, t3107, t3113);
+        let t3114 = mul_add!(0.5, t3107, t3113);
         let t3115 = self.s3_4_m5_m6_7_8 - self.s3_4_m5_m6_7_m8;
         let t3116 = t2997 + t3115;
         let t3117 = t2999 + t3084;
@@ -25815,63 +25512,63 @@ impl State {
         let t3129 = t3125 + t3126;
         let t3130 = t3127 + t3128;
         let t3131 = t3129 + t3130;
-        let t3132 = ::mmgen_runtime::__private::mul_add!(0.5, t3122, t3131);
+        let t3132 = mul_add!(0.5, t3122, t3131);
         let t3133 = qd4 * t3039;
-        let t3134 = ::mmgen_runtime::__private::mul_add!(qd3, t3039, t3133);
+        let t3134 = mul_add!(qd3, t3039, t3133);
         let t3135 = qd6 * t3102;
-        let t3136 = ::mmgen_runtime::__private::mul_add!(qd8, t3082, t3135);
+        let t3136 = mul_add!(qd8, t3082, t3135);
         let t3137 = qd7 * t3132;
-        let t3138 = ::mmgen_runtime::__private::mul_add!(qd5, t3114, t3137);
+        let t3138 = mul_add!(qd5, t3114, t3137);
         let t3139 = t3136 - t3134;
         let t3140 = t3138 + t3139;
-        let t3141 = ::mmgen_runtime::__private::mul_add!(2.0, t271, t263);
-        let t3142 = ::mmgen_runtime::__private::mul_add!(2.0, t648, t641);
-        let t3143 = ::mmgen_runtime::__private::mul_add!(- 2.0, t793, t792);
-        let t3144 = ::mmgen_runtime::__private::mul_add!(2.0, t737, t735);
+        let t3141 = mul_add!(2.0, t271, t263);
+        let t3142 = mul_add!(2.0, t648, t641);
+        let t3143 = mul_add!(- 2.0, t793, t792);
+        let t3144 = mul_add!(2.0, t737, t735);
         let t3145 = qd4 * t3141;
-        let t3146 = ::mmgen_runtime::__private::mul_add!(qd3, t3141, t3145);
+        let t3146 = mul_add!(qd3, t3141, t3145);
         let t3147 = qd5 * t3143;
-        let t3148 = ::mmgen_runtime::__private::mul_add!(qd7, t3142, t3147);
+        let t3148 = mul_add!(qd7, t3142, t3147);
         let t3149 = t3148 - t3146;
-        let t3150 = ::mmgen_runtime::__private::mul_add!(qd6, t3144, t3149);
+        let t3150 = mul_add!(qd6, t3144, t3149);
         let t3151 = 0.5 * t3150;
         let t3152 = t1746 + t1747;
-        let t3153 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1751, t3152);
+        let t3153 = mul_add!(- 2.0, t1751, t3152);
         let t3154 = t2084 + t2085;
-        let t3155 = ::mmgen_runtime::__private::mul_add!(2.0, t1633, t3154);
+        let t3155 = mul_add!(2.0, t1633, t3154);
         let t3156 = qd4 * t3153;
-        let t3157 = ::mmgen_runtime::__private::mul_add!(qd3, t3153, t3156);
+        let t3157 = mul_add!(qd3, t3153, t3156);
         let t3158 = qd5 * t2107;
-        let t3159 = ::mmgen_runtime::__private::mul_add!(qd6, t3155, t3158);
+        let t3159 = mul_add!(qd6, t3155, t3158);
         let t3160 = t3159 - t3157;
         let t3161 = self.s3_4_5 * t2960;
-        let t3162 = ::mmgen_runtime::__private::mul_add!(self.s3_4_m5, t2958, t3161);
+        let t3162 = mul_add!(self.s3_4_m5, t2958, t3161);
         let t3163 = t2963 * self.s3_4;
         let t3164 = qd5 * t3163;
         let t3165 = qd6 * t3162;
-        let t3166 = ::mmgen_runtime::__private::mul_add!(- 2.0, t3164, t3165);
+        let t3166 = mul_add!(- 2.0, t3164, t3165);
         let t3167 = 2.0 * t3166;
-        let t3168 = ::mmgen_runtime::__private::mul_add!(qd7, t3160, t3167);
-        let t3169 = ::mmgen_runtime::__private::mul_add!(qd8, t3151, - t3168);
+        let t3168 = mul_add!(qd7, t3160, t3167);
+        let t3169 = mul_add!(qd8, t3151, - t3168);
         let t3170 = qd9 * t3140;
-        let t3171 = ::mmgen_runtime::__private::mul_add!(- 2.0, t3169, t3170);
+        let t3171 = mul_add!(- 2.0, t3169, t3170);
         let t3172 = 2.0 * t3171;
-        let t3173 = ::mmgen_runtime::__private::mul_add!(qd10, t2996, t3172);
+        let t3173 = mul_add!(qd10, t2996, t3172);
         let t3174 = 0.0625 * t3173;
-        let t3175 = ::mmgen_runtime::__private::mul_add!(0.5, t2362, t2400);
-        let t3176 = ::mmgen_runtime::__private::mul_add!(2.0, t2426, t3175);
-        let t3177 = ::mmgen_runtime::__private::mul_add!(0.5, t2255, t2293);
-        let t3178 = ::mmgen_runtime::__private::mul_add!(2.0, t2323, t3177);
-        let t3179 = ::mmgen_runtime::__private::mul_add!(0.5, t2569, t2580);
-        let t3180 = ::mmgen_runtime::__private::mul_add!(2.0, t2588, t3179);
-        let t3181 = ::mmgen_runtime::__private::mul_add!(0.5, t2602, t2609);
-        let t3182 = ::mmgen_runtime::__private::mul_add!(0.5, t2626, t2642);
+        let t3175 = mul_add!(0.5, t2362, t2400);
+        let t3176 = mul_add!(2.0, t2426, t3175);
+        let t3177 = mul_add!(0.5, t2255, t2293);
+        let t3178 = mul_add!(2.0, t2323, t3177);
+        let t3179 = mul_add!(0.5, t2569, t2580);
+        let t3180 = mul_add!(2.0, t2588, t3179);
+        let t3181 = mul_add!(0.5, t2602, t2609);
+        let t3182 = mul_add!(0.5, t2626, t2642);
         let t3183 = qd9 * t3178;
-        let t3184 = ::mmgen_runtime::__private::mul_add!(- qd5, t3176, t3183);
+        let t3184 = mul_add!(- qd5, t3176, t3183);
         let t3185 = qd6 * t3181;
-        let t3186 = ::mmgen_runtime::__private::mul_add!(qd7, t3180, t3185);
+        let t3186 = mul_add!(qd7, t3180, t3185);
         let t3187 = t3184 + t3186;
-        let t3188 = ::mmgen_runtime::__private::mul_add!(qd8, t3182, t3187);
+        let t3188 = mul_add!(qd8, t3182, t3187);
         let t3189 = self.s5_m6_m7_m8 - self.s5_m6_m7_8;
         let t3190 = self.s5_m6_7_m8 - self.s5_m6_7_8;
         let t3191 = self.s5_6_m7_m8 - self.s5_6_m7_8;
@@ -25886,7 +25583,7 @@ impl State {
         let t3200 = t3196 + t3197;
         let t3201 = t3198 - t3199;
         let t3202 = t3200 + t3201;
-        let t3203 = ::mmgen_runtime::__private::mul_add!(2.0, t3202, t3195);
+        let t3203 = mul_add!(2.0, t3202, t3195);
         let t3204 = self.s5_m6_m7_m8 + self.s5_m6_m7_8;
         let t3205 = self.s5_m6_7_m8 + self.s5_m6_7_8;
         let t3206 = self.s5_6_m7_m8 + self.s5_6_m7_8;
@@ -25901,46 +25598,46 @@ impl State {
         let t3215 = t3211 + t3212;
         let t3216 = t3214 - t3213;
         let t3217 = t3215 + t3216;
-        let t3218 = ::mmgen_runtime::__private::mul_add!(2.0, t3217, t3210);
+        let t3218 = mul_add!(2.0, t3217, t3210);
         let t3219 = self.s5_6_m7_8 - self.s5_6_m7_m8;
         let t3220 = self.s5_6_7_8 - self.s5_6_7_m8;
         let t3221 = t3219 + t3220;
         let t3222 = t3193 + t3221;
         let t3223 = t3196 + t3199;
-        let t3224 = ::mmgen_runtime::__private::mul_add!(2.0, t3223, t3222);
+        let t3224 = mul_add!(2.0, t3223, t3222);
         let t3225 = self.s5_m6_7_8 - self.s5_m6_7_m8;
         let t3226 = t3189 + t3225;
         let t3227 = t3191 + t3220;
         let t3228 = t3226 + t3227;
         let t3229 = self.s5_7_m8 - self.s5_7_8;
         let t3230 = t3197 + t3229;
-        let t3231 = ::mmgen_runtime::__private::mul_add!(2.0, t3230, t3228);
+        let t3231 = mul_add!(2.0, t3230, t3228);
         let t3232 = qd8 * t3218;
-        let t3233 = ::mmgen_runtime::__private::mul_add!(- qd5, t3203, t3232);
+        let t3233 = mul_add!(- qd5, t3203, t3232);
         let t3234 = qd7 * t3231;
-        let t3235 = ::mmgen_runtime::__private::mul_add!(qd6, t3224, t3234);
+        let t3235 = mul_add!(qd6, t3224, t3234);
         let t3236 = t3233 + t3235;
         let t3237 = 0.5 * t3236;
         let t3238 = self.s5_m6_m7 - self.s5_m6_7;
         let t3239 = t2683 + t3238;
-        let t3240 = ::mmgen_runtime::__private::mul_add!(2.0, t2470, t3239);
+        let t3240 = mul_add!(2.0, t2470, t3239);
         let t3241 = self.s5_m7 - self.s5_7;
-        let t3242 = ::mmgen_runtime::__private::mul_add!(2.0, t3241, t2319);
+        let t3242 = mul_add!(2.0, t3241, t2319);
         let t3243 = t2465 + t3238;
         let t3244 = qd7 * t3242;
-        let t3245 = ::mmgen_runtime::__private::mul_add!(- qd5, t3240, t3244);
-        let t3246 = ::mmgen_runtime::__private::mul_add!(qd6, t3243, t3245);
+        let t3245 = mul_add!(- qd5, t3240, t3244);
+        let t3246 = mul_add!(qd6, t3243, t3245);
         let t3247 = qd6 * t2716;
-        let t3248 = ::mmgen_runtime::__private::mul_add!(- qd5, t2506, t3247);
+        let t3248 = mul_add!(- qd5, t2506, t3247);
         let t3249 = qd6 * qd5;
         let t3250 = t3249 * self.s5;
         let t3251 = 2.0 * t3250;
-        let t3252 = ::mmgen_runtime::__private::mul_add!(qd7, t3248, t3251);
+        let t3252 = mul_add!(qd7, t3248, t3251);
         let t3253 = qd8 * t3246;
-        let t3254 = ::mmgen_runtime::__private::mul_add!(- 2.0, t3252, t3253);
-        let t3255 = ::mmgen_runtime::__private::mul_add!(qd9, t3237, - t3254);
+        let t3254 = mul_add!(- 2.0, t3252, t3253);
+        let t3255 = mul_add!(qd9, t3237, - t3254);
         let t3256 = 2.0 * t3255;
-        let t3257 = ::mmgen_runtime::__private::mul_add!(qd10, t3188, t3256);
+        let t3257 = mul_add!(qd10, t3188, t3256);
         let t3258 = t3257 * 0.125;
         let t3259 = -t3258;
         [t1600, t2240, t2756, t2975, t3174, t3259]
@@ -26225,11 +25922,11 @@ impl State {
         let t272 = t271 * 17.454545454545453;
         let t273 = self.s3_4_5 - self.s3_4_m5;
         let t274 = t273 * 28.727272727272727;
-        let t275 = ::mmgen_runtime::__private::mul_add!(t62, 0.6079545454545454, t31);
-        let t276 = ::mmgen_runtime::__private::mul_add!(t188, 1.2159090909090908, t125);
+        let t275 = mul_add!(t62, 0.6079545454545454, t31);
+        let t276 = mul_add!(t188, 1.2159090909090908, t125);
         let t277 = t220 - t196;
-        let t278 = ::mmgen_runtime::__private::mul_add!(t255, 3.75, t244);
-        let t279 = ::mmgen_runtime::__private::mul_add!(t256, 7.5, t264);
+        let t278 = mul_add!(t255, 3.75, t244);
+        let t279 = mul_add!(t256, 7.5, t264);
         let t280 = t272 + t274;
         let t281 = t275 + t276;
         let t282 = t277 + t278;
@@ -26472,11 +26169,9 @@ impl State {
         let t519 = t515 + t516;
         let t520 = t517 + t518;
         let t521 = t519 + t520;
-        let t522 = ::mmgen_runtime::__private::mul_add!(
-            - 0.6079545454545454, t348, t317
-        );
-        let t523 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t474, t411);
-        let t524 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t521, t498);
+        let t522 = mul_add!(- 0.6079545454545454, t348, t317);
+        let t523 = mul_add!(1.2159090909090908, t474, t411);
+        let t524 = mul_add!(2.4318181818181817, t521, t498);
         let t525 = t522 + t523;
         let t526 = t524 + t525;
         let t527 = t16 - t17;
@@ -26599,13 +26294,13 @@ impl State {
         let t644 = t640 - t641;
         let t645 = t642 + t643;
         let t646 = t644 + t645;
-        let t647 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t553, t534);
-        let t648 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t599, t572);
-        let t649 = ::mmgen_runtime::__private::mul_add!(1.875, t606, t618);
+        let t647 = mul_add!(0.6079545454545454, t553, t534);
+        let t648 = mul_add!(1.2159090909090908, t599, t572);
+        let t649 = mul_add!(1.875, t606, t618);
         let t650 = 3.75 * t632;
-        let t651 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t625, t650);
+        let t651 = mul_add!(2.4318181818181817, t625, t650);
         let t652 = 17.454545454545453 * t646;
-        let t653 = ::mmgen_runtime::__private::mul_add!(8.727272727272727, t639, t652);
+        let t653 = mul_add!(8.727272727272727, t639, t652);
         let t654 = t647 + t648;
         let t655 = t649 + t651;
         let t656 = t654 + t655;
@@ -26687,16 +26382,16 @@ impl State {
         let t732 = t730 + t731;
         let t733 = self.s3_4_6_7 - self.s3_4_6_m7;
         let t734 = t266 + t733;
-        let t735 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t672, t661);
-        let t736 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t704, t685);
-        let t737 = ::mmgen_runtime::__private::mul_add!(1.875, t707, t714);
+        let t735 = mul_add!(0.6079545454545454, t672, t661);
+        let t736 = mul_add!(1.2159090909090908, t704, t685);
+        let t737 = mul_add!(1.875, t707, t714);
         let t738 = 3.75 * t726;
-        let t739 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t721, t738);
+        let t739 = mul_add!(2.4318181818181817, t721, t738);
         let t740 = 8.727272727272727 * t732;
-        let t741 = ::mmgen_runtime::__private::mul_add!(- 7.5, t727, t740);
+        let t741 = mul_add!(- 7.5, t727, t740);
         let t742 = t735 + t736;
         let t743 = t737 + t739;
-        let t744 = ::mmgen_runtime::__private::mul_add!(17.454545454545453, t734, t741);
+        let t744 = mul_add!(17.454545454545453, t734, t741);
         let t745 = t742 + t743;
         let t746 = t744 + t745;
         let t747 = t28 - t29;
@@ -26743,20 +26438,16 @@ impl State {
         let t788 = t261 + t787;
         let t789 = t265 + t268;
         let t790 = self.s3_4_m5 + self.s3_4_5;
-        let t791 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t754, t748);
-        let t792 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t776, t763);
-        let t793 = ::mmgen_runtime::__private::mul_add!(1.875, t777, t781);
+        let t791 = mul_add!(0.6079545454545454, t754, t748);
+        let t792 = mul_add!(1.2159090909090908, t776, t763);
+        let t793 = mul_add!(1.875, t777, t781);
         let t794 = 3.75 * t785;
-        let t795 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t782, t794);
+        let t795 = mul_add!(2.4318181818181817, t782, t794);
         let t796 = 8.727272727272727 * t788;
-        let t797 = ::mmgen_runtime::__private::mul_add!(
-            - 17.454545454545453, t789, t796
-        );
+        let t797 = mul_add!(- 17.454545454545453, t789, t796);
         let t798 = t791 + t792;
         let t799 = t793 + t795;
-        let t800 = ::mmgen_runtime::__private::mul_add!(
-            - 28.727272727272727, t790, t797
-        );
+        let t800 = mul_add!(- 28.727272727272727, t790, t797);
         let t801 = t798 + t799;
         let t802 = t800 + t801;
         let t803 = t0 - t1;
@@ -26848,21 +26539,19 @@ impl State {
         let t889 = t224 + t888;
         let t890 = t228 + t716;
         let t891 = t889 + t890;
-        let t892 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t834, t818);
-        let t893 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t883, t857);
-        let t894 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t891, - t887
-        );
+        let t892 = mul_add!(0.6079545454545454, t834, t818);
+        let t893 = mul_add!(1.2159090909090908, t883, t857);
+        let t894 = mul_add!(2.4318181818181817, t891, - t887);
         let t895 = t892 + t893;
         let t896 = t894 + t895;
         let t897 = t285 * qd4;
-        let t898 = ::mmgen_runtime::__private::mul_add!(t285, qd3, t897);
+        let t898 = mul_add!(t285, qd3, t897);
         let t899 = t657 * qd7;
-        let t900 = ::mmgen_runtime::__private::mul_add!(t526, qd9, t899);
+        let t900 = mul_add!(t526, qd9, t899);
         let t901 = t802 * qd5;
-        let t902 = ::mmgen_runtime::__private::mul_add!(t746, qd6, t901);
+        let t902 = mul_add!(t746, qd6, t901);
         let t903 = t900 - t898;
-        let t904 = ::mmgen_runtime::__private::mul_add!(t896, qd8, t902);
+        let t904 = mul_add!(t896, qd8, t902);
         let t905 = t903 + t904;
         let t906 = t905 * 0.0055;
         let t907 = t113 + t116;
@@ -26875,11 +26564,11 @@ impl State {
         let t914 = t233 - t238;
         let t915 = t251 + t253;
         let t916 = t268 - t265;
-        let t917 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t912, t909);
-        let t918 = ::mmgen_runtime::__private::mul_add!(2.0, t913, - t196);
+        let t917 = mul_add!(1.2159090909090908, t912, t909);
+        let t918 = mul_add!(2.0, t913, - t196);
         let t919 = 3.75 * t915;
-        let t920 = ::mmgen_runtime::__private::mul_add!(2.4318181818181817, t914, t919);
-        let t921 = ::mmgen_runtime::__private::mul_add!(17.454545454545453, t916, t264);
+        let t920 = mul_add!(2.4318181818181817, t914, t919);
+        let t921 = mul_add!(17.454545454545453, t916, t264);
         let t922 = t275 + t917;
         let t923 = t918 + t920;
         let t924 = t274 + t921;
@@ -26945,11 +26634,9 @@ impl State {
         let t984 = self.s3_4_5_7_m9 - self.s3_4_5_7_9;
         let t985 = t983 + t984;
         let t986 = t511 + t985;
-        let t987 = ::mmgen_runtime::__private::mul_add!(0.6079545454545454, t944, t943);
-        let t988 = ::mmgen_runtime::__private::mul_add!(1.2159090909090908, t980, t965);
-        let t989 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t986, - t982
-        );
+        let t987 = mul_add!(0.6079545454545454, t944, t943);
+        let t988 = mul_add!(1.2159090909090908, t980, t965);
+        let t989 = mul_add!(2.4318181818181817, t986, - t982);
         let t990 = t987 + t988;
         let t991 = t989 + t990;
         let t992 = t21 - t20;
@@ -26983,20 +26670,14 @@ impl State {
         let t1020 = self.s3_4_5_7 - self.s3_4_5_m7;
         let t1021 = t640 + t1020;
         let t1022 = 0.6079545454545454 * t999;
-        let t1023 = ::mmgen_runtime::__private::mul_add!(0.5, t995, t1022);
-        let t1024 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1009, t1005
-        );
+        let t1023 = mul_add!(0.5, t995, t1022);
+        let t1024 = mul_add!(1.2159090909090908, t1009, t1005);
         let t1025 = 2.0 * t1015;
-        let t1026 = ::mmgen_runtime::__private::mul_add!(1.875, t1013, t1025);
+        let t1026 = mul_add!(1.875, t1013, t1025);
         let t1027 = 3.75 * t1018;
-        let t1028 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t1017, t1027
-        );
+        let t1028 = mul_add!(2.4318181818181817, t1017, t1027);
         let t1029 = 17.454545454545453 * t1021;
-        let t1030 = ::mmgen_runtime::__private::mul_add!(
-            8.727272727272727, t1019, t1029
-        );
+        let t1030 = mul_add!(8.727272727272727, t1019, t1029);
         let t1031 = t1023 + t1024;
         let t1032 = t1026 + t1028;
         let t1033 = t1031 + t1032;
@@ -27016,16 +26697,12 @@ impl State {
         let t1047 = t260 + t786;
         let t1048 = t730 + t1047;
         let t1049 = 0.6079545454545454 * t1038;
-        let t1050 = ::mmgen_runtime::__private::mul_add!(0.5, t1036, t1049);
-        let t1051 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1042, t1040
-        );
+        let t1050 = mul_add!(0.5, t1036, t1049);
+        let t1051 = mul_add!(1.2159090909090908, t1042, t1040);
         let t1052 = 3.75 * t1046;
-        let t1053 = ::mmgen_runtime::__private::mul_add!(1.875, t1044, t1052);
+        let t1053 = mul_add!(1.875, t1044, t1052);
         let t1054 = t1050 + t1051;
-        let t1055 = ::mmgen_runtime::__private::mul_add!(
-            8.727272727272727, t1048, t1053
-        );
+        let t1055 = mul_add!(8.727272727272727, t1048, t1053);
         let t1056 = t1054 + t1055;
         let t1057 = t9 - t8;
         let t1058 = t11 - t10;
@@ -27058,19 +26735,17 @@ impl State {
         let t1085 = t1083 + t1084;
         let t1086 = t879 + t1085;
         let t1087 = 0.6079545454545454 * t1072;
-        let t1088 = ::mmgen_runtime::__private::mul_add!(0.5, t1064, t1087);
-        let t1089 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1086, t1078
-        );
+        let t1088 = mul_add!(0.5, t1064, t1087);
+        let t1089 = mul_add!(1.2159090909090908, t1086, t1078);
         let t1090 = t1088 + t1089;
         let t1091 = qd4 * t802;
-        let t1092 = ::mmgen_runtime::__private::mul_add!(qd3, t802, t1091);
+        let t1092 = mul_add!(qd3, t802, t1091);
         let t1093 = qd9 * t991;
-        let t1094 = ::mmgen_runtime::__private::mul_add!(qd5, t926, t1093);
+        let t1094 = mul_add!(qd5, t926, t1093);
         let t1095 = qd6 * t1056;
-        let t1096 = ::mmgen_runtime::__private::mul_add!(qd7, t1034, t1095);
+        let t1096 = mul_add!(qd7, t1034, t1095);
         let t1097 = t1094 - t1092;
-        let t1098 = ::mmgen_runtime::__private::mul_add!(qd8, t1090, t1096);
+        let t1098 = mul_add!(qd8, t1090, t1096);
         let t1099 = t1097 + t1098;
         let t1100 = 0.0055 * t1099;
         let t1101 = -t1100;
@@ -27094,19 +26769,13 @@ impl State {
         let t1119 = t1117 - t248;
         let t1120 = t1118 + t1119;
         let t1121 = t266 + t267;
-        let t1122 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1111, t1106
-        );
-        let t1123 = ::mmgen_runtime::__private::mul_add!(2.0, t1113, - t196);
+        let t1122 = mul_add!(1.2159090909090908, t1111, t1106);
+        let t1123 = mul_add!(2.0, t1113, - t196);
         let t1124 = 3.75 * t1120;
-        let t1125 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t1115, t1124
-        );
+        let t1125 = mul_add!(2.4318181818181817, t1115, t1124);
         let t1126 = t275 + t1122;
         let t1127 = t1123 + t1125;
-        let t1128 = ::mmgen_runtime::__private::mul_add!(
-            17.454545454545453, t1121, t279
-        );
+        let t1128 = mul_add!(17.454545454545453, t1121, t279);
         let t1129 = t1126 + t1127;
         let t1130 = t1128 + t1129;
         let t1131 = self.c3_4_m5_6_m7_m8_9 - self.c3_4_m5_6_m7_m8_m9;
@@ -27165,15 +26834,9 @@ impl State {
         let t1184 = t512 + t513;
         let t1185 = t1182 + t1183;
         let t1186 = t1184 + t1185;
-        let t1187 = ::mmgen_runtime::__private::mul_add!(
-            0.6079545454545454, t1144, t1141
-        );
-        let t1188 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1171, t1161
-        );
-        let t1189 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t1186, t1179
-        );
+        let t1187 = mul_add!(0.6079545454545454, t1144, t1141);
+        let t1188 = mul_add!(1.2159090909090908, t1171, t1161);
+        let t1189 = mul_add!(2.4318181818181817, t1186, t1179);
         let t1190 = t1187 + t1188;
         let t1191 = t1189 + t1190;
         let t1192 = t19 - t18;
@@ -27211,20 +26874,14 @@ impl State {
         let t1224 = t1222 + t1223;
         let t1225 = t641 + t642;
         let t1226 = 0.6079545454545454 * t1199;
-        let t1227 = ::mmgen_runtime::__private::mul_add!(0.5, t1195, t1226);
-        let t1228 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1212, t1206
-        );
+        let t1227 = mul_add!(0.5, t1195, t1226);
+        let t1228 = mul_add!(1.2159090909090908, t1212, t1206);
         let t1229 = 2.0 * t1218;
-        let t1230 = ::mmgen_runtime::__private::mul_add!(1.875, t1216, t1229);
+        let t1230 = mul_add!(1.875, t1216, t1229);
         let t1231 = 3.75 * t1221;
-        let t1232 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t1219, t1231
-        );
+        let t1232 = mul_add!(2.4318181818181817, t1219, t1231);
         let t1233 = 8.727272727272727 * t1224;
-        let t1234 = ::mmgen_runtime::__private::mul_add!(
-            - 17.454545454545453, t1225, t1233
-        );
+        let t1234 = mul_add!(- 17.454545454545453, t1225, t1233);
         let t1235 = t1227 + t1228;
         let t1236 = t1230 + t1232;
         let t1237 = t1235 + t1236;
@@ -27262,22 +26919,20 @@ impl State {
         let t1269 = t229 + t715;
         let t1270 = t889 + t1269;
         let t1271 = 0.6079545454545454 * t1250;
-        let t1272 = ::mmgen_runtime::__private::mul_add!(0.5, t1244, t1271);
-        let t1273 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1267, t1258
-        );
+        let t1272 = mul_add!(0.5, t1244, t1271);
+        let t1273 = mul_add!(1.2159090909090908, t1267, t1258);
         let t1274 = 2.4318181818181817 * t1270;
-        let t1275 = ::mmgen_runtime::__private::mul_add!(2.0, t1268, t1274);
+        let t1275 = mul_add!(2.0, t1268, t1274);
         let t1276 = t1272 + t1273;
         let t1277 = t1275 + t1276;
         let t1278 = qd4 * t746;
-        let t1279 = ::mmgen_runtime::__private::mul_add!(qd3, t746, t1278);
+        let t1279 = mul_add!(qd3, t746, t1278);
         let t1280 = qd9 * t1191;
-        let t1281 = ::mmgen_runtime::__private::mul_add!(qd6, t1130, t1280);
+        let t1281 = mul_add!(qd6, t1130, t1280);
         let t1282 = qd5 * t1056;
-        let t1283 = ::mmgen_runtime::__private::mul_add!(qd7, t1238, t1282);
+        let t1283 = mul_add!(qd7, t1238, t1282);
         let t1284 = t1281 - t1279;
-        let t1285 = ::mmgen_runtime::__private::mul_add!(qd8, t1277, t1283);
+        let t1285 = mul_add!(qd8, t1277, t1283);
         let t1286 = t1284 + t1285;
         let t1287 = 0.0055 * t1286;
         let t1288 = -t1287;
@@ -27320,14 +26975,10 @@ impl State {
         let t1325 = t247 + t1323;
         let t1326 = t1324 - t248;
         let t1327 = t1325 + t1326;
-        let t1328 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1312, t1300
-        );
-        let t1329 = ::mmgen_runtime::__private::mul_add!(2.0, t1317, - t196);
+        let t1328 = mul_add!(1.2159090909090908, t1312, t1300);
+        let t1329 = mul_add!(2.0, t1317, - t196);
         let t1330 = 3.75 * t1327;
-        let t1331 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t1322, t1330
-        );
+        let t1331 = mul_add!(2.4318181818181817, t1322, t1330);
         let t1332 = t264 + t272;
         let t1333 = t275 + t1328;
         let t1334 = t1329 + t1331;
@@ -27405,15 +27056,9 @@ impl State {
         let t1406 = t1402 + t1403;
         let t1407 = t1404 + t1405;
         let t1408 = t1406 + t1407;
-        let t1409 = ::mmgen_runtime::__private::mul_add!(
-            0.6079545454545454, t1354, t1347
-        );
-        let t1410 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1391, t1375
-        );
-        let t1411 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t1408, t1399
-        );
+        let t1409 = mul_add!(0.6079545454545454, t1354, t1347);
+        let t1410 = mul_add!(1.2159090909090908, t1391, t1375);
+        let t1411 = mul_add!(2.4318181818181817, t1408, t1399);
         let t1412 = t1409 + t1410;
         let t1413 = t1411 + t1412;
         let t1414 = t3 - t2;
@@ -27451,19 +27096,17 @@ impl State {
         let t1446 = t1443 + t1444;
         let t1447 = t1445 + t1446;
         let t1448 = 0.6079545454545454 * t1429;
-        let t1449 = ::mmgen_runtime::__private::mul_add!(0.5, t1421, t1448);
-        let t1450 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1447, t1438
-        );
+        let t1449 = mul_add!(0.5, t1421, t1448);
+        let t1450 = mul_add!(1.2159090909090908, t1447, t1438);
         let t1451 = t1449 + t1450;
         let t1452 = qd4 * t657;
-        let t1453 = ::mmgen_runtime::__private::mul_add!(qd3, t657, t1452);
+        let t1453 = mul_add!(qd3, t657, t1452);
         let t1454 = qd9 * t1413;
-        let t1455 = ::mmgen_runtime::__private::mul_add!(qd7, t1336, t1454);
+        let t1455 = mul_add!(qd7, t1336, t1454);
         let t1456 = qd6 * t1238;
-        let t1457 = ::mmgen_runtime::__private::mul_add!(qd5, t1034, t1456);
+        let t1457 = mul_add!(qd5, t1034, t1456);
         let t1458 = t1455 - t1453;
-        let t1459 = ::mmgen_runtime::__private::mul_add!(qd8, t1451, t1457);
+        let t1459 = mul_add!(qd8, t1451, t1457);
         let t1460 = t1458 + t1459;
         let t1461 = 0.0055 * t1460;
         let t1462 = -t1461;
@@ -27497,11 +27140,9 @@ impl State {
         let t1490 = t224 + t225;
         let t1491 = t228 + t229;
         let t1492 = t1490 + t1491;
-        let t1493 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1486, t1474
-        );
+        let t1493 = mul_add!(1.2159090909090908, t1486, t1474);
         let t1494 = 2.4318181818181817 * t1492;
-        let t1495 = ::mmgen_runtime::__private::mul_add!(2.0, t1489, t1494);
+        let t1495 = mul_add!(2.0, t1489, t1494);
         let t1496 = t275 + t1493;
         let t1497 = t1495 + t1496;
         let t1498 = self.c3_4_m5_m6_m7_8_9 - self.c3_4_m5_m6_m7_8_m9;
@@ -27593,38 +27234,32 @@ impl State {
         let t1584 = t502 + t503;
         let t1585 = t506 + t507;
         let t1586 = t1584 + t1585;
-        let t1587 = ::mmgen_runtime::__private::mul_add!(
-            0.6079545454545454, t1529, t1514
-        );
-        let t1588 = ::mmgen_runtime::__private::mul_add!(
-            1.2159090909090908, t1578, t1555
-        );
-        let t1589 = ::mmgen_runtime::__private::mul_add!(
-            2.4318181818181817, t1586, t1583
-        );
+        let t1587 = mul_add!(0.6079545454545454, t1529, t1514);
+        let t1588 = mul_add!(1.2159090909090908, t1578, t1555);
+        let t1589 = mul_add!(2.4318181818181817, t1586, t1583);
         let t1590 = t1587 + t1588;
         let t1591 = t1589 + t1590;
         let t1592 = qd4 * t896;
-        let t1593 = ::mmgen_runtime::__private::mul_add!(qd3, t896, t1592);
+        let t1593 = mul_add!(qd3, t896, t1592);
         let t1594 = qd9 * t1591;
-        let t1595 = ::mmgen_runtime::__private::mul_add!(qd8, t1497, t1594);
+        let t1595 = mul_add!(qd8, t1497, t1594);
         let t1596 = qd5 * t1090;
-        let t1597 = ::mmgen_runtime::__private::mul_add!(qd6, t1277, t1596);
+        let t1597 = mul_add!(qd6, t1277, t1596);
         let t1598 = t1595 - t1593;
-        let t1599 = ::mmgen_runtime::__private::mul_add!(qd7, t1451, t1597);
+        let t1599 = mul_add!(qd7, t1451, t1597);
         let t1600 = t1598 + t1599;
         let t1601 = 0.0055 * t1600;
         let t1602 = -t1601;
         let t1603 = t220 + t244;
         let t1604 = t281 + t1603;
         let t1605 = qd4 * t526;
-        let t1606 = ::mmgen_runtime::__private::mul_add!(qd3, t526, t1605);
+        let t1606 = mul_add!(qd3, t526, t1605);
         let t1607 = qd6 * t1191;
-        let t1608 = ::mmgen_runtime::__private::mul_add!(qd9, t1604, t1607);
+        let t1608 = mul_add!(qd9, t1604, t1607);
         let t1609 = qd5 * t991;
-        let t1610 = ::mmgen_runtime::__private::mul_add!(qd7, t1413, t1609);
+        let t1610 = mul_add!(qd7, t1413, t1609);
         let t1611 = t1608 - t1606;
-        let t1612 = ::mmgen_runtime::__private::mul_add!(qd8, t1591, t1610);
+        let t1612 = mul_add!(qd8, t1591, t1610);
         let t1613 = t1611 + t1612;
         let t1614 = 0.0055 * t1613;
         let t1615 = -t1614;
@@ -27665,15 +27300,11 @@ impl State {
         let t1650 = t632 * 14.355140186915888;
         let t1651 = self.c3_4_m5 - self.c3_4_5;
         let t1652 = t1651 * 23.626168224299064;
-        let t1653 = ::mmgen_runtime::__private::mul_add!(t348, 0.411214953271028, t317);
-        let t1654 = ::mmgen_runtime::__private::mul_add!(t1626, 0.822429906542056, t411);
+        let t1653 = mul_add!(t348, 0.411214953271028, t317);
+        let t1654 = mul_add!(t1626, 0.822429906542056, t411);
         let t1655 = t1638 - t1627;
-        let t1656 = ::mmgen_runtime::__private::mul_add!(
-            t1647, 3.0841121495327104, t498
-        );
-        let t1657 = ::mmgen_runtime::__private::mul_add!(
-            t1648, 6.168224299065421, t1649
-        );
+        let t1656 = mul_add!(t1647, 3.0841121495327104, t498);
+        let t1657 = mul_add!(t1648, 6.168224299065421, t1649);
         let t1658 = t1650 + t1652;
         let t1659 = t1653 + t1654;
         let t1660 = t1655 + t1656;
@@ -27709,9 +27340,9 @@ impl State {
         let t1690 = t238 + t718;
         let t1691 = t1688 + t1689;
         let t1692 = t1690 + t1691;
-        let t1693 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t1668, t31);
-        let t1694 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t1684, t125);
-        let t1695 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t1692, t220);
+        let t1693 = mul_add!(0.411214953271028, t1668, t31);
+        let t1694 = mul_add!(0.822429906542056, t1684, t125);
+        let t1695 = mul_add!(1.644859813084112, t1692, t220);
         let t1696 = t1693 + t1694;
         let t1697 = t1695 + t1696;
         let t1698 = t334 - t335;
@@ -27750,23 +27381,13 @@ impl State {
         let t1731 = t265 + t1730;
         let t1732 = t733 - t268;
         let t1733 = t1731 + t1732;
-        let t1734 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t1704, t1347
-        );
-        let t1735 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t1719, t1375
-        );
+        let t1734 = mul_add!(0.411214953271028, t1704, t1347);
+        let t1735 = mul_add!(0.822429906542056, t1719, t1375);
         let t1736 = 1.644859813084112 * t1729;
-        let t1737 = ::mmgen_runtime::__private::mul_add!(
-            1.5420560747663552, t1722, t1736
-        );
-        let t1738 = ::mmgen_runtime::__private::mul_add!(
-            3.0841121495327104, t1733, t1399
-        );
+        let t1737 = mul_add!(1.5420560747663552, t1722, t1736);
+        let t1738 = mul_add!(3.0841121495327104, t1733, t1399);
         let t1739 = t1327 * 14.355140186915888;
-        let t1740 = ::mmgen_runtime::__private::mul_add!(
-            - t195, 7.177570093457944, t1739
-        );
+        let t1740 = mul_add!(- t195, 7.177570093457944, t1739);
         let t1741 = t1734 + t1735;
         let t1742 = t1737 + t1738;
         let t1743 = t1741 + t1742;
@@ -27790,28 +27411,16 @@ impl State {
         let t1761 = t642 + t1759;
         let t1762 = t1760 + t1761;
         let t1763 = self.s3_4_m6 + self.s3_4_6;
-        let t1764 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t1747, t1141
-        );
-        let t1765 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t1751, t1161
-        );
+        let t1764 = mul_add!(0.411214953271028, t1747, t1141);
+        let t1765 = mul_add!(0.822429906542056, t1751, t1161);
         let t1766 = 1.644859813084112 * t1757;
-        let t1767 = ::mmgen_runtime::__private::mul_add!(
-            1.5420560747663552, t1754, t1766
-        );
-        let t1768 = ::mmgen_runtime::__private::mul_add!(
-            3.0841121495327104, t1762, t1179
-        );
+        let t1767 = mul_add!(1.5420560747663552, t1754, t1766);
+        let t1768 = mul_add!(3.0841121495327104, t1762, t1179);
         let t1769 = t1216 * 7.177570093457944;
-        let t1770 = ::mmgen_runtime::__private::mul_add!(
-            - 6.168224299065421, t1763, t1769
-        );
+        let t1770 = mul_add!(- 6.168224299065421, t1763, t1769);
         let t1771 = t1764 + t1765;
         let t1772 = t1767 + t1768;
-        let t1773 = ::mmgen_runtime::__private::mul_add!(
-            t1221, 14.355140186915888, t1770
-        );
+        let t1773 = mul_add!(t1221, 14.355140186915888, t1770);
         let t1774 = t1771 + t1772;
         let t1775 = t1773 + t1774;
         let t1776 = t346 - t347;
@@ -27824,24 +27433,16 @@ impl State {
         let t1783 = t1782 - t1642;
         let t1784 = t1643 + t1783;
         let t1785 = self.c3_4_m5 + self.c3_4_5;
-        let t1786 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t1776, t943);
-        let t1787 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t1779, t965);
+        let t1786 = mul_add!(0.411214953271028, t1776, t943);
+        let t1787 = mul_add!(0.822429906542056, t1779, t965);
         let t1788 = 1.644859813084112 * t1781;
-        let t1789 = ::mmgen_runtime::__private::mul_add!(
-            1.5420560747663552, t1780, t1788
-        );
-        let t1790 = ::mmgen_runtime::__private::mul_add!(
-            3.0841121495327104, t1784, - t982
-        );
+        let t1789 = mul_add!(1.5420560747663552, t1780, t1788);
+        let t1790 = mul_add!(3.0841121495327104, t1784, - t982);
         let t1791 = t1018 * 14.355140186915888;
-        let t1792 = ::mmgen_runtime::__private::mul_add!(
-            t1013, 7.177570093457944, t1791
-        );
+        let t1792 = mul_add!(t1013, 7.177570093457944, t1791);
         let t1793 = t1786 + t1787;
         let t1794 = t1789 + t1790;
-        let t1795 = ::mmgen_runtime::__private::mul_add!(
-            23.626168224299064, t1785, t1792
-        );
+        let t1795 = mul_add!(23.626168224299064, t1785, t1792);
         let t1796 = t1793 + t1794;
         let t1797 = t1795 + t1796;
         let t1798 = t318 - t319;
@@ -27878,25 +27479,19 @@ impl State {
         let t1829 = t1825 + t1826;
         let t1830 = t1827 + t1828;
         let t1831 = t1829 + t1830;
-        let t1832 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t1812, t1514
-        );
-        let t1833 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t1831, t1555
-        );
-        let t1834 = ::mmgen_runtime::__private::mul_add!(
-            - t1586, 1.644859813084112, t1583
-        );
+        let t1832 = mul_add!(0.411214953271028, t1812, t1514);
+        let t1833 = mul_add!(0.822429906542056, t1831, t1555);
+        let t1834 = mul_add!(- t1586, 1.644859813084112, t1583);
         let t1835 = t1832 + t1833;
         let t1836 = t1834 + t1835;
         let t1837 = qd4 * t1663;
-        let t1838 = ::mmgen_runtime::__private::mul_add!(qd3, t1663, t1837);
+        let t1838 = mul_add!(qd3, t1663, t1837);
         let t1839 = qd7 * t1744;
-        let t1840 = ::mmgen_runtime::__private::mul_add!(qd9, t1697, t1839);
+        let t1840 = mul_add!(qd9, t1697, t1839);
         let t1841 = qd5 * t1797;
-        let t1842 = ::mmgen_runtime::__private::mul_add!(qd6, t1775, t1841);
+        let t1842 = mul_add!(qd6, t1775, t1841);
         let t1843 = t1840 - t1838;
-        let t1844 = ::mmgen_runtime::__private::mul_add!(qd8, t1836, t1842);
+        let t1844 = mul_add!(qd8, t1836, t1842);
         let t1845 = t1843 + t1844;
         let t1846 = t1845 * 0.0066875;
         let t1847 = t974 + t1166;
@@ -27909,17 +27504,11 @@ impl State {
         let t1854 = t492 - t487;
         let t1855 = t1643 + t1645;
         let t1856 = t626 - t629;
-        let t1857 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t1849, t1852
-        );
-        let t1858 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t1853, - t1627
-        );
+        let t1857 = mul_add!(0.822429906542056, t1849, t1852);
+        let t1858 = mul_add!(1.644859813084112, t1853, - t1627);
         let t1859 = 3.0841121495327104 * t1855;
-        let t1860 = ::mmgen_runtime::__private::mul_add!(2.0, t1854, t1859);
-        let t1861 = ::mmgen_runtime::__private::mul_add!(
-            14.355140186915888, t1856, t1649
-        );
+        let t1860 = mul_add!(2.0, t1854, t1859);
+        let t1861 = mul_add!(14.355140186915888, t1856, t1649);
         let t1862 = t1653 + t1857;
         let t1863 = t1858 + t1860;
         let t1864 = t1652 + t1861;
@@ -27929,11 +27518,9 @@ impl State {
         let t1868 = t179 + t697;
         let t1869 = t1679 + t1868;
         let t1870 = t185 + t1869;
-        let t1871 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t1867, t748);
-        let t1872 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t1870, t763);
-        let t1873 = ::mmgen_runtime::__private::mul_add!(
-            - t782, 1.644859813084112, t781
-        );
+        let t1871 = mul_add!(0.411214953271028, t1867, t748);
+        let t1872 = mul_add!(0.822429906542056, t1870, t763);
+        let t1873 = mul_add!(- t782, 1.644859813084112, t781);
         let t1874 = t1871 + t1872;
         let t1875 = t1873 + t1874;
         let t1876 = t1353 + t1702;
@@ -27953,20 +27540,14 @@ impl State {
         let t1890 = self.c3_4_5_m7 - self.c3_4_5_7;
         let t1891 = t1323 + t1890;
         let t1892 = 0.5 * t1880;
-        let t1893 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t1876, t1892
-        );
-        let t1894 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t1881, t1885
-        );
+        let t1893 = mul_add!(0.411214953271028, t1876, t1892);
+        let t1894 = mul_add!(0.822429906542056, t1881, t1885);
         let t1895 = 1.644859813084112 * t1887;
-        let t1896 = ::mmgen_runtime::__private::mul_add!(
-            1.5420560747663552, t1886, t1895
-        );
+        let t1896 = mul_add!(1.5420560747663552, t1886, t1895);
         let t1897 = t789 * 3.0841121495327104;
-        let t1898 = ::mmgen_runtime::__private::mul_add!(2.0, t1889, t1897);
+        let t1898 = mul_add!(2.0, t1889, t1897);
         let t1899 = 14.355140186915888 * t1891;
-        let t1900 = ::mmgen_runtime::__private::mul_add!(t777, 7.177570093457944, t1899);
+        let t1900 = mul_add!(t777, 7.177570093457944, t1899);
         let t1901 = t1893 + t1894;
         let t1902 = t1896 + t1898;
         let t1903 = t1901 + t1902;
@@ -27983,20 +27564,12 @@ impl State {
         let t1914 = t603 + t1010;
         let t1915 = t1214 + t1914;
         let t1916 = 0.5 * t1907;
-        let t1917 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t1905, t1916
-        );
-        let t1918 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t1908, t1910
-        );
+        let t1917 = mul_add!(0.411214953271028, t1905, t1916);
+        let t1918 = mul_add!(0.822429906542056, t1908, t1910);
         let t1919 = 3.0841121495327104 * t1913;
-        let t1920 = ::mmgen_runtime::__private::mul_add!(
-            1.5420560747663552, t1911, t1919
-        );
+        let t1920 = mul_add!(1.5420560747663552, t1911, t1919);
         let t1921 = t1917 + t1918;
-        let t1922 = ::mmgen_runtime::__private::mul_add!(
-            7.177570093457944, t1915, t1920
-        );
+        let t1922 = mul_add!(7.177570093457944, t1915, t1920);
         let t1923 = t1921 + t1922;
         let t1924 = t1528 + t1810;
         let t1925 = t295 + t927;
@@ -28017,21 +27590,17 @@ impl State {
         let t1940 = t1938 + t1939;
         let t1941 = t1551 + t1940;
         let t1942 = 0.5 * t1932;
-        let t1943 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t1924, t1942
-        );
-        let t1944 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t1933, t1941
-        );
+        let t1943 = mul_add!(0.411214953271028, t1924, t1942);
+        let t1944 = mul_add!(0.822429906542056, t1933, t1941);
         let t1945 = t1943 + t1944;
         let t1946 = qd4 * t1797;
-        let t1947 = ::mmgen_runtime::__private::mul_add!(qd3, t1797, t1946);
+        let t1947 = mul_add!(qd3, t1797, t1946);
         let t1948 = qd9 * t1875;
-        let t1949 = ::mmgen_runtime::__private::mul_add!(qd5, t1866, t1948);
+        let t1949 = mul_add!(qd5, t1866, t1948);
         let t1950 = qd6 * t1923;
-        let t1951 = ::mmgen_runtime::__private::mul_add!(qd7, t1904, t1950);
+        let t1951 = mul_add!(qd7, t1904, t1950);
         let t1952 = t1949 - t1947;
-        let t1953 = ::mmgen_runtime::__private::mul_add!(qd8, t1945, t1951);
+        let t1953 = mul_add!(qd8, t1945, t1951);
         let t1954 = t1952 + t1953;
         let t1955 = 0.0066875 * t1954;
         let t1956 = -t1955;
@@ -28054,19 +27623,13 @@ impl State {
         let t1973 = t1971 - t642;
         let t1974 = t1972 + t1973;
         let t1975 = t627 + t628;
-        let t1976 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t1961, t1966
-        );
-        let t1977 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t1967, - t1627
-        );
+        let t1976 = mul_add!(0.822429906542056, t1961, t1966);
+        let t1977 = mul_add!(1.644859813084112, t1967, - t1627);
         let t1978 = 3.0841121495327104 * t1974;
-        let t1979 = ::mmgen_runtime::__private::mul_add!(2.0, t1969, t1978);
+        let t1979 = mul_add!(2.0, t1969, t1978);
         let t1980 = t1653 + t1976;
         let t1981 = t1977 + t1979;
-        let t1982 = ::mmgen_runtime::__private::mul_add!(
-            14.355140186915888, t1975, t1657
-        );
+        let t1982 = mul_add!(14.355140186915888, t1975, t1657);
         let t1983 = t1980 + t1981;
         let t1984 = t1982 + t1983;
         let t1985 = t57 + t1666;
@@ -28077,9 +27640,9 @@ impl State {
         let t1990 = t1041 + t1989;
         let t1991 = t1686 + t1687;
         let t1992 = t1114 + t1991;
-        let t1993 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t1986, t661);
-        let t1994 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t1990, t685);
-        let t1995 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t1992, t714);
+        let t1993 = mul_add!(0.411214953271028, t1986, t661);
+        let t1994 = mul_add!(0.822429906542056, t1990, t685);
+        let t1995 = mul_add!(1.644859813084112, t1992, t714);
         let t1996 = t1993 + t1994;
         let t1997 = t1995 + t1996;
         let t1998 = t1349 + t1698;
@@ -28107,20 +27670,14 @@ impl State {
         let t2020 = t267 + t1730;
         let t2021 = t247 + t248;
         let t2022 = 0.5 * t2004;
-        let t2023 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t2000, t2022
-        );
-        let t2024 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2009, t2015
-        );
+        let t2023 = mul_add!(0.411214953271028, t2000, t2022);
+        let t2024 = mul_add!(0.822429906542056, t2009, t2015);
         let t2025 = 1.644859813084112 * t2018;
-        let t2026 = ::mmgen_runtime::__private::mul_add!(
-            1.5420560747663552, t2017, t2025
-        );
+        let t2026 = mul_add!(1.5420560747663552, t2017, t2025);
         let t2027 = 3.0841121495327104 * t2020;
-        let t2028 = ::mmgen_runtime::__private::mul_add!(- 2.0, t2019, t2027);
+        let t2028 = mul_add!(- 2.0, t2019, t2027);
         let t2029 = 14.355140186915888 * t2021;
-        let t2030 = ::mmgen_runtime::__private::mul_add!(t707, 7.177570093457944, t2029);
+        let t2030 = mul_add!(t707, 7.177570093457944, t2029);
         let t2031 = t2023 + t2024;
         let t2032 = t2026 + t2028;
         let t2033 = t2031 + t2032;
@@ -28152,26 +27709,20 @@ impl State {
         let t2059 = t483 + t1172;
         let t2060 = t1580 + t2059;
         let t2061 = 0.5 * t2043;
-        let t2062 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t2037, t2061
-        );
-        let t2063 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2048, t2057
-        );
+        let t2062 = mul_add!(0.411214953271028, t2037, t2061);
+        let t2063 = mul_add!(0.822429906542056, t2048, t2057);
         let t2064 = 2.0 * t2060;
-        let t2065 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2058, t2064
-        );
+        let t2065 = mul_add!(1.644859813084112, t2058, t2064);
         let t2066 = t2062 + t2063;
         let t2067 = t2065 + t2066;
         let t2068 = qd4 * t1775;
-        let t2069 = ::mmgen_runtime::__private::mul_add!(qd3, t1775, t2068);
+        let t2069 = mul_add!(qd3, t1775, t2068);
         let t2070 = qd9 * t1997;
-        let t2071 = ::mmgen_runtime::__private::mul_add!(qd6, t1984, t2070);
+        let t2071 = mul_add!(qd6, t1984, t2070);
         let t2072 = qd5 * t1923;
-        let t2073 = ::mmgen_runtime::__private::mul_add!(qd7, t2034, t2072);
+        let t2073 = mul_add!(qd7, t2034, t2072);
         let t2074 = t2071 - t2069;
-        let t2075 = ::mmgen_runtime::__private::mul_add!(qd8, t2067, t2073);
+        let t2075 = mul_add!(qd8, t2067, t2073);
         let t2076 = t2074 + t2075;
         let t2077 = 0.0066875 * t2076;
         let t2078 = -t2077;
@@ -28213,14 +27764,10 @@ impl State {
         let t2114 = t641 + t2113;
         let t2115 = t1020 - t642;
         let t2116 = t2114 + t2115;
-        let t2117 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2090, t2102
-        );
-        let t2118 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2107, - t1627
-        );
+        let t2117 = mul_add!(0.822429906542056, t2090, t2102);
+        let t2118 = mul_add!(1.644859813084112, t2107, - t1627);
         let t2119 = 3.0841121495327104 * t2116;
-        let t2120 = ::mmgen_runtime::__private::mul_add!(2.0, t2112, t2119);
+        let t2120 = mul_add!(2.0, t2112, t2119);
         let t2121 = t1649 + t1650;
         let t2122 = t1653 + t2117;
         let t2123 = t2118 + t2120;
@@ -28240,9 +27787,9 @@ impl State {
         let t2137 = t2136 - t620;
         let t2138 = t621 + t1016;
         let t2139 = t2137 + t2138;
-        let t2140 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2128, t534);
-        let t2141 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2135, t572);
-        let t2142 = ::mmgen_runtime::__private::mul_add!(1.644859813084112, t2139, t618);
+        let t2140 = mul_add!(0.411214953271028, t2128, t534);
+        let t2141 = mul_add!(0.822429906542056, t2135, t572);
+        let t2142 = mul_add!(1.644859813084112, t2139, t618);
         let t2143 = t2140 + t2141;
         let t2144 = t2142 + t2143;
         let t2145 = t1516 + t1798;
@@ -28277,21 +27824,17 @@ impl State {
         let t2174 = t2171 + t2172;
         let t2175 = t2173 + t2174;
         let t2176 = 0.5 * t2159;
-        let t2177 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t2151, t2176
-        );
-        let t2178 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2166, t2175
-        );
+        let t2177 = mul_add!(0.411214953271028, t2151, t2176);
+        let t2178 = mul_add!(0.822429906542056, t2166, t2175);
         let t2179 = t2177 + t2178;
         let t2180 = qd4 * t1744;
-        let t2181 = ::mmgen_runtime::__private::mul_add!(qd3, t1744, t2180);
+        let t2181 = mul_add!(qd3, t1744, t2180);
         let t2182 = qd9 * t2144;
-        let t2183 = ::mmgen_runtime::__private::mul_add!(qd7, t2125, t2182);
+        let t2183 = mul_add!(qd7, t2125, t2182);
         let t2184 = qd6 * t2034;
-        let t2185 = ::mmgen_runtime::__private::mul_add!(qd5, t1904, t2184);
+        let t2185 = mul_add!(qd5, t1904, t2184);
         let t2186 = t2183 - t2181;
-        let t2187 = ::mmgen_runtime::__private::mul_add!(qd8, t2179, t2185);
+        let t2187 = mul_add!(qd8, t2179, t2185);
         let t2188 = t2186 + t2187;
         let t2189 = 0.0066875 * t2188;
         let t2190 = -t2189;
@@ -28325,13 +27868,9 @@ impl State {
         let t2218 = t478 + t479;
         let t2219 = t482 + t483;
         let t2220 = t2218 + t2219;
-        let t2221 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2202, t2214
-        );
+        let t2221 = mul_add!(0.822429906542056, t2202, t2214);
         let t2222 = 2.0 * t2220;
-        let t2223 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2217, t2222
-        );
+        let t2223 = mul_add!(1.644859813084112, t2217, t2222);
         let t2224 = t1653 + t2221;
         let t2225 = t2223 + t2224;
         let t2226 = t33 + t1664;
@@ -28350,34 +27889,32 @@ impl State {
         let t2239 = t1085 + t2238;
         let t2240 = t225 + t1685;
         let t2241 = t1269 + t2240;
-        let t2242 = ::mmgen_runtime::__private::mul_add!(0.411214953271028, t2229, t818);
-        let t2243 = ::mmgen_runtime::__private::mul_add!(0.822429906542056, t2239, t857);
-        let t2244 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2241, - t887
-        );
+        let t2242 = mul_add!(0.411214953271028, t2229, t818);
+        let t2243 = mul_add!(0.822429906542056, t2239, t857);
+        let t2244 = mul_add!(1.644859813084112, t2241, - t887);
         let t2245 = t2242 + t2243;
         let t2246 = t2244 + t2245;
         let t2247 = qd4 * t1836;
-        let t2248 = ::mmgen_runtime::__private::mul_add!(qd3, t1836, t2247);
+        let t2248 = mul_add!(qd3, t1836, t2247);
         let t2249 = qd9 * t2246;
-        let t2250 = ::mmgen_runtime::__private::mul_add!(qd8, t2225, t2249);
+        let t2250 = mul_add!(qd8, t2225, t2249);
         let t2251 = qd5 * t1945;
-        let t2252 = ::mmgen_runtime::__private::mul_add!(qd6, t2067, t2251);
+        let t2252 = mul_add!(qd6, t2067, t2251);
         let t2253 = t2250 - t2248;
-        let t2254 = ::mmgen_runtime::__private::mul_add!(qd7, t2179, t2252);
+        let t2254 = mul_add!(qd7, t2179, t2252);
         let t2255 = t2253 + t2254;
         let t2256 = 0.0066875 * t2255;
         let t2257 = -t2256;
         let t2258 = t498 + t1638;
         let t2259 = t1659 + t2258;
         let t2260 = qd4 * t1697;
-        let t2261 = ::mmgen_runtime::__private::mul_add!(qd3, t1697, t2260);
+        let t2261 = mul_add!(qd3, t1697, t2260);
         let t2262 = qd6 * t1997;
-        let t2263 = ::mmgen_runtime::__private::mul_add!(qd9, t2259, t2262);
+        let t2263 = mul_add!(qd9, t2259, t2262);
         let t2264 = qd5 * t1875;
-        let t2265 = ::mmgen_runtime::__private::mul_add!(qd7, t2144, t2264);
+        let t2265 = mul_add!(qd7, t2144, t2264);
         let t2266 = t2263 - t2261;
-        let t2267 = ::mmgen_runtime::__private::mul_add!(qd8, t2246, t2265);
+        let t2267 = mul_add!(qd8, t2246, t2265);
         let t2268 = t2266 + t2267;
         let t2269 = 0.0066875 * t2268;
         let t2270 = -t2269;
@@ -28476,27 +28013,15 @@ impl State {
         let t2363 = t2361 + t2362;
         let t2364 = self.c5_m7 + self.c5_7;
         let t2365 = 0.5 * t2300;
-        let t2366 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t2285, t2365
-        );
-        let t2367 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2323, t2346
-        );
-        let t2368 = ::mmgen_runtime::__private::mul_add!(
-            - 1.5420560747663552, t2349, t2353
-        );
-        let t2369 = ::mmgen_runtime::__private::mul_add!(
-            3.0841121495327104, t2360, t2357
-        );
+        let t2366 = mul_add!(0.411214953271028, t2285, t2365);
+        let t2367 = mul_add!(0.822429906542056, t2323, t2346);
+        let t2368 = mul_add!(- 1.5420560747663552, t2349, t2353);
+        let t2369 = mul_add!(3.0841121495327104, t2360, t2357);
         let t2370 = 7.177570093457944 * t2363;
-        let t2371 = ::mmgen_runtime::__private::mul_add!(
-            - 14.355140186915888, t2364, t2370
-        );
+        let t2371 = mul_add!(- 14.355140186915888, t2364, t2370);
         let t2372 = t2366 + t2367;
         let t2373 = t2368 + t2369;
-        let t2374 = ::mmgen_runtime::__private::mul_add!(
-            - 23.626168224299064, self.c5, t2371
-        );
+        let t2374 = mul_add!(- 23.626168224299064, self.c5, t2371);
         let t2375 = t2372 + t2373;
         let t2376 = t2374 + t2375;
         let t2377 = self.s5_m6_m7_m8_m9 - self.s5_m6_m7_m8_9;
@@ -28582,16 +28107,10 @@ impl State {
         let t2457 = self.c5_7_m9 - self.c5_7_9;
         let t2458 = t2456 + t2457;
         let t2459 = 0.5 * t2406;
-        let t2460 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t2391, t2459
-        );
-        let t2461 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2429, t2452
-        );
+        let t2460 = mul_add!(0.411214953271028, t2391, t2459);
+        let t2461 = mul_add!(0.822429906542056, t2429, t2452);
         let t2462 = 2.0 * t2458;
-        let t2463 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2455, t2462
-        );
+        let t2463 = mul_add!(1.644859813084112, t2455, t2462);
         let t2464 = t2460 + t2461;
         let t2465 = t2463 + t2464;
         let t2466 = t2279 - t2280;
@@ -28633,24 +28152,14 @@ impl State {
         let t2502 = t2500 + t2501;
         let t2503 = self.c5_7 - self.c5_m7;
         let t2504 = 0.5 * t2477;
-        let t2505 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t2468, t2504
-        );
-        let t2506 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2484, t2492
-        );
+        let t2505 = mul_add!(0.411214953271028, t2468, t2504);
+        let t2506 = mul_add!(0.822429906542056, t2484, t2492);
         let t2507 = 1.644859813084112 * t2497;
-        let t2508 = ::mmgen_runtime::__private::mul_add!(
-            1.5420560747663552, t2495, t2507
-        );
+        let t2508 = mul_add!(1.5420560747663552, t2495, t2507);
         let t2509 = 2.0 * t2498;
-        let t2510 = ::mmgen_runtime::__private::mul_add!(
-            - 3.0841121495327104, t2499, t2509
-        );
+        let t2510 = mul_add!(- 3.0841121495327104, t2499, t2509);
         let t2511 = 14.355140186915888 * t2503;
-        let t2512 = ::mmgen_runtime::__private::mul_add!(
-            - 7.177570093457944, t2502, t2511
-        );
+        let t2512 = mul_add!(- 7.177570093457944, t2502, t2511);
         let t2513 = t2505 + t2506;
         let t2514 = t2508 + t2510;
         let t2515 = t2513 + t2514;
@@ -28677,20 +28186,12 @@ impl State {
         let t2536 = self.c5_6_m7 - self.c5_6_7;
         let t2537 = t2361 + t2536;
         let t2538 = 0.5 * t2522;
-        let t2539 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t2517, t2538
-        );
-        let t2540 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2527, t2533
-        );
+        let t2539 = mul_add!(0.411214953271028, t2517, t2538);
+        let t2540 = mul_add!(0.822429906542056, t2527, t2533);
         let t2541 = 3.0841121495327104 * t2535;
-        let t2542 = ::mmgen_runtime::__private::mul_add!(
-            1.5420560747663552, t2534, t2541
-        );
+        let t2542 = mul_add!(1.5420560747663552, t2534, t2541);
         let t2543 = t2539 + t2540;
-        let t2544 = ::mmgen_runtime::__private::mul_add!(
-            7.177570093457944, t2537, t2542
-        );
+        let t2544 = mul_add!(7.177570093457944, t2537, t2542);
         let t2545 = t2543 + t2544;
         let t2546 = t2271 - t2272;
         let t2547 = t2273 - t2274;
@@ -28724,52 +28225,34 @@ impl State {
         let t2575 = t2572 + t2573;
         let t2576 = t2574 + t2575;
         let t2577 = 0.5 * t2560;
-        let t2578 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t2552, t2577
-        );
-        let t2579 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2567, t2576
-        );
+        let t2578 = mul_add!(0.411214953271028, t2552, t2577);
+        let t2579 = mul_add!(0.822429906542056, t2567, t2576);
         let t2580 = t2578 + t2579;
         let t2581 = qd9 * t2465;
-        let t2582 = ::mmgen_runtime::__private::mul_add!(- qd5, t2376, t2581);
+        let t2582 = mul_add!(- qd5, t2376, t2581);
         let t2583 = qd6 * t2545;
-        let t2584 = ::mmgen_runtime::__private::mul_add!(qd7, t2516, t2583);
+        let t2584 = mul_add!(qd7, t2516, t2583);
         let t2585 = t2582 + t2584;
-        let t2586 = ::mmgen_runtime::__private::mul_add!(qd8, t2580, t2585);
+        let t2586 = mul_add!(qd8, t2580, t2585);
         let t2587 = t2586 * 0.013375;
         let t2588 = -t2587;
-        let t2589 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2517, t2522
-        );
+        let t2589 = mul_add!(0.822429906542056, t2517, t2522);
         let t2590 = 2.0 * t2533;
-        let t2591 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2527, t2590
-        );
+        let t2591 = mul_add!(1.644859813084112, t2527, t2590);
         let t2592 = 6.168224299065421 * t2535;
-        let t2593 = ::mmgen_runtime::__private::mul_add!(
-            3.0841121495327104, t2534, t2592
-        );
+        let t2593 = mul_add!(3.0841121495327104, t2534, t2592);
         let t2594 = t2589 + t2591;
-        let t2595 = ::mmgen_runtime::__private::mul_add!(
-            14.355140186915888, t2537, t2593
-        );
+        let t2595 = mul_add!(14.355140186915888, t2537, t2593);
         let t2596 = t2594 + t2595;
         let t2597 = t2319 + t2321;
         let t2598 = t2342 + t2344;
         let t2599 = 3.0841121495327104 * t2349;
         let t2600 = self.s5_m6 + self.s5_6;
         let t2601 = 14.355140186915888 * t2363;
-        let t2602 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2285, t2300
-        );
+        let t2602 = mul_add!(0.822429906542056, t2285, t2300);
         let t2603 = 2.0 * t2598;
-        let t2604 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2597, t2603
-        );
-        let t2605 = ::mmgen_runtime::__private::mul_add!(
-            6.168224299065421, t2600, - t2599
-        );
+        let t2604 = mul_add!(1.644859813084112, t2597, t2603);
+        let t2605 = mul_add!(6.168224299065421, t2600, - t2599);
         let t2606 = t2602 + t2604;
         let t2607 = t2601 + t2605;
         let t2608 = t2606 + t2607;
@@ -28794,13 +28277,9 @@ impl State {
         let t2627 = t2625 - t2440;
         let t2628 = t2626 + t2627;
         let t2629 = t2448 + t2628;
-        let t2630 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2616, t2617
-        );
+        let t2630 = mul_add!(0.822429906542056, t2616, t2617);
         let t2631 = 2.0 * t2629;
-        let t2632 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2623, t2631
-        );
+        let t2632 = mul_add!(1.644859813084112, t2623, t2631);
         let t2633 = t2630 + t2632;
         let t2634 = t2282 - t2281;
         let t2635 = t2466 + t2634;
@@ -28812,17 +28291,11 @@ impl State {
         let t2641 = self.s5_6_m7 - self.s5_6_7;
         let t2642 = t2493 + t2641;
         let t2643 = t2501 - t2500;
-        let t2644 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2635, t2637
-        );
+        let t2644 = mul_add!(0.822429906542056, t2635, t2637);
         let t2645 = 2.0 * t2640;
-        let t2646 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2639, t2645
-        );
+        let t2646 = mul_add!(1.644859813084112, t2639, t2645);
         let t2647 = 14.355140186915888 * t2643;
-        let t2648 = ::mmgen_runtime::__private::mul_add!(
-            3.0841121495327104, t2642, t2647
-        );
+        let t2648 = mul_add!(3.0841121495327104, t2642, t2647);
         let t2649 = t2644 + t2646;
         let t2650 = t2648 + t2649;
         let t2651 = t2276 - t2275;
@@ -28836,40 +28309,26 @@ impl State {
         let t2659 = t2561 + t2564;
         let t2660 = t2334 + t2528;
         let t2661 = t2570 + t2660;
-        let t2662 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2654, t2658
-        );
+        let t2662 = mul_add!(0.822429906542056, t2654, t2658);
         let t2663 = 2.0 * t2661;
-        let t2664 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2659, t2663
-        );
+        let t2664 = mul_add!(1.644859813084112, t2659, t2663);
         let t2665 = t2662 + t2664;
         let t2666 = qd6 * t2608;
-        let t2667 = ::mmgen_runtime::__private::mul_add!(- qd5, t2596, t2666);
+        let t2667 = mul_add!(- qd5, t2596, t2666);
         let t2668 = qd7 * t2650;
-        let t2669 = ::mmgen_runtime::__private::mul_add!(qd9, t2633, t2668);
+        let t2669 = mul_add!(qd9, t2633, t2668);
         let t2670 = t2667 + t2669;
-        let t2671 = ::mmgen_runtime::__private::mul_add!(qd8, t2665, t2670);
+        let t2671 = mul_add!(qd8, t2665, t2670);
         let t2672 = 0.0066875 * t2671;
-        let t2673 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2468, t2477
-        );
+        let t2673 = mul_add!(0.822429906542056, t2468, t2477);
         let t2674 = 2.0 * t2492;
-        let t2675 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2484, t2674
-        );
+        let t2675 = mul_add!(1.644859813084112, t2484, t2674);
         let t2676 = t2497 * 3.289719626168224;
-        let t2677 = ::mmgen_runtime::__private::mul_add!(
-            3.0841121495327104, t2495, t2676
-        );
+        let t2677 = mul_add!(3.0841121495327104, t2495, t2676);
         let t2678 = t2498 * 4.0;
-        let t2679 = ::mmgen_runtime::__private::mul_add!(
-            - 6.168224299065421, t2499, t2678
-        );
+        let t2679 = mul_add!(- 6.168224299065421, t2499, t2678);
         let t2680 = t2503 * 28.710280373831775;
-        let t2681 = ::mmgen_runtime::__private::mul_add!(
-            - 14.355140186915888, t2502, t2680
-        );
+        let t2681 = mul_add!(- 14.355140186915888, t2502, t2680);
         let t2682 = t2673 + t2675;
         let t2683 = t2677 + t2679;
         let t2684 = t2682 + t2683;
@@ -28886,17 +28345,11 @@ impl State {
         let t2695 = t2693 + t2694;
         let t2696 = self.s5_7 - self.s5_m7;
         let t2697 = 2.0 * t2695;
-        let t2698 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2690, t2697
-        );
-        let t2699 = ::mmgen_runtime::__private::mul_add!(
-            t2352, 3.289719626168224, - t2599
-        );
+        let t2698 = mul_add!(1.644859813084112, t2690, t2697);
+        let t2699 = mul_add!(t2352, 3.289719626168224, - t2599);
         let t2700 = 6.168224299065421 * t2696;
-        let t2701 = ::mmgen_runtime::__private::mul_add!(t2356, 4.0, t2700);
-        let t2702 = ::mmgen_runtime::__private::mul_add!(
-            - t2364, 28.710280373831775, t2601
-        );
+        let t2701 = mul_add!(t2356, 4.0, t2700);
+        let t2702 = mul_add!(- t2364, 28.710280373831775, t2601);
         let t2703 = t2602 + t2698;
         let t2704 = t2699 + t2701;
         let t2705 = t2703 + t2704;
@@ -28927,17 +28380,11 @@ impl State {
         let t2730 = t2453 - t2454;
         let t2731 = self.c5_7_9 - self.c5_7_m9;
         let t2732 = t2456 + t2731;
-        let t2733 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2712, t2715
-        );
+        let t2733 = mul_add!(0.822429906542056, t2712, t2715);
         let t2734 = 2.0 * t2729;
-        let t2735 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2723, t2734
-        );
+        let t2735 = mul_add!(1.644859813084112, t2723, t2734);
         let t2736 = 4.0 * t2732;
-        let t2737 = ::mmgen_runtime::__private::mul_add!(
-            3.289719626168224, t2730, t2736
-        );
+        let t2737 = mul_add!(3.289719626168224, t2730, t2736);
         let t2738 = t2733 + t2735;
         let t2739 = t2737 + t2738;
         let t2740 = t2274 - t2273;
@@ -28952,28 +28399,20 @@ impl State {
         let t2749 = t2562 + t2748;
         let t2750 = t2331 + t2485;
         let t2751 = t2571 + t2750;
-        let t2752 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2743, t2747
-        );
+        let t2752 = mul_add!(0.822429906542056, t2743, t2747);
         let t2753 = 2.0 * t2751;
-        let t2754 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2749, t2753
-        );
+        let t2754 = mul_add!(1.644859813084112, t2749, t2753);
         let t2755 = t2752 + t2754;
         let t2756 = qd7 * t2706;
-        let t2757 = ::mmgen_runtime::__private::mul_add!(- qd5, t2685, t2756);
+        let t2757 = mul_add!(- qd5, t2685, t2756);
         let t2758 = qd6 * t2650;
-        let t2759 = ::mmgen_runtime::__private::mul_add!(qd9, t2739, t2758);
+        let t2759 = mul_add!(qd9, t2739, t2758);
         let t2760 = t2757 + t2759;
-        let t2761 = ::mmgen_runtime::__private::mul_add!(qd8, t2755, t2760);
+        let t2761 = mul_add!(qd8, t2755, t2760);
         let t2762 = 0.0066875 * t2761;
-        let t2763 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2552, t2560
-        );
+        let t2763 = mul_add!(0.822429906542056, t2552, t2560);
         let t2764 = 2.0 * t2576;
-        let t2765 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2567, t2764
-        );
+        let t2765 = mul_add!(1.644859813084112, t2567, t2764);
         let t2766 = t2763 + t2765;
         let t2767 = t2302 - t2303;
         let t2768 = t2311 - t2310;
@@ -28986,9 +28425,7 @@ impl State {
         let t2775 = t2339 + t2773;
         let t2776 = t2774 + t2775;
         let t2777 = 2.0 * t2776;
-        let t2778 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2771, t2777
-        );
+        let t2778 = mul_add!(1.644859813084112, t2771, t2777);
         let t2779 = t2602 + t2778;
         let t2780 = self.s5_m6_m7_8_9 - self.s5_m6_m7_8_m9;
         let t2781 = t2377 + t2780;
@@ -29021,58 +28458,40 @@ impl State {
         let t2808 = t2804 + t2805;
         let t2809 = t2806 - t2807;
         let t2810 = t2808 + t2809;
-        let t2811 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2787, t2794
-        );
+        let t2811 = mul_add!(0.822429906542056, t2787, t2794);
         let t2812 = 2.0 * t2810;
-        let t2813 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2803, t2812
-        );
+        let t2813 = mul_add!(1.644859813084112, t2803, t2812);
         let t2814 = t2811 + t2813;
         let t2815 = qd8 * t2779;
-        let t2816 = ::mmgen_runtime::__private::mul_add!(- qd5, t2766, t2815);
+        let t2816 = mul_add!(- qd5, t2766, t2815);
         let t2817 = qd6 * t2665;
-        let t2818 = ::mmgen_runtime::__private::mul_add!(qd9, t2814, t2817);
+        let t2818 = mul_add!(qd9, t2814, t2817);
         let t2819 = t2816 + t2818;
-        let t2820 = ::mmgen_runtime::__private::mul_add!(qd7, t2755, t2819);
+        let t2820 = mul_add!(qd7, t2755, t2819);
         let t2821 = 0.0066875 * t2820;
         let t2822 = t2353 + t2357;
         let t2823 = t2372 + t2822;
         let t2824 = 0.5 * t2715;
-        let t2825 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t2712, t2824
-        );
-        let t2826 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2723, t2729
-        );
+        let t2825 = mul_add!(0.411214953271028, t2712, t2824);
+        let t2826 = mul_add!(0.822429906542056, t2723, t2729);
         let t2827 = 2.0 * t2732;
-        let t2828 = ::mmgen_runtime::__private::mul_add!(
-            1.644859813084112, t2730, t2827
-        );
+        let t2828 = mul_add!(1.644859813084112, t2730, t2827);
         let t2829 = t2825 + t2826;
         let t2830 = t2828 + t2829;
         let t2831 = 0.5 * t2617;
-        let t2832 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t2616, t2831
-        );
-        let t2833 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2623, t2629
-        );
+        let t2832 = mul_add!(0.411214953271028, t2616, t2831);
+        let t2833 = mul_add!(0.822429906542056, t2623, t2629);
         let t2834 = t2832 + t2833;
         let t2835 = 0.5 * t2794;
-        let t2836 = ::mmgen_runtime::__private::mul_add!(
-            0.411214953271028, t2787, t2835
-        );
-        let t2837 = ::mmgen_runtime::__private::mul_add!(
-            0.822429906542056, t2803, t2810
-        );
+        let t2836 = mul_add!(0.411214953271028, t2787, t2835);
+        let t2837 = mul_add!(0.822429906542056, t2803, t2810);
         let t2838 = t2836 + t2837;
         let t2839 = qd9 * t2823;
-        let t2840 = ::mmgen_runtime::__private::mul_add!(- qd5, t2465, t2839);
+        let t2840 = mul_add!(- qd5, t2465, t2839);
         let t2841 = qd6 * t2834;
-        let t2842 = ::mmgen_runtime::__private::mul_add!(qd7, t2830, t2841);
+        let t2842 = mul_add!(qd7, t2830, t2841);
         let t2843 = t2840 + t2842;
-        let t2844 = ::mmgen_runtime::__private::mul_add!(qd8, t2838, t2843);
+        let t2844 = mul_add!(qd8, t2838, t2843);
         let t2845 = 0.013375 * t2844;
         let t2846 = qd3 + qd4;
         let t2847 = t2846 * self.c3_4;
@@ -29082,16 +28501,16 @@ impl State {
         let t2851 = qd4 + qd5;
         let t2852 = qd3 + t2851;
         let t2853 = self.c3_4_5 * t2852;
-        let t2854 = ::mmgen_runtime::__private::mul_add!(self.c3_4_m5, t2850, t2853);
+        let t2854 = mul_add!(self.c3_4_m5, t2850, t2853);
         let t2855 = 0.5 * t2854;
         let t2856 = t722 + t723;
-        let t2857 = ::mmgen_runtime::__private::mul_add!(- 2.0, t727, t2856);
+        let t2857 = mul_add!(- 2.0, t727, t2856);
         let t2858 = t1116 + t1117;
-        let t2859 = ::mmgen_runtime::__private::mul_add!(2.0, t256, t2858);
+        let t2859 = mul_add!(2.0, t256, t2858);
         let t2860 = qd4 * t2857;
-        let t2861 = ::mmgen_runtime::__private::mul_add!(qd3, t2857, t2860);
+        let t2861 = mul_add!(qd3, t2857, t2860);
         let t2862 = qd5 * t1046;
-        let t2863 = ::mmgen_runtime::__private::mul_add!(qd6, t2859, t2862);
+        let t2863 = mul_add!(qd6, t2859, t2862);
         let t2864 = t2863 - t2861;
         let t2865 = t2864 * 0.25;
         let t2866 = self.c3_4_m5_m6_m7 - self.c3_4_m5_m6_7;
@@ -29101,24 +28520,24 @@ impl State {
         let t2870 = t2869 - t626;
         let t2871 = t629 + t1220;
         let t2872 = t2870 + t2871;
-        let t2873 = ::mmgen_runtime::__private::mul_add!(2.0, t2872, t2868);
+        let t2873 = mul_add!(2.0, t2872, t2868);
         let t2874 = self.c3_4_m5_7 - self.c3_4_m5_m7;
         let t2875 = t2874 - t247;
         let t2876 = t248 + t1890;
         let t2877 = t2875 + t2876;
-        let t2878 = ::mmgen_runtime::__private::mul_add!(2.0, t2877, t195);
+        let t2878 = mul_add!(2.0, t2877, t195);
         let t2879 = t605 + t2867;
-        let t2880 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1018, t2879);
+        let t2880 = mul_add!(- 2.0, t1018, t2879);
         let t2881 = t601 + t2866;
         let t2882 = t1914 + t2881;
         let t2883 = t628 + t2869;
-        let t2884 = ::mmgen_runtime::__private::mul_add!(2.0, t2883, t2882);
+        let t2884 = mul_add!(2.0, t2883, t2882);
         let t2885 = qd4 * t2873;
-        let t2886 = ::mmgen_runtime::__private::mul_add!(qd3, t2873, t2885);
+        let t2886 = mul_add!(qd3, t2873, t2885);
         let t2887 = qd5 * t2880;
-        let t2888 = ::mmgen_runtime::__private::mul_add!(qd7, t2878, t2887);
+        let t2888 = mul_add!(qd7, t2878, t2887);
         let t2889 = t2888 - t2886;
-        let t2890 = ::mmgen_runtime::__private::mul_add!(qd6, t2884, t2889);
+        let t2890 = mul_add!(qd6, t2884, t2889);
         let t2891 = t2890 * 0.125;
         let t2892 = -t2891;
         let t2893 = self.c3_4_m5_m6_m7_m8 - self.c3_4_m5_m6_m7_8;
@@ -29162,8 +28581,8 @@ impl State {
         let t2931 = self.c3_4_m6_m8 + self.c3_4_m6_8;
         let t2932 = self.c3_4_6_m8 + self.c3_4_6_8;
         let t2933 = t2931 + t2932;
-        let t2934 = ::mmgen_runtime::__private::mul_add!(0.5, t2907, t2930);
-        let t2935 = ::mmgen_runtime::__private::mul_add!(- 2.0, t2933, t2934);
+        let t2934 = mul_add!(0.5, t2907, t2930);
+        let t2935 = mul_add!(- 2.0, t2933, t2934);
         let t2936 = self.c3_4_m5_m6_m7_m8 + self.c3_4_m5_m6_m7_8;
         let t2937 = self.c3_4_m5_m6_7_m8 + self.c3_4_m5_m6_7_8;
         let t2938 = self.c3_4_m5_6_m7_m8 + self.c3_4_m5_6_m7_8;
@@ -29205,8 +28624,8 @@ impl State {
         let t2974 = self.c3_4_m6_8 - self.c3_4_m6_m8;
         let t2975 = self.c3_4_6_8 - self.c3_4_6_m8;
         let t2976 = t2974 + t2975;
-        let t2977 = ::mmgen_runtime::__private::mul_add!(0.5, t2950, t2973);
-        let t2978 = ::mmgen_runtime::__private::mul_add!(2.0, t2976, t2977);
+        let t2977 = mul_add!(0.5, t2950, t2973);
+        let t2978 = mul_add!(2.0, t2976, t2977);
         let t2979 = self.c3_4_m5_6_m7_8 - self.c3_4_m5_6_m7_m8;
         let t2980 = self.c3_4_m5_6_7_8 - self.c3_4_m5_6_7_m8;
         let t2981 = self.c3_4_5_6_m7_8 - self.c3_4_5_6_m7_m8;
@@ -29225,8 +28644,8 @@ impl State {
         let t2994 = t2991 + t2992;
         let t2995 = t2993 + t2994;
         let t2996 = t2932 - t2931;
-        let t2997 = ::mmgen_runtime::__private::mul_add!(0.5, t2987, t2995);
-        let t2998 = ::mmgen_runtime::__private::mul_add!(2.0, t2996, t2997);
+        let t2997 = mul_add!(0.5, t2987, t2995);
+        let t2998 = mul_add!(2.0, t2996, t2997);
         let t2999 = self.c3_4_5_m6_m7_8 - self.c3_4_5_m6_m7_m8;
         let t3000 = self.c3_4_5_m6_7_8 - self.c3_4_5_m6_7_m8;
         let t3001 = t2999 + t3000;
@@ -29238,7 +28657,7 @@ impl State {
         let t3007 = t2919 + t3005;
         let t3008 = t3006 + t3007;
         let t3009 = t2926 + t3008;
-        let t3010 = ::mmgen_runtime::__private::mul_add!(0.5, t3003, t3009);
+        let t3010 = mul_add!(0.5, t3003, t3009);
         let t3011 = self.c3_4_m5_m6_7_8 - self.c3_4_m5_m6_7_m8;
         let t3012 = t2893 + t3011;
         let t3013 = t2895 + t2980;
@@ -29256,13 +28675,13 @@ impl State {
         let t3025 = t3021 + t3022;
         let t3026 = t3023 + t3024;
         let t3027 = t3025 + t3026;
-        let t3028 = ::mmgen_runtime::__private::mul_add!(0.5, t3018, t3027);
+        let t3028 = mul_add!(0.5, t3018, t3027);
         let t3029 = qd4 * t2935;
-        let t3030 = ::mmgen_runtime::__private::mul_add!(qd3, t2935, t3029);
+        let t3030 = mul_add!(qd3, t2935, t3029);
         let t3031 = qd6 * t2998;
-        let t3032 = ::mmgen_runtime::__private::mul_add!(qd8, t2978, t3031);
+        let t3032 = mul_add!(qd8, t2978, t3031);
         let t3033 = qd7 * t3028;
-        let t3034 = ::mmgen_runtime::__private::mul_add!(qd5, t3010, t3033);
+        let t3034 = mul_add!(qd5, t3010, t3033);
         let t3035 = t3032 - t3030;
         let t3036 = t3034 + t3035;
         let t3037 = 0.125 * t3036;
@@ -29279,40 +28698,40 @@ impl State {
         let t3048 = t1514 + t1555;
         let t3049 = t1583 + t3048;
         let t3050 = qd4 * t3039;
-        let t3051 = ::mmgen_runtime::__private::mul_add!(qd3, t3039, t3050);
+        let t3051 = mul_add!(qd3, t3039, t3050);
         let t3052 = qd6 * t3043;
-        let t3053 = ::mmgen_runtime::__private::mul_add!(qd9, t3041, t3052);
+        let t3053 = mul_add!(qd9, t3041, t3052);
         let t3054 = qd5 * t3047;
-        let t3055 = ::mmgen_runtime::__private::mul_add!(qd7, t3045, t3054);
+        let t3055 = mul_add!(qd7, t3045, t3054);
         let t3056 = t3053 - t3051;
-        let t3057 = ::mmgen_runtime::__private::mul_add!(qd8, t3049, t3055);
+        let t3057 = mul_add!(qd8, t3049, t3055);
         let t3058 = t3056 + t3057;
         let t3059 = t3058 * 0.0625;
         let t3060 = t2846 * self.s3_4;
         let t3061 = -t3060;
         let t3062 = self.s3_4_5 * t2852;
-        let t3063 = ::mmgen_runtime::__private::mul_add!(self.s3_4_m5, t2850, t3062);
+        let t3063 = mul_add!(self.s3_4_m5, t2850, t3062);
         let t3064 = 0.5 * t3063;
         let t3065 = t1758 + t1759;
-        let t3066 = ::mmgen_runtime::__private::mul_add!(- 2.0, t1763, t3065);
+        let t3066 = mul_add!(- 2.0, t1763, t3065);
         let t3067 = t1970 + t1971;
-        let t3068 = ::mmgen_runtime::__private::mul_add!(2.0, t1648, t3067);
+        let t3068 = mul_add!(2.0, t1648, t3067);
         let t3069 = qd4 * t3066;
-        let t3070 = ::mmgen_runtime::__private::mul_add!(qd3, t3066, t3069);
+        let t3070 = mul_add!(qd3, t3066, t3069);
         let t3071 = qd5 * t1913;
-        let t3072 = ::mmgen_runtime::__private::mul_add!(qd6, t3068, t3071);
+        let t3072 = mul_add!(qd6, t3068, t3071);
         let t3073 = t3072 - t3070;
         let t3074 = 0.25 * t3073;
-        let t3075 = ::mmgen_runtime::__private::mul_add!(2.0, t271, t263);
-        let t3076 = ::mmgen_runtime::__private::mul_add!(2.0, t646, t639);
-        let t3077 = ::mmgen_runtime::__private::mul_add!(- 2.0, t789, t788);
-        let t3078 = ::mmgen_runtime::__private::mul_add!(2.0, t734, t732);
+        let t3075 = mul_add!(2.0, t271, t263);
+        let t3076 = mul_add!(2.0, t646, t639);
+        let t3077 = mul_add!(- 2.0, t789, t788);
+        let t3078 = mul_add!(2.0, t734, t732);
         let t3079 = qd4 * t3075;
-        let t3080 = ::mmgen_runtime::__private::mul_add!(qd3, t3075, t3079);
+        let t3080 = mul_add!(qd3, t3075, t3079);
         let t3081 = qd5 * t3077;
-        let t3082 = ::mmgen_runtime::__private::mul_add!(qd7, t3076, t3081);
+        let t3082 = mul_add!(qd7, t3076, t3081);
         let t3083 = t3082 - t3080;
-        let t3084 = ::mmgen_runtime::__private::mul_add!(qd6, t3078, t3083);
+        let t3084 = mul_add!(qd6, t3078, t3083);
         let t3085 = 0.125 * t3084;
         let t3086 = -t3085;
         let t3087 = self.s3_4_m5_m6_m7_m8 - self.s3_4_m5_m6_m7_8;
@@ -29356,8 +28775,8 @@ impl State {
         let t3125 = self.s3_4_m6_m8 + self.s3_4_m6_8;
         let t3126 = self.s3_4_6_m8 + self.s3_4_6_8;
         let t3127 = t3125 + t3126;
-        let t3128 = ::mmgen_runtime::__private::mul_add!(0.5, t3101, t3124);
-        let t3129 = ::mmgen_runtime::__private::mul_add!(- 2.0, t3127, t3128);
+        let t3128 = mul_add!(0.5, t3101, t3124);
+        let t3129 = mul_add!(- 2.0, t3127, t3128);
         let t3130 = self.s3_4_m5_m6_m7_m8 + self.s3_4_m5_m6_m7_8;
         let t3131 = self.s3_4_m5_m6_7_m8 + self.s3_4_m5_m6_7_8;
         let t3132 = self.s3_4_m5_6_m7_m8 + self.s3_4_m5_6_m7_8;
@@ -29399,8 +28818,8 @@ impl State {
         let t3168 = self.s3_4_m6_8 - self.s3_4_m6_m8;
         let t3169 = self.s3_4_6_8 - self.s3_4_6_m8;
         let t3170 = t3168 + t3169;
-        let t3171 = ::mmgen_runtime::__private::mul_add!(0.5, t3144, t3167);
-        let t3172 = ::mmgen_runtime::__private::mul_add!(2.0, t3170, t3171);
+        let t3171 = mul_add!(0.5, t3144, t3167);
+        let t3172 = mul_add!(2.0, t3170, t3171);
         let t3173 = self.s3_4_m5_6_m7_8 - self.s3_4_m5_6_m7_m8;
         let t3174 = self.s3_4_m5_6_7_8 - self.s3_4_m5_6_7_m8;
         let t3175 = self.s3_4_5_6_m7_8 - self.s3_4_5_6_m7_m8;
@@ -29419,8 +28838,8 @@ impl State {
         let t3188 = t3185 + t3186;
         let t3189 = t3187 + t3188;
         let t3190 = t3126 - t3125;
-        let t3191 = ::mmgen_runtime::__private::mul_add!(0.5, t3181, t3189);
-        let t3192 = ::mmgen_runtime::__private::mul_add!(2.0, t3190, t3191);
+        let t3191 = mul_add!(0.5, t3181, t3189);
+        let t3192 = mul_add!(2.0, t3190, t3191);
         let t3193 = self.s3_4_5_m6_m7_8 - self.s3_4_5_m6_m7_m8;
         let t3194 = self.s3_4_5_m6_7_8 - self.s3_4_5_m6_7_m8;
         let t3195 = t3193 + t3194;
@@ -29432,7 +28851,7 @@ impl State {
         let t3201 = t3113 + t3199;
         let t3202 = t3200 + t3201;
         let t3203 = t3120 + t3202;
-        let t3204 = ::mmgen_runtime::__private::mul_add!(0.5, t3197, t3203);
+        let t3204 = mul_add!(0.5, t3197, t3203);
         let t3205 = self.s3_4_m5_m6_7_8 - self.s3_4_m5_m6_7_m8;
         let t3206 = t3087 + t3205;
         let t3207 = t3089 + t3174;
@@ -29450,53 +28869,53 @@ impl State {
         let t3219 = t3215 + t3216;
         let t3220 = t3217 + t3218;
         let t3221 = t3219 + t3220;
-        let t3222 = ::mmgen_runtime::__private::mul_add!(0.5, t3212, t3221);
+        let t3222 = mul_add!(0.5, t3212, t3221);
         let t3223 = qd4 * t3129;
-        let t3224 = ::mmgen_runtime::__private::mul_add!(qd3, t3129, t3223);
+        let t3224 = mul_add!(qd3, t3129, t3223);
         let t3225 = qd6 * t3192;
-        let t3226 = ::mmgen_runtime::__private::mul_add!(qd8, t3172, t3225);
+        let t3226 = mul_add!(qd8, t3172, t3225);
         let t3227 = qd7 * t3222;
-        let t3228 = ::mmgen_runtime::__private::mul_add!(qd5, t3204, t3227);
+        let t3228 = mul_add!(qd5, t3204, t3227);
         let t3229 = t3226 - t3224;
         let t3230 = t3228 + t3229;
         let t3231 = 0.125 * t3230;
-        let t3232 = ::mmgen_runtime::__private::mul_add!(0.5, t1668, t1684);
-        let t3233 = ::mmgen_runtime::__private::mul_add!(2.0, t1692, t3232);
-        let t3234 = ::mmgen_runtime::__private::mul_add!(0.5, t348, t1626);
-        let t3235 = ::mmgen_runtime::__private::mul_add!(2.0, t1637, t3234);
-        let t3236 = ::mmgen_runtime::__private::mul_add!(0.5, t1986, t1990);
-        let t3237 = ::mmgen_runtime::__private::mul_add!(2.0, t1992, t3236);
-        let t3238 = ::mmgen_runtime::__private::mul_add!(0.5, t2128, t2135);
-        let t3239 = ::mmgen_runtime::__private::mul_add!(2.0, t2139, t3238);
-        let t3240 = ::mmgen_runtime::__private::mul_add!(0.5, t1867, t1870);
-        let t3241 = ::mmgen_runtime::__private::mul_add!(- 2.0, t782, t3240);
-        let t3242 = ::mmgen_runtime::__private::mul_add!(0.5, t2229, t2239);
-        let t3243 = ::mmgen_runtime::__private::mul_add!(2.0, t2241, t3242);
+        let t3232 = mul_add!(0.5, t1668, t1684);
+        let t3233 = mul_add!(2.0, t1692, t3232);
+        let t3234 = mul_add!(0.5, t348, t1626);
+        let t3235 = mul_add!(2.0, t1637, t3234);
+        let t3236 = mul_add!(0.5, t1986, t1990);
+        let t3237 = mul_add!(2.0, t1992, t3236);
+        let t3238 = mul_add!(0.5, t2128, t2135);
+        let t3239 = mul_add!(2.0, t2139, t3238);
+        let t3240 = mul_add!(0.5, t1867, t1870);
+        let t3241 = mul_add!(- 2.0, t782, t3240);
+        let t3242 = mul_add!(0.5, t2229, t2239);
+        let t3243 = mul_add!(2.0, t2241, t3242);
         let t3244 = qd4 * t3233;
-        let t3245 = ::mmgen_runtime::__private::mul_add!(qd3, t3233, t3244);
+        let t3245 = mul_add!(qd3, t3233, t3244);
         let t3246 = qd6 * t3237;
-        let t3247 = ::mmgen_runtime::__private::mul_add!(qd9, t3235, t3246);
+        let t3247 = mul_add!(qd9, t3235, t3246);
         let t3248 = qd5 * t3241;
-        let t3249 = ::mmgen_runtime::__private::mul_add!(qd7, t3239, t3248);
+        let t3249 = mul_add!(qd7, t3239, t3248);
         let t3250 = t3247 - t3245;
-        let t3251 = ::mmgen_runtime::__private::mul_add!(qd8, t3243, t3249);
+        let t3251 = mul_add!(qd8, t3243, t3249);
         let t3252 = t3250 + t3251;
         let t3253 = 0.0625 * t3252;
         let t3254 = qd5 * self.s5;
         let t3255 = -t3254;
         let t3256 = qd6 * t2600;
-        let t3257 = ::mmgen_runtime::__private::mul_add!(- qd5, t2535, t3256);
+        let t3257 = mul_add!(- qd5, t2535, t3256);
         let t3258 = 0.5 * t3257;
         let t3259 = -t3258;
         let t3260 = self.s5_m6_m7 - self.s5_m6_7;
         let t3261 = t2641 + t3260;
-        let t3262 = ::mmgen_runtime::__private::mul_add!(2.0, t2499, t3261);
+        let t3262 = mul_add!(2.0, t2499, t3261);
         let t3263 = self.s5_m7 - self.s5_7;
-        let t3264 = ::mmgen_runtime::__private::mul_add!(2.0, t3263, t2349);
+        let t3264 = mul_add!(2.0, t3263, t2349);
         let t3265 = t2494 + t3260;
         let t3266 = qd7 * t3264;
-        let t3267 = ::mmgen_runtime::__private::mul_add!(- qd5, t3262, t3266);
-        let t3268 = ::mmgen_runtime::__private::mul_add!(qd6, t3265, t3267);
+        let t3267 = mul_add!(- qd5, t3262, t3266);
+        let t3268 = mul_add!(qd6, t3265, t3267);
         let t3269 = 0.25 * t3268;
         let t3270 = self.s5_m6_m7_m8 - self.s5_m6_m7_8;
         let t3271 = self.s5_m6_7_m8 - self.s5_m6_7_8;
@@ -29512,7 +28931,7 @@ impl State {
         let t3281 = t3277 + t3278;
         let t3282 = t3279 - t3280;
         let t3283 = t3281 + t3282;
-        let t3284 = ::mmgen_runtime::__private::mul_add!(2.0, t3283, t3276);
+        let t3284 = mul_add!(2.0, t3283, t3276);
         let t3285 = self.s5_m6_m7_m8 + self.s5_m6_m7_8;
         let t3286 = self.s5_m6_7_m8 + self.s5_m6_7_8;
         let t3287 = self.s5_6_m7_m8 + self.s5_6_m7_8;
@@ -29527,41 +28946,41 @@ impl State {
         let t3296 = t3292 + t3293;
         let t3297 = t3295 - t3294;
         let t3298 = t3296 + t3297;
-        let t3299 = ::mmgen_runtime::__private::mul_add!(2.0, t3298, t3291);
+        let t3299 = mul_add!(2.0, t3298, t3291);
         let t3300 = self.s5_6_m7_8 - self.s5_6_m7_m8;
         let t3301 = self.s5_6_7_8 - self.s5_6_7_m8;
         let t3302 = t3300 + t3301;
         let t3303 = t3274 + t3302;
         let t3304 = t3277 + t3280;
-        let t3305 = ::mmgen_runtime::__private::mul_add!(2.0, t3304, t3303);
+        let t3305 = mul_add!(2.0, t3304, t3303);
         let t3306 = self.s5_m6_7_8 - self.s5_m6_7_m8;
         let t3307 = t3270 + t3306;
         let t3308 = t3272 + t3301;
         let t3309 = t3307 + t3308;
         let t3310 = self.s5_7_m8 - self.s5_7_8;
         let t3311 = t3278 + t3310;
-        let t3312 = ::mmgen_runtime::__private::mul_add!(2.0, t3311, t3309);
+        let t3312 = mul_add!(2.0, t3311, t3309);
         let t3313 = qd8 * t3299;
-        let t3314 = ::mmgen_runtime::__private::mul_add!(- qd5, t3284, t3313);
+        let t3314 = mul_add!(- qd5, t3284, t3313);
         let t3315 = qd7 * t3312;
-        let t3316 = ::mmgen_runtime::__private::mul_add!(qd6, t3305, t3315);
+        let t3316 = mul_add!(qd6, t3305, t3315);
         let t3317 = t3314 + t3316;
         let t3318 = 0.125 * t3317;
         let t3319 = -t3318;
-        let t3320 = ::mmgen_runtime::__private::mul_add!(0.5, t2391, t2429);
-        let t3321 = ::mmgen_runtime::__private::mul_add!(2.0, t2455, t3320);
-        let t3322 = ::mmgen_runtime::__private::mul_add!(0.5, t2285, t2323);
-        let t3323 = ::mmgen_runtime::__private::mul_add!(2.0, t2352, t3322);
-        let t3324 = ::mmgen_runtime::__private::mul_add!(0.5, t2712, t2723);
-        let t3325 = ::mmgen_runtime::__private::mul_add!(2.0, t2730, t3324);
-        let t3326 = ::mmgen_runtime::__private::mul_add!(0.5, t2616, t2623);
-        let t3327 = ::mmgen_runtime::__private::mul_add!(0.5, t2787, t2803);
+        let t3320 = mul_add!(0.5, t2391, t2429);
+        let t3321 = mul_add!(2.0, t2455, t3320);
+        let t3322 = mul_add!(0.5, t2285, t2323);
+        let t3323 = mul_add!(2.0, t2352, t3322);
+        let t3324 = mul_add!(0.5, t2712, t2723);
+        let t3325 = mul_add!(2.0, t2730, t3324);
+        let t3326 = mul_add!(0.5, t2616, t2623);
+        let t3327 = mul_add!(0.5, t2787, t2803);
         let t3328 = qd9 * t3323;
-        let t3329 = ::mmgen_runtime::__private::mul_add!(- qd5, t3321, t3328);
+        let t3329 = mul_add!(- qd5, t3321, t3328);
         let t3330 = qd6 * t3326;
-        let t3331 = ::mmgen_runtime::__private::mul_add!(qd7, t3325, t3330);
+        let t3331 = mul_add!(qd7, t3325, t3330);
         let t3332 = t3329 + t3331;
-        let t3333 = ::mmgen_runtime::__private::mul_add!(qd8, t3327, t3332);
+        let t3333 = mul_add!(qd8, t3327, t3332);
         let t3334 = 0.125 * t3333;
         let t3335 = -t3334;
         [

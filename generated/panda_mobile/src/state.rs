@@ -3,6 +3,7 @@
 //! model solved for the accelerations.
 #![allow(clippy::approx_constant)]
 use super::{M, N, P, POINT, TASK, TaskPose};
+use ::mmgen_runtime::__private::mul_add;
 /// The joint coordinates with the sine and cosine of every angle combination the
 /// model uses, computed once: the joint angles' in one call of the runtime's
 /// vectorised sine kernel (`mmgen_runtime::trig`), the combinations by the
@@ -3632,9 +3633,9 @@ impl State {
         let t750 = t744 - t745;
         let t751 = t746 + t747;
         let t752 = c4 * c3;
-        let t753 = ::mmgen_runtime::__private::mul_add!(- s4, s3, t752);
+        let t753 = mul_add!(- s4, s3, t752);
         let t754 = s4 * c3;
-        let t755 = ::mmgen_runtime::__private::mul_add!(c4, s3, t754);
+        let t755 = mul_add!(c4, s3, t754);
         let t756 = c5 * t753;
         let t757 = s5 * t755;
         let t758 = c5 * t755;

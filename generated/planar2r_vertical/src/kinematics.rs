@@ -2,6 +2,7 @@
 //! Task-point kinematics: forward kinematics (2.3), Jacobian (2.4), J̇ and J̇ q̇, and the arm base for the weight law (4.3).
 #![allow(clippy::approx_constant)]
 use super::{State, N, POINT, TASK};
+use ::mmgen_runtime::__private::mul_add;
 /// The tool point `x(q)` in the world frame, m, as in (2.3): POINT entries, world x, y, z.
 ///
 /// Joint coordinates are the description's: arm angles measured from the platform (absolute, thesis 2.5.1); the relative-angle model was mapped by the P transform (2.25)–(2.32).
@@ -34,20 +35,20 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
     let t15 = t9 - t10;
     let t16 = t11 + t12;
     let t17 = t13 + t15;
-    let t18 = ::mmgen_runtime::__private::mul_add!(t8, 0.8333333333333334, t17);
+    let t18 = mul_add!(t8, 0.8333333333333334, t17);
     let t19 = q1 * 6.666666666666667;
-    let t20 = ::mmgen_runtime::__private::mul_add!(c3, 1.38, t19);
+    let t20 = mul_add!(c3, 1.38, t19);
     let t21 = t18 + t20;
     let t22 = t21 * 0.15;
     let t23 = t5 + t7;
     let t24 = t14 + t16;
-    let t25 = ::mmgen_runtime::__private::mul_add!(0.8333333333333334, t23, t24);
+    let t25 = mul_add!(0.8333333333333334, t23, t24);
     let t26 = 6.666666666666667 * q2;
-    let t27 = ::mmgen_runtime::__private::mul_add!(s3, 1.38, t26);
+    let t27 = mul_add!(s3, 1.38, t26);
     let t28 = t25 + t27;
     let t29 = 0.15 * t28;
     let t30 = s4 * 0.3614457831325301;
-    let t31 = ::mmgen_runtime::__private::mul_add!(s5, 0.30120481927710846, t30);
+    let t31 = mul_add!(s5, 0.30120481927710846, t30);
     let t32 = 1.0 + t31;
     let t33 = t32 * 0.83;
     [t22, t29, t33]
@@ -114,7 +115,7 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t18 = t2 + t3;
     let t19 = 0.15 * t18;
     let t20 = t6 + t13;
-    let t21 = ::mmgen_runtime::__private::mul_add!(s3, 0.207, t16);
+    let t21 = mul_add!(s3, 0.207, t16);
     let t22 = t20 + t21;
     let t23 = t19 + t22;
     let t24 = -t23;
@@ -125,7 +126,7 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t29 = 0.125 * t14;
     let t30 = 0.15 * t17;
     let t31 = t27 + t28;
-    let t32 = ::mmgen_runtime::__private::mul_add!(c3, 0.207, t29);
+    let t32 = mul_add!(c3, 0.207, t29);
     let t33 = t31 + t32;
     let t34 = t30 + t33;
     let t35 = t30 - t27;
@@ -178,11 +179,11 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t28 = qd3 + qd4;
     let t29 = t28 * t28;
     let t30 = t15 * t17;
-    let t31 = ::mmgen_runtime::__private::mul_add!(t6, t8, t30);
+    let t31 = mul_add!(t6, t8, t30);
     let t32 = t22 * t24;
-    let t33 = ::mmgen_runtime::__private::mul_add!(t18, t19, t32);
+    let t33 = mul_add!(t18, t19, t32);
     let t34 = t31 + t33;
-    let t35 = ::mmgen_runtime::__private::mul_add!(t27, t29, t34);
+    let t35 = mul_add!(t27, t29, t34);
     let t36 = -t35;
     let t37 = t5 * 0.15;
     let t38 = t14 * 0.125;
@@ -190,18 +191,18 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t40 = 0.125 * t21;
     let t41 = 0.15 * t26;
     let t42 = t17 * t38;
-    let t43 = ::mmgen_runtime::__private::mul_add!(t8, t37, t42);
+    let t43 = mul_add!(t8, t37, t42);
     let t44 = t24 * t40;
-    let t45 = ::mmgen_runtime::__private::mul_add!(t19, t39, t44);
+    let t45 = mul_add!(t19, t39, t44);
     let t46 = t43 + t45;
-    let t47 = ::mmgen_runtime::__private::mul_add!(t29, t41, t46);
+    let t47 = mul_add!(t29, t41, t46);
     let t48 = -t47;
     let t49 = s5 * 0.25;
     let t50 = qd5 * qd5;
     let t51 = s4 * 0.3;
     let t52 = qd4 * qd4;
     let t53 = t51 * t52;
-    let t54 = ::mmgen_runtime::__private::mul_add!(t49, t50, t53);
+    let t54 = mul_add!(t49, t50, t53);
     let t55 = -t54;
     [t36, t48, t55]
 }
@@ -248,7 +249,7 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t27 = qd4 + qd3;
     let t28 = t26 * t27;
     let t29 = t8 + t17;
-    let t30 = ::mmgen_runtime::__private::mul_add!(qd3, t18, t23);
+    let t30 = mul_add!(qd3, t18, t23);
     let t31 = t29 - t30;
     let t32 = t31 - t28;
     let t33 = t8 + t28;
@@ -265,7 +266,7 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t44 = 0.15 * t25;
     let t45 = t27 * t44;
     let t46 = t38 + t40;
-    let t47 = ::mmgen_runtime::__private::mul_add!(qd3, t41, t43);
+    let t47 = mul_add!(qd3, t41, t43);
     let t48 = t46 - t47;
     let t49 = t48 - t45;
     let t50 = t38 + t45;
@@ -288,8 +289,8 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
 pub fn arm_base(q: &[f64; N]) -> [f64; POINT] {
     let [q1, q2, q3, _, _] = *q;
     let ([s3], [c3]) = ::mmgen_runtime::__private::sin_cos_all([q3]);
-    let t0 = ::mmgen_runtime::__private::mul_add!(c3, 0.207, q1);
-    let t1 = ::mmgen_runtime::__private::mul_add!(s3, 0.207, q2);
+    let t0 = mul_add!(c3, 0.207, q1);
+    let t1 = mul_add!(s3, 0.207, q2);
     [t0, t1, 0.83]
 }
 /// `∂(arm base)/∂q`, POINT × N, for `l̇` in (4.3).
@@ -333,22 +334,20 @@ impl State {
         let [q1, q2, _, _, _] = self.q;
         let t0 = self.c3_m5 + self.c3_5;
         let t1 = self.c3_m4 + self.c3_4;
-        let t2 = ::mmgen_runtime::__private::mul_add!(t0, 0.8333333333333334, t1);
+        let t2 = mul_add!(t0, 0.8333333333333334, t1);
         let t3 = q1 * 6.666666666666667;
-        let t4 = ::mmgen_runtime::__private::mul_add!(self.c3, 1.38, t3);
+        let t4 = mul_add!(self.c3, 1.38, t3);
         let t5 = t2 + t4;
         let t6 = t5 * 0.15;
         let t7 = self.s3_m5 + self.s3_5;
         let t8 = self.s3_m4 + self.s3_4;
-        let t9 = ::mmgen_runtime::__private::mul_add!(0.8333333333333334, t7, t8);
+        let t9 = mul_add!(0.8333333333333334, t7, t8);
         let t10 = 6.666666666666667 * q2;
-        let t11 = ::mmgen_runtime::__private::mul_add!(1.38, self.s3, t10);
+        let t11 = mul_add!(1.38, self.s3, t10);
         let t12 = t9 + t11;
         let t13 = 0.15 * t12;
         let t14 = self.s4 * 0.3614457831325301;
-        let t15 = ::mmgen_runtime::__private::mul_add!(
-            self.s5, 0.30120481927710846, t14
-        );
+        let t15 = mul_add!(self.s5, 0.30120481927710846, t14);
         let t16 = 1.0 + t15;
         let t17 = t16 * 0.83;
         [t6, t13, t17]
@@ -379,7 +378,7 @@ impl State {
         let t2 = 0.125 * self.s3_5;
         let t3 = 0.15 * self.s3_4;
         let t4 = t0 + t1;
-        let t5 = ::mmgen_runtime::__private::mul_add!(self.s3, 0.207, t2);
+        let t5 = mul_add!(self.s3, 0.207, t2);
         let t6 = t4 + t5;
         let t7 = t3 + t6;
         let t8 = -t7;
@@ -390,7 +389,7 @@ impl State {
         let t13 = 0.125 * self.c3_5;
         let t14 = 0.15 * self.c3_4;
         let t15 = t11 + t12;
-        let t16 = ::mmgen_runtime::__private::mul_add!(0.207, self.c3, t13);
+        let t16 = mul_add!(0.207, self.c3, t13);
         let t17 = t15 + t16;
         let t18 = t14 + t17;
         let t19 = t14 - t11;
@@ -419,11 +418,11 @@ impl State {
         let t12 = qd3 + qd4;
         let t13 = t12 * t12;
         let t14 = t3 * t5;
-        let t15 = ::mmgen_runtime::__private::mul_add!(t0, t2, t14);
+        let t15 = mul_add!(t0, t2, t14);
         let t16 = t8 * t10;
-        let t17 = ::mmgen_runtime::__private::mul_add!(t6, t7, t16);
+        let t17 = mul_add!(t6, t7, t16);
         let t18 = t15 + t17;
-        let t19 = ::mmgen_runtime::__private::mul_add!(t11, t13, t18);
+        let t19 = mul_add!(t11, t13, t18);
         let t20 = -t19;
         let t21 = 0.15 * self.s3_m4;
         let t22 = 0.125 * self.s3_m5;
@@ -431,18 +430,18 @@ impl State {
         let t24 = 0.125 * self.s3_5;
         let t25 = 0.15 * self.s3_4;
         let t26 = t5 * t22;
-        let t27 = ::mmgen_runtime::__private::mul_add!(t2, t21, t26);
+        let t27 = mul_add!(t2, t21, t26);
         let t28 = t10 * t24;
-        let t29 = ::mmgen_runtime::__private::mul_add!(t7, t23, t28);
+        let t29 = mul_add!(t7, t23, t28);
         let t30 = t27 + t29;
-        let t31 = ::mmgen_runtime::__private::mul_add!(t13, t25, t30);
+        let t31 = mul_add!(t13, t25, t30);
         let t32 = -t31;
         let t33 = self.s5 * 0.25;
         let t34 = qd5 * qd5;
         let t35 = self.s4 * 0.3;
         let t36 = qd4 * qd4;
         let t37 = t35 * t36;
-        let t38 = ::mmgen_runtime::__private::mul_add!(t33, t34, t37);
+        let t38 = mul_add!(t33, t34, t37);
         let t39 = -t38;
         [t20, t32, t39]
     }
@@ -465,7 +464,7 @@ impl State {
         let t11 = qd4 + qd3;
         let t12 = t10 * t11;
         let t13 = t2 + t5;
-        let t14 = ::mmgen_runtime::__private::mul_add!(qd3, t6, t9);
+        let t14 = mul_add!(qd3, t6, t9);
         let t15 = t13 - t14;
         let t16 = t15 - t12;
         let t17 = t2 + t12;
@@ -482,7 +481,7 @@ impl State {
         let t28 = 0.15 * self.s3_4;
         let t29 = t11 * t28;
         let t30 = t22 + t24;
-        let t31 = ::mmgen_runtime::__private::mul_add!(qd3, t25, t27);
+        let t31 = mul_add!(qd3, t25, t27);
         let t32 = t30 - t31;
         let t33 = t32 - t29;
         let t34 = t22 + t29;
@@ -502,8 +501,8 @@ impl State {
     #[inline]
     pub fn arm_base(&self) -> [f64; POINT] {
         let [q1, q2, _, _, _] = self.q;
-        let t0 = ::mmgen_runtime::__private::mul_add!(self.c3, 0.207, q1);
-        let t1 = ::mmgen_runtime::__private::mul_add!(0.207, self.s3, q2);
+        let t0 = mul_add!(self.c3, 0.207, q1);
+        let t1 = mul_add!(0.207, self.s3, q2);
         [t0, t1, 0.83]
     }
     /// `∂(arm base)/∂q`, POINT × N, for `l̇` in (4.3).

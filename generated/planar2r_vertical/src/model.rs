@@ -2,6 +2,7 @@
 //! The thesis's reduced arm model (2.24): H_pm, H_m, C_pmm, g_m, and the arm torques of (3.8).
 #![allow(clippy::approx_constant)]
 use super::{State, M, N, P};
+use ::mmgen_runtime::__private::mul_add;
 /// Arm–platform inertia coupling `H_pm = H21` (2.16), M × P, summed over the arm links only.
 ///
 /// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::h_pm`].
@@ -51,7 +52,7 @@ pub fn h_m(q: &[f64; N]) -> [[f64; M]; M] {
     let [_, _, _, q4, q5] = *q;
     let ([s4, s5], [c4, c5]) = ::mmgen_runtime::__private::sin_cos_all([q4, q5]);
     let t0 = s5 * s4;
-    let t1 = ::mmgen_runtime::__private::mul_add!(c5, c4, t0);
+    let t1 = mul_add!(c5, c4, t0);
     let t2 = t1 * 0.05625;
     [[0.195, t2], [t2, 0.03125]]
 }
@@ -71,8 +72,8 @@ pub fn c_pmm(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; M] {
     let t4 = t2 + t3;
     let t5 = c4 * s4;
     let t6 = t5 + t5;
-    let t7 = ::mmgen_runtime::__private::mul_add!(t6, 3.462666666666667, t4);
-    let t8 = ::mmgen_runtime::__private::mul_add!(s4, 5.52, t7);
+    let t7 = mul_add!(t6, 3.462666666666667, t4);
+    let t8 = mul_add!(s4, 5.52, t7);
     let t9 = t8 * qd3;
     let t10 = t9 * 0.028125;
     let t11 = t2 * qd5;
@@ -80,8 +81,8 @@ pub fn c_pmm(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; M] {
     let t13 = c5 * s5;
     let t14 = t13 + t13;
     let t15 = t3 - t2;
-    let t16 = ::mmgen_runtime::__private::mul_add!(t14, 0.5525555555555556, t15);
-    let t17 = ::mmgen_runtime::__private::mul_add!(s5, 1.38, t16);
+    let t16 = mul_add!(t14, 0.5525555555555556, t15);
+    let t17 = mul_add!(s5, 1.38, t16);
     let t18 = qd3 * t17;
     let t19 = 0.028125 * t18;
     let t20 = t2 * qd4;
@@ -107,24 +108,24 @@ pub fn c_pmm_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; M] {
     let t4 = t2 + t3;
     let t5 = c4 * s4;
     let t6 = t5 + t5;
-    let t7 = ::mmgen_runtime::__private::mul_add!(t6, 3.462666666666667, t4);
-    let t8 = ::mmgen_runtime::__private::mul_add!(s4, 5.52, t7);
+    let t7 = mul_add!(t6, 3.462666666666667, t4);
+    let t8 = mul_add!(s4, 5.52, t7);
     let t9 = t8 * qd3;
     let t10 = qd5 * qd5;
     let t11 = t2 * t10;
     let t12 = t11 * 2.0;
-    let t13 = ::mmgen_runtime::__private::mul_add!(qd3, t9, t12);
+    let t13 = mul_add!(qd3, t9, t12);
     let t14 = t13 * 0.028125;
     let t15 = c5 * s5;
     let t16 = t15 + t15;
     let t17 = t3 - t2;
-    let t18 = ::mmgen_runtime::__private::mul_add!(t16, 0.5525555555555556, t17);
-    let t19 = ::mmgen_runtime::__private::mul_add!(s5, 1.38, t18);
+    let t18 = mul_add!(t16, 0.5525555555555556, t17);
+    let t19 = mul_add!(s5, 1.38, t18);
     let t20 = qd3 * t19;
     let t21 = qd4 * qd4;
     let t22 = t2 * t21;
     let t23 = qd3 * t20;
-    let t24 = ::mmgen_runtime::__private::mul_add!(- 2.0, t22, t23);
+    let t24 = mul_add!(- 2.0, t22, t23);
     let t25 = 0.028125 * t24;
     [t14, t25]
 }
@@ -161,14 +162,14 @@ pub fn arm_torque(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; M] {
     let t0 = c5 * s4;
     let t1 = s5 * c4;
     let t2 = s5 * s4;
-    let t3 = ::mmgen_runtime::__private::mul_add!(c5, c4, t2);
+    let t3 = mul_add!(c5, c4, t2);
     let t4 = t0 - t1;
     let t5 = t0 + t1;
     let t6 = t4 + t5;
     let t7 = c4 * s4;
     let t8 = t7 + t7;
-    let t9 = ::mmgen_runtime::__private::mul_add!(t8, 3.462666666666667, t6);
-    let t10 = ::mmgen_runtime::__private::mul_add!(s4, 5.52, t9);
+    let t9 = mul_add!(t8, 3.462666666666667, t6);
+    let t10 = mul_add!(s4, 5.52, t9);
     let t11 = t10 * qd3;
     let t12 = t11 * 0.075;
     let t13 = c4 * c3;
@@ -183,20 +184,20 @@ pub fn arm_torque(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; M] {
     let t22 = t17 - t19;
     let t23 = qd5 * qd5;
     let t24 = t4 * t23;
-    let t25 = ::mmgen_runtime::__private::mul_add!(t3, qdd5, t24);
-    let t26 = ::mmgen_runtime::__private::mul_add!(qdd4, 3.466666666666667, t25);
-    let t27 = ::mmgen_runtime::__private::mul_add!(c4, 130.8, t26);
+    let t25 = mul_add!(t3, qdd5, t24);
+    let t26 = mul_add!(qdd4, 3.466666666666667, t25);
+    let t27 = mul_add!(c4, 130.8, t26);
     let t28 = t21 * qdd1;
-    let t29 = ::mmgen_runtime::__private::mul_add!(qd3, t12, t28);
+    let t29 = mul_add!(qd3, t12, t28);
     let t30 = t27 * 0.15;
-    let t31 = ::mmgen_runtime::__private::mul_add!(- t22, qdd2, t30);
+    let t31 = mul_add!(- t22, qdd2, t30);
     let t32 = t29 + t31;
     let t33 = t32 * 0.375;
     let t34 = c5 * s5;
     let t35 = t34 + t34;
     let t36 = t5 - t4;
-    let t37 = ::mmgen_runtime::__private::mul_add!(t35, 0.5525555555555556, t36);
-    let t38 = ::mmgen_runtime::__private::mul_add!(s5, 1.38, t37);
+    let t37 = mul_add!(t35, 0.5525555555555556, t36);
+    let t38 = mul_add!(s5, 1.38, t37);
     let t39 = qd3 * t38;
     let t40 = t39 * 0.3;
     let t41 = c5 * c3;
@@ -211,13 +212,13 @@ pub fn arm_torque(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; M] {
     let t50 = t45 - t47;
     let t51 = qd4 * qd4;
     let t52 = t3 * qdd4;
-    let t53 = ::mmgen_runtime::__private::mul_add!(- t4, t51, t52);
-    let t54 = ::mmgen_runtime::__private::mul_add!(qdd5, 0.5555555555555556, t53);
-    let t55 = ::mmgen_runtime::__private::mul_add!(c5, 32.7, t54);
+    let t53 = mul_add!(- t4, t51, t52);
+    let t54 = mul_add!(qdd5, 0.5555555555555556, t53);
+    let t55 = mul_add!(c5, 32.7, t54);
     let t56 = qdd1 * t49;
-    let t57 = ::mmgen_runtime::__private::mul_add!(qd3, t40, t56);
+    let t57 = mul_add!(qd3, t40, t56);
     let t58 = t55 * 0.6;
-    let t59 = ::mmgen_runtime::__private::mul_add!(- qdd2, t50, t58);
+    let t59 = mul_add!(- qdd2, t50, t58);
     let t60 = t57 + t59;
     let t61 = t60 * 0.09375;
     [t33, t61]
@@ -252,15 +253,15 @@ impl State {
     pub fn c_pmm(&self, qd: &[f64; N]) -> [[f64; N]; M] {
         let [_, _, qd3, qd4, qd5] = *qd;
         let t0 = self.s4_m5 + self.s4_5;
-        let t1 = ::mmgen_runtime::__private::mul_add!(self.s2x4, 3.462666666666667, t0);
-        let t2 = ::mmgen_runtime::__private::mul_add!(self.s4, 5.52, t1);
+        let t1 = mul_add!(self.s2x4, 3.462666666666667, t0);
+        let t2 = mul_add!(self.s4, 5.52, t1);
         let t3 = t2 * qd3;
         let t4 = t3 * 0.028125;
         let t5 = self.s4_m5 * qd5;
         let t6 = t5 * 0.05625;
         let t7 = self.s4_5 - self.s4_m5;
-        let t8 = ::mmgen_runtime::__private::mul_add!(self.s2x5, 0.5525555555555556, t7);
-        let t9 = ::mmgen_runtime::__private::mul_add!(self.s5, 1.38, t8);
+        let t8 = mul_add!(self.s2x5, 0.5525555555555556, t7);
+        let t9 = mul_add!(self.s5, 1.38, t8);
         let t10 = qd3 * t9;
         let t11 = 0.028125 * t10;
         let t12 = self.s4_m5 * qd4;
@@ -276,24 +277,22 @@ impl State {
     pub fn c_pmm_qd(&self, qd: &[f64; N]) -> [f64; M] {
         let [_, _, qd3, qd4, qd5] = *qd;
         let t0 = self.s4_m5 + self.s4_5;
-        let t1 = ::mmgen_runtime::__private::mul_add!(self.s2x4, 3.462666666666667, t0);
-        let t2 = ::mmgen_runtime::__private::mul_add!(self.s4, 5.52, t1);
+        let t1 = mul_add!(self.s2x4, 3.462666666666667, t0);
+        let t2 = mul_add!(self.s4, 5.52, t1);
         let t3 = t2 * qd3;
         let t4 = qd5 * qd5;
         let t5 = self.s4_m5 * t4;
         let t6 = t5 * 2.0;
-        let t7 = ::mmgen_runtime::__private::mul_add!(qd3, t3, t6);
+        let t7 = mul_add!(qd3, t3, t6);
         let t8 = t7 * 0.028125;
         let t9 = self.s4_5 - self.s4_m5;
-        let t10 = ::mmgen_runtime::__private::mul_add!(
-            self.s2x5, 0.5525555555555556, t9
-        );
-        let t11 = ::mmgen_runtime::__private::mul_add!(self.s5, 1.38, t10);
+        let t10 = mul_add!(self.s2x5, 0.5525555555555556, t9);
+        let t11 = mul_add!(self.s5, 1.38, t10);
         let t12 = qd3 * t11;
         let t13 = qd4 * qd4;
         let t14 = self.s4_m5 * t13;
         let t15 = qd3 * t12;
-        let t16 = ::mmgen_runtime::__private::mul_add!(- 2.0, t14, t15);
+        let t16 = mul_add!(- 2.0, t14, t15);
         let t17 = 0.028125 * t16;
         [t8, t17]
     }
@@ -316,41 +315,39 @@ impl State {
         let [_, _, qd3, qd4, qd5] = *qd;
         let [qdd1, qdd2, _, qdd4, qdd5] = *qdd;
         let t0 = self.s4_m5 + self.s4_5;
-        let t1 = ::mmgen_runtime::__private::mul_add!(self.s2x4, 3.462666666666667, t0);
-        let t2 = ::mmgen_runtime::__private::mul_add!(self.s4, 5.52, t1);
+        let t1 = mul_add!(self.s2x4, 3.462666666666667, t0);
+        let t2 = mul_add!(self.s4, 5.52, t1);
         let t3 = t2 * qd3;
         let t4 = t3 * 0.075;
         let t5 = self.s3_m4 - self.s3_4;
         let t6 = self.c3_m4 - self.c3_4;
         let t7 = qd5 * qd5;
         let t8 = self.s4_m5 * t7;
-        let t9 = ::mmgen_runtime::__private::mul_add!(qdd5, self.c4_m5, t8);
-        let t10 = ::mmgen_runtime::__private::mul_add!(qdd4, 3.466666666666667, t9);
-        let t11 = ::mmgen_runtime::__private::mul_add!(self.c4, 130.8, t10);
+        let t9 = mul_add!(qdd5, self.c4_m5, t8);
+        let t10 = mul_add!(qdd4, 3.466666666666667, t9);
+        let t11 = mul_add!(self.c4, 130.8, t10);
         let t12 = t5 * qdd1;
-        let t13 = ::mmgen_runtime::__private::mul_add!(qd3, t4, t12);
+        let t13 = mul_add!(qd3, t4, t12);
         let t14 = t11 * 0.15;
-        let t15 = ::mmgen_runtime::__private::mul_add!(- t6, qdd2, t14);
+        let t15 = mul_add!(- t6, qdd2, t14);
         let t16 = t13 + t15;
         let t17 = t16 * 0.375;
         let t18 = self.s4_5 - self.s4_m5;
-        let t19 = ::mmgen_runtime::__private::mul_add!(
-            self.s2x5, 0.5525555555555556, t18
-        );
-        let t20 = ::mmgen_runtime::__private::mul_add!(self.s5, 1.38, t19);
+        let t19 = mul_add!(self.s2x5, 0.5525555555555556, t18);
+        let t20 = mul_add!(self.s5, 1.38, t19);
         let t21 = qd3 * t20;
         let t22 = t21 * 0.3;
         let t23 = self.s3_m5 - self.s3_5;
         let t24 = self.c3_m5 - self.c3_5;
         let t25 = qd4 * qd4;
         let t26 = self.c4_m5 * qdd4;
-        let t27 = ::mmgen_runtime::__private::mul_add!(- self.s4_m5, t25, t26);
-        let t28 = ::mmgen_runtime::__private::mul_add!(qdd5, 0.5555555555555556, t27);
-        let t29 = ::mmgen_runtime::__private::mul_add!(self.c5, 32.7, t28);
+        let t27 = mul_add!(- self.s4_m5, t25, t26);
+        let t28 = mul_add!(qdd5, 0.5555555555555556, t27);
+        let t29 = mul_add!(self.c5, 32.7, t28);
         let t30 = qdd1 * t23;
-        let t31 = ::mmgen_runtime::__private::mul_add!(qd3, t22, t30);
+        let t31 = mul_add!(qd3, t22, t30);
         let t32 = t29 * 0.6;
-        let t33 = ::mmgen_runtime::__private::mul_add!(- qdd2, t24, t32);
+        let t33 = mul_add!(- qdd2, t24, t32);
         let t34 = t31 + t33;
         let t35 = t34 * 0.09375;
         [t17, t35]

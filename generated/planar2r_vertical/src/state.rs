@@ -3,6 +3,7 @@
 //! model solved for the accelerations.
 #![allow(clippy::approx_constant)]
 use super::{M, N, P, POINT, TASK, TaskPose};
+use ::mmgen_runtime::__private::mul_add;
 /// The joint coordinates with the sine and cosine of every angle combination the
 /// model uses, computed once: the joint angles' in one call of the runtime's
 /// vectorised sine kernel (`mmgen_runtime::trig`), the combinations by the
@@ -68,7 +69,7 @@ impl State {
         ]);
         let t0 = c5 * s5;
         let t1 = c5 * c5;
-        let t2 = ::mmgen_runtime::__private::mul_add!(- s5, s5, t1);
+        let t2 = mul_add!(- s5, s5, t1);
         let t3 = t0 + t0;
         let t4 = c5 * c4;
         let t5 = s5 * s4;
@@ -80,7 +81,7 @@ impl State {
         let t11 = t6 + t7;
         let t12 = c4 * s4;
         let t13 = c4 * c4;
-        let t14 = ::mmgen_runtime::__private::mul_add!(- s4, s4, t13);
+        let t14 = mul_add!(- s4, s4, t13);
         let t15 = t12 + t12;
         let t16 = c4 * c3;
         let t17 = s4 * s3;

@@ -2,6 +2,7 @@
 //! Task-point kinematics: forward kinematics (2.3), Jacobian (2.4), J̇ and J̇ q̇, and the arm base for the weight law (4.3).
 #![allow(clippy::approx_constant)]
 use super::{State, N, POINT, TASK};
+use ::mmgen_runtime::__private::mul_add;
 /// The tool point `x(q)` in the world frame, m, as in (2.3): POINT entries, world x, y, z.
 ///
 /// Joint coordinates are relative (standard DH) angles.
@@ -17,20 +18,20 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
         q6,
     ]);
     let t0 = c3 * c5;
-    let t1 = ::mmgen_runtime::__private::mul_add!(- s3, s5, t0);
+    let t1 = mul_add!(- s3, s5, t0);
     let t2 = c3 * s5;
-    let t3 = ::mmgen_runtime::__private::mul_add!(s3, c5, t2);
+    let t3 = mul_add!(s3, c5, t2);
     let t4 = t1 * c6;
-    let t5 = ::mmgen_runtime::__private::mul_add!(- t3, s6, t4);
+    let t5 = mul_add!(- t3, s6, t4);
     let t6 = t1 * s6;
-    let t7 = ::mmgen_runtime::__private::mul_add!(t3, c6, t6);
-    let t8 = ::mmgen_runtime::__private::mul_add!(c3, 0.207, q1);
+    let t7 = mul_add!(t3, c6, t6);
+    let t8 = mul_add!(c3, 0.207, q1);
     let t9 = t5 * 0.3;
-    let t10 = ::mmgen_runtime::__private::mul_add!(t1, 0.35, t9);
+    let t10 = mul_add!(t1, 0.35, t9);
     let t11 = t8 + t10;
-    let t12 = ::mmgen_runtime::__private::mul_add!(s3, 0.207, q2);
+    let t12 = mul_add!(s3, 0.207, q2);
     let t13 = t7 * 0.3;
-    let t14 = ::mmgen_runtime::__private::mul_add!(t3, 0.35, t13);
+    let t14 = mul_add!(t3, 0.35, t13);
     let t15 = t12 + t14;
     let t16 = 0.88 + q4;
     [t11, t15, t16]
@@ -48,13 +49,13 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
         q6,
     ]);
     let t0 = c5 * c3;
-    let t1 = ::mmgen_runtime::__private::mul_add!(- s5, s3, t0);
+    let t1 = mul_add!(- s5, s3, t0);
     let t2 = s5 * c3;
-    let t3 = ::mmgen_runtime::__private::mul_add!(c5, s3, t2);
+    let t3 = mul_add!(c5, s3, t2);
     let t4 = c6 * t1;
-    let t5 = ::mmgen_runtime::__private::mul_add!(- s6, t3, t4);
+    let t5 = mul_add!(- s6, t3, t4);
     let t6 = s6 * t1;
-    let t7 = ::mmgen_runtime::__private::mul_add!(c6, t3, t6);
+    let t7 = mul_add!(c6, t3, t6);
     let t8 = -t7;
     [[t5, t8, 0.0], [t7, t5, 0.0], [0.0, 0.0, 1.0]]
 }
@@ -73,16 +74,16 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
         q6,
     ]);
     let t0 = c3 * c5;
-    let t1 = ::mmgen_runtime::__private::mul_add!(- s3, s5, t0);
+    let t1 = mul_add!(- s3, s5, t0);
     let t2 = c3 * s5;
-    let t3 = ::mmgen_runtime::__private::mul_add!(s3, c5, t2);
+    let t3 = mul_add!(s3, c5, t2);
     let t4 = t3 * 0.35;
     let t5 = t1 * c6;
-    let t6 = ::mmgen_runtime::__private::mul_add!(- t3, s6, t5);
+    let t6 = mul_add!(- t3, s6, t5);
     let t7 = t1 * s6;
-    let t8 = ::mmgen_runtime::__private::mul_add!(t3, c6, t7);
+    let t8 = mul_add!(t3, c6, t7);
     let t9 = t8 * 0.3;
-    let t10 = ::mmgen_runtime::__private::mul_add!(s3, 0.207, t4);
+    let t10 = mul_add!(s3, 0.207, t4);
     let t11 = t9 + t10;
     let t12 = -t11;
     let t13 = t4 + t9;
@@ -90,7 +91,7 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t15 = -t9;
     let t16 = t1 * 0.35;
     let t17 = t6 * 0.3;
-    let t18 = ::mmgen_runtime::__private::mul_add!(c3, 0.207, t16);
+    let t18 = mul_add!(c3, 0.207, t16);
     let t19 = t17 + t18;
     let t20 = t16 + t17;
     [
@@ -115,29 +116,29 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t0 = c3 * 0.207;
     let t1 = qd3 * qd3;
     let t2 = c3 * c5;
-    let t3 = ::mmgen_runtime::__private::mul_add!(- s3, s5, t2);
+    let t3 = mul_add!(- s3, s5, t2);
     let t4 = c3 * s5;
-    let t5 = ::mmgen_runtime::__private::mul_add!(s3, c5, t4);
+    let t5 = mul_add!(s3, c5, t4);
     let t6 = t3 * 0.35;
     let t7 = qd3 + qd5;
     let t8 = t7 * t7;
     let t9 = t3 * c6;
-    let t10 = ::mmgen_runtime::__private::mul_add!(- t5, s6, t9);
+    let t10 = mul_add!(- t5, s6, t9);
     let t11 = t3 * s6;
-    let t12 = ::mmgen_runtime::__private::mul_add!(t5, c6, t11);
+    let t12 = mul_add!(t5, c6, t11);
     let t13 = t10 * 0.3;
     let t14 = t7 + qd6;
     let t15 = t14 * t14;
     let t16 = t6 * t8;
-    let t17 = ::mmgen_runtime::__private::mul_add!(t0, t1, t16);
-    let t18 = ::mmgen_runtime::__private::mul_add!(t13, t15, t17);
+    let t17 = mul_add!(t0, t1, t16);
+    let t18 = mul_add!(t13, t15, t17);
     let t19 = -t18;
     let t20 = s3 * 0.207;
     let t21 = t5 * 0.35;
     let t22 = t12 * 0.3;
     let t23 = t8 * t21;
-    let t24 = ::mmgen_runtime::__private::mul_add!(t1, t20, t23);
-    let t25 = ::mmgen_runtime::__private::mul_add!(t15, t22, t24);
+    let t24 = mul_add!(t1, t20, t23);
+    let t25 = mul_add!(t15, t22, t24);
     let t26 = -t25;
     [t19, t26, 0.0]
 }
@@ -156,21 +157,21 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     ]);
     let t0 = c3 * 0.207;
     let t1 = c3 * c5;
-    let t2 = ::mmgen_runtime::__private::mul_add!(- s3, s5, t1);
+    let t2 = mul_add!(- s3, s5, t1);
     let t3 = c3 * s5;
-    let t4 = ::mmgen_runtime::__private::mul_add!(s3, c5, t3);
+    let t4 = mul_add!(s3, c5, t3);
     let t5 = t2 * 0.35;
     let t6 = qd3 + qd5;
     let t7 = t5 * t6;
     let t8 = t2 * c6;
-    let t9 = ::mmgen_runtime::__private::mul_add!(- t4, s6, t8);
+    let t9 = mul_add!(- t4, s6, t8);
     let t10 = t2 * s6;
-    let t11 = ::mmgen_runtime::__private::mul_add!(t4, c6, t10);
+    let t11 = mul_add!(t4, c6, t10);
     let t12 = t9 * 0.3;
     let t13 = qd5 + qd6;
     let t14 = qd3 + t13;
     let t15 = t12 * t14;
-    let t16 = ::mmgen_runtime::__private::mul_add!(t0, qd3, t7);
+    let t16 = mul_add!(t0, qd3, t7);
     let t17 = t15 + t16;
     let t18 = -t17;
     let t19 = t7 + t15;
@@ -181,7 +182,7 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t24 = t6 * t23;
     let t25 = t11 * 0.3;
     let t26 = t14 * t25;
-    let t27 = ::mmgen_runtime::__private::mul_add!(qd3, t22, t24);
+    let t27 = mul_add!(qd3, t22, t24);
     let t28 = t26 + t27;
     let t29 = -t28;
     let t30 = t24 + t26;
@@ -201,8 +202,8 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
 pub fn arm_base(q: &[f64; N]) -> [f64; POINT] {
     let [q1, q2, q3, _, _, _] = *q;
     let ([s3], [c3]) = ::mmgen_runtime::__private::sin_cos_all([q3]);
-    let t0 = ::mmgen_runtime::__private::mul_add!(c3, 0.207, q1);
-    let t1 = ::mmgen_runtime::__private::mul_add!(s3, 0.207, q2);
+    let t0 = mul_add!(c3, 0.207, q1);
+    let t1 = mul_add!(s3, 0.207, q2);
     [t0, t1, 0.83]
 }
 /// `∂(arm base)/∂q`, POINT × N, for `l̇` in (4.3).
@@ -248,13 +249,13 @@ impl State {
     #[inline]
     pub fn forward_kinematics(&self) -> [f64; POINT] {
         let [q1, q2, _, q4, _, _] = self.q;
-        let t0 = ::mmgen_runtime::__private::mul_add!(self.c3, 0.207, q1);
+        let t0 = mul_add!(self.c3, 0.207, q1);
         let t1 = self.c3_5_6 * 0.3;
-        let t2 = ::mmgen_runtime::__private::mul_add!(self.c3_5, 0.35, t1);
+        let t2 = mul_add!(self.c3_5, 0.35, t1);
         let t3 = t0 + t2;
-        let t4 = ::mmgen_runtime::__private::mul_add!(0.207, self.s3, q2);
+        let t4 = mul_add!(0.207, self.s3, q2);
         let t5 = 0.3 * self.s3_5_6;
-        let t6 = ::mmgen_runtime::__private::mul_add!(0.35, self.s3_5, t5);
+        let t6 = mul_add!(0.35, self.s3_5, t5);
         let t7 = t4 + t6;
         let t8 = 0.88 + q4;
         [t3, t7, t8]
@@ -274,7 +275,7 @@ impl State {
     pub fn jacobian(&self) -> [[f64; N]; TASK] {
         let t0 = self.s3_5 * 0.35;
         let t1 = self.s3_5_6 * 0.3;
-        let t2 = ::mmgen_runtime::__private::mul_add!(self.s3, 0.207, t0);
+        let t2 = mul_add!(self.s3, 0.207, t0);
         let t3 = t1 + t2;
         let t4 = -t3;
         let t5 = t0 + t1;
@@ -282,7 +283,7 @@ impl State {
         let t7 = -t1;
         let t8 = 0.35 * self.c3_5;
         let t9 = 0.3 * self.c3_5_6;
-        let t10 = ::mmgen_runtime::__private::mul_add!(0.207, self.c3, t8);
+        let t10 = mul_add!(0.207, self.c3, t8);
         let t11 = t9 + t10;
         let t12 = t8 + t9;
         [
@@ -305,15 +306,15 @@ impl State {
         let t6 = t3 + qd6;
         let t7 = t6 * t6;
         let t8 = t2 * t4;
-        let t9 = ::mmgen_runtime::__private::mul_add!(t0, t1, t8);
-        let t10 = ::mmgen_runtime::__private::mul_add!(t5, t7, t9);
+        let t9 = mul_add!(t0, t1, t8);
+        let t10 = mul_add!(t5, t7, t9);
         let t11 = -t10;
         let t12 = 0.207 * self.s3;
         let t13 = 0.35 * self.s3_5;
         let t14 = 0.3 * self.s3_5_6;
         let t15 = t4 * t13;
-        let t16 = ::mmgen_runtime::__private::mul_add!(t1, t12, t15);
-        let t17 = ::mmgen_runtime::__private::mul_add!(t7, t14, t16);
+        let t16 = mul_add!(t1, t12, t15);
+        let t17 = mul_add!(t7, t14, t16);
         let t18 = -t17;
         [t11, t18, 0.0]
     }
@@ -330,7 +331,7 @@ impl State {
         let t5 = qd5 + qd6;
         let t6 = qd3 + t5;
         let t7 = t4 * t6;
-        let t8 = ::mmgen_runtime::__private::mul_add!(t0, qd3, t3);
+        let t8 = mul_add!(t0, qd3, t3);
         let t9 = t7 + t8;
         let t10 = -t9;
         let t11 = t3 + t7;
@@ -341,7 +342,7 @@ impl State {
         let t16 = t2 * t15;
         let t17 = 0.3 * self.s3_5_6;
         let t18 = t6 * t17;
-        let t19 = ::mmgen_runtime::__private::mul_add!(qd3, t14, t16);
+        let t19 = mul_add!(qd3, t14, t16);
         let t20 = t18 + t19;
         let t21 = -t20;
         let t22 = t16 + t18;
@@ -358,8 +359,8 @@ impl State {
     #[inline]
     pub fn arm_base(&self) -> [f64; POINT] {
         let [q1, q2, _, _, _, _] = self.q;
-        let t0 = ::mmgen_runtime::__private::mul_add!(self.c3, 0.207, q1);
-        let t1 = ::mmgen_runtime::__private::mul_add!(0.207, self.s3, q2);
+        let t0 = mul_add!(self.c3, 0.207, q1);
+        let t1 = mul_add!(0.207, self.s3, q2);
         [t0, t1, 0.83]
     }
     /// `∂(arm base)/∂q`, POINT × N, for `l̇` in (4.3).

@@ -2,6 +2,7 @@
 //! The thesis's reduced arm model (2.24): H_pm, H_m, C_pmm, g_m, and the arm torques of (3.8).
 #![allow(clippy::approx_constant)]
 use super::{State, M, N, P};
+use ::mmgen_runtime::__private::mul_add;
 /// Arm–platform inertia coupling `H_pm = H21` (2.16), M × P, summed over the arm links only.
 ///
 /// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::h_pm`].
@@ -15,26 +16,26 @@ pub fn h_pm(q: &[f64; N]) -> [[f64; P]; M] {
         q6,
     ]);
     let t0 = c5 * c3;
-    let t1 = ::mmgen_runtime::__private::mul_add!(- s5, s3, t0);
+    let t1 = mul_add!(- s5, s3, t0);
     let t2 = s5 * c3;
-    let t3 = ::mmgen_runtime::__private::mul_add!(c5, s3, t2);
+    let t3 = mul_add!(c5, s3, t2);
     let t4 = t1 * c6;
-    let t5 = ::mmgen_runtime::__private::mul_add!(- t3, s6, t4);
+    let t5 = mul_add!(- t3, s6, t4);
     let t6 = t1 * s6;
-    let t7 = ::mmgen_runtime::__private::mul_add!(t3, c6, t6);
+    let t7 = mul_add!(t3, c6, t6);
     let t8 = t7 * 0.225;
-    let t9 = ::mmgen_runtime::__private::mul_add!(t3, 0.9625, t8);
+    let t9 = mul_add!(t3, 0.9625, t8);
     let t10 = -t9;
     let t11 = t5 * 0.225;
-    let t12 = ::mmgen_runtime::__private::mul_add!(t1, 0.9625, t11);
+    let t12 = mul_add!(t1, 0.9625, t11);
     let t13 = c5 * c6;
-    let t14 = ::mmgen_runtime::__private::mul_add!(- s5, s6, t13);
+    let t14 = mul_add!(- s5, s6, t13);
     let t15 = t14 * 0.046575;
-    let t16 = ::mmgen_runtime::__private::mul_add!(c6, 0.1575, 0.3308333333333333);
-    let t17 = ::mmgen_runtime::__private::mul_add!(c5, 0.1992375, t15);
+    let t16 = mul_add!(c6, 0.1575, 0.3308333333333333);
+    let t17 = mul_add!(c5, 0.1992375, t15);
     let t18 = t16 + t17;
     let t19 = -t8;
-    let t20 = ::mmgen_runtime::__private::mul_add!(c6, 0.07875, 0.045);
+    let t20 = mul_add!(c6, 0.07875, 0.045);
     let t21 = t15 + t20;
     [[0.0, 0.0, 0.0], [t10, t12, t18], [t19, t11, t21]]
 }
@@ -46,8 +47,8 @@ pub fn h_pm(q: &[f64; N]) -> [[f64; P]; M] {
 pub fn h_m(q: &[f64; N]) -> [[f64; M]; M] {
     let [_, _, _, _, _, q6] = *q;
     let ([_s6], [c6]) = ::mmgen_runtime::__private::sin_cos_all([q6]);
-    let t0 = ::mmgen_runtime::__private::mul_add!(c6, 0.1575, 0.3308333333333333);
-    let t1 = ::mmgen_runtime::__private::mul_add!(c6, 0.07875, 0.045);
+    let t0 = mul_add!(c6, 0.1575, 0.3308333333333333);
+    let t1 = mul_add!(c6, 0.07875, 0.045);
     [[7.0, 0.0, 0.0], [0.0, t0, t1], [0.0, t1, 0.045]]
 }
 /// Coriolis and centrifugal matrix `C_pmm = [C21 C22]` (2.19, 2.23, 2.24), M × N, from the symmetric Christoffel symbols `½(∂H_ij/∂q_k + ∂H_ik/∂q_j − ∂H_jk/∂q_i)` (erratum of 2.18); in non-relative coordinates `Pᵀ C_r P` (erratum of 2.31).
@@ -63,10 +64,10 @@ pub fn c_pmm(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; M] {
     let t1 = t0 * qd6;
     let t2 = s5 * 0.1992375;
     let t3 = s6 * c5;
-    let t4 = ::mmgen_runtime::__private::mul_add!(c6, s5, t3);
+    let t4 = mul_add!(c6, s5, t3);
     let t5 = t4 * 0.046575;
     let t6 = qd3 * t5;
-    let t7 = ::mmgen_runtime::__private::mul_add!(t2, qd3, - t1);
+    let t7 = mul_add!(t2, qd3, - t1);
     let t8 = t6 + t7;
     let t9 = -t1;
     let t10 = qd6 + qd5;
@@ -95,20 +96,20 @@ pub fn c_pmm_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; M] {
     let ([s5, s6], [c5, c6]) = ::mmgen_runtime::__private::sin_cos_all([q5, q6]);
     let t0 = s6 * 0.1575;
     let t1 = qd5 + qd3;
-    let t2 = ::mmgen_runtime::__private::mul_add!(qd6, 0.5, t1);
+    let t2 = mul_add!(qd6, 0.5, t1);
     let t3 = qd6 * t2;
     let t4 = s5 * 0.1992375;
     let t5 = qd3 * qd3;
     let t6 = s6 * c5;
-    let t7 = ::mmgen_runtime::__private::mul_add!(c6, s5, t6);
+    let t7 = mul_add!(c6, s5, t6);
     let t8 = t7 * 0.046575;
     let t9 = t5 * t8;
     let t10 = t4 * t5;
-    let t11 = ::mmgen_runtime::__private::mul_add!(- t0, t3, t10);
+    let t11 = mul_add!(- t0, t3, t10);
     let t12 = t9 + t11;
     let t13 = s6 * 0.07875;
     let t14 = t1 * t1;
-    let t15 = ::mmgen_runtime::__private::mul_add!(t13, t14, t9);
+    let t15 = mul_add!(t13, t14, t9);
     [0.0, t12, t15]
 }
 /// Arm gravity terms `g_m = g2` (2.10), M entries.
@@ -138,48 +139,48 @@ pub fn arm_torque(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; M] {
         q5,
         q6,
     ]);
-    let t0 = ::mmgen_runtime::__private::mul_add!(qdd4, 0.1019367991845056, 1.0);
+    let t0 = mul_add!(qdd4, 0.1019367991845056, 1.0);
     let t1 = t0 * 68.67;
     let t2 = qdd5 + qdd3;
-    let t3 = ::mmgen_runtime::__private::mul_add!(qdd6, 0.13602015113350127, t2);
+    let t3 = mul_add!(qdd6, 0.13602015113350127, t2);
     let t4 = c6 * 0.1575;
-    let t5 = ::mmgen_runtime::__private::mul_add!(qdd6, 0.5, t2);
+    let t5 = mul_add!(qdd6, 0.5, t2);
     let t6 = s6 * 0.1575;
     let t7 = qd5 + qd3;
-    let t8 = ::mmgen_runtime::__private::mul_add!(0.5, qd6, t7);
+    let t8 = mul_add!(0.5, qd6, t7);
     let t9 = qd6 * t8;
     let t10 = c5 * 0.1992375;
     let t11 = s5 * 0.1992375;
     let t12 = qd3 * qd3;
     let t13 = c6 * c5;
-    let t14 = ::mmgen_runtime::__private::mul_add!(- s6, s5, t13);
+    let t14 = mul_add!(- s6, s5, t13);
     let t15 = s6 * c5;
-    let t16 = ::mmgen_runtime::__private::mul_add!(c6, s5, t15);
+    let t16 = mul_add!(c6, s5, t15);
     let t17 = t14 * 0.046575;
     let t18 = qdd3 * t17;
     let t19 = t16 * 0.046575;
     let t20 = t12 * t19;
     let t21 = c5 * c3;
-    let t22 = ::mmgen_runtime::__private::mul_add!(- s5, s3, t21);
+    let t22 = mul_add!(- s5, s3, t21);
     let t23 = s5 * c3;
-    let t24 = ::mmgen_runtime::__private::mul_add!(c5, s3, t23);
+    let t24 = mul_add!(c5, s3, t23);
     let t25 = t22 * 0.9625;
     let t26 = t24 * 0.9625;
     let t27 = c6 * t22;
-    let t28 = ::mmgen_runtime::__private::mul_add!(- s6, t24, t27);
+    let t28 = mul_add!(- s6, t24, t27);
     let t29 = s6 * t22;
-    let t30 = ::mmgen_runtime::__private::mul_add!(c6, t24, t29);
+    let t30 = mul_add!(c6, t24, t29);
     let t31 = t28 * 0.225;
     let t32 = qdd2 * t31;
     let t33 = t30 * 0.225;
     let t34 = qdd1 * t33;
     let t35 = t4 * t5;
-    let t36 = ::mmgen_runtime::__private::mul_add!(t3, 0.3308333333333333, t35);
+    let t36 = mul_add!(t3, 0.3308333333333333, t35);
     let t37 = qdd3 * t10;
-    let t38 = ::mmgen_runtime::__private::mul_add!(- t6, t9, t37);
-    let t39 = ::mmgen_runtime::__private::mul_add!(t11, t12, t18);
-    let t40 = ::mmgen_runtime::__private::mul_add!(t25, qdd2, t20);
-    let t41 = ::mmgen_runtime::__private::mul_add!(- t26, qdd1, t32);
+    let t38 = mul_add!(- t6, t9, t37);
+    let t39 = mul_add!(t11, t12, t18);
+    let t40 = mul_add!(t25, qdd2, t20);
+    let t41 = mul_add!(- t26, qdd1, t32);
     let t42 = t36 + t38;
     let t43 = t39 + t40;
     let t44 = t41 - t34;
@@ -191,8 +192,8 @@ pub fn arm_torque(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; M] {
     let t50 = s6 * 0.07875;
     let t51 = t7 * t7;
     let t52 = t2 * t49;
-    let t53 = ::mmgen_runtime::__private::mul_add!(t48, 0.045, t52);
-    let t54 = ::mmgen_runtime::__private::mul_add!(t50, t51, t18);
+    let t53 = mul_add!(t48, 0.045, t52);
+    let t54 = mul_add!(t50, t51, t18);
     let t55 = t20 + t32;
     let t56 = t53 + t54;
     let t57 = t55 - t34;
@@ -205,18 +206,16 @@ impl State {
     #[inline]
     pub fn h_pm(&self) -> [[f64; P]; M] {
         let t0 = self.s3_5_6 * 0.225;
-        let t1 = ::mmgen_runtime::__private::mul_add!(self.s3_5, 0.9625, t0);
+        let t1 = mul_add!(self.s3_5, 0.9625, t0);
         let t2 = -t1;
         let t3 = 0.225 * self.c3_5_6;
-        let t4 = ::mmgen_runtime::__private::mul_add!(0.9625, self.c3_5, t3);
+        let t4 = mul_add!(0.9625, self.c3_5, t3);
         let t5 = self.c5_6 * 0.046575;
-        let t6 = ::mmgen_runtime::__private::mul_add!(
-            self.c6, 0.1575, 0.3308333333333333
-        );
-        let t7 = ::mmgen_runtime::__private::mul_add!(self.c5, 0.1992375, t5);
+        let t6 = mul_add!(self.c6, 0.1575, 0.3308333333333333);
+        let t7 = mul_add!(self.c5, 0.1992375, t5);
         let t8 = t6 + t7;
         let t9 = -t0;
-        let t10 = ::mmgen_runtime::__private::mul_add!(self.c6, 0.07875, 0.045);
+        let t10 = mul_add!(self.c6, 0.07875, 0.045);
         let t11 = t5 + t10;
         [[0.0, 0.0, 0.0], [t2, t4, t8], [t9, t3, t11]]
     }
@@ -224,10 +223,8 @@ impl State {
     #[must_use]
     #[inline]
     pub fn h_m(&self) -> [[f64; M]; M] {
-        let t0 = ::mmgen_runtime::__private::mul_add!(
-            self.c6, 0.1575, 0.3308333333333333
-        );
-        let t1 = ::mmgen_runtime::__private::mul_add!(self.c6, 0.07875, 0.045);
+        let t0 = mul_add!(self.c6, 0.1575, 0.3308333333333333);
+        let t1 = mul_add!(self.c6, 0.07875, 0.045);
         [[7.0, 0.0, 0.0], [0.0, t0, t1], [0.0, t1, 0.045]]
     }
     /// Coriolis and centrifugal matrix `C_pmm = [C21 C22]` (2.19, 2.23, 2.24), M × N, from the symmetric Christoffel symbols `½(∂H_ij/∂q_k + ∂H_ik/∂q_j − ∂H_jk/∂q_i)` (erratum of 2.18); in non-relative coordinates `Pᵀ C_r P` (erratum of 2.31).
@@ -240,7 +237,7 @@ impl State {
         let t2 = self.s5 * 0.1992375;
         let t3 = self.s5_6 * 0.046575;
         let t4 = qd3 * t3;
-        let t5 = ::mmgen_runtime::__private::mul_add!(t2, qd3, - t1);
+        let t5 = mul_add!(t2, qd3, - t1);
         let t6 = t4 + t5;
         let t7 = -t1;
         let t8 = qd6 + qd5;
@@ -265,18 +262,18 @@ impl State {
         let [_, _, qd3, _, qd5, qd6] = *qd;
         let t0 = self.s6 * 0.1575;
         let t1 = qd5 + qd3;
-        let t2 = ::mmgen_runtime::__private::mul_add!(qd6, 0.5, t1);
+        let t2 = mul_add!(qd6, 0.5, t1);
         let t3 = qd6 * t2;
         let t4 = self.s5 * 0.1992375;
         let t5 = qd3 * qd3;
         let t6 = self.s5_6 * 0.046575;
         let t7 = t5 * t6;
         let t8 = t4 * t5;
-        let t9 = ::mmgen_runtime::__private::mul_add!(- t0, t3, t8);
+        let t9 = mul_add!(- t0, t3, t8);
         let t10 = t7 + t9;
         let t11 = self.s6 * 0.07875;
         let t12 = t1 * t1;
-        let t13 = ::mmgen_runtime::__private::mul_add!(t11, t12, t7);
+        let t13 = mul_add!(t11, t12, t7);
         [0.0, t10, t13]
     }
     /// Arm gravity terms `g_m = g2` (2.10), M entries.
@@ -295,15 +292,15 @@ impl State {
     pub fn arm_torque(&self, qd: &[f64; N], qdd: &[f64; N]) -> [f64; M] {
         let [_, _, qd3, _, qd5, qd6] = *qd;
         let [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6] = *qdd;
-        let t0 = ::mmgen_runtime::__private::mul_add!(qdd4, 0.1019367991845056, 1.0);
+        let t0 = mul_add!(qdd4, 0.1019367991845056, 1.0);
         let t1 = t0 * 68.67;
         let t2 = qdd5 + qdd3;
-        let t3 = ::mmgen_runtime::__private::mul_add!(qdd6, 0.13602015113350127, t2);
+        let t3 = mul_add!(qdd6, 0.13602015113350127, t2);
         let t4 = self.c6 * 0.1575;
-        let t5 = ::mmgen_runtime::__private::mul_add!(qdd6, 0.5, t2);
+        let t5 = mul_add!(qdd6, 0.5, t2);
         let t6 = 0.1575 * self.s6;
         let t7 = qd5 + qd3;
-        let t8 = ::mmgen_runtime::__private::mul_add!(0.5, qd6, t7);
+        let t8 = mul_add!(0.5, qd6, t7);
         let t9 = qd6 * t8;
         let t10 = self.c5 * 0.1992375;
         let t11 = 0.1992375 * self.s5;
@@ -319,12 +316,12 @@ impl State {
         let t21 = 0.225 * self.s3_5_6;
         let t22 = qdd1 * t21;
         let t23 = t4 * t5;
-        let t24 = ::mmgen_runtime::__private::mul_add!(t3, 0.3308333333333333, t23);
+        let t24 = mul_add!(t3, 0.3308333333333333, t23);
         let t25 = qdd3 * t10;
-        let t26 = ::mmgen_runtime::__private::mul_add!(- t6, t9, t25);
-        let t27 = ::mmgen_runtime::__private::mul_add!(t11, t12, t14);
-        let t28 = ::mmgen_runtime::__private::mul_add!(t17, qdd2, t16);
-        let t29 = ::mmgen_runtime::__private::mul_add!(- t18, qdd1, t20);
+        let t26 = mul_add!(- t6, t9, t25);
+        let t27 = mul_add!(t11, t12, t14);
+        let t28 = mul_add!(t17, qdd2, t16);
+        let t29 = mul_add!(- t18, qdd1, t20);
         let t30 = t24 + t26;
         let t31 = t27 + t28;
         let t32 = t29 - t22;
@@ -336,8 +333,8 @@ impl State {
         let t38 = self.s6 * 0.07875;
         let t39 = t7 * t7;
         let t40 = t2 * t37;
-        let t41 = ::mmgen_runtime::__private::mul_add!(t36, 0.045, t40);
-        let t42 = ::mmgen_runtime::__private::mul_add!(t38, t39, t14);
+        let t41 = mul_add!(t36, 0.045, t40);
+        let t42 = mul_add!(t38, t39, t14);
         let t43 = t16 + t20;
         let t44 = t41 + t42;
         let t45 = t43 - t22;

@@ -3,6 +3,7 @@
 //! model solved for the accelerations.
 #![allow(clippy::approx_constant)]
 use super::{M, N, P, POINT, TASK, TaskPose};
+use ::mmgen_runtime::__private::mul_add;
 /// The joint coordinates with the sine and cosine of every angle combination the
 /// model uses, computed once: the joint angles' in one call of the runtime's
 /// vectorised sine kernel (`mmgen_runtime::trig`), the combinations by the
@@ -47,17 +48,17 @@ impl State {
             q6,
         ]);
         let t0 = c6 * c5;
-        let t1 = ::mmgen_runtime::__private::mul_add!(- s6, s5, t0);
+        let t1 = mul_add!(- s6, s5, t0);
         let t2 = s6 * c5;
-        let t3 = ::mmgen_runtime::__private::mul_add!(c6, s5, t2);
+        let t3 = mul_add!(c6, s5, t2);
         let t4 = c5 * c3;
-        let t5 = ::mmgen_runtime::__private::mul_add!(- s5, s3, t4);
+        let t5 = mul_add!(- s5, s3, t4);
         let t6 = s5 * c3;
-        let t7 = ::mmgen_runtime::__private::mul_add!(c5, s3, t6);
+        let t7 = mul_add!(c5, s3, t6);
         let t8 = c6 * t5;
-        let t9 = ::mmgen_runtime::__private::mul_add!(- s6, t7, t8);
+        let t9 = mul_add!(- s6, t7, t8);
         let t10 = s6 * t5;
-        let t11 = ::mmgen_runtime::__private::mul_add!(c6, t7, t10);
+        let t11 = mul_add!(c6, t7, t10);
         Self {
             q: *q,
             c6,

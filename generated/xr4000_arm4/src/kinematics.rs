@@ -2,6 +2,7 @@
 //! Task-point kinematics: forward kinematics (2.3), Jacobian (2.4), J̇ and J̇ q̇, and the arm base for the weight law (4.3).
 #![allow(clippy::approx_constant)]
 use super::{State, N, POINT, TASK};
+use ::mmgen_runtime::__private::mul_add;
 /// The tool point `x(q)` in the world frame, m, as in (2.3): POINT entries, world x, y.
 ///
 /// Joint coordinates are the description's: arm angles measured from the platform (absolute, thesis 2.5.1); the relative-angle model was mapped by the P transform (2.25)–(2.32).
@@ -19,33 +20,33 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
         q7,
     ]);
     let t0 = c6 * c3;
-    let t1 = ::mmgen_runtime::__private::mul_add!(- s6, s3, t0);
+    let t1 = mul_add!(- s6, s3, t0);
     let t2 = s6 * c3;
-    let t3 = ::mmgen_runtime::__private::mul_add!(c6, s3, t2);
+    let t3 = mul_add!(c6, s3, t2);
     let t4 = c3 * c5;
-    let t5 = ::mmgen_runtime::__private::mul_add!(- s3, s5, t4);
+    let t5 = mul_add!(- s3, s5, t4);
     let t6 = c3 * s5;
-    let t7 = ::mmgen_runtime::__private::mul_add!(s3, c5, t6);
+    let t7 = mul_add!(s3, c5, t6);
     let t8 = c3 * c4;
-    let t9 = ::mmgen_runtime::__private::mul_add!(- s3, s4, t8);
+    let t9 = mul_add!(- s3, s4, t8);
     let t10 = c3 * s4;
-    let t11 = ::mmgen_runtime::__private::mul_add!(s3, c4, t10);
+    let t11 = mul_add!(s3, c4, t10);
     let t12 = t1 + t5;
     let t13 = t9 + t12;
     let t14 = c3 * c7;
-    let t15 = ::mmgen_runtime::__private::mul_add!(- s3, s7, t14);
+    let t15 = mul_add!(- s3, s7, t14);
     let t16 = c3 * s7;
-    let t17 = ::mmgen_runtime::__private::mul_add!(s3, c7, t16);
-    let t18 = ::mmgen_runtime::__private::mul_add!(t15, 1.1032608695652173, t13);
+    let t17 = mul_add!(s3, c7, t16);
+    let t18 = mul_add!(t15, 1.1032608695652173, t13);
     let t19 = q1 * 5.434782608695652;
-    let t20 = ::mmgen_runtime::__private::mul_add!(c3, 1.125, t19);
+    let t20 = mul_add!(c3, 1.125, t19);
     let t21 = t18 + t20;
     let t22 = t21 * 0.184;
     let t23 = t3 + t7;
     let t24 = t11 + t23;
-    let t25 = ::mmgen_runtime::__private::mul_add!(t17, 1.1032608695652173, t24);
+    let t25 = mul_add!(t17, 1.1032608695652173, t24);
     let t26 = 5.434782608695652 * q2;
-    let t27 = ::mmgen_runtime::__private::mul_add!(s3, 1.125, t26);
+    let t27 = mul_add!(s3, 1.125, t26);
     let t28 = t25 + t27;
     let t29 = 0.184 * t28;
     [t22, t29]
@@ -59,9 +60,9 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
     let [_, _, q3, _, _, _, q7] = *q;
     let ([s3, s7], [c3, c7]) = ::mmgen_runtime::__private::sin_cos_all([q3, q7]);
     let t0 = c7 * c3;
-    let t1 = ::mmgen_runtime::__private::mul_add!(- s7, s3, t0);
+    let t1 = mul_add!(- s7, s3, t0);
     let t2 = s7 * c3;
-    let t3 = ::mmgen_runtime::__private::mul_add!(c7, s3, t2);
+    let t3 = mul_add!(c7, s3, t2);
     let t4 = -t3;
     [[t1, t4, 0.0], [t3, t1, 0.0], [0.0, 0.0, 1.0]]
 }
@@ -82,26 +83,26 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
         q7,
     ]);
     let t0 = c3 * c7;
-    let t1 = ::mmgen_runtime::__private::mul_add!(- s3, s7, t0);
+    let t1 = mul_add!(- s3, s7, t0);
     let t2 = c3 * s7;
-    let t3 = ::mmgen_runtime::__private::mul_add!(s3, c7, t2);
+    let t3 = mul_add!(s3, c7, t2);
     let t4 = t3 * 0.203;
     let t5 = c3 * c6;
-    let t6 = ::mmgen_runtime::__private::mul_add!(- s3, s6, t5);
+    let t6 = mul_add!(- s3, s6, t5);
     let t7 = c3 * s6;
-    let t8 = ::mmgen_runtime::__private::mul_add!(s3, c6, t7);
+    let t8 = mul_add!(s3, c6, t7);
     let t9 = t8 * 0.184;
     let t10 = c3 * c5;
-    let t11 = ::mmgen_runtime::__private::mul_add!(- s3, s5, t10);
+    let t11 = mul_add!(- s3, s5, t10);
     let t12 = c3 * s5;
-    let t13 = ::mmgen_runtime::__private::mul_add!(s3, c5, t12);
+    let t13 = mul_add!(s3, c5, t12);
     let t14 = 0.184 * t13;
     let t15 = c3 * c4;
-    let t16 = ::mmgen_runtime::__private::mul_add!(- s3, s4, t15);
+    let t16 = mul_add!(- s3, s4, t15);
     let t17 = c3 * s4;
-    let t18 = ::mmgen_runtime::__private::mul_add!(s3, c4, t17);
+    let t18 = mul_add!(s3, c4, t17);
     let t19 = 0.184 * t18;
-    let t20 = ::mmgen_runtime::__private::mul_add!(s3, 0.207, t4);
+    let t20 = mul_add!(s3, 0.207, t4);
     let t21 = t9 + t14;
     let t22 = t20 + t21;
     let t23 = t19 + t22;
@@ -114,7 +115,7 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t30 = t6 * 0.184;
     let t31 = 0.184 * t11;
     let t32 = 0.184 * t16;
-    let t33 = ::mmgen_runtime::__private::mul_add!(c3, 0.207, t29);
+    let t33 = mul_add!(c3, 0.207, t29);
     let t34 = t30 + t31;
     let t35 = t33 + t34;
     let t36 = t32 + t35;
@@ -138,39 +139,39 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t0 = c3 * 0.207;
     let t1 = qd3 * qd3;
     let t2 = c3 * c7;
-    let t3 = ::mmgen_runtime::__private::mul_add!(- s3, s7, t2);
+    let t3 = mul_add!(- s3, s7, t2);
     let t4 = c3 * s7;
-    let t5 = ::mmgen_runtime::__private::mul_add!(s3, c7, t4);
+    let t5 = mul_add!(s3, c7, t4);
     let t6 = t3 * 0.203;
     let t7 = qd3 + qd7;
     let t8 = t7 * t7;
     let t9 = c3 * c6;
-    let t10 = ::mmgen_runtime::__private::mul_add!(- s3, s6, t9);
+    let t10 = mul_add!(- s3, s6, t9);
     let t11 = c3 * s6;
-    let t12 = ::mmgen_runtime::__private::mul_add!(s3, c6, t11);
+    let t12 = mul_add!(s3, c6, t11);
     let t13 = t10 * 0.184;
     let t14 = qd3 + qd6;
     let t15 = t14 * t14;
     let t16 = c3 * c5;
-    let t17 = ::mmgen_runtime::__private::mul_add!(- s3, s5, t16);
+    let t17 = mul_add!(- s3, s5, t16);
     let t18 = c3 * s5;
-    let t19 = ::mmgen_runtime::__private::mul_add!(s3, c5, t18);
+    let t19 = mul_add!(s3, c5, t18);
     let t20 = 0.184 * t17;
     let t21 = qd3 + qd5;
     let t22 = t21 * t21;
     let t23 = c3 * c4;
-    let t24 = ::mmgen_runtime::__private::mul_add!(- s3, s4, t23);
+    let t24 = mul_add!(- s3, s4, t23);
     let t25 = c3 * s4;
-    let t26 = ::mmgen_runtime::__private::mul_add!(s3, c4, t25);
+    let t26 = mul_add!(s3, c4, t25);
     let t27 = 0.184 * t24;
     let t28 = qd3 + qd4;
     let t29 = t28 * t28;
     let t30 = t6 * t8;
-    let t31 = ::mmgen_runtime::__private::mul_add!(t0, t1, t30);
+    let t31 = mul_add!(t0, t1, t30);
     let t32 = t20 * t22;
-    let t33 = ::mmgen_runtime::__private::mul_add!(t13, t15, t32);
+    let t33 = mul_add!(t13, t15, t32);
     let t34 = t31 + t33;
-    let t35 = ::mmgen_runtime::__private::mul_add!(t27, t29, t34);
+    let t35 = mul_add!(t27, t29, t34);
     let t36 = -t35;
     let t37 = s3 * 0.207;
     let t38 = t5 * 0.203;
@@ -178,11 +179,11 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t40 = 0.184 * t19;
     let t41 = 0.184 * t26;
     let t42 = t8 * t38;
-    let t43 = ::mmgen_runtime::__private::mul_add!(t1, t37, t42);
+    let t43 = mul_add!(t1, t37, t42);
     let t44 = t22 * t40;
-    let t45 = ::mmgen_runtime::__private::mul_add!(t15, t39, t44);
+    let t45 = mul_add!(t15, t39, t44);
     let t46 = t43 + t45;
-    let t47 = ::mmgen_runtime::__private::mul_add!(t29, t41, t46);
+    let t47 = mul_add!(t29, t41, t46);
     let t48 = -t47;
     [t36, t48]
 }
@@ -203,34 +204,34 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     ]);
     let t0 = c3 * 0.207;
     let t1 = c3 * c7;
-    let t2 = ::mmgen_runtime::__private::mul_add!(- s3, s7, t1);
+    let t2 = mul_add!(- s3, s7, t1);
     let t3 = c3 * s7;
-    let t4 = ::mmgen_runtime::__private::mul_add!(s3, c7, t3);
+    let t4 = mul_add!(s3, c7, t3);
     let t5 = t2 * 0.203;
     let t6 = qd3 + qd7;
     let t7 = t5 * t6;
     let t8 = c3 * c6;
-    let t9 = ::mmgen_runtime::__private::mul_add!(- s3, s6, t8);
+    let t9 = mul_add!(- s3, s6, t8);
     let t10 = c3 * s6;
-    let t11 = ::mmgen_runtime::__private::mul_add!(s3, c6, t10);
+    let t11 = mul_add!(s3, c6, t10);
     let t12 = t9 * 0.184;
     let t13 = qd3 + qd6;
     let t14 = t12 * t13;
     let t15 = c3 * c5;
-    let t16 = ::mmgen_runtime::__private::mul_add!(- s3, s5, t15);
+    let t16 = mul_add!(- s3, s5, t15);
     let t17 = c3 * s5;
-    let t18 = ::mmgen_runtime::__private::mul_add!(s3, c5, t17);
+    let t18 = mul_add!(s3, c5, t17);
     let t19 = 0.184 * t16;
     let t20 = qd3 + qd5;
     let t21 = t19 * t20;
     let t22 = c3 * c4;
-    let t23 = ::mmgen_runtime::__private::mul_add!(- s3, s4, t22);
+    let t23 = mul_add!(- s3, s4, t22);
     let t24 = c3 * s4;
-    let t25 = ::mmgen_runtime::__private::mul_add!(s3, c4, t24);
+    let t25 = mul_add!(s3, c4, t24);
     let t26 = 0.184 * t23;
     let t27 = qd3 + qd4;
     let t28 = t26 * t27;
-    let t29 = ::mmgen_runtime::__private::mul_add!(t0, qd3, t7);
+    let t29 = mul_add!(t0, qd3, t7);
     let t30 = t14 + t21;
     let t31 = t29 + t30;
     let t32 = t28 + t31;
@@ -248,7 +249,7 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t44 = t20 * t43;
     let t45 = 0.184 * t25;
     let t46 = t27 * t45;
-    let t47 = ::mmgen_runtime::__private::mul_add!(qd3, t38, t40);
+    let t47 = mul_add!(qd3, t38, t40);
     let t48 = t42 + t44;
     let t49 = t47 + t48;
     let t50 = t46 + t49;
@@ -267,8 +268,8 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
 pub fn arm_base(q: &[f64; N]) -> [f64; POINT] {
     let [q1, q2, q3, _, _, _, _] = *q;
     let ([s3], [c3]) = ::mmgen_runtime::__private::sin_cos_all([q3]);
-    let t0 = ::mmgen_runtime::__private::mul_add!(c3, 0.207, q1);
-    let t1 = ::mmgen_runtime::__private::mul_add!(s3, 0.207, q2);
+    let t0 = mul_add!(c3, 0.207, q1);
+    let t1 = mul_add!(s3, 0.207, q2);
     [t0, t1]
 }
 /// `∂(arm base)/∂q`, POINT × N, for `l̇` in (4.3).
@@ -312,16 +313,16 @@ impl State {
         let [q1, q2, _, _, _, _, _] = self.q;
         let t0 = self.c3_6 + self.c3_5;
         let t1 = self.c3_4 + t0;
-        let t2 = ::mmgen_runtime::__private::mul_add!(self.c3_7, 1.1032608695652173, t1);
+        let t2 = mul_add!(self.c3_7, 1.1032608695652173, t1);
         let t3 = q1 * 5.434782608695652;
-        let t4 = ::mmgen_runtime::__private::mul_add!(self.c3, 1.125, t3);
+        let t4 = mul_add!(self.c3, 1.125, t3);
         let t5 = t2 + t4;
         let t6 = t5 * 0.184;
         let t7 = self.s3_6 + self.s3_5;
         let t8 = self.s3_4 + t7;
-        let t9 = ::mmgen_runtime::__private::mul_add!(1.1032608695652173, self.s3_7, t8);
+        let t9 = mul_add!(1.1032608695652173, self.s3_7, t8);
         let t10 = 5.434782608695652 * q2;
-        let t11 = ::mmgen_runtime::__private::mul_add!(1.125, self.s3, t10);
+        let t11 = mul_add!(1.125, self.s3, t10);
         let t12 = t9 + t11;
         let t13 = 0.184 * t12;
         [t6, t13]
@@ -343,7 +344,7 @@ impl State {
         let t1 = self.s3_6 * 0.184;
         let t2 = 0.184 * self.s3_5;
         let t3 = 0.184 * self.s3_4;
-        let t4 = ::mmgen_runtime::__private::mul_add!(self.s3, 0.207, t0);
+        let t4 = mul_add!(self.s3, 0.207, t0);
         let t5 = t1 + t2;
         let t6 = t4 + t5;
         let t7 = t3 + t6;
@@ -356,7 +357,7 @@ impl State {
         let t14 = 0.184 * self.c3_6;
         let t15 = 0.184 * self.c3_5;
         let t16 = 0.184 * self.c3_4;
-        let t17 = ::mmgen_runtime::__private::mul_add!(0.207, self.c3, t13);
+        let t17 = mul_add!(0.207, self.c3, t13);
         let t18 = t14 + t15;
         let t19 = t17 + t18;
         let t20 = t16 + t19;
@@ -382,11 +383,11 @@ impl State {
         let t12 = qd3 + qd4;
         let t13 = t12 * t12;
         let t14 = t2 * t4;
-        let t15 = ::mmgen_runtime::__private::mul_add!(t0, t1, t14);
+        let t15 = mul_add!(t0, t1, t14);
         let t16 = t8 * t10;
-        let t17 = ::mmgen_runtime::__private::mul_add!(t5, t7, t16);
+        let t17 = mul_add!(t5, t7, t16);
         let t18 = t15 + t17;
-        let t19 = ::mmgen_runtime::__private::mul_add!(t11, t13, t18);
+        let t19 = mul_add!(t11, t13, t18);
         let t20 = -t19;
         let t21 = 0.207 * self.s3;
         let t22 = 0.203 * self.s3_7;
@@ -394,11 +395,11 @@ impl State {
         let t24 = 0.184 * self.s3_5;
         let t25 = 0.184 * self.s3_4;
         let t26 = t4 * t22;
-        let t27 = ::mmgen_runtime::__private::mul_add!(t1, t21, t26);
+        let t27 = mul_add!(t1, t21, t26);
         let t28 = t10 * t24;
-        let t29 = ::mmgen_runtime::__private::mul_add!(t7, t23, t28);
+        let t29 = mul_add!(t7, t23, t28);
         let t30 = t27 + t29;
-        let t31 = ::mmgen_runtime::__private::mul_add!(t13, t25, t30);
+        let t31 = mul_add!(t13, t25, t30);
         let t32 = -t31;
         [t20, t32]
     }
@@ -420,7 +421,7 @@ impl State {
         let t10 = 0.184 * self.c3_4;
         let t11 = qd3 + qd4;
         let t12 = t10 * t11;
-        let t13 = ::mmgen_runtime::__private::mul_add!(t0, qd3, t3);
+        let t13 = mul_add!(t0, qd3, t3);
         let t14 = t6 + t9;
         let t15 = t13 + t14;
         let t16 = t12 + t15;
@@ -438,7 +439,7 @@ impl State {
         let t28 = t8 * t27;
         let t29 = 0.184 * self.s3_4;
         let t30 = t11 * t29;
-        let t31 = ::mmgen_runtime::__private::mul_add!(qd3, t22, t24);
+        let t31 = mul_add!(qd3, t22, t24);
         let t32 = t26 + t28;
         let t33 = t31 + t32;
         let t34 = t30 + t33;
@@ -454,8 +455,8 @@ impl State {
     #[inline]
     pub fn arm_base(&self) -> [f64; POINT] {
         let [q1, q2, _, _, _, _, _] = self.q;
-        let t0 = ::mmgen_runtime::__private::mul_add!(self.c3, 0.207, q1);
-        let t1 = ::mmgen_runtime::__private::mul_add!(0.207, self.s3, q2);
+        let t0 = mul_add!(self.c3, 0.207, q1);
+        let t1 = mul_add!(0.207, self.s3, q2);
         [t0, t1]
     }
     /// `∂(arm base)/∂q`, POINT × N, for `l̇` in (4.3).

@@ -3,6 +3,7 @@
 //! model solved for the accelerations.
 #![allow(clippy::approx_constant)]
 use super::{M, N, P, POINT, TASK, TaskPose};
+use ::mmgen_runtime::__private::mul_add;
 /// The joint coordinates with the sine and cosine of every angle combination the
 /// model uses, computed once: the joint angles' in one call of the runtime's
 /// vectorised sine kernel (`mmgen_runtime::trig`), the combinations by the
@@ -85,45 +86,45 @@ impl State {
             q7,
         ]);
         let t0 = s7 * s6;
-        let t1 = ::mmgen_runtime::__private::mul_add!(c7, c6, t0);
+        let t1 = mul_add!(c7, c6, t0);
         let t2 = c7 * s6;
-        let t3 = ::mmgen_runtime::__private::mul_add!(- s7, c6, t2);
+        let t3 = mul_add!(- s7, c6, t2);
         let t4 = s6 * s5;
-        let t5 = ::mmgen_runtime::__private::mul_add!(c6, c5, t4);
+        let t5 = mul_add!(c6, c5, t4);
         let t6 = c6 * s5;
-        let t7 = ::mmgen_runtime::__private::mul_add!(- s6, c5, t6);
+        let t7 = mul_add!(- s6, c5, t6);
         let t8 = s7 * s5;
-        let t9 = ::mmgen_runtime::__private::mul_add!(c7, c5, t8);
+        let t9 = mul_add!(c7, c5, t8);
         let t10 = c7 * s5;
-        let t11 = ::mmgen_runtime::__private::mul_add!(- s7, c5, t10);
+        let t11 = mul_add!(- s7, c5, t10);
         let t12 = s5 * s4;
-        let t13 = ::mmgen_runtime::__private::mul_add!(c5, c4, t12);
+        let t13 = mul_add!(c5, c4, t12);
         let t14 = c5 * s4;
-        let t15 = ::mmgen_runtime::__private::mul_add!(- s5, c4, t14);
+        let t15 = mul_add!(- s5, c4, t14);
         let t16 = s6 * s4;
-        let t17 = ::mmgen_runtime::__private::mul_add!(c6, c4, t16);
+        let t17 = mul_add!(c6, c4, t16);
         let t18 = c6 * s4;
-        let t19 = ::mmgen_runtime::__private::mul_add!(- s6, c4, t18);
+        let t19 = mul_add!(- s6, c4, t18);
         let t20 = s7 * s4;
-        let t21 = ::mmgen_runtime::__private::mul_add!(c7, c4, t20);
+        let t21 = mul_add!(c7, c4, t20);
         let t22 = c7 * s4;
-        let t23 = ::mmgen_runtime::__private::mul_add!(- s7, c4, t22);
+        let t23 = mul_add!(- s7, c4, t22);
         let t24 = c7 * c3;
-        let t25 = ::mmgen_runtime::__private::mul_add!(- s7, s3, t24);
+        let t25 = mul_add!(- s7, s3, t24);
         let t26 = s7 * c3;
-        let t27 = ::mmgen_runtime::__private::mul_add!(c7, s3, t26);
+        let t27 = mul_add!(c7, s3, t26);
         let t28 = c6 * c3;
-        let t29 = ::mmgen_runtime::__private::mul_add!(- s6, s3, t28);
+        let t29 = mul_add!(- s6, s3, t28);
         let t30 = s6 * c3;
-        let t31 = ::mmgen_runtime::__private::mul_add!(c6, s3, t30);
+        let t31 = mul_add!(c6, s3, t30);
         let t32 = c5 * c3;
-        let t33 = ::mmgen_runtime::__private::mul_add!(- s5, s3, t32);
+        let t33 = mul_add!(- s5, s3, t32);
         let t34 = s5 * c3;
-        let t35 = ::mmgen_runtime::__private::mul_add!(c5, s3, t34);
+        let t35 = mul_add!(c5, s3, t34);
         let t36 = c4 * c3;
-        let t37 = ::mmgen_runtime::__private::mul_add!(- s4, s3, t36);
+        let t37 = mul_add!(- s4, s3, t36);
         let t38 = s4 * c3;
-        let t39 = ::mmgen_runtime::__private::mul_add!(c4, s3, t38);
+        let t39 = mul_add!(c4, s3, t38);
         Self {
             q: *q,
             c7,

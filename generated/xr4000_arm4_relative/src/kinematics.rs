@@ -2,6 +2,7 @@
 //! Task-point kinematics: forward kinematics (2.3), Jacobian (2.4), J̇ and J̇ q̇, and the arm base for the weight law (4.3).
 #![allow(clippy::approx_constant)]
 use super::{State, N, POINT, TASK};
+use ::mmgen_runtime::__private::mul_add;
 /// The tool point `x(q)` in the world frame, m, as in (2.3): POINT entries, world x, y.
 ///
 /// Joint coordinates are relative (standard DH) angles.
@@ -19,33 +20,33 @@ pub fn forward_kinematics(q: &[f64; N]) -> [f64; POINT] {
         q7,
     ]);
     let t0 = c4 * c3;
-    let t1 = ::mmgen_runtime::__private::mul_add!(- s4, s3, t0);
+    let t1 = mul_add!(- s4, s3, t0);
     let t2 = s4 * c3;
-    let t3 = ::mmgen_runtime::__private::mul_add!(c4, s3, t2);
+    let t3 = mul_add!(c4, s3, t2);
     let t4 = t1 * c5;
-    let t5 = ::mmgen_runtime::__private::mul_add!(- t3, s5, t4);
+    let t5 = mul_add!(- t3, s5, t4);
     let t6 = t1 * s5;
-    let t7 = ::mmgen_runtime::__private::mul_add!(t3, c5, t6);
+    let t7 = mul_add!(t3, c5, t6);
     let t8 = t5 * c6;
-    let t9 = ::mmgen_runtime::__private::mul_add!(- t7, s6, t8);
+    let t9 = mul_add!(- t7, s6, t8);
     let t10 = t5 * s6;
-    let t11 = ::mmgen_runtime::__private::mul_add!(t7, c6, t10);
+    let t11 = mul_add!(t7, c6, t10);
     let t12 = t1 + t5;
     let t13 = t9 + t12;
     let t14 = t9 * c7;
-    let t15 = ::mmgen_runtime::__private::mul_add!(- t11, s7, t14);
+    let t15 = mul_add!(- t11, s7, t14);
     let t16 = t9 * s7;
-    let t17 = ::mmgen_runtime::__private::mul_add!(t11, c7, t16);
-    let t18 = ::mmgen_runtime::__private::mul_add!(t15, 1.1032608695652173, t13);
+    let t17 = mul_add!(t11, c7, t16);
+    let t18 = mul_add!(t15, 1.1032608695652173, t13);
     let t19 = q1 * 5.434782608695652;
-    let t20 = ::mmgen_runtime::__private::mul_add!(c3, 1.125, t19);
+    let t20 = mul_add!(c3, 1.125, t19);
     let t21 = t18 + t20;
     let t22 = t21 * 0.184;
     let t23 = t3 + t7;
     let t24 = t11 + t23;
-    let t25 = ::mmgen_runtime::__private::mul_add!(t17, 1.1032608695652173, t24);
+    let t25 = mul_add!(t17, 1.1032608695652173, t24);
     let t26 = 5.434782608695652 * q2;
-    let t27 = ::mmgen_runtime::__private::mul_add!(s3, 1.125, t26);
+    let t27 = mul_add!(s3, 1.125, t26);
     let t28 = t25 + t27;
     let t29 = 0.184 * t28;
     [t22, t29]
@@ -65,21 +66,21 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
         q7,
     ]);
     let t0 = c4 * c3;
-    let t1 = ::mmgen_runtime::__private::mul_add!(- s4, s3, t0);
+    let t1 = mul_add!(- s4, s3, t0);
     let t2 = s4 * c3;
-    let t3 = ::mmgen_runtime::__private::mul_add!(c4, s3, t2);
+    let t3 = mul_add!(c4, s3, t2);
     let t4 = c5 * t1;
-    let t5 = ::mmgen_runtime::__private::mul_add!(- s5, t3, t4);
+    let t5 = mul_add!(- s5, t3, t4);
     let t6 = s5 * t1;
-    let t7 = ::mmgen_runtime::__private::mul_add!(c5, t3, t6);
+    let t7 = mul_add!(c5, t3, t6);
     let t8 = c6 * t5;
-    let t9 = ::mmgen_runtime::__private::mul_add!(- s6, t7, t8);
+    let t9 = mul_add!(- s6, t7, t8);
     let t10 = s6 * t5;
-    let t11 = ::mmgen_runtime::__private::mul_add!(c6, t7, t10);
+    let t11 = mul_add!(c6, t7, t10);
     let t12 = c7 * t9;
-    let t13 = ::mmgen_runtime::__private::mul_add!(- s7, t11, t12);
+    let t13 = mul_add!(- s7, t11, t12);
     let t14 = s7 * t9;
-    let t15 = ::mmgen_runtime::__private::mul_add!(c7, t11, t14);
+    let t15 = mul_add!(c7, t11, t14);
     let t16 = -t15;
     [[t13, t16, 0.0], [t15, t13, 0.0], [0.0, 0.0, 1.0]]
 }
@@ -100,26 +101,26 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
         q7,
     ]);
     let t0 = c3 * c4;
-    let t1 = ::mmgen_runtime::__private::mul_add!(- s3, s4, t0);
+    let t1 = mul_add!(- s3, s4, t0);
     let t2 = c3 * s4;
-    let t3 = ::mmgen_runtime::__private::mul_add!(s3, c4, t2);
+    let t3 = mul_add!(s3, c4, t2);
     let t4 = t3 * 0.184;
     let t5 = t1 * c5;
-    let t6 = ::mmgen_runtime::__private::mul_add!(- t3, s5, t5);
+    let t6 = mul_add!(- t3, s5, t5);
     let t7 = t1 * s5;
-    let t8 = ::mmgen_runtime::__private::mul_add!(t3, c5, t7);
+    let t8 = mul_add!(t3, c5, t7);
     let t9 = 0.184 * t8;
     let t10 = t6 * c6;
-    let t11 = ::mmgen_runtime::__private::mul_add!(- t8, s6, t10);
+    let t11 = mul_add!(- t8, s6, t10);
     let t12 = t6 * s6;
-    let t13 = ::mmgen_runtime::__private::mul_add!(t8, c6, t12);
+    let t13 = mul_add!(t8, c6, t12);
     let t14 = 0.184 * t13;
     let t15 = t11 * c7;
-    let t16 = ::mmgen_runtime::__private::mul_add!(- t13, s7, t15);
+    let t16 = mul_add!(- t13, s7, t15);
     let t17 = t11 * s7;
-    let t18 = ::mmgen_runtime::__private::mul_add!(t13, c7, t17);
+    let t18 = mul_add!(t13, c7, t17);
     let t19 = t18 * 0.203;
-    let t20 = ::mmgen_runtime::__private::mul_add!(s3, 0.207, t4);
+    let t20 = mul_add!(s3, 0.207, t4);
     let t21 = t9 + t14;
     let t22 = t20 + t21;
     let t23 = t19 + t22;
@@ -136,7 +137,7 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t34 = 0.184 * t6;
     let t35 = 0.184 * t11;
     let t36 = t16 * 0.203;
-    let t37 = ::mmgen_runtime::__private::mul_add!(c3, 0.207, t33);
+    let t37 = mul_add!(c3, 0.207, t33);
     let t38 = t34 + t35;
     let t39 = t37 + t38;
     let t40 = t36 + t39;
@@ -164,23 +165,23 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t0 = c3 * 0.207;
     let t1 = qd3 * qd3;
     let t2 = c3 * c4;
-    let t3 = ::mmgen_runtime::__private::mul_add!(- s3, s4, t2);
+    let t3 = mul_add!(- s3, s4, t2);
     let t4 = c3 * s4;
-    let t5 = ::mmgen_runtime::__private::mul_add!(s3, c4, t4);
+    let t5 = mul_add!(s3, c4, t4);
     let t6 = t3 * 0.184;
     let t7 = qd3 + qd4;
     let t8 = t7 * t7;
     let t9 = t3 * c5;
-    let t10 = ::mmgen_runtime::__private::mul_add!(- t5, s5, t9);
+    let t10 = mul_add!(- t5, s5, t9);
     let t11 = t3 * s5;
-    let t12 = ::mmgen_runtime::__private::mul_add!(t5, c5, t11);
+    let t12 = mul_add!(t5, c5, t11);
     let t13 = 0.184 * t10;
     let t14 = t7 + qd5;
     let t15 = t14 * t14;
     let t16 = t10 * c6;
-    let t17 = ::mmgen_runtime::__private::mul_add!(- t12, s6, t16);
+    let t17 = mul_add!(- t12, s6, t16);
     let t18 = t10 * s6;
-    let t19 = ::mmgen_runtime::__private::mul_add!(t12, c6, t18);
+    let t19 = mul_add!(t12, c6, t18);
     let t20 = t17 * 0.368;
     let t21 = qd3 * 0.5;
     let t22 = qd5 + qd6;
@@ -190,12 +191,12 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t26 = t22 + t25;
     let t27 = t22 * t22;
     let t28 = qd4 * t26;
-    let t29 = ::mmgen_runtime::__private::mul_add!(qd3, t24, t28);
-    let t30 = ::mmgen_runtime::__private::mul_add!(0.5, t27, t29);
+    let t29 = mul_add!(qd3, t24, t28);
+    let t30 = mul_add!(0.5, t27, t29);
     let t31 = t17 * c7;
-    let t32 = ::mmgen_runtime::__private::mul_add!(- t19, s7, t31);
+    let t32 = mul_add!(- t19, s7, t31);
     let t33 = t17 * s7;
-    let t34 = ::mmgen_runtime::__private::mul_add!(t19, c7, t33);
+    let t34 = mul_add!(t19, c7, t33);
     let t35 = t32 * 0.406;
     let t36 = qd6 + qd7;
     let t37 = qd4 + qd5;
@@ -203,19 +204,19 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t39 = t21 + t38;
     let t40 = qd5 + t36;
     let t41 = t25 + t40;
-    let t42 = ::mmgen_runtime::__private::mul_add!(qd5, 0.5, t36);
+    let t42 = mul_add!(qd5, 0.5, t36);
     let t43 = t36 * t36;
     let t44 = qd4 * t41;
-    let t45 = ::mmgen_runtime::__private::mul_add!(qd3, t39, t44);
+    let t45 = mul_add!(qd3, t39, t44);
     let t46 = 0.5 * t43;
-    let t47 = ::mmgen_runtime::__private::mul_add!(qd5, t42, t46);
+    let t47 = mul_add!(qd5, t42, t46);
     let t48 = t45 + t47;
     let t49 = t6 * t8;
-    let t50 = ::mmgen_runtime::__private::mul_add!(t0, t1, t49);
+    let t50 = mul_add!(t0, t1, t49);
     let t51 = t20 * t30;
-    let t52 = ::mmgen_runtime::__private::mul_add!(t13, t15, t51);
+    let t52 = mul_add!(t13, t15, t51);
     let t53 = t50 + t52;
-    let t54 = ::mmgen_runtime::__private::mul_add!(t35, t48, t53);
+    let t54 = mul_add!(t35, t48, t53);
     let t55 = -t54;
     let t56 = s3 * 0.207;
     let t57 = t5 * 0.184;
@@ -223,11 +224,11 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t59 = t19 * 0.368;
     let t60 = t34 * 0.406;
     let t61 = t8 * t57;
-    let t62 = ::mmgen_runtime::__private::mul_add!(t1, t56, t61);
+    let t62 = mul_add!(t1, t56, t61);
     let t63 = t30 * t59;
-    let t64 = ::mmgen_runtime::__private::mul_add!(t15, t58, t63);
+    let t64 = mul_add!(t15, t58, t63);
     let t65 = t62 + t64;
-    let t66 = ::mmgen_runtime::__private::mul_add!(t48, t60, t65);
+    let t66 = mul_add!(t48, t60, t65);
     let t67 = -t66;
     [t55, t67]
 }
@@ -248,38 +249,38 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     ]);
     let t0 = c3 * 0.207;
     let t1 = c3 * c4;
-    let t2 = ::mmgen_runtime::__private::mul_add!(- s3, s4, t1);
+    let t2 = mul_add!(- s3, s4, t1);
     let t3 = c3 * s4;
-    let t4 = ::mmgen_runtime::__private::mul_add!(s3, c4, t3);
+    let t4 = mul_add!(s3, c4, t3);
     let t5 = t2 * 0.184;
     let t6 = qd3 + qd4;
     let t7 = t5 * t6;
     let t8 = t2 * c5;
-    let t9 = ::mmgen_runtime::__private::mul_add!(- t4, s5, t8);
+    let t9 = mul_add!(- t4, s5, t8);
     let t10 = t2 * s5;
-    let t11 = ::mmgen_runtime::__private::mul_add!(t4, c5, t10);
+    let t11 = mul_add!(t4, c5, t10);
     let t12 = 0.184 * t9;
     let t13 = qd4 + qd5;
     let t14 = qd3 + t13;
     let t15 = t12 * t14;
     let t16 = t9 * c6;
-    let t17 = ::mmgen_runtime::__private::mul_add!(- t11, s6, t16);
+    let t17 = mul_add!(- t11, s6, t16);
     let t18 = t9 * s6;
-    let t19 = ::mmgen_runtime::__private::mul_add!(t11, c6, t18);
+    let t19 = mul_add!(t11, c6, t18);
     let t20 = 0.184 * t17;
     let t21 = qd5 + qd6;
     let t22 = t6 + t21;
     let t23 = t20 * t22;
     let t24 = t17 * c7;
-    let t25 = ::mmgen_runtime::__private::mul_add!(- t19, s7, t24);
+    let t25 = mul_add!(- t19, s7, t24);
     let t26 = t17 * s7;
-    let t27 = ::mmgen_runtime::__private::mul_add!(t19, c7, t26);
+    let t27 = mul_add!(t19, c7, t26);
     let t28 = t25 * 0.203;
     let t29 = qd6 + qd7;
     let t30 = t13 + t29;
     let t31 = qd3 + t30;
     let t32 = t28 * t31;
-    let t33 = ::mmgen_runtime::__private::mul_add!(t0, qd3, t7);
+    let t33 = mul_add!(t0, qd3, t7);
     let t34 = t15 + t23;
     let t35 = t33 + t34;
     let t36 = t32 + t35;
@@ -301,7 +302,7 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t52 = t22 * t51;
     let t53 = t27 * 0.203;
     let t54 = t31 * t53;
-    let t55 = ::mmgen_runtime::__private::mul_add!(qd3, t46, t48);
+    let t55 = mul_add!(qd3, t46, t48);
     let t56 = t50 + t52;
     let t57 = t55 + t56;
     let t58 = t54 + t57;
@@ -324,8 +325,8 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
 pub fn arm_base(q: &[f64; N]) -> [f64; POINT] {
     let [q1, q2, q3, _, _, _, _] = *q;
     let ([s3], [c3]) = ::mmgen_runtime::__private::sin_cos_all([q3]);
-    let t0 = ::mmgen_runtime::__private::mul_add!(c3, 0.207, q1);
-    let t1 = ::mmgen_runtime::__private::mul_add!(s3, 0.207, q2);
+    let t0 = mul_add!(c3, 0.207, q1);
+    let t1 = mul_add!(s3, 0.207, q2);
     [t0, t1]
 }
 /// `∂(arm base)/∂q`, POINT × N, for `l̇` in (4.3).
@@ -369,20 +370,16 @@ impl State {
         let [q1, q2, _, _, _, _, _] = self.q;
         let t0 = self.c3_4 + self.c3_4_5;
         let t1 = self.c3_4_5_6 + t0;
-        let t2 = ::mmgen_runtime::__private::mul_add!(
-            self.c3_4_5_6_7, 1.1032608695652173, t1
-        );
+        let t2 = mul_add!(self.c3_4_5_6_7, 1.1032608695652173, t1);
         let t3 = q1 * 5.434782608695652;
-        let t4 = ::mmgen_runtime::__private::mul_add!(self.c3, 1.125, t3);
+        let t4 = mul_add!(self.c3, 1.125, t3);
         let t5 = t2 + t4;
         let t6 = t5 * 0.184;
         let t7 = self.s3_4 + self.s3_4_5;
         let t8 = self.s3_4_5_6 + t7;
-        let t9 = ::mmgen_runtime::__private::mul_add!(
-            1.1032608695652173, self.s3_4_5_6_7, t8
-        );
+        let t9 = mul_add!(1.1032608695652173, self.s3_4_5_6_7, t8);
         let t10 = 5.434782608695652 * q2;
-        let t11 = ::mmgen_runtime::__private::mul_add!(1.125, self.s3, t10);
+        let t11 = mul_add!(1.125, self.s3, t10);
         let t12 = t9 + t11;
         let t13 = 0.184 * t12;
         [t6, t13]
@@ -408,7 +405,7 @@ impl State {
         let t1 = 0.184 * self.s3_4_5;
         let t2 = 0.184 * self.s3_4_5_6;
         let t3 = self.s3_4_5_6_7 * 0.203;
-        let t4 = ::mmgen_runtime::__private::mul_add!(self.s3, 0.207, t0);
+        let t4 = mul_add!(self.s3, 0.207, t0);
         let t5 = t1 + t2;
         let t6 = t4 + t5;
         let t7 = t3 + t6;
@@ -425,7 +422,7 @@ impl State {
         let t18 = 0.184 * self.c3_4_5;
         let t19 = 0.184 * self.c3_4_5_6;
         let t20 = 0.203 * self.c3_4_5_6_7;
-        let t21 = ::mmgen_runtime::__private::mul_add!(0.207, self.c3, t17);
+        let t21 = mul_add!(0.207, self.c3, t17);
         let t22 = t18 + t19;
         let t23 = t21 + t22;
         let t24 = t20 + t23;
@@ -457,8 +454,8 @@ impl State {
         let t14 = t10 + t13;
         let t15 = t10 * t10;
         let t16 = qd4 * t14;
-        let t17 = ::mmgen_runtime::__private::mul_add!(qd3, t12, t16);
-        let t18 = ::mmgen_runtime::__private::mul_add!(0.5, t15, t17);
+        let t17 = mul_add!(qd3, t12, t16);
+        let t18 = mul_add!(0.5, t15, t17);
         let t19 = self.c3_4_5_6_7 * 0.406;
         let t20 = qd6 + qd7;
         let t21 = qd4 + qd5;
@@ -466,19 +463,19 @@ impl State {
         let t23 = t9 + t22;
         let t24 = qd5 + t20;
         let t25 = t13 + t24;
-        let t26 = ::mmgen_runtime::__private::mul_add!(qd5, 0.5, t20);
+        let t26 = mul_add!(qd5, 0.5, t20);
         let t27 = t20 * t20;
         let t28 = qd4 * t25;
-        let t29 = ::mmgen_runtime::__private::mul_add!(qd3, t23, t28);
+        let t29 = mul_add!(qd3, t23, t28);
         let t30 = 0.5 * t27;
-        let t31 = ::mmgen_runtime::__private::mul_add!(qd5, t26, t30);
+        let t31 = mul_add!(qd5, t26, t30);
         let t32 = t29 + t31;
         let t33 = t2 * t4;
-        let t34 = ::mmgen_runtime::__private::mul_add!(t0, t1, t33);
+        let t34 = mul_add!(t0, t1, t33);
         let t35 = t8 * t18;
-        let t36 = ::mmgen_runtime::__private::mul_add!(t5, t7, t35);
+        let t36 = mul_add!(t5, t7, t35);
         let t37 = t34 + t36;
-        let t38 = ::mmgen_runtime::__private::mul_add!(t19, t32, t37);
+        let t38 = mul_add!(t19, t32, t37);
         let t39 = -t38;
         let t40 = 0.207 * self.s3;
         let t41 = 0.184 * self.s3_4;
@@ -486,11 +483,11 @@ impl State {
         let t43 = 0.368 * self.s3_4_5_6;
         let t44 = 0.406 * self.s3_4_5_6_7;
         let t45 = t4 * t41;
-        let t46 = ::mmgen_runtime::__private::mul_add!(t1, t40, t45);
+        let t46 = mul_add!(t1, t40, t45);
         let t47 = t18 * t43;
-        let t48 = ::mmgen_runtime::__private::mul_add!(t7, t42, t47);
+        let t48 = mul_add!(t7, t42, t47);
         let t49 = t46 + t48;
-        let t50 = ::mmgen_runtime::__private::mul_add!(t32, t44, t49);
+        let t50 = mul_add!(t32, t44, t49);
         let t51 = -t50;
         [t39, t51]
     }
@@ -516,7 +513,7 @@ impl State {
         let t14 = t5 + t13;
         let t15 = qd3 + t14;
         let t16 = t12 * t15;
-        let t17 = ::mmgen_runtime::__private::mul_add!(t0, qd3, t3);
+        let t17 = mul_add!(t0, qd3, t3);
         let t18 = t7 + t11;
         let t19 = t17 + t18;
         let t20 = t16 + t19;
@@ -538,7 +535,7 @@ impl State {
         let t36 = t10 * t35;
         let t37 = 0.203 * self.s3_4_5_6_7;
         let t38 = t15 * t37;
-        let t39 = ::mmgen_runtime::__private::mul_add!(qd3, t30, t32);
+        let t39 = mul_add!(qd3, t30, t32);
         let t40 = t34 + t36;
         let t41 = t39 + t40;
         let t42 = t38 + t41;
@@ -558,8 +555,8 @@ impl State {
     #[inline]
     pub fn arm_base(&self) -> [f64; POINT] {
         let [q1, q2, _, _, _, _, _] = self.q;
-        let t0 = ::mmgen_runtime::__private::mul_add!(self.c3, 0.207, q1);
-        let t1 = ::mmgen_runtime::__private::mul_add!(0.207, self.s3, q2);
+        let t0 = mul_add!(self.c3, 0.207, q1);
+        let t1 = mul_add!(0.207, self.s3, q2);
         [t0, t1]
     }
     /// `∂(arm base)/∂q`, POINT × N, for `l̇` in (4.3).

@@ -3,6 +3,7 @@
 //! model solved for the accelerations.
 #![allow(clippy::approx_constant)]
 use super::{M, N, P, POINT, TASK, TaskPose};
+use ::mmgen_runtime::__private::mul_add;
 /// The joint coordinates with the sine and cosine of every angle combination the
 /// model uses, computed once: the joint angles' in one call of the runtime's
 /// vectorised sine kernel (`mmgen_runtime::trig`), the combinations by the
@@ -85,45 +86,45 @@ impl State {
             q7,
         ]);
         let t0 = c7 * c6;
-        let t1 = ::mmgen_runtime::__private::mul_add!(- s7, s6, t0);
+        let t1 = mul_add!(- s7, s6, t0);
         let t2 = s7 * c6;
-        let t3 = ::mmgen_runtime::__private::mul_add!(c7, s6, t2);
+        let t3 = mul_add!(c7, s6, t2);
         let t4 = c6 * c5;
-        let t5 = ::mmgen_runtime::__private::mul_add!(- s6, s5, t4);
+        let t5 = mul_add!(- s6, s5, t4);
         let t6 = s6 * c5;
-        let t7 = ::mmgen_runtime::__private::mul_add!(c6, s5, t6);
+        let t7 = mul_add!(c6, s5, t6);
         let t8 = c7 * t5;
-        let t9 = ::mmgen_runtime::__private::mul_add!(- s7, t7, t8);
+        let t9 = mul_add!(- s7, t7, t8);
         let t10 = s7 * t5;
-        let t11 = ::mmgen_runtime::__private::mul_add!(c7, t7, t10);
+        let t11 = mul_add!(c7, t7, t10);
         let t12 = c5 * c4;
-        let t13 = ::mmgen_runtime::__private::mul_add!(- s5, s4, t12);
+        let t13 = mul_add!(- s5, s4, t12);
         let t14 = s5 * c4;
-        let t15 = ::mmgen_runtime::__private::mul_add!(c5, s4, t14);
+        let t15 = mul_add!(c5, s4, t14);
         let t16 = c6 * t13;
-        let t17 = ::mmgen_runtime::__private::mul_add!(- s6, t15, t16);
+        let t17 = mul_add!(- s6, t15, t16);
         let t18 = s6 * t13;
-        let t19 = ::mmgen_runtime::__private::mul_add!(c6, t15, t18);
+        let t19 = mul_add!(c6, t15, t18);
         let t20 = c7 * t17;
-        let t21 = ::mmgen_runtime::__private::mul_add!(- s7, t19, t20);
+        let t21 = mul_add!(- s7, t19, t20);
         let t22 = s7 * t17;
-        let t23 = ::mmgen_runtime::__private::mul_add!(c7, t19, t22);
+        let t23 = mul_add!(c7, t19, t22);
         let t24 = c4 * c3;
-        let t25 = ::mmgen_runtime::__private::mul_add!(- s4, s3, t24);
+        let t25 = mul_add!(- s4, s3, t24);
         let t26 = s4 * c3;
-        let t27 = ::mmgen_runtime::__private::mul_add!(c4, s3, t26);
+        let t27 = mul_add!(c4, s3, t26);
         let t28 = c5 * t25;
-        let t29 = ::mmgen_runtime::__private::mul_add!(- s5, t27, t28);
+        let t29 = mul_add!(- s5, t27, t28);
         let t30 = s5 * t25;
-        let t31 = ::mmgen_runtime::__private::mul_add!(c5, t27, t30);
+        let t31 = mul_add!(c5, t27, t30);
         let t32 = c6 * t29;
-        let t33 = ::mmgen_runtime::__private::mul_add!(- s6, t31, t32);
+        let t33 = mul_add!(- s6, t31, t32);
         let t34 = s6 * t29;
-        let t35 = ::mmgen_runtime::__private::mul_add!(c6, t31, t34);
+        let t35 = mul_add!(c6, t31, t34);
         let t36 = c7 * t33;
-        let t37 = ::mmgen_runtime::__private::mul_add!(- s7, t35, t36);
+        let t37 = mul_add!(- s7, t35, t36);
         let t38 = s7 * t33;
-        let t39 = ::mmgen_runtime::__private::mul_add!(c7, t35, t38);
+        let t39 = mul_add!(c7, t35, t38);
         Self {
             q: *q,
             c7,

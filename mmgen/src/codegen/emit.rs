@@ -51,6 +51,18 @@ pub fn literal(x: f64) -> Result<TokenStream, NonFinite> {
     Ok(quote!(#lit))
 }
 
+/// The import of a module whose statements hold multiply-adds: the short name keeps the
+/// emitted files (and the parse that formats them) smaller than the full path at each use.
+pub fn mul_add_import(fused: bool) -> TokenStream {
+    if fused {
+        quote!(
+            use ::mmgen_runtime::__private::mul_add;
+        )
+    } else {
+        TokenStream::new()
+    }
+}
+
 /// `x` as a literal of its magnitude, negated when `x` is negative.
 fn signed_literal(x: f64) -> Result<TokenStream, NonFinite> {
     let magnitude = literal(x.abs())?;
@@ -99,7 +111,8 @@ fn destructure(prefix: &str, source: TokenStream, used: &[bool]) -> TokenStream 
 }
 
 /// The statements computing `program`, a token per output (a name, a literal, or `0.0`), and
-/// the number of multiply-adds among the statements.
+/// the number of multiply-adds among the statements (`mul_add!`, which the module imports
+/// from the runtime where that number is not zero: [`mul_add_import`]).
 /// Parameters the program does not read are discarded with `let _ = …;` so that no warning
 /// fires; `args` names the parameters besides `q`.
 pub fn lowered(
@@ -249,7 +262,7 @@ pub fn lowered(
                 };
                 let mut mul_add = |x: &TokenStream, y: &TokenStream, z: &TokenStream| {
                     fused += 1;
-                    quote!(::mmgen_runtime::__private::mul_add!(#x, #y, #z))
+                    quote!(mul_add!(#x, #y, #z))
                 };
                 let value = match (instr, da, db) {
                     (Instr::Add(..), Some((x, y, _)), db) => {

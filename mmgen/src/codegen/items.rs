@@ -48,12 +48,18 @@ fn function_module(
     let mut consts: Vec<&str> = dims.iter().filter_map(|d| d.constant()).collect();
     consts.sort_unstable();
     let consts = consts.iter().map(|c| format_ident!("{}", c));
+    let mul_add = super::emit::mul_add_import(
+        members
+            .iter()
+            .any(|(_, e)| e.stats.standalone.fused + e.stats.on_state.fused > 0),
+    );
     quote! {
         #![doc = #doc]
         // Folded physical constants can coincide with the digits of π or e.
         #![allow(clippy::approx_constant)]
 
         use super::{State, #(#consts),*};
+        #mul_add
 
         #(#free)*
 

@@ -41,8 +41,8 @@ pub(super) fn cargo_toml(robot: &Robot, source: &str, runtime: &RuntimeSource) -
          # std's sine, arctangent and square root instead of libm's, and fused multiply-adds on a target\n\
          # with the `fma` feature (for every crate of the build: the last bits of results change).\n\
          std = [\"mmgen-runtime/std\"]\n\
-         # Every joint angle's sine and cosine by `mmgen_runtime::math::sin_cos` instead of the\n\
-         # runtime's vectorised kernel.\n\
+         # Every joint angle's sine and cosine by `mmgen_runtime::math::sin_cos`, even on a target\n\
+         # with AVX, where the runtime's vectorised kernel is the default.\n\
          trig-shim = [\"mmgen-runtime/trig-shim\"]\n\n\
          [dependencies]\nmmgen-runtime = {{ {location}version = \"={RUNTIME_VERSION}\" }}\n",
         header = header(source, "#"),

@@ -15,13 +15,14 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
     let n = robot.n();
     let exprs: Vec<Expr> = bases.iter().map(|b| b.to_expr()).collect();
     let program = lower_with(&exprs.iter().collect::<Vec<_>>(), TrigMode::Inline);
-    let (stmts, outputs, _) = lowered(
+    let (stmts, outputs, fused) = lowered(
         &program,
         n,
         &robot.constant_angle_values(),
         Receiver::Free,
         Args::Q,
     )?;
+    let mul_add = super::emit::mul_add_import(fused > 0);
     let names: Vec<Ident> = bases
         .iter()
         .map(|b| Ident::new(&b.ident(), Span::call_site()))
@@ -48,6 +49,7 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
         #![allow(clippy::approx_constant)]
 
         use super::{M, N, P, POINT, TASK, TaskPose};
+        #mul_add
 
         /// The joint coordinates with the sine and cosine of every angle combination the
         /// model uses, computed once: the joint angles' in one call of the runtime's
