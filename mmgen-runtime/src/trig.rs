@@ -178,7 +178,7 @@ pub const KERNEL: bool = cfg!(all(target_feature = "avx", not(feature = "trig-sh
 
 /// `(sin x, cos x)` of every entry of `x`, element by element: the kernel's ([`KERNEL`]) or the
 /// shim's ([`crate::math::sin_cos`], one call per angle).
-#[inline(always)]
+#[inline]
 #[must_use]
 pub fn sin_cos<const K: usize>(x: [f64; K]) -> ([f64; K], [f64; K]) {
     if KERNEL {
