@@ -1,7 +1,7 @@
 //! The sines and cosines of all a state's joint angles at once: one kernel, written so that the
-//! compiler vectorises it over the angles (in chunks of 4: two SSE2 registers on the baseline
-//! x86-64 target, one AVX register with `-C target-cpu=native`), accurate to less than 1 ulp for
-//! |x| ≤ [`KERNEL_LIMIT`] and `libm`'s (or `std`'s) beyond, for NaN and ±∞, and for ±0.
+//! compiler vectorises it over the angles (in chunks of 4: one AVX register, or two SSE2 ones
+//! where it is called without AVX, as its tests do), accurate to less than 1 ulp for
+//! |x| ≤ [`KERNEL_LIMIT`], and `libm`'s (or `std`'s) beyond, for NaN and ±∞, and for ±0.
 //!
 //! Every emitted model computes its joints' sines and cosines with [`sin_cos`]: the kernel on a
 //! target with AVX, [`crate::math::sin_cos`] per angle on the baseline target or with the
@@ -25,7 +25,8 @@
 //!    `sin r = r + r³ S(z)`, `cos r = 1 − z/2 + z² C(z)`, with the low part's first-order terms
 //!    (`r_lo (1 − z/2)` and `−r_lo r_hi`) and, in the cosine, the rounding error of `1 − z/2`
 //!    recovered exactly. `mmgen-runtime/tools/trig_constants.py` derives every constant with
-//!    mpmath; the polynomials' own errors are below 0.12 and 0.01 of 2⁻⁵³.
+//!    mpmath; the polynomials' own errors (with their coefficients rounded) are below 0.13 and
+//!    0.01 of 2⁻⁵³.
 //! 3. **Quadrant**: the low two bits of k (read off the magic sum's bits) swap sine and cosine
 //!    and flip their signs, by bit masks.
 //!
@@ -40,8 +41,8 @@ use crate::math::mul_add;
 /// The largest |x| the kernel takes; beyond it (and for NaN, ±∞ and ±0) the shim does.
 pub const KERNEL_LIMIT: f64 = 1.0e4;
 
-/// Below this |x − k·P1| the two-part reduction is not accurate enough and the four-part one
-/// takes the lane (x within 2.4·10⁻⁴ of a multiple of π/2).
+/// Below this |x − k·P1| (k ≠ 0) the two-part reduction is not accurate enough and the
+/// four-part one takes the lane (x within 2.4·10⁻⁴ of a nonzero multiple of π/2).
 pub const EXACT_BELOW: f64 = 1.0 / 4096.0;
 
 // π/2 = P1 + P1T, to 2⁻⁸⁵; and π/2 = P1 + P2 + P3 + P4 (P1..P3 of 30 significant bits each),
@@ -86,11 +87,12 @@ fn quadrant_of(x: f64) -> (f64, u64) {
     (shifted - SHIFTER, shifted.to_bits())
 }
 
-/// Whether the lane needs the four-part reduction.
+/// Whether the lane needs the four-part reduction: close to a multiple of π/2 other than 0
+/// (for k = 0 the two-part reduction is exact, r = x).
 #[inline(always)]
 fn needs_exact(x: f64) -> bool {
     let (k, _) = quadrant_of(x);
-    (x - k * P1).abs() < EXACT_BELOW
+    k != 0.0 && (x - k * P1).abs() < EXACT_BELOW
 }
 
 /// One lane of the kernel, for |x| ≤ [`KERNEL_LIMIT`]: `(sin x, cos x)`, by the four-part
@@ -159,7 +161,7 @@ fn kernel_lanes(x: [f64; LANES]) -> ([f64; LANES], [f64; LANES], bool) {
 fn final_lane(x: f64) -> bool {
     let (k, _) = quadrant_of(x);
     let a = x.abs();
-    (a <= KERNEL_LIMIT) & (a != 0.0) & ((x - k * P1).abs() >= EXACT_BELOW)
+    (a <= KERNEL_LIMIT) & (a != 0.0) & ((k == 0.0) | ((x - k * P1).abs() >= EXACT_BELOW))
 }
 
 /// Whether the kernel takes `x`; NaN is not taken.
@@ -171,9 +173,10 @@ fn in_kernel(x: f64) -> bool {
 
 /// Whether [`sin_cos`] runs the kernel: on a target with AVX (`-C target-cpu=native` on any
 /// x86-64 since 2011), unless the `trig-shim` feature is on. On the baseline x86-64 target
-/// (SSE2, two lanes) the kernel measured no faster than `libm`'s per-angle `sincos`, whose
-/// arguments below 9π/4 skip the range reduction, and slower on the smaller robots, so there
-/// the batch is the shim's: the default build computes the same bits as a `no_std` target's.
+/// (SSE2, two lanes) the kernel alone measured 13 % faster than `libm`'s per-angle `sincos`
+/// (whose arguments below 9π/4 skip the range reduction), but the emitted functions with it
+/// no faster, and the smaller robots' 15–35 % slower; so there the batch is the shim's, and
+/// the default build computes the same bits as a `no_std` target's.
 pub const KERNEL: bool = cfg!(all(target_feature = "avx", not(feature = "trig-shim")));
 
 /// `(sin x, cos x)` of every entry of `x`, element by element: the kernel's ([`KERNEL`]) or the
@@ -200,6 +203,12 @@ pub fn sin_cos<const K: usize>(x: [f64; K]) -> ([f64; K], [f64; K]) {
 #[inline(always)]
 #[must_use]
 pub fn kernel_batch<const K: usize>(x: [f64; K]) -> ([f64; K], [f64; K]) {
+    const {
+        assert!(
+            K <= LANES * MAX_CHUNKS,
+            "at most 16 angles (mmgen's joint limit)"
+        )
+    };
     // Whole chunks of LANES angles, each lane the same straight-line arithmetic, which the
     // compiler turns into vector instructions. The last chunk ends at the last angle (it
     // overlaps the one before, recomputing the shared lanes to the same bits): a partly filled

@@ -171,7 +171,8 @@ macro_rules! numeric_agreement {
                     // Full-model rows sum platform-mass terms (180 kg) that cancel: their
                     // rounding is relative to the robot's mass, not to the entry. The arm's
                     // rows likewise sum terms of the arm links' masses (an entry of 0.003 N·m
-                    // from terms of 10: the fused multiply-adds round them differently).
+                    // from terms of 10), which the fused multiply-adds round differently from
+                    // the symbolic model's evaluation: with `fma` their floor is the arm's mass.
                     let full = matches!(
                         *name,
                         "mass_matrix"
@@ -186,7 +187,7 @@ macro_rules! numeric_agreement {
                     );
                     let floor = if full {
                         1e-3 * mass * 10.0
-                    } else if arm_rows {
+                    } else if arm_rows && cfg!(target_feature = "fma") {
                         1e-3 * arm_mass
                     } else {
                         1e-3 * expected

@@ -27,17 +27,27 @@ fn recursive_path_equals_the_lagrange_model_exactly() {
     assert!(compared >= 10 * 7, "only {compared} functions compared");
 }
 
-/// What is emitted, proven: every function's two programs (the free function's, computing its
-/// own trigonometry by the addition formulas, and the `State` method's, on loaded basis
-/// functions), whichever lowering produced them, evaluated instruction by instruction in exact
-/// arithmetic, equal the Lagrange model's canonical outputs term for term.
+/// The programs lowered for emission, proven: every function's two programs (the free
+/// function's, computing its own trigonometry by the addition formulas, and the `State`
+/// method's, on loaded basis functions), whichever lowering produced them, evaluated
+/// instruction by instruction in exact arithmetic, equal the Lagrange model's canonical outputs
+/// term for term; and the program of `State::new` computes every basis function the methods
+/// load. (What emission does after — constants rounded to `f64`, products fused into
+/// multiply-adds — the numeric tests check, to 1e-12.)
 #[test]
 fn every_emitted_program_equals_the_lagrange_model_exactly() {
+    use mmgen::lower::{Instr, TrigMode, lower_with};
     let mut compared = 0;
     for (name, robot) in common::robots() {
         let derived = Derived::new(&robot);
+        let mut bases = std::collections::BTreeSet::new();
         for f in functions(&robot, &derived) {
             let programs = mmgen::codegen::programs(&f, &robot);
+            for instr in &programs.state.instrs {
+                if let Instr::Basis(t) = instr {
+                    bases.insert(*t);
+                }
+            }
             for (receiver, program) in [("free", &programs.free), ("State", &programs.state)] {
                 let exprs = program.to_exprs();
                 assert_eq!(exprs.len(), f.outputs.len(), "{name} {}", f.name());
@@ -52,6 +62,11 @@ fn every_emitted_program_equals_the_lagrange_model_exactly() {
                 compared += 1;
             }
         }
+        // State::new: the bases from the joints' sines and cosines (as the state module
+        // lowers them).
+        let exprs: Vec<mmgen::Expr> = bases.iter().map(|t| t.to_expr()).collect();
+        let program = lower_with(&exprs.iter().collect::<Vec<_>>(), TrigMode::Inline);
+        assert_eq!(program.to_exprs(), exprs, "{name}: State::new's bases");
     }
     // Nineteen functions, two programs each, on each of the robots.
     assert!(compared >= 2 * 19 * 7, "only {compared} programs compared");

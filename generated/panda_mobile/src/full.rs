@@ -3038,7 +3038,7 @@ pub fn gravity(q: &[f64; N]) -> [f64; N] {
     let t202 = mul_add!(s3, t196, t201);
     [t200, t202, t194, t194, t190, t164, t137, t108, t84, t56]
 }
-/// The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`] is its last M rows).
+/// The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`](super::arm_torque) is its last M rows).
 ///
 /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
 ///
@@ -6797,7 +6797,7 @@ impl State {
         let t202 = mul_add!(self.s3, t196, t201);
         [t200, t202, t194, t194, t190, t164, t137, t108, t84, t56]
     }
-    /// The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`] is its last M rows).
+    /// The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`](super::arm_torque) is its last M rows).
     ///
     /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
     #[must_use]

@@ -1909,7 +1909,7 @@ pub fn gravity(q: &[f64; N]) -> [f64; N] {
     let t49 = t48 - t47;
     [0.0, 0.0, 0.0, 0.0, t39, t42, t44, t49, 0.0]
 }
-/// The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`] is its last M rows).
+/// The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`](super::arm_torque) is its last M rows).
 ///
 /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
 ///
@@ -4223,7 +4223,7 @@ impl State {
         let t25 = t24 - t23;
         [0.0, 0.0, 0.0, 0.0, t15, t18, t20, t25, 0.0]
     }
-    /// The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`] is its last M rows).
+    /// The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`](super::arm_torque) is its last M rows).
     ///
     /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
     #[must_use]

@@ -214,7 +214,7 @@ pub fn gravity(q: &[f64; N]) -> [f64; N] {
     let _ = q;
     [0.0, 0.0, 0.0, 68.67, 0.0, 0.0]
 }
-/// The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`] is its last M rows).
+/// The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`](super::arm_torque) is its last M rows).
 ///
 /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
 ///
@@ -492,7 +492,7 @@ impl State {
     pub fn gravity(&self) -> [f64; N] {
         [0.0, 0.0, 0.0, 68.67, 0.0, 0.0]
     }
-    /// The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`] is its last M rows).
+    /// The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`](super::arm_torque) is its last M rows).
     ///
     /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
     #[must_use]

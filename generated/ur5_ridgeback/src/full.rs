@@ -1194,7 +1194,7 @@ pub fn gravity(q: &[f64; N]) -> [f64; N] {
     let t10 = t7 - t4;
     [0.0, 0.0, 0.0, 0.0, t9, t10, t7, 0.0, 0.0]
 }
-/// The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`] is its last M rows).
+/// The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`](super::arm_torque) is its last M rows).
 ///
 /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
 ///
@@ -2371,7 +2371,7 @@ impl State {
         let t4 = t1 - t0;
         [0.0, 0.0, 0.0, 0.0, t3, t4, t1, 0.0, 0.0]
     }
-    /// The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`] is its last M rows).
+    /// The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`](super::arm_torque) is its last M rows).
     ///
     /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
     #[must_use]

@@ -158,8 +158,8 @@ pub fn lowered(
             stmts.extend(quote!(let _ = #name;));
         }
     }
-    // Every angle's sine and cosine in one call of the runtime's kernel, which the compiler
-    // vectorises over the angles.
+    // Every angle's sine and cosine in one call of the runtime's batch (its vectorised kernel
+    // on a target with AVX).
     let angles_used: Vec<usize> = (0..n).filter(|&i| trig[i][0] || trig[i][1]).collect();
     if !angles_used.is_empty() {
         let name = |sin: bool, i: usize| {
@@ -280,8 +280,14 @@ pub fn lowered(
                         mul_add(&minus_x, &y, &z)
                     }
                     (Instr::Sub(..), Some((x, y, _)), None) => {
-                        let z = &operand[b];
-                        mul_add(&x, &y, &quote!(-#z))
+                        let minus_z = match known[b] {
+                            Some((v, _)) => signed_literal(-v)?,
+                            None => {
+                                let z = &operand[b];
+                                quote!(-#z)
+                            }
+                        };
+                        mul_add(&x, &y, &minus_z)
                     }
                     (op, _, _) => {
                         let (x, y) = (&operand[a], &operand[b]);

@@ -529,7 +529,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
         },
         Function {
             id: FunctionId::InverseDynamics,
-            doc: format!("The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`] is its last M rows).\n\n{units}"),
+            doc: format!("The full model's inverse dynamics `τ = H q̈ + C q̇ + g` (2.6), N entries: every joint's force for the acceleration `q̈`, the platform's rows included (what a recursive Newton–Euler computes; [`arm_torque`](super::arm_torque) is its last M rows).\n\n{units}"),
             args: Args::QQdQdd,
             rows: (Dim::N, n),
             cols: None,

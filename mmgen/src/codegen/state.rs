@@ -52,8 +52,8 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
         #mul_add
 
         /// The joint coordinates with the sine and cosine of every angle combination the
-        /// model uses, computed once: the joint angles' in one call of the runtime's
-        /// vectorised sine kernel (`mmgen_runtime::trig`), the combinations by the
+        /// model uses, computed once: the joint angles' in one call of
+        /// `mmgen_runtime::trig::sin_cos` (a vectorised kernel with AVX), the combinations by the
         /// addition formulas. Build it once per control step and call its methods, so that no
         /// sine is evaluated twice.
         #[derive(Clone, Copy, Debug, PartialEq)]

@@ -3,8 +3,8 @@
 //! - **Hash-consing:** every instruction is interned, so a subexpression used by several
 //!   outputs (or twice in one) is computed once.
 //! - **Trigonometry:** each joint angle's sine and cosine are [`Instr::Sin`]/[`Instr::Cos`] of
-//!   that joint, which the emitter computes for all joints in one call of the runtime's
-//!   vectorised kernel (`mmgen_runtime::trig::sin_cos`); every other basis function
+//!   that joint, which the emitter computes for all joints in one call of
+//!   `mmgen_runtime::trig::sin_cos` (a vectorised kernel with AVX); every other basis function
 //!   `cos(k·q)`, `sin(k·q)` is built from them by the addition formulas, peeling one unit of
 //!   the last joint at a time so that the cumulative angles of a chain (`q3+q4`, `q3+q4+q5`)
 //!   are shared prefixes. A basis function of constant angles only (see [`super::Angle::constant`])
