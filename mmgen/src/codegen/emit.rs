@@ -480,7 +480,7 @@ pub struct Programs {
 /// several threads.
 ///
 /// Two lowerings compete: the canonical form's ([`lower_with`]) and, for the dynamics, the
-/// recursive algorithms' ([`crate::recursive::program`]); the one with fewer operations
+/// recursive algorithms' (`recursive::program`); the one with fewer operations
 /// (multiplications, additions and negations together) is kept, the canonical one on a tie.
 /// The canonical form is not even lowered when one of its outputs has more than four times as
 /// many terms as the recursive program has operations: a heuristic (factoring and shared
