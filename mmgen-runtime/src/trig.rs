@@ -92,7 +92,7 @@ fn quadrant_of(x: f64) -> (f64, u64) {
 #[inline(always)]
 fn needs_exact(x: f64) -> bool {
     let (k, _) = quadrant_of(x);
-    k != 0.0 && (x - k * P1).abs() < EXACT_BELOW
+    (k != 0.0) & ((x - k * P1).abs() < EXACT_BELOW)
 }
 
 /// One lane of the kernel, for |x| ≤ [`KERNEL_LIMIT`]: `(sin x, cos x)`, by the four-part
@@ -156,19 +156,17 @@ fn kernel_lanes(x: [f64; LANES]) -> ([f64; LANES], [f64; LANES], bool) {
     (out.map(|o| o.0), out.map(|o| o.1), fine)
 }
 
-/// Whether the two-part kernel's result for `x` is final.
+/// Whether the two-part kernel's result for `x` is final (`&`, not `&&`: no branch per lane).
 #[inline(always)]
 fn final_lane(x: f64) -> bool {
-    let (k, _) = quadrant_of(x);
-    let a = x.abs();
-    (a <= KERNEL_LIMIT) & (a != 0.0) & ((k == 0.0) | ((x - k * P1).abs() >= EXACT_BELOW))
+    in_kernel(x) & !needs_exact(x)
 }
 
 /// Whether the kernel takes `x`; NaN is not taken.
 #[inline(always)]
 fn in_kernel(x: f64) -> bool {
     let a = x.abs();
-    a <= KERNEL_LIMIT && a != 0.0
+    (a <= KERNEL_LIMIT) & (a != 0.0)
 }
 
 /// Whether [`sin_cos`] runs the kernel: on a target with AVX (`-C target-cpu=native` on any

@@ -102,7 +102,7 @@ fn run<const N: usize, const M: usize>(
 
 /// The robots of `robots/`, by name.
 macro_rules! robots {
-    ($robot:expr, $path:expr; $($name:ident),* $(,)?) => {
+    ($robot:expr, $path:expr, $($name:ident),* $(,)?) => {
         match $robot {
             $(stringify!($name) => run(
                 &Functions {
@@ -128,7 +128,5 @@ fn main() -> ExitCode {
         eprintln!("usage: peer ROBOT STATES.csv");
         return ExitCode::from(2);
     };
-    robots!(robot.as_str(), path;
-        xr4000_arm4, xr4000_arm4_relative, ur5_ridgeback, panda_mobile, puma560_xr4000,
-        arm4_fixed, planar2r_vertical, scara_lift)
+    each_robot!(robots, robot.as_str(), path)
 }

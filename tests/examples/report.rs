@@ -75,18 +75,43 @@ macro_rules! timings {
     }};
 }
 
-/// The robots of `robots/`, each with its crate's timings.
-fn robots() -> Vec<(&'static str, Vec<(&'static str, f64)>)> {
-    vec![
-        ("xr4000_arm4", timings!(xr4000_arm4)),
-        ("xr4000_arm4_relative", timings!(xr4000_arm4_relative)),
-        ("ur5_ridgeback", timings!(ur5_ridgeback)),
-        ("panda_mobile", timings!(panda_mobile)),
-        ("puma560_xr4000", timings!(puma560_xr4000)),
-        ("arm4_fixed", timings!(arm4_fixed)),
-        ("planar2r_vertical", timings!(planar2r_vertical)),
-        ("scara_lift", timings!(scara_lift)),
-    ]
+/// One crate's ns per call, by function.
+type Timings = Vec<(&'static str, f64)>;
+
+/// The robots' names.
+macro_rules! list {
+    ($($k:ident),*) => {
+        [$(stringify!($k)),*]
+    };
+}
+
+/// Each robot's name and its crate's timings.
+macro_rules! all_timings {
+    ($($k:ident),*) => {
+        vec![$((stringify!($k), timings!($k))),*]
+    };
+}
+
+/// The robots of `robots/`, each with its crate's timings; an error when the list of crates
+/// and the directory differ (a robot added without its crate here would go unreported).
+fn robots() -> Result<Vec<(&'static str, Timings)>, String> {
+    let dir = root().join("robots");
+    let mut on_disk: Vec<String> = std::fs::read_dir(&dir)
+        .map_err(|e| format!("cannot read {}: {e}", dir.display()))?
+        .filter_map(|e| {
+            let name = e.ok()?.file_name().into_string().ok()?;
+            name.strip_suffix(".toml").map(str::to_owned)
+        })
+        .collect();
+    on_disk.sort();
+    let mut listed: Vec<&str> = each_robot!(list).to_vec();
+    listed.sort_unstable();
+    if on_disk != listed {
+        return Err(format!(
+            "robots/ holds {on_disk:?} but the report times {listed:?}: add the crate to each_robot! (tests/examples/timing/mod.rs)"
+        ));
+    }
+    Ok(each_robot!(all_timings))
 }
 
 fn root() -> PathBuf {
@@ -127,7 +152,7 @@ fn report() -> Result<String, String> {
         summary,
         "| robot | n | `arm_torque` mul / add (fma) | sin_cos | ns | `inverse_dynamics` mul / add (fma) | ns | `mass_matrix` ns | `forward_dynamics` ns |\n|---|---|---|---|---|---|---|---|---|"
     );
-    for (name, times) in robots() {
+    for (name, times) in robots()? {
         let path = root().join("robots").join(format!("{name}.toml"));
         let robot = mmgen::Robot::from_path(&path).map_err(|e| format!("{name}: {e}"))?;
         let generated = mmgen::codegen::generate(&robot, &format!("robots/{name}.toml"))

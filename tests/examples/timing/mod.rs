@@ -1,4 +1,15 @@
-//! What the timing examples share: the states they draw and the clock they read.
+//! What the timing examples share: the robots they time, the states they draw and the clock
+//! they read.
+
+/// `$m!(…)` with the emitted crate of every robot in `robots/` (the report checks the list
+/// against the directory).
+#[macro_export]
+macro_rules! each_robot {
+    ($m:ident $(, $arg:expr)*) => {
+        $m!($($arg,)* xr4000_arm4, xr4000_arm4_relative, ur5_ridgeback, panda_mobile,
+            puma560_xr4000, arm4_fixed, planar2r_vertical, scara_lift)
+    };
+}
 
 use std::hint::black_box;
 use std::time::Instant;
