@@ -72,6 +72,11 @@ fn command() -> Command {
                 .arg(file_arg()),
         )
         .subcommand(
+            Command::new("params")
+                .about("Print the arm rows' base parameters: each as its exact regrouping of the standard parameters, and its value")
+                .arg(file_arg()),
+        )
+        .subcommand(
             Command::new("import")
                 .about("Print the self-contained TOML description of a URDF's chain on a platform, for review and editing")
                 .arg(
@@ -389,6 +394,10 @@ where
             Some(path) => check(&path, out, err),
             None => usage(err),
         },
+        Some(("params", sub)) => match file(sub) {
+            Some(path) => params(&path, out, err),
+            None => usage(err),
+        },
         Some(("import", sub)) => match file(sub) {
             Some(path) => import(&path, sub, out, err),
             None => usage(err),
@@ -418,7 +427,7 @@ fn usage(err: &mut dyn Write) -> u8 {
     let _ = write!(err, "{}", command().render_usage());
     let _ = writeln!(
         err,
-        "\nerror: give a robot description, e.g. `mmgen robots/xr4000_arm4.toml`, or a subcommand (check, stats, import)"
+        "\nerror: give a robot description, e.g. `mmgen robots/xr4000_arm4.toml`, or a subcommand (check, stats, params, import)"
     );
     EXIT_INVALID
 }
@@ -435,6 +444,18 @@ fn stats(path: &std::path::Path, out: &mut dyn Write, err: &mut dyn Write) -> u8
                 }
                 Err(e) => fail(err, e),
             }
+        }
+        Err(e) => fail(err, e),
+    }
+}
+
+/// `mmgen params FILE`: the base parameters, exactly.
+fn params(path: &std::path::Path, out: &mut dyn Write, err: &mut dyn Write) -> u8 {
+    match Robot::from_path(path) {
+        Ok(robot) => {
+            let base = crate::identification::BaseParameters::new(&robot);
+            let _ = write!(out, "{}", base.describe(&robot));
+            0
         }
         Err(e) => fail(err, e),
     }

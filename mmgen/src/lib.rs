@@ -26,6 +26,7 @@
 pub mod cli;
 pub mod codegen;
 mod dynamics;
+mod identification;
 mod kinematics;
 mod recursive;
 mod robot;
@@ -60,6 +61,12 @@ pub use kinematics::{
 
 // Dynamics: the full model, the thesis's reduced model and the P transform.
 pub use dynamics::{Block, Claims, FullModel, Left, PTransform, ReducedModel, Symbol};
+
+// Identification: the standard parameters, the arm rows' regressor and the exact base
+// parameters.
+pub use identification::{
+    BaseParameters, Column, Standard, StandardId, link_columns, standard_regressor,
+};
 
 // The recursive path (Newton–Euler, composite bodies) in canonical form, to prove it equal to
 // the Lagrange model.

@@ -1,5 +1,6 @@
 //! The full model by Lagrange, (2.5)–(2.6): `H(q) q̈ + C(q̇, q) q̇ + g(q) = τ`, all n rows.
 
+use super::body::Body;
 use super::christoffel::{InertiaDerivatives, Symbol, coriolis_row, times_qd};
 use super::gravity::gravity_terms;
 use super::inertia::inertia_block;
@@ -31,13 +32,14 @@ impl FullModel {
             return Self::derive(robot, &whole, symbol);
         }
         let n = robot.n();
-        let h = inertia_block(robot, kinematics, 0..n, 0..n, 0..n);
+        let bodies = Body::of_robot(robot);
+        let h = inertia_block(&bodies, kinematics, 0..n, 0..n, 0..n);
         let derivatives = InertiaDerivatives::new(&h);
         let c: Matrix = (0..n)
             .map(|i| coriolis_row(&derivatives, symbol, i, n))
             .collect();
         let c_qd = c.iter().map(|row| times_qd(row)).collect();
-        let g = gravity_terms(robot, kinematics, 0..n, &constant_vec(&robot.gravity), 0..n);
+        let g = gravity_terms(&bodies, kinematics, 0..n, &constant_vec(&robot.gravity), 0..n);
         Self { h, c, c_qd, g }
     }
 }

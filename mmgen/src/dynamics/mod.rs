@@ -4,6 +4,7 @@
 //! description's own convention. The full model is the reference the reduced one is proven
 //! against (tests), and what simulation and full torque control use.
 
+mod body;
 mod christoffel;
 mod full;
 mod gravity;
@@ -11,6 +12,7 @@ mod inertia;
 mod ptransform;
 mod reduced;
 
+pub(crate) use body::Body;
 pub use christoffel::Symbol;
 pub use full::FullModel;
 pub use ptransform::{Block, Left, PTransform};

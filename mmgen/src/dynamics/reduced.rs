@@ -11,6 +11,7 @@
 //! The thesis's structural claims are *checked* on the robot at hand and reported in
 //! [`Claims`]; where one fails, the extra terms are derived rather than dropped.
 
+use super::body::Body;
 use super::christoffel::{InertiaDerivatives, Symbol, times_qd};
 use super::gravity::gravity_terms;
 use super::inertia::inertia_block;
@@ -62,19 +63,39 @@ impl ReducedModel {
     /// [`Symbol::Christoffel`] every platform DoF enters (the translational ones are zero
     /// exactly when [`Claims::translational_symbols_nonzero`] is empty).
     pub fn derive(robot: &Robot, symbol: Symbol) -> Self {
-        let (n, p) = (robot.n(), robot.p());
-        let m = n - p;
         let whole = Kinematics::new(robot, Span::Whole, Coordinates::Relative);
         let arm = Kinematics::new(robot, Span::ArmOnFixedPlatform, Coordinates::Relative);
+        let bodies = Body::of_robot(robot);
+        let mut model = Self::derive_from(robot, &bodies, &whole, &arm, symbol);
+        let (n, p) = (robot.n(), robot.p());
+        model.claims.h22_is_fixed_base =
+            inertia_block(&bodies, &whole, p..n, p..n, p..n) == model.h_m;
+        model
+    }
+
+    /// [`ReducedModel::derive`] for `bodies` (indexed by joint) about the points the
+    /// relative-coordinate kinematics track, whole ([`Span::Whole`]) and of the arm alone
+    /// ([`Span::ArmOnFixedPlatform`]), derived already (the regressor derives many bodies on one
+    /// chain). The claim
+    /// [`Claims::h22_is_fixed_base`] is left unchecked (`false`): it needs a block of H the
+    /// model itself does not, and [`ReducedModel::derive`] checks it.
+    pub(crate) fn derive_from(
+        robot: &Robot,
+        bodies: &[Body],
+        whole: &Kinematics,
+        arm: &Kinematics,
+        symbol: Symbol,
+    ) -> Self {
+        let (n, p) = (robot.n(), robot.p());
+        let m = n - p;
 
         // (2.11): H22 = H_m, the fixed-base arm model.
-        let h_m = inertia_block(robot, &arm, p..n, p..n, p..n);
+        let h_m = inertia_block(bodies, arm, p..n, p..n, p..n);
         // (2.16): H21 over the arm links only.
-        let h_pm = inertia_block(robot, &whole, p..n, p..n, 0..p);
+        let h_pm = inertia_block(bodies, whole, p..n, p..n, 0..p);
         // The arm links' share of the platform block; only its derivatives by arm coordinates
         // enter the arm rows of C, and the platform links' share has none.
-        let h_pp_arm = inertia_block(robot, &whole, p..n, 0..p, 0..p);
-        let h22_world = inertia_block(robot, &whole, p..n, p..n, p..n);
+        let h_pp_arm = inertia_block(bodies, whole, p..n, 0..p, 0..p);
 
         // The arm links' part of H, assembled: [[H11_arm, H_pmᵀ], [H_pm, H_m]].
         let assembled: Matrix = (0..n)
@@ -132,18 +153,18 @@ impl ReducedModel {
         };
         let g_p = mat_vec(&transpose(&r_p), &constant_vec(&robot.gravity));
         let gravity_platform_independent = g_p.iter().all(Expr::is_joint_independent);
-        let g_m = gravity_terms(robot, &arm, p..n, &g_p, p..n);
+        let g_m = gravity_terms(bodies, arm, p..n, &g_p, p..n);
 
         Self {
             p,
             m,
             h_pm,
-            h_m: h_m.clone(),
+            h_m,
             c_pmm,
             c_pmm_qd,
             g_m,
             claims: Claims {
-                h22_is_fixed_base: h22_world == h_m,
+                h22_is_fixed_base: false,
                 translational_symbols_nonzero,
                 gravity_platform_independent,
             },

@@ -210,6 +210,15 @@ impl Expr {
             .all(|(key, _)| key.mono.is_one() && key.trig.is_constant())
     }
 
+    /// The factor `f` for which `self − f · pivot` has no term with `pivot`'s leading key (its
+    /// first term): one step of an exact elimination over the basis functions. `None` when
+    /// `pivot` is zero or `self` has no such term.
+    pub(crate) fn elimination_factor(&self, pivot: &Expr) -> Option<Rational> {
+        let (key, lead) = pivot.terms.first()?;
+        let at = self.terms.binary_search_by(|(k, _)| k.cmp(key)).ok()?;
+        self.terms[at].1.checked_div(lead)
+    }
+
     /// `c · self`.
     pub fn scale(&self, c: Rational) -> Self {
         if c.is_zero() {
