@@ -13,7 +13,7 @@ fn recursive_path_equals_the_lagrange_model_exactly() {
     for (name, robot) in common::robots() {
         let derived = Derived::new(&robot);
         for f in functions(&robot, &derived) {
-            let Some(recursive) = mmgen::canonical_outputs(&robot, f.id) else {
+            let Some(recursive) = mmgen::canonical_outputs(&robot, &f) else {
                 continue;
             };
             assert_eq!(recursive.len(), f.outputs.len(), "{name} {}", f.name());

@@ -43,6 +43,8 @@
 //! | [`coriolis_qd`] | 34 | 14 | 4 | 22 | 8 |
 //! | [`gravity`] | 0 | 0 | 0 | 0 | 0 |
 //! | [`inverse_dynamics`] | 65 | 36 | 4 | 41 | 24 |
+//! | [`base_regressor`] | 91 | 45 | 4 | 67 | 33 |
+//! | [`payload_regressor`] | 81 | 45 | 4 | 57 | 33 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!
@@ -60,6 +62,8 @@ mod controller;
 #[rustfmt::skip]
 mod full;
 #[rustfmt::skip]
+mod identification;
+#[rustfmt::skip]
 mod kinematics;
 #[rustfmt::skip]
 mod model;
@@ -67,6 +71,7 @@ mod model;
 mod state;
 pub use controller::*;
 pub use full::*;
+pub use identification::*;
 pub use kinematics::*;
 pub use model::*;
 pub use state::*;
@@ -80,4 +85,6 @@ pub const M: usize = 4;
 pub const TASK: usize = 2;
 /// The tool point's world coordinates in the task: 2 (x, y) or 3 (x, y, z).
 pub const POINT: usize = 2;
+/// NB, the number of base parameters of the arm rows (see `BASE_PARAMETERS`).
+pub const NB: usize = 10;
 const _: () = assert!(N == P + M);

@@ -49,6 +49,8 @@
 //! | [`coriolis_qd`] | 501 | 383 | 8 | 501 | 383 |
 //! | [`gravity`] | 135 | 91 | 8 | 135 | 91 |
 //! | [`inverse_dynamics`] | 527 | 420 | 8 | 527 | 420 |
+//! | [`base_regressor`] | 766 | 540 | 8 | 766 | 540 |
+//! | [`payload_regressor`] | 464 | 304 | 8 | 464 | 304 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!
@@ -72,6 +74,8 @@ mod controller;
 #[rustfmt::skip]
 mod full;
 #[rustfmt::skip]
+mod identification;
+#[rustfmt::skip]
 mod kinematics;
 #[rustfmt::skip]
 mod model;
@@ -79,6 +83,7 @@ mod model;
 mod state;
 pub use controller::*;
 pub use full::*;
+pub use identification::*;
 pub use kinematics::*;
 pub use model::*;
 pub use state::*;
@@ -92,4 +97,6 @@ pub const M: usize = 7;
 pub const TASK: usize = 6;
 /// The tool point's world coordinates in the task: 2 (x, y) or 3 (x, y, z).
 pub const POINT: usize = 3;
+/// NB, the number of base parameters of the arm rows (see `BASE_PARAMETERS`).
+pub const NB: usize = 45;
 const _: () = assert!(N == P + M);

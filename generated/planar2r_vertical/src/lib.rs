@@ -44,6 +44,8 @@
 //! | [`coriolis_qd`] | 60 | 41 | 3 | 48 | 29 |
 //! | [`gravity`] | 2 | 0 | 2 | 2 | 0 |
 //! | [`inverse_dynamics`] | 97 | 72 | 3 | 79 | 56 |
+//! | [`base_regressor`] | 85 | 56 | 3 | 67 | 40 |
+//! | [`payload_regressor`] | 82 | 58 | 3 | 66 | 43 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!
@@ -62,6 +64,8 @@ mod controller;
 #[rustfmt::skip]
 mod full;
 #[rustfmt::skip]
+mod identification;
+#[rustfmt::skip]
 mod kinematics;
 #[rustfmt::skip]
 mod model;
@@ -69,6 +73,7 @@ mod model;
 mod state;
 pub use controller::*;
 pub use full::*;
+pub use identification::*;
 pub use kinematics::*;
 pub use model::*;
 pub use state::*;
@@ -82,4 +87,6 @@ pub const M: usize = 2;
 pub const TASK: usize = 3;
 /// The tool point's world coordinates in the task: 2 (x, y) or 3 (x, y, z).
 pub const POINT: usize = 3;
+/// NB, the number of base parameters of the arm rows (see `BASE_PARAMETERS`).
+pub const NB: usize = 14;
 const _: () = assert!(N == P + M);

@@ -48,6 +48,8 @@
 //! | [`coriolis_qd`] | 296 | 201 | 7 | 296 | 201 |
 //! | [`gravity`] | 24 | 31 | 4 | 10 | 19 |
 //! | [`inverse_dynamics`] | 320 | 230 | 7 | 320 | 230 |
+//! | [`base_regressor`] | 471 | 346 | 7 | 471 | 346 |
+//! | [`payload_regressor`] | 314 | 209 | 7 | 314 | 209 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!
@@ -70,6 +72,8 @@ mod controller;
 #[rustfmt::skip]
 mod full;
 #[rustfmt::skip]
+mod identification;
+#[rustfmt::skip]
 mod kinematics;
 #[rustfmt::skip]
 mod model;
@@ -77,6 +81,7 @@ mod model;
 mod state;
 pub use controller::*;
 pub use full::*;
+pub use identification::*;
 pub use kinematics::*;
 pub use model::*;
 pub use state::*;
@@ -90,4 +95,6 @@ pub const M: usize = 6;
 pub const TASK: usize = 3;
 /// The tool point's world coordinates in the task: 2 (x, y) or 3 (x, y, z).
 pub const POINT: usize = 2;
+/// NB, the number of base parameters of the arm rows (see `BASE_PARAMETERS`).
+pub const NB: usize = 38;
 const _: () = assert!(N == P + M);

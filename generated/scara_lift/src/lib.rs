@@ -45,6 +45,8 @@
 //! | [`coriolis_qd`] | 43 | 22 | 3 | 33 | 17 |
 //! | [`gravity`] | 0 | 0 | 0 | 0 | 0 |
 //! | [`inverse_dynamics`] | 71 | 50 | 3 | 67 | 57 |
+//! | [`base_regressor`] | 36 | 28 | 3 | 39 | 32 |
+//! | [`payload_regressor`] | 37 | 27 | 3 | 37 | 27 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!
@@ -64,6 +66,8 @@ mod controller;
 #[rustfmt::skip]
 mod full;
 #[rustfmt::skip]
+mod identification;
+#[rustfmt::skip]
 mod kinematics;
 #[rustfmt::skip]
 mod model;
@@ -71,6 +75,7 @@ mod model;
 mod state;
 pub use controller::*;
 pub use full::*;
+pub use identification::*;
 pub use kinematics::*;
 pub use model::*;
 pub use state::*;
@@ -84,4 +89,6 @@ pub const M: usize = 3;
 pub const TASK: usize = 3;
 /// The tool point's world coordinates in the task: 2 (x, y) or 3 (x, y, z).
 pub const POINT: usize = 3;
+/// NB, the number of base parameters of the arm rows (see `BASE_PARAMETERS`).
+pub const NB: usize = 7;
 const _: () = assert!(N == P + M);

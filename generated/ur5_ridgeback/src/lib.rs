@@ -48,6 +48,8 @@
 //! | [`coriolis_qd`] | 243 | 157 | 7 | 243 | 157 |
 //! | [`gravity`] | 9 | 6 | 3 | 3 | 3 |
 //! | [`inverse_dynamics`] | 272 | 190 | 7 | 272 | 190 |
+//! | [`base_regressor`] | 418 | 317 | 7 | 418 | 317 |
+//! | [`payload_regressor`] | 306 | 212 | 7 | 306 | 212 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!
@@ -70,6 +72,8 @@ mod controller;
 #[rustfmt::skip]
 mod full;
 #[rustfmt::skip]
+mod identification;
+#[rustfmt::skip]
 mod kinematics;
 #[rustfmt::skip]
 mod model;
@@ -77,6 +81,7 @@ mod model;
 mod state;
 pub use controller::*;
 pub use full::*;
+pub use identification::*;
 pub use kinematics::*;
 pub use model::*;
 pub use state::*;
@@ -90,4 +95,6 @@ pub const M: usize = 6;
 pub const TASK: usize = 6;
 /// The tool point's world coordinates in the task: 2 (x, y) or 3 (x, y, z).
 pub const POINT: usize = 3;
+/// NB, the number of base parameters of the arm rows (see `BASE_PARAMETERS`).
+pub const NB: usize = 38;
 const _: () = assert!(N == P + M);

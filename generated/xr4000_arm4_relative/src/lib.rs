@@ -46,6 +46,8 @@
 //! | [`coriolis_qd`] | 88 | 52 | 5 | 88 | 52 |
 //! | [`gravity`] | 0 | 0 | 0 | 0 | 0 |
 //! | [`inverse_dynamics`] | 111 | 78 | 5 | 111 | 78 |
+//! | [`base_regressor`] | 100 | 81 | 5 | 100 | 81 |
+//! | [`payload_regressor`] | 87 | 66 | 5 | 87 | 66 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!
@@ -66,6 +68,8 @@ mod controller;
 #[rustfmt::skip]
 mod full;
 #[rustfmt::skip]
+mod identification;
+#[rustfmt::skip]
 mod kinematics;
 #[rustfmt::skip]
 mod model;
@@ -73,6 +77,7 @@ mod model;
 mod state;
 pub use controller::*;
 pub use full::*;
+pub use identification::*;
 pub use kinematics::*;
 pub use model::*;
 pub use state::*;
@@ -86,4 +91,6 @@ pub const M: usize = 4;
 pub const TASK: usize = 2;
 /// The tool point's world coordinates in the task: 2 (x, y) or 3 (x, y, z).
 pub const POINT: usize = 2;
+/// NB, the number of base parameters of the arm rows (see `BASE_PARAMETERS`).
+pub const NB: usize = 12;
 const _: () = assert!(N == P + M);

@@ -348,10 +348,10 @@ fn bind(stmts: &mut TokenStream, temps: &mut usize, value: TokenStream) -> Token
 
 /// The return type `[f64; ROWS]` or `[[f64; COLS]; ROWS]`.
 pub fn return_type(f: &Function) -> TokenStream {
-    let size = |d: Dim| match d.constant() {
-        Some(name) => ident(name).into_token_stream(),
-        // Only space has no constant: a rotation's 3.
-        None => Literal::usize_unsuffixed(3).into_token_stream(),
+    let size = |d: Dim| match (d.constant(), d.literal()) {
+        (Some(name), _) => ident(name).into_token_stream(),
+        // Space's 3 and a body's 10.
+        (None, size) => Literal::usize_unsuffixed(size.unwrap_or(3)).into_token_stream(),
     };
     let rows = size(f.rows.0);
     match f.cols {
@@ -493,7 +493,7 @@ pub fn programs(f: &Function, robot: &crate::robot::Robot) -> Programs {
         let c = p.total_op_count();
         c.mul + c.add + c.neg
     };
-    let pick = |mode: TrigMode| match crate::recursive::program(robot, f.id, mode) {
+    let pick = |mode: TrigMode| match crate::recursive::program(robot, f, mode) {
         Some(recursive) if widest > 4 * total(&recursive) => recursive,
         Some(recursive) => {
             let canonical = lower_with(&outputs, mode);

@@ -3,6 +3,9 @@
 //! description's own joint coordinates.
 
 use crate::dynamics::{FullModel, PTransform, ReducedModel, Symbol};
+use crate::identification::{
+    BaseParameters, Column, Standard, StandardId, link_columns, standard_regressor,
+};
 use crate::kinematics::{
     Coordinates, Kinematics, Span, Task, jacobian_of, time_derivative, velocity_product,
 };
@@ -35,10 +38,14 @@ pub enum Dim {
     Point,
     /// 3, the dimension of space (a rotation matrix's rows and columns).
     Space,
+    /// `NB`, the base parameters.
+    Base,
+    /// 10, a body's standard parameters (a payload's).
+    Standard,
 }
 
 impl Dim {
-    /// The emitted constant's name (`None` for the literal 3 of space).
+    /// The emitted constant's name (`None` for the literal sizes: 3 of space, 10 of a body).
     pub fn constant(self) -> Option<&'static str> {
         match self {
             Dim::N => Some("N"),
@@ -46,19 +53,17 @@ impl Dim {
             Dim::M => Some("M"),
             Dim::Task => Some("TASK"),
             Dim::Point => Some("POINT"),
-            Dim::Space => None,
+            Dim::Space | Dim::Standard => None,
+            Dim::Base => Some("NB"),
         }
     }
 
-    /// Its value for `robot`.
-    pub fn size(self, robot: &Robot) -> usize {
+    /// The literal size of a dimension without a constant.
+    pub fn literal(self) -> Option<usize> {
         match self {
-            Dim::N => robot.n(),
-            Dim::P => robot.p(),
-            Dim::M => robot.m(),
-            Dim::Task => robot.task.kind.dim(),
-            Dim::Point => robot.task.kind.point_dim(),
-            Dim::Space => 3,
+            Dim::Space => Some(3),
+            Dim::Standard => Some(10),
+            _ => None,
         }
     }
 }
@@ -72,11 +77,18 @@ pub enum Module {
     Model,
     /// The full model.
     Full,
+    /// Identification: the base regressor and the payload's.
+    Identification,
 }
 
 impl Module {
     /// Every function module, in the order rustfmt sorts `mod` items.
-    pub const ALL: [Module; 3] = [Module::Full, Module::Kinematics, Module::Model];
+    pub const ALL: [Module; 4] = [
+        Module::Full,
+        Module::Identification,
+        Module::Kinematics,
+        Module::Model,
+    ];
 
     /// The module's (and its file's) name.
     pub fn name(self) -> &'static str {
@@ -84,6 +96,7 @@ impl Module {
             Module::Kinematics => "kinematics",
             Module::Model => "model",
             Module::Full => "full",
+            Module::Identification => "identification",
         }
     }
 
@@ -98,6 +111,9 @@ impl Module {
             }
             Module::Full => {
                 "The full model (2.6), for simulation and the full torque-control baseline."
+            }
+            Module::Identification => {
+                "Identification: the arm torques (3.8) as `base_regressor · BASE_PARAMETERS`, exactly, and a payload's as `payload_regressor · π`."
             }
         }
     }
@@ -126,6 +142,8 @@ pub enum FunctionId {
     CoriolisQd,
     Gravity,
     InverseDynamics,
+    BaseRegressor,
+    PayloadRegressor,
 }
 
 impl FunctionId {
@@ -151,6 +169,8 @@ impl FunctionId {
             FunctionId::CoriolisQd => "coriolis_qd",
             FunctionId::Gravity => "gravity",
             FunctionId::InverseDynamics => "inverse_dynamics",
+            FunctionId::BaseRegressor => "base_regressor",
+            FunctionId::PayloadRegressor => "payload_regressor",
         }
     }
 
@@ -162,6 +182,7 @@ impl FunctionId {
             | ArmBaseJacobian | ArmBaseDotQd => Module::Kinematics,
             MassMatrix | MassMatrixDot | CoriolisQd | Gravity | InverseDynamics => Module::Full,
             HPm | HM | CPmm | CPmmQd | GM | ArmTorque => Module::Model,
+            BaseRegressor | PayloadRegressor => Module::Identification,
         }
     }
 }
@@ -183,6 +204,9 @@ pub struct Function {
     pub outputs: Vec<Expr>,
     /// How the result is assembled from the outputs when they are not the result itself.
     pub compose: Option<Compose>,
+    /// For a regressor, the standard parameter each output column is the regressor of (its
+    /// body's joint and which); empty for the other functions.
+    pub parameters: Vec<StandardId>,
 }
 
 /// A result the emitted function assembles from its lowered outputs by a runtime routine: the
@@ -222,6 +246,10 @@ pub struct Derived {
     /// The arm base (origin of frame p) in task coordinates, for the weight law's distance
     /// `l` of (4.3).
     pub arm_base: Vec<Expr>,
+    /// The arm rows' base parameters and their regressor.
+    pub base: BaseParameters,
+    /// The task link's ten regressor columns (in [`Standard::ALL`]'s order): a payload's.
+    pub payload: Vec<Column>,
 }
 
 impl Derived {
@@ -229,6 +257,20 @@ impl Derived {
     /// coordinates, then the P transform) and the full model (directly in the robot's
     /// coordinates).
     pub fn new(robot: &Robot) -> Self {
+        // The regressor's derivation is independent of the rest: on a second thread.
+        std::thread::scope(|scope| {
+            let columns = scope.spawn(|| standard_regressor(robot));
+            let derived = Self::models(robot);
+            // A panic there is a bug in the derivation, surfaced as one.
+            match columns.join() {
+                Ok(columns) => derived.regressor(robot, columns),
+                Err(panic) => std::panic::resume_unwind(panic),
+            }
+        })
+    }
+
+    /// Everything but the regressor's parts, which are left empty.
+    fn models(robot: &Robot) -> Self {
         let kinematics = Kinematics::new(robot, Span::Whole, Coordinates::Robot);
         let task = Task::new(robot, &kinematics);
         let reduced =
@@ -245,6 +287,29 @@ impl Derived {
             reduced,
             full,
             arm_base,
+            base: BaseParameters::from_columns(Vec::new()),
+            payload: Vec::new(),
+        }
+    }
+
+    /// With the base parameters and the payload's columns from the standard regressor
+    /// `columns`.
+    fn regressor(self, robot: &Robot, columns: Vec<Column>) -> Self {
+        let payload: Vec<Column> = columns
+            .iter()
+            .filter(|c| c.link == robot.task.link)
+            .cloned()
+            .collect();
+        // A task link on the platform (an arm without joints) has no column of its own.
+        let payload = if payload.is_empty() {
+            link_columns(robot, robot.task.link)
+        } else {
+            payload
+        };
+        Self {
+            base: BaseParameters::from_columns(columns),
+            payload,
+            ..self
         }
     }
 }
@@ -408,10 +473,45 @@ pub fn functions(robot: &Robot, d: &Derived) -> Vec<Function> {
             cols,
             outputs,
             compose,
+            parameters: Vec::new(),
         })
         .collect();
     all.extend(dynamics(robot, d));
+    all.extend(identification(robot, d));
     all
+}
+
+/// The identification functions, in emission order.
+fn identification(robot: &Robot, d: &Derived) -> Vec<Function> {
+    let m = robot.m();
+    let nb = d.base.len();
+    let base: Vec<Expr> = flat(&d.base.regressor);
+    let payload: Vec<Expr> = (0..m)
+        .flat_map(|r| d.payload.iter().map(move |c| c.torques[r].clone()))
+        .collect();
+    let link = &robot.joints[robot.task.link].name;
+    vec![
+        Function {
+            id: FunctionId::BaseRegressor,
+            doc: format!("The base regressor `Y_β(q, q̇, q̈)`, M × NB: the arm torques (3.8) are `base_regressor(q, q̇, q̈) · BASE_PARAMETERS` exactly, and linear least squares over measured torques identifies the base parameters. Column s is the regressor column of β_s's own standard parameter (see [`BASE_PARAMETERS`](super::BASE_PARAMETERS)); rows are the arm's, for the full acceleration `q̈ = [q̈_p; q̈_m]`, so the platform's motion excites the arm rows too.\n\nRows are generalised forces per unit of each parameter (kg, kg·m, kg·m²)."),
+            args: Args::QQdQdd,
+            rows: (Dim::M, m),
+            cols: Some((Dim::Base, nb)),
+            outputs: base,
+            compose: None,
+            parameters: d.base.kept(),
+        },
+        Function {
+            id: FunctionId::PayloadRegressor,
+            doc: format!("The payload regressor, M × 10: the arm torques of a rigid payload fixed to the task link (`{link}`) per unit of its ten standard parameters `π = [XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, M]` (inertia about the link frame's origin, first moments m·c, mass; in that frame's axes, kg·m², kg·m, kg), so the model with the payload is `arm_torque + payload_regressor · π` ((3.8) with the payload's body added to the link's)."),
+            args: Args::QQdQdd,
+            rows: (Dim::M, m),
+            cols: Some((Dim::Standard, Standard::ALL.len())),
+            outputs: payload,
+            compose: None,
+            parameters: d.payload.iter().map(|c| (c.link, c.parameter)).collect(),
+        },
+    ]
 }
 
 /// What the rows of `jacobian` are, for its doc.
@@ -453,6 +553,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             cols: Some((Dim::P, p)),
             outputs: flat(&d.reduced.h_pm),
             compose: None,
+            parameters: Vec::new(),
         },
         Function {
             id: FunctionId::HM,
@@ -462,6 +563,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             cols: Some((Dim::M, m)),
             outputs: flat(&d.reduced.h_m),
             compose: None,
+            parameters: Vec::new(),
         },
         Function {
             id: FunctionId::CPmm,
@@ -471,6 +573,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             cols: Some((Dim::N, n)),
             outputs: flat(&d.reduced.c_pmm),
             compose: None,
+            parameters: Vec::new(),
         },
         Function {
             id: FunctionId::CPmmQd,
@@ -480,8 +583,9 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             cols: None,
             outputs: d.reduced.c_pmm_qd.clone(),
             compose: None,
+            parameters: Vec::new(),
         },
-        Function { id: FunctionId::GM, doc: g_m_doc, args: Args::Q, rows: (Dim::M, m), cols: None, outputs: d.reduced.g_m.clone(), compose: None },
+        Function { id: FunctionId::GM, doc: g_m_doc, args: Args::Q, rows: (Dim::M, m), cols: None, outputs: d.reduced.g_m.clone(), compose: None, parameters: Vec::new() },
         Function {
             id: FunctionId::ArmTorque,
             doc: format!("Arm torques of the combined controller (3.8): `τ_m = [H_pm H_m] q̈ + C_pmm q̇ + g_m` (2.24), M entries, for the full acceleration `q̈ = [q̈_p; q̈_m]`.\n\n{units}"),
@@ -490,6 +594,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             cols: None,
             outputs: arm,
             compose: None,
+            parameters: Vec::new(),
         },
         Function {
             id: FunctionId::MassMatrix,
@@ -499,6 +604,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             cols: Some((Dim::N, n)),
             outputs: flat(&d.full.h),
             compose: None,
+            parameters: Vec::new(),
         },
         Function {
             id: FunctionId::MassMatrixDot,
@@ -508,6 +614,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             cols: Some((Dim::N, n)),
             outputs: flat(&time_derivative(&d.full.h, n)),
             compose: None,
+            parameters: Vec::new(),
         },
         Function {
             id: FunctionId::CoriolisQd,
@@ -517,6 +624,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             cols: None,
             outputs: d.full.c_qd.clone(),
             compose: None,
+            parameters: Vec::new(),
         },
         Function {
             id: FunctionId::Gravity,
@@ -526,6 +634,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             cols: None,
             outputs: d.full.g.clone(),
             compose: None,
+            parameters: Vec::new(),
         },
         Function {
             id: FunctionId::InverseDynamics,
@@ -535,6 +644,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             cols: None,
             outputs: inverse_dynamics(&d.full),
             compose: None,
+            parameters: Vec::new(),
         },
     ]
 }

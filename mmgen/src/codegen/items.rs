@@ -6,7 +6,7 @@ use quote::{format_ident, quote};
 
 use super::emit::{Emitted, Programs, emit_function, programs};
 use super::functions::{Dim, Function, Module, functions};
-use super::{Derived, EmitError, FunctionStats, controller, root, state, task};
+use super::{Derived, EmitError, FunctionStats, controller, identification, root, state, task};
 use crate::robot::Robot;
 use crate::sym::lower::Basis;
 
@@ -154,16 +154,20 @@ pub fn crate_tokens(
             controller::controller_module(robot).map_err(|_| non_finite("CONFIG"))?,
         ),
     ];
-    modules.extend(Module::ALL.iter().map(|&m| {
+    for module in Module::ALL.iter().map(|&m| -> Result<_, EmitError> {
         let extra = match m {
             Module::Kinematics => task::pose_items(robot),
+            Module::Identification => identification::identification_items(robot, derived)
+                .map_err(|_| non_finite("BASE_PARAMETERS"))?,
             Module::Model | Module::Full => TokenStream::new(),
         };
-        (m.name(), function_module(m, &emitted, extra))
-    }));
+        Ok((m.name(), function_module(m, &emitted, extra)))
+    }) {
+        modules.push(module?);
+    }
     // Alphabetical, as rustfmt orders `mod` and `use` items.
     modules.sort_by_key(|(name, _)| *name);
-    let consts = root::constants(robot);
+    let consts = root::constants(robot, derived.base.len());
     // The public names, read off the emitted items themselves so that no list can drift.
     let mut exports = Vec::new();
     for (name, body) in modules.iter().chain([&("lib", consts.clone())]) {

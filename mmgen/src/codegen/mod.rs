@@ -14,6 +14,7 @@ mod emit;
 mod expansion;
 mod format;
 pub mod functions;
+mod identification;
 mod items;
 mod manifest;
 mod platform;

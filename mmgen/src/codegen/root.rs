@@ -8,8 +8,9 @@ use super::FunctionStats;
 use crate::robot::{AngleConvention, Robot};
 
 /// The dimension constants and the compile-time check that they fit together.
-pub(super) fn constants(robot: &Robot) -> TokenStream {
+pub(super) fn constants(robot: &Robot, nb: usize) -> TokenStream {
     let int = |x: usize| proc_macro2::Literal::usize_unsuffixed(x);
+    let nb = int(nb);
     let (n, p, m, task, point) = (
         int(robot.n()),
         int(robot.p()),
@@ -28,6 +29,8 @@ pub(super) fn constants(robot: &Robot) -> TokenStream {
         pub const TASK: usize = #task;
         /// The tool point's world coordinates in the task: 2 (x, y) or 3 (x, y, z).
         pub const POINT: usize = #point;
+        /// NB, the number of base parameters of the arm rows (see `BASE_PARAMETERS`).
+        pub const NB: usize = #nb;
         const _: () = assert!(N == P + M);
     }
 }

@@ -64,7 +64,12 @@ struct Pivot {
 impl BaseParameters {
     /// Derives the standard regressor of `robot`'s arm rows and reduces it.
     pub fn new(robot: &Robot) -> Self {
-        let mut columns = standard_regressor(robot);
+        Self::from_columns(standard_regressor(robot))
+    }
+
+    /// Reduces the columns of [`standard_regressor`] (in any order: they are offered in the
+    /// documented one).
+    pub fn from_columns(mut columns: Vec<Column>) -> Self {
         let rank = |c: &Column| {
             let preference = Standard::PREFERENCE
                 .iter()
@@ -77,7 +82,7 @@ impl BaseParameters {
     }
 
     /// The elimination of the module documentation, over `columns` in their order.
-    pub fn reduce(columns: Vec<Column>) -> Self {
+    fn reduce(columns: Vec<Column>) -> Self {
         let mut pivots: Vec<Pivot> = Vec::new();
         let mut kept: Vec<usize> = Vec::new();
         let mut formulas: Vec<Vec<(usize, Rational)>> = Vec::new();
@@ -132,6 +137,12 @@ impl BaseParameters {
             regressor,
             unidentifiable,
         }
+    }
+
+    /// The standard parameter each base parameter is the regrouping of (its own: the kept
+    /// column of `regressor`), in order.
+    pub fn kept(&self) -> Vec<StandardId> {
+        self.formulas.iter().map(|f| self.standard[f[0].0]).collect()
     }
 
     /// NB, the number of base parameters.

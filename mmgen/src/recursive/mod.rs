@@ -18,6 +18,7 @@
 mod chain;
 mod composite;
 mod newton_euler;
+mod regressor;
 mod scalar;
 
 use std::cell::RefCell;
@@ -27,6 +28,7 @@ use chain::{JointInput, Link, links};
 pub use scalar::{Dual, Scalar, Traced};
 
 use crate::codegen::FunctionId;
+use crate::codegen::functions::Function;
 use crate::robot::{JointKind, Robot};
 use crate::sym::lower::{Program, Tape, TrigMode, Value};
 use crate::sym::matrix::constant_vec;
@@ -47,6 +49,8 @@ pub fn covers(id: FunctionId) -> bool {
             | CoriolisQd
             | Gravity
             | InverseDynamics
+            | BaseRegressor
+            | PayloadRegressor
     )
 }
 
@@ -130,10 +134,11 @@ fn gravity<S: Scalar>(robot: &Robot) -> [S; 3] {
     core::array::from_fn(|i| S::constant(&g[i]))
 }
 
-/// The outputs of function `id` (row-major, as the catalogue lays them out) at `state`, or
+/// The outputs of function `f` (row-major, as the catalogue lays them out) at `state`, or
 /// `None` for a function this path does not compute.
-pub fn outputs<S: Scalar>(robot: &Robot, id: FunctionId, state: &State<S>) -> Option<Vec<S>> {
+pub fn outputs<S: Scalar>(robot: &Robot, f: &Function, state: &State<S>) -> Option<Vec<S>> {
     use FunctionId::*;
+    let id = f.id;
     let (n, p) = (robot.n(), robot.p());
     let pm = p_matrix(robot);
     let chain: Vec<Link<S>> = links(robot, 0);
@@ -200,6 +205,26 @@ pub fn outputs<S: Scalar>(robot: &Robot, id: FunctionId, state: &State<S>) -> Op
                 .collect();
             (p..n)
                 .flat_map(|i| columns.iter().map(move |col| col[i].clone()))
+                .collect()
+        }
+        BaseRegressor | PayloadRegressor => {
+            // Every column in relative coordinates, then `Pᵀ` (block diagonal: the arm rows
+            // map among themselves).
+            let columns = regressor::regressor(
+                &chain,
+                &state.joints,
+                &qd,
+                &qdd,
+                Some(&g),
+                p..n,
+                &f.parameters,
+            );
+            let columns: Vec<Vec<S>> = columns
+                .iter()
+                .map(|c| from_relative(&pm, c)[p..].to_vec())
+                .collect();
+            (0..n - p)
+                .flat_map(|r| columns.iter().map(move |c| c[r].clone()))
                 .collect()
         }
         _ => return None,
@@ -280,10 +305,10 @@ pub fn symbolic_state(robot: &Robot) -> State<Expr> {
     }
 }
 
-/// The program computing function `id` recursively, trigonometry as `mode` says; `None` for a
+/// The program computing function `f` recursively, trigonometry as `mode` says; `None` for a
 /// function this path does not compute.
-pub fn program(robot: &Robot, id: FunctionId, mode: TrigMode) -> Option<Program> {
-    if !covers(id) {
+pub fn program(robot: &Robot, f: &Function, mode: TrigMode) -> Option<Program> {
+    if !covers(f.id) {
         return None;
     }
     let tape = Rc::new(RefCell::new(Tape::new(mode)));
@@ -314,7 +339,7 @@ pub fn program(robot: &Robot, id: FunctionId, mode: TrigMode) -> Option<Program>
             qd: (0..robot.n()).map(|i| input(Var::Qd(i))).collect(),
             qdd: (0..robot.n()).map(|i| input(Var::Qdd(i))).collect(),
         };
-        outputs(robot, id, &state)?
+        outputs(robot, f, &state)?
             .iter()
             .map(Traced::value)
             .collect()
@@ -323,9 +348,9 @@ pub fn program(robot: &Robot, id: FunctionId, mode: TrigMode) -> Option<Program>
     Some(tape.finish(&values))
 }
 
-/// Function `id` computed by this path in canonical form: the same algorithm the emitted
+/// Function `f` computed by this path in canonical form: the same algorithm the emitted
 /// program records, run on exact expressions, so that it can be compared term by term with
 /// the Lagrange derivation. `None` for a function this path does not compute.
-pub fn canonical_outputs(robot: &Robot, id: FunctionId) -> Option<Vec<Expr>> {
-    outputs(robot, id, &symbolic_state(robot))
+pub fn canonical_outputs(robot: &Robot, f: &Function) -> Option<Vec<Expr>> {
+    outputs(robot, f, &symbolic_state(robot))
 }

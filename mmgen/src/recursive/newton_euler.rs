@@ -14,7 +14,7 @@
 //! Backward: `f = F + R₊ f₊`, `n = N + c × F + R₊ n₊ + p₊ × R₊ f₊`, and the joint force
 //! `τ = z · (n + d × f)` (revolute) or `z · f` (prismatic).
 
-use super::chain::{JointInput, Link, V3, add, cross, dot, local, mtv, mv, scale};
+use super::chain::{JointInput, Link, M3, V3, add, cross, dot, local, mtv, mv, scale};
 use super::scalar::Scalar;
 use crate::robot::JointKind;
 use crate::sym::{Expr, Rational};
@@ -31,11 +31,66 @@ pub fn inverse_dynamics<S: Scalar>(
 ) -> Vec<S> {
     let n = links.len();
     let zero = || [S::zero(), S::zero(), S::zero()];
+    let motions = forward(links, inputs, qd, qdd, gravity);
+    let mut forces = Vec::with_capacity(n);
+    for (link, motion) in links.iter().zip(&motions) {
+        let Motion { w, wd, acc, .. } = motion;
+        let c = &link.com;
+        let acc_c = add(acc, &add(&cross(wd, c), &cross(w, &cross(w, c))));
+        let force = scale(&link.mass, &acc_c);
+        let moment = add(&mv(&link.inertia, wd), &cross(w, &mv(&link.inertia, w)));
+        forces.push((force, moment));
+    }
+    let frames: Vec<&Motion<S>> = motions.iter().collect();
+    let mut tau = vec![S::zero(); n];
+    let (mut f, mut m): (V3<S>, V3<S>) = (zero(), zero());
+    for i in (0..n).rev() {
+        let link = &links[i];
+        let (force, moment) = &forces[i];
+        let (f_child, m_child) = match frames.get(i + 1) {
+            Some(Motion { r, p, .. }) => {
+                let rf = mv(r, &f);
+                (rf.clone(), add(&mv(r, &m), &cross(p, &rf)))
+            }
+            None => (zero(), zero()),
+        };
+        f = add(force, &f_child);
+        m = add(&add(moment, &cross(&link.com, force)), &m_child);
+        tau[i] = match link.kind {
+            JointKind::Revolute => dot(&link.axis, &add(&m, &cross(&link.offset, &f))),
+            JointKind::Prismatic => dot(&link.axis, &f),
+        };
+    }
+    tau
+}
+
+/// One link's frame and motion from the forward pass, in its own frame.
+pub struct Motion<S> {
+    /// The link frame's rotation in its parent's.
+    pub r: M3<S>,
+    /// Its origin in its parent's frame.
+    pub p: V3<S>,
+    /// ω.
+    pub w: V3<S>,
+    /// ω̇.
+    pub wd: V3<S>,
+    /// The origin's acceleration α, gravity included as an upward acceleration of the world.
+    pub acc: V3<S>,
+}
+
+/// The forward pass of the module documentation: every link's frame, ω, ω̇ and α.
+pub fn forward<S: Scalar>(
+    links: &[Link<S>],
+    inputs: &[JointInput<S>],
+    qd: &[S],
+    qdd: &[S],
+    gravity: Option<&V3<S>>,
+) -> Vec<Motion<S>> {
+    let zero = || [S::zero(), S::zero(), S::zero()];
     let two = S::constant(&Expr::constant(Rational::integer(2)));
     let (mut w, mut wd) = (zero(), zero());
     let mut acc = gravity.map_or_else(zero, |g| core::array::from_fn(|i| g[i].neg()));
-    let mut frames = Vec::with_capacity(n);
-    let mut forces = Vec::with_capacity(n);
+    let mut motions = Vec::with_capacity(links.len());
     for (i, link) in links.iter().enumerate() {
         let (r, p) = local(link, &inputs[i]);
         let a_qd = scale(&qd[i], &link.axis_parent);
@@ -61,31 +116,13 @@ pub fn inverse_dynamics<S: Scalar>(
                 wd = mtv(&r, &wd);
             }
         }
-        let c = &link.com;
-        let acc_c = add(&acc, &add(&cross(&wd, c), &cross(&w, &cross(&w, c))));
-        let force = scale(&link.mass, &acc_c);
-        let moment = add(&mv(&link.inertia, &wd), &cross(&w, &mv(&link.inertia, &w)));
-        frames.push((r, p));
-        forces.push((force, moment));
+        motions.push(Motion {
+            r,
+            p,
+            w: w.clone(),
+            wd: wd.clone(),
+            acc: acc.clone(),
+        });
     }
-    let mut tau = vec![S::zero(); n];
-    let (mut f, mut m): (V3<S>, V3<S>) = (zero(), zero());
-    for i in (0..n).rev() {
-        let link = &links[i];
-        let (force, moment) = &forces[i];
-        let (f_child, m_child) = match frames.get(i + 1) {
-            Some((r, p)) => {
-                let rf = mv(r, &f);
-                (rf.clone(), add(&mv(r, &m), &cross(p, &rf)))
-            }
-            None => (zero(), zero()),
-        };
-        f = add(force, &f_child);
-        m = add(&add(moment, &cross(&link.com, force)), &m_child);
-        tau[i] = match link.kind {
-            JointKind::Revolute => dot(&link.axis, &add(&m, &cross(&link.offset, &f))),
-            JointKind::Prismatic => dot(&link.axis, &f),
-        };
-    }
-    tau
+    motions
 }

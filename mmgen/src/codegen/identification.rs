@@ -1,0 +1,72 @@
+//! The `identification` module's constants: the base parameters' values, with their formulas.
+
+use proc_macro2::TokenStream;
+use quote::quote;
+
+use super::Derived;
+use super::emit::{NonFinite, literal};
+use crate::robot::Robot;
+use crate::sym::Point;
+
+/// `BASE_PARAMETERS`, documented formula by formula.
+pub(super) fn identification_items(
+    robot: &Robot,
+    derived: &Derived,
+) -> Result<TokenStream, NonFinite> {
+    let base = &derived.base;
+    let angles = robot.constant_angle_values();
+    let point = Point {
+        angles: &angles,
+        ..Point::default()
+    };
+    let values = base
+        .values(robot)
+        .iter()
+        .map(|v| {
+            let x = v.as_constant().map_or_else(|| v.eval(&point), |c| c.to_f64());
+            // A zero prints without a sign.
+            let x = x + 0.0;
+            let magnitude = literal(x.abs())?;
+            Ok(if x < 0.0 {
+                quote!(-#magnitude)
+            } else {
+                magnitude
+            })
+        })
+        .collect::<Result<Vec<_>, NonFinite>>()?;
+    let on = if robot.p() == 0 {
+        "a fixed base"
+    } else {
+        "the moving platform, in q = [q_p; q_m]: the platform's accelerations act on the arm like gravity in the floor plane, so more combinations are identifiable than for the same arm on a fixed base"
+    };
+    let mut doc = vec![
+        format!(
+            " The base parameters β of the arm rows, NB = {nb}, for the description's numbers: the minimal linear combinations of the standard parameters (10 per arm body: XX, XY, XZ, YY, YZ, ZZ about the link frame's origin, MX, MY, MZ = m·c, M; in the link frame's axes) that determine the arm torques, on {on}.",
+            nb = base.len()
+        ),
+        String::new(),
+        " Found exactly (elimination over ℚ of the exact regressor columns, the arm's links from the base outward, in each XX, XY, XZ, YZ, ZZ, MX, MY, YY, MZ, M); `arm_torque = base_regressor · BASE_PARAMETERS`. The regrouping formulas:".to_owned(),
+        String::new(),
+        " ```text".to_owned(),
+    ];
+    for s in 0..base.len() {
+        doc.push(format!(" β{} = {}", s + 1, base.formula(robot, s)));
+    }
+    doc.push(" ```".to_owned());
+    if !base.unidentifiable.is_empty() {
+        let names: Vec<String> = base
+            .unidentifiable
+            .iter()
+            .map(|&j| base.name(robot, j))
+            .collect();
+        doc.push(String::new());
+        doc.push(format!(
+            " No effect on the arm torques (not identifiable from them): {}.",
+            names.join(", ")
+        ));
+    }
+    Ok(quote! {
+        #(#[doc = #doc])*
+        pub const BASE_PARAMETERS: [f64; NB] = [#(#values),*];
+    })
+}

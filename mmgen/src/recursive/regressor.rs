@@ -1,0 +1,110 @@
+//! The regressor by Newton–Euler (Atkeson, An and Hollerbach 1986; Khalil and Dombre §9.3):
+//! the joint forces per unit of one body's standard parameter, on any [`Scalar`].
+//!
+//! After the forward pass ([`forward`]: ω, ω̇ and the origin's acceleration α of every link, in
+//! its own frame), the wrench at link j's origin that a unit of each parameter needs is
+//!
+//! - M: `F = α`, `N = 0`;
+//! - MX, MY, MZ (`h = e_a`): `F = ω̇ × h + ω × (ω × h)`, `N = h × α`;
+//! - an inertia entry (`E`, the symmetric unit matrix of that entry): `F = 0`,
+//!   `N = E ω̇ + ω × (E ω)`.
+//!
+//! Joint i ≤ j carries `τ_i = V_i · F + Ω_i · N`, with `(V_i, Ω_i)` the velocity of j's origin
+//! and the angular velocity per unit q̇_i (relative coordinates), in j's frame: `(z × d, z)` at
+//! i = j for a revolute joint (`(z, 0)` prismatic), then `Ω ← Rᵀ Ω`, `V ← Rᵀ (V + Ω × p)` link
+//! by link outward. Each pair (i, j) is computed once and serves all ten parameters.
+
+use super::chain::{JointInput, Link, V3, add, cross, dot, mtv, mv};
+use super::newton_euler::{Motion, forward};
+use super::scalar::Scalar;
+use crate::identification::{Standard, StandardId};
+use crate::robot::JointKind;
+use crate::sym::{Expr, Rational};
+
+fn unit<S: Scalar>(axis: usize) -> V3<S> {
+    core::array::from_fn(|i| {
+        if i == axis {
+            S::constant(&Expr::constant(Rational::ONE))
+        } else {
+            S::zero()
+        }
+    })
+}
+
+/// The wrench `(F, N)` at a link's origin, its frame, for a unit of `parameter`.
+fn wrench<S: Scalar>(motion: &Motion<S>, parameter: Standard) -> (V3<S>, V3<S>) {
+    let zero = || [S::zero(), S::zero(), S::zero()];
+    let Motion { w, wd, acc, .. } = motion;
+    let moment_axis = match parameter {
+        Standard::M => return (acc.clone(), zero()),
+        Standard::Mx => Some(0),
+        Standard::My => Some(1),
+        Standard::Mz => Some(2),
+        _ => None,
+    };
+    if let Some(axis) = moment_axis {
+        let h = unit::<S>(axis);
+        let f = add(&cross(wd, &h), &cross(w, &cross(w, &h)));
+        return (f, cross(&h, acc));
+    }
+    let (i, j) = match parameter {
+        Standard::Xx => (0, 0),
+        Standard::Xy => (0, 1),
+        Standard::Xz => (0, 2),
+        Standard::Yy => (1, 1),
+        Standard::Yz => (1, 2),
+        _ => (2, 2),
+    };
+    let e: [[S; 3]; 3] = core::array::from_fn(|r| {
+        core::array::from_fn(|c| {
+            if (r, c) == (i, j) || (r, c) == (j, i) {
+                S::constant(&Expr::constant(Rational::ONE))
+            } else {
+                S::zero()
+            }
+        })
+    });
+    (zero(), add(&mv(&e, wd), &cross(w, &mv(&e, w))))
+}
+
+/// The relative-coordinate joint forces of rows `rows` (n entries, zero outside `rows`) for
+/// each standard parameter in `columns` (a link index into `links`, which start at joint 0).
+pub fn regressor<S: Scalar>(
+    links: &[Link<S>],
+    inputs: &[JointInput<S>],
+    qd: &[S],
+    qdd: &[S],
+    gravity: Option<&V3<S>>,
+    rows: core::ops::Range<usize>,
+    columns: &[StandardId],
+) -> Vec<Vec<S>> {
+    let n = links.len();
+    let motions = forward(links, inputs, qd, qdd, gravity);
+    let wrenches: Vec<(V3<S>, V3<S>)> = columns
+        .iter()
+        .map(|&(link, parameter)| wrench(&motions[link], parameter))
+        .collect();
+    let mut out: Vec<Vec<S>> = columns.iter().map(|_| vec![S::zero(); n]).collect();
+    let last = columns.iter().map(|c| c.0).max().unwrap_or(0);
+    for i in rows {
+        let link = &links[i];
+        let (mut v, mut w) = match link.kind {
+            JointKind::Revolute => (cross(&link.axis, &link.offset), link.axis.clone()),
+            JointKind::Prismatic => (link.axis.clone(), [S::zero(), S::zero(), S::zero()]),
+        };
+        for j in i..=last {
+            if j > i {
+                let Motion { r, p, .. } = &motions[j];
+                v = mtv(r, &add(&v, &cross(&w, p)));
+                w = mtv(r, &w);
+            }
+            for (k, &(at, _)) in columns.iter().enumerate() {
+                if at == j {
+                    let (f, m) = &wrenches[k];
+                    out[k][i] = dot(&v, f).add(&dot(&w, m));
+                }
+            }
+        }
+    }
+    out
+}
