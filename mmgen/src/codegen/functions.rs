@@ -493,7 +493,9 @@ fn identification(robot: &Robot, d: &Derived) -> Vec<Function> {
     vec![
         Function {
             id: FunctionId::BaseRegressor,
-            doc: format!("The base regressor `Y_β(q, q̇, q̈)`, M × NB: the arm torques (3.8) are `base_regressor(q, q̇, q̈) · BASE_PARAMETERS` exactly, and linear least squares over measured torques identifies the base parameters. Column s is the regressor column of β_s's own standard parameter (see [`BASE_PARAMETERS`](super::BASE_PARAMETERS)); rows are the arm's, for the full acceleration `q̈ = [q̈_p; q̈_m]`, so the platform's motion excites the arm rows too.\n\nRows are generalised forces per unit of each parameter (kg, kg·m, kg·m²)."),
+            doc: format!(
+                "The base regressor `Y_β(q, q̇, q̈)`, M × NB: the arm torques (3.8) are `base_regressor(q, q̇, q̈) · BASE_PARAMETERS` exactly, and linear least squares over measured torques identifies the base parameters. Column s is the regressor column of β_s's own standard parameter (see [`BASE_PARAMETERS`](super::BASE_PARAMETERS)); rows are the arm's, for the full acceleration `q̈ = [q̈_p; q̈_m]`, so the platform's motion excites the arm rows too.\n\nRows are generalised forces per unit of each parameter (kg, kg·m, kg·m²)."
+            ),
             args: Args::QQdQdd,
             rows: (Dim::M, m),
             cols: Some((Dim::Base, nb)),
@@ -503,7 +505,9 @@ fn identification(robot: &Robot, d: &Derived) -> Vec<Function> {
         },
         Function {
             id: FunctionId::PayloadRegressor,
-            doc: format!("The payload regressor, M × 10: the arm torques of a rigid payload fixed to the task link (`{link}`) per unit of its ten standard parameters `π = [XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, M]` (inertia about the link frame's origin, first moments m·c, mass; in that frame's axes, kg·m², kg·m, kg), so the model with the payload is `arm_torque + payload_regressor · π` ((3.8) with the payload's body added to the link's)."),
+            doc: format!(
+                "The payload regressor, M × 10: the arm torques of a rigid payload fixed to the task link (`{link}`) per unit of its ten standard parameters `π = [XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, M]` (inertia about the link frame's origin, first moments m·c, mass; in that frame's axes, kg·m², kg·m, kg), so the model with the payload is `arm_torque + payload_regressor · π` ((3.8) with the payload's body added to the link's)."
+            ),
             args: Args::QQdQdd,
             rows: (Dim::M, m),
             cols: Some((Dim::Standard, Standard::ALL.len())),

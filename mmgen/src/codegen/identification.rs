@@ -23,7 +23,9 @@ pub(super) fn identification_items(
         .values(robot)
         .iter()
         .map(|v| {
-            let x = v.as_constant().map_or_else(|| v.eval(&point), |c| c.to_f64());
+            let x = v
+                .as_constant()
+                .map_or_else(|| v.eval(&point), |c| c.to_f64());
             // A zero prints without a sign.
             let x = x + 0.0;
             let magnitude = literal(x.abs())?;

@@ -39,7 +39,13 @@ impl FullModel {
             .map(|i| coriolis_row(&derivatives, symbol, i, n))
             .collect();
         let c_qd = c.iter().map(|row| times_qd(row)).collect();
-        let g = gravity_terms(&bodies, kinematics, 0..n, &constant_vec(&robot.gravity), 0..n);
+        let g = gravity_terms(
+            &bodies,
+            kinematics,
+            0..n,
+            &constant_vec(&robot.gravity),
+            0..n,
+        );
         Self { h, c, c_qd, g }
     }
 }

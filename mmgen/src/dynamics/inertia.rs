@@ -36,11 +36,8 @@ pub fn inertia_block(
             continue;
         }
         // Each term may be absent (a point mass; the regressor's unit bodies).
-        let (has_mass, has_moment, has_inertia) = (
-            !body.mass.is_zero(),
-            body.has_moment(),
-            body.has_inertia(),
-        );
+        let (has_mass, has_moment, has_inertia) =
+            (!body.mass.is_zero(), body.has_moment(), body.has_inertia());
         // In the link's own frame, where the body's parameters are constant and the Jacobians
         // are smallest: `(Rᵀ J)ᵀ I (Rᵀ J) = Jᵀ (R I Rᵀ) J`, `|Rᵀ v|² = |v|²`.
         let (jl, ja) = (&kinematics.j_lin_body[l], &kinematics.j_ang_body[l]);

@@ -49,7 +49,10 @@ fn leading_row(column: &[Expr]) -> Option<usize> {
 
 /// `a − f b`, row by row.
 fn minus_scaled(a: &[Expr], f: &Rational, b: &[Expr]) -> Vec<Expr> {
-    a.iter().zip(b).map(|(x, y)| x - &y.scale(f.clone())).collect()
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| x - &y.scale(f.clone()))
+        .collect()
 }
 
 /// A kept column, reduced against the ones kept before it, and what it is in terms of the
@@ -129,7 +132,11 @@ impl BaseParameters {
         }
         let rows = columns.first().map_or(0, |c| c.torques.len());
         let regressor = (0..rows)
-            .map(|r| kept.iter().map(|&j| columns[j].torques[r].clone()).collect())
+            .map(|r| {
+                kept.iter()
+                    .map(|&j| columns[j].torques[r].clone())
+                    .collect()
+            })
             .collect();
         Self {
             standard: columns.iter().map(|c| (c.link, c.parameter)).collect(),
@@ -142,7 +149,10 @@ impl BaseParameters {
     /// The standard parameter each base parameter is the regrouping of (its own: the kept
     /// column of `regressor`), in order.
     pub fn kept(&self) -> Vec<StandardId> {
-        self.formulas.iter().map(|f| self.standard[f[0].0]).collect()
+        self.formulas
+            .iter()
+            .map(|f| self.standard[f[0].0])
+            .collect()
     }
 
     /// NB, the number of base parameters.

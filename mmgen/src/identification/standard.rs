@@ -6,8 +6,8 @@
 //! twice a body's kinetic energy is `m |v_O|² + 2 (m c)·(v_O × ω) + ωᵀ I_O ω` and its potential
 //! energy `−gᵀ (m p_O + R (m c))`, with `O` the frame's origin.
 
-use crate::robot::Link;
 use crate::dynamics::Body;
+use crate::robot::Link;
 use crate::sym::Expr;
 
 /// One standard parameter of a body.
@@ -75,9 +75,7 @@ impl Standard {
 
     /// Its name, as Khalil & Dombre write it: `XX`, …, `MX`, …, `M`.
     pub fn name(self) -> &'static str {
-        [
-            "XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M",
-        ][self.index()]
+        ["XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"][self.index()]
     }
 
     /// The inertia entry (row, column) of an inertia parameter.

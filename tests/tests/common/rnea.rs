@@ -72,6 +72,7 @@ fn rot_x(t: f64) -> M3 {
 }
 
 /// One joint and its link, in f64.
+#[derive(Clone)]
 struct Joint {
     revolute: bool,
     alpha: f64,
@@ -84,6 +85,7 @@ struct Joint {
 }
 
 /// A description's parameters in f64.
+#[derive(Clone)]
 pub struct Params {
     n: usize,
     p: usize,
@@ -139,6 +141,93 @@ impl Params {
             tool_offset: e(&robot.task.offset),
             task_dim: robot.task.kind.point_dim(),
         }
+    }
+
+    /// The same chain with every body removed but one on `link`: mass, centre of mass and
+    /// inertia about it (link frame), any values (a negative inertia too: the recursion is
+    /// linear in them).
+    pub fn with_only_body(&self, link: usize, mass: f64, com: V3, inertia: M3) -> Self {
+        let mut alone = self.clone();
+        for (i, j) in alone.joints.iter_mut().enumerate() {
+            (j.mass, j.com, j.inertia) = if i == link {
+                (mass, com, inertia)
+            } else {
+                (0.0, [0.0; 3], [[0.0; 3]; 3])
+            };
+        }
+        alone
+    }
+
+    /// The body on `link`: mass, centre of mass and inertia about it (link frame).
+    pub fn body(&self, link: usize) -> (f64, V3, M3) {
+        let j = &self.joints[link];
+        (j.mass, j.com, j.inertia)
+    }
+
+    /// The same chain with the body on `link` replaced.
+    pub fn with_body(&self, link: usize, mass: f64, com: V3, inertia: M3) -> Self {
+        let mut with = self.clone();
+        let j = &mut with.joints[link];
+        (j.mass, j.com, j.inertia) = (mass, com, inertia);
+        with
+    }
+
+    /// The arm rows' regressor column of standard parameter `k` (0..10: XX, XY, XZ, YY, YZ,
+    /// ZZ about the link frame's origin, MX, MY, MZ, M) of the body on `link`, by the
+    /// linearity of Newton–Euler in (m, m·c, I_O): a unit body for each, a first moment as a
+    /// unit mass at a unit offset (with I_C = −(|c|² 1 − c cᵀ), so I_O = 0) less the unit mass.
+    pub fn standard_column(
+        &self,
+        link: usize,
+        k: usize,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+    ) -> Vec<f64> {
+        let torque = |alone: Self| alone.inverse_dynamics(q, qd, qdd, 1.0)[self.p..].to_vec();
+        let zero = [[0.0; 3]; 3];
+        let unit_mass = || torque(self.with_only_body(link, 1.0, [0.0; 3], zero));
+        match k {
+            0..=5 => {
+                let (a, b) = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)][k];
+                let mut e = zero;
+                (e[a][b], e[b][a]) = (1.0, 1.0);
+                torque(self.with_only_body(link, 0.0, [0.0; 3], e))
+            }
+            6..=8 => {
+                let axis = k - 6;
+                let mut c = [0.0; 3];
+                c[axis] = 1.0;
+                let mut i_c = zero;
+                for d in (0..3).filter(|&d| d != axis) {
+                    i_c[d][d] = -1.0;
+                }
+                let with = torque(self.with_only_body(link, 1.0, c, i_c));
+                with.iter().zip(unit_mass()).map(|(a, b)| a - b).collect()
+            }
+            _ => unit_mass(),
+        }
+    }
+
+    /// The description's standard parameters of the body on `link`, in the order of
+    /// [`Params::standard_column`]: the parallel-axis theorem, `I_O = I_C + m (|c|² 1 − c cᵀ)`.
+    pub fn standard_parameters(&self, link: usize) -> [f64; 10] {
+        let j = &self.joints[link];
+        let (m, c, i) = (j.mass, j.com, j.inertia);
+        let c2 = dot(c, c);
+        let io = |a: usize, b: usize| i[a][b] + m * (if a == b { c2 } else { 0.0 } - c[a] * c[b]);
+        [
+            io(0, 0),
+            io(0, 1),
+            io(0, 2),
+            io(1, 1),
+            io(1, 2),
+            io(2, 2),
+            m * c[0],
+            m * c[1],
+            m * c[2],
+            m,
+        ]
     }
 
     /// Relative coordinates from the description's own (absolute arm angles are differences).
