@@ -80,7 +80,10 @@ fn expansion_modules_are_the_emitted_crates_files() {
         assert_eq!(text, committed, "module {name}");
         compared += 1;
     }
-    assert_eq!(compared, 5, "controller, full, kinematics, model, state");
+    assert_eq!(
+        compared, 6,
+        "controller, full, identification, kinematics, model, state"
+    );
     // And nothing else: the emitted crate has exactly these modules beside its root.
     let mut files: Vec<String> = std::fs::read_dir(generated)
         .unwrap()
@@ -92,6 +95,7 @@ fn expansion_modules_are_the_emitted_crates_files() {
         [
             "controller.rs",
             "full.rs",
+            "identification.rs",
             "kinematics.rs",
             "lib.rs",
             "model.rs",

@@ -493,9 +493,7 @@ fn identification(robot: &Robot, d: &Derived) -> Vec<Function> {
     vec![
         Function {
             id: FunctionId::BaseRegressor,
-            doc: format!(
-                "The base regressor `Y_β(q, q̇, q̈)`, M × NB: the arm torques (3.8) are `base_regressor(q, q̇, q̈) · BASE_PARAMETERS` exactly, and linear least squares over measured torques identifies the base parameters. Column s is the regressor column of β_s's own standard parameter (see [`BASE_PARAMETERS`](super::BASE_PARAMETERS)); rows are the arm's, for the full acceleration `q̈ = [q̈_p; q̈_m]`, so the platform's motion excites the arm rows too.\n\nRows are generalised forces per unit of each parameter (kg, kg·m, kg·m²)."
-            ),
+            doc: "The base regressor `Y_β(q, q̇, q̈)`, M × NB: the arm torques (3.8) are `base_regressor(q, q̇, q̈) · BASE_PARAMETERS` exactly, and linear least squares over measured torques identifies the base parameters. Column s is the regressor column of β_s's own standard parameter (see [`BASE_PARAMETERS`](super::BASE_PARAMETERS)); rows are the arm's, for the full acceleration `q̈ = [q̈_p; q̈_m]`, so the platform's motion excites the arm rows too.\n\nRows are generalised forces per unit of each parameter (kg, kg·m, kg·m²).".into(),
             args: Args::QQdQdd,
             rows: (Dim::M, m),
             cols: Some((Dim::Base, nb)),

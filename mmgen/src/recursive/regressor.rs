@@ -92,9 +92,9 @@ pub fn regressor<S: Scalar>(
             JointKind::Revolute => (cross(&link.axis, &link.offset), link.axis.clone()),
             JointKind::Prismatic => (link.axis.clone(), [S::zero(), S::zero(), S::zero()]),
         };
-        for j in i..=last {
+        for (j, motion) in motions.iter().enumerate().take(last + 1).skip(i) {
             if j > i {
-                let Motion { r, p, .. } = &motions[j];
+                let Motion { r, p, .. } = motion;
                 v = mtv(r, &add(&v, &cross(&w, p)));
                 w = mtv(r, &w);
             }
