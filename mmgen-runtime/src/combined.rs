@@ -9,6 +9,7 @@ use crate::inverse::Inverse;
 use crate::limits::{LimitStatus, Limits};
 use crate::linalg::{add, mat_vec, sub};
 use crate::model::Dims;
+use crate::payload::{self, Payload};
 use crate::posture::Posture;
 use crate::weight::{WeightLaw, Weighting};
 
@@ -52,6 +53,12 @@ pub struct Config<const N: usize, const T: usize> {
     /// `CONFIG`, and in a serialised configuration without `limits`.
     #[cfg_attr(feature = "serde", serde(default))]
     pub limits: Limits,
+    /// A payload on the task link ([`Payload`]), or `None`: [`Combined::step`] adds it to the
+    /// arm torques (3.8) and to the inertia matrix of the weight (4.2) and of the limits, and
+    /// the safe hold compensates its weight. Set it when the payload is picked up
+    /// (`controller.config.payload = Some(p)`). Absent from a serialised configuration: `None`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub payload: Option<Payload>,
 }
 
 /// The task reference of (3.3): pose r, velocity ṙ and acceleration r̈.
@@ -315,6 +322,7 @@ where
             let (qdd, kept) = crate::limited::keep(
                 limits,
                 &model,
+                self.config.payload.as_ref(),
                 qd,
                 self.platform_velocity.as_ref(),
                 &law,
@@ -334,10 +342,13 @@ where
         let command = Command {
             platform_velocity,
             platform_velocity_body: model.platform_body_velocity(&platform_velocity),
-            arm_torque: if kept {
-                self.torque_within_limits(model.arm_torque(qd, &qdd), &mut status)
-            } else {
-                model.arm_torque(qd, &qdd)
+            arm_torque: {
+                let torque = payload::arm_torque(&model, self.config.payload.as_ref(), qd, &qdd);
+                if kept {
+                    self.torque_within_limits(torque, &mut status)
+                } else {
+                    torque
+                }
             },
             acceleration: qdd,
             status,
@@ -420,7 +431,10 @@ where
         };
     }
     if config.impedance.is_some() {
-        feedback = mat_vec(&arm_mobility(model, &inv.j), &feedback);
+        feedback = mat_vec(
+            &arm_mobility(model, config.payload.as_ref(), &inv.j),
+            &feedback,
+        );
     }
     let xdd_c = add(&reference.rdd, &feedback);
     // J# (ẍ_c − J̇ q̇).
@@ -833,6 +847,11 @@ mod serde_tests {
                 torque: false,
                 ..Limits::ALL
             },
+            payload: Some(crate::Payload::new(
+                0.5,
+                [0.0, 0.25, 0.125],
+                [[1e-3, 0.0, 0.0], [0.0, 2e-3, 0.0], [0.0, 0.0, 1e-3]],
+            )),
         };
         let text = toml::to_string(&config).expect("serialises");
         assert!(text.contains("kn = [1.0, 2.0, 0.125]"), "{text}");
@@ -931,6 +950,7 @@ mod finite {
                 },
                 hold: Hold::DEFAULT,
                 limits: crate::Limits::OFF,
+                payload: None,
             };
             let reference = Reference {
                 r: rng.array(-5.0, 5.0),

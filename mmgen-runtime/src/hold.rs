@@ -345,11 +345,13 @@ where
     fn hold_at(&mut self, posture: &[f64; N]) {
         let model = S::new(posture);
         // g_m (2.10): the reduced model's arm torques (2.24) at rest.
-        let gravity = model.arm_torque(&[0.0; N], &[0.0; N]);
+        // A payload's weight is compensated too.
+        let payload = self.config.payload.as_ref();
+        let gravity = crate::payload::arm_torque(&model, payload, &[0.0; N], &[0.0; N]);
         let k_d = self.config.hold.damping;
         let mut damping = [[0.0; M]; M];
         if k_d > 0.0 {
-            let h_m = model.h_m();
+            let h_m = crate::payload::h_m(&model, payload);
             for r in 0..M {
                 for c in 0..M {
                     damping[r][c] = k_d * h_m[r][c];

@@ -25,6 +25,7 @@ pub struct Impedance<const T: usize> {
 /// of `j`; zero when `H_m` cannot be factored (a non-finite state).
 pub(crate) fn arm_mobility<S, const N: usize, const P: usize, const M: usize, const T: usize>(
     model: &S,
+    payload: Option<&crate::Payload>,
     j: &[[f64; N]; T],
 ) -> [[f64; T]; T]
 where
@@ -32,7 +33,7 @@ where
 {
     let () = Dims::<N, P, M>::CHECK;
     let mut out = [[0.0; T]; T];
-    let Some(l) = cholesky(&model.h_m(), 0.0) else {
+    let Some(l) = cholesky(&crate::payload::h_m(model, payload), 0.0) else {
         return out;
     };
     for c in 0..T {

@@ -38,7 +38,13 @@ impl<const N: usize, const P: usize, const M: usize, const T: usize> Inverse<N, 
         let () = Dims::<N, P, M>::CHECK;
         let j = model.jacobian();
         let j_dot = model.jacobian_dot(qd);
-        let weight = Weight::new(&config.weight, config.weighting, model, qd);
+        let weight = Weight::new(
+            &config.weight,
+            config.weighting,
+            model,
+            config.payload.as_ref(),
+            qd,
+        );
         // W⁻¹ Jᵀ and A = J W⁻¹ Jᵀ.
         let mut w_inv_jt = [[0.0; T]; N];
         for r in 0..T {

@@ -5,6 +5,7 @@
 use crate::Model;
 use crate::combined::Law;
 use crate::limits::{Active, Interval, Joint, LimitStatus, Limits, Side, braking_acceleration};
+use crate::payload::{self, Payload};
 use crate::sns::{Constraints, Scaled, Solution, solve};
 
 /// The law's acceleration within `limits` at the state `model` moving with `qd`, the platform
@@ -16,6 +17,7 @@ use crate::sns::{Constraints, Scaled, Solution, solve};
 pub(crate) fn keep<S, const N: usize, const P: usize, const M: usize, const T: usize>(
     limits: &Limits,
     model: &S,
+    payload: Option<&Payload>,
     qd: &[f64; N],
     platform_velocity: &[f64],
     law: &Law<N, P, M, T>,
@@ -37,9 +39,9 @@ where
             }));
     let (mut rows, mut bias) = ([[0.0; N]; M], [0.0; M]);
     if needs_rows {
-        let h = model.mass_matrix();
+        let h = payload::mass_matrix(model, payload);
         rows = core::array::from_fn(|r| h[P + r]);
-        bias = model.arm_torque(qd, &[0.0; N]);
+        bias = payload::arm_torque(model, payload, qd, &[0.0; N]);
     }
     let q = model.q();
     // The reserve: a fraction outside (0, 1] (or NaN) is taken as the default's.

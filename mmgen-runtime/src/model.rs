@@ -100,6 +100,28 @@ pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>:
     /// The arm torques `[H_pm H_m] q̈ + C_pmm q̇ + g_m` (3.8) of the reduced model (2.24).
     fn arm_torque(&self, qd: &[f64; N], qdd: &[f64; N]) -> [f64; M];
 
+    /// The arm torques of a payload on the task link per unit of its ten standard parameters
+    /// ([`Payload`](crate::Payload)), M × 10: what [`Config::payload`](crate::Config::payload)
+    /// adds to (3.8). Every emitted model has it; the default, for a model written by hand
+    /// without it, is zero, and a payload then changes nothing.
+    fn payload_regressor(&self, qd: &[f64; N], qdd: &[f64; N]) -> [[f64; 10]; M] {
+        let _ = (qd, qdd);
+        [[0.0; 10]; M]
+    }
+
+    /// The task link's body Jacobian, 6 × N (its origin's velocity, then its angular
+    /// velocity, in its own frame): a payload's share of H is `Jᵀ M J`. Every emitted model
+    /// has it; the default is zero (see [`Model::payload_regressor`]).
+    fn payload_jacobian(&self) -> [[f64; N]; 6] {
+        [[0.0; N]; 6]
+    }
+
+    /// `J̇` of [`Model::payload_jacobian`], 6 × N; the default is zero.
+    fn payload_jacobian_dot(&self, qd: &[f64; N]) -> [[f64; N]; 6] {
+        let _ = qd;
+        [[0.0; N]; 6]
+    }
+
     /// Joint position lower limits, rad or m; −∞ (the default) where a joint has none. With
     /// the other limits, what [`Combined::step`](crate::Combined::step) checks a measurement
     /// against before it trusts it (the safe hold).
@@ -239,6 +261,21 @@ macro_rules! __impl_model {
             #[inline]
             fn arm_torque(&self, qd: &[f64; $n], qdd: &[f64; $n]) -> [f64; $m] {
                 $state::arm_torque(self, qd, qdd)
+            }
+
+            #[inline]
+            fn payload_regressor(&self, qd: &[f64; $n], qdd: &[f64; $n]) -> [[f64; 10]; $m] {
+                $state::payload_regressor(self, qd, qdd)
+            }
+
+            #[inline]
+            fn payload_jacobian(&self) -> [[f64; $n]; 6] {
+                $state::payload_jacobian(self)
+            }
+
+            #[inline]
+            fn payload_jacobian_dot(&self, qd: &[f64; $n]) -> [[f64; $n]; 6] {
+                $state::payload_jacobian_dot(self, qd)
             }
         }
     };

@@ -189,6 +189,7 @@ mod tests {
             posture: crate::Posture::OFF,
             hold: crate::Hold::DEFAULT,
             limits: crate::Limits::OFF,
+            payload: None,
         };
         let mut rng = Rng::new(21);
         let (mut compensated, mut scaled) = (0, 0);

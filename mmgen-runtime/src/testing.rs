@@ -58,6 +58,7 @@ pub(crate) fn config() -> Config<3, 2> {
         posture: crate::Posture::OFF,
         hold: Hold::DEFAULT,
         limits: crate::Limits::OFF,
+        payload: None,
     }
 }
 

@@ -97,10 +97,11 @@ impl<const N: usize, const P: usize, const M: usize> Weight<N, P, M> {
         law: &WeightLaw,
         weighting: Weighting,
         model: &S,
+        payload: Option<&crate::Payload>,
         qd: &[f64; N],
     ) -> Self {
-        let h = model.mass_matrix();
-        let h_dot = model.mass_matrix_dot(qd);
+        let h = crate::payload::mass_matrix(model, payload);
+        let h_dot = crate::payload::mass_matrix_dot(model, payload, qd);
         // k is reported in the step's status under either weighting.
         let (k, k_dot) = arm_weight(law, model, qd);
         match weighting {

@@ -339,3 +339,94 @@ mod payload_regressor {
     payload_is_a_merged_body!(planar2r_vertical);
     payload_is_a_merged_body!(arm4_fixed);
 }
+
+/// The controller's payload (`Config::payload`): its share of H and Ḣ (the weight's) from the
+/// emitted body Jacobian equals the merged body's, and the step's arm torques carry it.
+macro_rules! controller_payload_is_a_merged_body {
+    ($krate:ident) => {
+        #[test]
+        fn $krate() {
+            use mmgen_runtime::{Model, Payload};
+            use $krate as g;
+            let robot = common::robot(stringify!($krate));
+            let params = Params::new(&robot);
+            let (mass, com) = (0.9, [0.02, 0.04, -0.03]);
+            let inertia = [[3e-3, -2e-4, 1e-4], [-2e-4, 2e-3, 3e-4], [1e-4, 3e-4, 4e-3]];
+            let payload = Payload::new(mass, com, inertia);
+            let with = merged(&params, robot.task.link, (mass, com, inertia));
+            let n = g::N;
+            let h_of = |p: &Params, q: &[f64]| {
+                let mut out = vec![0.0; n * n];
+                p.mass_matrix_into(q, &mut out);
+                out
+            };
+            let mut rng = Rng::new(0x7a1 ^ n as u64);
+            let array = |v: Vec<f64>| -> [f64; g::N] { v.try_into().unwrap() };
+            for _ in 0..100 {
+                let (q, qd, qdd) = state(&mut rng, n);
+                let (q, qd, qdd) = (array(q), array(qd), array(qdd));
+                let st = g::State::new(&q);
+                // H: Jᵀ M J against the merged body's H less the robot's own.
+                let extra: Vec<f64> = h_of(&with, &q)
+                    .iter()
+                    .zip(h_of(&params, &q))
+                    .map(|(a, b)| a - b)
+                    .collect();
+                let ours = payload.mass_matrix(&st);
+                assert_close(ours.as_flattened(), &extra, 1e-10, "payload H");
+                // Ḣ: against a central difference of the merged body's share along q̇.
+                let h = 1e-5;
+                let at = |s: f64| -> Vec<f64> {
+                    let qs: Vec<f64> = q.iter().zip(&qd).map(|(a, b)| a + s * b).collect();
+                    h_of(&with, &qs)
+                        .iter()
+                        .zip(h_of(&params, &qs))
+                        .map(|(a, b)| a - b)
+                        .collect()
+                };
+                let fd: Vec<f64> = at(h)
+                    .iter()
+                    .zip(at(-h))
+                    .map(|(a, b)| (a - b) / (2.0 * h))
+                    .collect();
+                let ours = payload.mass_matrix_dot(&st, &qd);
+                assert_close(ours.as_flattened(), &fd, 1e-6, "payload Ḣ");
+                // (3.8): the payload's torques are its regressor's.
+                let expected = &with.inverse_dynamics(&q, &qd, &qdd, 1.0)[g::P..];
+                let tau: Vec<f64> = st
+                    .arm_torque(&qd, &qdd)
+                    .iter()
+                    .zip(payload.arm_torque(&st, &qd, &qdd))
+                    .map(|(a, b)| a + b)
+                    .collect();
+                assert_close(&tau, expected, 1e-10, "arm torque with the payload");
+            }
+            // The step: the same torques as the model with the payload at its commanded
+            // acceleration (a moving state and an accelerating reference, so that every term
+            // is exercised).
+            let q = array(rng.vector(n, -1.0, 1.0));
+            let qd = array(rng.vector(n, -0.5, 0.5));
+            let st = g::State::new(&q);
+            let reference = mmgen_runtime::Reference {
+                r: st.pose(),
+                rd: [0.1; g::TASK],
+                rdd: [0.5; g::TASK],
+            };
+            let mut config = g::CONFIG;
+            config.limits = mmgen_runtime::Limits::OFF;
+            config.payload = Some(payload);
+            let mut controller = g::Combined::new(config, [0.0; g::P]);
+            let command = controller.step(&q, &qd, &reference, None, 1e-3);
+            let expected = &with.inverse_dynamics(&q, &qd, &command.acceleration, 1.0)[g::P..];
+            assert!(command.acceleration.iter().any(|a| a.abs() > 1e-3));
+            assert_close(&command.arm_torque, expected, 1e-10, "the step's torques");
+        }
+    };
+}
+
+mod controller_payload {
+    use super::*;
+    controller_payload_is_a_merged_body!(xr4000_arm4);
+    controller_payload_is_a_merged_body!(puma560_xr4000);
+    controller_payload_is_a_merged_body!(arm4_fixed);
+}

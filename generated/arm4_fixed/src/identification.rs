@@ -237,6 +237,99 @@ pub fn payload_regressor(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [[f64; 
         [0.0, 0.0, 0.0, 0.0, 0.0, qdd4, t79, t88, 0.0, t90],
     ]
 }
+/// The task link's (`q4`) body Jacobian, 6 × N: its frame origin's velocity (rows 0–2, m/s) and its angular velocity (rows 3–5, rad/s) per unit joint rate, in the link's own frame. A payload with spatial inertia `M = [[m 1, −S(h)], [S(h), I_O]]` (mass m, first moment h = m·c and inertia I_O about the origin, the link's axes) adds `Jᵀ M J` to the inertia matrix H (2.6, 2.12): what the controller's weight (4.2) takes.
+///
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::payload_jacobian`].
+#[must_use]
+#[inline]
+pub fn payload_jacobian(q: &[f64; N]) -> [[f64; N]; 6] {
+    let [q1, q2, q3, q4] = *q;
+    let ([s1, s2, s3, s4], [c1, c2, c3, c4]) = ::mmgen_runtime::__private::sin_cos_all([
+        q1,
+        q2,
+        q3,
+        q4,
+    ]);
+    let t0 = s4 * s1;
+    let t1 = mul_add!(c4, c1, t0);
+    let t2 = c4 * s1;
+    let t3 = mul_add!(- s4, c1, t2);
+    let t4 = t3 * 0.184;
+    let t5 = -t4;
+    let t6 = s4 * s2;
+    let t7 = mul_add!(c4, c2, t6);
+    let t8 = c4 * s2;
+    let t9 = mul_add!(- s4, c2, t8);
+    let t10 = 0.184 * t9;
+    let t11 = -t10;
+    let t12 = s4 * s3;
+    let t13 = mul_add!(c4, c3, t12);
+    let t14 = c4 * s3;
+    let t15 = mul_add!(- s4, c3, t14);
+    let t16 = 0.184 * t15;
+    let t17 = -t16;
+    let t18 = t1 * 0.184;
+    let t19 = 0.184 * t7;
+    let t20 = 0.184 * t13;
+    [
+        [t5, t11, t17, 0.0],
+        [t18, t19, t20, 0.203],
+        [0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+/// `J̇` of [`payload_jacobian`](super::payload_jacobian), 6 × N, exact: a payload adds `J̇ᵀ M J + Jᵀ M J̇` to Ḣ.
+///
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::payload_jacobian_dot`].
+#[must_use]
+#[inline]
+pub fn payload_jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; 6] {
+    let [q1, q2, q3, q4] = *q;
+    let [qd1, qd2, qd3, qd4] = *qd;
+    let ([s1, s2, s3, s4], [c1, c2, c3, c4]) = ::mmgen_runtime::__private::sin_cos_all([
+        q1,
+        q2,
+        q3,
+        q4,
+    ]);
+    let t0 = s4 * s1;
+    let t1 = mul_add!(c4, c1, t0);
+    let t2 = c4 * s1;
+    let t3 = mul_add!(- s4, c1, t2);
+    let t4 = t1 * 0.184;
+    let t5 = qd4 - qd1;
+    let t6 = t4 * t5;
+    let t7 = s4 * s2;
+    let t8 = mul_add!(c4, c2, t7);
+    let t9 = c4 * s2;
+    let t10 = mul_add!(- s4, c2, t9);
+    let t11 = 0.184 * t8;
+    let t12 = qd4 - qd2;
+    let t13 = t11 * t12;
+    let t14 = s4 * s3;
+    let t15 = mul_add!(c4, c3, t14);
+    let t16 = c4 * s3;
+    let t17 = mul_add!(- s4, c3, t16);
+    let t18 = 0.184 * t15;
+    let t19 = qd4 - qd3;
+    let t20 = t18 * t19;
+    let t21 = t3 * 0.184;
+    let t22 = t5 * t21;
+    let t23 = 0.184 * t10;
+    let t24 = t12 * t23;
+    let t25 = 0.184 * t17;
+    let t26 = t19 * t25;
+    [
+        [t6, t13, t20, 0.0],
+        [t22, t24, t26, 0.0],
+        [0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0],
+    ]
+}
 impl State {
     /// The base regressor `Y_β(q, q̇, q̈)`, M × NB: the arm torques (3.8) are `base_regressor(q, q̇, q̈) · BASE_PARAMETERS` exactly, and linear least squares over measured torques identifies the base parameters. Column s is the regressor column of β_s's own standard parameter (see [`BASE_PARAMETERS`](super::BASE_PARAMETERS)); rows are the arm's, for the full acceleration `q̈ = [q̈_p; q̈_m]`, so the platform's motion excites the arm rows too.
     ///
@@ -404,6 +497,57 @@ impl State {
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, t19, t23, 0.0, t31],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, t34, t38, 0.0, t45],
             [0.0, 0.0, 0.0, 0.0, 0.0, qdd4, t55, t64, 0.0, t66],
+        ]
+    }
+    /// The task link's (`q4`) body Jacobian, 6 × N: its frame origin's velocity (rows 0–2, m/s) and its angular velocity (rows 3–5, rad/s) per unit joint rate, in the link's own frame. A payload with spatial inertia `M = [[m 1, −S(h)], [S(h), I_O]]` (mass m, first moment h = m·c and inertia I_O about the origin, the link's axes) adds `Jᵀ M J` to the inertia matrix H (2.6, 2.12): what the controller's weight (4.2) takes.
+    #[must_use]
+    #[inline]
+    pub fn payload_jacobian(&self) -> [[f64; N]; 6] {
+        let t0 = self.s1_m4 * 0.184;
+        let t1 = -t0;
+        let t2 = 0.184 * self.s2_m4;
+        let t3 = -t2;
+        let t4 = 0.184 * self.s3_m4;
+        let t5 = -t4;
+        let t6 = 0.184 * self.c1_m4;
+        let t7 = 0.184 * self.c2_m4;
+        let t8 = 0.184 * self.c3_m4;
+        [
+            [t1, t3, t5, 0.0],
+            [t6, t7, t8, 0.203],
+            [0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+        ]
+    }
+    /// `J̇` of [`payload_jacobian`](super::payload_jacobian), 6 × N, exact: a payload adds `J̇ᵀ M J + Jᵀ M J̇` to Ḣ.
+    #[must_use]
+    #[inline]
+    pub fn payload_jacobian_dot(&self, qd: &[f64; N]) -> [[f64; N]; 6] {
+        let [qd1, qd2, qd3, qd4] = *qd;
+        let t0 = self.c1_m4 * 0.184;
+        let t1 = qd4 - qd1;
+        let t2 = t0 * t1;
+        let t3 = 0.184 * self.c2_m4;
+        let t4 = qd4 - qd2;
+        let t5 = t3 * t4;
+        let t6 = 0.184 * self.c3_m4;
+        let t7 = qd4 - qd3;
+        let t8 = t6 * t7;
+        let t9 = 0.184 * self.s1_m4;
+        let t10 = t1 * t9;
+        let t11 = 0.184 * self.s2_m4;
+        let t12 = t4 * t11;
+        let t13 = 0.184 * self.s3_m4;
+        let t14 = t7 * t13;
+        [
+            [t2, t5, t8, 0.0],
+            [t10, t12, t14, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
         ]
     }
 }

@@ -45,6 +45,8 @@
 //! | [`inverse_dynamics`] | 65 | 36 | 4 | 41 | 24 |
 //! | [`base_regressor`] | 91 | 45 | 4 | 67 | 33 |
 //! | [`payload_regressor`] | 81 | 45 | 4 | 57 | 33 |
+//! | [`payload_jacobian`] | 18 | 6 | 4 | 6 | 0 |
+//! | [`payload_jacobian_dot`] | 24 | 9 | 4 | 12 | 3 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!

@@ -51,6 +51,8 @@
 //! | [`inverse_dynamics`] | 527 | 420 | 8 | 527 | 420 |
 //! | [`base_regressor`] | 766 | 540 | 8 | 766 | 540 |
 //! | [`payload_regressor`] | 464 | 304 | 8 | 464 | 304 |
+//! | [`payload_jacobian`] | 180 | 85 | 8 | 180 | 85 |
+//! | [`payload_jacobian_dot`] | 468 | 291 | 8 | 468 | 291 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!

@@ -279,6 +279,118 @@ pub fn payload_regressor(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [[f64; 
         [t58, t60, t61, t57, t62, qdd5, t90, t105, t107, t117],
     ]
 }
+/// The task link's (`q5`) body Jacobian, 6 × N: its frame origin's velocity (rows 0–2, m/s) and its angular velocity (rows 3–5, rad/s) per unit joint rate, in the link's own frame. A payload with spatial inertia `M = [[m 1, −S(h)], [S(h), I_O]]` (mass m, first moment h = m·c and inertia I_O about the origin, the link's axes) adds `Jᵀ M J` to the inertia matrix H (2.6, 2.12): what the controller's weight (4.2) takes.
+///
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::payload_jacobian`].
+#[must_use]
+#[inline]
+pub fn payload_jacobian(q: &[f64; N]) -> [[f64; N]; 6] {
+    let [_, _, q3, q4, q5] = *q;
+    let ([s3, s4, s5], [c3, c4, c5]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+    ]);
+    let t0 = c5 * c3;
+    let t1 = s5 * s3;
+    let t2 = c5 * s3;
+    let t3 = s5 * c3;
+    let t4 = t0 + t1;
+    let t5 = t2 - t3;
+    let t6 = t4 * 0.5;
+    let t7 = t0 - t1;
+    let t8 = t2 + t3;
+    let t9 = 0.5 * t7;
+    let t10 = t6 + t9;
+    let t11 = t5 * 0.5;
+    let t12 = 0.5 * t8;
+    let t13 = t11 + t12;
+    let t14 = s5 * s4;
+    let t15 = mul_add!(c5, c4, t14);
+    let t16 = c5 * s4;
+    let t17 = mul_add!(- s5, c4, t16);
+    let t18 = t17 * 0.3;
+    let t19 = -t18;
+    let t20 = t11 - t12;
+    let t21 = t9 - t6;
+    let t22 = t15 * 0.3;
+    let t23 = -c3;
+    let t24 = mul_add!(c5, 0.25, 0.207);
+    let t25 = mul_add!(c4, 0.3, t24);
+    let t26 = -t25;
+    [
+        [t10, t13, 0.0, t19, 0.0],
+        [t20, t21, 0.0, t22, 0.25],
+        [s3, t23, t26, 0.0, 0.0],
+        [0.0, 0.0, s5, 0.0, 0.0],
+        [0.0, 0.0, c5, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 1.0],
+    ]
+}
+/// `J̇` of [`payload_jacobian`](super::payload_jacobian), 6 × N, exact: a payload adds `J̇ᵀ M J + Jᵀ M J̇` to Ḣ.
+///
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::payload_jacobian_dot`].
+#[must_use]
+#[inline]
+pub fn payload_jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; 6] {
+    let [_, _, q3, q4, q5] = *q;
+    let [_, _, qd3, qd4, qd5] = *qd;
+    let ([s3, s4, s5], [c3, c4, c5]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+    ]);
+    let t0 = c5 * c3;
+    let t1 = s5 * s3;
+    let t2 = c5 * s3;
+    let t3 = s5 * c3;
+    let t4 = t0 + t1;
+    let t5 = t2 - t3;
+    let t6 = t5 * 0.5;
+    let t7 = qd5 - qd3;
+    let t8 = t6 * t7;
+    let t9 = t0 - t1;
+    let t10 = t2 + t3;
+    let t11 = 0.5 * t10;
+    let t12 = qd5 + qd3;
+    let t13 = t11 * t12;
+    let t14 = t8 - t13;
+    let t15 = t4 * 0.5;
+    let t16 = t7 * t15;
+    let t17 = 0.5 * t9;
+    let t18 = t12 * t17;
+    let t19 = t18 - t16;
+    let t20 = s5 * s4;
+    let t21 = mul_add!(c5, c4, t20);
+    let t22 = c5 * s4;
+    let t23 = mul_add!(- s5, c4, t22);
+    let t24 = t21 * 0.3;
+    let t25 = qd5 - qd4;
+    let t26 = t24 * t25;
+    let t27 = t16 + t18;
+    let t28 = -t27;
+    let t29 = t8 + t13;
+    let t30 = -t29;
+    let t31 = t23 * 0.3;
+    let t32 = t25 * t31;
+    let t33 = c3 * qd3;
+    let t34 = s3 * qd3;
+    let t35 = s5 * 0.25;
+    let t36 = s4 * 0.3;
+    let t37 = qd4 * t36;
+    let t38 = mul_add!(qd5, t35, t37);
+    let t39 = c5 * qd5;
+    let t40 = s5 * qd5;
+    let t41 = -t40;
+    [
+        [t14, t19, 0.0, t26, 0.0],
+        [t28, t30, 0.0, t32, 0.0],
+        [t33, t34, t38, 0.0, 0.0],
+        [0.0, 0.0, t39, 0.0, 0.0],
+        [0.0, 0.0, t41, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0],
+    ]
+}
 impl State {
     /// The base regressor `Y_β(q, q̇, q̈)`, M × NB: the arm torques (3.8) are `base_regressor(q, q̇, q̈) · BASE_PARAMETERS` exactly, and linear least squares over measured torques identifies the base parameters. Column s is the regressor column of β_s's own standard parameter (see [`BASE_PARAMETERS`](super::BASE_PARAMETERS)); rows are the arm's, for the full acceleration `q̈ = [q̈_p; q̈_m]`, so the platform's motion excites the arm rows too.
     ///
@@ -476,6 +588,78 @@ impl State {
         [
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, t7, t15, t18, t32],
             [t36, t38, t39, t35, t40, qdd5, t60, t75, t77, t87],
+        ]
+    }
+    /// The task link's (`q5`) body Jacobian, 6 × N: its frame origin's velocity (rows 0–2, m/s) and its angular velocity (rows 3–5, rad/s) per unit joint rate, in the link's own frame. A payload with spatial inertia `M = [[m 1, −S(h)], [S(h), I_O]]` (mass m, first moment h = m·c and inertia I_O about the origin, the link's axes) adds `Jᵀ M J` to the inertia matrix H (2.6, 2.12): what the controller's weight (4.2) takes.
+    #[must_use]
+    #[inline]
+    pub fn payload_jacobian(&self) -> [[f64; N]; 6] {
+        let t0 = self.c3_m5 * 0.5;
+        let t1 = 0.5 * self.c3_5;
+        let t2 = t0 + t1;
+        let t3 = 0.5 * self.s3_m5;
+        let t4 = 0.5 * self.s3_5;
+        let t5 = t3 + t4;
+        let t6 = self.s4_m5 * 0.3;
+        let t7 = -t6;
+        let t8 = t3 - t4;
+        let t9 = t1 - t0;
+        let t10 = 0.3 * self.c4_m5;
+        let t11 = -self.c3;
+        let t12 = mul_add!(0.25, self.c5, 0.207);
+        let t13 = mul_add!(0.3, self.c4, t12);
+        let t14 = -t13;
+        [
+            [t2, t5, 0.0, t7, 0.0],
+            [t8, t9, 0.0, t10, 0.25],
+            [self.s3, t11, t14, 0.0, 0.0],
+            [0.0, 0.0, self.s5, 0.0, 0.0],
+            [0.0, 0.0, self.c5, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 1.0],
+        ]
+    }
+    /// `J̇` of [`payload_jacobian`](super::payload_jacobian), 6 × N, exact: a payload adds `J̇ᵀ M J + Jᵀ M J̇` to Ḣ.
+    #[must_use]
+    #[inline]
+    pub fn payload_jacobian_dot(&self, qd: &[f64; N]) -> [[f64; N]; 6] {
+        let [_, _, qd3, qd4, qd5] = *qd;
+        let t0 = self.s3_m5 * 0.5;
+        let t1 = qd5 - qd3;
+        let t2 = t0 * t1;
+        let t3 = 0.5 * self.s3_5;
+        let t4 = qd5 + qd3;
+        let t5 = t3 * t4;
+        let t6 = t2 - t5;
+        let t7 = 0.5 * self.c3_m5;
+        let t8 = t1 * t7;
+        let t9 = 0.5 * self.c3_5;
+        let t10 = t4 * t9;
+        let t11 = t10 - t8;
+        let t12 = self.c4_m5 * 0.3;
+        let t13 = qd5 - qd4;
+        let t14 = t12 * t13;
+        let t15 = t8 + t10;
+        let t16 = -t15;
+        let t17 = t2 + t5;
+        let t18 = -t17;
+        let t19 = 0.3 * self.s4_m5;
+        let t20 = t13 * t19;
+        let t21 = qd3 * self.c3;
+        let t22 = qd3 * self.s3;
+        let t23 = self.s5 * 0.25;
+        let t24 = 0.3 * self.s4;
+        let t25 = qd4 * t24;
+        let t26 = mul_add!(qd5, t23, t25);
+        let t27 = qd5 * self.c5;
+        let t28 = qd5 * self.s5;
+        let t29 = -t28;
+        [
+            [t6, t11, 0.0, t14, 0.0],
+            [t16, t18, 0.0, t20, 0.0],
+            [t21, t22, t26, 0.0, 0.0],
+            [0.0, 0.0, t27, 0.0, 0.0],
+            [0.0, 0.0, t29, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0],
         ]
     }
 }

@@ -46,6 +46,8 @@
 //! | [`inverse_dynamics`] | 97 | 72 | 3 | 79 | 56 |
 //! | [`base_regressor`] | 85 | 56 | 3 | 67 | 40 |
 //! | [`payload_regressor`] | 82 | 58 | 3 | 66 | 43 |
+//! | [`payload_jacobian`] | 16 | 12 | 3 | 8 | 6 |
+//! | [`payload_jacobian_dot`] | 28 | 14 | 3 | 20 | 8 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!

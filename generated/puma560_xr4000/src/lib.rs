@@ -50,6 +50,8 @@
 //! | [`inverse_dynamics`] | 320 | 230 | 7 | 320 | 230 |
 //! | [`base_regressor`] | 471 | 346 | 7 | 471 | 346 |
 //! | [`payload_regressor`] | 314 | 209 | 7 | 314 | 209 |
+//! | [`payload_jacobian`] | 133 | 64 | 7 | 133 | 64 |
+//! | [`payload_jacobian_dot`] | 352 | 224 | 7 | 352 | 224 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!

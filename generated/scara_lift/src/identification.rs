@@ -174,6 +174,94 @@ pub fn payload_regressor(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [[f64; 
         [0.0, 0.0, 0.0, 0.0, 0.0, t29, t60, t61, 0.0, t62],
     ]
 }
+/// The task link's (`q6`) body Jacobian, 6 × N: its frame origin's velocity (rows 0–2, m/s) and its angular velocity (rows 3–5, rad/s) per unit joint rate, in the link's own frame. A payload with spatial inertia `M = [[m 1, −S(h)], [S(h), I_O]]` (mass m, first moment h = m·c and inertia I_O about the origin, the link's axes) adds `Jᵀ M J` to the inertia matrix H (2.6, 2.12): what the controller's weight (4.2) takes.
+///
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::payload_jacobian`].
+#[must_use]
+#[inline]
+pub fn payload_jacobian(q: &[f64; N]) -> [[f64; N]; 6] {
+    let [_, _, q3, _, q5, q6] = *q;
+    let ([s3, s5, s6], [c3, c5, c6]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q5,
+        q6,
+    ]);
+    let t0 = c5 * c3;
+    let t1 = mul_add!(- s5, s3, t0);
+    let t2 = s5 * c3;
+    let t3 = mul_add!(c5, s3, t2);
+    let t4 = c6 * t1;
+    let t5 = mul_add!(- s6, t3, t4);
+    let t6 = s6 * t1;
+    let t7 = mul_add!(c6, t3, t6);
+    let t8 = s6 * 0.35;
+    let t9 = c6 * c5;
+    let t10 = mul_add!(- s6, s5, t9);
+    let t11 = s6 * c5;
+    let t12 = mul_add!(c6, s5, t11);
+    let t13 = mul_add!(t12, 0.207, t8);
+    let t14 = -t7;
+    let t15 = mul_add!(c6, 0.35, 0.3);
+    let t16 = mul_add!(t10, 0.207, t15);
+    [
+        [t5, t7, t13, 0.0, t8, 0.0],
+        [t14, t5, t16, 0.0, t15, 0.3],
+        [0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0, 1.0, 1.0],
+    ]
+}
+/// `J̇` of [`payload_jacobian`](super::payload_jacobian), 6 × N, exact: a payload adds `J̇ᵀ M J + Jᵀ M J̇` to Ḣ.
+///
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::payload_jacobian_dot`].
+#[must_use]
+#[inline]
+pub fn payload_jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; 6] {
+    let [_, _, q3, _, q5, q6] = *q;
+    let [_, _, qd3, _, qd5, qd6] = *qd;
+    let ([s3, s5, s6], [c3, c5, c6]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q5,
+        q6,
+    ]);
+    let t0 = c5 * c3;
+    let t1 = mul_add!(- s5, s3, t0);
+    let t2 = s5 * c3;
+    let t3 = mul_add!(c5, s3, t2);
+    let t4 = c6 * t1;
+    let t5 = mul_add!(- s6, t3, t4);
+    let t6 = s6 * t1;
+    let t7 = mul_add!(c6, t3, t6);
+    let t8 = qd6 + qd5;
+    let t9 = qd3 + t8;
+    let t10 = t7 * t9;
+    let t11 = -t10;
+    let t12 = t5 * t9;
+    let t13 = c6 * 0.35;
+    let t14 = qd6 * t13;
+    let t15 = c6 * c5;
+    let t16 = mul_add!(- s6, s5, t15);
+    let t17 = s6 * c5;
+    let t18 = mul_add!(c6, s5, t17);
+    let t19 = t16 * 0.207;
+    let t20 = mul_add!(t8, t19, t14);
+    let t21 = -t12;
+    let t22 = s6 * 0.35;
+    let t23 = qd6 * t22;
+    let t24 = t18 * 0.207;
+    let t25 = mul_add!(t8, t24, t23);
+    let t26 = -t25;
+    let t27 = -t23;
+    [
+        [t11, t12, t20, 0.0, t14, 0.0],
+        [t21, t11, t26, 0.0, t27, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    ]
+}
 impl State {
     /// The base regressor `Y_β(q, q̇, q̈)`, M × NB: the arm torques (3.8) are `base_regressor(q, q̇, q̈) · BASE_PARAMETERS` exactly, and linear least squares over measured torques identifies the base parameters. Column s is the regressor column of β_s's own standard parameter (see [`BASE_PARAMETERS`](super::BASE_PARAMETERS)); rows are the arm's, for the full acceleration `q̈ = [q̈_p; q̈_m]`, so the platform's motion excites the arm rows too.
     ///
@@ -316,6 +404,54 @@ impl State {
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, t13],
             [0.0, 0.0, 0.0, 0.0, 0.0, t29, t54, t57, 0.0, t59],
             [0.0, 0.0, 0.0, 0.0, 0.0, t29, t60, t61, 0.0, t62],
+        ]
+    }
+    /// The task link's (`q6`) body Jacobian, 6 × N: its frame origin's velocity (rows 0–2, m/s) and its angular velocity (rows 3–5, rad/s) per unit joint rate, in the link's own frame. A payload with spatial inertia `M = [[m 1, −S(h)], [S(h), I_O]]` (mass m, first moment h = m·c and inertia I_O about the origin, the link's axes) adds `Jᵀ M J` to the inertia matrix H (2.6, 2.12): what the controller's weight (4.2) takes.
+    #[must_use]
+    #[inline]
+    pub fn payload_jacobian(&self) -> [[f64; N]; 6] {
+        let t0 = self.s6 * 0.35;
+        let t1 = mul_add!(self.s5_6, 0.207, t0);
+        let t2 = -self.s3_5_6;
+        let t3 = mul_add!(0.35, self.c6, 0.3);
+        let t4 = mul_add!(0.207, self.c5_6, t3);
+        [
+            [self.c3_5_6, self.s3_5_6, t1, 0.0, t0, 0.0],
+            [t2, self.c3_5_6, t4, 0.0, t3, 0.3],
+            [0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0, 1.0, 1.0],
+        ]
+    }
+    /// `J̇` of [`payload_jacobian`](super::payload_jacobian), 6 × N, exact: a payload adds `J̇ᵀ M J + Jᵀ M J̇` to Ḣ.
+    #[must_use]
+    #[inline]
+    pub fn payload_jacobian_dot(&self, qd: &[f64; N]) -> [[f64; N]; 6] {
+        let [_, _, qd3, _, qd5, qd6] = *qd;
+        let t0 = qd6 + qd5;
+        let t1 = qd3 + t0;
+        let t2 = self.s3_5_6 * t1;
+        let t3 = -t2;
+        let t4 = t1 * self.c3_5_6;
+        let t5 = self.c6 * 0.35;
+        let t6 = qd6 * t5;
+        let t7 = self.c5_6 * 0.207;
+        let t8 = mul_add!(t0, t7, t6);
+        let t9 = -t4;
+        let t10 = 0.35 * self.s6;
+        let t11 = qd6 * t10;
+        let t12 = 0.207 * self.s5_6;
+        let t13 = mul_add!(t0, t12, t11);
+        let t14 = -t13;
+        let t15 = -t11;
+        [
+            [t3, t4, t8, 0.0, t6, 0.0],
+            [t9, t3, t14, 0.0, t15, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
         ]
     }
 }

@@ -47,6 +47,8 @@
 //! | [`inverse_dynamics`] | 71 | 50 | 3 | 67 | 57 |
 //! | [`base_regressor`] | 36 | 28 | 3 | 39 | 32 |
 //! | [`payload_regressor`] | 37 | 27 | 3 | 37 | 27 |
+//! | [`payload_jacobian`] | 16 | 9 | 3 | 4 | 3 |
+//! | [`payload_jacobian_dot`] | 22 | 10 | 3 | 10 | 4 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!

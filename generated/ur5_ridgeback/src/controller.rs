@@ -46,6 +46,7 @@ pub const CONFIG: Config = Config {
     },
     hold: Hold::DEFAULT,
     limits: Limits::ALL,
+    payload: None,
 };
 /// Joint position lower limits from the description (rad or m; −∞ where none). These
 /// and the velocity, acceleration and torque limits are also `State`'s `Model`

@@ -50,6 +50,8 @@
 //! | [`inverse_dynamics`] | 272 | 190 | 7 | 272 | 190 |
 //! | [`base_regressor`] | 418 | 317 | 7 | 418 | 317 |
 //! | [`payload_regressor`] | 306 | 212 | 7 | 306 | 212 |
+//! | [`payload_jacobian`] | 109 | 52 | 7 | 109 | 52 |
+//! | [`payload_jacobian_dot`] | 287 | 178 | 7 | 287 | 178 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!

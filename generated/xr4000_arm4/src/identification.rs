@@ -397,6 +397,130 @@ pub fn payload_regressor(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [[f64; 
         [0.0, 0.0, 0.0, 0.0, 0.0, t80, t157, t158, 0.0, t159],
     ]
 }
+/// The task link's (`q7`) body Jacobian, 6 × N: its frame origin's velocity (rows 0–2, m/s) and its angular velocity (rows 3–5, rad/s) per unit joint rate, in the link's own frame. A payload with spatial inertia `M = [[m 1, −S(h)], [S(h), I_O]]` (mass m, first moment h = m·c and inertia I_O about the origin, the link's axes) adds `Jᵀ M J` to the inertia matrix H (2.6, 2.12): what the controller's weight (4.2) takes.
+///
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::payload_jacobian`].
+#[must_use]
+#[inline]
+pub fn payload_jacobian(q: &[f64; N]) -> [[f64; N]; 6] {
+    let [_, _, q3, q4, q5, q6, q7] = *q;
+    let ([s3, s4, s5, s6, s7], [c3, c4, c5, c6, c7]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
+    let t0 = c7 * c3;
+    let t1 = mul_add!(- s7, s3, t0);
+    let t2 = s7 * c3;
+    let t3 = mul_add!(c7, s3, t2);
+    let t4 = s7 * s6;
+    let t5 = mul_add!(c7, c6, t4);
+    let t6 = c7 * s6;
+    let t7 = mul_add!(- s7, c6, t6);
+    let t8 = t7 * 0.184;
+    let t9 = s7 * s5;
+    let t10 = mul_add!(c7, c5, t9);
+    let t11 = c7 * s5;
+    let t12 = mul_add!(- s7, c5, t11);
+    let t13 = 0.184 * t12;
+    let t14 = s7 * s4;
+    let t15 = mul_add!(c7, c4, t14);
+    let t16 = c7 * s4;
+    let t17 = mul_add!(- s7, c4, t16);
+    let t18 = 0.184 * t17;
+    let t19 = mul_add!(s7, 0.207, - t8);
+    let t20 = t13 + t18;
+    let t21 = t19 - t20;
+    let t22 = -t18;
+    let t23 = -t13;
+    let t24 = -t8;
+    let t25 = -t3;
+    let t26 = t5 * 0.184;
+    let t27 = 0.184 * t10;
+    let t28 = 0.184 * t15;
+    let t29 = mul_add!(c7, 0.207, 0.203);
+    let t30 = t26 + t27;
+    let t31 = t29 + t30;
+    let t32 = t28 + t31;
+    [
+        [t1, t3, t21, t22, t23, t24, 0.0],
+        [t25, t1, t32, t28, t27, t26, 0.203],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+    ]
+}
+/// `J̇` of [`payload_jacobian`](super::payload_jacobian), 6 × N, exact: a payload adds `J̇ᵀ M J + Jᵀ M J̇` to Ḣ.
+///
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::payload_jacobian_dot`].
+#[must_use]
+#[inline]
+pub fn payload_jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; 6] {
+    let [_, _, q3, q4, q5, q6, q7] = *q;
+    let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
+    let ([s3, s4, s5, s6, s7], [c3, c4, c5, c6, c7]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
+    let t0 = c7 * c3;
+    let t1 = mul_add!(- s7, s3, t0);
+    let t2 = s7 * c3;
+    let t3 = mul_add!(c7, s3, t2);
+    let t4 = qd7 + qd3;
+    let t5 = t3 * t4;
+    let t6 = -t5;
+    let t7 = t1 * t4;
+    let t8 = c7 * 0.207;
+    let t9 = s7 * s6;
+    let t10 = mul_add!(c7, c6, t9);
+    let t11 = c7 * s6;
+    let t12 = mul_add!(- s7, c6, t11);
+    let t13 = t10 * 0.184;
+    let t14 = qd7 - qd6;
+    let t15 = t13 * t14;
+    let t16 = s7 * s5;
+    let t17 = mul_add!(c7, c5, t16);
+    let t18 = c7 * s5;
+    let t19 = mul_add!(- s7, c5, t18);
+    let t20 = 0.184 * t17;
+    let t21 = qd7 - qd5;
+    let t22 = t20 * t21;
+    let t23 = s7 * s4;
+    let t24 = mul_add!(c7, c4, t23);
+    let t25 = c7 * s4;
+    let t26 = mul_add!(- s7, c4, t25);
+    let t27 = 0.184 * t24;
+    let t28 = qd7 - qd4;
+    let t29 = t27 * t28;
+    let t30 = mul_add!(qd7, t8, t15);
+    let t31 = t22 + t29;
+    let t32 = t30 + t31;
+    let t33 = -t7;
+    let t34 = s7 * 0.207;
+    let t35 = t12 * 0.184;
+    let t36 = t14 * t35;
+    let t37 = 0.184 * t19;
+    let t38 = t21 * t37;
+    let t39 = 0.184 * t26;
+    let t40 = t28 * t39;
+    let t41 = mul_add!(- qd7, t34, t36);
+    let t42 = t38 + t40;
+    let t43 = t41 + t42;
+    [
+        [t6, t7, t32, t29, t22, t15, 0.0],
+        [t33, t6, t43, t40, t38, t36, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    ]
+}
 impl State {
     /// The base regressor `Y_β(q, q̇, q̈)`, M × NB: the arm torques (3.8) are `base_regressor(q, q̇, q̈) · BASE_PARAMETERS` exactly, and linear least squares over measured torques identifies the base parameters. Column s is the regressor column of β_s's own standard parameter (see [`BASE_PARAMETERS`](super::BASE_PARAMETERS)); rows are the arm's, for the full acceleration `q̈ = [q̈_p; q̈_m]`, so the platform's motion excites the arm rows too.
     ///
@@ -711,6 +835,78 @@ impl State {
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, t45, t47, 0.0, t72],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, t76, t78, 0.0, t99],
             [0.0, 0.0, 0.0, 0.0, 0.0, t1, t116, t130, 0.0, t149],
+        ]
+    }
+    /// The task link's (`q7`) body Jacobian, 6 × N: its frame origin's velocity (rows 0–2, m/s) and its angular velocity (rows 3–5, rad/s) per unit joint rate, in the link's own frame. A payload with spatial inertia `M = [[m 1, −S(h)], [S(h), I_O]]` (mass m, first moment h = m·c and inertia I_O about the origin, the link's axes) adds `Jᵀ M J` to the inertia matrix H (2.6, 2.12): what the controller's weight (4.2) takes.
+    #[must_use]
+    #[inline]
+    pub fn payload_jacobian(&self) -> [[f64; N]; 6] {
+        let t0 = self.s6_m7 * 0.184;
+        let t1 = 0.184 * self.s5_m7;
+        let t2 = 0.184 * self.s4_m7;
+        let t3 = mul_add!(self.s7, 0.207, - t0);
+        let t4 = t1 + t2;
+        let t5 = t3 - t4;
+        let t6 = -t2;
+        let t7 = -t1;
+        let t8 = -t0;
+        let t9 = -self.s3_7;
+        let t10 = 0.184 * self.c6_m7;
+        let t11 = 0.184 * self.c5_m7;
+        let t12 = 0.184 * self.c4_m7;
+        let t13 = mul_add!(0.207, self.c7, 0.203);
+        let t14 = t10 + t11;
+        let t15 = t13 + t14;
+        let t16 = t12 + t15;
+        [
+            [self.c3_7, self.s3_7, t5, t6, t7, t8, 0.0],
+            [t9, self.c3_7, t16, t12, t11, t10, 0.203],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+        ]
+    }
+    /// `J̇` of [`payload_jacobian`](super::payload_jacobian), 6 × N, exact: a payload adds `J̇ᵀ M J + Jᵀ M J̇` to Ḣ.
+    #[must_use]
+    #[inline]
+    pub fn payload_jacobian_dot(&self, qd: &[f64; N]) -> [[f64; N]; 6] {
+        let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
+        let t0 = qd7 + qd3;
+        let t1 = self.s3_7 * t0;
+        let t2 = -t1;
+        let t3 = t0 * self.c3_7;
+        let t4 = self.c7 * 0.207;
+        let t5 = self.c6_m7 * 0.184;
+        let t6 = qd7 - qd6;
+        let t7 = t5 * t6;
+        let t8 = 0.184 * self.c5_m7;
+        let t9 = qd7 - qd5;
+        let t10 = t8 * t9;
+        let t11 = 0.184 * self.c4_m7;
+        let t12 = qd7 - qd4;
+        let t13 = t11 * t12;
+        let t14 = mul_add!(qd7, t4, t7);
+        let t15 = t10 + t13;
+        let t16 = t14 + t15;
+        let t17 = -t3;
+        let t18 = 0.207 * self.s7;
+        let t19 = 0.184 * self.s6_m7;
+        let t20 = t6 * t19;
+        let t21 = 0.184 * self.s5_m7;
+        let t22 = t9 * t21;
+        let t23 = 0.184 * self.s4_m7;
+        let t24 = t12 * t23;
+        let t25 = mul_add!(- qd7, t18, t20);
+        let t26 = t22 + t24;
+        let t27 = t25 + t26;
+        [
+            [t2, t3, t16, t13, t10, t7, 0.0],
+            [t17, t2, t27, t24, t22, t20, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
         ]
     }
 }

@@ -48,6 +48,8 @@
 //! | [`inverse_dynamics`] | 123 | 93 | 5 | 111 | 87 |
 //! | [`base_regressor`] | 149 | 92 | 5 | 109 | 72 |
 //! | [`payload_regressor`] | 99 | 87 | 5 | 118 | 73 |
+//! | [`payload_jacobian`] | 24 | 15 | 5 | 8 | 7 |
+//! | [`payload_jacobian_dot`] | 34 | 18 | 5 | 18 | 10 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!

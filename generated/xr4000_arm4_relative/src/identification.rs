@@ -358,6 +358,179 @@ pub fn payload_regressor(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [[f64; 
         [0.0, 0.0, 0.0, 0.0, 0.0, t56, t133, t134, 0.0, t135],
     ]
 }
+/// The task link's (`q7`) body Jacobian, 6 × N: its frame origin's velocity (rows 0–2, m/s) and its angular velocity (rows 3–5, rad/s) per unit joint rate, in the link's own frame. A payload with spatial inertia `M = [[m 1, −S(h)], [S(h), I_O]]` (mass m, first moment h = m·c and inertia I_O about the origin, the link's axes) adds `Jᵀ M J` to the inertia matrix H (2.6, 2.12): what the controller's weight (4.2) takes.
+///
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::payload_jacobian`].
+#[must_use]
+#[inline]
+pub fn payload_jacobian(q: &[f64; N]) -> [[f64; N]; 6] {
+    let [_, _, q3, q4, q5, q6, q7] = *q;
+    let ([s3, s4, s5, s6, s7], [c3, c4, c5, c6, c7]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
+    let t0 = c4 * c3;
+    let t1 = mul_add!(- s4, s3, t0);
+    let t2 = s4 * c3;
+    let t3 = mul_add!(c4, s3, t2);
+    let t4 = c5 * t1;
+    let t5 = mul_add!(- s5, t3, t4);
+    let t6 = s5 * t1;
+    let t7 = mul_add!(c5, t3, t6);
+    let t8 = c6 * t5;
+    let t9 = mul_add!(- s6, t7, t8);
+    let t10 = s6 * t5;
+    let t11 = mul_add!(c6, t7, t10);
+    let t12 = c7 * t9;
+    let t13 = mul_add!(- s7, t11, t12);
+    let t14 = s7 * t9;
+    let t15 = mul_add!(c7, t11, t14);
+    let t16 = s7 * 0.184;
+    let t17 = c7 * c6;
+    let t18 = mul_add!(- s7, s6, t17);
+    let t19 = s7 * c6;
+    let t20 = mul_add!(c7, s6, t19);
+    let t21 = c6 * c5;
+    let t22 = mul_add!(- s6, s5, t21);
+    let t23 = s6 * c5;
+    let t24 = mul_add!(c6, s5, t23);
+    let t25 = c7 * t22;
+    let t26 = mul_add!(- s7, t24, t25);
+    let t27 = s7 * t22;
+    let t28 = mul_add!(c7, t24, t27);
+    let t29 = 0.184 * t28;
+    let t30 = c5 * c4;
+    let t31 = mul_add!(- s5, s4, t30);
+    let t32 = s5 * c4;
+    let t33 = mul_add!(c5, s4, t32);
+    let t34 = c6 * t31;
+    let t35 = mul_add!(- s6, t33, t34);
+    let t36 = s6 * t31;
+    let t37 = mul_add!(c6, t33, t36);
+    let t38 = c7 * t35;
+    let t39 = mul_add!(- s7, t37, t38);
+    let t40 = s7 * t35;
+    let t41 = mul_add!(c7, t37, t40);
+    let t42 = mul_add!(0.184, t20, t16);
+    let t43 = mul_add!(t41, 0.207, t29);
+    let t44 = t42 + t43;
+    let t45 = t29 + t42;
+    let t46 = -t15;
+    let t47 = 0.184 * t18;
+    let t48 = mul_add!(c7, 0.184, 0.203);
+    let t49 = mul_add!(0.184, t26, t47);
+    let t50 = t48 + t49;
+    let t51 = mul_add!(t39, 0.207, t50);
+    let t52 = t47 + t48;
+    [
+        [t13, t15, t44, t45, t42, t16, 0.0],
+        [t46, t13, t51, t50, t52, t48, 0.203],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 1.0],
+    ]
+}
+/// `J̇` of [`payload_jacobian`](super::payload_jacobian), 6 × N, exact: a payload adds `J̇ᵀ M J + Jᵀ M J̇` to Ḣ.
+///
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::payload_jacobian_dot`].
+#[must_use]
+#[inline]
+pub fn payload_jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; 6] {
+    let [_, _, q3, q4, q5, q6, q7] = *q;
+    let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
+    let ([s3, s4, s5, s6, s7], [c3, c4, c5, c6, c7]) = ::mmgen_runtime::__private::sin_cos_all([
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
+    let t0 = c4 * c3;
+    let t1 = mul_add!(- s4, s3, t0);
+    let t2 = s4 * c3;
+    let t3 = mul_add!(c4, s3, t2);
+    let t4 = c5 * t1;
+    let t5 = mul_add!(- s5, t3, t4);
+    let t6 = s5 * t1;
+    let t7 = mul_add!(c5, t3, t6);
+    let t8 = c6 * t5;
+    let t9 = mul_add!(- s6, t7, t8);
+    let t10 = s6 * t5;
+    let t11 = mul_add!(c6, t7, t10);
+    let t12 = c7 * t9;
+    let t13 = mul_add!(- s7, t11, t12);
+    let t14 = s7 * t9;
+    let t15 = mul_add!(c7, t11, t14);
+    let t16 = qd7 + qd6;
+    let t17 = qd5 + qd4;
+    let t18 = t16 + t17;
+    let t19 = qd3 + t18;
+    let t20 = t15 * t19;
+    let t21 = -t20;
+    let t22 = t13 * t19;
+    let t23 = c7 * 0.184;
+    let t24 = qd7 * t23;
+    let t25 = c7 * c6;
+    let t26 = mul_add!(- s7, s6, t25);
+    let t27 = s7 * c6;
+    let t28 = mul_add!(c7, s6, t27);
+    let t29 = 0.184 * t26;
+    let t30 = c6 * c5;
+    let t31 = mul_add!(- s6, s5, t30);
+    let t32 = s6 * c5;
+    let t33 = mul_add!(c6, s5, t32);
+    let t34 = c7 * t31;
+    let t35 = mul_add!(- s7, t33, t34);
+    let t36 = s7 * t31;
+    let t37 = mul_add!(c7, t33, t36);
+    let t38 = 0.184 * t35;
+    let t39 = qd5 + t16;
+    let t40 = t38 * t39;
+    let t41 = c5 * c4;
+    let t42 = mul_add!(- s5, s4, t41);
+    let t43 = s5 * c4;
+    let t44 = mul_add!(c5, s4, t43);
+    let t45 = c6 * t42;
+    let t46 = mul_add!(- s6, t44, t45);
+    let t47 = s6 * t42;
+    let t48 = mul_add!(c6, t44, t47);
+    let t49 = c7 * t46;
+    let t50 = mul_add!(- s7, t48, t49);
+    let t51 = s7 * t46;
+    let t52 = mul_add!(c7, t48, t51);
+    let t53 = t50 * 0.207;
+    let t54 = mul_add!(t16, t29, t24);
+    let t55 = mul_add!(t18, t53, t40);
+    let t56 = t54 + t55;
+    let t57 = t40 + t54;
+    let t58 = -t22;
+    let t59 = s7 * 0.184;
+    let t60 = qd7 * t59;
+    let t61 = 0.184 * t28;
+    let t62 = 0.184 * t37;
+    let t63 = t39 * t62;
+    let t64 = t52 * 0.207;
+    let t65 = mul_add!(t16, t61, t60);
+    let t66 = mul_add!(t18, t64, t63);
+    let t67 = t65 + t66;
+    let t68 = -t67;
+    let t69 = t63 + t65;
+    let t70 = -t69;
+    let t71 = -t65;
+    let t72 = -t60;
+    [
+        [t21, t22, t56, t57, t54, t24, 0.0],
+        [t58, t21, t68, t70, t71, t72, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    ]
+}
 impl State {
     /// The base regressor `Y_β(q, q̇, q̈)`, M × NB: the arm torques (3.8) are `base_regressor(q, q̇, q̈) · BASE_PARAMETERS` exactly, and linear least squares over measured torques identifies the base parameters. Column s is the regressor column of β_s's own standard parameter (see [`BASE_PARAMETERS`](super::BASE_PARAMETERS)); rows are the arm's, for the full acceleration `q̈ = [q̈_p; q̈_m]`, so the platform's motion excites the arm rows too.
     ///
@@ -692,6 +865,79 @@ impl State {
             [0.0, 0.0, 0.0, 0.0, 0.0, t56, t114, t117, 0.0, t119],
             [0.0, 0.0, 0.0, 0.0, 0.0, t56, t127, t130, 0.0, t132],
             [0.0, 0.0, 0.0, 0.0, 0.0, t56, t133, t134, 0.0, t135],
+        ]
+    }
+    /// The task link's (`q7`) body Jacobian, 6 × N: its frame origin's velocity (rows 0–2, m/s) and its angular velocity (rows 3–5, rad/s) per unit joint rate, in the link's own frame. A payload with spatial inertia `M = [[m 1, −S(h)], [S(h), I_O]]` (mass m, first moment h = m·c and inertia I_O about the origin, the link's axes) adds `Jᵀ M J` to the inertia matrix H (2.6, 2.12): what the controller's weight (4.2) takes.
+    #[must_use]
+    #[inline]
+    pub fn payload_jacobian(&self) -> [[f64; N]; 6] {
+        let t0 = self.s7 * 0.184;
+        let t1 = 0.184 * self.s5_6_7;
+        let t2 = mul_add!(0.184, self.s6_7, t0);
+        let t3 = mul_add!(self.s4_5_6_7, 0.207, t1);
+        let t4 = t2 + t3;
+        let t5 = t1 + t2;
+        let t6 = -self.s3_4_5_6_7;
+        let t7 = 0.184 * self.c6_7;
+        let t8 = mul_add!(0.184, self.c7, 0.203);
+        let t9 = mul_add!(0.184, self.c5_6_7, t7);
+        let t10 = t8 + t9;
+        let t11 = mul_add!(0.207, self.c4_5_6_7, t10);
+        let t12 = t7 + t8;
+        [
+            [self.c3_4_5_6_7, self.s3_4_5_6_7, t4, t5, t2, t0, 0.0],
+            [t6, self.c3_4_5_6_7, t11, t10, t12, t8, 0.203],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 1.0],
+        ]
+    }
+    /// `J̇` of [`payload_jacobian`](super::payload_jacobian), 6 × N, exact: a payload adds `J̇ᵀ M J + Jᵀ M J̇` to Ḣ.
+    #[must_use]
+    #[inline]
+    pub fn payload_jacobian_dot(&self, qd: &[f64; N]) -> [[f64; N]; 6] {
+        let [_, _, qd3, qd4, qd5, qd6, qd7] = *qd;
+        let t0 = qd7 + qd6;
+        let t1 = qd5 + qd4;
+        let t2 = t0 + t1;
+        let t3 = qd3 + t2;
+        let t4 = self.s3_4_5_6_7 * t3;
+        let t5 = -t4;
+        let t6 = t3 * self.c3_4_5_6_7;
+        let t7 = self.c7 * 0.184;
+        let t8 = qd7 * t7;
+        let t9 = 0.184 * self.c6_7;
+        let t10 = 0.184 * self.c5_6_7;
+        let t11 = qd5 + t0;
+        let t12 = t10 * t11;
+        let t13 = self.c4_5_6_7 * 0.207;
+        let t14 = mul_add!(t0, t9, t8);
+        let t15 = mul_add!(t2, t13, t12);
+        let t16 = t14 + t15;
+        let t17 = t12 + t14;
+        let t18 = -t6;
+        let t19 = 0.184 * self.s7;
+        let t20 = qd7 * t19;
+        let t21 = 0.184 * self.s6_7;
+        let t22 = 0.184 * self.s5_6_7;
+        let t23 = t11 * t22;
+        let t24 = 0.207 * self.s4_5_6_7;
+        let t25 = mul_add!(t0, t21, t20);
+        let t26 = mul_add!(t2, t24, t23);
+        let t27 = t25 + t26;
+        let t28 = -t27;
+        let t29 = t23 + t25;
+        let t30 = -t29;
+        let t31 = -t25;
+        let t32 = -t20;
+        [
+            [t5, t6, t16, t17, t14, t8, 0.0],
+            [t18, t5, t28, t30, t31, t32, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
         ]
     }
 }

@@ -48,6 +48,8 @@
 //! | [`inverse_dynamics`] | 111 | 78 | 5 | 111 | 78 |
 //! | [`base_regressor`] | 100 | 81 | 5 | 100 | 81 |
 //! | [`payload_regressor`] | 87 | 66 | 5 | 87 | 66 |
+//! | [`payload_jacobian`] | 48 | 29 | 5 | 8 | 9 |
+//! | [`payload_jacobian_dot`] | 58 | 33 | 5 | 18 | 13 |
 //!
 //! The joints, in the order of `q` (platform first):
 //!

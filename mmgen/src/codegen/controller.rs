@@ -200,6 +200,7 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
             posture: Posture { gain: #posture_gain, rest: [#(#rest),*] },
             hold: Hold::DEFAULT,
             limits: Limits::ALL,
+            payload: None,
         };
 
         /// Joint position lower limits from the description (rad or m; −∞ where none). These

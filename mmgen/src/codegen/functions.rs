@@ -42,10 +42,13 @@ pub enum Dim {
     Base,
     /// 10, a body's standard parameters (a payload's).
     Standard,
+    /// 6, a body's twist: linear then angular velocity.
+    Twist,
 }
 
 impl Dim {
-    /// The emitted constant's name (`None` for the literal sizes: 3 of space, 10 of a body).
+    /// The emitted constant's name (`None` for the literal sizes: 3 of space, 10 of a body's
+    /// parameters, 6 of a twist).
     pub fn constant(self) -> Option<&'static str> {
         match self {
             Dim::N => Some("N"),
@@ -53,7 +56,7 @@ impl Dim {
             Dim::M => Some("M"),
             Dim::Task => Some("TASK"),
             Dim::Point => Some("POINT"),
-            Dim::Space | Dim::Standard => None,
+            Dim::Space | Dim::Standard | Dim::Twist => None,
             Dim::Base => Some("NB"),
         }
     }
@@ -63,6 +66,7 @@ impl Dim {
         match self {
             Dim::Space => Some(3),
             Dim::Standard => Some(10),
+            Dim::Twist => Some(6),
             _ => None,
         }
     }
@@ -144,6 +148,8 @@ pub enum FunctionId {
     InverseDynamics,
     BaseRegressor,
     PayloadRegressor,
+    PayloadJacobian,
+    PayloadJacobianDot,
 }
 
 impl FunctionId {
@@ -171,6 +177,8 @@ impl FunctionId {
             FunctionId::InverseDynamics => "inverse_dynamics",
             FunctionId::BaseRegressor => "base_regressor",
             FunctionId::PayloadRegressor => "payload_regressor",
+            FunctionId::PayloadJacobian => "payload_jacobian",
+            FunctionId::PayloadJacobianDot => "payload_jacobian_dot",
         }
     }
 
@@ -182,7 +190,9 @@ impl FunctionId {
             | ArmBaseJacobian | ArmBaseDotQd => Module::Kinematics,
             MassMatrix | MassMatrixDot | CoriolisQd | Gravity | InverseDynamics => Module::Full,
             HPm | HM | CPmm | CPmmQd | GM | ArmTorque => Module::Model,
-            BaseRegressor | PayloadRegressor => Module::Identification,
+            BaseRegressor | PayloadRegressor | PayloadJacobian | PayloadJacobianDot => {
+                Module::Identification
+            }
         }
     }
 }
@@ -250,6 +260,10 @@ pub struct Derived {
     pub base: BaseParameters,
     /// The task link's ten regressor columns (in [`Standard::ALL`]'s order): a payload's.
     pub payload: Vec<Column>,
+    /// The task link's body Jacobian, 6 × N: its origin's velocity, then its angular
+    /// velocity, per unit joint rate, in the link's frame (a payload's share of H is
+    /// `Jᵀ M J` with M its spatial inertia there).
+    pub payload_jacobian: Vec<Vec<Expr>>,
 }
 
 impl Derived {
@@ -282,6 +296,27 @@ impl Derived {
         } else {
             kinematics.origin[robot.p() - 1][..dims].to_vec()
         };
+        // Kinematics that track the link origins (every centre of mass at its origin).
+        let mut origins = robot.clone();
+        for joint in &mut origins.joints {
+            joint.link.com = Default::default();
+        }
+        let link = robot.task.link;
+        let at_origins = Kinematics::new(&origins, Span::Whole, Coordinates::Robot);
+        let payload_jacobian = (0..3)
+            .map(|r| {
+                at_origins.j_lin_body[link]
+                    .iter()
+                    .map(|c| c[r].clone())
+                    .collect()
+            })
+            .chain((0..3).map(|r| {
+                at_origins.j_ang_body[link]
+                    .iter()
+                    .map(|c| c[r].clone())
+                    .collect()
+            }))
+            .collect();
         Self {
             task,
             reduced,
@@ -289,6 +324,7 @@ impl Derived {
             arm_base,
             base: BaseParameters::from_columns(Vec::new()),
             payload: Vec::new(),
+            payload_jacobian,
         }
     }
 
@@ -512,6 +548,26 @@ fn identification(robot: &Robot, d: &Derived) -> Vec<Function> {
             outputs: payload,
             compose: None,
             parameters: d.payload.iter().map(|c| (c.link, c.parameter)).collect(),
+        },
+        Function {
+            id: FunctionId::PayloadJacobian,
+            doc: format!("The task link's (`{link}`) body Jacobian, 6 × N: its frame origin's velocity (rows 0–2, m/s) and its angular velocity (rows 3–5, rad/s) per unit joint rate, in the link's own frame. A payload with spatial inertia `M = [[m 1, −S(h)], [S(h), I_O]]` (mass m, first moment h = m·c and inertia I_O about the origin, the link's axes) adds `Jᵀ M J` to the inertia matrix H (2.6, 2.12): what the controller's weight (4.2) takes."),
+            args: Args::Q,
+            rows: (Dim::Twist, 6),
+            cols: Some((Dim::N, robot.n())),
+            outputs: flat(&d.payload_jacobian),
+            compose: None,
+            parameters: Vec::new(),
+        },
+        Function {
+            id: FunctionId::PayloadJacobianDot,
+            doc: "`J̇` of [`payload_jacobian`](super::payload_jacobian), 6 × N, exact: a payload adds `J̇ᵀ M J + Jᵀ M J̇` to Ḣ.".into(),
+            args: Args::QQd,
+            rows: (Dim::Twist, 6),
+            cols: Some((Dim::N, robot.n())),
+            outputs: flat(&time_derivative(&d.payload_jacobian, robot.n())),
+            compose: None,
+            parameters: Vec::new(),
         },
     ]
 }

@@ -51,6 +51,8 @@ pub fn covers(id: FunctionId) -> bool {
             | InverseDynamics
             | BaseRegressor
             | PayloadRegressor
+            | PayloadJacobian
+            | PayloadJacobianDot
     )
 }
 
@@ -227,8 +229,42 @@ pub fn outputs<S: Scalar>(robot: &Robot, f: &Function, state: &State<S>) -> Opti
                 .flat_map(|r| columns.iter().map(move |c| c[r].clone()))
                 .collect()
         }
+        PayloadJacobian => {
+            let j = regressor::body_jacobian(&chain, &state.joints, robot.task.link);
+            times_p(&pm, &j).into_iter().flatten().collect()
+        }
+        PayloadJacobianDot => {
+            // Along the trajectory: each input carries its rate.
+            let dual = dual_along_qd(&state.joints, &qd);
+            let dchain: Vec<Link<Dual<S>>> = links(robot, 0);
+            let j = regressor::body_jacobian(&dchain, &dual, robot.task.link);
+            let rates: Vec<Vec<S>> = j
+                .into_iter()
+                .map(|row| row.into_iter().map(|x| x.d).collect())
+                .collect();
+            times_p(&pm, &rates).into_iter().flatten().collect()
+        }
         _ => return None,
     })
+}
+
+/// `J P`: a Jacobian's relative-coordinate columns combined into the description's.
+fn times_p<S: Scalar>(p: &[Vec<i64>], j: &[Vec<S>]) -> Vec<Vec<S>> {
+    let n = p.len();
+    j.iter()
+        .map(|row| {
+            (0..n)
+                .map(|k| {
+                    (0..n).fold(S::zero(), |acc, i| match p[i][k] {
+                        0 => acc,
+                        1 => acc.add(&row[i]),
+                        -1 => acc.sub(&row[i]),
+                        w => acc.add(&int::<S>(w).mul(&row[i])),
+                    })
+                })
+                .collect()
+        })
+        .collect()
 }
 
 fn constant_input<S: Scalar>(j: &JointInput<S>) -> JointInput<Dual<S>> {

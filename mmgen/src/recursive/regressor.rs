@@ -14,7 +14,7 @@
 //! i = j for a revolute joint (`(z, 0)` prismatic), then `Ω ← Rᵀ Ω`, `V ← Rᵀ (V + Ω × p)` link
 //! by link outward. Each pair (i, j) is computed once and serves all ten parameters.
 
-use super::chain::{JointInput, Link, V3, add, cross, dot, mtv, mv};
+use super::chain::{JointInput, Link, V3, add, cross, dot, local, mtv, mv};
 use super::newton_euler::{Motion, forward};
 use super::scalar::Scalar;
 use crate::identification::{Standard, StandardId};
@@ -87,11 +87,7 @@ pub fn regressor<S: Scalar>(
     let mut out: Vec<Vec<S>> = columns.iter().map(|_| vec![S::zero(); n]).collect();
     let last = columns.iter().map(|c| c.0).max().unwrap_or(0);
     for i in rows {
-        let link = &links[i];
-        let (mut v, mut w) = match link.kind {
-            JointKind::Revolute => (cross(&link.axis, &link.offset), link.axis.clone()),
-            JointKind::Prismatic => (link.axis.clone(), [S::zero(), S::zero(), S::zero()]),
-        };
+        let (mut v, mut w) = pair(&links[i]);
         for (j, motion) in motions.iter().enumerate().take(last + 1).skip(i) {
             if j > i {
                 let Motion { r, p, .. } = motion;
@@ -107,4 +103,41 @@ pub fn regressor<S: Scalar>(
         }
     }
     out
+}
+
+/// `(V_i, Ω_i)` of the module documentation for every column i ≤ `link`: the body Jacobian of
+/// `link`'s origin in its own frame, relative coordinates, six rows (V then Ω) of n columns.
+pub fn body_jacobian<S: Scalar>(
+    links: &[Link<S>],
+    inputs: &[JointInput<S>],
+    link: usize,
+) -> Vec<Vec<S>> {
+    let n = links.len();
+    let frames: Vec<_> = links
+        .iter()
+        .zip(inputs)
+        .take(link + 1)
+        .map(|(l, input)| local(l, input))
+        .collect();
+    let mut rows: Vec<Vec<S>> = (0..6).map(|_| vec![S::zero(); n]).collect();
+    for i in 0..=link {
+        let (mut v, mut w) = pair(&links[i]);
+        for (r, p) in &frames[i + 1..] {
+            v = mtv(r, &add(&v, &cross(&w, p)));
+            w = mtv(r, &w);
+        }
+        for k in 0..3 {
+            rows[k][i] = v[k].clone();
+            rows[k + 3][i] = w[k].clone();
+        }
+    }
+    rows
+}
+
+/// `(V, Ω)` of joint i's own link per unit rate: `(z × d, z)` revolute, `(z, 0)` prismatic.
+fn pair<S: Scalar>(link: &Link<S>) -> (V3<S>, V3<S>) {
+    match link.kind {
+        JointKind::Revolute => (cross(&link.axis, &link.offset), link.axis.clone()),
+        JointKind::Prismatic => (link.axis.clone(), [S::zero(), S::zero(), S::zero()]),
+    }
 }
