@@ -40,7 +40,8 @@ fn cli() -> Command {
         .subcommand_required(true)
         .subcommand(Command::new("all").about("Every scenario of the robot (for xr4000_arm4 chapter 5's first, then the AIAE table), then the generic ones"))
         .subcommand(Command::new("generic").about("The generic scenarios: circle, push, obstacle, limits"))
-        .subcommand(Command::new("robots").about("Lists the robots --robot knows, one a line"));
+        .subcommand(Command::new("robots").about("Lists the robots --robot knows, one a line"))
+        .subcommand(Command::new("identify").about("Identification: xr4000_arm4's base parameters estimated from the torques of a perturbed robot along an exciting trajectory (also part of `all`)"));
     for scenario in Scenario::ALL {
         command = command.subcommand(Command::new(scenario.name()).about(scenario.about()));
     }
@@ -227,6 +228,30 @@ fn main() -> ExitCode {
     }
     let robot = sub.get_one::<String>("robot").expect("defaulted");
     let thesis = robot == robot::DEFAULT;
+    let out = PathBuf::from(sub.get_one::<String>("out").expect("defaulted"));
+    if name == "identify" || (name == "all" && thesis) {
+        if !thesis {
+            cli()
+                .error(
+                    ErrorKind::InvalidSubcommand,
+                    format!("`identify` runs on {} only", robot::DEFAULT),
+                )
+                .exit();
+        }
+        if let Err(code) = create(&out) {
+            return code;
+        }
+        match sim::identify::run(&out) {
+            Ok(text) => say(&format!("{text}\n")),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        }
+        if name == "identify" {
+            return ExitCode::SUCCESS;
+        }
+    }
     let chapter5: Vec<Scenario> = match name {
         "all" if thesis => Scenario::ALL.to_vec(),
         _ => Scenario::ALL
@@ -256,7 +281,7 @@ fn main() -> ExitCode {
     let plan = Plan {
         chapter5,
         generic,
-        out: PathBuf::from(sub.get_one::<String>("out").expect("defaulted")),
+        out,
         short: sub.get_flag("short"),
     };
     robot::with_robot(robot, plan).expect("clap accepts only the robots of the table")

@@ -195,6 +195,47 @@ pub fn orientation<R, const N: usize, const P: usize, const M: usize, const T: u
     })
 }
 
+/// Signed signals against one time axis (the identification's torque residuals), one line
+/// each, on a linear axis symmetric about zero.
+pub fn signals(
+    path: &Path,
+    title: &str,
+    y_label: &str,
+    t: &[f64],
+    series: &[(String, Vec<f64>)],
+) -> Result<(), PlotError> {
+    register_font();
+    let root = BitMapBackend::new(path, (1000, 560)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let t_end = t.last().copied().unwrap_or(1.0);
+    let peak = series
+        .iter()
+        .flat_map(|(_, v)| v.iter())
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let y_max = if peak > 0.0 { peak * 1.08 } else { 1.0 };
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..t_end, -y_max..y_max)
+        .map_err(err)?;
+    let lines_of: Vec<Vec<(f64, f64)>> = series
+        .iter()
+        .map(|(_, v)| t.iter().copied().zip(v.iter().copied()).collect())
+        .collect();
+    let labels: Vec<String> = series.iter().map(|(l, _)| l.clone()).collect();
+    lines(
+        &mut chart,
+        y_label,
+        &lines_of,
+        &labels,
+        SeriesLabelPosition::UpperRight,
+    )?;
+    root.present().map_err(err)
+}
+
 /// The external force's magnitude against time.
 pub fn force<R, const N: usize, const P: usize, const M: usize, const T: usize>(
     path: &Path,

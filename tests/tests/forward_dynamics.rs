@@ -324,6 +324,7 @@ forward_dynamics_tests! {
     );
     xr4000_arm4: dh("xr4000_arm4");
     xr4000_arm4_relative: dh("xr4000_arm4_relative");
+    xr4000_arm4_perturbed: dh("xr4000_arm4_perturbed");
 }
 
 #[test]

@@ -285,6 +285,7 @@ macro_rules! numeric_agreement {
 
 numeric_agreement!(xr4000_arm4);
 numeric_agreement!(xr4000_arm4_relative);
+numeric_agreement!(xr4000_arm4_perturbed);
 numeric_agreement!(planar2r_vertical);
 numeric_agreement!(scara_lift);
 numeric_agreement!(puma560_xr4000);
