@@ -35,6 +35,7 @@ where
 
 /// Full torque control (5.2): `τ = H q̈_c + C q̇ + g` for every joint, platform included, with
 /// the thesis's weight for this baseline, W = H (k = 1); N generalised forces (N·m or N).
+/// [`Config::payload`] is not used: the baseline is the thesis's, of the robot as described.
 #[must_use]
 pub fn torque_control<S, const N: usize, const P: usize, const M: usize, const T: usize>(
     config: &Config<N, T>,
@@ -51,9 +52,12 @@ where
         b: 1.0,
         c: 0.0,
     };
+    // The baseline's torques below have no payload term (its platform rows would need one),
+    // so its weight does not take a payload either.
     let config = Config {
         weight,
         weighting: Weighting::Thesis,
+        payload: None,
         ..*config
     };
     let (qdd, status) = acceleration(&config, model, qd, reference, null);

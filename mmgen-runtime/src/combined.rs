@@ -285,7 +285,7 @@ where
     /// [`Status::fault`]:
     ///
     /// - arm torques `τ_m = g_m(q_h) − k_d H_m(q_h) q̇_m`: the reduced model's gravity (2.10) at
-    ///   the hold posture `q_h`, less a damping scaled by the arm's inertia there (see [`Hold`]
+    ///   the hold posture `q_h` (with a finite [`Config::payload`]'s weight and inertia), less a damping scaled by the arm's inertia there (see [`Hold`]
     ///   for why), with `q̇_m` clamped to the speed check's bound; without the damping when
     ///   any entry of `qd` is not finite;
     /// - the platform velocity reference: each entry moves toward zero by at most

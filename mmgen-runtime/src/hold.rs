@@ -345,8 +345,13 @@ where
     fn hold_at(&mut self, posture: &[f64; N]) {
         let model = S::new(posture);
         // g_m (2.10): the reduced model's arm torques (2.24) at rest.
-        // A payload's weight is compensated too.
-        let payload = self.config.payload.as_ref();
+        // A payload's weight is compensated too, unless the payload itself is not finite (the
+        // fault may be its doing): then the robot's own gravity is.
+        let payload = self
+            .config
+            .payload
+            .as_ref()
+            .filter(|p| p.parameters.iter().all(|x| x.is_finite()));
         let gravity = crate::payload::arm_torque(&model, payload, &[0.0; N], &[0.0; N]);
         let k_d = self.config.hold.damping;
         let mut damping = [[0.0; M]; M];

@@ -12,6 +12,12 @@ use crate::Model;
 /// XZ, YY, YZ, ZZ` (kg·m², tensor entries), the first moments `MX, MY, MZ = m·c` (kg·m) and
 /// the mass `M` (kg).
 ///
+/// **Which frame.** The task link's: the frame of the moving link that carries the tool (the
+/// description's `[task] link`), not the tool frame. For a URDF chain whose tip is a fixed
+/// child (`panda_mobile`'s `panda_link8`, a hand), that is the last moving joint's link
+/// (`panda_link7`), into which the fixed links are merged: give the payload's centre and
+/// inertia in that frame.
+///
 /// ```
 /// use mmgen_runtime::Payload;
 /// // 0.5 kg, its centre 0.1 m along the link's z axis, a small sphere's inertia.
@@ -30,7 +36,7 @@ pub struct Payload {
 impl Payload {
     /// A payload of `mass` (kg) with its centre of mass at `com` and the inertia `inertia`
     /// about that centre (both in the task link's frame; m, kg·m²): the parallel-axis theorem,
-    /// `I_O = I_C + m (|c|² 1 − c cᵀ)`.
+    /// `I_O = I_C + m (|c|² 1 − c cᵀ)`. `inertia` is read as symmetric: its upper triangle.
     #[must_use]
     pub fn new(mass: f64, com: [f64; 3], inertia: [[f64; 3]; 3]) -> Self {
         let c2 = com[0] * com[0] + com[1] * com[1] + com[2] * com[2];

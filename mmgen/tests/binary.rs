@@ -18,6 +18,40 @@ fn check_accepts_the_thesis_robot() {
 }
 
 #[test]
+fn params_prints_the_thesis_robots_twelve_base_parameters() {
+    let out = mmgen(&["params", "robots/xr4000_arm4.toml"]);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.starts_with("12 base parameters of the arm rows"),
+        "{text}"
+    );
+    // β1 regroups the masses of the links beyond joint q4 at a₄² = 0.184².
+    assert!(
+        text.contains(
+            "β1 = ZZ[q4] − 0.033856 M[q4] − 0.033856 M[q5] − 0.033856 M[q6] − 0.033856 M[q7]"
+        ),
+        "{text}"
+    );
+    assert!(text.contains("β12 = MY[q7]"), "{text}");
+}
+
+#[test]
+fn params_rejects_invalid_files_with_exit_2() {
+    for args in [
+        &["params", "tests/descriptions/invalid/toml_syntax.toml"][..],
+        &["params", "no/such/file.toml"],
+        &["params"],
+    ] {
+        let out = mmgen(args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        assert!(out.stdout.is_empty(), "{args:?}");
+    }
+}
+
+#[test]
 fn check_rejects_invalid_files_with_exit_2_and_no_backtrace() {
     for args in [
         &[

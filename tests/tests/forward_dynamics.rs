@@ -323,8 +323,8 @@ forward_dynamics_tests! {
         &urdf_robots::exact_quarter_turns(urdf_robots::UR5)
     );
     xr4000_arm4: dh("xr4000_arm4");
-    xr4000_arm4_relative: dh("xr4000_arm4_relative");
     xr4000_arm4_perturbed: dh("xr4000_arm4_perturbed");
+    xr4000_arm4_relative: dh("xr4000_arm4_relative");
 }
 
 #[test]

@@ -157,6 +157,93 @@ fn nb_is_the_rank_of_an_independent_regressor_and_the_formulas_regroup_any_param
     }
 }
 
+/// The URDF robots' NB against the SVD rank of a regressor from the tests' own URDF
+/// Newton–Euler (each body in its URDF link frame: the rank does not depend on the frame).
+#[test]
+fn nb_of_the_urdf_robots_is_the_rank_of_an_independent_regressor() {
+    use common::urdf_model::Body;
+    for (name, model) in [
+        (
+            "ur5_ridgeback",
+            common::urdf_robots::ur5_ridgeback_model(common::urdf_robots::UR5),
+        ),
+        ("panda_mobile", common::urdf_robots::panda_mobile_model()),
+    ] {
+        let robot = common::robot(name);
+        let (p, n) = (model.p(), model.n());
+        let mut rng = Rng::new(0x0bad ^ n as u64);
+        let states: Vec<_> = (0..40).map(|_| state(&mut rng, n)).collect();
+        // Unit bodies: the six inertia entries, a unit mass at a unit offset less the unit
+        // mass (the first moments, with I_C = −(|c|² 1 − c cᵀ) so that I_O = 0), the mass.
+        let zero = [[0.0; 3]; 3];
+        let unit = |i: usize, body: Body, x: &(Vec<f64>, Vec<f64>, Vec<f64>)| {
+            model
+                .with_only_body(i, body)
+                .inverse_dynamics(&x.0, &x.1, &x.2)[p..]
+                .to_vec()
+        };
+        let mut stacked: Vec<Vec<f64>> = Vec::new();
+        for x in &states {
+            let mut columns: Vec<Vec<f64>> = Vec::new();
+            for i in p..n {
+                let mass = unit(
+                    i,
+                    Body {
+                        mass: 1.0,
+                        com: [0.0; 3],
+                        inertia: zero,
+                    },
+                    x,
+                );
+                for (a, b) in [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)] {
+                    let mut e = zero;
+                    (e[a][b], e[b][a]) = (1.0, 1.0);
+                    columns.push(unit(
+                        i,
+                        Body {
+                            mass: 0.0,
+                            com: [0.0; 3],
+                            inertia: e,
+                        },
+                        x,
+                    ));
+                }
+                for axis in 0..3 {
+                    let mut com = [0.0; 3];
+                    com[axis] = 1.0;
+                    let mut i_c = zero;
+                    for d in (0..3).filter(|&d| d != axis) {
+                        i_c[d][d] = -1.0;
+                    }
+                    let with = unit(
+                        i,
+                        Body {
+                            mass: 1.0,
+                            com,
+                            inertia: i_c,
+                        },
+                        x,
+                    );
+                    columns.push(with.iter().zip(&mass).map(|(a, b)| a - b).collect());
+                }
+                columns.push(mass);
+            }
+            for r in 0..n - p {
+                stacked.push(columns.iter().map(|c| c[r]).collect());
+            }
+        }
+        let cols = 10 * (n - p);
+        let a = nalgebra::DMatrix::from_fn(stacked.len(), cols, |i, j| stacked[i][j]);
+        let sigma = a.singular_values();
+        let rank = sigma.iter().filter(|s| **s > 1e-9 * sigma.max()).count();
+        assert_eq!(
+            BaseParameters::new(&robot).len(),
+            rank,
+            "{name}: NB vs the numeric rank"
+        );
+    }
+}
+
 /// Khalil & Dombre's planar 2R arm (*Modeling, Identification and Control of Robots*, 2002,
 /// §12.4 example): modified DH (joint 2 at `d₂ = L₁` along x₁), inertias about the link frames.
 fn planar_2r(gravity: &str) -> Robot {
@@ -195,6 +282,70 @@ inertia = {{ xx = 0.005, yy = 0.006, zz = 0.007 }}
 "#
     );
     Robot::from_toml("kd_2r.toml", &text).unwrap()
+}
+
+/// A constant angle between joint axes (α = 0.3) is flagged: the set is exact (Y_β β = τ) but
+/// may hold more than the numeric rank, as the module documentation of the elimination says.
+#[test]
+fn a_constant_angle_between_axes_is_flagged() {
+    let text = r#"
+name = "tilted"
+dh = "standard"
+gravity = [0, 0, -9.81]
+[platform]
+dof = 0
+[arm]
+convention = "relative"
+[task]
+kind = "position"
+link = "q3"
+[[joint]]
+name = "q1"
+type = "revolute"
+alpha = 0.3
+a = 0.2
+theta = 0
+d = 0.1
+mass = 2
+com = [-0.1, 0.01, 0.02]
+inertia = { xx = 0.01, yy = 0.02, zz = 0.025 }
+[[joint]]
+name = "q2"
+type = "revolute"
+alpha = -0.7
+a = 0.25
+theta = 0
+d = 0
+mass = 1.5
+com = [-0.12, 0.0, 0.01]
+inertia = { xx = 0.004, yy = 0.006, zz = 0.007 }
+[[joint]]
+name = "q3"
+type = "revolute"
+alpha = 0
+a = 0.1
+theta = 0
+d = 0
+mass = 0.5
+com = [-0.05, 0.01, 0]
+inertia = { xx = 0.001, yy = 0.002, zz = 0.0025 }
+"#;
+    let robot = Robot::from_toml("tilted.toml", text).unwrap();
+    let base = BaseParameters::new(&robot);
+    assert!(base.may_not_be_minimal);
+    let params = Params::new(&robot);
+    let mut rng = Rng::new(0x711);
+    let stacked: Vec<Vec<f64>> = (0..40)
+        .flat_map(|_| numeric_regressor(&params, &robot, &state(&mut rng, robot.n())))
+        .collect();
+    let a = nalgebra::DMatrix::from_fn(stacked.len(), 10 * robot.m(), |i, j| stacked[i][j]);
+    let sigma = a.singular_values();
+    let rank = sigma.iter().filter(|s| **s > 1e-9 * sigma.max()).count();
+    assert!(
+        base.len() >= rank,
+        "NB {} below the rank {rank}",
+        base.len()
+    );
 }
 
 /// β's formulas as (kept parameter, [(regrouped parameter, coefficient)]).
@@ -421,6 +572,23 @@ macro_rules! controller_payload_is_a_merged_body {
             let expected = &with.inverse_dynamics(&q, &qd, &command.acceleration, 1.0)[g::P..];
             assert!(command.acceleration.iter().any(|a| a.abs() > 1e-3));
             assert_close(&command.arm_torque, expected, 1e-10, "the step's torques");
+            // The safe hold compensates the payload's weight too: after a valid step at q_h
+            // at rest, a non-finite measurement holds g_m of the merged body at q_h.
+            let mut controller = g::Combined::new(config, [0.0; g::P]);
+            let rest = [0.0; g::N];
+            let _ = controller.step(&q, &rest, &reference, None, 1e-3);
+            let mut broken = q;
+            broken[g::P] = f64::NAN;
+            let hold = controller.step(&broken, &rest, &reference, None, 1e-3);
+            assert!(hold.status.fault.is_some());
+            let gravity = &with.inverse_dynamics(&q, &rest, &rest, 1.0)[g::P..];
+            // Absolute where gravity vanishes (an arm in the floor plane).
+            for (a, b) in hold.arm_torque.iter().zip(gravity) {
+                assert!(
+                    (a - b).abs() <= 1e-10 * (1.0 + b.abs()),
+                    "the hold's gravity: {a} vs {b}"
+                );
+            }
         }
     };
 }
@@ -430,4 +598,5 @@ mod controller_payload {
     controller_payload_is_a_merged_body!(xr4000_arm4);
     controller_payload_is_a_merged_body!(puma560_xr4000);
     controller_payload_is_a_merged_body!(arm4_fixed);
+    controller_payload_is_a_merged_body!(planar2r_vertical);
 }

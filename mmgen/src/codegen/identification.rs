@@ -55,6 +55,10 @@ pub(super) fn identification_items(
         doc.push(format!(" β{} = {}", s + 1, base.formula(robot, s)));
     }
     doc.push(" ```".to_owned());
+    if base.may_not_be_minimal {
+        doc.push(String::new());
+        doc.push(" The regressor involves the robot's constant angles φ: dependencies with coefficients in cos φ, sin φ are not found by the elimination over ℚ, so this set may not be minimal (`arm_torque = base_regressor · BASE_PARAMETERS` holds regardless).".to_owned());
+    }
     if !base.unidentifiable.is_empty() {
         let names: Vec<String> = base
             .unidentifiable

@@ -17,6 +17,13 @@
 //! the regrouping formulas of the base parameters. A column that reduces to zero by itself
 //! (a parameter with no effect, such as a first link's XX on a vertical axis) has no term in
 //! any formula.
+//!
+//! **Limit: constant angles between joints.** The coefficients are found over ℚ. Where a
+//! column involves one of the robot's constant angles φ (a joint axis at an angle other than a
+//! quarter turn to the previous one, `alpha = 0.3`), a dependency whose coefficients are
+//! `cos φ`, `sin φ` is not found, and the set can hold more parameters than the minimal one
+//! ([`BaseParameters::may_not_be_minimal`]); `arm_torque = Y_β β` holds regardless. No robot
+//! in `robots/` has such an angle between joints.
 
 use super::regressor::{Column, standard_regressor};
 use super::standard::Standard;
@@ -40,6 +47,9 @@ pub struct BaseParameters {
     pub regressor: Vec<Vec<Expr>>,
     /// The standard parameters (indices into `standard`) that have no effect on the arm rows.
     pub unidentifiable: Vec<usize>,
+    /// Some column involves a constant angle φ: the set is exact, but may not be minimal (see
+    /// the module documentation).
+    pub may_not_be_minimal: bool,
 }
 
 /// A column's leading row: its first non-zero one.
@@ -138,11 +148,15 @@ impl BaseParameters {
                     .collect()
             })
             .collect();
+        let may_not_be_minimal = columns
+            .iter()
+            .any(|c| c.torques.iter().any(Expr::involves_constant_angles));
         Self {
             standard: columns.iter().map(|c| (c.link, c.parameter)).collect(),
             formulas,
             regressor,
             unidentifiable,
+            may_not_be_minimal,
         }
     }
 
@@ -180,5 +194,48 @@ impl BaseParameters {
                     .sum()
             })
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::BaseParameters;
+    use crate::codegen::Derived;
+    use crate::robot::Robot;
+    use crate::sym::Expr;
+
+    /// `Σ_s Y_(s) β_s` with the description's values is the emitted `arm_torque`'s model term
+    /// for term, exactly, and the thesis arm has 12 base parameters on its platform.
+    #[test]
+    fn the_base_regressor_times_the_values_is_the_arm_torque_exactly() {
+        for (name, text, nb) in [
+            (
+                "xr4000_arm4",
+                include_str!("../../../robots/xr4000_arm4.toml"),
+                12,
+            ),
+            (
+                "arm4_fixed",
+                include_str!("../../../robots/arm4_fixed.toml"),
+                10,
+            ),
+            (
+                "puma560_xr4000",
+                include_str!("../../../robots/puma560_xr4000.toml"),
+                38,
+            ),
+        ] {
+            let robot = Robot::from_toml(name, text).unwrap();
+            let derived = Derived::new(&robot);
+            let base: &BaseParameters = &derived.base;
+            assert_eq!(base.len(), nb, "{name}");
+            assert!(!base.may_not_be_minimal, "{name}");
+            let values = base.values(&robot);
+            let tau = crate::codegen::functions::arm_torque(&derived.reduced);
+            for (r, row) in base.regressor.iter().enumerate() {
+                let sum: Expr = row.iter().zip(&values).map(|(y, b)| y * b).sum();
+                assert_eq!(sum, tau[r], "{name}: row {r}");
+            }
+        }
     }
 }

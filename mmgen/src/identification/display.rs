@@ -66,6 +66,9 @@ impl BaseParameters {
                 value.eval(&point) + 0.0
             ));
         }
+        if self.may_not_be_minimal {
+            text.push_str("note: the columns involve the robot's constant angles φ; dependencies with coefficients in cos φ, sin φ are not found, so this set may not be minimal\n");
+        }
         if !self.unidentifiable.is_empty() {
             let names: Vec<String> = self
                 .unidentifiable

@@ -6,7 +6,7 @@
 //! frame's origin. Each column is derived by the path the emitted `arm_torque` is (the reduced
 //! model (2.24) in relative coordinates, then the P transform), on kinematics that track the
 //! origins rather than the centres of mass; `Σ_j Y_j π_j` equals `arm_torque` term for term
-//! (a test proves it).
+//! (the unit test in `base.rs` proves it for the base set).
 //!
 //! Only the arm's bodies have columns: a platform body moves with the platform coordinates
 //! alone, so its energy has no arm coordinate and it exerts nothing on the arm's drives.

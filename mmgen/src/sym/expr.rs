@@ -210,6 +210,13 @@ impl Expr {
             .all(|(key, _)| key.mono.is_one() && key.trig.is_constant())
     }
 
+    /// `true` if a term involves one of the robot's constant angles φ.
+    pub(crate) fn involves_constant_angles(&self) -> bool {
+        self.terms
+            .iter()
+            .any(|(key, _)| key.trig.constant_coefficients().iter().any(|k| *k != 0))
+    }
+
     /// The factor `f` for which `self − f · pivot` has no term with `pivot`'s leading key (its
     /// first term): one step of an exact elimination over the basis functions. `None` when
     /// `pivot` is zero or `self` has no such term.

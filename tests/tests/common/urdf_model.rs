@@ -643,6 +643,16 @@ impl UrdfModel {
         self.joints.iter().map(|j| j.body).collect()
     }
 
+    /// The same chain with every body removed but `body` on body `i` (any values: the
+    /// recursion is linear in mass, first moment and inertia).
+    pub fn with_only_body(&self, i: usize, body: Body) -> Self {
+        let mut alone = self.clone();
+        for (k, j) in alone.joints.iter_mut().enumerate() {
+            j.body = if k == i { body } else { Body::MASSLESS };
+        }
+        alone
+    }
+
     fn kinematics(&self, q: &[f64]) -> Kinematics {
         assert_eq!(q.len(), self.n(), "q has n entries");
         let n = self.n();
