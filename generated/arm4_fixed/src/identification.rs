@@ -568,7 +568,7 @@ impl State {
 /// β10 = MY[q4]
 /// ```
 ///
-/// No effect on the arm torques (not identifiable from them): XX[q1], XY[q1], XZ[q1], YZ[q1], MY[q1], YY[q1], MZ[q1], XX[q2], XY[q2], XZ[q2], YZ[q2], YY[q2], MZ[q2], XX[q3], XY[q3], XZ[q3], YZ[q3], YY[q3], MZ[q3], XX[q4], XY[q4], XZ[q4], YZ[q4], YY[q4], MZ[q4].
+/// No effect on the arm torques (not identifiable from them): `XX[q1]`, `XY[q1]`, `XZ[q1]`, `YZ[q1]`, `MY[q1]`, `YY[q1]`, `MZ[q1]`, `XX[q2]`, `XY[q2]`, `XZ[q2]`, `YZ[q2]`, `YY[q2]`, `MZ[q2]`, `XX[q3]`, `XY[q3]`, `XZ[q3]`, `YZ[q3]`, `YY[q3]`, `MZ[q3]`, `XX[q4]`, `XY[q4]`, `XZ[q4]`, `YZ[q4]`, `YY[q4]`, `MZ[q4]`.
 pub const BASE_PARAMETERS: [f64; NB] = [
     0.0372416,
     -0.021442133333333332,

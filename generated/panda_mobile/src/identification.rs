@@ -5951,7 +5951,7 @@ impl State {
 /// β45 = MY[panda_joint7]
 /// ```
 ///
-/// No effect on the arm torques (not identifiable from them): XX[panda_joint1], XY[panda_joint1], XZ[panda_joint1], YZ[panda_joint1], YY[panda_joint1], MZ[panda_joint1], M[panda_joint1], M[panda_joint2].
+/// No effect on the arm torques (not identifiable from them): `XX[panda_joint1]`, `XY[panda_joint1]`, `XZ[panda_joint1]`, `YZ[panda_joint1]`, `YY[panda_joint1]`, `MZ[panda_joint1]`, `M[panda_joint1]`, `M[panda_joint2]`.
 pub const BASE_PARAMETERS: [f64; NB] = [
     0.03733744848940618,
     0.0192614005,

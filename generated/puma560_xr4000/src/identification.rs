@@ -4162,7 +4162,7 @@ impl State {
 /// β38 = MY[q6]
 /// ```
 ///
-/// No effect on the arm torques (not identifiable from them): XX[q1], XY[q1], XZ[q1], YZ[q1], ZZ[q1], MY[q1], M[q1].
+/// No effect on the arm torques (not identifiable from them): `XX[q1]`, `XY[q1]`, `XZ[q1]`, `YZ[q1]`, `ZZ[q1]`, `MY[q1]`, `M[q1]`.
 pub const BASE_PARAMETERS: [f64; NB] = [
     0.0,
     -0.125359463375,

@@ -469,7 +469,7 @@ impl State {
 /// β7 = MY[q6]
 /// ```
 ///
-/// No effect on the arm torques (not identifiable from them): XX[lift], XY[lift], XZ[lift], YZ[lift], ZZ[lift], MX[lift], MY[lift], YY[lift], MZ[lift], XX[q5], XY[q5], XZ[q5], YZ[q5], YY[q5], MZ[q5], XX[q6], XY[q6], XZ[q6], YZ[q6], YY[q6], MZ[q6].
+/// No effect on the arm torques (not identifiable from them): `XX[lift]`, `XY[lift]`, `XZ[lift]`, `YZ[lift]`, `ZZ[lift]`, `MX[lift]`, `MY[lift]`, `YY[lift]`, `MZ[lift]`, `XX[q5]`, `XY[q5]`, `XZ[q5]`, `YZ[q5]`, `YY[q5]`, `MZ[q5]`, `XX[q6]`, `XY[q6]`, `XZ[q6]`, `YZ[q6]`, `YY[q6]`, `MZ[q6]`.
 pub const BASE_PARAMETERS: [f64; NB] = [
     7.0,
     -0.3879166666666667,

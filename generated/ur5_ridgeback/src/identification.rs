@@ -3770,7 +3770,7 @@ impl State {
 /// β38 = MZ[wrist_3_joint]
 /// ```
 ///
-/// No effect on the arm torques (not identifiable from them): XX[shoulder_pan_joint], XY[shoulder_pan_joint], XZ[shoulder_pan_joint], YZ[shoulder_pan_joint], YY[shoulder_pan_joint], MZ[shoulder_pan_joint], M[shoulder_pan_joint].
+/// No effect on the arm torques (not identifiable from them): `XX[shoulder_pan_joint]`, `XY[shoulder_pan_joint]`, `XZ[shoulder_pan_joint]`, `YZ[shoulder_pan_joint]`, `YY[shoulder_pan_joint]`, `MZ[shoulder_pan_joint]`, `M[shoulder_pan_joint]`.
 pub const BASE_PARAMETERS: [f64; NB] = [
     0.41784981244275,
     0.0,

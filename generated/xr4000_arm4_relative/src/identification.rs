@@ -960,7 +960,7 @@ impl State {
 /// β12 = MY[q7]
 /// ```
 ///
-/// No effect on the arm torques (not identifiable from them): XX[q4], XY[q4], XZ[q4], YZ[q4], YY[q4], MZ[q4], XX[q5], XY[q5], XZ[q5], YZ[q5], YY[q5], MZ[q5], XX[q6], XY[q6], XZ[q6], YZ[q6], YY[q6], MZ[q6], XX[q7], XY[q7], XZ[q7], YZ[q7], YY[q7], MZ[q7].
+/// No effect on the arm torques (not identifiable from them): `XX[q4]`, `XY[q4]`, `XZ[q4]`, `YZ[q4]`, `YY[q4]`, `MZ[q4]`, `XX[q5]`, `XY[q5]`, `XZ[q5]`, `YZ[q5]`, `YY[q5]`, `MZ[q5]`, `XX[q6]`, `XY[q6]`, `XZ[q6]`, `YZ[q6]`, `YY[q6]`, `MZ[q6]`, `XX[q7]`, `XY[q7]`, `XZ[q7]`, `YZ[q7]`, `YY[q7]`, `MZ[q7]`.
 pub const BASE_PARAMETERS: [f64; NB] = [
     -0.0473984,
     0.23,

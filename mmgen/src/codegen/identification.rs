@@ -63,7 +63,7 @@ pub(super) fn identification_items(
         let names: Vec<String> = base
             .unidentifiable
             .iter()
-            .map(|&j| base.name(robot, j))
+            .map(|&j| format!("`{}`", base.name(robot, j)))
             .collect();
         doc.push(String::new());
         doc.push(format!(
