@@ -172,6 +172,58 @@ fn five_sin_cos_std(b: Bencher) {
 /// One full combined-controller step (3.2)–(3.8): trigonometry, kinematics, the weighted
 /// inverse with exact Ṅ, the platform velocity reference and the arm torques.
 #[divan::bench]
+fn base_regressor(b: Bencher) {
+    let s = states();
+    let mut i = 0;
+    b.bench_local(|| {
+        i = (i + 1) & (STATES - 1);
+        g::base_regressor(black_box(&s[i].0), black_box(&s[i].1), black_box(&s[i].2))
+    });
+}
+
+#[divan::bench]
+fn payload_regressor(b: Bencher) {
+    let s = states();
+    let mut i = 0;
+    b.bench_local(|| {
+        i = (i + 1) & (STATES - 1);
+        g::payload_regressor(black_box(&s[i].0), black_box(&s[i].1), black_box(&s[i].2))
+    });
+}
+
+/// The step of [`combined_step`] with a payload on the task link: its torques, and its share
+/// of H and Ḣ in the weight.
+#[divan::bench]
+fn combined_step_with_payload(b: Bencher) {
+    let s = states();
+    let mut config = g::CONFIG;
+    config.payload = Some(mmgen_runtime::Payload::new(
+        0.3,
+        [-0.05, 0.0, 0.0],
+        [[1e-4, 0.0, 0.0], [0.0, 2e-4, 0.0], [0.0, 0.0, 2e-4]],
+    ));
+    let mut controller = g::Combined::new(config, [0.0; g::P]);
+    let mut i = 0;
+    b.bench_local(|| {
+        i = (i + 1) & (STATES - 1);
+        let q = &s[i].0;
+        let x = g::forward_kinematics(q);
+        let reference = g::Reference {
+            r: [x[0] + 0.01, x[1] - 0.01],
+            rd: [0.1, 0.0],
+            rdd: [0.0; 2],
+        };
+        controller.step(
+            black_box(q),
+            black_box(&s[i].1),
+            black_box(&reference),
+            None,
+            0.002,
+        )
+    });
+}
+
+#[divan::bench]
 fn combined_step(b: Bencher) {
     let s = states();
     let mut controller = g::Combined::new(g::CONFIG, [0.0; g::P]);

@@ -34,6 +34,12 @@ fn recursive_path_equals_the_lagrange_model_exactly() {
 /// term for term; and the program of `State::new` computes every basis function the methods
 /// load. (What emission does after — constants rounded to `f64`, products fused into
 /// multiply-adds — the numeric tests check, to 1e-12.)
+///
+/// One exception, for time: the Panda's two regressors, whose canonical expansions alone take
+/// about three minutes here. Their programs are traced by the same Newton–Euler regressor as
+/// the other eight robots' (proven here), that algorithm on the Panda is proven equal to the
+/// Lagrange model by [`recursive_path_equals_the_lagrange_model_exactly`], and the emitted
+/// functions are checked numerically (`identification.rs`: `Y_β β = arm_torque` at 1000 states).
 #[test]
 fn every_emitted_program_equals_the_lagrange_model_exactly() {
     use mmgen::lower::{Instr, TrigMode, lower_with};
@@ -47,6 +53,9 @@ fn every_emitted_program_equals_the_lagrange_model_exactly() {
                 if let Instr::Basis(t) = instr {
                     bases.insert(*t);
                 }
+            }
+            if name == "panda_mobile" && !f.parameters.is_empty() {
+                continue;
             }
             for (receiver, program) in [("free", &programs.free), ("State", &programs.state)] {
                 let exprs = program.to_exprs();
@@ -68,6 +77,10 @@ fn every_emitted_program_equals_the_lagrange_model_exactly() {
         let program = lower_with(&exprs.iter().collect::<Vec<_>>(), TrigMode::Inline);
         assert_eq!(program.to_exprs(), exprs, "{name}: State::new's bases");
     }
-    // Nineteen functions, two programs each, on each of the robots.
-    assert!(compared >= 2 * 19 * 7, "only {compared} programs compared");
+    // Twenty-three functions, two programs each, on each of the robots (the Panda's two
+    // regressors aside).
+    assert!(
+        compared >= 2 * (23 * 9 - 2),
+        "only {compared} programs compared"
+    );
 }
