@@ -173,60 +173,29 @@ fn nb_of_the_urdf_robots_is_the_rank_of_an_independent_regressor() {
         let (p, n) = (model.p(), model.n());
         let mut rng = Rng::new(0x0bad ^ n as u64);
         let states: Vec<_> = (0..40).map(|_| state(&mut rng, n)).collect();
-        // Unit bodies: the six inertia entries, a unit mass at a unit offset less the unit
-        // mass (the first moments, with I_C = −(|c|² 1 − c cᵀ) so that I_O = 0), the mass.
-        let zero = [[0.0; 3]; 3];
-        let unit = |i: usize, body: Body, x: &(Vec<f64>, Vec<f64>, Vec<f64>)| {
+        let unit = |i: usize,
+                    (mass, com, inertia): (f64, [f64; 3], [[f64; 3]; 3]),
+                    x: &(Vec<f64>, Vec<f64>, Vec<f64>)| {
+            let body = Body { mass, com, inertia };
             model
                 .with_only_body(i, body)
                 .inverse_dynamics(&x.0, &x.1, &x.2)[p..]
                 .to_vec()
         };
+        let bodies = common::rnea::unit_bodies();
         let mut stacked: Vec<Vec<f64>> = Vec::new();
         for x in &states {
             let mut columns: Vec<Vec<f64>> = Vec::new();
             for i in p..n {
-                let mass = unit(
-                    i,
-                    Body {
-                        mass: 1.0,
-                        com: [0.0; 3],
-                        inertia: zero,
-                    },
-                    x,
-                );
-                for (a, b) in [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)] {
-                    let mut e = zero;
-                    (e[a][b], e[b][a]) = (1.0, 1.0);
-                    columns.push(unit(
-                        i,
-                        Body {
-                            mass: 0.0,
-                            com: [0.0; 3],
-                            inertia: e,
-                        },
-                        x,
-                    ));
+                let mass = unit(i, bodies[9].0, x);
+                for &(body, less_unit_mass) in &bodies {
+                    let with = unit(i, body, x);
+                    columns.push(if less_unit_mass {
+                        with.iter().zip(&mass).map(|(a, b)| a - b).collect()
+                    } else {
+                        with
+                    });
                 }
-                for axis in 0..3 {
-                    let mut com = [0.0; 3];
-                    com[axis] = 1.0;
-                    let mut i_c = zero;
-                    for d in (0..3).filter(|&d| d != axis) {
-                        i_c[d][d] = -1.0;
-                    }
-                    let with = unit(
-                        i,
-                        Body {
-                            mass: 1.0,
-                            com,
-                            inertia: i_c,
-                        },
-                        x,
-                    );
-                    columns.push(with.iter().zip(&mass).map(|(a, b)| a - b).collect());
-                }
-                columns.push(mass);
             }
             for r in 0..n - p {
                 stacked.push(columns.iter().map(|c| c[r]).collect());

@@ -114,21 +114,10 @@ fn congruence<S: Scalar>(p: &[Vec<i64>], h: &[Vec<S>]) -> Vec<Vec<S>> {
         .map(|j| from_relative(p, &h.iter().map(|row| row[j].clone()).collect::<Vec<_>>()))
         .collect();
     // cols[j][k] = (Pᵀ H)[k][j]; now multiply by P on the right.
-    (0..n)
-        .map(|k| {
-            let row: Vec<S> = (0..n).map(|j| cols[j][k].clone()).collect();
-            (0..n)
-                .map(|m| {
-                    (0..n).fold(S::zero(), |acc, j| match p[j][m] {
-                        0 => acc,
-                        1 => acc.add(&row[j]),
-                        -1 => acc.sub(&row[j]),
-                        w => acc.add(&int::<S>(w).mul(&row[j])),
-                    })
-                })
-                .collect()
-        })
-        .collect()
+    let rows: Vec<Vec<S>> = (0..n)
+        .map(|k| (0..n).map(|j| cols[j][k].clone()).collect())
+        .collect();
+    times_p(p, &rows)
 }
 
 fn gravity<S: Scalar>(robot: &Robot) -> [S; 3] {
@@ -248,23 +237,10 @@ pub fn outputs<S: Scalar>(robot: &Robot, f: &Function, state: &State<S>) -> Opti
     })
 }
 
-/// `J P`: a Jacobian's relative-coordinate columns combined into the description's.
-fn times_p<S: Scalar>(p: &[Vec<i64>], j: &[Vec<S>]) -> Vec<Vec<S>> {
-    let n = p.len();
-    j.iter()
-        .map(|row| {
-            (0..n)
-                .map(|k| {
-                    (0..n).fold(S::zero(), |acc, i| match p[i][k] {
-                        0 => acc,
-                        1 => acc.add(&row[i]),
-                        -1 => acc.sub(&row[i]),
-                        w => acc.add(&int::<S>(w).mul(&row[i])),
-                    })
-                })
-                .collect()
-        })
-        .collect()
+/// `X P`: a matrix's relative-coordinate columns combined into the description's; each row
+/// is `Pᵀ` of the row, as for a force.
+fn times_p<S: Scalar>(p: &[Vec<i64>], x: &[Vec<S>]) -> Vec<Vec<S>> {
+    x.iter().map(|row| from_relative(p, row)).collect()
 }
 
 fn constant_input<S: Scalar>(j: &JointInput<S>) -> JointInput<Dual<S>> {

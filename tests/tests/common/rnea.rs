@@ -84,6 +84,35 @@ struct Joint {
     inertia: M3,
 }
 
+/// The unit bodies of the ten standard parameters (XX, XY, XZ, YY, YZ, ZZ about the frame's
+/// origin, MX, MY, MZ, M), each as (mass, centre of mass, inertia about it) and whether the
+/// unit mass's torques are to be subtracted: an inertia entry is a massless body with that
+/// entry; a first moment a unit mass at a unit offset with `I_C = −(|c|² 1 − c cᵀ)` (so that
+/// `I_O = 0`), less the unit mass; M the unit point mass. Newton–Euler is linear in (m, m·c,
+/// I_O), so each body's torques are its parameter's regressor column.
+pub fn unit_bodies() -> [((f64, V3, M3), bool); 10] {
+    let zero = [[0.0; 3]; 3];
+    core::array::from_fn(|k| match k {
+        0..=5 => {
+            let (a, b) = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)][k];
+            let mut e = zero;
+            (e[a][b], e[b][a]) = (1.0, 1.0);
+            ((0.0, [0.0; 3], e), false)
+        }
+        6..=8 => {
+            let axis = k - 6;
+            let mut c = [0.0; 3];
+            c[axis] = 1.0;
+            let mut i_c = zero;
+            for d in (0..3).filter(|&d| d != axis) {
+                i_c[d][d] = -1.0;
+            }
+            ((1.0, c, i_c), true)
+        }
+        _ => ((1.0, [0.0; 3], zero), false),
+    })
+}
+
 /// A description's parameters in f64.
 #[derive(Clone)]
 pub struct Params {
@@ -184,29 +213,18 @@ impl Params {
         qd: &[f64],
         qdd: &[f64],
     ) -> Vec<f64> {
-        let torque = |alone: Self| alone.inverse_dynamics(q, qd, qdd, 1.0)[self.p..].to_vec();
-        let zero = [[0.0; 3]; 3];
-        let unit_mass = || torque(self.with_only_body(link, 1.0, [0.0; 3], zero));
-        match k {
-            0..=5 => {
-                let (a, b) = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)][k];
-                let mut e = zero;
-                (e[a][b], e[b][a]) = (1.0, 1.0);
-                torque(self.with_only_body(link, 0.0, [0.0; 3], e))
-            }
-            6..=8 => {
-                let axis = k - 6;
-                let mut c = [0.0; 3];
-                c[axis] = 1.0;
-                let mut i_c = zero;
-                for d in (0..3).filter(|&d| d != axis) {
-                    i_c[d][d] = -1.0;
-                }
-                let with = torque(self.with_only_body(link, 1.0, c, i_c));
-                with.iter().zip(unit_mass()).map(|(a, b)| a - b).collect()
-            }
-            _ => unit_mass(),
+        let torque = |(mass, com, inertia): (f64, V3, M3)| {
+            self.with_only_body(link, mass, com, inertia)
+                .inverse_dynamics(q, qd, qdd, 1.0)[self.p..]
+                .to_vec()
+        };
+        let (body, less_unit_mass) = unit_bodies()[k];
+        let with = torque(body);
+        if !less_unit_mass {
+            return with;
         }
+        let mass = torque(unit_bodies()[9].0);
+        with.iter().zip(mass).map(|(a, b)| a - b).collect()
     }
 
     /// The description's standard parameters of the body on `link`, in the order of
