@@ -190,6 +190,11 @@ pub struct Combined<
     /// The platform velocity reference q̇_pc, integrated from the commanded platform
     /// acceleration.
     pub platform_velocity: S::PlatformCommand,
+    /// The inertial parameters the model is built with at each step
+    /// ([`Model::with_parameters`]): `None` (what [`Combined::new`] sets) for the description's,
+    /// `Some` for identified ones in a model generated with runtime parameters. They apply from
+    /// the next step on.
+    pub parameters: Option<S::Parameters>,
     pub(crate) latch: Latch<N, M>,
     model: core::marker::PhantomData<fn() -> S>,
 }
@@ -215,6 +220,7 @@ impl<S: Model<N, P, M, T>, const N: usize, const P: usize, const M: usize, const
         f.debug_struct("Combined")
             .field("config", &self.config)
             .field("platform_velocity", &self.platform_velocity)
+            .field("parameters", &self.parameters)
             .field("latch", &self.latch)
             .finish()
     }
@@ -226,6 +232,7 @@ impl<S: Model<N, P, M, T>, const N: usize, const P: usize, const M: usize, const
     fn eq(&self, other: &Self) -> bool {
         self.config == other.config
             && self.platform_velocity == other.platform_velocity
+            && self.parameters == other.parameters
             && self.latch == other.latch
     }
 }
@@ -241,8 +248,17 @@ where
         Self {
             config,
             platform_velocity,
+            parameters: None,
             latch: Latch::new(),
             model: core::marker::PhantomData,
+        }
+    }
+
+    /// The model at `q` with this controller's [`Combined::parameters`].
+    pub(crate) fn model_at(&self, q: &[f64; N]) -> S {
+        match &self.parameters {
+            Some(parameters) => S::with_parameters(q, parameters),
+            None => S::new(q),
         }
     }
 
@@ -313,7 +329,7 @@ where
         if let Some(hold) = self.hold_if_faulted(q, qd, dt) {
             return hold;
         }
-        let model = S::new(q);
+        let model = self.model_at(q);
         let law = resolve(&self.config, &model, qd, reference, null);
         let mut status = law.inv.status;
         let limits = &self.config.limits;

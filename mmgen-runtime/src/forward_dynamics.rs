@@ -105,16 +105,30 @@ where
     solve_inertia(&model.h_m(), &rhs)
 }
 
+/// The emitted `State` at `q`: `new`, or `with_parameters` for a model with runtime parameters.
+/// Not a public interface.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __state_at {
+    ($state:ident, $q:ident) => {
+        $state::new($q)
+    };
+    ($state:ident, $q:ident, $parameters:ident: $type:ident) => {
+        $state::with_parameters($q, $parameters)
+    };
+}
+
 /// The forward dynamics of an emitted crate, the same for every robot: the free functions
 /// `forward_dynamics(q, qd, tau)` and `arm_acceleration(q, qd, qdd_platform, tau_arm)`, each
-/// building the state at `q`, and the `State` methods of the same names, each delegating to
+/// building the state at `q` (with `parameters = <type>`, a model with runtime parameters,
+/// they take `parameters: &<type>` last and build it with them), and the `State` methods of the same names, each delegating to
 /// this module's generic function. `$state` is the emitted `State`, which the items' docs link
 /// to by that name. Not a public interface: emitted code reaches it as
 /// `mmgen_runtime::__private::impl_forward_dynamics!`.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __impl_forward_dynamics {
-    ($state:ident, $n:ident, $p:ident, $m:ident) => {
+    ($state:ident, $n:ident, $p:ident, $m:ident $(, parameters = $params:ident)?) => {
         /// Joint accelerations `q̈` (2.6), N entries, under the generalised forces `tau` at the
         /// joint coordinates `q` moving with `qd`: `H q̈ = τ − C q̇ − g` solved by the Cholesky
         /// factorisation of `H` in [`mmgen_runtime::forward_dynamics`], which says what happens
@@ -127,8 +141,13 @@ macro_rules! __impl_forward_dynamics {
         /// once and call [`State::forward_dynamics`].
         #[must_use]
         #[inline]
-        pub fn forward_dynamics(q: &[f64; $n], qd: &[f64; $n], tau: &[f64; $n]) -> [f64; $n] {
-            $state::new(q).forward_dynamics(qd, tau)
+        pub fn forward_dynamics(
+            q: &[f64; $n],
+            qd: &[f64; $n],
+            tau: &[f64; $n]
+            $(, parameters: &$params)?
+        ) -> [f64; $n] {
+            $crate::__state_at!($state, q $(, parameters: $params)?).forward_dynamics(qd, tau)
         }
 
         /// Arm accelerations `q̈_m` (2.24), M entries, under the arm torques `tau_arm` (M
@@ -150,9 +169,11 @@ macro_rules! __impl_forward_dynamics {
             q: &[f64; $n],
             qd: &[f64; $n],
             qdd_platform: &[f64; $p],
-            tau_arm: &[f64; $m],
+            tau_arm: &[f64; $m]
+            $(, parameters: &$params)?
         ) -> [f64; $m] {
-            $state::new(q).arm_acceleration(qd, qdd_platform, tau_arm)
+            $crate::__state_at!($state, q $(, parameters: $params)?)
+                .arm_acceleration(qd, qdd_platform, tau_arm)
         }
 
         impl $state {

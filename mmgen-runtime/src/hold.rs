@@ -343,7 +343,7 @@ where
 
     /// Fixes what the hold applies: `g_m` and `k_d H_m` at `posture`.
     fn hold_at(&mut self, posture: &[f64; N]) {
-        let model = S::new(posture);
+        let model = self.model_at(posture);
         // g_m (2.10): the reduced model's arm torques (2.24) at rest.
         // A payload's weight is compensated too, unless the payload itself is not finite (the
         // fault may be its doing): then the robot's own gravity is.
@@ -407,7 +407,8 @@ where
         Command {
             platform_velocity: self.platform_velocity,
             // In the body frame of the hold posture, the last that measured well.
-            platform_velocity_body: S::new(&self.latch.posture)
+            platform_velocity_body: self
+                .model_at(&self.latch.posture)
                 .platform_body_velocity(&self.platform_velocity),
             arm_torque,
             acceleration: [0.0; N],

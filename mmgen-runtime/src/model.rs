@@ -46,8 +46,23 @@ pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>:
         *world
     }
 
-    /// The model at joint coordinates `q` (rad or m), with its trigonometry computed once.
+    /// The inertial parameters the dynamics take at run time: `()` for a model specialised to
+    /// its description's numbers (the default form), the emitted `Parameters` (the base
+    /// parameters β) for one generated with `[model] parameters = "runtime"`. Its `Default` is
+    /// the description's values.
+    type Parameters: Copy + Default + core::fmt::Debug + PartialEq;
+
+    /// The model at joint coordinates `q` (rad or m), with its trigonometry computed once, and
+    /// the description's inertial parameters.
     fn new(q: &[f64; N]) -> Self;
+
+    /// The model at `q` with the inertial parameters `parameters`. The default, for a model
+    /// without runtime parameters (`Parameters = ()`), is [`Model::new`].
+    #[inline]
+    fn with_parameters(q: &[f64; N], parameters: &Self::Parameters) -> Self {
+        let _ = parameters;
+        Self::new(q)
+    }
 
     /// The joint coordinates the model was built at.
     fn q(&self) -> &[f64; N];
@@ -144,6 +159,18 @@ pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>:
     const TORQUE_LIMITS: [f64; N] = [f64::INFINITY; N];
 }
 
+/// `Model::Parameters` of an emitted crate: `()`, or the type named. Not a public interface.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __parameters_type {
+    () => {
+        ()
+    };
+    ($type:ident) => {
+        $type
+    };
+}
+
 /// `impl Model for State` of an emitted crate: the same delegation for every robot. Each method
 /// is the emitted (inherent) function of the same name; the pose is the crate's `task_pose`
 /// (of its `TaskPose` type alias), the weight law's reach the tool point less the arm base (`POINT`
@@ -151,18 +178,27 @@ pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>:
 /// `[f64; P]`, at the rate `q̈_p`. The optional `limits = <module>` names the module holding
 /// the crate's `LOWER_LIMITS`, `UPPER_LIMITS`, `VELOCITY_LIMITS`, `ACCELERATION_LIMITS` and
 /// `TORQUE_LIMITS` for
-/// the trait's constants; without it they keep their defaults (no limits). Not a public
+/// the trait's constants; without it they keep their defaults (no limits). The optional
+/// `parameters = <type>` names the crate's `Parameters` (runtime parameters). Not a public
 /// interface: emitted code reaches it as
 /// `mmgen_runtime::__private::impl_model!`.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __impl_model {
-    ($state:ident, $n:ident, $p:ident, $m:ident, $t:ident, $point:ident, $pose:ident $(, limits = $($limits:ident)::+)?) => {
+    ($state:ident, $n:ident, $p:ident, $m:ident, $t:ident, $point:ident, $pose:ident $(, limits = $($limits:ident)::+)? $(, parameters = $params:ident)?) => {
         /// The controller's view of the model (`mmgen_runtime::Model`): every method is the
         /// emitted function of the same name.
         impl $crate::Model<$n, $p, $m, $t> for $state {
             type Pose = $pose;
             type PlatformCommand = [f64; $p];
+            type Parameters = $crate::__parameters_type!($($params)?);
+
+            $(
+                #[inline]
+                fn with_parameters(q: &[f64; $n], parameters: &$params) -> Self {
+                    $state::with_parameters(q, parameters)
+                }
+            )?
 
             $(
                 const LOWER_LIMITS: [f64; $n] = $($limits::)+LOWER_LIMITS;

@@ -88,6 +88,7 @@ pub(crate) struct CartArm {
 impl Model<3, 1, 2, 2> for CartArm {
     type Pose = [f64; 2];
     type PlatformCommand = [f64; 1];
+    type Parameters = ();
 
     // Wide enough for every random state the other tests draw (|q| ≤ 10, |q̇| ≤ 20 within
     // twice the speed limits), and different per joint and side, so that a test of the safe

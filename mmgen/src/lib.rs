@@ -36,8 +36,8 @@ mod sym;
 pub use robot::{
     AngleConvention, ConstAngle, ConstantAngle, Controller, Dh, DhConvention, Diagnostic,
     Diagnostics, Exact, ExprError, Frame, Friction, Geometry, Inertia, Joint, JointKind, Limits,
-    Link, LoadError, Obstacles, Platform, QuarterTurns, Robot, Rounding, Task, TaskKind, WeightLaw,
-    parse_expression,
+    Link, LoadError, Obstacles, ParameterForm, Platform, QuarterTurns, Robot, Rounding, Task,
+    TaskKind, WeightLaw, parse_expression,
 };
 
 // URDF files, read exactly and located, and the chain root → tip; not yet a description.

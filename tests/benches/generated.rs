@@ -434,3 +434,85 @@ mod trig {
         });
     }
 }
+
+/// The runtime-parameter form (`xr4000_arm4_runtime`, the same robot with β an argument)
+/// beside the specialised functions above, at the description's values hidden from the
+/// optimiser (`black_box`), so that nothing folds back into constants.
+mod runtime_parameters {
+    use super::*;
+    use xr4000_arm4_runtime as r;
+
+    fn parameters() -> r::Parameters {
+        black_box(r::Parameters::DESCRIPTION)
+    }
+
+    #[divan::bench]
+    fn arm_torque(b: Bencher) {
+        let (s, p) = (states(), parameters());
+        let mut i = 0;
+        b.bench_local(|| {
+            i = (i + 1) & (STATES - 1);
+            r::arm_torque(
+                black_box(&s[i].0),
+                black_box(&s[i].1),
+                black_box(&s[i].2),
+                black_box(&p),
+            )
+        });
+    }
+
+    #[divan::bench]
+    fn mass_matrix(b: Bencher) {
+        let (s, p) = (states(), parameters());
+        let mut i = 0;
+        b.bench_local(|| {
+            i = (i + 1) & (STATES - 1);
+            r::mass_matrix(black_box(&s[i].0), black_box(&p))
+        });
+    }
+
+    #[divan::bench]
+    fn h_m(b: Bencher) {
+        let (s, p) = (states(), parameters());
+        let mut i = 0;
+        b.bench_local(|| {
+            i = (i + 1) & (STATES - 1);
+            r::h_m(black_box(&s[i].0), black_box(&p))
+        });
+    }
+
+    #[divan::bench]
+    fn specialised_h_m(b: Bencher) {
+        let s = states();
+        let mut i = 0;
+        b.bench_local(|| {
+            i = (i + 1) & (STATES - 1);
+            g::h_m(black_box(&s[i].0))
+        });
+    }
+
+    #[divan::bench]
+    fn combined_step(b: Bencher) {
+        let s = states();
+        let mut controller = r::Combined::new(r::CONFIG, [0.0; r::P]);
+        controller.parameters = Some(parameters());
+        let mut i = 0;
+        b.bench_local(|| {
+            i = (i + 1) & (STATES - 1);
+            let q = &s[i].0;
+            let x = r::forward_kinematics(q);
+            let reference = r::Reference {
+                r: [x[0] + 0.01, x[1] - 0.01],
+                rd: [0.1, 0.0],
+                rdd: [0.0; 2],
+            };
+            controller.step(
+                black_box(q),
+                black_box(&s[i].1),
+                black_box(&reference),
+                None,
+                0.002,
+            )
+        });
+    }
+}

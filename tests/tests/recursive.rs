@@ -31,7 +31,8 @@ fn recursive_path_equals_the_lagrange_model_exactly() {
 /// function's, computing its own trigonometry by the addition formulas, and the `State`
 /// method's, on loaded basis functions), whichever lowering produced them, evaluated
 /// instruction by instruction in exact arithmetic, equal the Lagrange model's canonical outputs
-/// term for term; and the program of `State::new` computes every basis function the methods
+/// term for term (a model with runtime parameters at the description's exact base parameters,
+/// which it must then equal; other values are checked in `runtime_parameters.rs`); and the program of `State::new` computes every basis function the methods
 /// load. (What emission does after — constants rounded to `f64`, products fused into
 /// multiply-adds — the numeric tests check, to 1e-12.)
 ///
@@ -46,6 +47,8 @@ fn every_emitted_program_equals_the_lagrange_model_exactly() {
     let mut compared = 0;
     for (name, robot) in common::robots() {
         let derived = Derived::new(&robot);
+        // A model with runtime parameters at the description's exact base parameters.
+        let beta = derived.base.values(&robot);
         let mut bases = std::collections::BTreeSet::new();
         for f in functions(&robot, &derived) {
             let programs = mmgen::codegen::programs(&f, &robot);
@@ -58,7 +61,7 @@ fn every_emitted_program_equals_the_lagrange_model_exactly() {
                 continue;
             }
             for (receiver, program) in [("free", &programs.free), ("State", &programs.state)] {
-                let exprs = program.to_exprs();
+                let exprs = program.to_exprs_at(&beta);
                 assert_eq!(exprs.len(), f.outputs.len(), "{name} {}", f.name());
                 for (k, (a, b)) in exprs.iter().zip(&f.outputs).enumerate() {
                     assert_eq!(

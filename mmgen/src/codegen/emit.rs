@@ -114,22 +114,30 @@ fn destructure(prefix: &str, source: TokenStream, used: &[bool]) -> TokenStream 
 /// the number of multiply-adds among the statements (`mul_add!`, which the module imports
 /// from the runtime where that number is not zero: [`mul_add_import`]).
 /// Parameters the program does not read are discarded with `let _ = …;` so that no warning
-/// fires; `args` names the parameters besides `q`.
+/// fires; `args` names the parameters besides `q`, and `nb` the base parameters the function
+/// takes (`parameters: &Parameters`, or the state's; 0 when it takes none).
 pub fn lowered(
     program: &Program,
     n: usize,
     angles: &[f64],
     receiver: Receiver,
     args: Args,
+    nb: usize,
 ) -> Result<(TokenStream, Vec<TokenStream>, usize), NonFinite> {
     let live = program.reachable(0..program.outputs.len());
     let mut used = [[false; MAX_JOINTS]; 3];
+    let mut beta = vec![false; nb];
     let mut trig = [[false; 2]; MAX_JOINTS];
     for (instr, _) in program.instrs.iter().zip(&live).filter(|(_, l)| **l) {
         match *instr {
             Instr::Input(Var::Q(i)) => used[0][i] = true,
             Instr::Input(Var::Qd(i)) => used[1][i] = true,
             Instr::Input(Var::Qdd(i)) => used[2][i] = true,
+            Instr::Parameter(k) => {
+                if let Some(b) = beta.get_mut(k) {
+                    *b = true;
+                }
+            }
             Instr::Cos(i) => {
                 trig[i][1] = true;
                 used[0][i] = true;
@@ -157,6 +165,15 @@ pub fn lowered(
             let name = format_ident!("{}", prefix);
             stmts.extend(quote!(let _ = #name;));
         }
+    }
+    if beta.iter().any(|&b| b) {
+        let source = match receiver {
+            Receiver::Free => quote!(parameters.base),
+            Receiver::State => quote!(self.parameters.base),
+        };
+        stmts.extend(destructure("beta", source, &beta));
+    } else if nb > 0 && receiver == Receiver::Free {
+        stmts.extend(quote!(let _ = parameters;));
     }
     // Every angle's sine and cosine in one call of the runtime's batch (its vectorised kernel
     // on a target with AVX).
@@ -226,6 +243,10 @@ pub fn lowered(
         let tokens = match *instr {
             Instr::Input(v) => {
                 let name = ident(&var_name(v));
+                quote!(#name)
+            }
+            Instr::Parameter(k) => {
+                let name = format_ident!("beta{}", k + 1);
                 quote!(#name)
             }
             Instr::Const(ref c) => literal(c.to_f64())?,
@@ -372,6 +393,16 @@ pub fn extra_params(args: Args) -> TokenStream {
     }
 }
 
+/// The number of base parameters `f` takes: NB for a dynamics function with runtime
+/// parameters, else 0.
+fn base_count(f: &Function) -> usize {
+    if f.takes_parameters() {
+        f.parameters.len()
+    } else {
+        0
+    }
+}
+
 /// The mode each receiver lowers with.
 pub fn mode(receiver: Receiver) -> TrigMode {
     match receiver {
@@ -494,6 +525,8 @@ pub fn programs(f: &Function, robot: &crate::robot::Robot) -> Programs {
         c.mul + c.add + c.neg
     };
     let pick = |mode: TrigMode| match crate::recursive::program(robot, f, mode) {
+        // The base parameters are inputs of the recursive program only.
+        Some(recursive) if f.takes_parameters() => recursive,
         Some(recursive) if widest > 4 * total(&recursive) => recursive,
         Some(recursive) => {
             let canonical = lower_with(&outputs, mode);
@@ -526,12 +559,18 @@ pub fn emit_function(
     let name = format_ident!("{}", f.name());
     let ret = return_type(f);
     let params = extra_params(f.args);
+    let nb = base_count(f);
+    let free_params = if nb > 0 {
+        quote!(#params, parameters: &Parameters)
+    } else {
+        params.clone()
+    };
     let doc = doc_attrs(&f.doc);
     let (free_stmts, free_out, free_fused) =
-        lowered(&free_program, n, angles, Receiver::Free, f.args)?;
+        lowered(&free_program, n, angles, Receiver::Free, f.args, nb)?;
     let free_result = result(f, &free_out);
     let (state_stmts, state_out, state_fused) =
-        lowered(&state_program, n, angles, Receiver::State, f.args)?;
+        lowered(&state_program, n, angles, Receiver::State, f.args, nb)?;
     let state_result = result(f, &state_out);
     let see = format!(
         " Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::{}`].",
@@ -543,7 +582,7 @@ pub fn emit_function(
         #[doc = #see]
         #[must_use]
         #[inline]
-        pub fn #name(q: &[f64; N] #params) -> #ret {
+        pub fn #name(q: &[f64; N] #free_params) -> #ret {
             #free_stmts
             #free_result
         }
@@ -587,7 +626,7 @@ mod tests {
             instrs,
             outputs: outputs.into_iter().map(Some).collect(),
         };
-        let (stmts, _, fused) = lowered(&program, 3, &[], Receiver::Free, Args::QQdQdd).unwrap();
+        let (stmts, _, fused) = lowered(&program, 3, &[], Receiver::Free, Args::QQdQdd, 0).unwrap();
         (stmts.to_string(), fused)
     }
 

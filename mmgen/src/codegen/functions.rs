@@ -9,7 +9,7 @@ use crate::identification::{
 use crate::kinematics::{
     Coordinates, Kinematics, Span, Task, jacobian_of, time_derivative, velocity_product,
 };
-use crate::robot::{Robot, TaskKind};
+use crate::robot::{ParameterForm, Robot, TaskKind};
 use crate::sym::{Expr, Var};
 
 /// The arguments a function takes besides the state (q).
@@ -182,6 +182,25 @@ impl FunctionId {
         }
     }
 
+    /// A function of the inertial parameters: it takes them as an argument (the emitted
+    /// `Parameters`) in a model generated with runtime parameters.
+    pub fn is_dynamics(self) -> bool {
+        use FunctionId::*;
+        matches!(
+            self,
+            HPm | HM
+                | CPmm
+                | CPmmQd
+                | GM
+                | ArmTorque
+                | MassMatrix
+                | MassMatrixDot
+                | CoriolisQd
+                | Gravity
+                | InverseDynamics
+        )
+    }
+
     /// The emitted module it lives in.
     pub fn module(self) -> Module {
         use FunctionId::*;
@@ -215,7 +234,10 @@ pub struct Function {
     /// How the result is assembled from the outputs when they are not the result itself.
     pub compose: Option<Compose>,
     /// For a regressor, the standard parameter each output column is the regressor of (its
-    /// body's joint and which); empty for the other functions.
+    /// body's joint and which); for a dynamics function of a model with runtime parameters,
+    /// the standard parameter each base parameter of its `Parameters` argument stands in for
+    /// (the base set's kept ones, in β's order); empty for the other functions, which take no
+    /// parameters.
     pub parameters: Vec<StandardId>,
 }
 
@@ -236,6 +258,12 @@ impl Function {
     /// The function's name in the emitted crate.
     pub fn name(&self) -> &'static str {
         self.id.name()
+    }
+
+    /// `true` when the function takes the base parameters as an argument (see
+    /// [`Function::parameters`]).
+    pub fn takes_parameters(&self) -> bool {
+        self.id.is_dynamics() && !self.parameters.is_empty()
     }
 
     /// `true` when every output is identically zero.
@@ -514,6 +542,11 @@ pub fn functions(robot: &Robot, d: &Derived) -> Vec<Function> {
         .collect();
     all.extend(dynamics(robot, d));
     all.extend(identification(robot, d));
+    if robot.parameters == ParameterForm::Runtime {
+        for f in all.iter_mut().filter(|f| f.id.is_dynamics()) {
+            f.parameters = d.base.kept();
+        }
+    }
     all
 }
 

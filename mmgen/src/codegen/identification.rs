@@ -5,7 +5,7 @@ use quote::quote;
 
 use super::Derived;
 use super::emit::{NonFinite, literal};
-use crate::robot::Robot;
+use crate::robot::{ParameterForm, Robot};
 use crate::sym::Point;
 
 /// `BASE_PARAMETERS`, documented formula by formula.
@@ -71,8 +71,53 @@ pub(super) fn identification_items(
             names.join(", ")
         ));
     }
+    let parameters = if robot.parameters == ParameterForm::Runtime {
+        parameters_struct()
+    } else {
+        TokenStream::new()
+    };
     Ok(quote! {
         #(#[doc = #doc])*
         pub const BASE_PARAMETERS: [f64; NB] = [#(#values),*];
+
+        #parameters
     })
+}
+
+/// `Parameters`, the argument of every dynamics function of a model generated with runtime
+/// parameters.
+fn parameters_struct() -> TokenStream {
+    quote! {
+        /// The base parameters β the dynamics take at run time (the description's
+        /// `[model] parameters = "runtime"`): every function of H, C and g takes them, as
+        /// `parameters: &Parameters` or from the [`State`](super::State) (built by
+        /// [`State::with_parameters`](super::State::with_parameters)), and stays
+        /// straight-line code, so identified values apply without regenerating.
+        ///
+        /// The arm rows are exact for any β: `arm_torque(q, q̇, q̈, β) = base_regressor(q, q̇,
+        /// q̈) · β`, and so are H's arm rows and columns, C q̇'s and g's. The platform's rows
+        /// and H's platform block `H_pp` keep the description's values: the arm's drives do
+        /// not measure them (the platform is velocity-controlled), so they are not
+        /// identifiable from the arm torques. With [`Parameters::DESCRIPTION`] every function
+        /// equals the specialised model's.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Parameters {
+            /// β, in the order and units of [`BASE_PARAMETERS`].
+            pub base: [f64; NB],
+        }
+
+        impl Parameters {
+            /// The description's values, [`BASE_PARAMETERS`].
+            pub const DESCRIPTION: Parameters = Parameters {
+                base: BASE_PARAMETERS,
+            };
+        }
+
+        impl Default for Parameters {
+            /// [`Parameters::DESCRIPTION`].
+            fn default() -> Self {
+                Self::DESCRIPTION
+            }
+        }
+    }
 }

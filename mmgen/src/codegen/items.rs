@@ -47,7 +47,11 @@ fn function_module(
     dims.dedup();
     let mut consts: Vec<&str> = dims.iter().filter_map(|d| d.constant()).collect();
     consts.sort_unstable();
-    let consts = consts.iter().map(|c| format_ident!("{}", c));
+    let mut consts: Vec<proc_macro2::Ident> =
+        consts.iter().map(|c| format_ident!("{}", c)).collect();
+    if module != Module::Identification && members.iter().any(|(f, _)| f.takes_parameters()) {
+        consts.insert(0, format_ident!("Parameters"));
+    }
     let mul_add = super::emit::mul_add_import(
         members
             .iter()

@@ -7,9 +7,16 @@
 use proc_macro2::TokenStream;
 use quote::quote;
 
-/// The free functions and `State` methods, expanded by the runtime's macro.
-pub(super) fn solve_items() -> TokenStream {
-    quote! {
-        ::mmgen_runtime::__private::impl_forward_dynamics!(State, N, P, M);
+/// The free functions and `State` methods, expanded by the runtime's macro; with runtime
+/// parameters, the free functions take them (`parameters: &Parameters`).
+pub(super) fn solve_items(runtime: bool) -> TokenStream {
+    if runtime {
+        quote! {
+            ::mmgen_runtime::__private::impl_forward_dynamics!(State, N, P, M, parameters = Parameters);
+        }
+    } else {
+        quote! {
+            ::mmgen_runtime::__private::impl_forward_dynamics!(State, N, P, M);
+        }
     }
 }

@@ -6,7 +6,7 @@ use quote::quote;
 
 use super::emit::{NonFinite, Receiver, lowered};
 use super::functions::Args;
-use crate::robot::Robot;
+use crate::robot::{ParameterForm, Robot};
 use crate::sym::Expr;
 use crate::sym::lower::{Basis, TrigMode, lower_with};
 
@@ -21,6 +21,7 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
         &robot.constant_angle_values(),
         Receiver::Free,
         Args::Q,
+        0,
     )?;
     let mul_add = super::emit::mul_add_import(fused > 0);
     let names: Vec<Ident> = bases
@@ -39,8 +40,55 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
             quote!(#name: #value)
         }
     });
-    let model = model_impl();
-    let solve = super::solve::solve_items();
+    let runtime = robot.parameters == ParameterForm::Runtime;
+    let model = model_impl(runtime);
+    // With runtime parameters, the state carries them for its methods.
+    let (parameters_import, parameters_field, constructors) = if runtime {
+        (
+            quote!(
+                use super::Parameters;
+            ),
+            quote! {
+                pub(super) parameters: Parameters,
+            },
+            quote! {
+                /// Computes the state at the joint coordinates `q` (rad or m), with the
+                /// description's base parameters ([`Parameters::DESCRIPTION`]).
+                #[must_use]
+                pub fn new(q: &[f64; N]) -> Self {
+                    Self::with_parameters(q, &Parameters::DESCRIPTION)
+                }
+
+                /// Computes the state at the joint coordinates `q` (rad or m), with the base
+                /// parameters `parameters` for every dynamics method.
+                #[must_use]
+                pub fn with_parameters(q: &[f64; N], parameters: &Parameters) -> Self {
+                    #stmts
+                    Self { q: *q, parameters: *parameters, #(#fields),* }
+                }
+
+                /// The base parameters the dynamics methods use.
+                #[must_use]
+                pub fn parameters(&self) -> &Parameters {
+                    &self.parameters
+                }
+            },
+        )
+    } else {
+        (
+            TokenStream::new(),
+            TokenStream::new(),
+            quote! {
+                /// Computes the state at the joint coordinates `q` (rad or m).
+                #[must_use]
+                pub fn new(q: &[f64; N]) -> Self {
+                    #stmts
+                    Self { q: *q, #(#fields),* }
+                }
+            },
+        )
+    };
+    let solve = super::solve::solve_items(robot.parameters == ParameterForm::Runtime);
     let body = super::platform::body_velocity_items(robot);
     Ok(quote! {
         //! The precomputed state every function can share, the controller's view of it, and the
@@ -49,6 +97,7 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
         #![allow(clippy::approx_constant)]
 
         use super::{M, N, P, POINT, TASK, TaskPose};
+        #parameters_import
         #mul_add
 
         /// The joint coordinates with the sine and cosine of every angle combination the
@@ -59,6 +108,7 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub struct State {
             pub(super) q: [f64; N],
+            #parameters_field
             #(
                 #[doc = #field_docs]
                 pub(super) #names: f64,
@@ -66,12 +116,7 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
         }
 
         impl State {
-            /// Computes the state at the joint coordinates `q` (rad or m).
-            #[must_use]
-            pub fn new(q: &[f64; N]) -> Self {
-                #stmts
-                Self { q: *q, #(#fields),* }
-            }
+            #constructors
 
             /// The joint coordinates this state was built from.
             #[must_use]
@@ -93,9 +138,15 @@ pub(super) fn state_module(robot: &Robot, bases: &[Basis]) -> Result<TokenStream
 /// `task_pose`, its error the pose type's, the weight law's reach the tool point less the arm
 /// base, and the platform is commanded in its joint coordinates. The trait's limit constants
 /// are the `controller` module's (the safe hold checks measurements against them).
-fn model_impl() -> TokenStream {
-    quote! {
-        ::mmgen_runtime::__private::impl_model!(State, N, P, M, TASK, POINT, TaskPose, limits = super::controller);
+fn model_impl(runtime: bool) -> TokenStream {
+    if runtime {
+        quote! {
+            ::mmgen_runtime::__private::impl_model!(State, N, P, M, TASK, POINT, TaskPose, limits = super::controller, parameters = Parameters);
+        }
+    } else {
+        quote! {
+            ::mmgen_runtime::__private::impl_model!(State, N, P, M, TASK, POINT, TaskPose, limits = super::controller);
+        }
     }
 }
 

@@ -95,17 +95,135 @@ pub struct Link<S> {
     /// For a revolute joint, the link origin relative to the axis point, in the link frame:
     /// `after_rᵀ after_t` (constant).
     pub offset: V3<S>,
-    /// Mass.
-    pub mass: S,
-    /// Centre of mass, link frame.
-    pub com: V3<S>,
-    /// Inertia about the centre of mass, link axes.
-    pub inertia: M3<S>,
+    /// Its body.
+    pub body: Body<S>,
+}
+
+/// A link's rigid body, in its frame's axes.
+#[derive(Clone)]
+pub enum Body<S> {
+    /// About its centre of mass: the description's numbers.
+    Centre {
+        /// m.
+        mass: S,
+        /// The centre of mass c, link frame.
+        com: V3<S>,
+        /// The inertia about c.
+        inertia: M3<S>,
+    },
+    /// About the link frame's origin: the ten standard parameters, in which the dynamics are
+    /// linear (for parameters that are inputs).
+    Origin {
+        /// M.
+        mass: S,
+        /// The first moment h = m c: MX, MY, MZ.
+        first: V3<S>,
+        /// The inertia about the origin: XX … ZZ.
+        inertia: M3<S>,
+    },
+}
+
+impl<S: Scalar> Body<S> {
+    /// The body of standard parameters `values`, in [`crate::Standard::ALL`]'s order.
+    pub fn from_standard(values: [S; 10]) -> Self {
+        let [xx, xy, xz, yy, yz, zz, mx, my, mz, m] = values;
+        Body::Origin {
+            mass: m,
+            first: [mx, my, mz],
+            inertia: [
+                [xx.clone(), xy.clone(), xz.clone()],
+                [xy, yy, yz.clone()],
+                [xz, yz, zz],
+            ],
+        }
+    }
+
+    /// Every number of the body mapped by `f`.
+    pub fn map<T>(&self, f: impl Fn(&S) -> T) -> Body<T> {
+        let v = |x: &V3<S>| -> V3<T> { core::array::from_fn(|i| f(&x[i])) };
+        let m = |x: &M3<S>| -> M3<T> {
+            core::array::from_fn(|i| core::array::from_fn(|j| f(&x[i][j])))
+        };
+        match self {
+            Body::Centre { mass, com, inertia } => Body::Centre {
+                mass: f(mass),
+                com: v(com),
+                inertia: m(inertia),
+            },
+            Body::Origin {
+                mass,
+                first,
+                inertia,
+            } => Body::Origin {
+                mass: f(mass),
+                first: v(first),
+                inertia: m(inertia),
+            },
+        }
+    }
+
+    /// `(m, h, I_o)`: the body about the link origin, `h = m c`, `I_o = I_c − m [c]×[c]×`.
+    pub fn at_origin(&self) -> (S, V3<S>, M3<S>) {
+        match self {
+            Body::Centre { mass, com, inertia } => (
+                mass.clone(),
+                scale(mass, com),
+                mat_sub(inertia, &mat_scale(mass, &skew_product(com, com))),
+            ),
+            Body::Origin {
+                mass,
+                first,
+                inertia,
+            } => (mass.clone(), first.clone(), inertia.clone()),
+        }
+    }
+}
+
+/// `[a]× [b]×` as a matrix: `b aᵀ − (a·b) E`.
+pub fn skew_product<S: Scalar>(a: &V3<S>, b: &V3<S>) -> M3<S> {
+    let ab = dot(a, b);
+    core::array::from_fn(|i| {
+        core::array::from_fn(|j| {
+            let outer = b[i].mul(&a[j]);
+            if i == j { outer.sub(&ab) } else { outer }
+        })
+    })
+}
+
+/// `A + B`.
+pub fn mat_add<S: Scalar>(a: &M3<S>, b: &M3<S>) -> M3<S> {
+    core::array::from_fn(|i| core::array::from_fn(|j| a[i][j].add(&b[i][j])))
+}
+
+/// `A − B`.
+pub fn mat_sub<S: Scalar>(a: &M3<S>, b: &M3<S>) -> M3<S> {
+    core::array::from_fn(|i| core::array::from_fn(|j| a[i][j].sub(&b[i][j])))
+}
+
+/// `k A`.
+pub fn mat_scale<S: Scalar>(k: &S, a: &M3<S>) -> M3<S> {
+    core::array::from_fn(|i| core::array::from_fn(|j| k.mul(&a[i][j])))
 }
 
 /// The links of `robot` from joint `first` on, the base (when `first` is 0) folded into the
-/// first.
+/// first, with the description's bodies.
 pub fn links<S: Scalar>(robot: &Robot, first: usize) -> Vec<Link<S>> {
+    links_with(robot, first, |i| {
+        let link = &robot.joints[i].link;
+        Body::Centre {
+            mass: S::constant(&Expr::constant(link.mass.clone())),
+            com: vec_of(&link.com),
+            inertia: mat_of(&link.inertia),
+        }
+    })
+}
+
+/// [`links`] with joint i's body `body(i)`.
+pub fn links_with<S: Scalar>(
+    robot: &Robot,
+    first: usize,
+    body: impl Fn(usize) -> Body<S>,
+) -> Vec<Link<S>> {
     robot
         .joints
         .iter()
@@ -130,9 +248,7 @@ pub fn links<S: Scalar>(robot: &Robot, first: usize) -> Vec<Link<S>> {
                 axis_parent: vec_of(&crate::sym::matrix::mat_vec(&before.rotation, &ez())),
                 axis: vec_of(&crate::sym::matrix::mat_vec(&at, &ez())),
                 offset: vec_of(&crate::sym::matrix::mat_vec(&at, &after.translation)),
-                mass: S::constant(&Expr::constant(j.link.mass.clone())),
-                com: vec_of(&j.link.com),
-                inertia: mat_of(&j.link.inertia),
+                body: body(i),
             }
         })
         .collect()

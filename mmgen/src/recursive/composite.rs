@@ -9,50 +9,19 @@
 //! `H_jj = ω·K + v·L`, and moving `(K, L)` down the chain (`L ← R L`, `K ← R K + p × L`) gives
 //! `H_ij = ω_i·K + v_i·L` for every i < j.
 
-use super::chain::{JointInput, Link, M3, V3, add, cross, dot, local, mm, mv, scale, transpose};
+use super::chain::{
+    JointInput, Link, M3, V3, add, cross, dot, local, mat_add, mat_scale, mat_sub, mm, mv, scale,
+    skew_product, transpose,
+};
 use super::scalar::Scalar;
 use crate::robot::JointKind;
-
-/// `[a]× [b]×` as a matrix: `b aᵀ − (a·b) E`.
-fn skew_product<S: Scalar>(a: &V3<S>, b: &V3<S>) -> M3<S> {
-    let ab = dot(a, b);
-    core::array::from_fn(|i| {
-        core::array::from_fn(|j| {
-            let outer = b[i].mul(&a[j]);
-            if i == j { outer.sub(&ab) } else { outer }
-        })
-    })
-}
-
-fn mat_add<S: Scalar>(a: &M3<S>, b: &M3<S>) -> M3<S> {
-    core::array::from_fn(|i| core::array::from_fn(|j| a[i][j].add(&b[i][j])))
-}
-
-fn mat_sub<S: Scalar>(a: &M3<S>, b: &M3<S>) -> M3<S> {
-    core::array::from_fn(|i| core::array::from_fn(|j| a[i][j].sub(&b[i][j])))
-}
-
-fn mat_scale<S: Scalar>(k: &S, a: &M3<S>) -> M3<S> {
-    core::array::from_fn(|i| core::array::from_fn(|j| k.mul(&a[i][j])))
-}
 
 /// H (relative coordinates, n × n) of `links` at `inputs`.
 pub fn inertia_matrix<S: Scalar>(links: &[Link<S>], inputs: &[JointInput<S>]) -> Vec<Vec<S>> {
     let n = links.len();
     let frames: Vec<(M3<S>, V3<S>)> = links.iter().zip(inputs).map(|(l, i)| local(l, i)).collect();
     // Composite bodies about each link's origin, link axes.
-    let mut bodies: Vec<(S, V3<S>, M3<S>)> = links
-        .iter()
-        .map(|l| {
-            let h = scale(&l.mass, &l.com);
-            // I_o = I_c − m [c]×[c]×.
-            let io = mat_sub(
-                &l.inertia,
-                &mat_scale(&l.mass, &skew_product(&l.com, &l.com)),
-            );
-            (l.mass.clone(), h, io)
-        })
-        .collect();
+    let mut bodies: Vec<(S, V3<S>, M3<S>)> = links.iter().map(|l| l.body.at_origin()).collect();
     for i in (1..n).rev() {
         let (r, p) = &frames[i];
         let (m, h, io) = bodies[i].clone();

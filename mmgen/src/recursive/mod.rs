@@ -24,11 +24,12 @@ mod scalar;
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use chain::{JointInput, Link, links};
+use chain::{Body, JointInput, Link, links, links_with};
 pub use scalar::{Dual, Scalar, Traced};
 
 use crate::codegen::FunctionId;
 use crate::codegen::functions::Function;
+use crate::identification::{Standard, StandardId};
 use crate::robot::{JointKind, Robot};
 use crate::sym::lower::{Program, Tape, TrigMode, Value};
 use crate::sym::matrix::constant_vec;
@@ -127,28 +128,60 @@ fn gravity<S: Scalar>(robot: &Robot) -> [S; 3] {
 
 /// The outputs of function `f` (row-major, as the catalogue lays them out) at `state`, or
 /// `None` for a function this path does not compute.
-pub fn outputs<S: Scalar>(robot: &Robot, f: &Function, state: &State<S>) -> Option<Vec<S>> {
+///
+/// The arm rows of the dynamics (and, by symmetry, H's arm columns) are those of `arm`'s
+/// bodies when it is given (the runtime parameters': see [`runtime_chain`]), the platform's
+/// rows and H's platform block those of the description; without `arm`, all are the
+/// description's.
+pub fn outputs<S: Scalar>(
+    robot: &Robot,
+    f: &Function,
+    state: &State<S>,
+    arm: Option<&[Link<S>]>,
+) -> Option<Vec<S>> {
     use FunctionId::*;
     let id = f.id;
     let (n, p) = (robot.n(), robot.p());
     let pm = p_matrix(robot);
     let chain: Vec<Link<S>> = links(robot, 0);
+    let arm_chain: &[Link<S>] = arm.unwrap_or(&chain);
     let zeros = || vec![S::zero(); n];
     let qd = to_relative(&pm, &state.qd);
     let qdd = to_relative(&pm, &state.qdd);
     let g = gravity::<S>(robot);
-    let tau = |qd: &[S], qdd: &[S], g: Option<&[S; 3]>| {
-        from_relative(
-            &pm,
-            &newton_euler::inverse_dynamics(&chain, &state.joints, qd, qdd, g),
-        )
+    // Relative-coordinate joint forces: the arm rows of `arm_chain`, the platform rows of the
+    // description (computed once when they are the same chain).
+    let tau_rows = |qd: &[S], qdd: &[S], g: Option<&[S; 3]>| -> Vec<S> {
+        let mut t = newton_euler::inverse_dynamics(arm_chain, &state.joints, qd, qdd, g);
+        if arm.is_some() && p > 0 {
+            let platform = newton_euler::inverse_dynamics(&chain, &state.joints, qd, qdd, g);
+            t[..p].clone_from_slice(&platform[..p]);
+        }
+        t
     };
-    let h = || congruence(&pm, &composite::inertia_matrix(&chain, &state.joints));
+    let tau = |qd: &[S], qdd: &[S], g: Option<&[S; 3]>| from_relative(&pm, &tau_rows(qd, qdd, g));
+    // Relative-coordinate H of `arm_chain` in its arm rows and columns, the description's
+    // platform block.
+    let h_rel = |joints: &[JointInput<S>]| -> Vec<Vec<S>> {
+        let mut h = composite::inertia_matrix(arm_chain, joints);
+        if arm.is_some() {
+            platform_block(&mut h, composite::inertia_matrix(&chain, joints), p);
+        }
+        h
+    };
+    let h = || congruence(&pm, &h_rel(&state.joints));
     let block = |m: &[Vec<S>], cols: core::ops::Range<usize>| -> Vec<S> {
         m[p..]
             .iter()
             .flat_map(|row| row[cols.clone()].to_vec())
             .collect()
+    };
+    // The chain on dual numbers: `arm`'s bodies as constants of the derivative.
+    let dual_chain = || -> Vec<Link<Dual<S>>> {
+        match arm {
+            None => links(robot, 0),
+            Some(arm) => links_with(robot, 0, |i| arm[i].body.map(Dual::of_constant)),
+        }
     };
     Some(match id {
         MassMatrix => h().into_iter().flatten().collect(),
@@ -159,12 +192,35 @@ pub fn outputs<S: Scalar>(robot: &Robot, f: &Function, state: &State<S>) -> Opti
         CoriolisQd => tau(&qd, &zeros(), None),
         CPmmQd => tau(&qd, &zeros(), None)[p..].to_vec(),
         ArmTorque => tau(&qd, &qdd, Some(&g))[p..].to_vec(),
-        InverseDynamics => tau(&qd, &qdd, Some(&g)),
+        InverseDynamics => {
+            let mut t = tau_rows(&qd, &qdd, Some(&g));
+            if arm.is_some() && p > 0 {
+                // The platform rows: the description's with the arm at rest, `H_pp q̈_p +
+                // c_p + g_p`, plus `H_pm q̈_m` of the arm rows' H (its transpose).
+                let mut at_rest = qdd.clone();
+                for x in &mut at_rest[p..] {
+                    *x = S::zero();
+                }
+                let platform =
+                    newton_euler::inverse_dynamics(&chain, &state.joints, &qd, &at_rest, Some(&g));
+                let arm_h = composite::inertia_matrix(arm_chain, &state.joints);
+                for (i, ti) in t.iter_mut().enumerate().take(p) {
+                    *ti = (p..n).fold(platform[i].clone(), |acc, j| {
+                        acc.add(&arm_h[j][i].mul(&qdd[j]))
+                    });
+                }
+            }
+            from_relative(&pm, &t)
+        }
         MassMatrixDot => {
             // H along the trajectory: each input carries its rate.
             let dual = dual_along_qd(&state.joints, &qd);
-            let dchain: Vec<Link<Dual<S>>> = links(robot, 0);
-            let hd = composite::inertia_matrix(&dchain, &dual);
+            let dchain = dual_chain();
+            let mut hd = composite::inertia_matrix(&dchain, &dual);
+            if arm.is_some() {
+                let nominal = composite::inertia_matrix(&links::<Dual<S>>(robot, 0), &dual);
+                platform_block(&mut hd, nominal, p);
+            }
             let rates: Vec<Vec<S>> = hd
                 .into_iter()
                 .map(|row| row.into_iter().map(|x| x.d).collect())
@@ -173,7 +229,7 @@ pub fn outputs<S: Scalar>(robot: &Robot, f: &Function, state: &State<S>) -> Opti
         }
         CPmm => {
             // C = ½ ∂(C q̇)/∂q̇, column k by seeding q̇_nr,k (so q̇_r moves along P e_k).
-            let dchain: Vec<Link<Dual<S>>> = links(robot, 0);
+            let dchain = dual_chain();
             let joints: Vec<JointInput<Dual<S>>> =
                 state.joints.iter().map(constant_input).collect();
             let half = S::constant(&Expr::constant(Rational::HALF));
@@ -237,6 +293,13 @@ pub fn outputs<S: Scalar>(robot: &Robot, f: &Function, state: &State<S>) -> Opti
     })
 }
 
+/// `h` with its leading `p × p` block (the platform's) from `nominal`.
+fn platform_block<T: Clone>(h: &mut [Vec<T>], nominal: Vec<Vec<T>>, p: usize) {
+    for (row, nominal) in h.iter_mut().zip(nominal).take(p) {
+        row[..p].clone_from_slice(&nominal[..p]);
+    }
+}
+
 /// `X P`: a matrix's relative-coordinate columns combined into the description's; each row
 /// is `Pᵀ` of the row, as for a force.
 fn times_p<S: Scalar>(p: &[Vec<i64>], x: &[Vec<S>]) -> Vec<Vec<S>> {
@@ -244,10 +307,7 @@ fn times_p<S: Scalar>(p: &[Vec<i64>], x: &[Vec<S>]) -> Vec<Vec<S>> {
 }
 
 fn constant_input<S: Scalar>(j: &JointInput<S>) -> JointInput<Dual<S>> {
-    let c = |x: &S| Dual {
-        v: x.clone(),
-        d: S::zero(),
-    };
+    let c = Dual::of_constant;
     match j {
         JointInput::Revolute(co, si) => JointInput::Revolute(c(co), c(si)),
         JointInput::Prismatic(q) => JointInput::Prismatic(c(q)),
@@ -351,7 +411,13 @@ pub fn program(robot: &Robot, f: &Function, mode: TrigMode) -> Option<Program> {
             qd: (0..robot.n()).map(|i| input(Var::Qd(i))).collect(),
             qdd: (0..robot.n()).map(|i| input(Var::Qdd(i))).collect(),
         };
-        outputs(robot, f, &state)?
+        let arm = f.takes_parameters().then(|| {
+            runtime_chain(robot, &f.parameters, |k| {
+                let x = tape.borrow_mut().parameter(k);
+                on(x)
+            })
+        });
+        outputs(robot, f, &state, arm.as_deref())?
             .iter()
             .map(Traced::value)
             .collect()
@@ -364,5 +430,26 @@ pub fn program(robot: &Robot, f: &Function, mode: TrigMode) -> Option<Program> {
 /// program records, run on exact expressions, so that it can be compared term by term with
 /// the Lagrange derivation. `None` for a function this path does not compute.
 pub fn canonical_outputs(robot: &Robot, f: &Function) -> Option<Vec<Expr>> {
-    outputs(robot, f, &symbolic_state(robot))
+    outputs(robot, f, &symbolic_state(robot), None)
+}
+
+/// The chain whose bodies carry the base parameters: base parameter β_k (`parameter(k)`) in
+/// the standard parameter `kept[k]` it stands in for, every other standard parameter zero.
+/// Its arm rows are exactly the arm rows at the parameters the β come from: each β_k is its
+/// kept parameter plus a combination of eliminated ones, and the arm rows are `Y_β β`
+/// ([`crate::BaseParameters`]). Its platform rows are not (the eliminated parameters act
+/// there), so [`outputs`] takes those from the description.
+pub fn runtime_chain<S: Scalar>(
+    robot: &Robot,
+    kept: &[StandardId],
+    parameter: impl Fn(usize) -> S,
+) -> Vec<Link<S>> {
+    links_with(robot, 0, |i| {
+        Body::from_standard(core::array::from_fn(|s| {
+            let at = (i, Standard::ALL[s]);
+            kept.iter()
+                .position(|&k| k == at)
+                .map_or_else(S::zero, &parameter)
+        }))
+    })
 }

@@ -9,12 +9,12 @@
 //! - prismatic: `ω = Rᵀ ω₋`, `ω̇ = Rᵀ ω̇₋`,
 //!   `α = Rᵀ(α₋ + ω̇₋ × p + ω₋ × (ω₋ × p) + 2 ω₋ × a q̇ + a q̈)`;
 //!
-//! starting from rest with `α = −g` (gravity as an upward acceleration of the world). Then the
-//! centre's acceleration `α_c = α + ω̇ × c + ω × (ω × c)`, `F = m α_c`, `N = I ω̇ + ω × I ω`.
-//! Backward: `f = F + R₊ f₊`, `n = N + c × F + R₊ n₊ + p₊ × R₊ f₊`, and the joint force
+//! starting from rest with `α = −g` (gravity as an upward acceleration of the world). Then each
+//! body's wrench `(F, N)` about its link origin ([`wrench`]), and backward:
+//! `f = F + R₊ f₊`, `n = N + R₊ n₊ + p₊ × R₊ f₊`, and the joint force
 //! `τ = z · (n + d × f)` (revolute) or `z · f` (prismatic).
 
-use super::chain::{JointInput, Link, M3, V3, add, cross, dot, local, mtv, mv, scale};
+use super::chain::{Body, JointInput, Link, M3, V3, add, cross, dot, local, mtv, mv, scale};
 use super::scalar::Scalar;
 use crate::robot::JointKind;
 use crate::sym::{Expr, Rational};
@@ -32,15 +32,11 @@ pub fn inverse_dynamics<S: Scalar>(
     let n = links.len();
     let zero = || [S::zero(), S::zero(), S::zero()];
     let motions = forward(links, inputs, qd, qdd, gravity);
-    let mut forces = Vec::with_capacity(n);
-    for (link, motion) in links.iter().zip(&motions) {
-        let Motion { w, wd, acc, .. } = motion;
-        let c = &link.com;
-        let acc_c = add(acc, &add(&cross(wd, c), &cross(w, &cross(w, c))));
-        let force = scale(&link.mass, &acc_c);
-        let moment = add(&mv(&link.inertia, wd), &cross(w, &mv(&link.inertia, w)));
-        forces.push((force, moment));
-    }
+    let forces: Vec<(V3<S>, V3<S>)> = links
+        .iter()
+        .zip(&motions)
+        .map(|(link, motion)| wrench(&link.body, motion))
+        .collect();
     let frames: Vec<&Motion<S>> = motions.iter().collect();
     let mut tau = vec![S::zero(); n];
     let (mut f, mut m): (V3<S>, V3<S>) = (zero(), zero());
@@ -55,13 +51,47 @@ pub fn inverse_dynamics<S: Scalar>(
             None => (zero(), zero()),
         };
         f = add(force, &f_child);
-        m = add(&add(moment, &cross(&link.com, force)), &m_child);
+        m = add(moment, &m_child);
         tau[i] = match link.kind {
             JointKind::Revolute => dot(&link.axis, &add(&m, &cross(&link.offset, &f))),
             JointKind::Prismatic => dot(&link.axis, &f),
         };
     }
     tau
+}
+
+/// The wrench `(F, N)` at a link's origin, its frame, that moves `body` with `motion`:
+///
+/// - about the centre: `α_c = α + ω̇ × c + ω × (ω × c)`, `F = m α_c`,
+///   `N = I ω̇ + ω × I ω + c × F`;
+/// - about the origin (standard parameters): `F = m α + ω̇ × h + ω × (ω × h)`,
+///   `N = I_o ω̇ + ω × I_o ω + h × α`.
+pub fn wrench<S: Scalar>(body: &Body<S>, motion: &Motion<S>) -> (V3<S>, V3<S>) {
+    let Motion { w, wd, acc, .. } = motion;
+    match body {
+        Body::Centre { mass, com, inertia } => {
+            let acc_c = add(acc, &add(&cross(wd, com), &cross(w, &cross(w, com))));
+            let force = scale(mass, &acc_c);
+            let moment = add(&mv(inertia, wd), &cross(w, &mv(inertia, w)));
+            let moment = add(&moment, &cross(com, &force));
+            (force, moment)
+        }
+        Body::Origin {
+            mass,
+            first,
+            inertia,
+        } => {
+            let force = add(
+                &scale(mass, acc),
+                &add(&cross(wd, first), &cross(w, &cross(w, first))),
+            );
+            let moment = add(
+                &add(&mv(inertia, wd), &cross(w, &mv(inertia, w))),
+                &cross(first, acc),
+            );
+            (force, moment)
+        }
+    }
 }
 
 /// One link's frame and motion from the forward pass, in its own frame.

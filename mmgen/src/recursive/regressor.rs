@@ -2,7 +2,8 @@
 //! the joint forces per unit of one body's standard parameter, on any [`Scalar`].
 //!
 //! After the forward pass ([`forward`]: ω, ω̇ and the origin's acceleration α of every link, in
-//! its own frame), the wrench at link j's origin that a unit of each parameter needs is
+//! its own frame), the wrench at link j's origin that a unit of each parameter needs is the
+//! standard-form [`wrench`] of a body with that parameter one and the others zero:
 //!
 //! - M: `F = α`, `N = 0`;
 //! - MX, MY, MZ (`h = e_a`): `F = ω̇ × h + ω × (ω × h)`, `N = h × α`;
@@ -14,57 +15,22 @@
 //! i = j for a revolute joint (`(z, 0)` prismatic), then `Ω ← Rᵀ Ω`, `V ← Rᵀ (V + Ω × p)` link
 //! by link outward. Each pair (i, j) is computed once and serves all ten parameters.
 
-use super::chain::{JointInput, Link, V3, add, cross, dot, local, mtv, mv};
-use super::newton_euler::{Motion, forward};
+use super::chain::{Body, JointInput, Link, V3, add, cross, dot, local, mtv};
+use super::newton_euler::{Motion, forward, wrench};
 use super::scalar::Scalar;
 use crate::identification::{Standard, StandardId};
 use crate::robot::JointKind;
 use crate::sym::{Expr, Rational};
 
-fn unit<S: Scalar>(axis: usize) -> V3<S> {
-    core::array::from_fn(|i| {
-        if i == axis {
+/// The body of one unit of `parameter`, every other standard parameter zero.
+fn unit<S: Scalar>(parameter: Standard) -> Body<S> {
+    Body::from_standard(core::array::from_fn(|k| {
+        if Standard::ALL[k] == parameter {
             S::constant(&Expr::constant(Rational::ONE))
         } else {
             S::zero()
         }
-    })
-}
-
-/// The wrench `(F, N)` at a link's origin, its frame, for a unit of `parameter`.
-fn wrench<S: Scalar>(motion: &Motion<S>, parameter: Standard) -> (V3<S>, V3<S>) {
-    let zero = || [S::zero(), S::zero(), S::zero()];
-    let Motion { w, wd, acc, .. } = motion;
-    let moment_axis = match parameter {
-        Standard::M => return (acc.clone(), zero()),
-        Standard::Mx => Some(0),
-        Standard::My => Some(1),
-        Standard::Mz => Some(2),
-        _ => None,
-    };
-    if let Some(axis) = moment_axis {
-        let h = unit::<S>(axis);
-        let f = add(&cross(wd, &h), &cross(w, &cross(w, &h)));
-        return (f, cross(&h, acc));
-    }
-    let (i, j) = match parameter {
-        Standard::Xx => (0, 0),
-        Standard::Xy => (0, 1),
-        Standard::Xz => (0, 2),
-        Standard::Yy => (1, 1),
-        Standard::Yz => (1, 2),
-        _ => (2, 2),
-    };
-    let e: [[S; 3]; 3] = core::array::from_fn(|r| {
-        core::array::from_fn(|c| {
-            if (r, c) == (i, j) || (r, c) == (j, i) {
-                S::constant(&Expr::constant(Rational::ONE))
-            } else {
-                S::zero()
-            }
-        })
-    });
-    (zero(), add(&mv(&e, wd), &cross(w, &mv(&e, w))))
+    }))
 }
 
 /// The relative-coordinate joint forces of rows `rows` (n entries, zero outside `rows`) for
@@ -82,7 +48,7 @@ pub fn regressor<S: Scalar>(
     let motions = forward(links, inputs, qd, qdd, gravity);
     let wrenches: Vec<(V3<S>, V3<S>)> = columns
         .iter()
-        .map(|&(link, parameter)| wrench(&motions[link], parameter))
+        .map(|&(link, parameter)| wrench(&unit(parameter), &motions[link]))
         .collect();
     let mut out: Vec<Vec<S>> = columns.iter().map(|_| vec![S::zero(); n]).collect();
     let last = columns.iter().map(|c| c.0).max().unwrap_or(0);

@@ -126,6 +126,16 @@ pub struct Dual<S> {
     pub d: S,
 }
 
+impl<S: Scalar> Dual<S> {
+    /// `v` as a constant of the derivative (`d = 0`).
+    pub fn of_constant(v: &S) -> Self {
+        Dual {
+            v: v.clone(),
+            d: S::zero(),
+        }
+    }
+}
+
 impl<S: Scalar> Scalar for Dual<S> {
     fn constant(e: &Expr) -> Self {
         Dual {

@@ -33,6 +33,17 @@ pub enum AngleConvention {
     Absolute,
 }
 
+/// How the emitted dynamics hold the inertial parameters (`[model] parameters`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ParameterForm {
+    /// Folded into the code as constants: the description's numbers (the default).
+    #[default]
+    Specialised,
+    /// The arm rows' base parameters β are an argument of every dynamics function (the
+    /// emitted `Parameters`), so identified values apply without regenerating.
+    Runtime,
+}
+
 /// What the task controls: which components of the tool point's world position, and whether
 /// the tool's orientation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -499,6 +510,8 @@ pub struct Robot {
     pub task: Task,
     /// Controller defaults.
     pub controller: Controller,
+    /// Whether the dynamics take their inertial parameters at run time.
+    pub parameters: ParameterForm,
     /// The constant-angle symbols φ the model's expressions may hold (0-based).
     pub constant_angles: Vec<ConstantAngle>,
     /// Constant angles read as the nearest quarter turn.

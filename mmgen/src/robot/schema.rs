@@ -28,6 +28,7 @@ const TOP_KEYS: &[&str] = &[
     "joint",
     "urdf",
     "limits",
+    "model",
 ];
 
 /// The default `num / den` of a value the description may leave out.
@@ -402,6 +403,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
             posture_gain: Rational::ZERO,
             rest: None,
         },
+        parameters: ParameterForm::Specialised,
         constant_angles: Vec::new(),
         roundings: Vec::new(),
         files: Vec::new(),
@@ -435,6 +437,20 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
         )
     {
         robot.dh = dh;
+    }
+    if let Some(v) = top.get("model")
+        && let Some(t) = r.table(v, "[model]", &["parameters"])
+        && let Some(form) = t.get("parameters")
+        && let Some(form) = r.choice(
+            form,
+            "parameter form",
+            &[
+                ("specialised", ParameterForm::Specialised),
+                ("runtime", ParameterForm::Runtime),
+            ],
+        )
+    {
+        robot.parameters = form;
     }
     if let Some(v) = top.get("gravity")
         && let Some(g) = r.vec3(v, "gravity")

@@ -37,6 +37,9 @@ pub type Id = u32;
 pub enum Instr {
     /// An input variable.
     Input(Var),
+    /// Base parameter β_k, an input of a model generated with runtime parameters (only a
+    /// [`Tape`] records it: expressions hold no parameters).
+    Parameter(usize),
     /// An exact constant (emitted as the nearest `f64`).
     Const(Rational),
     /// `cos q_i` of a joint angle.
@@ -691,6 +694,11 @@ impl Tape {
         Value::Id(self.b.push(Instr::Input(v)))
     }
 
+    /// Base parameter β_k, an input.
+    pub fn parameter(&mut self, k: usize) -> Value {
+        Value::Id(self.b.push(Instr::Parameter(k)))
+    }
+
     /// `(cos a, sin a)` of a joint angle combination (no quarter-turn offset).
     pub fn angle(&mut self, a: super::Angle) -> (Value, Value) {
         let basis = |b: &mut Builder, sin: bool| {
@@ -822,7 +830,11 @@ impl Program {
                 Instr::Mul(..) => count.mul += 1,
                 Instr::Neg(_) => count.neg += 1,
                 Instr::Cos(i) | Instr::Sin(i) => trig_joints[*i] = true,
-                Instr::Input(_) | Instr::Const(_) | Instr::Constant(_) | Instr::Basis(_) => {}
+                Instr::Input(_)
+                | Instr::Parameter(_)
+                | Instr::Const(_)
+                | Instr::Constant(_)
+                | Instr::Basis(_) => {}
             }
         }
         count.trig = trig_joints.iter().filter(|&&t| t).count();
@@ -843,11 +855,18 @@ impl Program {
     /// arithmetic: what the program computes, as an expression, so that a test can prove it
     /// equal to the expressions it was lowered from (or to the model of record) symbolically.
     pub fn to_exprs(&self) -> Vec<Expr> {
+        self.to_exprs_at(&[])
+    }
+
+    /// [`Program::to_exprs`] with base parameter β_k read as `parameters[k]` (zero past its
+    /// end): a program of runtime parameters at exact values.
+    pub fn to_exprs_at(&self, parameters: &[Expr]) -> Vec<Expr> {
         let mut values: Vec<Expr> = Vec::with_capacity(self.instrs.len());
         for instr in &self.instrs {
             let v = |id: &Id| &values[*id as usize];
             let x = match instr {
                 Instr::Input(var) => Expr::one().mul_var(*var),
+                Instr::Parameter(k) => parameters.get(*k).cloned().unwrap_or_else(Expr::zero),
                 Instr::Const(c) => Expr::constant(c.clone()),
                 Instr::Cos(i) => Expr::cos(super::Angle::robot_joint(*i)),
                 Instr::Sin(i) => Expr::sin(super::Angle::robot_joint(*i)),
@@ -867,11 +886,17 @@ impl Program {
 
     /// Evaluates every output at `point` (for tests).
     pub fn eval(&self, point: &Point<'_>) -> Vec<f64> {
+        self.eval_at(point, &[])
+    }
+
+    /// [`Program::eval`] with base parameter β_k at `parameters[k]` (zero past its end).
+    pub fn eval_at(&self, point: &Point<'_>, parameters: &[f64]) -> Vec<f64> {
         let mut values = Vec::with_capacity(self.instrs.len());
         for instr in &self.instrs {
             let v = |id: &Id| -> f64 { values[*id as usize] };
             let x = match instr {
                 Instr::Input(var) => point.value(*var),
+                Instr::Parameter(k) => parameters.get(*k).copied().unwrap_or(0.0),
                 Instr::Const(c) => c.to_f64(),
                 Instr::Cos(i) => point.value(Var::Q(*i)).cos(),
                 Instr::Sin(i) => point.value(Var::Q(*i)).sin(),
