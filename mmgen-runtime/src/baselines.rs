@@ -36,6 +36,8 @@ where
 /// Full torque control (5.2): `τ = H q̈_c + C q̇ + g` for every joint, platform included, with
 /// the thesis's weight for this baseline, W = H (k = 1); N generalised forces (N·m or N).
 /// [`Config::payload`] is not used: the baseline is the thesis's, of the robot as described.
+/// The model's inertial parameters are those `model` was built with (for runtime parameters,
+/// build it by [`Model::with_parameters`]).
 #[must_use]
 pub fn torque_control<S, const N: usize, const P: usize, const M: usize, const T: usize>(
     config: &Config<N, T>,

@@ -57,7 +57,9 @@ pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>:
     fn new(q: &[f64; N]) -> Self;
 
     /// The model at `q` with the inertial parameters `parameters`. The default, for a model
-    /// without runtime parameters (`Parameters = ()`), is [`Model::new`].
+    /// without runtime parameters (`Parameters = ()`), is [`Model::new`]: a hand-written
+    /// model whose `Parameters` carry anything must override it, or the controller's
+    /// parameters are dropped.
     #[inline]
     fn with_parameters(q: &[f64; N], parameters: &Self::Parameters) -> Self {
         let _ = parameters;

@@ -1,8 +1,9 @@
-//! Identification of the thesis robot's base parameters from its arm torques
-//! (`sim identify`).
+//! Identification of a robot's base parameters from its arm torques (`sim identify`): the
+//! thesis robot ([`Thesis`]) and the UR5 on its platform ([`Ur5`]).
 //!
-//! The "true" robot is `xr4000_arm4_perturbed` (robots/xr4000_arm4_perturbed.toml): the
-//! thesis robot with its arm's masses, centres of mass and inertias changed by up to ±20 %.
+//! Each "true" robot is a perturbed twin of the nominal one — `xr4000_arm4_perturbed`
+//! (robots/xr4000_arm4_perturbed.toml: the arm's masses, centres of mass and inertias changed
+//! by up to ±20 %) and `ur5_ridgeback_perturbed` (its URDF's arm inertials changed likewise).
 //! Its measured torques come from its own `arm_torque` (the reduced model (2.24) of *its*
 //! description), never from a regressor; the accelerations are the trajectory's exact ones.
 //! The estimate uses only the nominal crate's `base_regressor`: least squares
@@ -15,13 +16,91 @@
 //! whose stacked regressor has the smallest condition number is kept: a random search in place
 //! of a full condition-number optimisation (documented as the simpler choice).
 
-use nalgebra::{DMatrix, DVector};
-use xr4000_arm4 as nominal;
-use xr4000_arm4_perturbed as truth;
+use core::f64::consts::FRAC_PI_2;
 
-const N: usize = nominal::N;
-const M: usize = nominal::M;
-const NB: usize = nominal::NB;
+use nalgebra::{DMatrix, DVector};
+
+/// A robot to identify: the nominal crate's base regressor and model, the true robot's
+/// torques and base parameters, and where the excitation runs.
+pub trait Pair<const N: usize, const M: usize, const NB: usize> {
+    /// The nominal robot (its crate's name).
+    const NAME: &'static str;
+    /// The true robot.
+    const TRUTH: &'static str;
+    /// The excitation's offset q0, a posture away from the arm's singularities.
+    const OFFSET: [f64; N];
+    /// Joint velocity amplitude of the whole excitation (m/s for x, y; rad/s otherwise).
+    const SPEED: [f64; N];
+    /// The nominal `BASE_PARAMETERS`.
+    const NOMINAL: [f64; NB];
+    /// The true robot's `BASE_PARAMETERS`: what the identification should find.
+    const TRUE: [f64; NB];
+    /// The nominal `base_regressor`.
+    fn base_regressor(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [[f64; NB]; M];
+    /// The nominal `arm_torque`.
+    fn nominal_torque(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; M];
+    /// The true robot's `arm_torque`: the measurement.
+    fn true_torque(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; M];
+}
+
+macro_rules! pair {
+    ($pair:ident, $nominal:ident, $truth:ident, $offset:expr, $speed:expr) => {
+        impl Pair<{ $nominal::N }, { $nominal::M }, { $nominal::NB }> for $pair {
+            const NAME: &'static str = stringify!($nominal);
+            const TRUTH: &'static str = stringify!($truth);
+            const OFFSET: [f64; $nominal::N] = $offset;
+            const SPEED: [f64; $nominal::N] = $speed;
+            const NOMINAL: [f64; $nominal::NB] = $nominal::BASE_PARAMETERS;
+            const TRUE: [f64; $nominal::NB] = $truth::BASE_PARAMETERS;
+            fn base_regressor(
+                q: &[f64; $nominal::N],
+                qd: &[f64; $nominal::N],
+                qdd: &[f64; $nominal::N],
+            ) -> [[f64; $nominal::NB]; $nominal::M] {
+                $nominal::base_regressor(q, qd, qdd)
+            }
+            fn nominal_torque(
+                q: &[f64; $nominal::N],
+                qd: &[f64; $nominal::N],
+                qdd: &[f64; $nominal::N],
+            ) -> [f64; $nominal::M] {
+                $nominal::arm_torque(q, qd, qdd)
+            }
+            fn true_torque(
+                q: &[f64; $nominal::N],
+                qd: &[f64; $nominal::N],
+                qdd: &[f64; $nominal::N],
+            ) -> [f64; $nominal::M] {
+                $truth::arm_torque(q, qd, qdd)
+            }
+        }
+    };
+}
+
+/// The thesis robot, `xr4000_arm4`, against `xr4000_arm4_perturbed`.
+#[derive(Clone, Copy, Debug)]
+pub struct Thesis;
+pair!(
+    Thesis,
+    xr4000_arm4,
+    xr4000_arm4_perturbed,
+    [0.0, 0.0, 0.0, 0.9, -0.6, -0.6, -0.6],
+    [0.25, 0.25, 0.3, 0.6, 0.6, 0.6, 0.6]
+);
+
+/// The UR5 on its platform, `ur5_ridgeback`, against `ur5_ridgeback_perturbed`: about its
+/// rest posture (upright, elbow bent).
+#[derive(Clone, Copy, Debug)]
+pub struct Ur5;
+pair!(
+    Ur5,
+    ur5_ridgeback,
+    ur5_ridgeback_perturbed,
+    [
+        0.0, 0.0, 0.0, 0.0, -FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2, 0.0
+    ],
+    [0.25, 0.25, 0.3, 0.8, 0.8, 0.8, 1.0, 1.0, 1.0]
+);
 
 /// Harmonics of the excitation.
 pub const HARMONICS: usize = 5;
@@ -32,12 +111,9 @@ pub const RATE: f64 = 100.0;
 /// Coefficient draws the condition number chooses among.
 pub const CANDIDATES: u64 = 24;
 
-/// Joint amplitudes of the excitation's velocity per harmonic (m/s for x, y; rad/s otherwise).
-const SPEED: [f64; N] = [0.25, 0.25, 0.3, 0.6, 0.6, 0.6, 0.6];
-
 /// The excitation: per joint an offset and the sine and cosine coefficients of each harmonic.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Excitation {
+pub struct Excitation<const N: usize> {
     /// q0.
     pub offset: [f64; N],
     /// `a_ik`, `b_ik` (velocity amplitudes).
@@ -63,15 +139,14 @@ impl Rng {
     }
 }
 
-impl Excitation {
-    /// The draw of `seed`.
+impl<const N: usize> Excitation<N> {
+    /// The draw of `seed` about `offset`, velocity amplitudes `speed`.
     #[must_use]
-    pub fn draw(seed: u64) -> Self {
+    pub fn draw(seed: u64, offset: [f64; N], speed: &[f64; N]) -> Self {
         let mut rng = Rng(0x9e37_79b9_7f4a_7c15 ^ seed.wrapping_mul(0x0123_4567_89ab_cdef));
-        let offset = [0.0, 0.0, 0.0, 0.9, -0.6, -0.6, -0.6];
         let coefficients = core::array::from_fn(|i| {
             core::array::from_fn(|_| {
-                let s = SPEED[i] / HARMONICS as f64;
+                let s = speed[i] / HARMONICS as f64;
                 (rng.uniform(-s, s), rng.uniform(-s, s))
             })
         });
@@ -105,14 +180,14 @@ impl Excitation {
         (0..samples).map(|k| k as f64 / RATE).collect()
     }
 
-    /// The stacked base regressor over one period, `(M · samples) × NB`.
+    /// The stacked base regressor of `R` over one period, `(M · samples) × NB`.
     #[must_use]
-    pub fn regressor(&self) -> DMatrix<f64> {
+    pub fn regressor<R: Pair<N, M, NB>, const M: usize, const NB: usize>(&self) -> DMatrix<f64> {
         let times = Self::times();
         let mut y = DMatrix::zeros(M * times.len(), NB);
         for (k, &t) in times.iter().enumerate() {
             let (q, qd, qdd) = self.at(t);
-            let rows = nominal::base_regressor(&q, &qd, &qdd);
+            let rows = R::base_regressor(&q, &qd, &qdd);
             for (r, row) in rows.iter().enumerate() {
                 for (c, x) in row.iter().enumerate() {
                     y[(M * k + r, c)] = *x;
@@ -122,17 +197,18 @@ impl Excitation {
         y
     }
 
-    /// The chosen draw: the smallest condition number of [`CANDIDATES`].
+    /// `R`'s chosen draw: the smallest condition number of [`CANDIDATES`].
     #[must_use]
-    pub fn best() -> (Self, f64) {
+    pub fn best<R: Pair<N, M, NB>, const M: usize, const NB: usize>() -> (Self, f64) {
+        let draw = |seed| Self::draw(seed, R::OFFSET, &R::SPEED);
         (0..CANDIDATES)
             .map(|seed| {
-                let e = Self::draw(seed);
-                let c = condition(&e.regressor());
+                let e = draw(seed);
+                let c = condition(&e.regressor::<R, M, NB>());
                 (e, c)
             })
             .min_by(|a, b| a.1.total_cmp(&b.1))
-            .unwrap_or_else(|| (Self::draw(0), f64::INFINITY))
+            .unwrap_or_else(|| (draw(0), f64::INFINITY))
     }
 }
 
@@ -145,7 +221,7 @@ pub fn condition(y: &DMatrix<f64>) -> f64 {
 
 /// One identification: the estimate, the measured torques and the residuals.
 #[derive(Clone, Debug)]
-pub struct Identified {
+pub struct Identified<const M: usize, const NB: usize> {
     /// The estimate β̂.
     pub estimate: [f64; NB],
     /// The sample times, s.
@@ -158,16 +234,20 @@ pub struct Identified {
     pub nominal_residual: Vec<[f64; M]>,
 }
 
-/// The true robot's torques along `excitation`, with Gaussian noise of `noise` times each
-/// joint's RMS torque, and the least-squares estimate.
+/// `R`'s true torques along `excitation`, with Gaussian noise of `noise` times each joint's
+/// RMS torque, and the least-squares estimate.
 #[must_use]
-pub fn identify(excitation: &Excitation, noise: f64, seed: u64) -> Identified {
-    let times = Excitation::times();
+pub fn identify<R: Pair<N, M, NB>, const N: usize, const M: usize, const NB: usize>(
+    excitation: &Excitation<N>,
+    noise: f64,
+    seed: u64,
+) -> Identified<M, NB> {
+    let times = Excitation::<N>::times();
     let clean: Vec<[f64; M]> = times
         .iter()
         .map(|&t| {
             let (q, qd, qdd) = excitation.at(t);
-            truth::arm_torque(&q, &qd, &qdd)
+            R::true_torque(&q, &qd, &qdd)
         })
         .collect();
     let rms: [f64; M] = core::array::from_fn(|r| {
@@ -178,7 +258,7 @@ pub fn identify(excitation: &Excitation, noise: f64, seed: u64) -> Identified {
         .iter()
         .map(|tau| core::array::from_fn(|r| tau[r] + noise * rms[r] * rng.normal()))
         .collect();
-    let y = excitation.regressor();
+    let y = excitation.regressor::<R, M, NB>();
     let b = DVector::from_iterator(M * times.len(), measured.iter().flatten().copied());
     let svd = y.clone().svd(true, true);
     let solution = svd
@@ -190,7 +270,7 @@ pub fn identify(excitation: &Excitation, noise: f64, seed: u64) -> Identified {
         .zip(&measured)
         .map(|(&t, tau)| {
             let (q, qd, qdd) = excitation.at(t);
-            let rows = nominal::base_regressor(&q, &qd, &qdd);
+            let rows = R::base_regressor(&q, &qd, &qdd);
             core::array::from_fn(|r| {
                 tau[r]
                     - rows[r]
@@ -206,7 +286,7 @@ pub fn identify(excitation: &Excitation, noise: f64, seed: u64) -> Identified {
         .zip(&measured)
         .map(|(&t, tau)| {
             let (q, qd, qdd) = excitation.at(t);
-            let model = nominal::arm_torque(&q, &qd, &qdd);
+            let model = R::nominal_torque(&q, &qd, &qdd);
             core::array::from_fn(|r| tau[r] - model[r])
         })
         .collect();
@@ -221,9 +301,11 @@ pub fn identify(excitation: &Excitation, noise: f64, seed: u64) -> Identified {
 
 /// Each parameter's error: relative to its true value, or absolute where that is zero.
 #[must_use]
-pub fn errors(estimate: &[f64; NB]) -> [f64; NB] {
+pub fn errors<R: Pair<N, M, NB>, const N: usize, const M: usize, const NB: usize>(
+    estimate: &[f64; NB],
+) -> [f64; NB] {
     core::array::from_fn(|s| {
-        let truth = truth::BASE_PARAMETERS[s];
+        let truth = R::TRUE[s];
         let e = estimate[s] - truth;
         if truth == 0.0 {
             e.abs()
@@ -235,7 +317,7 @@ pub fn errors(estimate: &[f64; NB]) -> [f64; NB] {
 
 /// RMS over samples and joints.
 #[must_use]
-pub fn rms(rows: &[[f64; M]]) -> f64 {
+pub fn rms<const M: usize>(rows: &[[f64; M]]) -> f64 {
     let n = (rows.len() * M).max(1) as f64;
     (rows.iter().flatten().map(|x| x * x).sum::<f64>() / n).sqrt()
 }
@@ -243,20 +325,70 @@ pub fn rms(rows: &[[f64; M]]) -> f64 {
 /// The noise of the noisy run: this fraction of each joint's RMS torque.
 pub const NOISE: f64 = 0.02;
 
-/// Runs the scenario into `dir`: the noise-free and the noisy estimate against the true
-/// values, the residuals' CSV and plot. Returns the summary to print.
+/// Runs the scenario into `dir`: for each robot the noise-free and the noisy estimate against
+/// the true values, the residuals' CSV and plots; for the thesis robot the closed loop with the
+/// nominal, the identified and the true parameters ([`crate::identified`]). Returns the
+/// summary to print.
 ///
 /// # Errors
 /// A file that cannot be written, as text.
 pub fn run(dir: &std::path::Path) -> Result<String, String> {
     use std::fmt::Write as _;
-    let (excitation, cond) = Excitation::best();
-    let clean = identify(&excitation, 0.0, 1);
-    let noisy = identify(&excitation, NOISE, 2);
-    let (e_clean, e_noisy) = (errors(&clean.estimate), errors(&noisy.estimate));
+    let (mut text, noisy) =
+        scenario::<Thesis, { xr4000_arm4::N }, { xr4000_arm4::M }, { xr4000_arm4::NB }>(dir, "")?;
+    // The closed loop on the true robot with each model (identified: the noisy estimate).
+    let runs = [
+        ("nominal", None),
+        ("identified", Some(noisy.estimate)),
+        ("true", Some(Thesis::TRUE)),
+    ];
+    let _ = writeln!(
+        text,
+        "  combined control on the true robot, a {} m circle in {} s, error after the ramp (mm):",
+        crate::identified::RADIUS,
+        crate::identified::PERIOD
+    );
+    for (name, parameters) in runs {
+        let tracking = crate::identified::track(parameters);
+        let _ = writeln!(
+            text,
+            "    {name:<10} parameters: RMS {:.4}, max {:.4}",
+            tracking.rms * 1e3,
+            tracking.max * 1e3
+        );
+    }
+    let (ur5, _) =
+        scenario::<Ur5, { ur5_ridgeback::N }, { ur5_ridgeback::M }, { ur5_ridgeback::NB }>(
+            dir, "_ur5",
+        )?;
+    text.push_str(&ur5);
+    let _ = writeln!(text, "  6 files in {}", dir.display());
+    Ok(text)
+}
+
+/// `R`'s identification, its table, and its files in `dir`: `identification{suffix}.csv`,
+/// `identification{suffix}_residuals.png`, `identification{suffix}_nominal_residuals.png`.
+/// Returns the table and the noisy run.
+///
+/// # Errors
+/// A file that cannot be written, as text.
+pub fn scenario<R: Pair<N, M, NB>, const N: usize, const M: usize, const NB: usize>(
+    dir: &std::path::Path,
+    suffix: &str,
+) -> Result<(String, Identified<M, NB>), String> {
+    use std::fmt::Write as _;
+    let (excitation, cond) = Excitation::<N>::best::<R, M, NB>();
+    let clean = identify::<R, N, M, NB>(&excitation, 0.0, 1);
+    let noisy = identify::<R, N, M, NB>(&excitation, NOISE, 2);
+    let (e_clean, e_noisy) = (
+        errors::<R, N, M, NB>(&clean.estimate),
+        errors::<R, N, M, NB>(&noisy.estimate),
+    );
     let mut text = format!(
-        "identification of xr4000_arm4's {NB} base parameters from its arm torques ({} samples over {PERIOD} s, {HARMONICS} harmonics; condition number of the stacked regressor {cond:.1}, the best of {CANDIDATES} draws); the true robot is xr4000_arm4_perturbed\n",
-        clean.times.len()
+        "identification of {}'s {NB} base parameters from its arm torques ({} samples over {PERIOD} s, {HARMONICS} harmonics; condition number of the stacked regressor {cond:.1}, the best of {CANDIDATES} draws); the true robot is {}\n",
+        R::NAME,
+        clean.times.len(),
+        R::TRUTH,
     );
     let _ = writeln!(
         text,
@@ -268,8 +400,8 @@ pub fn run(dir: &std::path::Path) -> Result<String, String> {
             text,
             "  β{:<4} {:>+14.6e}  {:>+14.6e}  {:>+14.6e}  {:>9.1e}  {:>+14.6e}  {:>9.1e}",
             s + 1,
-            truth::BASE_PARAMETERS[s],
-            nominal::BASE_PARAMETERS[s],
+            R::TRUE[s],
+            R::NOMINAL[s],
             clean.estimate[s],
             e_clean[s],
             noisy.estimate[s],
@@ -281,7 +413,7 @@ pub fn run(dir: &std::path::Path) -> Result<String, String> {
         "  torque prediction RMS on the noisy data (N·m): nominal model {:.3e}, identified model {:.3e} (the noise alone: {:.3e})",
         rms(&noisy.nominal_residual),
         rms(&noisy.residual),
-        rms(&noise_only(&noisy, &excitation)),
+        rms(&noise_only::<R, N, M, NB>(&noisy, &excitation)),
     );
     let mut csv = String::from("t");
     for r in 0..M {
@@ -299,22 +431,23 @@ pub fn run(dir: &std::path::Path) -> Result<String, String> {
         }
         csv.push('\n');
     }
-    let path = dir.join("identification.csv");
+    let path = dir.join(format!("identification{suffix}.csv"));
     std::fs::write(&path, csv).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     let series = |rows: &[[f64; M]], what: &str| -> Vec<(String, Vec<f64>)> {
         (0..M)
             .map(|r| {
                 (
-                    format!("{what} q{}", r + 4),
+                    format!("{what} q{}", N - M + r + 1),
                     rows.iter().map(|x| x[r]).collect(),
                 )
             })
             .collect()
     };
     crate::plot::signals(
-        &dir.join("identification_residuals.png"),
+        &dir.join(format!("identification{suffix}_residuals.png")),
         &format!(
-            "torque prediction residual τ − Y_β · β_estimated, {:.0} % noise",
+            "{}: torque prediction residual τ − Y_β · β_estimated, {:.0} % noise",
+            R::NAME,
             NOISE * 100.0
         ),
         "N·m",
@@ -322,25 +455,30 @@ pub fn run(dir: &std::path::Path) -> Result<String, String> {
         &series(&noisy.residual, "identified"),
     )?;
     crate::plot::signals(
-        &dir.join("identification_nominal_residuals.png"),
-        "torque prediction residual of the nominal model, τ − arm_torque",
+        &dir.join(format!("identification{suffix}_nominal_residuals.png")),
+        &format!(
+            "{}: torque prediction residual of the nominal model, τ − arm_torque",
+            R::NAME
+        ),
         "N·m",
         &noisy.times,
         &series(&noisy.nominal_residual, "nominal"),
     )?;
-    let _ = writeln!(text, "  3 files in {}", dir.display());
-    Ok(text)
+    Ok((text, noisy))
 }
 
 /// The noise the noisy run added (its measured torques less the true ones).
-fn noise_only(noisy: &Identified, excitation: &Excitation) -> Vec<[f64; M]> {
+fn noise_only<R: Pair<N, M, NB>, const N: usize, const M: usize, const NB: usize>(
+    noisy: &Identified<M, NB>,
+    excitation: &Excitation<N>,
+) -> Vec<[f64; M]> {
     noisy
         .times
         .iter()
         .zip(&noisy.measured)
         .map(|(&t, tau)| {
             let (q, qd, qdd) = excitation.at(t);
-            let clean = truth::arm_torque(&q, &qd, &qdd);
+            let clean = R::true_torque(&q, &qd, &qdd);
             core::array::from_fn(|r| tau[r] - clean[r])
         })
         .collect()

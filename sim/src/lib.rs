@@ -7,6 +7,7 @@ pub mod control;
 pub mod csv;
 pub mod generic;
 pub mod geometry;
+pub mod identified;
 pub mod identify;
 pub mod linalg;
 pub mod plant;

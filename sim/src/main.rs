@@ -41,7 +41,7 @@ fn cli() -> Command {
         .subcommand(Command::new("all").about("Every scenario of the robot (for xr4000_arm4 chapter 5's first, then the AIAE table), then the generic ones"))
         .subcommand(Command::new("generic").about("The generic scenarios: circle, push, obstacle, limits"))
         .subcommand(Command::new("robots").about("Lists the robots --robot knows, one a line"))
-        .subcommand(Command::new("identify").about("Identification: xr4000_arm4's base parameters estimated from the torques of a perturbed robot along an exciting trajectory (also part of `all`)"));
+        .subcommand(Command::new("identify").about("Identification: xr4000_arm4's and ur5_ridgeback's base parameters estimated from the torques of perturbed twins along exciting trajectories, and the controller run with the identified parameters (also part of `all`)"));
     for scenario in Scenario::ALL {
         command = command.subcommand(Command::new(scenario.name()).about(scenario.about()));
     }
@@ -234,7 +234,7 @@ fn main() -> ExitCode {
             cli()
                 .error(
                     ErrorKind::InvalidSubcommand,
-                    format!("`identify` runs on {} only", robot::DEFAULT),
+                    "`identify` is a fixed scenario (xr4000_arm4 and ur5_ridgeback against their perturbed twins): leave out --robot",
                 )
                 .exit();
         }

@@ -1,14 +1,23 @@
 //! The identification scenario: noise-free data give the true robot's base parameters to
-//! 1e-8, noise degrades them gracefully, and the excitation's derivatives are exact.
+//! 1e-8 (the thesis robot and the UR5), noise degrades them gracefully, the excitation's
+//! derivatives are exact, and the identified parameters applied at run time track as the true
+//! ones do.
 
-use sim::identify::{Excitation, NOISE, errors, identify, rms};
+use sim::identify::{Excitation, NOISE, Pair, Thesis, Ur5, errors, identify, rms};
+
+const N: usize = xr4000_arm4::N;
+const M: usize = xr4000_arm4::M;
+const NB: usize = xr4000_arm4::NB;
 
 #[test]
 fn noise_free_data_recover_the_true_base_parameters() {
-    let (excitation, cond) = Excitation::best();
+    let (excitation, cond) = Excitation::best::<Thesis, M, NB>();
     assert!(cond.is_finite() && cond < 100.0, "condition number {cond}");
-    let clean = identify(&excitation, 0.0, 1);
-    for (s, e) in errors(&clean.estimate).iter().enumerate() {
+    let clean = identify::<Thesis, N, M, NB>(&excitation, 0.0, 1);
+    for (s, e) in errors::<Thesis, N, M, NB>(&clean.estimate)
+        .iter()
+        .enumerate()
+    {
         assert!(*e < 1e-8, "β{}: error {e}", s + 1);
     }
     // The nominal model is wrong by the perturbation; the identified one predicts the true
@@ -19,8 +28,8 @@ fn noise_free_data_recover_the_true_base_parameters() {
 
 #[test]
 fn noisy_data_predict_to_the_noise_level() {
-    let (excitation, _) = Excitation::best();
-    let noisy = identify(&excitation, NOISE, 2);
+    let (excitation, _) = Excitation::best::<Thesis, M, NB>();
+    let noisy = identify::<Thesis, N, M, NB>(&excitation, NOISE, 2);
     // Least squares leaves (about) the noise: its RMS is below the noise's, and far below the
     // nominal model's error.
     let noise = NOISE * rms(&noisy.measured);
@@ -30,14 +39,46 @@ fn noisy_data_predict_to_the_noise_level() {
         rms(&noisy.residual)
     );
     assert!(rms(&noisy.residual) < rms(&noisy.nominal_residual));
-    for (s, e) in errors(&noisy.estimate).iter().enumerate() {
+    for (s, e) in errors::<Thesis, N, M, NB>(&noisy.estimate)
+        .iter()
+        .enumerate()
+    {
         assert!(*e < 0.2, "β{}: error {e} under {NOISE} noise", s + 1);
     }
 }
 
 #[test]
+fn the_ur5_s_base_parameters_are_recovered_from_noise_free_data() {
+    use ur5_ridgeback as u;
+    let (excitation, cond) = Excitation::best::<Ur5, { u::M }, { u::NB }>();
+    assert!(cond.is_finite() && cond < 1e4, "condition number {cond}");
+    let clean = identify::<Ur5, { u::N }, { u::M }, { u::NB }>(&excitation, 0.0, 1);
+    for (s, e) in errors::<Ur5, { u::N }, { u::M }, { u::NB }>(&clean.estimate)
+        .iter()
+        .enumerate()
+    {
+        assert!(*e < 1e-8, "β{}: error {e}", s + 1);
+    }
+    assert!(rms(&clean.residual) < 1e-10 * rms(&clean.measured));
+    assert!(rms(&clean.nominal_residual) > 1e-3 * rms(&clean.measured));
+    // Noise: the identified model predicts to the noise level, the nominal one does not.
+    let noisy = identify::<Ur5, { u::N }, { u::M }, { u::NB }>(&excitation, NOISE, 2);
+    let noise = NOISE * rms(&noisy.measured);
+    assert!(rms(&noisy.residual) < 1.1 * noise);
+    assert!(rms(&noisy.nominal_residual) > 2.0 * rms(&noisy.residual));
+    // The true UR5 is another robot with the same geometry.
+    assert_eq!(Ur5::TRUE.len(), Ur5::NOMINAL.len());
+    assert!(
+        Ur5::TRUE
+            .iter()
+            .zip(&Ur5::NOMINAL)
+            .any(|(a, b)| (a - b).abs() > 1e-3)
+    );
+}
+
+#[test]
 fn the_excitation_is_differentiated_exactly() {
-    let e = Excitation::draw(3);
+    let e = Excitation::draw(3, Thesis::OFFSET, &Thesis::SPEED);
     let h = 1e-5;
     for t in [0.0, 1.3, 4.7, 9.99] {
         let (q, qd, qdd) = e.at(t);
@@ -75,4 +116,24 @@ fn the_true_robot_has_the_nominal_regressor_and_other_parameters() {
         .filter(|(x, y)| (*x - *y).abs() > 1e-6)
         .count();
     assert_eq!(differ, xr4000_arm4::NB);
+}
+
+#[test]
+fn the_controller_with_the_identified_parameters_tracks_as_with_the_true_ones() {
+    // The noisy estimate applied at run time (Combined::parameters of the runtime-parameter
+    // crate): its closed loop on the true robot is within 20 % of the true parameters'
+    // tracking error, and the nominal model's is several times larger.
+    let (excitation, _) = Excitation::best::<Thesis, M, NB>();
+    let noisy = identify::<Thesis, N, M, NB>(&excitation, NOISE, 2);
+    let nominal = sim::identified::track(None);
+    let identified = sim::identified::track(Some(noisy.estimate));
+    let true_ = sim::identified::track(Some(xr4000_arm4_perturbed::BASE_PARAMETERS));
+    assert!(
+        identified.rms <= 1.2 * true_.rms,
+        "{identified:?} vs {true_:?}"
+    );
+    assert!(
+        nominal.rms >= 5.0 * identified.rms,
+        "{nominal:?} vs {identified:?}"
+    );
 }

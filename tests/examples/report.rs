@@ -19,7 +19,7 @@ const END: &str = "<!-- report:end -->";
 
 /// ns per call of every function of one emitted crate.
 macro_rules! timings {
-    ($k:ident) => {{
+    ($k:ident $(, $p:expr)?) => {{
         let s = states::<{ $k::N }>(1000, $k::P > 0);
         let tau = [0.5; $k::N];
         vec![
@@ -47,29 +47,29 @@ macro_rules! timings {
                 "arm_base_dot_qd",
                 time(&s, |(q, qd, _)| $k::arm_base_dot_qd(q, qd)),
             ),
-            ("h_pm", time(&s, |(q, _, _)| $k::h_pm(q))),
-            ("h_m", time(&s, |(q, _, _)| $k::h_m(q))),
-            ("c_pmm", time(&s, |(q, qd, _)| $k::c_pmm(q, qd))),
-            ("c_pmm_qd", time(&s, |(q, qd, _)| $k::c_pmm_qd(q, qd))),
-            ("g_m", time(&s, |(q, _, _)| $k::g_m(q))),
+            ("h_pm", time(&s, |(q, _, _)| $k::h_pm(q $(, $p)?))),
+            ("h_m", time(&s, |(q, _, _)| $k::h_m(q $(, $p)?))),
+            ("c_pmm", time(&s, |(q, qd, _)| $k::c_pmm(q, qd $(, $p)?))),
+            ("c_pmm_qd", time(&s, |(q, qd, _)| $k::c_pmm_qd(q, qd $(, $p)?))),
+            ("g_m", time(&s, |(q, _, _)| $k::g_m(q $(, $p)?))),
             (
                 "arm_torque",
-                time(&s, |(q, qd, qdd)| $k::arm_torque(q, qd, qdd)),
+                time(&s, |(q, qd, qdd)| $k::arm_torque(q, qd, qdd $(, $p)?)),
             ),
-            ("mass_matrix", time(&s, |(q, _, _)| $k::mass_matrix(q))),
+            ("mass_matrix", time(&s, |(q, _, _)| $k::mass_matrix(q $(, $p)?))),
             (
                 "mass_matrix_dot",
-                time(&s, |(q, qd, _)| $k::mass_matrix_dot(q, qd)),
+                time(&s, |(q, qd, _)| $k::mass_matrix_dot(q, qd $(, $p)?)),
             ),
-            ("coriolis_qd", time(&s, |(q, qd, _)| $k::coriolis_qd(q, qd))),
-            ("gravity", time(&s, |(q, _, _)| $k::gravity(q))),
+            ("coriolis_qd", time(&s, |(q, qd, _)| $k::coriolis_qd(q, qd $(, $p)?))),
+            ("gravity", time(&s, |(q, _, _)| $k::gravity(q $(, $p)?))),
             (
                 "inverse_dynamics",
-                time(&s, |(q, qd, qdd)| $k::inverse_dynamics(q, qd, qdd)),
+                time(&s, |(q, qd, qdd)| $k::inverse_dynamics(q, qd, qdd $(, $p)?)),
             ),
             (
                 "forward_dynamics",
-                time(&s, |(q, qd, _)| $k::forward_dynamics(q, qd, &tau)),
+                time(&s, |(q, qd, _)| $k::forward_dynamics(q, qd, &tau $(, $p)?)),
             ),
         ]
     }};
@@ -105,14 +105,23 @@ fn robots() -> Result<Vec<(&'static str, Timings)>, String> {
         .collect();
     on_disk.sort();
     let mut listed: Vec<&str> = each_robot!(list).to_vec();
+    listed.push(RUNTIME);
     listed.sort_unstable();
     if on_disk != listed {
         return Err(format!(
             "robots/ holds {on_disk:?} but the report times {listed:?}: add the crate to each_robot! (tests/examples/timing/mod.rs)"
         ));
     }
-    Ok(each_robot!(all_timings))
+    let mut all = each_robot!(all_timings);
+    // Its free dynamics functions take the base parameters: the description's, hidden from
+    // the optimiser so that they do not fold back into constants.
+    let parameters = std::hint::black_box(xr4000_arm4_runtime::Parameters::DESCRIPTION);
+    all.push((RUNTIME, timings!(xr4000_arm4_runtime, &parameters)));
+    Ok(all)
 }
+
+/// The robot generated with runtime parameters (`[model] parameters = "runtime"`).
+const RUNTIME: &str = "xr4000_arm4_runtime";
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")

@@ -65,7 +65,7 @@ fn rows<const C: usize>(m: &[[f64; C]]) -> Matrix {
 
 /// The [`Emitted`] functions of the generated crate `$krate`.
 macro_rules! emitted {
-    ($krate:ident) => {{
+    ($krate:ident $(, $p:expr)?) => {{
         use ::$krate as g;
         fn a<const K: usize>(v: &[f64]) -> [f64; K] {
             v.try_into().expect("as many entries as the crate's array")
@@ -74,13 +74,13 @@ macro_rules! emitted {
             name: stringify!($krate),
             n: g::N,
             p: g::P,
-            mass_matrix: |q| rows(&g::mass_matrix(&a(q))),
-            coriolis_qd: |q, qd| g::coriolis_qd(&a(q), &a(qd)).to_vec(),
-            gravity: |q| g::gravity(&a(q)).to_vec(),
-            arm_torque: |q, qd, qdd| g::arm_torque(&a(q), &a(qd), &a(qdd)).to_vec(),
+            mass_matrix: |q| rows(&g::mass_matrix(&a(q) $(, $p)?)),
+            coriolis_qd: |q, qd| g::coriolis_qd(&a(q), &a(qd) $(, $p)?).to_vec(),
+            gravity: |q| g::gravity(&a(q) $(, $p)?).to_vec(),
+            arm_torque: |q, qd, qdd| g::arm_torque(&a(q), &a(qd), &a(qdd) $(, $p)?).to_vec(),
             forward_dynamics: [
                 ("free", |q, qd, tau| {
-                    g::forward_dynamics(&a(q), &a(qd), &a(tau)).to_vec()
+                    g::forward_dynamics(&a(q), &a(qd), &a(tau) $(, $p)?).to_vec()
                 }),
                 ("State", |q, qd, tau| {
                     g::State::new(&a(q))
@@ -90,7 +90,7 @@ macro_rules! emitted {
             ],
             arm_acceleration: [
                 ("free", |q, qd, qdd_p, tau_m| {
-                    g::arm_acceleration(&a(q), &a(qd), &a(qdd_p), &a(tau_m)).to_vec()
+                    g::arm_acceleration(&a(q), &a(qd), &a(qdd_p), &a(tau_m) $(, $p)?).to_vec()
                 }),
                 ("State", |q, qd, qdd_p, tau_m| {
                     g::State::new(&a(q))
@@ -288,10 +288,11 @@ fn check_against_independent(e: &Emitted, model: &dyn Independent, seed: u64) {
     worst.report(&format!("{} against Newton–Euler", e.name));
 }
 
-/// One module per crate, `$krate: $model;` with `$model` the crate's independent model, and
-/// [`COVERED`], the crates listed.
+/// One module per crate, `$krate: $model;` with `$model` the crate's independent model (and,
+/// for a crate with runtime parameters, `$krate: $model, with $parameters;`: its free functions
+/// take them), and [`COVERED`], the crates listed.
 macro_rules! forward_dynamics_tests {
-    ($($krate:ident: $model:expr;)*) => {
+    ($($krate:ident: $model:expr $(, with $p:expr)?;)*) => {
         /// The crates these tests cover.
         const COVERED: &[&str] = &[$(stringify!($krate)),*];
 
@@ -301,12 +302,12 @@ macro_rules! forward_dynamics_tests {
 
                 #[test]
                 fn round_trips() {
-                    check_round_trips(&emitted!($krate), 1);
+                    check_round_trips(&emitted!($krate $(, $p)?), 1);
                 }
 
                 #[test]
                 fn against_the_independent_newton_euler() {
-                    check_against_independent(&emitted!($krate), &$model, 2);
+                    check_against_independent(&emitted!($krate $(, $p)?), &$model, 2);
                 }
             }
         )*
@@ -325,6 +326,10 @@ forward_dynamics_tests! {
     xr4000_arm4: dh("xr4000_arm4");
     xr4000_arm4_perturbed: dh("xr4000_arm4_perturbed");
     xr4000_arm4_relative: dh("xr4000_arm4_relative");
+    xr4000_arm4_runtime: dh("xr4000_arm4_runtime"), with &::xr4000_arm4_runtime::Parameters::DESCRIPTION;
+    ur5_ridgeback_perturbed: urdf_robots::ur5_ridgeback_model(
+        &urdf_robots::exact_quarter_turns(urdf_robots::UR5_PERTURBED)
+    );
 }
 
 #[test]

@@ -50,6 +50,7 @@ mod base_regressor_times_base_parameters {
     base_regressor_reproduces_arm_torque!(xr4000_arm4_relative);
     base_regressor_reproduces_arm_torque!(xr4000_arm4_perturbed);
     base_regressor_reproduces_arm_torque!(ur5_ridgeback);
+    base_regressor_reproduces_arm_torque!(ur5_ridgeback_perturbed);
     base_regressor_reproduces_arm_torque!(panda_mobile);
 }
 

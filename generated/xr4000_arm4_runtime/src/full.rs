@@ -5,7 +5,7 @@ use super::{State, Parameters, N};
 use ::mmgen_runtime::__private::mul_add;
 /// The full model's inertia matrix `H` (2.6, 2.12), N × N, for simulation and full torque control.
 ///
-/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::mass_matrix`].
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once with the parameters ([`State::with_parameters`]) and call [`State::mass_matrix`].
 #[must_use]
 #[inline]
 pub fn mass_matrix(q: &[f64; N], parameters: &Parameters) -> [[f64; N]; N] {
@@ -321,7 +321,7 @@ pub fn mass_matrix(q: &[f64; N], parameters: &Parameters) -> [[f64; N]; N] {
 }
 /// `Ḣ = Σ_k ∂H/∂q_k q̇_k`, N × N: the exact time derivative of the full inertia matrix, for `Ẇ` of the weight (4.2).
 ///
-/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::mass_matrix_dot`].
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once with the parameters ([`State::with_parameters`]) and call [`State::mass_matrix_dot`].
 #[must_use]
 #[inline]
 pub fn mass_matrix_dot(
@@ -914,7 +914,7 @@ pub fn mass_matrix_dot(
 ///
 /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
 ///
-/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::coriolis_qd`].
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once with the parameters ([`State::with_parameters`]) and call [`State::coriolis_qd`].
 #[must_use]
 #[inline]
 pub fn coriolis_qd(q: &[f64; N], qd: &[f64; N], parameters: &Parameters) -> [f64; N] {
@@ -1140,7 +1140,7 @@ pub fn coriolis_qd(q: &[f64; N], qd: &[f64; N], parameters: &Parameters) -> [f64
 ///
 /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
 ///
-/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::gravity`].
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once with the parameters ([`State::with_parameters`]) and call [`State::gravity`].
 #[must_use]
 #[inline]
 pub fn gravity(q: &[f64; N], parameters: &Parameters) -> [f64; N] {
@@ -1152,7 +1152,7 @@ pub fn gravity(q: &[f64; N], parameters: &Parameters) -> [f64; N] {
 ///
 /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
 ///
-/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::inverse_dynamics`].
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once with the parameters ([`State::with_parameters`]) and call [`State::inverse_dynamics`].
 #[must_use]
 #[inline]
 pub fn inverse_dynamics(

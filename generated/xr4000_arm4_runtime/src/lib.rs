@@ -25,6 +25,8 @@
 //!
 //! The controller of chapters 3–4 is `mmgen_runtime`'s, for this robot's [`State`] (which implements `mmgen_runtime::Model`): [`Combined`] (the combined velocity/torque controller, (3.2)–(3.8): platform velocity reference and arm torques per step), [`velocity_control`] (5.1) and [`torque_control`] (5.2) as baselines, [`inverse_terms`] (J#, N, Ṅ), [`saturate`] and [`acceleration_limits`] (4.4)–(4.10), [`obstacle_velocity`] (4.1), [`mobility_kappa`] and [`braking_deceleration`] (4.11)–(4.13), [`friction_compensation`] (5.2.1); [`CONFIG`] holds the description's gains.
 //!
+//! **Runtime parameters** (`[model] parameters = "runtime"`): every dynamics function (H, C, g and what is built of them) takes the base parameters β as its last argument, `parameters: &`[`Parameters`], and a [`State`] built by [`State::with_parameters`] carries them for its methods (`State::new` takes the description's, [`Parameters::DESCRIPTION`]); the controller takes them in `Combined::parameters`. The arm rows (and H's arm columns) are exact for any β; H's platform block and the platform rows of C q̇ and g keep the description's values (see [`Parameters`]).
+//!
 //! | function | mul | add | sin_cos | mul on a `State` | add on a `State` |
 //! |---|---|---|---|---|---|
 //! | [`forward_kinematics`] | 24 | 18 | 5 | 8 | 10 |

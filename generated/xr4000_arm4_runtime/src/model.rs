@@ -5,7 +5,7 @@ use super::{State, Parameters, M, N, P};
 use ::mmgen_runtime::__private::mul_add;
 /// Arm–platform inertia coupling `H_pm = H21` (2.16), M × P, summed over the arm links only.
 ///
-/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::h_pm`].
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once with the parameters ([`State::with_parameters`]) and call [`State::h_pm`].
 #[must_use]
 #[inline]
 pub fn h_pm(q: &[f64; N], parameters: &Parameters) -> [[f64; P]; M] {
@@ -197,7 +197,7 @@ pub fn h_pm(q: &[f64; N], parameters: &Parameters) -> [[f64; P]; M] {
 }
 /// Arm inertia matrix `H_m = H22` (2.11), M × M: the fixed-base arm's.
 ///
-/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::h_m`].
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once with the parameters ([`State::with_parameters`]) and call [`State::h_m`].
 #[must_use]
 #[inline]
 pub fn h_m(q: &[f64; N], parameters: &Parameters) -> [[f64; M]; M] {
@@ -356,7 +356,7 @@ pub fn h_m(q: &[f64; N], parameters: &Parameters) -> [[f64; M]; M] {
 }
 /// Coriolis and centrifugal matrix `C_pmm = [C21 C22]` (2.19, 2.23, 2.24), M × N, from the symmetric Christoffel symbols `½(∂H_ij/∂q_k + ∂H_ik/∂q_j − ∂H_jk/∂q_i)` (erratum of 2.18); in non-relative coordinates `Pᵀ C_r P` (erratum of 2.31).
 ///
-/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::c_pmm`].
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once with the parameters ([`State::with_parameters`]) and call [`State::c_pmm`].
 #[must_use]
 #[inline]
 pub fn c_pmm(q: &[f64; N], qd: &[f64; N], parameters: &Parameters) -> [[f64; N]; M] {
@@ -637,7 +637,7 @@ pub fn c_pmm(q: &[f64; N], qd: &[f64; N], parameters: &Parameters) -> [[f64; N];
 ///
 /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
 ///
-/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::c_pmm_qd`].
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once with the parameters ([`State::with_parameters`]) and call [`State::c_pmm_qd`].
 #[must_use]
 #[inline]
 pub fn c_pmm_qd(q: &[f64; N], qd: &[f64; N], parameters: &Parameters) -> [f64; M] {
@@ -785,7 +785,7 @@ pub fn c_pmm_qd(q: &[f64; N], qd: &[f64; N], parameters: &Parameters) -> [f64; M
 ///
 /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
 ///
-/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::g_m`].
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once with the parameters ([`State::with_parameters`]) and call [`State::g_m`].
 #[must_use]
 #[inline]
 pub fn g_m(q: &[f64; N], parameters: &Parameters) -> [f64; M] {
@@ -797,7 +797,7 @@ pub fn g_m(q: &[f64; N], parameters: &Parameters) -> [f64; M] {
 ///
 /// Rows are generalised forces: N·m for revolute joints, N for prismatic ones.
 ///
-/// Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::arm_torque`].
+/// Computes its own sines and cosines; to share them between calls, build a [`State`] once with the parameters ([`State::with_parameters`]) and call [`State::arm_torque`].
 #[must_use]
 #[inline]
 pub fn arm_torque(

@@ -525,7 +525,8 @@ pub fn programs(f: &Function, robot: &crate::robot::Robot) -> Programs {
         c.mul + c.add + c.neg
     };
     let pick = |mode: TrigMode| match crate::recursive::program(robot, f, mode) {
-        // The base parameters are inputs of the recursive program only.
+        // The base parameters are inputs of the recursive program only (which computes every
+        // dynamics function: `recursive::covers`, tested).
         Some(recursive) if f.takes_parameters() => recursive,
         Some(recursive) if widest > 4 * total(&recursive) => recursive,
         Some(recursive) => {
@@ -572,10 +573,17 @@ pub fn emit_function(
     let (state_stmts, state_out, state_fused) =
         lowered(&state_program, n, angles, Receiver::State, f.args, nb)?;
     let state_result = result(f, &state_out);
-    let see = format!(
-        " Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::{}`].",
-        f.name()
-    );
+    let see = if nb > 0 {
+        format!(
+            " Computes its own sines and cosines; to share them between calls, build a [`State`] once with the parameters ([`State::with_parameters`]) and call [`State::{}`].",
+            f.name()
+        )
+    } else {
+        format!(
+            " Computes its own sines and cosines; to share them between calls, build a [`State`] once and call [`State::{}`].",
+            f.name()
+        )
+    };
     let free = quote! {
         #doc
         #[doc = ""]
@@ -609,7 +617,12 @@ pub fn emit_function(
                 fused: state_fused,
                 ..with_composition(f, state_program.total_op_count())
             },
-            zero: f.is_zero(),
+            // With runtime parameters, zero for every β: the program computes nothing.
+            zero: if f.takes_parameters() {
+                free_program.outputs.iter().all(Option::is_none)
+            } else {
+                f.is_zero()
+            },
         },
         bases: loaded_bases(&state_program),
     })

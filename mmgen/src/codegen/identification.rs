@@ -95,11 +95,18 @@ fn parameters_struct() -> TokenStream {
         /// straight-line code, so identified values apply without regenerating.
         ///
         /// The arm rows are exact for any β: `arm_torque(q, q̇, q̈, β) = base_regressor(q, q̇,
-        /// q̈) · β`, and so are H's arm rows and columns, C q̇'s and g's. The platform's rows
-        /// and H's platform block `H_pp` keep the description's values: the arm's drives do
-        /// not measure them (the platform is velocity-controlled), so they are not
-        /// identifiable from the arm torques. With [`Parameters::DESCRIPTION`] every function
-        /// equals the specialised model's.
+        /// q̈) · β`, and so are H's arm rows and (by symmetry) its arm columns, C q̇'s and g's.
+        /// H's platform block `H_pp` (and Ḣ's) and the platform rows of C q̇ and g keep the
+        /// description's values: the arm's drives do not measure them (the platform is
+        /// velocity-controlled), so they are not identifiable from the arm torques; the
+        /// platform rows of `inverse_dynamics` are `H_pp q̈_p + H_pm(β) q̈_m + c_p + g_p`. With
+        /// [`Parameters::DESCRIPTION`] every function equals the specialised model's (to the
+        /// rounding of [`BASE_PARAMETERS`]).
+        ///
+        /// β from an identification need not be physically consistent: far from the
+        /// description's, H_m or H may stop being positive definite, where the controller's
+        /// weight and `forward_dynamics` fall back as their documentation says. Check the
+        /// identified H_m (e.g. its Cholesky factor) before applying β to hardware.
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub struct Parameters {
             /// β, in the order and units of [`BASE_PARAMETERS`].

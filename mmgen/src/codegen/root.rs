@@ -5,7 +5,7 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 use super::FunctionStats;
-use crate::robot::{AngleConvention, Robot};
+use crate::robot::{AngleConvention, ParameterForm, Robot};
 
 /// The dimension constants and the compile-time check that they fit together.
 pub(super) fn constants(robot: &Robot, nb: usize) -> TokenStream {
@@ -87,6 +87,21 @@ pub(super) fn crate_doc(robot: &Robot, source: &str, stats: &[FunctionStats]) ->
         task = robot.task.kind.dim(),
         prows = p_rows.join("\n"),
     );
+    if robot.parameters == ParameterForm::Runtime {
+        // Before the table: the form changes every dynamics function's signature.
+        let at = doc.rfind("| function |").unwrap_or(doc.len());
+        doc.insert_str(
+            at,
+            "**Runtime parameters** (`[model] parameters = \"runtime\"`): every dynamics \
+             function (H, C, g and what is built of them) takes the base parameters β as its \
+             last argument, `parameters: &`[`Parameters`], and a [`State`] built by \
+             [`State::with_parameters`] carries them for its methods (`State::new` takes the \
+             description's, [`Parameters::DESCRIPTION`]); the controller takes them in \
+             `Combined::parameters`. The arm rows (and H's arm columns) are exact for any β; H's \
+             platform block and the platform rows of C q̇ and g keep the description's values \
+             (see [`Parameters`]).\n\n",
+        );
+    }
     for s in stats {
         doc.push_str(&format!(
             "| [`{}`] | {} | {} | {} | {} | {} |\n",

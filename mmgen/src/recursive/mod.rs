@@ -130,9 +130,10 @@ fn gravity<S: Scalar>(robot: &Robot) -> [S; 3] {
 /// `None` for a function this path does not compute.
 ///
 /// The arm rows of the dynamics (and, by symmetry, H's arm columns) are those of `arm`'s
-/// bodies when it is given (the runtime parameters': see [`runtime_chain`]), the platform's
-/// rows and H's platform block those of the description; without `arm`, all are the
-/// description's.
+/// bodies when it is given (the runtime parameters': see [`runtime_chain`]); H's platform
+/// block and the platform rows of C q̇ and g are the description's, and the platform rows of
+/// the inverse dynamics are `H_pp q̈_p + c_p + g_p` of the description plus `H_pm q̈_m` of
+/// `arm`. Without `arm`, all are the description's.
 pub fn outputs<S: Scalar>(
     robot: &Robot,
     f: &Function,
@@ -452,4 +453,45 @@ pub fn runtime_chain<S: Scalar>(
                 .map_or_else(S::zero, &parameter)
         }))
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_dynamics_function_is_computed_here() {
+        // A function with runtime parameters has no other lowering: the canonical form holds
+        // no parameters.
+        use FunctionId::*;
+        let all = [
+            ForwardKinematics,
+            ToolRotation,
+            Jacobian,
+            JacobianDotQd,
+            JacobianDot,
+            ArmBase,
+            ArmBaseJacobian,
+            ArmBaseDotQd,
+            HPm,
+            HM,
+            CPmm,
+            CPmmQd,
+            GM,
+            ArmTorque,
+            MassMatrix,
+            MassMatrixDot,
+            CoriolisQd,
+            Gravity,
+            InverseDynamics,
+            BaseRegressor,
+            PayloadRegressor,
+            PayloadJacobian,
+            PayloadJacobianDot,
+        ];
+        for id in all {
+            assert!(!id.is_dynamics() || covers(id), "{id:?}");
+        }
+        assert_eq!(all.iter().filter(|id| id.is_dynamics()).count(), 11);
+    }
 }

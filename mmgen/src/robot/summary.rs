@@ -86,6 +86,12 @@ impl fmt::Display for Robot {
         } else {
             writeln!(f, "arm angles: {convention}")?;
         }
+        if self.parameters == ParameterForm::Runtime {
+            writeln!(
+                f,
+                "inertial parameters: at run time (the base parameters β are an argument of the dynamics)"
+            )?;
+        }
         let width = self
             .joints
             .iter()

@@ -6,6 +6,8 @@ use super::urdf_model::{Body, Motion, PlatformSpec, UrdfModel};
 
 /// `robots/urdf/ur5_robot.urdf`, as written.
 pub const UR5: &str = include_str!("../../../robots/urdf/ur5_robot.urdf");
+/// The perturbed UR5 of `robots/ur5_ridgeback_perturbed.toml`.
+pub const UR5_PERTURBED: &str = include_str!("../../../robots/urdf/ur5_robot_perturbed.urdf");
 
 /// The platform of `robots/ur5_ridgeback.toml`: x, y, yaw; `world` mounted at (0, 0, 0.32) in
 /// the platform frame; a 135 kg box 0.96 × 0.79 × 0.32 m with its centre at (0, 0, 0.16) in
