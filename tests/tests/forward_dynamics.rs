@@ -323,13 +323,13 @@ forward_dynamics_tests! {
     ur5_ridgeback: urdf_robots::ur5_ridgeback_model(
         &urdf_robots::exact_quarter_turns(urdf_robots::UR5)
     );
+    ur5_ridgeback_perturbed: urdf_robots::ur5_ridgeback_model(
+        &urdf_robots::exact_quarter_turns(urdf_robots::UR5_PERTURBED)
+    );
     xr4000_arm4: dh("xr4000_arm4");
     xr4000_arm4_perturbed: dh("xr4000_arm4_perturbed");
     xr4000_arm4_relative: dh("xr4000_arm4_relative");
     xr4000_arm4_runtime: dh("xr4000_arm4_runtime"), with &::xr4000_arm4_runtime::Parameters::DESCRIPTION;
-    ur5_ridgeback_perturbed: urdf_robots::ur5_ridgeback_model(
-        &urdf_robots::exact_quarter_turns(urdf_robots::UR5_PERTURBED)
-    );
 }
 
 #[test]
