@@ -239,6 +239,11 @@ pub struct Function {
     /// (the base set's kept ones, in β's order); empty for the other functions, which take no
     /// parameters.
     pub parameters: Vec<StandardId>,
+    /// For a dynamics function of a specialised model, the base parameters' kept standard
+    /// parameters with β's exact values: the arm-row bodies of a second recursive lowering
+    /// (whose arm rows are exactly the description's, as β of its own bodies); empty
+    /// otherwise.
+    pub regrouped: Vec<(StandardId, Expr)>,
 }
 
 /// A result the emitted function assembles from its lowered outputs by a runtime routine: the
@@ -538,13 +543,18 @@ pub fn functions(robot: &Robot, d: &Derived) -> Vec<Function> {
             outputs,
             compose,
             parameters: Vec::new(),
+            regrouped: Vec::new(),
         })
         .collect();
     all.extend(dynamics(robot, d));
     all.extend(identification(robot, d));
-    if robot.parameters == ParameterForm::Runtime {
-        for f in all.iter_mut().filter(|f| f.id.is_dynamics()) {
-            f.parameters = d.base.kept();
+    let kept = d.base.kept();
+    let regrouped: Vec<(StandardId, Expr)> =
+        kept.iter().copied().zip(d.base.values(robot)).collect();
+    for f in all.iter_mut().filter(|f| f.id.is_dynamics()) {
+        match robot.parameters {
+            ParameterForm::Runtime => f.parameters.clone_from(&kept),
+            ParameterForm::Specialised => f.regrouped.clone_from(&regrouped),
         }
     }
     all
@@ -569,6 +579,7 @@ fn identification(robot: &Robot, d: &Derived) -> Vec<Function> {
             outputs: base,
             compose: None,
             parameters: d.base.kept(),
+            regrouped: Vec::new(),
         },
         Function {
             id: FunctionId::PayloadRegressor,
@@ -581,6 +592,7 @@ fn identification(robot: &Robot, d: &Derived) -> Vec<Function> {
             outputs: payload,
             compose: None,
             parameters: d.payload.iter().map(|c| (c.link, c.parameter)).collect(),
+            regrouped: Vec::new(),
         },
         Function {
             id: FunctionId::PayloadJacobian,
@@ -591,6 +603,7 @@ fn identification(robot: &Robot, d: &Derived) -> Vec<Function> {
             outputs: flat(&d.payload_jacobian),
             compose: None,
             parameters: Vec::new(),
+            regrouped: Vec::new(),
         },
         Function {
             id: FunctionId::PayloadJacobianDot,
@@ -601,6 +614,7 @@ fn identification(robot: &Robot, d: &Derived) -> Vec<Function> {
             outputs: flat(&time_derivative(&d.payload_jacobian, robot.n())),
             compose: None,
             parameters: Vec::new(),
+            regrouped: Vec::new(),
         },
     ]
 }
@@ -645,6 +659,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             outputs: flat(&d.reduced.h_pm),
             compose: None,
             parameters: Vec::new(),
+            regrouped: Vec::new(),
         },
         Function {
             id: FunctionId::HM,
@@ -655,6 +670,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             outputs: flat(&d.reduced.h_m),
             compose: None,
             parameters: Vec::new(),
+            regrouped: Vec::new(),
         },
         Function {
             id: FunctionId::CPmm,
@@ -665,6 +681,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             outputs: flat(&d.reduced.c_pmm),
             compose: None,
             parameters: Vec::new(),
+            regrouped: Vec::new(),
         },
         Function {
             id: FunctionId::CPmmQd,
@@ -675,8 +692,9 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             outputs: d.reduced.c_pmm_qd.clone(),
             compose: None,
             parameters: Vec::new(),
+            regrouped: Vec::new(),
         },
-        Function { id: FunctionId::GM, doc: g_m_doc, args: Args::Q, rows: (Dim::M, m), cols: None, outputs: d.reduced.g_m.clone(), compose: None, parameters: Vec::new() },
+        Function { id: FunctionId::GM, doc: g_m_doc, args: Args::Q, rows: (Dim::M, m), cols: None, outputs: d.reduced.g_m.clone(), compose: None, parameters: Vec::new(), regrouped: Vec::new() },
         Function {
             id: FunctionId::ArmTorque,
             doc: format!("Arm torques of the combined controller (3.8): `τ_m = [H_pm H_m] q̈ + C_pmm q̇ + g_m` (2.24), M entries, for the full acceleration `q̈ = [q̈_p; q̈_m]`.\n\n{units}"),
@@ -686,6 +704,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             outputs: arm,
             compose: None,
             parameters: Vec::new(),
+            regrouped: Vec::new(),
         },
         Function {
             id: FunctionId::MassMatrix,
@@ -696,6 +715,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             outputs: flat(&d.full.h),
             compose: None,
             parameters: Vec::new(),
+            regrouped: Vec::new(),
         },
         Function {
             id: FunctionId::MassMatrixDot,
@@ -706,6 +726,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             outputs: flat(&time_derivative(&d.full.h, n)),
             compose: None,
             parameters: Vec::new(),
+            regrouped: Vec::new(),
         },
         Function {
             id: FunctionId::CoriolisQd,
@@ -716,6 +737,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             outputs: d.full.c_qd.clone(),
             compose: None,
             parameters: Vec::new(),
+            regrouped: Vec::new(),
         },
         Function {
             id: FunctionId::Gravity,
@@ -726,6 +748,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             outputs: d.full.g.clone(),
             compose: None,
             parameters: Vec::new(),
+            regrouped: Vec::new(),
         },
         Function {
             id: FunctionId::InverseDynamics,
@@ -736,6 +759,7 @@ fn dynamics(robot: &Robot, d: &Derived) -> Vec<Function> {
             outputs: inverse_dynamics(&d.full),
             compose: None,
             parameters: Vec::new(),
+            regrouped: Vec::new(),
         },
     ]
 }

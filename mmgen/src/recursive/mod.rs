@@ -380,10 +380,47 @@ pub fn symbolic_state(robot: &Robot) -> State<Expr> {
 
 /// The program computing function `f` recursively, trigonometry as `mode` says; `None` for a
 /// function this path does not compute.
+///
+/// A function with runtime parameters is traced with the base parameters as inputs. A
+/// dynamics function of a specialised model is traced twice, with the description's bodies
+/// and with the base parameters' (kept standard parameters at β's exact values, the others
+/// zero: [`runtime_chain`]), whose arm rows are exactly the same polynomials and often
+/// cheaper, the regrouping having merged what the bodies spread over several parameters; the
+/// one with fewer operations is kept (the description's on a tie).
 pub fn program(robot: &Robot, f: &Function, mode: TrigMode) -> Option<Program> {
     if !covers(f.id) {
         return None;
     }
+    if f.takes_parameters() {
+        return trace(robot, f, mode, Bodies::Inputs(&f.parameters));
+    }
+    let description = trace(robot, f, mode, Bodies::Description)?;
+    if f.regrouped.is_empty() {
+        return Some(description);
+    }
+    let regrouped = trace(robot, f, mode, Bodies::Regrouped(&f.regrouped))?;
+    let total = |p: &Program| {
+        let c = p.total_op_count();
+        c.mul + c.add + c.neg
+    };
+    Some(if total(&regrouped) < total(&description) {
+        regrouped
+    } else {
+        description
+    })
+}
+
+/// The arm rows' bodies a program is traced with.
+enum Bodies<'a> {
+    /// The description's.
+    Description,
+    /// The base parameters as inputs, in the kept standard parameters of the list.
+    Inputs(&'a [StandardId]),
+    /// The base parameters at these exact values, in their kept standard parameters.
+    Regrouped(&'a [(StandardId, Expr)]),
+}
+
+fn trace(robot: &Robot, f: &Function, mode: TrigMode, bodies: Bodies<'_>) -> Option<Program> {
     let tape = Rc::new(RefCell::new(Tape::new(mode)));
     let values: Vec<Value> = {
         let pm = p_matrix(robot);
@@ -412,12 +449,19 @@ pub fn program(robot: &Robot, f: &Function, mode: TrigMode) -> Option<Program> {
             qd: (0..robot.n()).map(|i| input(Var::Qd(i))).collect(),
             qdd: (0..robot.n()).map(|i| input(Var::Qdd(i))).collect(),
         };
-        let arm = f.takes_parameters().then(|| {
-            runtime_chain(robot, &f.parameters, |k| {
+        let arm = match bodies {
+            Bodies::Description => None,
+            Bodies::Inputs(kept) => Some(runtime_chain(robot, kept, |k| {
                 let x = tape.borrow_mut().parameter(k);
                 on(x)
-            })
-        });
+            })),
+            Bodies::Regrouped(values) => {
+                let kept: Vec<StandardId> = values.iter().map(|(s, _)| *s).collect();
+                Some(runtime_chain(robot, &kept, |k| {
+                    Traced::Const(values[k].1.clone())
+                }))
+            }
+        };
         outputs(robot, f, &state, arm.as_deref())?
             .iter()
             .map(Traced::value)
