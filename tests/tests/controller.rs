@@ -249,11 +249,17 @@ fn the_step_integrates_the_platform_velocity_reference_3_7() {
     for i in 0..P {
         assert!((first.platform_velocity[i] - 0.002 * first.acceleration[i]).abs() < 1e-15);
     }
-    // (3.8): the arm torques are the reduced model's at the commanded acceleration.
+    // (3.8): the arm torques are the reduced model's at the commanded acceleration: the State
+    // method's, which the step calls, exactly; the free function's (another lowering of the
+    // same polynomials) to rounding.
     assert_eq!(
         first.arm_torque,
-        g::arm_torque(&q, &[0.0; N], &first.acceleration)
+        g::State::new(&q).arm_torque(&[0.0; N], &first.acceleration)
     );
+    let free = g::arm_torque(&q, &[0.0; N], &first.acceleration);
+    for (a, b) in first.arm_torque.iter().zip(&free) {
+        assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "{a} vs {b}");
+    }
     let second = controller.step(&q, &[0.0; N], &reference, None, 0.002);
     for i in 0..P {
         assert!(
