@@ -513,6 +513,8 @@ pub struct Programs {
 /// Two lowerings compete: the canonical form's ([`lower_with`]) and, for the dynamics, the
 /// recursive algorithms' (`recursive::program`); the one with fewer operations
 /// (multiplications, additions and negations together) is kept, the canonical one on a tie.
+/// A third, the recursion on the base parameters' bodies (`recursive::regrouped_program`),
+/// replaces the winner when it needs at least 5 % fewer operations.
 /// The canonical form is not even lowered when one of its outputs has more than four times as
 /// many terms as the recursive program has operations: a heuristic (factoring and shared
 /// subexpressions can save more than one addition per term, but not at that ratio in practice),
@@ -538,6 +540,16 @@ pub fn programs(f: &Function, robot: &crate::robot::Robot) -> Programs {
             }
         }
         None => lower_with(&outputs, mode),
+    };
+    // The arm rows on the base parameters' bodies, kept by a margin: that program trades
+    // multiplications for negations and another order of operations, which at a near tie
+    // measured slower (the thesis arm's arm_torque, 183 against 185 operations, +7 %).
+    let pick = |mode: TrigMode| {
+        let best = pick(mode);
+        match crate::recursive::regrouped_program(robot, f, mode) {
+            Some(regrouped) if 20 * total(&regrouped) < 19 * total(&best) => regrouped,
+            _ => best,
+        }
     };
     Programs {
         free: pick(mode(Receiver::Free)),

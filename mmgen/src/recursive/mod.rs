@@ -379,14 +379,8 @@ pub fn symbolic_state(robot: &Robot) -> State<Expr> {
 }
 
 /// The program computing function `f` recursively, trigonometry as `mode` says; `None` for a
-/// function this path does not compute.
-///
-/// A function with runtime parameters is traced with the base parameters as inputs. A
-/// dynamics function of a specialised model is traced twice, with the description's bodies
-/// and with the base parameters' (kept standard parameters at β's exact values, the others
-/// zero: [`runtime_chain`]), whose arm rows are exactly the same polynomials and often
-/// cheaper, the regrouping having merged what the bodies spread over several parameters; the
-/// one with fewer operations is kept (the description's on a tie).
+/// function this path does not compute. A function with runtime parameters is traced with the
+/// base parameters as inputs; any other on the description's bodies.
 pub fn program(robot: &Robot, f: &Function, mode: TrigMode) -> Option<Program> {
     if !covers(f.id) {
         return None;
@@ -394,20 +388,18 @@ pub fn program(robot: &Robot, f: &Function, mode: TrigMode) -> Option<Program> {
     if f.takes_parameters() {
         return trace(robot, f, mode, Bodies::Inputs(&f.parameters));
     }
-    let description = trace(robot, f, mode, Bodies::Description)?;
-    if f.regrouped.is_empty() {
-        return Some(description);
+    trace(robot, f, mode, Bodies::Description)
+}
+
+/// A dynamics function of a specialised model traced on the base parameters' bodies instead
+/// (kept standard parameters at β's exact values, the others zero: [`runtime_chain`]): its arm
+/// rows are exactly the same polynomials, and often cheaper, the regrouping having merged what
+/// the bodies spread over several parameters. `None` where `f` has no such bodies.
+pub fn regrouped_program(robot: &Robot, f: &Function, mode: TrigMode) -> Option<Program> {
+    if !covers(f.id) || f.regrouped.is_empty() {
+        return None;
     }
-    let regrouped = trace(robot, f, mode, Bodies::Regrouped(&f.regrouped))?;
-    let total = |p: &Program| {
-        let c = p.total_op_count();
-        c.mul + c.add + c.neg
-    };
-    Some(if total(&regrouped) < total(&description) {
-        regrouped
-    } else {
-        description
-    })
+    trace(robot, f, mode, Bodies::Regrouped(&f.regrouped))
 }
 
 /// The arm rows' bodies a program is traced with.
