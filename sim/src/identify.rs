@@ -398,7 +398,7 @@ pub fn scenario<R: Pair<N, M, NB>, const N: usize, const M: usize, const NB: usi
     for s in 0..NB {
         let _ = writeln!(
             text,
-            "  β{:<4} {:>+14.6e}  {:>+14.6e}  {:>+14.6e}  {:>9.1e}  {:>+14.6e}  {:>9.1e}",
+            "  β{:<4} {:>+14.6e}  {:>+14.6e}  {:>+14.6e}  {:>9.1e}  {:>+14.6e}  {:>9.1e}{}",
             s + 1,
             R::TRUE[s],
             R::NOMINAL[s],
@@ -406,6 +406,12 @@ pub fn scenario<R: Pair<N, M, NB>, const N: usize, const M: usize, const NB: usi
             e_clean[s],
             noisy.estimate[s],
             e_noisy[s],
+            // Where the true value is zero the error is absolute (`errors`).
+            if R::TRUE[s] == 0.0 {
+                "  (absolute)"
+            } else {
+                ""
+            },
         );
     }
     let _ = writeln!(

@@ -137,3 +137,27 @@ fn the_controller_with_the_identified_parameters_tracks_as_with_the_true_ones() 
         "{nominal:?} vs {identified:?}"
     );
 }
+
+#[test]
+fn the_true_ur5_has_the_nominal_regressor_and_other_parameters() {
+    use ur5_ridgeback as u;
+    use ur5_ridgeback_perturbed as t;
+    let q = [0.3, -0.2, 0.7, 0.4, -1.2, 1.1, -0.8, -1.4, 0.6];
+    let qd = [0.1, 0.2, -0.3, 0.5, -0.4, 0.2, 0.6, -0.3, 0.4];
+    let qdd = [1.0, -0.5, 0.3, -2.0, 1.5, 0.7, -0.9, 0.4, -1.1];
+    let (a, b) = (
+        u::base_regressor(&q, &qd, &qdd),
+        t::base_regressor(&q, &qd, &qdd),
+    );
+    for (ra, rb) in a.iter().zip(&b) {
+        for (x, y) in ra.iter().zip(rb) {
+            assert!((x - y).abs() <= 1e-12 * x.abs().max(1.0), "{x} vs {y}");
+        }
+    }
+    let differ = u::BASE_PARAMETERS
+        .iter()
+        .zip(&t::BASE_PARAMETERS)
+        .filter(|(x, y)| (*x - *y).abs() > 1e-6)
+        .count();
+    assert!(differ > u::NB / 2, "{differ} of {} differ", u::NB);
+}

@@ -514,7 +514,7 @@ pub struct Programs {
 /// recursive algorithms' (`recursive::program`); the one with fewer operations
 /// (multiplications, additions and negations together) is kept, the canonical one on a tie.
 /// A third, the recursion on the base parameters' bodies (`recursive::regrouped_program`),
-/// replaces the winner when it needs at least 5 % fewer operations.
+/// replaces the winner when it needs more than 5 % fewer operations.
 /// The canonical form is not even lowered when one of its outputs has more than four times as
 /// many terms as the recursive program has operations: a heuristic (factoring and shared
 /// subexpressions can save more than one addition per term, but not at that ratio in practice),
