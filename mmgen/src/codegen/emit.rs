@@ -528,7 +528,7 @@ pub fn programs(f: &Function, robot: &crate::robot::Robot) -> Programs {
     };
     let pick = |mode: TrigMode| match crate::recursive::program(robot, f, mode) {
         // The base parameters are inputs of the recursive program only (which computes every
-        // dynamics function: `recursive::covers`, tested).
+        // dynamics function: `recursive::covers`).
         Some(recursive) if f.takes_parameters() => recursive,
         Some(recursive) if widest > 4 * total(&recursive) => recursive,
         Some(recursive) => {

@@ -35,26 +35,16 @@ use crate::sym::lower::{Program, Tape, TrigMode, Value};
 use crate::sym::matrix::constant_vec;
 use crate::sym::{Angle, Expr, Rational, Var};
 
-/// The functions this path computes.
+/// The functions this path computes: every dynamics function (which is what a function with
+/// runtime parameters must be lowered by: the canonical form holds no parameters), the
+/// regressors and the payload's body Jacobian.
 pub fn covers(id: FunctionId) -> bool {
     use FunctionId::*;
-    matches!(
-        id,
-        HPm | HM
-            | CPmm
-            | CPmmQd
-            | GM
-            | ArmTorque
-            | MassMatrix
-            | MassMatrixDot
-            | CoriolisQd
-            | Gravity
-            | InverseDynamics
-            | BaseRegressor
-            | PayloadRegressor
-            | PayloadJacobian
-            | PayloadJacobianDot
-    )
+    id.is_dynamics()
+        || matches!(
+            id,
+            BaseRegressor | PayloadRegressor | PayloadJacobian | PayloadJacobianDot
+        )
 }
 
 /// A state's inputs on scalar type S, in the description's coordinates.
@@ -489,45 +479,4 @@ pub fn runtime_chain<S: Scalar>(
                 .map_or_else(S::zero, &parameter)
         }))
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn every_dynamics_function_is_computed_here() {
-        // A function with runtime parameters has no other lowering: the canonical form holds
-        // no parameters.
-        use FunctionId::*;
-        let all = [
-            ForwardKinematics,
-            ToolRotation,
-            Jacobian,
-            JacobianDotQd,
-            JacobianDot,
-            ArmBase,
-            ArmBaseJacobian,
-            ArmBaseDotQd,
-            HPm,
-            HM,
-            CPmm,
-            CPmmQd,
-            GM,
-            ArmTorque,
-            MassMatrix,
-            MassMatrixDot,
-            CoriolisQd,
-            Gravity,
-            InverseDynamics,
-            BaseRegressor,
-            PayloadRegressor,
-            PayloadJacobian,
-            PayloadJacobianDot,
-        ];
-        for id in all {
-            assert!(!id.is_dynamics() || covers(id), "{id:?}");
-        }
-        assert_eq!(all.iter().filter(|id| id.is_dynamics()).count(), 11);
-    }
 }
