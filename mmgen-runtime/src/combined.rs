@@ -3,6 +3,7 @@
 //! reference (3.7) and the arm's torques (3.8).
 
 use crate::Model;
+use crate::differential::Heading;
 use crate::hold::{Fault, Hold, Latch};
 use crate::impedance::{Impedance, arm_mobility};
 use crate::inverse::Inverse;
@@ -45,6 +46,13 @@ pub struct Config<const N: usize, const T: usize> {
     /// `posture` reads as `OFF`**, not as the description's posture.
     #[cfg_attr(feature = "serde", serde(default))]
     pub posture: Posture<N>,
+    /// The heading law of a differential drive ([`Heading`]): its turning acceleration joins
+    /// the posture law's secondary acceleration, under the same condition (no null-space
+    /// reference given to the step). A model without a heading
+    /// ([`Model::platform_heading`]) ignores it. Absent from a serialised configuration:
+    /// [`Heading::OFF`].
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub heading: Heading,
     /// The safe hold on a bad measurement ([`Combined::step`]); absent from a serialised
     /// configuration, [`Hold::DEFAULT`].
     #[cfg_attr(feature = "serde", serde(default))]
@@ -456,12 +464,21 @@ where
     // J# (ẍ_c − J̇ q̇).
     let u = sub(&xdd_c, &mat_vec(&inv.j_dot, qd));
     let task = inv.pinv(&u);
+    // A differential drive's heading law: ω̇* towards the task's motion in the floor plane.
+    let turning = model
+        .platform_heading()
+        .filter(|_| config.heading.gain != 0.0)
+        .map(|theta| {
+            let rd = |i: usize| reference.rd.get(i).copied().unwrap_or(0.0);
+            let omega = qd.get(1).copied().unwrap_or(0.0);
+            config.heading.acceleration(theta, omega, &[rd(0), rd(1)])
+        });
     // Without a reference of its own, the posture law: the secondary acceleration q̈* that
     // takes the arm to its rest and the task onto the platform, projected, q̈ = J#u + N(q̈* − J#u).
-    if null.is_none() && config.posture.gain != 0.0 {
+    if null.is_none() && (config.posture.gain != 0.0 || turning.is_some()) {
         let wanted = config
             .posture
-            .acceleration::<P, T>(&inv.j, &u, model.q(), qd, &config.kn);
+            .acceleration::<P, T>(&inv.j, &u, model.q(), qd, &config.kn, turning);
         let qdd = add(&task, &inv.null(&sub(&wanted, &task)));
         return Law {
             inv,
@@ -854,6 +871,10 @@ mod serde_tests {
                 gain: 2.0,
                 rest: [0.0, 0.5, -0.25],
             },
+            heading: Heading {
+                gain: 1.5,
+                min_speed: 0.05,
+            },
             hold: Hold {
                 margin: 0.125,
                 speed_factor: 3.0,
@@ -964,6 +985,7 @@ mod finite {
                     gain: rng.uniform(0.0, 20.0),
                     rest: rng.array(-5.0, 5.0),
                 },
+                heading: Heading::OFF,
                 hold: Hold::DEFAULT,
                 limits: crate::Limits::OFF,
                 payload: None,

@@ -24,6 +24,7 @@
 //! | (4.11)–(4.13) mobility region | [`mobility_kappa`], [`braking_deceleration`] |
 //! | (5.1), (5.2) baselines | [`velocity_control`], [`torque_control`] |
 //! | (5.2.1) friction | [`Friction`], [`friction_compensation`] |
+//! | — differential-drive platforms: the model in u, `q̇ = T(q) u`; the heading law | [`Differential`], [`Drive`], [`Heading`] |
 //! | — the safe hold on a bad measurement | [`Combined::step`], [`Hold`], [`Fault`] |
 //!
 //! `#![no_std]`, no allocation, no `unsafe`, no panics: every loop runs over compile-time
@@ -88,6 +89,7 @@
 
 mod baselines;
 mod combined;
+mod differential;
 mod forward_dynamics;
 mod friction;
 mod heading;
@@ -121,6 +123,7 @@ pub use baselines::{torque_control, velocity_control};
 pub use combined::{
     Combined, Command, Config, DEFAULT_SINGULAR_THRESHOLD, NullReference, Reference, Status,
 };
+pub use differential::{Differential, DifferentialDrive, Drive, Heading};
 pub use forward_dynamics::{arm_acceleration, forward_dynamics};
 pub use friction::{Friction, friction_compensation};
 pub use hold::{Fault, Hold};

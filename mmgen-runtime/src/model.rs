@@ -21,8 +21,8 @@ use crate::TaskError;
 /// (`[f64; T]`), a [`PlanarPose`](crate::PlanarPose) or a [`Pose`](crate::Pose). The
 /// platform's command is [`Model::PlatformCommand`] rather than fixed to its P joint
 /// velocities, so a differential drive ((v, ω) for x, y, yaw) fits the controller's types as
-/// they are; its velocity map `q̇ = T(q) u` is still to come, and until then every emitted
-/// model commands its platform in its joint coordinates.
+/// they are: a differential-drive robot's model is [`Differential`](crate::Differential), in
+/// its quasi-velocities u, with `(v, ω)` for its command.
 pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>: Sized {
     /// The task's pose, as the emitted `task_pose` gives it: `[f64; T]` for a point task,
     /// [`PlanarPose`](crate::PlanarPose) or [`Pose`](crate::Pose) for the others.
@@ -44,6 +44,15 @@ pub trait Model<const N: usize, const P: usize, const M: usize, const T: usize>:
     #[inline]
     fn platform_body_velocity(&self, world: &Self::PlatformCommand) -> Self::PlatformCommand {
         *world
+    }
+
+    /// The platform's heading θ (rad) when its velocities are a differential drive's
+    /// `(v, ω, …)` ([`Differential`](crate::Differential)), for the
+    /// [`Heading`](crate::Heading) law; `None` (the default) for a platform commanded in its
+    /// joint coordinates.
+    #[inline]
+    fn platform_heading(&self) -> Option<f64> {
+        None
     }
 
     /// The inertial parameters the dynamics take at run time: `()` for a model specialised to

@@ -39,6 +39,11 @@ impl<const N: usize> Posture<N> {
     /// (J_p of full row rank, a planar task) N passes q̈* whole and the arm follows its law
     /// exactly; otherwise (a pose task on a 3-coordinate base) as nearly as the null space
     /// allows in the metric W of (3.6).
+    ///
+    /// For a differential drive (velocities `(v, ω, v⊥, q̇_m)`,
+    /// [`Differential`](crate::Differential)) `turning` is the [`Heading`](crate::Heading)
+    /// law's `ω̇*`: the platform's secondary is then `(v̇*, ω̇*, 0)`, with `v̇*` the forward
+    /// column's least-squares share of `u − J_m q̈*_m − J_ω ω̇*`.
     #[must_use]
     pub fn acceleration<const P: usize, const T: usize>(
         &self,
@@ -47,6 +52,7 @@ impl<const N: usize> Posture<N> {
         q: &[f64; N],
         qd: &[f64; N],
         kn: &[f64; N],
+        turning: Option<f64>,
     ) -> [f64; N] {
         let k = self.gain;
         let mut out = [0.0; N];
@@ -54,6 +60,17 @@ impl<const N: usize> Posture<N> {
             out[i] = k * k * (self.rest[i] - q[i]) - 2.0 * k * qd[i];
         }
         if P == 0 {
+            return out;
+        }
+        if let Some(omega_dd) = turning.filter(|_| P >= 2) {
+            out[1] = omega_dd;
+            let rest_of_task = crate::linalg::sub(u, &crate::linalg::mat_vec(j, &out));
+            let (mut num, mut den) = (0.0, 0.0);
+            for (row, r) in j.iter().zip(&rest_of_task) {
+                num += row[0] * r;
+                den += row[0] * row[0];
+            }
+            out[0] = if den > 0.0 { num / den } else { 0.0 };
             return out;
         }
         // What the platform must do: u − J_m q̈*_m (out's platform entries are still zero).
@@ -105,7 +122,7 @@ mod tests {
         // A cart along x carrying two joints; one task row, x, with the cart's column 1.
         let j = [[1.0, 0.5, 0.3]];
         let (q, qd) = ([3.0, 0.0, 0.0], [0.2, 0.25, -0.5]);
-        let a = posture.acceleration::<1, 1>(&j, &[0.7], &q, &qd, &[5.0; 3]);
+        let a = posture.acceleration::<1, 1>(&j, &[0.7], &q, &qd, &[5.0; 3], None);
         // Arm: K_r² (rest − q) − 2 K_r q̇ = 4·0.5 − 4·0.25 = 1 and 4·(−1) + 4·0.5 = −2.
         assert_eq!(&a[1..], &[1.0, -2.0]);
         // Cart: the task's 0.7 less the arm's 0.5·1 + 0.3·(−2) = −0.1, so 0.8 (J_p = 1, no

@@ -187,6 +187,7 @@ mod tests {
             singular_threshold: 1e-4,
             impedance: None,
             posture: crate::Posture::OFF,
+            heading: crate::Heading::OFF,
             hold: crate::Hold::DEFAULT,
             limits: crate::Limits::OFF,
             payload: None,

@@ -56,6 +56,7 @@ pub(crate) fn config() -> Config<3, 2> {
         singular_threshold: 1e-4,
         impedance: None,
         posture: crate::Posture::OFF,
+        heading: crate::Heading::OFF,
         hold: Hold::DEFAULT,
         limits: crate::Limits::OFF,
         payload: None,

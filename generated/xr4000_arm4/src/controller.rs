@@ -44,6 +44,7 @@ pub const CONFIG: Config = Config {
         gain: 0.0,
         rest: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
     },
+    heading: ::mmgen_runtime::Heading::OFF,
     hold: Hold::DEFAULT,
     limits: Limits::ALL,
     payload: None,

@@ -38,18 +38,32 @@ const REEXPORTS: [&str; 23] = [
     "velocity_control",
 ];
 
-/// `(alias, the runtime type it names)`, with the robot's dimensions.
-fn aliases() -> [(&'static str, TokenStream, &'static str); 9] {
+/// `(alias, the runtime type it names)`, with the robot's dimensions; for a differential
+/// drive the controller's model is [`mmgen_runtime::Differential`], in the quasi-velocities.
+fn aliases(differential: bool) -> [(&'static str, TokenStream, &'static str); 9] {
+    let (model, command) = if differential {
+        (quote!(Differential), quote!([f64; 2]))
+    } else {
+        (quote!(State), quote!([f64; P]))
+    };
     [
         (
             "Combined",
-            quote!(::mmgen_runtime::Combined<State, N, P, M, TASK>),
-            "The combined velocity/torque controller (3.2)–(3.8) for this robot: `Combined::new(CONFIG, [0.0; P])`, then every control period `step(&q, &qd, &reference, None, dt)` gives the platform velocity reference (3.7) and the arm torques (3.8), or the safe hold once a measurement is bad (non-finite, or beyond the limits below: see [`Fault`]); the methods are [`mmgen_runtime::Combined`]'s.",
+            quote!(::mmgen_runtime::Combined<#model, N, P, M, TASK>),
+            if differential {
+                "The combined velocity/torque controller (3.2)–(3.8) for this robot, in the differential drive's quasi-velocities u = (v, ω, v⊥ = 0, q̇_m) ([`Differential`]): `Combined::new(CONFIG, [0.0; 2])`, then every control period `step(&q, &u, &reference, None, dt)` with q = (x, y, θ, q_m) and the measured (v, ω) (odometry) in u gives the drive's (v, ω) reference (3.7) and the arm torques (3.8), or the safe hold once a measurement is bad (see [`Fault`]); the methods are [`mmgen_runtime::Combined`]'s."
+            } else {
+                "The combined velocity/torque controller (3.2)–(3.8) for this robot: `Combined::new(CONFIG, [0.0; P])`, then every control period `step(&q, &qd, &reference, None, dt)` gives the platform velocity reference (3.7) and the arm torques (3.8), or the safe hold once a measurement is bad (non-finite, or beyond the limits below: see [`Fault`]); the methods are [`mmgen_runtime::Combined`]'s."
+            },
         ),
         (
             "Command",
-            quote!(::mmgen_runtime::Command<[f64; P], N, M>),
-            "One step's commands: platform velocity (3.7), arm torques (3.8).",
+            quote!(::mmgen_runtime::Command<#command, N, M>),
+            if differential {
+                "One step's commands: the drive's (v, ω) (3.7), arm torques (3.8)."
+            } else {
+                "One step's commands: platform velocity (3.7), arm torques (3.8)."
+            },
         ),
         (
             "Config",
@@ -167,8 +181,58 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
             .collect::<Vec<_>>()
             .join(", ")
     );
+    let (heading, drive) = match &robot.platform.drive {
+        None => (quote!(::mmgen_runtime::Heading::OFF), quote!()),
+        Some(d) => {
+            let k_h = f(&c.heading_gain)?;
+            let bound = |x: &Option<Rational>| match x.as_ref().map(f) {
+                Some(Ok(v)) => v,
+                Some(Err(NonFinite)) | None => quote!(f64::INFINITY),
+            };
+            let signed = |x: &Rational| -> Result<TokenStream, NonFinite> {
+                let lit = literal(x.to_f64().abs())?;
+                Ok(if x.signum() < 0 { quote!(-#lit) } else { lit })
+            };
+            let (axle, radius, track) = (signed(&d.axle)?, f(&d.wheel_radius)?, f(&d.track)?);
+            let (v, w) = (bound(&d.velocity[0]), bound(&d.velocity[1]));
+            let (av, aw) = (bound(&d.acceleration[0]), bound(&d.acceleration[1]));
+            let doc = format!(
+                " The differential drive from the description: the wheel axle's midpoint at x_a = {} m on the platform frame's x axis (forward positive), wheel radius {} m, track {} m; |v| ≤ {} m/s, |ω| ≤ {} rad/s, |v̇| ≤ {} m/s², |ω̇| ≤ {} rad/s² (inf: none). [`Differential`] is the model in its quasi-velocities; `DRIVE.wheel_speeds(&command.platform_velocity)` gives the wheels' speeds.",
+                d.axle.to_f64(),
+                d.wheel_radius.to_f64(),
+                d.track.to_f64(),
+                d.velocity[0].as_ref().map_or(f64::INFINITY, Rational::to_f64),
+                d.velocity[1].as_ref().map_or(f64::INFINITY, Rational::to_f64),
+                d.acceleration[0].as_ref().map_or(f64::INFINITY, Rational::to_f64),
+                d.acceleration[1].as_ref().map_or(f64::INFINITY, Rational::to_f64),
+            );
+            (
+                quote!(::mmgen_runtime::Heading { gain: #k_h, min_speed: 0.02 }),
+                quote! {
+                    #[doc = #doc]
+                    pub const DRIVE: ::mmgen_runtime::Drive = ::mmgen_runtime::Drive {
+                        axle: #axle,
+                        wheel_radius: #radius,
+                        track: #track,
+                        velocity: [#v, #w],
+                        acceleration: [#av, #aw],
+                    };
+
+                    /// This robot's model in the drive's quasi-velocities u = (v, ω, v⊥ = 0,
+                    /// q̇_m), q̇ = T(q) u: what [`Combined`] runs on
+                    /// ([`mmgen_runtime::Differential`] documents the map and every method).
+                    pub type Differential = ::mmgen_runtime::Differential<State>;
+
+                    impl ::mmgen_runtime::DifferentialDrive<N, P, M, TASK> for State {
+                        const DRIVE: ::mmgen_runtime::Drive = DRIVE;
+                    }
+                },
+            )
+        }
+    };
     let reexports = REEXPORTS.iter().map(|name| format_ident!("{}", name));
-    let aliases = aliases().into_iter().map(|(name, target, doc)| {
+    let differential = robot.platform.drive.is_some();
+    let aliases = aliases(differential).into_iter().map(|(name, target, doc)| {
         let name = format_ident!("{}", name);
         let doc = format!(" {doc}");
         quote! {
@@ -198,6 +262,7 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
             singular_threshold: ::mmgen_runtime::DEFAULT_SINGULAR_THRESHOLD,
             impedance: None,
             posture: Posture { gain: #posture_gain, rest: [#(#rest),*] },
+            heading: #heading,
             hold: Hold::DEFAULT,
             limits: Limits::ALL,
             payload: None,
@@ -228,5 +293,7 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
         /// The arm joints' friction parameters from the description (5.2.1), for
         /// [`friction_compensation`]; zero for joints that give none.
         pub const FRICTION: [Friction; M] = [#(#friction),*];
+
+        #drive
     })
 }

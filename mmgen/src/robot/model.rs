@@ -430,6 +430,24 @@ pub struct Platform {
     pub dof: usize,
     /// Pure delay of the platform's velocity loop per DoF, s (the thesis: 0.35 s on each).
     pub delay: Vec<Rational>,
+    /// `Some` for a differential drive (`kind = "differential"`): the platform's coordinates
+    /// are x, y and the yaw, and it moves only as its wheels roll, `q̇_p = S(θ) (v, ω)`.
+    pub drive: Option<Drive>,
+}
+
+/// A differential drive: the rolling constraint's geometry and its (v, ω) limits.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Drive {
+    /// `x_a`, m: the wheel axle's midpoint on the platform frame's x axis, forward positive.
+    pub axle: Rational,
+    /// The wheels' radius, m.
+    pub wheel_radius: Rational,
+    /// The distance between the wheels' contact points, m.
+    pub track: Rational,
+    /// |v| (m/s) and |ω| (rad/s) limits, where given.
+    pub velocity: [Option<Rational>; 2],
+    /// |v̇| (m/s²) and |ω̇| (rad/s²) limits, where given.
+    pub acceleration: [Option<Rational>; 2],
 }
 
 /// The task point and task space.
@@ -484,6 +502,10 @@ pub struct Controller {
     /// damped, `q̈*_m = K_r² (q_rest − q)_m − 2 K_r q̇_m`, through the null space;
     /// zero turns it off.
     pub posture_gain: Rational,
+    /// The heading law's rate K_h (1/s) of a differential drive: the base turns towards the
+    /// task's motion, critically damped (`mmgen_runtime::Heading`); zero turns it off. Not
+    /// used by a holonomic platform.
+    pub heading_gain: Rational,
     /// The arm's rest posture, one entry per arm joint (rad or m); `None`: each joint's
     /// mid-range where it has both position limits, else 0 ([`Robot::rest`]).
     pub rest: Option<Vec<Rational>>,

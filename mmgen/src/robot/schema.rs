@@ -259,6 +259,7 @@ fn read_controller(
             c: Rational::ZERO,
         },
         posture_gain: Rational::ONE,
+        heading_gain: Rational::ONE,
         rest: None,
     };
     let Some(value) = value else { return Some(c) };
@@ -274,6 +275,7 @@ fn read_controller(
             "weight",
             "rest",
             "posture_gain",
+            "heading_gain",
         ],
     )?;
     let mut ok = true;
@@ -307,6 +309,12 @@ fn read_controller(
     if let Some(v) = t.get("posture_gain") {
         match r.rational_where(v, "posture gain", "≥ 0", nonneg) {
             Some(x) => c.posture_gain = x,
+            None => ok = false,
+        }
+    }
+    if let Some(v) = t.get("heading_gain") {
+        match r.rational_where(v, "heading gain", "≥ 0", nonneg) {
+            Some(x) => c.heading_gain = x,
             None => ok = false,
         }
     }
@@ -378,6 +386,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
         platform: Platform {
             dof: 0,
             delay: Vec::new(),
+            drive: None,
         },
         convention: AngleConvention::Relative,
         task: Task {
@@ -401,6 +410,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
                 c: Rational::ZERO,
             },
             posture_gain: Rational::ZERO,
+            heading_gain: Rational::ZERO,
             rest: None,
         },
         parameters: ParameterForm::Specialised,
@@ -518,9 +528,22 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
         && let Some(t) = r.table(
             v,
             "[platform]",
-            &["dof", "delay", "motions", "mount", "body"],
+            &[
+                "dof",
+                "delay",
+                "motions",
+                "mount",
+                "body",
+                "kind",
+                "axle",
+                "wheel_radius",
+                "track",
+                "velocity",
+                "acceleration",
+            ],
         )
     {
+        let differential = read_platform_kind(r, &t);
         if urdf_value.is_none() {
             for key in ["motions", "mount", "body"] {
                 if let Some(kv) = t.get(key) {
@@ -589,6 +612,9 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
             )
         {
             robot.platform.delay = x;
+        }
+        if differential {
+            robot.platform.drive = read_drive(r, &t, urdf_value.is_some(), urdf_platform.as_deref());
         }
         if let (Some(uv), Some(motions)) = (urdf_value, urdf_platform.take()) {
             let mount = match t.get("mount") {
@@ -826,7 +852,12 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
     if let Some(v) = top.get("limits")
         && chain_known
     {
-        read_limit_overrides(r, v, &mut robot.joints);
+        let locked = if robot.platform.drive.is_some() {
+            robot.platform.dof
+        } else {
+            0
+        };
+        read_limit_overrides(r, v, &mut robot.joints, locked);
     }
     if let Some(c) = read_controller(
         r,
@@ -889,16 +920,32 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
 /// `[limits]`: per joint, by name, limits that replace or add to the joint's own (a URDF has
 /// no acceleration limits and its platform joints none at all), e.g.
 /// `[limits] x = { velocity = 1.1, acceleration = 1 }`.
-fn read_limit_overrides(r: &mut Reader<'_>, value: &Value<'_>, joints: &mut [Joint]) {
+/// The first `locked` joints (a differential drive's x, y, yaw) take none.
+fn read_limit_overrides(
+    r: &mut Reader<'_>,
+    value: &Value<'_>,
+    joints: &mut [Joint],
+    locked: usize,
+) {
     let names: Vec<String> = joints.iter().map(|j| j.name.clone()).collect();
     let keys: Vec<&str> = names.iter().map(String::as_str).collect();
     let Some(t) = r.table(value, "[limits] (joint names)", &keys) else {
         return;
     };
-    for joint in joints.iter_mut() {
+    for (i, joint) in joints.iter_mut().enumerate() {
         let Some(v) = t.get(&joint.name) else {
             continue;
         };
+        if i < locked {
+            r.errors.push(
+                super::diagnostic::Diagnostic::new(
+                    v.span(),
+                    format!("a differential platform's `{}` takes no limits of its own", joint.name),
+                )
+                .with_help("its limits are on v and ω: [platform] velocity = [v, ω] and acceleration = [v̇, ω̇]"),
+            );
+            continue;
+        }
         let what = format!("joint `{}`", joint.name);
         let Some(extra) = read_limits(r, v, &what) else {
             continue;
@@ -929,4 +976,77 @@ fn read_limit_overrides(r: &mut Reader<'_>, value: &Value<'_>, joints: &mut [Joi
             );
         }
     }
+}
+
+/// `[platform] kind`: `"holonomic"` (the default) or `"differential"`; true for the latter.
+fn read_platform_kind(r: &mut Reader<'_>, t: &Table<'_, '_>) -> bool {
+    let Some(v) = t.get("kind") else {
+        return false;
+    };
+    r.choice(
+        v,
+        "platform kind",
+        &[("holonomic", false), ("differential", true)],
+    )
+    .unwrap_or(false)
+}
+
+/// A differential drive's keys of `[platform]`: it needs a URDF chain on all three platform
+/// motions (x, y, yaw), `wheel_radius` and `track`; `axle`, `velocity` and `acceleration` are
+/// optional.
+fn read_drive(
+    r: &mut Reader<'_>,
+    t: &Table<'_, '_>,
+    urdf: bool,
+    motions: Option<&[Motion]>,
+) -> Option<Drive> {
+    let kind_span = t.get("kind").map_or(0..0, |v| v.span());
+    if !urdf {
+        r.errors.push(
+            super::diagnostic::Diagnostic::new(
+                kind_span,
+                "a differential platform takes its chain from a URDF ([urdf])",
+            )
+            .with_help("mmgen then knows its coordinates are world x, y and the yaw; with [[joint]] tables use kind = \"holonomic\""),
+        );
+        return None;
+    }
+    if motions.is_some_and(|m| m != Motion::ALL) {
+        r.errors.push(
+            super::diagnostic::Diagnostic::new(
+                kind_span,
+                "a differential platform moves in x, y and yaw",
+            )
+            .with_help("give it dof = 3 (or motions = [\"x\", \"y\", \"yaw\"])"),
+        );
+        return None;
+    }
+    let positive = |x: &Rational| x.signum() > 0;
+    let axle = match t.get("axle") {
+        Some(v) => r.rational(v, "the axle offset")?,
+        None => Rational::ZERO,
+    };
+    let wheel_radius = t
+        .require(r, "wheel_radius")
+        .and_then(|v| r.rational_where(v, "the wheel radius", "> 0", positive));
+    let track = t
+        .require(r, "track")
+        .and_then(|v| r.rational_where(v, "the track", "> 0", positive));
+    let mut pair = |key: &str, what: &str| -> Option<[Option<Rational>; 2]> {
+        match t.get(key) {
+            None => Some([None, None]),
+            Some(v) => r
+                .list(v, what, 2, |r, v, w| r.rational_where(v, w, "> 0", positive))
+                .map(|l| [Some(l[0].clone()), Some(l[1].clone())]),
+        }
+    };
+    let velocity = pair("velocity", "the platform's velocity limits [v, ω]");
+    let acceleration = pair("acceleration", "the platform's acceleration limits [v̇, ω̇]");
+    Some(Drive {
+        axle,
+        wheel_radius: wheel_radius?,
+        track: track?,
+        velocity: velocity?,
+        acceleration: acceleration?,
+    })
 }

@@ -73,6 +73,20 @@ impl fmt::Display for Robot {
             "robot {}: n = {n} (p = {p} platform, m = {m} arm)",
             self.name
         )?;
+        if let Some(d) = &self.platform.drive {
+            let limit = |x: &Option<Rational>| x.as_ref().map_or("none".to_owned(), show);
+            writeln!(
+                f,
+                "platform: differential drive (x, y, yaw; commanded by v, ω): axle at x_a = {} m, wheel radius {} m, track {} m; |v| ≤ {}, |ω| ≤ {}, |v̇| ≤ {}, |ω̇| ≤ {}",
+                show(&d.axle),
+                show(&d.wheel_radius),
+                show(&d.track),
+                limit(&d.velocity[0]),
+                limit(&d.velocity[1]),
+                limit(&d.acceleration[0]),
+                limit(&d.acceleration[1]),
+            )?;
+        }
         let dh = match self.dh {
             DhConvention::Standard => "standard",
             DhConvention::Modified => "modified",
