@@ -86,3 +86,38 @@ pub fn panda_mobile_model() -> UrdfModel {
     )
     .unwrap()
 }
+
+/// The platform of `robots/ur5_differential.toml` (and of the test description
+/// `ur5_differential_offset.toml`, whose drive differs only in its axle, which the joint-space
+/// model does not see): x, y, yaw; `world` mounted at (0.2, 0, 0.32); a 50 kg box
+/// 0.99 × 0.67 × 0.25 m with its centre at (0, 0, 0.2) and the TOML's box inertias
+/// m(b² + c²)/12, worked by hand: xx = 50·(0.4489 + 0.0625)/12 = 50·0.5114/12 = 2.130833…,
+/// yy = 50·(0.9801 + 0.0625)/12 = 50·1.0426/12 = 4.344166…, zz = 50·(0.9801 + 0.4489)/12 =
+/// 50·1.429/12 = 5.954166….
+pub fn ur5_differential_platform() -> PlatformSpec {
+    PlatformSpec {
+        motions: vec![Motion::X, Motion::Y, Motion::Yaw],
+        mount_xyz: [0.2, 0.0, 0.32],
+        mount_rpy: [0.0; 3],
+        body: Some(Body::new(
+            50.0,
+            [0.0, 0.0, 0.2],
+            [50.0 * 0.5114 / 12.0, 50.0 * 1.0426 / 12.0, 50.0 * 1.429 / 12.0, 0.0, 0.0, 0.0],
+        )),
+    }
+}
+
+/// The numeric model of `robots/ur5_differential.toml` in its joint coordinates (x, y, yaw and
+/// the arm), from `urdf`: chain `world` → `tool0`, gravity (0, 0, −9.81), the tool point at
+/// tool0's origin.
+pub fn ur5_differential_model(urdf: &str) -> UrdfModel {
+    UrdfModel::new(
+        urdf,
+        "world",
+        "tool0",
+        ur5_differential_platform(),
+        [0.0, 0.0, -9.81],
+        [0.0; 3],
+    )
+    .unwrap()
+}
