@@ -470,8 +470,12 @@ where
         .filter(|_| config.heading.gain != 0.0)
         .map(|theta| {
             let rd = |i: usize| reference.rd.get(i).copied().unwrap_or(0.0);
+            let reach = model.reach();
+            let at = |i: usize| reach.get(i).copied().unwrap_or(0.0);
             let omega = qd.get(1).copied().unwrap_or(0.0);
-            config.heading.acceleration(theta, omega, &[rd(0), rd(1)])
+            config
+                .heading
+                .acceleration(theta, omega, &[at(0), at(1)], &[rd(0), rd(1)])
         });
     // Without a reference of its own, the posture law: the secondary acceleration q̈* that
     // takes the arm to its rest and the task onto the platform, projected, q̈ = J#u + N(q̈* − J#u).
@@ -873,7 +877,8 @@ mod serde_tests {
             },
             heading: Heading {
                 gain: 1.5,
-                min_speed: 0.05,
+                look_ahead: 2.0,
+                bearing: 0.25,
             },
             hold: Hold {
                 margin: 0.125,

@@ -432,17 +432,25 @@ where
     }
 }
 
-/// The heading law: the secondary acceleration that turns a differential drive towards the
-/// task's motion, so that motion it cannot make (sideways) is taken by the arm and by turning.
+/// The heading law: the secondary acceleration that turns a differential drive towards where
+/// its task is going, so that motion it cannot make (sideways) is taken by the arm and by
+/// turning, and the drive can then take it by rolling.
 ///
-/// With `ṙ_xy` the task reference's velocity in world x, y (its first two rows) and θ the
-/// platform's heading, the wanted heading is `ψ* = atan2(ṙ_y, ṙ_x)` or `ψ* + π`, whichever is
-/// nearer θ (the drive may reverse), while `|ṙ_xy| ≥` [`Heading::min_speed`]; below it, ψ* = θ
-/// (no turning, ω damped). The base turns to it critically damped at the rate K_h:
+/// The base turns to face the *look-ahead point*: the task point moved a look-ahead time τ
+/// ([`Heading::look_ahead`]) along its reference velocity, seen from the platform,
+/// `d = (x − o)_xy + τ ṙ_xy` (`o` the arm's base, `x` the tool point: the model's reach, its
+/// world x and y). The wanted heading puts d at the bearing β the tool has at the arm's rest
+/// posture ([`Heading::bearing`], in the platform frame): `ψ* = atan2(d_y, d_x) − β`, and the
+/// base turns to it critically damped at the rate K_h:
 ///
 /// ```text
 /// ω̇* = K_h² wrap(ψ* − θ) − 2 K_h ω
 /// ```
+///
+/// With the task at rest the base faces the tool (the arm stays near its rest); moving, it
+/// turns into the task's motion as a pure-pursuit vehicle does its look-ahead point, so that
+/// driving forward follows it. Where |d| is below 5 cm (the task point above the platform) the
+/// wanted heading fades to the current one.
 ///
 /// It enters the controller as the secondary acceleration of [`crate::Posture`]'s law (its
 /// ω̇ entry, the forward acceleration v̇* the least-squares share of what remains of the task),
@@ -454,27 +462,47 @@ where
 pub struct Heading {
     /// K_h, 1/s; zero turns the law off.
     pub gain: f64,
-    /// The task speed (m/s) below which the wanted heading is the current one.
-    pub min_speed: f64,
+    /// τ, s: how far ahead along the task's motion the base looks.
+    pub look_ahead: f64,
+    /// β, rad: the tool's bearing from the arm's base at the rest posture, platform frame
+    /// (0: straight ahead).
+    pub bearing: f64,
 }
+
+/// Below this |d| (m) the wanted heading fades to the current one.
+const NEAR: f64 = 0.05;
 
 impl Heading {
     /// No heading law.
     pub const OFF: Self = Self {
         gain: 0.0,
-        min_speed: 0.0,
+        look_ahead: 0.0,
+        bearing: 0.0,
     };
 
-    /// `ω̇*` at heading `theta` turning at `omega`, for a task moving at `task_velocity`
-    /// (world x, y).
+    /// `ω̇*` at heading `theta` turning at `omega`, with the tool at `reach` from the arm's
+    /// base and the task moving at `task_velocity` (world x, y).
     #[must_use]
-    pub fn acceleration(&self, theta: f64, omega: f64, task_velocity: &[f64; 2]) -> f64 {
+    pub fn acceleration(
+        &self,
+        theta: f64,
+        omega: f64,
+        reach: &[f64; 2],
+        task_velocity: &[f64; 2],
+    ) -> f64 {
         let k = self.gain;
-        let speed = math::sqrt(dot(task_velocity, task_velocity));
-        let error = if speed >= self.min_speed && speed > 0.0 {
-            let psi = math::atan2(task_velocity[1], task_velocity[0]);
-            // ψ* modulo π: the nearer of driving forward and reversing.
-            wrap_half(psi - theta)
+        let d = [
+            reach[0] + self.look_ahead * task_velocity[0],
+            reach[1] + self.look_ahead * task_velocity[1],
+        ];
+        let distance = math::sqrt(dot(&d, &d));
+        let error = if distance > 0.0 {
+            let fade = if distance < NEAR {
+                distance / NEAR
+            } else {
+                1.0
+            };
+            fade * wrap(math::atan2(d[1], d[0]) - self.bearing - theta)
         } else {
             0.0
         };
@@ -482,10 +510,10 @@ impl Heading {
     }
 }
 
-/// An angle wrapped into [−π/2, π/2]: the nearer of a heading and its reverse.
-fn wrap_half(angle: f64) -> f64 {
-    let pi = core::f64::consts::PI;
-    angle - pi * math::round(angle / pi)
+/// An angle wrapped into [−π, π].
+fn wrap(angle: f64) -> f64 {
+    let two_pi = 2.0 * core::f64::consts::PI;
+    angle - two_pi * math::round(angle / two_pi)
 }
 
 /// [`Heading::OFF`].
@@ -547,20 +575,30 @@ mod tests {
     }
 
     #[test]
-    fn the_heading_law_turns_the_nearer_way_and_damps() {
+    fn the_heading_law_faces_the_look_ahead_point_and_damps() {
         let law = Heading {
             gain: 2.0,
-            min_speed: 0.01,
+            look_ahead: 2.0,
+            bearing: 0.0,
         };
-        // Facing x, the task moving (nearly) along y: turn left, K_h² ψ*.
-        let a = law.acceleration(0.0, 0.0, &[0.001, 0.1]);
-        assert!((a - 4.0 * 0.1f64.atan2(0.001)).abs() < 1e-12, "{a}");
-        // The task moving backwards (−x): no turn, the drive reverses.
-        assert_eq!(law.acceleration(0.0, 0.5, &[-0.2, 0.0]), -2.0);
-        // Below the speed: damping only.
-        assert_eq!(law.acceleration(1.0, 0.5, &[0.001, 0.0]), -2.0);
-        // Just past a quarter turn the other way round is nearer.
-        let a = law.acceleration(0.0, 0.0, &[-0.1, 0.1001]);
-        assert!(a < 0.0, "{a}");
+        // The tool 0.5 m ahead, moving sideways at 0.25 m/s: the look-ahead point at
+        // (0.5, 0.5), 45° to the left.
+        let a = law.acceleration(0.0, 0.0, &[0.5, 0.0], &[0.0, 0.25]);
+        assert!((a - 4.0 * core::f64::consts::FRAC_PI_4).abs() < 1e-12, "{a}");
+        // Facing it already, turning at 0.5 rad/s: damping only, −2 K_h ω.
+        let a = law.acceleration(core::f64::consts::FRAC_PI_4, 0.5, &[0.5, 0.0], &[0.0, 0.25]);
+        assert!((a + 2.0).abs() < 1e-12, "{a}");
+        // A bearing of 90° (an arm working to the left): the same point is straight ahead
+        // of the arm when the base faces −45°.
+        let side = Heading { bearing: core::f64::consts::FRAC_PI_2, ..law };
+        let a = side.acceleration(-core::f64::consts::FRAC_PI_4, 0.0, &[0.5, 0.0], &[0.0, 0.25]);
+        assert!(a.abs() < 1e-12, "{a}");
+        // The shorter way round: the point behind and a little to the right, the base
+        // turns right.
+        let a = law.acceleration(0.0, 0.0, &[-1.0, -0.01], &[0.0, 0.0]);
+        assert!(a < -12.0, "{a}");
+        // The point above the platform: faded out.
+        let a = law.acceleration(0.0, 0.0, &[0.01, 0.0], &[0.0, 0.0]);
+        assert_eq!(a, 0.0);
     }
 }

@@ -5,6 +5,7 @@
 
 pub mod control;
 pub mod csv;
+pub mod differential;
 pub mod generic;
 pub mod geometry;
 pub mod identified;

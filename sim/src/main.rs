@@ -41,6 +41,7 @@ fn cli() -> Command {
         .subcommand(Command::new("all").about("Every scenario of the robot (for xr4000_arm4 chapter 5's first, then the AIAE table), then the generic ones"))
         .subcommand(Command::new("generic").about("The generic scenarios: circle, push, obstacle, limits"))
         .subcommand(Command::new("robots").about("Lists the robots --robot knows, one a line"))
+        .subcommand(Command::new("differential").about("The UR5 on a differential-drive base (ur5_differential): chapter 5's large circle and a sideways line the base cannot follow directly (also part of `all`)"))
         .subcommand(Command::new("identify").about("Identification: xr4000_arm4's and ur5_ridgeback's base parameters estimated from the torques of perturbed twins along exciting trajectories, and the controller run with the identified parameters (also part of `all`)"));
     for scenario in Scenario::ALL {
         command = command.subcommand(Command::new(scenario.name()).about(scenario.about()));
@@ -249,6 +250,29 @@ fn main() -> ExitCode {
             }
         }
         if name == "identify" {
+            return ExitCode::SUCCESS;
+        }
+    }
+    if name == "differential" || (name == "all" && thesis) {
+        if !thesis {
+            cli()
+                .error(
+                    ErrorKind::InvalidSubcommand,
+                    "`differential` is a fixed scenario (ur5_differential): leave out --robot",
+                )
+                .exit();
+        }
+        if let Err(code) = create(&out) {
+            return code;
+        }
+        match sim::differential::run(&out) {
+            Ok(text) => say(&text),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        }
+        if name == "differential" {
             return ExitCode::SUCCESS;
         }
     }

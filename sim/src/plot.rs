@@ -582,3 +582,113 @@ where
     }
     root.present().map_err(err)
 }
+
+/// The figures of a differential-drive run ([`crate::differential`]): `<name>_path.png`, the
+/// tool's path, the reference and the platform's path seen from above, with the platform's
+/// heading every two seconds; `<name>_error.png`, |e| in mm; `<name>_drive.png`, the (v, ω)
+/// reference; `<name>_heading.png`, the platform's heading.
+///
+/// # Errors
+/// A figure that cannot be drawn or written.
+pub fn differential(
+    dir: &Path,
+    name: &str,
+    samples: &[crate::differential::Sample],
+) -> Result<(), PlotError> {
+    register_font();
+    let t: Vec<f64> = samples.iter().map(|s| s.t).collect();
+    let series = |f: &dyn Fn(&crate::differential::Sample) -> f64| -> Vec<f64> {
+        samples.iter().map(f).collect()
+    };
+    signals(
+        &dir.join(format!("{name}_error.png")),
+        &format!("{name}: task position error"),
+        "|e| [mm]",
+        &t,
+        &[("|r − x|".to_owned(), series(&|s| 1e3 * s.error()))],
+    )?;
+    signals(
+        &dir.join(format!("{name}_drive.png")),
+        &format!("{name}: the drive's reference"),
+        "v [m/s], ω [rad/s]",
+        &t,
+        &[
+            ("v".to_owned(), series(&|s| s.command[0])),
+            ("ω".to_owned(), series(&|s| s.command[1])),
+        ],
+    )?;
+    signals(
+        &dir.join(format!("{name}_heading.png")),
+        &format!("{name}: the platform's heading"),
+        "θ [rad]",
+        &t,
+        &[("θ".to_owned(), series(&|s| s.q[2]))],
+    )?;
+    // The path from above.
+    let path = dir.join(format!("{name}_path.png"));
+    let root = BitMapBackend::new(&path, (900, 900)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let points = |f: &dyn Fn(&crate::differential::Sample) -> (f64, f64)| -> Vec<(f64, f64)> {
+        samples.iter().map(f).collect()
+    };
+    let tool = points(&|s| (s.x[0], s.x[1]));
+    let reference = points(&|s| (s.r[0], s.r[1]));
+    let platform = points(&|s| (s.q[0], s.q[1]));
+    let all = tool.iter().chain(&reference).chain(&platform);
+    let (mut lo, mut hi) = ((f64::INFINITY, f64::INFINITY), (f64::NEG_INFINITY, f64::NEG_INFINITY));
+    for &(x, y) in all {
+        lo = (lo.0.min(x), lo.1.min(y));
+        hi = (hi.0.max(x), hi.1.max(y));
+    }
+    // A square view with a margin, so that the axes have one scale.
+    let half = 0.5 * (hi.0 - lo.0).max(hi.1 - lo.1) + 0.15;
+    let centre = (0.5 * (lo.0 + hi.0), 0.5 * (lo.1 + hi.1));
+    let mut chart = ChartBuilder::on(&root)
+        .caption(format!("{name}: from above"), ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(60)
+        .build_cartesian_2d(centre.0 - half..centre.0 + half, centre.1 - half..centre.1 + half)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("x [m]")
+        .y_desc("y [m]")
+        .label_style(("sans-serif", 15))
+        .draw()
+        .map_err(err)?;
+    for (line, colour, text) in [
+        (&reference, GREY, "reference"),
+        (&tool, BLUE, "tool"),
+        (&platform, GREEN, "platform frame"),
+    ] {
+        chart
+            .draw_series(LineSeries::new(line.iter().copied(), colour.stroke_width(2)))
+            .map_err(err)?
+            .label(text)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2)));
+    }
+    // The heading every 2 s: a 0.15 m arrow from the platform frame.
+    let every = samples
+        .windows(2)
+        .next()
+        .map_or(1, |w| ((2.0 / (w[1].t - w[0].t)).round() as usize).max(1));
+    for s in samples.iter().step_by(every) {
+        let (x, y, th) = (s.q[0], s.q[1], s.q[2]);
+        chart
+            .draw_series(core::iter::once(PathElement::new(
+                vec![(x, y), (x + 0.15 * th.cos(), y + 0.15 * th.sin())],
+                ORANGE.stroke_width(2),
+            )))
+            .map_err(err)?;
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)
+}

@@ -30,7 +30,6 @@ mmgen_runtime::mobile_manipulator!(
 const N: usize = 9;
 const P: usize = 3;
 const M: usize = 6;
-const T: usize = 3;
 
 /// The comparisons with the independent Newton–Euler: `‖got − expected‖ ≤ REL ‖expected‖`.
 const REL: f64 = 1e-10;
@@ -111,7 +110,7 @@ fn independent() -> UrdfModel {
 
 /// The arm rows in u against the Newton–Euler at the unicycle's joint motion, and the full
 /// rows `H_u u̇ + c_u + g_u` against its forces taken into u.
-fn rows_match<S: DifferentialDrive<N, P, M, T>>(x_a: f64, q: &[f64; N], u: &[f64; N], ud: &[f64; N]) -> f64 {
+fn rows_match<S: DifferentialDrive<N, P, M, T>, const T: usize>(x_a: f64, q: &[f64; N], u: &[f64; N], ud: &[f64; N]) -> f64 {
     let ne = independent();
     let model = Differential::<S>::new(q);
     let (qd, qdd) = joint_motion(q, x_a, u, ud);
@@ -125,27 +124,27 @@ fn rows_match<S: DifferentialDrive<N, P, M, T>>(x_a: f64, q: &[f64; N], u: &[f64
     worst.max(check(&full, &in_u(q[2], x_a, &tau), REL, "full rows in u"))
 }
 
-fn rows_at_random_states<S: DifferentialDrive<N, P, M, T>>(x_a: f64) -> f64 {
+fn rows_at_random_states<S: DifferentialDrive<N, P, M, T>, const T: usize>(x_a: f64) -> f64 {
     assert_eq!(S::DRIVE.axle, x_a, "the description's axle");
     let mut rng = Rng::new(18);
     let mut worst: f64 = 0.0;
     for _ in 0..300 {
         let (q, u, ud) = random_state(&mut rng);
-        worst = worst.max(rows_match::<S>(x_a, &q, &u, &ud));
+        worst = worst.max(rows_match::<S, T>(x_a, &q, &u, &ud));
     }
     worst
 }
 
 #[test]
 fn the_arm_rows_in_u_are_the_newton_euler_under_unicycle_motion() {
-    let a = rows_at_random_states::<ur5_differential::State>(0.0);
-    let b = rows_at_random_states::<offset::State>(-0.25);
+    let a = rows_at_random_states::<ur5_differential::State, 6>(0.0);
+    let b = rows_at_random_states::<offset::State, 3>(-0.25);
     println!("worst relative error, axle at the frame {a:e}, 0.25 m behind it {b:e}");
 }
 
 /// x, y and θ integrated from v and ω (RK4 on the axle point and the heading), the arm moving
 /// too; at every sample the rows are compared as above.
-fn rows_along_an_integrated_path<S: DifferentialDrive<N, P, M, T>>(x_a: f64) {
+fn rows_along_an_integrated_path<S: DifferentialDrive<N, P, M, T>, const T: usize>(x_a: f64) {
     let nu = |t: f64| [0.6 + 0.3 * (1.7 * t).sin(), 0.9 * (1.3 * t).cos()];
     let nud = |t: f64| [0.51 * (1.7 * t).cos(), -1.17 * (1.3 * t).sin()];
     // The axle point A and θ: Ȧ = v (cos θ, sin θ), θ̇ = ω.
@@ -171,7 +170,7 @@ fn rows_along_an_integrated_path<S: DifferentialDrive<N, P, M, T>>(x_a: f64) {
             ud[..2].copy_from_slice(&nud(t));
             u[P..].copy_from_slice(&arm_d(t));
             ud[P..].copy_from_slice(&arm_dd(t));
-            rows_match::<S>(x_a, &q, &u, &ud);
+            rows_match::<S, T>(x_a, &q, &u, &ud);
         }
         let k1 = f(t, s);
         let k2 = f(t + dt / 2.0, core::array::from_fn(|i| s[i] + dt / 2.0 * k1[i]));
@@ -185,56 +184,94 @@ fn rows_along_an_integrated_path<S: DifferentialDrive<N, P, M, T>>(x_a: f64) {
 
 #[test]
 fn the_rows_hold_along_a_path_integrated_from_v_and_omega() {
-    rows_along_an_integrated_path::<ur5_differential::State>(0.0);
-    rows_along_an_integrated_path::<offset::State>(-0.25);
+    rows_along_an_integrated_path::<ur5_differential::State, 6>(0.0);
+    rows_along_an_integrated_path::<offset::State, 3>(-0.25);
 }
 
-/// The independent tool point along the motion `q + q̇ t + ½ q̈ t²`: its first and second
-/// derivatives at t = 0 by central differences, Richardson-extrapolated (errors of order h⁴,
-/// about 10⁻¹⁰ here).
-fn tool_rates(ne: &UrdfModel, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> ([f64; 3], [f64; 3]) {
-    let at = |t: f64| {
-        let q: Vec<f64> = (0..N).map(|i| q[i] + qd[i] * t + 0.5 * qdd[i] * t * t).collect();
-        ne.tool_point(&q)
+/// The independent tool point and rotation along the motion `q + q̇ t + ½ q̈ t²`: the
+/// point's first and second derivatives and the angular velocity `ω = vee(Ṙ Rᵀ)` at t = 0, by
+/// central differences, Richardson-extrapolated (errors of order h⁴, about 10⁻¹⁰ here).
+fn tool_rates(
+    ne: &UrdfModel,
+    q: &[f64; N],
+    qd: &[f64; N],
+    qdd: &[f64; N],
+) -> ([f64; 3], [f64; 3], [f64; 3]) {
+    let path = |t: f64| -> Vec<f64> {
+        (0..N)
+            .map(|i| q[i] + qd[i] * t + 0.5 * qdd[i] * t * t)
+            .collect()
     };
+    let at = |t: f64| ne.tool_point(&path(t));
     let z = at(0.0);
-    let central = |h: f64| -> ([f64; 3], [f64; 3]) {
+    let central = |h: f64| -> ([f64; 3], [f64; 3], [[f64; 3]; 3]) {
         let (p, m) = (at(h), at(-h));
+        let (rp, rm) = (ne.tool_rotation(&path(h)), ne.tool_rotation(&path(-h)));
         (
             core::array::from_fn(|i| (p[i] - m[i]) / (2.0 * h)),
             core::array::from_fn(|i| (p[i] - 2.0 * z[i] + m[i]) / (h * h)),
+            core::array::from_fn(|r| core::array::from_fn(|c| (rp[r][c] - rm[r][c]) / (2.0 * h))),
         )
     };
-    let ((d1, s1), (d2, s2)) = (central(2e-3), central(1e-3));
+    let ((d1, s1, r1), (d2, s2, r2)) = (central(2e-3), central(1e-3));
+    let rich = |a: f64, b: f64| (4.0 * b - a) / 3.0;
+    let r_dot: [[f64; 3]; 3] =
+        core::array::from_fn(|r| core::array::from_fn(|c| rich(r1[r][c], r2[r][c])));
+    let r0 = ne.tool_rotation(&path(0.0));
+    // Ṙ Rᵀ = [ω]×.
+    let w = |r: usize, c: usize| (0..3).map(|k| r_dot[r][k] * r0[c][k]).sum::<f64>();
     (
-        core::array::from_fn(|i| (4.0 * d2[i] - d1[i]) / 3.0),
-        core::array::from_fn(|i| (4.0 * s2[i] - s1[i]) / 3.0),
+        core::array::from_fn(|i| rich(d1[i], d2[i])),
+        core::array::from_fn(|i| rich(s1[i], s2[i])),
+        [w(2, 1), w(0, 2), w(1, 0)],
     )
 }
 
-fn task_rates<S: DifferentialDrive<N, P, M, T>>(x_a: f64) {
+/// `J_u u` against the independent point's velocity (and, for a pose task, its angular
+/// velocity); `J_u u̇ + (J T)˙ u` against the point's acceleration, and in every row against
+/// the time derivative of `J_u u` along the motion (its consistency with `J_u`); the rates of
+/// `J_u` and `H_u` against central differences along `q̇ = T u`; the map against its inverse.
+fn task_rates<S: DifferentialDrive<N, P, M, T>, const T: usize>(x_a: f64) {
     let ne = independent();
     let mut rng = Rng::new(7);
     for _ in 0..50 {
         let (q, u, ud) = random_state(&mut rng);
         let model = Differential::<S>::new(&q);
         let (qd, qdd) = joint_motion(&q, x_a, &u, &ud);
-        let (xd, xdd) = tool_rates(&ne, &q, &qd, &qdd);
+        let (xd, xdd, omega) = tool_rates(&ne, &q, &qd, &qdd);
         let j = model.jacobian();
         let ju: [f64; T] = core::array::from_fn(|r| (0..N).map(|k| j[r][k] * u[k]).sum());
-        check(&ju, &xd, 1e-8, "J_u u");
+        check(&ju[..3], &xd, 1e-8, "J_u u, the point's rows");
+        if T == 6 {
+            check(&ju[3..], &omega, 1e-8, "J_u u, the angular rows");
+        }
         let jd = model.jacobian_dot_qd(&u);
         let acc: [f64; T] =
             core::array::from_fn(|r| (0..N).map(|k| j[r][k] * ud[k]).sum::<f64>() + jd[r]);
-        check(&acc, &xdd, 1e-8, "J_u u̇ + (J T)˙ u");
+        check(&acc[..3], &xdd, 1e-8, "J_u u̇ + (J T)˙ u, the point's rows");
+        // d/dt (J_u u) along the motion, u moving with u̇: every row.
+        let h = 1e-5;
+        let moved = |s: f64| -> Vec<f64> {
+            let qs: [f64; N] = core::array::from_fn(|i| q[i] + s * qd[i] + 0.5 * s * s * qdd[i]);
+            let us: [f64; N] = core::array::from_fn(|i| u[i] + s * ud[i]);
+            let js = Differential::<S>::new(&qs).jacobian();
+            (0..T).map(|r| (0..N).map(|k| js[r][k] * us[k]).sum()).collect()
+        };
+        let (vp, vm) = (moved(h), moved(-h));
+        let fd: Vec<f64> = (0..T).map(|r| (vp[r] - vm[r]) / (2.0 * h)).collect();
+        check(&acc, &fd, 1e-7, "J_u u̇ + (J T)˙ u = d/dt (J_u u)");
         // The slot's column is zero: a sideways axle speed moves nothing.
         assert!(j.iter().all(|row| row[2] == 0.0));
         // The rates of J_u and H_u: d/dt along q̇ = T u, by central differences.
         let h = 1e-6;
         let shifted = |s: f64| -> [f64; N] { core::array::from_fn(|i| q[i] + s * qd[i]) };
-        let (jp, jm) = (Differential::<S>::new(&shifted(h)).jacobian(), Differential::<S>::new(&shifted(-h)).jacobian());
+        let (plus, minus) = (
+            Differential::<S>::new(&shifted(h)),
+            Differential::<S>::new(&shifted(-h)),
+        );
+        let (jp, jm) = (plus.jacobian(), minus.jacobian());
         let j_dot = model.jacobian_dot(&u);
-        let (hp, hm) = (Differential::<S>::new(&shifted(h)).mass_matrix(), Differential::<S>::new(&shifted(-h)).mass_matrix());
+        let (hp, hm) = (plus.mass_matrix(), minus.mass_matrix());
         let h_dot = model.mass_matrix_dot(&u);
         for r in 0..T {
             let fd: Vec<f64> = (0..N).map(|c| (jp[r][c] - jm[r][c]) / (2.0 * h)).collect();
@@ -252,17 +289,21 @@ fn task_rates<S: DifferentialDrive<N, P, M, T>>(x_a: f64) {
 
 #[test]
 fn the_task_rates_in_u_agree_with_the_independent_kinematics() {
-    task_rates::<ur5_differential::State>(0.0);
-    task_rates::<offset::State>(-0.25);
+    task_rates::<ur5_differential::State, 6>(0.0);
+    task_rates::<offset::State, 3>(-0.25);
 }
 
-/// The controller's commanded u̇ at random states and references: `J_u u̇ + (J T)˙ u = ẍ_c`
-/// with `ẍ_c = r̈ + K_d (ṙ − ẋ) + K_p (r − x)` (3.3), to rounding with the model's own pieces
-/// and to the finite differences' accuracy with the independent kinematics; the slot's
-/// acceleration exactly 0.
-fn commanded_acceleration<S: DifferentialDrive<N, P, M, T, Pose = [f64; T]>>(
+/// The controller's commanded u̇ at random states and references (a pose near the current one,
+/// random velocities and accelerations): `J_u u̇ + (J T)˙ u = ẍ_c` with
+/// `ẍ_c = r̈ + K_d (ṙ − J_u u) + K_p (r ⊖ x)` (3.3) in every row, to rounding with the model's
+/// own pieces, and in the point's rows to the finite differences' accuracy with the independent
+/// kinematics; the slot's acceleration exactly 0.
+///
+/// `point_of` is the task pose's point: a position task's pose, a pose task's position.
+fn commanded_acceleration<S: DifferentialDrive<N, P, M, T>, const T: usize>(
     x_a: f64,
     config: Config<N, T>,
+    point_of: fn(&S::Pose) -> [f64; 3],
 ) -> usize {
     let ne = independent();
     let controller = Combined::<Differential<S>, N, P, M, T>::new(config, [0.0; 2]);
@@ -270,9 +311,9 @@ fn commanded_acceleration<S: DifferentialDrive<N, P, M, T, Pose = [f64; T]>>(
     let mut checked = 0;
     for _ in 0..200 {
         let (q, u, _) = random_state(&mut rng);
-        let x = ne.tool_point(&q);
+        let near: [f64; N] = core::array::from_fn(|i| q[i] + rng.uniform(-0.03, 0.03));
         let reference = Reference {
-            r: core::array::from_fn(|i| x[i] + rng.uniform(-0.05, 0.05)),
+            r: Differential::<S>::new(&near).pose(),
             rd: core::array::from_fn(|_| rng.uniform(-0.3, 0.3)),
             rdd: core::array::from_fn(|_| rng.uniform(-1.0, 1.0)),
         };
@@ -283,46 +324,60 @@ fn commanded_acceleration<S: DifferentialDrive<N, P, M, T, Pose = [f64; T]>>(
         }
         checked += 1;
         assert_eq!(ud[2], 0.0, "the slot's acceleration");
-        let (qd, qdd) = joint_motion(&q, x_a, &u, &ud);
-        let (xd, xdd) = tool_rates(&ne, &q, &qd, &qdd);
-        let wanted: [f64; T] = core::array::from_fn(|i| {
-            reference.rdd[i] + config.kd[i] * (reference.rd[i] - xd[i]) + config.kp[i] * (reference.r[i] - x[i])
-        });
-        // 1e-7: ẍ_c carries K_d times the differences' error in ẋ, and u̇ reaches 10² here.
-        check(&xdd, &wanted, 1e-7, "the commanded task acceleration (independent)");
         // With the model's own pieces, to rounding.
         let (j, jd, pose) = (model.jacobian(), model.jacobian_dot_qd(&u), model.pose());
+        let e = Differential::<S>::task_error(&reference.r, &pose);
         let mut got = [0.0; T];
-        let mut exact = [0.0; T];
+        let mut wanted = [0.0; T];
         for r in 0..T {
             let xd_r: f64 = (0..N).map(|k| j[r][k] * u[k]).sum();
             got[r] = (0..N).map(|k| j[r][k] * ud[k]).sum::<f64>() + jd[r];
-            exact[r] = reference.rdd[r] + config.kd[r] * (reference.rd[r] - xd_r) + config.kp[r] * (reference.r[r] - pose[r]);
+            wanted[r] = reference.rdd[r] + config.kd[r] * (reference.rd[r] - xd_r) + config.kp[r] * e[r];
         }
-        check(&got, &exact, 1e-10, "J_u u̇ + (J T)˙ u = ẍ_c");
+        check(&got, &wanted, 1e-10, "J_u u̇ + (J T)˙ u = ẍ_c");
+        // The point's rows with the independent kinematics.
+        let (qd, qdd) = joint_motion(&q, x_a, &u, &ud);
+        let (xd, xdd, _) = tool_rates(&ne, &q, &qd, &qdd);
+        let x = ne.tool_point(&q);
+        let independent: [f64; 3] = core::array::from_fn(|i| {
+            reference.rdd[i] + config.kd[i] * (reference.rd[i] - xd[i]) + config.kp[i] * (point_of(&reference.r)[i] - x[i])
+        });
+        // 1e-7: ẍ_c carries K_d times the differences' error in ẋ, and u̇ reaches 10² here.
+        check(&xdd, &independent, 1e-7, "the commanded acceleration of the point (independent)");
     }
     checked
 }
 
 #[test]
 fn the_commanded_acceleration_realises_the_task_acceleration() {
-    let a = commanded_acceleration::<ur5_differential::State>(0.0, ur5_differential::CONFIG);
-    let b = commanded_acceleration::<offset::State>(-0.25, offset::CONFIG);
+    let a = commanded_acceleration::<ur5_differential::State, 6>(
+        0.0,
+        ur5_differential::CONFIG,
+        |p| p.position,
+    );
+    let b = commanded_acceleration::<offset::State, 3>(-0.25, offset::CONFIG, |p| *p);
     assert!(a > 150 && b > 150, "non-singular states checked: {a}, {b}");
 }
 
 /// The ideal plant: the platform and the arm realise the commanded u̇ exactly; the state
-/// (q, u) integrates q̇ by the hand unicycle. The task error (measured on the independent
-/// kinematics) must follow ë + K_d ė + K_p e = 0: with K_p = 400, K_d = 40 a double root
-/// at −20/s, e(t) = e₀ (1 + 20 t) e^{−20 t} from rest.
-fn closed_loop<S: DifferentialDrive<N, P, M, T, Pose = [f64; T]>>(x_a: f64, config: Config<N, T>) -> f64 {
+/// (q, u) integrates q̇ by the hand unicycle. The point's error (measured on the independent
+/// kinematics) must follow ë + K_d ė + K_p e = 0 (with K_p = 400, K_d = 40 a double root at
+/// −20/s, e(t) = e₀ (1 + 20 t) e^{−20 t} from rest), and a pose task's orientation error must
+/// vanish with it.
+fn closed_loop<S: DifferentialDrive<N, P, M, T>, const T: usize>(x_a: f64, config: Config<N, T>) -> f64 {
     assert_eq!((config.kp, config.kd), ([400.0; T], [40.0; T]));
     let ne = independent();
     let controller = Combined::<Differential<S>, N, P, M, T>::new(config, [0.0; 2]);
     let mut q = [0.3, -0.2, 0.4, 0.1, -1.4, 1.5, -1.6, -1.5, 0.2];
+    // The target: the pose 0.02 rad away in every arm joint.
+    let target: [f64; N] = core::array::from_fn(|i| q[i] + if i >= P { 0.02 } else { 0.0 });
+    let reference = Reference::at(Differential::<S>::new(&target).pose());
     let x0 = ne.tool_point(&q);
-    let e0 = [0.03, -0.02, 0.01];
-    let reference = Reference::at(core::array::from_fn(|i| x0[i] + e0[i]));
+    let goal = ne.tool_point(&target);
+    let e0: [f64; 3] = core::array::from_fn(|i| goal[i] - x0[i]);
+    let rotation_error =
+        |q: &[f64; N]| norm(&Differential::<S>::task_error(&reference.r, &Differential::<S>::new(q).pose())[3.min(T)..]);
+    let start = rotation_error(&q);
     let mut u = [0.0; N];
     let derivative = |q: &[f64; N], u: &[f64; N]| {
         let model = Differential::<S>::new(q);
@@ -348,20 +403,25 @@ fn closed_loop<S: DifferentialDrive<N, P, M, T, Pose = [f64; T]>>(x_a: f64, conf
         u = core::array::from_fn(|i| u[i] + dt / 6.0 * (u1[i] + 2.0 * u2[i] + 2.0 * u3[i] + u4[i]));
         let t = step as f64 * dt;
         let x = ne.tool_point(&q);
-        for i in 0..T {
+        for i in 0..3 {
             let expected = e0[i] * (1.0 + 20.0 * t) * (-20.0 * t).exp();
-            worst = worst.max((reference.r[i] - x[i] - expected).abs());
+            worst = worst.max((goal[i] - x[i] - expected).abs());
         }
     }
     assert_eq!(u[2], 0.0, "the slot never moves");
     // At 0.5 s about 4.9·10⁻⁴ of e₀ is left: the loop converged as (3.11) says.
+    assert!(norm(&e0) > 0.01, "{e0:?}");
     assert!(worst < 1e-8, "plant and ë + K_d ė + K_p e = 0 differ by {worst:e}");
+    if T == 6 {
+        let end = rotation_error(&q);
+        assert!(start > 0.01 && end < 1e-3 * start, "orientation error {start} → {end}");
+    }
     worst
 }
 
 #[test]
 fn the_closed_loop_on_an_ideal_plant_follows_3_11() {
-    let a = closed_loop::<ur5_differential::State>(0.0, ur5_differential::CONFIG);
-    let b = closed_loop::<offset::State>(-0.25, offset::CONFIG);
+    let a = closed_loop::<ur5_differential::State, 6>(0.0, ur5_differential::CONFIG);
+    let b = closed_loop::<offset::State, 3>(-0.25, offset::CONFIG);
     println!("largest deviation from (3.11): {a:e}, {b:e} m");
 }

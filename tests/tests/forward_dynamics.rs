@@ -320,6 +320,9 @@ forward_dynamics_tests! {
     planar2r_vertical: dh("planar2r_vertical");
     puma560_xr4000: dh("puma560_xr4000");
     scara_lift: dh("scara_lift");
+    ur5_differential: urdf_robots::ur5_differential_model(
+        &urdf_robots::exact_quarter_turns(urdf_robots::UR5)
+    );
     ur5_ridgeback: urdf_robots::ur5_ridgeback_model(
         &urdf_robots::exact_quarter_turns(urdf_robots::UR5)
     );

@@ -51,6 +51,7 @@ mod base_regressor_times_base_parameters {
     base_regressor_reproduces_arm_torque!(xr4000_arm4_perturbed);
     base_regressor_reproduces_arm_torque!(ur5_ridgeback);
     base_regressor_reproduces_arm_torque!(ur5_ridgeback_perturbed);
+    base_regressor_reproduces_arm_torque!(ur5_differential);
     base_regressor_reproduces_arm_torque!(panda_mobile);
 }
 

@@ -27,10 +27,10 @@ pub type NullReference = ::mmgen_runtime::NullReference<N>;
 pub type Reference = ::mmgen_runtime::Reference<TaskPose, TASK>;
 /// What a controller step found: singularity, weight, fault and limits.
 pub type Status = ::mmgen_runtime::Status<N>;
-/// The description's controller configuration: K_p = [400, 400, 400] (1/s²) and K_d = [40, 40, 40] (1/s) of (3.3), K_n = [1, 1, 1, 1, 1, 1, 1, 1, 1] (1/s) of (3.4), the weight law (4.3) a = 0, b = 1, c = 0; the thesis's weight (4.2), no impedance; the posture law with K_r = 1 (1/s; 0: off) towards the arm's rest posture [0, -1.5708, 1.5708, -1.5708, -1.5708, 0]; the default safe hold on a bad measurement (`Hold::DEFAULT`); every limit below kept (`Limits::ALL`).
+/// The description's controller configuration: K_p = [400, 400, 400, 400, 400, 400] (1/s²) and K_d = [40, 40, 40, 40, 40, 40] (1/s) of (3.3), K_n = [1, 1, 1, 1, 1, 1, 1, 1, 1] (1/s) of (3.4), the weight law (4.3) a = 0, b = 1, c = 0; the thesis's weight (4.2), no impedance; the posture law with K_r = 1 (1/s; 0: off) towards the arm's rest posture [0, -1.5708, 1.5708, -1.5708, -1.5708, 0]; the default safe hold on a bad measurement (`Hold::DEFAULT`); every limit below kept (`Limits::ALL`).
 pub const CONFIG: Config = Config {
-    kp: [400.0, 400.0, 400.0],
-    kd: [40.0, 40.0, 40.0],
+    kp: [400.0, 400.0, 400.0, 400.0, 400.0, 400.0],
+    kd: [40.0, 40.0, 40.0, 40.0, 40.0, 40.0],
     kn: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0],
     weight: WeightLaw {
         a: 0.0,
@@ -45,8 +45,9 @@ pub const CONFIG: Config = Config {
         rest: [0.0, 0.0, 0.0, 0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0],
     },
     heading: ::mmgen_runtime::Heading {
-        gain: 2.0,
-        min_speed: 0.02,
+        gain: 1.0,
+        look_ahead: 2.0,
+        bearing: 0.157584648119162,
     },
     hold: Hold::DEFAULT,
     limits: Limits::ALL,

@@ -398,7 +398,7 @@ pub fn tool_rotation(q: &[f64; N]) -> [[f64; 3]; 3] {
     let t251 = -t250;
     [[t132, t149, t156], [t173, t189, t195], [t241, t248, t251]]
 }
-/// Task Jacobian `J` (2.4), TASK × N, rows world x, y, z of the tool point (`∂x/∂q`); in non-relative coordinates `J_nr = J_r P` (2.26).
+/// Task Jacobian `J` (2.4), TASK × N, rows world x, y, z of the tool point's linear velocity (`∂x/∂q`), then the tool's angular velocity in the world frame (the geometric Jacobian, `ω = J_A q̇` of (2.12)); in non-relative coordinates `J_nr = J_r P` (2.26).
 ///
 /// Joint coordinates are relative (standard DH) angles.
 ///
@@ -415,10 +415,10 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
         q7,
         q8,
     ]);
-    let t0 = c3 * c4;
-    let t1 = mul_add!(- s3, s4, t0);
-    let t2 = c3 * s4;
-    let t3 = mul_add!(s3, c4, t2);
+    let t0 = c4 * c3;
+    let t1 = mul_add!(- s4, s3, t0);
+    let t2 = s4 * c3;
+    let t3 = mul_add!(c4, s3, t2);
     let t4 = c5 * t1;
     let t5 = s5 * t3;
     let t6 = c5 * t3;
@@ -439,173 +439,174 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
     let t21 = s8 * t15;
     let t22 = t18 + t19;
     let t23 = t20 - t21;
-    let t24 = t22 * 0.020575;
-    let t25 = t15 * 0.047325;
-    let t26 = t18 - t19;
-    let t27 = t20 + t21;
-    let t28 = 0.020575 * t26;
-    let t29 = t13 * 0.196125;
-    let t30 = t9 * 0.2125;
-    let t31 = c8 * t1;
-    let t32 = s8 * t3;
-    let t33 = c8 * t3;
-    let t34 = s8 * t1;
-    let t35 = t31 + t32;
-    let t36 = t33 - t34;
-    let t37 = t35 * 0.04115;
-    let t38 = t1 * 0.10915;
-    let t39 = t31 - t32;
-    let t40 = t33 + t34;
-    let t41 = 0.04115 * t39;
-    let t42 = t4 - t5;
-    let t43 = t6 + t7;
-    let t44 = 0.2125 * t43;
-    let t45 = c6 * t42;
-    let t46 = mul_add!(- s6, t43, t45);
-    let t47 = s6 * t42;
-    let t48 = mul_add!(c6, t43, t47);
-    let t49 = 0.196125 * t48;
-    let t50 = c7 * t46;
-    let t51 = mul_add!(- s7, t48, t50);
-    let t52 = s7 * t46;
-    let t53 = mul_add!(c7, t48, t52);
-    let t54 = c8 * t51;
-    let t55 = s8 * t53;
-    let t56 = c8 * t53;
-    let t57 = s8 * t51;
-    let t58 = t54 + t55;
-    let t59 = t56 - t57;
-    let t60 = 0.020575 * t58;
-    let t61 = 0.047325 * t51;
-    let t62 = t54 - t55;
-    let t63 = t56 + t57;
-    let t64 = 0.020575 * t62;
-    let t65 = mul_add!(s3, 0.2, t24);
-    let t66 = t25 + t28;
-    let t67 = t29 + t30;
-    let t68 = t37 + t38;
-    let t69 = t41 + t44;
-    let t70 = t49 + t60;
-    let t71 = t64 - t61;
-    let t72 = t66 - t65;
-    let t73 = t67 + t68;
-    let t74 = t69 + t70;
-    let t75 = t72 - t73;
-    let t76 = t71 - t74;
-    let t77 = t75 + t76;
-    let t78 = t25 - t24;
-    let t79 = t28 - t29;
-    let t80 = t30 + t37;
-    let t81 = t38 + t41;
-    let t82 = t44 + t49;
-    let t83 = t60 + t61;
-    let t84 = t78 + t79;
-    let t85 = t80 + t81;
-    let t86 = t82 + t83;
-    let t87 = t84 - t85;
-    let t88 = t64 - t86;
+    let t24 = t18 - t19;
+    let t25 = t20 + t21;
+    let t26 = t4 - t5;
+    let t27 = t6 + t7;
+    let t28 = c6 * t26;
+    let t29 = mul_add!(- s6, t27, t28);
+    let t30 = s6 * t26;
+    let t31 = mul_add!(c6, t27, t30);
+    let t32 = c7 * t29;
+    let t33 = mul_add!(- s7, t31, t32);
+    let t34 = s7 * t29;
+    let t35 = mul_add!(c7, t31, t34);
+    let t36 = c8 * t33;
+    let t37 = s8 * t35;
+    let t38 = c8 * t35;
+    let t39 = s8 * t33;
+    let t40 = t36 + t37;
+    let t41 = t38 - t39;
+    let t42 = t36 - t37;
+    let t43 = t38 + t39;
+    let t44 = t22 - t24;
+    let t45 = t40 - t42;
+    let t46 = t44 + t45;
+    let t47 = c8 * t1;
+    let t48 = s8 * t3;
+    let t49 = c8 * t3;
+    let t50 = s8 * t1;
+    let t51 = t47 + t48;
+    let t52 = t49 - t50;
+    let t53 = t47 - t48;
+    let t54 = t49 + t50;
+    let t55 = t51 + t53;
+    let t56 = t33 - t15;
+    let t57 = t13 + t31;
+    let t58 = t57 * 9.532199270959902;
+    let t59 = t9 + t27;
+    let t60 = t59 * 10.328068043742405;
+    let t61 = mul_add!(t55, 2.0, t46);
+    let t62 = t1 * 5.30498177399757;
+    let t63 = mul_add!(t56, 2.3001215066828675, t62);
+    let t64 = mul_add!(s3, 9.720534629404618, t58);
+    let t65 = t61 + t63;
+    let t66 = t60 + t64;
+    let t67 = t65 + t66;
+    let t68 = t67 * 0.020575;
+    let t69 = -t68;
+    let t70 = t58 + t60;
+    let t71 = t65 + t70;
+    let t72 = 0.020575 * t71;
+    let t73 = -t72;
+    let t74 = t42 - t40;
+    let t75 = t44 + t74;
+    let t76 = t15 + t33;
+    let t77 = t13 - t31;
+    let t78 = 9.532199270959902 * t77;
+    let t79 = t9 - t27;
+    let t80 = mul_add!(- 2.3001215066828675, t76, t75);
+    let t81 = mul_add!(10.328068043742405, t79, t78);
+    let t82 = t80 + t81;
+    let t83 = 0.020575 * t82;
+    let t84 = t78 + t80;
+    let t85 = 0.020575 * t84;
+    let t86 = 0.020575 * t80;
+    let t87 = t22 + t24;
+    let t88 = t40 + t42;
     let t89 = t87 + t88;
-    let t90 = t24 - t25;
-    let t91 = t29 - t28;
-    let t92 = t30 - t44;
-    let t93 = t90 + t91;
-    let t94 = t92 - t70;
+    let t90 = t51 - t53;
+    let t91 = mul_add!(2.0, t90, t89);
+    let t92 = 0.020575 * t91;
+    let t93 = t25 - t23;
+    let t94 = t43 - t41;
     let t95 = t93 + t94;
-    let t96 = t71 + t95;
-    let t97 = t71 - t70;
-    let t98 = t93 + t97;
-    let t99 = t28 + t60;
-    let t100 = t90 - t99;
-    let t101 = t71 + t100;
-    let t102 = t24 + t28;
-    let t103 = t37 - t41;
-    let t104 = t60 + t64;
-    let t105 = t102 + t103;
-    let t106 = t104 + t105;
-    let t107 = t23 * 0.020575;
-    let t108 = t17 * 0.047325;
-    let t109 = 0.020575 * t27;
-    let t110 = t11 * 0.196125;
-    let t111 = t8 * 0.2125;
-    let t112 = t36 * 0.04115;
-    let t113 = t3 * 0.10915;
-    let t114 = 0.04115 * t40;
-    let t115 = 0.2125 * t42;
-    let t116 = 0.196125 * t46;
-    let t117 = 0.020575 * t59;
-    let t118 = 0.047325 * t53;
-    let t119 = 0.020575 * t63;
-    let t120 = mul_add!(c3, 0.2, - t107);
-    let t121 = t108 + t109;
-    let t122 = t110 + t111;
-    let t123 = t112 + t113;
-    let t124 = t115 - t114;
-    let t125 = t116 - t117;
-    let t126 = t119 - t118;
-    let t127 = t120 + t121;
-    let t128 = t122 - t123;
-    let t129 = t124 + t125;
-    let t130 = t127 + t128;
-    let t131 = t126 + t129;
-    let t132 = t130 + t131;
-    let t133 = t108 - t107;
-    let t134 = t109 + t110;
-    let t135 = t111 - t112;
-    let t136 = t113 + t114;
-    let t137 = t115 + t116;
-    let t138 = t117 + t118;
-    let t139 = t133 + t134;
-    let t140 = t135 - t136;
-    let t141 = t137 - t138;
-    let t142 = t139 + t140;
-    let t143 = t119 + t141;
-    let t144 = t142 + t143;
-    let t145 = t107 - t108;
-    let t146 = t115 - t111;
-    let t147 = t145 - t134;
-    let t148 = t125 + t146;
-    let t149 = t147 + t148;
-    let t150 = t126 + t149;
-    let t151 = t125 + t126;
-    let t152 = t147 + t151;
-    let t153 = t109 + t117;
-    let t154 = t145 - t153;
-    let t155 = t126 + t154;
-    let t156 = t107 + t109;
-    let t157 = t112 - t114;
-    let t158 = t117 + t119;
-    let t159 = t156 + t157;
-    let t160 = t158 + t159;
-    let t161 = c6 * c5;
-    let t162 = mul_add!(- s6, s5, t161);
-    let t163 = s6 * c5;
-    let t164 = mul_add!(c6, s5, t163);
-    let t165 = t162 * 0.39225;
-    let t166 = c7 * t162;
-    let t167 = mul_add!(- s7, t164, t166);
-    let t168 = s7 * t162;
-    let t169 = mul_add!(c7, t164, t168);
-    let t170 = c8 * t169;
-    let t171 = s8 * t167;
-    let t172 = t170 - t171;
-    let t173 = 0.04115 * t172;
-    let t174 = t169 * 0.09465;
-    let t175 = t170 + t171;
-    let t176 = 0.04115 * t175;
-    let t177 = mul_add!(c5, 0.425, t165);
-    let t178 = t173 + t174;
-    let t179 = t178 - t177;
-    let t180 = t179 - t176;
-    let t181 = t173 - t165;
-    let t182 = t174 - t176;
-    let t183 = t181 + t182;
-    let t184 = t178 - t176;
-    let t185 = t173 + t176;
-    let t186 = -t185;
+    let t96 = t52 + t54;
+    let t97 = 2.0 * t96;
+    let t98 = t17 - t35;
+    let t99 = t3 * 5.30498177399757;
+    let t100 = t11 + t29;
+    let t101 = 9.532199270959902 * t100;
+    let t102 = t8 + t26;
+    let t103 = 10.328068043742405 * t102;
+    let t104 = t95 - t97;
+    let t105 = mul_add!(2.3001215066828675, t98, - t99);
+    let t106 = mul_add!(c3, 9.720534629404618, t101);
+    let t107 = t104 + t105;
+    let t108 = t103 + t106;
+    let t109 = t107 + t108;
+    let t110 = 0.020575 * t109;
+    let t111 = t23 - t25;
+    let t112 = t41 - t43;
+    let t113 = t111 + t112;
+    let t114 = t35 - t17;
+    let t115 = t97 + t113;
+    let t116 = mul_add!(2.3001215066828675, t114, t99);
+    let t117 = t101 + t103;
+    let t118 = t115 + t116;
+    let t119 = t118 - t117;
+    let t120 = 0.020575 * t119;
+    let t121 = -t120;
+    let t122 = t94 + t111;
+    let t123 = t17 + t35;
+    let t124 = t29 - t11;
+    let t125 = 9.532199270959902 * t124;
+    let t126 = t26 - t8;
+    let t127 = mul_add!(- 2.3001215066828675, t123, t122);
+    let t128 = mul_add!(10.328068043742405, t126, t125);
+    let t129 = t127 + t128;
+    let t130 = 0.020575 * t129;
+    let t131 = t125 + t127;
+    let t132 = 0.020575 * t131;
+    let t133 = 0.020575 * t127;
+    let t134 = t23 + t25;
+    let t135 = t41 + t43;
+    let t136 = t134 + t135;
+    let t137 = t52 - t54;
+    let t138 = mul_add!(2.0, t137, t136);
+    let t139 = 0.020575 * t138;
+    let t140 = c6 * c5;
+    let t141 = mul_add!(- s6, s5, t140);
+    let t142 = s6 * c5;
+    let t143 = mul_add!(c6, s5, t142);
+    let t144 = c7 * t141;
+    let t145 = mul_add!(- s7, t143, t144);
+    let t146 = s7 * t141;
+    let t147 = mul_add!(c7, t143, t146);
+    let t148 = c8 * t145;
+    let t149 = s8 * t147;
+    let t150 = c8 * t147;
+    let t151 = s8 * t145;
+    let t152 = t148 + t149;
+    let t153 = t150 - t151;
+    let t154 = t148 - t149;
+    let t155 = t150 + t151;
+    let t156 = t155 - t153;
+    let t157 = 2.3001215066828675 * t147;
+    let t158 = 9.532199270959902 * t141;
+    let t159 = t156 - t157;
+    let t160 = mul_add!(c5, 10.328068043742405, t158);
+    let t161 = t159 + t160;
+    let t162 = t161 * 0.04115;
+    let t163 = -t162;
+    let t164 = t158 + t159;
+    let t165 = 0.04115 * t164;
+    let t166 = -t165;
+    let t167 = t153 - t155;
+    let t168 = t157 + t167;
+    let t169 = 0.04115 * t168;
+    let t170 = t153 + t155;
+    let t171 = 0.04115 * t170;
+    let t172 = -t171;
+    let t173 = -t3;
+    let t174 = t98 * 0.5;
+    let t175 = t115 * 0.25;
+    let t176 = -t175;
+    let t177 = t15 - t33;
+    let t178 = 0.5 * t177;
+    let t179 = -t178;
+    let t180 = t61 * 0.25;
+    let t181 = -t145;
+    let t182 = t152 - t154;
+    let t183 = 0.5 * t182;
+    let t184 = -t183;
     [
-        [1.0, 0.0, t77, t89, t96, t98, t101, t106, 0.0],
-        [0.0, 1.0, t132, t144, t150, t152, t155, t160, 0.0],
-        [0.0, 0.0, 0.0, 0.0, t180, t183, t184, t186, 0.0],
+        [1.0, 0.0, t69, t73, t83, t85, t86, t92, 0.0],
+        [0.0, 1.0, t110, t121, t130, t132, t133, t139, 0.0],
+        [0.0, 0.0, 0.0, 0.0, t163, t166, t169, t172, 0.0],
+        [0.0, 0.0, 0.0, 0.0, t173, t173, t173, t174, t176],
+        [0.0, 0.0, 0.0, 0.0, t1, t1, t1, t179, t180],
+        [0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, t181, t184],
     ]
 }
 /// `J̇ q̇`, the velocity-product term of `ẍ = J q̈ + J̇ q̇` that (3.2) subtracts, TASK entries in the rows of `jacobian` (m/s², rad/s²).
@@ -615,7 +616,7 @@ pub fn jacobian(q: &[f64; N]) -> [[f64; N]; TASK] {
 #[inline]
 pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let [_, _, q3, q4, q5, q6, q7, q8, _] = *q;
-    let [_, _, qd3, qd4, qd5, qd6, qd7, qd8, _] = *qd;
+    let [_, _, qd3, qd4, qd5, qd6, qd7, qd8, qd9] = *qd;
     let ([s3, s4, s5, s6, s7, s8], [c3, c4, c5, c6, c7, c8]) = ::mmgen_runtime::__private::sin_cos_all([
         q3,
         q4,
@@ -841,33 +842,90 @@ pub fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N]) -> [f64; TASK] {
     let t214 = mul_add!(c7, t210, t213);
     let t215 = c8 * t212;
     let t216 = s8 * t214;
-    let t217 = t215 + t216;
-    let t218 = t215 - t216;
-    let t219 = t217 - t218;
-    let t220 = 9.532199270959902 * t210;
-    let t221 = mul_add!(2.3001215066828675, t212, t219);
-    let t222 = mul_add!(s5, 10.328068043742405, t220);
-    let t223 = t221 + t222;
-    let t224 = 0.5 * t223;
-    let t225 = t220 + t221;
-    let t226 = qd7 * t221;
-    let t227 = t217 + t218;
-    let t228 = qd8 * t227;
-    let t229 = t228 - t226;
-    let t230 = qd6 * t225;
-    let t231 = mul_add!(qd5, t224, t230);
-    let t232 = t231 - t229;
-    let t233 = 0.5 * t225;
-    let t234 = mul_add!(qd6, t233, - t229);
-    let t235 = mul_add!(2.0, t228, - t226);
-    let t236 = qd8 * t219;
-    let t237 = qd8 * t236;
-    let t238 = mul_add!(- qd7, t235, t237);
-    let t239 = qd6 * t234;
-    let t240 = mul_add!(qd5, t232, t239);
-    let t241 = mul_add!(0.5, t238, t240);
-    let t242 = t241 * 0.0823;
-    [t134, t206, t242]
+    let t217 = c8 * t214;
+    let t218 = s8 * t212;
+    let t219 = t215 + t216;
+    let t220 = t217 - t218;
+    let t221 = t215 - t216;
+    let t222 = t217 + t218;
+    let t223 = t219 - t221;
+    let t224 = 9.532199270959902 * t210;
+    let t225 = mul_add!(2.3001215066828675, t212, t223);
+    let t226 = mul_add!(s5, 10.328068043742405, t224);
+    let t227 = t225 + t226;
+    let t228 = 0.5 * t227;
+    let t229 = t224 + t225;
+    let t230 = qd7 * t225;
+    let t231 = t219 + t221;
+    let t232 = qd8 * t231;
+    let t233 = t232 - t230;
+    let t234 = qd6 * t229;
+    let t235 = mul_add!(qd5, t228, t234);
+    let t236 = t235 - t233;
+    let t237 = 0.5 * t229;
+    let t238 = mul_add!(qd6, t237, - t233);
+    let t239 = mul_add!(2.0, t232, - t230);
+    let t240 = qd8 * t223;
+    let t241 = qd8 * t240;
+    let t242 = mul_add!(- qd7, t239, t241);
+    let t243 = qd6 * t238;
+    let t244 = mul_add!(qd5, t236, t243);
+    let t245 = mul_add!(0.5, t242, t244);
+    let t246 = t245 * 0.0823;
+    let t247 = qd4 * t145;
+    let t248 = mul_add!(qd3, t145, t247);
+    let t249 = mul_add!(qd5, t155, t170);
+    let t250 = qd7 * t155;
+    let t251 = mul_add!(qd6, t155, t250);
+    let t252 = t249 - t248;
+    let t253 = t251 + t252;
+    let t254 = qd6 + qd7;
+    let t255 = qd5 - qd4;
+    let t256 = t254 + t255;
+    let t257 = t256 - qd3;
+    let t258 = qd4 + qd5;
+    let t259 = t254 + t258;
+    let t260 = qd3 + t259;
+    let t261 = t33 * t260;
+    let t262 = mul_add!(t15, t257, t261);
+    let t263 = qd5 + t254;
+    let t264 = qd4 * t263;
+    let t265 = mul_add!(qd3, t263, t264);
+    let t266 = t1 * t265;
+    let t267 = 2.0 * t266;
+    let t268 = mul_add!(qd8, t262, t267);
+    let t269 = t253 * qd9;
+    let t270 = mul_add!(- 2.0, t268, t269);
+    let t271 = t270 * 0.25;
+    let t272 = t75 * qd4;
+    let t273 = mul_add!(qd3, t75, t272);
+    let t274 = mul_add!(t80, qd5, t97);
+    let t275 = t80 * qd7;
+    let t276 = mul_add!(t80, qd6, t275);
+    let t277 = t274 - t273;
+    let t278 = t276 + t277;
+    let t279 = t35 * t260;
+    let t280 = mul_add!(t17, t257, t279);
+    let t281 = t3 * t265;
+    let t282 = 2.0 * t281;
+    let t283 = mul_add!(qd8, t280, t282);
+    let t284 = qd9 * t278;
+    let t285 = mul_add!(- 2.0, t283, t284);
+    let t286 = 0.25 * t285;
+    let t287 = qd8 - qd7;
+    let t288 = qd5 + qd6;
+    let t289 = t287 - t288;
+    let t290 = qd7 + qd8;
+    let t291 = t288 + t290;
+    let t292 = t222 * t291;
+    let t293 = mul_add!(t220, t289, t292);
+    let t294 = t214 * t263;
+    let t295 = qd8 * t294;
+    let t296 = qd9 * t293;
+    let t297 = mul_add!(- 2.0, t295, t296);
+    let t298 = 0.5 * t297;
+    let t299 = -t298;
+    [t134, t206, t246, t271, t286, t299]
 }
 /// `J̇ = Σ_k ∂J/∂q_k q̇_k`, TASK × N: the exact time derivative the null-space term `Ṅ q̇` of (3.2) needs.
 ///
@@ -1112,28 +1170,83 @@ pub fn jacobian_dot(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; TASK] {
     let t224 = mul_add!(c7, t218, t223);
     let t225 = c8 * t222;
     let t226 = s8 * t224;
-    let t227 = t225 + t226;
-    let t228 = 0.04115 * t227;
-    let t229 = t42 * t228;
-    let t230 = t222 * 0.09465;
-    let t231 = qd5 + t33;
-    let t232 = t230 * t231;
-    let t233 = t225 - t226;
-    let t234 = 0.04115 * t233;
-    let t235 = t29 * t234;
-    let t236 = mul_add!(qd5, t214, t220);
-    let t237 = t232 - t229;
-    let t238 = t236 + t237;
-    let t239 = t238 - t235;
-    let t240 = t220 - t229;
-    let t241 = t232 - t235;
+    let t227 = c8 * t224;
+    let t228 = s8 * t222;
+    let t229 = t225 + t226;
+    let t230 = t227 - t228;
+    let t231 = 0.04115 * t229;
+    let t232 = t42 * t231;
+    let t233 = t222 * 0.09465;
+    let t234 = qd5 + t33;
+    let t235 = t233 * t234;
+    let t236 = t225 - t226;
+    let t237 = t227 + t228;
+    let t238 = 0.04115 * t236;
+    let t239 = t29 * t238;
+    let t240 = mul_add!(qd5, t214, t220);
+    let t241 = t235 - t232;
     let t242 = t240 + t241;
-    let t243 = t237 - t235;
-    let t244 = t229 - t235;
+    let t243 = t242 - t239;
+    let t244 = t220 - t232;
+    let t245 = t235 - t239;
+    let t246 = t244 + t245;
+    let t247 = t241 - t239;
+    let t248 = t232 - t239;
+    let t249 = t2 * t28;
+    let t250 = -t249;
+    let t251 = t16 * 0.5;
+    let t252 = t83 * 0.5;
+    let t253 = t97 * t252;
+    let t254 = mul_add!(t36, t251, t253);
+    let t255 = -t254;
+    let t256 = t23 * 0.25;
+    let t257 = t38 * 0.25;
+    let t258 = t55 * 0.5;
+    let t259 = t63 * 0.5;
+    let t260 = t90 * 0.25;
+    let t261 = t99 * 0.25;
+    let t262 = t43 * t257;
+    let t263 = mul_add!(t30, t256, t262);
+    let t264 = t59 * t258;
+    let t265 = mul_add!(- t67, t259, t264);
+    let t266 = t102 * t261;
+    let t267 = mul_add!(t93, t260, t266);
+    let t268 = t263 + t265;
+    let t269 = t267 + t268;
+    let t270 = t4 * t28;
+    let t271 = -t270;
+    let t272 = t18 * 0.5;
+    let t273 = t85 * 0.5;
+    let t274 = t97 * t273;
+    let t275 = mul_add!(t36, t272, t274);
+    let t276 = -t275;
+    let t277 = t24 * 0.25;
+    let t278 = t39 * 0.25;
+    let t279 = t56 * 0.5;
+    let t280 = t64 * 0.5;
+    let t281 = t91 * 0.25;
+    let t282 = t100 * 0.25;
+    let t283 = t43 * t278;
+    let t284 = mul_add!(t30, t277, t283);
+    let t285 = t59 * t279;
+    let t286 = mul_add!(- t67, t280, t285);
+    let t287 = t102 * t282;
+    let t288 = mul_add!(t93, t281, t287);
+    let t289 = t284 + t286;
+    let t290 = t288 + t289;
+    let t291 = t224 * t234;
+    let t292 = t230 * 0.5;
+    let t293 = t237 * 0.5;
+    let t294 = t29 * t293;
+    let t295 = mul_add!(t42, t292, t294);
+    let t296 = -t295;
     [
         [0.0, 0.0, t116, t128, t135, t137, t140, t145, 0.0],
         [0.0, 0.0, t185, t197, t203, t205, t208, t213, 0.0],
-        [0.0, 0.0, 0.0, 0.0, t239, t242, t243, t244, 0.0],
+        [0.0, 0.0, 0.0, 0.0, t243, t246, t247, t248, 0.0],
+        [0.0, 0.0, 0.0, 0.0, t250, t250, t250, t255, t269],
+        [0.0, 0.0, 0.0, 0.0, t271, t271, t271, t276, t290],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, t291, t296],
     ]
 }
 /// The arm base (origin of frame P, on the platform) in the world frame, POINT entries, m: the weight law (4.3) measures `l` from it to the tool point.
@@ -1322,146 +1435,143 @@ impl State {
         let t95 = -t94;
         [[t16, t33, t40], [t57, t73, t79], [t85, t92, t95]]
     }
-    /// Task Jacobian `J` (2.4), TASK × N, rows world x, y, z of the tool point (`∂x/∂q`); in non-relative coordinates `J_nr = J_r P` (2.26).
+    /// Task Jacobian `J` (2.4), TASK × N, rows world x, y, z of the tool point's linear velocity (`∂x/∂q`), then the tool's angular velocity in the world frame (the geometric Jacobian, `ω = J_A q̇` of (2.12)); in non-relative coordinates `J_nr = J_r P` (2.26).
     ///
     /// Joint coordinates are relative (standard DH) angles.
     #[must_use]
     #[inline]
     pub fn jacobian(&self) -> [[f64; N]; TASK] {
-        let t0 = self.c3_4_m5_m6_m7_m8 * 0.020575;
-        let t1 = self.c3_4_m5_m6_m7 * 0.047325;
-        let t2 = 0.020575 * self.c3_4_m5_m6_m7_8;
-        let t3 = self.s3_4_m5_m6 * 0.196125;
-        let t4 = self.s3_4_m5 * 0.2125;
-        let t5 = self.c3_4_m8 * 0.04115;
-        let t6 = self.c3_4 * 0.10915;
-        let t7 = 0.04115 * self.c3_4_8;
-        let t8 = 0.2125 * self.s3_4_5;
-        let t9 = 0.196125 * self.s3_4_5_6;
-        let t10 = 0.020575 * self.c3_4_5_6_7_m8;
-        let t11 = 0.047325 * self.c3_4_5_6_7;
-        let t12 = 0.020575 * self.c3_4_5_6_7_8;
-        let t13 = mul_add!(self.s3, 0.2, t0);
-        let t14 = t1 + t2;
-        let t15 = t3 + t4;
-        let t16 = t5 + t6;
-        let t17 = t7 + t8;
-        let t18 = t9 + t10;
-        let t19 = t12 - t11;
-        let t20 = t14 - t13;
-        let t21 = t15 + t16;
-        let t22 = t17 + t18;
-        let t23 = t20 - t21;
-        let t24 = t19 - t22;
-        let t25 = t23 + t24;
-        let t26 = t1 - t0;
-        let t27 = t2 - t3;
-        let t28 = t4 + t5;
-        let t29 = t6 + t7;
-        let t30 = t8 + t9;
-        let t31 = t10 + t11;
-        let t32 = t26 + t27;
-        let t33 = t28 + t29;
-        let t34 = t30 + t31;
-        let t35 = t32 - t33;
-        let t36 = t12 - t34;
+        let t0 = self.c3_4_m5_m6_m7_m8 - self.c3_4_m5_m6_m7_8;
+        let t1 = self.c3_4_5_6_7_m8 - self.c3_4_5_6_7_8;
+        let t2 = t0 + t1;
+        let t3 = self.c3_4_m8 + self.c3_4_8;
+        let t4 = self.c3_4_5_6_7 - self.c3_4_m5_m6_m7;
+        let t5 = self.s3_4_m5_m6 + self.s3_4_5_6;
+        let t6 = t5 * 9.532199270959902;
+        let t7 = self.s3_4_m5 + self.s3_4_5;
+        let t8 = t7 * 10.328068043742405;
+        let t9 = mul_add!(t3, 2.0, t2);
+        let t10 = self.c3_4 * 5.30498177399757;
+        let t11 = mul_add!(t4, 2.3001215066828675, t10);
+        let t12 = mul_add!(self.s3, 9.720534629404618, t6);
+        let t13 = t9 + t11;
+        let t14 = t8 + t12;
+        let t15 = t13 + t14;
+        let t16 = t15 * 0.020575;
+        let t17 = -t16;
+        let t18 = t6 + t8;
+        let t19 = t13 + t18;
+        let t20 = 0.020575 * t19;
+        let t21 = -t20;
+        let t22 = self.c3_4_5_6_7_8 - self.c3_4_5_6_7_m8;
+        let t23 = t0 + t22;
+        let t24 = self.c3_4_m5_m6_m7 + self.c3_4_5_6_7;
+        let t25 = self.s3_4_m5_m6 - self.s3_4_5_6;
+        let t26 = 9.532199270959902 * t25;
+        let t27 = self.s3_4_m5 - self.s3_4_5;
+        let t28 = mul_add!(- 2.3001215066828675, t24, t23);
+        let t29 = mul_add!(10.328068043742405, t27, t26);
+        let t30 = t28 + t29;
+        let t31 = 0.020575 * t30;
+        let t32 = t26 + t28;
+        let t33 = 0.020575 * t32;
+        let t34 = 0.020575 * t28;
+        let t35 = self.c3_4_m5_m6_m7_m8 + self.c3_4_m5_m6_m7_8;
+        let t36 = self.c3_4_5_6_7_m8 + self.c3_4_5_6_7_8;
         let t37 = t35 + t36;
-        let t38 = t0 - t1;
-        let t39 = t3 - t2;
-        let t40 = t4 - t8;
-        let t41 = t38 + t39;
-        let t42 = t40 - t18;
+        let t38 = self.c3_4_m8 - self.c3_4_8;
+        let t39 = mul_add!(2.0, t38, t37);
+        let t40 = 0.020575 * t39;
+        let t41 = self.s3_4_m5_m6_m7_8 - self.s3_4_m5_m6_m7_m8;
+        let t42 = self.s3_4_5_6_7_8 - self.s3_4_5_6_7_m8;
         let t43 = t41 + t42;
-        let t44 = t19 + t43;
-        let t45 = t19 - t18;
-        let t46 = t41 + t45;
-        let t47 = t2 + t10;
-        let t48 = t38 - t47;
-        let t49 = t19 + t48;
-        let t50 = t0 + t2;
-        let t51 = t5 - t7;
-        let t52 = t10 + t12;
-        let t53 = t50 + t51;
-        let t54 = t52 + t53;
-        let t55 = 0.020575 * self.s3_4_m5_m6_m7_m8;
-        let t56 = 0.047325 * self.s3_4_m5_m6_m7;
-        let t57 = 0.020575 * self.s3_4_m5_m6_m7_8;
-        let t58 = 0.196125 * self.c3_4_m5_m6;
-        let t59 = 0.2125 * self.c3_4_m5;
-        let t60 = 0.04115 * self.s3_4_m8;
-        let t61 = 0.10915 * self.s3_4;
-        let t62 = 0.04115 * self.s3_4_8;
-        let t63 = 0.2125 * self.c3_4_5;
-        let t64 = 0.196125 * self.c3_4_5_6;
-        let t65 = 0.020575 * self.s3_4_5_6_7_m8;
-        let t66 = 0.047325 * self.s3_4_5_6_7;
-        let t67 = 0.020575 * self.s3_4_5_6_7_8;
-        let t68 = mul_add!(0.2, self.c3, - t55);
-        let t69 = t56 + t57;
-        let t70 = t58 + t59;
-        let t71 = t60 + t61;
-        let t72 = t63 - t62;
-        let t73 = t64 - t65;
-        let t74 = t67 - t66;
-        let t75 = t68 + t69;
-        let t76 = t70 - t71;
-        let t77 = t72 + t73;
-        let t78 = t75 + t76;
-        let t79 = t74 + t77;
-        let t80 = t78 + t79;
-        let t81 = t56 - t55;
-        let t82 = t57 + t58;
-        let t83 = t59 - t60;
-        let t84 = t61 + t62;
-        let t85 = t63 + t64;
-        let t86 = t65 + t66;
-        let t87 = t81 + t82;
-        let t88 = t83 - t84;
-        let t89 = t85 - t86;
-        let t90 = t87 + t88;
-        let t91 = t67 + t89;
-        let t92 = t90 + t91;
-        let t93 = t55 - t56;
-        let t94 = t63 - t59;
-        let t95 = t93 - t82;
-        let t96 = t73 + t94;
-        let t97 = t95 + t96;
-        let t98 = t74 + t97;
-        let t99 = t73 + t74;
-        let t100 = t95 + t99;
-        let t101 = t57 + t65;
-        let t102 = t93 - t101;
-        let t103 = t74 + t102;
-        let t104 = t55 + t57;
-        let t105 = t60 - t62;
-        let t106 = t65 + t67;
-        let t107 = t104 + t105;
-        let t108 = t106 + t107;
-        let t109 = self.c5_6 * 0.39225;
-        let t110 = 0.04115 * self.s5_6_7_m8;
-        let t111 = self.s5_6_7 * 0.09465;
-        let t112 = 0.04115 * self.s5_6_7_8;
-        let t113 = mul_add!(self.c5, 0.425, t109);
-        let t114 = t110 + t111;
-        let t115 = t114 - t113;
-        let t116 = t115 - t112;
-        let t117 = t110 - t109;
-        let t118 = t111 - t112;
-        let t119 = t117 + t118;
-        let t120 = t114 - t112;
-        let t121 = t110 + t112;
-        let t122 = -t121;
+        let t44 = self.s3_4_m8 + self.s3_4_8;
+        let t45 = 2.0 * t44;
+        let t46 = self.s3_4_m5_m6_m7 - self.s3_4_5_6_7;
+        let t47 = 5.30498177399757 * self.s3_4;
+        let t48 = self.c3_4_m5_m6 + self.c3_4_5_6;
+        let t49 = 9.532199270959902 * t48;
+        let t50 = self.c3_4_m5 + self.c3_4_5;
+        let t51 = 10.328068043742405 * t50;
+        let t52 = t43 - t45;
+        let t53 = mul_add!(2.3001215066828675, t46, - t47);
+        let t54 = mul_add!(9.720534629404618, self.c3, t49);
+        let t55 = t52 + t53;
+        let t56 = t51 + t54;
+        let t57 = t55 + t56;
+        let t58 = 0.020575 * t57;
+        let t59 = self.s3_4_m5_m6_m7_m8 - self.s3_4_m5_m6_m7_8;
+        let t60 = self.s3_4_5_6_7_m8 - self.s3_4_5_6_7_8;
+        let t61 = t59 + t60;
+        let t62 = self.s3_4_5_6_7 - self.s3_4_m5_m6_m7;
+        let t63 = t45 + t61;
+        let t64 = mul_add!(2.3001215066828675, t62, t47);
+        let t65 = t49 + t51;
+        let t66 = t63 + t64;
+        let t67 = t66 - t65;
+        let t68 = 0.020575 * t67;
+        let t69 = -t68;
+        let t70 = t42 + t59;
+        let t71 = self.s3_4_m5_m6_m7 + self.s3_4_5_6_7;
+        let t72 = self.c3_4_5_6 - self.c3_4_m5_m6;
+        let t73 = 9.532199270959902 * t72;
+        let t74 = self.c3_4_5 - self.c3_4_m5;
+        let t75 = mul_add!(- 2.3001215066828675, t71, t70);
+        let t76 = mul_add!(10.328068043742405, t74, t73);
+        let t77 = t75 + t76;
+        let t78 = 0.020575 * t77;
+        let t79 = t73 + t75;
+        let t80 = 0.020575 * t79;
+        let t81 = 0.020575 * t75;
+        let t82 = self.s3_4_m5_m6_m7_m8 + self.s3_4_m5_m6_m7_8;
+        let t83 = self.s3_4_5_6_7_m8 + self.s3_4_5_6_7_8;
+        let t84 = t82 + t83;
+        let t85 = self.s3_4_m8 - self.s3_4_8;
+        let t86 = mul_add!(2.0, t85, t84);
+        let t87 = 0.020575 * t86;
+        let t88 = self.s5_6_7_8 - self.s5_6_7_m8;
+        let t89 = 2.3001215066828675 * self.s5_6_7;
+        let t90 = 9.532199270959902 * self.c5_6;
+        let t91 = t88 - t89;
+        let t92 = mul_add!(10.328068043742405, self.c5, t90);
+        let t93 = t91 + t92;
+        let t94 = t93 * 0.04115;
+        let t95 = -t94;
+        let t96 = t90 + t91;
+        let t97 = 0.04115 * t96;
+        let t98 = -t97;
+        let t99 = self.s5_6_7_m8 - self.s5_6_7_8;
+        let t100 = t89 + t99;
+        let t101 = 0.04115 * t100;
+        let t102 = self.s5_6_7_m8 + self.s5_6_7_8;
+        let t103 = 0.04115 * t102;
+        let t104 = -t103;
+        let t105 = -self.s3_4;
+        let t106 = t46 * 0.5;
+        let t107 = t63 * 0.25;
+        let t108 = -t107;
+        let t109 = self.c3_4_m5_m6_m7 - self.c3_4_5_6_7;
+        let t110 = 0.5 * t109;
+        let t111 = -t110;
+        let t112 = t9 * 0.25;
+        let t113 = -self.c5_6_7;
+        let t114 = self.c5_6_7_m8 - self.c5_6_7_8;
+        let t115 = 0.5 * t114;
+        let t116 = -t115;
         [
-            [1.0, 0.0, t25, t37, t44, t46, t49, t54, 0.0],
-            [0.0, 1.0, t80, t92, t98, t100, t103, t108, 0.0],
-            [0.0, 0.0, 0.0, 0.0, t116, t119, t120, t122, 0.0],
+            [1.0, 0.0, t17, t21, t31, t33, t34, t40, 0.0],
+            [0.0, 1.0, t58, t69, t78, t80, t81, t87, 0.0],
+            [0.0, 0.0, 0.0, 0.0, t95, t98, t101, t104, 0.0],
+            [0.0, 0.0, 0.0, 0.0, t105, t105, t105, t106, t108],
+            [0.0, 0.0, 0.0, 0.0, self.c3_4, self.c3_4, self.c3_4, t111, t112],
+            [0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, t113, t116],
         ]
     }
     /// `J̇ q̇`, the velocity-product term of `ẍ = J q̈ + J̇ q̇` that (3.2) subtracts, TASK entries in the rows of `jacobian` (m/s², rad/s²).
     #[must_use]
     #[inline]
     pub fn jacobian_dot_qd(&self, qd: &[f64; N]) -> [f64; TASK] {
-        let [_, _, qd3, qd4, qd5, qd6, qd7, qd8, _] = *qd;
+        let [_, _, qd3, qd4, qd5, qd6, qd7, qd8, qd9] = *qd;
         let t0 = self.s3_4_m5_m6_m7_8 - self.s3_4_m5_m6_m7_m8;
         let t1 = self.s3_4_5_6_7_8 - self.s3_4_5_6_7_m8;
         let t2 = t0 + t1;
@@ -1641,7 +1751,60 @@ impl State {
         let t176 = mul_add!(qd5, t168, t175);
         let t177 = mul_add!(0.5, t174, t176);
         let t178 = t177 * 0.0823;
-        [t82, t154, t178]
+        let t179 = qd4 * t93;
+        let t180 = mul_add!(qd3, t93, t179);
+        let t181 = mul_add!(qd5, t103, t118);
+        let t182 = qd7 * t103;
+        let t183 = mul_add!(qd6, t103, t182);
+        let t184 = t181 - t180;
+        let t185 = t183 + t184;
+        let t186 = qd6 + qd7;
+        let t187 = qd5 - qd4;
+        let t188 = t186 + t187;
+        let t189 = t188 - qd3;
+        let t190 = qd4 + qd5;
+        let t191 = t186 + t190;
+        let t192 = qd3 + t191;
+        let t193 = self.c3_4_5_6_7 * t192;
+        let t194 = mul_add!(self.c3_4_m5_m6_m7, t189, t193);
+        let t195 = qd5 + t186;
+        let t196 = qd4 * t195;
+        let t197 = mul_add!(qd3, t195, t196);
+        let t198 = self.c3_4 * t197;
+        let t199 = 2.0 * t198;
+        let t200 = mul_add!(qd8, t194, t199);
+        let t201 = t185 * qd9;
+        let t202 = mul_add!(- 2.0, t200, t201);
+        let t203 = t202 * 0.25;
+        let t204 = t23 * qd4;
+        let t205 = mul_add!(qd3, t23, t204);
+        let t206 = mul_add!(t28, qd5, t45);
+        let t207 = t28 * qd7;
+        let t208 = mul_add!(t28, qd6, t207);
+        let t209 = t206 - t205;
+        let t210 = t208 + t209;
+        let t211 = self.s3_4_5_6_7 * t192;
+        let t212 = mul_add!(self.s3_4_m5_m6_m7, t189, t211);
+        let t213 = self.s3_4 * t197;
+        let t214 = 2.0 * t213;
+        let t215 = mul_add!(qd8, t212, t214);
+        let t216 = qd9 * t210;
+        let t217 = mul_add!(- 2.0, t215, t216);
+        let t218 = 0.25 * t217;
+        let t219 = qd8 - qd7;
+        let t220 = qd5 + qd6;
+        let t221 = t219 - t220;
+        let t222 = qd7 + qd8;
+        let t223 = t220 + t222;
+        let t224 = t223 * self.s5_6_7_8;
+        let t225 = mul_add!(t221, self.s5_6_7_m8, t224);
+        let t226 = t195 * self.s5_6_7;
+        let t227 = qd8 * t226;
+        let t228 = qd9 * t225;
+        let t229 = mul_add!(- 2.0, t227, t228);
+        let t230 = 0.5 * t229;
+        let t231 = -t230;
+        [t82, t154, t178, t203, t218, t231]
     }
     /// `J̇ = Σ_k ∂J/∂q_k q̇_k`, TASK × N: the exact time derivative the null-space term `Ṅ q̇` of (3.2) needs.
     #[must_use]
@@ -1829,10 +1992,61 @@ impl State {
         let t178 = t176 + t177;
         let t179 = t173 - t171;
         let t180 = t166 - t171;
+        let t181 = t4 * self.c3_4;
+        let t182 = -t181;
+        let t183 = self.c3_4_m5_m6_m7 * 0.5;
+        let t184 = self.c3_4_5_6_7 * 0.5;
+        let t185 = t47 * t184;
+        let t186 = mul_add!(t12, t183, t185);
+        let t187 = -t186;
+        let t188 = self.c3_4_m5_m6_m7_m8 * 0.25;
+        let t189 = self.c3_4_m5_m6_m7_8 * 0.25;
+        let t190 = self.c3_4_m8 * 0.5;
+        let t191 = self.c3_4_8 * 0.5;
+        let t192 = self.c3_4_5_6_7_m8 * 0.25;
+        let t193 = self.c3_4_5_6_7_8 * 0.25;
+        let t194 = t17 * t189;
+        let t195 = mul_add!(t6, t188, t194);
+        let t196 = t27 * t190;
+        let t197 = mul_add!(- t33, t191, t196);
+        let t198 = t50 * t193;
+        let t199 = mul_add!(t43, t192, t198);
+        let t200 = t195 + t197;
+        let t201 = t199 + t200;
+        let t202 = t4 * self.s3_4;
+        let t203 = -t202;
+        let t204 = self.s3_4_m5_m6_m7 * 0.5;
+        let t205 = self.s3_4_5_6_7 * 0.5;
+        let t206 = t47 * t205;
+        let t207 = mul_add!(t12, t204, t206);
+        let t208 = -t207;
+        let t209 = self.s3_4_m5_m6_m7_m8 * 0.25;
+        let t210 = self.s3_4_m5_m6_m7_8 * 0.25;
+        let t211 = self.s3_4_m8 * 0.5;
+        let t212 = self.s3_4_8 * 0.5;
+        let t213 = self.s3_4_5_6_7_m8 * 0.25;
+        let t214 = self.s3_4_5_6_7_8 * 0.25;
+        let t215 = t17 * t210;
+        let t216 = mul_add!(t6, t209, t215);
+        let t217 = t27 * t211;
+        let t218 = mul_add!(- t33, t212, t217);
+        let t219 = t50 * t214;
+        let t220 = mul_add!(t43, t213, t219);
+        let t221 = t216 + t218;
+        let t222 = t220 + t221;
+        let t223 = t168 * self.s5_6_7;
+        let t224 = 0.5 * self.s5_6_7_m8;
+        let t225 = 0.5 * self.s5_6_7_8;
+        let t226 = t5 * t225;
+        let t227 = mul_add!(t16, t224, t226);
+        let t228 = -t227;
         [
             [0.0, 0.0, t64, t76, t83, t85, t88, t93, 0.0],
             [0.0, 0.0, t133, t145, t151, t153, t156, t161, 0.0],
             [0.0, 0.0, 0.0, 0.0, t175, t178, t179, t180, 0.0],
+            [0.0, 0.0, 0.0, 0.0, t182, t182, t182, t187, t201],
+            [0.0, 0.0, 0.0, 0.0, t203, t203, t203, t208, t222],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, t223, t228],
         ]
     }
     /// The arm base (origin of frame P, on the platform) in the world frame, POINT entries, m: the weight law (4.3) measures `l` from it to the tool point.
@@ -1860,9 +2074,9 @@ impl State {
         [0.0, 0.0, 0.0]
     }
 }
-/// What the task controls, the pose type of the controller's `Reference`: the tool point's world x, y, z (m).
-pub type TaskPose = [f64; TASK];
-/// The task's pose: the tool point, world coordinates, m.
+/// What the task controls, the pose type of the controller's `Reference`: the tool point and the tool's orientation (`mmgen_runtime::Pose`); velocities are the point's linear and the tool's angular velocity, world frame.
+pub type TaskPose = ::mmgen_runtime::Pose;
+/// The task's pose: the tool point (world frame, m) and the tool's orientation (`tool_rotation`, world ← tool).
 ///
 /// Builds a [`State`]; to share its sines and cosines with other calls, build one and call [`State::task_pose`].
 #[must_use]
@@ -1871,10 +2085,13 @@ pub fn task_pose(q: &[f64; N]) -> TaskPose {
     State::new(q).task_pose()
 }
 impl State {
-    /// The task's pose: the tool point, world coordinates, m.
+    /// The task's pose: the tool point (world frame, m) and the tool's orientation (`tool_rotation`, world ← tool).
     #[must_use]
     #[inline]
     pub fn task_pose(&self) -> TaskPose {
-        self.forward_kinematics()
+        ::mmgen_runtime::Pose {
+            position: self.forward_kinematics(),
+            rotation: self.tool_rotation(),
+        }
     }
 }

@@ -3,7 +3,7 @@
 //!
 //! Derived exactly (rational arithmetic) by the method of D. Omrčen, *Combined velocity and torque control of a mobile robotic manipulator* (Univ. of Ljubljana, 2005): the fixed-base arm model plus only the terms the platform contributes.
 //!
-//! - joints: N = 9 (P = 3 platform, M = 6 arm), task space TASK = 3;
+//! - joints: N = 9 (P = 3 platform, M = 6 arm), task space TASK = 6;
 //! - joint coordinates: relative (standard DH);
 //! - units: SI and radians; arrays are row-major, `[[f64; COLS]; ROWS]`.
 //!
@@ -31,9 +31,9 @@
 //! |---|---|---|---|---|---|
 //! | [`forward_kinematics`] | 66 | 65 | 6 | 20 | 33 |
 //! | [`tool_rotation`] | 109 | 159 | 7 | 17 | 81 |
-//! | [`jacobian`] | 79 | 124 | 6 | 33 | 92 |
-//! | [`jacobian_dot_qd`] | 137 | 157 | 6 | 91 | 125 |
-//! | [`jacobian_dot`] | 112 | 150 | 6 | 66 | 118 |
+//! | [`jacobian`] | 93 | 108 | 6 | 45 | 74 |
+//! | [`jacobian_dot_qd`] | 174 | 191 | 6 | 126 | 157 |
+//! | [`jacobian_dot`] | 153 | 165 | 6 | 105 | 131 |
 //! | [`arm_base`] | 0 | 0 | 0 | 0 | 0 |
 //! | [`arm_base_jacobian`] | 0 | 0 | 0 | 0 | 0 |
 //! | [`arm_base_dot_qd`] | 0 | 0 | 0 | 0 | 0 |
@@ -94,7 +94,7 @@ pub const P: usize = 3;
 /// M, the arm's degrees of freedom.
 pub const M: usize = 6;
 /// The task-space dimension.
-pub const TASK: usize = 3;
+pub const TASK: usize = 6;
 /// The tool point's world coordinates in the task: 2 (x, y) or 3 (x, y, z).
 pub const POINT: usize = 3;
 /// NB, the number of base parameters of the arm rows (see `BASE_PARAMETERS`).

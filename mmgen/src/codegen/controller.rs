@@ -7,8 +7,9 @@ use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
 use super::emit::{NonFinite, literal};
+use super::functions::Derived;
 use crate::robot::Robot;
-use crate::sym::Rational;
+use crate::sym::{Point, Rational};
 
 /// The runtime's items that the module re-exports unchanged (generic over the dimensions,
 /// which the arguments fix).
@@ -103,8 +104,29 @@ fn aliases(differential: bool) -> [(&'static str, TokenStream, &'static str); 9]
     ]
 }
 
+/// The heading law's bearing β: the tool's direction from the arm's base (the platform
+/// frame's origin, as the weight law's reach) at the rest posture with the platform at the
+/// origin, rad. Zero where the tool is above the platform (no direction).
+fn rest_bearing(robot: &Robot, derived: &Derived) -> f64 {
+    let q: Vec<f64> = core::iter::repeat_n(0.0, robot.p())
+        .chain(robot.rest())
+        .collect();
+    let angles = robot.constant_angle_values();
+    let point = Point {
+        angles: &angles,
+        q: &q,
+        ..Point::default()
+    };
+    let at = |e: &[crate::sym::Expr], i: usize| e.get(i).map_or(0.0, |x| x.eval(&point));
+    let (x, y) = (
+        at(&derived.task.position, 0) - at(&derived.arm_base, 0),
+        at(&derived.task.position, 1) - at(&derived.arm_base, 1),
+    );
+    if x.hypot(y) > 0.0 { y.atan2(x) } else { 0.0 }
+}
+
 /// The `controller` module's body.
-pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite> {
+pub(super) fn controller_module(robot: &Robot, derived: &Derived) -> Result<TokenStream, NonFinite> {
     let f = |x: &Rational| literal(x.to_f64());
     let all = |xs: &[Rational]| xs.iter().map(f).collect::<Result<Vec<_>, _>>();
     let c = &robot.controller;
@@ -184,7 +206,13 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
     let (heading, drive) = match &robot.platform.drive {
         None => (quote!(::mmgen_runtime::Heading::OFF), quote!()),
         Some(d) => {
-            let k_h = f(&c.heading_gain)?;
+            let (k_h, look_ahead) = (f(&c.heading_gain)?, f(&c.look_ahead)?);
+            let bearing = literal(rest_bearing(robot, derived).abs())?;
+            let bearing = if rest_bearing(robot, derived) < 0.0 {
+                quote!(-#bearing)
+            } else {
+                bearing
+            };
             let bound = |x: &Option<Rational>| match x.as_ref().map(f) {
                 Some(Ok(v)) => v,
                 Some(Err(NonFinite)) | None => quote!(f64::INFINITY),
@@ -207,7 +235,7 @@ pub(super) fn controller_module(robot: &Robot) -> Result<TokenStream, NonFinite>
                 d.acceleration[1].as_ref().map_or(f64::INFINITY, Rational::to_f64),
             );
             (
-                quote!(::mmgen_runtime::Heading { gain: #k_h, min_speed: 0.02 }),
+                quote!(::mmgen_runtime::Heading { gain: #k_h, look_ahead: #look_ahead, bearing: #bearing }),
                 quote! {
                     #[doc = #doc]
                     pub const DRIVE: ::mmgen_runtime::Drive = ::mmgen_runtime::Drive {

@@ -155,7 +155,7 @@ pub fn crate_tokens(
         ),
         (
             "controller",
-            controller::controller_module(robot).map_err(|_| non_finite("CONFIG"))?,
+            controller::controller_module(robot, derived).map_err(|_| non_finite("CONFIG"))?,
         ),
     ];
     for module in Module::ALL.iter().map(|&m| -> Result<_, EmitError> {

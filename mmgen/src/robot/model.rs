@@ -506,6 +506,9 @@ pub struct Controller {
     /// task's motion, critically damped (`mmgen_runtime::Heading`); zero turns it off. Not
     /// used by a holonomic platform.
     pub heading_gain: Rational,
+    /// The heading law's look-ahead time τ (s): the base faces the task point moved τ along its
+    /// reference velocity.
+    pub look_ahead: Rational,
     /// The arm's rest posture, one entry per arm joint (rad or m); `None`: each joint's
     /// mid-range where it has both position limits, else 0 ([`Robot::rest`]).
     pub rest: Option<Vec<Rational>>,

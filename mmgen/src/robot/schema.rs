@@ -260,6 +260,7 @@ fn read_controller(
         },
         posture_gain: Rational::ONE,
         heading_gain: Rational::ONE,
+        look_ahead: Rational::integer(2),
         rest: None,
     };
     let Some(value) = value else { return Some(c) };
@@ -276,6 +277,7 @@ fn read_controller(
             "rest",
             "posture_gain",
             "heading_gain",
+            "look_ahead",
         ],
     )?;
     let mut ok = true;
@@ -315,6 +317,12 @@ fn read_controller(
     if let Some(v) = t.get("heading_gain") {
         match r.rational_where(v, "heading gain", "≥ 0", nonneg) {
             Some(x) => c.heading_gain = x,
+            None => ok = false,
+        }
+    }
+    if let Some(v) = t.get("look_ahead") {
+        match r.rational_where(v, "look-ahead time", "≥ 0", nonneg) {
+            Some(x) => c.look_ahead = x,
             None => ok = false,
         }
     }
@@ -411,6 +419,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
             },
             posture_gain: Rational::ZERO,
             heading_gain: Rational::ZERO,
+            look_ahead: Rational::ZERO,
             rest: None,
         },
         parameters: ParameterForm::Specialised,

@@ -8,7 +8,7 @@ macro_rules! each_robot {
     ($m:ident $(, $arg:expr)*) => {
         $m!($($arg,)* xr4000_arm4, xr4000_arm4_relative, ur5_ridgeback, panda_mobile,
             puma560_xr4000, arm4_fixed, planar2r_vertical, scara_lift, xr4000_arm4_perturbed,
-            ur5_ridgeback_perturbed)
+            ur5_ridgeback_perturbed, ur5_differential)
     };
 }
 
