@@ -169,9 +169,16 @@ fn rk4(state: &State, dt: f64, f: impl Fn(&State) -> State) -> State {
     )
 }
 
-/// Runs `setup` from rest: the platform at the origin facing world x, the arm at [`START`].
+/// Runs `setup` from rest with the description's controller: the platform at the origin
+/// facing world x, the arm at [`START`].
 #[must_use]
 pub fn simulate(setup: &Setup) -> Vec<Sample> {
+    simulate_with(setup, robot::CONFIG)
+}
+
+/// [`simulate`] with the controller configuration `config`.
+#[must_use]
+pub fn simulate_with(setup: &Setup, config: robot::Config) -> Vec<Sample> {
     let dt = 1.0 / robot::RATE;
     let mut q = [0.0; N];
     q[P..].copy_from_slice(&START);
@@ -179,7 +186,7 @@ pub fn simulate(setup: &Setup) -> Vec<Sample> {
     let x0 = robot::forward_kinematics(&q);
     let path = setup.trajectory(x0);
     let r0 = robot::tool_rotation(&q);
-    let mut controller = robot::Combined::new(robot::CONFIG, [0.0; 2]);
+    let mut controller = robot::Combined::new(config, [0.0; 2]);
     let delay = (DELAY / dt).round() as usize;
     let mut pending: VecDeque<[f64; 2]> = core::iter::repeat_n([0.0; 2], delay).collect();
     let periods = (setup.duration / dt).round() as usize;
@@ -321,10 +328,10 @@ pub fn to_csv(samples: &[Sample]) -> String {
 pub fn describe(setup: &Setup, s: &Summary) -> String {
     let drive = <robot::State as DifferentialDrive<N, P, M, 6>>::DRIVE;
     format!(
-        "{}: tracking error after {RAMP} s RMS {:.3} mm, max {:.3} mm; commanded |v| ≤ {:.3} m/s (limit {}), |ω| ≤ {:.3} rad/s (limit {}), |v̇| ≤ {:.3} m/s² (limit {}), |ω̇| ≤ {:.3} rad/s² (limit {}); heading at the end {:.1}°; the platform travelled {:.2} m; the arm at most {:.3} rad from its rest{}",
+        "{}: tracking error after {RAMP} s RMS {:.2} µm, max {:.2} µm; commanded |v| ≤ {:.3} m/s (limit {}), |ω| ≤ {:.3} rad/s (limit {}), |v̇| ≤ {:.3} m/s² (limit {}), |ω̇| ≤ {:.3} rad/s² (limit {}); heading at the end {:.1}°; the platform travelled {:.2} m; the arm at most {:.3} rad from its rest{}",
         setup.name,
-        1e3 * s.rms,
-        1e3 * s.max,
+        1e6 * s.rms,
+        1e6 * s.max,
         s.peak_command[0],
         drive.velocity[0],
         s.peak_command[1],

@@ -4,8 +4,8 @@
 #![allow(clippy::approx_constant)]
 use super::{M, N, P, State, TASK, TaskPose};
 pub use ::mmgen_runtime::{
-    Active, Bound, Fault, Friction, Hold, Limits, PlanarPose, Pose, Posture, Saturation,
-    Side, WeightLaw, Weighting, acceleration_limits, braking_deceleration,
+    Active, Bound, Fault, Friction, Heading, Hold, Limits, PlanarPose, Pose, Posture,
+    Saturation, Side, WeightLaw, Weighting, acceleration_limits, braking_deceleration,
     friction_compensation, inverse_terms, mobility_kappa, obstacle_velocity, rotation,
     saturate, torque_control, velocity_control,
 };
@@ -44,7 +44,7 @@ pub const CONFIG: Config = Config {
         gain: 0.0,
         rest: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
     },
-    heading: ::mmgen_runtime::Heading::OFF,
+    heading: Heading::OFF,
     hold: Hold::DEFAULT,
     limits: Limits::ALL,
     payload: None,

@@ -13,11 +13,12 @@ use crate::sym::{Point, Rational};
 
 /// The runtime's items that the module re-exports unchanged (generic over the dimensions,
 /// which the arguments fix).
-const REEXPORTS: [&str; 23] = [
+const REEXPORTS: [&str; 24] = [
     "Active",
     "Bound",
     "Fault",
     "Friction",
+    "Heading",
     "Hold",
     "Limits",
     "PlanarPose",
@@ -204,7 +205,7 @@ pub(super) fn controller_module(robot: &Robot, derived: &Derived) -> Result<Toke
             .join(", ")
     );
     let (heading, drive) = match &robot.platform.drive {
-        None => (quote!(::mmgen_runtime::Heading::OFF), quote!()),
+        None => (quote!(Heading::OFF), quote!()),
         Some(d) => {
             let (k_h, look_ahead) = (f(&c.heading_gain)?, f(&c.look_ahead)?);
             let bearing = literal(rest_bearing(robot, derived).abs())?;
@@ -235,7 +236,7 @@ pub(super) fn controller_module(robot: &Robot, derived: &Derived) -> Result<Toke
                 d.acceleration[1].as_ref().map_or(f64::INFINITY, Rational::to_f64),
             );
             (
-                quote!(::mmgen_runtime::Heading { gain: #k_h, look_ahead: #look_ahead, bearing: #bearing }),
+                quote!(Heading { gain: #k_h, look_ahead: #look_ahead, bearing: #bearing }),
                 quote! {
                     #[doc = #doc]
                     pub const DRIVE: ::mmgen_runtime::Drive = ::mmgen_runtime::Drive {
