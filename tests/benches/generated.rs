@@ -304,7 +304,8 @@ mod fixed_state {
                 ) {
                     let target: [f64; g::N] = core::array::from_fn(|i| Q[i] + offset);
                     let reference = mmgen_runtime::Reference::at(g::task_pose(&target));
-                    let mut controller = g::Combined::new(config, [0.0; g::P]);
+                    // At rest: `[0.0; P]`, or a differential drive's (v, ω) = 0.
+                    let mut controller = g::Combined::new(config, Default::default());
                     let first = controller.step(&Q, qd, &reference, None, 0.002);
                     assert!(check(&first.status), "{:?}", first.status);
                     b.bench_local(|| {
@@ -381,6 +382,13 @@ mod fixed_state {
         ur5_ridgeback,
         [0.3, -0.2, 0.4, 0.1, -1.4708, 1.4708, -1.6708, -1.4708, 0.1],
         [0.1, -0.05, 0.05, 0.2, -0.1, 0.15, -0.2, 0.1, -0.15]
+    );
+    // The same UR5 on a differential drive: the controller in u = (v, ω, 0, q̇_m), the same
+    // joint coordinates and speeds (the slot 0), against `ur5_ridgeback`'s step.
+    robot!(
+        ur5_differential,
+        [0.3, -0.2, 0.4, 0.1, -1.4708, 1.4708, -1.6708, -1.4708, 0.1],
+        [0.1, -0.05, 0.0, 0.2, -0.1, 0.15, -0.2, 0.1, -0.15]
     );
     // Near Franka's ready pose, the description's rest posture.
     robot!(
