@@ -480,9 +480,10 @@ where
     // Without a reference of its own, the posture law: the secondary acceleration q̈* that
     // takes the arm to its rest and the task onto the platform, projected, q̈ = J#u + N(q̈* − J#u).
     if null.is_none() && (config.posture.gain != 0.0 || turning.is_some()) {
-        let wanted = config
-            .posture
-            .acceleration::<P, T>(&inv.j, &u, model.q(), qd, &config.kn, turning);
+        let wanted =
+            config
+                .posture
+                .acceleration::<P, T>(&inv.j, &u, model.q(), qd, &config.kn, turning);
         let qdd = add(&task, &inv.null(&sub(&wanted, &task)));
         return Law {
             inv,

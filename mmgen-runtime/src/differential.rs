@@ -118,6 +118,32 @@ impl Drive {
         [b0, b1 / (1.0 + self.axle * self.axle)]
     }
 
+    /// The braking deceleration of the platform frame's origin (world x, y), for the mobility
+    /// region (4.11)–(4.13) of a differential drive: v and ω each braked at its acceleration
+    /// limit, `Ö = −a_v sgn(v) e + x_a a_ω sgn(ω) e⊥` (e the heading, e⊥ its left normal; the
+    /// terms in v ω and ω² of the rolling path neglected, as (4.13) takes the braking of the
+    /// holonomic box along a straight line). It replaces [`crate::braking_deceleration`]'s box:
+    /// with the platform's world velocity [`Drive::joint_velocity`] and it,
+    /// [`crate::mobility_kappa`] gives the κ by which to scale (v, ω). Zero where a limit is
+    /// infinite or a rate is zero.
+    #[must_use]
+    pub fn braking_deceleration(&self, theta: f64, nu: &[f64; 2]) -> [f64; 2] {
+        let (s, c) = math::sin_cos(theta);
+        let sign = |x: f64| {
+            if x > 0.0 {
+                1.0
+            } else if x < 0.0 {
+                -1.0
+            } else {
+                0.0
+            }
+        };
+        let finite = |a: f64| if a.is_finite() { a } else { 0.0 };
+        let along = -finite(self.acceleration[0]) * sign(nu[0]);
+        let across = self.axle * finite(self.acceleration[1]) * sign(nu[1]);
+        [along * c - across * s, along * s + across * c]
+    }
+
     /// The wheel speeds (left, right), rad/s, that give `command = (v, ω)`:
     /// `(v ∓ ω b/2) / r` with b the track and r the wheel radius.
     #[must_use]
@@ -269,7 +295,11 @@ fn transpose<const N: usize>(a: &[[f64; N]; N]) -> [[f64; N]; N] {
 
 /// The platform's entries in u: v and ω bounded by the drive, the slot and the position
 /// entries (x, y, θ have no box limits) unbounded.
-const fn platform_limits<const N: usize>(inner: [f64; N], drive: [f64; 2], unbounded: f64) -> [f64; N] {
+const fn platform_limits<const N: usize>(
+    inner: [f64; N],
+    drive: [f64; 2],
+    unbounded: f64,
+) -> [f64; N] {
     let mut out = inner;
     out[0] = drive[0];
     out[1] = drive[1];
@@ -352,7 +382,11 @@ where
 
     fn jacobian_dot_qd(&self, qd: &[f64; N]) -> [f64; T] {
         let q_dot = self.joint_velocity(qd);
-        self.rate(&self.model.jacobian(), &self.model.jacobian_dot_qd(&q_dot), qd)
+        self.rate(
+            &self.model.jacobian(),
+            &self.model.jacobian_dot_qd(&q_dot),
+            qd,
+        )
     }
 
     fn reach(&self) -> [f64; T] {
@@ -365,7 +399,11 @@ where
 
     fn reach_dot_qd(&self, qd: &[f64; N]) -> [f64; T] {
         let q_dot = self.joint_velocity(qd);
-        self.rate(&self.model.reach_jacobian(), &self.model.reach_dot_qd(&q_dot), qd)
+        self.rate(
+            &self.model.reach_jacobian(),
+            &self.model.reach_dot_qd(&q_dot),
+            qd,
+        )
     }
 
     fn mass_matrix(&self) -> [[f64; N]; N] {
@@ -566,6 +604,32 @@ mod tests {
     }
 
     #[test]
+    fn braking_opposes_the_motion_along_the_heading() {
+        // Facing x at the axle (x_a = 0): straight back along x at a_v.
+        let at_axle = Drive { axle: 0.0, ..DRIVE };
+        assert_eq!(at_axle.braking_deceleration(0.0, &[0.5, 0.2]), [-1.0, 0.0]);
+        // Facing y, reversing and turning right, the frame 0.3 m ahead of the axle:
+        // −a_v sgn(v) e = (0, 1); x_a a_ω sgn(ω) e⊥ = (−0.3)(2)(−1)(−1, 0) = (−0.6, 0).
+        let b = DRIVE.braking_deceleration(core::f64::consts::FRAC_PI_2, &[-0.5, -1.0]);
+        assert!(
+            (b[0] + 0.6).abs() < 1e-15 && (b[1] - 1.0).abs() < 1e-15,
+            "{b:?}"
+        );
+        // It opposes the frame's velocity whatever the state, at the axle.
+        for (theta, nu) in [(0.3, [0.4, -0.7]), (2.5, [-0.2, 0.1]), (-1.0, [1.0, 0.0])] {
+            let v = at_axle.joint_velocity(theta, &nu);
+            let a = at_axle.braking_deceleration(theta, &nu);
+            assert!(v[0] * a[0] + v[1] * a[1] < 0.0);
+        }
+        // No limit, no braking model.
+        let free = Drive {
+            acceleration: [f64::INFINITY; 2],
+            ..DRIVE
+        };
+        assert_eq!(free.braking_deceleration(0.3, &[0.4, 0.2]), [0.0, 0.0]);
+    }
+
+    #[test]
     fn wheel_speeds_and_odometry_are_inverse() {
         // Turning on the spot at 1 rad/s: the wheels at ∓ (0.25 m/s) / 0.1 m.
         assert_eq!(DRIVE.wheel_speeds(&[0.0, 1.0]), [-2.5, 2.5]);
@@ -584,14 +648,25 @@ mod tests {
         // The tool 0.5 m ahead, moving sideways at 0.25 m/s: the look-ahead point at
         // (0.5, 0.5), 45° to the left.
         let a = law.acceleration(0.0, 0.0, &[0.5, 0.0], &[0.0, 0.25]);
-        assert!((a - 4.0 * core::f64::consts::FRAC_PI_4).abs() < 1e-12, "{a}");
+        assert!(
+            (a - 4.0 * core::f64::consts::FRAC_PI_4).abs() < 1e-12,
+            "{a}"
+        );
         // Facing it already, turning at 0.5 rad/s: damping only, −2 K_h ω.
         let a = law.acceleration(core::f64::consts::FRAC_PI_4, 0.5, &[0.5, 0.0], &[0.0, 0.25]);
         assert!((a + 2.0).abs() < 1e-12, "{a}");
         // A bearing of 90° (an arm working to the left): the same point is straight ahead
         // of the arm when the base faces −45°.
-        let side = Heading { bearing: core::f64::consts::FRAC_PI_2, ..law };
-        let a = side.acceleration(-core::f64::consts::FRAC_PI_4, 0.0, &[0.5, 0.0], &[0.0, 0.25]);
+        let side = Heading {
+            bearing: core::f64::consts::FRAC_PI_2,
+            ..law
+        };
+        let a = side.acceleration(
+            -core::f64::consts::FRAC_PI_4,
+            0.0,
+            &[0.5, 0.0],
+            &[0.0, 0.25],
+        );
         assert!(a.abs() < 1e-12, "{a}");
         // The shorter way round: the point behind and a little to the right, the base
         // turns right.

@@ -343,7 +343,11 @@ pub fn describe(setup: &Setup, s: &Summary) -> String {
         s.final_heading.to_degrees(),
         s.travel,
         s.arm_excursion,
-        if s.faulted { "; the controller held" } else { "" },
+        if s.faulted {
+            "; the controller held"
+        } else {
+            ""
+        },
     )
 }
 

@@ -635,7 +635,10 @@ pub fn differential(
     let reference = points(&|s| (s.r[0], s.r[1]));
     let platform = points(&|s| (s.q[0], s.q[1]));
     let all = tool.iter().chain(&reference).chain(&platform);
-    let (mut lo, mut hi) = ((f64::INFINITY, f64::INFINITY), (f64::NEG_INFINITY, f64::NEG_INFINITY));
+    let (mut lo, mut hi) = (
+        (f64::INFINITY, f64::INFINITY),
+        (f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
     for &(x, y) in all {
         lo = (lo.0.min(x), lo.1.min(y));
         hi = (hi.0.max(x), hi.1.max(y));
@@ -648,7 +651,10 @@ pub fn differential(
         .margin(12)
         .x_label_area_size(42)
         .y_label_area_size(60)
-        .build_cartesian_2d(centre.0 - half..centre.0 + half, centre.1 - half..centre.1 + half)
+        .build_cartesian_2d(
+            centre.0 - half..centre.0 + half,
+            centre.1 - half..centre.1 + half,
+        )
         .map_err(err)?;
     chart
         .configure_mesh()
@@ -663,10 +669,15 @@ pub fn differential(
         (&platform, GREEN, "platform frame"),
     ] {
         chart
-            .draw_series(LineSeries::new(line.iter().copied(), colour.stroke_width(2)))
+            .draw_series(LineSeries::new(
+                line.iter().copied(),
+                colour.stroke_width(2),
+            ))
             .map_err(err)?
             .label(text)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2))
+            });
     }
     // The heading every 2 s: a 0.15 m arrow from the platform frame.
     let every = samples

@@ -47,5 +47,8 @@ fn the_sideways_line_is_taken_by_the_arm_while_the_base_turns() {
     let off = summarise(&simulate_with(&Setup::SIDEWAYS, config));
     assert!(off.final_heading < 0.3, "{off:?}");
     assert!(off.rms > 1000.0 * on.rms, "{off:?} against {on:?}");
-    assert!(off.arm_excursion > 2.0 * on.arm_excursion, "{off:?} against {on:?}");
+    assert!(
+        off.arm_excursion > 2.0 * on.arm_excursion,
+        "{off:?} against {on:?}"
+    );
 }

@@ -95,8 +95,16 @@ fn random_state(rng: &mut Rng) -> ([f64; N], [f64; N], [f64; N]) {
     let mut q = [0.0; N];
     let (mut u, mut ud) = ([0.0; N], [0.0; N]);
     for i in 0..N {
-        q[i] = if i < 2 { rng.uniform(-3.0, 3.0) } else { rng.uniform(-pi, pi) };
-        u[i] = if i < 2 { rng.uniform(-1.0, 1.0) } else { rng.uniform(-2.0, 2.0) };
+        q[i] = if i < 2 {
+            rng.uniform(-3.0, 3.0)
+        } else {
+            rng.uniform(-pi, pi)
+        };
+        u[i] = if i < 2 {
+            rng.uniform(-1.0, 1.0)
+        } else {
+            rng.uniform(-2.0, 2.0)
+        };
         ud[i] = rng.uniform(-4.0, 4.0);
     }
     (u[2], ud[2]) = (0.0, 0.0);
@@ -110,7 +118,12 @@ fn independent() -> UrdfModel {
 
 /// The arm rows in u against the Newton–Euler at the unicycle's joint motion, and the full
 /// rows `H_u u̇ + c_u + g_u` against its forces taken into u.
-fn rows_match<S: DifferentialDrive<N, P, M, T>, const T: usize>(x_a: f64, q: &[f64; N], u: &[f64; N], ud: &[f64; N]) -> f64 {
+fn rows_match<S: DifferentialDrive<N, P, M, T>, const T: usize>(
+    x_a: f64,
+    q: &[f64; N],
+    u: &[f64; N],
+    ud: &[f64; N],
+) -> f64 {
     let ne = independent();
     let model = Differential::<S>::new(q);
     let (qd, qdd) = joint_motion(q, x_a, u, ud);
@@ -173,8 +186,14 @@ fn rows_along_an_integrated_path<S: DifferentialDrive<N, P, M, T>, const T: usiz
             rows_match::<S, T>(x_a, &q, &u, &ud);
         }
         let k1 = f(t, s);
-        let k2 = f(t + dt / 2.0, core::array::from_fn(|i| s[i] + dt / 2.0 * k1[i]));
-        let k3 = f(t + dt / 2.0, core::array::from_fn(|i| s[i] + dt / 2.0 * k2[i]));
+        let k2 = f(
+            t + dt / 2.0,
+            core::array::from_fn(|i| s[i] + dt / 2.0 * k1[i]),
+        );
+        let k3 = f(
+            t + dt / 2.0,
+            core::array::from_fn(|i| s[i] + dt / 2.0 * k2[i]),
+        );
         let k4 = f(t + dt, core::array::from_fn(|i| s[i] + dt * k3[i]));
         s = core::array::from_fn(|i| s[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
     }
@@ -255,7 +274,9 @@ fn task_rates<S: DifferentialDrive<N, P, M, T>, const T: usize>(x_a: f64) {
             let qs: [f64; N] = core::array::from_fn(|i| q[i] + s * qd[i] + 0.5 * s * s * qdd[i]);
             let us: [f64; N] = core::array::from_fn(|i| u[i] + s * ud[i]);
             let js = Differential::<S>::new(&qs).jacobian();
-            (0..T).map(|r| (0..N).map(|k| js[r][k] * us[k]).sum()).collect()
+            (0..T)
+                .map(|r| (0..N).map(|k| js[r][k] * us[k]).sum())
+                .collect()
         };
         let (vp, vm) = (moved(h), moved(-h));
         let fd: Vec<f64> = (0..T).map(|r| (vp[r] - vm[r]) / (2.0 * h)).collect();
@@ -332,7 +353,8 @@ fn commanded_acceleration<S: DifferentialDrive<N, P, M, T>, const T: usize>(
         for r in 0..T {
             let xd_r: f64 = (0..N).map(|k| j[r][k] * u[k]).sum();
             got[r] = (0..N).map(|k| j[r][k] * ud[k]).sum::<f64>() + jd[r];
-            wanted[r] = reference.rdd[r] + config.kd[r] * (reference.rd[r] - xd_r) + config.kp[r] * e[r];
+            wanted[r] =
+                reference.rdd[r] + config.kd[r] * (reference.rd[r] - xd_r) + config.kp[r] * e[r];
         }
         check(&got, &wanted, 1e-10, "J_u u̇ + (J T)˙ u = ẍ_c");
         // The point's rows with the independent kinematics.
@@ -340,21 +362,27 @@ fn commanded_acceleration<S: DifferentialDrive<N, P, M, T>, const T: usize>(
         let (xd, xdd, _) = tool_rates(&ne, &q, &qd, &qdd);
         let x = ne.tool_point(&q);
         let independent: [f64; 3] = core::array::from_fn(|i| {
-            reference.rdd[i] + config.kd[i] * (reference.rd[i] - xd[i]) + config.kp[i] * (point_of(&reference.r)[i] - x[i])
+            reference.rdd[i]
+                + config.kd[i] * (reference.rd[i] - xd[i])
+                + config.kp[i] * (point_of(&reference.r)[i] - x[i])
         });
         // 1e-7: ẍ_c carries K_d times the differences' error in ẋ, and u̇ reaches 10² here.
-        check(&xdd, &independent, 1e-7, "the commanded acceleration of the point (independent)");
+        check(
+            &xdd,
+            &independent,
+            1e-7,
+            "the commanded acceleration of the point (independent)",
+        );
     }
     checked
 }
 
 #[test]
 fn the_commanded_acceleration_realises_the_task_acceleration() {
-    let a = commanded_acceleration::<ur5_differential::State, 6>(
-        0.0,
-        ur5_differential::CONFIG,
-        |p| p.position,
-    );
+    let a =
+        commanded_acceleration::<ur5_differential::State, 6>(0.0, ur5_differential::CONFIG, |p| {
+            p.position
+        });
     let b = commanded_acceleration::<offset::State, 3>(-0.25, offset::CONFIG, |p| *p);
     assert!(a > 150 && b > 150, "non-singular states checked: {a}, {b}");
 }
@@ -364,7 +392,10 @@ fn the_commanded_acceleration_realises_the_task_acceleration() {
 /// kinematics) must follow ë + K_d ė + K_p e = 0 (with K_p = 400, K_d = 40 a double root at
 /// −20/s, e(t) = e₀ (1 + 20 t) e^{−20 t} from rest), and a pose task's orientation error must
 /// vanish with it.
-fn closed_loop<S: DifferentialDrive<N, P, M, T>, const T: usize>(x_a: f64, config: Config<N, T>) -> f64 {
+fn closed_loop<S: DifferentialDrive<N, P, M, T>, const T: usize>(
+    x_a: f64,
+    config: Config<N, T>,
+) -> f64 {
     assert_eq!((config.kp, config.kd), ([400.0; T], [40.0; T]));
     let ne = independent();
     let controller = Combined::<Differential<S>, N, P, M, T>::new(config, [0.0; 2]);
@@ -375,8 +406,12 @@ fn closed_loop<S: DifferentialDrive<N, P, M, T>, const T: usize>(x_a: f64, confi
     let x0 = ne.tool_point(&q);
     let goal = ne.tool_point(&target);
     let e0: [f64; 3] = core::array::from_fn(|i| goal[i] - x0[i]);
-    let rotation_error =
-        |q: &[f64; N]| norm(&Differential::<S>::task_error(&reference.r, &Differential::<S>::new(q).pose())[3.min(T)..]);
+    let rotation_error = |q: &[f64; N]| {
+        norm(
+            &Differential::<S>::task_error(&reference.r, &Differential::<S>::new(q).pose())
+                [3.min(T)..],
+        )
+    };
     let start = rotation_error(&q);
     let mut u = [0.0; N];
     let derivative = |q: &[f64; N], u: &[f64; N]| {
@@ -391,7 +426,10 @@ fn closed_loop<S: DifferentialDrive<N, P, M, T>, const T: usize>(x_a: f64, confi
         // RK4 on (q, u).
         let (q1, u1) = derivative(&q, &u);
         let at = |s: f64, dq: &[f64; N], du: &[f64; N]| -> ([f64; N], [f64; N]) {
-            (core::array::from_fn(|i| q[i] + s * dq[i]), core::array::from_fn(|i| u[i] + s * du[i]))
+            (
+                core::array::from_fn(|i| q[i] + s * dq[i]),
+                core::array::from_fn(|i| u[i] + s * du[i]),
+            )
         };
         let (qa, ua) = at(dt / 2.0, &q1, &u1);
         let (q2, u2) = derivative(&qa, &ua);
@@ -411,10 +449,16 @@ fn closed_loop<S: DifferentialDrive<N, P, M, T>, const T: usize>(x_a: f64, confi
     assert_eq!(u[2], 0.0, "the slot never moves");
     // At 0.5 s about 4.9·10⁻⁴ of e₀ is left: the loop converged as (3.11) says.
     assert!(norm(&e0) > 0.01, "{e0:?}");
-    assert!(worst < 1e-8, "plant and ë + K_d ė + K_p e = 0 differ by {worst:e}");
+    assert!(
+        worst < 1e-8,
+        "plant and ë + K_d ė + K_p e = 0 differ by {worst:e}"
+    );
     if T == 6 {
         let end = rotation_error(&q);
-        assert!(start > 0.01 && end < 1e-3 * start, "orientation error {start} → {end}");
+        assert!(
+            start > 0.01 && end < 1e-3 * start,
+            "orientation error {start} → {end}"
+        );
     }
     worst
 }

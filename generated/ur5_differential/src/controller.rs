@@ -27,7 +27,7 @@ pub type NullReference = ::mmgen_runtime::NullReference<N>;
 pub type Reference = ::mmgen_runtime::Reference<TaskPose, TASK>;
 /// What a controller step found: singularity, weight, fault and limits.
 pub type Status = ::mmgen_runtime::Status<N>;
-/// The description's controller configuration: K_p = [400, 400, 400, 400, 400, 400] (1/s²) and K_d = [40, 40, 40, 40, 40, 40] (1/s) of (3.3), K_n = [1, 1, 1, 1, 1, 1, 1, 1, 1] (1/s) of (3.4), the weight law (4.3) a = 0, b = 1, c = 0; the thesis's weight (4.2), no impedance; the posture law with K_r = 1 (1/s; 0: off) towards the arm's rest posture [0, -1.5708, 1.5708, -1.5708, -1.5708, 0]; the default safe hold on a bad measurement (`Hold::DEFAULT`); every limit below kept (`Limits::ALL`).
+/// The description's controller configuration: K_p = [400, 400, 400, 400, 400, 400] (1/s²) and K_d = [40, 40, 40, 40, 40, 40] (1/s) of (3.3), K_n = [1, 1, 1, 1, 1, 1, 1, 1, 1] (1/s) of (3.4), the weight law (4.3) a = 0, b = 1, c = 0; the thesis's weight (4.2), no impedance; the posture law with K_r = 1 (1/s; 0: off) towards the arm's rest posture [0, -1.5708, 1.5708, -1.5708, -1.5708, 0]; the default safe hold on a bad measurement (`Hold::DEFAULT`); every limit below kept (`Limits::ALL`). A differential drive: the heading law (`Heading`) with K_h = 1 (1/s), look-ahead τ = 2 s and the tool's bearing at rest β = 0.157585 rad.
 pub const CONFIG: Config = Config {
     kp: [400.0, 400.0, 400.0, 400.0, 400.0, 400.0],
     kd: [40.0, 40.0, 40.0, 40.0, 40.0, 40.0],

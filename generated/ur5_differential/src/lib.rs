@@ -27,6 +27,8 @@
 //!
 //! The controller of chapters 3–4 is `mmgen_runtime`'s, for this robot's [`State`] (which implements `mmgen_runtime::Model`): [`Combined`] (the combined velocity/torque controller, (3.2)–(3.8): platform velocity reference and arm torques per step), [`velocity_control`] (5.1) and [`torque_control`] (5.2) as baselines, [`inverse_terms`] (J#, N, Ṅ), [`saturate`] and [`acceleration_limits`] (4.4)–(4.10), [`obstacle_velocity`] (4.1), [`mobility_kappa`] and [`braking_deceleration`] (4.11)–(4.13), [`friction_compensation`] (5.2.1); [`CONFIG`] holds the description's gains.
 //!
+//! **A differential-drive platform** (`[platform] kind = "differential"`): the functions below are the model in the joint coordinates (x, y, θ, q_m), where the platform moves only as its wheels roll, `q̇_p = S(θ) (v, ω)`. The controller runs on [`Differential`], the same model in the quasi-velocities u = (v, ω, v⊥ = 0, q̇_m) with `q̇ = T(q) u` (`mmgen_runtime::Differential` documents the map, `J_u = J T`, `(J T)˙ u`, `Tᵀ H T` and the arm rows at the constrained acceleration); [`Combined`] takes the measured (v, ω) in u and commands the drive's (v, ω) within [`DRIVE`]'s limits, with the heading law of [`CONFIG`] turning the base towards the task (`mmgen_runtime::Heading`); `DRIVE.wheel_speeds` gives the wheels' speeds.
+//!
 //! | function | mul | add | sin_cos | mul on a `State` | add on a `State` |
 //! |---|---|---|---|---|---|
 //! | [`forward_kinematics`] | 66 | 65 | 6 | 20 | 33 |

@@ -127,7 +127,10 @@ fn rest_bearing(robot: &Robot, derived: &Derived) -> f64 {
 }
 
 /// The `controller` module's body.
-pub(super) fn controller_module(robot: &Robot, derived: &Derived) -> Result<TokenStream, NonFinite> {
+pub(super) fn controller_module(
+    robot: &Robot,
+    derived: &Derived,
+) -> Result<TokenStream, NonFinite> {
     let f = |x: &Rational| literal(x.to_f64());
     let all = |xs: &[Rational]| xs.iter().map(f).collect::<Result<Vec<_>, _>>();
     let c = &robot.controller;
@@ -230,10 +233,18 @@ pub(super) fn controller_module(robot: &Robot, derived: &Derived) -> Result<Toke
                 d.axle.to_f64(),
                 d.wheel_radius.to_f64(),
                 d.track.to_f64(),
-                d.velocity[0].as_ref().map_or(f64::INFINITY, Rational::to_f64),
-                d.velocity[1].as_ref().map_or(f64::INFINITY, Rational::to_f64),
-                d.acceleration[0].as_ref().map_or(f64::INFINITY, Rational::to_f64),
-                d.acceleration[1].as_ref().map_or(f64::INFINITY, Rational::to_f64),
+                d.velocity[0]
+                    .as_ref()
+                    .map_or(f64::INFINITY, Rational::to_f64),
+                d.velocity[1]
+                    .as_ref()
+                    .map_or(f64::INFINITY, Rational::to_f64),
+                d.acceleration[0]
+                    .as_ref()
+                    .map_or(f64::INFINITY, Rational::to_f64),
+                d.acceleration[1]
+                    .as_ref()
+                    .map_or(f64::INFINITY, Rational::to_f64),
             );
             (
                 quote!(Heading { gain: #k_h, look_ahead: #look_ahead, bearing: #bearing }),
@@ -259,16 +270,27 @@ pub(super) fn controller_module(robot: &Robot, derived: &Derived) -> Result<Toke
             )
         }
     };
+    let config_doc = match &robot.platform.drive {
+        Some(_) => format!(
+            "{config_doc} A differential drive: the heading law (`Heading`) with K_h = {} (1/s), look-ahead τ = {} s and the tool's bearing at rest β = {:.6} rad.",
+            c.heading_gain.to_f64(),
+            c.look_ahead.to_f64(),
+            rest_bearing(robot, derived)
+        ),
+        None => config_doc,
+    };
     let reexports = REEXPORTS.iter().map(|name| format_ident!("{}", name));
     let differential = robot.platform.drive.is_some();
-    let aliases = aliases(differential).into_iter().map(|(name, target, doc)| {
-        let name = format_ident!("{}", name);
-        let doc = format!(" {doc}");
-        quote! {
-            #[doc = #doc]
-            pub type #name = #target;
-        }
-    });
+    let aliases = aliases(differential)
+        .into_iter()
+        .map(|(name, target, doc)| {
+            let name = format_ident!("{}", name);
+            let doc = format!(" {doc}");
+            quote! {
+                #[doc = #doc]
+                pub type #name = #target;
+            }
+        });
     Ok(quote! {
         //! The controller of chapters 3–4 for this robot: `mmgen_runtime`'s algorithms with this
         //! robot's dimensions, and the description's limits, friction and gains.

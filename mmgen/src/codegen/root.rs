@@ -102,6 +102,22 @@ pub(super) fn crate_doc(robot: &Robot, source: &str, stats: &[FunctionStats]) ->
              (see [`Parameters`]).\n\n",
         );
     }
+    if robot.platform.drive.is_some() {
+        let at = doc.rfind("| function |").unwrap_or(doc.len());
+        doc.insert_str(
+            at,
+            "**A differential-drive platform** (`[platform] kind = \"differential\"`): the \
+             functions below are the model in the joint coordinates (x, y, θ, q_m), where the \
+             platform moves only as its wheels roll, `q̇_p = S(θ) (v, ω)`. The controller runs \
+             on [`Differential`], the same model in the quasi-velocities u = (v, ω, v⊥ = 0, \
+             q̇_m) with `q̇ = T(q) u` (`mmgen_runtime::Differential` documents the map, \
+             `J_u = J T`, `(J T)˙ u`, `Tᵀ H T` and the arm rows at the constrained \
+             acceleration); [`Combined`] takes the measured (v, ω) in u and commands the drive's \
+             (v, ω) within [`DRIVE`]'s limits, with the heading law of [`CONFIG`] turning the \
+             base towards the task (`mmgen_runtime::Heading`); `DRIVE.wheel_speeds` gives the \
+             wheels' speeds.\n\n",
+        );
+    }
     for s in stats {
         doc.push_str(&format!(
             "| [`{}`] | {} | {} | {} | {} | {} |\n",

@@ -623,7 +623,8 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
             robot.platform.delay = x;
         }
         if differential {
-            robot.platform.drive = read_drive(r, &t, urdf_value.is_some(), urdf_platform.as_deref());
+            robot.platform.drive =
+                read_drive(r, &t, urdf_value.is_some(), urdf_platform.as_deref());
         }
         if let (Some(uv), Some(motions)) = (urdf_value, urdf_platform.take()) {
             let mount = match t.get("mount") {
@@ -1045,7 +1046,9 @@ fn read_drive(
         match t.get(key) {
             None => Some([None, None]),
             Some(v) => r
-                .list(v, what, 2, |r, v, w| r.rational_where(v, w, "> 0", positive))
+                .list(v, what, 2, |r, v, w| {
+                    r.rational_where(v, w, "> 0", positive)
+                })
                 .map(|l| [Some(l[0].clone()), Some(l[1].clone())]),
         }
     };
