@@ -531,6 +531,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
     }
 
     let mut dof_ok = false;
+    let mut differential = false;
     let mut urdf_platform = None;
     let mut urdf_chain: Option<Imported> = None;
     if let Some(v) = top.require(r, "platform")
@@ -552,7 +553,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
             ],
         )
     {
-        let differential = read_platform_kind(r, &t);
+        differential = read_platform_kind(r, &t);
         if urdf_value.is_none() {
             for key in ["motions", "mount", "body"] {
                 if let Some(kv) = t.get(key) {
@@ -862,7 +863,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
     if let Some(v) = top.get("limits")
         && chain_known
     {
-        let locked = if robot.platform.drive.is_some() {
+        let locked = if differential {
             robot.platform.dof
         } else {
             0
