@@ -46,12 +46,12 @@ pub use robot::{
     UrdfLink, UrdfOrigin,
 };
 
-// The symbolic engine: exact rationals, canonical expressions, their vectors and matrices, and
-// the lowering to straight-line programs.
+// The symbolic engine: exact rationals, canonical expressions, their vectors and matrices, the
+// quasi-velocities of a constrained platform, and the lowering to straight-line programs.
 pub use sym::{
-    Angle, DecimalError, Expr, MAX_COEFFICIENT, MAX_CONSTANT_ANGLES, MAX_DECIMAL_EXPONENT,
-    MAX_JOINTS, Mat3, Matrix, Point, Rational, SubstitutionError, TimeDerivativeError, Var, Vec3,
-    lower, matrix,
+    Angle, DecimalError, Expr, InU, MAX_COEFFICIENT, MAX_CONSTANT_ANGLES, MAX_DECIMAL_EXPONENT,
+    MAX_JOINTS, Mat3, Matrix, Point, QuasiError, Rational, SubstitutionError, TimeDerivativeError,
+    Var, Vec3, VelocityMap, lower, matrix,
 };
 
 // Kinematics: frames, Jacobians and the task point.

@@ -469,3 +469,76 @@ fn the_closed_loop_on_an_ideal_plant_follows_3_11() {
     let b = closed_loop::<offset::State, 3>(-0.25, offset::CONFIG);
     println!("largest deviation from (3.11): {a:e}, {b:e} m");
 }
+
+/// The model in u derived by the symbolic engine (`mmgen::VelocityMap`: the substitution
+/// `q̇ = T u`, `q̈ = T u̇ + Ṫ u` and the time derivative through T) from the exact Lagrange model:
+/// `(J T)˙ u` two ways, exactly — as the time derivative of `J_u u` along `q̇ = T u`, and as
+/// `J̇ q̇ + J Ṫ u` substituted, the formula the runtime composes — and the runtime's
+/// `Differential` against the symbolic `J_u`, `(J T)˙ u` and arm rows in u, evaluated at random
+/// states (1e-12).
+fn symbolic_model_in_u<S: DifferentialDrive<N, P, M, T>, const T: usize>(name: &str) {
+    use mmgen::codegen::Derived;
+    use mmgen::codegen::functions::functions;
+    use mmgen::{Expr, InU, Point, Var};
+    let robot = common::robot(name);
+    let map = robot.velocity_map().expect("a differential drive");
+    let derived = Derived::new(&robot);
+    let task = &derived.task;
+    let j_u = map.right(&task.jacobian);
+    let var = |v: Var| Expr::var(v).unwrap();
+    let mut rate_u = Vec::new();
+    for r in 0..T {
+        let velocity: Expr = (0..N).map(|k| &j_u[r][k] * &var(Var::Qd(k))).sum();
+        let rate = map.time_derivative(&InU(velocity)).unwrap().0;
+        let along_ud: Expr = (0..N).map(|k| &j_u[r][k] * &var(Var::Qdd(k))).sum();
+        let by_rate = &rate + &(-&along_ud);
+        let drift: Expr = (0..N).map(|k| &task.jacobian[r][k] * &map.drift()[k]).sum();
+        let by_formula = &map.substitute(&task.jacobian_dot_qd[r]).0 + &drift;
+        assert_eq!(by_rate, by_formula, "row {r}: (J T)˙ u two ways");
+        rate_u.push(by_formula);
+    }
+    let fns = functions(&robot, &derived);
+    let arm_torque = fns.iter().find(|f| f.name() == "arm_torque").unwrap();
+    let arm_u: Vec<Expr> = arm_torque
+        .outputs
+        .iter()
+        .map(|e| map.substitute(e).0)
+        .collect();
+    let angles = robot.constant_angle_values();
+    let mut rng = Rng::new(5);
+    for _ in 0..100 {
+        let (q, u, ud) = random_state(&mut rng);
+        let point = Point {
+            angles: &angles,
+            q: &q,
+            qd: &u,
+            qdd: &ud,
+        };
+        let model = Differential::<S>::new(&q);
+        let j = model.jacobian();
+        for r in 0..T {
+            let symbolic: Vec<f64> = j_u[r].iter().map(|e| e.eval(&point)).collect();
+            check(&j[r], &symbolic, 1e-12, "J_u, runtime against symbolic");
+        }
+        let symbolic: Vec<f64> = rate_u.iter().map(|e| e.eval(&point)).collect();
+        check(
+            &model.jacobian_dot_qd(&u),
+            &symbolic,
+            1e-12,
+            "(J T)˙ u, runtime against symbolic",
+        );
+        let symbolic: Vec<f64> = arm_u.iter().map(|e| e.eval(&point)).collect();
+        check(
+            &model.arm_torque(&u, &ud),
+            &symbolic,
+            1e-12,
+            "arm rows in u, runtime against symbolic",
+        );
+    }
+}
+
+#[test]
+fn the_engine_s_model_in_u_is_the_runtime_s() {
+    symbolic_model_in_u::<ur5_differential::State, 6>("ur5_differential");
+    symbolic_model_in_u::<offset::State, 3>("ur5_differential_offset");
+}

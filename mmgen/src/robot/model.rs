@@ -552,6 +552,14 @@ impl Robot {
         self.joints.len()
     }
 
+    /// A differential drive's velocity map `q̇ = T(q) u`, exact (`None` for a holonomic
+    /// platform): `u = (v, ω, v⊥, q̇_m)` in the velocity slots, the drive on the first three
+    /// joints (x, y, θ) with its axle offset ([`crate::VelocityMap::differential`]).
+    pub fn velocity_map(&self) -> Option<crate::sym::VelocityMap> {
+        let drive = self.platform.drive.as_ref()?;
+        crate::sym::VelocityMap::differential(self.n(), &drive.axle).ok()
+    }
+
     /// The values of the constant angles, radians: what a [`crate::Point`] evaluates them at,
     /// and the emitted constants follow from.
     pub fn constant_angle_values(&self) -> Vec<f64> {

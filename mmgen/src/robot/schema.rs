@@ -863,11 +863,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
     if let Some(v) = top.get("limits")
         && chain_known
     {
-        let locked = if differential {
-            robot.platform.dof
-        } else {
-            0
-        };
+        let locked = if differential { robot.platform.dof } else { 0 };
         read_limit_overrides(r, v, &mut robot.joints, locked);
     }
     if let Some(c) = read_controller(
