@@ -1,62 +1,7 @@
-//! Differential-drive platforms: the model in the quasi-velocities of a base that rolls on two
-//! wheels, and the heading law for the direction it cannot move in.
-//!
-//! # The velocity map
-//! The platform's coordinates are x, y (m, world frame) and the heading θ (rad, about world
-//! z) of its frame, the joint coordinates `q = (x, y, θ, q_m)` of the holonomic model the
-//! robot's crate emits. The wheels' axle midpoint A lies on the platform frame's x axis, at
-//! `x_a` ([`Drive::axle`], forward positive: 0 when the frame is at the axle). A rolls without
-//! slipping: its velocity is `v (cos θ, sin θ)`, and the frame turns at ω. The frame's origin
-//! O = A − x_a (cos θ, sin θ) then moves at
-//!
-//! ```text
-//! q̇_p = S(θ) ν,   ν = (v, ω),   S(θ) = [ cos θ   x_a sin θ ]
-//!                                      [ sin θ  −x_a cos θ ]
-//!                                      [   0         1     ]
-//! ```
-//!
-//! and the whole robot at `q̇ = T(q) u`, `u = (ν, q̇_m)`, `T = diag(S, I)`. Differentiating,
-//! `q̈ = T u̇ + Ṫ u` with `Ṫ u = (Ṡ ν, 0)`, `Ṡ = ω [[−sin θ, x_a cos θ], [cos θ, x_a sin θ],
-//! [0, 0]]`: the unicycle's drift, `Ṡ ν = (−ω v sin θ + x_a ω² cos θ, ω v cos θ + x_a ω² sin θ, 0)`.
-//!
-//! # The model in u
-//! [`Differential`] is a robot's model seen in u. Its velocities are
-//! `u = (v, ω, v⊥, q̇_m)` — N entries, like `q̇`, so that the controller's vectors keep
-//! their sizes — where the third, v⊥, is the rolling constraint's slot: the axle's sideways
-//! speed, zero. Its column of T is zero, so nothing in the model depends on it, and the
-//! model gives it a unit weight decoupled from everything: every acceleration the controller
-//! resolves has `v̇⊥ = 0` (the weighted inverse's row of a coordinate that the task does not see
-//! and that no other coordinate is coupled to is zero). Pass it as 0. In that layout, with
-//! `T̄ = [S 0; 0 I]` (N × N, the zero column the slot's):
-//!
-//! | method | in u |
-//! |---|---|
-//! | `jacobian` | `J_u = J T̄` (the task's velocity `ẋ = J_u u`) |
-//! | `jacobian_dot_qd` | `(J T)˙ u = J̇ q̇ + J Ṫ u` with `q̇ = T u`: `ẍ = J_u u̇ + (J T)˙ u` |
-//! | `jacobian_dot` | `(J T)˙ = J̇ T̄ + J Ṫ̄` |
-//! | `mass_matrix` | `T̄ᵀ H T̄`, the slot's diagonal 1: the weight of (4.2) becomes `Tᵀ W T` |
-//! | `mass_matrix_dot` | its rate, `Ṫ̄ᵀ H T̄ + T̄ᵀ Ḣ T̄ + T̄ᵀ H Ṫ̄` |
-//! | `coriolis_qd`, `gravity` | `T̄ᵀ (C q̇ + H Ṫ u)`, `T̄ᵀ g`: `T̄ᵀ(H q̈ + C q̇ + g)` in u |
-//! | `arm_torque(u, u̇)` | the arm rows (2.24) at `q̇ = T u`, `q̈ = T u̇ + Ṫ u` |
-//!
-//! The arm rows need no projection: the rolling constraint's force acts on the platform only
-//! (it has no arm component), so the arm's drives see `τ_m = H_pm q̈_p + H_m q̈_m + C_pmm q̇ + g_m`
-//! with the constrained platform acceleration `q̈_p = S ν̇ + Ṡ ν`, that is
-//! `τ_m = H_pm S ν̇ + H_m q̈_m + (C_pmm q̇ + H_pm Ṡ ν) + g_m`.
-//!
-//! With that, the combined controller of (3.2)–(3.8) runs in u unchanged: the generalised
-//! inverse of `J T` in the metric `Tᵀ W T`, (3.7) integrating the platform's commanded
-//! `(v̇, ω̇)` into its `(v, ω)` reference ([`Model::PlatformCommand`] is `[f64; 2]`, already in
-//! the body frame), (3.8) the arm torques at the constrained acceleration, and the limits in
-//! u: |v| and |ω| and their rates ([`Drive::velocity`], [`Drive::acceleration`]) bound the
-//! platform's command like a holonomic platform's joint limits, and the safe hold brakes v and ω
-//! at their acceleration limits.
-//!
-//! # The measured velocity
-//! The controller takes the platform's measured (v, ω) — odometry, the wheels' speeds through
-//! [`Drive::from_wheels`] — as u's first two entries. A velocity measured in the joint
-//! coordinates maps to ν by [`Drive::quasi_velocity`] (`ν = S⁺ q̇_p`, exact for a q̇_p that
-//! keeps the constraint).
+//! Differential-drive platforms: the model of a robot whose base rolls on two wheels in its
+//! quasi-velocities ([`Differential`], which documents the derivation), the drive's geometry
+//! and limits ([`Drive`]), and the heading law for the direction it cannot move in
+//! ([`Heading`]).
 
 use crate::Model;
 use crate::linalg::{dot, mat_vec};
@@ -175,9 +120,70 @@ pub trait DifferentialDrive<const N: usize, const P: usize, const M: usize, cons
 }
 
 /// The model `S` of a differential-drive robot in its quasi-velocities
-/// `u = (v, ω, v⊥ = 0, q̇_m)`: see the [module](self) for the map and every method. Build it
-/// with [`Model::new`] at the joint coordinates `q = (x, y, θ, q_m)`; every `qd` its methods
-/// take is u, every `qdd` is u̇.
+/// `u = (v, ω, v⊥ = 0, q̇_m)`. Build it with [`Model::new`] at the joint coordinates
+/// `q = (x, y, θ, q_m)`; every `qd` its methods take is u, every `qdd` is u̇.
+///
+/// # The velocity map
+/// The platform's coordinates are x, y (m, world frame) and the heading θ (rad, about world
+/// z) of its frame, the joint coordinates `q = (x, y, θ, q_m)` of the holonomic model the
+/// robot's crate emits. The wheels' axle midpoint A lies on the platform frame's x axis, at
+/// `x_a` ([`Drive::axle`], forward positive: 0 when the frame is at the axle). A rolls without
+/// slipping: its velocity is `v (cos θ, sin θ)`, and the frame turns at ω. The frame's origin
+/// O = A − x_a (cos θ, sin θ) then moves at
+///
+/// ```text
+/// q̇_p = S(θ) ν,   ν = (v, ω),   S(θ) = [ cos θ   x_a sin θ ]
+///                                      [ sin θ  −x_a cos θ ]
+///                                      [   0         1     ]
+/// ```
+///
+/// and the whole robot at `q̇ = T(q) u`, `u = (ν, q̇_m)`, `T = diag(S, I)`. Differentiating,
+/// `q̈ = T u̇ + Ṫ u` with `Ṫ u = (Ṡ ν, 0)`, `Ṡ = ω [[−sin θ, x_a cos θ], [cos θ, x_a sin θ],
+/// [0, 0]]`: the unicycle's drift, `Ṡ ν = (−ω v sin θ + x_a ω² cos θ, ω v cos θ + x_a ω² sin θ, 0)`.
+///
+/// # The model in u
+/// This is the robot's model seen in u. Its velocities are
+/// `u = (v, ω, v⊥, q̇_m)` — N entries, like `q̇`, so that the controller's vectors keep
+/// their sizes — where the third, v⊥, is the rolling constraint's slot: the axle's sideways
+/// speed, zero. Its column of T is zero, so nothing in the model depends on it, and the
+/// model gives it a unit weight decoupled from everything: every acceleration the controller
+/// resolves has `v̇⊥ = 0` (the weighted inverse's row of a coordinate that the task does not see
+/// and that no other coordinate is coupled to is zero). Pass it as 0. In that layout, with
+/// `T̄ = [S 0; 0 I]` (N × N, the zero column the slot's):
+///
+/// | method | in u |
+/// |---|---|
+/// | `jacobian` | `J_u = J T̄` (the task's velocity `ẋ = J_u u`) |
+/// | `jacobian_dot_qd` | `(J T)˙ u = J̇ q̇ + J Ṫ u` with `q̇ = T u`: `ẍ = J_u u̇ + (J T)˙ u` |
+/// | `jacobian_dot` | `(J T)˙ = J̇ T̄ + J Ṫ̄` |
+/// | `mass_matrix` | `T̄ᵀ H T̄`, the slot's diagonal 1: the weight of (4.2) becomes `Tᵀ W T` |
+/// | `mass_matrix_dot` | its rate, `Ṫ̄ᵀ H T̄ + T̄ᵀ Ḣ T̄ + T̄ᵀ H Ṫ̄` |
+/// | `coriolis_qd`, `gravity` | `T̄ᵀ (C q̇ + H Ṫ u)`, `T̄ᵀ g`: `T̄ᵀ(H q̈ + C q̇ + g)` in u |
+/// | `arm_torque(u, u̇)` | the arm rows (2.24) at `q̇ = T u`, `q̈ = T u̇ + Ṫ u` |
+///
+/// The arm rows need no projection: the rolling constraint's force acts on the platform only
+/// (it has no arm component), so the arm's drives see `τ_m = H_pm q̈_p + H_m q̈_m + C_pmm q̇ + g_m`
+/// with the constrained platform acceleration `q̈_p = S ν̇ + Ṡ ν`, that is
+/// `τ_m = H_pm S ν̇ + H_m q̈_m + (C_pmm q̇ + H_pm Ṡ ν) + g_m`.
+///
+/// Every method is composed at run time from the emitted model in the joint coordinates and T
+/// (two non-trivial columns: a few dozen operations). mmgen's symbolic engine derives the same
+/// model exactly (`mmgen::VelocityMap`); the tests prove `(J T)˙ u = J̇ q̇ + J Ṫ u` with it and
+/// check every method against it and against an independent Newton–Euler.
+///
+/// With that, the combined controller of (3.2)–(3.8) runs in u unchanged: the generalised
+/// inverse of `J T` in the metric `Tᵀ W T`, (3.7) integrating the platform's commanded
+/// `(v̇, ω̇)` into its `(v, ω)` reference ([`Model::PlatformCommand`] is `[f64; 2]`, already in
+/// the body frame), (3.8) the arm torques at the constrained acceleration, and the limits in
+/// u: |v| and |ω| and their rates ([`Drive::velocity`], [`Drive::acceleration`]) bound the
+/// platform's command like a holonomic platform's joint limits, and the safe hold brakes v and ω
+/// at their acceleration limits.
+///
+/// # The measured velocity
+/// The controller takes the platform's measured (v, ω) — odometry, the wheels' speeds through
+/// [`Drive::from_wheels`] — as u's first two entries. A velocity measured in the joint
+/// coordinates maps to ν by [`Drive::quasi_velocity`] (`ν = S⁺ q̇_p`, exact for a q̇_p that
+/// keeps the constraint).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Differential<S> {
     model: S,

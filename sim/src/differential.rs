@@ -32,8 +32,8 @@ pub const SUBSTEPS: usize = 4;
 /// the tracking error is reported.
 pub const RAMP: f64 = 5.0;
 
-/// The arm's starting posture: the description's rest.
-pub const START: [f64; M] = [0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0];
+/// The arm's starting posture: the description's rest (its posture law's).
+pub const START: [f64; M] = crate::robot::arm::<N, M>(&robot::CONFIG.posture.rest);
 
 /// A run: which path, for how long.
 #[derive(Clone, Copy, Debug, PartialEq)]
