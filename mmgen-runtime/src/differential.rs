@@ -70,7 +70,10 @@ impl Drive {
     /// holonomic box along a straight line). It replaces [`crate::braking_deceleration`]'s box:
     /// with the platform's world velocity [`Drive::joint_velocity`] and it,
     /// [`crate::mobility_kappa`] gives the κ by which to scale (v, ω). Zero where a limit is
-    /// infinite or a rate is zero.
+    /// infinite or a rate is zero. At the axle (x_a = 0) the braking is along the heading and
+    /// exact but for the path's curvature; with an offset, v and ω stop at different times
+    /// (|v|/a_v, |ω|/a_ω) while (4.11) brakes the whole velocity at one constant deceleration,
+    /// so κ is then an approximation.
     #[must_use]
     pub fn braking_deceleration(&self, theta: f64, nu: &[f64; 2]) -> [f64; 2] {
         let (s, c) = math::sin_cos(theta);
@@ -146,9 +149,13 @@ pub trait DifferentialDrive<const N: usize, const P: usize, const M: usize, cons
 /// `u = (v, ω, v⊥, q̇_m)` — N entries, like `q̇`, so that the controller's vectors keep
 /// their sizes — where the third, v⊥, is the rolling constraint's slot: the axle's sideways
 /// speed, zero. Its column of T is zero, so nothing in the model depends on it, and the
-/// model gives it a unit weight decoupled from everything: every acceleration the controller
-/// resolves has `v̇⊥ = 0` (the weighted inverse's row of a coordinate that the task does not see
-/// and that no other coordinate is coupled to is zero). Pass it as 0. In that layout, with
+/// model gives it a unit weight decoupled from everything: the weighted inverse's row of a
+/// coordinate that the task does not see and that no other coordinate is coupled to is zero,
+/// the posture and heading laws give it no secondary, and the limits never bind it, so every
+/// acceleration the controller resolves has `v̇⊥ = 0` — provided u's slot is measured as 0 and
+/// a null-space reference, if one is given, has 0 there (the null-space terms of (3.4) pass the
+/// slot's own entries through). A non-zero value would command nothing either: T ignores the
+/// slot. Pass it as 0. In that layout, with
 /// `T̄ = [S 0; 0 I]` (N × N, the zero column the slot's):
 ///
 /// | method | in u |

@@ -43,7 +43,8 @@ impl<const N: usize> Posture<N> {
     /// For a differential drive (velocities `(v, ω, v⊥, q̇_m)`,
     /// [`Differential`](crate::Differential)) `turning` is the [`Heading`](crate::Heading)
     /// law's `ω̇*`: the platform's secondary is then `(v̇*, ω̇*, 0)`, with `v̇*` the forward
-    /// column's least-squares share of `u − J_m q̈*_m − J_ω ω̇*`.
+    /// column's least-squares share of `u − J_m q̈*_m − J_ω ω̇*`; with the posture law off
+    /// (K_r = 0) the arm's secondary is the damping `−K_n q̇_m`.
     #[must_use]
     pub fn acceleration<const P: usize, const T: usize>(
         &self,
@@ -63,6 +64,13 @@ impl<const N: usize> Posture<N> {
             return out;
         }
         if let Some(omega_dd) = turning.filter(|_| P >= 2) {
+            if k == 0.0 {
+                // The posture law off: the arm's null-space motion damped, as by (3.4) with
+                // φ̇ = 0.
+                for i in P..N {
+                    out[i] = -kn[i] * qd[i];
+                }
+            }
             out[1] = omega_dd;
             let rest_of_task = crate::linalg::sub(u, &crate::linalg::mat_vec(j, &out));
             let (mut num, mut den) = (0.0, 0.0);

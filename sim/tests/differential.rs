@@ -52,3 +52,18 @@ fn the_sideways_line_is_taken_by_the_arm_while_the_base_turns() {
         "{off:?} against {on:?}"
     );
 }
+
+#[test]
+fn the_plant_s_delay_is_the_description_s() {
+    use toml::de::{DeTable, DeValue};
+    let text = include_str!("../../robots/ur5_differential.toml");
+    let doc = DeTable::parse(text).unwrap();
+    let DeValue::Table(platform) = doc.get_ref()["platform"].get_ref() else {
+        panic!("[platform]")
+    };
+    let DeValue::Float(delay) = platform["delay"].get_ref() else {
+        panic!("platform.delay as a number")
+    };
+    let delay: f64 = delay.as_str().parse().unwrap();
+    assert_eq!(delay, sim::differential::DELAY);
+}

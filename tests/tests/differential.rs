@@ -542,3 +542,92 @@ fn the_engine_s_model_in_u_is_the_runtime_s() {
     symbolic_model_in_u::<ur5_differential::State, 6>("ur5_differential");
     symbolic_model_in_u::<offset::State, 3>("ur5_differential_offset");
 }
+
+/// `Combined::step` on the differential model with every limit kept, on the ideal plant (the
+/// drive at its commanded (v, ω), the arm at its commanded acceleration), towards a pose 1 m
+/// ahead, 0.5 m to the side and 0.2 rad off in every arm joint: the drive's limits bind, and
+/// every command keeps |v|, |ω| within their limits and changes them by at most their
+/// acceleration limits times dt; the slot's acceleration is 0; the arm torques are the
+/// Newton–Euler's at the commanded motion (3.8) whenever no torque was clamped. Then a NaN
+/// measurement latches the safe hold, which brakes (v, ω) at their acceleration limits.
+fn step_keeps_the_drive_s_limits<S: DifferentialDrive<N, P, M, T>, const T: usize>(
+    x_a: f64,
+    config: Config<N, T>,
+) {
+    let drive = S::DRIVE;
+    let ne = independent();
+    let mut controller = Combined::<Differential<S>, N, P, M, T>::new(config, [0.0; 2]);
+    let mut q = [0.3, -0.2, 0.4, 0.1, -1.4, 1.5, -1.6, -1.5, 0.2];
+    let target: [f64; N] =
+        core::array::from_fn(|i| q[i] + [1.0, 0.5, 0.0][i.min(2)] + if i >= P { 0.2 } else { 0.0 });
+    let reference = Reference::at(Differential::<S>::new(&target).pose());
+    let mut u = [0.0; N];
+    let dt = 0.002;
+    let (mut previous, mut bound, mut torques_checked) = ([0.0; 2], false, 0);
+    for _ in 0..500 {
+        let command = controller.step(&q, &u, &reference, None, dt);
+        assert_eq!(command.status.fault, None);
+        let nu = command.platform_velocity;
+        for i in 0..2 {
+            assert!(nu[i].abs() <= drive.velocity[i] * (1.0 + 1e-9), "{nu:?}");
+            assert!(
+                (nu[i] - previous[i]).abs() <= drive.acceleration[i] * dt * (1.0 + 1e-9),
+                "{nu:?} after {previous:?}"
+            );
+            bound |= command.status.limits.joints[i].is_some();
+        }
+        assert_eq!(command.acceleration[2], 0.0, "the slot");
+        if !command.status.limits.clamped {
+            // (3.8) at the commanded motion: the drive's (v̇, ω̇) and the arm's q̈_m.
+            let (qd, qdd) = joint_motion(&q, x_a, &u, &command.acceleration);
+            let tau = ne.inverse_dynamics(&q, &qd, &qdd);
+            check(
+                &command.arm_torque,
+                &tau[P..],
+                1e-10,
+                "the step's arm torques (3.8)",
+            );
+            torques_checked += 1;
+        }
+        // The ideal plant over the period.
+        let (qd, _) = joint_motion(&q, x_a, &u, &command.acceleration);
+        for i in 0..N {
+            q[i] += dt * qd[i];
+        }
+        for i in P..N {
+            u[i] += dt * command.acceleration[i];
+        }
+        u[..2].copy_from_slice(&nu);
+        previous = nu;
+    }
+    assert!(
+        bound,
+        "the drive's limits never bound: the test would not test them"
+    );
+    assert!(torques_checked > 400, "{torques_checked}");
+    assert!(previous[0].abs() > 0.1, "the drive moved: {previous:?}");
+    // The hold: (v, ω) braked towards 0 at the acceleration limits, the arm's accelerations 0.
+    let mut bad = q;
+    bad[4] = f64::NAN;
+    for _ in 0..5 {
+        let command = controller.step(&bad, &u, &reference, None, dt);
+        assert!(command.status.fault.is_some());
+        for i in 0..2 {
+            let braked = previous[i].abs() - drive.acceleration[i] * dt;
+            let want = previous[i].signum() * braked.max(0.0);
+            assert!(
+                (command.platform_velocity[i] - want).abs() < 1e-12,
+                "{:?}",
+                command.platform_velocity
+            );
+        }
+        assert_eq!(command.acceleration, [0.0; N]);
+        previous = command.platform_velocity;
+    }
+}
+
+#[test]
+fn the_step_keeps_the_drive_s_limits_and_its_torques_are_3_8() {
+    step_keeps_the_drive_s_limits::<ur5_differential::State, 6>(0.0, ur5_differential::CONFIG);
+    step_keeps_the_drive_s_limits::<offset::State, 3>(-0.25, offset::CONFIG);
+}

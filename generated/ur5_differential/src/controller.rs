@@ -53,10 +53,7 @@ pub const CONFIG: Config = Config {
     limits: Limits::ALL,
     payload: None,
 };
-/// Joint position lower limits from the description (rad or m; −∞ where none). These
-/// and the velocity, acceleration and torque limits are also `State`'s `Model`
-/// constants, which [`Combined`] keeps (its `step`, with [`Limits`]) and its safe hold
-/// checks measurements against and brakes the platform by.
+/// Joint position lower limits from the description (rad or m; −∞ where none). These and the velocity, acceleration and torque limits are also `State`'s `Model` constants, in the joint coordinates; [`Combined`] runs on [`Differential`], whose limits are the arm's entries of these and, for the platform, [`DRIVE`]'s on v and ω (a differential platform's x, y and θ have none of their own: their entries here are infinite).
 pub const LOWER_LIMITS: [f64; N] = [
     f64::NEG_INFINITY,
     f64::NEG_INFINITY,

@@ -279,8 +279,13 @@ pub(super) fn controller_module(
         ),
         None => config_doc,
     };
-    let reexports = REEXPORTS.iter().map(|name| format_ident!("{}", name));
     let differential = robot.platform.drive.is_some();
+    let limits_doc = if differential {
+        " Joint position lower limits from the description (rad or m; −∞ where none). These and the velocity, acceleration and torque limits are also `State`'s `Model` constants, in the joint coordinates; [`Combined`] runs on [`Differential`], whose limits are the arm's entries of these and, for the platform, [`DRIVE`]'s on v and ω (a differential platform's x, y and θ have none of their own: their entries here are infinite)."
+    } else {
+        " Joint position lower limits from the description (rad or m; −∞ where none). These and the velocity, acceleration and torque limits are also `State`'s `Model` constants, which [`Combined`] keeps (its `step`, with [`Limits`]) and its safe hold checks measurements against and brakes the platform by."
+    };
+    let reexports = REEXPORTS.iter().map(|name| format_ident!("{}", name));
     let aliases = aliases(differential)
         .into_iter()
         .map(|(name, target, doc)| {
@@ -319,10 +324,7 @@ pub(super) fn controller_module(
             payload: None,
         };
 
-        /// Joint position lower limits from the description (rad or m; −∞ where none). These
-        /// and the velocity, acceleration and torque limits are also `State`'s `Model`
-        /// constants, which [`Combined`] keeps (its `step`, with [`Limits`]) and its safe hold
-        /// checks measurements against and brakes the platform by.
+        #[doc = #limits_doc]
         pub const LOWER_LIMITS: [f64; N] = [#(#lower),*];
         /// Joint position upper limits from the description (rad or m; +∞ where none).
         pub const UPPER_LIMITS: [f64; N] = [#(#upper),*];

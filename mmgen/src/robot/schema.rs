@@ -241,6 +241,7 @@ fn read_controller(
     task_dim: usize,
     n: Option<usize>,
     m: Option<usize>,
+    differential: bool,
 ) -> Option<Controller> {
     // The thesis's values (chapter 5) where the description gives none.
     let thesis = Rational::integer;
@@ -312,6 +313,21 @@ fn read_controller(
         match r.rational_where(v, "posture gain", "≥ 0", nonneg) {
             Some(x) => c.posture_gain = x,
             None => ok = false,
+        }
+    }
+    if !differential {
+        for key in ["heading_gain", "look_ahead"] {
+            if let Some(kv) = t.get(key) {
+                r.errors.push(
+                    super::diagnostic::Diagnostic::new(
+                        kv.span(),
+                        format!(
+                            "`{key}` is the heading law's, which only a differential drive has"
+                        ),
+                    )
+                    .with_help("give [platform] kind = \"differential\", or leave it out"),
+                );
+            }
         }
     }
     if let Some(v) = t.get("heading_gain") {
@@ -554,6 +570,19 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
         )
     {
         differential = read_platform_kind(r, &t);
+        if !differential {
+            for key in ["axle", "wheel_radius", "track", "velocity", "acceleration"] {
+                if let Some(kv) = t.get(key) {
+                    r.errors.push(
+                        super::diagnostic::Diagnostic::new(
+                            kv.span(),
+                            format!("`{key}` is a differential drive's"),
+                        )
+                        .with_help("give [platform] kind = \"differential\"; a holonomic platform's limits are its joints' ([limits] x = { velocity = … })"),
+                    );
+                }
+            }
+        }
         if urdf_value.is_none() {
             for key in ["motions", "mount", "body"] {
                 if let Some(kv) = t.get(key) {
@@ -872,6 +901,7 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
         robot.task.kind.dim(),
         chain_known.then_some(n),
         chain_known.then_some(n.saturating_sub(robot.platform.dof)),
+        differential,
     ) {
         // A rest posture outside the joint limits would drive the arm into them.
         let rest_span = top
@@ -1022,7 +1052,7 @@ fn read_drive(
         r.errors.push(
             super::diagnostic::Diagnostic::new(
                 kind_span,
-                "a differential platform moves in x, y and yaw",
+                "a differential platform moves in all three of x, y and yaw",
             )
             .with_help("give it dof = 3 (or motions = [\"x\", \"y\", \"yaw\"])"),
         );
@@ -1030,8 +1060,8 @@ fn read_drive(
     }
     let positive = |x: &Rational| x.signum() > 0;
     let axle = match t.get("axle") {
-        Some(v) => r.rational(v, "the axle offset")?,
-        None => Rational::ZERO,
+        Some(v) => r.rational(v, "the axle offset"),
+        None => Some(Rational::ZERO),
     };
     let wheel_radius = t
         .require(r, "wheel_radius")
@@ -1052,7 +1082,7 @@ fn read_drive(
     let velocity = pair("velocity", "the platform's velocity limits [v, ω]");
     let acceleration = pair("acceleration", "the platform's acceleration limits [v̇, ω̇]");
     Some(Drive {
-        axle,
+        axle: axle?,
         wheel_radius: wheel_radius?,
         track: track?,
         velocity: velocity?,
