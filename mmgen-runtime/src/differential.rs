@@ -25,12 +25,31 @@ pub struct Drive {
     pub acceleration: [f64; 2],
 }
 
+/// A 3 × 2 matrix of the platform's joint velocities per (v, ω).
+type Columns = [[f64; 2]; 3];
+
 impl Drive {
+    /// `S` and `∂S/∂θ` at the heading whose sine and cosine are `s` and `c`: the one place
+    /// the rolling map is written (`Ṡ = ω ∂S/∂θ`).
+    fn columns(&self, s: f64, c: f64) -> (Columns, Columns) {
+        let a = self.axle;
+        (
+            [[c, a * s], [s, -a * c], [0.0, 1.0]],
+            [[-s, a * c], [c, a * s], [0.0, 0.0]],
+        )
+    }
+
+    /// `ν = S⁺ q̇_p` with S given: its columns are orthogonal, `SᵀS = diag(1, 1 + x_a²)`.
+    fn least_squares(&self, s: &Columns, qd_p: &[f64; 3]) -> [f64; 2] {
+        let norm = [1.0, 1.0 + self.axle * self.axle];
+        core::array::from_fn(|j| (0..3).map(|i| s[i][j] * qd_p[i]).sum::<f64>() / norm[j])
+    }
+
     /// `S(θ)`, 3 × 2: `q̇_p = S ν`.
     #[must_use]
     pub fn s(&self, theta: f64) -> [[f64; 2]; 3] {
         let (s, c) = math::sin_cos(theta);
-        [[c, self.axle * s], [s, -self.axle * c], [0.0, 1.0]]
+        self.columns(s, c).0
     }
 
     /// `q̇_p = S(θ) ν`: the platform's joint velocities (world ẋ, ẏ, θ̇) of `nu = (v, ω)`.
@@ -39,16 +58,11 @@ impl Drive {
         mat_vec(&self.s(theta), nu)
     }
 
-    /// `Ṡ ν`, the drift of the platform's acceleration: `q̈_p = S ν̇ + Ṡ ν`.
+    /// `Ṡ ν = ω (∂S/∂θ) ν`, the drift of the platform's acceleration: `q̈_p = S ν̇ + Ṡ ν`.
     #[must_use]
     pub fn drift(&self, theta: f64, nu: &[f64; 2]) -> [f64; 3] {
         let (s, c) = math::sin_cos(theta);
-        let (v, w) = (nu[0], nu[1]);
-        [
-            w * (-s * v + self.axle * c * w),
-            w * (c * v + self.axle * s * w),
-            0.0,
-        ]
+        mat_vec(&self.columns(s, c).1, nu).map(|x| nu[1] * x)
     }
 
     /// `ν = S⁺ q̇_p` (least squares): the (v, ω) of joint velocities, exact when they keep the
@@ -56,11 +70,7 @@ impl Drive {
     /// `ω = (x_a (sin θ ẋ − cos θ ẏ) + θ̇) / (1 + x_a²)`.
     #[must_use]
     pub fn quasi_velocity(&self, theta: f64, qd_p: &[f64; 3]) -> [f64; 2] {
-        let s = self.s(theta);
-        // SᵀS = [[1, 0], [0, x_a² + 1]]: the columns are orthogonal.
-        let b0 = s[0][0] * qd_p[0] + s[1][0] * qd_p[1];
-        let b1 = s[0][1] * qd_p[0] + s[1][1] * qd_p[1] + qd_p[2];
-        [b0, b1 / (1.0 + self.axle * self.axle)]
+        self.least_squares(&self.s(theta), qd_p)
     }
 
     /// The braking deceleration of the platform frame's origin (world x, y), for the mobility
@@ -76,20 +86,13 @@ impl Drive {
     /// so κ is then an approximation.
     #[must_use]
     pub fn braking_deceleration(&self, theta: f64, nu: &[f64; 2]) -> [f64; 2] {
-        let (s, c) = math::sin_cos(theta);
-        let sign = |x: f64| {
-            if x > 0.0 {
-                1.0
-            } else if x < 0.0 {
-                -1.0
-            } else {
-                0.0
-            }
-        };
         let finite = |a: f64| if a.is_finite() { a } else { 0.0 };
-        let along = -finite(self.acceleration[0]) * sign(nu[0]);
-        let across = self.axle * finite(self.acceleration[1]) * sign(nu[1]);
-        [along * c - across * s, along * s + across * c]
+        let sign = |x: f64| if x == 0.0 { 0.0 } else { x.signum() };
+        // S applied to the braking (v̇, ω̇): the drift's terms in v ω and ω² left out.
+        let braking: [f64; 2] =
+            core::array::from_fn(|i| -finite(self.acceleration[i]) * sign(nu[i]));
+        let o = self.joint_velocity(theta, &braking);
+        [o[0], o[1]]
     }
 
     /// The wheel speeds (left, right), rad/s, that give `command = (v, ω)`:
@@ -194,11 +197,11 @@ pub trait DifferentialDrive<const N: usize, const P: usize, const M: usize, cons
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Differential<S> {
     model: S,
-    /// The drive's axle offset `x_a`, and θ with its sine and cosine.
-    axle: f64,
+    drive: Drive,
+    /// θ, and `S(θ)` and `∂S/∂θ` there ([`Drive::columns`]).
     theta: f64,
-    sin: f64,
-    cos: f64,
+    s: Columns,
+    s_theta: Columns,
 }
 
 impl<S> Differential<S> {
@@ -206,17 +209,12 @@ impl<S> Differential<S> {
     pub fn joint_model(&self) -> &S {
         &self.model
     }
-}
 
-impl<S> Differential<S> {
     /// `q̇ = T u`.
     #[must_use]
     pub fn joint_velocity<const N: usize>(&self, u: &[f64; N]) -> [f64; N] {
-        let a = self.axle;
         let mut qd = *u;
-        qd[0] = self.cos * u[0] + a * self.sin * u[1];
-        qd[1] = self.sin * u[0] - a * self.cos * u[1];
-        qd[2] = u[1];
+        qd[..3].copy_from_slice(&mat_vec(&self.s, &[u[0], u[1]]));
         qd
     }
 
@@ -231,25 +229,17 @@ impl<S> Differential<S> {
         qdd
     }
 
-    /// `Ṡ ν`'s x and y entries.
+    /// `Ṡ ν = ω (∂S/∂θ) ν`'s x and y entries (its θ entry is 0).
     fn drift<const N: usize>(&self, u: &[f64; N]) -> [f64; 2] {
-        let (a, v, w) = (self.axle, u[0], u[1]);
-        [
-            w * (-self.sin * v + a * self.cos * w),
-            w * (self.cos * v + a * self.sin * w),
-        ]
+        let d = mat_vec(&self.s_theta, &[u[0], u[1]]);
+        [u[1] * d[0], u[1] * d[1]]
     }
 
     /// `u` of joint velocities `qd`: ν = S⁺ q̇_p ([`Drive::quasi_velocity`]), the slot 0, the
     /// arm's unchanged.
     #[must_use]
     pub fn quasi_velocity<const N: usize>(&self, qd: &[f64; N]) -> [f64; N] {
-        // S's columns are orthogonal, |col 1|² = 1 + x_a² ([`Drive::quasi_velocity`]).
-        let a = self.axle;
-        let nu = [
-            self.cos * qd[0] + self.sin * qd[1],
-            (a * (self.sin * qd[0] - self.cos * qd[1]) + qd[2]) / (1.0 + a * a),
-        ];
+        let nu = self.drive.least_squares(&self.s, &[qd[0], qd[1], qd[2]]);
         let mut u = *qd;
         u[0] = nu[0];
         u[1] = nu[1];
@@ -257,31 +247,36 @@ impl<S> Differential<S> {
         u
     }
 
-    /// `A T̄` of a matrix `A` with N columns in the joint coordinates.
-    fn right<const N: usize, const R: usize>(&self, a: &[[f64; N]; R]) -> [[f64; N]; R] {
-        let x_a = self.axle;
-        let mut out = *a;
+    /// `A C̄` of a matrix `A` with N columns in the joint coordinates and `C̄ = [C 0; 0 I]` (with
+    /// `zero_arm` the arm's block 0 too).
+    fn times<const N: usize, const R: usize>(
+        a: &[[f64; N]; R],
+        c: &Columns,
+        scale: f64,
+        zero_arm: bool,
+    ) -> [[f64; N]; R] {
+        let mut out = if zero_arm { [[0.0; N]; R] } else { *a };
         for (o, row) in out.iter_mut().zip(a) {
-            o[0] = self.cos * row[0] + self.sin * row[1];
-            o[1] = x_a * (self.sin * row[0] - self.cos * row[1]) + row[2];
+            for j in 0..2 {
+                o[j] = scale * (0..3).map(|i| row[i] * c[i][j]).sum::<f64>();
+            }
             o[2] = 0.0;
         }
         out
     }
 
-    /// `A Ṫ̄` of a matrix `A` with N columns: only the platform's two columns are non-zero.
+    /// `A T̄` of a matrix `A` with N columns in the joint coordinates.
+    fn right<const N: usize, const R: usize>(&self, a: &[[f64; N]; R]) -> [[f64; N]; R] {
+        Self::times(a, &self.s, 1.0, false)
+    }
+
+    /// `A Ṫ̄ = ω A (∂T̄/∂θ)`: only the platform's two columns are non-zero.
     fn right_dot<const N: usize, const R: usize>(
         &self,
         a: &[[f64; N]; R],
         u: &[f64; N],
     ) -> [[f64; N]; R] {
-        let (x_a, w) = (self.axle, u[1]);
-        let mut out = [[0.0; N]; R];
-        for (o, row) in out.iter_mut().zip(a) {
-            o[0] = w * (-self.sin * row[0] + self.cos * row[1]);
-            o[1] = w * x_a * (self.cos * row[0] + self.sin * row[1]);
-        }
-        out
+        Self::times(a, &self.s_theta, u[1], true)
     }
 
     /// `T̄ᵀ v` of a vector in the joint coordinates' rows (forces).
@@ -364,12 +359,13 @@ where
     #[inline]
     fn with_parameters(q: &[f64; N], parameters: &Self::Parameters) -> Self {
         let (sin, cos) = math::sin_cos(q[2]);
+        let (s, s_theta) = S::DRIVE.columns(sin, cos);
         Self {
             model: S::with_parameters(q, parameters),
-            axle: S::DRIVE.axle,
+            drive: S::DRIVE,
             theta: q[2],
-            sin,
-            cos,
+            s,
+            s_theta,
         }
     }
 
@@ -553,18 +549,12 @@ impl Heading {
             } else {
                 1.0
             };
-            fade * wrap(math::atan2(d[1], d[0]) - self.bearing - theta)
+            fade * crate::pose::wrap(math::atan2(d[1], d[0]) - self.bearing - theta)
         } else {
             0.0
         };
         k * k * error - 2.0 * k * omega
     }
-}
-
-/// An angle wrapped into [−π, π].
-fn wrap(angle: f64) -> f64 {
-    let two_pi = 2.0 * core::f64::consts::PI;
-    angle - two_pi * math::round(angle / two_pi)
 }
 
 /// [`Heading::OFF`].

@@ -65,7 +65,7 @@ impl TaskError<3> for PlanarPose {
 }
 
 /// `a` wrapped into (−π, π].
-fn wrap(a: f64) -> f64 {
+pub(crate) fn wrap(a: f64) -> f64 {
     let two_pi = 2.0 * PI;
     let e = a - two_pi * round(a / two_pi);
     if e <= -PI { e + two_pi } else { e }

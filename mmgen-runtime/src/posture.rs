@@ -139,4 +139,36 @@ mod tests {
         let x: f64 = (0..3).map(|k| j[0][k] * a[k]).sum();
         assert!((x - 0.7).abs() < 1e-12);
     }
+
+    #[test]
+    fn with_a_heading_the_drive_turns_as_asked_and_rolls_the_least_squares_share() {
+        // A differential drive (v, ω, v⊥) with two arm joints; two task rows.
+        let posture = Posture {
+            gain: 2.0,
+            rest: [0.0, 0.0, 0.0, 0.5, -1.0],
+        };
+        let j = [[1.0, 0.2, 0.0, 0.5, 0.3], [0.0, 0.8, 0.0, 0.1, -0.4]];
+        let (q, qd) = ([0.0; 5], [0.3, 0.1, 0.0, 0.25, -0.5]);
+        let a = posture.acceleration::<3, 2>(&j, &[0.7, -0.2], &q, &qd, &[5.0; 5], Some(0.7));
+        // Arm as without the heading: 1 and −2. ω̇ = 0.7 as asked; the slot 0. v̇: the v column
+        // (1, 0) against what is left, u − J (0, 0.7, 0, 1, −2) = (0.7 − 0.04, −0.2 − 1.46),
+        // so 0.66.
+        let want = [0.66, 0.7, 0.0, 1.0, -2.0];
+        assert!(
+            a.iter().zip(&want).all(|(x, y)| (x - y).abs() < 1e-12),
+            "{a:?}"
+        );
+        // The posture law off: the arm damped, −K_n q̇_m = (−1.25, 2.5); v̇ then
+        // 0.7 − (0.14 − 0.625 + 0.75) = 0.435.
+        let off = Posture {
+            gain: 0.0,
+            ..posture
+        };
+        let a = off.acceleration::<3, 2>(&j, &[0.7, -0.2], &q, &qd, &[5.0; 5], Some(0.7));
+        let want = [0.435, 0.7, 0.0, -1.25, 2.5];
+        assert!(
+            a.iter().zip(&want).all(|(x, y)| (x - y).abs() < 1e-12),
+            "{a:?}"
+        );
+    }
 }

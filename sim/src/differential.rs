@@ -140,7 +140,8 @@ fn derivative(state: &State, reference: &[f64; 2], torque: &[f64; M]) -> State {
     // The rolling wheels' joint motion.
     let vel = drive.joint_velocity(q[2], &nu);
     let drift = drive.drift(q[2], &nu);
-    let acc_p: [f64; P] = core::array::from_fn(|i| drive.joint_velocity(q[2], &nud)[i] + drift[i]);
+    let rolled = drive.joint_velocity(q[2], &nud);
+    let acc_p: [f64; P] = core::array::from_fn(|i| rolled[i] + drift[i]);
     let mut qd = *u;
     qd[..P].copy_from_slice(&vel);
     let joint = robot::State::new(q);

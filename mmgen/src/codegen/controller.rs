@@ -105,6 +105,20 @@ fn aliases(differential: bool) -> [(&'static str, TokenStream, &'static str); 9]
     ]
 }
 
+/// A literal of either sign.
+fn signed(x: f64) -> Result<TokenStream, NonFinite> {
+    let lit = literal(x.abs())?;
+    Ok(if x < 0.0 { quote!(-#lit) } else { lit })
+}
+
+/// A limit's literal: absent, or beyond f64's range, is no limit at all (`f64::INFINITY`).
+fn bound(x: Option<f64>) -> TokenStream {
+    match x.map(literal) {
+        Some(Ok(v)) => v,
+        Some(Err(NonFinite)) | None => quote!(f64::INFINITY),
+    }
+}
+
 /// The heading law's bearing β: the tool's direction from the arm's base (the platform
 /// frame's origin, as the weight law's reach) at the rest posture with the platform at the
 /// origin, rad. Zero where the tool is above the platform (no direction).
@@ -147,19 +161,14 @@ pub(super) fn controller_module(
             Ok(quote!(Friction { kv: #kv, ks: #ks, kl: #kl }))
         })
         .collect::<Result<Vec<_>, NonFinite>>()?;
-    // A limit beyond f64's range is no limit at all.
-    let limit = |x: &Option<crate::robot::Exact>| match x.as_ref().map(|v| literal(v.to_f64())) {
-        Some(Ok(v)) => v,
-        Some(Err(NonFinite)) | None => quote!(f64::INFINITY),
-    };
+    let limit = |x: &Option<crate::robot::Exact>| bound(x.as_ref().map(|v| v.to_f64()));
     // Position limits have either sign; beyond f64 (or absent) they are no limit.
     let position = |x: &Option<crate::robot::Exact>, none: TokenStream| match x
         .as_ref()
-        .map(|v| (v.to_f64(), literal(v.to_f64().abs())))
+        .map(|v| signed(v.to_f64()))
     {
-        Some((v, Ok(lit))) if v < 0.0 => quote!(-#lit),
-        Some((_, Ok(lit))) => lit,
-        Some((_, Err(NonFinite))) | None => none,
+        Some(Ok(lit)) => lit,
+        Some(Err(NonFinite)) | None => none,
     };
     let lower = robot
         .joints
@@ -180,10 +189,7 @@ pub(super) fn controller_module(
         .collect();
     let rest = rest_values
         .iter()
-        .map(|&x| match literal(x.abs()) {
-            Ok(lit) if x < 0.0 => Ok(quote!(-#lit)),
-            other => other,
-        })
+        .map(|&x| signed(x))
         .collect::<Result<Vec<_>, _>>()?;
     let show = |xs: &[Rational]| {
         xs.iter()
@@ -207,27 +213,17 @@ pub(super) fn controller_module(
             .collect::<Vec<_>>()
             .join(", ")
     );
+    let bearing_value = rest_bearing(robot, derived);
     let (heading, drive) = match &robot.platform.drive {
         None => (quote!(Heading::OFF), quote!()),
         Some(d) => {
             let (k_h, look_ahead) = (f(&c.heading_gain)?, f(&c.look_ahead)?);
-            let bearing = literal(rest_bearing(robot, derived).abs())?;
-            let bearing = if rest_bearing(robot, derived) < 0.0 {
-                quote!(-#bearing)
-            } else {
-                bearing
-            };
-            let bound = |x: &Option<Rational>| match x.as_ref().map(f) {
-                Some(Ok(v)) => v,
-                Some(Err(NonFinite)) | None => quote!(f64::INFINITY),
-            };
-            let signed = |x: &Rational| -> Result<TokenStream, NonFinite> {
-                let lit = literal(x.to_f64().abs())?;
-                Ok(if x.signum() < 0 { quote!(-#lit) } else { lit })
-            };
-            let (axle, radius, track) = (signed(&d.axle)?, f(&d.wheel_radius)?, f(&d.track)?);
-            let (v, w) = (bound(&d.velocity[0]), bound(&d.velocity[1]));
-            let (av, aw) = (bound(&d.acceleration[0]), bound(&d.acceleration[1]));
+            let bearing = signed(bearing_value)?;
+            let limit = |x: &Option<Rational>| bound(x.as_ref().map(Rational::to_f64));
+            let (axle, radius, track) =
+                (signed(d.axle.to_f64())?, f(&d.wheel_radius)?, f(&d.track)?);
+            let (v, w) = (limit(&d.velocity[0]), limit(&d.velocity[1]));
+            let (av, aw) = (limit(&d.acceleration[0]), limit(&d.acceleration[1]));
             let doc = format!(
                 " The differential drive from the description: the wheel axle's midpoint at x_a = {} m on the platform frame's x axis (forward positive), wheel radius {} m, track {} m; |v| ≤ {} m/s, |ω| ≤ {} rad/s, |v̇| ≤ {} m/s², |ω̇| ≤ {} rad/s² (inf: none). [`Differential`] is the model in its quasi-velocities; `DRIVE.wheel_speeds(&command.platform_velocity)` gives the wheels' speeds.",
                 d.axle.to_f64(),
@@ -275,7 +271,7 @@ pub(super) fn controller_module(
             "{config_doc} A differential drive: the heading law (`Heading`) with K_h = {} (1/s), look-ahead τ = {} s and the tool's bearing at rest β = {:.6} rad.",
             c.heading_gain.to_f64(),
             c.look_ahead.to_f64(),
-            rest_bearing(robot, derived)
+            bearing_value
         ),
         None => config_doc,
     };

@@ -316,19 +316,13 @@ fn read_controller(
         }
     }
     if !differential {
-        for key in ["heading_gain", "look_ahead"] {
-            if let Some(kv) = t.get(key) {
-                r.errors.push(
-                    super::diagnostic::Diagnostic::new(
-                        kv.span(),
-                        format!(
-                            "`{key}` is the heading law's, which only a differential drive has"
-                        ),
-                    )
-                    .with_help("give [platform] kind = \"differential\", or leave it out"),
-                );
-            }
-        }
+        refuse_keys(
+            r,
+            &t,
+            &["heading_gain", "look_ahead"],
+            "is the heading law's, which only a differential drive has",
+            "give [platform] kind = \"differential\", or leave it out",
+        );
     }
     if let Some(v) = t.get("heading_gain") {
         match r.rational_where(v, "heading gain", "≥ 0", nonneg) {
@@ -571,17 +565,13 @@ pub(crate) fn read(r: &mut Reader<'_>, doc: &DeTable<'_>, doc_span: Range<usize>
     {
         differential = read_platform_kind(r, &t);
         if !differential {
-            for key in ["axle", "wheel_radius", "track", "velocity", "acceleration"] {
-                if let Some(kv) = t.get(key) {
-                    r.errors.push(
-                        super::diagnostic::Diagnostic::new(
-                            kv.span(),
-                            format!("`{key}` is a differential drive's"),
-                        )
-                        .with_help("give [platform] kind = \"differential\"; a holonomic platform's limits are its joints' ([limits] x = { velocity = … })"),
-                    );
-                }
-            }
+            refuse_keys(
+                r,
+                &t,
+                &["axle", "wheel_radius", "track", "velocity", "acceleration"],
+                "is a differential drive's",
+                "give [platform] kind = \"differential\"; a holonomic platform's limits are its joints' ([limits] x = { velocity = … })",
+            );
         }
         if urdf_value.is_none() {
             for key in ["motions", "mount", "body"] {
@@ -1015,6 +1005,18 @@ fn read_limit_overrides(
     }
 }
 
+/// An error at each of `keys` that `t` holds: "`key` {what}", with `help`.
+fn refuse_keys(r: &mut Reader<'_>, t: &Table<'_, '_>, keys: &[&str], what: &str, help: &str) {
+    for key in keys {
+        if let Some(kv) = t.get(key) {
+            r.errors.push(
+                super::diagnostic::Diagnostic::new(kv.span(), format!("`{key}` {what}"))
+                    .with_help(help),
+            );
+        }
+    }
+}
+
 /// `[platform] kind`: `"holonomic"` (the default) or `"differential"`; true for the latter.
 fn read_platform_kind(r: &mut Reader<'_>, t: &Table<'_, '_>) -> bool {
     let Some(v) = t.get("kind") else {
@@ -1058,7 +1060,6 @@ fn read_drive(
         );
         return None;
     }
-    let positive = |x: &Rational| x.signum() > 0;
     let axle = match t.get("axle") {
         Some(v) => r.rational(v, "the axle offset"),
         None => Some(Rational::ZERO),
